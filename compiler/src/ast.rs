@@ -1,0 +1,216 @@
+//! The syntax tree the grammar builds. Every node that a diagnostic can
+//! point at carries a [`Span`] in an original file.
+
+use crate::diag::Span;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ShaderKind {
+    Surface,
+    Displacement,
+    Light,
+    Volume,
+    Imager,
+}
+
+impl ShaderKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ShaderKind::Surface => "surface",
+            ShaderKind::Displacement => "displacement",
+            ShaderKind::Light => "light",
+            ShaderKind::Volume => "volume",
+            ShaderKind::Imager => "imager",
+        }
+    }
+}
+
+/// The base type keywords of RSL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BaseType {
+    Float,
+    Point,
+    Vector,
+    Normal,
+    Color,
+    Matrix,
+    String,
+    Void,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    Uniform,
+    Varying,
+}
+
+#[derive(Clone, Debug)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub struct Program {
+    pub items: Vec<Item>,
+}
+
+#[derive(Clone, Debug)]
+pub enum Item {
+    Shader(ShaderDef),
+    Function(FuncDef),
+}
+
+#[derive(Clone, Debug)]
+pub struct ShaderDef {
+    pub kind: ShaderKind,
+    pub kind_span: Span,
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub body: Vec<Stmt>,
+}
+
+/// A formal parameter of a shader or function; one per name (the grammar
+/// splits `float a = 1, b = 2` groups).
+#[derive(Clone, Debug)]
+pub struct Param {
+    pub output: bool,
+    pub detail: Option<Detail>,
+    pub ty: BaseType,
+    pub ty_span: Span,
+    pub name: Ident,
+    /// `Some(None)` for `float a[]`, `Some(Some(n))` for `float a[n]`.
+    pub array: Option<Option<Box<Expr>>>,
+    pub default: Option<Expr>,
+}
+
+#[derive(Clone, Debug)]
+pub struct FuncDef {
+    pub ret: BaseType,
+    pub ret_span: Span,
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub body: Vec<Stmt>,
+}
+
+#[derive(Clone, Debug)]
+pub struct VarDecl {
+    pub name: Ident,
+    pub array: Option<Option<Box<Expr>>>,
+    pub init: Option<Expr>,
+}
+
+#[derive(Clone, Debug)]
+pub enum Stmt {
+    Decl { external: bool, detail: Option<Detail>, ty: BaseType, ty_span: Span, vars: Vec<VarDecl> },
+    Expr(Expr),
+    If { cond: Expr, then: Box<Stmt>, otherwise: Option<Box<Stmt>> },
+    While { cond: Expr, body: Box<Stmt>, span: Span },
+    For { init: Option<Expr>, cond: Option<Expr>, step: Option<Expr>, body: Box<Stmt>, span: Span },
+    Break { levels: Option<f64>, span: Span },
+    Continue { levels: Option<f64>, span: Span },
+    Return { value: Option<Expr>, span: Span },
+    Block(Vec<Stmt>),
+    Function(Box<FuncDef>),
+    /// `illuminance`, `illuminate` and `solar` with their arguments.
+    LightLoop { kind: LightLoopKind, args: Vec<Expr>, body: Box<Stmt>, span: Span },
+    Empty,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightLoopKind {
+    Illuminance,
+    Illuminate,
+    Solar,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Dot,
+    Cross,
+    Eq,
+    Ne,
+    Lt,
+    Gt,
+    Le,
+    Ge,
+    And,
+    Or,
+}
+
+impl BinOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Dot => ".",
+            BinOp::Cross => "^",
+            BinOp::Eq => "==",
+            BinOp::Ne => "!=",
+            BinOp::Lt => "<",
+            BinOp::Gt => ">",
+            BinOp::Le => "<=",
+            BinOp::Ge => ">=",
+            BinOp::And => "&&",
+            BinOp::Or => "||",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnOp {
+    Neg,
+    Not,
+}
+
+#[derive(Clone, Debug)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+    /// Nesting depth of this node (the parser refuses trees deeper than
+    /// [`crate::parse::MAX_DEPTH`], so later recursive passes cannot
+    /// overflow the stack).
+    pub depth: u32,
+}
+
+#[derive(Clone, Debug)]
+pub enum ExprKind {
+    Number(f64),
+    Str(String),
+    Ident(String),
+    Call { name: Ident, args: Vec<Expr> },
+    Index { base: Box<Expr>, index: Box<Expr> },
+    Unary { op: UnOp, operand: Box<Expr> },
+    Binary { op: BinOp, lhs: Box<Expr>, rhs: Box<Expr> },
+    /// `=` (op `None`) and compound assignments.
+    Assign { op: Option<BinOp>, target: Box<Expr>, value: Box<Expr> },
+    Cond { cond: Box<Expr>, then: Box<Expr>, otherwise: Box<Expr> },
+    /// `(a, b, c)` triples and 16-element matrices.
+    Tuple(Vec<Expr>),
+    /// `{a, b, c}` array initializers.
+    ArrayLit(Vec<Expr>),
+    /// `point "object" (...)`, `color "hsv" (...)`, `float (x)`.
+    Cast { ty: BaseType, space: Option<(String, Span)>, operand: Box<Expr> },
+}
+
+impl Expr {
+    pub fn new(kind: ExprKind, span: Span) -> Expr {
+        let depth = 1 + match &kind {
+            ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Ident(_) => 0,
+            ExprKind::Call { args, .. } | ExprKind::Tuple(args) | ExprKind::ArrayLit(args) => {
+                args.iter().map(|a| a.depth).max().unwrap_or(0)
+            }
+            ExprKind::Index { base, index } => base.depth.max(index.depth),
+            ExprKind::Unary { operand, .. } | ExprKind::Cast { operand, .. } => operand.depth,
+            ExprKind::Binary { lhs, rhs, .. } => lhs.depth.max(rhs.depth),
+            ExprKind::Assign { target, value, .. } => target.depth.max(value.depth),
+            ExprKind::Cond { cond, then, otherwise } => cond.depth.max(then.depth).max(otherwise.depth),
+        };
+        Expr { kind, span, depth }
+    }
+}

@@ -1,0 +1,86 @@
+//! salt-compiler: RenderMan Shading Language source to Salt IR.
+//!
+//! Data flows one way: [`preprocess`] (tokens with original spans) ->
+//! [`parse`] (AST) -> [`lower`] (name resolution, types, RSL's rules, and
+//! lowering to the [`ir`] in one pass) -> backends in `salt-runtime`.
+//! Every user-facing error is a [`diag::Diagnostic`]; the compiler never
+//! panics on user input.
+
+pub mod ast;
+pub mod diag;
+pub mod lexer;
+pub mod parse;
+pub mod preprocess;
+pub mod stdlib;
+pub mod ir;
+pub mod lower;
+
+use diag::{Diagnostics, SourceMap};
+use preprocess::{FsResolver, IncludeResolver, Preprocessor};
+use std::path::{Path, PathBuf};
+
+pub use lower::{LightSpec, LowerOptions, ParamValue};
+
+/// Everything one compilation is given besides the source text.
+#[derive(Clone, Debug, Default)]
+pub struct CompileOptions {
+    /// `-D NAME[=VALUE]`.
+    pub defines: Vec<String>,
+    /// `-I DIR`, searched after the shader's own folder.
+    pub include_dirs: Vec<PathBuf>,
+    /// Which shader of the file to compile (default: the first).
+    pub shader: Option<String>,
+    pub lower: LowerOptions,
+}
+
+/// The outcome of a compilation: always the sources and diagnostics; the
+/// AST and kernel when the phases got that far.
+pub struct Compilation {
+    pub sources: SourceMap,
+    pub diagnostics: Diagnostics,
+    pub ast: Option<ast::Program>,
+    pub shader: Option<lower::Lowered>,
+}
+
+impl Compilation {
+    /// Whether the shader compiled without errors.
+    pub fn ok(&self) -> bool {
+        !self.diagnostics.has_errors() && self.shader.is_some()
+    }
+
+    pub fn render_diagnostics(&self) -> String {
+        self.diagnostics.render(&self.sources)
+    }
+}
+
+/// Compiles source text; `path` names the file for diagnostics and the
+/// `#include` search (its folder is searched first).
+pub fn compile_source(path: &str, text: &str, opts: &CompileOptions) -> Compilation {
+    let resolver = FsResolver { include_dirs: opts.include_dirs.clone() };
+    compile_with(path, text, opts, &resolver)
+}
+
+/// [`compile_source`] with a caller-supplied include resolver.
+pub fn compile_with(path: &str, text: &str, opts: &CompileOptions, resolver: &dyn IncludeResolver) -> Compilation {
+    let mut sources = SourceMap::new();
+    let file = sources.add(path, text);
+    let dir = Path::new(path).parent().map(Path::to_path_buf);
+    let mut pp = Preprocessor::new(&mut sources, resolver);
+    for d in &opts.defines {
+        pp.define(d);
+    }
+    let (tokens, mut diagnostics) = pp.run(file, dir.as_deref());
+    if diagnostics.has_errors() {
+        return Compilation { sources, diagnostics, ast: None, shader: None };
+    }
+    let program = match parse::parse_program(&tokens) {
+        Ok(p) => p,
+        Err(d) => {
+            diagnostics.extend(d);
+            return Compilation { sources, diagnostics, ast: None, shader: None };
+        }
+    };
+    let (shader, d) = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
+    diagnostics.extend(d);
+    Compilation { sources, diagnostics, ast: Some(program), shader }
+}

@@ -1,0 +1,216 @@
+//! The built-in function registry: one line per signature.
+//!
+//! A signature is `RET(ARGS)` in one letter per type: `f` float, `p` point,
+//! `v` vector, `n` normal, `c` color, `m` matrix, `s` string, `x` void;
+//! `T` is float or any triple, the same `T` throughout one call (bound by
+//! the first argument); `G` likewise for point/vector/normal. Functions
+//! with optional or type-chosen arguments (`noise`, `texture`, `printf`,
+//! `spline`, ...) are [`Op::Special`] and check their own arguments.
+
+use super::types::SlTy;
+use crate::ir::MathFn;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    Math(MathFn),
+    Radians,
+    Degrees,
+    Distance,
+    Faceforward,
+    Reflect,
+    Refract,
+    Mod,
+    Comp(u8),
+    SetComp(u8),
+    CompIndex,
+    SetCompIndex,
+    Luminance,
+    Area,
+    Du,
+    Dv,
+    Deriv,
+    CalculateNormal,
+    FilterStep,
+    Depth,
+    Ptlined,
+    ArrayLength,
+    /// Functions that check their own arguments.
+    Special(Special),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Special {
+    Noise(crate::ir::NoiseKind),
+    Random,
+    Transform,
+    VTransform,
+    NTransform,
+    CTransform,
+    Spline,
+    Texture,
+    Environment,
+    Shadow,
+    Trace,
+    Bump,
+    TextureInfo,
+    Concat,
+    Printf,
+    Format,
+    Match,
+    /// `surface() displacement() lightsource() atmosphere() attribute()
+    /// option() incident() opposite() rendererinfo()`.
+    Message,
+    Ambient,
+    Fresnel,
+}
+
+use MathFn as M;
+use Op::*;
+
+/// (name, signature, operation). Order matters among signatures of equal
+/// conversion cost: the first wins.
+pub const BUILTINS: &[(&str, &str, Op)] = &[
+    ("sin", "T(T)", Math(M::Sin)),
+    ("cos", "T(T)", Math(M::Cos)),
+    ("tan", "T(T)", Math(M::Tan)),
+    ("asin", "T(T)", Math(M::Asin)),
+    ("acos", "T(T)", Math(M::Acos)),
+    ("atan", "T(T)", Math(M::Atan)),
+    ("atan", "f(f,f)", Math(M::Atan2)),
+    ("pow", "T(T,T)", Math(M::Pow)),
+    ("pow", "T(T,f)", Math(M::Pow)),
+    ("exp", "T(T)", Math(M::Exp)),
+    ("log", "T(T)", Math(M::Log)),
+    ("log", "f(f,f)", Math(M::Log)),
+    ("sqrt", "T(T)", Math(M::Sqrt)),
+    ("inversesqrt", "T(T)", Math(M::InverseSqrt)),
+    ("abs", "T(T)", Math(M::Abs)),
+    ("sign", "T(T)", Math(M::Sign)),
+    ("floor", "T(T)", Math(M::Floor)),
+    ("ceil", "T(T)", Math(M::Ceil)),
+    ("round", "T(T)", Math(M::Round)),
+    ("mod", "T(T,T)", Mod),
+    ("mod", "T(T,f)", Mod),
+    ("min", "T(T,T)", Math(M::Min)),
+    ("max", "T(T,T)", Math(M::Max)),
+    ("clamp", "T(T,T,T)", Math(M::Clamp)),
+    ("mix", "T(T,T,f)", Math(M::Mix)),
+    ("mix", "T(T,T,T)", Math(M::Mix)),
+    ("step", "T(T,T)", Math(M::Step)),
+    ("smoothstep", "T(T,T,T)", Math(M::Smoothstep)),
+    ("filterstep", "f(f,f)", FilterStep),
+    ("filterstep", "f(f,f,f)", FilterStep),
+    ("radians", "T(T)", Radians),
+    ("degrees", "T(T)", Degrees),
+    ("length", "f(G)", Math(M::Length)),
+    ("distance", "f(p,p)", Distance),
+    ("normalize", "G(G)", Math(M::Normalize)),
+    ("faceforward", "G(G,v)", Faceforward),
+    ("faceforward", "G(G,v,v)", Faceforward),
+    ("reflect", "v(v,v)", Reflect),
+    ("refract", "v(v,v,f)", Refract),
+    ("ptlined", "f(p,p,p)", Ptlined),
+    ("depth", "f(p)", Depth),
+    ("xcomp", "f(3)", Comp(0)),
+    ("ycomp", "f(3)", Comp(1)),
+    ("zcomp", "f(3)", Comp(2)),
+    ("setxcomp", "x(3,f)", SetComp(0)),
+    ("setycomp", "x(3,f)", SetComp(1)),
+    ("setzcomp", "x(3,f)", SetComp(2)),
+    ("comp", "f(3,f)", CompIndex),
+    ("comp", "f(m,f,f)", CompIndex),
+    ("setcomp", "x(3,f,f)", SetCompIndex),
+    ("setcomp", "x(m,f,f,f)", SetCompIndex),
+    ("luminance", "f(c)", Luminance),
+    ("determinant", "f(m)", Math(M::Determinant)),
+    ("area", "f(p)", Area),
+    ("Du", "T(T)", Du),
+    ("Dv", "T(T)", Dv),
+    ("Deriv", "T(T,f)", Deriv),
+    ("calculatenormal", "n(p)", CalculateNormal),
+    ("arraylength", "f(*)", ArrayLength),
+    ("noise", "*", Special(Special::Noise(crate::ir::NoiseKind::Noise))),
+    ("snoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Snoise))),
+    ("pnoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Pnoise))),
+    ("cellnoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Cell))),
+    ("random", "*", Special(Special::Random)),
+    ("transform", "*", Special(Special::Transform)),
+    ("vtransform", "*", Special(Special::VTransform)),
+    ("ntransform", "*", Special(Special::NTransform)),
+    ("ctransform", "*", Special(Special::CTransform)),
+    ("spline", "*", Special(Special::Spline)),
+    ("texture", "*", Special(Special::Texture)),
+    ("environment", "*", Special(Special::Environment)),
+    ("shadow", "*", Special(Special::Shadow)),
+    ("trace", "*", Special(Special::Trace)),
+    ("bump", "*", Special(Special::Bump)),
+    ("textureinfo", "*", Special(Special::TextureInfo)),
+    ("concat", "*", Special(Special::Concat)),
+    ("printf", "*", Special(Special::Printf)),
+    ("format", "*", Special(Special::Format)),
+    ("match", "*", Special(Special::Match)),
+    ("surface", "*", Special(Special::Message)),
+    ("displacement", "*", Special(Special::Message)),
+    ("lightsource", "*", Special(Special::Message)),
+    ("atmosphere", "*", Special(Special::Message)),
+    ("attribute", "*", Special(Special::Message)),
+    ("option", "*", Special(Special::Message)),
+    ("incident", "*", Special(Special::Message)),
+    ("opposite", "*", Special(Special::Message)),
+    ("rendererinfo", "*", Special(Special::Message)),
+    ("ambient", "c()", Special(Special::Ambient)),
+    ("fresnel", "*", Special(Special::Fresnel)),
+];
+
+/// A parsed signature parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum P {
+    Fixed(SlTy),
+    /// `T`: float or triple, bound once per call.
+    Generic,
+    /// `G`: point, vector or normal, bound once per call.
+    Geometric,
+    /// `3`: any triple, not bound.
+    AnyTriple,
+    /// `*`: anything (array-taking functions).
+    Any,
+}
+
+pub fn letter(c: char) -> P {
+    match c {
+        'f' => P::Fixed(SlTy::FLOAT),
+        'p' => P::Fixed(SlTy::POINT),
+        'v' => P::Fixed(SlTy::VECTOR),
+        'n' => P::Fixed(SlTy::NORMAL),
+        'c' => P::Fixed(SlTy::COLOR),
+        'm' => P::Fixed(SlTy::MATRIX),
+        's' => P::Fixed(SlTy::STRING),
+        'x' => P::Fixed(SlTy::VOID),
+        'T' => P::Generic,
+        'G' => P::Geometric,
+        '3' => P::AnyTriple,
+        _ => P::Any,
+    }
+}
+
+/// Splits `"T(T,f)"` into the return and parameter letters.
+pub fn parse_sig(sig: &str) -> Option<(P, Vec<P>)> {
+    let (ret, rest) = sig.split_once('(')?;
+    let args = rest.trim_end_matches(')');
+    let params = if args.is_empty() { Vec::new() } else { args.split(',').filter_map(|a| a.chars().next()).map(letter).collect() };
+    Some((letter(ret.chars().next()?), params))
+}
+
+/// Every built-in name (for "did you mean" notes and shadowing checks).
+pub fn is_builtin(name: &str) -> bool {
+    BUILTINS.iter().any(|(n, _, _)| *n == name) || name == "PI"
+}
+
+/// Whether a type may bind a generic letter.
+pub fn binds(p: P, t: SlTy) -> bool {
+    match p {
+        P::Generic => t.array.is_none() && (t.is_float() || t.is_triple()),
+        P::Geometric => t.is_geometric(),
+        _ => false,
+    }
+}

@@ -1,0 +1,704 @@
+//! Checking and lowering in one pass: the AST of one shader is resolved
+//! (scopes, RSL's types and promotions, shader-type globals, overloads) and
+//! lowered to one IR [`Kernel`], with user functions inlined at each call.
+//!
+//! Why one pass: RSL functions are inlined (there is no recursion) and
+//! overloads of built-ins are chosen by the argument types, so the type of
+//! every expression is known exactly where its IR is built. Errors are
+//! collected and lowering goes on after them (an erroneous expression
+//! yields `None` and nothing more is reported about it), so one run reports
+//! many errors. Functions that are never called are still checked, once,
+//! against their declared parameter types.
+
+mod builtins;
+mod expr;
+pub mod globals;
+mod stmt;
+pub mod types;
+
+use crate::ast::{self, FuncDef, ShaderKind};
+use crate::diag::{Diagnostic, Diagnostics, Span};
+use crate::ir::{Block, Expr, Expression, Handle, Kernel, Local, Output, Stmt, Ty};
+use std::collections::HashMap;
+use types::SlTy;
+
+pub use builtins::is_builtin;
+
+type H = Handle<Expression>;
+
+/// A light of the scene, in current (camera) space, as the compiler inlines
+/// it into `illuminance` loops and `ambient()`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LightSpec {
+    Ambient { color: [f64; 3] },
+    /// Light travelling along `dir` (from the light towards the scene).
+    Distant { dir: [f64; 3], color: [f64; 3] },
+    /// A point light with inverse-square falloff.
+    Point { pos: [f64; 3], color: [f64; 3] },
+}
+
+/// A value bound to a shader parameter at compile time (it is folded into
+/// the kernel as a constant).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    Float(f64),
+    Triple([f64; 3]),
+    Matrix([f64; 16]),
+    Str(String),
+    Array(Vec<f64>),
+}
+
+impl ParamValue {
+    /// Parses `--param` text: `0.5`, `1,0,0`, 16 numbers, or a string.
+    pub fn parse(text: &str) -> ParamValue {
+        let nums: Option<Vec<f64>> =
+            text.split([',', ' ']).filter(|s| !s.is_empty()).map(|s| s.trim().parse::<f64>().ok()).collect();
+        match nums {
+            Some(v) if v.len() == 1 => ParamValue::Float(v[0]),
+            Some(v) if v.len() == 3 => ParamValue::Triple([v[0], v[1], v[2]]),
+            Some(v) if v.len() == 16 => {
+                let mut m = [0.0; 16];
+                m.copy_from_slice(&v);
+                ParamValue::Matrix(m)
+            }
+            Some(v) if !v.is_empty() => ParamValue::Array(v),
+            _ => ParamValue::Str(text.trim_matches('"').to_string()),
+        }
+    }
+}
+
+/// Options that shape one compilation.
+#[derive(Clone, Debug)]
+pub struct LowerOptions {
+    pub params: Vec<(String, ParamValue)>,
+    pub lights: Vec<LightSpec>,
+    /// Noise method used where a call names none (`--noise`).
+    pub noise_method: String,
+}
+
+impl Default for LowerOptions {
+    fn default() -> Self {
+        LowerOptions { params: Vec::new(), lights: default_lights(), noise_method: "perlin02".into() }
+    }
+}
+
+/// The default scene's lights: one distant light from the upper left
+/// behind the camera, and a dim ambient light.
+pub fn default_lights() -> Vec<LightSpec> {
+    vec![
+        LightSpec::Ambient { color: [0.1, 0.1, 0.1] },
+        LightSpec::Distant { dir: [0.5, -0.6, 0.8], color: [1.0, 1.0, 1.0] },
+    ]
+}
+
+/// What the lowering knows about a shader parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamInfo {
+    pub name: String,
+    pub ty: String,
+    pub output: bool,
+    pub bound: bool,
+}
+
+/// The result of lowering one shader.
+pub struct Lowered {
+    pub kind: ShaderKind,
+    pub name: String,
+    pub kernel: Kernel,
+    pub params: Vec<ParamInfo>,
+}
+
+/// Method names `noise("name", ...)` and `--noise` accept.
+pub const NOISE_METHODS: &[&str] = &["perlin02", "cell"];
+
+#[derive(Clone, Debug)]
+enum Sym {
+    Var { local: Handle<Local>, ty: SlTy, writable: bool, str_value: Option<String> },
+    Funcs(Vec<usize>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FrameKind {
+    Loop,
+    /// A function or shader body wrapped in a run-once loop so that
+    /// `return` can leave it.
+    Once,
+    /// A function body that needs no wrapping (its only `return` is last).
+    Plain,
+}
+
+struct Frame {
+    kind: FrameKind,
+    id: i32,
+    needs_check: bool,
+    ret: Option<(Handle<Local>, SlTy)>,
+}
+
+#[derive(Clone, Copy)]
+struct Val {
+    h: H,
+    ty: SlTy,
+    /// For whole-array references: the array local.
+    arr: Option<Handle<Local>>,
+}
+
+struct Lowerer<'a> {
+    opts: &'a LowerOptions,
+    kind: ShaderKind,
+    k: Kernel,
+    diags: Diagnostics,
+    funcs: Vec<&'a FuncDef>,
+    func_called: Vec<bool>,
+    scopes: Vec<HashMap<String, Sym>>,
+    /// Scope stacks of the callers of the functions being inlined.
+    caller_scopes: Vec<Vec<HashMap<String, Sym>>>,
+    blocks: Vec<Block>,
+    emit_start: u32,
+    prologue: Block,
+    frames: Vec<Frame>,
+    next_frame_id: i32,
+    pending: Option<Handle<Local>>,
+    globals: HashMap<String, Handle<Local>>,
+    inline_stack: Vec<String>,
+    random_sites: u32,
+    /// `L` and `Cl` of the innermost illuminance loop.
+    light_vars: Vec<(Handle<Local>, Handle<Local>)>,
+    warned: Vec<&'static str>,
+}
+
+/// Lowers the shader of `program` (the first shader definition, or the one
+/// named `shader`).
+pub fn lower_program(program: &ast::Program, opts: &LowerOptions, shader: Option<&str>) -> (Option<Lowered>, Diagnostics) {
+    let mut diags = Diagnostics::default();
+    let shaders: Vec<&ast::ShaderDef> = program
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            ast::Item::Shader(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let funcs: Vec<&FuncDef> = program
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            ast::Item::Function(f) => Some(f),
+            _ => None,
+        })
+        .collect();
+    let chosen = match shader {
+        Some(n) => shaders.iter().find(|s| s.name.name == n).copied(),
+        None => shaders.first().copied(),
+    };
+    let mut lw = Lowerer::new(opts, chosen.map(|s| s.kind).unwrap_or(ShaderKind::Surface), funcs);
+    let Some(sh) = chosen else {
+        lw.check_uncalled_functions();
+        diags.extend(lw.diags);
+        let span = Span::default();
+        let msg = match shader {
+            Some(n) => format!("no shader named `{n}` in this file"),
+            None => "no shader definition in this file".to_string(),
+        };
+        diags.push(Diagnostic::error(span, msg).with_note(
+            "help: a shader starts with `surface`, `displacement`, `light`, `volume` or `imager`, then its name",
+        ));
+        return (None, diags);
+    };
+    for extra in shaders.iter().skip(1) {
+        if shader.is_none() {
+            diags.push(
+                Diagnostic::warning(extra.name.span, format!("only the first shader is compiled; `{}` is ignored", extra.name.name))
+                    .with_secondary(sh.name.span, "this shader is compiled"),
+            );
+        }
+    }
+    let params = lw.shader(sh);
+    lw.check_uncalled_functions();
+    diags.extend(lw.diags);
+    let mut kernel = lw.k;
+    kernel.name = sh.name.name.clone();
+    (Some(Lowered { kind: sh.kind, name: sh.name.name.clone(), kernel, params }), diags)
+}
+
+impl<'a> Lowerer<'a> {
+    fn new(opts: &'a LowerOptions, kind: ShaderKind, funcs: Vec<&'a FuncDef>) -> Lowerer<'a> {
+        let mut global_scope = HashMap::new();
+        let mut by_name: HashMap<String, Vec<usize>> = HashMap::new();
+        for (i, f) in funcs.iter().enumerate() {
+            by_name.entry(f.name.name.clone()).or_default().push(i);
+        }
+        for (n, v) in by_name {
+            global_scope.insert(n, Sym::Funcs(v));
+        }
+        let n = funcs.len();
+        Lowerer {
+            opts,
+            kind,
+            k: Kernel::default(),
+            diags: Diagnostics::default(),
+            funcs,
+            func_called: vec![false; n],
+            scopes: vec![global_scope],
+            caller_scopes: Vec::new(),
+            blocks: vec![Vec::new()],
+            emit_start: 0,
+            prologue: Vec::new(),
+            frames: Vec::new(),
+            next_frame_id: 1,
+            pending: None,
+            globals: HashMap::new(),
+            inline_stack: Vec::new(),
+            random_sites: 0,
+            light_vars: Vec::new(),
+            warned: Vec::new(),
+        }
+    }
+
+    fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
+        self.diags.push(Diagnostic::error(span, msg));
+        let i = self.diags.list.len() - 1;
+        &mut self.diags.list[i]
+    }
+
+    fn warn_once(&mut self, key: &'static str, span: Span, msg: &str) {
+        if !self.warned.contains(&key) {
+            self.warned.push(key);
+            self.diags.push(Diagnostic::warning(span, msg));
+        }
+    }
+
+    // ---- emission -------------------------------------------------------
+
+    fn push_expr(&mut self, expr: Expr, ty: Ty, span: Span) -> H {
+        self.k.exprs.append(Expression { expr, ty }, span)
+    }
+
+    fn flush(&mut self) {
+        let len = self.k.exprs.len() as u32;
+        if len > self.emit_start {
+            let s = self.emit_start;
+            self.blocks.last_mut().expect("block").push(Stmt::Emit(s, len));
+            self.emit_start = len;
+        }
+    }
+
+    fn push_stmt(&mut self, s: Stmt) {
+        self.flush();
+        self.blocks.last_mut().expect("block").push(s);
+    }
+
+    fn begin_block(&mut self) {
+        self.flush();
+        self.blocks.push(Vec::new());
+    }
+
+    fn end_block(&mut self) -> Block {
+        self.flush();
+        self.blocks.pop().expect("block")
+    }
+
+    fn new_local(&mut self, name: &str, ty: Ty, len: Option<u32>, span: Span) -> Handle<Local> {
+        self.k.locals.append(Local { name: name.to_string(), ty, len }, span)
+    }
+
+    fn store(&mut self, local: Handle<Local>, value: H) {
+        self.push_stmt(Stmt::Store { local, value });
+    }
+
+    /// Adds `Store(local, expr)` to the kernel prologue (for globals and
+    /// flags created in the middle of lowering).
+    fn prologue_store(&mut self, local: Handle<Local>, expr: Expr, ty: Ty, span: Span) {
+        self.flush();
+        let h = self.push_expr(expr, ty, span);
+        self.emit_start = self.k.exprs.len() as u32;
+        self.prologue.push(Stmt::Emit(h.index() as u32, h.index() as u32 + 1));
+        self.prologue.push(Stmt::Store { local, value: h });
+    }
+
+    fn input(&mut self, name: &str, ty: Ty) -> u32 {
+        match self.k.input_index(name) {
+            Some(i) => i as u32,
+            None => {
+                self.k.inputs.push(crate::ir::Input { name: name.to_string(), ty });
+                (self.k.inputs.len() - 1) as u32
+            }
+        }
+    }
+
+    // ---- scopes ---------------------------------------------------------
+
+    fn lookup(&self, name: &str) -> Option<&Sym> {
+        self.scopes.iter().rev().find_map(|s| s.get(name))
+    }
+
+    fn declare(&mut self, name: &str, sym: Sym) {
+        self.scopes.last_mut().expect("scope").insert(name.to_string(), sym);
+    }
+
+    /// The local holding shader global `name`, created on first use.
+    fn global(&mut self, name: &str, span: Span) -> Option<(Handle<Local>, SlTy, bool)> {
+        let (ty, access) = globals::lookup(self.kind, name)?;
+        if let Some(&l) = self.globals.get(name) {
+            return Some((l, ty, access == globals::Access::Write));
+        }
+        let local = self.new_local(name, ty.ir(), None, span);
+        self.globals.insert(name.to_string(), local);
+        let init = match (self.kind, name) {
+            (ShaderKind::Surface, "Ci") | (ShaderKind::Light, "L" | "Cl" | "Ol") => None,
+            (ShaderKind::Surface, "Oi") => Some("Os"),
+            _ => Some(name),
+        };
+        match init {
+            Some(src) => {
+                let idx = self.input(src, ty.ir());
+                self.prologue_store(local, Expr::Input(idx), ty.ir(), span);
+            }
+            None => {
+                let z = self.prologue_zero(ty.ir(), span);
+                self.prologue.push(Stmt::Store { local, value: z });
+            }
+        }
+        if globals::outputs(self.kind).contains(&name) && !self.k.outputs.iter().any(|o| o.name == name) {
+            self.k.outputs.push(Output { name: name.to_string(), ty: ty.ir(), local });
+        }
+        Some((local, ty, access == globals::Access::Write))
+    }
+
+    fn prologue_zero(&mut self, ty: Ty, span: Span) -> H {
+        self.flush();
+        let start = self.k.exprs.len() as u32;
+        let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+        let h = if ty == Ty::Float { z } else { self.push_expr(Expr::Splat(z), ty, span) };
+        self.emit_start = self.k.exprs.len() as u32;
+        self.prologue.push(Stmt::Emit(start, self.emit_start));
+        h
+    }
+
+    /// The kernel's "pending jump" flag for multi-level exits.
+    fn pending_flag(&mut self, span: Span) -> Handle<Local> {
+        if let Some(p) = self.pending {
+            return p;
+        }
+        let l = self.new_local("salt_jump", Ty::Int, None, span);
+        self.prologue_store(l, Expr::Int(0), Ty::Int, span);
+        self.pending = Some(l);
+        l
+    }
+
+    // ---- the shader -----------------------------------------------------
+
+    fn shader(&mut self, sh: &'a ast::ShaderDef) -> Vec<ParamInfo> {
+        self.scopes.push(HashMap::new());
+        let mut infos = Vec::new();
+        for p in &sh.params {
+            let bound = self.opts.params.iter().find(|(n, _)| *n == p.name.name).map(|(_, v)| v.clone());
+            infos.push(ParamInfo {
+                name: p.name.name.clone(),
+                ty: SlTy::from_ast(p.ty).to_string(),
+                output: p.output,
+                bound: bound.is_some(),
+            });
+            self.shader_param(p, bound);
+        }
+        let wrap = stmt::has_return(&sh.body);
+        self.body_frame(wrap, None, &sh.body, true);
+        let body = self.end_block();
+        let mut full = std::mem::take(&mut self.prologue);
+        full.extend(body);
+        self.k.body = full;
+        infos
+    }
+
+    fn shader_param(&mut self, p: &'a ast::Param, bound: Option<ParamValue>) {
+        let base = SlTy::from_ast(p.ty);
+        let len = match &p.array {
+            Some(Some(e)) => self.const_len(e),
+            Some(None) => match &p.default {
+                Some(ast::Expr { kind: ast::ExprKind::ArrayLit(v), .. }) => Some(v.len() as u32),
+                _ => None,
+            },
+            None => None,
+        };
+        if p.array.is_some() && len.is_none() {
+            self.error(p.name.span, "array parameter needs a constant size or an initializer");
+            return;
+        }
+        let ty = SlTy { array: len, ..base };
+        let local = self.new_local(&p.name.name, ty.ir(), len, p.name.span);
+        let mut str_value = None;
+        match (bound, &p.default) {
+            (Some(v), _) => {
+                if let Some(s) = self.bind_param_value(local, ty, &v, p.name.span) {
+                    str_value = Some(s);
+                }
+            }
+            (None, Some(d)) => {
+                if let Some(s) = self.init_local(local, ty, d) {
+                    str_value = Some(s);
+                }
+            }
+            (None, None) => {
+                if base.base == types::Base::String {
+                    str_value = Some(String::new());
+                }
+                self.zero_local(local, ty, p.name.span)
+            }
+        }
+        if p.output {
+            self.k.outputs.push(Output { name: p.name.name.clone(), ty: ty.ir(), local });
+        }
+        self.declare(&p.name.name, Sym::Var { local, ty, writable: true, str_value });
+    }
+
+    fn bind_param_value(&mut self, local: Handle<Local>, ty: SlTy, v: &ParamValue, span: Span) -> Option<String> {
+        let vals: Vec<f64> = match v {
+            ParamValue::Float(f) => vec![*f],
+            ParamValue::Triple(t) => t.to_vec(),
+            ParamValue::Matrix(m) => m.to_vec(),
+            ParamValue::Array(a) => a.clone(),
+            ParamValue::Str(s) => {
+                if ty.base != types::Base::String {
+                    self.error(span, format!("parameter is a {ty}, but the value given is the string {s:?}"));
+                    return None;
+                }
+                let id = self.string_id(s);
+                let h = self.push_expr(Expr::Str(id), Ty::Str, span);
+                self.store(local, h);
+                return Some(s.clone());
+            }
+        };
+        let width = ty.ir().width();
+        let count = ty.array.unwrap_or(1) as usize;
+        let ok = vals.len() == width * count || (vals.len() == 1 && count == 1);
+        if !ok || ty.base == types::Base::String {
+            self.error(span, format!("value {v:?} does not fit parameter type {ty}"));
+            return None;
+        }
+        for i in 0..count {
+            let h = if vals.len() == 1 {
+                self.fconst_ty(vals[0], ty.elem(), span)
+            } else {
+                let comps: Vec<H> = (0..width).map(|c| self.fconst(vals[i * width + c], span)).collect();
+                if width == 1 { comps[0] } else { self.push_expr(Expr::Compose(comps), ty.ir(), span) }
+            };
+            if ty.array.is_some() {
+                let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
+                self.push_stmt(Stmt::StoreElem { local, index: idx, value: h });
+            } else {
+                self.store(local, h);
+            }
+        }
+        None
+    }
+
+    fn fconst(&mut self, v: f64, span: Span) -> H {
+        self.push_expr(Expr::Float(v), Ty::Float, span)
+    }
+
+    /// A float constant of a float, triple or matrix type (matrices get it
+    /// on the diagonal).
+    fn fconst_ty(&mut self, v: f64, ty: SlTy, span: Span) -> H {
+        let f = self.fconst(v, span);
+        if ty.ir() == Ty::Float { f } else { self.push_expr(Expr::Splat(f), ty.ir(), span) }
+    }
+
+    fn string_id(&mut self, s: &str) -> u32 {
+        match self.k.strings.iter().position(|x| x == s) {
+            Some(i) => i as u32,
+            None => {
+                self.k.strings.push(s.to_string());
+                (self.k.strings.len() - 1) as u32
+            }
+        }
+    }
+
+    fn zero_local(&mut self, local: Handle<Local>, ty: SlTy, span: Span) {
+        if ty.base == types::Base::String {
+            let id = self.string_id("");
+            let h = self.push_expr(Expr::Str(id), Ty::Str, span);
+            self.store(local, h);
+            return;
+        }
+        match ty.array {
+            None => {
+                let z = self.fconst_ty(0.0, ty, span);
+                let z = if ty.base == types::Base::Matrix { self.zero_matrix(span) } else { z };
+                self.store(local, z);
+            }
+            Some(n) => {
+                let z = self.fconst_ty(0.0, ty.elem(), span);
+                for i in 0..n {
+                    let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
+                    self.push_stmt(Stmt::StoreElem { local, index: idx, value: z });
+                }
+            }
+        }
+    }
+
+    fn zero_matrix(&mut self, span: Span) -> H {
+        let z = self.fconst(0.0, span);
+        self.push_expr(Expr::Compose(vec![z; 16]), Ty::Mat4, span)
+    }
+
+    /// Evaluates an initializer into a local. Returns the constant value
+    /// of a string initializer.
+    fn init_local(&mut self, local: Handle<Local>, ty: SlTy, init: &'a ast::Expr) -> Option<String> {
+        if let (Some(n), ast::ExprKind::ArrayLit(items)) = (ty.array, &init.kind) {
+            if items.len() as u32 != n {
+                self.error(init.span, format!("array of {n} elements initialized with {} values", items.len()));
+            }
+            for (i, item) in items.iter().enumerate().take(n as usize) {
+                if let Some(v) = self.expr_as(item, ty.elem()) {
+                    let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, item.span);
+                    self.push_stmt(Stmt::StoreElem { local, index: idx, value: v.h });
+                }
+            }
+            return None;
+        }
+        if ty.array.is_some() {
+            self.error(init.span, "an array is initialized with `{ ... }`");
+            return None;
+        }
+        let v = self.expr_as(init, ty)?;
+        self.store(local, v.h);
+        if ty.base == types::Base::String {
+            return self.str_const(v.h);
+        }
+        None
+    }
+
+    fn const_len(&mut self, e: &ast::Expr) -> Option<u32> {
+        match e.kind {
+            ast::ExprKind::Number(n) if n >= 1.0 && n.fract() == 0.0 && n <= 65536.0 => Some(n as u32),
+            _ => {
+                self.error(e.span, "array size must be a positive whole number");
+                None
+            }
+        }
+    }
+
+    /// The constant string an expression evaluates to, if known.
+    fn str_const(&self, h: H) -> Option<String> {
+        match &self.k.exprs[h].expr {
+            Expr::Str(i) => Some(self.k.strings[*i as usize].clone()),
+            _ => None,
+        }
+    }
+
+    /// Lowers a function or shader body inside a frame (wrapped in a
+    /// run-once loop when `return` must be able to leave it early).
+    fn body_frame(&mut self, wrap: bool, ret: Option<(Handle<Local>, SlTy)>, body: &'a [ast::Stmt], shader: bool) {
+        let id = self.next_frame_id;
+        self.next_frame_id += 1;
+        let kind = if wrap { FrameKind::Once } else { FrameKind::Plain };
+        self.frames.push(Frame { kind, id, needs_check: false, ret });
+        if wrap {
+            self.begin_block();
+        }
+        self.scopes.push(HashMap::new());
+        for s in body {
+            self.stmt(s);
+        }
+        self.scopes.pop();
+        if wrap {
+            self.push_stmt(Stmt::Break);
+            let b = self.end_block();
+            self.push_stmt(Stmt::Loop { body: b, continuing: Vec::new() });
+        }
+        let frame = self.frames.pop().expect("frame");
+        if wrap && frame.needs_check && !shader {
+            self.after_loop_check();
+        }
+    }
+
+    /// After a loop that a multi-level jump went through: continue the jump
+    /// in the enclosing frame.
+    fn after_loop_check(&mut self) {
+        // Plain frames add no IR loop, so `break` here leaves the nearest
+        // frame that does.
+        let Some(parent) = self.frames.iter().rev().find(|f| f.kind != FrameKind::Plain) else { return };
+        let (pid, pkind) = (parent.id, parent.kind);
+        let span = Span::default();
+        let flag = self.pending_flag(span);
+        let load = self.push_expr(Expr::Load(flag), Ty::Int, span);
+        let zero = self.push_expr(Expr::Int(0), Ty::Int, span);
+        let set = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Ne, load, zero), Ty::Bool, span);
+        self.begin_block();
+        let brk = self.push_expr(Expr::Int(pid * 2), Ty::Int, span);
+        let is_brk = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, brk), Ty::Bool, span);
+        self.begin_block();
+        let z = self.push_expr(Expr::Int(0), Ty::Int, span);
+        self.store(flag, z);
+        self.push_stmt(Stmt::Break);
+        let accept = self.end_block();
+        self.begin_block();
+        if pkind == FrameKind::Loop {
+            let cont = self.push_expr(Expr::Int(pid * 2 + 1), Ty::Int, span);
+            let is_cont = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, cont), Ty::Bool, span);
+            self.begin_block();
+            let z = self.push_expr(Expr::Int(0), Ty::Int, span);
+            self.store(flag, z);
+            self.push_stmt(Stmt::Continue);
+            let a2 = self.end_block();
+            self.push_stmt(Stmt::If { cond: is_cont, accept: a2, reject: vec![Stmt::Break] });
+        } else if pkind == FrameKind::Once {
+            self.push_stmt(Stmt::Break);
+        }
+        let reject = self.end_block();
+        self.push_stmt(Stmt::If { cond: is_brk, accept, reject });
+        let outer = self.end_block();
+        self.push_stmt(Stmt::If { cond: set, accept: outer, reject: Vec::new() });
+    }
+
+    /// Jumps out of frames until frame `target` (an index into `frames`),
+    /// then breaks it or continues it.
+    fn jump(&mut self, target: usize, is_continue: bool, span: Span) {
+        let inner = self.frames.iter().rposition(|f| f.kind != FrameKind::Plain).expect("a loop frame");
+        if target == inner {
+            self.push_stmt(if is_continue { Stmt::Continue } else { Stmt::Break });
+            return;
+        }
+        let code = self.frames[target].id * 2 + is_continue as i32;
+        let flag = self.pending_flag(span);
+        let c = self.push_expr(Expr::Int(code), Ty::Int, span);
+        self.store(flag, c);
+        for f in &mut self.frames[target + 1..] {
+            f.needs_check = true;
+        }
+        self.push_stmt(Stmt::Break);
+    }
+
+    fn check_uncalled_functions(&mut self) {
+        for i in 0..self.funcs.len() {
+            if self.func_called[i] {
+                continue;
+            }
+            let f = self.funcs[i];
+            // Library headers are checked by their own tests, not in every shader.
+            if f.name.span.file != 0 {
+                continue;
+            }
+            let saved_k = std::mem::take(&mut self.k);
+            let saved_blocks = std::mem::replace(&mut self.blocks, vec![Vec::new()]);
+            let saved_emit = std::mem::replace(&mut self.emit_start, 0);
+            let saved_pro = std::mem::take(&mut self.prologue);
+            let saved_globals = std::mem::take(&mut self.globals);
+            let saved_pending = self.pending.take();
+            let saved_kind = self.kind;
+            let mut args = Vec::new();
+            for p in &f.params {
+                let ty = SlTy { array: p.array.as_ref().map(|_| 1), ..SlTy::from_ast(p.ty) };
+                let l = self.new_local(&p.name.name, ty.ir(), ty.array, p.name.span);
+                args.push((l, ty));
+            }
+            self.inline_body(i, &args, f.name.span);
+            self.k = saved_k;
+            self.blocks = saved_blocks;
+            self.emit_start = saved_emit;
+            self.prologue = saved_pro;
+            self.globals = saved_globals;
+            self.pending = saved_pending;
+            self.kind = saved_kind;
+        }
+    }
+}

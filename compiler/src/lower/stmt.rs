@@ -1,0 +1,512 @@
+//! Statements: declarations, control flow, light loops, and the inlining
+//! of user functions.
+
+use super::types::{Base, SlTy};
+use super::{Frame, FrameKind, LightSpec, Lowerer, Sym, Val, H};
+use crate::ast::{self, LightLoopKind, ShaderKind, Stmt as S};
+use crate::diag::Span;
+use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, Stmt, Ty};
+use std::collections::HashMap;
+
+/// Whether a body needs a run-once wrapper: it has a `return` other than
+/// as its last top-level statement.
+pub fn has_return(body: &[S]) -> bool {
+    fn any(s: &S) -> bool {
+        match s {
+            S::Return { .. } => true,
+            S::If { then, otherwise, .. } => any(then) || otherwise.as_deref().is_some_and(any),
+            S::While { body, .. } | S::For { body, .. } | S::LightLoop { body, .. } => any(body),
+            S::Block(v) => v.iter().any(any),
+            _ => false,
+        }
+    }
+    match body.split_last() {
+        Some((last, rest)) => rest.iter().any(any) || (!matches!(last, S::Return { .. }) && any(last)),
+        None => false,
+    }
+}
+
+impl<'a> Lowerer<'a> {
+    pub(super) fn stmt(&mut self, s: &'a S) {
+        match s {
+            S::Empty => {}
+            S::Expr(e) => {
+                self.expr(e, None);
+            }
+            S::Block(v) => {
+                self.scopes.push(HashMap::new());
+                for s in v {
+                    self.stmt(s);
+                }
+                self.scopes.pop();
+            }
+            S::Decl { external, ty, vars, ty_span, .. } => {
+                for v in vars {
+                    if *external {
+                        self.extern_decl(&v.name, SlTy::from_ast(*ty), *ty_span);
+                    } else {
+                        self.local_decl(v, SlTy::from_ast(*ty), *ty_span);
+                    }
+                }
+            }
+            S::If { cond, then, otherwise } => {
+                let Some(c) = self.condition(cond) else { return };
+                self.begin_block();
+                self.scoped(then);
+                let accept = self.end_block();
+                self.begin_block();
+                if let Some(o) = otherwise {
+                    self.scoped(o);
+                }
+                let reject = self.end_block();
+                self.push_stmt(Stmt::If { cond: c, accept, reject });
+            }
+            S::While { cond, body, .. } => self.loop_stmt(None, Some(cond), None, body),
+            S::For { init, cond, step, body, .. } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body),
+            S::Break { levels, span } | S::Continue { levels, span } => {
+                let is_continue = matches!(s, S::Continue { .. });
+                let n = levels.unwrap_or(1.0);
+                if n < 1.0 || n.fract() != 0.0 {
+                    self.error(*span, "the level of `break`/`continue` must be a whole number >= 1");
+                    return;
+                }
+                let mut remaining = n as usize;
+                let mut target = None;
+                for (i, f) in self.frames.iter().enumerate().rev() {
+                    if f.kind != FrameKind::Loop {
+                        break;
+                    }
+                    remaining -= 1;
+                    if remaining == 0 {
+                        target = Some(i);
+                        break;
+                    }
+                }
+                let word = if is_continue { "continue" } else { "break" };
+                match target {
+                    Some(t) => self.jump(t, is_continue, *span),
+                    None if n as usize == 1 => {
+                        self.error(*span, format!("`{word}` outside a loop"));
+                    }
+                    None => {
+                        self.error(*span, format!("`{word} {n}` leaves more loops than enclose it"));
+                    }
+                }
+            }
+            S::Return { value, span } => self.return_stmt(value.as_ref(), *span),
+            S::Function(f) => {
+                let idx = self.funcs.len();
+                self.funcs.push(f);
+                self.func_called.push(true); // checked where it is called
+                let mut list = match self.scopes.last().and_then(|s| s.get(&f.name.name)) {
+                    Some(Sym::Funcs(v)) => v.clone(),
+                    _ => Vec::new(),
+                };
+                list.push(idx);
+                self.declare(&f.name.name, Sym::Funcs(list));
+            }
+            S::LightLoop { kind, args, body, span } => self.light_loop(*kind, args, body, *span),
+        }
+    }
+
+    fn scoped(&mut self, s: &'a S) {
+        self.scopes.push(HashMap::new());
+        self.stmt(s);
+        self.scopes.pop();
+    }
+
+    /// A condition: a comparison, or a float tested against 0.
+    pub(super) fn condition(&mut self, e: &'a ast::Expr) -> Option<H> {
+        let v = self.expr(e, None)?;
+        self.truth(v, e.span)
+    }
+
+    pub(super) fn truth(&mut self, v: Val, span: Span) -> Option<H> {
+        match v.ty.base {
+            Base::Bool if v.ty.array.is_none() => Some(v.h),
+            Base::Float if v.ty.array.is_none() => {
+                let z = self.fconst(0.0, span);
+                Some(self.push_expr(Expr::Binary(BinaryOp::Ne, v.h, z), Ty::Bool, span))
+            }
+            _ => {
+                self.error(span, format!("a condition must be a comparison, not a {}", v.ty))
+                    .set_label("not a condition");
+                None
+            }
+        }
+    }
+
+    fn local_decl(&mut self, v: &'a ast::VarDecl, base: SlTy, ty_span: Span) {
+        if base.base == Base::Void {
+            self.error(ty_span, "variables cannot be `void`");
+            return;
+        }
+        let len = match &v.array {
+            Some(Some(e)) => match self.const_len(e) {
+                Some(n) => Some(n),
+                None => return,
+            },
+            Some(None) => match &v.init {
+                Some(ast::Expr { kind: ast::ExprKind::ArrayLit(items), .. }) => Some(items.len() as u32),
+                _ => {
+                    self.error(v.name.span, "an array needs a size or an initializer");
+                    return;
+                }
+            },
+            None => None,
+        };
+        let ty = SlTy { array: len, ..base };
+        let local = self.new_local(&v.name.name, ty.ir(), len, v.name.span);
+        let str_value = match &v.init {
+            Some(init) => self.init_local(local, ty, init),
+            None => {
+                self.zero_local(local, ty, v.name.span);
+                if ty.base == Base::String { Some(String::new()) } else { None }
+            }
+        };
+        self.declare(&v.name.name, Sym::Var { local, ty, writable: true, str_value });
+    }
+
+    /// `extern T name;` in a function: the caller's variable or a global.
+    fn extern_decl(&mut self, name: &ast::Ident, ty: SlTy, ty_span: Span) {
+        let found = self
+            .caller_scopes
+            .last()
+            .and_then(|sc| sc.iter().rev().find_map(|s| s.get(&name.name)).cloned())
+            .filter(|s| matches!(s, Sym::Var { .. }));
+        let sym = match found {
+            Some(s) => s,
+            None => match self.global(&name.name, name.span) {
+                Some((local, gty, writable)) => Sym::Var { local, ty: gty, writable, str_value: None },
+                None => {
+                    let d = self.error(name.span, format!("`extern {}` names no variable of the caller or global", name.name));
+                    d.label = "not found".into();
+                    return;
+                }
+            },
+        };
+        if let Sym::Var { ty: vty, .. } = &sym {
+            if super::types::conversion_cost(*vty, ty).is_none_or(|c| c > 1) {
+                self.error(ty_span, format!("`extern {ty} {}`, but it is a {vty}", name.name));
+            }
+        }
+        self.declare(&name.name, sym);
+    }
+
+    fn loop_stmt(&mut self, init: Option<&'a ast::Expr>, cond: Option<&'a ast::Expr>, step: Option<&'a ast::Expr>, body: &'a S) {
+        if let Some(i) = init {
+            self.expr(i, None);
+        }
+        let id = self.next_frame_id;
+        self.next_frame_id += 1;
+        self.frames.push(Frame { kind: FrameKind::Loop, id, needs_check: false, ret: None });
+        self.begin_block();
+        if let Some(c) = cond {
+            if let Some(h) = self.condition(c) {
+                let not = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Not, h), Ty::Bool, c.span);
+                self.push_stmt(Stmt::If { cond: not, accept: vec![Stmt::Break], reject: Vec::new() });
+            }
+        }
+        self.scoped(body);
+        let b = self.end_block();
+        self.begin_block();
+        if let Some(s) = step {
+            self.expr(s, None);
+        }
+        let continuing = self.end_block();
+        self.push_stmt(Stmt::Loop { body: b, continuing });
+        let frame = self.frames.pop().expect("frame");
+        if frame.needs_check {
+            self.after_loop_check();
+        }
+    }
+
+    fn return_stmt(&mut self, value: Option<&'a ast::Expr>, span: Span) {
+        let Some(fi) = self.frames.iter().rposition(|f| f.kind != FrameKind::Loop) else {
+            self.error(span, "`return` outside a function");
+            return;
+        };
+        let ret = self.frames[fi].ret;
+        match (ret, value) {
+            (Some((local, ty)), Some(v)) => {
+                if let Some(v) = self.expr_as(v, ty) {
+                    self.store(local, v.h);
+                }
+            }
+            (Some((_, ty)), None) => {
+                self.error(span, format!("this function returns a {ty}; `return` needs a value"));
+            }
+            (None, Some(v)) => {
+                let is_shader = self.inline_stack.is_empty();
+                let what = if is_shader { "a shader" } else { "a void function" };
+                self.error(v.span, format!("{what} cannot return a value"));
+            }
+            (None, None) => {}
+        }
+        if self.frames[fi].kind == FrameKind::Once {
+            self.jump(fi, false, span);
+        }
+    }
+
+    /// Inlines user function `fi` with its parameters bound to `args`
+    /// (locals holding the argument values, one per parameter). Returns the
+    /// local holding the result, if the function returns one.
+    pub(super) fn inline_body(&mut self, fi: usize, args: &[(Handle<Local>, SlTy)], span: Span) -> Option<(Handle<Local>, SlTy)> {
+        let f = self.funcs[fi];
+        self.func_called[fi] = true;
+        if self.inline_stack.contains(&f.name.name) {
+            self.error(span, format!("recursive call of `{}`", f.name.name))
+                .notes
+                .push("help: RSL functions are inlined and cannot call themselves".into());
+            return None;
+        }
+        if self.inline_stack.len() > 64 {
+            self.error(span, "functions nested more than 64 calls deep");
+            return None;
+        }
+        let ret_ty = SlTy::from_ast(f.ret);
+        let ret = if ret_ty.base == Base::Void {
+            None
+        } else {
+            let l = self.new_local(&format!("{}_result", f.name.name), ret_ty.ir(), None, f.name.span);
+            self.zero_local(l, ret_ty, f.name.span);
+            Some((l, ret_ty))
+        };
+        // The body sees the global functions, the functions visible where it
+        // was defined (approximated by the caller's), and its parameters.
+        let mut visible_funcs = HashMap::new();
+        for scope in &self.scopes {
+            for (n, s) in scope {
+                if let Sym::Funcs(_) = s {
+                    visible_funcs.insert(n.clone(), s.clone());
+                }
+            }
+        }
+        let mut params = HashMap::new();
+        for (p, (local, ty)) in f.params.iter().zip(args) {
+            params.insert(p.name.name.clone(), Sym::Var { local: *local, ty: *ty, writable: true, str_value: None });
+        }
+        let caller = std::mem::replace(&mut self.scopes, vec![visible_funcs, params]);
+        self.caller_scopes.push(caller);
+        self.inline_stack.push(f.name.name.clone());
+        let saved_lights = std::mem::take(&mut self.light_vars);
+        let wrap = has_return(&f.body);
+        self.body_frame(wrap, ret, &f.body, false);
+        self.light_vars = saved_lights;
+        self.inline_stack.pop();
+        self.scopes = self.caller_scopes.pop().expect("caller");
+        ret
+    }
+
+    fn light_loop(&mut self, kind: LightLoopKind, args: &'a [ast::Expr], body: &'a S, span: Span) {
+        match kind {
+            LightLoopKind::Illuminance => {
+                if !matches!(self.kind, ShaderKind::Surface | ShaderKind::Volume) {
+                    self.error(span, format!("`illuminance` is only allowed in surface and volume shaders, not in a {} shader", self.kind.name()))
+                        .notes
+                        .push("help: light shaders use `illuminate` or `solar`".into());
+                    return;
+                }
+                self.illuminance(args, body, span);
+            }
+            LightLoopKind::Illuminate | LightLoopKind::Solar => {
+                let word = if kind == LightLoopKind::Solar { "solar" } else { "illuminate" };
+                if self.kind != ShaderKind::Light {
+                    self.error(span, format!("`{word}` is only allowed in light shaders, not in a {} shader", self.kind.name()));
+                    return;
+                }
+                self.emitter(kind, args, body, span);
+            }
+        }
+    }
+
+    /// `illuminance([category,] P [, axis, angle])`: a loop over the
+    /// scene's non-ambient lights; the body sees `L` (surface to light) and
+    /// `Cl`, and runs for lights inside the cone around `axis`.
+    fn illuminance(&mut self, args: &'a [ast::Expr], body: &'a S, span: Span) {
+        let mut vals = Vec::new();
+        for a in args {
+            vals.push(self.expr(a, None));
+        }
+        let mut rest: &[Option<Val>] = &vals;
+        if let Some(Some(first)) = rest.first() {
+            if first.ty.base == Base::String {
+                rest = &rest[1..]; // light categories: every light matches
+            }
+        }
+        if rest.is_empty() || rest.len() == 2 || rest.len() > 3 {
+            self.error(span, "`illuminance` takes (position), or (position, axis, angle), after an optional category");
+            return;
+        }
+        if rest.iter().any(Option::is_none) {
+            return;
+        }
+        let pos = self.coerce(rest[0].expect("checked"), SlTy::POINT, args[0].span);
+        let cone = if rest.len() == 3 {
+            let axis = self.coerce(rest[1].expect("checked"), SlTy::VECTOR, span);
+            let angle = self.coerce(rest[2].expect("checked"), SlTy::FLOAT, span);
+            match (axis, angle) {
+                (Some(a), Some(b)) => Some((a.h, b.h)),
+                _ => return,
+            }
+        } else {
+            None
+        };
+        let Some(pos) = pos else { return };
+        let lights: Vec<LightSpec> =
+            self.opts.lights.iter().filter(|l| !matches!(l, LightSpec::Ambient { .. })).cloned().collect();
+        if lights.is_empty() {
+            // No light reaches the body; it is still checked.
+            self.begin_block();
+            let (l, cl) = self.light_locals(span);
+            self.light_vars.push((l, cl));
+            self.scoped(body);
+            self.light_vars.pop();
+            let b = self.end_block();
+            let f = self.push_expr(Expr::Bool(false), Ty::Bool, span);
+            self.push_stmt(Stmt::If { cond: f, accept: b, reject: Vec::new() });
+            return;
+        }
+        let (l_local, cl_local) = self.light_locals(span);
+        let counter = self.new_local("salt_light", Ty::Int, None, span);
+        let zero = self.push_expr(Expr::Int(0), Ty::Int, span);
+        self.store(counter, zero);
+        let id = self.next_frame_id;
+        self.next_frame_id += 1;
+        self.frames.push(Frame { kind: FrameKind::Loop, id, needs_check: false, ret: None });
+        self.begin_block();
+        let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
+        let n = self.push_expr(Expr::Int(lights.len() as i32), Ty::Int, span);
+        let done = self.push_expr(Expr::Binary(BinaryOp::Ge, i, n), Ty::Bool, span);
+        self.push_stmt(Stmt::If { cond: done, accept: vec![Stmt::Break], reject: Vec::new() });
+        // L and Cl of light i, chosen by a select chain.
+        let mut l_val: Option<H> = None;
+        let mut cl_val: Option<H> = None;
+        for (idx, light) in lights.iter().enumerate().rev() {
+            let (l, cl) = self.light_values(light, pos.h, span);
+            let (nl, ncl) = match (l_val, cl_val) {
+                (Some(pl), Some(pcl)) => {
+                    let k = self.push_expr(Expr::Int(idx as i32), Ty::Int, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, k), Ty::Bool, span);
+                    (
+                        self.push_expr(Expr::Select { cond: is, accept: l, reject: pl }, Ty::Vec3, span),
+                        self.push_expr(Expr::Select { cond: is, accept: cl, reject: pcl }, Ty::Vec3, span),
+                    )
+                }
+                _ => (l, cl),
+            };
+            l_val = Some(nl);
+            cl_val = Some(ncl);
+        }
+        self.store(l_local, l_val.expect("a light"));
+        self.store(cl_local, cl_val.expect("a light"));
+        self.light_vars.push((l_local, cl_local));
+        match cone {
+            Some((axis, angle)) => {
+                let lv = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
+                let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![lv]), Ty::Vec3, span);
+                let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis]), Ty::Vec3, span);
+                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
+                let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle]), Ty::Float, span);
+                let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
+                self.begin_block();
+                self.scoped(body);
+                let b = self.end_block();
+                self.push_stmt(Stmt::If { cond: inside, accept: b, reject: Vec::new() });
+            }
+            None => self.scoped(body),
+        }
+        self.light_vars.pop();
+        let b = self.end_block();
+        self.begin_block();
+        let i2 = self.push_expr(Expr::Load(counter), Ty::Int, span);
+        let one = self.push_expr(Expr::Int(1), Ty::Int, span);
+        let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
+        self.store(counter, next);
+        let continuing = self.end_block();
+        self.push_stmt(Stmt::Loop { body: b, continuing });
+        let frame = self.frames.pop().expect("frame");
+        if frame.needs_check {
+            self.after_loop_check();
+        }
+    }
+
+    fn light_locals(&mut self, span: Span) -> (Handle<Local>, Handle<Local>) {
+        let l = self.new_local("L", Ty::Vec3, None, span);
+        let cl = self.new_local("Cl", Ty::Vec3, None, span);
+        (l, cl)
+    }
+
+    fn vconst(&mut self, v: [f64; 3], span: Span) -> H {
+        let c: Vec<H> = v.iter().map(|x| self.fconst(*x, span)).collect();
+        self.push_expr(Expr::Compose(c), Ty::Vec3, span)
+    }
+
+    /// (L, Cl) of one scene light at surface point `p`.
+    fn light_values(&mut self, light: &LightSpec, p: H, span: Span) -> (H, H) {
+        match light {
+            LightSpec::Distant { dir, color } => {
+                let l = self.vconst([-dir[0], -dir[1], -dir[2]], span);
+                (l, self.vconst(*color, span))
+            }
+            LightSpec::Point { pos, color } => {
+                let lp = self.vconst(*pos, span);
+                let l = self.push_expr(Expr::Binary(BinaryOp::Sub, lp, p), Ty::Vec3, span);
+                let d2 = self.push_expr(Expr::Math(MathFn::Dot, vec![l, l]), Ty::Float, span);
+                let c = self.vconst(*color, span);
+                (l, self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), Ty::Vec3, span))
+            }
+            LightSpec::Ambient { color } => {
+                let z = self.vconst([0.0; 3], span);
+                (z, self.vconst(*color, span))
+            }
+        }
+    }
+
+    /// `illuminate(pos [, axis, angle])` and `solar([axis, angle])` in a
+    /// light shader: sets `L` (from the light to the surface point `Ps`)
+    /// and runs the body when `Ps` is inside the cone.
+    fn emitter(&mut self, kind: LightLoopKind, args: &'a [ast::Expr], body: &'a S, span: Span) {
+        let solar = kind == LightLoopKind::Solar;
+        let expected = if solar { [0usize, 2] } else { [1, 3] };
+        if !expected.contains(&args.len()) {
+            let form = if solar { "`solar()` or `solar(axis, angle)`" } else { "`illuminate(position)` or `illuminate(position, axis, angle)`" };
+            self.error(span, format!("expected {form}"));
+            return;
+        }
+        let Some((l_local, _, _)) = self.global("L", span) else { return };
+        let l = if solar {
+            if args.is_empty() {
+                None
+            } else {
+                let Some(axis) = self.expr_as(&args[0], SlTy::VECTOR) else { return };
+                Some(axis.h)
+            }
+        } else {
+            let Some(pos) = self.expr_as(&args[0], SlTy::POINT) else { return };
+            let Some((ps, _, _)) = self.global("Ps", span) else { return };
+            let psv = self.push_expr(Expr::Load(ps), Ty::Vec3, span);
+            Some(self.push_expr(Expr::Binary(BinaryOp::Sub, psv, pos.h), Ty::Vec3, span))
+        };
+        if let Some(l) = l {
+            self.store(l_local, l);
+        }
+        let cone_args = if solar { args } else { &args[1..] };
+        if cone_args.len() == 2 {
+            let axis = if solar { l.map(|h| Val { h, ty: SlTy::VECTOR, arr: None }) } else { self.expr_as(&cone_args[0], SlTy::VECTOR) };
+            let angle = self.expr_as(&cone_args[1], SlTy::FLOAT);
+            let (Some(axis), Some(angle), Some(lh)) = (axis, angle, l) else { return };
+            let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![lh]), Ty::Vec3, span);
+            let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis.h]), Ty::Vec3, span);
+            let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
+            let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle.h]), Ty::Float, span);
+            let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
+            self.begin_block();
+            self.scoped(body);
+            let b = self.end_block();
+            self.push_stmt(Stmt::If { cond: inside, accept: b, reject: Vec::new() });
+        } else {
+            self.scoped(body);
+        }
+    }
+}

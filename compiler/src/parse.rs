@@ -1,0 +1,167 @@
+//! The parser facade: preprocessed tokens in, [`ast::Program`] out, every
+//! syntax error a [`Diagnostic`]. LALRPOP's types stay behind this module.
+//!
+//! A location in the generated parser is the index of a token in the
+//! preprocessed stream; [`sp`] maps a token range back to its source span.
+
+use crate::ast::{self, Expr, ExprKind};
+use crate::diag::{Diagnostic, Diagnostics, Span};
+use crate::lexer::Token;
+use crate::preprocess::PToken;
+use lalrpop_util::ParseError;
+
+lalrpop_util::lalrpop_mod!(
+    #[allow(clippy::all, clippy::pedantic, unused)]
+    grammar
+);
+
+pub type PT = PToken;
+
+/// Expressions (and brackets) nested deeper than this are refused, so no
+/// later recursive pass can overflow the stack. Real shaders stay far below.
+pub const MAX_DEPTH: u32 = 256;
+
+/// A parse problem raised by a grammar action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParseIssue {
+    TooDeep(usize),
+}
+
+/// The span of the tokens `l..r`.
+pub fn sp(toks: &[PToken], l: usize, r: usize) -> Span {
+    let Some(first) = toks.get(l).or(toks.last()) else { return Span::default() };
+    let last = if r > l { toks.get(r - 1).unwrap_or(first) } else { first };
+    first.span.to(last.span)
+}
+
+/// Builds an expression node, refusing trees deeper than [`MAX_DEPTH`].
+pub fn mk(toks: &[PToken], l: usize, kind: ExprKind, r: usize) -> Result<Expr, ParseError<usize, Token, ParseIssue>> {
+    let e = Expr::new(kind, sp(toks, l, r));
+    if e.depth > MAX_DEPTH {
+        return Err(ParseError::User { error: ParseIssue::TooDeep(l) });
+    }
+    Ok(e)
+}
+
+/// Parses a whole shader file.
+pub fn parse_program(toks: &[PToken]) -> Result<ast::Program, Diagnostics> {
+    if let Some(d) = check_nesting(toks) {
+        let mut ds = Diagnostics::default();
+        ds.push(d);
+        return Err(ds);
+    }
+    let stream = toks.iter().enumerate().map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
+    grammar::ProgramParser::new().parse(toks, stream).map_err(|e| {
+        let mut ds = Diagnostics::default();
+        ds.push(syntax_error(toks, e));
+        ds
+    })
+}
+
+/// Parses a single expression (used by tests and `--param` values).
+pub fn parse_expr(toks: &[PToken]) -> Result<Expr, Diagnostics> {
+    if let Some(d) = check_nesting(toks) {
+        let mut ds = Diagnostics::default();
+        ds.push(d);
+        return Err(ds);
+    }
+    let stream = toks.iter().enumerate().map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
+    grammar::ExprParser::new().parse(toks, stream).map_err(|e| {
+        let mut ds = Diagnostics::default();
+        ds.push(syntax_error(toks, e));
+        ds
+    })
+}
+
+/// Bracket nesting is checked on tokens before parsing: statements nest
+/// through braces, which the expression depth limit does not see.
+fn check_nesting(toks: &[PToken]) -> Option<Diagnostic> {
+    let mut depth = 0u32;
+    for t in toks {
+        match t.tok {
+            Token::LParen | Token::LBrace | Token::LBracket => {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Some(too_deep(t.span));
+                }
+            }
+            Token::RParen | Token::RBrace | Token::RBracket => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
+}
+
+fn too_deep(span: Span) -> Diagnostic {
+    Diagnostic::error(span, "expression nested too deeply")
+        .with_label("nesting limit reached here")
+        .with_note(format!("help: Salt accepts at most {MAX_DEPTH} levels of nesting; split the expression"))
+}
+
+fn describe(tok: &Token) -> String {
+    match tok {
+        Token::Ident(s) => format!("identifier `{s}`"),
+        Token::Number(_) => "number".into(),
+        Token::Str(_) => "string literal".into(),
+        t => format!("`{t}`"),
+    }
+}
+
+fn expected_list(expected: &[String]) -> String {
+    let mut names: Vec<String> = expected
+        .iter()
+        .map(|e| match e.as_str() {
+            "IDENT" => "identifier".to_string(),
+            "NUM" => "number".to_string(),
+            "STR" => "string".to_string(),
+            s => format!("`{}`", s.trim_matches('"')),
+        })
+        .collect();
+    names.dedup();
+    if names.len() > 8 {
+        names.truncate(8);
+        names.push("...".into());
+    }
+    names.join(", ")
+}
+
+fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Diagnostic {
+    match e {
+        ParseError::UnrecognizedToken { token: (l, tok, _), expected } => {
+            let span = toks.get(l).map(|t| t.span).unwrap_or_default();
+            let mut d = Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
+                .with_label("unexpected here");
+            if !expected.is_empty() {
+                d = d.with_note(format!("expected one of {}", expected_list(&expected)));
+            }
+            if tok == Token::RBrace || tok.is_type() {
+                if let Some(prev) = l.checked_sub(1).and_then(|p| toks.get(p)) {
+                    if expected.iter().any(|e| e == "\";\"") {
+                        d = d.with_secondary(prev.span, "help: a `;` may be missing after this");
+                    }
+                }
+            }
+            d
+        }
+        ParseError::UnrecognizedEof { expected, .. } => {
+            let span = toks.last().map(|t| t.span).unwrap_or_default();
+            let mut d = Diagnostic::error(Span { start: span.end, ..span }, "syntax error: unexpected end of file")
+                .with_label("the file ends here");
+            if !expected.is_empty() {
+                d = d.with_note(format!("expected one of {}", expected_list(&expected)));
+            }
+            d
+        }
+        ParseError::ExtraToken { token: (l, tok, _) } => {
+            let span = toks.get(l).map(|t| t.span).unwrap_or_default();
+            Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
+        }
+        ParseError::InvalidToken { location } => {
+            let span = toks.get(location).map(|t| t.span).unwrap_or_default();
+            Diagnostic::error(span, "syntax error: invalid token")
+        }
+        ParseError::User { error: ParseIssue::TooDeep(l) } => {
+            too_deep(toks.get(l).map(|t| t.span).unwrap_or_default())
+        }
+    }
+}

@@ -1,0 +1,707 @@
+//! The C-style preprocessor RenderMan shaders rely on: `#include`,
+//! `#define` (object-like and function-like, with `#` and `##`), `#undef`,
+//! `#if/#ifdef/#ifndef/#elif/#else/#endif` with integer expressions and
+//! `defined()`, `#error`; `#pragma` and `#line` are ignored.
+//!
+//! Hand-written because every token must keep the span of the file it came
+//! from: tokens substituted from a macro body carry the span of the macro's
+//! invocation (where the user wrote it), tokens from macro arguments keep
+//! their own. The crates on offer expand text and lose that mapping.
+//!
+//! Expansion follows cpp's hide-set rule (a macro is not re-expanded inside
+//! its own expansion). A macro name that reaches its own hide set is reported
+//! as an error: in shader code it is always a mistake (`#define A B`,
+//! `#define B A`), and silently leaving the name behind produces a confusing
+//! "unknown identifier" later.
+
+use crate::diag::{Diagnostic, Diagnostics, FileId, SourceMap, Span};
+use crate::lexer::{lex, Token};
+use std::collections::{HashMap, VecDeque};
+use std::path::{Path, PathBuf};
+
+/// A token after preprocessing, with the span in its original file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PToken {
+    pub tok: Token,
+    pub span: Span,
+}
+
+/// Finds `#include`d files. The compiler does no file I/O of its own beyond
+/// what a resolver does; [`FsResolver`] is the one the CLI uses.
+pub trait IncludeResolver {
+    /// Returns `(name to show in diagnostics, text)` for `name`, searched
+    /// relative to `including_dir` first (the including file's folder).
+    fn resolve(&self, name: &str, including_dir: Option<&Path>) -> Option<(String, String)>;
+    /// Where it looked, for the "not found" note.
+    fn searched(&self, including_dir: Option<&Path>) -> Vec<String>;
+}
+
+/// Searches the including file's folder, then `-I` directories, then the
+/// embedded stdlib.
+#[derive(Clone, Debug, Default)]
+pub struct FsResolver {
+    pub include_dirs: Vec<PathBuf>,
+}
+
+impl IncludeResolver for FsResolver {
+    fn resolve(&self, name: &str, including_dir: Option<&Path>) -> Option<(String, String)> {
+        let mut dirs: Vec<PathBuf> = including_dir.map(Path::to_path_buf).into_iter().collect();
+        dirs.extend(self.include_dirs.iter().cloned());
+        for d in dirs {
+            let p = d.join(name);
+            if let Ok(text) = std::fs::read_to_string(&p) {
+                return Some((p.display().to_string(), text));
+            }
+        }
+        crate::stdlib::lookup(name).map(|t| (format!("<stdlib/{name}>"), t.to_string()))
+    }
+
+    fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
+        let mut v: Vec<String> = including_dir.map(|d| d.display().to_string()).into_iter().collect();
+        v.extend(self.include_dirs.iter().map(|d| d.display().to_string()));
+        v.push("<stdlib>".into());
+        v
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Macro {
+    params: Option<Vec<String>>,
+    body: Vec<PToken>,
+}
+
+struct Cond {
+    /// Tokens in the current branch are kept.
+    active: bool,
+    /// Some branch of this group was taken already.
+    taken: bool,
+    parent_active: bool,
+    else_seen: bool,
+    span: Span,
+}
+
+/// A token on the expansion work list with its hide set (macro names that
+/// produced it).
+#[derive(Clone)]
+struct HToken {
+    tok: PToken,
+    hide: Vec<u32>,
+}
+
+const MAX_INCLUDE_DEPTH: usize = 64;
+const MAX_EXPANDED_TOKENS: usize = 2_000_000;
+
+pub struct Preprocessor<'a> {
+    sources: &'a mut SourceMap,
+    resolver: &'a dyn IncludeResolver,
+    macros: HashMap<String, Macro>,
+    macro_ids: HashMap<String, u32>,
+    pub diags: Diagnostics,
+    out: Vec<PToken>,
+    depth: usize,
+    expanded: usize,
+}
+
+impl<'a> Preprocessor<'a> {
+    pub fn new(sources: &'a mut SourceMap, resolver: &'a dyn IncludeResolver) -> Preprocessor<'a> {
+        Preprocessor {
+            sources,
+            resolver,
+            macros: HashMap::new(),
+            macro_ids: HashMap::new(),
+            diags: Diagnostics::default(),
+            out: Vec::new(),
+            depth: 0,
+            expanded: 0,
+        }
+    }
+
+    /// Defines `NAME` or `NAME=VALUE` as `-D` does (VALUE defaults to 1).
+    pub fn define(&mut self, def: &str) {
+        let (name, value) = match def.split_once('=') {
+            Some((n, v)) => (n.trim().to_string(), v.to_string()),
+            None => (def.trim().to_string(), "1".to_string()),
+        };
+        let file = self.sources.add(format!("<command line -D{name}>"), value.clone());
+        let body = lex(&value)
+            .into_iter()
+            .filter(|(t, _, _)| *t != Token::Newline)
+            .map(|(tok, s, e)| PToken { tok, span: Span::new(file, s, e) })
+            .collect();
+        self.macros.insert(name, Macro { params: None, body });
+    }
+
+    /// Preprocesses one file already in the source map; returns the token
+    /// stream for the parser.
+    pub fn run(mut self, file: FileId, dir: Option<&Path>) -> (Vec<PToken>, Diagnostics) {
+        self.process_file(file, dir);
+        (self.out, self.diags)
+    }
+
+    fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
+        self.diags.push(Diagnostic::error(span, msg));
+        self.diags.list.last_mut().expect("just pushed")
+    }
+
+    fn process_file(&mut self, file: FileId, dir: Option<&Path>) {
+        let text = self.sources.text(file).to_string();
+        let toks: Vec<PToken> = lex(&text)
+            .into_iter()
+            .map(|(tok, s, e)| PToken { tok, span: Span::new(file, s, e) })
+            .collect();
+        let mut conds: Vec<Cond> = Vec::new();
+        let mut pending: Vec<PToken> = Vec::new();
+        let mut i = 0;
+        let mut at_line_start = true;
+        while i < toks.len() {
+            let t = &toks[i];
+            if t.tok == Token::Newline {
+                at_line_start = true;
+                i += 1;
+                continue;
+            }
+            if at_line_start && t.tok == Token::Hash {
+                // A directive: the tokens up to the end of the line.
+                let start = i;
+                let mut end = i + 1;
+                while end < toks.len() && toks[end].tok != Token::Newline {
+                    end += 1;
+                }
+                let line: Vec<PToken> = toks[start + 1..end].to_vec();
+                let active = conds.last().is_none_or(|c| c.active);
+                if active && !pending.is_empty() {
+                    let run = std::mem::take(&mut pending);
+                    self.expand_into_output(run);
+                }
+                self.directive(&toks[start], &line, &mut conds, dir, &text);
+                i = end;
+                continue;
+            }
+            at_line_start = false;
+            if conds.last().is_none_or(|c| c.active) {
+                match &t.tok {
+                    Token::UnterminatedComment => {
+                        self.error(t.span, "unterminated comment").label = "this comment is never closed".into();
+                        let last = self.diags.list.last_mut().expect("pushed");
+                        last.notes.push("help: close it with `*/`".into());
+                    }
+                    Token::UnterminatedString => {
+                        self.error(t.span, "unterminated string literal").label = "missing closing `\"`".into();
+                    }
+                    Token::Unknown(c) => {
+                        let msg = format!("unexpected character `{}`", c.escape_default());
+                        self.error(t.span, msg);
+                    }
+                    _ => pending.push(t.clone()),
+                }
+            }
+            i += 1;
+        }
+        if !pending.is_empty() {
+            self.expand_into_output(pending);
+        }
+        for c in conds {
+            self.error(c.span, "unterminated conditional directive").label = "this `#if` has no `#endif`".into();
+        }
+    }
+
+    fn directive(&mut self, hash: &PToken, line: &[PToken], conds: &mut Vec<Cond>, dir: Option<&Path>, text: &str) {
+        let Some(first) = line.first() else { return }; // `#` alone: null directive
+        let name = first.tok.word().unwrap_or_default();
+        let active = conds.last().is_none_or(|c| c.active);
+        let span = hash.span.to(line.last().map(|t| t.span).unwrap_or(hash.span));
+        match name.as_str() {
+            "ifdef" | "ifndef" => {
+                let defined = match line.get(1).and_then(|t| t.tok.word()) {
+                    Some(n) => self.macros.contains_key(&n),
+                    None => {
+                        if active {
+                            self.error(first.span, format!("`#{name}` needs a macro name"));
+                        }
+                        false
+                    }
+                };
+                let v = if name == "ifdef" { defined } else { !defined };
+                conds.push(Cond { active: active && v, taken: v, parent_active: active, else_seen: false, span });
+            }
+            "if" => {
+                let v = active && self.eval_condition(&line[1..], first.span);
+                conds.push(Cond { active: v, taken: v, parent_active: active, else_seen: false, span });
+            }
+            "elif" => {
+                let Some(c) = conds.last() else {
+                    self.error(first.span, "`#elif` without `#if`");
+                    return;
+                };
+                if c.else_seen {
+                    self.error(first.span, "`#elif` after `#else`");
+                }
+                let (parent, taken) = (c.parent_active, c.taken);
+                let v = parent && !taken && self.eval_condition(&line[1..], first.span);
+                let c = conds.last_mut().expect("checked");
+                c.active = v;
+                c.taken |= v;
+            }
+            "else" => match conds.last_mut() {
+                Some(c) => {
+                    if c.else_seen {
+                        let s = first.span;
+                        self.error(s, "second `#else` in one conditional");
+                        return;
+                    }
+                    c.else_seen = true;
+                    c.active = c.parent_active && !c.taken;
+                    c.taken = true;
+                }
+                None => {
+                    self.error(first.span, "`#else` without `#if`");
+                }
+            },
+            "endif" => {
+                if conds.pop().is_none() {
+                    self.error(first.span, "`#endif` without `#if`");
+                }
+            }
+            _ if !active => {}
+            "define" => self.define_directive(first, &line[1..]),
+            "undef" => {
+                if let Some(n) = line.get(1).and_then(|t| t.tok.word()) {
+                    self.macros.remove(&n);
+                } else {
+                    self.error(first.span, "`#undef` needs a macro name");
+                }
+            }
+            "include" => self.include(first, &line[1..], dir, text),
+            "pragma" | "line" | "ident" => {}
+            "error" => {
+                let msg = line_text(text, &line[1..]);
+                self.error(span, format!("#error {msg}"));
+            }
+            "warning" => {
+                let msg = line_text(text, &line[1..]);
+                self.diags.push(Diagnostic::warning(span, format!("#warning {msg}")));
+            }
+            _ => {
+                self.error(first.span, format!("unknown preprocessor directive `#{name}`")).notes.push(
+                    "help: Salt knows #include #define #undef #if #ifdef #ifndef #elif #else #endif #error #pragma"
+                        .into(),
+                );
+            }
+        }
+    }
+
+    fn define_directive(&mut self, define: &PToken, rest: &[PToken]) {
+        let Some(name_tok) = rest.first() else {
+            self.error(define.span, "`#define` needs a macro name");
+            return;
+        };
+        let Some(name) = name_tok.tok.word() else {
+            self.error(name_tok.span, "macro names must be identifiers");
+            return;
+        };
+        let mut body_start = 1;
+        let mut params = None;
+        if let Some(lp) = rest.get(1) {
+            if lp.tok == Token::LParen && lp.span.start == name_tok.span.end {
+                // Function-like: parameters up to `)`.
+                let mut ps = Vec::new();
+                let mut j = 2;
+                let mut ok = false;
+                while j < rest.len() {
+                    match &rest[j].tok {
+                        Token::RParen => {
+                            ok = true;
+                            j += 1;
+                            break;
+                        }
+                        Token::Comma => {}
+                        t => match t.word() {
+                            Some(p) => ps.push(p),
+                            None => {
+                                self.error(rest[j].span, "expected a macro parameter name");
+                                return;
+                            }
+                        },
+                    }
+                    j += 1;
+                }
+                if !ok {
+                    self.error(lp.span, "unclosed parameter list in `#define`");
+                    return;
+                }
+                params = Some(ps);
+                body_start = j;
+            }
+        }
+        let body = rest[body_start..].to_vec();
+        self.macros.insert(name, Macro { params, body });
+    }
+
+    fn include(&mut self, directive: &PToken, rest: &[PToken], dir: Option<&Path>, text: &str) {
+        let (name, span) = match rest.first() {
+            Some(PToken { tok: Token::Str(s), span }) => (s.clone(), *span),
+            Some(t) if t.tok == Token::Lt => {
+                let close = rest.iter().position(|t| t.tok == Token::Gt);
+                match close {
+                    Some(c) if c > 1 => {
+                        let s = rest[1].span.to(rest[c - 1].span);
+                        (text[s.start as usize..s.end as usize].to_string(), rest[0].span.to(rest[c].span))
+                    }
+                    _ => {
+                        self.error(t.span, "expected `>` to close the include name");
+                        return;
+                    }
+                }
+            }
+            _ => {
+                self.error(directive.span, "`#include` expects \"file\" or <file>");
+                return;
+            }
+        };
+        if self.depth >= MAX_INCLUDE_DEPTH {
+            self.error(span, "#include nested too deeply").notes.push(format!(
+                "help: more than {MAX_INCLUDE_DEPTH} levels; does this file include itself?"
+            ));
+            return;
+        }
+        match self.resolver.resolve(&name, dir) {
+            Some((shown, body)) => {
+                let file = match self.sources.find(&shown) {
+                    Some(f) => f,
+                    None => self.sources.add(shown.clone(), body),
+                };
+                let sub_dir = Path::new(&shown).parent().map(Path::to_path_buf);
+                self.depth += 1;
+                self.process_file(file, sub_dir.as_deref().filter(|_| !shown.starts_with('<')));
+                self.depth -= 1;
+            }
+            None => {
+                let searched = self.resolver.searched(dir).join(", ");
+                let d = self.error(span, format!("cannot find include file `{name}`"));
+                d.label = "not found".into();
+                d.notes.push(format!("searched: {searched}"));
+            }
+        }
+    }
+
+    fn eval_condition(&mut self, toks: &[PToken], at: Span) -> bool {
+        // `defined X` and `defined(X)` are resolved before macro expansion.
+        let mut resolved = Vec::new();
+        let mut i = 0;
+        while i < toks.len() {
+            if toks[i].tok == Token::Ident("defined".into()) {
+                let (name, adv) = match (toks.get(i + 1), toks.get(i + 2), toks.get(i + 3)) {
+                    (Some(l), Some(n), Some(r)) if l.tok == Token::LParen && r.tok == Token::RParen => {
+                        (n.tok.word(), 4)
+                    }
+                    (Some(n), _, _) => (n.tok.word(), 2),
+                    _ => (None, 1),
+                };
+                let Some(name) = name else {
+                    self.error(toks[i].span, "`defined` needs a macro name");
+                    return false;
+                };
+                let v = if self.macros.contains_key(&name) { 1.0 } else { 0.0 };
+                resolved.push(PToken { tok: Token::Number(v), span: toks[i].span });
+                i += adv;
+            } else {
+                resolved.push(toks[i].clone());
+                i += 1;
+            }
+        }
+        let expanded = self.expand(resolved);
+        if expanded.is_empty() {
+            self.error(at, "`#if` with no expression");
+            return false;
+        }
+        let mut p = CondParser { toks: &expanded, pos: 0, err: None };
+        let v = p.ternary();
+        if p.err.is_none() && p.pos < expanded.len() {
+            p.err = Some((expanded[p.pos].span, format!("unexpected `{}` in `#if` expression", expanded[p.pos].tok)));
+        }
+        match p.err {
+            Some((span, msg)) => {
+                self.error(span, msg);
+                false
+            }
+            None => v != 0,
+        }
+    }
+
+    fn expand_into_output(&mut self, run: Vec<PToken>) {
+        let v = self.expand(run);
+        self.out.extend(v);
+    }
+
+    fn macro_id(&mut self, name: &str) -> u32 {
+        let n = self.macro_ids.len() as u32;
+        *self.macro_ids.entry(name.to_string()).or_insert(n)
+    }
+
+    /// Expands macros in a token run (cpp's rescanning with hide sets).
+    fn expand(&mut self, run: Vec<PToken>) -> Vec<PToken> {
+        let mut work: VecDeque<HToken> = run.into_iter().map(|tok| HToken { tok, hide: Vec::new() }).collect();
+        let mut out = Vec::new();
+        while let Some(ht) = work.pop_front() {
+            let Token::Ident(name) = &ht.tok.tok else {
+                out.push(ht.tok);
+                continue;
+            };
+            let Some(mac) = self.macros.get(name).cloned() else {
+                out.push(ht.tok);
+                continue;
+            };
+            let id = self.macro_id(name);
+            if ht.hide.contains(&id) {
+                let msg = format!("macro `{name}` expands to itself");
+                self.error(ht.tok.span, msg).notes.push(
+                    "help: a macro is not expanded again inside its own expansion; rename the macro or the name it produces"
+                        .into(),
+                );
+                out.push(ht.tok);
+                continue;
+            }
+            self.expanded += mac.body.len();
+            if self.expanded > MAX_EXPANDED_TOKENS {
+                self.error(ht.tok.span, "macro expansion too large").notes.push(format!(
+                    "help: expansion produced more than {MAX_EXPANDED_TOKENS} tokens; is a macro exponential?"
+                ));
+                return out;
+            }
+            let mut hide = ht.hide.clone();
+            hide.push(id);
+            let site = ht.tok.span;
+            let produced: Vec<HToken> = match &mac.params {
+                None => mac
+                    .body
+                    .iter()
+                    .map(|t| HToken { tok: PToken { tok: t.tok.clone(), span: site }, hide: hide.clone() })
+                    .collect(),
+                Some(params) => {
+                    if work.front().is_none_or(|t| t.tok.tok != Token::LParen) {
+                        // A function-like macro name without arguments is just a name.
+                        out.push(ht.tok);
+                        continue;
+                    }
+                    let Some(args) = collect_args(&mut work) else {
+                        self.error(site, format!("unterminated argument list of macro `{name}`"));
+                        return out;
+                    };
+                    let args = if params.is_empty() && args.len() == 1 && args[0].is_empty() { Vec::new() } else { args };
+                    if args.len() != params.len() {
+                        let msg = format!(
+                            "macro `{name}` takes {} argument{}, {} given",
+                            params.len(),
+                            if params.len() == 1 { "" } else { "s" },
+                            args.len()
+                        );
+                        self.error(site, msg);
+                        continue;
+                    }
+                    let expanded_args: Vec<Vec<PToken>> =
+                        args.iter().map(|a| self.expand(a.iter().map(|h| h.tok.clone()).collect())).collect();
+                    substitute(&mac.body, params, &args, &expanded_args, site)
+                        .into_iter()
+                        .map(|tok| HToken { tok, hide: hide.clone() })
+                        .collect()
+                }
+            };
+            for t in produced.into_iter().rev() {
+                work.push_front(t);
+            }
+        }
+        out
+    }
+}
+
+/// Collects `( a, b, ... )` from the front of the work list; commas inside
+/// nested parentheses do not split.
+fn collect_args(work: &mut VecDeque<HToken>) -> Option<Vec<Vec<HToken>>> {
+    work.pop_front(); // `(`
+    let mut args = vec![Vec::new()];
+    let mut depth = 0;
+    loop {
+        let t = work.pop_front()?;
+        match t.tok.tok {
+            Token::LParen => depth += 1,
+            Token::RParen if depth == 0 => return Some(args),
+            Token::RParen => depth -= 1,
+            Token::Comma if depth == 0 => {
+                args.push(Vec::new());
+                continue;
+            }
+            _ => {}
+        }
+        args.last_mut().expect("non-empty").push(t);
+    }
+}
+
+/// Replaces parameters in a function-like macro body; handles `#p`
+/// (stringify) and `a ## b` (paste).
+fn substitute(
+    body: &[PToken],
+    params: &[String],
+    raw: &[Vec<HToken>],
+    expanded: &[Vec<PToken>],
+    site: Span,
+) -> Vec<PToken> {
+    let param_index = |t: &Token| match t {
+        Token::Ident(n) => params.iter().position(|p| p == n),
+        _ => None,
+    };
+    let mut out: Vec<PToken> = Vec::new();
+    let mut i = 0;
+    while i < body.len() {
+        let t = &body[i];
+        if t.tok == Token::Hash {
+            if let Some(k) = body.get(i + 1).and_then(|n| param_index(&n.tok)) {
+                let text: Vec<String> = raw[k].iter().map(|h| h.tok.tok.to_string()).collect();
+                out.push(PToken { tok: Token::Str(text.join(" ")), span: site });
+                i += 2;
+                continue;
+            }
+        }
+        if t.tok == Token::HashHash {
+            if let (Some(left), Some(next)) = (out.pop(), body.get(i + 1)) {
+                let right: Vec<PToken> = match param_index(&next.tok) {
+                    Some(k) => raw[k].iter().map(|h| h.tok.clone()).collect(),
+                    None => vec![PToken { tok: next.tok.clone(), span: site }],
+                };
+                let glued = format!("{}{}", left.tok, right.first().map(|r| r.tok.to_string()).unwrap_or_default());
+                for (tok, _, _) in lex(&glued) {
+                    out.push(PToken { tok, span: site });
+                }
+                out.extend(right.into_iter().skip(1));
+                i += 2;
+                continue;
+            }
+        }
+        match param_index(&t.tok) {
+            // An operand of `##` is pasted unexpanded.
+            Some(k) if body.get(i + 1).is_some_and(|n| n.tok == Token::HashHash) => {
+                out.extend(raw[k].iter().map(|h| h.tok.clone()))
+            }
+            Some(k) => out.extend(expanded[k].iter().cloned()),
+            None => out.push(PToken { tok: t.tok.clone(), span: site }),
+        }
+        i += 1;
+    }
+    out
+}
+
+fn line_text(text: &str, toks: &[PToken]) -> String {
+    match (toks.first(), toks.last()) {
+        (Some(a), Some(b)) => text.get(a.span.start as usize..b.span.end as usize).unwrap_or("").to_string(),
+        _ => String::new(),
+    }
+}
+
+/// Integer expressions of `#if`, as cpp evaluates them (identifiers left
+/// after expansion are 0).
+struct CondParser<'t> {
+    toks: &'t [PToken],
+    pos: usize,
+    err: Option<(Span, String)>,
+}
+
+impl CondParser<'_> {
+    fn peek(&self) -> Option<&Token> {
+        self.toks.get(self.pos).map(|t| &t.tok)
+    }
+
+    fn fail(&mut self, msg: &str) -> i64 {
+        if self.err.is_none() {
+            let span = self.toks.get(self.pos).or(self.toks.last()).map(|t| t.span).unwrap_or_default();
+            self.err = Some((span, msg.to_string()));
+        }
+        0
+    }
+
+    fn ternary(&mut self) -> i64 {
+        let c = self.binary(0);
+        if self.peek() == Some(&Token::Question) {
+            self.pos += 1;
+            let a = self.ternary();
+            if self.peek() != Some(&Token::Colon) {
+                return self.fail("expected `:` in `#if` expression");
+            }
+            self.pos += 1;
+            let b = self.ternary();
+            return if c != 0 { a } else { b };
+        }
+        c
+    }
+
+    fn binary(&mut self, level: usize) -> i64 {
+        const LEVELS: &[&[Token]] = &[
+            &[Token::OrOr],
+            &[Token::AndAnd],
+            &[Token::Pipe],
+            &[Token::Caret],
+            &[Token::Amp],
+            &[Token::EqEq, Token::NotEq],
+            &[Token::Lt, Token::Gt, Token::Le, Token::Ge],
+            &[Token::Shl, Token::Shr],
+            &[Token::Plus, Token::Minus],
+            &[Token::Star, Token::Slash, Token::Percent],
+        ];
+        if level == LEVELS.len() {
+            return self.unary();
+        }
+        let mut l = self.binary(level + 1);
+        while let Some(op) = self.peek().filter(|t| LEVELS[level].contains(t)).cloned() {
+            self.pos += 1;
+            let r = self.binary(level + 1);
+            l = match op {
+                Token::OrOr => (l != 0 || r != 0) as i64,
+                Token::AndAnd => (l != 0 && r != 0) as i64,
+                Token::Pipe => l | r,
+                Token::Caret => l ^ r,
+                Token::Amp => l & r,
+                Token::EqEq => (l == r) as i64,
+                Token::NotEq => (l != r) as i64,
+                Token::Lt => (l < r) as i64,
+                Token::Gt => (l > r) as i64,
+                Token::Le => (l <= r) as i64,
+                Token::Ge => (l >= r) as i64,
+                Token::Shl => l.wrapping_shl(r as u32),
+                Token::Shr => l.wrapping_shr(r as u32),
+                Token::Plus => l.wrapping_add(r),
+                Token::Minus => l.wrapping_sub(r),
+                Token::Star => l.wrapping_mul(r),
+                Token::Slash | Token::Percent if r == 0 => {
+                    self.pos -= 1;
+                    return self.fail("division by zero in `#if` expression");
+                }
+                Token::Slash => l.wrapping_div(r),
+                _ => l.wrapping_rem(r),
+            };
+        }
+        l
+    }
+
+    fn unary(&mut self) -> i64 {
+        let Some(t) = self.peek().cloned() else { return self.fail("expected a value in `#if` expression") };
+        self.pos += 1;
+        match t {
+            Token::Not => (self.unary() == 0) as i64,
+            Token::Minus => self.unary().wrapping_neg(),
+            Token::Plus => self.unary(),
+            Token::Tilde => !self.unary(),
+            Token::LParen => {
+                let v = self.ternary();
+                if self.peek() != Some(&Token::RParen) {
+                    return self.fail("expected `)` in `#if` expression");
+                }
+                self.pos += 1;
+                v
+            }
+            Token::Number(n) => n as i64,
+            t if t.word().is_some() => 0,
+            _ => {
+                self.pos -= 1;
+                self.fail("expected a value in `#if` expression")
+            }
+        }
+    }
+}

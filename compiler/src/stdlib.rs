@@ -1,0 +1,18 @@
+//! The shader library shipped inside the compiler: headers found by
+//! `#include` after the user's own directories, under `<stdlib/NAME>`.
+
+const FILES: &[(&str, &str)] = &[
+    ("filterwidth.h", include_str!("../../stdlib/filterwidth.h")),
+    ("noises.h", include_str!("../../stdlib/noises.h")),
+    ("patterns.h", include_str!("../../stdlib/patterns.h")),
+];
+
+/// The text of a stdlib header.
+pub fn lookup(name: &str) -> Option<&'static str> {
+    FILES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Names of every stdlib file (for tests that check them like user code).
+pub fn names() -> impl Iterator<Item = &'static str> {
+    FILES.iter().map(|(n, _)| *n)
+}
