@@ -73,14 +73,34 @@ pub fn compile_with(path: &str, text: &str, opts: &CompileOptions, resolver: &dy
     if diagnostics.has_errors() {
         return Compilation { sources, diagnostics, ast: None, shader: None };
     }
-    let program = match parse::parse_program(&tokens) {
+    let mut program = match parse::parse_program(&tokens) {
         Ok(p) => p,
         Err(d) => {
             diagnostics.extend(d);
             return Compilation { sources, diagnostics, ast: None, shader: None };
         }
     };
+    let prelude = prelude_items(&mut sources, resolver);
+    diagnostics.extend(prelude.1);
+    let user = std::mem::take(&mut program.items);
+    program.items = prelude.0;
+    program.items.extend(user);
     let (shader, d) = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
     diagnostics.extend(d);
     Compilation { sources, diagnostics, ast: Some(program), shader }
 }
+
+/// Parses the stdlib prelude (its functions precede the user's, so the
+/// user's shadow them).
+fn prelude_items(sources: &mut SourceMap, resolver: &dyn IncludeResolver) -> (Vec<ast::Item>, Diagnostics) {
+    let file = sources.add("<stdlib/prelude.sl>", stdlib::PRELUDE);
+    let (tokens, mut diags) = Preprocessor::new(sources, resolver).run(file, None);
+    match parse::parse_program(&tokens) {
+        Ok(p) => (p.items, diags),
+        Err(d) => {
+            diags.extend(d);
+            (Vec::new(), diags)
+        }
+    }
+}
+pub mod noise;

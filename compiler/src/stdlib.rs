@@ -7,6 +7,10 @@ const FILES: &[(&str, &str)] = &[
     ("patterns.h", include_str!("../../stdlib/patterns.h")),
 ];
 
+/// RSL's lighting functions (`diffuse`, `specular`, `phong`) in RSL; every
+/// shader is compiled with them.
+pub const PRELUDE: &str = include_str!("../../stdlib/prelude.sl");
+
 /// The text of a stdlib header.
 pub fn lookup(name: &str) -> Option<&'static str> {
     FILES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)

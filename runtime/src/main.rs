@@ -1,1 +1,218 @@
-fn main(){}
+//! The `salt` command line: check, compile and render RenderMan shaders.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use salt_compiler::{compile_source, CompileOptions, ParamValue};
+use salt_runtime::interp::RunOptions;
+use salt_runtime::render::{self, TextureCache};
+use salt_runtime::scene::{Primitive, Scene};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "salt", version, about = "Salt: a RenderMan-style shading language compiler for procedural noise")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options of every verb that reads shaders (as cpp takes them).
+#[derive(Args, Clone)]
+struct SourceArgs {
+    /// Add a directory to the #include search path.
+    #[arg(short = 'I', value_name = "DIR")]
+    include: Vec<PathBuf>,
+    /// Define a preprocessor macro: NAME or NAME=VALUE.
+    #[arg(short = 'D', value_name = "NAME[=VALUE]")]
+    define: Vec<String>,
+    /// Default noise method for noise calls that name none.
+    #[arg(long, default_value = "perlin02")]
+    noise: String,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check shaders and print diagnostics (exit 1 on any error).
+    Check {
+        files: Vec<PathBuf>,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Compile a shader and print or write an intermediate form.
+    Compile {
+        file: PathBuf,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "ir")]
+        emit: Emit,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Render a surface shader on the default scene to a PNG.
+    Render {
+        file: PathBuf,
+        #[arg(short, long, default_value = "out.png")]
+        output: PathBuf,
+        /// Image size, WxH.
+        #[arg(long, default_value = "256x256")]
+        size: String,
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        /// Override a shader parameter: NAME=VALUE (a number, 3 or 16 numbers separated by commas, or a string).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        /// Samples per pixel along each axis (N x N).
+        #[arg(long, default_value_t = 1)]
+        samples: usize,
+        #[arg(long, value_enum, default_value = "sphere")]
+        scene: SceneKind,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Emit {
+    Ast,
+    Ir,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum Backend {
+    Auto,
+    Gpu,
+    Interp,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SceneKind {
+    Sphere,
+    Plane,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            if !msg.is_empty() {
+                eprintln!("{msg}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn options(src: &SourceArgs, params: &[(String, ParamValue)]) -> CompileOptions {
+    let mut o = CompileOptions { defines: src.define.clone(), include_dirs: src.include.clone(), ..Default::default() };
+    o.lower.noise_method = src.noise.clone();
+    o.lower.params = params.to_vec();
+    o
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    std::fs::read(path)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))
+}
+
+fn compile(path: &Path, opts: &CompileOptions) -> Result<salt_compiler::Compilation, String> {
+    let text = read(path)?;
+    let c = compile_source(&path.display().to_string(), &text, opts);
+    eprint!("{}", c.render_diagnostics());
+    if !c.ok() {
+        let n = c.diagnostics.error_count();
+        return Err(format!("error: {} failed with {n} error{}", path.display(), if n == 1 { "" } else { "s" }));
+    }
+    Ok(c)
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Check { files, src } => {
+            if files.is_empty() {
+                return Err("error: `salt check` needs at least one shader file".into());
+            }
+            let mut failed = 0;
+            for f in &files {
+                if compile(f, &options(&src, &[])).is_err() {
+                    failed += 1;
+                }
+            }
+            if failed > 0 {
+                return Err(format!("error: {failed} of {} file(s) failed", files.len()));
+            }
+            Ok(())
+        }
+        Command::Compile { file, output, emit, src } => {
+            let c = compile(&file, &options(&src, &[]))?;
+            let text = match emit {
+                Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
+                Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
+            };
+            match output {
+                Some(p) => std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
+                None => {
+                    print!("{text}");
+                    Ok(())
+                }
+            }
+        }
+        Command::Render { file, output, size, backend, params, samples, scene, src } => {
+            let (w, h) = parse_size(&size)?;
+            if samples == 0 || samples > 16 {
+                return Err("error: --samples must be between 1 and 16".into());
+            }
+            if w * h * samples * samples > render::MAX_POINTS {
+                return Err(format!("error: {w}x{h} with {samples}x{samples} samples is more than {} shading points", render::MAX_POINTS));
+            }
+            let mut ps = Vec::new();
+            for p in &params {
+                let Some((n, v)) = p.split_once('=') else {
+                    return Err(format!("error: --param expects NAME=VALUE, got `{p}`"));
+                };
+                ps.push((n.trim().to_string(), ParamValue::parse(v)));
+            }
+            match backend {
+                Backend::Gpu => {
+                    return Err("error: the GPU backend is not available in this build of Salt\n  help: use --backend interp (or auto, which falls back to the interpreter)".into())
+                }
+                Backend::Auto => eprintln!("note: no GPU backend in this build; rendering with the interpreter"),
+                Backend::Interp => {}
+            }
+            let c = compile(&file, &options(&src, &ps))?;
+            let shader = c.shader.as_ref().expect("ok");
+            let scene = Scene::new(match scene {
+                SceneKind::Sphere => Primitive::Sphere,
+                SceneKind::Plane => Primitive::Plane,
+            });
+            let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
+            let opts = RunOptions { textures: TextureCache::new(vec![dir]), ..RunOptions::default() };
+            let img = render::render_default(&shader.kernel, &scene, w, h, samples, &opts).map_err(|e| runtime_error(&c, &e))?;
+            img.save_png(&output).map_err(|e| format!("error: {e}"))?;
+            eprintln!("wrote {} ({w}x{h})", output.display());
+            Ok(())
+        }
+    }
+}
+
+fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunError) -> String {
+    match e {
+        salt_runtime::interp::RunError::EndlessLoop { span, .. } => {
+            let mut ds = salt_compiler::diag::Diagnostics::default();
+            ds.push(salt_compiler::diag::Diagnostic::error(*span, e.to_string()).with_label("in this loop").with_note("help: check the loop condition; the budget is RunOptions::max_loop_iterations"));
+            ds.render(&c.sources)
+        }
+        other => format!("error: {other}"),
+    }
+}
+
+fn parse_size(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("error: --size expects WxH (e.g. 256x256), got `{s}`");
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: usize = a.trim().parse().map_err(|_| bad())?;
+    let h: usize = b.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(format!("error: image size {w}x{h} is out of range (1..16384 per side)"));
+    }
+    Ok((w, h))
+}

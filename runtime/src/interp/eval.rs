@@ -1,0 +1,642 @@
+//! Evaluation of one expression into its register, over all lanes.
+
+use super::{Batch, InputData, Machine, Real, Reg, RunError};
+use salt_compiler::ir::{BinaryOp, Expr, MathFn, NoiseKind, Ty, UnaryOp};
+use salt_compiler::noise::reference;
+
+/// Whether lane `i` of a boolean (or float) register is true.
+pub(crate) fn truth<R: Real>(r: &Reg<R>, i: usize) -> bool {
+    let v = if r.uniform { r.vals[0] } else { r.vals[i] };
+    v != R::of(0.0)
+}
+
+/// Component `c` of a register as a slice of 1 (uniform) or n values.
+#[inline(always)]
+fn comp<R: Copy>(r: &Reg<R>, c: usize, n: usize) -> &[R] {
+    if r.uniform {
+        &r.vals[c..c + 1]
+    } else {
+        &r.vals[c * n..(c + 1) * n]
+    }
+}
+
+#[inline(always)]
+fn map1<R: Copy>(out: &mut [R], a: &[R], f: impl Fn(R) -> R) {
+    if a.len() == 1 {
+        out[0] = f(a[0]);
+    } else {
+        for (o, x) in out.iter_mut().zip(a) {
+            *o = f(*x);
+        }
+    }
+}
+
+#[inline(always)]
+fn map2<R: Copy>(out: &mut [R], a: &[R], b: &[R], f: impl Fn(R, R) -> R) {
+    match (a.len() == 1, b.len() == 1) {
+        (false, false) => {
+            for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+                *o = f(*x, *y);
+            }
+        }
+        (true, false) => {
+            let x = a[0];
+            for (o, y) in out.iter_mut().zip(b) {
+                *o = f(x, *y);
+            }
+        }
+        (false, true) => {
+            let y = b[0];
+            for (o, x) in out.iter_mut().zip(a) {
+                *o = f(*x, y);
+            }
+        }
+        (true, true) => out[0] = f(a[0], b[0]),
+    }
+}
+
+#[inline(always)]
+fn map3<R: Copy>(out: &mut [R], a: &[R], b: &[R], c: &[R], f: impl Fn(R, R, R) -> R) {
+    let g = |s: &[R], i: usize| if s.len() == 1 { s[0] } else { s[i] };
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(g(a, i), g(b, i), g(c, i));
+    }
+}
+
+fn rmin<R: Real>(a: R, b: R) -> R {
+    if b < a { b } else { a }
+}
+fn rmax<R: Real>(a: R, b: R) -> R {
+    if b > a { b } else { a }
+}
+fn b2r<R: Real>(b: bool) -> R {
+    if b { R::of(1.0) } else { R::of(0.0) }
+}
+
+/// RSL round: half away from zero.
+fn round<R: Real>(x: R) -> R {
+    x.round()
+}
+
+fn sign<R: Real>(x: R) -> R {
+    if x > R::of(0.0) {
+        R::of(1.0)
+    } else if x < R::of(0.0) {
+        R::of(-1.0)
+    } else {
+        R::of(0.0)
+    }
+}
+
+fn smoothstep<R: Real>(e0: R, e1: R, x: R) -> R {
+    if x < e0 {
+        return R::of(0.0);
+    }
+    if x >= e1 {
+        return R::of(1.0);
+    }
+    let t = (x - e0) / (e1 - e0);
+    t * t * (R::of(3.0) - R::of(2.0) * t)
+}
+
+impl<R: Real> Machine<'_, R> {
+    fn lanes_of(&self, uniform: bool) -> usize {
+        if uniform { 1 } else { self.n }
+    }
+
+    pub(super) fn eval(&mut self, i: usize, batch: &Batch<R>) -> Result<(), RunError> {
+        let k = self.k;
+        let e = &k.exprs[salt_compiler::ir::Handle::new(i)];
+        let n = self.n;
+        let w = e.ty.width();
+        let mut out = std::mem::take(&mut self.regs[i]);
+        let regs = &self.regs;
+        let r = |h: salt_compiler::ir::Handle<salt_compiler::ir::Expression>| &regs[h.index()];
+        let set_shape = |out: &mut Reg<R>, uniform: bool, int: bool| {
+            out.uniform = uniform;
+            let len = w * if uniform { 1 } else { n };
+            if int {
+                out.ints.clear();
+                out.ints.resize(len, 0);
+            } else {
+                out.vals.clear();
+                out.vals.resize(len, R::default());
+            }
+        };
+        match &e.expr {
+            Expr::Float(v) => {
+                set_shape(&mut out, true, false);
+                out.vals[0] = R::of(*v);
+            }
+            Expr::Str(v) => {
+                set_shape(&mut out, true, false);
+                out.vals[0] = R::of(*v as f64);
+            }
+            Expr::Bool(b) => {
+                set_shape(&mut out, true, false);
+                out.vals[0] = b2r(*b);
+            }
+            Expr::Int(v) => {
+                set_shape(&mut out, true, true);
+                out.ints[0] = *v;
+            }
+            Expr::Compose(cs) => {
+                let uni = cs.iter().all(|c| r(*c).uniform);
+                set_shape(&mut out, uni, false);
+                let ln = self.lanes_of(uni);
+                for (ci, c) in cs.iter().enumerate() {
+                    let src = comp(r(*c), 0, n);
+                    let dst = &mut out.vals[ci * ln..(ci + 1) * ln];
+                    map1(dst, src, |x| x);
+                }
+            }
+            Expr::Splat(a) => {
+                let ra = r(*a);
+                set_shape(&mut out, ra.uniform, false);
+                let ln = self.lanes_of(ra.uniform);
+                if e.ty == Ty::Mat4 {
+                    for c in [0, 5, 10, 15] {
+                        out.vals[c * ln..(c + 1) * ln].copy_from_slice(comp(ra, 0, n));
+                    }
+                } else {
+                    for c in 0..w {
+                        out.vals[c * ln..(c + 1) * ln].copy_from_slice(comp(ra, 0, n));
+                    }
+                }
+            }
+            Expr::Extract(a, c) => {
+                let ra = r(*a);
+                set_shape(&mut out, ra.uniform, false);
+                out.vals.copy_from_slice(comp(ra, *c as usize, n));
+            }
+            Expr::Input(idx) => {
+                let Some(data) = batch.inputs.get(*idx as usize) else {
+                    return Err(RunError::MissingInput(k.inputs[*idx as usize].name.clone()));
+                };
+                match data {
+                    InputData::Uniform(v) => {
+                        set_shape(&mut out, true, false);
+                        out.vals.copy_from_slice(&v[..w]);
+                    }
+                    InputData::Varying(v) => {
+                        set_shape(&mut out, false, false);
+                        out.vals.copy_from_slice(&v[..w * n]);
+                    }
+                }
+            }
+            Expr::Load(l) => {
+                let src = &self.locals[l.index()];
+                if e.ty == Ty::Int {
+                    set_shape(&mut out, false, true);
+                    out.ints.copy_from_slice(&src.ints[..n]);
+                } else {
+                    set_shape(&mut out, false, false);
+                    out.vals.copy_from_slice(&src.vals[..w * n]);
+                }
+            }
+            Expr::LoadElem(l, idx) => {
+                let src = &self.locals[l.index()];
+                let len = k.locals[*l].len.unwrap_or(1) as i32;
+                let ri = r(*idx);
+                let int = e.ty == Ty::Int;
+                set_shape(&mut out, false, int);
+                for lane in 0..n {
+                    let ix = if ri.uniform { ri.ints[0] } else { ri.ints[lane] };
+                    let el = ix.clamp(0, len - 1) as usize;
+                    if int {
+                        out.ints[lane] = src.ints[el * n + lane];
+                    } else {
+                        for c in 0..w {
+                            out.vals[c * n + lane] = src.vals[(el * w + c) * n + lane];
+                        }
+                    }
+                }
+            }
+            Expr::Unary(op, a) => {
+                let ra = r(*a);
+                let aty = k.exprs[*a].ty;
+                if aty == Ty::Int {
+                    set_shape(&mut out, ra.uniform, true);
+                    for (o, x) in out.ints.iter_mut().zip(&ra.ints) {
+                        *o = x.wrapping_neg();
+                    }
+                } else {
+                    set_shape(&mut out, ra.uniform, false);
+                    let ln = self.lanes_of(ra.uniform);
+                    for c in 0..w {
+                        let dst = &mut out.vals[c * ln..(c + 1) * ln];
+                        match op {
+                            UnaryOp::Neg => map1(dst, comp(ra, c, n), |x| -x),
+                            UnaryOp::Not => map1(dst, comp(ra, c, n), |x| b2r(x == R::of(0.0))),
+                        }
+                    }
+                }
+            }
+            Expr::Binary(op, a, b) => self.binary(&mut out, *op, *a, *b, e.ty),
+            Expr::Select { cond, accept, reject } => {
+                let (rc, ra, rb) = (r(*cond), r(*accept), r(*reject));
+                let uni = rc.uniform && ra.uniform && rb.uniform;
+                let int = e.ty == Ty::Int;
+                set_shape(&mut out, uni, int);
+                let ln = self.lanes_of(uni);
+                let g = |reg: &Reg<R>, c: usize, lane: usize| if reg.uniform { reg.vals[c] } else { reg.vals[c * n + lane] };
+                let gi = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.ints[0] } else { reg.ints[lane] };
+                for lane in 0..ln {
+                    let t = truth(rc, lane);
+                    if int {
+                        out.ints[lane] = if t { gi(ra, lane) } else { gi(rb, lane) };
+                    } else {
+                        for c in 0..w {
+                            out.vals[c * ln + lane] = if t { g(ra, c, lane) } else { g(rb, c, lane) };
+                        }
+                    }
+                }
+            }
+            Expr::Convert(a) => {
+                let ra = r(*a);
+                let from = k.exprs[*a].ty;
+                match (from, e.ty) {
+                    (Ty::Int, Ty::Float) => {
+                        set_shape(&mut out, ra.uniform, false);
+                        for (o, x) in out.vals.iter_mut().zip(&ra.ints) {
+                            *o = R::of(*x as f64);
+                        }
+                    }
+                    (_, Ty::Int) => {
+                        set_shape(&mut out, ra.uniform, true);
+                        // Truncation toward zero, saturating; NaN -> 0 (as WGSL's i32()).
+                        for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
+                            let f = x.to_f64();
+                            *o = if f.is_nan() { 0 } else { f.clamp(i32::MIN as f64, i32::MAX as f64) as i32 };
+                        }
+                    }
+                    _ => {
+                        set_shape(&mut out, ra.uniform, false);
+                        out.vals.copy_from_slice(&ra.vals);
+                    }
+                }
+            }
+            Expr::Math(f, args) => self.math(&mut out, *f, args, e.ty),
+            Expr::Noise(call, args) => {
+                set_shape(&mut out, false, false);
+                let mut coords = Vec::with_capacity(8);
+                for lane in 0..n {
+                    coords.clear();
+                    for a in args {
+                        let ra = r(*a);
+                        let aw = k.exprs[*a].ty.width();
+                        for c in 0..aw {
+                            coords.push(if ra.uniform { ra.vals[c] } else { ra.vals[c * n + lane] }.to_f64());
+                        }
+                    }
+                    let d = call.dim as usize;
+                    for c in 0..w {
+                        // Channels of triple noise are decorrelated by
+                        // offsetting the domain (see NOISE_CHANNEL_OFFSETS).
+                        let off = NOISE_CHANNEL_OFFSETS[c];
+                        let p: Vec<f64> = coords[..d].iter().enumerate().map(|(j, x)| x + off[j]).collect();
+                        let v = match call.kind {
+                            NoiseKind::Cell => reference::cell(&p),
+                            NoiseKind::Snoise => reference::perlin02(&p),
+                            NoiseKind::Noise => 0.5 + 0.5 * reference::perlin02(&p),
+                            NoiseKind::Pnoise => 0.5 + 0.5 * reference::perlin02_periodic(&p, &coords[d..]),
+                        };
+                        out.vals[c * n + lane] = R::of(v);
+                    }
+                }
+            }
+            Expr::Random { site } => {
+                set_shape(&mut out, false, false);
+                for lane in 0..n {
+                    let id = self.point_ids.get(lane).copied().unwrap_or(lane as u32);
+                    for c in 0..w {
+                        out.vals[c * n + lane] = R::of(random_value(id, *site, c as u32));
+                    }
+                }
+            }
+            Expr::Texture { file, channel, s, t } => {
+                let name = &k.strings[*file as usize];
+                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
+                set_shape(&mut out, false, false);
+                let (rc, rs, rt) = (r(*channel), r(*s), r(*t));
+                let g = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.vals[0] } else { reg.vals[lane] }.to_f64();
+                for lane in 0..n {
+                    let ch = g(rc, lane).max(0.0) as usize;
+                    let rgb = tex.sample(g(rs, lane), g(rt, lane));
+                    for c in 0..w {
+                        out.vals[c * n + lane] = R::of(rgb[(ch + c).min(3)]);
+                    }
+                }
+            }
+            Expr::Environment { file, channel, dir } => {
+                let name = &k.strings[*file as usize];
+                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
+                set_shape(&mut out, false, false);
+                let (rc, rd) = (r(*channel), r(*dir));
+                for lane in 0..n {
+                    let ch = if rc.uniform { rc.vals[0] } else { rc.vals[lane] }.to_f64().max(0.0) as usize;
+                    let d: Vec<f64> = (0..3).map(|c| if rd.uniform { rd.vals[c] } else { rd.vals[c * n + lane] }.to_f64()).collect();
+                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-30);
+                    let s = 0.5 + d[0].atan2(d[2]) / (2.0 * std::f64::consts::PI);
+                    let t = (d[1] / len).clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
+                    let rgb = tex.sample(s, t);
+                    for c in 0..w {
+                        out.vals[c * n + lane] = R::of(rgb[(ch + c).min(3)]);
+                    }
+                }
+            }
+            Expr::Deriv { value, wrt_v } => self.deriv(&mut out, *value, *wrt_v, e.ty, batch),
+        }
+        self.regs[i] = out;
+        Ok(())
+    }
+
+    fn binary(&self, out: &mut Reg<R>, op: BinaryOp, a: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, b: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, ty: Ty) {
+        let k = self.k;
+        let n = self.n;
+        let (ra, rb) = (&self.regs[a.index()], &self.regs[b.index()]);
+        let (ta, tb) = (k.exprs[a].ty, k.exprs[b].ty);
+        let uni = ra.uniform && rb.uniform;
+        let ln = self.lanes_of(uni);
+        if ta == Ty::Int {
+            let len = if ty == Ty::Int { ln } else { ln };
+            out.uniform = uni;
+            let gi = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.ints[0] } else { reg.ints[lane] };
+            if ty == Ty::Int {
+                out.ints.clear();
+                out.ints.resize(len, 0);
+                for lane in 0..ln {
+                    let (x, y) = (gi(ra, lane), gi(rb, lane));
+                    out.ints[lane] = match op {
+                        BinaryOp::Add => x.wrapping_add(y),
+                        BinaryOp::Sub => x.wrapping_sub(y),
+                        BinaryOp::Mul => x.wrapping_mul(y),
+                        BinaryOp::Div => if y == 0 { 0 } else { x.wrapping_div(y) },
+                        BinaryOp::Mod => if y == 0 { 0 } else { x.rem_euclid(y) },
+                        BinaryOp::BitAnd => x & y,
+                        BinaryOp::BitXor => x ^ y,
+                        BinaryOp::Shr => x.wrapping_shr(y as u32),
+                        BinaryOp::Shl => x.wrapping_shl(y as u32),
+                        _ => 0,
+                    };
+                }
+            } else {
+                out.vals.clear();
+                out.vals.resize(len, R::default());
+                for lane in 0..ln {
+                    let (x, y) = (gi(ra, lane), gi(rb, lane));
+                    out.vals[lane] = b2r(match op {
+                        BinaryOp::Eq => x == y,
+                        BinaryOp::Ne => x != y,
+                        BinaryOp::Lt => x < y,
+                        BinaryOp::Le => x <= y,
+                        BinaryOp::Gt => x > y,
+                        _ => x >= y,
+                    });
+                }
+            }
+            return;
+        }
+        let w = ty.width();
+        out.uniform = uni;
+        out.vals.clear();
+        out.vals.resize(w * ln, R::default());
+        match op {
+            BinaryOp::Eq | BinaryOp::Ne if ta.width() > 1 => {
+                // All components equal (Eq) / any differs (Ne).
+                let wa = ta.width();
+                for lane in 0..ln {
+                    let mut all = true;
+                    for c in 0..wa {
+                        let x = comp(ra, c, n);
+                        let y = comp(rb, c, n);
+                        let xv = if x.len() == 1 { x[0] } else { x[lane] };
+                        let yv = if y.len() == 1 { y[0] } else { y[lane] };
+                        all &= xv == yv;
+                    }
+                    out.vals[lane] = b2r(if op == BinaryOp::Eq { all } else { !all });
+                }
+            }
+            _ => {
+                for c in 0..w {
+                    let x = comp(ra, if ta.width() == 1 { 0 } else { c }, n);
+                    let y = comp(rb, if tb.width() == 1 { 0 } else { c }, n);
+                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
+                    match op {
+                        BinaryOp::Add => map2(dst, x, y, |a, b| a + b),
+                        BinaryOp::Sub => map2(dst, x, y, |a, b| a - b),
+                        BinaryOp::Mul => map2(dst, x, y, |a, b| a * b),
+                        BinaryOp::Div => map2(dst, x, y, |a, b| a / b),
+                        BinaryOp::Mod => map2(dst, x, y, |a, b| a - b * (a / b).floor()),
+                        BinaryOp::Eq => map2(dst, x, y, |a, b| b2r(a == b)),
+                        BinaryOp::Ne => map2(dst, x, y, |a, b| b2r(a != b)),
+                        BinaryOp::Lt => map2(dst, x, y, |a, b| b2r(a < b)),
+                        BinaryOp::Le => map2(dst, x, y, |a, b| b2r(a <= b)),
+                        BinaryOp::Gt => map2(dst, x, y, |a, b| b2r(a > b)),
+                        BinaryOp::Ge => map2(dst, x, y, |a, b| b2r(a >= b)),
+                        BinaryOp::And => map2(dst, x, y, |a, b| b2r(a != R::of(0.0) && b != R::of(0.0))),
+                        BinaryOp::Or => map2(dst, x, y, |a, b| b2r(a != R::of(0.0) || b != R::of(0.0))),
+                        BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {}
+                    }
+                }
+            }
+        }
+    }
+
+    fn math(&self, out: &mut Reg<R>, f: MathFn, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], ty: Ty) {
+        let k = self.k;
+        let n = self.n;
+        let regs: Vec<&Reg<R>> = args.iter().map(|a| &self.regs[a.index()]).collect();
+        let tys: Vec<Ty> = args.iter().map(|a| k.exprs[*a].ty).collect();
+        let uni = regs.iter().all(|r| r.uniform);
+        let ln = self.lanes_of(uni);
+        let w = ty.width();
+        out.uniform = uni;
+        out.vals.clear();
+        out.vals.resize(w * ln, R::default());
+        // Component c of argument i (floats broadcast to every component).
+        let a = |i: usize, c: usize| comp(regs[i], if tys[i].width() == 1 { 0 } else { c }, n);
+        let g = |i: usize, c: usize, lane: usize| {
+            let s = comp(regs[i], c, n);
+            if s.len() == 1 { s[0] } else { s[lane] }
+        };
+        use MathFn::*;
+        match f {
+            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | InverseSqrt | Abs | Sign | Floor | Ceil | Round if args.len() == 1 => {
+                for c in 0..w {
+                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
+                    let x = a(0, c);
+                    match f {
+                        Sin => map1(dst, x, |v| v.sin()),
+                        Cos => map1(dst, x, |v| v.cos()),
+                        Tan => map1(dst, x, |v| v.tan()),
+                        Asin => map1(dst, x, |v| v.asin()),
+                        Acos => map1(dst, x, |v| v.acos()),
+                        Atan => map1(dst, x, |v| v.atan()),
+                        Exp => map1(dst, x, |v| v.exp()),
+                        Log => map1(dst, x, |v| v.ln()),
+                        Sqrt => map1(dst, x, |v| v.sqrt()),
+                        InverseSqrt => map1(dst, x, |v| R::of(1.0) / v.sqrt()),
+                        Abs => map1(dst, x, |v| v.abs()),
+                        Sign => map1(dst, x, sign),
+                        Floor => map1(dst, x, |v| v.floor()),
+                        Ceil => map1(dst, x, |v| v.ceil()),
+                        _ => map1(dst, x, round),
+                    }
+                }
+            }
+            Log => {
+                // log(x, base)
+                for c in 0..w {
+                    map2(&mut out.vals[c * ln..(c + 1) * ln], a(0, c), a(1, c), |x, b| x.ln() / b.ln());
+                }
+            }
+            Atan2 | Pow | Min | Max | Step => {
+                for c in 0..w {
+                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
+                    let (x, y) = (a(0, c), a(1, c));
+                    match f {
+                        Atan2 => map2(dst, x, y, |y, x| y.atan2(x)),
+                        Pow => map2(dst, x, y, |x, e| x.powf(e)),
+                        Min => map2(dst, x, y, rmin),
+                        Max => map2(dst, x, y, rmax),
+                        _ => map2(dst, x, y, |e, x| b2r(!(x < e))),
+                    }
+                }
+            }
+            Clamp | Mix | Smoothstep => {
+                for c in 0..w {
+                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
+                    let (x, y, z) = (a(0, c), a(1, c), a(2, c));
+                    match f {
+                        Clamp => map3(dst, x, y, z, |v, lo, hi| rmin(rmax(v, lo), hi)),
+                        Mix => map3(dst, x, y, z, |p, q, t| p * (R::of(1.0) - t) + q * t),
+                        _ => map3(dst, x, y, z, smoothstep),
+                    }
+                }
+            }
+            Dot => {
+                for lane in 0..ln {
+                    let mut s = R::of(0.0);
+                    for c in 0..3 {
+                        s = s + g(0, c, lane) * g(1, c, lane);
+                    }
+                    out.vals[lane] = s;
+                }
+            }
+            Length | Normalize => {
+                for lane in 0..ln {
+                    let v = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
+                    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                    if f == Length {
+                        out.vals[lane] = l;
+                    } else {
+                        // normalize(0) = 0, as OSL and RenderMan renderers do.
+                        let inv = if l > R::of(0.0) { R::of(1.0) / l } else { R::of(0.0) };
+                        for c in 0..3 {
+                            out.vals[c * ln + lane] = v[c] * inv;
+                        }
+                    }
+                }
+            }
+            Cross => {
+                for lane in 0..ln {
+                    let x = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
+                    let y = [g(1, 0, lane), g(1, 1, lane), g(1, 2, lane)];
+                    out.vals[lane] = x[1] * y[2] - x[2] * y[1];
+                    out.vals[ln + lane] = x[2] * y[0] - x[0] * y[2];
+                    out.vals[2 * ln + lane] = x[0] * y[1] - x[1] * y[0];
+                }
+            }
+            TransformPoint | TransformVector | TransformNormal | MatMul | Inverse | Determinant | Transpose => {
+                for lane in 0..ln {
+                    let m: [f64; 16] = std::array::from_fn(|c| g(0, c, lane).to_f64());
+                    let res: Vec<f64> = match f {
+                        TransformPoint | TransformVector | TransformNormal => {
+                            let p = [g(1, 0, lane).to_f64(), g(1, 1, lane).to_f64(), g(1, 2, lane).to_f64()];
+                            crate::linalg::transform(f, &m, p).to_vec()
+                        }
+                        MatMul => {
+                            let b: [f64; 16] = std::array::from_fn(|c| g(1, c, lane).to_f64());
+                            crate::linalg::mul(&m, &b).to_vec()
+                        }
+                        Inverse => crate::linalg::inverse(&m).to_vec(),
+                        Transpose => crate::linalg::transpose(&m).to_vec(),
+                        _ => vec![crate::linalg::determinant(&m)],
+                    };
+                    for (c, v) in res.iter().enumerate() {
+                        out.vals[c * ln + lane] = R::of(*v);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Finite differences across the 2x2 quad, solved for u and v.
+    fn deriv(&self, out: &mut Reg<R>, value: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, wrt_v: bool, ty: Ty, batch: &Batch<R>) {
+        let n = self.n;
+        let w = ty.width();
+        out.uniform = false;
+        out.vals.clear();
+        out.vals.resize(w * n, R::default());
+        let rv = &self.regs[value.index()];
+        if rv.uniform {
+            return; // constant: derivative 0
+        }
+        let uv = |idx: Option<usize>, lane: usize| -> f64 {
+            match idx.and_then(|i| batch.inputs.get(i)) {
+                Some(InputData::Varying(v)) => v[lane].to_f64(),
+                _ => 0.0,
+            }
+        };
+        for lane in 0..n {
+            let q = lane & !3;
+            if q + 3 >= n {
+                continue;
+            }
+            let (x0, x1, y1) = (q, q + 1, q + 2);
+            let du_x = uv(self.u_input, x1) - uv(self.u_input, x0);
+            let dv_x = uv(self.v_input, x1) - uv(self.v_input, x0);
+            let du_y = uv(self.u_input, y1) - uv(self.u_input, x0);
+            let dv_y = uv(self.v_input, y1) - uv(self.v_input, x0);
+            let det = du_x * dv_y - dv_x * du_y;
+            for c in 0..w {
+                let f = |l: usize| rv.vals[c * n + l].to_f64();
+                let (fx, fy) = (f(x1) - f(x0), f(y1) - f(x0));
+                // [fx, fy] = [[du_x, dv_x], [du_y, dv_y]] [fu, fv]
+                let d = if det.abs() < 1e-300 {
+                    0.0
+                } else if wrt_v {
+                    (du_x * fy - du_y * fx) / det
+                } else {
+                    (fx * dv_y - fy * dv_x) / det
+                };
+                out.vals[c * n + lane] = R::of(d);
+            }
+        }
+    }
+}
+
+/// Domain offsets that decorrelate the channels of triple-valued noise:
+/// channel c of `color noise(p)` is `noise(p + offset[c])`.
+pub const NOISE_CHANNEL_OFFSETS: [[f64; 4]; 3] =
+    [[0.0; 4], [31.416, 47.853, 12.679, 23.173], [-19.313, 7.219, 61.731, -11.503]];
+
+/// `random()`: a PCG-style integer hash of (point id, call site, channel)
+/// mapped to [0, 1) with 24 bits (exact in f32).
+pub fn random_value(id: u32, site: u32, channel: u32) -> f64 {
+    let mut v = [id, site.wrapping_mul(0x9E37_79B9) ^ channel, channel.wrapping_add(0x632B_E5AB)];
+    for _ in 0..2 {
+        v[0] = v[0].wrapping_mul(1664525).wrapping_add(1013904223);
+        v[1] = v[1].wrapping_mul(1664525).wrapping_add(1013904223);
+        v[2] = v[2].wrapping_mul(1664525).wrapping_add(1013904223);
+        v[0] = v[0].wrapping_add(v[1].wrapping_mul(v[2]));
+        v[1] = v[1].wrapping_add(v[2].wrapping_mul(v[0]));
+        v[2] = v[2].wrapping_add(v[0].wrapping_mul(v[1]));
+        v[0] ^= v[0] >> 16;
+        v[1] ^= v[1] >> 16;
+        v[2] ^= v[2] >> 16;
+    }
+    (v[0] >> 8) as f64 / (1u32 << 24) as f64
+}

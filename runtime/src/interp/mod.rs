@@ -1,0 +1,340 @@
+//! The IR interpreter: runs a kernel over a batch of shading points at
+//! once, structure-of-arrays, with lane masks for divergent control flow.
+//!
+//! It is the oracle the GPU backend is checked against, so it follows the
+//! IR semantics of `salt_compiler::ir` exactly: f32 arithmetic by default
+//! (f64 on request), `mod(a, b) = a - b * floor(a / b)`, clamped array
+//! indices, IEEE division. Where it cannot match a GPU bit for bit
+//! (transcendentals, fused multiply-add) the differential tests bound the
+//! difference.
+//!
+//! Speed: every expression owns a register of `width * lanes` values, or
+//! `width` values when it is the same in every lane (constants, uniform
+//! parameters and what is computed from them only); each operation is one
+//! tight loop over the lanes, so dispatch costs are paid once per batch.
+//! Registers and locals are allocated once per machine and reused.
+
+mod eval;
+mod real;
+pub mod texture;
+
+pub use real::Real;
+
+use salt_compiler::diag::Span;
+use salt_compiler::ir::{Block, Kernel, Stmt, Ty};
+use std::fmt;
+use texture::TextureCache;
+
+/// Values of one kernel input for a batch.
+#[derive(Clone, Debug)]
+pub enum InputData<R> {
+    /// `width * n` values, component-major (all x, then all y, ...).
+    Varying(Vec<R>),
+    /// `width` values shared by every lane.
+    Uniform(Vec<R>),
+}
+
+/// A batch of shading points. Lanes come in 2x2 quads (lanes 4k..4k+3 are
+/// pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1)), which `Du`/`Dv` use.
+pub struct Batch<R> {
+    pub n: usize,
+    /// One entry per kernel input, in `Kernel::inputs` order.
+    pub inputs: Vec<InputData<R>>,
+    /// A stable id per lane (pixel index * samples + sample) for `random()`.
+    pub point_ids: Vec<u32>,
+}
+
+/// Limits and side channels of a run.
+#[derive(Clone)]
+pub struct RunOptions {
+    /// Iterations one loop may run in one batch before the run fails.
+    pub max_loop_iterations: u64,
+    /// Collect `printf` output (lane, text).
+    pub printf: bool,
+    pub textures: TextureCache,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { max_loop_iterations: 1_000_000, printf: false, textures: TextureCache::default() }
+    }
+}
+
+/// A failure while running a kernel.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// A loop exceeded the iteration budget; the span is inside the loop.
+    EndlessLoop { span: Span, limit: u64 },
+    /// The kernel needs an input the caller did not supply.
+    MissingInput(String),
+    Texture(String),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::EndlessLoop { limit, .. } => {
+                write!(f, "a loop ran more than {limit} iterations (an endless loop?)")
+            }
+            RunError::MissingInput(n) => write!(f, "the kernel needs input `{n}`, which the scene does not provide"),
+            RunError::Texture(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// The outputs of a batch: one SoA vector per `Kernel::outputs` entry, and
+/// `printf` lines.
+pub struct BatchResult<R> {
+    pub outputs: Vec<Vec<R>>,
+    pub printed: Vec<(usize, String)>,
+}
+
+#[derive(Default, Clone)]
+pub(crate) struct Reg<R> {
+    vals: Vec<R>,
+    ints: Vec<i32>,
+    uniform: bool,
+}
+
+struct LoopState {
+    broke: Vec<bool>,
+    continued: Vec<bool>,
+}
+
+/// Reusable interpreter state for one kernel (one per thread).
+pub struct Machine<'k, R> {
+    k: &'k Kernel,
+    n: usize,
+    regs: Vec<Reg<R>>,
+    locals: Vec<Reg<R>>,
+    loops: Vec<LoopState>,
+    opts: RunOptions,
+    printed: Vec<(usize, String)>,
+    point_ids: Vec<u32>,
+    u_input: Option<usize>,
+    v_input: Option<usize>,
+}
+
+/// Runs a kernel on one batch.
+pub fn run<R: Real>(k: &Kernel, batch: &Batch<R>, opts: &RunOptions) -> Result<BatchResult<R>, RunError> {
+    Machine::new(k, opts.clone()).run(batch)
+}
+
+impl<'k, R: Real> Machine<'k, R> {
+    pub fn new(k: &'k Kernel, opts: RunOptions) -> Machine<'k, R> {
+        Machine {
+            k,
+            n: 0,
+            regs: vec![Reg { vals: Vec::new(), ints: Vec::new(), uniform: true }; k.exprs.len()],
+            locals: vec![Reg::default(); k.locals.len()],
+            loops: Vec::new(),
+            opts,
+            printed: Vec::new(),
+            point_ids: Vec::new(),
+            u_input: k.input_index("u"),
+            v_input: k.input_index("v"),
+        }
+    }
+
+    pub fn run(&mut self, batch: &Batch<R>) -> Result<BatchResult<R>, RunError> {
+        let n = batch.n;
+        self.n = n;
+        self.printed.clear();
+        self.point_ids.clear();
+        self.point_ids.extend_from_slice(&batch.point_ids);
+        if batch.inputs.len() < self.k.inputs.len() {
+            return Err(RunError::MissingInput(self.k.inputs[batch.inputs.len()].name.clone()));
+        }
+        for (h, l) in self.k.locals.iter() {
+            let size = l.ty.width() * l.len.unwrap_or(1) as usize * n;
+            let reg = &mut self.locals[h.index()];
+            if l.ty == Ty::Int {
+                reg.ints.clear();
+                reg.ints.resize(size, 0);
+            } else {
+                reg.vals.clear();
+                reg.vals.resize(size, R::default());
+            }
+            reg.uniform = false;
+        }
+        let mut mask = vec![true; n];
+        let body = &self.k.body;
+        self.exec(body, &mut mask, batch)?;
+        let mut outputs = Vec::new();
+        for o in &self.k.outputs {
+            outputs.push(self.locals[o.local.index()].vals.clone());
+        }
+        Ok(BatchResult { outputs, printed: std::mem::take(&mut self.printed) })
+    }
+
+    fn exec(&mut self, block: &'k Block, mask: &mut Vec<bool>, batch: &Batch<R>) -> Result<(), RunError> {
+        for s in block {
+            if !mask.iter().any(|m| *m) {
+                return Ok(());
+            }
+            match s {
+                Stmt::Emit(a, b) => {
+                    for i in *a..*b {
+                        self.eval(i as usize, batch)?;
+                    }
+                }
+                Stmt::Store { local, value } => self.store(local.index(), None, value.index(), mask),
+                Stmt::StoreElem { local, index, value } => self.store(local.index(), Some(index.index()), value.index(), mask),
+                Stmt::If { cond, accept, reject } => {
+                    let c = &self.regs[cond.index()];
+                    let mut m1: Vec<bool> = (0..self.n).map(|i| mask[i] && eval::truth(c, i)).collect();
+                    let mut m2: Vec<bool> = (0..self.n).map(|i| mask[i] && !m1[i]).collect();
+                    if m1.iter().any(|b| *b) {
+                        self.exec(accept, &mut m1, batch)?;
+                    }
+                    if m2.iter().any(|b| *b) {
+                        self.exec(reject, &mut m2, batch)?;
+                    }
+                    for i in 0..self.n {
+                        mask[i] = m1[i] || m2[i];
+                    }
+                }
+                Stmt::Loop { body, continuing } => {
+                    let n = self.n;
+                    self.loops.push(LoopState { broke: vec![false; n], continued: vec![false; n] });
+                    let mut active = mask.clone();
+                    let mut iterations = 0u64;
+                    while active.iter().any(|b| *b) {
+                        iterations += 1;
+                        if iterations > self.opts.max_loop_iterations {
+                            self.loops.pop();
+                            return Err(RunError::EndlessLoop { span: self.loop_span(body), limit: self.opts.max_loop_iterations });
+                        }
+                        self.exec(body, &mut active, batch)?;
+                        let st = self.loops.last_mut().expect("loop");
+                        for i in 0..n {
+                            if st.continued[i] {
+                                active[i] = true;
+                                st.continued[i] = false;
+                            }
+                        }
+                        if !continuing.is_empty() && active.iter().any(|b| *b) {
+                            self.exec(continuing, &mut active, batch)?;
+                        }
+                    }
+                    let st = self.loops.pop().expect("loop");
+                    *mask = st.broke;
+                }
+                Stmt::Break | Stmt::Continue => {
+                    let st = self.loops.last_mut().expect("break inside a loop");
+                    let target = if matches!(s, Stmt::Break) { &mut st.broke } else { &mut st.continued };
+                    for i in 0..self.n {
+                        if mask[i] {
+                            target[i] = true;
+                            mask[i] = false;
+                        }
+                    }
+                }
+                Stmt::Printf { format, args } => {
+                    if self.opts.printf {
+                        for lane in 0..self.n {
+                            if mask[lane] {
+                                let text = self.format_lane(format, args, lane);
+                                self.printed.push((lane, text));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn loop_span(&self, body: &Block) -> Span {
+        for s in body {
+            if let Stmt::Emit(a, _) = s {
+                return self.k.exprs.span(salt_compiler::ir::Handle::new(*a as usize));
+            }
+        }
+        Span::default()
+    }
+
+    fn store(&mut self, local: usize, index: Option<usize>, value: usize, mask: &[bool]) {
+        let n = self.n;
+        let ty = self.k.locals[salt_compiler::ir::Handle::new(local)].ty;
+        let len = self.k.locals[salt_compiler::ir::Handle::new(local)].len.unwrap_or(1) as usize;
+        let w = ty.width();
+        let v = &self.regs[value];
+        let idx = index.map(|i| &self.regs[i]);
+        let dst = &mut self.locals[local];
+        for lane in 0..n {
+            if !mask[lane] {
+                continue;
+            }
+            let e = match idx {
+                Some(r) => {
+                    let i = if r.uniform { r.ints[0] } else { r.ints[lane] };
+                    i.clamp(0, len as i32 - 1) as usize
+                }
+                None => 0,
+            };
+            let src = if v.uniform { 0 } else { lane };
+            if ty == Ty::Int {
+                dst.ints[e * n + lane] = v.ints[src];
+            } else {
+                let vn = if v.uniform { 1 } else { n };
+                for c in 0..w {
+                    dst.vals[(e * w + c) * n + lane] = v.vals[c * vn + src];
+                }
+            }
+        }
+    }
+
+    fn format_lane(&self, format: &str, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], lane: usize) -> String {
+        let mut out = String::new();
+        let mut it = args.iter();
+        let mut chars = format.chars().peekable();
+        while let Some(c) = chars.next() {
+            if c != '%' {
+                out.push(c);
+                continue;
+            }
+            let mut prec: Option<usize> = None;
+            let mut spec = String::new();
+            while let Some(&d) = chars.peek() {
+                if d.is_ascii_digit() || d == '.' || d == '-' {
+                    spec.push(d);
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            if let Some((_, p)) = spec.split_once('.') {
+                prec = p.parse().ok();
+            }
+            let Some(conv) = chars.next() else { break };
+            if conv == '%' {
+                out.push('%');
+                continue;
+            }
+            let Some(h) = it.next() else { continue };
+            let reg = &self.regs[h.index()];
+            let ty = self.k.exprs[*h].ty;
+            let vn = if reg.uniform { 1 } else { self.n };
+            let li = if reg.uniform { 0 } else { lane };
+            let num = |x: f64| match prec {
+                Some(p) => format!("{x:.p$}"),
+                None => format!("{x}"),
+            };
+            match (conv, ty) {
+                ('s', Ty::Str) => {
+                    let id = reg.vals[li].to_f64() as usize;
+                    out.push_str(self.k.strings.get(id).map(String::as_str).unwrap_or(""));
+                }
+                (_, Ty::Int) => out.push_str(&reg.ints[li].to_string()),
+                (_, t) => {
+                    let parts: Vec<String> = (0..t.width()).map(|c| num(reg.vals[c * vn + li].to_f64())).collect();
+                    out.push_str(&parts.join(" "));
+                }
+            }
+        }
+        out
+    }
+}

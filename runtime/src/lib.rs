@@ -1,0 +1,9 @@
+//! salt-runtime: everything that runs a compiled Salt kernel. The IR
+//! interpreter ([`interp`]), the default scene and its ray caster
+//! ([`scene`]), rendering to images ([`render`]), and the `salt` CLI
+//! (`src/main.rs`, `src/cli/`).
+
+pub mod interp;
+pub mod linalg;
+pub mod render;
+pub mod scene;

@@ -1,0 +1,206 @@
+//! Rendering an image: visibility (CPU) -> a buffer of shading points in
+//! 2x2 quads -> the kernel on a backend -> pixels.
+
+use crate::interp::{self, Batch, InputData, Machine, Real, RunError, RunOptions};
+use crate::scene::{Hit, Scene};
+use rayon::prelude::*;
+use salt_compiler::ir::{Kernel, Ty};
+
+/// Lanes per interpreter batch (a multiple of 4: whole quads).
+pub const BATCH: usize = 256;
+
+/// The largest image Salt renders (pixels times samples).
+pub const MAX_POINTS: usize = 64 * 1024 * 1024;
+
+/// A rendered RGBA image, linear, row-major.
+pub struct Image {
+    pub width: usize,
+    pub height: usize,
+    pub rgba: Vec<[f32; 4]>,
+}
+
+impl Image {
+    /// 8-bit PNG bytes (values clamped to [0, 1]).
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        self.rgba.iter().flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8)).collect()
+    }
+
+    pub fn save_png(&self, path: &std::path::Path) -> Result<(), String> {
+        image::save_buffer(path, &self.to_rgba8(), self.width as u32, self.height as u32, image::ColorType::Rgba8)
+            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+    }
+}
+
+/// The shading points of one image: per point, the hit (or the nearest hit
+/// of its quad for pixels that see nothing) and whether it is covered.
+pub struct ShadingPoints {
+    pub width: usize,
+    pub height: usize,
+    pub samples: usize,
+    /// In quad order: quad q covers pixels (2qx..2qx+1, 2qy..2qy+1).
+    pub hits: Vec<Hit>,
+    pub covered: Vec<bool>,
+    /// Pixel index of each point.
+    pub pixel: Vec<usize>,
+    pub du: Vec<f64>,
+    pub dv: Vec<f64>,
+}
+
+/// Casts the camera rays of a w x h image with `samples` x `samples`
+/// stratified samples per pixel.
+pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize) -> ShadingPoints {
+    let qw = width.div_ceil(2);
+    let qh = height.div_ceil(2);
+    let mut pts = ShadingPoints {
+        width,
+        height,
+        samples,
+        hits: Vec::new(),
+        covered: Vec::new(),
+        pixel: Vec::new(),
+        du: Vec::new(),
+        dv: Vec::new(),
+    };
+    for sy in 0..samples {
+        for sx in 0..samples {
+            let ox = (sx as f64 + 0.5) / samples as f64;
+            let oy = (sy as f64 + 0.5) / samples as f64;
+            for qy in 0..qh {
+                for qx in 0..qw {
+                    let mut quad = [(None, 0usize, false); 4];
+                    for (k, q) in quad.iter_mut().enumerate() {
+                        let px = 2 * qx + (k & 1);
+                        let py = 2 * qy + (k >> 1);
+                        let inside = px < width && py < height;
+                        let d = scene.ray(px as f64 + ox, py as f64 + oy, width, height);
+                        let hit = scene.intersect(d);
+                        *q = (hit, py.min(height - 1) * width + px.min(width - 1), inside && hit.is_some());
+                    }
+                    let fallback = quad.iter().find_map(|q| q.0).unwrap_or_default();
+                    let us: Vec<f64> = quad.iter().map(|q| q.0.unwrap_or(fallback).u).collect();
+                    let vs: Vec<f64> = quad.iter().map(|q| q.0.unwrap_or(fallback).v).collect();
+                    // The parametric footprint of a pixel (u wraps on the sphere).
+                    let wrap = |d: f64| {
+                        let d = d.abs();
+                        d.min((1.0 - d).abs())
+                    };
+                    let du = wrap(us[1] - us[0]).max(wrap(us[2] - us[0])).max(1e-6);
+                    let dv = wrap(vs[1] - vs[0]).max(wrap(vs[2] - vs[0])).max(1e-6);
+                    for q in quad {
+                        pts.hits.push(q.0.unwrap_or(fallback));
+                        pts.covered.push(q.2);
+                        pts.pixel.push(q.1);
+                        pts.du.push(du);
+                        pts.dv.push(dv);
+                    }
+                }
+            }
+        }
+    }
+    pts
+}
+
+/// A shading-point input by name, for lanes `range` of the points.
+fn input_for<R: Real>(name: &str, ty: Ty, pts: &ShadingPoints, range: std::ops::Range<usize>, scene: &Scene, n: usize) -> Result<InputData<R>, RunError> {
+    if let Some(space) = name.strip_prefix("space:").or_else(|| name.strip_prefix("space_inv:")) {
+        let Some(m) = scene.space(space) else { return Err(RunError::MissingInput(format!("coordinate system \"{space}\""))) };
+        let m = if name.starts_with("space_inv:") { crate::linalg::inverse(&m) } else { m };
+        return Ok(InputData::Uniform(m.iter().map(|v| R::of(*v)).collect()));
+    }
+    let w = ty.width();
+    let mut out = vec![R::default(); w * n];
+    let mut put = |lane: usize, vals: &[f64]| {
+        for (c, v) in vals.iter().enumerate().take(w) {
+            out[c * n + lane] = R::of(*v);
+        }
+    };
+    for (lane, i) in range.clone().enumerate() {
+        let h = &pts.hits[i];
+        let nn = h.n;
+        match name {
+            "P" | "Ps" => put(lane, &h.p),
+            "N" | "Ng" => put(lane, &nn),
+            "I" => put(lane, &h.p),
+            "E" => put(lane, &[0.0, 0.0, 0.0]),
+            "s" | "u" => put(lane, &[h.u]),
+            "t" | "v" => put(lane, &[h.v]),
+            "du" => put(lane, &[pts.du[i]]),
+            "dv" => put(lane, &[pts.dv[i]]),
+            "dPdu" => put(lane, &h.dpdu),
+            "dPdv" => put(lane, &h.dpdv),
+            "Cs" | "Os" => put(lane, &[1.0, 1.0, 1.0]),
+            "time" | "dtime" => put(lane, &[0.0]),
+            "ncomps" => put(lane, &[3.0]),
+            "alpha" => put(lane, &[1.0]),
+            "Ci" | "Oi" | "L" | "Cl" | "Ol" => put(lane, &[0.0, 0.0, 0.0]),
+            other => return Err(RunError::MissingInput(other.to_string())),
+        }
+    }
+    // Lanes past the end of the points (the last batch) repeat the last point.
+    Ok(InputData::Varying(out))
+}
+
+/// Shades every point with the interpreter and resolves pixels. Returns the
+/// image and the printf lines (pixel, text).
+pub fn shade_interp<R: Real>(kernel: &Kernel, scene: &Scene, pts: &ShadingPoints, opts: &RunOptions) -> Result<(Image, Vec<(usize, String)>), RunError> {
+    let total = pts.hits.len();
+    let ci = kernel.outputs.iter().position(|o| o.name == "Ci");
+    let oi = kernel.outputs.iter().position(|o| o.name == "Oi");
+    let chunks: Vec<usize> = (0..total.div_ceil(BATCH)).collect();
+    let results: Vec<Result<(Vec<[f32; 4]>, Vec<(usize, String)>), RunError>> = chunks
+        .par_iter()
+        .map_init(
+            || Machine::<R>::new(kernel, opts.clone()),
+            |m, &c| {
+                let start = c * BATCH;
+                let end = (start + BATCH).min(total);
+                let n = end - start;
+                let mut inputs = Vec::new();
+                for inp in &kernel.inputs {
+                    inputs.push(input_for::<R>(&inp.name, inp.ty, pts, start..end, scene, n)?);
+                }
+                let point_ids: Vec<u32> = (start..end).map(|i| (pts.pixel[i] as u32).wrapping_mul(61).wrapping_add((i / (pts.width * pts.height).max(1)) as u32)).collect();
+                let batch = Batch { n, inputs, point_ids };
+                let res = m.run(&batch)?;
+                let mut px = Vec::with_capacity(n);
+                for lane in 0..n {
+                    let get = |o: Option<usize>, c: usize| o.map(|o| res.outputs[o][c * n + lane].to_f64() as f32);
+                    let rgb = [get(ci, 0).unwrap_or(0.0), get(ci, 1).unwrap_or(0.0), get(ci, 2).unwrap_or(0.0)];
+                    let a = match oi {
+                        Some(_) => (get(oi, 0).unwrap_or(1.0) + get(oi, 1).unwrap_or(1.0) + get(oi, 2).unwrap_or(1.0)) / 3.0,
+                        None => 1.0,
+                    };
+                    px.push([rgb[0], rgb[1], rgb[2], a]);
+                }
+                let printed = res.printed.into_iter().map(|(lane, s)| (pts.pixel[start + lane], s)).collect();
+                Ok((px, printed))
+            },
+        )
+        .collect();
+    let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
+    let mut printed = Vec::new();
+    let weight = 1.0 / (pts.samples * pts.samples) as f32;
+    for (c, r) in results.into_iter().enumerate() {
+        let (px, pr) = r?;
+        printed.extend(pr);
+        for (lane, p) in px.iter().enumerate() {
+            let i = c * BATCH + lane;
+            if !pts.covered[i] {
+                continue;
+            }
+            let dst = &mut rgba[pts.pixel[i]];
+            for k in 0..4 {
+                dst[k] += p[k] * weight;
+            }
+        }
+    }
+    Ok((Image { width: pts.width, height: pts.height, rgba }, printed))
+}
+
+/// Convenience: the default scene, interpreter, f32.
+pub fn render_default(kernel: &Kernel, scene: &Scene, width: usize, height: usize, samples: usize, opts: &RunOptions) -> Result<Image, RunError> {
+    let pts = shading_points(scene, width, height, samples);
+    shade_interp::<f32>(kernel, scene, &pts, opts).map(|r| r.0)
+}
+
+pub use interp::texture::TextureCache;

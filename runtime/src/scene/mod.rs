@@ -1,0 +1,125 @@
+//! The default scene: a perspective camera at the origin of camera
+//! ("current") space looking down +z, and one analytic primitive (a unit
+//! sphere with its poles up, or a square plane facing the camera).
+//!
+//! Visibility runs here, on the CPU, and produces the shading points that
+//! every backend shades; this module never shades.
+
+use crate::linalg::{self, Mat};
+
+/// Which primitive the default scene holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Primitive {
+    Sphere,
+    Plane,
+}
+
+/// The geometry of one shading point, in camera space.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Hit {
+    pub p: [f64; 3],
+    pub n: [f64; 3],
+    pub u: f64,
+    pub v: f64,
+    pub dpdu: [f64; 3],
+    pub dpdv: [f64; 3],
+}
+
+/// Camera and primitive placement.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub primitive: Primitive,
+    /// Full vertical field of view, degrees.
+    pub fov: f64,
+    /// Object to camera space (row vectors).
+    pub object_to_camera: Mat,
+}
+
+const SPHERE_DISTANCE: f64 = 3.5;
+const PLANE_DISTANCE: f64 = 2.5;
+
+impl Scene {
+    pub fn new(primitive: Primitive) -> Scene {
+        let object_to_camera = match primitive {
+            // Object z (the sphere's pole) is camera up; object y points
+            // away from the camera.
+            Primitive::Sphere => {
+                let rot: Mat = [1., 0., 0., 0., 0., 0., 1., 0., 0., 1., 0., 0., 0., 0., 0., 1.];
+                linalg::mul(&rot, &linalg::translate([0.0, 0.0, SPHERE_DISTANCE]))
+            }
+            Primitive::Plane => linalg::translate([0.0, 0.0, PLANE_DISTANCE]),
+        };
+        Scene { primitive, fov: 40.0, object_to_camera }
+    }
+
+    /// Named coordinate systems as (space -> camera) matrices. World,
+    /// object and shader space coincide in the default scene.
+    pub fn space(&self, name: &str) -> Option<Mat> {
+        match name {
+            "current" | "camera" => Some(linalg::IDENTITY),
+            "world" | "object" | "shader" => Some(self.object_to_camera),
+            _ => None,
+        }
+    }
+
+    /// The camera ray through raster position (x, y) of a w x h image.
+    pub fn ray(&self, x: f64, y: f64, w: usize, h: usize) -> [f64; 3] {
+        let aspect = w as f64 / h as f64;
+        let tan = (self.fov.to_radians() / 2.0).tan();
+        // The shorter image side spans the field of view (as RenderMan's
+        // default screen window does).
+        let (sx, sy) = if aspect >= 1.0 { (tan * aspect, tan) } else { (tan, tan / aspect) };
+        let ndc_x = (x / w as f64) * 2.0 - 1.0;
+        let ndc_y = 1.0 - (y / h as f64) * 2.0;
+        [ndc_x * sx, ndc_y * sy, 1.0]
+    }
+
+    /// Intersects a camera ray (from the origin) with the primitive.
+    pub fn intersect(&self, d: [f64; 3]) -> Option<Hit> {
+        match self.primitive {
+            Primitive::Sphere => {
+                let c = [0.0, 0.0, SPHERE_DISTANCE];
+                let a = dot(d, d);
+                let b = -2.0 * dot(d, c);
+                let cc = dot(c, c) - 1.0;
+                let disc = b * b - 4.0 * a * cc;
+                if disc < 0.0 {
+                    return None;
+                }
+                let t = (-b - disc.sqrt()) / (2.0 * a);
+                let p = [d[0] * t, d[1] * t, d[2] * t];
+                // To object space: undo the translation, then the rotation
+                // (its inverse is its transpose).
+                let q = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+                let obj = [q[0], q[2], q[1]];
+                let theta = obj[1].atan2(obj[0]).rem_euclid(2.0 * std::f64::consts::PI);
+                let phi = obj[2].clamp(-1.0, 1.0).asin();
+                let u = theta / (2.0 * std::f64::consts::PI);
+                let v = (phi + std::f64::consts::FRAC_PI_2) / std::f64::consts::PI;
+                let two_pi = 2.0 * std::f64::consts::PI;
+                let dpdu_obj = [-two_pi * obj[1], two_pi * obj[0], 0.0];
+                let pi = std::f64::consts::PI;
+                let dpdv_obj = [-phi.sin() * theta.cos() * pi, -phi.sin() * theta.sin() * pi, phi.cos() * pi];
+                let to_cam = |v: [f64; 3]| [v[0], v[2], v[1]];
+                Some(Hit { p, n: q, u, v, dpdu: to_cam(dpdu_obj), dpdv: to_cam(dpdv_obj) })
+            }
+            Primitive::Plane => {
+                if d[2] <= 0.0 {
+                    return None;
+                }
+                let t = PLANE_DISTANCE / d[2];
+                let p = [d[0] * t, d[1] * t, PLANE_DISTANCE];
+                if p[0].abs() > 1.0 || p[1].abs() > 1.0 {
+                    return None;
+                }
+                let u = (p[0] + 1.0) / 2.0;
+                let v = (1.0 - p[1]) / 2.0;
+                Some(Hit { p, n: [0.0, 0.0, -1.0], u, v, dpdu: [2.0, 0.0, 0.0], dpdv: [0.0, -2.0, 0.0] })
+            }
+        }
+    }
+}
+
+pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
