@@ -100,8 +100,9 @@ pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize
     pts
 }
 
-/// A shading-point input by name, for lanes `range` of the points.
-fn input_for<R: Real>(name: &str, ty: Ty, pts: &ShadingPoints, range: std::ops::Range<usize>, scene: &Scene, n: usize) -> Result<InputData<R>, RunError> {
+/// A shading-point input by name, for lanes `range` of the points
+/// (coordinate systems come from the scene).
+pub fn input_for<R: Real>(name: &str, ty: Ty, pts: &ShadingPoints, range: std::ops::Range<usize>, scene: &Scene, n: usize) -> Result<InputData<R>, RunError> {
     if let Some(space) = name.strip_prefix("space:").or_else(|| name.strip_prefix("space_inv:")) {
         let Some(m) = scene.space(space) else { return Err(RunError::MissingInput(format!("coordinate system \"{space}\""))) };
         let m = if name.starts_with("space_inv:") { crate::linalg::inverse(&m) } else { m };

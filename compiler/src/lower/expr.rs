@@ -722,6 +722,9 @@ impl<'a> Lowerer<'a> {
             }
         }
         let ret = self.inline_body(fi, &bound, span);
+        if ret.is_none() && f.ret != ast::BaseType::Void {
+            return None; // the inlining failed and said why
+        }
         for (local, pty, target, tty, idx, aspan) in writeback {
             let v = self.op(Expr::Load(local), pty, aspan);
             let v = self.coerce(v, tty.elem(), aspan)?;

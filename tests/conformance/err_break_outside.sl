@@ -1,0 +1,2 @@
+// error: 2:15: `break` outside a loop
+surface t() { break; Ci = 1; }

@@ -1,0 +1,2 @@
+// error: 2:20: operator `^` cannot combine color and color
+surface t() { Ci = Cs ^ Cs; }

@@ -1,0 +1,3 @@
+// error: 2:1: unterminated conditional directive
+#ifdef X
+surface t() { Ci = 1; }

@@ -1,0 +1,3 @@
+// error: 2:1: #error stop here
+#error stop here
+surface t() { Ci = 1; }

@@ -1,0 +1,2 @@
+// error: 2:15: `illuminate` is only allowed in light shaders
+surface t() { illuminate(P) { Ci = 1; } }

@@ -1,0 +1,3 @@
+// error: 2:31: recursive call of `f`
+float f(float x) { return x + f(x); }
+surface t() { Ci = f(1); }

@@ -1,0 +1,3 @@
+// error: 2:2: unknown preprocessor directive `#frob`
+#frob
+surface t() { Ci = 1; }

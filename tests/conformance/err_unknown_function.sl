@@ -1,0 +1,2 @@
+// error: 2:20: unknown function `frobnicate`
+surface t() { Ci = frobnicate(1); }

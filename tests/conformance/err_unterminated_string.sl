@@ -1,0 +1,2 @@
+// error: 2:22: unterminated string literal
+surface t() { printf("oops); Ci = 1; }

@@ -1,0 +1,2 @@
+// error: 2:15: variables cannot be `void`
+surface t() { void x; Ci = 1; }

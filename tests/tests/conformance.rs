@@ -1,0 +1,116 @@
+//! The conformance suite: every `tests/conformance/*.sl` states its own
+//! expectation in header comments and runs in every execution mode (the
+//! interpreter in f32 and in f64).
+//!
+//! - `// expect: NAME = v1 [v2 v3]` — after shading the centre of the
+//!   default plane, output NAME (a global like `Ci` or an output
+//!   parameter) has these values (tolerance 1e-5).
+//! - `// error: LINE:COL: message` — compilation fails with a diagnostic
+//!   at that position whose message starts with `message`.
+
+use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::interp::{self, Batch, Real, RunOptions};
+use salt_runtime::render::{input_for, ShadingPoints};
+use salt_runtime::scene::{Primitive, Scene};
+use std::path::Path;
+
+enum Expect {
+    Value(String, Vec<f64>),
+    Error(usize, usize, String),
+}
+
+fn expectations(text: &str) -> Vec<Expect> {
+    let mut v = Vec::new();
+    for line in text.lines() {
+        let line = line.trim_end_matches('\r');
+        if let Some(rest) = line.strip_prefix("// expect:") {
+            let (name, vals) = rest.split_once('=').expect("expect: NAME = values");
+            let vals = vals.split_whitespace().map(|x| x.parse().expect("number")).collect();
+            v.push(Expect::Value(name.trim().to_string(), vals));
+        } else if let Some(rest) = line.strip_prefix("// error:") {
+            let mut parts = rest.trim().splitn(3, ':');
+            let l = parts.next().unwrap().trim().parse().unwrap();
+            let c = parts.next().unwrap().trim().parse().unwrap();
+            v.push(Expect::Error(l, c, parts.next().unwrap().trim().to_string()));
+        }
+    }
+    v
+}
+
+/// Four shading points of the default plane around its centre (a 2x2
+/// quad, lane 0 exactly at the centre).
+fn centre_points(scene: &Scene) -> ShadingPoints {
+    let mut hits = Vec::new();
+    for k in 0..4 {
+        let d = [0.001 * (k & 1) as f64, -0.001 * (k >> 1) as f64, 1.0];
+        hits.push(scene.intersect(d).expect("the plane covers the centre"));
+    }
+    ShadingPoints { width: 2, height: 2, samples: 1, hits, covered: vec![true; 4], pixel: vec![0, 1, 2, 3], du: vec![0.0004; 4], dv: vec![0.0004; 4] }
+}
+
+fn run_mode<R: Real>(k: &salt_compiler::ir::Kernel, name: &str, want: &[f64], file: &str, mode: &str) -> Result<(), String> {
+    let scene = Scene::new(Primitive::Plane);
+    let pts = centre_points(&scene);
+    let mut inputs = Vec::new();
+    for inp in &k.inputs {
+        inputs.push(input_for::<R>(&inp.name, inp.ty, &pts, 0..4, &scene, 4).map_err(|e| e.to_string())?);
+    }
+    let batch = Batch { n: 4, inputs, point_ids: vec![0, 1, 2, 3] };
+    let res = interp::run(k, &batch, &RunOptions::default()).map_err(|e| format!("{file} ({mode}): {e}"))?;
+    let o = k.outputs.iter().position(|o| o.name == name).ok_or_else(|| format!("{file}: no output `{name}`"))?;
+    let got: Vec<f64> = (0..want.len()).map(|c| res.outputs[o][c * 4].to_f64()).collect();
+    for (g, w) in got.iter().zip(want) {
+        if (g - w).abs() > 1e-5 * w.abs().max(1.0) {
+            return Err(format!("{file} ({mode}): {name} = {got:?}, expected {want:?}"));
+        }
+    }
+    Ok(())
+}
+
+fn check_file(path: &Path) -> Result<(), String> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let expects = expectations(&text);
+    if expects.is_empty() {
+        return Err(format!("{file}: no `// expect:` or `// error:` header"));
+    }
+    let c = compile_source(&file, &text, &CompileOptions::default());
+    let wants_error = expects.iter().any(|e| matches!(e, Expect::Error(..)));
+    if wants_error {
+        if c.ok() {
+            return Err(format!("{file}: expected errors, but it compiled"));
+        }
+        for e in &expects {
+            if let Expect::Error(l, col, msg) = e {
+                let found = c.diagnostics.list.iter().any(|d| {
+                    d.is_error() && c.sources.line_col(d.span) == (*l, *col) && d.message.starts_with(msg.as_str())
+                });
+                if !found {
+                    return Err(format!("{file}: no error `{msg}` at {l}:{col}; got:\n{}", c.diagnostics.render_short(&c.sources)));
+                }
+            }
+        }
+        return Ok(());
+    }
+    if !c.ok() {
+        return Err(format!("{file}: failed to compile:\n{}", c.render_diagnostics()));
+    }
+    let k = &c.shader.as_ref().expect("ok").kernel;
+    for e in &expects {
+        if let Expect::Value(name, want) = e {
+            run_mode::<f32>(k, name, want, &file, "f32")?;
+            run_mode::<f64>(k, name, want, &file, "f64")?;
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn conformance_suite() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "sl")).collect();
+    files.sort();
+    assert!(files.len() >= 60, "the suite has {} cases", files.len());
+    let failures: Vec<String> = files.iter().filter_map(|f| check_file(f).err()).collect();
+    assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), files.len(), failures.join("\n"));
+}
