@@ -101,18 +101,52 @@ pub struct VarDecl {
 
 #[derive(Clone, Debug)]
 pub enum Stmt {
-    Decl { external: bool, detail: Option<Detail>, ty: BaseType, ty_span: Span, vars: Vec<VarDecl> },
+    Decl {
+        external: bool,
+        detail: Option<Detail>,
+        ty: BaseType,
+        ty_span: Span,
+        vars: Vec<VarDecl>,
+    },
     Expr(Expr),
-    If { cond: Expr, then: Box<Stmt>, otherwise: Option<Box<Stmt>> },
-    While { cond: Expr, body: Box<Stmt>, span: Span },
-    For { init: Option<Expr>, cond: Option<Expr>, step: Option<Expr>, body: Box<Stmt>, span: Span },
-    Break { levels: Option<f64>, span: Span },
-    Continue { levels: Option<f64>, span: Span },
-    Return { value: Option<Expr>, span: Span },
+    If {
+        cond: Expr,
+        then: Box<Stmt>,
+        otherwise: Option<Box<Stmt>>,
+    },
+    While {
+        cond: Expr,
+        body: Box<Stmt>,
+        span: Span,
+    },
+    For {
+        init: Option<Expr>,
+        cond: Option<Expr>,
+        step: Option<Expr>,
+        body: Box<Stmt>,
+        span: Span,
+    },
+    Break {
+        levels: Option<f64>,
+        span: Span,
+    },
+    Continue {
+        levels: Option<f64>,
+        span: Span,
+    },
+    Return {
+        value: Option<Expr>,
+        span: Span,
+    },
     Block(Vec<Stmt>),
     Function(Box<FuncDef>),
     /// `illuminance`, `illuminate` and `solar` with their arguments.
-    LightLoop { kind: LightLoopKind, args: Vec<Expr>, body: Box<Stmt>, span: Span },
+    LightLoop {
+        kind: LightLoopKind,
+        args: Vec<Expr>,
+        body: Box<Stmt>,
+        span: Span,
+    },
     Empty,
 }
 
@@ -183,19 +217,44 @@ pub enum ExprKind {
     Number(f64),
     Str(String),
     Ident(String),
-    Call { name: Ident, args: Vec<Expr> },
-    Index { base: Box<Expr>, index: Box<Expr> },
-    Unary { op: UnOp, operand: Box<Expr> },
-    Binary { op: BinOp, lhs: Box<Expr>, rhs: Box<Expr> },
+    Call {
+        name: Ident,
+        args: Vec<Expr>,
+    },
+    Index {
+        base: Box<Expr>,
+        index: Box<Expr>,
+    },
+    Unary {
+        op: UnOp,
+        operand: Box<Expr>,
+    },
+    Binary {
+        op: BinOp,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+    },
     /// `=` (op `None`) and compound assignments.
-    Assign { op: Option<BinOp>, target: Box<Expr>, value: Box<Expr> },
-    Cond { cond: Box<Expr>, then: Box<Expr>, otherwise: Box<Expr> },
+    Assign {
+        op: Option<BinOp>,
+        target: Box<Expr>,
+        value: Box<Expr>,
+    },
+    Cond {
+        cond: Box<Expr>,
+        then: Box<Expr>,
+        otherwise: Box<Expr>,
+    },
     /// `(a, b, c)` triples and 16-element matrices.
     Tuple(Vec<Expr>),
     /// `{a, b, c}` array initializers.
     ArrayLit(Vec<Expr>),
     /// `point "object" (...)`, `color "hsv" (...)`, `float (x)`.
-    Cast { ty: BaseType, space: Option<(String, Span)>, operand: Box<Expr> },
+    Cast {
+        ty: BaseType,
+        space: Option<(String, Span)>,
+        operand: Box<Expr>,
+    },
 }
 
 impl Expr {
@@ -209,7 +268,11 @@ impl Expr {
             ExprKind::Unary { operand, .. } | ExprKind::Cast { operand, .. } => operand.depth,
             ExprKind::Binary { lhs, rhs, .. } => lhs.depth.max(rhs.depth),
             ExprKind::Assign { target, value, .. } => target.depth.max(value.depth),
-            ExprKind::Cond { cond, then, otherwise } => cond.depth.max(then.depth).max(otherwise.depth),
+            ExprKind::Cond {
+                cond,
+                then,
+                otherwise,
+            } => cond.depth.max(then.depth).max(otherwise.depth),
         };
         Expr { kind, span, depth }
     }

@@ -24,7 +24,11 @@ pub struct Span {
 
 impl Span {
     pub fn new(file: FileId, start: usize, end: usize) -> Span {
-        Span { file, start: start as u32, end: end as u32 }
+        Span {
+            file,
+            start: start as u32,
+            end: end as u32,
+        }
     }
 
     /// The smallest span covering both, if they are in the same file and in
@@ -32,7 +36,11 @@ impl Span {
     /// expansions cannot be merged into one range).
     pub fn to(self, other: Span) -> Span {
         if self.file == other.file && other.end >= self.start {
-            Span { file: self.file, start: self.start, end: other.end.max(self.end) }
+            Span {
+                file: self.file,
+                start: self.start,
+                end: other.end.max(self.end),
+            }
         } else {
             self
         }
@@ -59,16 +67,25 @@ impl SourceMap {
     }
 
     pub fn text(&self, file: FileId) -> &str {
-        self.files.get(file as usize).map(|f| f.source().as_str()).unwrap_or("")
+        self.files
+            .get(file as usize)
+            .map(|f| f.source().as_str())
+            .unwrap_or("")
     }
 
     pub fn name(&self, file: FileId) -> &str {
-        self.paths.get(file as usize).map(String::as_str).unwrap_or("<unknown>")
+        self.paths
+            .get(file as usize)
+            .map(String::as_str)
+            .unwrap_or("<unknown>")
     }
 
     /// Index of an already-loaded file with this name.
     pub fn find(&self, name: &str) -> Option<FileId> {
-        self.paths.iter().position(|p| p == name).map(|i| i as FileId)
+        self.paths
+            .iter()
+            .position(|p| p == name)
+            .map(|i| i as FileId)
     }
 
     /// 1-based line and column of a byte offset.
@@ -128,7 +145,10 @@ impl Diagnostic {
     }
 
     pub fn warning(span: Span, message: impl Into<String>) -> Diagnostic {
-        Diagnostic { severity: Severity::Warning, ..Diagnostic::error(span, message) }
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(span, message)
+        }
     }
 
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
@@ -172,12 +192,20 @@ impl Diagnostic {
             Severity::Warning => CsDiagnostic::warning(),
             Severity::Note => CsDiagnostic::note(),
         };
-        let mut labels = vec![Label::primary(self.span.file as usize, self.span.start as usize..self.span.end as usize)
-            .with_message(self.label.clone())];
+        let mut labels = vec![Label::primary(
+            self.span.file as usize,
+            self.span.start as usize..self.span.end as usize,
+        )
+        .with_message(self.label.clone())];
         for (s, m) in &self.secondary {
-            labels.push(Label::secondary(s.file as usize, s.start as usize..s.end as usize).with_message(m.clone()));
+            labels.push(
+                Label::secondary(s.file as usize, s.start as usize..s.end as usize)
+                    .with_message(m.clone()),
+            );
         }
-        d.with_message(self.message.clone()).with_labels(labels).with_notes(self.notes.clone())
+        d.with_message(self.message.clone())
+            .with_labels(labels)
+            .with_notes(self.notes.clone())
     }
 }
 
@@ -191,7 +219,11 @@ impl Diagnostics {
     pub fn push(&mut self, d: Diagnostic) {
         // The same message at the same place is reported once (user functions
         // are checked at every call site).
-        if !self.list.iter().any(|o| o.span == d.span && o.message == d.message) {
+        if !self
+            .list
+            .iter()
+            .any(|o| o.span == d.span && o.message == d.message)
+        {
             self.list.push(d);
         }
     }
@@ -233,7 +265,12 @@ impl Diagnostics {
                 Severity::Warning => "warning",
                 Severity::Note => "note",
             };
-            out.push_str(&format!("{}: {}: {}\n", sources.location(d.span), sev, d.message));
+            out.push_str(&format!(
+                "{}: {}: {}\n",
+                sources.location(d.span),
+                sev,
+                d.message
+            ));
         }
         out
     }

@@ -8,12 +8,12 @@
 
 pub mod ast;
 pub mod diag;
+pub mod ir;
 pub mod lexer;
+pub mod lower;
 pub mod parse;
 pub mod preprocess;
 pub mod stdlib;
-pub mod ir;
-pub mod lower;
 
 use diag::{Diagnostics, SourceMap};
 use preprocess::{FsResolver, IncludeResolver, Preprocessor};
@@ -56,12 +56,19 @@ impl Compilation {
 /// Compiles source text; `path` names the file for diagnostics and the
 /// `#include` search (its folder is searched first).
 pub fn compile_source(path: &str, text: &str, opts: &CompileOptions) -> Compilation {
-    let resolver = FsResolver { include_dirs: opts.include_dirs.clone() };
+    let resolver = FsResolver {
+        include_dirs: opts.include_dirs.clone(),
+    };
     compile_with(path, text, opts, &resolver)
 }
 
 /// [`compile_source`] with a caller-supplied include resolver.
-pub fn compile_with(path: &str, text: &str, opts: &CompileOptions, resolver: &dyn IncludeResolver) -> Compilation {
+pub fn compile_with(
+    path: &str,
+    text: &str,
+    opts: &CompileOptions,
+    resolver: &dyn IncludeResolver,
+) -> Compilation {
     let mut sources = SourceMap::new();
     let file = sources.add(path, text);
     let dir = Path::new(path).parent().map(Path::to_path_buf);
@@ -71,13 +78,23 @@ pub fn compile_with(path: &str, text: &str, opts: &CompileOptions, resolver: &dy
     }
     let (tokens, mut diagnostics) = pp.run(file, dir.as_deref());
     if diagnostics.has_errors() {
-        return Compilation { sources, diagnostics, ast: None, shader: None };
+        return Compilation {
+            sources,
+            diagnostics,
+            ast: None,
+            shader: None,
+        };
     }
     let mut program = match parse::parse_program(&tokens) {
         Ok(p) => p,
         Err(d) => {
             diagnostics.extend(d);
-            return Compilation { sources, diagnostics, ast: None, shader: None };
+            return Compilation {
+                sources,
+                diagnostics,
+                ast: None,
+                shader: None,
+            };
         }
     };
     let prelude = prelude_items(&mut sources, resolver);
@@ -87,12 +104,20 @@ pub fn compile_with(path: &str, text: &str, opts: &CompileOptions, resolver: &dy
     program.items.extend(user);
     let (shader, d) = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
     diagnostics.extend(d);
-    Compilation { sources, diagnostics, ast: Some(program), shader }
+    Compilation {
+        sources,
+        diagnostics,
+        ast: Some(program),
+        shader,
+    }
 }
 
 /// Parses the stdlib prelude (its functions precede the user's, so the
 /// user's shadow them).
-fn prelude_items(sources: &mut SourceMap, resolver: &dyn IncludeResolver) -> (Vec<ast::Item>, Diagnostics) {
+fn prelude_items(
+    sources: &mut SourceMap,
+    resolver: &dyn IncludeResolver,
+) -> (Vec<ast::Item>, Diagnostics) {
     let file = sources.add("<stdlib/prelude.sl>", stdlib::PRELUDE);
     let (tokens, mut diags) = Preprocessor::new(sources, resolver).run(file, None);
     match parse::parse_program(&tokens) {

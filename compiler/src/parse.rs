@@ -29,16 +29,29 @@ pub enum ParseIssue {
 
 /// The span of the tokens `l..r`.
 pub fn sp(toks: &[PToken], l: usize, r: usize) -> Span {
-    let Some(first) = toks.get(l).or(toks.last()) else { return Span::default() };
-    let last = if r > l { toks.get(r - 1).unwrap_or(first) } else { first };
+    let Some(first) = toks.get(l).or(toks.last()) else {
+        return Span::default();
+    };
+    let last = if r > l {
+        toks.get(r - 1).unwrap_or(first)
+    } else {
+        first
+    };
     first.span.to(last.span)
 }
 
 /// Builds an expression node, refusing trees deeper than [`MAX_DEPTH`].
-pub fn mk(toks: &[PToken], l: usize, kind: ExprKind, r: usize) -> Result<Expr, ParseError<usize, Token, ParseIssue>> {
+pub fn mk(
+    toks: &[PToken],
+    l: usize,
+    kind: ExprKind,
+    r: usize,
+) -> Result<Expr, ParseError<usize, Token, ParseIssue>> {
     let e = Expr::new(kind, sp(toks, l, r));
     if e.depth > MAX_DEPTH {
-        return Err(ParseError::User { error: ParseIssue::TooDeep(l) });
+        return Err(ParseError::User {
+            error: ParseIssue::TooDeep(l),
+        });
     }
     Ok(e)
 }
@@ -50,12 +63,17 @@ pub fn parse_program(toks: &[PToken]) -> Result<ast::Program, Diagnostics> {
         ds.push(d);
         return Err(ds);
     }
-    let stream = toks.iter().enumerate().map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
-    grammar::ProgramParser::new().parse(toks, stream).map_err(|e| {
-        let mut ds = Diagnostics::default();
-        ds.push(syntax_error(toks, e));
-        ds
-    })
+    let stream = toks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
+    grammar::ProgramParser::new()
+        .parse(toks, stream)
+        .map_err(|e| {
+            let mut ds = Diagnostics::default();
+            ds.push(syntax_error(toks, e));
+            ds
+        })
 }
 
 /// Parses a single expression (used by tests and `--param` values).
@@ -65,7 +83,10 @@ pub fn parse_expr(toks: &[PToken]) -> Result<Expr, Diagnostics> {
         ds.push(d);
         return Err(ds);
     }
-    let stream = toks.iter().enumerate().map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
+    let stream = toks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
     grammar::ExprParser::new().parse(toks, stream).map_err(|e| {
         let mut ds = Diagnostics::default();
         ds.push(syntax_error(toks, e));
@@ -95,7 +116,9 @@ fn check_nesting(toks: &[PToken]) -> Option<Diagnostic> {
 fn too_deep(span: Span) -> Diagnostic {
     Diagnostic::error(span, "expression nested too deeply")
         .with_label("nesting limit reached here")
-        .with_note(format!("help: Salt accepts at most {MAX_DEPTH} levels of nesting; split the expression"))
+        .with_note(format!(
+            "help: Salt accepts at most {MAX_DEPTH} levels of nesting; split the expression"
+        ))
 }
 
 fn describe(tok: &Token) -> String {
@@ -127,10 +150,14 @@ fn expected_list(expected: &[String]) -> String {
 
 fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Diagnostic {
     match e {
-        ParseError::UnrecognizedToken { token: (l, tok, _), expected } => {
+        ParseError::UnrecognizedToken {
+            token: (l, tok, _),
+            expected,
+        } => {
             let span = toks.get(l).map(|t| t.span).unwrap_or_default();
-            let mut d = Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
-                .with_label("unexpected here");
+            let mut d =
+                Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
+                    .with_label("unexpected here");
             if !expected.is_empty() {
                 d = d.with_note(format!("expected one of {}", expected_list(&expected)));
             }
@@ -145,8 +172,14 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
         }
         ParseError::UnrecognizedEof { expected, .. } => {
             let span = toks.last().map(|t| t.span).unwrap_or_default();
-            let mut d = Diagnostic::error(Span { start: span.end, ..span }, "syntax error: unexpected end of file")
-                .with_label("the file ends here");
+            let mut d = Diagnostic::error(
+                Span {
+                    start: span.end,
+                    ..span
+                },
+                "syntax error: unexpected end of file",
+            )
+            .with_label("the file ends here");
             if !expected.is_empty() {
                 d = d.with_note(format!("expected one of {}", expected_list(&expected)));
             }
@@ -160,8 +193,8 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
             let span = toks.get(location).map(|t| t.span).unwrap_or_default();
             Diagnostic::error(span, "syntax error: invalid token")
         }
-        ParseError::User { error: ParseIssue::TooDeep(l) } => {
-            too_deep(toks.get(l).map(|t| t.span).unwrap_or_default())
-        }
+        ParseError::User {
+            error: ParseIssue::TooDeep(l),
+        } => too_deep(toks.get(l).map(|t| t.span).unwrap_or_default()),
     }
 }

@@ -57,7 +57,10 @@ impl IncludeResolver for FsResolver {
     }
 
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
-        let mut v: Vec<String> = including_dir.map(|d| d.display().to_string()).into_iter().collect();
+        let mut v: Vec<String> = including_dir
+            .map(|d| d.display().to_string())
+            .into_iter()
+            .collect();
         v.extend(self.include_dirs.iter().map(|d| d.display().to_string()));
         v.push("<stdlib>".into());
         v
@@ -122,11 +125,16 @@ impl<'a> Preprocessor<'a> {
             Some((n, v)) => (n.trim().to_string(), v.to_string()),
             None => (def.trim().to_string(), "1".to_string()),
         };
-        let file = self.sources.add(format!("<command line -D{name}>"), value.clone());
+        let file = self
+            .sources
+            .add(format!("<command line -D{name}>"), value.clone());
         let body = lex(&value)
             .into_iter()
             .filter(|(t, _, _)| *t != Token::Newline)
-            .map(|(tok, s, e)| PToken { tok, span: Span::new(file, s, e) })
+            .map(|(tok, s, e)| PToken {
+                tok,
+                span: Span::new(file, s, e),
+            })
             .collect();
         self.macros.insert(name, Macro { params: None, body });
     }
@@ -147,7 +155,10 @@ impl<'a> Preprocessor<'a> {
         let text = self.sources.text(file).to_string();
         let toks: Vec<PToken> = lex(&text)
             .into_iter()
-            .map(|(tok, s, e)| PToken { tok, span: Span::new(file, s, e) })
+            .map(|(tok, s, e)| PToken {
+                tok,
+                span: Span::new(file, s, e),
+            })
             .collect();
         let mut conds: Vec<Cond> = Vec::new();
         let mut pending: Vec<PToken> = Vec::new();
@@ -181,12 +192,14 @@ impl<'a> Preprocessor<'a> {
             if conds.last().is_none_or(|c| c.active) {
                 match &t.tok {
                     Token::UnterminatedComment => {
-                        self.error(t.span, "unterminated comment").label = "this comment is never closed".into();
+                        self.error(t.span, "unterminated comment").label =
+                            "this comment is never closed".into();
                         let last = self.diags.list.last_mut().expect("pushed");
                         last.notes.push("help: close it with `*/`".into());
                     }
                     Token::UnterminatedString => {
-                        self.error(t.span, "unterminated string literal").label = "missing closing `\"`".into();
+                        self.error(t.span, "unterminated string literal").label =
+                            "missing closing `\"`".into();
                     }
                     Token::Unknown(c) => {
                         let msg = format!("unexpected character `{}`", c.escape_default());
@@ -201,15 +214,25 @@ impl<'a> Preprocessor<'a> {
             self.expand_into_output(pending);
         }
         for c in conds {
-            self.error(c.span, "unterminated conditional directive").label = "this `#if` has no `#endif`".into();
+            self.error(c.span, "unterminated conditional directive")
+                .label = "this `#if` has no `#endif`".into();
         }
     }
 
-    fn directive(&mut self, hash: &PToken, line: &[PToken], conds: &mut Vec<Cond>, dir: Option<&Path>, text: &str) {
+    fn directive(
+        &mut self,
+        hash: &PToken,
+        line: &[PToken],
+        conds: &mut Vec<Cond>,
+        dir: Option<&Path>,
+        text: &str,
+    ) {
         let Some(first) = line.first() else { return }; // `#` alone: null directive
         let name = first.tok.word().unwrap_or_default();
         let active = conds.last().is_none_or(|c| c.active);
-        let span = hash.span.to(line.last().map(|t| t.span).unwrap_or(hash.span));
+        let span = hash
+            .span
+            .to(line.last().map(|t| t.span).unwrap_or(hash.span));
         match name.as_str() {
             "ifdef" | "ifndef" => {
                 let defined = match line.get(1).and_then(|t| t.tok.word()) {
@@ -222,11 +245,23 @@ impl<'a> Preprocessor<'a> {
                     }
                 };
                 let v = if name == "ifdef" { defined } else { !defined };
-                conds.push(Cond { active: active && v, taken: v, parent_active: active, else_seen: false, span });
+                conds.push(Cond {
+                    active: active && v,
+                    taken: v,
+                    parent_active: active,
+                    else_seen: false,
+                    span,
+                });
             }
             "if" => {
                 let v = active && self.eval_condition(&line[1..], first.span);
-                conds.push(Cond { active: v, taken: v, parent_active: active, else_seen: false, span });
+                conds.push(Cond {
+                    active: v,
+                    taken: v,
+                    parent_active: active,
+                    else_seen: false,
+                    span,
+                });
             }
             "elif" => {
                 let Some(c) = conds.last() else {
@@ -279,7 +314,8 @@ impl<'a> Preprocessor<'a> {
             }
             "warning" => {
                 let msg = line_text(text, &line[1..]);
-                self.diags.push(Diagnostic::warning(span, format!("#warning {msg}")));
+                self.diags
+                    .push(Diagnostic::warning(span, format!("#warning {msg}")));
             }
             _ => {
                 self.error(first.span, format!("unknown preprocessor directive `#{name}`")).notes.push(
@@ -339,13 +375,19 @@ impl<'a> Preprocessor<'a> {
 
     fn include(&mut self, directive: &PToken, rest: &[PToken], dir: Option<&Path>, text: &str) {
         let (name, span) = match rest.first() {
-            Some(PToken { tok: Token::Str(s), span }) => (s.clone(), *span),
+            Some(PToken {
+                tok: Token::Str(s),
+                span,
+            }) => (s.clone(), *span),
             Some(t) if t.tok == Token::Lt => {
                 let close = rest.iter().position(|t| t.tok == Token::Gt);
                 match close {
                     Some(c) if c > 1 => {
                         let s = rest[1].span.to(rest[c - 1].span);
-                        (text[s.start as usize..s.end as usize].to_string(), rest[0].span.to(rest[c].span))
+                        (
+                            text[s.start as usize..s.end as usize].to_string(),
+                            rest[0].span.to(rest[c].span),
+                        )
                     }
                     _ => {
                         self.error(t.span, "expected `>` to close the include name");
@@ -359,9 +401,11 @@ impl<'a> Preprocessor<'a> {
             }
         };
         if self.depth >= MAX_INCLUDE_DEPTH {
-            self.error(span, "#include nested too deeply").notes.push(format!(
-                "help: more than {MAX_INCLUDE_DEPTH} levels; does this file include itself?"
-            ));
+            self.error(span, "#include nested too deeply")
+                .notes
+                .push(format!(
+                    "help: more than {MAX_INCLUDE_DEPTH} levels; does this file include itself?"
+                ));
             return;
         }
         match self.resolver.resolve(&name, dir) {
@@ -391,7 +435,9 @@ impl<'a> Preprocessor<'a> {
         while i < toks.len() {
             if toks[i].tok == Token::Ident("defined".into()) {
                 let (name, adv) = match (toks.get(i + 1), toks.get(i + 2), toks.get(i + 3)) {
-                    (Some(l), Some(n), Some(r)) if l.tok == Token::LParen && r.tok == Token::RParen => {
+                    (Some(l), Some(n), Some(r))
+                        if l.tok == Token::LParen && r.tok == Token::RParen =>
+                    {
                         (n.tok.word(), 4)
                     }
                     (Some(n), _, _) => (n.tok.word(), 2),
@@ -401,8 +447,15 @@ impl<'a> Preprocessor<'a> {
                     self.error(toks[i].span, "`defined` needs a macro name");
                     return false;
                 };
-                let v = if self.macros.contains_key(&name) { 1.0 } else { 0.0 };
-                resolved.push(PToken { tok: Token::Number(v), span: toks[i].span });
+                let v = if self.macros.contains_key(&name) {
+                    1.0
+                } else {
+                    0.0
+                };
+                resolved.push(PToken {
+                    tok: Token::Number(v),
+                    span: toks[i].span,
+                });
                 i += adv;
             } else {
                 resolved.push(toks[i].clone());
@@ -414,10 +467,17 @@ impl<'a> Preprocessor<'a> {
             self.error(at, "`#if` with no expression");
             return false;
         }
-        let mut p = CondParser { toks: &expanded, pos: 0, err: None };
+        let mut p = CondParser {
+            toks: &expanded,
+            pos: 0,
+            err: None,
+        };
         let v = p.ternary();
         if p.err.is_none() && p.pos < expanded.len() {
-            p.err = Some((expanded[p.pos].span, format!("unexpected `{}` in `#if` expression", expanded[p.pos].tok)));
+            p.err = Some((
+                expanded[p.pos].span,
+                format!("unexpected `{}` in `#if` expression", expanded[p.pos].tok),
+            ));
         }
         match p.err {
             Some((span, msg)) => {
@@ -440,7 +500,13 @@ impl<'a> Preprocessor<'a> {
 
     /// Expands macros in a token run (cpp's rescanning with hide sets).
     fn expand(&mut self, run: Vec<PToken>) -> Vec<PToken> {
-        let mut work: VecDeque<HToken> = run.into_iter().map(|tok| HToken { tok, hide: Vec::new() }).collect();
+        let mut work: VecDeque<HToken> = run
+            .into_iter()
+            .map(|tok| HToken {
+                tok,
+                hide: Vec::new(),
+            })
+            .collect();
         let mut out = Vec::new();
         while let Some(ht) = work.pop_front() {
             let Token::Ident(name) = &ht.tok.tok else {
@@ -475,7 +541,13 @@ impl<'a> Preprocessor<'a> {
                 None => mac
                     .body
                     .iter()
-                    .map(|t| HToken { tok: PToken { tok: t.tok.clone(), span: site }, hide: hide.clone() })
+                    .map(|t| HToken {
+                        tok: PToken {
+                            tok: t.tok.clone(),
+                            span: site,
+                        },
+                        hide: hide.clone(),
+                    })
                     .collect(),
                 Some(params) => {
                     if work.front().is_none_or(|t| t.tok.tok != Token::LParen) {
@@ -484,10 +556,17 @@ impl<'a> Preprocessor<'a> {
                         continue;
                     }
                     let Some(args) = collect_args(&mut work) else {
-                        self.error(site, format!("unterminated argument list of macro `{name}`"));
+                        self.error(
+                            site,
+                            format!("unterminated argument list of macro `{name}`"),
+                        );
                         return out;
                     };
-                    let args = if params.is_empty() && args.len() == 1 && args[0].is_empty() { Vec::new() } else { args };
+                    let args = if params.is_empty() && args.len() == 1 && args[0].is_empty() {
+                        Vec::new()
+                    } else {
+                        args
+                    };
                     if args.len() != params.len() {
                         let msg = format!(
                             "macro `{name}` takes {} argument{}, {} given",
@@ -498,11 +577,16 @@ impl<'a> Preprocessor<'a> {
                         self.error(site, msg);
                         continue;
                     }
-                    let expanded_args: Vec<Vec<PToken>> =
-                        args.iter().map(|a| self.expand(a.iter().map(|h| h.tok.clone()).collect())).collect();
+                    let expanded_args: Vec<Vec<PToken>> = args
+                        .iter()
+                        .map(|a| self.expand(a.iter().map(|h| h.tok.clone()).collect()))
+                        .collect();
                     substitute(&mac.body, params, &args, &expanded_args, site)
                         .into_iter()
-                        .map(|tok| HToken { tok, hide: hide.clone() })
+                        .map(|tok| HToken {
+                            tok,
+                            hide: hide.clone(),
+                        })
                         .collect()
                 }
             };
@@ -556,7 +640,10 @@ fn substitute(
         if t.tok == Token::Hash {
             if let Some(k) = body.get(i + 1).and_then(|n| param_index(&n.tok)) {
                 let text: Vec<String> = raw[k].iter().map(|h| h.tok.tok.to_string()).collect();
-                out.push(PToken { tok: Token::Str(text.join(" ")), span: site });
+                out.push(PToken {
+                    tok: Token::Str(text.join(" ")),
+                    span: site,
+                });
                 i += 2;
                 continue;
             }
@@ -565,9 +652,16 @@ fn substitute(
             if let (Some(left), Some(next)) = (out.pop(), body.get(i + 1)) {
                 let right: Vec<PToken> = match param_index(&next.tok) {
                     Some(k) => raw[k].iter().map(|h| h.tok.clone()).collect(),
-                    None => vec![PToken { tok: next.tok.clone(), span: site }],
+                    None => vec![PToken {
+                        tok: next.tok.clone(),
+                        span: site,
+                    }],
                 };
-                let glued = format!("{}{}", left.tok, right.first().map(|r| r.tok.to_string()).unwrap_or_default());
+                let glued = format!(
+                    "{}{}",
+                    left.tok,
+                    right.first().map(|r| r.tok.to_string()).unwrap_or_default()
+                );
                 for (tok, _, _) in lex(&glued) {
                     out.push(PToken { tok, span: site });
                 }
@@ -582,7 +676,10 @@ fn substitute(
                 out.extend(raw[k].iter().map(|h| h.tok.clone()))
             }
             Some(k) => out.extend(expanded[k].iter().cloned()),
-            None => out.push(PToken { tok: t.tok.clone(), span: site }),
+            None => out.push(PToken {
+                tok: t.tok.clone(),
+                span: site,
+            }),
         }
         i += 1;
     }
@@ -591,7 +688,10 @@ fn substitute(
 
 fn line_text(text: &str, toks: &[PToken]) -> String {
     match (toks.first(), toks.last()) {
-        (Some(a), Some(b)) => text.get(a.span.start as usize..b.span.end as usize).unwrap_or("").to_string(),
+        (Some(a), Some(b)) => text
+            .get(a.span.start as usize..b.span.end as usize)
+            .unwrap_or("")
+            .to_string(),
         _ => String::new(),
     }
 }
@@ -611,7 +711,12 @@ impl CondParser<'_> {
 
     fn fail(&mut self, msg: &str) -> i64 {
         if self.err.is_none() {
-            let span = self.toks.get(self.pos).or(self.toks.last()).map(|t| t.span).unwrap_or_default();
+            let span = self
+                .toks
+                .get(self.pos)
+                .or(self.toks.last())
+                .map(|t| t.span)
+                .unwrap_or_default();
             self.err = Some((span, msg.to_string()));
         }
         0
@@ -681,7 +786,9 @@ impl CondParser<'_> {
     }
 
     fn unary(&mut self) -> i64 {
-        let Some(t) = self.peek().cloned() else { return self.fail("expected a value in `#if` expression") };
+        let Some(t) = self.peek().cloned() else {
+            return self.fail("expected a value in `#if` expression");
+        };
         self.pos += 1;
         match t {
             Token::Not => (self.unary() == 0) as i64,

@@ -5,7 +5,9 @@ use salt_compiler::ir::MathFn;
 
 pub type Mat = [f64; 16];
 
-pub const IDENTITY: Mat = [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.];
+pub const IDENTITY: Mat = [
+    1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.,
+];
 
 pub fn mul(a: &Mat, b: &Mat) -> Mat {
     std::array::from_fn(|i| {
@@ -36,7 +38,8 @@ fn cofactors(m: &Mat) -> Mat {
                 }
             }
         }
-        s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6]) + s[2] * (s[3] * s[7] - s[4] * s[6])
+        s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6])
+            + s[2] * (s[3] * s[7] - s[4] * s[6])
     };
     std::array::from_fn(|i| {
         let (r, c) = (i / 4, i % 4);
@@ -60,14 +63,18 @@ pub fn inverse(m: &Mat) -> Mat {
 pub fn transform(f: MathFn, m: &Mat, p: [f64; 3]) -> [f64; 3] {
     match f {
         MathFn::TransformPoint => {
-            let v: [f64; 4] = std::array::from_fn(|c| p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c] + m[12 + c]);
+            let v: [f64; 4] = std::array::from_fn(|c| {
+                p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c] + m[12 + c]
+            });
             let w = if v[3] != 0.0 { v[3] } else { 1.0 };
             [v[0] / w, v[1] / w, v[2] / w]
         }
         MathFn::TransformNormal => {
             let inv = inverse(m);
             // n' = n * (M^-1)^T
-            std::array::from_fn(|c| p[0] * inv[4 * c] + p[1] * inv[4 * c + 1] + p[2] * inv[4 * c + 2])
+            std::array::from_fn(|c| {
+                p[0] * inv[4 * c] + p[1] * inv[4 * c + 1] + p[2] * inv[4 * c + 2]
+            })
         }
         _ => std::array::from_fn(|c| p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c]),
     }

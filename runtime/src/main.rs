@@ -9,7 +9,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "salt", version, about = "Salt: a RenderMan-style shading language compiler for procedural noise")]
+#[command(
+    name = "salt",
+    version,
+    about = "Salt: a RenderMan-style shading language compiler for procedural noise"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -103,7 +107,11 @@ fn main() -> ExitCode {
 }
 
 fn options(src: &SourceArgs, params: &[(String, ParamValue)]) -> CompileOptions {
-    let mut o = CompileOptions { defines: src.define.clone(), include_dirs: src.include.clone(), ..Default::default() };
+    let mut o = CompileOptions {
+        defines: src.define.clone(),
+        include_dirs: src.include.clone(),
+        ..Default::default()
+    };
     o.lower.noise_method = src.noise.clone();
     o.lower.params = params.to_vec();
     o
@@ -121,7 +129,11 @@ fn compile(path: &Path, opts: &CompileOptions) -> Result<salt_compiler::Compilat
     eprint!("{}", c.render_diagnostics());
     if !c.ok() {
         let n = c.diagnostics.error_count();
-        return Err(format!("error: {} failed with {n} error{}", path.display(), if n == 1 { "" } else { "s" }));
+        return Err(format!(
+            "error: {} failed with {n} error{}",
+            path.display(),
+            if n == 1 { "" } else { "s" }
+        ));
     }
     Ok(c)
 }
@@ -143,21 +155,36 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Compile { file, output, emit, src } => {
+        Command::Compile {
+            file,
+            output,
+            emit,
+            src,
+        } => {
             let c = compile(&file, &options(&src, &[]))?;
             let text = match emit {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
                 Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
             };
             match output {
-                Some(p) => std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
+                Some(p) => std::fs::write(&p, text)
+                    .map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
                 None => {
                     print!("{text}");
                     Ok(())
                 }
             }
         }
-        Command::Render { file, output, size, backend, params, samples, scene, src } => {
+        Command::Render {
+            file,
+            output,
+            size,
+            backend,
+            params,
+            samples,
+            scene,
+            src,
+        } => {
             let (w, h) = parse_size(&size)?;
             if samples == 0 || samples > 16 {
                 return Err("error: --samples must be between 1 and 16".into());
@@ -186,8 +213,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 SceneKind::Plane => Primitive::Plane,
             });
             let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-            let opts = RunOptions { textures: TextureCache::new(vec![dir]), ..RunOptions::default() };
-            let img = render::render_default(&shader.kernel, &scene, w, h, samples, &opts).map_err(|e| runtime_error(&c, &e))?;
+            let opts = RunOptions {
+                textures: TextureCache::new(vec![dir]),
+                ..RunOptions::default()
+            };
+            let img = render::render_default(&shader.kernel, &scene, w, h, samples, &opts)
+                .map_err(|e| runtime_error(&c, &e))?;
             img.save_png(&output).map_err(|e| format!("error: {e}"))?;
             eprintln!("wrote {} ({w}x{h})", output.display());
             Ok(())
@@ -212,7 +243,9 @@ fn parse_size(s: &str) -> Result<(usize, usize), String> {
     let w: usize = a.trim().parse().map_err(|_| bad())?;
     let h: usize = b.trim().parse().map_err(|_| bad())?;
     if w == 0 || h == 0 || w > 16384 || h > 16384 {
-        return Err(format!("error: image size {w}x{h} is out of range (1..16384 per side)"));
+        return Err(format!(
+            "error: image size {w}x{h} is out of range (1..16384 per side)"
+        ));
     }
     Ok((w, h))
 }

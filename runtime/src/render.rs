@@ -22,12 +22,21 @@ pub struct Image {
 impl Image {
     /// 8-bit PNG bytes (values clamped to [0, 1]).
     pub fn to_rgba8(&self) -> Vec<u8> {
-        self.rgba.iter().flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8)).collect()
+        self.rgba
+            .iter()
+            .flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8))
+            .collect()
     }
 
     pub fn save_png(&self, path: &std::path::Path) -> Result<(), String> {
-        image::save_buffer(path, &self.to_rgba8(), self.width as u32, self.height as u32, image::ColorType::Rgba8)
-            .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+        image::save_buffer(
+            path,
+            &self.to_rgba8(),
+            self.width as u32,
+            self.height as u32,
+            image::ColorType::Rgba8,
+        )
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
     }
 }
 
@@ -74,7 +83,11 @@ pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize
                         let inside = px < width && py < height;
                         let d = scene.ray(px as f64 + ox, py as f64 + oy, width, height);
                         let hit = scene.intersect(d);
-                        *q = (hit, py.min(height - 1) * width + px.min(width - 1), inside && hit.is_some());
+                        *q = (
+                            hit,
+                            py.min(height - 1) * width + px.min(width - 1),
+                            inside && hit.is_some(),
+                        );
                     }
                     let fallback = quad.iter().find_map(|q| q.0).unwrap_or_default();
                     let us: Vec<f64> = quad.iter().map(|q| q.0.unwrap_or(fallback).u).collect();
@@ -102,10 +115,28 @@ pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize
 
 /// A shading-point input by name, for lanes `range` of the points
 /// (coordinate systems come from the scene).
-pub fn input_for<R: Real>(name: &str, ty: Ty, pts: &ShadingPoints, range: std::ops::Range<usize>, scene: &Scene, n: usize) -> Result<InputData<R>, RunError> {
-    if let Some(space) = name.strip_prefix("space:").or_else(|| name.strip_prefix("space_inv:")) {
-        let Some(m) = scene.space(space) else { return Err(RunError::MissingInput(format!("coordinate system \"{space}\""))) };
-        let m = if name.starts_with("space_inv:") { crate::linalg::inverse(&m) } else { m };
+pub fn input_for<R: Real>(
+    name: &str,
+    ty: Ty,
+    pts: &ShadingPoints,
+    range: std::ops::Range<usize>,
+    scene: &Scene,
+    n: usize,
+) -> Result<InputData<R>, RunError> {
+    if let Some(space) = name
+        .strip_prefix("space:")
+        .or_else(|| name.strip_prefix("space_inv:"))
+    {
+        let Some(m) = scene.space(space) else {
+            return Err(RunError::MissingInput(format!(
+                "coordinate system \"{space}\""
+            )));
+        };
+        let m = if name.starts_with("space_inv:") {
+            crate::linalg::inverse(&m)
+        } else {
+            m
+        };
         return Ok(InputData::Uniform(m.iter().map(|v| R::of(*v)).collect()));
     }
     let w = ty.width();
@@ -141,14 +172,22 @@ pub fn input_for<R: Real>(name: &str, ty: Ty, pts: &ShadingPoints, range: std::o
     Ok(InputData::Varying(out))
 }
 
+/// The pixels of one batch and its printf lines.
+type BatchPixels = (Vec<[f32; 4]>, Vec<(usize, String)>);
+
 /// Shades every point with the interpreter and resolves pixels. Returns the
 /// image and the printf lines (pixel, text).
-pub fn shade_interp<R: Real>(kernel: &Kernel, scene: &Scene, pts: &ShadingPoints, opts: &RunOptions) -> Result<(Image, Vec<(usize, String)>), RunError> {
+pub fn shade_interp<R: Real>(
+    kernel: &Kernel,
+    scene: &Scene,
+    pts: &ShadingPoints,
+    opts: &RunOptions,
+) -> Result<(Image, Vec<(usize, String)>), RunError> {
     let total = pts.hits.len();
     let ci = kernel.outputs.iter().position(|o| o.name == "Ci");
     let oi = kernel.outputs.iter().position(|o| o.name == "Oi");
     let chunks: Vec<usize> = (0..total.div_ceil(BATCH)).collect();
-    let results: Vec<Result<(Vec<[f32; 4]>, Vec<(usize, String)>), RunError>> = chunks
+    let results: Vec<Result<BatchPixels, RunError>> = chunks
         .par_iter()
         .map_init(
             || Machine::<R>::new(kernel, opts.clone()),
@@ -158,22 +197,54 @@ pub fn shade_interp<R: Real>(kernel: &Kernel, scene: &Scene, pts: &ShadingPoints
                 let n = end - start;
                 let mut inputs = Vec::new();
                 for inp in &kernel.inputs {
-                    inputs.push(input_for::<R>(&inp.name, inp.ty, pts, start..end, scene, n)?);
+                    inputs.push(input_for::<R>(
+                        &inp.name,
+                        inp.ty,
+                        pts,
+                        start..end,
+                        scene,
+                        n,
+                    )?);
                 }
-                let point_ids: Vec<u32> = (start..end).map(|i| (pts.pixel[i] as u32).wrapping_mul(61).wrapping_add((i / (pts.width * pts.height).max(1)) as u32)).collect();
-                let batch = Batch { n, inputs, point_ids };
+                let point_ids: Vec<u32> = (start..end)
+                    .map(|i| {
+                        (pts.pixel[i] as u32)
+                            .wrapping_mul(61)
+                            .wrapping_add((i / (pts.width * pts.height).max(1)) as u32)
+                    })
+                    .collect();
+                let batch = Batch {
+                    n,
+                    inputs,
+                    point_ids,
+                };
                 let res = m.run(&batch)?;
                 let mut px = Vec::with_capacity(n);
                 for lane in 0..n {
-                    let get = |o: Option<usize>, c: usize| o.map(|o| res.outputs[o][c * n + lane].to_f64() as f32);
-                    let rgb = [get(ci, 0).unwrap_or(0.0), get(ci, 1).unwrap_or(0.0), get(ci, 2).unwrap_or(0.0)];
+                    let get = |o: Option<usize>, c: usize| {
+                        o.map(|o| res.outputs[o][c * n + lane].to_f64() as f32)
+                    };
+                    let rgb = [
+                        get(ci, 0).unwrap_or(0.0),
+                        get(ci, 1).unwrap_or(0.0),
+                        get(ci, 2).unwrap_or(0.0),
+                    ];
                     let a = match oi {
-                        Some(_) => (get(oi, 0).unwrap_or(1.0) + get(oi, 1).unwrap_or(1.0) + get(oi, 2).unwrap_or(1.0)) / 3.0,
+                        Some(_) => {
+                            (get(oi, 0).unwrap_or(1.0)
+                                + get(oi, 1).unwrap_or(1.0)
+                                + get(oi, 2).unwrap_or(1.0))
+                                / 3.0
+                        }
                         None => 1.0,
                     };
                     px.push([rgb[0], rgb[1], rgb[2], a]);
                 }
-                let printed = res.printed.into_iter().map(|(lane, s)| (pts.pixel[start + lane], s)).collect();
+                let printed = res
+                    .printed
+                    .into_iter()
+                    .map(|(lane, s)| (pts.pixel[start + lane], s))
+                    .collect();
                 Ok((px, printed))
             },
         )
@@ -195,11 +266,25 @@ pub fn shade_interp<R: Real>(kernel: &Kernel, scene: &Scene, pts: &ShadingPoints
             }
         }
     }
-    Ok((Image { width: pts.width, height: pts.height, rgba }, printed))
+    Ok((
+        Image {
+            width: pts.width,
+            height: pts.height,
+            rgba,
+        },
+        printed,
+    ))
 }
 
 /// Convenience: the default scene, interpreter, f32.
-pub fn render_default(kernel: &Kernel, scene: &Scene, width: usize, height: usize, samples: usize, opts: &RunOptions) -> Result<Image, RunError> {
+pub fn render_default(
+    kernel: &Kernel,
+    scene: &Scene,
+    width: usize,
+    height: usize,
+    samples: usize,
+    opts: &RunOptions,
+) -> Result<Image, RunError> {
     let pts = shading_points(scene, width, height, samples);
     shade_interp::<f32>(kernel, scene, &pts, opts).map(|r| r.0)
 }

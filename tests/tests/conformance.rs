@@ -25,13 +25,20 @@ fn expectations(text: &str) -> Vec<Expect> {
         let line = line.trim_end_matches('\r');
         if let Some(rest) = line.strip_prefix("// expect:") {
             let (name, vals) = rest.split_once('=').expect("expect: NAME = values");
-            let vals = vals.split_whitespace().map(|x| x.parse().expect("number")).collect();
+            let vals = vals
+                .split_whitespace()
+                .map(|x| x.parse().expect("number"))
+                .collect();
             v.push(Expect::Value(name.trim().to_string(), vals));
         } else if let Some(rest) = line.strip_prefix("// error:") {
             let mut parts = rest.trim().splitn(3, ':');
             let l = parts.next().unwrap().trim().parse().unwrap();
             let c = parts.next().unwrap().trim().parse().unwrap();
-            v.push(Expect::Error(l, c, parts.next().unwrap().trim().to_string()));
+            v.push(Expect::Error(
+                l,
+                c,
+                parts.next().unwrap().trim().to_string(),
+            ));
         }
     }
     v
@@ -45,23 +52,53 @@ fn centre_points(scene: &Scene) -> ShadingPoints {
         let d = [0.001 * (k & 1) as f64, -0.001 * (k >> 1) as f64, 1.0];
         hits.push(scene.intersect(d).expect("the plane covers the centre"));
     }
-    ShadingPoints { width: 2, height: 2, samples: 1, hits, covered: vec![true; 4], pixel: vec![0, 1, 2, 3], du: vec![0.0004; 4], dv: vec![0.0004; 4] }
+    ShadingPoints {
+        width: 2,
+        height: 2,
+        samples: 1,
+        hits,
+        covered: vec![true; 4],
+        pixel: vec![0, 1, 2, 3],
+        du: vec![0.0004; 4],
+        dv: vec![0.0004; 4],
+    }
 }
 
-fn run_mode<R: Real>(k: &salt_compiler::ir::Kernel, name: &str, want: &[f64], file: &str, mode: &str) -> Result<(), String> {
+fn run_mode<R: Real>(
+    k: &salt_compiler::ir::Kernel,
+    name: &str,
+    want: &[f64],
+    file: &str,
+    mode: &str,
+) -> Result<(), String> {
     let scene = Scene::new(Primitive::Plane);
     let pts = centre_points(&scene);
     let mut inputs = Vec::new();
     for inp in &k.inputs {
-        inputs.push(input_for::<R>(&inp.name, inp.ty, &pts, 0..4, &scene, 4).map_err(|e| e.to_string())?);
+        inputs.push(
+            input_for::<R>(&inp.name, inp.ty, &pts, 0..4, &scene, 4).map_err(|e| e.to_string())?,
+        );
     }
-    let batch = Batch { n: 4, inputs, point_ids: vec![0, 1, 2, 3] };
-    let res = interp::run(k, &batch, &RunOptions::default()).map_err(|e| format!("{file} ({mode}): {e}"))?;
-    let o = k.outputs.iter().position(|o| o.name == name).ok_or_else(|| format!("{file}: no output `{name}`"))?;
-    let got: Vec<f64> = (0..want.len()).map(|c| res.outputs[o][c * 4].to_f64()).collect();
+    let batch = Batch {
+        n: 4,
+        inputs,
+        point_ids: vec![0, 1, 2, 3],
+    };
+    let res = interp::run(k, &batch, &RunOptions::default())
+        .map_err(|e| format!("{file} ({mode}): {e}"))?;
+    let o = k
+        .outputs
+        .iter()
+        .position(|o| o.name == name)
+        .ok_or_else(|| format!("{file}: no output `{name}`"))?;
+    let got: Vec<f64> = (0..want.len())
+        .map(|c| res.outputs[o][c * 4].to_f64())
+        .collect();
     for (g, w) in got.iter().zip(want) {
         if (g - w).abs() > 1e-5 * w.abs().max(1.0) {
-            return Err(format!("{file} ({mode}): {name} = {got:?}, expected {want:?}"));
+            return Err(format!(
+                "{file} ({mode}): {name} = {got:?}, expected {want:?}"
+            ));
         }
     }
     Ok(())
@@ -83,17 +120,25 @@ fn check_file(path: &Path) -> Result<(), String> {
         for e in &expects {
             if let Expect::Error(l, col, msg) = e {
                 let found = c.diagnostics.list.iter().any(|d| {
-                    d.is_error() && c.sources.line_col(d.span) == (*l, *col) && d.message.starts_with(msg.as_str())
+                    d.is_error()
+                        && c.sources.line_col(d.span) == (*l, *col)
+                        && d.message.starts_with(msg.as_str())
                 });
                 if !found {
-                    return Err(format!("{file}: no error `{msg}` at {l}:{col}; got:\n{}", c.diagnostics.render_short(&c.sources)));
+                    return Err(format!(
+                        "{file}: no error `{msg}` at {l}:{col}; got:\n{}",
+                        c.diagnostics.render_short(&c.sources)
+                    ));
                 }
             }
         }
         return Ok(());
     }
     if !c.ok() {
-        return Err(format!("{file}: failed to compile:\n{}", c.render_diagnostics()));
+        return Err(format!(
+            "{file}: failed to compile:\n{}",
+            c.render_diagnostics()
+        ));
     }
     let k = &c.shader.as_ref().expect("ok").kernel;
     for e in &expects {
@@ -108,9 +153,19 @@ fn check_file(path: &Path) -> Result<(), String> {
 #[test]
 fn conformance_suite() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "sl")).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "sl"))
+        .collect();
     files.sort();
     assert!(files.len() >= 60, "the suite has {} cases", files.len());
     let failures: Vec<String> = files.iter().filter_map(|f| check_file(f).err()).collect();
-    assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), files.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
 }

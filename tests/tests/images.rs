@@ -14,14 +14,36 @@ fn check(name: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let path = root.join("examples").join(format!("{name}.sl"));
     let text = std::fs::read_to_string(&path).unwrap();
-    let c = compile_source(&path.display().to_string(), &text, &CompileOptions::default());
+    let c = compile_source(
+        &path.display().to_string(),
+        &text,
+        &CompileOptions::default(),
+    );
     assert!(c.ok(), "{}", c.render_diagnostics());
-    let img = render_default(&c.shader.unwrap().kernel, &Scene::new(Primitive::Sphere), 96, 96, 1, &RunOptions::default()).unwrap();
+    let img = render_default(
+        &c.shader.unwrap().kernel,
+        &Scene::new(Primitive::Sphere),
+        96,
+        96,
+        1,
+        &RunOptions::default(),
+    )
+    .unwrap();
     let got = img.to_rgba8();
-    let reference = image::open(root.join("tests/reference").join(format!("{name}.png"))).unwrap().to_rgba8();
+    let reference = image::open(root.join("tests/reference").join(format!("{name}.png")))
+        .unwrap()
+        .to_rgba8();
     assert_eq!(reference.dimensions(), (96, 96));
-    let max = got.iter().zip(reference.as_raw()).map(|(a, b)| (*a as i32 - *b as i32).abs()).max().unwrap();
-    assert!(max <= 2, "{name}: max channel difference {max}/255 against the reference");
+    let max = got
+        .iter()
+        .zip(reference.as_raw())
+        .map(|(a, b)| (*a as i32 - *b as i32).abs())
+        .max()
+        .unwrap();
+    assert!(
+        max <= 2,
+        "{name}: max channel difference {max}/255 against the reference"
+    );
     // Not a blank image: the sphere is lit.
     assert!(got.chunks(4).filter(|p| p[3] > 0).count() > 96 * 96 / 3);
 }

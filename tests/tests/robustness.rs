@@ -9,9 +9,48 @@ fn compile(text: &str) -> salt_compiler::Compilation {
 }
 
 const WORDS: &[&str] = &[
-    "surface", "t", "(", ")", "{", "}", "float", "color", "point", "x", "=", "1", ";", "+", "*", "if", "else", "for", "while",
-    "break", "return", "illuminance", "P", "N", "Ci", "noise", "#define", "#if", "#endif", "\n", "\"s\"", ",", ".", "^", "?", ":",
-    "[", "]", "output", "extern", "/*", "*/",
+    "surface",
+    "t",
+    "(",
+    ")",
+    "{",
+    "}",
+    "float",
+    "color",
+    "point",
+    "x",
+    "=",
+    "1",
+    ";",
+    "+",
+    "*",
+    "if",
+    "else",
+    "for",
+    "while",
+    "break",
+    "return",
+    "illuminance",
+    "P",
+    "N",
+    "Ci",
+    "noise",
+    "#define",
+    "#if",
+    "#endif",
+    "\n",
+    "\"s\"",
+    ",",
+    ".",
+    "^",
+    "?",
+    ":",
+    "[",
+    "]",
+    "output",
+    "extern",
+    "/*",
+    "*/",
 ];
 
 proptest! {
@@ -31,10 +70,18 @@ proptest! {
 
 #[test]
 fn deep_parentheses_are_an_error() {
-    let e = format!("surface t() {{ Ci = {}1{}; }}", "(".repeat(10_000), ")".repeat(10_000));
+    let e = format!(
+        "surface t() {{ Ci = {}1{}; }}",
+        "(".repeat(10_000),
+        ")".repeat(10_000)
+    );
     let c = compile(&e);
     assert!(!c.ok());
-    assert!(c.diagnostics.list.iter().any(|d| d.message == "expression nested too deeply"));
+    assert!(c
+        .diagnostics
+        .list
+        .iter()
+        .any(|d| d.message == "expression nested too deeply"));
 }
 
 #[test]
@@ -42,7 +89,11 @@ fn long_operator_chain_is_an_error() {
     let e = format!("surface t() {{ Ci = 1{}; }}", " + 1".repeat(10_000));
     let c = compile(&e);
     assert!(!c.ok());
-    assert!(c.diagnostics.list.iter().any(|d| d.message == "expression nested too deeply"));
+    assert!(c
+        .diagnostics
+        .list
+        .iter()
+        .any(|d| d.message == "expression nested too deeply"));
 }
 
 #[test]
@@ -52,8 +103,18 @@ fn endless_loop_is_a_runtime_error() {
     use salt_runtime::scene::{Primitive, Scene};
     let c = compile("surface t() { float i = 0; while (1) { i += 1; } Ci = i; }");
     assert!(c.ok());
-    let opts = RunOptions { max_loop_iterations: 1000, ..RunOptions::default() };
-    let r = render_default(&c.shader.unwrap().kernel, &Scene::new(Primitive::Plane), 4, 4, 1, &opts);
+    let opts = RunOptions {
+        max_loop_iterations: 1000,
+        ..RunOptions::default()
+    };
+    let r = render_default(
+        &c.shader.unwrap().kernel,
+        &Scene::new(Primitive::Plane),
+        4,
+        4,
+        1,
+        &opts,
+    );
     assert!(matches!(r, Err(RunError::EndlessLoop { limit: 1000, .. })));
 }
 

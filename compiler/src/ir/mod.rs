@@ -35,7 +35,10 @@ pub struct Handle<T> {
 
 impl<T> Handle<T> {
     pub fn new(index: usize) -> Handle<T> {
-        Handle { index: index as u32, _marker: PhantomData }
+        Handle {
+            index: index as u32,
+            _marker: PhantomData,
+        }
     }
     pub fn index(self) -> usize {
         self.index as usize
@@ -73,13 +76,19 @@ pub struct Arena<T> {
 
 impl<T> Default for Arena<T> {
     fn default() -> Self {
-        Arena { items: Vec::new(), spans: Vec::new() }
+        Arena {
+            items: Vec::new(),
+            spans: Vec::new(),
+        }
     }
 }
 
 impl<T: Clone> Clone for Arena<T> {
     fn clone(&self) -> Self {
-        Arena { items: self.items.clone(), spans: self.spans.clone() }
+        Arena {
+            items: self.items.clone(),
+            spans: self.spans.clone(),
+        }
     }
 }
 
@@ -99,7 +108,10 @@ impl<T> Arena<T> {
         self.spans[h.index()]
     }
     pub fn iter(&self) -> impl Iterator<Item = (Handle<T>, &T)> {
-        self.items.iter().enumerate().map(|(i, t)| (Handle::new(i), t))
+        self.items
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (Handle::new(i), t))
     }
 }
 
@@ -293,24 +305,42 @@ pub enum Expr {
     LoadElem(Handle<Local>, Handle<Expression>),
     Unary(UnaryOp, Handle<Expression>),
     Binary(BinaryOp, Handle<Expression>, Handle<Expression>),
-    Select { cond: Handle<Expression>, accept: Handle<Expression>, reject: Handle<Expression> },
+    Select {
+        cond: Handle<Expression>,
+        accept: Handle<Expression>,
+        reject: Handle<Expression>,
+    },
     Math(MathFn, Vec<Handle<Expression>>),
     /// Numeric conversion to the expression's type (float <-> int, bool -> float).
     Convert(Handle<Expression>),
     Noise(NoiseCall, Vec<Handle<Expression>>),
     /// `random()`: uniform in [0, 1) per component, deterministic per
     /// shading point and call site.
-    Random { site: u32 },
+    Random {
+        site: u32,
+    },
     /// `texture(name, s, t)` (bilinear, repeat) of an image file.
-    Texture { file: u32, channel: Handle<Expression>, s: Handle<Expression>, t: Handle<Expression> },
+    Texture {
+        file: u32,
+        channel: Handle<Expression>,
+        s: Handle<Expression>,
+        t: Handle<Expression>,
+    },
     /// `environment(name, dir)`: a latitude-longitude image.
-    Environment { file: u32, channel: Handle<Expression>, dir: Handle<Expression> },
+    Environment {
+        file: u32,
+        channel: Handle<Expression>,
+        dir: Handle<Expression>,
+    },
     /// Derivative of a value with respect to the surface parameter u
     /// (`Du`), or v (`Dv`). Until forward-mode derivatives arrive, backends
     /// take finite differences across the 2x2 quad of shading points
     /// (lanes `i ^ 1` and `i ^ 2`), solved for u and v through the quad's
     /// own differences of the `u` and `v` inputs.
-    Deriv { value: Handle<Expression>, wrt_v: bool },
+    Deriv {
+        value: Handle<Expression>,
+        wrt_v: bool,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -333,16 +363,33 @@ pub type Block = Vec<Stmt>;
 pub enum Stmt {
     /// Computes expressions `start..end` (handle indices).
     Emit(u32, u32),
-    Store { local: Handle<Local>, value: Handle<Expression> },
-    StoreElem { local: Handle<Local>, index: Handle<Expression>, value: Handle<Expression> },
-    If { cond: Handle<Expression>, accept: Block, reject: Block },
+    Store {
+        local: Handle<Local>,
+        value: Handle<Expression>,
+    },
+    StoreElem {
+        local: Handle<Local>,
+        index: Handle<Expression>,
+        value: Handle<Expression>,
+    },
+    If {
+        cond: Handle<Expression>,
+        accept: Block,
+        reject: Block,
+    },
     /// Runs `body`, then `continuing`, until a `Break`. `Continue` jumps to
     /// `continuing`.
-    Loop { body: Block, continuing: Block },
+    Loop {
+        body: Block,
+        continuing: Block,
+    },
     Break,
     Continue,
     /// `printf`: interpreter only (the GPU backend drops it with a note).
-    Printf { format: String, args: Vec<Handle<Expression>> },
+    Printf {
+        format: String,
+        args: Vec<Handle<Expression>>,
+    },
 }
 
 /// A shading-point input the kernel reads (`P`, `N`, `s`, ...).

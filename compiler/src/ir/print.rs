@@ -34,12 +34,24 @@ fn block(k: &Kernel, b: &Block, depth: usize, out: &mut String) {
                 }
             }
             Stmt::Store { local, value } => {
-                let _ = writeln!(out, "{pad}store {local:?} ({}) = {value:?}", k.locals[*local].name);
+                let _ = writeln!(
+                    out,
+                    "{pad}store {local:?} ({}) = {value:?}",
+                    k.locals[*local].name
+                );
             }
-            Stmt::StoreElem { local, index, value } => {
+            Stmt::StoreElem {
+                local,
+                index,
+                value,
+            } => {
                 let _ = writeln!(out, "{pad}store {local:?}[{index:?}] = {value:?}");
             }
-            Stmt::If { cond, accept, reject } => {
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => {
                 let _ = writeln!(out, "{pad}if {cond:?} {{");
                 block(k, accept, depth + 1, out);
                 if !reject.is_empty() {
@@ -84,17 +96,32 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::LoadElem(l, i) => format!("load {l:?}[{i:?}]"),
         Expr::Unary(op, a) => format!("{op:?} {a:?}"),
         Expr::Binary(op, a, b) => format!("{op:?} {a:?} {b:?}"),
-        Expr::Select { cond, accept, reject } => format!("select {cond:?} ? {accept:?} : {reject:?}"),
+        Expr::Select {
+            cond,
+            accept,
+            reject,
+        } => format!("select {cond:?} ? {accept:?} : {reject:?}"),
         Expr::Math(f, args) => format!("{}{args:?}", f.name()),
         Expr::Convert(a) => format!("convert {a:?}"),
         Expr::Noise(n, args) => format!("{:?}{}d[{}]{args:?}", n.kind, n.dim, n.method),
         Expr::Random { site } => format!("random #{site}"),
-        Expr::Texture { file, channel, s, t } => {
-            format!("texture {:?}[{channel:?}] ({s:?}, {t:?})", k.strings[*file as usize])
+        Expr::Texture {
+            file,
+            channel,
+            s,
+            t,
+        } => {
+            format!(
+                "texture {:?}[{channel:?}] ({s:?}, {t:?})",
+                k.strings[*file as usize]
+            )
         }
         Expr::Deriv { value, wrt_v } => format!("D{}({value:?})", if *wrt_v { "v" } else { "u" }),
         Expr::Environment { file, channel, dir } => {
-            format!("environment {:?}[{channel:?}] ({dir:?})", k.strings[*file as usize])
+            format!(
+                "environment {:?}[{channel:?}] ({dir:?})",
+                k.strings[*file as usize]
+            )
         }
     }
 }

@@ -129,10 +129,26 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("Deriv", "T(T,f)", Deriv),
     ("calculatenormal", "n(p)", CalculateNormal),
     ("arraylength", "f(*)", ArrayLength),
-    ("noise", "*", Special(Special::Noise(crate::ir::NoiseKind::Noise))),
-    ("snoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Snoise))),
-    ("pnoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Pnoise))),
-    ("cellnoise", "*", Special(Special::Noise(crate::ir::NoiseKind::Cell))),
+    (
+        "noise",
+        "*",
+        Special(Special::Noise(crate::ir::NoiseKind::Noise)),
+    ),
+    (
+        "snoise",
+        "*",
+        Special(Special::Noise(crate::ir::NoiseKind::Snoise)),
+    ),
+    (
+        "pnoise",
+        "*",
+        Special(Special::Noise(crate::ir::NoiseKind::Pnoise)),
+    ),
+    (
+        "cellnoise",
+        "*",
+        Special(Special::Noise(crate::ir::NoiseKind::Cell)),
+    ),
     ("random", "*", Special(Special::Random)),
     ("transform", "*", Special(Special::Transform)),
     ("vtransform", "*", Special(Special::VTransform)),
@@ -197,7 +213,14 @@ pub fn letter(c: char) -> P {
 pub fn parse_sig(sig: &str) -> Option<(P, Vec<P>)> {
     let (ret, rest) = sig.split_once('(')?;
     let args = rest.trim_end_matches(')');
-    let params = if args.is_empty() { Vec::new() } else { args.split(',').filter_map(|a| a.chars().next()).map(letter).collect() };
+    let params = if args.is_empty() {
+        Vec::new()
+    } else {
+        args.split(',')
+            .filter_map(|a| a.chars().next())
+            .map(letter)
+            .collect()
+    };
     Some((letter(ret.chars().next()?), params))
 }
 

@@ -8,7 +8,9 @@ use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, NoiseCall, NoiseKind, Stmt, Ty, UnaryOp};
 
-const SPACES: &[&str] = &["current", "camera", "world", "object", "shader", "screen", "raster", "NDC"];
+const SPACES: &[&str] = &[
+    "current", "camera", "world", "object", "shader", "screen", "raster", "NDC",
+];
 const COLOR_SPACES: &[&str] = &["rgb", "hsv", "hsl", "XYZ", "YIQ"];
 
 impl<'a> Lowerer<'a> {
@@ -39,12 +41,19 @@ impl<'a> Lowerer<'a> {
                 Some(self.val(h, to))
             }
             None => {
-                let mut d = crate::diag::Diagnostic::error(span, format!("type mismatch: expected {to}, found {}", v.ty))
-                    .with_label(format!("this is a {}", v.ty));
+                let mut d = crate::diag::Diagnostic::error(
+                    span,
+                    format!("type mismatch: expected {to}, found {}", v.ty),
+                )
+                .with_label(format!("this is a {}", v.ty));
                 if v.ty.is_triple() && to.is_triple() {
-                    d = d.with_note(format!("help: convert explicitly with a cast: `{} (...)`", to));
+                    d = d.with_note(format!(
+                        "help: convert explicitly with a cast: `{} (...)`",
+                        to
+                    ));
                 } else if v.ty.base == Base::Bool {
-                    d = d.with_note("help: a comparison is not a number in RSL; use `cond ? 1 : 0`");
+                    d = d
+                        .with_note("help: a comparison is not a number in RSL; use `cond ? 1 : 0`");
                 }
                 self.diags.push(d);
                 None
@@ -69,7 +78,11 @@ impl<'a> Lowerer<'a> {
             ExprKind::Unary { op, operand } => {
                 let v = self.expr(operand, want)?;
                 match op {
-                    UnOp::Neg if v.ty.array.is_none() && v.ty.base != Base::String && v.ty.base != Base::Bool => {
+                    UnOp::Neg
+                        if v.ty.array.is_none()
+                            && v.ty.base != Base::String
+                            && v.ty.base != Base::Bool =>
+                    {
                         Some(self.op(Expr::Unary(UnaryOp::Neg, v.h), v.ty, span))
                     }
                     UnOp::Not => {
@@ -84,27 +97,47 @@ impl<'a> Lowerer<'a> {
             }
             ExprKind::Binary { op, lhs, rhs } => self.binary(*op, lhs, rhs, want, span),
             ExprKind::Assign { op, target, value } => self.assign(*op, target, value, span),
-            ExprKind::Cond { cond, then, otherwise } => {
+            ExprKind::Cond {
+                cond,
+                then,
+                otherwise,
+            } => {
                 let c = self.condition(cond)?;
                 let a = self.expr(then, want);
                 let b = self.expr(otherwise, want);
                 let (a, b) = (a?, b?);
                 let ty = self.common_type(a.ty, b.ty).or(want);
                 let Some(ty) = ty else {
-                    self.error(span, format!("the branches of `?:` have different types: {} and {}", a.ty, b.ty));
+                    self.error(
+                        span,
+                        format!(
+                            "the branches of `?:` have different types: {} and {}",
+                            a.ty, b.ty
+                        ),
+                    );
                     return None;
                 };
                 let a = self.coerce(a, ty, then.span)?;
                 let b = self.coerce(b, ty, otherwise.span)?;
-                Some(self.op(Expr::Select { cond: c, accept: a.h, reject: b.h }, ty, span))
+                Some(self.op(
+                    Expr::Select {
+                        cond: c,
+                        accept: a.h,
+                        reject: b.h,
+                    },
+                    ty,
+                    span,
+                ))
             }
-            ExprKind::Cast { ty, space, operand } => self.cast(SlTy::from_ast(*ty), space.as_ref(), operand, span),
+            ExprKind::Cast { ty, space, operand } => {
+                self.cast(SlTy::from_ast(*ty), space.as_ref(), operand, span)
+            }
             ExprKind::Index { base, index } => {
                 let b = self.expr(base, None)?;
                 let Some(arr) = b.arr else {
-                    self.error(base.span, format!("cannot index a {}", b.ty)).notes.push(
-                        "help: use xcomp()/comp() for components of a triple".into(),
-                    );
+                    self.error(base.span, format!("cannot index a {}", b.ty))
+                        .notes
+                        .push("help: use xcomp()/comp() for components of a triple".into());
                     return None;
                 };
                 let i = self.expr_as(index, SlTy::FLOAT)?;
@@ -117,14 +150,26 @@ impl<'a> Lowerer<'a> {
 
     fn ident(&mut self, name: &str, span: Span) -> Option<Val> {
         match self.lookup(name).cloned() {
-            Some(Sym::Var { local, ty, str_value, .. }) => {
+            Some(Sym::Var {
+                local,
+                ty,
+                str_value,
+                ..
+            }) => {
                 if ty.array.is_some() {
                     let dummy = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-                    return Some(Val { h: dummy, ty, arr: Some(local) });
+                    return Some(Val {
+                        h: dummy,
+                        ty,
+                        arr: Some(local),
+                    });
                 }
                 if ty.base == Base::String {
                     let Some(s) = str_value else {
-                        self.error(span, format!("the value of string `{name}` is not known at compile time"));
+                        self.error(
+                            span,
+                            format!("the value of string `{name}` is not known at compile time"),
+                        );
                         return None;
                     };
                     let id = self.string_id(&s);
@@ -133,7 +178,10 @@ impl<'a> Lowerer<'a> {
                 Some(self.op(Expr::Load(local), ty, span))
             }
             Some(Sym::Funcs(_)) => {
-                self.error(span, format!("`{name}` is a function; call it with `{name}(...)`"));
+                self.error(
+                    span,
+                    format!("`{name}` is a function; call it with `{name}(...)`"),
+                );
                 None
             }
             None => {
@@ -148,9 +196,16 @@ impl<'a> Lowerer<'a> {
                         return Some(self.op(Expr::Load(cl), SlTy::COLOR, span));
                     }
                 }
-                if let Some((gty, _)) = super::globals::lookup(self.kind, name).filter(|_| !self.inline_stack.is_empty()) {
-                    self.error(span, format!("global `{name}` is not visible in a function without `extern`"))
-                        .add_note(format!("help: declare it in the function: `extern {gty} {name};`"));
+                if let Some((gty, _)) = super::globals::lookup(self.kind, name)
+                    .filter(|_| !self.inline_stack.is_empty())
+                {
+                    self.error(
+                        span,
+                        format!("global `{name}` is not visible in a function without `extern`"),
+                    )
+                    .add_note(format!(
+                        "help: declare it in the function: `extern {gty} {name};`"
+                    ));
                     return None;
                 }
                 if let Some((local, ty, _)) = self.global(name, span) {
@@ -164,14 +219,20 @@ impl<'a> Lowerer<'a> {
 
     fn unknown_name(&mut self, name: &str, span: Span) {
         if (name == "L" || name == "Cl") && self.kind == crate::ast::ShaderKind::Surface {
-            self.error(span, format!("`{name}` is only defined inside an `illuminance` loop"));
+            self.error(
+                span,
+                format!("`{name}` is only defined inside an `illuminance` loop"),
+            );
             return;
         }
         if super::globals::exists_elsewhere(name) {
             let kinds = super::globals::kinds_with(name).join(", ");
-            self.error(span, format!("`{name}` is not available in {} shaders", self.kind.name()))
-                .notes
-                .push(format!("note: `{name}` is a global of {kinds} shaders"));
+            self.error(
+                span,
+                format!("`{name}` is not available in {} shaders", self.kind.name()),
+            )
+            .notes
+            .push(format!("note: `{name}` is a global of {kinds} shaders"));
             return;
         }
         let d = self.error(span, format!("unknown identifier `{name}`"));
@@ -186,7 +247,7 @@ impl<'a> Lowerer<'a> {
         if a == b {
             return Some(a);
         }
-        if conversion_cost(b, a).is_some() && !(a.is_float() && !b.is_float()) {
+        if (!a.is_float() || b.is_float()) && conversion_cost(b, a).is_some() {
             return Some(a);
         }
         if conversion_cost(a, b).is_some() {
@@ -221,11 +282,22 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn binary(&mut self, op: BinOp, lhs: &'a ast::Expr, rhs: &'a ast::Expr, want: Option<SlTy>, span: Span) -> Option<Val> {
+    fn binary(
+        &mut self,
+        op: BinOp,
+        lhs: &'a ast::Expr,
+        rhs: &'a ast::Expr,
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
         if matches!(op, BinOp::And | BinOp::Or) {
             let a = self.condition(lhs);
             let b = self.condition(rhs);
-            let bop = if op == BinOp::And { BinaryOp::And } else { BinaryOp::Or };
+            let bop = if op == BinOp::And {
+                BinaryOp::And
+            } else {
+                BinaryOp::Or
+            };
             return Some(self.op(Expr::Binary(bop, a?, b?), SlTy::BOOL, span));
         }
         let a = self.expr(lhs, want);
@@ -234,26 +306,57 @@ impl<'a> Lowerer<'a> {
         self.binary_vals(op, a, b, span, lhs.span, rhs.span)
     }
 
-    pub(super) fn binary_vals(&mut self, op: BinOp, a: Val, b: Val, span: Span, ls: Span, rs: Span) -> Option<Val> {
+    pub(super) fn binary_vals(
+        &mut self,
+        op: BinOp,
+        a: Val,
+        b: Val,
+        span: Span,
+        ls: Span,
+        rs: Span,
+    ) -> Option<Val> {
         let mismatch = |this: &mut Self| {
-            this.error(span, format!("operator `{}` cannot combine {} and {}", op.symbol(), a.ty, b.ty))
-                .add_secondary(ls, format!("{}", a.ty))
-                .add_secondary(rs, format!("{}", b.ty));
+            this.error(
+                span,
+                format!(
+                    "operator `{}` cannot combine {} and {}",
+                    op.symbol(),
+                    a.ty,
+                    b.ty
+                ),
+            )
+            .add_secondary(ls, format!("{}", a.ty))
+            .add_secondary(rs, format!("{}", b.ty));
             None
         };
-        if a.ty.array.is_some() || b.ty.array.is_some() || a.ty.base == Base::Void || b.ty.base == Base::Void {
+        if a.ty.array.is_some()
+            || b.ty.array.is_some()
+            || a.ty.base == Base::Void
+            || b.ty.base == Base::Void
+        {
             return mismatch(self);
         }
         match op {
             BinOp::Dot => {
-                if a.ty.is_triple() && b.ty.is_triple() && (a.ty.is_geometric() == b.ty.is_geometric()) {
-                    return Some(self.op(Expr::Math(MathFn::Dot, vec![a.h, b.h]), SlTy::FLOAT, span));
+                if a.ty.is_triple()
+                    && b.ty.is_triple()
+                    && (a.ty.is_geometric() == b.ty.is_geometric())
+                {
+                    return Some(self.op(
+                        Expr::Math(MathFn::Dot, vec![a.h, b.h]),
+                        SlTy::FLOAT,
+                        span,
+                    ));
                 }
                 mismatch(self)
             }
             BinOp::Cross => {
                 if a.ty.is_geometric() && b.ty.is_geometric() {
-                    return Some(self.op(Expr::Math(MathFn::Cross, vec![a.h, b.h]), SlTy::VECTOR, span));
+                    return Some(self.op(
+                        Expr::Math(MathFn::Cross, vec![a.h, b.h]),
+                        SlTy::VECTOR,
+                        span,
+                    ));
                 }
                 mismatch(self)
             }
@@ -269,9 +372,14 @@ impl<'a> Lowerer<'a> {
                     }
                     return mismatch(self);
                 }
-                let Some(ty) = self.common_type(a.ty, b.ty) else { return mismatch(self) };
+                let Some(ty) = self.common_type(a.ty, b.ty) else {
+                    return mismatch(self);
+                };
                 if ordered && !ty.is_float() {
-                    self.error(span, format!("`{}` compares floats, not {}", op.symbol(), ty));
+                    self.error(
+                        span,
+                        format!("`{}` compares floats, not {}", op.symbol(), ty),
+                    );
                     return None;
                 }
                 let a = self.coerce(a, ty, ls)?;
@@ -293,12 +401,18 @@ impl<'a> Lowerer<'a> {
                     BinOp::Mul => BinaryOp::Mul,
                     _ => BinaryOp::Div,
                 };
-                if a.ty.base == Base::String || b.ty.base == Base::String || a.ty.base == Base::Bool || b.ty.base == Base::Bool {
+                if a.ty.base == Base::String
+                    || b.ty.base == Base::String
+                    || a.ty.base == Base::Bool
+                    || b.ty.base == Base::Bool
+                {
                     return mismatch(self);
                 }
                 // Matrices.
                 if a.ty.base == Base::Matrix || b.ty.base == Base::Matrix {
-                    return self.matrix_binary(bop, a, b, span).or_else(|| mismatch(self));
+                    return self
+                        .matrix_binary(bop, a, b, span)
+                        .or_else(|| mismatch(self));
                 }
                 let ty = match (a.ty.is_float(), b.ty.is_float()) {
                     (true, true) => SlTy::FLOAT,
@@ -306,9 +420,16 @@ impl<'a> Lowerer<'a> {
                     (false, true) => a.ty,
                     (false, false) => {
                         if a.ty == b.ty {
-                            if a.ty.base == Base::Point && bop == BinaryOp::Sub { SlTy::VECTOR } else { a.ty }
+                            if a.ty.base == Base::Point && bop == BinaryOp::Sub {
+                                SlTy::VECTOR
+                            } else {
+                                a.ty
+                            }
                         } else if a.ty.is_geometric() && b.ty.is_geometric() {
-                            if a.ty.base == Base::Point && b.ty.base == Base::Point && bop == BinaryOp::Sub {
+                            if a.ty.base == Base::Point
+                                && b.ty.base == Base::Point
+                                && bop == BinaryOp::Sub
+                            {
                                 SlTy::VECTOR
                             } else if b.ty.base == Base::Point && a.ty.base != Base::Point {
                                 SlTy::POINT
@@ -322,13 +443,30 @@ impl<'a> Lowerer<'a> {
                 };
                 // Vec3 * float and Vec3 / float stay mixed; everything else
                 // is widened to the result type.
-                let (ah, bh) = if ty.is_triple() && matches!(bop, BinaryOp::Mul | BinaryOp::Div) && b.ty.is_float() {
+                let (ah, bh) = if ty.is_triple()
+                    && matches!(bop, BinaryOp::Mul | BinaryOp::Div)
+                    && b.ty.is_float()
+                {
                     (a.h, b.h)
                 } else if ty.is_triple() && bop == BinaryOp::Mul && a.ty.is_float() {
                     (b.h, a.h)
                 } else {
-                    let a2 = self.coerce(a, SlTy { base: ty.base, array: None }, ls)?;
-                    let b2 = self.coerce(b, SlTy { base: ty.base, array: None }, rs)?;
+                    let a2 = self.coerce(
+                        a,
+                        SlTy {
+                            base: ty.base,
+                            array: None,
+                        },
+                        ls,
+                    )?;
+                    let b2 = self.coerce(
+                        b,
+                        SlTy {
+                            base: ty.base,
+                            array: None,
+                        },
+                        rs,
+                    )?;
                     (a2.h, b2.h)
                 };
                 Some(self.op(Expr::Binary(bop, ah, bh), ty, span))
@@ -340,14 +478,22 @@ impl<'a> Lowerer<'a> {
     fn matrix_binary(&mut self, bop: BinaryOp, a: Val, b: Val, span: Span) -> Option<Val> {
         let m = SlTy::MATRIX;
         match (a.ty.base, b.ty.base, bop) {
-            (Base::Matrix, Base::Matrix, BinaryOp::Mul) => Some(self.op(Expr::Math(MathFn::MatMul, vec![a.h, b.h]), m, span)),
+            (Base::Matrix, Base::Matrix, BinaryOp::Mul) => {
+                Some(self.op(Expr::Math(MathFn::MatMul, vec![a.h, b.h]), m, span))
+            }
             (Base::Matrix, Base::Matrix, BinaryOp::Div) => {
                 let inv = self.push_expr(Expr::Math(MathFn::Inverse, vec![b.h]), Ty::Mat4, span);
                 Some(self.op(Expr::Math(MathFn::MatMul, vec![a.h, inv]), m, span))
             }
-            (Base::Matrix, Base::Matrix, BinaryOp::Add | BinaryOp::Sub) => Some(self.op(Expr::Binary(bop, a.h, b.h), m, span)),
-            (Base::Matrix, Base::Float, BinaryOp::Mul | BinaryOp::Div) => Some(self.op(Expr::Binary(bop, a.h, b.h), m, span)),
-            (Base::Float, Base::Matrix, BinaryOp::Mul) => Some(self.op(Expr::Binary(bop, b.h, a.h), m, span)),
+            (Base::Matrix, Base::Matrix, BinaryOp::Add | BinaryOp::Sub) => {
+                Some(self.op(Expr::Binary(bop, a.h, b.h), m, span))
+            }
+            (Base::Matrix, Base::Float, BinaryOp::Mul | BinaryOp::Div) => {
+                Some(self.op(Expr::Binary(bop, a.h, b.h), m, span))
+            }
+            (Base::Float, Base::Matrix, BinaryOp::Mul) => {
+                Some(self.op(Expr::Binary(bop, b.h, a.h), m, span))
+            }
             (Base::Float, Base::Matrix, BinaryOp::Div) => {
                 let inv = self.push_expr(Expr::Math(MathFn::Inverse, vec![b.h]), Ty::Mat4, span);
                 Some(self.op(Expr::Binary(BinaryOp::Mul, inv, a.h), m, span))
@@ -356,7 +502,13 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn assign(&mut self, op: Option<BinOp>, target: &'a ast::Expr, value: &'a ast::Expr, span: Span) -> Option<Val> {
+    fn assign(
+        &mut self,
+        op: Option<BinOp>,
+        target: &'a ast::Expr,
+        value: &'a ast::Expr,
+        span: Span,
+    ) -> Option<Val> {
         let (local, ty, index) = self.lvalue(target)?;
         let elem = ty.elem();
         let v = match op {
@@ -383,7 +535,11 @@ impl<'a> Lowerer<'a> {
             }
         }
         match index {
-            Some(i) => self.push_stmt(Stmt::StoreElem { local, index: i, value: v.h }),
+            Some(i) => self.push_stmt(Stmt::StoreElem {
+                local,
+                index: i,
+                value: v.h,
+            }),
             None => self.store(local, v.h),
         }
         Some(v)
@@ -393,7 +549,12 @@ impl<'a> Lowerer<'a> {
     fn lvalue(&mut self, target: &'a ast::Expr) -> Option<(Handle<Local>, SlTy, Option<H>)> {
         match &target.kind {
             ExprKind::Ident(name) => match self.lookup(name).cloned() {
-                Some(Sym::Var { local, ty, writable, .. }) => {
+                Some(Sym::Var {
+                    local,
+                    ty,
+                    writable,
+                    ..
+                }) => {
                     if !writable {
                         self.read_only(name, target.span);
                         return None;
@@ -409,8 +570,15 @@ impl<'a> Lowerer<'a> {
                         self.read_only(name, target.span);
                         return None;
                     }
-                    if !self.inline_stack.is_empty() && super::globals::lookup(self.kind, name).is_some() {
-                        self.error(target.span, format!("global `{name}` is not visible in a function without `extern`"));
+                    if !self.inline_stack.is_empty()
+                        && super::globals::lookup(self.kind, name).is_some()
+                    {
+                        self.error(
+                            target.span,
+                            format!(
+                                "global `{name}` is not visible in a function without `extern`"
+                            ),
+                        );
                         return None;
                     }
                     match self.global(name, target.span) {
@@ -437,7 +605,8 @@ impl<'a> Lowerer<'a> {
                 Some((local, ty, Some(ih)))
             }
             _ => {
-                self.error(target.span, "this cannot be assigned to").set_label("not a variable");
+                self.error(target.span, "this cannot be assigned to")
+                    .set_label("not a variable");
                 None
             }
         }
@@ -445,10 +614,17 @@ impl<'a> Lowerer<'a> {
 
     fn read_only(&mut self, name: &str, span: Span) {
         let kind = self.kind.name();
-        let ty = super::globals::lookup(self.kind, name).map(|g| g.0.to_string()).unwrap_or_else(|| "float".into());
-        self.error(span, format!("cannot assign to `{name}`: it is read-only in {kind} shaders"))
-            .set_label("read-only")
-            .add_note(format!("help: copy it into a local variable first: `{ty} my{name} = {name};`"));
+        let ty = super::globals::lookup(self.kind, name)
+            .map(|g| g.0.to_string())
+            .unwrap_or_else(|| "float".into());
+        self.error(
+            span,
+            format!("cannot assign to `{name}`: it is read-only in {kind} shaders"),
+        )
+        .set_label("read-only")
+        .add_note(format!(
+            "help: copy it into a local variable first: `{ty} my{name} = {name};`"
+        ));
     }
 
     fn space_matrix(&mut self, space: &str, inverse: bool, span: Span) -> Option<H> {
@@ -456,7 +632,13 @@ impl<'a> Lowerer<'a> {
             return None;
         }
         if !SPACES.contains(&space) {
-            self.warn_once("space", span, &format!("coordinate system \"{space}\" must be defined by the scene (CoordinateSystem)"));
+            self.warn_once(
+                "space",
+                span,
+                &format!(
+                    "coordinate system \"{space}\" must be defined by the scene (CoordinateSystem)"
+                ),
+            );
         }
         let name = format!("{}:{space}", if inverse { "space_inv" } else { "space" });
         let idx = self.input(&name, Ty::Mat4);
@@ -480,17 +662,34 @@ impl<'a> Lowerer<'a> {
         self.val(h, v.ty)
     }
 
-    fn cast(&mut self, ty: SlTy, space: Option<&(String, Span)>, operand: &'a ast::Expr, span: Span) -> Option<Val> {
+    fn cast(
+        &mut self,
+        ty: SlTy,
+        space: Option<&(String, Span)>,
+        operand: &'a ast::Expr,
+        span: Span,
+    ) -> Option<Val> {
         let v = self.expr(operand, Some(ty))?;
         if ty.base == Base::Void || ty.base == Base::String {
             self.error(span, format!("cannot cast to {ty}"));
             return None;
         }
-        let v = if v.ty.is_triple() && ty.is_triple() { Val { ty, ..v } } else { self.coerce(v, ty, operand.span)? };
-        let Some((name, sspan)) = space else { return Some(v) };
+        let v = if v.ty.is_triple() && ty.is_triple() {
+            Val { ty, ..v }
+        } else {
+            self.coerce(v, ty, operand.span)?
+        };
+        let Some((name, sspan)) = space else {
+            return Some(v);
+        };
         if ty.base == Base::Color {
             if !COLOR_SPACES.contains(&name.as_str()) {
-                self.error(*sspan, format!("unknown color space \"{name}\"")).notes.push(format!("help: valid color spaces are {}", COLOR_SPACES.join(", ")));
+                self.error(*sspan, format!("unknown color space \"{name}\""))
+                    .notes
+                    .push(format!(
+                        "help: valid color spaces are {}",
+                        COLOR_SPACES.join(", ")
+                    ));
                 return None;
             }
             return Some(self.color_to_rgb(v, name, span));
@@ -543,16 +742,36 @@ impl<'a> Lowerer<'a> {
                 let s2 = self.push_expr(Expr::Binary(BinaryOp::Mul, two, omr), Ty::Float, span);
                 let zero = self.fconst(0.0, span);
                 let isz = self.push_expr(Expr::Binary(BinaryOp::Le, vv, zero), Ty::Bool, span);
-                let s3 = self.push_expr(Expr::Select { cond: isz, accept: zero, reject: s2 }, Ty::Float, span);
+                let s3 = self.push_expr(
+                    Expr::Select {
+                        cond: isz,
+                        accept: zero,
+                        reject: s2,
+                    },
+                    Ty::Float,
+                    span,
+                );
                 let hsv = self.push_expr(Expr::Compose(vec![hh, s3, vv]), Ty::Vec3, span);
                 self.hsv_to_rgb(hsv, span)
             }
             "XYZ" => self.rgb_matrix(
                 v.h,
-                [[3.240479, -1.537150, -0.498535], [-0.969256, 1.875992, 0.041556], [0.055648, -0.204043, 1.057311]],
+                [
+                    [3.240479, -1.537150, -0.498535],
+                    [-0.969256, 1.875992, 0.041556],
+                    [0.055648, -0.204043, 1.057311],
+                ],
                 span,
             ),
-            "YIQ" => self.rgb_matrix(v.h, [[1.0, 0.956, 0.621], [1.0, -0.272, -0.647], [1.0, -1.105, 1.702]], span),
+            "YIQ" => self.rgb_matrix(
+                v.h,
+                [
+                    [1.0, 0.956, 0.621],
+                    [1.0, -0.272, -0.647],
+                    [1.0, -1.105, 1.702],
+                ],
+                span,
+            ),
             _ => v.h,
         };
         self.val(h, SlTy::COLOR)
@@ -579,7 +798,11 @@ impl<'a> Lowerer<'a> {
         let am1 = self.push_expr(Expr::Binary(BinaryOp::Sub, a, ones), Ty::Vec3, span);
         let zero = self.fconst(0.0, span);
         let zeros = self.push_expr(Expr::Splat(zero), Ty::Vec3, span);
-        let cl = self.push_expr(Expr::Math(MathFn::Clamp, vec![am1, zeros, ones]), Ty::Vec3, span);
+        let cl = self.push_expr(
+            Expr::Math(MathFn::Clamp, vec![am1, zeros, ones]),
+            Ty::Vec3,
+            span,
+        );
         let sv = self.push_expr(Expr::Splat(s), Ty::Vec3, span);
         let mixed = self.push_expr(Expr::Math(MathFn::Mix, vec![ones, cl, sv]), Ty::Vec3, span);
         self.push_expr(Expr::Binary(BinaryOp::Mul, mixed, v), Ty::Vec3, span)
@@ -588,10 +811,30 @@ impl<'a> Lowerer<'a> {
     /// RGB to a colour space (for `ctransform`).
     fn rgb_to_space(&mut self, v: Val, space: &str, span: Span) -> Val {
         let h = match space {
-            "XYZ" => self.rgb_matrix(v.h, [[0.412453, 0.357580, 0.180423], [0.212671, 0.715160, 0.072169], [0.019334, 0.119193, 0.950227]], span),
-            "YIQ" => self.rgb_matrix(v.h, [[0.299, 0.587, 0.114], [0.596, -0.275, -0.321], [0.212, -0.523, 0.311]], span),
+            "XYZ" => self.rgb_matrix(
+                v.h,
+                [
+                    [0.412453, 0.357580, 0.180423],
+                    [0.212671, 0.715160, 0.072169],
+                    [0.019334, 0.119193, 0.950227],
+                ],
+                span,
+            ),
+            "YIQ" => self.rgb_matrix(
+                v.h,
+                [
+                    [0.299, 0.587, 0.114],
+                    [0.596, -0.275, -0.321],
+                    [0.212, -0.523, 0.311],
+                ],
+                span,
+            ),
             "hsv" | "hsl" => {
-                self.warn_once("ctransform", span, "ctransform to hsv/hsl is not supported; the colour is returned as rgb");
+                self.warn_once(
+                    "ctransform",
+                    span,
+                    "ctransform to hsv/hsl is not supported; the colour is returned as rgb",
+                );
                 v.h
             }
             _ => v.h,
@@ -601,17 +844,29 @@ impl<'a> Lowerer<'a> {
 
     // ---- calls ----------------------------------------------------------
 
-    fn call(&mut self, name: &'a ast::Ident, args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
+    fn call(
+        &mut self,
+        name: &'a ast::Ident,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
         // User functions and their overloads shadow built-ins.
         if let Some(Sym::Funcs(list)) = self.lookup(&name.name).cloned() {
             return self.call_user(name, &list, args, want, span);
         }
         if let Some(Sym::Var { .. }) = self.lookup(&name.name) {
-            self.error(name.span, format!("`{}` is a variable, not a function", name.name));
+            self.error(
+                name.span,
+                format!("`{}` is a variable, not a function", name.name),
+            );
             return None;
         }
-        let entries: Vec<(&str, Op)> =
-            builtins::BUILTINS.iter().filter(|(n, _, _)| *n == name.name).map(|(_, s, o)| (*s, *o)).collect();
+        let entries: Vec<(&str, Op)> = builtins::BUILTINS
+            .iter()
+            .filter(|(n, _, _)| *n == name.name)
+            .map(|(_, s, o)| (*s, *o))
+            .collect();
         if entries.is_empty() {
             let d = self.error(name.span, format!("unknown function `{}`", name.name));
             d.label = "not a built-in or a function of this file".into();
@@ -629,7 +884,9 @@ impl<'a> Lowerer<'a> {
         let vals = vals?;
         let mut best: Option<(u32, usize, Vec<SlTy>, SlTy)> = None;
         for (i, (sig, _)) in entries.iter().enumerate() {
-            let Some((ret, params)) = builtins::parse_sig(sig) else { continue };
+            let Some((ret, params)) = builtins::parse_sig(sig) else {
+                continue;
+            };
             if let Some((cost, tys, rty)) = match_sig(ret, &params, &vals, want) {
                 if best.as_ref().is_none_or(|b| cost < b.0) {
                     best = Some((cost, i, tys, rty));
@@ -638,11 +895,17 @@ impl<'a> Lowerer<'a> {
         }
         let Some((_, i, tys, rty)) = best else {
             let got: Vec<String> = vals.iter().map(|v| v.ty.to_string()).collect();
-            let sigs: Vec<String> = entries.iter().map(|(s, _)| format!("{}{}", name.name, sig_text(s))).collect();
-            self.error(span, format!("no form of `{}` takes ({})", name.name, got.join(", ")))
-                .set_label("wrong arguments")
-                .notes
-                .push(format!("forms: {}", sigs.join("; ")));
+            let sigs: Vec<String> = entries
+                .iter()
+                .map(|(s, _)| format!("{}{}", name.name, sig_text(s)))
+                .collect();
+            self.error(
+                span,
+                format!("no form of `{}` takes ({})", name.name, got.join(", ")),
+            )
+            .set_label("wrong arguments")
+            .notes
+            .push(format!("forms: {}", sigs.join("; ")));
             return None;
         };
         let mut hs = Vec::new();
@@ -653,10 +916,17 @@ impl<'a> Lowerer<'a> {
             }
             hs.push(self.coerce(*v, *t, a.span)?);
         }
-        self.builtin(entries[i].1, name, args, &hs, rty, span)
+        self.builtin(entries[i].1, args, &hs, rty, span)
     }
 
-    fn call_user(&mut self, name: &ast::Ident, list: &[usize], args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
+    fn call_user(
+        &mut self,
+        name: &ast::Ident,
+        list: &[usize],
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
         let mut vals = Vec::new();
         for a in args {
             vals.push(self.expr(a, None));
@@ -674,7 +944,10 @@ impl<'a> Lowerer<'a> {
             let mut cost = 0;
             let mut ok = true;
             for (p, v) in f.params.iter().zip(&vals) {
-                let pty = SlTy { array: if p.array.is_some() { v.ty.array } else { None }, ..SlTy::from_ast(p.ty) };
+                let pty = SlTy {
+                    array: if p.array.is_some() { v.ty.array } else { None },
+                    ..SlTy::from_ast(p.ty)
+                };
                 match conversion_cost(v.ty, pty) {
                     Some(c) => cost += c,
                     None => ok = false,
@@ -692,9 +965,24 @@ impl<'a> Lowerer<'a> {
             let f = self.funcs[list[0]];
             let want_n = f.params.len();
             let d = if list.len() == 1 && want_n != vals.len() {
-                self.error(span, format!("`{}` takes {want_n} argument{}, {} given", name.name, if want_n == 1 { "" } else { "s" }, vals.len()))
+                self.error(
+                    span,
+                    format!(
+                        "`{}` takes {want_n} argument{}, {} given",
+                        name.name,
+                        if want_n == 1 { "" } else { "s" },
+                        vals.len()
+                    ),
+                )
             } else {
-                self.error(span, format!("no definition of `{}` takes ({})", name.name, got.join(", ")))
+                self.error(
+                    span,
+                    format!(
+                        "no definition of `{}` takes ({})",
+                        name.name,
+                        got.join(", ")
+                    ),
+                )
             };
             d.secondary.push((f.name.span, "defined here".into()));
             return None;
@@ -704,7 +992,10 @@ impl<'a> Lowerer<'a> {
         let mut bound = Vec::new();
         let mut writeback = Vec::new();
         for ((p, v), a) in f.params.iter().zip(&vals).zip(args) {
-            let pty = SlTy { array: if p.array.is_some() { v.ty.array } else { None }, ..SlTy::from_ast(p.ty) };
+            let pty = SlTy {
+                array: if p.array.is_some() { v.ty.array } else { None },
+                ..SlTy::from_ast(p.ty)
+            };
             if let Some(arr) = v.arr {
                 // Arrays are passed by reference.
                 bound.push((arr, pty));
@@ -716,7 +1007,9 @@ impl<'a> Lowerer<'a> {
             bound.push((local, pty));
             if p.output {
                 match self.lvalue(a) {
-                    Some((target, tty, idx)) => writeback.push((local, pty, target, tty, idx, a.span)),
+                    Some((target, tty, idx)) => {
+                        writeback.push((local, pty, target, tty, idx, a.span))
+                    }
                     None => return None,
                 }
             }
@@ -729,7 +1022,11 @@ impl<'a> Lowerer<'a> {
             let v = self.op(Expr::Load(local), pty, aspan);
             let v = self.coerce(v, tty.elem(), aspan)?;
             match idx {
-                Some(i) => self.push_stmt(Stmt::StoreElem { local: target, index: i, value: v.h }),
+                Some(i) => self.push_stmt(Stmt::StoreElem {
+                    local: target,
+                    index: i,
+                    value: v.h,
+                }),
                 None => self.store(target, v.h),
             }
         }
@@ -737,18 +1034,33 @@ impl<'a> Lowerer<'a> {
             Some((l, ty)) => Some(self.op(Expr::Load(l), ty, span)),
             None => {
                 let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-                Some(Val { h: z, ty: SlTy::VOID, arr: None })
+                Some(Val {
+                    h: z,
+                    ty: SlTy::VOID,
+                    arr: None,
+                })
             }
         }
     }
 
-    fn builtin(&mut self, op: Op, name: &ast::Ident, args: &'a [ast::Expr], v: &[Val], rty: SlTy, span: Span) -> Option<Val> {
+    fn builtin(
+        &mut self,
+        op: Op,
+        args: &'a [ast::Expr],
+        v: &[Val],
+        rty: SlTy,
+        span: Span,
+    ) -> Option<Val> {
         let h = |i: usize| v[i].h;
         Some(match op {
             Op::Math(f) => self.op(Expr::Math(f, v.iter().map(|x| x.h).collect()), rty, span),
             Op::Mod => self.op(Expr::Binary(BinaryOp::Mod, h(0), h(1)), rty, span),
             Op::Radians | Op::Degrees => {
-                let k = if op == Op::Radians { std::f64::consts::PI / 180.0 } else { 180.0 / std::f64::consts::PI };
+                let k = if op == Op::Radians {
+                    std::f64::consts::PI / 180.0
+                } else {
+                    180.0 / std::f64::consts::PI
+                };
                 let c = self.fconst(k, span);
                 self.op(Expr::Binary(BinaryOp::Mul, h(0), c), rty, span)
             }
@@ -758,12 +1070,24 @@ impl<'a> Lowerer<'a> {
             }
             Op::Faceforward => {
                 // faceforward(N, I [, Nref]) = sign(-I . Nref) * N
-                let nref = if v.len() == 3 { h(2) } else { self.geometric_normal(span)? };
+                let nref = if v.len() == 3 {
+                    h(2)
+                } else {
+                    self.geometric_normal(span)?
+                };
                 let d = self.push_expr(Expr::Math(MathFn::Dot, vec![h(1), nref]), Ty::Float, span);
                 let z = self.fconst(0.0, span);
                 let front = self.push_expr(Expr::Binary(BinaryOp::Lt, d, z), Ty::Bool, span);
                 let neg = self.push_expr(Expr::Unary(UnaryOp::Neg, h(0)), Ty::Vec3, span);
-                self.op(Expr::Select { cond: front, accept: h(0), reject: neg }, rty, span)
+                self.op(
+                    Expr::Select {
+                        cond: front,
+                        accept: h(0),
+                        reject: neg,
+                    },
+                    rty,
+                    span,
+                )
             }
             Op::Reflect => {
                 // I - 2 (I.N) N
@@ -786,15 +1110,27 @@ impl<'a> Lowerer<'a> {
                 let (local, ty, idx) = self.lvalue(&args[0])?;
                 let mut comps = Vec::new();
                 for c in 0..3u8 {
-                    comps.push(if c == i { h(1) } else { self.push_expr(Expr::Extract(h(0), c), Ty::Float, span) });
+                    comps.push(if c == i {
+                        h(1)
+                    } else {
+                        self.push_expr(Expr::Extract(h(0), c), Ty::Float, span)
+                    });
                 }
                 let nv = self.push_expr(Expr::Compose(comps), Ty::Vec3, span);
                 let _ = ty;
                 match idx {
-                    Some(ix) => self.push_stmt(Stmt::StoreElem { local, index: ix, value: nv }),
+                    Some(ix) => self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: ix,
+                        value: nv,
+                    }),
                     None => self.store(local, nv),
                 }
-                Val { h: nv, ty: SlTy::VOID, arr: None }
+                Val {
+                    h: nv,
+                    ty: SlTy::VOID,
+                    arr: None,
+                }
             }
             Op::CompIndex => {
                 let idx = self.component_index(&args[1..], v, span)?;
@@ -804,7 +1140,15 @@ impl<'a> Lowerer<'a> {
                     let e = self.push_expr(Expr::Extract(h(0), c), Ty::Float, span);
                     let k = self.fconst(c as f64, span);
                     let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), Ty::Bool, span);
-                    acc = self.push_expr(Expr::Select { cond: is, accept: e, reject: acc }, Ty::Float, span);
+                    acc = self.push_expr(
+                        Expr::Select {
+                            cond: is,
+                            accept: e,
+                            reject: acc,
+                        },
+                        Ty::Float,
+                        span,
+                    );
                 }
                 self.val(acc, SlTy::FLOAT)
             }
@@ -818,42 +1162,121 @@ impl<'a> Lowerer<'a> {
                     let e = self.push_expr(Expr::Extract(h(0), c as u8), Ty::Float, span);
                     let k = self.fconst(c as f64, span);
                     let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), Ty::Bool, span);
-                    comps.push(self.push_expr(Expr::Select { cond: is, accept: x, reject: e }, Ty::Float, span));
+                    comps.push(self.push_expr(
+                        Expr::Select {
+                            cond: is,
+                            accept: x,
+                            reject: e,
+                        },
+                        Ty::Float,
+                        span,
+                    ));
                 }
                 let nv = self.push_expr(Expr::Compose(comps), v[0].ty.ir(), span);
                 match ix {
-                    Some(i) => self.push_stmt(Stmt::StoreElem { local, index: i, value: nv }),
+                    Some(i) => self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: i,
+                        value: nv,
+                    }),
                     None => self.store(local, nv),
                 }
-                Val { h: nv, ty: SlTy::VOID, arr: None }
+                Val {
+                    h: nv,
+                    ty: SlTy::VOID,
+                    arr: None,
+                }
             }
             Op::Luminance => {
                 let w = self.vconst3([0.299, 0.587, 0.114], span);
                 self.op(Expr::Math(MathFn::Dot, vec![w, h(0)]), SlTy::FLOAT, span)
             }
-            Op::Du | Op::Dv => self.op(Expr::Deriv { value: h(0), wrt_v: op == Op::Dv }, rty, span),
+            Op::Du | Op::Dv => self.op(
+                Expr::Deriv {
+                    value: h(0),
+                    wrt_v: op == Op::Dv,
+                },
+                rty,
+                span,
+            ),
             Op::Deriv => {
                 // Deriv(num, den) = Du(num)/Du(den) + Dv(num)/Dv(den)
-                let dun = self.push_expr(Expr::Deriv { value: h(0), wrt_v: false }, rty.ir(), span);
-                let dud = self.push_expr(Expr::Deriv { value: h(1), wrt_v: false }, Ty::Float, span);
-                let dvn = self.push_expr(Expr::Deriv { value: h(0), wrt_v: true }, rty.ir(), span);
-                let dvd = self.push_expr(Expr::Deriv { value: h(1), wrt_v: true }, Ty::Float, span);
+                let dun = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: false,
+                    },
+                    rty.ir(),
+                    span,
+                );
+                let dud = self.push_expr(
+                    Expr::Deriv {
+                        value: h(1),
+                        wrt_v: false,
+                    },
+                    Ty::Float,
+                    span,
+                );
+                let dvn = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: true,
+                    },
+                    rty.ir(),
+                    span,
+                );
+                let dvd = self.push_expr(
+                    Expr::Deriv {
+                        value: h(1),
+                        wrt_v: true,
+                    },
+                    Ty::Float,
+                    span,
+                );
                 let a = self.push_expr(Expr::Binary(BinaryOp::Div, dun, dud), rty.ir(), span);
                 let b = self.push_expr(Expr::Binary(BinaryOp::Div, dvn, dvd), rty.ir(), span);
                 self.op(Expr::Binary(BinaryOp::Add, a, b), rty, span)
             }
             Op::Area => {
                 let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-                let pu = self.push_expr(Expr::Deriv { value: h(0), wrt_v: false }, Ty::Vec3, span);
-                let pv = self.push_expr(Expr::Deriv { value: h(0), wrt_v: true }, Ty::Vec3, span);
+                let pu = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: false,
+                    },
+                    Ty::Vec3,
+                    span,
+                );
+                let pv = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: true,
+                    },
+                    Ty::Vec3,
+                    span,
+                );
                 let a = self.push_expr(Expr::Binary(BinaryOp::Mul, pu, du), Ty::Vec3, span);
                 let b = self.push_expr(Expr::Binary(BinaryOp::Mul, pv, dv), Ty::Vec3, span);
                 let c = self.push_expr(Expr::Math(MathFn::Cross, vec![a, b]), Ty::Vec3, span);
                 self.op(Expr::Math(MathFn::Length, vec![c]), SlTy::FLOAT, span)
             }
             Op::CalculateNormal => {
-                let pu = self.push_expr(Expr::Deriv { value: h(0), wrt_v: false }, Ty::Vec3, span);
-                let pv = self.push_expr(Expr::Deriv { value: h(0), wrt_v: true }, Ty::Vec3, span);
+                let pu = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: false,
+                    },
+                    Ty::Vec3,
+                    span,
+                );
+                let pv = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: true,
+                    },
+                    Ty::Vec3,
+                    span,
+                );
                 self.op(Expr::Math(MathFn::Cross, vec![pu, pv]), SlTy::NORMAL, span)
             }
             Op::FilterStep => {
@@ -888,17 +1311,27 @@ impl<'a> Lowerer<'a> {
             },
             Op::Special(_) => unreachable!("specials are dispatched before overloads"),
         })
-        .map(|r| {
-            let _ = name;
-            r
-        })
     }
 
     /// `abs(Du(x) * du) + abs(Dv(x) * dv)`.
     fn filter_width(&mut self, x: H, span: Span) -> Option<H> {
         let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-        let a = self.push_expr(Expr::Deriv { value: x, wrt_v: false }, Ty::Float, span);
-        let b = self.push_expr(Expr::Deriv { value: x, wrt_v: true }, Ty::Float, span);
+        let a = self.push_expr(
+            Expr::Deriv {
+                value: x,
+                wrt_v: false,
+            },
+            Ty::Float,
+            span,
+        );
+        let b = self.push_expr(
+            Expr::Deriv {
+                value: x,
+                wrt_v: true,
+            },
+            Ty::Float,
+            span,
+        );
         let a = self.push_expr(Expr::Binary(BinaryOp::Mul, a, du), Ty::Float, span);
         let b = self.push_expr(Expr::Binary(BinaryOp::Mul, b, dv), Ty::Float, span);
         let a = self.push_expr(Expr::Math(MathFn::Abs, vec![a]), Ty::Float, span);
@@ -910,7 +1343,13 @@ impl<'a> Lowerer<'a> {
         match self.global(name, span) {
             Some((l, ty, _)) => Some(self.push_expr(Expr::Load(l), ty.ir(), span)),
             None => {
-                self.error(span, format!("this needs the global `{name}`, which {} shaders do not have", self.kind.name()));
+                self.error(
+                    span,
+                    format!(
+                        "this needs the global `{name}`, which {} shaders do not have",
+                        self.kind.name()
+                    ),
+                );
                 None
             }
         }
@@ -953,7 +1392,15 @@ impl<'a> Lowerer<'a> {
         let r = self.push_expr(Expr::Binary(BinaryOp::Sub, ei, sn), Ty::Vec3, span);
         let zv = self.push_expr(Expr::Splat(z), Ty::Vec3, span);
         let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, k, z), Ty::Bool, span);
-        self.op(Expr::Select { cond: tir, accept: zv, reject: r }, SlTy::VECTOR, span)
+        self.op(
+            Expr::Select {
+                cond: tir,
+                accept: zv,
+                reject: r,
+            },
+            SlTy::VECTOR,
+            span,
+        )
     }
 
     fn ptlined(&mut self, p0: H, p1: H, q: H, span: Span) -> Val {
@@ -976,7 +1423,14 @@ impl<'a> Lowerer<'a> {
 
     // ---- special forms --------------------------------------------------
 
-    fn special(&mut self, sp: Special, name: &'a ast::Ident, args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
+    fn special(
+        &mut self,
+        sp: Special,
+        name: &'a ast::Ident,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
         match sp {
             Special::Noise(kind) => self.noise(kind, name, args, want, span),
             Special::Random => {
@@ -1005,16 +1459,32 @@ impl<'a> Lowerer<'a> {
                 let vals: Option<Vec<Val>> = vals.into_iter().collect();
                 let vals = vals?;
                 let (from, to, c) = match vals.len() {
-                    2 => ("rgb".to_string(), self.str_arg(&vals[0], &args[0])?, vals[1]),
-                    3 => (self.str_arg(&vals[0], &args[0])?, self.str_arg(&vals[1], &args[1])?, vals[2]),
+                    2 => (
+                        "rgb".to_string(),
+                        self.str_arg(&vals[0], &args[0])?,
+                        vals[1],
+                    ),
+                    3 => (
+                        self.str_arg(&vals[0], &args[0])?,
+                        self.str_arg(&vals[1], &args[1])?,
+                        vals[2],
+                    ),
                     _ => {
-                        self.error(span, "`ctransform` takes (tospace, color) or (fromspace, tospace, color)");
+                        self.error(
+                            span,
+                            "`ctransform` takes (tospace, color) or (fromspace, tospace, color)",
+                        );
                         return None;
                     }
                 };
                 for s in [&from, &to] {
                     if !COLOR_SPACES.contains(&s.as_str()) {
-                        self.error(span, format!("unknown color space \"{s}\"")).notes.push(format!("help: valid color spaces are {}", COLOR_SPACES.join(", ")));
+                        self.error(span, format!("unknown color space \"{s}\""))
+                            .notes
+                            .push(format!(
+                                "help: valid color spaces are {}",
+                                COLOR_SPACES.join(", ")
+                            ));
                         return None;
                     }
                 }
@@ -1023,21 +1493,35 @@ impl<'a> Lowerer<'a> {
                 Some(self.rgb_to_space(rgb, &to, span))
             }
             Special::Spline => self.spline(args, want, span),
-            Special::Texture | Special::Environment | Special::Shadow | Special::Bump => self.texture_call(sp, args, want, span),
+            Special::Texture | Special::Environment | Special::Shadow | Special::Bump => {
+                self.texture_call(sp, args, want, span)
+            }
             Special::Trace => {
                 for a in args {
                     self.expr(a, None)?;
                 }
-                self.warn_once("trace", span, "`trace` returns black: Salt does not ray trace from shaders");
+                self.warn_once(
+                    "trace",
+                    span,
+                    "`trace` returns black: Salt does not ray trace from shaders",
+                );
                 let z = self.fconst(0.0, span);
                 let ty = want.filter(|w| w.is_float()).unwrap_or(SlTy::COLOR);
-                Some(if ty.is_float() { self.val(z, ty) } else { self.op(Expr::Splat(z), ty, span) })
+                Some(if ty.is_float() {
+                    self.val(z, ty)
+                } else {
+                    self.op(Expr::Splat(z), ty, span)
+                })
             }
             Special::TextureInfo => {
                 for a in args {
                     self.expr(a, None)?;
                 }
-                self.warn_once("textureinfo", span, "`textureinfo` returns 0 (not found) in Salt");
+                self.warn_once(
+                    "textureinfo",
+                    span,
+                    "`textureinfo` returns 0 (not found) in Salt",
+                );
                 Some(self.op(Expr::Float(0.0), SlTy::FLOAT, span))
             }
             Special::Concat => {
@@ -1061,7 +1545,9 @@ impl<'a> Lowerer<'a> {
                     let v = self.expr(a, None)?;
                     match &self.k.exprs[v.h].expr {
                         Expr::Float(x) => consts.push(FmtArg::Num(*x)),
-                        Expr::Str(i) => consts.push(FmtArg::Str(self.k.strings[*i as usize].clone())),
+                        Expr::Str(i) => {
+                            consts.push(FmtArg::Str(self.k.strings[*i as usize].clone()))
+                        }
                         _ => {
                             self.error(a.span, "`format` arguments must be constants in Salt (strings are compile-time values)");
                             return None;
@@ -1095,15 +1581,25 @@ impl<'a> Lowerer<'a> {
                     let v = self.expr(a, None)?;
                     hs.push(v.h);
                 }
-                self.push_stmt(Stmt::Printf { format: fmt, args: hs });
+                self.push_stmt(Stmt::Printf {
+                    format: fmt,
+                    args: hs,
+                });
                 let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-                Some(Val { h: z, ty: SlTy::VOID, arr: None })
+                Some(Val {
+                    h: z,
+                    ty: SlTy::VOID,
+                    arr: None,
+                })
             }
             Special::Message => {
                 // surface("name", out) etc.: 0 (value absent) until the
                 // shading system connects shaders; the output is unchanged.
                 if args.is_empty() {
-                    self.error(span, format!("`{}` takes (name, output variable)", name.name));
+                    self.error(
+                        span,
+                        format!("`{}` takes (name, output variable)", name.name),
+                    );
                     return None;
                 }
                 for a in args {
@@ -1148,7 +1644,13 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn transform_call(&mut self, base: SlTy, name: &ast::Ident, args: &'a [ast::Expr], span: Span) -> Option<Val> {
+    fn transform_call(
+        &mut self,
+        base: SlTy,
+        name: &ast::Ident,
+        args: &'a [ast::Expr],
+        span: Span,
+    ) -> Option<Val> {
         let mut vals = Vec::new();
         for a in args {
             vals.push(self.expr(a, Some(base)));
@@ -1157,18 +1659,38 @@ impl<'a> Lowerer<'a> {
         let vals = vals?;
         let last = *vals.last()?;
         if !last.ty.is_geometric() && !last.ty.is_float() {
-            self.error(args[args.len() - 1].span, format!("`{}` transforms a point, vector or normal, not a {}", name.name, last.ty));
+            self.error(
+                args[args.len() - 1].span,
+                format!(
+                    "`{}` transforms a point, vector or normal, not a {}",
+                    name.name, last.ty
+                ),
+            );
             return None;
         }
-        let p = self.coerce(last, if last.ty.is_geometric() { last.ty } else { base }, span)?;
-        let p = if base.base != Base::Point { Val { ty: base, ..p } } else { p };
+        let p = self.coerce(
+            last,
+            if last.ty.is_geometric() {
+                last.ty
+            } else {
+                base
+            },
+            span,
+        )?;
+        let p = if base.base != Base::Point {
+            Val { ty: base, ..p }
+        } else {
+            p
+        };
         let f = match base.base {
             Base::Point => MathFn::TransformPoint,
             Base::Normal => MathFn::TransformNormal,
             _ => MathFn::TransformVector,
         };
         match vals.len() {
-            2 if vals[0].ty.base == Base::Matrix => Some(self.op(Expr::Math(f, vec![vals[0].h, p.h]), p.ty, span)),
+            2 if vals[0].ty.base == Base::Matrix => {
+                Some(self.op(Expr::Math(f, vec![vals[0].h, p.h]), p.ty, span))
+            }
             2 => {
                 let to = self.str_arg(&vals[0], &args[0])?;
                 Some(self.transform_between(p, "current", &to, span))
@@ -1184,7 +1706,13 @@ impl<'a> Lowerer<'a> {
                 Some(self.transform_between(p, &from, &to, span))
             }
             _ => {
-                self.error(span, format!("`{}` takes (tospace, p), (fromspace, tospace, p) or (matrix, p)", name.name));
+                self.error(
+                    span,
+                    format!(
+                        "`{}` takes (tospace, p), (fromspace, tospace, p) or (matrix, p)",
+                        name.name
+                    ),
+                );
                 None
             }
         }
@@ -1193,10 +1721,26 @@ impl<'a> Lowerer<'a> {
     /// `noise`, `snoise`, `pnoise`, `cellnoise`: domain float, (float,
     /// float), point or (point, float); result float or triple by context;
     /// an optional leading method name (`noise("perlin02", P)`).
-    fn noise(&mut self, kind: NoiseKind, name: &ast::Ident, args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
-        let mut method = if kind == NoiseKind::Cell { "cell".to_string() } else { self.opts.noise_method.clone() };
+    fn noise(
+        &mut self,
+        kind: NoiseKind,
+        name: &ast::Ident,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
+        let mut method = if kind == NoiseKind::Cell {
+            "cell".to_string()
+        } else {
+            self.opts.noise_method.clone()
+        };
         let mut args = args;
-        if let Some(ast::Expr { kind: ExprKind::Str(m), span: mspan, .. }) = args.first() {
+        if let Some(ast::Expr {
+            kind: ExprKind::Str(m),
+            span: mspan,
+            ..
+        }) = args.first()
+        {
             if kind == NoiseKind::Cell {
                 self.error(*mspan, "`cellnoise` takes no method name");
                 return None;
@@ -1205,7 +1749,10 @@ impl<'a> Lowerer<'a> {
                 self.error(*mspan, format!("unknown noise method \"{m}\""))
                     .set_label("not a method")
                     .notes
-                    .push(format!("help: valid methods are {}", NOISE_METHODS.join(", ")));
+                    .push(format!(
+                        "help: valid methods are {}",
+                        NOISE_METHODS.join(", ")
+                    ));
                 return None;
             }
             method = m.clone();
@@ -1219,7 +1766,11 @@ impl<'a> Lowerer<'a> {
         let vals = vals?;
         let shape: Vec<SlTy> = vals.iter().map(|v| v.ty).collect();
         let periodic = kind == NoiseKind::Pnoise;
-        let n = if periodic { shape.len() / 2 } else { shape.len() };
+        let n = if periodic {
+            shape.len() / 2
+        } else {
+            shape.len()
+        };
         let domain = &vals[..n.min(vals.len())];
         let dim = match domain.iter().map(|v| v.ty).collect::<Vec<_>>().as_slice() {
             [a] if a.is_float() => 1,
@@ -1228,7 +1779,12 @@ impl<'a> Lowerer<'a> {
             [a, b] if a.is_geometric() && b.is_float() => 4,
             _ => 0,
         };
-        let periods_ok = !periodic || (shape.len() == 2 * n && (0..n).all(|i| shape[n + i] == shape[i] || (shape[i].is_geometric() && shape[n + i].is_geometric())));
+        let periods_ok = !periodic
+            || (shape.len() == 2 * n
+                && (0..n).all(|i| {
+                    shape[n + i] == shape[i]
+                        || (shape[i].is_geometric() && shape[n + i].is_geometric())
+                }));
         if dim == 0 || !periods_ok {
             let got: Vec<String> = shape.iter().map(|t| t.to_string()).collect();
             let forms = if periodic {
@@ -1236,10 +1792,13 @@ impl<'a> Lowerer<'a> {
             } else {
                 "(float), (float, float), (point), (point, float)"
             };
-            self.error(span, format!("no form of `{}` takes ({})", name.name, got.join(", ")))
-                .set_label("wrong arguments")
-                .notes
-                .push(format!("forms: {}{forms}", name.name));
+            self.error(
+                span,
+                format!("no form of `{}` takes ({})", name.name, got.join(", ")),
+            )
+            .set_label("wrong arguments")
+            .notes
+            .push(format!("forms: {}{forms}", name.name));
             return None;
         }
         let ty = match want {
@@ -1254,17 +1813,27 @@ impl<'a> Lowerer<'a> {
     fn spline(&mut self, args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
         let mut args = args;
         let mut basis = "catmull-rom".to_string();
-        if let Some(ast::Expr { kind: ExprKind::Str(b), span: bspan, .. }) = args.first() {
+        if let Some(ast::Expr {
+            kind: ExprKind::Str(b),
+            span: bspan,
+            ..
+        }) = args.first()
+        {
             basis = b.clone();
             if !SPLINE_BASES.iter().any(|(n, _, _)| *n == basis) {
                 let names: Vec<&str> = SPLINE_BASES.iter().map(|b| b.0).collect();
-                self.error(*bspan, format!("unknown spline basis \"{basis}\"")).notes.push(format!("help: valid bases are {}", names.join(", ")));
+                self.error(*bspan, format!("unknown spline basis \"{basis}\""))
+                    .notes
+                    .push(format!("help: valid bases are {}", names.join(", ")));
                 return None;
             }
             args = &args[1..];
         }
         if args.len() < 2 {
-            self.error(span, "`spline` needs a parameter and at least 4 knots (or an array)");
+            self.error(
+                span,
+                "`spline` needs a parameter and at least 4 knots (or an array)",
+            );
             return None;
         }
         let t = self.expr_as(&args[0], SlTy::FLOAT)?;
@@ -1274,7 +1843,10 @@ impl<'a> Lowerer<'a> {
             match (a.arr, a.ty.array) {
                 (Some(l), Some(n)) => (l, a.ty.elem(), n),
                 _ => {
-                    self.error(args[1].span, "`spline` with one knot argument needs an array");
+                    self.error(
+                        args[1].span,
+                        "`spline` with one knot argument needs an array",
+                    );
                     return None;
                 }
             }
@@ -1283,21 +1855,36 @@ impl<'a> Lowerer<'a> {
             for a in &args[1..] {
                 knots.push(self.expr(a, want)?);
             }
-            let elem = knots.iter().map(|k| k.ty).find(|t| !t.is_float()).or(want.filter(|w| w.is_triple())).unwrap_or(SlTy::FLOAT);
+            let elem = knots
+                .iter()
+                .map(|k| k.ty)
+                .find(|t| !t.is_float())
+                .or(want.filter(|w| w.is_triple()))
+                .unwrap_or(SlTy::FLOAT);
             let local = self.new_local("salt_knots", elem.ir(), Some(knots.len() as u32), span);
             for (i, k) in knots.iter().enumerate() {
                 let kv = self.coerce(*k, elem, args[i + 1].span)?;
                 let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
-                self.push_stmt(Stmt::StoreElem { local, index: idx, value: kv.h });
+                self.push_stmt(Stmt::StoreElem {
+                    local,
+                    index: idx,
+                    value: kv.h,
+                });
             }
             (local, elem, knots.len() as u32)
         };
-        let (_, step, m) = *SPLINE_BASES.iter().find(|(b, _, _)| *b == basis).expect("validated");
+        let (_, step, m) = *SPLINE_BASES
+            .iter()
+            .find(|(b, _, _)| *b == basis)
+            .expect("validated");
         if basis == "linear" {
             return Some(self.linear_spline(arr, elem, n, t.h, span));
         }
         if n < 4 || (n - 4) % step != 0 {
-            self.error(span, format!("a {basis} spline needs 4 + {step}k knots, not {n}"));
+            self.error(
+                span,
+                format!("a {basis} spline needs 4 + {step}k knots, not {n}"),
+            );
             return None;
         }
         let nseg = (n - 4) / step + 1;
@@ -1317,6 +1904,7 @@ impl<'a> Lowerer<'a> {
         let u3 = self.push_expr(Expr::Binary(BinaryOp::Mul, u2, u), Ty::Float, span);
         let powers = [u3, u2, u, o];
         let mut acc: Option<H> = None;
+        #[allow(clippy::needless_range_loop)] // j indexes the basis columns and the knots
         for j in 0..4 {
             // weight_j = sum_i powers[i] * m[i][j]
             let mut w: Option<H> = None;
@@ -1328,7 +1916,9 @@ impl<'a> Lowerer<'a> {
                 let ch = self.fconst(c, span);
                 let term = self.push_expr(Expr::Binary(BinaryOp::Mul, *pw, ch), Ty::Float, span);
                 w = Some(match w {
-                    Some(p) => self.push_expr(Expr::Binary(BinaryOp::Add, p, term), Ty::Float, span),
+                    Some(p) => {
+                        self.push_expr(Expr::Binary(BinaryOp::Add, p, term), Ty::Float, span)
+                    }
                     None => term,
                 });
             }
@@ -1368,7 +1958,11 @@ impl<'a> Lowerer<'a> {
         let i1 = self.push_expr(Expr::Convert(i1), Ty::Int, span);
         let a = self.push_expr(Expr::LoadElem(arr, i0), elem.ir(), span);
         let c = self.push_expr(Expr::LoadElem(arr, i1), elem.ir(), span);
-        let uu = if elem.is_float() { u } else { self.push_expr(Expr::Splat(u), Ty::Vec3, span) };
+        let uu = if elem.is_float() {
+            u
+        } else {
+            self.push_expr(Expr::Splat(u), Ty::Vec3, span)
+        };
         let h = self.push_expr(Expr::Math(MathFn::Mix, vec![a, c, uu]), elem.ir(), span);
         self.val(h, elem)
     }
@@ -1376,7 +1970,13 @@ impl<'a> Lowerer<'a> {
     /// `texture`, `environment`, `shadow`, `bump` with optional
     /// `"name", value` parameter pairs (`"blur"`, `"width"`, `"filter"`,
     /// ... are accepted; Salt's filtering is bilinear).
-    fn texture_call(&mut self, sp: Special, args: &'a [ast::Expr], want: Option<SlTy>, span: Span) -> Option<Val> {
+    fn texture_call(
+        &mut self,
+        sp: Special,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
         let Some(first) = args.first() else {
             self.error(span, "expected a texture file name");
             return None;
@@ -1394,17 +1994,31 @@ impl<'a> Lowerer<'a> {
         };
         // Positional arguments end at the first string (parameter list).
         let rest = &args[1..];
-        let npos = rest.iter().position(|a| matches!(a.kind, ExprKind::Str(_))).unwrap_or(rest.len());
+        let npos = rest
+            .iter()
+            .position(|a| matches!(a.kind, ExprKind::Str(_)))
+            .unwrap_or(rest.len());
         let (pos, params) = rest.split_at(npos);
         if params.len() % 2 != 0 {
-            self.error(params[params.len() - 1].span, "texture parameters come in \"name\", value pairs");
+            self.error(
+                params[params.len() - 1].span,
+                "texture parameters come in \"name\", value pairs",
+            );
             return None;
         }
         for pair in params.chunks(2) {
             if let ExprKind::Str(pname) = &pair[0].kind {
-                const KNOWN: &[&str] = &["blur", "sblur", "tblur", "width", "swidth", "twidth", "filter", "fill", "samples", "bias", "lerp"];
+                const KNOWN: &[&str] = &[
+                    "blur", "sblur", "tblur", "width", "swidth", "twidth", "filter", "fill",
+                    "samples", "bias", "lerp",
+                ];
                 if !KNOWN.contains(&pname.as_str()) {
-                    self.error(pair[0].span, format!("unknown texture parameter \"{pname}\"")).notes.push(format!("help: known parameters are {}", KNOWN.join(", ")));
+                    self.error(
+                        pair[0].span,
+                        format!("unknown texture parameter \"{pname}\""),
+                    )
+                    .notes
+                    .push(format!("help: known parameters are {}", KNOWN.join(", ")));
                     return None;
                 }
             }
@@ -1422,7 +2036,10 @@ impl<'a> Lowerer<'a> {
             Special::Texture => {
                 let (s, t) = match pos.len() {
                     0 => (self.global_load("s", span)?, self.global_load("t", span)?),
-                    2 => (self.expr_as(&pos[0], SlTy::FLOAT)?.h, self.expr_as(&pos[1], SlTy::FLOAT)?.h),
+                    2 => (
+                        self.expr_as(&pos[0], SlTy::FLOAT)?.h,
+                        self.expr_as(&pos[1], SlTy::FLOAT)?.h,
+                    ),
                     8 => {
                         // Four corners: sample at their average.
                         let mut ss = Vec::new();
@@ -1431,39 +2048,83 @@ impl<'a> Lowerer<'a> {
                         }
                         let q = self.fconst(0.25, span);
                         let avg = |this: &mut Self, idx: [usize; 4]| {
-                            let a = this.push_expr(Expr::Binary(BinaryOp::Add, ss[idx[0]], ss[idx[1]]), Ty::Float, span);
-                            let b = this.push_expr(Expr::Binary(BinaryOp::Add, ss[idx[2]], ss[idx[3]]), Ty::Float, span);
-                            let c = this.push_expr(Expr::Binary(BinaryOp::Add, a, b), Ty::Float, span);
+                            let a = this.push_expr(
+                                Expr::Binary(BinaryOp::Add, ss[idx[0]], ss[idx[1]]),
+                                Ty::Float,
+                                span,
+                            );
+                            let b = this.push_expr(
+                                Expr::Binary(BinaryOp::Add, ss[idx[2]], ss[idx[3]]),
+                                Ty::Float,
+                                span,
+                            );
+                            let c =
+                                this.push_expr(Expr::Binary(BinaryOp::Add, a, b), Ty::Float, span);
                             this.push_expr(Expr::Binary(BinaryOp::Mul, c, q), Ty::Float, span)
                         };
                         (avg(self, [0, 2, 4, 6]), avg(self, [1, 3, 5, 7]))
                     }
                     _ => {
-                        self.error(span, "`texture` takes (name), (name, s, t) or (name, s1, t1, ..., s4, t4)");
+                        self.error(
+                            span,
+                            "`texture` takes (name), (name, s, t) or (name, s1, t1, ..., s4, t4)",
+                        );
                         return None;
                     }
                 };
-                Some(self.op(Expr::Texture { file: fid, channel: ch, s, t }, ty, span))
+                Some(self.op(
+                    Expr::Texture {
+                        file: fid,
+                        channel: ch,
+                        s,
+                        t,
+                    },
+                    ty,
+                    span,
+                ))
             }
             Special::Environment => {
                 if pos.len() != 1 && pos.len() != 4 {
-                    self.error(span, "`environment` takes (name, direction) or (name, D1, D2, D3, D4)");
+                    self.error(
+                        span,
+                        "`environment` takes (name, direction) or (name, D1, D2, D3, D4)",
+                    );
                     return None;
                 }
                 let d = self.expr_as(&pos[0], SlTy::VECTOR)?;
                 for p in &pos[1..] {
                     self.expr_as(p, SlTy::VECTOR)?;
                 }
-                let ty = if ty.is_float() && want.is_none() { SlTy::COLOR } else { ty };
-                Some(self.op(Expr::Environment { file: fid, channel: ch, dir: d.h }, ty, span))
+                let ty = if ty.is_float() && want.is_none() {
+                    SlTy::COLOR
+                } else {
+                    ty
+                };
+                Some(self.op(
+                    Expr::Environment {
+                        file: fid,
+                        channel: ch,
+                        dir: d.h,
+                    },
+                    ty,
+                    span,
+                ))
             }
             Special::Shadow => {
                 for p in pos {
                     self.expr(p, None)?;
                 }
-                self.warn_once("shadow", span, "`shadow` returns 0 (unshadowed): Salt has no shadow maps");
+                self.warn_once(
+                    "shadow",
+                    span,
+                    "`shadow` returns 0 (unshadowed): Salt has no shadow maps",
+                );
                 let z = self.fconst(0.0, span);
-                Some(if ty.is_float() { self.val(z, ty) } else { self.op(Expr::Splat(z), ty, span) })
+                Some(if ty.is_float() {
+                    self.val(z, ty)
+                } else {
+                    self.op(Expr::Splat(z), ty, span)
+                })
             }
             _ => {
                 // bump(name, N, dPds, dPdt [, s, t]): without bump maps the
@@ -1476,8 +2137,15 @@ impl<'a> Lowerer<'a> {
                 for p in &pos[1..] {
                     self.expr(p, None)?;
                 }
-                self.warn_once("bump", span, "`bump` returns its normal unchanged: Salt has no bump-map files");
-                Some(Val { ty: SlTy::NORMAL, ..nv })
+                self.warn_once(
+                    "bump",
+                    span,
+                    "`bump` returns its normal unchanged: Salt has no bump-map files",
+                );
+                Some(Val {
+                    ty: SlTy::NORMAL,
+                    ..nv
+                })
             }
         }
     }
@@ -1486,7 +2154,10 @@ impl<'a> Lowerer<'a> {
     /// Fresnel terms written to the output arguments.
     fn fresnel(&mut self, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         if args.len() != 5 && args.len() != 7 {
-            self.error(span, "`fresnel` takes (I, N, eta, Kr, Kt) or (I, N, eta, Kr, Kt, R, T)");
+            self.error(
+                span,
+                "`fresnel` takes (I, N, eta, Kr, Kt) or (I, N, eta, Kr, Kt, R, T)",
+            );
             return None;
         }
         let i = self.expr_as(&args[0], SlTy::VECTOR)?;
@@ -1522,7 +2193,15 @@ impl<'a> Lowerer<'a> {
         let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, r1s, t), Ty::Float, span);
         let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, kr, half), Ty::Float, span);
         let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, g2, z), Ty::Bool, span);
-        let kr = self.push_expr(Expr::Select { cond: tir, accept: one, reject: kr }, Ty::Float, span);
+        let kr = self.push_expr(
+            Expr::Select {
+                cond: tir,
+                accept: one,
+                reject: kr,
+            },
+            Ty::Float,
+            span,
+        );
         let kr = self.push_expr(Expr::Math(MathFn::Clamp, vec![kr, z, one]), Ty::Float, span);
         let kt = self.push_expr(Expr::Binary(BinaryOp::Sub, one, kr), Ty::Float, span);
         let (krl, _, kri) = self.lvalue(&args[3])?;
@@ -1538,7 +2217,11 @@ impl<'a> Lowerer<'a> {
             self.store_maybe_elem(tl, ti, tv.h);
         }
         let zz = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-        Some(Val { h: zz, ty: SlTy::VOID, arr: None })
+        Some(Val {
+            h: zz,
+            ty: SlTy::VOID,
+            arr: None,
+        })
     }
 
     fn reflect_vals(&mut self, i: H, n: H, span: Span) -> H {
@@ -1551,7 +2234,11 @@ impl<'a> Lowerer<'a> {
 
     fn store_maybe_elem(&mut self, local: Handle<Local>, idx: Option<H>, value: H) {
         match idx {
-            Some(i) => self.push_stmt(Stmt::StoreElem { local, index: i, value }),
+            Some(i) => self.push_stmt(Stmt::StoreElem {
+                local,
+                index: i,
+                value,
+            }),
             None => self.store(local, value),
         }
     }
@@ -1561,17 +2248,67 @@ impl<'a> Lowerer<'a> {
 /// for u^3, u^2, u, 1).
 #[allow(clippy::type_complexity)]
 const SPLINE_BASES: &[(&str, u32, [[f64; 4]; 4])] = &[
-    ("catmull-rom", 1, [[-0.5, 1.5, -1.5, 0.5], [1.0, -2.5, 2.0, -0.5], [-0.5, 0.0, 0.5, 0.0], [0.0, 1.0, 0.0, 0.0]]),
-    ("bspline", 1, [[-1.0 / 6.0, 0.5, -0.5, 1.0 / 6.0], [0.5, -1.0, 0.5, 0.0], [-0.5, 0.0, 0.5, 0.0], [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0, 0.0]]),
-    ("b-spline", 1, [[-1.0 / 6.0, 0.5, -0.5, 1.0 / 6.0], [0.5, -1.0, 0.5, 0.0], [-0.5, 0.0, 0.5, 0.0], [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0, 0.0]]),
-    ("bezier", 3, [[-1.0, 3.0, -3.0, 1.0], [3.0, -6.0, 3.0, 0.0], [-3.0, 3.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]),
-    ("hermite", 2, [[2.0, 1.0, -2.0, 1.0], [-3.0, -2.0, 3.0, -1.0], [0.0, 1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]),
+    (
+        "catmull-rom",
+        1,
+        [
+            [-0.5, 1.5, -1.5, 0.5],
+            [1.0, -2.5, 2.0, -0.5],
+            [-0.5, 0.0, 0.5, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+        ],
+    ),
+    (
+        "bspline",
+        1,
+        [
+            [-1.0 / 6.0, 0.5, -0.5, 1.0 / 6.0],
+            [0.5, -1.0, 0.5, 0.0],
+            [-0.5, 0.0, 0.5, 0.0],
+            [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0, 0.0],
+        ],
+    ),
+    (
+        "b-spline",
+        1,
+        [
+            [-1.0 / 6.0, 0.5, -0.5, 1.0 / 6.0],
+            [0.5, -1.0, 0.5, 0.0],
+            [-0.5, 0.0, 0.5, 0.0],
+            [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0, 0.0],
+        ],
+    ),
+    (
+        "bezier",
+        3,
+        [
+            [-1.0, 3.0, -3.0, 1.0],
+            [3.0, -6.0, 3.0, 0.0],
+            [-3.0, 3.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+        ],
+    ),
+    (
+        "hermite",
+        2,
+        [
+            [2.0, 1.0, -2.0, 1.0],
+            [-3.0, -2.0, 3.0, -1.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+        ],
+    ),
     ("linear", 1, [[0.0; 4]; 4]),
 ];
 
 /// Matches a built-in signature against argument types. Returns the total
 /// conversion cost, the parameter types, and the return type.
-fn match_sig(ret: P, params: &[P], vals: &[Val], want: Option<SlTy>) -> Option<(u32, Vec<SlTy>, SlTy)> {
+fn match_sig(
+    ret: P,
+    params: &[P],
+    vals: &[Val],
+    want: Option<SlTy>,
+) -> Option<(u32, Vec<SlTy>, SlTy)> {
     if params.len() != vals.len() {
         return None;
     }
@@ -1581,12 +2318,15 @@ fn match_sig(ret: P, params: &[P], vals: &[Val], want: Option<SlTy>) -> Option<(
     let mut geometric: Option<SlTy> = None;
     for (p, v) in params.iter().zip(vals) {
         match p {
-            P::Generic if builtins::binds(*p, v.ty) => {
-                if generic.is_none_or(|g| g.is_float() && !v.ty.is_float()) {
-                    generic = Some(v.ty);
-                }
+            P::Generic
+                if builtins::binds(*p, v.ty)
+                    && generic.is_none_or(|g| g.is_float() && !v.ty.is_float()) =>
+            {
+                generic = Some(v.ty);
             }
-            P::Geometric if builtins::binds(*p, v.ty) && geometric.is_none() => geometric = Some(v.ty),
+            P::Geometric if builtins::binds(*p, v.ty) && geometric.is_none() => {
+                geometric = Some(v.ty)
+            }
             _ => {}
         }
     }
@@ -1660,13 +2400,22 @@ fn similar_name<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str> {
         for (i, ca) in a.chars().enumerate() {
             let mut cur = vec![i + 1];
             for (j, cb) in b.iter().enumerate() {
-                cur.push((prev[j] + (ca != *cb) as usize).min(prev[j + 1] + 1).min(cur[j] + 1));
+                cur.push(
+                    (prev[j] + (ca != *cb) as usize)
+                        .min(prev[j + 1] + 1)
+                        .min(cur[j] + 1),
+                );
             }
             prev = cur;
         }
         prev[b.len()]
     }
-    candidates.iter().map(|c| (dist(name, c), *c)).filter(|(d, _)| *d <= 2 && *d > 0).min().map(|(_, c)| c)
+    candidates
+        .iter()
+        .map(|c| (dist(name, c), *c))
+        .filter(|(d, _)| *d <= 2 && *d > 0)
+        .min()
+        .map(|(_, c)| c)
 }
 
 enum FmtArg {

@@ -73,7 +73,13 @@ pub fn kinds_with(name: &str) -> Vec<&'static str> {
     GLOBALS
         .iter()
         .find(|(n, _, _)| *n == name)
-        .map(|(_, _, a)| a.bytes().zip(names).filter(|(b, _)| *b != b'-').map(|(_, n)| n).collect())
+        .map(|(_, _, a)| {
+            a.bytes()
+                .zip(names)
+                .filter(|(b, _)| *b != b'-')
+                .map(|(_, n)| n)
+                .collect()
+        })
         .unwrap_or_default()
 }
 

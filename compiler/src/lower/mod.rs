@@ -30,11 +30,19 @@ type H = Handle<Expression>;
 /// it into `illuminance` loops and `ambient()`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LightSpec {
-    Ambient { color: [f64; 3] },
+    Ambient {
+        color: [f64; 3],
+    },
     /// Light travelling along `dir` (from the light towards the scene).
-    Distant { dir: [f64; 3], color: [f64; 3] },
+    Distant {
+        dir: [f64; 3],
+        color: [f64; 3],
+    },
     /// A point light with inverse-square falloff.
-    Point { pos: [f64; 3], color: [f64; 3] },
+    Point {
+        pos: [f64; 3],
+        color: [f64; 3],
+    },
 }
 
 /// A value bound to a shader parameter at compile time (it is folded into
@@ -51,8 +59,11 @@ pub enum ParamValue {
 impl ParamValue {
     /// Parses `--param` text: `0.5`, `1,0,0`, 16 numbers, or a string.
     pub fn parse(text: &str) -> ParamValue {
-        let nums: Option<Vec<f64>> =
-            text.split([',', ' ']).filter(|s| !s.is_empty()).map(|s| s.trim().parse::<f64>().ok()).collect();
+        let nums: Option<Vec<f64>> = text
+            .split([',', ' '])
+            .filter(|s| !s.is_empty())
+            .map(|s| s.trim().parse::<f64>().ok())
+            .collect();
         match nums {
             Some(v) if v.len() == 1 => ParamValue::Float(v[0]),
             Some(v) if v.len() == 3 => ParamValue::Triple([v[0], v[1], v[2]]),
@@ -78,7 +89,11 @@ pub struct LowerOptions {
 
 impl Default for LowerOptions {
     fn default() -> Self {
-        LowerOptions { params: Vec::new(), lights: default_lights(), noise_method: "perlin02".into() }
+        LowerOptions {
+            params: Vec::new(),
+            lights: default_lights(),
+            noise_method: "perlin02".into(),
+        }
     }
 }
 
@@ -86,8 +101,13 @@ impl Default for LowerOptions {
 /// behind the camera, and a dim ambient light.
 pub fn default_lights() -> Vec<LightSpec> {
     vec![
-        LightSpec::Ambient { color: [0.1, 0.1, 0.1] },
-        LightSpec::Distant { dir: [0.5, -0.6, 0.8], color: [1.0, 1.0, 1.0] },
+        LightSpec::Ambient {
+            color: [0.1, 0.1, 0.1],
+        },
+        LightSpec::Distant {
+            dir: [0.5, -0.6, 0.8],
+            color: [1.0, 1.0, 1.0],
+        },
     ]
 }
 
@@ -113,7 +133,12 @@ pub const NOISE_METHODS: &[&str] = &["perlin02", "cell"];
 
 #[derive(Clone, Debug)]
 enum Sym {
-    Var { local: Handle<Local>, ty: SlTy, writable: bool, str_value: Option<String> },
+    Var {
+        local: Handle<Local>,
+        ty: SlTy,
+        writable: bool,
+        str_value: Option<String>,
+    },
     Funcs(Vec<usize>),
 }
 
@@ -168,7 +193,11 @@ struct Lowerer<'a> {
 
 /// Lowers the shader of `program` (the first shader definition, or the one
 /// named `shader`).
-pub fn lower_program(program: &ast::Program, opts: &LowerOptions, shader: Option<&str>) -> (Option<Lowered>, Diagnostics) {
+pub fn lower_program(
+    program: &ast::Program,
+    opts: &LowerOptions,
+    shader: Option<&str>,
+) -> (Option<Lowered>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let shaders: Vec<&ast::ShaderDef> = program
         .items
@@ -190,7 +219,11 @@ pub fn lower_program(program: &ast::Program, opts: &LowerOptions, shader: Option
         Some(n) => shaders.iter().find(|s| s.name.name == n).copied(),
         None => shaders.first().copied(),
     };
-    let mut lw = Lowerer::new(opts, chosen.map(|s| s.kind).unwrap_or(ShaderKind::Surface), funcs);
+    let mut lw = Lowerer::new(
+        opts,
+        chosen.map(|s| s.kind).unwrap_or(ShaderKind::Surface),
+        funcs,
+    );
     let Some(sh) = chosen else {
         lw.check_uncalled_functions();
         diags.extend(lw.diags);
@@ -207,8 +240,14 @@ pub fn lower_program(program: &ast::Program, opts: &LowerOptions, shader: Option
     for extra in shaders.iter().skip(1) {
         if shader.is_none() {
             diags.push(
-                Diagnostic::warning(extra.name.span, format!("only the first shader is compiled; `{}` is ignored", extra.name.name))
-                    .with_secondary(sh.name.span, "this shader is compiled"),
+                Diagnostic::warning(
+                    extra.name.span,
+                    format!(
+                        "only the first shader is compiled; `{}` is ignored",
+                        extra.name.name
+                    ),
+                )
+                .with_secondary(sh.name.span, "this shader is compiled"),
             );
         }
     }
@@ -217,7 +256,15 @@ pub fn lower_program(program: &ast::Program, opts: &LowerOptions, shader: Option
     diags.extend(lw.diags);
     let mut kernel = lw.k;
     kernel.name = sh.name.name.clone();
-    (Some(Lowered { kind: sh.kind, name: sh.name.name.clone(), kernel, params }), diags)
+    (
+        Some(Lowered {
+            kind: sh.kind,
+            name: sh.name.name.clone(),
+            kernel,
+            params,
+        }),
+        diags,
+    )
 }
 
 impl<'a> Lowerer<'a> {
@@ -277,7 +324,10 @@ impl<'a> Lowerer<'a> {
         let len = self.k.exprs.len() as u32;
         if len > self.emit_start {
             let s = self.emit_start;
-            self.blocks.last_mut().expect("block").push(Stmt::Emit(s, len));
+            self.blocks
+                .last_mut()
+                .expect("block")
+                .push(Stmt::Emit(s, len));
             self.emit_start = len;
         }
     }
@@ -298,7 +348,14 @@ impl<'a> Lowerer<'a> {
     }
 
     fn new_local(&mut self, name: &str, ty: Ty, len: Option<u32>, span: Span) -> Handle<Local> {
-        self.k.locals.append(Local { name: name.to_string(), ty, len }, span)
+        self.k.locals.append(
+            Local {
+                name: name.to_string(),
+                ty,
+                len,
+            },
+            span,
+        )
     }
 
     fn store(&mut self, local: Handle<Local>, value: H) {
@@ -311,7 +368,8 @@ impl<'a> Lowerer<'a> {
         self.flush();
         let h = self.push_expr(expr, ty, span);
         self.emit_start = self.k.exprs.len() as u32;
-        self.prologue.push(Stmt::Emit(h.index() as u32, h.index() as u32 + 1));
+        self.prologue
+            .push(Stmt::Emit(h.index() as u32, h.index() as u32 + 1));
         self.prologue.push(Stmt::Store { local, value: h });
     }
 
@@ -319,7 +377,10 @@ impl<'a> Lowerer<'a> {
         match self.k.input_index(name) {
             Some(i) => i as u32,
             None => {
-                self.k.inputs.push(crate::ir::Input { name: name.to_string(), ty });
+                self.k.inputs.push(crate::ir::Input {
+                    name: name.to_string(),
+                    ty,
+                });
                 (self.k.inputs.len() - 1) as u32
             }
         }
@@ -332,7 +393,10 @@ impl<'a> Lowerer<'a> {
     }
 
     fn declare(&mut self, name: &str, sym: Sym) {
-        self.scopes.last_mut().expect("scope").insert(name.to_string(), sym);
+        self.scopes
+            .last_mut()
+            .expect("scope")
+            .insert(name.to_string(), sym);
     }
 
     /// The local holding shader global `name`, created on first use.
@@ -358,8 +422,14 @@ impl<'a> Lowerer<'a> {
                 self.prologue.push(Stmt::Store { local, value: z });
             }
         }
-        if globals::outputs(self.kind).contains(&name) && !self.k.outputs.iter().any(|o| o.name == name) {
-            self.k.outputs.push(Output { name: name.to_string(), ty: ty.ir(), local });
+        if globals::outputs(self.kind).contains(&name)
+            && !self.k.outputs.iter().any(|o| o.name == name)
+        {
+            self.k.outputs.push(Output {
+                name: name.to_string(),
+                ty: ty.ir(),
+                local,
+            });
         }
         Some((local, ty, access == globals::Access::Write))
     }
@@ -368,7 +438,11 @@ impl<'a> Lowerer<'a> {
         self.flush();
         let start = self.k.exprs.len() as u32;
         let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-        let h = if ty == Ty::Float { z } else { self.push_expr(Expr::Splat(z), ty, span) };
+        let h = if ty == Ty::Float {
+            z
+        } else {
+            self.push_expr(Expr::Splat(z), ty, span)
+        };
         self.emit_start = self.k.exprs.len() as u32;
         self.prologue.push(Stmt::Emit(start, self.emit_start));
         h
@@ -391,7 +465,12 @@ impl<'a> Lowerer<'a> {
         self.scopes.push(HashMap::new());
         let mut infos = Vec::new();
         for p in &sh.params {
-            let bound = self.opts.params.iter().find(|(n, _)| *n == p.name.name).map(|(_, v)| v.clone());
+            let bound = self
+                .opts
+                .params
+                .iter()
+                .find(|(n, _)| *n == p.name.name)
+                .map(|(_, v)| v.clone());
             infos.push(ParamInfo {
                 name: p.name.name.clone(),
                 ty: SlTy::from_ast(p.ty).to_string(),
@@ -414,13 +493,19 @@ impl<'a> Lowerer<'a> {
         let len = match &p.array {
             Some(Some(e)) => self.const_len(e),
             Some(None) => match &p.default {
-                Some(ast::Expr { kind: ast::ExprKind::ArrayLit(v), .. }) => Some(v.len() as u32),
+                Some(ast::Expr {
+                    kind: ast::ExprKind::ArrayLit(v),
+                    ..
+                }) => Some(v.len() as u32),
                 _ => None,
             },
             None => None,
         };
         if p.array.is_some() && len.is_none() {
-            self.error(p.name.span, "array parameter needs a constant size or an initializer");
+            self.error(
+                p.name.span,
+                "array parameter needs a constant size or an initializer",
+            );
             return;
         }
         let ty = SlTy { array: len, ..base };
@@ -445,12 +530,30 @@ impl<'a> Lowerer<'a> {
             }
         }
         if p.output {
-            self.k.outputs.push(Output { name: p.name.name.clone(), ty: ty.ir(), local });
+            self.k.outputs.push(Output {
+                name: p.name.name.clone(),
+                ty: ty.ir(),
+                local,
+            });
         }
-        self.declare(&p.name.name, Sym::Var { local, ty, writable: true, str_value });
+        self.declare(
+            &p.name.name,
+            Sym::Var {
+                local,
+                ty,
+                writable: true,
+                str_value,
+            },
+        );
     }
 
-    fn bind_param_value(&mut self, local: Handle<Local>, ty: SlTy, v: &ParamValue, span: Span) -> Option<String> {
+    fn bind_param_value(
+        &mut self,
+        local: Handle<Local>,
+        ty: SlTy,
+        v: &ParamValue,
+        span: Span,
+    ) -> Option<String> {
         let vals: Vec<f64> = match v {
             ParamValue::Float(f) => vec![*f],
             ParamValue::Triple(t) => t.to_vec(),
@@ -458,7 +561,10 @@ impl<'a> Lowerer<'a> {
             ParamValue::Array(a) => a.clone(),
             ParamValue::Str(s) => {
                 if ty.base != types::Base::String {
-                    self.error(span, format!("parameter is a {ty}, but the value given is the string {s:?}"));
+                    self.error(
+                        span,
+                        format!("parameter is a {ty}, but the value given is the string {s:?}"),
+                    );
                     return None;
                 }
                 let id = self.string_id(s);
@@ -471,19 +577,32 @@ impl<'a> Lowerer<'a> {
         let count = ty.array.unwrap_or(1) as usize;
         let ok = vals.len() == width * count || (vals.len() == 1 && count == 1);
         if !ok || ty.base == types::Base::String {
-            self.error(span, format!("value {v:?} does not fit parameter type {ty}"));
+            self.error(
+                span,
+                format!("value {v:?} does not fit parameter type {ty}"),
+            );
             return None;
         }
         for i in 0..count {
             let h = if vals.len() == 1 {
                 self.fconst_ty(vals[0], ty.elem(), span)
             } else {
-                let comps: Vec<H> = (0..width).map(|c| self.fconst(vals[i * width + c], span)).collect();
-                if width == 1 { comps[0] } else { self.push_expr(Expr::Compose(comps), ty.ir(), span) }
+                let comps: Vec<H> = (0..width)
+                    .map(|c| self.fconst(vals[i * width + c], span))
+                    .collect();
+                if width == 1 {
+                    comps[0]
+                } else {
+                    self.push_expr(Expr::Compose(comps), ty.ir(), span)
+                }
             };
             if ty.array.is_some() {
                 let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
-                self.push_stmt(Stmt::StoreElem { local, index: idx, value: h });
+                self.push_stmt(Stmt::StoreElem {
+                    local,
+                    index: idx,
+                    value: h,
+                });
             } else {
                 self.store(local, h);
             }
@@ -499,7 +618,11 @@ impl<'a> Lowerer<'a> {
     /// on the diagonal).
     fn fconst_ty(&mut self, v: f64, ty: SlTy, span: Span) -> H {
         let f = self.fconst(v, span);
-        if ty.ir() == Ty::Float { f } else { self.push_expr(Expr::Splat(f), ty.ir(), span) }
+        if ty.ir() == Ty::Float {
+            f
+        } else {
+            self.push_expr(Expr::Splat(f), ty.ir(), span)
+        }
     }
 
     fn string_id(&mut self, s: &str) -> u32 {
@@ -522,14 +645,22 @@ impl<'a> Lowerer<'a> {
         match ty.array {
             None => {
                 let z = self.fconst_ty(0.0, ty, span);
-                let z = if ty.base == types::Base::Matrix { self.zero_matrix(span) } else { z };
+                let z = if ty.base == types::Base::Matrix {
+                    self.zero_matrix(span)
+                } else {
+                    z
+                };
                 self.store(local, z);
             }
             Some(n) => {
                 let z = self.fconst_ty(0.0, ty.elem(), span);
                 for i in 0..n {
                     let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
-                    self.push_stmt(Stmt::StoreElem { local, index: idx, value: z });
+                    self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: idx,
+                        value: z,
+                    });
                 }
             }
         }
@@ -542,15 +673,30 @@ impl<'a> Lowerer<'a> {
 
     /// Evaluates an initializer into a local. Returns the constant value
     /// of a string initializer.
-    fn init_local(&mut self, local: Handle<Local>, ty: SlTy, init: &'a ast::Expr) -> Option<String> {
+    fn init_local(
+        &mut self,
+        local: Handle<Local>,
+        ty: SlTy,
+        init: &'a ast::Expr,
+    ) -> Option<String> {
         if let (Some(n), ast::ExprKind::ArrayLit(items)) = (ty.array, &init.kind) {
             if items.len() as u32 != n {
-                self.error(init.span, format!("array of {n} elements initialized with {} values", items.len()));
+                self.error(
+                    init.span,
+                    format!(
+                        "array of {n} elements initialized with {} values",
+                        items.len()
+                    ),
+                );
             }
             for (i, item) in items.iter().enumerate().take(n as usize) {
                 if let Some(v) = self.expr_as(item, ty.elem()) {
                     let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, item.span);
-                    self.push_stmt(Stmt::StoreElem { local, index: idx, value: v.h });
+                    self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: idx,
+                        value: v.h,
+                    });
                 }
             }
             return None;
@@ -569,7 +715,9 @@ impl<'a> Lowerer<'a> {
 
     fn const_len(&mut self, e: &ast::Expr) -> Option<u32> {
         match e.kind {
-            ast::ExprKind::Number(n) if n >= 1.0 && n.fract() == 0.0 && n <= 65536.0 => Some(n as u32),
+            ast::ExprKind::Number(n) if n >= 1.0 && n.fract() == 0.0 && n <= 65536.0 => {
+                Some(n as u32)
+            }
             _ => {
                 self.error(e.span, "array size must be a positive whole number");
                 None
@@ -587,11 +735,26 @@ impl<'a> Lowerer<'a> {
 
     /// Lowers a function or shader body inside a frame (wrapped in a
     /// run-once loop when `return` must be able to leave it early).
-    fn body_frame(&mut self, wrap: bool, ret: Option<(Handle<Local>, SlTy)>, body: &'a [ast::Stmt], shader: bool) {
+    fn body_frame(
+        &mut self,
+        wrap: bool,
+        ret: Option<(Handle<Local>, SlTy)>,
+        body: &'a [ast::Stmt],
+        shader: bool,
+    ) {
         let id = self.next_frame_id;
         self.next_frame_id += 1;
-        let kind = if wrap { FrameKind::Once } else { FrameKind::Plain };
-        self.frames.push(Frame { kind, id, needs_check: false, ret });
+        let kind = if wrap {
+            FrameKind::Once
+        } else {
+            FrameKind::Plain
+        };
+        self.frames.push(Frame {
+            kind,
+            id,
+            needs_check: false,
+            ret,
+        });
         if wrap {
             self.begin_block();
         }
@@ -603,7 +766,10 @@ impl<'a> Lowerer<'a> {
         if wrap {
             self.push_stmt(Stmt::Break);
             let b = self.end_block();
-            self.push_stmt(Stmt::Loop { body: b, continuing: Vec::new() });
+            self.push_stmt(Stmt::Loop {
+                body: b,
+                continuing: Vec::new(),
+            });
         }
         let frame = self.frames.pop().expect("frame");
         if wrap && frame.needs_check && !shader {
@@ -616,16 +782,31 @@ impl<'a> Lowerer<'a> {
     fn after_loop_check(&mut self) {
         // Plain frames add no IR loop, so `break` here leaves the nearest
         // frame that does.
-        let Some(parent) = self.frames.iter().rev().find(|f| f.kind != FrameKind::Plain) else { return };
+        let Some(parent) = self
+            .frames
+            .iter()
+            .rev()
+            .find(|f| f.kind != FrameKind::Plain)
+        else {
+            return;
+        };
         let (pid, pkind) = (parent.id, parent.kind);
         let span = Span::default();
         let flag = self.pending_flag(span);
         let load = self.push_expr(Expr::Load(flag), Ty::Int, span);
         let zero = self.push_expr(Expr::Int(0), Ty::Int, span);
-        let set = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Ne, load, zero), Ty::Bool, span);
+        let set = self.push_expr(
+            Expr::Binary(crate::ir::BinaryOp::Ne, load, zero),
+            Ty::Bool,
+            span,
+        );
         self.begin_block();
         let brk = self.push_expr(Expr::Int(pid * 2), Ty::Int, span);
-        let is_brk = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, brk), Ty::Bool, span);
+        let is_brk = self.push_expr(
+            Expr::Binary(crate::ir::BinaryOp::Eq, load, brk),
+            Ty::Bool,
+            span,
+        );
         self.begin_block();
         let z = self.push_expr(Expr::Int(0), Ty::Int, span);
         self.store(flag, z);
@@ -634,28 +815,52 @@ impl<'a> Lowerer<'a> {
         self.begin_block();
         if pkind == FrameKind::Loop {
             let cont = self.push_expr(Expr::Int(pid * 2 + 1), Ty::Int, span);
-            let is_cont = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, cont), Ty::Bool, span);
+            let is_cont = self.push_expr(
+                Expr::Binary(crate::ir::BinaryOp::Eq, load, cont),
+                Ty::Bool,
+                span,
+            );
             self.begin_block();
             let z = self.push_expr(Expr::Int(0), Ty::Int, span);
             self.store(flag, z);
             self.push_stmt(Stmt::Continue);
             let a2 = self.end_block();
-            self.push_stmt(Stmt::If { cond: is_cont, accept: a2, reject: vec![Stmt::Break] });
+            self.push_stmt(Stmt::If {
+                cond: is_cont,
+                accept: a2,
+                reject: vec![Stmt::Break],
+            });
         } else if pkind == FrameKind::Once {
             self.push_stmt(Stmt::Break);
         }
         let reject = self.end_block();
-        self.push_stmt(Stmt::If { cond: is_brk, accept, reject });
+        self.push_stmt(Stmt::If {
+            cond: is_brk,
+            accept,
+            reject,
+        });
         let outer = self.end_block();
-        self.push_stmt(Stmt::If { cond: set, accept: outer, reject: Vec::new() });
+        self.push_stmt(Stmt::If {
+            cond: set,
+            accept: outer,
+            reject: Vec::new(),
+        });
     }
 
     /// Jumps out of frames until frame `target` (an index into `frames`),
     /// then breaks it or continues it.
     fn jump(&mut self, target: usize, is_continue: bool, span: Span) {
-        let inner = self.frames.iter().rposition(|f| f.kind != FrameKind::Plain).expect("a loop frame");
+        let inner = self
+            .frames
+            .iter()
+            .rposition(|f| f.kind != FrameKind::Plain)
+            .expect("a loop frame");
         if target == inner {
-            self.push_stmt(if is_continue { Stmt::Continue } else { Stmt::Break });
+            self.push_stmt(if is_continue {
+                Stmt::Continue
+            } else {
+                Stmt::Break
+            });
             return;
         }
         let code = self.frames[target].id * 2 + is_continue as i32;
@@ -687,7 +892,10 @@ impl<'a> Lowerer<'a> {
             let saved_kind = self.kind;
             let mut args = Vec::new();
             for p in &f.params {
-                let ty = SlTy { array: p.array.as_ref().map(|_| 1), ..SlTy::from_ast(p.ty) };
+                let ty = SlTy {
+                    array: p.array.as_ref().map(|_| 1),
+                    ..SlTy::from_ast(p.ty)
+                };
                 let l = self.new_local(&p.name.name, ty.ir(), ty.array, p.name.span);
                 args.push((l, ty));
             }

@@ -14,14 +14,18 @@ pub fn has_return(body: &[S]) -> bool {
     fn any(s: &S) -> bool {
         match s {
             S::Return { .. } => true,
-            S::If { then, otherwise, .. } => any(then) || otherwise.as_deref().is_some_and(any),
+            S::If {
+                then, otherwise, ..
+            } => any(then) || otherwise.as_deref().is_some_and(any),
             S::While { body, .. } | S::For { body, .. } | S::LightLoop { body, .. } => any(body),
             S::Block(v) => v.iter().any(any),
             _ => false,
         }
     }
     match body.split_last() {
-        Some((last, rest)) => rest.iter().any(any) || (!matches!(last, S::Return { .. }) && any(last)),
+        Some((last, rest)) => {
+            rest.iter().any(any) || (!matches!(last, S::Return { .. }) && any(last))
+        }
         None => false,
     }
 }
@@ -40,7 +44,13 @@ impl<'a> Lowerer<'a> {
                 }
                 self.scopes.pop();
             }
-            S::Decl { external, ty, vars, ty_span, .. } => {
+            S::Decl {
+                external,
+                ty,
+                vars,
+                ty_span,
+                ..
+            } => {
                 for v in vars {
                     if *external {
                         self.extern_decl(&v.name, SlTy::from_ast(*ty), *ty_span);
@@ -49,8 +59,14 @@ impl<'a> Lowerer<'a> {
                     }
                 }
             }
-            S::If { cond, then, otherwise } => {
-                let Some(c) = self.condition(cond) else { return };
+            S::If {
+                cond,
+                then,
+                otherwise,
+            } => {
+                let Some(c) = self.condition(cond) else {
+                    return;
+                };
                 self.begin_block();
                 self.scoped(then);
                 let accept = self.end_block();
@@ -59,15 +75,28 @@ impl<'a> Lowerer<'a> {
                     self.scoped(o);
                 }
                 let reject = self.end_block();
-                self.push_stmt(Stmt::If { cond: c, accept, reject });
+                self.push_stmt(Stmt::If {
+                    cond: c,
+                    accept,
+                    reject,
+                });
             }
             S::While { cond, body, .. } => self.loop_stmt(None, Some(cond), None, body),
-            S::For { init, cond, step, body, .. } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body),
+            S::For {
+                init,
+                cond,
+                step,
+                body,
+                ..
+            } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body),
             S::Break { levels, span } | S::Continue { levels, span } => {
                 let is_continue = matches!(s, S::Continue { .. });
                 let n = levels.unwrap_or(1.0);
                 if n < 1.0 || n.fract() != 0.0 {
-                    self.error(*span, "the level of `break`/`continue` must be a whole number >= 1");
+                    self.error(
+                        *span,
+                        "the level of `break`/`continue` must be a whole number >= 1",
+                    );
                     return;
                 }
                 let mut remaining = n as usize;
@@ -89,7 +118,10 @@ impl<'a> Lowerer<'a> {
                         self.error(*span, format!("`{word}` outside a loop"));
                     }
                     None => {
-                        self.error(*span, format!("`{word} {n}` leaves more loops than enclose it"));
+                        self.error(
+                            *span,
+                            format!("`{word} {n}` leaves more loops than enclose it"),
+                        );
                     }
                 }
             }
@@ -105,7 +137,12 @@ impl<'a> Lowerer<'a> {
                 list.push(idx);
                 self.declare(&f.name.name, Sym::Funcs(list));
             }
-            S::LightLoop { kind, args, body, span } => self.light_loop(*kind, args, body, *span),
+            S::LightLoop {
+                kind,
+                args,
+                body,
+                span,
+            } => self.light_loop(*kind, args, body, *span),
         }
     }
 
@@ -129,8 +166,11 @@ impl<'a> Lowerer<'a> {
                 Some(self.push_expr(Expr::Binary(BinaryOp::Ne, v.h, z), Ty::Bool, span))
             }
             _ => {
-                self.error(span, format!("a condition must be a comparison, not a {}", v.ty))
-                    .set_label("not a condition");
+                self.error(
+                    span,
+                    format!("a condition must be a comparison, not a {}", v.ty),
+                )
+                .set_label("not a condition");
                 None
             }
         }
@@ -147,7 +187,10 @@ impl<'a> Lowerer<'a> {
                 None => return,
             },
             Some(None) => match &v.init {
-                Some(ast::Expr { kind: ast::ExprKind::ArrayLit(items), .. }) => Some(items.len() as u32),
+                Some(ast::Expr {
+                    kind: ast::ExprKind::ArrayLit(items),
+                    ..
+                }) => Some(items.len() as u32),
                 _ => {
                     self.error(v.name.span, "an array needs a size or an initializer");
                     return;
@@ -161,10 +204,22 @@ impl<'a> Lowerer<'a> {
             Some(init) => self.init_local(local, ty, init),
             None => {
                 self.zero_local(local, ty, v.name.span);
-                if ty.base == Base::String { Some(String::new()) } else { None }
+                if ty.base == Base::String {
+                    Some(String::new())
+                } else {
+                    None
+                }
             }
         };
-        self.declare(&v.name.name, Sym::Var { local, ty, writable: true, str_value });
+        self.declare(
+            &v.name.name,
+            Sym::Var {
+                local,
+                ty,
+                writable: true,
+                str_value,
+            },
+        );
     }
 
     /// `extern T name;` in a function: the caller's variable or a global.
@@ -177,9 +232,20 @@ impl<'a> Lowerer<'a> {
         let sym = match found {
             Some(s) => s,
             None => match self.global(&name.name, name.span) {
-                Some((local, gty, writable)) => Sym::Var { local, ty: gty, writable, str_value: None },
+                Some((local, gty, writable)) => Sym::Var {
+                    local,
+                    ty: gty,
+                    writable,
+                    str_value: None,
+                },
                 None => {
-                    let d = self.error(name.span, format!("`extern {}` names no variable of the caller or global", name.name));
+                    let d = self.error(
+                        name.span,
+                        format!(
+                            "`extern {}` names no variable of the caller or global",
+                            name.name
+                        ),
+                    );
                     d.label = "not found".into();
                     return;
                 }
@@ -187,24 +253,42 @@ impl<'a> Lowerer<'a> {
         };
         if let Sym::Var { ty: vty, .. } = &sym {
             if super::types::conversion_cost(*vty, ty).is_none_or(|c| c > 1) {
-                self.error(ty_span, format!("`extern {ty} {}`, but it is a {vty}", name.name));
+                self.error(
+                    ty_span,
+                    format!("`extern {ty} {}`, but it is a {vty}", name.name),
+                );
             }
         }
         self.declare(&name.name, sym);
     }
 
-    fn loop_stmt(&mut self, init: Option<&'a ast::Expr>, cond: Option<&'a ast::Expr>, step: Option<&'a ast::Expr>, body: &'a S) {
+    fn loop_stmt(
+        &mut self,
+        init: Option<&'a ast::Expr>,
+        cond: Option<&'a ast::Expr>,
+        step: Option<&'a ast::Expr>,
+        body: &'a S,
+    ) {
         if let Some(i) = init {
             self.expr(i, None);
         }
         let id = self.next_frame_id;
         self.next_frame_id += 1;
-        self.frames.push(Frame { kind: FrameKind::Loop, id, needs_check: false, ret: None });
+        self.frames.push(Frame {
+            kind: FrameKind::Loop,
+            id,
+            needs_check: false,
+            ret: None,
+        });
         self.begin_block();
         if let Some(c) = cond {
             if let Some(h) = self.condition(c) {
                 let not = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Not, h), Ty::Bool, c.span);
-                self.push_stmt(Stmt::If { cond: not, accept: vec![Stmt::Break], reject: Vec::new() });
+                self.push_stmt(Stmt::If {
+                    cond: not,
+                    accept: vec![Stmt::Break],
+                    reject: Vec::new(),
+                });
             }
         }
         self.scoped(body);
@@ -214,7 +298,10 @@ impl<'a> Lowerer<'a> {
             self.expr(s, None);
         }
         let continuing = self.end_block();
-        self.push_stmt(Stmt::Loop { body: b, continuing });
+        self.push_stmt(Stmt::Loop {
+            body: b,
+            continuing,
+        });
         let frame = self.frames.pop().expect("frame");
         if frame.needs_check {
             self.after_loop_check();
@@ -234,11 +321,18 @@ impl<'a> Lowerer<'a> {
                 }
             }
             (Some((_, ty)), None) => {
-                self.error(span, format!("this function returns a {ty}; `return` needs a value"));
+                self.error(
+                    span,
+                    format!("this function returns a {ty}; `return` needs a value"),
+                );
             }
             (None, Some(v)) => {
                 let is_shader = self.inline_stack.is_empty();
-                let what = if is_shader { "a shader" } else { "a void function" };
+                let what = if is_shader {
+                    "a shader"
+                } else {
+                    "a void function"
+                };
                 self.error(v.span, format!("{what} cannot return a value"));
             }
             (None, None) => {}
@@ -251,7 +345,12 @@ impl<'a> Lowerer<'a> {
     /// Inlines user function `fi` with its parameters bound to `args`
     /// (locals holding the argument values, one per parameter). Returns the
     /// local holding the result, if the function returns one.
-    pub(super) fn inline_body(&mut self, fi: usize, args: &[(Handle<Local>, SlTy)], span: Span) -> Option<(Handle<Local>, SlTy)> {
+    pub(super) fn inline_body(
+        &mut self,
+        fi: usize,
+        args: &[(Handle<Local>, SlTy)],
+        span: Span,
+    ) -> Option<(Handle<Local>, SlTy)> {
         let f = self.funcs[fi];
         self.func_called[fi] = true;
         if self.inline_stack.contains(&f.name.name) {
@@ -268,7 +367,12 @@ impl<'a> Lowerer<'a> {
         let ret = if ret_ty.base == Base::Void {
             None
         } else {
-            let l = self.new_local(&format!("{}_result", f.name.name), ret_ty.ir(), None, f.name.span);
+            let l = self.new_local(
+                &format!("{}_result", f.name.name),
+                ret_ty.ir(),
+                None,
+                f.name.span,
+            );
             self.zero_local(l, ret_ty, f.name.span);
             Some((l, ret_ty))
         };
@@ -284,7 +388,15 @@ impl<'a> Lowerer<'a> {
         }
         let mut params = HashMap::new();
         for (p, (local, ty)) in f.params.iter().zip(args) {
-            params.insert(p.name.name.clone(), Sym::Var { local: *local, ty: *ty, writable: true, str_value: None });
+            params.insert(
+                p.name.name.clone(),
+                Sym::Var {
+                    local: *local,
+                    ty: *ty,
+                    writable: true,
+                    str_value: None,
+                },
+            );
         }
         let caller = std::mem::replace(&mut self.scopes, vec![visible_funcs, params]);
         self.caller_scopes.push(caller);
@@ -310,9 +422,19 @@ impl<'a> Lowerer<'a> {
                 self.illuminance(args, body, span);
             }
             LightLoopKind::Illuminate | LightLoopKind::Solar => {
-                let word = if kind == LightLoopKind::Solar { "solar" } else { "illuminate" };
+                let word = if kind == LightLoopKind::Solar {
+                    "solar"
+                } else {
+                    "illuminate"
+                };
                 if self.kind != ShaderKind::Light {
-                    self.error(span, format!("`{word}` is only allowed in light shaders, not in a {} shader", self.kind.name()));
+                    self.error(
+                        span,
+                        format!(
+                            "`{word}` is only allowed in light shaders, not in a {} shader",
+                            self.kind.name()
+                        ),
+                    );
                     return;
                 }
                 self.emitter(kind, args, body, span);
@@ -353,8 +475,13 @@ impl<'a> Lowerer<'a> {
             None
         };
         let Some(pos) = pos else { return };
-        let lights: Vec<LightSpec> =
-            self.opts.lights.iter().filter(|l| !matches!(l, LightSpec::Ambient { .. })).cloned().collect();
+        let lights: Vec<LightSpec> = self
+            .opts
+            .lights
+            .iter()
+            .filter(|l| !matches!(l, LightSpec::Ambient { .. }))
+            .cloned()
+            .collect();
         if lights.is_empty() {
             // No light reaches the body; it is still checked.
             self.begin_block();
@@ -364,7 +491,11 @@ impl<'a> Lowerer<'a> {
             self.light_vars.pop();
             let b = self.end_block();
             let f = self.push_expr(Expr::Bool(false), Ty::Bool, span);
-            self.push_stmt(Stmt::If { cond: f, accept: b, reject: Vec::new() });
+            self.push_stmt(Stmt::If {
+                cond: f,
+                accept: b,
+                reject: Vec::new(),
+            });
             return;
         }
         let (l_local, cl_local) = self.light_locals(span);
@@ -373,12 +504,21 @@ impl<'a> Lowerer<'a> {
         self.store(counter, zero);
         let id = self.next_frame_id;
         self.next_frame_id += 1;
-        self.frames.push(Frame { kind: FrameKind::Loop, id, needs_check: false, ret: None });
+        self.frames.push(Frame {
+            kind: FrameKind::Loop,
+            id,
+            needs_check: false,
+            ret: None,
+        });
         self.begin_block();
         let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
         let n = self.push_expr(Expr::Int(lights.len() as i32), Ty::Int, span);
         let done = self.push_expr(Expr::Binary(BinaryOp::Ge, i, n), Ty::Bool, span);
-        self.push_stmt(Stmt::If { cond: done, accept: vec![Stmt::Break], reject: Vec::new() });
+        self.push_stmt(Stmt::If {
+            cond: done,
+            accept: vec![Stmt::Break],
+            reject: Vec::new(),
+        });
         // L and Cl of light i, chosen by a select chain.
         let mut l_val: Option<H> = None;
         let mut cl_val: Option<H> = None;
@@ -389,8 +529,24 @@ impl<'a> Lowerer<'a> {
                     let k = self.push_expr(Expr::Int(idx as i32), Ty::Int, span);
                     let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, k), Ty::Bool, span);
                     (
-                        self.push_expr(Expr::Select { cond: is, accept: l, reject: pl }, Ty::Vec3, span),
-                        self.push_expr(Expr::Select { cond: is, accept: cl, reject: pcl }, Ty::Vec3, span),
+                        self.push_expr(
+                            Expr::Select {
+                                cond: is,
+                                accept: l,
+                                reject: pl,
+                            },
+                            Ty::Vec3,
+                            span,
+                        ),
+                        self.push_expr(
+                            Expr::Select {
+                                cond: is,
+                                accept: cl,
+                                reject: pcl,
+                            },
+                            Ty::Vec3,
+                            span,
+                        ),
                     )
                 }
                 _ => (l, cl),
@@ -412,7 +568,11 @@ impl<'a> Lowerer<'a> {
                 self.begin_block();
                 self.scoped(body);
                 let b = self.end_block();
-                self.push_stmt(Stmt::If { cond: inside, accept: b, reject: Vec::new() });
+                self.push_stmt(Stmt::If {
+                    cond: inside,
+                    accept: b,
+                    reject: Vec::new(),
+                });
             }
             None => self.scoped(body),
         }
@@ -424,7 +584,10 @@ impl<'a> Lowerer<'a> {
         let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
         self.store(counter, next);
         let continuing = self.end_block();
-        self.push_stmt(Stmt::Loop { body: b, continuing });
+        self.push_stmt(Stmt::Loop {
+            body: b,
+            continuing,
+        });
         let frame = self.frames.pop().expect("frame");
         if frame.needs_check {
             self.after_loop_check();
@@ -454,7 +617,10 @@ impl<'a> Lowerer<'a> {
                 let l = self.push_expr(Expr::Binary(BinaryOp::Sub, lp, p), Ty::Vec3, span);
                 let d2 = self.push_expr(Expr::Math(MathFn::Dot, vec![l, l]), Ty::Float, span);
                 let c = self.vconst(*color, span);
-                (l, self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), Ty::Vec3, span))
+                (
+                    l,
+                    self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), Ty::Vec3, span),
+                )
             }
             LightSpec::Ambient { color } => {
                 let z = self.vconst([0.0; 3], span);
@@ -470,21 +636,33 @@ impl<'a> Lowerer<'a> {
         let solar = kind == LightLoopKind::Solar;
         let expected = if solar { [0usize, 2] } else { [1, 3] };
         if !expected.contains(&args.len()) {
-            let form = if solar { "`solar()` or `solar(axis, angle)`" } else { "`illuminate(position)` or `illuminate(position, axis, angle)`" };
+            let form = if solar {
+                "`solar()` or `solar(axis, angle)`"
+            } else {
+                "`illuminate(position)` or `illuminate(position, axis, angle)`"
+            };
             self.error(span, format!("expected {form}"));
             return;
         }
-        let Some((l_local, _, _)) = self.global("L", span) else { return };
+        let Some((l_local, _, _)) = self.global("L", span) else {
+            return;
+        };
         let l = if solar {
             if args.is_empty() {
                 None
             } else {
-                let Some(axis) = self.expr_as(&args[0], SlTy::VECTOR) else { return };
+                let Some(axis) = self.expr_as(&args[0], SlTy::VECTOR) else {
+                    return;
+                };
                 Some(axis.h)
             }
         } else {
-            let Some(pos) = self.expr_as(&args[0], SlTy::POINT) else { return };
-            let Some((ps, _, _)) = self.global("Ps", span) else { return };
+            let Some(pos) = self.expr_as(&args[0], SlTy::POINT) else {
+                return;
+            };
+            let Some((ps, _, _)) = self.global("Ps", span) else {
+                return;
+            };
             let psv = self.push_expr(Expr::Load(ps), Ty::Vec3, span);
             Some(self.push_expr(Expr::Binary(BinaryOp::Sub, psv, pos.h), Ty::Vec3, span))
         };
@@ -493,9 +671,19 @@ impl<'a> Lowerer<'a> {
         }
         let cone_args = if solar { args } else { &args[1..] };
         if cone_args.len() == 2 {
-            let axis = if solar { l.map(|h| Val { h, ty: SlTy::VECTOR, arr: None }) } else { self.expr_as(&cone_args[0], SlTy::VECTOR) };
+            let axis = if solar {
+                l.map(|h| Val {
+                    h,
+                    ty: SlTy::VECTOR,
+                    arr: None,
+                })
+            } else {
+                self.expr_as(&cone_args[0], SlTy::VECTOR)
+            };
             let angle = self.expr_as(&cone_args[1], SlTy::FLOAT);
-            let (Some(axis), Some(angle), Some(lh)) = (axis, angle, l) else { return };
+            let (Some(axis), Some(angle), Some(lh)) = (axis, angle, l) else {
+                return;
+            };
             let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![lh]), Ty::Vec3, span);
             let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis.h]), Ty::Vec3, span);
             let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
@@ -504,7 +692,11 @@ impl<'a> Lowerer<'a> {
             self.begin_block();
             self.scoped(body);
             let b = self.end_block();
-            self.push_stmt(Stmt::If { cond: inside, accept: b, reject: Vec::new() });
+            self.push_stmt(Stmt::If {
+                cond: inside,
+                accept: b,
+                reject: Vec::new(),
+            });
         } else {
             self.scoped(body);
         }

@@ -54,7 +54,11 @@ impl SlTy {
     }
 
     pub fn is_triple(self) -> bool {
-        self.array.is_none() && matches!(self.base, Base::Point | Base::Vector | Base::Normal | Base::Color)
+        self.array.is_none()
+            && matches!(
+                self.base,
+                Base::Point | Base::Vector | Base::Normal | Base::Color
+            )
     }
 
     /// Point, vector or normal.
@@ -67,7 +71,10 @@ impl SlTy {
     }
 
     pub fn elem(self) -> SlTy {
-        SlTy { array: None, ..self }
+        SlTy {
+            array: None,
+            ..self
+        }
     }
 
     /// The IR type of one element.

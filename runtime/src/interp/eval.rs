@@ -64,13 +64,25 @@ fn map3<R: Copy>(out: &mut [R], a: &[R], b: &[R], c: &[R], f: impl Fn(R, R, R) -
 }
 
 fn rmin<R: Real>(a: R, b: R) -> R {
-    if b < a { b } else { a }
+    if b < a {
+        b
+    } else {
+        a
+    }
 }
 fn rmax<R: Real>(a: R, b: R) -> R {
-    if b > a { b } else { a }
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 fn b2r<R: Real>(b: bool) -> R {
-    if b { R::of(1.0) } else { R::of(0.0) }
+    if b {
+        R::of(1.0)
+    } else {
+        R::of(0.0)
+    }
 }
 
 /// RSL round: half away from zero.
@@ -101,7 +113,11 @@ fn smoothstep<R: Real>(e0: R, e1: R, x: R) -> R {
 
 impl<R: Real> Machine<'_, R> {
     fn lanes_of(&self, uniform: bool) -> usize {
-        if uniform { 1 } else { self.n }
+        if uniform {
+            1
+        } else {
+            self.n
+        }
     }
 
     pub(super) fn eval(&mut self, i: usize, batch: &Batch<R>) -> Result<(), RunError> {
@@ -201,7 +217,11 @@ impl<R: Real> Machine<'_, R> {
                 let int = e.ty == Ty::Int;
                 set_shape(&mut out, false, int);
                 for lane in 0..n {
-                    let ix = if ri.uniform { ri.ints[0] } else { ri.ints[lane] };
+                    let ix = if ri.uniform {
+                        ri.ints[0]
+                    } else {
+                        ri.ints[lane]
+                    };
                     let el = ix.clamp(0, len - 1) as usize;
                     if int {
                         out.ints[lane] = src.ints[el * n + lane];
@@ -233,21 +253,38 @@ impl<R: Real> Machine<'_, R> {
                 }
             }
             Expr::Binary(op, a, b) => self.binary(&mut out, *op, *a, *b, e.ty),
-            Expr::Select { cond, accept, reject } => {
+            Expr::Select {
+                cond,
+                accept,
+                reject,
+            } => {
                 let (rc, ra, rb) = (r(*cond), r(*accept), r(*reject));
                 let uni = rc.uniform && ra.uniform && rb.uniform;
                 let int = e.ty == Ty::Int;
                 set_shape(&mut out, uni, int);
                 let ln = self.lanes_of(uni);
-                let g = |reg: &Reg<R>, c: usize, lane: usize| if reg.uniform { reg.vals[c] } else { reg.vals[c * n + lane] };
-                let gi = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.ints[0] } else { reg.ints[lane] };
+                let g = |reg: &Reg<R>, c: usize, lane: usize| {
+                    if reg.uniform {
+                        reg.vals[c]
+                    } else {
+                        reg.vals[c * n + lane]
+                    }
+                };
+                let gi = |reg: &Reg<R>, lane: usize| {
+                    if reg.uniform {
+                        reg.ints[0]
+                    } else {
+                        reg.ints[lane]
+                    }
+                };
                 for lane in 0..ln {
                     let t = truth(rc, lane);
                     if int {
                         out.ints[lane] = if t { gi(ra, lane) } else { gi(rb, lane) };
                     } else {
                         for c in 0..w {
-                            out.vals[c * ln + lane] = if t { g(ra, c, lane) } else { g(rb, c, lane) };
+                            out.vals[c * ln + lane] =
+                                if t { g(ra, c, lane) } else { g(rb, c, lane) };
                         }
                     }
                 }
@@ -267,7 +304,11 @@ impl<R: Real> Machine<'_, R> {
                         // Truncation toward zero, saturating; NaN -> 0 (as WGSL's i32()).
                         for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
                             let f = x.to_f64();
-                            *o = if f.is_nan() { 0 } else { f.clamp(i32::MIN as f64, i32::MAX as f64) as i32 };
+                            *o = if f.is_nan() {
+                                0
+                            } else {
+                                f.clamp(i32::MIN as f64, i32::MAX as f64) as i32
+                            };
                         }
                     }
                     _ => {
@@ -286,7 +327,14 @@ impl<R: Real> Machine<'_, R> {
                         let ra = r(*a);
                         let aw = k.exprs[*a].ty.width();
                         for c in 0..aw {
-                            coords.push(if ra.uniform { ra.vals[c] } else { ra.vals[c * n + lane] }.to_f64());
+                            coords.push(
+                                if ra.uniform {
+                                    ra.vals[c]
+                                } else {
+                                    ra.vals[c * n + lane]
+                                }
+                                .to_f64(),
+                            );
                         }
                     }
                     let d = call.dim as usize;
@@ -294,12 +342,18 @@ impl<R: Real> Machine<'_, R> {
                         // Channels of triple noise are decorrelated by
                         // offsetting the domain (see NOISE_CHANNEL_OFFSETS).
                         let off = NOISE_CHANNEL_OFFSETS[c];
-                        let p: Vec<f64> = coords[..d].iter().enumerate().map(|(j, x)| x + off[j]).collect();
+                        let p: Vec<f64> = coords[..d]
+                            .iter()
+                            .enumerate()
+                            .map(|(j, x)| x + off[j])
+                            .collect();
                         let v = match call.kind {
                             NoiseKind::Cell => reference::cell(&p),
                             NoiseKind::Snoise => reference::perlin02(&p),
                             NoiseKind::Noise => 0.5 + 0.5 * reference::perlin02(&p),
-                            NoiseKind::Pnoise => 0.5 + 0.5 * reference::perlin02_periodic(&p, &coords[d..]),
+                            NoiseKind::Pnoise => {
+                                0.5 + 0.5 * reference::perlin02_periodic(&p, &coords[d..])
+                            }
                         };
                         out.vals[c * n + lane] = R::of(v);
                     }
@@ -314,12 +368,24 @@ impl<R: Real> Machine<'_, R> {
                     }
                 }
             }
-            Expr::Texture { file, channel, s, t } => {
+            Expr::Texture {
+                file,
+                channel,
+                s,
+                t,
+            } => {
                 let name = &k.strings[*file as usize];
                 let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
                 set_shape(&mut out, false, false);
                 let (rc, rs, rt) = (r(*channel), r(*s), r(*t));
-                let g = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.vals[0] } else { reg.vals[lane] }.to_f64();
+                let g = |reg: &Reg<R>, lane: usize| {
+                    if reg.uniform {
+                        reg.vals[0]
+                    } else {
+                        reg.vals[lane]
+                    }
+                    .to_f64()
+                };
                 for lane in 0..n {
                     let ch = g(rc, lane).max(0.0) as usize;
                     let rgb = tex.sample(g(rs, lane), g(rt, lane));
@@ -334,8 +400,23 @@ impl<R: Real> Machine<'_, R> {
                 set_shape(&mut out, false, false);
                 let (rc, rd) = (r(*channel), r(*dir));
                 for lane in 0..n {
-                    let ch = if rc.uniform { rc.vals[0] } else { rc.vals[lane] }.to_f64().max(0.0) as usize;
-                    let d: Vec<f64> = (0..3).map(|c| if rd.uniform { rd.vals[c] } else { rd.vals[c * n + lane] }.to_f64()).collect();
+                    let ch = if rc.uniform {
+                        rc.vals[0]
+                    } else {
+                        rc.vals[lane]
+                    }
+                    .to_f64()
+                    .max(0.0) as usize;
+                    let d: Vec<f64> = (0..3)
+                        .map(|c| {
+                            if rd.uniform {
+                                rd.vals[c]
+                            } else {
+                                rd.vals[c * n + lane]
+                            }
+                            .to_f64()
+                        })
+                        .collect();
                     let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-30);
                     let s = 0.5 + d[0].atan2(d[2]) / (2.0 * std::f64::consts::PI);
                     let t = (d[1] / len).clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
@@ -351,7 +432,14 @@ impl<R: Real> Machine<'_, R> {
         Ok(())
     }
 
-    fn binary(&self, out: &mut Reg<R>, op: BinaryOp, a: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, b: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, ty: Ty) {
+    fn binary(
+        &self,
+        out: &mut Reg<R>,
+        op: BinaryOp,
+        a: salt_compiler::ir::Handle<salt_compiler::ir::Expression>,
+        b: salt_compiler::ir::Handle<salt_compiler::ir::Expression>,
+        ty: Ty,
+    ) {
         let k = self.k;
         let n = self.n;
         let (ra, rb) = (&self.regs[a.index()], &self.regs[b.index()]);
@@ -359,9 +447,15 @@ impl<R: Real> Machine<'_, R> {
         let uni = ra.uniform && rb.uniform;
         let ln = self.lanes_of(uni);
         if ta == Ty::Int {
-            let len = if ty == Ty::Int { ln } else { ln };
+            let len = ln;
             out.uniform = uni;
-            let gi = |reg: &Reg<R>, lane: usize| if reg.uniform { reg.ints[0] } else { reg.ints[lane] };
+            let gi = |reg: &Reg<R>, lane: usize| {
+                if reg.uniform {
+                    reg.ints[0]
+                } else {
+                    reg.ints[lane]
+                }
+            };
             if ty == Ty::Int {
                 out.ints.clear();
                 out.ints.resize(len, 0);
@@ -371,8 +465,20 @@ impl<R: Real> Machine<'_, R> {
                         BinaryOp::Add => x.wrapping_add(y),
                         BinaryOp::Sub => x.wrapping_sub(y),
                         BinaryOp::Mul => x.wrapping_mul(y),
-                        BinaryOp::Div => if y == 0 { 0 } else { x.wrapping_div(y) },
-                        BinaryOp::Mod => if y == 0 { 0 } else { x.rem_euclid(y) },
+                        BinaryOp::Div => {
+                            if y == 0 {
+                                0
+                            } else {
+                                x.wrapping_div(y)
+                            }
+                        }
+                        BinaryOp::Mod => {
+                            if y == 0 {
+                                0
+                            } else {
+                                x.rem_euclid(y)
+                            }
+                        }
                         BinaryOp::BitAnd => x & y,
                         BinaryOp::BitXor => x ^ y,
                         BinaryOp::Shr => x.wrapping_shr(y as u32),
@@ -434,8 +540,12 @@ impl<R: Real> Machine<'_, R> {
                         BinaryOp::Le => map2(dst, x, y, |a, b| b2r(a <= b)),
                         BinaryOp::Gt => map2(dst, x, y, |a, b| b2r(a > b)),
                         BinaryOp::Ge => map2(dst, x, y, |a, b| b2r(a >= b)),
-                        BinaryOp::And => map2(dst, x, y, |a, b| b2r(a != R::of(0.0) && b != R::of(0.0))),
-                        BinaryOp::Or => map2(dst, x, y, |a, b| b2r(a != R::of(0.0) || b != R::of(0.0))),
+                        BinaryOp::And => {
+                            map2(dst, x, y, |a, b| b2r(a != R::of(0.0) && b != R::of(0.0)))
+                        }
+                        BinaryOp::Or => {
+                            map2(dst, x, y, |a, b| b2r(a != R::of(0.0) || b != R::of(0.0)))
+                        }
                         BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {}
                     }
                 }
@@ -443,7 +553,13 @@ impl<R: Real> Machine<'_, R> {
         }
     }
 
-    fn math(&self, out: &mut Reg<R>, f: MathFn, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], ty: Ty) {
+    fn math(
+        &self,
+        out: &mut Reg<R>,
+        f: MathFn,
+        args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
+        ty: Ty,
+    ) {
         let k = self.k;
         let n = self.n;
         let regs: Vec<&Reg<R>> = args.iter().map(|a| &self.regs[a.index()]).collect();
@@ -458,11 +574,18 @@ impl<R: Real> Machine<'_, R> {
         let a = |i: usize, c: usize| comp(regs[i], if tys[i].width() == 1 { 0 } else { c }, n);
         let g = |i: usize, c: usize, lane: usize| {
             let s = comp(regs[i], c, n);
-            if s.len() == 1 { s[0] } else { s[lane] }
+            if s.len() == 1 {
+                s[0]
+            } else {
+                s[lane]
+            }
         };
         use MathFn::*;
         match f {
-            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | InverseSqrt | Abs | Sign | Floor | Ceil | Round if args.len() == 1 => {
+            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | InverseSqrt | Abs | Sign
+            | Floor | Ceil | Round
+                if args.len() == 1 =>
+            {
                 for c in 0..w {
                     let dst = &mut out.vals[c * ln..(c + 1) * ln];
                     let x = a(0, c);
@@ -488,7 +611,12 @@ impl<R: Real> Machine<'_, R> {
             Log => {
                 // log(x, base)
                 for c in 0..w {
-                    map2(&mut out.vals[c * ln..(c + 1) * ln], a(0, c), a(1, c), |x, b| x.ln() / b.ln());
+                    map2(
+                        &mut out.vals[c * ln..(c + 1) * ln],
+                        a(0, c),
+                        a(1, c),
+                        |x, b| x.ln() / b.ln(),
+                    );
                 }
             }
             Atan2 | Pow | Min | Max | Step => {
@@ -500,7 +628,7 @@ impl<R: Real> Machine<'_, R> {
                         Pow => map2(dst, x, y, |x, e| x.powf(e)),
                         Min => map2(dst, x, y, rmin),
                         Max => map2(dst, x, y, rmax),
-                        _ => map2(dst, x, y, |e, x| b2r(!(x < e))),
+                        _ => map2(dst, x, y, |e, x| b2r(x >= e || x.is_nan() || e.is_nan())),
                     }
                 }
             }
@@ -532,7 +660,11 @@ impl<R: Real> Machine<'_, R> {
                         out.vals[lane] = l;
                     } else {
                         // normalize(0) = 0, as OSL and RenderMan renderers do.
-                        let inv = if l > R::of(0.0) { R::of(1.0) / l } else { R::of(0.0) };
+                        let inv = if l > R::of(0.0) {
+                            R::of(1.0) / l
+                        } else {
+                            R::of(0.0)
+                        };
                         for c in 0..3 {
                             out.vals[c * ln + lane] = v[c] * inv;
                         }
@@ -548,12 +680,17 @@ impl<R: Real> Machine<'_, R> {
                     out.vals[2 * ln + lane] = x[0] * y[1] - x[1] * y[0];
                 }
             }
-            TransformPoint | TransformVector | TransformNormal | MatMul | Inverse | Determinant | Transpose => {
+            TransformPoint | TransformVector | TransformNormal | MatMul | Inverse | Determinant
+            | Transpose => {
                 for lane in 0..ln {
                     let m: [f64; 16] = std::array::from_fn(|c| g(0, c, lane).to_f64());
                     let res: Vec<f64> = match f {
                         TransformPoint | TransformVector | TransformNormal => {
-                            let p = [g(1, 0, lane).to_f64(), g(1, 1, lane).to_f64(), g(1, 2, lane).to_f64()];
+                            let p = [
+                                g(1, 0, lane).to_f64(),
+                                g(1, 1, lane).to_f64(),
+                                g(1, 2, lane).to_f64(),
+                            ];
                             crate::linalg::transform(f, &m, p).to_vec()
                         }
                         MatMul => {
@@ -574,7 +711,14 @@ impl<R: Real> Machine<'_, R> {
     }
 
     /// Finite differences across the 2x2 quad, solved for u and v.
-    fn deriv(&self, out: &mut Reg<R>, value: salt_compiler::ir::Handle<salt_compiler::ir::Expression>, wrt_v: bool, ty: Ty, batch: &Batch<R>) {
+    fn deriv(
+        &self,
+        out: &mut Reg<R>,
+        value: salt_compiler::ir::Handle<salt_compiler::ir::Expression>,
+        wrt_v: bool,
+        ty: Ty,
+        batch: &Batch<R>,
+    ) {
         let n = self.n;
         let w = ty.width();
         out.uniform = false;
@@ -620,13 +764,20 @@ impl<R: Real> Machine<'_, R> {
 
 /// Domain offsets that decorrelate the channels of triple-valued noise:
 /// channel c of `color noise(p)` is `noise(p + offset[c])`.
-pub const NOISE_CHANNEL_OFFSETS: [[f64; 4]; 3] =
-    [[0.0; 4], [31.416, 47.853, 12.679, 23.173], [-19.313, 7.219, 61.731, -11.503]];
+pub const NOISE_CHANNEL_OFFSETS: [[f64; 4]; 3] = [
+    [0.0; 4],
+    [31.416, 47.853, 12.679, 23.173],
+    [-19.313, 7.219, 61.731, -11.503],
+];
 
 /// `random()`: a PCG-style integer hash of (point id, call site, channel)
 /// mapped to [0, 1) with 24 bits (exact in f32).
 pub fn random_value(id: u32, site: u32, channel: u32) -> f64 {
-    let mut v = [id, site.wrapping_mul(0x9E37_79B9) ^ channel, channel.wrapping_add(0x632B_E5AB)];
+    let mut v = [
+        id,
+        site.wrapping_mul(0x9E37_79B9) ^ channel,
+        channel.wrapping_add(0x632B_E5AB),
+    ];
     for _ in 0..2 {
         v[0] = v[0].wrapping_mul(1664525).wrapping_add(1013904223);
         v[1] = v[1].wrapping_mul(1664525).wrapping_add(1013904223);

@@ -14,6 +14,10 @@
 //! tight loop over the lanes, so dispatch costs are paid once per batch.
 //! Registers and locals are allocated once per machine and reused.
 
+// Lane loops index several SoA arrays by the same lane; iterator chains
+// over four or five zipped slices would hide that.
+#![allow(clippy::needless_range_loop)]
+
 mod eval;
 mod real;
 pub mod texture;
@@ -56,7 +60,11 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { max_loop_iterations: 1_000_000, printf: false, textures: TextureCache::default() }
+        RunOptions {
+            max_loop_iterations: 1_000_000,
+            printf: false,
+            textures: TextureCache::default(),
+        }
     }
 }
 
@@ -64,7 +72,10 @@ impl Default for RunOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunError {
     /// A loop exceeded the iteration budget; the span is inside the loop.
-    EndlessLoop { span: Span, limit: u64 },
+    EndlessLoop {
+        span: Span,
+        limit: u64,
+    },
     /// The kernel needs an input the caller did not supply.
     MissingInput(String),
     Texture(String),
@@ -74,9 +85,15 @@ impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RunError::EndlessLoop { limit, .. } => {
-                write!(f, "a loop ran more than {limit} iterations (an endless loop?)")
+                write!(
+                    f,
+                    "a loop ran more than {limit} iterations (an endless loop?)"
+                )
             }
-            RunError::MissingInput(n) => write!(f, "the kernel needs input `{n}`, which the scene does not provide"),
+            RunError::MissingInput(n) => write!(
+                f,
+                "the kernel needs input `{n}`, which the scene does not provide"
+            ),
             RunError::Texture(m) => f.write_str(m),
         }
     }
@@ -118,7 +135,11 @@ pub struct Machine<'k, R> {
 }
 
 /// Runs a kernel on one batch.
-pub fn run<R: Real>(k: &Kernel, batch: &Batch<R>, opts: &RunOptions) -> Result<BatchResult<R>, RunError> {
+pub fn run<R: Real>(
+    k: &Kernel,
+    batch: &Batch<R>,
+    opts: &RunOptions,
+) -> Result<BatchResult<R>, RunError> {
     Machine::new(k, opts.clone()).run(batch)
 }
 
@@ -127,7 +148,14 @@ impl<'k, R: Real> Machine<'k, R> {
         Machine {
             k,
             n: 0,
-            regs: vec![Reg { vals: Vec::new(), ints: Vec::new(), uniform: true }; k.exprs.len()],
+            regs: vec![
+                Reg {
+                    vals: Vec::new(),
+                    ints: Vec::new(),
+                    uniform: true
+                };
+                k.exprs.len()
+            ],
             locals: vec![Reg::default(); k.locals.len()],
             loops: Vec::new(),
             opts,
@@ -145,7 +173,9 @@ impl<'k, R: Real> Machine<'k, R> {
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
         if batch.inputs.len() < self.k.inputs.len() {
-            return Err(RunError::MissingInput(self.k.inputs[batch.inputs.len()].name.clone()));
+            return Err(RunError::MissingInput(
+                self.k.inputs[batch.inputs.len()].name.clone(),
+            ));
         }
         for (h, l) in self.k.locals.iter() {
             let size = l.ty.width() * l.len.unwrap_or(1) as usize * n;
@@ -166,10 +196,18 @@ impl<'k, R: Real> Machine<'k, R> {
         for o in &self.k.outputs {
             outputs.push(self.locals[o.local.index()].vals.clone());
         }
-        Ok(BatchResult { outputs, printed: std::mem::take(&mut self.printed) })
+        Ok(BatchResult {
+            outputs,
+            printed: std::mem::take(&mut self.printed),
+        })
     }
 
-    fn exec(&mut self, block: &'k Block, mask: &mut Vec<bool>, batch: &Batch<R>) -> Result<(), RunError> {
+    fn exec(
+        &mut self,
+        block: &'k Block,
+        mask: &mut Vec<bool>,
+        batch: &Batch<R>,
+    ) -> Result<(), RunError> {
         for s in block {
             if !mask.iter().any(|m| *m) {
                 return Ok(());
@@ -180,11 +218,22 @@ impl<'k, R: Real> Machine<'k, R> {
                         self.eval(i as usize, batch)?;
                     }
                 }
-                Stmt::Store { local, value } => self.store(local.index(), None, value.index(), mask),
-                Stmt::StoreElem { local, index, value } => self.store(local.index(), Some(index.index()), value.index(), mask),
-                Stmt::If { cond, accept, reject } => {
+                Stmt::Store { local, value } => {
+                    self.store(local.index(), None, value.index(), mask)
+                }
+                Stmt::StoreElem {
+                    local,
+                    index,
+                    value,
+                } => self.store(local.index(), Some(index.index()), value.index(), mask),
+                Stmt::If {
+                    cond,
+                    accept,
+                    reject,
+                } => {
                     let c = &self.regs[cond.index()];
-                    let mut m1: Vec<bool> = (0..self.n).map(|i| mask[i] && eval::truth(c, i)).collect();
+                    let mut m1: Vec<bool> =
+                        (0..self.n).map(|i| mask[i] && eval::truth(c, i)).collect();
                     let mut m2: Vec<bool> = (0..self.n).map(|i| mask[i] && !m1[i]).collect();
                     if m1.iter().any(|b| *b) {
                         self.exec(accept, &mut m1, batch)?;
@@ -198,14 +247,20 @@ impl<'k, R: Real> Machine<'k, R> {
                 }
                 Stmt::Loop { body, continuing } => {
                     let n = self.n;
-                    self.loops.push(LoopState { broke: vec![false; n], continued: vec![false; n] });
+                    self.loops.push(LoopState {
+                        broke: vec![false; n],
+                        continued: vec![false; n],
+                    });
                     let mut active = mask.clone();
                     let mut iterations = 0u64;
                     while active.iter().any(|b| *b) {
                         iterations += 1;
                         if iterations > self.opts.max_loop_iterations {
                             self.loops.pop();
-                            return Err(RunError::EndlessLoop { span: self.loop_span(body), limit: self.opts.max_loop_iterations });
+                            return Err(RunError::EndlessLoop {
+                                span: self.loop_span(body),
+                                limit: self.opts.max_loop_iterations,
+                            });
                         }
                         self.exec(body, &mut active, batch)?;
                         let st = self.loops.last_mut().expect("loop");
@@ -224,7 +279,11 @@ impl<'k, R: Real> Machine<'k, R> {
                 }
                 Stmt::Break | Stmt::Continue => {
                     let st = self.loops.last_mut().expect("break inside a loop");
-                    let target = if matches!(s, Stmt::Break) { &mut st.broke } else { &mut st.continued };
+                    let target = if matches!(s, Stmt::Break) {
+                        &mut st.broke
+                    } else {
+                        &mut st.continued
+                    };
                     for i in 0..self.n {
                         if mask[i] {
                             target[i] = true;
@@ -250,7 +309,10 @@ impl<'k, R: Real> Machine<'k, R> {
     fn loop_span(&self, body: &Block) -> Span {
         for s in body {
             if let Stmt::Emit(a, _) = s {
-                return self.k.exprs.span(salt_compiler::ir::Handle::new(*a as usize));
+                return self
+                    .k
+                    .exprs
+                    .span(salt_compiler::ir::Handle::new(*a as usize));
             }
         }
         Span::default()
@@ -259,7 +321,9 @@ impl<'k, R: Real> Machine<'k, R> {
     fn store(&mut self, local: usize, index: Option<usize>, value: usize, mask: &[bool]) {
         let n = self.n;
         let ty = self.k.locals[salt_compiler::ir::Handle::new(local)].ty;
-        let len = self.k.locals[salt_compiler::ir::Handle::new(local)].len.unwrap_or(1) as usize;
+        let len = self.k.locals[salt_compiler::ir::Handle::new(local)]
+            .len
+            .unwrap_or(1) as usize;
         let w = ty.width();
         let v = &self.regs[value];
         let idx = index.map(|i| &self.regs[i]);
@@ -287,7 +351,12 @@ impl<'k, R: Real> Machine<'k, R> {
         }
     }
 
-    fn format_lane(&self, format: &str, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], lane: usize) -> String {
+    fn format_lane(
+        &self,
+        format: &str,
+        args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
+        lane: usize,
+    ) -> String {
         let mut out = String::new();
         let mut it = args.iter();
         let mut chars = format.chars().peekable();
@@ -330,7 +399,9 @@ impl<'k, R: Real> Machine<'k, R> {
                 }
                 (_, Ty::Int) => out.push_str(&reg.ints[li].to_string()),
                 (_, t) => {
-                    let parts: Vec<String> = (0..t.width()).map(|c| num(reg.vals[c * vn + li].to_f64())).collect();
+                    let parts: Vec<String> = (0..t.width())
+                        .map(|c| num(reg.vals[c * vn + li].to_f64()))
+                        .collect();
                     out.push_str(&parts.join(" "));
                 }
             }

@@ -3,7 +3,17 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 pub trait Real:
-    Copy + PartialOrd + Default + Send + Sync + 'static + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+    Copy
+    + PartialOrd
+    + Default
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
 {
     fn of(v: f64) -> Self;
     fn to_f64(self) -> f64;

@@ -27,7 +27,12 @@ impl Texture {
             let yi = (yi as i64).rem_euclid(self.height as i64) as usize;
             self.texels[yi * self.width + xi]
         };
-        let (a, b, c, d) = (at(x0, y0), at(x0 + 1.0, y0), at(x0, y0 + 1.0), at(x0 + 1.0, y0 + 1.0));
+        let (a, b, c, d) = (
+            at(x0, y0),
+            at(x0 + 1.0, y0),
+            at(x0, y0 + 1.0),
+            at(x0 + 1.0, y0 + 1.0),
+        );
         std::array::from_fn(|i| {
             let top = a[i] + (b[i] - a[i]) * fx;
             let bot = c[i] + (d[i] - c[i]) * fx;
@@ -46,21 +51,39 @@ pub struct TextureCache {
 
 impl TextureCache {
     pub fn new(dirs: Vec<PathBuf>) -> TextureCache {
-        TextureCache { dirs, loaded: Arc::default() }
+        TextureCache {
+            dirs,
+            loaded: Arc::default(),
+        }
     }
 
     pub fn get(&self, name: &str) -> Result<Arc<Texture>, String> {
-        let mut map = self.loaded.lock().map_err(|_| "texture cache poisoned".to_string())?;
+        let mut map = self
+            .loaded
+            .lock()
+            .map_err(|_| "texture cache poisoned".to_string())?;
         if let Some(t) = map.get(name) {
             return Ok(t.clone());
         }
         let mut candidates = vec![PathBuf::from(name)];
         candidates.extend(self.dirs.iter().map(|d| d.join(name)));
-        let path = candidates.iter().find(|p| p.is_file()).ok_or_else(|| format!("texture file `{name}` not found"))?;
-        let img = image::open(path).map_err(|e| format!("cannot read texture `{name}`: {e}"))?.to_rgba32f();
+        let path = candidates
+            .iter()
+            .find(|p| p.is_file())
+            .ok_or_else(|| format!("texture file `{name}` not found"))?;
+        let img = image::open(path)
+            .map_err(|e| format!("cannot read texture `{name}`: {e}"))?
+            .to_rgba32f();
         let (w, h) = img.dimensions();
-        let texels = img.pixels().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64]).collect();
-        let t = Arc::new(Texture { width: w as usize, height: h as usize, texels });
+        let texels = img
+            .pixels()
+            .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64])
+            .collect();
+        let t = Arc::new(Texture {
+            width: w as usize,
+            height: h as usize,
+            texels,
+        });
         map.insert(name.to_string(), t.clone());
         Ok(t)
     }

@@ -44,12 +44,18 @@ impl Scene {
             // Object z (the sphere's pole) is camera up; object y points
             // away from the camera.
             Primitive::Sphere => {
-                let rot: Mat = [1., 0., 0., 0., 0., 0., 1., 0., 0., 1., 0., 0., 0., 0., 0., 1.];
+                let rot: Mat = [
+                    1., 0., 0., 0., 0., 0., 1., 0., 0., 1., 0., 0., 0., 0., 0., 1.,
+                ];
                 linalg::mul(&rot, &linalg::translate([0.0, 0.0, SPHERE_DISTANCE]))
             }
             Primitive::Plane => linalg::translate([0.0, 0.0, PLANE_DISTANCE]),
         };
-        Scene { primitive, fov: 40.0, object_to_camera }
+        Scene {
+            primitive,
+            fov: 40.0,
+            object_to_camera,
+        }
     }
 
     /// Named coordinate systems as (space -> camera) matrices. World,
@@ -68,7 +74,11 @@ impl Scene {
         let tan = (self.fov.to_radians() / 2.0).tan();
         // The shorter image side spans the field of view (as RenderMan's
         // default screen window does).
-        let (sx, sy) = if aspect >= 1.0 { (tan * aspect, tan) } else { (tan, tan / aspect) };
+        let (sx, sy) = if aspect >= 1.0 {
+            (tan * aspect, tan)
+        } else {
+            (tan, tan / aspect)
+        };
         let ndc_x = (x / w as f64) * 2.0 - 1.0;
         let ndc_y = 1.0 - (y / h as f64) * 2.0;
         [ndc_x * sx, ndc_y * sy, 1.0]
@@ -99,9 +109,20 @@ impl Scene {
                 let two_pi = 2.0 * std::f64::consts::PI;
                 let dpdu_obj = [-two_pi * obj[1], two_pi * obj[0], 0.0];
                 let pi = std::f64::consts::PI;
-                let dpdv_obj = [-phi.sin() * theta.cos() * pi, -phi.sin() * theta.sin() * pi, phi.cos() * pi];
+                let dpdv_obj = [
+                    -phi.sin() * theta.cos() * pi,
+                    -phi.sin() * theta.sin() * pi,
+                    phi.cos() * pi,
+                ];
                 let to_cam = |v: [f64; 3]| [v[0], v[2], v[1]];
-                Some(Hit { p, n: q, u, v, dpdu: to_cam(dpdu_obj), dpdv: to_cam(dpdv_obj) })
+                Some(Hit {
+                    p,
+                    n: q,
+                    u,
+                    v,
+                    dpdu: to_cam(dpdu_obj),
+                    dpdv: to_cam(dpdv_obj),
+                })
             }
             Primitive::Plane => {
                 if d[2] <= 0.0 {
@@ -114,7 +135,14 @@ impl Scene {
                 }
                 let u = (p[0] + 1.0) / 2.0;
                 let v = (1.0 - p[1]) / 2.0;
-                Some(Hit { p, n: [0.0, 0.0, -1.0], u, v, dpdu: [2.0, 0.0, 0.0], dpdv: [0.0, -2.0, 0.0] })
+                Some(Hit {
+                    p,
+                    n: [0.0, 0.0, -1.0],
+                    u,
+                    v,
+                    dpdu: [2.0, 0.0, 0.0],
+                    dpdv: [0.0, -2.0, 0.0],
+                })
             }
         }
     }
