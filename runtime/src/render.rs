@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use salt_compiler::ir::{Kernel, Ty};
 
 /// Lanes per interpreter batch (a multiple of 4: whole quads).
-pub const BATCH: usize = 256;
+pub const BATCH: usize = 1024;
 
 /// The largest image Salt renders (pixels times samples).
 pub const MAX_POINTS: usize = 64 * 1024 * 1024;
@@ -141,34 +141,26 @@ pub fn input_for<R: Real>(
     }
     let w = ty.width();
     let mut out = vec![R::default(); w * n];
-    let mut put = |lane: usize, vals: &[f64]| {
-        for (c, v) in vals.iter().enumerate().take(w) {
-            out[c * n + lane] = R::of(*v);
-        }
+    let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
+        "P" | "Ps" | "I" => |p, i| p.hits[i].p,
+        "N" | "Ng" => |p, i| p.hits[i].n,
+        "E" | "Ci" | "Oi" | "L" | "Cl" | "Ol" | "time" | "dtime" => |_, _| [0.0; 3],
+        "s" | "u" => |p, i| [p.hits[i].u; 3],
+        "t" | "v" => |p, i| [p.hits[i].v; 3],
+        "du" => |p, i| [p.du[i]; 3],
+        "dv" => |p, i| [p.dv[i]; 3],
+        "dPdu" => |p, i| p.hits[i].dpdu,
+        "dPdv" => |p, i| p.hits[i].dpdv,
+        "Cs" | "Os" | "alpha" => |_, _| [1.0; 3],
+        "ncomps" => |_, _| [3.0; 3],
+        other => return Err(RunError::MissingInput(other.to_string())),
     };
-    for (lane, i) in range.clone().enumerate() {
-        let h = &pts.hits[i];
-        let nn = h.n;
-        match name {
-            "P" | "Ps" => put(lane, &h.p),
-            "N" | "Ng" => put(lane, &nn),
-            "I" => put(lane, &h.p),
-            "E" => put(lane, &[0.0, 0.0, 0.0]),
-            "s" | "u" => put(lane, &[h.u]),
-            "t" | "v" => put(lane, &[h.v]),
-            "du" => put(lane, &[pts.du[i]]),
-            "dv" => put(lane, &[pts.dv[i]]),
-            "dPdu" => put(lane, &h.dpdu),
-            "dPdv" => put(lane, &h.dpdv),
-            "Cs" | "Os" => put(lane, &[1.0, 1.0, 1.0]),
-            "time" | "dtime" => put(lane, &[0.0]),
-            "ncomps" => put(lane, &[3.0]),
-            "alpha" => put(lane, &[1.0]),
-            "Ci" | "Oi" | "L" | "Cl" | "Ol" => put(lane, &[0.0, 0.0, 0.0]),
-            other => return Err(RunError::MissingInput(other.to_string())),
+    for (lane, i) in range.enumerate() {
+        let v = field(pts, i);
+        for c in 0..w {
+            out[c * n + lane] = R::of(v[c]);
         }
     }
-    // Lanes past the end of the points (the last batch) repeat the last point.
     Ok(InputData::Varying(out))
 }
 

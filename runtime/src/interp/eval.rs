@@ -131,11 +131,10 @@ impl<R: Real> Machine<'_, R> {
         let set_shape = |out: &mut Reg<R>, uniform: bool, int: bool| {
             out.uniform = uniform;
             let len = w * if uniform { 1 } else { n };
+            // Every lane is written by the caller, so no zeroing is needed.
             if int {
-                out.ints.clear();
                 out.ints.resize(len, 0);
             } else {
-                out.vals.clear();
                 out.vals.resize(len, R::default());
             }
         };
@@ -505,7 +504,6 @@ impl<R: Real> Machine<'_, R> {
         }
         let w = ty.width();
         out.uniform = uni;
-        out.vals.clear();
         out.vals.resize(w * ln, R::default());
         match op {
             BinaryOp::Eq | BinaryOp::Ne if ta.width() > 1 => {
@@ -568,7 +566,6 @@ impl<R: Real> Machine<'_, R> {
         let ln = self.lanes_of(uni);
         let w = ty.width();
         out.uniform = uni;
-        out.vals.clear();
         out.vals.resize(w * ln, R::default());
         // Component c of argument i (floats broadcast to every component).
         let a = |i: usize, c: usize| comp(regs[i], if tys[i].width() == 1 { 0 } else { c }, n);

@@ -320,32 +320,66 @@ impl<'k, R: Real> Machine<'k, R> {
 
     fn store(&mut self, local: usize, index: Option<usize>, value: usize, mask: &[bool]) {
         let n = self.n;
-        let ty = self.k.locals[salt_compiler::ir::Handle::new(local)].ty;
-        let len = self.k.locals[salt_compiler::ir::Handle::new(local)]
-            .len
-            .unwrap_or(1) as usize;
+        let l = &self.k.locals[salt_compiler::ir::Handle::new(local)];
+        let (ty, len) = (l.ty, l.len.unwrap_or(1) as usize);
         let w = ty.width();
         let v = &self.regs[value];
-        let idx = index.map(|i| &self.regs[i]);
         let dst = &mut self.locals[local];
-        for lane in 0..n {
-            if !mask[lane] {
-                continue;
-            }
-            let e = match idx {
-                Some(r) => {
-                    let i = if r.uniform { r.ints[0] } else { r.ints[lane] };
-                    i.clamp(0, len as i32 - 1) as usize
+        if let Some(ix) = index {
+            let r = &self.regs[ix];
+            for lane in 0..n {
+                if !mask[lane] {
+                    continue;
                 }
-                None => 0,
-            };
-            let src = if v.uniform { 0 } else { lane };
-            if ty == Ty::Int {
-                dst.ints[e * n + lane] = v.ints[src];
-            } else {
-                let vn = if v.uniform { 1 } else { n };
-                for c in 0..w {
-                    dst.vals[(e * w + c) * n + lane] = v.vals[c * vn + src];
+                let i = if r.uniform { r.ints[0] } else { r.ints[lane] };
+                let e = i.clamp(0, len as i32 - 1) as usize;
+                let src = if v.uniform { 0 } else { lane };
+                if ty == Ty::Int {
+                    dst.ints[e * n + lane] = v.ints[src];
+                } else {
+                    let vn = if v.uniform { 1 } else { n };
+                    for c in 0..w {
+                        dst.vals[(e * w + c) * n + lane] = v.vals[c * vn + src];
+                    }
+                }
+            }
+            return;
+        }
+        let full = mask.iter().all(|m| *m);
+        if ty == Ty::Int {
+            let d = &mut dst.ints[..n];
+            match (v.uniform, full) {
+                (true, true) => d.fill(v.ints[0]),
+                (false, true) => d.copy_from_slice(&v.ints[..n]),
+                (u, false) => {
+                    for lane in 0..n {
+                        if mask[lane] {
+                            d[lane] = v.ints[if u { 0 } else { lane }];
+                        }
+                    }
+                }
+            }
+            return;
+        }
+        for c in 0..w {
+            let d = &mut dst.vals[c * n..(c + 1) * n];
+            match (v.uniform, full) {
+                (true, true) => d.fill(v.vals[c]),
+                (false, true) => d.copy_from_slice(&v.vals[c * n..(c + 1) * n]),
+                (true, false) => {
+                    let x = v.vals[c];
+                    for (o, m) in d.iter_mut().zip(mask) {
+                        if *m {
+                            *o = x;
+                        }
+                    }
+                }
+                (false, false) => {
+                    for ((o, x), m) in d.iter_mut().zip(&v.vals[c * n..(c + 1) * n]).zip(mask) {
+                        if *m {
+                            *o = *x;
+                        }
+                    }
                 }
             }
         }
