@@ -169,3 +169,37 @@ fn conformance_suite() {
         failures.join("\n")
     );
 }
+
+/// Every error case's full diagnostic output (codespan's rendering, with
+/// file:line:col and the source line) is compared with the committed
+/// `NAME.stderr` beside it. `SALT_BLESS=1` rewrites them.
+#[test]
+fn diagnostic_snapshots() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
+    let bless = std::env::var_os("SALT_BLESS").is_some();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "sl") && p.file_name().unwrap().to_string_lossy().starts_with("err_"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 25, "{} diagnostic cases", files.len());
+    let mut drift = Vec::new();
+    for f in &files {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        let text = std::fs::read_to_string(f).unwrap();
+        let c = compile_source(&name, &text, &CompileOptions::default());
+        let got = c.render_diagnostics();
+        assert!(got.contains(&format!("{name}:")), "{name}: the rendering names the file:\n{got}");
+        let snap = f.with_extension("stderr");
+        if bless {
+            std::fs::write(&snap, &got).unwrap();
+            continue;
+        }
+        let want = std::fs::read_to_string(&snap).unwrap_or_default();
+        if want != got {
+            drift.push(format!("--- {}\n{want}+++ got\n{got}", snap.display()));
+        }
+    }
+    assert!(drift.is_empty(), "diagnostic snapshots drifted (SALT_BLESS=1 to accept):\n{}", drift.join("\n"));
+}
