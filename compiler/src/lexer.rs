@@ -171,6 +171,11 @@ pub enum Token {
     #[token(">>")]
     Shr,
 
+    /// A type keyword used as a cast of a function call in expression
+    /// context (`float noise(P)`); produced by the parser facade, never by
+    /// the lexer, so the grammar can tell it from a function definition.
+    CastType(String),
+
     /// A byte that starts no token (reported by the preprocessor).
     Unknown(char),
 }
@@ -330,6 +335,7 @@ impl fmt::Display for Token {
             Token::Tilde => "~",
             Token::Shl => "<<",
             Token::Shr => ">>",
+            Token::CastType(t) => return write!(f, "{t}"),
             Token::Unknown(c) => return write!(f, "{c}"),
         };
         f.write_str(s)

@@ -56,8 +56,74 @@ pub fn mk(
     Ok(e)
 }
 
+/// The base type a type keyword names.
+pub fn base_type(word: &str) -> ast::BaseType {
+    match word {
+        "point" => ast::BaseType::Point,
+        "vector" => ast::BaseType::Vector,
+        "normal" => ast::BaseType::Normal,
+        "color" => ast::BaseType::Color,
+        "matrix" => ast::BaseType::Matrix,
+        "string" => ast::BaseType::String,
+        "void" => ast::BaseType::Void,
+        _ => ast::BaseType::Float,
+    }
+}
+
+/// Marks type keywords that cast a call in expression context
+/// (`x = float noise(P)`): a type keyword followed by `name (` after a
+/// token that cannot end a statement. At a statement start the same
+/// tokens begin a function definition.
+fn mark_call_casts(toks: &[PToken]) -> Vec<PToken> {
+    let mut out = toks.to_vec();
+    for i in 1..toks.len().saturating_sub(2) {
+        let expr_context = matches!(
+            toks[i - 1].tok,
+            Token::Assign
+                | Token::PlusAssign
+                | Token::MinusAssign
+                | Token::StarAssign
+                | Token::SlashAssign
+                | Token::LParen
+                | Token::LBracket
+                | Token::Comma
+                | Token::Return
+                | Token::Question
+                | Token::Colon
+                | Token::Plus
+                | Token::Minus
+                | Token::Star
+                | Token::Slash
+                | Token::Dot
+                | Token::Caret
+                | Token::EqEq
+                | Token::NotEq
+                | Token::Lt
+                | Token::Gt
+                | Token::Le
+                | Token::Ge
+                | Token::AndAnd
+                | Token::OrOr
+                | Token::Not
+        );
+        let call_follows = match (&toks[i + 1].tok, toks.get(i + 2).map(|t| &t.tok)) {
+            (Token::Ident(_), Some(Token::LParen)) => true,
+            (Token::Str(_), Some(Token::Ident(_))) => {
+                toks.get(i + 3).is_some_and(|t| t.tok == Token::LParen)
+            }
+            _ => false,
+        };
+        if expr_context && call_follows && toks[i].tok.is_type() {
+            out[i].tok = Token::CastType(toks[i].tok.to_string());
+        }
+    }
+    out
+}
+
 /// Parses a whole shader file.
 pub fn parse_program(toks: &[PToken]) -> Result<ast::Program, Diagnostics> {
+    let marked = mark_call_casts(toks);
+    let toks = &marked[..];
     if let Some(d) = check_nesting(toks) {
         let mut ds = Diagnostics::default();
         ds.push(d);
@@ -78,6 +144,8 @@ pub fn parse_program(toks: &[PToken]) -> Result<ast::Program, Diagnostics> {
 
 /// Parses a single expression (used by tests and `--param` values).
 pub fn parse_expr(toks: &[PToken]) -> Result<Expr, Diagnostics> {
+    let marked = mark_call_casts(toks);
+    let toks = &marked[..];
     if let Some(d) = check_nesting(toks) {
         let mut ds = Diagnostics::default();
         ds.push(d);

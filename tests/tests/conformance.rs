@@ -180,7 +180,10 @@ fn diagnostic_snapshots() {
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "sl") && p.file_name().unwrap().to_string_lossy().starts_with("err_"))
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "sl")
+                && p.file_name().unwrap().to_string_lossy().starts_with("err_")
+        })
         .collect();
     files.sort();
     assert!(files.len() >= 25, "{} diagnostic cases", files.len());
@@ -190,7 +193,10 @@ fn diagnostic_snapshots() {
         let text = std::fs::read_to_string(f).unwrap();
         let c = compile_source(&name, &text, &CompileOptions::default());
         let got = c.render_diagnostics();
-        assert!(got.contains(&format!("{name}:")), "{name}: the rendering names the file:\n{got}");
+        assert!(
+            got.contains(&format!("{name}:")),
+            "{name}: the rendering names the file:\n{got}"
+        );
         let snap = f.with_extension("stderr");
         if bless {
             std::fs::write(&snap, &got).unwrap();
@@ -201,5 +207,9 @@ fn diagnostic_snapshots() {
             drift.push(format!("--- {}\n{want}+++ got\n{got}", snap.display()));
         }
     }
-    assert!(drift.is_empty(), "diagnostic snapshots drifted (SALT_BLESS=1 to accept):\n{}", drift.join("\n"));
+    assert!(
+        drift.is_empty(),
+        "diagnostic snapshots drifted (SALT_BLESS=1 to accept):\n{}",
+        drift.join("\n")
+    );
 }

@@ -62,3 +62,26 @@ fn matte_matches_reference() {
 fn checker_matches_reference() {
     check("checker");
 }
+
+/// Every shader of the gallery compiles without errors or warnings.
+#[test]
+fn every_example_compiles() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let mut n = 0;
+    for e in std::fs::read_dir(root.join("examples")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "sl") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
+        assert!(
+            c.ok() && c.diagnostics.list.is_empty(),
+            "{}:\n{}",
+            p.display(),
+            c.render_diagnostics()
+        );
+        n += 1;
+    }
+    assert!(n >= 10, "{n} examples");
+}
