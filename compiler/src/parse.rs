@@ -199,8 +199,12 @@ fn describe(tok: &Token) -> String {
 }
 
 fn expected_list(expected: &[String]) -> String {
+    if expected.iter().any(|e| e == "IDENT") && expected.iter().any(|e| e == "NUM") {
+        return "an expression".into();
+    }
     let mut names: Vec<String> = expected
         .iter()
+        .filter(|e| e.as_str() != "CASTTYPE")
         .map(|e| match e.as_str() {
             "IDENT" => "identifier".to_string(),
             "NUM" => "number".to_string(),
@@ -209,11 +213,14 @@ fn expected_list(expected: &[String]) -> String {
         })
         .collect();
     names.dedup();
+    if names.len() == 1 {
+        return names.remove(0);
+    }
     if names.len() > 8 {
         names.truncate(8);
         names.push("...".into());
     }
-    names.join(", ")
+    format!("one of {}", names.join(", "))
 }
 
 fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Diagnostic {
@@ -227,7 +234,7 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
                 Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
                     .with_label("unexpected here");
             if !expected.is_empty() {
-                d = d.with_note(format!("expected one of {}", expected_list(&expected)));
+                d = d.with_note(format!("expected {}", expected_list(&expected)));
             }
             if tok == Token::RBrace || tok.is_type() {
                 if let Some(prev) = l.checked_sub(1).and_then(|p| toks.get(p)) {
@@ -249,7 +256,7 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
             )
             .with_label("the file ends here");
             if !expected.is_empty() {
-                d = d.with_note(format!("expected one of {}", expected_list(&expected)));
+                d = d.with_note(format!("expected {}", expected_list(&expected)));
             }
             d
         }
