@@ -169,7 +169,9 @@ pub enum BinaryOp {
     Ge,
     And,
     Or,
-    /// Integer bitwise operators (used by noise hashes).
+    /// Integer bitwise operators (used by noise hashes). On `Int`, `Mod`
+    /// is Euclidean (result in [0, |b|)), `Shr` is a logical shift of the
+    /// 32-bit pattern, `Add`/`Sub`/`Mul` wrap.
     BitAnd,
     BitXor,
     Shr,
@@ -275,15 +277,31 @@ pub enum NoiseKind {
     Cell,
 }
 
-/// A noise intrinsic: the noise issue expands these into hash / gradient /
-/// texture code; until then the backends evaluate them directly.
+/// A pure helper function of the kernel (each used noise expansion is
+/// one, e.g. `salt_snoise_olano_3`). Its body is a kernel whose inputs are
+/// the parameters, whose body is a single `Emit`, and whose value is
+/// `result`.
+#[derive(Clone)]
+pub struct Function {
+    pub name: String,
+    pub body: Kernel,
+    pub result: Handle<Expression>,
+}
+
+/// A constant table (permutation, gradient vectors), read by [`Expr::Table`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct NoiseCall {
-    pub kind: NoiseKind,
-    /// Domain dimension, 1..=4.
-    pub dim: u8,
-    /// Method name (`perlin02`, `olano`, ...).
-    pub method: String,
+pub struct Table {
+    pub name: String,
+    /// `Int` or `Float`.
+    pub ty: Ty,
+    pub data: Vec<f64>,
+}
+
+/// A noise texture the runtime generates and binds: Olano's factored
+/// planes (zconst, zgrad, wgrad) over one 61 x 61 hash period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct NoiseTexture {
+    pub texels_per_unit: u32,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -313,7 +331,17 @@ pub enum Expr {
     Math(MathFn, Vec<Handle<Expression>>),
     /// Numeric conversion to the expression's type (float <-> int, bool -> float).
     Convert(Handle<Expression>),
-    Noise(NoiseCall, Vec<Handle<Expression>>),
+    /// A call of `Kernel::functions[index]`.
+    Call(u32, Vec<Handle<Expression>>),
+    /// `tables[table][index]`, the index wrapped into the table.
+    Table(u32, Handle<Expression>),
+    /// Texel (x, y) of the top-level kernel's `noise_textures[texture]`
+    /// (also inside helper functions), coordinates wrapped
+    /// (an exact load, WGSL `textureLoad`). A `Vec3`.
+    NoiseTexel { texture: u32, x: Handle<Expression>, y: Handle<Expression> },
+    /// Bilinear filtering by the texture unit at (x, y) in texels
+    /// (WGSL `textureSampleLevel` with a repeating linear sampler). A `Vec3`.
+    NoiseSample { texture: u32, x: Handle<Expression>, y: Handle<Expression> },
     /// `random()`: uniform in [0, 1) per component, deterministic per
     /// shading point and call site.
     Random {
@@ -420,6 +448,9 @@ pub struct Kernel {
     /// The kernel's code. Named coordinate systems are `Mat4` inputs:
     /// `space:NAME` maps NAME to current space, `space_inv:NAME` the reverse.
     pub body: Block,
+    pub functions: Vec<Function>,
+    pub tables: Vec<Table>,
+    pub noise_textures: Vec<NoiseTexture>,
 }
 
 impl Kernel {

@@ -3,10 +3,11 @@
 
 use super::builtins::{self, Op, Special, P};
 use super::types::{conversion_cost, Base, SlTy};
-use super::{Lowerer, Sym, Val, H, NOISE_METHODS};
+use super::{Lowerer, Sym, Val, H};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Span;
-use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, NoiseCall, NoiseKind, Stmt, Ty, UnaryOp};
+use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, NoiseKind, Stmt, Ty, UnaryOp};
+use crate::noise::{expand, spec::Spec};
 
 const SPACES: &[&str] = &[
     "current", "camera", "world", "object", "shader", "screen", "raster", "NDC",
@@ -1729,35 +1730,33 @@ impl<'a> Lowerer<'a> {
         want: Option<SlTy>,
         span: Span,
     ) -> Option<Val> {
-        let mut method = if kind == NoiseKind::Cell {
-            "cell".to_string()
-        } else {
-            self.opts.noise_method.clone()
-        };
+        let mut method_text = self.opts.noise_method.clone();
+        let mut method_span = span;
         let mut args = args;
-        if let Some(ast::Expr {
-            kind: ExprKind::Str(m),
-            span: mspan,
-            ..
-        }) = args.first()
-        {
+        if let Some(ast::Expr { kind: ExprKind::Str(m), span: mspan, .. }) = args.first() {
             if kind == NoiseKind::Cell {
                 self.error(*mspan, "`cellnoise` takes no method name");
                 return None;
             }
-            if !NOISE_METHODS.contains(&m.as_str()) {
-                self.error(*mspan, format!("unknown noise method \"{m}\""))
-                    .set_label("not a method")
-                    .notes
-                    .push(format!(
-                        "help: valid methods are {}",
-                        NOISE_METHODS.join(", ")
-                    ));
-                return None;
-            }
-            method = m.clone();
+            method_text = m.clone();
+            method_span = *mspan;
             args = &args[1..];
         }
+        let spec = match Spec::parse(&method_text) {
+            Ok(s) => s,
+            Err(msg) => {
+                let (head, help) = match msg.split_once("; ") {
+                    Some((h, rest)) => (h.to_string(), format!("help: {rest}")),
+                    None => (msg.clone(), String::new()),
+                };
+                let d = self.error(method_span, head);
+                d.set_label("not a noise method");
+                if !help.is_empty() {
+                    d.add_note(help);
+                }
+                return None;
+            }
+        };
         let mut vals = Vec::new();
         for a in args {
             vals.push(self.expr(a, None));
@@ -1805,8 +1804,45 @@ impl<'a> Lowerer<'a> {
             Some(w) if w.is_triple() => w,
             _ => SlTy::FLOAT,
         };
-        let hs = vals.iter().map(|v| v.h).collect();
-        Some(self.op(Expr::Noise(NoiseCall { kind, dim, method }, hs), ty, span))
+        // The domain and periods as floats.
+        let flat = |this: &mut Self, vs: &[Val]| -> Vec<H> {
+            let mut out = Vec::new();
+            for v in vs {
+                if v.ty.is_float() {
+                    out.push(v.h);
+                } else {
+                    for c in 0..3 {
+                        out.push(this.push_expr(Expr::Extract(v.h, c), Ty::Float, span));
+                    }
+                }
+            }
+            out
+        };
+        let domain = flat(self, &vals[..n]);
+        let periods = if periodic { flat(self, &vals[n..]) } else { Vec::new() };
+        let func = expand::function(&mut self.k, &spec, kind, dim as usize);
+        let mut channels = Vec::new();
+        for c in 0..ty.ir().width() {
+            let mut args: Vec<H> = domain
+                .iter()
+                .enumerate()
+                .map(|(j, x)| {
+                    let off = expand::CHANNEL_OFFSETS[c][j];
+                    if off == 0.0 {
+                        *x
+                    } else {
+                        let o = self.fconst(off, span);
+                        self.push_expr(Expr::Binary(BinaryOp::Add, *x, o), Ty::Float, span)
+                    }
+                })
+                .collect();
+            args.extend(periods.iter().copied());
+            channels.push(self.push_expr(Expr::Call(func, args), Ty::Float, span));
+        }
+        if channels.len() == 1 {
+            return Some(self.val(channels[0], ty));
+        }
+        Some(self.op(Expr::Compose(channels), ty, span))
     }
 
     /// `spline([basis,] t, v0, v1, ..., vn)` or `spline([basis,] t, array)`.

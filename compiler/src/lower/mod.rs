@@ -128,9 +128,6 @@ pub struct Lowered {
     pub params: Vec<ParamInfo>,
 }
 
-/// Method names `noise("name", ...)` and `--noise` accept.
-pub const NOISE_METHODS: &[&str] = &["perlin02", "cell"];
-
 #[derive(Clone, Debug)]
 enum Sym {
     Var {

@@ -142,7 +142,7 @@ pub fn perlin02(p: &[f64]) -> f64 {
 pub fn cell(p: &[f64]) -> f64 {
     let mut h: i64 = 0;
     for c in p {
-        h = self::p(h + (c.floor() as i64 & 255));
+        h = self::p(h + (clamp_i(c.floor()) & 255));
     }
     let h2 = self::p(h + 101);
     (h as f64 * 256.0 + h2 as f64) / 65536.0
@@ -190,4 +190,325 @@ pub fn perlin02_periodic(p: &[f64], periods: &[f64]) -> f64 {
         sum += weight * g;
     }
     sum
+}
+
+// ---- every method, from its parts --------------------------------------
+
+use super::spec::{Eval, Fade, Gradient, Hash, Spec};
+
+/// One application of a hash to an integer.
+pub fn hash1(hash: Hash, n: i64) -> i64 {
+    match hash {
+        Hash::Perm256 => PERM[(n & 255) as usize] as i64,
+        Hash::Mod61 => {
+            let r = n.rem_euclid(61);
+            (r * r) % 61
+        }
+        Hash::Mod289 => {
+            let x = n.rem_euclid(289);
+            ((34 * x + 10) * x) % 289
+        }
+        Hash::Pcg => pcg(n as u32) as i64,
+    }
+}
+
+/// PCG-RXS-M-XS on 32 bits.
+pub fn pcg(v: u32) -> u32 {
+    let state = v.wrapping_mul(747796405).wrapping_add(2891336453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
+    (word >> 22) ^ word
+}
+
+/// The hash of a lattice point: perm256 chains `p[p[p[X] + Y] + Z]`; the
+/// others chain the last coordinate innermost, `h(X + h(Y + h(Z)))`.
+pub fn chain(hash: Hash, lattice: &[i64]) -> i64 {
+    match hash {
+        Hash::Perm256 => {
+            let mut h = hash1(hash, lattice[0]);
+            for l in &lattice[1..] {
+                h = hash1(hash, h + l);
+            }
+            h
+        }
+        Hash::Pcg => {
+            let mut h = pcg(lattice[lattice.len() - 1] as u32);
+            for l in lattice[..lattice.len() - 1].iter().rev() {
+                h = pcg((*l as u32).wrapping_add(h));
+            }
+            h as i64
+        }
+        _ => {
+            let mut h = hash1(hash, lattice[lattice.len() - 1]);
+            for l in lattice[..lattice.len() - 1].iter().rev() {
+                h = hash1(hash, l + h);
+            }
+            h
+        }
+    }
+}
+
+/// How many distinct values a hash gives (for value and table indices).
+pub fn hash_modulus(hash: Hash) -> i64 {
+    match hash {
+        Hash::Mod61 => 61,
+        Hash::Mod289 => 289,
+        _ => 256,
+    }
+}
+
+/// Perlin 1985's gradient table: 256 unit vectors of dimension `d`
+/// (uniform on the sphere; +-1 for d = 1), from a fixed LCG by rejection.
+pub fn sphere_table(d: usize) -> Vec<[f64; 4]> {
+    let mut state: u64 = 0x5A17_5A17 + d as u64;
+    let mut next = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut out = Vec::with_capacity(256);
+    while out.len() < 256 {
+        let mut v = [0.0; 4];
+        for c in v.iter_mut().take(d) {
+            *c = next();
+        }
+        let len2: f64 = v.iter().map(|x| x * x).sum();
+        if d == 1 {
+            v[0] = if v[0] < 0.0 { -1.0 } else { 1.0 };
+            out.push(v);
+        } else if len2 > 1e-4 && len2 <= 1.0 {
+            let l = len2.sqrt();
+            out.push(v.map(|x| x / l));
+        }
+    }
+    out
+}
+
+/// The gradient function of a corner with hash `h`, at offset `d` from it.
+pub fn gradient(spec: &Spec, h: i64, d: &[f64], sphere: &[[f64; 4]]) -> f64 {
+    match spec.gradient {
+        Gradient::Value | Gradient::Cell => {
+            let m = hash_modulus(spec.hash);
+            (h.rem_euclid(m) as f64) / (m - 1) as f64 * 2.0 - 1.0
+        }
+        Gradient::Sphere => {
+            let g = &sphere[(h.rem_euclid(hash_modulus(spec.hash)) & 255) as usize];
+            d.iter().zip(g).map(|(a, b)| a * b).sum()
+        }
+        Gradient::Edge => {
+            if d.len() <= 3 {
+                let c = |i: usize| d.get(i).copied().unwrap_or(0.0);
+                grad3(h, c(0), c(1), c(2))
+            } else {
+                grad4(h, [d[0], d[1], d[2], d[3]])
+            }
+        }
+        Gradient::Corner => d.iter().enumerate().map(|(i, x)| if (h >> i) & 1 == 1 { -x } else { *x }).sum(),
+    }
+}
+
+pub fn fade_of(fade: Fade, t: f64) -> f64 {
+    match fade {
+        Fade::Linear => t,
+        Fade::Cubic => t * t * (3.0 - 2.0 * t),
+        Fade::Quintic | Fade::CatmullRom => self::fade(t),
+    }
+}
+
+/// Catmull-Rom weights of the lattice values at offsets -1, 0, 1, 2.
+pub fn catmull_rom(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [(-t3 + 2.0 * t2 - t) * 0.5, (3.0 * t3 - 5.0 * t2 + 2.0) * 0.5, (-3.0 * t3 + 4.0 * t2 + t) * 0.5, (t3 - t2) * 0.5]
+}
+
+/// Lattice coordinates padded for perlin02's slices: its 1D and 2D are
+/// the 3D function at y = z = 0 (hash chain included).
+fn hash_dims(spec: &Spec, d: usize) -> usize {
+    if spec.gradient == Gradient::Edge && d < 3 {
+        3
+    } else {
+        d
+    }
+}
+
+/// The unscaled lattice sum of a gradient or value method at `p`, with
+/// optional integer periods.
+pub fn raw(spec: &Spec, p: &[f64], periods: Option<&[f64]>) -> f64 {
+    let d = p.len();
+    let cells: Vec<f64> = p.iter().map(|x| x.floor()).collect();
+    let f: Vec<f64> = (0..d).map(|i| p[i] - cells[i]).collect();
+    let sphere = if spec.gradient == Gradient::Sphere { sphere_table(d) } else { Vec::new() };
+    let hd = hash_dims(spec, d);
+    let lattice_of = |i: usize, o: i64| -> i64 {
+        let c = cells[i] + o as f64;
+        let l = clamp_i(c);
+        match periods {
+            Some(per) => l.rem_euclid(clamp_i(per.get(i).copied().unwrap_or(1.0).round()).max(1)),
+            None => l,
+        }
+    };
+    if spec.fade == Fade::CatmullRom {
+        let w: Vec<[f64; 4]> = f.iter().map(|t| catmull_rom(*t)).collect();
+        let mut sum = 0.0;
+        for corner in 0..(4usize.pow(d as u32)) {
+            let mut lattice = vec![0i64; hd];
+            let mut weight = 1.0;
+            for i in 0..d {
+                let k = (corner >> (2 * i)) & 3;
+                lattice[i] = lattice_of(i, k as i64 - 1);
+                weight *= w[i][k];
+            }
+            sum += weight * gradient(spec, chain(spec.hash, &lattice), &[], &sphere);
+        }
+        return sum;
+    }
+    // Corner values, then lerps along x, then y, ... (Perlin's order).
+    let mut vals = Vec::with_capacity(1 << d);
+    for corner in 0..(1usize << d) {
+        let mut lattice = vec![0i64; hd];
+        let mut off = vec![0.0; d];
+        for i in 0..d {
+            let o = ((corner >> i) & 1) as i64;
+            lattice[i] = lattice_of(i, o);
+            off[i] = f[i] - o as f64;
+        }
+        vals.push(gradient(spec, chain(spec.hash, &lattice), &off, &sphere));
+    }
+    for i in 0..d {
+        let t = fade_of(spec.fade, f[i]);
+        // Corners differing in bit 0 (the current axis) are adjacent.
+        vals = vals.chunks(2).map(|pair| lerp(t, pair[0], pair[1])).collect();
+    }
+    vals[0]
+}
+
+/// Signed noise of any method (documented range, see [`Spec::scale`]).
+pub fn snoise(spec: &Spec, p: &[f64]) -> f64 {
+    match (spec.gradient, spec.eval) {
+        (Gradient::Cell, _) => 2.0 * cell(p) - 1.0,
+        (_, Eval::Alu) => spec.scale(p.len()) * raw(spec, p, None),
+        (_, eval) => spec.scale(p.len()) * olano_factored(p, &OlanoTexture::new(spec.texels), eval == Eval::TextureHardware, false),
+    }
+}
+
+/// Periodic signed noise (lattice wraps with the rounded periods).
+pub fn psnoise(spec: &Spec, p: &[f64], periods: &[f64]) -> f64 {
+    match spec.gradient {
+        Gradient::Cell => 2.0 * cell(p) - 1.0,
+        _ => spec.scale(p.len()) * raw(&Spec { eval: Eval::Alu, ..*spec }, p, Some(periods)),
+    }
+}
+
+/// The factored texture of Olano's noise: (zconst, zgrad, wgrad) sampled at
+/// `texels` texels per lattice unit over one 61 x 61 hash period; texel
+/// (i, j) holds the functions at (i / texels, j / texels).
+pub struct OlanoTexture {
+    pub texels: u32,
+    pub size: usize,
+    pub data: Vec<[f64; 3]>,
+}
+
+impl OlanoTexture {
+    pub fn new(texels: u32) -> OlanoTexture {
+        let size = 61 * texels as usize;
+        let mut data = Vec::with_capacity(size * size);
+        for j in 0..size {
+            for i in 0..size {
+                let x = i as f64 / texels as f64;
+                let y = j as f64 / texels as f64;
+                data.push(olano_planes(x, y));
+            }
+        }
+        OlanoTexture { texels, size, data }
+    }
+
+    pub fn texel(&self, i: i64, j: i64) -> [f64; 3] {
+        let s = self.size as i64;
+        self.data[(j.rem_euclid(s) * s + i.rem_euclid(s)) as usize]
+    }
+
+    /// Bilinear filtering at (x, y) in lattice units; `quantize` rounds the
+    /// weights to 8 bits as most GPU texture units do.
+    pub fn sample(&self, x: f64, y: f64, quantize: bool) -> [f64; 3] {
+        let (u, v) = (x * self.texels as f64, y * self.texels as f64);
+        let (i0, j0) = (u.floor(), v.floor());
+        let (mut fu, mut fv) = (u - i0, v - j0);
+        if quantize {
+            fu = (fu * 256.0).round() / 256.0;
+            fv = (fv * 256.0).round() / 256.0;
+        }
+        let (i0, j0) = (clamp_i(i0), clamp_i(j0));
+        let a = self.texel(i0, j0);
+        let b = self.texel(i0 + 1, j0);
+        let c = self.texel(i0, j0 + 1);
+        let d = self.texel(i0 + 1, j0 + 1);
+        std::array::from_fn(|k| {
+            let top = a[k] + (b[k] - a[k]) * fu;
+            let bot = c[k] + (d[k] - c[k]) * fu;
+            top + (bot - top) * fv
+        })
+    }
+}
+
+/// A float lattice coordinate as an integer the way the IR converts it:
+/// saturated to the i32 range, NaN to 0.
+pub fn clamp_i(x: f64) -> i64 {
+    if x.is_nan() { 0 } else { x.clamp(i32::MIN as f64, i32::MAX as f64) as i64 }
+}
+
+/// zconst, zgrad, wgrad of Olano's noise at (x, y): the unscaled 2D noise
+/// and the fade-weighted sums of the xy corners' z and w gradient signs.
+pub fn olano_planes(x: f64, y: f64) -> [f64; 3] {
+    let (cx, cy) = (x.floor(), y.floor());
+    let (fx, fy) = (x - cx, y - cy);
+    let (wx, wy) = (fade(fx), fade(fy));
+    let mut out = [0.0; 3];
+    for corner in 0..4 {
+        let (ox, oy) = ((corner & 1) as f64, (corner >> 1) as f64);
+        let h = chain(Hash::Mod61, &[clamp_i(cx + ox), clamp_i(cy + oy)]);
+        let w = (if ox == 1.0 { wx } else { 1.0 - wx }) * (if oy == 1.0 { wy } else { 1.0 - wy });
+        let gx = if h & 1 == 1 { -1.0 } else { 1.0 };
+        let gy = if h & 2 == 2 { -1.0 } else { 1.0 };
+        let gz = if h & 4 == 4 { -1.0 } else { 1.0 };
+        let gw = if h & 8 == 8 { -1.0 } else { 1.0 };
+        out[0] += w * (gx * (fx - ox) + gy * (fy - oy));
+        out[1] += w * gz;
+        out[2] += w * gw;
+    }
+    out
+}
+
+/// Olano's noise (unscaled) by the factorization: from the analytic planes
+/// (`exact_planes`) or from texture samples.
+pub fn olano_factored(p: &[f64], tex: &OlanoTexture, quantize: bool, exact_planes: bool) -> f64 {
+    let look = |x: f64, y: f64| if exact_planes { olano_planes(x, y) } else { tex.sample(x, y, quantize) };
+    let h = |n: f64| hash1(Hash::Mod61, clamp_i(n)) as f64;
+    match p.len() {
+        1 => look(p[0], 0.0)[0],
+        2 => look(p[0], p[1])[0],
+        3 => {
+            let z0 = p[2].floor();
+            let fz = p[2] - z0;
+            let l: Vec<f64> = (0..2)
+                .map(|k| {
+                    let t = look(p[0], p[1] + h(z0 + k as f64));
+                    t[0] + t[1] * (fz - k as f64)
+                })
+                .collect();
+            lerp(fade(fz), l[0], l[1])
+        }
+        _ => {
+            let (z0, w0) = (p[2].floor(), p[3].floor());
+            let (fz, fw) = (p[2] - z0, p[3] - w0);
+            let mut lw = [0.0; 2];
+            for (l, lwv) in lw.iter_mut().enumerate() {
+                let mut lz = [0.0; 2];
+                for (k, lzv) in lz.iter_mut().enumerate() {
+                    let shift = h(z0 + k as f64 + h(w0 + l as f64));
+                    let t = look(p[0], p[1] + shift);
+                    *lzv = t[0] + t[1] * (fz - k as f64) + t[2] * (fw - l as f64);
+                }
+                *lwv = lerp(fade(fz), lz[0], lz[1]);
+            }
+            lerp(fade(fw), lw[0], lw[1])
+        }
+    }
 }

@@ -1,8 +1,7 @@
 //! Evaluation of one expression into its register, over all lanes.
 
 use super::{Batch, InputData, Machine, Real, Reg, RunError};
-use salt_compiler::ir::{BinaryOp, Expr, MathFn, NoiseKind, Ty, UnaryOp};
-use salt_compiler::noise::reference;
+use salt_compiler::ir::{BinaryOp, Expr, MathFn, Ty, UnaryOp};
 
 /// Whether lane `i` of a boolean (or float) register is true.
 pub(crate) fn truth<R: Real>(r: &Reg<R>, i: usize) -> bool {
@@ -112,6 +111,34 @@ fn smoothstep<R: Real>(e0: R, e1: R, x: R) -> R {
 }
 
 impl<R: Real> Machine<'_, R> {
+    /// Runs helper function `f` on the argument registers; its result
+    /// becomes register `i`.
+    fn eval_call(&mut self, i: usize, f: usize, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], batch: &Batch<R>) -> Result<(), RunError> {
+        let n = self.n;
+        let inputs: Vec<InputData<R>> = args
+            .iter()
+            .map(|a| {
+                let r = &self.regs[a.index()];
+                if r.uniform { InputData::Uniform(r.vals.clone()) } else { InputData::Varying(r.vals.clone()) }
+            })
+            .collect();
+        let sub_batch = Batch { n, inputs, point_ids: batch.point_ids.clone() };
+        let function = &self.k.functions[f];
+        if self.subs.len() <= f {
+            self.subs.resize_with(self.k.functions.len(), || None);
+        }
+        let tex = self.noise_tex.clone();
+        let opts = self.opts.clone();
+        let sub = self.subs[f].get_or_insert_with(|| {
+            let mut m = super::Machine::new(&function.body, opts);
+            m.noise_tex = tex;
+            Box::new(m)
+        });
+        let reg = sub.run_function(&sub_batch, function.result.index())?;
+        self.regs[i] = reg;
+        Ok(())
+    }
+
     fn lanes_of(&self, uniform: bool) -> usize {
         if uniform {
             1
@@ -123,6 +150,9 @@ impl<R: Real> Machine<'_, R> {
     pub(super) fn eval(&mut self, i: usize, batch: &Batch<R>) -> Result<(), RunError> {
         let k = self.k;
         let e = &k.exprs[salt_compiler::ir::Handle::new(i)];
+        if let Expr::Call(f, args) = &e.expr {
+            return self.eval_call(i, *f as usize, args, batch);
+        }
         let n = self.n;
         let w = e.ty.width();
         let mut out = std::mem::take(&mut self.regs[i]);
@@ -317,44 +347,52 @@ impl<R: Real> Machine<'_, R> {
                 }
             }
             Expr::Math(f, args) => self.math(&mut out, *f, args, e.ty),
-            Expr::Noise(call, args) => {
-                set_shape(&mut out, false, false);
-                let mut coords = Vec::with_capacity(8);
-                for lane in 0..n {
-                    coords.clear();
-                    for a in args {
-                        let ra = r(*a);
-                        let aw = k.exprs[*a].ty.width();
-                        for c in 0..aw {
-                            coords.push(
-                                if ra.uniform {
-                                    ra.vals[c]
-                                } else {
-                                    ra.vals[c * n + lane]
-                                }
-                                .to_f64(),
-                            );
-                        }
+            Expr::Call(..) => unreachable!("calls are evaluated by eval_call"),
+            Expr::Table(t, idx) => {
+                let table = &k.tables[*t as usize];
+                let ri = r(*idx);
+                let int = table.ty == Ty::Int;
+                set_shape(&mut out, ri.uniform, int);
+                let len = table.data.len() as i64;
+                for (lane, ix) in ri.ints.iter().enumerate() {
+                    let v = table.data[(*ix as i64).rem_euclid(len) as usize];
+                    if int {
+                        out.ints[lane] = v as i32;
+                    } else {
+                        out.vals[lane] = R::of(v);
                     }
-                    let d = call.dim as usize;
-                    for c in 0..w {
-                        // Channels of triple noise are decorrelated by
-                        // offsetting the domain (see NOISE_CHANNEL_OFFSETS).
-                        let off = NOISE_CHANNEL_OFFSETS[c];
-                        let p: Vec<f64> = coords[..d]
-                            .iter()
-                            .enumerate()
-                            .map(|(j, x)| x + off[j])
-                            .collect();
-                        let v = match call.kind {
-                            NoiseKind::Cell => reference::cell(&p),
-                            NoiseKind::Snoise => reference::perlin02(&p),
-                            NoiseKind::Noise => 0.5 + 0.5 * reference::perlin02(&p),
-                            NoiseKind::Pnoise => {
-                                0.5 + 0.5 * reference::perlin02_periodic(&p, &coords[d..])
-                            }
-                        };
-                        out.vals[c * n + lane] = R::of(v);
+                }
+            }
+            Expr::NoiseTexel { texture, x, y } => {
+                let tex = self.noise_tex[*texture as usize].clone();
+                let (rx, ry) = (r(*x), r(*y));
+                let uni = rx.uniform && ry.uniform;
+                set_shape(&mut out, uni, false);
+                let ln = self.lanes_of(uni);
+                for lane in 0..ln {
+                    let xi = if rx.uniform { rx.ints[0] } else { rx.ints[lane] };
+                    let yi = if ry.uniform { ry.ints[0] } else { ry.ints[lane] };
+                    let t = tex.texel(xi as i64, yi as i64);
+                    for c in 0..3 {
+                        out.vals[c * ln + lane] = R::of(t[c]);
+                    }
+                }
+            }
+            Expr::NoiseSample { texture, x, y } => {
+                let tex = self.noise_tex[*texture as usize].clone();
+                let (rx, ry) = (r(*x), r(*y));
+                let uni = rx.uniform && ry.uniform;
+                set_shape(&mut out, uni, false);
+                let ln = self.lanes_of(uni);
+                let n_units = tex.texels as f64;
+                for lane in 0..ln {
+                    let xv = if rx.uniform { rx.vals[0] } else { rx.vals[lane] }.to_f64();
+                    let yv = if ry.uniform { ry.vals[0] } else { ry.vals[lane] }.to_f64();
+                    // The filter works in texel units; the texture's own
+                    // sampler takes lattice units.
+                    let t = tex.sample(xv / n_units, yv / n_units, self.opts.quantize_filter_weights);
+                    for c in 0..3 {
+                        out.vals[c * ln + lane] = R::of(t[c]);
                     }
                 }
             }
@@ -480,7 +518,7 @@ impl<R: Real> Machine<'_, R> {
                         }
                         BinaryOp::BitAnd => x & y,
                         BinaryOp::BitXor => x ^ y,
-                        BinaryOp::Shr => x.wrapping_shr(y as u32),
+                        BinaryOp::Shr => ((x as u32).wrapping_shr(y as u32)) as i32,
                         BinaryOp::Shl => x.wrapping_shl(y as u32),
                         _ => 0,
                     };
@@ -759,13 +797,6 @@ impl<R: Real> Machine<'_, R> {
     }
 }
 
-/// Domain offsets that decorrelate the channels of triple-valued noise:
-/// channel c of `color noise(p)` is `noise(p + offset[c])`.
-pub const NOISE_CHANNEL_OFFSETS: [[f64; 4]; 3] = [
-    [0.0; 4],
-    [31.416, 47.853, 12.679, 23.173],
-    [-19.313, 7.219, 61.731, -11.503],
-];
 
 /// `random()`: a PCG-style integer hash of (point id, call site, channel)
 /// mapped to [0, 1) with 24 bits (exact in f32).

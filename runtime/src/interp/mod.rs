@@ -27,7 +27,19 @@ pub use real::Real;
 use salt_compiler::diag::Span;
 use salt_compiler::ir::{Block, Kernel, Stmt, Ty};
 use std::fmt;
+use salt_compiler::noise::reference::OlanoTexture;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 use texture::TextureCache;
+
+/// Olano's factored noise texture at a texel density, generated once per
+/// process from the f64 reference (the same data the GPU backend uploads).
+pub fn noise_texture(texels: u32) -> Arc<OlanoTexture> {
+    static CACHE: OnceLock<Mutex<HashMap<u32, Arc<OlanoTexture>>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(Default::default);
+    let mut map = cache.lock().unwrap_or_else(|e| e.into_inner());
+    map.entry(texels).or_insert_with(|| Arc::new(OlanoTexture::new(texels))).clone()
+}
 
 /// Values of one kernel input for a batch.
 #[derive(Clone, Debug)]
@@ -56,6 +68,9 @@ pub struct RunOptions {
     /// Collect `printf` output (lane, text).
     pub printf: bool,
     pub textures: TextureCache,
+    /// Round bilinear filter weights of noise textures to 8 bits, as most
+    /// GPU texture units do (lavapipe filters exactly).
+    pub quantize_filter_weights: bool,
 }
 
 impl Default for RunOptions {
@@ -64,6 +79,7 @@ impl Default for RunOptions {
             max_loop_iterations: 1_000_000,
             printf: false,
             textures: TextureCache::default(),
+            quantize_filter_weights: false,
         }
     }
 }
@@ -132,6 +148,10 @@ pub struct Machine<'k, R> {
     point_ids: Vec<u32>,
     u_input: Option<usize>,
     v_input: Option<usize>,
+    /// Machines for the kernel's helper functions, created on first call.
+    subs: Vec<Option<Box<Machine<'k, R>>>>,
+    /// The noise textures of the top-level kernel.
+    noise_tex: Vec<Arc<OlanoTexture>>,
 }
 
 /// Runs a kernel on one batch.
@@ -163,7 +183,18 @@ impl<'k, R: Real> Machine<'k, R> {
             point_ids: Vec::new(),
             u_input: k.input_index("u"),
             v_input: k.input_index("v"),
+            subs: Vec::new(),
+            noise_tex: k.noise_textures.iter().map(|t| noise_texture(t.texels_per_unit)).collect(),
         }
+    }
+
+    /// Runs a helper function's body and returns its result register.
+    pub(crate) fn run_function(&mut self, batch: &Batch<R>, result: usize) -> Result<Reg<R>, RunError> {
+        self.n = batch.n;
+        let mut mask = vec![true; batch.n];
+        let body = &self.k.body;
+        self.exec(body, &mut mask, batch)?;
+        Ok(self.regs[result].clone())
     }
 
     pub fn run(&mut self, batch: &Batch<R>) -> Result<BatchResult<R>, RunError> {

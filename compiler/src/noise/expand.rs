@@ -1,0 +1,548 @@
+//! Expansion of noise calls into IR: one pure helper function per used
+//! (method, kind, dimension), built from the parts of [`Spec`]. The
+//! structure follows [`super::reference`] step by step (the reference is
+//! written separately, in f64 Rust, to check this code).
+
+use super::reference;
+use super::spec::{Eval, Fade, Gradient, Hash, Spec};
+use crate::diag::Span;
+use crate::ir::{BinaryOp, Expr, Expression, Function, Handle, Input, Kernel, MathFn, NoiseKind, NoiseTexture, Stmt, Table, Ty, UnaryOp};
+use std::collections::HashMap;
+
+type H = Handle<Expression>;
+
+/// Domain offsets that decorrelate the channels of triple-valued noise:
+/// channel c of `color noise(p)` is `noise(p + CHANNEL_OFFSETS[c])`.
+pub const CHANNEL_OFFSETS: [[f64; 4]; 3] = [[0.0; 4], [31.416, 47.853, 12.679, 23.173], [-19.313, 7.219, 61.731, -11.503]];
+
+/// The index of the helper function for `kind` noise of `spec` in `dim`
+/// dimensions, adding it (and its tables and textures) to `kernel` on first use.
+pub fn function(kernel: &mut Kernel, spec: &Spec, kind: NoiseKind, dim: usize) -> u32 {
+    let kname = match kind {
+        NoiseKind::Noise => "noise",
+        NoiseKind::Snoise => "snoise",
+        NoiseKind::Pnoise => "pnoise",
+        NoiseKind::Cell => "cellnoise",
+    };
+    let name = if kind == NoiseKind::Cell { format!("salt_cellnoise_{dim}") } else { format!("salt_{kname}_{}_{dim}", spec.ident()) };
+    if let Some(i) = kernel.functions.iter().position(|f| f.name == name) {
+        return i as u32;
+    }
+    let mut b = Builder::default();
+    let p: Vec<H> = (0..dim).map(|i| b.param(&format!("p{i}"))).collect();
+    let periods: Option<Vec<H>> = (kind == NoiseKind::Pnoise).then(|| (0..dim).map(|i| b.param(&format!("period{i}"))).collect());
+    let value = if kind == NoiseKind::Cell || spec.gradient == Gradient::Cell {
+        let c = b.cell(&p);
+        if kind == NoiseKind::Snoise {
+            let two = b.f(2.0);
+            let one = b.f(1.0);
+            let t = b.bin(BinaryOp::Mul, c, two, Ty::Float);
+            b.bin(BinaryOp::Sub, t, one, Ty::Float)
+        } else {
+            c
+        }
+    } else {
+        let raw = match spec.eval {
+            Eval::Alu => b.raw(spec, &p, periods.as_deref()),
+            Eval::TextureExact | Eval::TextureHardware if periods.is_none() => {
+                let tex = texture_index(kernel, spec.texels);
+                b.olano_texture(&p, tex, spec.texels as f64, spec.eval == Eval::TextureHardware)
+            }
+            // Periodic texture noise falls back to the exact ALU sum.
+            _ => b.raw(&Spec { eval: Eval::Alu, ..*spec }, &p, periods.as_deref()),
+        };
+        let scale = b.f(spec.scale(dim));
+        let s = b.bin(BinaryOp::Mul, raw, scale, Ty::Float);
+        if kind == NoiseKind::Snoise {
+            s
+        } else {
+            let half = b.f(0.5);
+            let hs = b.bin(BinaryOp::Mul, s, half, Ty::Float);
+            b.bin(BinaryOp::Add, hs, half, Ty::Float)
+        }
+    };
+    let mut body = b.k;
+    body.body = vec![Stmt::Emit(0, body.exprs.len() as u32)];
+    body.name = name.clone();
+    kernel.functions.push(Function { name, body, result: value });
+    (kernel.functions.len() - 1) as u32
+}
+
+fn texture_index(kernel: &mut Kernel, texels: u32) -> u32 {
+    let t = NoiseTexture { texels_per_unit: texels };
+    match kernel.noise_textures.iter().position(|x| *x == t) {
+        Some(i) => i as u32,
+        None => {
+            kernel.noise_textures.push(t);
+            (kernel.noise_textures.len() - 1) as u32
+        }
+    }
+}
+
+/// Appends expressions to a function body, sharing constants.
+#[derive(Default)]
+struct Builder {
+    k: Kernel,
+    floats: HashMap<u64, H>,
+    ints: HashMap<i32, H>,
+    tables: HashMap<String, u32>,
+}
+
+impl Builder {
+    fn push(&mut self, expr: Expr, ty: Ty) -> H {
+        self.k.exprs.append(Expression { expr, ty }, Span::default())
+    }
+    fn param(&mut self, name: &str) -> H {
+        self.k.inputs.push(Input { name: name.into(), ty: Ty::Float });
+        let i = self.k.inputs.len() as u32 - 1;
+        self.push(Expr::Input(i), Ty::Float)
+    }
+    fn f(&mut self, v: f64) -> H {
+        if let Some(h) = self.floats.get(&v.to_bits()) {
+            return *h;
+        }
+        let h = self.push(Expr::Float(v), Ty::Float);
+        self.floats.insert(v.to_bits(), h);
+        h
+    }
+    fn i(&mut self, v: i32) -> H {
+        if let Some(h) = self.ints.get(&v) {
+            return *h;
+        }
+        let h = self.push(Expr::Int(v), Ty::Int);
+        self.ints.insert(v, h);
+        h
+    }
+    fn bin(&mut self, op: BinaryOp, a: H, b: H, ty: Ty) -> H {
+        self.push(Expr::Binary(op, a, b), ty)
+    }
+    fn ibin(&mut self, op: BinaryOp, a: H, c: i32) -> H {
+        let c = self.i(c);
+        self.bin(op, a, c, Ty::Int)
+    }
+    fn sel(&mut self, cond: H, accept: H, reject: H, ty: Ty) -> H {
+        self.push(Expr::Select { cond, accept, reject }, ty)
+    }
+    fn floor(&mut self, a: H) -> H {
+        self.push(Expr::Math(MathFn::Floor, vec![a]), Ty::Float)
+    }
+    fn to_int(&mut self, a: H) -> H {
+        self.push(Expr::Convert(a), Ty::Int)
+    }
+    fn to_float(&mut self, a: H) -> H {
+        self.push(Expr::Convert(a), Ty::Float)
+    }
+    fn lerp(&mut self, t: H, a: H, b: H) -> H {
+        let d = self.bin(BinaryOp::Sub, b, a, Ty::Float);
+        let td = self.bin(BinaryOp::Mul, t, d, Ty::Float);
+        self.bin(BinaryOp::Add, a, td, Ty::Float)
+    }
+    fn bit(&mut self, h: H, i: u32) -> H {
+        let s = self.ibin(BinaryOp::Shr, h, i as i32);
+        let b = self.ibin(BinaryOp::BitAnd, s, 1);
+        let one = self.i(1);
+        self.bin(BinaryOp::Eq, b, one, Ty::Bool)
+    }
+    fn table(&mut self, name: &str, ty: Ty, data: impl FnOnce() -> Vec<f64>) -> u32 {
+        if let Some(t) = self.tables.get(name) {
+            return *t;
+        }
+        self.k.tables.push(Table { name: name.into(), ty, data: data() });
+        let i = self.k.tables.len() as u32 - 1;
+        self.tables.insert(name.into(), i);
+        i
+    }
+    fn perm(&mut self, x: H) -> H {
+        let t = self.table("salt_perm", Ty::Int, || reference::PERM.iter().map(|v| *v as f64).collect());
+        let m = self.ibin(BinaryOp::BitAnd, x, 255);
+        self.push(Expr::Table(t, m), Ty::Int)
+    }
+
+    /// One application of the hash (see `reference::hash1`).
+    fn hash1(&mut self, hash: Hash, n: H) -> H {
+        match hash {
+            Hash::Perm256 => self.perm(n),
+            Hash::Mod61 => {
+                let r = self.ibin(BinaryOp::Mod, n, 61);
+                let sq = self.bin(BinaryOp::Mul, r, r, Ty::Int);
+                self.ibin(BinaryOp::Mod, sq, 61)
+            }
+            Hash::Mod289 => {
+                let x = self.ibin(BinaryOp::Mod, n, 289);
+                let a = self.ibin(BinaryOp::Mul, x, 34);
+                let a = self.ibin(BinaryOp::Add, a, 10);
+                let a = self.bin(BinaryOp::Mul, a, x, Ty::Int);
+                self.ibin(BinaryOp::Mod, a, 289)
+            }
+            Hash::Pcg => {
+                let s = self.ibin(BinaryOp::Mul, n, 747796405);
+                let s = self.ibin(BinaryOp::Add, s, 2891336453u32 as i32);
+                let sh = self.ibin(BinaryOp::Shr, s, 28);
+                let sh = self.ibin(BinaryOp::Add, sh, 4);
+                let w = self.bin(BinaryOp::Shr, s, sh, Ty::Int);
+                let w = self.bin(BinaryOp::BitXor, w, s, Ty::Int);
+                let w = self.ibin(BinaryOp::Mul, w, 277803737);
+                let hi = self.ibin(BinaryOp::Shr, w, 22);
+                self.bin(BinaryOp::BitXor, hi, w, Ty::Int)
+            }
+        }
+    }
+
+    /// The hash of a lattice point (see `reference::chain`).
+    fn chain(&mut self, hash: Hash, lattice: &[H]) -> H {
+        if hash == Hash::Perm256 {
+            let mut h = self.hash1(hash, lattice[0]);
+            for l in &lattice[1..] {
+                let s = self.bin(BinaryOp::Add, h, *l, Ty::Int);
+                h = self.hash1(hash, s);
+            }
+            return h;
+        }
+        let mut h = self.hash1(hash, lattice[lattice.len() - 1]);
+        for l in lattice[..lattice.len() - 1].iter().rev() {
+            let s = self.bin(BinaryOp::Add, *l, h, Ty::Int);
+            h = self.hash1(hash, s);
+        }
+        h
+    }
+
+    fn fade(&mut self, fade: Fade, t: H) -> H {
+        match fade {
+            Fade::Linear => t,
+            Fade::Cubic => {
+                // t * t * (3 - 2t)
+                let tt = self.bin(BinaryOp::Mul, t, t, Ty::Float);
+                let two = self.f(2.0);
+                let three = self.f(3.0);
+                let t2 = self.bin(BinaryOp::Mul, two, t, Ty::Float);
+                let d = self.bin(BinaryOp::Sub, three, t2, Ty::Float);
+                self.bin(BinaryOp::Mul, tt, d, Ty::Float)
+            }
+            Fade::Quintic | Fade::CatmullRom => {
+                // t^3 * (t * (6t - 15) + 10)
+                let six = self.f(6.0);
+                let fifteen = self.f(15.0);
+                let ten = self.f(10.0);
+                let a = self.bin(BinaryOp::Mul, t, six, Ty::Float);
+                let a = self.bin(BinaryOp::Sub, a, fifteen, Ty::Float);
+                let a = self.bin(BinaryOp::Mul, t, a, Ty::Float);
+                let a = self.bin(BinaryOp::Add, a, ten, Ty::Float);
+                let t2 = self.bin(BinaryOp::Mul, t, t, Ty::Float);
+                let t3 = self.bin(BinaryOp::Mul, t2, t, Ty::Float);
+                self.bin(BinaryOp::Mul, t3, a, Ty::Float)
+            }
+        }
+    }
+
+    /// The corner's gradient function (see `reference::gradient`).
+    fn gradient(&mut self, spec: &Spec, h: H, off: &[H]) -> H {
+        match spec.gradient {
+            Gradient::Value | Gradient::Cell => {
+                let m = reference::hash_modulus(spec.hash);
+                let r = if m == 256 { self.ibin(BinaryOp::BitAnd, h, 255) } else { self.ibin(BinaryOp::Mod, h, m as i32) };
+                let x = self.to_float(r);
+                let den = self.f((m - 1) as f64);
+                let x = self.bin(BinaryOp::Div, x, den, Ty::Float);
+                let two = self.f(2.0);
+                let x = self.bin(BinaryOp::Mul, x, two, Ty::Float);
+                let one = self.f(1.0);
+                self.bin(BinaryOp::Sub, x, one, Ty::Float)
+            }
+            Gradient::Sphere => {
+                let d = off.len();
+                let t = self.table(&format!("salt_sphere{d}"), Ty::Float, || {
+                    reference::sphere_table(d).iter().flat_map(|v| v[..d].to_vec()).collect()
+                });
+                let m = reference::hash_modulus(spec.hash);
+                let r = if m == 256 { h } else { self.ibin(BinaryOp::Mod, h, m as i32) };
+                let r = self.ibin(BinaryOp::BitAnd, r, 255);
+                let base = self.ibin(BinaryOp::Mul, r, d as i32);
+                let mut sum: Option<H> = None;
+                for (i, o) in off.iter().enumerate() {
+                    let idx = self.ibin(BinaryOp::Add, base, i as i32);
+                    let g = self.push(Expr::Table(t, idx), Ty::Float);
+                    let term = self.bin(BinaryOp::Mul, *o, g, Ty::Float);
+                    sum = Some(match sum {
+                        Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                        None => term,
+                    });
+                }
+                sum.expect("dimension >= 1")
+            }
+            Gradient::Edge if off.len() <= 3 => {
+                let zero = self.f(0.0);
+                let c = |i: usize| off.get(i).copied().unwrap_or(zero);
+                let (x, y, z) = (c(0), c(1), c(2));
+                let h = self.ibin(BinaryOp::BitAnd, h, 15);
+                let eight = self.i(8);
+                let lt8 = self.bin(BinaryOp::Lt, h, eight, Ty::Bool);
+                let u = self.sel(lt8, x, y, Ty::Float);
+                let four = self.i(4);
+                let lt4 = self.bin(BinaryOp::Lt, h, four, Ty::Bool);
+                let twelve = self.i(12);
+                let fourteen = self.i(14);
+                let is12 = self.bin(BinaryOp::Eq, h, twelve, Ty::Bool);
+                let is14 = self.bin(BinaryOp::Eq, h, fourteen, Ty::Bool);
+                let x_or = self.bin(BinaryOp::Or, is12, is14, Ty::Bool);
+                let vz = self.sel(x_or, x, z, Ty::Float);
+                let v = self.sel(lt4, y, vz, Ty::Float);
+                self.signed_sum(h, u, v)
+            }
+            Gradient::Edge => {
+                // 4D: the pair of non-zero axes by (h >> 2) % 6, signs by bits 0 and 1.
+                const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+                let h = self.ibin(BinaryOp::BitAnd, h, 31);
+                let k = self.ibin(BinaryOp::Shr, h, 2);
+                let k = self.ibin(BinaryOp::Mod, k, 6);
+                let mut a = off[PAIRS[5].0];
+                let mut b = off[PAIRS[5].1];
+                for (j, (pa, pb)) in PAIRS.iter().enumerate().take(5).rev() {
+                    let kj = self.i(j as i32);
+                    let is = self.bin(BinaryOp::Eq, k, kj, Ty::Bool);
+                    a = self.sel(is, off[*pa], a, Ty::Float);
+                    b = self.sel(is, off[*pb], b, Ty::Float);
+                }
+                self.signed_sum(h, a, b)
+            }
+            Gradient::Corner => {
+                let mut sum: Option<H> = None;
+                for (i, o) in off.iter().enumerate() {
+                    let set = self.bit(h, i as u32);
+                    let neg = self.push(Expr::Unary(UnaryOp::Neg, *o), Ty::Float);
+                    let term = self.sel(set, neg, *o, Ty::Float);
+                    sum = Some(match sum {
+                        Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                        None => term,
+                    });
+                }
+                sum.expect("dimension >= 1")
+            }
+        }
+    }
+
+    /// `(bit 0 ? -u : u) + (bit 1 ? -v : v)`.
+    fn signed_sum(&mut self, h: H, u: H, v: H) -> H {
+        let b0 = self.bit(h, 0);
+        let b1 = self.bit(h, 1);
+        let nu = self.push(Expr::Unary(UnaryOp::Neg, u), Ty::Float);
+        let nv = self.push(Expr::Unary(UnaryOp::Neg, v), Ty::Float);
+        let su = self.sel(b0, nu, u, Ty::Float);
+        let sv = self.sel(b1, nv, v, Ty::Float);
+        self.bin(BinaryOp::Add, su, sv, Ty::Float)
+    }
+
+    /// Integer lattice coordinate `cell + o`, wrapped by the period.
+    fn lattice(&mut self, cell: H, o: i64, period: Option<H>) -> H {
+        let c = if o == 0 {
+            cell
+        } else {
+            let of = self.f(o as f64);
+            self.bin(BinaryOp::Add, cell, of, Ty::Float)
+        };
+        let l = self.to_int(c);
+        match period {
+            Some(p) => {
+                let r = self.push(Expr::Math(MathFn::Round, vec![p]), Ty::Float);
+                let pi = self.to_int(r);
+                let one = self.i(1);
+                let small = self.bin(BinaryOp::Lt, pi, one, Ty::Bool);
+                let pi = self.sel(small, one, pi, Ty::Int);
+                self.bin(BinaryOp::Mod, l, pi, Ty::Int)
+            }
+            None => l,
+        }
+    }
+
+    /// The unscaled lattice sum (see `reference::raw`).
+    fn raw(&mut self, spec: &Spec, p: &[H], periods: Option<&[H]>) -> H {
+        let d = p.len();
+        let cells: Vec<H> = p.iter().map(|x| self.floor(*x)).collect();
+        let f: Vec<H> = (0..d).map(|i| self.bin(BinaryOp::Sub, p[i], cells[i], Ty::Float)).collect();
+        let hd = if spec.gradient == Gradient::Edge && d < 3 { 3 } else { d };
+        let zero_i = self.i(0);
+        let period = |i: usize| periods.map(|ps| ps[i]);
+        if spec.fade == Fade::CatmullRom {
+            let weights: Vec<[H; 4]> = f.iter().map(|t| self.catmull_rom(*t)).collect();
+            let mut sum: Option<H> = None;
+            for corner in 0..4usize.pow(d as u32) {
+                let mut lattice = vec![zero_i; hd];
+                let mut w: Option<H> = None;
+                for i in 0..d {
+                    let k = (corner >> (2 * i)) & 3;
+                    lattice[i] = self.lattice(cells[i], k as i64 - 1, period(i));
+                    w = Some(match w {
+                        Some(x) => self.bin(BinaryOp::Mul, x, weights[i][k], Ty::Float),
+                        None => weights[i][k],
+                    });
+                }
+                let h = self.chain(spec.hash, &lattice);
+                let v = self.gradient(spec, h, &[]);
+                let term = self.bin(BinaryOp::Mul, w.expect("d >= 1"), v, Ty::Float);
+                sum = Some(match sum {
+                    Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                    None => term,
+                });
+            }
+            return sum.expect("corners");
+        }
+        let mut lat = Vec::new();
+        let mut offs = Vec::new();
+        for i in 0..d {
+            lat.push([self.lattice(cells[i], 0, period(i)), self.lattice(cells[i], 1, period(i))]);
+            let one = self.f(1.0);
+            offs.push([f[i], self.bin(BinaryOp::Sub, f[i], one, Ty::Float)]);
+        }
+        let mut vals = Vec::with_capacity(1 << d);
+        for corner in 0..(1usize << d) {
+            let mut lattice = vec![zero_i; hd];
+            let mut off = Vec::with_capacity(d);
+            for i in 0..d {
+                let o = (corner >> i) & 1;
+                lattice[i] = lat[i][o];
+                off.push(offs[i][o]);
+            }
+            let h = self.chain(spec.hash, &lattice);
+            vals.push(self.gradient(spec, h, &off));
+        }
+        for fi in f.iter().take(d) {
+            let t = self.fade(spec.fade, *fi);
+            vals = vals.chunks(2).map(|pair| self.lerp(t, pair[0], pair[1])).collect();
+        }
+        vals[0]
+    }
+
+    fn catmull_rom(&mut self, t: H) -> [H; 4] {
+        let t2 = self.bin(BinaryOp::Mul, t, t, Ty::Float);
+        let t3 = self.bin(BinaryOp::Mul, t2, t, Ty::Float);
+        let half = self.f(0.5);
+        let mut poly = |c3: f64, c2: f64, c1: f64, c0: f64| {
+            let a = self.f(c3);
+            let b = self.f(c2);
+            let c = self.f(c1);
+            let d = self.f(c0);
+            let x = self.bin(BinaryOp::Mul, t3, a, Ty::Float);
+            let y = self.bin(BinaryOp::Mul, t2, b, Ty::Float);
+            let z = self.bin(BinaryOp::Mul, t, c, Ty::Float);
+            let s = self.bin(BinaryOp::Add, x, y, Ty::Float);
+            let s = self.bin(BinaryOp::Add, s, z, Ty::Float);
+            let s = self.bin(BinaryOp::Add, s, d, Ty::Float);
+            self.bin(BinaryOp::Mul, s, half, Ty::Float)
+        };
+        [poly(-1.0, 2.0, -1.0, 0.0), poly(3.0, -5.0, 0.0, 2.0), poly(-3.0, 4.0, 1.0, 0.0), poly(1.0, -1.0, 0.0, 0.0)]
+    }
+
+    /// `cellnoise` (see `reference::cell`).
+    fn cell(&mut self, p: &[H]) -> H {
+        let mut h = self.i(0);
+        for x in p {
+            let c = self.floor(*x);
+            let ci = self.to_int(c);
+            let ci = self.ibin(BinaryOp::BitAnd, ci, 255);
+            let s = self.bin(BinaryOp::Add, h, ci, Ty::Int);
+            h = self.perm(s);
+        }
+        let s = self.ibin(BinaryOp::Add, h, 101);
+        let h2 = self.perm(s);
+        let hi = self.ibin(BinaryOp::Mul, h, 256);
+        let v = self.bin(BinaryOp::Add, hi, h2, Ty::Int);
+        let v = self.to_float(v);
+        let den = self.f(65536.0);
+        self.bin(BinaryOp::Div, v, den, Ty::Float)
+    }
+
+    /// One filtered lookup of the factored texture at (x, y) lattice units.
+    fn lookup(&mut self, tex: u32, texels: f64, x: H, y: H, hardware: bool) -> H {
+        let n = self.f(texels);
+        let u = self.bin(BinaryOp::Mul, x, n, Ty::Float);
+        let v = self.bin(BinaryOp::Mul, y, n, Ty::Float);
+        if hardware {
+            return self.push(Expr::NoiseSample { texture: tex, x: u, y: v }, Ty::Vec3);
+        }
+        let (i0, j0) = (self.floor(u), self.floor(v));
+        let fu = self.bin(BinaryOp::Sub, u, i0, Ty::Float);
+        let fv = self.bin(BinaryOp::Sub, v, j0, Ty::Float);
+        let (ii, jj) = (self.to_int(i0), self.to_int(j0));
+        let ii1 = self.ibin(BinaryOp::Add, ii, 1);
+        let jj1 = self.ibin(BinaryOp::Add, jj, 1);
+        let a = self.push(Expr::NoiseTexel { texture: tex, x: ii, y: jj }, Ty::Vec3);
+        let b = self.push(Expr::NoiseTexel { texture: tex, x: ii1, y: jj }, Ty::Vec3);
+        let c = self.push(Expr::NoiseTexel { texture: tex, x: ii, y: jj1 }, Ty::Vec3);
+        let d = self.push(Expr::NoiseTexel { texture: tex, x: ii1, y: jj1 }, Ty::Vec3);
+        let vlerp = |s: &mut Self, t: H, p: H, q: H| {
+            let dd = s.bin(BinaryOp::Sub, q, p, Ty::Vec3);
+            let td = s.bin(BinaryOp::Mul, dd, t, Ty::Vec3);
+            s.bin(BinaryOp::Add, p, td, Ty::Vec3)
+        };
+        let top = vlerp(self, fu, a, b);
+        let bot = vlerp(self, fu, c, d);
+        vlerp(self, fv, top, bot)
+    }
+
+    /// Olano's noise from the factored texture (see `reference::olano_factored`).
+    fn olano_texture(&mut self, p: &[H], tex: u32, density: f64, hardware: bool) -> H {
+        let zero = self.f(0.0);
+        let comp = |s: &mut Self, v: H, c: u8| s.push(Expr::Extract(v, c), Ty::Float);
+        match p.len() {
+            1 | 2 => {
+                let y = if p.len() == 2 { p[1] } else { zero };
+                let t = self.lookup(tex, density, p[0], y, hardware);
+                comp(self, t, 0)
+            }
+            3 => {
+                let z0 = self.floor(p[2]);
+                let fz = self.bin(BinaryOp::Sub, p[2], z0, Ty::Float);
+                let mut layers = Vec::new();
+                for k in 0..2 {
+                    let zk = self.lattice(z0, k, None);
+                    let h = self.hash1(Hash::Mod61, zk);
+                    let hf = self.to_float(h);
+                    let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
+                    let t = self.lookup(tex, density, p[0], y, hardware);
+                    let zc = comp(self, t, 0);
+                    let zg = comp(self, t, 1);
+                    let kk = self.f(k as f64);
+                    let dz = self.bin(BinaryOp::Sub, fz, kk, Ty::Float);
+                    let g = self.bin(BinaryOp::Mul, zg, dz, Ty::Float);
+                    layers.push(self.bin(BinaryOp::Add, zc, g, Ty::Float));
+                }
+                let w = self.fade(Fade::Quintic, fz);
+                self.lerp(w, layers[0], layers[1])
+            }
+            _ => {
+                let z0 = self.floor(p[2]);
+                let w0 = self.floor(p[3]);
+                let fz = self.bin(BinaryOp::Sub, p[2], z0, Ty::Float);
+                let fw = self.bin(BinaryOp::Sub, p[3], w0, Ty::Float);
+                let wz = self.fade(Fade::Quintic, fz);
+                let ww = self.fade(Fade::Quintic, fw);
+                let mut lw = Vec::new();
+                for l in 0..2 {
+                    let wl = self.lattice(w0, l, None);
+                    let hw = self.hash1(Hash::Mod61, wl);
+                    let mut lz = Vec::new();
+                    for k in 0..2 {
+                        let zk = self.lattice(z0, k, None);
+                        let s = self.bin(BinaryOp::Add, zk, hw, Ty::Int);
+                        let h = self.hash1(Hash::Mod61, s);
+                        let hf = self.to_float(h);
+                        let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
+                        let t = self.lookup(tex, density, p[0], y, hardware);
+                        let zc = comp(self, t, 0);
+                        let zg = comp(self, t, 1);
+                        let wg = comp(self, t, 2);
+                        let kk = self.f(k as f64);
+                        let ll = self.f(l as f64);
+                        let dz = self.bin(BinaryOp::Sub, fz, kk, Ty::Float);
+                        let dw = self.bin(BinaryOp::Sub, fw, ll, Ty::Float);
+                        let a = self.bin(BinaryOp::Mul, zg, dz, Ty::Float);
+                        let b = self.bin(BinaryOp::Mul, wg, dw, Ty::Float);
+                        let s = self.bin(BinaryOp::Add, zc, a, Ty::Float);
+                        lz.push(self.bin(BinaryOp::Add, s, b, Ty::Float));
+                    }
+                    lw.push(self.lerp(wz, lz[0], lz[1]));
+                }
+                self.lerp(ww, lw[0], lw[1])
+            }
+        }
+    }
+}
