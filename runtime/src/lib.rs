@@ -3,6 +3,7 @@
 //! ([`scene`]), rendering to images ([`render`]), and the `salt` CLI
 //! (`src/main.rs`, `src/cli/`).
 
+pub mod eval;
 pub mod interp;
 pub mod linalg;
 pub mod render;

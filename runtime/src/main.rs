@@ -72,6 +72,42 @@ enum Command {
         #[command(flatten)]
         src: SourceArgs,
     },
+    /// Evaluate a noise function at points: CSV in (x[,y[,z[,w]]], then
+    /// periods for pnoise), CSV out (the inputs and the value).
+    Eval {
+        /// Noise method: a preset or a combination (e.g. olano:hash=perm256).
+        #[arg(long, default_value = "perlin02")]
+        noise: String,
+        #[arg(long, default_value_t = 3)]
+        dim: usize,
+        /// Which function: snoise (signed, default), noise, pnoise, cellnoise.
+        #[arg(long, value_enum, default_value = "snoise")]
+        kind: EvalKind,
+        /// The points; standard input when absent.
+        #[arg(long)]
+        points: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: Precision,
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        /// Round noise-texture filter weights to 8 bits (as most GPUs do).
+        #[arg(long)]
+        quantize_filter: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum EvalKind {
+    Snoise,
+    Noise,
+    Pnoise,
+    Cellnoise,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum Precision {
+    F32,
+    F64,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -175,6 +211,23 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
         }
+        Command::Eval {
+            noise,
+            dim,
+            kind,
+            points,
+            precision,
+            backend,
+            quantize_filter,
+        } => eval_command(
+            &noise,
+            dim,
+            kind,
+            points.as_deref(),
+            precision,
+            backend,
+            quantize_filter,
+        ),
         Command::Render {
             file,
             output,
@@ -224,6 +277,83 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+fn eval_command(
+    noise: &str,
+    dim: usize,
+    kind: EvalKind,
+    points: Option<&Path>,
+    precision: Precision,
+    backend: Backend,
+    quantize: bool,
+) -> Result<(), String> {
+    use salt_compiler::ir::NoiseKind;
+    if !(1..=4).contains(&dim) {
+        return Err(format!("error: --dim must be 1, 2, 3 or 4, not {dim}"));
+    }
+    let spec = salt_compiler::noise::spec::Spec::parse(noise).map_err(|e| format!("error: {e}"))?;
+    let kind = match kind {
+        EvalKind::Snoise => NoiseKind::Snoise,
+        EvalKind::Noise => NoiseKind::Noise,
+        EvalKind::Pnoise => NoiseKind::Pnoise,
+        EvalKind::Cellnoise => NoiseKind::Cell,
+    };
+    match backend {
+        Backend::Gpu => return Err("error: the GPU backend is not available in this build of Salt\n  help: use --backend interp".into()),
+        Backend::Auto => eprintln!("note: no GPU backend in this build; evaluating with the interpreter"),
+        Backend::Interp => {}
+    }
+    let text = match points {
+        Some(p) => read(p)?,
+        None => {
+            let mut s = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+                .map_err(|e| format!("error: cannot read standard input: {e}"))?;
+            s
+        }
+    };
+    let columns = if kind == NoiseKind::Pnoise {
+        2 * dim
+    } else {
+        dim
+    };
+    let (header, rows) = salt_runtime::eval::parse_csv(&text, columns).map_err(|e| {
+        format!(
+            "error: {}: {e}",
+            points
+                .map(|p| p.display().to_string())
+                .unwrap_or("<stdin>".into())
+        )
+    })?;
+    let kernel = salt_compiler::noise::eval_kernel(&spec, kind, dim);
+    let opts = RunOptions {
+        quantize_filter_weights: quantize,
+        ..RunOptions::default()
+    };
+    let values = match precision {
+        Precision::F32 => salt_runtime::eval::eval_rows::<f32>(&kernel, &rows, &opts),
+        Precision::F64 => salt_runtime::eval::eval_rows::<f64>(&kernel, &rows, &opts),
+    }
+    .map_err(|e| format!("error: {e}"))?;
+    let mut out = String::new();
+    let names = ["x", "y", "z", "w"];
+    let head = header
+        .map(|h| h.split(',').take(columns).collect::<Vec<_>>().join(","))
+        .unwrap_or_else(|| {
+            let mut v: Vec<String> = names[..dim].iter().map(|s| s.to_string()).collect();
+            if kind == NoiseKind::Pnoise {
+                v.extend(names[..dim].iter().map(|s| format!("p{s}")));
+            }
+            v.join(",")
+        });
+    out.push_str(&format!("{head},value\n"));
+    for (r, v) in rows.iter().zip(values) {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        out.push_str(&format!("{},{v:?}\n", cells.join(",")));
+    }
+    print!("{out}");
+    Ok(())
 }
 
 fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunError) -> String {

@@ -338,10 +338,18 @@ pub enum Expr {
     /// Texel (x, y) of the top-level kernel's `noise_textures[texture]`
     /// (also inside helper functions), coordinates wrapped
     /// (an exact load, WGSL `textureLoad`). A `Vec3`.
-    NoiseTexel { texture: u32, x: Handle<Expression>, y: Handle<Expression> },
+    NoiseTexel {
+        texture: u32,
+        x: Handle<Expression>,
+        y: Handle<Expression>,
+    },
     /// Bilinear filtering by the texture unit at (x, y) in texels
     /// (WGSL `textureSampleLevel` with a repeating linear sampler). A `Vec3`.
-    NoiseSample { texture: u32, x: Handle<Expression>, y: Handle<Expression> },
+    NoiseSample {
+        texture: u32,
+        x: Handle<Expression>,
+        y: Handle<Expression>,
+    },
     /// `random()`: uniform in [0, 1) per component, deterministic per
     /// shading point and call site.
     Random {

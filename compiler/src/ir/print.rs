@@ -7,8 +7,20 @@ use std::fmt::Write;
 pub fn print_kernel(k: &Kernel) -> String {
     let mut out = String::new();
     for f in &k.functions {
-        let params: Vec<String> = f.body.inputs.iter().map(|i| format!("{}: {:?}", i.name, i.ty)).collect();
-        let _ = writeln!(out, "fn {}({}) -> {:?} = {:?} {{", f.name, params.join(", "), f.body.exprs[f.result].ty, f.result);
+        let params: Vec<String> = f
+            .body
+            .inputs
+            .iter()
+            .map(|i| format!("{}: {:?}", i.name, i.ty))
+            .collect();
+        let _ = writeln!(
+            out,
+            "fn {}({}) -> {:?} = {:?} {{",
+            f.name,
+            params.join(", "),
+            f.body.exprs[f.result].ty,
+            f.result
+        );
         block(&f.body, &f.body.body, 1, &mut out);
         out.push_str("}\n");
     }
@@ -109,10 +121,24 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         } => format!("select {cond:?} ? {accept:?} : {reject:?}"),
         Expr::Math(f, args) => format!("{}{args:?}", f.name()),
         Expr::Convert(a) => format!("convert {a:?}"),
-        Expr::Call(f, args) => format!("call {}{args:?}", k.functions.get(*f as usize).map(|f| f.name.as_str()).unwrap_or("?")),
-        Expr::Table(t, i) => format!("{}[{i:?}]", k.tables.get(*t as usize).map(|t| t.name.as_str()).unwrap_or("?")),
+        Expr::Call(f, args) => format!(
+            "call {}{args:?}",
+            k.functions
+                .get(*f as usize)
+                .map(|f| f.name.as_str())
+                .unwrap_or("?")
+        ),
+        Expr::Table(t, i) => format!(
+            "{}[{i:?}]",
+            k.tables
+                .get(*t as usize)
+                .map(|t| t.name.as_str())
+                .unwrap_or("?")
+        ),
         Expr::NoiseTexel { texture, x, y } => format!("texel noise_texture{texture}({x:?}, {y:?})"),
-        Expr::NoiseSample { texture, x, y } => format!("sample noise_texture{texture}({x:?}, {y:?})"),
+        Expr::NoiseSample { texture, x, y } => {
+            format!("sample noise_texture{texture}({x:?}, {y:?})")
+        }
         Expr::Random { site } => format!("random #{site}"),
         Expr::Texture {
             file,

@@ -1733,7 +1733,12 @@ impl<'a> Lowerer<'a> {
         let mut method_text = self.opts.noise_method.clone();
         let mut method_span = span;
         let mut args = args;
-        if let Some(ast::Expr { kind: ExprKind::Str(m), span: mspan, .. }) = args.first() {
+        if let Some(ast::Expr {
+            kind: ExprKind::Str(m),
+            span: mspan,
+            ..
+        }) = args.first()
+        {
             if kind == NoiseKind::Cell {
                 self.error(*mspan, "`cellnoise` takes no method name");
                 return None;
@@ -1819,7 +1824,11 @@ impl<'a> Lowerer<'a> {
             out
         };
         let domain = flat(self, &vals[..n]);
-        let periods = if periodic { flat(self, &vals[n..]) } else { Vec::new() };
+        let periods = if periodic {
+            flat(self, &vals[n..])
+        } else {
+            Vec::new()
+        };
         let func = expand::function(&mut self.k, &spec, kind, dim as usize);
         let mut channels = Vec::new();
         for c in 0..ty.ir().width() {

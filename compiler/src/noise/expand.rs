@@ -6,31 +6,56 @@
 use super::reference;
 use super::spec::{Eval, Fade, Gradient, Hash, Spec};
 use crate::diag::Span;
-use crate::ir::{BinaryOp, Expr, Expression, Function, Handle, Input, Kernel, MathFn, NoiseKind, NoiseTexture, Stmt, Table, Ty, UnaryOp};
+use crate::ir::{
+    BinaryOp, Expr, Expression, Function, Handle, Input, Kernel, MathFn, NoiseKind, NoiseTexture,
+    Stmt, Table, Ty, UnaryOp,
+};
 use std::collections::HashMap;
 
 type H = Handle<Expression>;
 
 /// Domain offsets that decorrelate the channels of triple-valued noise:
 /// channel c of `color noise(p)` is `noise(p + CHANNEL_OFFSETS[c])`.
-pub const CHANNEL_OFFSETS: [[f64; 4]; 3] = [[0.0; 4], [31.416, 47.853, 12.679, 23.173], [-19.313, 7.219, 61.731, -11.503]];
+pub const CHANNEL_OFFSETS: [[f64; 4]; 3] = [
+    [0.0; 4],
+    [31.416, 47.853, 12.679, 23.173],
+    [-19.313, 7.219, 61.731, -11.503],
+];
 
 /// The index of the helper function for `kind` noise of `spec` in `dim`
 /// dimensions, adding it (and its tables and textures) to `kernel` on first use.
 pub fn function(kernel: &mut Kernel, spec: &Spec, kind: NoiseKind, dim: usize) -> u32 {
+    function_with(kernel, spec, kind, dim, true)
+}
+
+/// [`function`], optionally without the scale to the documented range
+/// (the raw lattice sum, for the exact slice property of corner gradients).
+pub fn function_with(
+    kernel: &mut Kernel,
+    spec: &Spec,
+    kind: NoiseKind,
+    dim: usize,
+    scaled: bool,
+) -> u32 {
     let kname = match kind {
         NoiseKind::Noise => "noise",
         NoiseKind::Snoise => "snoise",
         NoiseKind::Pnoise => "pnoise",
         NoiseKind::Cell => "cellnoise",
     };
-    let name = if kind == NoiseKind::Cell { format!("salt_cellnoise_{dim}") } else { format!("salt_{kname}_{}_{dim}", spec.ident()) };
+    let raw_tag = if scaled { "" } else { "raw_" };
+    let name = if kind == NoiseKind::Cell {
+        format!("salt_cellnoise_{dim}")
+    } else {
+        format!("salt_{kname}_{raw_tag}{}_{dim}", spec.ident())
+    };
     if let Some(i) = kernel.functions.iter().position(|f| f.name == name) {
         return i as u32;
     }
     let mut b = Builder::default();
     let p: Vec<H> = (0..dim).map(|i| b.param(&format!("p{i}"))).collect();
-    let periods: Option<Vec<H>> = (kind == NoiseKind::Pnoise).then(|| (0..dim).map(|i| b.param(&format!("period{i}"))).collect());
+    let periods: Option<Vec<H>> = (kind == NoiseKind::Pnoise)
+        .then(|| (0..dim).map(|i| b.param(&format!("period{i}"))).collect());
     let value = if kind == NoiseKind::Cell || spec.gradient == Gradient::Cell {
         let c = b.cell(&p);
         if kind == NoiseKind::Snoise {
@@ -46,12 +71,24 @@ pub fn function(kernel: &mut Kernel, spec: &Spec, kind: NoiseKind, dim: usize) -
             Eval::Alu => b.raw(spec, &p, periods.as_deref()),
             Eval::TextureExact | Eval::TextureHardware if periods.is_none() => {
                 let tex = texture_index(kernel, spec.texels);
-                b.olano_texture(&p, tex, spec.texels as f64, spec.eval == Eval::TextureHardware)
+                b.olano_texture(
+                    &p,
+                    tex,
+                    spec.texels as f64,
+                    spec.eval == Eval::TextureHardware,
+                )
             }
             // Periodic texture noise falls back to the exact ALU sum.
-            _ => b.raw(&Spec { eval: Eval::Alu, ..*spec }, &p, periods.as_deref()),
+            _ => b.raw(
+                &Spec {
+                    eval: Eval::Alu,
+                    ..*spec
+                },
+                &p,
+                periods.as_deref(),
+            ),
         };
-        let scale = b.f(spec.scale(dim));
+        let scale = b.f(if scaled { spec.scale(dim) } else { 1.0 });
         let s = b.bin(BinaryOp::Mul, raw, scale, Ty::Float);
         if kind == NoiseKind::Snoise {
             s
@@ -64,12 +101,18 @@ pub fn function(kernel: &mut Kernel, spec: &Spec, kind: NoiseKind, dim: usize) -
     let mut body = b.k;
     body.body = vec![Stmt::Emit(0, body.exprs.len() as u32)];
     body.name = name.clone();
-    kernel.functions.push(Function { name, body, result: value });
+    kernel.functions.push(Function {
+        name,
+        body,
+        result: value,
+    });
     (kernel.functions.len() - 1) as u32
 }
 
 fn texture_index(kernel: &mut Kernel, texels: u32) -> u32 {
-    let t = NoiseTexture { texels_per_unit: texels };
+    let t = NoiseTexture {
+        texels_per_unit: texels,
+    };
     match kernel.noise_textures.iter().position(|x| *x == t) {
         Some(i) => i as u32,
         None => {
@@ -90,10 +133,15 @@ struct Builder {
 
 impl Builder {
     fn push(&mut self, expr: Expr, ty: Ty) -> H {
-        self.k.exprs.append(Expression { expr, ty }, Span::default())
+        self.k
+            .exprs
+            .append(Expression { expr, ty }, Span::default())
     }
     fn param(&mut self, name: &str) -> H {
-        self.k.inputs.push(Input { name: name.into(), ty: Ty::Float });
+        self.k.inputs.push(Input {
+            name: name.into(),
+            ty: Ty::Float,
+        });
         let i = self.k.inputs.len() as u32 - 1;
         self.push(Expr::Input(i), Ty::Float)
     }
@@ -121,15 +169,22 @@ impl Builder {
         self.bin(op, a, c, Ty::Int)
     }
     fn sel(&mut self, cond: H, accept: H, reject: H, ty: Ty) -> H {
-        self.push(Expr::Select { cond, accept, reject }, ty)
+        self.push(
+            Expr::Select {
+                cond,
+                accept,
+                reject,
+            },
+            ty,
+        )
     }
     fn floor(&mut self, a: H) -> H {
         self.push(Expr::Math(MathFn::Floor, vec![a]), Ty::Float)
     }
-    fn to_int(&mut self, a: H) -> H {
+    fn int_of(&mut self, a: H) -> H {
         self.push(Expr::Convert(a), Ty::Int)
     }
-    fn to_float(&mut self, a: H) -> H {
+    fn float_of(&mut self, a: H) -> H {
         self.push(Expr::Convert(a), Ty::Float)
     }
     fn lerp(&mut self, t: H, a: H, b: H) -> H {
@@ -147,13 +202,19 @@ impl Builder {
         if let Some(t) = self.tables.get(name) {
             return *t;
         }
-        self.k.tables.push(Table { name: name.into(), ty, data: data() });
+        self.k.tables.push(Table {
+            name: name.into(),
+            ty,
+            data: data(),
+        });
         let i = self.k.tables.len() as u32 - 1;
         self.tables.insert(name.into(), i);
         i
     }
     fn perm(&mut self, x: H) -> H {
-        let t = self.table("salt_perm", Ty::Int, || reference::PERM.iter().map(|v| *v as f64).collect());
+        let t = self.table("salt_perm", Ty::Int, || {
+            reference::PERM.iter().map(|v| *v as f64).collect()
+        });
         let m = self.ibin(BinaryOp::BitAnd, x, 255);
         self.push(Expr::Table(t, m), Ty::Int)
     }
@@ -239,8 +300,12 @@ impl Builder {
         match spec.gradient {
             Gradient::Value | Gradient::Cell => {
                 let m = reference::hash_modulus(spec.hash);
-                let r = if m == 256 { self.ibin(BinaryOp::BitAnd, h, 255) } else { self.ibin(BinaryOp::Mod, h, m as i32) };
-                let x = self.to_float(r);
+                let r = if m == 256 {
+                    self.ibin(BinaryOp::BitAnd, h, 255)
+                } else {
+                    self.ibin(BinaryOp::Mod, h, m as i32)
+                };
+                let x = self.float_of(r);
                 let den = self.f((m - 1) as f64);
                 let x = self.bin(BinaryOp::Div, x, den, Ty::Float);
                 let two = self.f(2.0);
@@ -251,10 +316,17 @@ impl Builder {
             Gradient::Sphere => {
                 let d = off.len();
                 let t = self.table(&format!("salt_sphere{d}"), Ty::Float, || {
-                    reference::sphere_table(d).iter().flat_map(|v| v[..d].to_vec()).collect()
+                    reference::sphere_table(d)
+                        .iter()
+                        .flat_map(|v| v[..d].to_vec())
+                        .collect()
                 });
                 let m = reference::hash_modulus(spec.hash);
-                let r = if m == 256 { h } else { self.ibin(BinaryOp::Mod, h, m as i32) };
+                let r = if m == 256 {
+                    h
+                } else {
+                    self.ibin(BinaryOp::Mod, h, m as i32)
+                };
                 let r = self.ibin(BinaryOp::BitAnd, r, 255);
                 let base = self.ibin(BinaryOp::Mul, r, d as i32);
                 let mut sum: Option<H> = None;
@@ -339,11 +411,11 @@ impl Builder {
             let of = self.f(o as f64);
             self.bin(BinaryOp::Add, cell, of, Ty::Float)
         };
-        let l = self.to_int(c);
+        let l = self.int_of(c);
         match period {
             Some(p) => {
                 let r = self.push(Expr::Math(MathFn::Round, vec![p]), Ty::Float);
-                let pi = self.to_int(r);
+                let pi = self.int_of(r);
                 let one = self.i(1);
                 let small = self.bin(BinaryOp::Lt, pi, one, Ty::Bool);
                 let pi = self.sel(small, one, pi, Ty::Int);
@@ -357,8 +429,14 @@ impl Builder {
     fn raw(&mut self, spec: &Spec, p: &[H], periods: Option<&[H]>) -> H {
         let d = p.len();
         let cells: Vec<H> = p.iter().map(|x| self.floor(*x)).collect();
-        let f: Vec<H> = (0..d).map(|i| self.bin(BinaryOp::Sub, p[i], cells[i], Ty::Float)).collect();
-        let hd = if spec.gradient == Gradient::Edge && d < 3 { 3 } else { d };
+        let f: Vec<H> = (0..d)
+            .map(|i| self.bin(BinaryOp::Sub, p[i], cells[i], Ty::Float))
+            .collect();
+        let hd = if spec.gradient == Gradient::Edge && d < 3 {
+            3
+        } else {
+            d
+        };
         let zero_i = self.i(0);
         let period = |i: usize| periods.map(|ps| ps[i]);
         if spec.fade == Fade::CatmullRom {
@@ -388,7 +466,10 @@ impl Builder {
         let mut lat = Vec::new();
         let mut offs = Vec::new();
         for i in 0..d {
-            lat.push([self.lattice(cells[i], 0, period(i)), self.lattice(cells[i], 1, period(i))]);
+            lat.push([
+                self.lattice(cells[i], 0, period(i)),
+                self.lattice(cells[i], 1, period(i)),
+            ]);
             let one = self.f(1.0);
             offs.push([f[i], self.bin(BinaryOp::Sub, f[i], one, Ty::Float)]);
         }
@@ -406,7 +487,10 @@ impl Builder {
         }
         for fi in f.iter().take(d) {
             let t = self.fade(spec.fade, *fi);
-            vals = vals.chunks(2).map(|pair| self.lerp(t, pair[0], pair[1])).collect();
+            vals = vals
+                .chunks(2)
+                .map(|pair| self.lerp(t, pair[0], pair[1]))
+                .collect();
         }
         vals[0]
     }
@@ -428,7 +512,12 @@ impl Builder {
             let s = self.bin(BinaryOp::Add, s, d, Ty::Float);
             self.bin(BinaryOp::Mul, s, half, Ty::Float)
         };
-        [poly(-1.0, 2.0, -1.0, 0.0), poly(3.0, -5.0, 0.0, 2.0), poly(-3.0, 4.0, 1.0, 0.0), poly(1.0, -1.0, 0.0, 0.0)]
+        [
+            poly(-1.0, 2.0, -1.0, 0.0),
+            poly(3.0, -5.0, 0.0, 2.0),
+            poly(-3.0, 4.0, 1.0, 0.0),
+            poly(1.0, -1.0, 0.0, 0.0),
+        ]
     }
 
     /// `cellnoise` (see `reference::cell`).
@@ -436,7 +525,7 @@ impl Builder {
         let mut h = self.i(0);
         for x in p {
             let c = self.floor(*x);
-            let ci = self.to_int(c);
+            let ci = self.int_of(c);
             let ci = self.ibin(BinaryOp::BitAnd, ci, 255);
             let s = self.bin(BinaryOp::Add, h, ci, Ty::Int);
             h = self.perm(s);
@@ -445,7 +534,7 @@ impl Builder {
         let h2 = self.perm(s);
         let hi = self.ibin(BinaryOp::Mul, h, 256);
         let v = self.bin(BinaryOp::Add, hi, h2, Ty::Int);
-        let v = self.to_float(v);
+        let v = self.float_of(v);
         let den = self.f(65536.0);
         self.bin(BinaryOp::Div, v, den, Ty::Float)
     }
@@ -456,18 +545,53 @@ impl Builder {
         let u = self.bin(BinaryOp::Mul, x, n, Ty::Float);
         let v = self.bin(BinaryOp::Mul, y, n, Ty::Float);
         if hardware {
-            return self.push(Expr::NoiseSample { texture: tex, x: u, y: v }, Ty::Vec3);
+            return self.push(
+                Expr::NoiseSample {
+                    texture: tex,
+                    x: u,
+                    y: v,
+                },
+                Ty::Vec3,
+            );
         }
         let (i0, j0) = (self.floor(u), self.floor(v));
         let fu = self.bin(BinaryOp::Sub, u, i0, Ty::Float);
         let fv = self.bin(BinaryOp::Sub, v, j0, Ty::Float);
-        let (ii, jj) = (self.to_int(i0), self.to_int(j0));
+        let (ii, jj) = (self.int_of(i0), self.int_of(j0));
         let ii1 = self.ibin(BinaryOp::Add, ii, 1);
         let jj1 = self.ibin(BinaryOp::Add, jj, 1);
-        let a = self.push(Expr::NoiseTexel { texture: tex, x: ii, y: jj }, Ty::Vec3);
-        let b = self.push(Expr::NoiseTexel { texture: tex, x: ii1, y: jj }, Ty::Vec3);
-        let c = self.push(Expr::NoiseTexel { texture: tex, x: ii, y: jj1 }, Ty::Vec3);
-        let d = self.push(Expr::NoiseTexel { texture: tex, x: ii1, y: jj1 }, Ty::Vec3);
+        let a = self.push(
+            Expr::NoiseTexel {
+                texture: tex,
+                x: ii,
+                y: jj,
+            },
+            Ty::Vec3,
+        );
+        let b = self.push(
+            Expr::NoiseTexel {
+                texture: tex,
+                x: ii1,
+                y: jj,
+            },
+            Ty::Vec3,
+        );
+        let c = self.push(
+            Expr::NoiseTexel {
+                texture: tex,
+                x: ii,
+                y: jj1,
+            },
+            Ty::Vec3,
+        );
+        let d = self.push(
+            Expr::NoiseTexel {
+                texture: tex,
+                x: ii1,
+                y: jj1,
+            },
+            Ty::Vec3,
+        );
         let vlerp = |s: &mut Self, t: H, p: H, q: H| {
             let dd = s.bin(BinaryOp::Sub, q, p, Ty::Vec3);
             let td = s.bin(BinaryOp::Mul, dd, t, Ty::Vec3);
@@ -495,7 +619,7 @@ impl Builder {
                 for k in 0..2 {
                     let zk = self.lattice(z0, k, None);
                     let h = self.hash1(Hash::Mod61, zk);
-                    let hf = self.to_float(h);
+                    let hf = self.float_of(h);
                     let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
                     let t = self.lookup(tex, density, p[0], y, hardware);
                     let zc = comp(self, t, 0);
@@ -524,7 +648,7 @@ impl Builder {
                         let zk = self.lattice(z0, k, None);
                         let s = self.bin(BinaryOp::Add, zk, hw, Ty::Int);
                         let h = self.hash1(Hash::Mod61, s);
-                        let hf = self.to_float(h);
+                        let hf = self.float_of(h);
                         let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
                         let t = self.lookup(tex, density, p[0], y, hardware);
                         let zc = comp(self, t, 0);

@@ -261,7 +261,9 @@ pub fn hash_modulus(hash: Hash) -> i64 {
 pub fn sphere_table(d: usize) -> Vec<[f64; 4]> {
     let mut state: u64 = 0x5A17_5A17 + d as u64;
     let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     };
     let mut out = Vec::with_capacity(256);
@@ -301,7 +303,11 @@ pub fn gradient(spec: &Spec, h: i64, d: &[f64], sphere: &[[f64; 4]]) -> f64 {
                 grad4(h, [d[0], d[1], d[2], d[3]])
             }
         }
-        Gradient::Corner => d.iter().enumerate().map(|(i, x)| if (h >> i) & 1 == 1 { -x } else { *x }).sum(),
+        Gradient::Corner => d
+            .iter()
+            .enumerate()
+            .map(|(i, x)| if (h >> i) & 1 == 1 { -x } else { *x })
+            .sum(),
     }
 }
 
@@ -316,7 +322,12 @@ pub fn fade_of(fade: Fade, t: f64) -> f64 {
 /// Catmull-Rom weights of the lattice values at offsets -1, 0, 1, 2.
 pub fn catmull_rom(t: f64) -> [f64; 4] {
     let (t2, t3) = (t * t, t * t * t);
-    [(-t3 + 2.0 * t2 - t) * 0.5, (3.0 * t3 - 5.0 * t2 + 2.0) * 0.5, (-3.0 * t3 + 4.0 * t2 + t) * 0.5, (t3 - t2) * 0.5]
+    [
+        (-t3 + 2.0 * t2 - t) * 0.5,
+        (3.0 * t3 - 5.0 * t2 + 2.0) * 0.5,
+        (-3.0 * t3 + 4.0 * t2 + t) * 0.5,
+        (t3 - t2) * 0.5,
+    ]
 }
 
 /// Lattice coordinates padded for perlin02's slices: its 1D and 2D are
@@ -335,7 +346,11 @@ pub fn raw(spec: &Spec, p: &[f64], periods: Option<&[f64]>) -> f64 {
     let d = p.len();
     let cells: Vec<f64> = p.iter().map(|x| x.floor()).collect();
     let f: Vec<f64> = (0..d).map(|i| p[i] - cells[i]).collect();
-    let sphere = if spec.gradient == Gradient::Sphere { sphere_table(d) } else { Vec::new() };
+    let sphere = if spec.gradient == Gradient::Sphere {
+        sphere_table(d)
+    } else {
+        Vec::new()
+    };
     let hd = hash_dims(spec, d);
     let lattice_of = |i: usize, o: i64| -> i64 {
         let c = cells[i] + o as f64;
@@ -372,10 +387,13 @@ pub fn raw(spec: &Spec, p: &[f64], periods: Option<&[f64]>) -> f64 {
         }
         vals.push(gradient(spec, chain(spec.hash, &lattice), &off, &sphere));
     }
-    for i in 0..d {
-        let t = fade_of(spec.fade, f[i]);
+    for fi in &f {
+        let t = fade_of(spec.fade, *fi);
         // Corners differing in bit 0 (the current axis) are adjacent.
-        vals = vals.chunks(2).map(|pair| lerp(t, pair[0], pair[1])).collect();
+        vals = vals
+            .chunks(2)
+            .map(|pair| lerp(t, pair[0], pair[1]))
+            .collect();
     }
     vals[0]
 }
@@ -385,7 +403,9 @@ pub fn snoise(spec: &Spec, p: &[f64]) -> f64 {
     match (spec.gradient, spec.eval) {
         (Gradient::Cell, _) => 2.0 * cell(p) - 1.0,
         (_, Eval::Alu) => spec.scale(p.len()) * raw(spec, p, None),
-        (_, eval) => spec.scale(p.len()) * olano_factored(p, &OlanoTexture::new(spec.texels), eval == Eval::TextureHardware, false),
+        // Hardware filtering is modelled exact here (as lavapipe filters);
+        // `olano_factored(.., quantize = true, ..)` models 8-bit weights.
+        (_, _) => spec.scale(p.len()) * olano_factored(p, &texture(spec.texels), false, false),
     }
 }
 
@@ -393,8 +413,32 @@ pub fn snoise(spec: &Spec, p: &[f64]) -> f64 {
 pub fn psnoise(spec: &Spec, p: &[f64], periods: &[f64]) -> f64 {
     match spec.gradient {
         Gradient::Cell => 2.0 * cell(p) - 1.0,
-        _ => spec.scale(p.len()) * raw(&Spec { eval: Eval::Alu, ..*spec }, p, Some(periods)),
+        _ => {
+            spec.scale(p.len())
+                * raw(
+                    &Spec {
+                        eval: Eval::Alu,
+                        ..*spec
+                    },
+                    p,
+                    Some(periods),
+                )
+        }
     }
+}
+
+/// The factored texture at a density, built once per process.
+pub fn texture(texels: u32) -> std::sync::Arc<OlanoTexture> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<HashMap<u32, Arc<OlanoTexture>>>> = OnceLock::new();
+    let mut map = CACHE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    map.entry(texels)
+        .or_insert_with(|| Arc::new(OlanoTexture::new(texels)))
+        .clone()
 }
 
 /// The factored texture of Olano's noise: (zconst, zgrad, wgrad) sampled at
@@ -451,7 +495,11 @@ impl OlanoTexture {
 /// A float lattice coordinate as an integer the way the IR converts it:
 /// saturated to the i32 range, NaN to 0.
 pub fn clamp_i(x: f64) -> i64 {
-    if x.is_nan() { 0 } else { x.clamp(i32::MIN as f64, i32::MAX as f64) as i64 }
+    if x.is_nan() {
+        0
+    } else {
+        x.clamp(i32::MIN as f64, i32::MAX as f64) as i64
+    }
 }
 
 /// zconst, zgrad, wgrad of Olano's noise at (x, y): the unscaled 2D noise
@@ -479,7 +527,13 @@ pub fn olano_planes(x: f64, y: f64) -> [f64; 3] {
 /// Olano's noise (unscaled) by the factorization: from the analytic planes
 /// (`exact_planes`) or from texture samples.
 pub fn olano_factored(p: &[f64], tex: &OlanoTexture, quantize: bool, exact_planes: bool) -> f64 {
-    let look = |x: f64, y: f64| if exact_planes { olano_planes(x, y) } else { tex.sample(x, y, quantize) };
+    let look = |x: f64, y: f64| {
+        if exact_planes {
+            olano_planes(x, y)
+        } else {
+            tex.sample(x, y, quantize)
+        }
+    };
     let h = |n: f64| hash1(Hash::Mod61, clamp_i(n)) as f64;
     match p.len() {
         1 => look(p[0], 0.0)[0],

@@ -64,21 +64,38 @@ pub struct Spec {
 }
 
 /// Preset names, in the order the docs list them.
-pub const PRESETS: &[&str] = &["value", "value-cubic", "perlin85", "perlin02", "olano", "olano-texture", "cell"];
+pub const PRESETS: &[&str] = &[
+    "value",
+    "value-cubic",
+    "perlin85",
+    "perlin02",
+    "olano",
+    "olano-texture",
+    "cell",
+];
 
 impl Spec {
     pub fn preset(name: &str) -> Option<Spec> {
         use Fade::*;
         use Gradient::*;
         use Hash::*;
-        let s = |gradient, fade, hash| Spec { gradient, fade, hash, eval: Eval::Alu, texels: 4 };
+        let s = |gradient, fade, hash| Spec {
+            gradient,
+            fade,
+            hash,
+            eval: Eval::Alu,
+            texels: 4,
+        };
         Some(match name {
             "value" => s(Value, Linear, Perm256),
             "value-cubic" => s(Value, CatmullRom, Perm256),
             "perlin85" => s(Sphere, Cubic, Perm256),
             "perlin02" => s(Edge, Quintic, Perm256),
             "olano" => s(Corner, Quintic, Mod61),
-            "olano-texture" => Spec { eval: Eval::TextureExact, ..s(Corner, Quintic, Mod61) },
+            "olano-texture" => Spec {
+                eval: Eval::TextureExact,
+                ..s(Corner, Quintic, Mod61)
+            },
             "cell" => s(Cell, Linear, Perm256),
             _ => return None,
         })
@@ -92,10 +109,21 @@ impl Spec {
             None if text.contains('=') => ("perlin02", Some(text)),
             None => (text, None),
         };
-        let mut spec = Spec::preset(base.trim())
-            .ok_or_else(|| format!("unknown noise method \"{base}\"; valid methods are {}", PRESETS.join(", ")))?;
-        for kv in rest.unwrap_or("").split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (k, v) = kv.split_once('=').ok_or_else(|| format!("expected key=value in noise method, got \"{kv}\""))?;
+        let mut spec = Spec::preset(base.trim()).ok_or_else(|| {
+            format!(
+                "unknown noise method \"{base}\"; valid methods are {}",
+                PRESETS.join(", ")
+            )
+        })?;
+        for kv in rest
+            .unwrap_or("")
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+        {
+            let (k, v) = kv
+                .split_once('=')
+                .ok_or_else(|| format!("expected key=value in noise method, got \"{kv}\""))?;
             let bad = |valid: &str| format!("unknown {k} \"{v}\"; valid values are {valid}");
             match k.trim() {
                 "gradient" => {
@@ -142,8 +170,12 @@ impl Spec {
         if spec.fade == Fade::CatmullRom && spec.gradient != Gradient::Value {
             return Err("the catmull-rom fade interpolates values: it needs gradient=value".into());
         }
-        if spec.eval != Eval::Alu && (spec.gradient != Gradient::Corner || spec.hash != Hash::Mod61) {
-            return Err("texture evaluation factors Olano's noise: it needs gradient=corner and hash=mod61".into());
+        if spec.eval != Eval::Alu && (spec.gradient != Gradient::Corner || spec.hash != Hash::Mod61)
+        {
+            return Err(
+                "texture evaluation factors Olano's noise: it needs gradient=corner and hash=mod61"
+                    .into(),
+            );
         }
         Ok(spec)
     }

@@ -113,16 +113,30 @@ fn smoothstep<R: Real>(e0: R, e1: R, x: R) -> R {
 impl<R: Real> Machine<'_, R> {
     /// Runs helper function `f` on the argument registers; its result
     /// becomes register `i`.
-    fn eval_call(&mut self, i: usize, f: usize, args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>], batch: &Batch<R>) -> Result<(), RunError> {
+    fn eval_call(
+        &mut self,
+        i: usize,
+        f: usize,
+        args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
+        batch: &Batch<R>,
+    ) -> Result<(), RunError> {
         let n = self.n;
         let inputs: Vec<InputData<R>> = args
             .iter()
             .map(|a| {
                 let r = &self.regs[a.index()];
-                if r.uniform { InputData::Uniform(r.vals.clone()) } else { InputData::Varying(r.vals.clone()) }
+                if r.uniform {
+                    InputData::Uniform(r.vals.clone())
+                } else {
+                    InputData::Varying(r.vals.clone())
+                }
             })
             .collect();
-        let sub_batch = Batch { n, inputs, point_ids: batch.point_ids.clone() };
+        let sub_batch = Batch {
+            n,
+            inputs,
+            point_ids: batch.point_ids.clone(),
+        };
         let function = &self.k.functions[f];
         if self.subs.len() <= f {
             self.subs.resize_with(self.k.functions.len(), || None);
@@ -370,8 +384,16 @@ impl<R: Real> Machine<'_, R> {
                 set_shape(&mut out, uni, false);
                 let ln = self.lanes_of(uni);
                 for lane in 0..ln {
-                    let xi = if rx.uniform { rx.ints[0] } else { rx.ints[lane] };
-                    let yi = if ry.uniform { ry.ints[0] } else { ry.ints[lane] };
+                    let xi = if rx.uniform {
+                        rx.ints[0]
+                    } else {
+                        rx.ints[lane]
+                    };
+                    let yi = if ry.uniform {
+                        ry.ints[0]
+                    } else {
+                        ry.ints[lane]
+                    };
                     let t = tex.texel(xi as i64, yi as i64);
                     for c in 0..3 {
                         out.vals[c * ln + lane] = R::of(t[c]);
@@ -386,11 +408,25 @@ impl<R: Real> Machine<'_, R> {
                 let ln = self.lanes_of(uni);
                 let n_units = tex.texels as f64;
                 for lane in 0..ln {
-                    let xv = if rx.uniform { rx.vals[0] } else { rx.vals[lane] }.to_f64();
-                    let yv = if ry.uniform { ry.vals[0] } else { ry.vals[lane] }.to_f64();
+                    let xv = if rx.uniform {
+                        rx.vals[0]
+                    } else {
+                        rx.vals[lane]
+                    }
+                    .to_f64();
+                    let yv = if ry.uniform {
+                        ry.vals[0]
+                    } else {
+                        ry.vals[lane]
+                    }
+                    .to_f64();
                     // The filter works in texel units; the texture's own
                     // sampler takes lattice units.
-                    let t = tex.sample(xv / n_units, yv / n_units, self.opts.quantize_filter_weights);
+                    let t = tex.sample(
+                        xv / n_units,
+                        yv / n_units,
+                        self.opts.quantize_filter_weights,
+                    );
                     for c in 0..3 {
                         out.vals[c * ln + lane] = R::of(t[c]);
                     }
@@ -796,7 +832,6 @@ impl<R: Real> Machine<'_, R> {
         }
     }
 }
-
 
 /// `random()`: a PCG-style integer hash of (point id, call site, channel)
 /// mapped to [0, 1) with 24 bits (exact in f32).

@@ -26,20 +26,10 @@ pub use real::Real;
 
 use salt_compiler::diag::Span;
 use salt_compiler::ir::{Block, Kernel, Stmt, Ty};
-use std::fmt;
 use salt_compiler::noise::reference::OlanoTexture;
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::fmt;
+use std::sync::Arc;
 use texture::TextureCache;
-
-/// Olano's factored noise texture at a texel density, generated once per
-/// process from the f64 reference (the same data the GPU backend uploads).
-pub fn noise_texture(texels: u32) -> Arc<OlanoTexture> {
-    static CACHE: OnceLock<Mutex<HashMap<u32, Arc<OlanoTexture>>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(Default::default);
-    let mut map = cache.lock().unwrap_or_else(|e| e.into_inner());
-    map.entry(texels).or_insert_with(|| Arc::new(OlanoTexture::new(texels))).clone()
-}
 
 /// Values of one kernel input for a batch.
 #[derive(Clone, Debug)]
@@ -184,12 +174,20 @@ impl<'k, R: Real> Machine<'k, R> {
             u_input: k.input_index("u"),
             v_input: k.input_index("v"),
             subs: Vec::new(),
-            noise_tex: k.noise_textures.iter().map(|t| noise_texture(t.texels_per_unit)).collect(),
+            noise_tex: k
+                .noise_textures
+                .iter()
+                .map(|t| salt_compiler::noise::reference::texture(t.texels_per_unit))
+                .collect(),
         }
     }
 
     /// Runs a helper function's body and returns its result register.
-    pub(crate) fn run_function(&mut self, batch: &Batch<R>, result: usize) -> Result<Reg<R>, RunError> {
+    pub(crate) fn run_function(
+        &mut self,
+        batch: &Batch<R>,
+        result: usize,
+    ) -> Result<Reg<R>, RunError> {
         self.n = batch.n;
         let mut mask = vec![true; batch.n];
         let body = &self.k.body;
