@@ -74,8 +74,10 @@ fn perlin02_matches_perlins_reference_vectors() {
         .map(|(p, g)| (reference::perlin02(&f32_round(p)) - g).abs())
         .fold(0.0, f64::max);
     assert!(max32 < 2e-6, "f32 max error {max32:e}");
-    // Perlin's Java values.
-    assert!((reference::perlin02_3(3.14, 42.0, 7.0) - 0.13691995878400012).abs() < 1e-15);
+    // Perlin's Java values (3.14 is his test input, not an approximation of PI).
+    #[allow(clippy::approx_constant)]
+    let x = 3.14;
+    assert!((reference::perlin02_3(x, 42.0, 7.0) - 0.13691995878400012).abs() < 1e-15);
     assert!((reference::perlin02_3(-4.2, 10.0, 6.0) - 0.14208000000000043).abs() < 1e-15);
     assert_eq!(reference::fade(0.75), 0.896484375);
     println!("perlin02 3D vs Perlin: f64 max {max64:e}, f32 max {max32:e}");
