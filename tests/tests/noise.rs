@@ -491,3 +491,80 @@ fn special_inputs_never_panic_and_are_documented() {
         }
     }
 }
+
+#[test]
+fn only_the_noise_a_shader_uses_is_emitted() {
+    use salt_compiler::{compile_source, CompileOptions};
+    let c = compile_source(
+        "t.sl",
+        "surface t() { Ci = noise(s); }",
+        &CompileOptions::default(),
+    );
+    let k = &c.shader.unwrap().kernel;
+    let names: Vec<&str> = k.functions.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["salt_noise_perlin02_1"]);
+    assert!(k.noise_textures.is_empty());
+    let c = compile_source(
+        "t.sl",
+        "surface t() { Ci = noise(\"olano-texture\", P) + snoise(\"olano-texture\", P, 1); }",
+        &CompileOptions::default(),
+    );
+    let k = &c.shader.unwrap().kernel;
+    let names: Vec<&str> = k.functions.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["salt_noise_olano_texture_3", "salt_snoise_olano_texture_4"]
+    );
+    assert_eq!(
+        k.noise_textures.len(),
+        1,
+        "one texture serves every dimension"
+    );
+    // Fetch counts: 2 lookups in 3D and 4 in 4D, each 4 exact texel loads.
+    let fetches: Vec<usize> = k
+        .functions
+        .iter()
+        .map(|f| salt_compiler::noise::cost::cost(f).texture_fetches)
+        .collect();
+    assert_eq!(fetches, [8, 16]);
+}
+
+/// Prints the per-method table of the closing note: max error against the
+/// reference (f64 and f32) and the operation counts of each expansion.
+/// `cargo test -p salt-tests --test noise report -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn report() {
+    println!(
+        "| method | dim | max err f64 | max err f32 | ALU ops | table lookups | texture fetches |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for name in PRESETS {
+        let spec = Spec::preset(name).unwrap();
+        for dim in 1..=4 {
+            let pts: Vec<Vec<f64>> = points(dim, 20_000, 17)
+                .into_iter()
+                .map(|p| p.iter().map(|x| x / 1e4 * 64.0).collect())
+                .collect();
+            let g64 = eval(&spec, NoiseKind::Snoise, dim, &pts, true);
+            let g32 = eval(&spec, NoiseKind::Snoise, dim, &pts, false);
+            let e64 = pts
+                .iter()
+                .zip(&g64)
+                .map(|(p, g)| (reference::snoise(&spec, p) - g).abs())
+                .fold(0.0, f64::max);
+            let e32 = pts
+                .iter()
+                .zip(&g32)
+                .map(|(p, g)| (reference::snoise(&spec, &f32_round(p)) - g).abs())
+                .fold(0.0, f64::max);
+            let mut k = salt_compiler::ir::Kernel::default();
+            let f = salt_compiler::noise::expand::function(&mut k, &spec, NoiseKind::Snoise, dim);
+            let c = salt_compiler::noise::cost::cost(&k.functions[f as usize]);
+            println!(
+                "| {name} | {dim} | {e64:.1e} | {e32:.1e} | {} | {} | {} |",
+                c.alu, c.table_lookups, c.texture_fetches
+            );
+        }
+    }
+}

@@ -122,20 +122,33 @@ fn texture_index(kernel: &mut Kernel, texels: u32) -> u32 {
     }
 }
 
-/// Appends expressions to a function body, sharing constants.
+/// Appends expressions to a function body. Identical expressions are
+/// built once (value numbering), so corners share their hash-chain
+/// prefixes as Perlin's reference code shares `A`, `AA`, `AB`...
 #[derive(Default)]
 struct Builder {
     k: Kernel,
     floats: HashMap<u64, H>,
     ints: HashMap<i32, H>,
     tables: HashMap<String, u32>,
+    seen: HashMap<String, H>,
 }
 
 impl Builder {
     fn push(&mut self, expr: Expr, ty: Ty) -> H {
-        self.k
+        // Parameters are distinct even when equal in form.
+        let key = (!matches!(expr, Expr::Input(_))).then(|| format!("{ty:?}{expr:?}"));
+        if let Some(h) = key.as_ref().and_then(|k| self.seen.get(k)) {
+            return *h;
+        }
+        let h = self
+            .k
             .exprs
-            .append(Expression { expr, ty }, Span::default())
+            .append(Expression { expr, ty }, Span::default());
+        if let Some(k) = key {
+            self.seen.insert(k, h);
+        }
+        h
     }
     fn param(&mut self, name: &str) -> H {
         self.k.inputs.push(Input {

@@ -3,6 +3,7 @@
 //! independent f64 reference implementations ([`reference`]) that check
 //! the expansion.
 
+pub mod cost;
 pub mod expand;
 pub mod reference;
 pub mod spec;

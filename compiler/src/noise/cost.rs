@@ -1,0 +1,35 @@
+//! The hardware-independent cost of a noise expansion: operations of the
+//! emitted code, counted from the IR of its helper function.
+
+use crate::ir::{Expr, Function};
+
+/// Per evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Cost {
+    /// Arithmetic, comparisons, selects, conversions and math built-ins.
+    pub alu: usize,
+    /// Constant-table reads (permutation, gradient tables).
+    pub table_lookups: usize,
+    /// Texture reads: exact texel loads plus filtered samples.
+    pub texture_fetches: usize,
+}
+
+/// Counts the operations of a helper function (constants, parameters and
+/// component extractions are free).
+pub fn cost(f: &Function) -> Cost {
+    let mut c = Cost::default();
+    for (_, e) in f.body.exprs.iter() {
+        match e.expr {
+            Expr::Float(_)
+            | Expr::Int(_)
+            | Expr::Bool(_)
+            | Expr::Str(_)
+            | Expr::Input(_)
+            | Expr::Extract(..) => {}
+            Expr::Table(..) => c.table_lookups += 1,
+            Expr::NoiseTexel { .. } | Expr::NoiseSample { .. } => c.texture_fetches += 1,
+            _ => c.alu += 1,
+        }
+    }
+    c
+}
