@@ -4,6 +4,7 @@
 const FILES: &[(&str, &str)] = &[
     ("filterwidth.h", include_str!("../../stdlib/filterwidth.h")),
     ("noises.h", include_str!("../../stdlib/noises.h")),
+    ("noises.sl", include_str!("../../stdlib/noises.sl")),
     ("patterns.h", include_str!("../../stdlib/patterns.h")),
 ];
 

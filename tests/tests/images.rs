@@ -85,3 +85,76 @@ fn every_example_compiles() {
     }
     assert!(n >= 10, "{n} examples");
 }
+
+/// One golden image per noise method in OSL's layout
+/// (`tests/shaders/noise_golden.sl`, 128x64 on the plane), tolerance
+/// 2/255 per channel. Regenerate with
+/// `salt render tests/shaders/noise_golden.sl --scene plane --size 128x64 --noise METHOD -o tests/reference/noise_METHOD.png`.
+#[test]
+fn noise_golden_images_per_method() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let path = root.join("tests/shaders/noise_golden.sl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    for method in salt_compiler::noise::spec::PRESETS {
+        let mut opts = CompileOptions::default();
+        opts.lower.noise_method = method.to_string();
+        let c = compile_source(&path.display().to_string(), &text, &opts);
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        let img = render_default(
+            &c.shader.unwrap().kernel,
+            &Scene::new(Primitive::Plane),
+            128,
+            64,
+            1,
+            &RunOptions::default(),
+        )
+        .unwrap();
+        let got = img.to_rgba8();
+        let reference = image::open(root.join(format!("tests/reference/noise_{method}.png")))
+            .unwrap()
+            .to_rgba8();
+        let max = got
+            .iter()
+            .zip(reference.as_raw())
+            .map(|(a, b)| (*a as i32 - *b as i32).abs())
+            .max()
+            .unwrap();
+        assert!(
+            max <= 2,
+            "{method}: max channel difference {max}/255 against the golden image"
+        );
+    }
+}
+
+/// The seed's "Using noise" examples render with every noise method.
+#[test]
+fn noise_examples_render_with_every_method() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    for ex in ["noise3d", "turbulence", "wood", "marble"] {
+        let path = root.join("examples").join(format!("{ex}.sl"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        for method in salt_compiler::noise::spec::PRESETS {
+            let mut opts = CompileOptions::default();
+            opts.lower.noise_method = method.to_string();
+            let c = compile_source(&path.display().to_string(), &text, &opts);
+            assert!(c.ok(), "{ex} with {method}: {}", c.render_diagnostics());
+            let img = render_default(
+                &c.shader.unwrap().kernel,
+                &Scene::new(Primitive::Sphere),
+                16,
+                16,
+                1,
+                &RunOptions::default(),
+            )
+            .unwrap();
+            assert!(
+                img.rgba.iter().all(|p| p.iter().all(|c| c.is_finite())),
+                "{ex} with {method}"
+            );
+            assert!(
+                img.rgba.iter().any(|p| p[0] > 0.0),
+                "{ex} with {method} is black"
+            );
+        }
+    }
+}

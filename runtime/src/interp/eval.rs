@@ -306,28 +306,36 @@ impl<R: Real> Machine<'_, R> {
                 let int = e.ty == Ty::Int;
                 set_shape(&mut out, uni, int);
                 let ln = self.lanes_of(uni);
-                let g = |reg: &Reg<R>, c: usize, lane: usize| {
-                    if reg.uniform {
-                        reg.vals[c]
-                    } else {
-                        reg.vals[c * n + lane]
+                let c = comp(rc, 0, n);
+                let zero = R::of(0.0);
+                let at = |s: usize, i: usize| if s == 1 { 0 } else { i };
+                if int {
+                    let (x, y) = (&ra.ints[..], &rb.ints[..]);
+                    for (i, o) in out.ints.iter_mut().enumerate() {
+                        let pick = c[at(c.len(), i)] != zero;
+                        *o = if pick {
+                            x[at(x.len(), i)]
+                        } else {
+                            y[at(y.len(), i)]
+                        };
                     }
-                };
-                let gi = |reg: &Reg<R>, lane: usize| {
-                    if reg.uniform {
-                        reg.ints[0]
-                    } else {
-                        reg.ints[lane]
-                    }
-                };
-                for lane in 0..ln {
-                    let t = truth(rc, lane);
-                    if int {
-                        out.ints[lane] = if t { gi(ra, lane) } else { gi(rb, lane) };
-                    } else {
-                        for c in 0..w {
-                            out.vals[c * ln + lane] =
-                                if t { g(ra, c, lane) } else { g(rb, c, lane) };
+                } else {
+                    for ch in 0..w {
+                        let (x, y) = (comp(ra, ch, n), comp(rb, ch, n));
+                        let dst = &mut out.vals[ch * ln..(ch + 1) * ln];
+                        if c.len() > 1 && x.len() > 1 && y.len() > 1 {
+                            for (((o, cv), xv), yv) in dst.iter_mut().zip(c).zip(x).zip(y) {
+                                *o = if *cv != zero { *xv } else { *yv };
+                            }
+                        } else {
+                            for (i, o) in dst.iter_mut().enumerate() {
+                                let pick = c[at(c.len(), i)] != zero;
+                                *o = if pick {
+                                    x[at(x.len(), i)]
+                                } else {
+                                    y[at(y.len(), i)]
+                                };
+                            }
                         }
                     }
                 }
@@ -346,12 +354,7 @@ impl<R: Real> Machine<'_, R> {
                         set_shape(&mut out, ra.uniform, true);
                         // Truncation toward zero, saturating; NaN -> 0 (as WGSL's i32()).
                         for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
-                            let f = x.to_f64();
-                            *o = if f.is_nan() {
-                                0
-                            } else {
-                                f.clamp(i32::MIN as f64, i32::MAX as f64) as i32
-                            };
+                            *o = x.to_f64() as i32; // saturates; NaN -> 0
                         }
                     }
                     _ => {
@@ -367,13 +370,21 @@ impl<R: Real> Machine<'_, R> {
                 let ri = r(*idx);
                 let int = table.ty == Ty::Int;
                 set_shape(&mut out, ri.uniform, int);
-                let len = table.data.len() as i64;
-                for (lane, ix) in ri.ints.iter().enumerate() {
-                    let v = table.data[(*ix as i64).rem_euclid(len) as usize];
-                    if int {
-                        out.ints[lane] = v as i32;
+                let len = table.data.len();
+                let wrap = |ix: i32| {
+                    if len.is_power_of_two() {
+                        ix as usize & (len - 1)
                     } else {
-                        out.vals[lane] = R::of(v);
+                        ix.rem_euclid(len as i32) as usize
+                    }
+                };
+                if int {
+                    for (o, ix) in out.ints.iter_mut().zip(&ri.ints) {
+                        *o = table.data[wrap(*ix)] as i32;
+                    }
+                } else {
+                    for (o, ix) in out.vals.iter_mut().zip(&ri.ints) {
+                        *o = R::of(table.data[wrap(*ix)]);
                     }
                 }
             }
@@ -520,58 +531,53 @@ impl<R: Real> Machine<'_, R> {
         let uni = ra.uniform && rb.uniform;
         let ln = self.lanes_of(uni);
         if ta == Ty::Int {
-            let len = ln;
             out.uniform = uni;
-            let gi = |reg: &Reg<R>, lane: usize| {
-                if reg.uniform {
-                    reg.ints[0]
-                } else {
-                    reg.ints[lane]
-                }
-            };
+            let (x, y) = (&ra.ints[..], &rb.ints[..]);
             if ty == Ty::Int {
-                out.ints.clear();
-                out.ints.resize(len, 0);
-                for lane in 0..ln {
-                    let (x, y) = (gi(ra, lane), gi(rb, lane));
-                    out.ints[lane] = match op {
-                        BinaryOp::Add => x.wrapping_add(y),
-                        BinaryOp::Sub => x.wrapping_sub(y),
-                        BinaryOp::Mul => x.wrapping_mul(y),
-                        BinaryOp::Div => {
-                            if y == 0 {
-                                0
-                            } else {
-                                x.wrapping_div(y)
-                            }
-                        }
-                        BinaryOp::Mod => {
-                            if y == 0 {
-                                0
-                            } else {
-                                x.rem_euclid(y)
-                            }
-                        }
-                        BinaryOp::BitAnd => x & y,
-                        BinaryOp::BitXor => x ^ y,
-                        BinaryOp::Shr => ((x as u32).wrapping_shr(y as u32)) as i32,
-                        BinaryOp::Shl => x.wrapping_shl(y as u32),
-                        _ => 0,
-                    };
+                out.ints.resize(ln, 0);
+                let o = &mut out.ints[..];
+                match op {
+                    BinaryOp::Add => map2(o, x, y, |a, b| a.wrapping_add(b)),
+                    BinaryOp::Sub => map2(o, x, y, |a, b| a.wrapping_sub(b)),
+                    BinaryOp::Mul => map2(o, x, y, |a, b| a.wrapping_mul(b)),
+                    BinaryOp::Div => {
+                        map2(o, x, y, |a, b| if b == 0 { 0 } else { a.wrapping_div(b) })
+                    }
+                    BinaryOp::Mod => {
+                        map2(
+                            o,
+                            x,
+                            y,
+                            |a, b| if b == 0 { 0 } else { a.wrapping_rem_euclid(b) },
+                        )
+                    }
+                    BinaryOp::BitAnd => map2(o, x, y, |a, b| a & b),
+                    BinaryOp::BitXor => map2(o, x, y, |a, b| a ^ b),
+                    BinaryOp::Shr => map2(o, x, y, |a, b| (a as u32).wrapping_shr(b as u32) as i32),
+                    BinaryOp::Shl => map2(o, x, y, |a, b| a.wrapping_shl(b as u32)),
+                    _ => o.fill(0),
                 }
             } else {
-                out.vals.clear();
-                out.vals.resize(len, R::default());
-                for lane in 0..ln {
-                    let (x, y) = (gi(ra, lane), gi(rb, lane));
-                    out.vals[lane] = b2r(match op {
-                        BinaryOp::Eq => x == y,
-                        BinaryOp::Ne => x != y,
-                        BinaryOp::Lt => x < y,
-                        BinaryOp::Le => x <= y,
-                        BinaryOp::Gt => x > y,
-                        _ => x >= y,
-                    });
+                out.vals.resize(ln, R::default());
+                let o = &mut out.vals[..];
+                let cmp = |o: &mut [R], f: fn(i32, i32) -> bool| match (x.len() == 1, y.len() == 1)
+                {
+                    (false, false) => o
+                        .iter_mut()
+                        .zip(x)
+                        .zip(y)
+                        .for_each(|((o, a), b)| *o = b2r(f(*a, *b))),
+                    (true, false) => o.iter_mut().zip(y).for_each(|(o, b)| *o = b2r(f(x[0], *b))),
+                    (false, true) => o.iter_mut().zip(x).for_each(|(o, a)| *o = b2r(f(*a, y[0]))),
+                    (true, true) => o[0] = b2r(f(x[0], y[0])),
+                };
+                match op {
+                    BinaryOp::Eq => cmp(o, |a, b| a == b),
+                    BinaryOp::Ne => cmp(o, |a, b| a != b),
+                    BinaryOp::Lt => cmp(o, |a, b| a < b),
+                    BinaryOp::Le => cmp(o, |a, b| a <= b),
+                    BinaryOp::Gt => cmp(o, |a, b| a > b),
+                    _ => cmp(o, |a, b| a >= b),
                 }
             }
             return;
