@@ -11,6 +11,7 @@ pub mod diag;
 pub mod ir;
 pub mod lexer;
 pub mod lower;
+pub mod naga_out;
 pub mod parse;
 pub mod preprocess;
 pub mod stdlib;
