@@ -23,9 +23,9 @@ use crate::ir::{self, BinaryOp, Block, Expr, Kernel, MathFn, Stmt, Ty, UnaryOp};
 use naga::{
     AddressSpace, BinaryOperator as NB, Binding, BuiltIn, EntryPoint, Expression as E, Function,
     FunctionArgument, FunctionResult, GlobalVariable, Handle, ImageClass, ImageDimension, Literal,
-    LocalVariable, MathFunction as MF, MemoryDecorations, Module, RelationalFunction, ResourceBinding,
-    SampleLevel, Scalar, ScalarKind, ShaderStage, Span, Statement, StorageAccess, StructMember,
-    SwizzleComponent, Type, TypeInner, UnaryOperator as NU, VectorSize,
+    LocalVariable, MathFunction as MF, MemoryDecorations, Module, RelationalFunction,
+    ResourceBinding, SampleLevel, Scalar, ScalarKind, ShaderStage, Span, Statement, StorageAccess,
+    StructMember, SwizzleComponent, Type, TypeInner, UnaryOperator as NU, VectorSize,
 };
 use std::collections::HashMap;
 use std::fmt;
@@ -48,7 +48,10 @@ pub struct Layout {
 
 impl Layout {
     pub fn of(k: &Kernel) -> Layout {
-        let mut l = Layout { workgroup_size: 64, ..Layout::default() };
+        let mut l = Layout {
+            workgroup_size: 64,
+            ..Layout::default()
+        };
         for i in &k.inputs {
             if i.ty == Ty::Mat4 {
                 l.inputs.push((true, l.uniform_components));
@@ -79,7 +82,10 @@ impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GpuError::Unsupported(w) => write!(f, "the GPU backend does not support {w} yet"),
-            GpuError::Invalid(m) => write!(f, "internal error: the generated module failed naga validation: {m}"),
+            GpuError::Invalid(m) => write!(
+                f,
+                "internal error: the generated module failed naga validation: {m}"
+            ),
         }
     }
 }
@@ -96,7 +102,12 @@ pub struct GpuModule {
 
 /// Builds, validates and writes the module for a kernel.
 pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
-    let mut b = ModuleBuilder { m: Module::default(), types: HashMap::new(), globals: Globals::default(), tables: HashMap::new() };
+    let mut b = ModuleBuilder {
+        m: Module::default(),
+        types: HashMap::new(),
+        globals: Globals::default(),
+        tables: HashMap::new(),
+    };
     let layout = Layout::of(k);
     b.declare_globals(k, &layout);
     let mut functions = Vec::new();
@@ -105,11 +116,21 @@ pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
         functions.push(h);
     }
     b.entry(k, &layout, &functions)?;
-    let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default());
-    let info = validator.validate(&b.m).map_err(|e| GpuError::Invalid(format!("{:?}", e.into_inner())))?;
+    let mut validator = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    );
+    let info = validator
+        .validate(&b.m)
+        .map_err(|e| GpuError::Invalid(format!("{:?}", e.into_inner())))?;
     let wgsl = naga::back::wgsl::write_string(&b.m, &info, naga::back::wgsl::WriterFlags::empty())
         .map_err(|e| GpuError::Invalid(e.to_string()))?;
-    Ok(GpuModule { module: b.m, info, wgsl, layout })
+    Ok(GpuModule {
+        module: b.m,
+        info,
+        wgsl,
+        layout,
+    })
 }
 
 #[derive(Default)]
@@ -130,17 +151,32 @@ struct ModuleBuilder {
     tables: HashMap<String, (Handle<GlobalVariable>, usize)>,
 }
 
-const F32: Scalar = Scalar { kind: ScalarKind::Float, width: 4 };
-const I32: Scalar = Scalar { kind: ScalarKind::Sint, width: 4 };
-const U32: Scalar = Scalar { kind: ScalarKind::Uint, width: 4 };
-const BOOL: Scalar = Scalar { kind: ScalarKind::Bool, width: 1 };
+const F32: Scalar = Scalar {
+    kind: ScalarKind::Float,
+    width: 4,
+};
+const I32: Scalar = Scalar {
+    kind: ScalarKind::Sint,
+    width: 4,
+};
+const U32: Scalar = Scalar {
+    kind: ScalarKind::Uint,
+    width: 4,
+};
+const BOOL: Scalar = Scalar {
+    kind: ScalarKind::Bool,
+    width: 1,
+};
 
 impl ModuleBuilder {
     fn ty_inner(&mut self, key: &'static str, inner: TypeInner) -> Handle<Type> {
         if let Some(h) = self.types.get(key) {
             return *h;
         }
-        let h = self.m.types.insert(Type { name: None, inner }, Span::UNDEFINED);
+        let h = self
+            .m
+            .types
+            .insert(Type { name: None, inner }, Span::UNDEFINED);
         self.types.insert(key, h);
         h
     }
@@ -155,21 +191,58 @@ impl ModuleBuilder {
             Ty::Float => self.f32(),
             Ty::Int | Ty::Str => self.ty_inner("i32", TypeInner::Scalar(I32)),
             Ty::Bool => self.ty_inner("bool", TypeInner::Scalar(BOOL)),
-            Ty::Vec3 => self.ty_inner("vec3", TypeInner::Vector { size: VectorSize::Tri, scalar: F32 }),
-            Ty::Mat4 => self.ty_inner("mat4", TypeInner::Matrix { columns: VectorSize::Quad, rows: VectorSize::Quad, scalar: F32 }),
+            Ty::Vec3 => self.ty_inner(
+                "vec3",
+                TypeInner::Vector {
+                    size: VectorSize::Tri,
+                    scalar: F32,
+                },
+            ),
+            Ty::Mat4 => self.ty_inner(
+                "mat4",
+                TypeInner::Matrix {
+                    columns: VectorSize::Quad,
+                    rows: VectorSize::Quad,
+                    scalar: F32,
+                },
+            ),
         }
     }
     fn vec4(&mut self) -> Handle<Type> {
-        self.ty_inner("vec4", TypeInner::Vector { size: VectorSize::Quad, scalar: F32 })
+        self.ty_inner(
+            "vec4",
+            TypeInner::Vector {
+                size: VectorSize::Quad,
+                scalar: F32,
+            },
+        )
     }
     fn vec2(&mut self) -> Handle<Type> {
-        self.ty_inner("vec2", TypeInner::Vector { size: VectorSize::Bi, scalar: F32 })
+        self.ty_inner(
+            "vec2",
+            TypeInner::Vector {
+                size: VectorSize::Bi,
+                scalar: F32,
+            },
+        )
     }
     fn ivec2(&mut self) -> Handle<Type> {
-        self.ty_inner("ivec2", TypeInner::Vector { size: VectorSize::Bi, scalar: I32 })
+        self.ty_inner(
+            "ivec2",
+            TypeInner::Vector {
+                size: VectorSize::Bi,
+                scalar: I32,
+            },
+        )
     }
 
-    fn global(&mut self, name: &str, space: AddressSpace, binding: u32, ty: Handle<Type>) -> Handle<GlobalVariable> {
+    fn global(
+        &mut self,
+        name: &str,
+        space: AddressSpace,
+        binding: u32,
+        ty: Handle<Type>,
+    ) -> Handle<GlobalVariable> {
         self.m.global_variables.append(
             GlobalVariable {
                 name: Some(name.into()),
@@ -192,7 +265,12 @@ impl ModuleBuilder {
                     members: ["n", "row", "budget", "pad"]
                         .iter()
                         .enumerate()
-                        .map(|(i, n)| StructMember { name: Some((*n).into()), ty: u32t, binding: None, offset: 4 * i as u32 })
+                        .map(|(i, n)| StructMember {
+                            name: Some((*n).into()),
+                            ty: u32t,
+                            binding: None,
+                            offset: 4 * i as u32,
+                        })
                         .collect(),
                     span: 16,
                 },
@@ -201,10 +279,28 @@ impl ModuleBuilder {
         );
         self.globals.info = Some(self.global("info", AddressSpace::Uniform, 0, info_ty));
         let f32t = self.f32();
-        let farr = self.ty_inner("array_f32", TypeInner::Array { base: f32t, size: naga::ArraySize::Dynamic, stride: 4 });
-        let uarr = self.ty_inner("array_u32", TypeInner::Array { base: u32t, size: naga::ArraySize::Dynamic, stride: 4 });
-        let read = AddressSpace::Storage { access: StorageAccess::LOAD };
-        let rw = AddressSpace::Storage { access: StorageAccess::LOAD | StorageAccess::STORE };
+        let farr = self.ty_inner(
+            "array_f32",
+            TypeInner::Array {
+                base: f32t,
+                size: naga::ArraySize::Dynamic,
+                stride: 4,
+            },
+        );
+        let uarr = self.ty_inner(
+            "array_u32",
+            TypeInner::Array {
+                base: u32t,
+                size: naga::ArraySize::Dynamic,
+                stride: 4,
+            },
+        );
+        let read = AddressSpace::Storage {
+            access: StorageAccess::LOAD,
+        };
+        let rw = AddressSpace::Storage {
+            access: StorageAccess::LOAD | StorageAccess::STORE,
+        };
         self.globals.inputs = Some(self.global("inputs", read, 1, farr));
         self.globals.uniforms = Some(self.global("uniforms", read, 2, farr));
         self.globals.outputs = Some(self.global("outputs", rw, 3, farr));
@@ -213,13 +309,32 @@ impl ModuleBuilder {
         let _ = layout;
         let img = self.ty_inner(
             "texture2d",
-            TypeInner::Image { dim: ImageDimension::D2, arrayed: false, class: ImageClass::Sampled { kind: ScalarKind::Float, multi: false } },
+            TypeInner::Image {
+                dim: ImageDimension::D2,
+                arrayed: false,
+                class: ImageClass::Sampled {
+                    kind: ScalarKind::Float,
+                    multi: false,
+                },
+            },
         );
         let samp = self.ty_inner("sampler", TypeInner::Sampler { comparison: false });
         for (t, nt) in k.noise_textures.iter().enumerate() {
-            let tex = self.global(&format!("noise_texture{t}"), AddressSpace::Handle, 6 + 2 * t as u32, img);
-            let s = self.global(&format!("noise_sampler{t}"), AddressSpace::Handle, 7 + 2 * t as u32, samp);
-            self.globals.textures.push((tex, s, 61 * nt.texels_per_unit));
+            let tex = self.global(
+                &format!("noise_texture{t}"),
+                AddressSpace::Handle,
+                6 + 2 * t as u32,
+                img,
+            );
+            let s = self.global(
+                &format!("noise_sampler{t}"),
+                AddressSpace::Handle,
+                7 + 2 * t as u32,
+                samp,
+            );
+            self.globals
+                .textures
+                .push((tex, s, 61 * nt.texels_per_unit));
         }
     }
 
@@ -234,7 +349,9 @@ impl ModuleBuilder {
                 name: None,
                 inner: TypeInner::Array {
                     base: elem,
-                    size: naga::ArraySize::Constant(std::num::NonZeroU32::new(t.data.len() as u32).expect("non-empty table")),
+                    size: naga::ArraySize::Constant(
+                        std::num::NonZeroU32::new(t.data.len() as u32).expect("non-empty table"),
+                    ),
                     stride: 4,
                 },
             },
@@ -244,11 +361,23 @@ impl ModuleBuilder {
             .data
             .iter()
             .map(|v| {
-                let lit = if t.ty == Ty::Int { Literal::I32(*v as i32) } else { Literal::F32(*v as f32) };
-                self.m.global_expressions.append(E::Literal(lit), Span::UNDEFINED)
+                let lit = if t.ty == Ty::Int {
+                    Literal::I32(*v as i32)
+                } else {
+                    Literal::F32(*v as f32)
+                };
+                self.m
+                    .global_expressions
+                    .append(E::Literal(lit), Span::UNDEFINED)
             })
             .collect();
-        let init = self.m.global_expressions.append(E::Compose { ty: arr, components: comps }, Span::UNDEFINED);
+        let init = self.m.global_expressions.append(
+            E::Compose {
+                ty: arr,
+                components: comps,
+            },
+            Span::UNDEFINED,
+        );
         let g = self.m.global_variables.append(
             GlobalVariable {
                 name: Some(t.name.clone()),
@@ -265,13 +394,23 @@ impl ModuleBuilder {
     }
 
     fn helper(&mut self, f: &ir::Function) -> Result<Handle<Function>, GpuError> {
-        let mut func = Function { name: Some(f.name.clone()), ..Default::default() };
+        let mut func = Function {
+            name: Some(f.name.clone()),
+            ..Default::default()
+        };
         for i in &f.body.inputs {
             let ty = self.ty(i.ty);
-            func.arguments.push(FunctionArgument { name: Some(i.name.clone()), ty, binding: None });
+            func.arguments.push(FunctionArgument {
+                name: Some(i.name.clone()),
+                ty,
+                binding: None,
+            });
         }
         let rty = self.ty(f.body.exprs[f.result].ty);
-        func.result = Some(FunctionResult { ty: rty, binding: None });
+        func.result = Some(FunctionResult {
+            ty: rty,
+            binding: None,
+        });
         let mut fb = FnBuilder::new(func, Source::Arguments, &f.body);
         fb.block(self, &f.body.body)?;
         let r = fb.value(f.result);
@@ -281,41 +420,113 @@ impl ModuleBuilder {
         Ok(self.m.functions.append(func, Span::UNDEFINED))
     }
 
-    fn entry(&mut self, k: &Kernel, layout: &Layout, functions: &[Handle<Function>]) -> Result<(), GpuError> {
-        let uvec3 = self.ty_inner("uvec3", TypeInner::Vector { size: VectorSize::Tri, scalar: U32 });
-        let mut func = Function { name: Some("main".into()), ..Default::default() };
-        func.arguments.push(FunctionArgument { name: Some("gid".into()), ty: uvec3, binding: Some(Binding::BuiltIn(BuiltIn::GlobalInvocationId)) });
+    fn entry(
+        &mut self,
+        k: &Kernel,
+        layout: &Layout,
+        functions: &[Handle<Function>],
+    ) -> Result<(), GpuError> {
+        let uvec3 = self.ty_inner(
+            "uvec3",
+            TypeInner::Vector {
+                size: VectorSize::Tri,
+                scalar: U32,
+            },
+        );
+        let mut func = Function {
+            name: Some("main".into()),
+            ..Default::default()
+        };
+        func.arguments.push(FunctionArgument {
+            name: Some("gid".into()),
+            ty: uvec3,
+            binding: Some(Binding::BuiltIn(BuiltIn::GlobalInvocationId)),
+        });
         let u32t = self.u32();
-        let idx_var = func.local_variables.append(LocalVariable { name: Some("point".into()), ty: u32t, init: None }, Span::UNDEFINED);
+        let idx_var = func.local_variables.append(
+            LocalVariable {
+                name: Some("point".into()),
+                ty: u32t,
+                init: None,
+            },
+            Span::UNDEFINED,
+        );
         let mut fb = FnBuilder::new(func, Source::Buffers(layout.clone()), k);
         fb.point = Some(idx_var);
         // point = gid.x + gid.y * info.row; if point >= info.n { return; }
         let gid = fb.add(E::FunctionArgument(0));
-        let gx = fb.add(E::AccessIndex { base: gid, index: 0 });
-        let gy = fb.add(E::AccessIndex { base: gid, index: 1 });
+        let gx = fb.add(E::AccessIndex {
+            base: gid,
+            index: 0,
+        });
+        let gy = fb.add(E::AccessIndex {
+            base: gid,
+            index: 1,
+        });
         let row = fb.info_field(self, 1);
-        let m = fb.add(E::Binary { op: NB::Multiply, left: gy, right: row });
-        let p = fb.add(E::Binary { op: NB::Add, left: gx, right: m });
+        let m = fb.add(E::Binary {
+            op: NB::Multiply,
+            left: gy,
+            right: row,
+        });
+        let p = fb.add(E::Binary {
+            op: NB::Add,
+            left: gx,
+            right: m,
+        });
         let pv = fb.add(E::LocalVariable(idx_var));
-        fb.push(Statement::Store { pointer: pv, value: p });
+        fb.push(Statement::Store {
+            pointer: pv,
+            value: p,
+        });
         let n = fb.info_field(self, 0);
         let p2 = fb.load_point();
-        let out_of_range = fb.add(E::Binary { op: NB::GreaterEqual, left: p2, right: n });
+        let out_of_range = fb.add(E::Binary {
+            op: NB::GreaterEqual,
+            left: p2,
+            right: n,
+        });
         fb.flush();
         let mut ret = naga::Block::new();
         ret.push(Statement::Return { value: None }, Span::UNDEFINED);
-        fb.push(Statement::If { condition: out_of_range, accept: ret, reject: naga::Block::new() });
+        fb.push(Statement::If {
+            condition: out_of_range,
+            accept: ret,
+            reject: naga::Block::new(),
+        });
         for (h, l) in k.locals.iter() {
             let mut ty = self.ty(l.ty);
             if let Some(len) = l.len {
                 let stride = (l.ty.width() as u32 * 4).max(4);
-                let stride = if l.ty == Ty::Vec3 { 16 } else if l.ty == Ty::Mat4 { 64 } else { stride };
+                let stride = if l.ty == Ty::Vec3 {
+                    16
+                } else if l.ty == Ty::Mat4 {
+                    64
+                } else {
+                    stride
+                };
                 ty = self.m.types.insert(
-                    Type { name: None, inner: TypeInner::Array { base: ty, size: naga::ArraySize::Constant(std::num::NonZeroU32::new(len).expect("len")), stride } },
+                    Type {
+                        name: None,
+                        inner: TypeInner::Array {
+                            base: ty,
+                            size: naga::ArraySize::Constant(
+                                std::num::NonZeroU32::new(len).expect("len"),
+                            ),
+                            stride,
+                        },
+                    },
                     Span::UNDEFINED,
                 );
             }
-            let lv = fb.f.local_variables.append(LocalVariable { name: Some(sanitize(&l.name)), ty, init: None }, Span::UNDEFINED);
+            let lv = fb.f.local_variables.append(
+                LocalVariable {
+                    name: Some(sanitize(&l.name)),
+                    ty,
+                    init: None,
+                },
+                Span::UNDEFINED,
+            );
             fb.locals.insert(h.index(), lv);
         }
         fb.functions = functions.to_vec();
@@ -326,11 +537,24 @@ impl ModuleBuilder {
             let ptr = fb.add(E::LocalVariable(lv));
             let v = fb.add(E::Load { pointer: ptr });
             for c in 0..o.ty.width() {
-                let comp = if o.ty.width() == 1 { v } else { fb.add(E::AccessIndex { base: v, index: c as u32 }) };
+                let comp = if o.ty.width() == 1 {
+                    v
+                } else {
+                    fb.add(E::AccessIndex {
+                        base: v,
+                        index: c as u32,
+                    })
+                };
                 let idx = fb.soa_index(self, base + c as u32);
                 let buf = fb.add(E::GlobalVariable(self.globals.outputs.expect("declared")));
-                let slot = fb.add(E::Access { base: buf, index: idx });
-                fb.push(Statement::Store { pointer: slot, value: comp });
+                let slot = fb.add(E::Access {
+                    base: buf,
+                    index: idx,
+                });
+                fb.push(Statement::Store {
+                    pointer: slot,
+                    value: comp,
+                });
             }
         }
         let func = fb.finish();
@@ -350,7 +574,16 @@ impl ModuleBuilder {
 }
 
 fn sanitize(name: &str) -> String {
-    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     format!("v_{s}")
 }
 
@@ -374,25 +607,83 @@ struct FnBuilder<'k> {
     point: Option<Handle<LocalVariable>>,
     functions: Vec<Handle<Function>>,
     loop_counter: u32,
+    /// Nesting depth of each expression as the WGSL writer would inline it.
+    depth: HashMap<Handle<E>, u32>,
+}
+
+/// Expressions nested deeper than this get a `let` name, so the WGSL text
+/// stays within WGSL parsers' recursion limits (long noise sums).
+const MAX_INLINE_DEPTH: u32 = 24;
+
+fn children(e: &E) -> Vec<Handle<E>> {
+    match e {
+        E::Binary { left, right, .. } => vec![*left, *right],
+        E::Unary { expr, .. } | E::As { expr, .. } => vec![*expr],
+        E::Select {
+            condition,
+            accept,
+            reject,
+        } => vec![*condition, *accept, *reject],
+        E::Math {
+            arg,
+            arg1,
+            arg2,
+            arg3,
+            ..
+        } => [Some(*arg), *arg1, *arg2, *arg3]
+            .into_iter()
+            .flatten()
+            .collect(),
+        E::Compose { components, .. } => components.clone(),
+        E::Access { base, index } => vec![*base, *index],
+        E::AccessIndex { base, .. } => vec![*base],
+        E::Splat { value, .. } => vec![*value],
+        E::Swizzle { vector, .. } => vec![*vector],
+        E::Load { pointer } => vec![*pointer],
+        E::Relational { argument, .. } => vec![*argument],
+        _ => Vec::new(),
+    }
 }
 
 fn pre_emitted(e: &E) -> bool {
     matches!(
         e,
-        E::Literal(_) | E::Constant(_) | E::Override(_) | E::ZeroValue(_) | E::FunctionArgument(_) | E::GlobalVariable(_) | E::LocalVariable(_) | E::CallResult(_)
+        E::Literal(_)
+            | E::Constant(_)
+            | E::Override(_)
+            | E::ZeroValue(_)
+            | E::FunctionArgument(_)
+            | E::GlobalVariable(_)
+            | E::LocalVariable(_)
+            | E::CallResult(_)
     )
 }
 
 impl<'k> FnBuilder<'k> {
     fn new(f: Function, src: Source, k: &'k Kernel) -> FnBuilder<'k> {
-        FnBuilder { f, src, k, vals: HashMap::new(), locals: HashMap::new(), blocks: vec![naga::Block::new()], emit_start: 0, point: None, functions: Vec::new(), loop_counter: 0 }
+        FnBuilder {
+            f,
+            src,
+            k,
+            vals: HashMap::new(),
+            locals: HashMap::new(),
+            blocks: vec![naga::Block::new()],
+            emit_start: 0,
+            point: None,
+            functions: Vec::new(),
+            loop_counter: 0,
+            depth: HashMap::new(),
+        }
     }
 
     fn flush(&mut self) {
         let len = self.f.expressions.len();
         if len > self.emit_start {
             let range = self.f.expressions.range_from(self.emit_start);
-            self.blocks.last_mut().expect("block").push(Statement::Emit(range), Span::UNDEFINED);
+            self.blocks
+                .last_mut()
+                .expect("block")
+                .push(Statement::Emit(range), Span::UNDEFINED);
         }
         self.emit_start = len;
     }
@@ -404,13 +695,30 @@ impl<'k> FnBuilder<'k> {
             self.emit_start = self.f.expressions.len();
             h
         } else {
-            self.f.expressions.append(e, Span::UNDEFINED)
+            let d = 1 + children(&e)
+                .iter()
+                .map(|c| self.depth.get(c).copied().unwrap_or(0))
+                .max()
+                .unwrap_or(0);
+            let h = self.f.expressions.append(e, Span::UNDEFINED);
+            if d > MAX_INLINE_DEPTH {
+                self.f
+                    .named_expressions
+                    .insert(h, format!("t{}", h.index()));
+                self.depth.insert(h, 0);
+            } else {
+                self.depth.insert(h, d);
+            }
+            h
         }
     }
 
     fn push(&mut self, s: Statement) {
         self.flush();
-        self.blocks.last_mut().expect("block").push(s, Span::UNDEFINED);
+        self.blocks
+            .last_mut()
+            .expect("block")
+            .push(s, Span::UNDEFINED);
     }
 
     fn finish(mut self) -> Function {
@@ -444,9 +752,17 @@ impl<'k> FnBuilder<'k> {
     fn soa_index(&mut self, mb: &ModuleBuilder, component: u32) -> Handle<E> {
         let n = self.info_field(mb, 0);
         let c = self.lit_u(component);
-        let cn = self.add(E::Binary { op: NB::Multiply, left: c, right: n });
+        let cn = self.add(E::Binary {
+            op: NB::Multiply,
+            left: c,
+            right: n,
+        });
         let p = self.load_point();
-        self.add(E::Binary { op: NB::Add, left: cn, right: p })
+        self.add(E::Binary {
+            op: NB::Add,
+            left: cn,
+            right: p,
+        })
     }
 
     fn value(&self, h: ir::Handle<ir::Expression>) -> Handle<E> {
@@ -465,17 +781,31 @@ impl<'k> FnBuilder<'k> {
                 Stmt::Store { local, value } => {
                     let p = self.add(E::LocalVariable(self.locals[&local.index()]));
                     let v = self.value(*value);
-                    self.push(Statement::Store { pointer: p, value: v });
+                    self.push(Statement::Store {
+                        pointer: p,
+                        value: v,
+                    });
                 }
-                Stmt::StoreElem { local, index, value } => {
+                Stmt::StoreElem {
+                    local,
+                    index,
+                    value,
+                } => {
                     let p = self.add(E::LocalVariable(self.locals[&local.index()]));
                     let len = self.k.locals[*local].len.unwrap_or(1) as i32;
                     let i = self.clamp_index(self.value(*index), len);
                     let a = self.add(E::Access { base: p, index: i });
                     let v = self.value(*value);
-                    self.push(Statement::Store { pointer: a, value: v });
+                    self.push(Statement::Store {
+                        pointer: a,
+                        value: v,
+                    });
                 }
-                Stmt::If { cond, accept, reject } => {
+                Stmt::If {
+                    cond,
+                    accept,
+                    reject,
+                } => {
                     let c = self.value(*cond);
                     self.flush();
                     self.blocks.push(naga::Block::new());
@@ -486,7 +816,11 @@ impl<'k> FnBuilder<'k> {
                     self.block(mb, reject)?;
                     self.flush();
                     let r = self.blocks.pop().expect("block");
-                    self.push(Statement::If { condition: c, accept: a, reject: r });
+                    self.push(Statement::If {
+                        condition: c,
+                        accept: a,
+                        reject: r,
+                    });
                 }
                 Stmt::Loop { body, continuing } => {
                     // Bounded: each loop counts its iterations and stops
@@ -495,32 +829,57 @@ impl<'k> FnBuilder<'k> {
                     let u32t = mb.u32();
                     self.loop_counter += 1;
                     let counter = self.f.local_variables.append(
-                        LocalVariable { name: Some(format!("salt_iterations{}", self.loop_counter)), ty: u32t, init: None },
+                        LocalVariable {
+                            name: Some(format!("salt_iterations{}", self.loop_counter)),
+                            ty: u32t,
+                            init: None,
+                        },
                         Span::UNDEFINED,
                     );
                     let cp = self.add(E::LocalVariable(counter));
                     let zero = self.lit_u(0);
-                    self.push(Statement::Store { pointer: cp, value: zero });
+                    self.push(Statement::Store {
+                        pointer: cp,
+                        value: zero,
+                    });
                     self.flush();
                     self.blocks.push(naga::Block::new());
                     let cp = self.add(E::LocalVariable(counter));
                     let cur = self.add(E::Load { pointer: cp });
                     let one = self.lit_u(1);
-                    let next = self.add(E::Binary { op: NB::Add, left: cur, right: one });
-                    self.push(Statement::Store { pointer: cp, value: next });
+                    let next = self.add(E::Binary {
+                        op: NB::Add,
+                        left: cur,
+                        right: one,
+                    });
+                    self.push(Statement::Store {
+                        pointer: cp,
+                        value: next,
+                    });
                     let budget = self.info_field(mb, 2);
-                    let over = self.add(E::Binary { op: NB::Greater, left: next, right: budget });
+                    let over = self.add(E::Binary {
+                        op: NB::Greater,
+                        left: next,
+                        right: budget,
+                    });
                     self.flush();
                     self.blocks.push(naga::Block::new());
                     let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
                     let p = self.load_point();
                     let slot = self.add(E::Access { base: st, index: p });
                     let one = self.lit_u(1);
-                    self.push(Statement::Store { pointer: slot, value: one });
+                    self.push(Statement::Store {
+                        pointer: slot,
+                        value: one,
+                    });
                     self.push(Statement::Break);
                     self.flush();
                     let stop = self.blocks.pop().expect("block");
-                    self.push(Statement::If { condition: over, accept: stop, reject: naga::Block::new() });
+                    self.push(Statement::If {
+                        condition: over,
+                        accept: stop,
+                        reject: naga::Block::new(),
+                    });
                     self.block(mb, body)?;
                     self.flush();
                     let nb = self.blocks.pop().expect("block");
@@ -528,7 +887,11 @@ impl<'k> FnBuilder<'k> {
                     self.block(mb, continuing)?;
                     self.flush();
                     let nc = self.blocks.pop().expect("block");
-                    self.push(Statement::Loop { body: nb, continuing: nc, break_if: None });
+                    self.push(Statement::Loop {
+                        body: nb,
+                        continuing: nc,
+                        break_if: None,
+                    });
                 }
                 Stmt::Break => self.push(Statement::Break),
                 Stmt::Continue => self.push(Statement::Continue),
@@ -542,24 +905,53 @@ impl<'k> FnBuilder<'k> {
     fn clamp_index(&mut self, i: Handle<E>, len: i32) -> Handle<E> {
         let lo = self.lit_i(0);
         let hi = self.lit_i(len - 1);
-        self.add(E::Math { fun: MF::Clamp, arg: i, arg1: Some(lo), arg2: Some(hi), arg3: None })
+        self.add(E::Math {
+            fun: MF::Clamp,
+            arg: i,
+            arg1: Some(lo),
+            arg2: Some(hi),
+            arg3: None,
+        })
     }
 
     fn math1(&mut self, fun: MF, a: Handle<E>) -> Handle<E> {
-        self.add(E::Math { fun, arg: a, arg1: None, arg2: None, arg3: None })
+        self.add(E::Math {
+            fun,
+            arg: a,
+            arg1: None,
+            arg2: None,
+            arg3: None,
+        })
     }
     fn math2(&mut self, fun: MF, a: Handle<E>, b: Handle<E>) -> Handle<E> {
-        self.add(E::Math { fun, arg: a, arg1: Some(b), arg2: None, arg3: None })
+        self.add(E::Math {
+            fun,
+            arg: a,
+            arg1: Some(b),
+            arg2: None,
+            arg3: None,
+        })
     }
     fn bin(&mut self, op: NB, a: Handle<E>, b: Handle<E>) -> Handle<E> {
-        self.add(E::Binary { op, left: a, right: b })
+        self.add(E::Binary {
+            op,
+            left: a,
+            right: b,
+        })
     }
     fn splat3(&mut self, v: Handle<E>) -> Handle<E> {
-        self.add(E::Splat { size: VectorSize::Tri, value: v })
+        self.add(E::Splat {
+            size: VectorSize::Tri,
+            value: v,
+        })
     }
     fn xyz(&mut self, v: Handle<E>) -> Handle<E> {
         use SwizzleComponent::*;
-        self.add(E::Swizzle { size: VectorSize::Tri, vector: v, pattern: [X, Y, Z, W] })
+        self.add(E::Swizzle {
+            size: VectorSize::Tri,
+            vector: v,
+            pattern: [X, Y, Z, W],
+        })
     }
 
     fn ty_of(&self, h: ir::Handle<ir::Expression>) -> Ty {
@@ -568,7 +960,11 @@ impl<'k> FnBuilder<'k> {
 
     /// Widens a float to a vector when the other operand is one.
     fn match_width(&mut self, v: Handle<E>, from: Ty, to: Ty) -> Handle<E> {
-        if from == Ty::Float && to == Ty::Vec3 { self.splat3(v) } else { v }
+        if from == Ty::Float && to == Ty::Vec3 {
+            self.splat3(v)
+        } else {
+            v
+        }
     }
 
     fn expr(&mut self, mb: &mut ModuleBuilder, i: usize) -> Result<Handle<E>, GpuError> {
@@ -584,12 +980,26 @@ impl<'k> FnBuilder<'k> {
                 let comps: Vec<Handle<E>> = cs.iter().map(|c| self.value(*c)).collect();
                 if ty == Ty::Mat4 {
                     let v4 = mb.vec4();
-                    let cols: Vec<Handle<E>> = comps.chunks(4).map(|r| self.add(E::Compose { ty: v4, components: r.to_vec() })).collect();
+                    let cols: Vec<Handle<E>> = comps
+                        .chunks(4)
+                        .map(|r| {
+                            self.add(E::Compose {
+                                ty: v4,
+                                components: r.to_vec(),
+                            })
+                        })
+                        .collect();
                     let mt = mb.ty(Ty::Mat4);
-                    self.add(E::Compose { ty: mt, components: cols })
+                    self.add(E::Compose {
+                        ty: mt,
+                        components: cols,
+                    })
                 } else {
                     let t = mb.ty(ty);
-                    self.add(E::Compose { ty: t, components: comps })
+                    self.add(E::Compose {
+                        ty: t,
+                        components: comps,
+                    })
                 }
             }
             Expr::Splat(a) => {
@@ -600,11 +1010,17 @@ impl<'k> FnBuilder<'k> {
                     let cols: Vec<Handle<E>> = (0..4)
                         .map(|c| {
                             let comps = (0..4).map(|r| if r == c { v } else { z }).collect();
-                            self.add(E::Compose { ty: v4, components: comps })
+                            self.add(E::Compose {
+                                ty: v4,
+                                components: comps,
+                            })
                         })
                         .collect();
                     let mt = mb.ty(Ty::Mat4);
-                    self.add(E::Compose { ty: mt, components: cols })
+                    self.add(E::Compose {
+                        ty: mt,
+                        components: cols,
+                    })
                 } else {
                     self.splat3(v)
                 }
@@ -612,10 +1028,19 @@ impl<'k> FnBuilder<'k> {
             Expr::Extract(a, c) => {
                 let v = self.value(*a);
                 if self.ty_of(*a) == Ty::Mat4 {
-                    let col = self.add(E::AccessIndex { base: v, index: *c as u32 / 4 });
-                    self.add(E::AccessIndex { base: col, index: *c as u32 % 4 })
+                    let col = self.add(E::AccessIndex {
+                        base: v,
+                        index: *c as u32 / 4,
+                    });
+                    self.add(E::AccessIndex {
+                        base: col,
+                        index: *c as u32 % 4,
+                    })
                 } else {
-                    self.add(E::AccessIndex { base: v, index: *c as u32 })
+                    self.add(E::AccessIndex {
+                        base: v,
+                        index: *c as u32,
+                    })
                 }
             }
             Expr::Input(idx) => match &self.src {
@@ -623,33 +1048,50 @@ impl<'k> FnBuilder<'k> {
                 Source::Buffers(layout) => {
                     let (uniform, base) = layout.inputs[*idx as usize];
                     if uniform {
-                        let buf = self.add(E::GlobalVariable(mb.globals.uniforms.expect("declared")));
+                        let buf =
+                            self.add(E::GlobalVariable(mb.globals.uniforms.expect("declared")));
                         let v4 = mb.vec4();
                         let mut cols = Vec::new();
                         for r in 0..4 {
                             let mut comps = Vec::new();
                             for c in 0..4 {
                                 let ix = self.lit_u(base + 4 * r + c);
-                                let slot = self.add(E::Access { base: buf, index: ix });
+                                let slot = self.add(E::Access {
+                                    base: buf,
+                                    index: ix,
+                                });
                                 comps.push(self.add(E::Load { pointer: slot }));
                             }
-                            cols.push(self.add(E::Compose { ty: v4, components: comps }));
+                            cols.push(self.add(E::Compose {
+                                ty: v4,
+                                components: comps,
+                            }));
                         }
                         let mt = mb.ty(Ty::Mat4);
-                        self.add(E::Compose { ty: mt, components: cols })
+                        self.add(E::Compose {
+                            ty: mt,
+                            components: cols,
+                        })
                     } else {
                         let mut comps = Vec::new();
                         for c in 0..ty.width() as u32 {
                             let ix = self.soa_index(mb, base + c);
-                            let buf = self.add(E::GlobalVariable(mb.globals.inputs.expect("declared")));
-                            let slot = self.add(E::Access { base: buf, index: ix });
+                            let buf =
+                                self.add(E::GlobalVariable(mb.globals.inputs.expect("declared")));
+                            let slot = self.add(E::Access {
+                                base: buf,
+                                index: ix,
+                            });
                             comps.push(self.add(E::Load { pointer: slot }));
                         }
                         if comps.len() == 1 {
                             comps[0]
                         } else {
                             let t = mb.ty(ty);
-                            self.add(E::Compose { ty: t, components: comps })
+                            self.add(E::Compose {
+                                ty: t,
+                                components: comps,
+                            })
                         }
                     }
                 }
@@ -674,10 +1116,18 @@ impl<'k> FnBuilder<'k> {
                 self.add(E::Unary { op, expr: v })
             }
             Expr::Binary(op, a, b) => self.binary(*op, *a, *b, ty),
-            Expr::Select { cond, accept, reject } => {
+            Expr::Select {
+                cond,
+                accept,
+                reject,
+            } => {
                 let c = self.value(*cond);
                 let (a, r) = (self.value(*accept), self.value(*reject));
-                self.add(E::Select { condition: c, accept: a, reject: r })
+                self.add(E::Select {
+                    condition: c,
+                    accept: a,
+                    reject: r,
+                })
             }
             Expr::Math(f, args) => self.math(mb, *f, args, ty)?,
             Expr::Convert(a) => {
@@ -686,14 +1136,22 @@ impl<'k> FnBuilder<'k> {
                     Ty::Int => ScalarKind::Sint,
                     _ => ScalarKind::Float,
                 };
-                self.add(E::As { expr: v, kind, convert: Some(4) })
+                self.add(E::As {
+                    expr: v,
+                    kind,
+                    convert: Some(4),
+                })
             }
             Expr::Call(f, args) => {
                 let fh = self.functions[*f as usize];
                 let args: Vec<Handle<E>> = args.iter().map(|a| self.value(*a)).collect();
                 self.flush();
                 let r = self.add(E::CallResult(fh));
-                self.push(Statement::Call { function: fh, arguments: args, result: Some(r) });
+                self.push(Statement::Call {
+                    function: fh,
+                    arguments: args,
+                    result: Some(r),
+                });
                 r
             }
             Expr::Table(t, idx) => {
@@ -715,10 +1173,19 @@ impl<'k> FnBuilder<'k> {
                 let xs = self.euclid_mod_const(self.value(*x), size as i32);
                 let ys = self.euclid_mod_const(self.value(*y), size as i32);
                 let iv2 = mb.ivec2();
-                let coord = self.add(E::Compose { ty: iv2, components: vec![xs, ys] });
+                let coord = self.add(E::Compose {
+                    ty: iv2,
+                    components: vec![xs, ys],
+                });
                 let img = self.add(E::GlobalVariable(tex));
                 let level = self.lit_i(0);
-                let t = self.add(E::ImageLoad { image: img, coordinate: coord, array_index: None, sample: None, level: Some(level) });
+                let t = self.add(E::ImageLoad {
+                    image: img,
+                    coordinate: coord,
+                    array_index: None,
+                    sample: None,
+                    level: Some(level),
+                });
                 self.xyz(t)
             }
             Expr::NoiseSample { texture, x, y } => {
@@ -733,7 +1200,10 @@ impl<'k> FnBuilder<'k> {
                 let u = self.bin(NB::Divide, xh, sz);
                 let v = self.bin(NB::Divide, yh, sz);
                 let v2 = mb.vec2();
-                let coord = self.add(E::Compose { ty: v2, components: vec![u, v] });
+                let coord = self.add(E::Compose {
+                    ty: v2,
+                    components: vec![u, v],
+                });
                 let img = self.add(E::GlobalVariable(tex));
                 let s = self.add(E::GlobalVariable(samp));
                 let t = self.add(E::ImageSample {
@@ -750,9 +1220,15 @@ impl<'k> FnBuilder<'k> {
                 self.xyz(t)
             }
             Expr::Random { site } => self.random(mb, *site, ty),
-            Expr::Texture { .. } => return Err(GpuError::Unsupported("texture() of image files".into())),
+            Expr::Texture { .. } => {
+                return Err(GpuError::Unsupported("texture() of image files".into()))
+            }
             Expr::Environment { .. } => return Err(GpuError::Unsupported("environment()".into())),
-            Expr::Deriv { .. } => return Err(GpuError::Unsupported("derivatives (Du, Dv, area, calculatenormal, filterwidth)".into())),
+            Expr::Deriv { .. } => {
+                return Err(GpuError::Unsupported(
+                    "derivatives (Du, Dv, area, calculatenormal, filterwidth)".into(),
+                ))
+            }
         })
     }
 
@@ -763,10 +1239,20 @@ impl<'k> FnBuilder<'k> {
         let z = self.lit_i(0);
         let neg = self.bin(NB::Less, r, z);
         let rp = self.bin(NB::Add, r, mm);
-        self.add(E::Select { condition: neg, accept: rp, reject: r })
+        self.add(E::Select {
+            condition: neg,
+            accept: rp,
+            reject: r,
+        })
     }
 
-    fn binary(&mut self, op: BinaryOp, a: ir::Handle<ir::Expression>, b: ir::Handle<ir::Expression>, ty: Ty) -> Handle<E> {
+    fn binary(
+        &mut self,
+        op: BinaryOp,
+        a: ir::Handle<ir::Expression>,
+        b: ir::Handle<ir::Expression>,
+        ty: Ty,
+    ) -> Handle<E> {
         let (ta, tb) = (self.ty_of(a), self.ty_of(b));
         let (x, y) = (self.value(a), self.value(b));
         if ta == Ty::Int {
@@ -779,9 +1265,17 @@ impl<'k> FnBuilder<'k> {
                     let z = self.lit_i(0);
                     let one = self.lit_i(1);
                     let is0 = self.bin(NB::Equal, y, z);
-                    let safe = self.add(E::Select { condition: is0, accept: one, reject: y });
+                    let safe = self.add(E::Select {
+                        condition: is0,
+                        accept: one,
+                        reject: y,
+                    });
                     let q = self.bin(NB::Divide, x, safe);
-                    self.add(E::Select { condition: is0, accept: z, reject: q })
+                    self.add(E::Select {
+                        condition: is0,
+                        accept: z,
+                        reject: q,
+                    })
                 }
                 BinaryOp::Mod => {
                     // Euclidean: r = x % |y| adjusted into [0, |y|); y = 0 gives 0.
@@ -789,23 +1283,55 @@ impl<'k> FnBuilder<'k> {
                     let one = self.lit_i(1);
                     let ay = self.math1(MF::Abs, y);
                     let is0 = self.bin(NB::Equal, ay, z);
-                    let safe = self.add(E::Select { condition: is0, accept: one, reject: ay });
+                    let safe = self.add(E::Select {
+                        condition: is0,
+                        accept: one,
+                        reject: ay,
+                    });
                     let r = self.bin(NB::Modulo, x, safe);
                     let neg = self.bin(NB::Less, r, z);
                     let rp = self.bin(NB::Add, r, safe);
-                    let r = self.add(E::Select { condition: neg, accept: rp, reject: r });
-                    self.add(E::Select { condition: is0, accept: z, reject: r })
+                    let r = self.add(E::Select {
+                        condition: neg,
+                        accept: rp,
+                        reject: r,
+                    });
+                    self.add(E::Select {
+                        condition: is0,
+                        accept: z,
+                        reject: r,
+                    })
                 }
                 BinaryOp::BitAnd => self.bin(NB::And, x, y),
                 BinaryOp::BitXor => self.bin(NB::ExclusiveOr, x, y),
                 BinaryOp::Shr | BinaryOp::Shl => {
                     // A logical shift of the 32-bit pattern by (y mod 32).
-                    let ux = self.add(E::As { expr: x, kind: ScalarKind::Uint, convert: None });
-                    let uy = self.add(E::As { expr: y, kind: ScalarKind::Uint, convert: None });
+                    let ux = self.add(E::As {
+                        expr: x,
+                        kind: ScalarKind::Uint,
+                        convert: None,
+                    });
+                    let uy = self.add(E::As {
+                        expr: y,
+                        kind: ScalarKind::Uint,
+                        convert: None,
+                    });
                     let m = self.lit_u(31);
                     let uy = self.bin(NB::And, uy, m);
-                    let s = self.bin(if op == BinaryOp::Shr { NB::ShiftRight } else { NB::ShiftLeft }, ux, uy);
-                    self.add(E::As { expr: s, kind: ScalarKind::Sint, convert: None })
+                    let s = self.bin(
+                        if op == BinaryOp::Shr {
+                            NB::ShiftRight
+                        } else {
+                            NB::ShiftLeft
+                        },
+                        ux,
+                        uy,
+                    );
+                    self.add(E::As {
+                        expr: s,
+                        kind: ScalarKind::Sint,
+                        convert: None,
+                    })
                 }
                 BinaryOp::Eq => self.bin(NB::Equal, x, y),
                 BinaryOp::Ne => self.bin(NB::NotEqual, x, y),
@@ -821,12 +1347,24 @@ impl<'k> FnBuilder<'k> {
             BinaryOp::Add | BinaryOp::Sub => {
                 let x = self.match_width(x, ta, ty);
                 let y = self.match_width(y, tb, ty);
-                self.bin(if op == BinaryOp::Add { NB::Add } else { NB::Subtract }, x, y)
+                self.bin(
+                    if op == BinaryOp::Add {
+                        NB::Add
+                    } else {
+                        NB::Subtract
+                    },
+                    x,
+                    y,
+                )
             }
             BinaryOp::Mul => self.bin(NB::Multiply, x, y),
             BinaryOp::Div => {
                 // naga divides vectors by vectors only.
-                let y = if ta == Ty::Vec3 { self.match_width(y, tb, Ty::Vec3) } else { y };
+                let y = if ta == Ty::Vec3 {
+                    self.match_width(y, tb, Ty::Vec3)
+                } else {
+                    y
+                };
                 self.bin(NB::Divide, x, y)
             }
             BinaryOp::Mod => {
@@ -838,8 +1376,20 @@ impl<'k> FnBuilder<'k> {
                 self.bin(NB::Subtract, x, p)
             }
             BinaryOp::Eq | BinaryOp::Ne if ta == Ty::Vec3 => {
-                let c = self.bin(if op == BinaryOp::Eq { NB::Equal } else { NB::NotEqual }, x, y);
-                let fun = if op == BinaryOp::Eq { RelationalFunction::All } else { RelationalFunction::Any };
+                let c = self.bin(
+                    if op == BinaryOp::Eq {
+                        NB::Equal
+                    } else {
+                        NB::NotEqual
+                    },
+                    x,
+                    y,
+                );
+                let fun = if op == BinaryOp::Eq {
+                    RelationalFunction::All
+                } else {
+                    RelationalFunction::Any
+                };
                 self.add(E::Relational { fun, argument: c })
             }
             BinaryOp::Eq => self.bin(NB::Equal, x, y),
@@ -850,11 +1400,19 @@ impl<'k> FnBuilder<'k> {
             BinaryOp::Ge => self.bin(NB::GreaterEqual, x, y),
             BinaryOp::And => self.bin(NB::LogicalAnd, x, y),
             BinaryOp::Or => self.bin(NB::LogicalOr, x, y),
-            BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => self.bin(NB::And, x, y),
+            BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {
+                self.bin(NB::And, x, y)
+            }
         }
     }
 
-    fn math(&mut self, mb: &mut ModuleBuilder, f: MathFn, args: &[ir::Handle<ir::Expression>], ty: Ty) -> Result<Handle<E>, GpuError> {
+    fn math(
+        &mut self,
+        mb: &mut ModuleBuilder,
+        f: MathFn,
+        args: &[ir::Handle<ir::Expression>],
+        ty: Ty,
+    ) -> Result<Handle<E>, GpuError> {
         let v: Vec<Handle<E>> = args.iter().map(|a| self.value(*a)).collect();
         let tys: Vec<Ty> = args.iter().map(|a| self.ty_of(*a)).collect();
         // Float arguments of a vector operation are splatted (WGSL wants equal types).
@@ -909,12 +1467,28 @@ impl<'k> FnBuilder<'k> {
             }
             Clamp | Smoothstep => {
                 let (a, b, c) = (w(self, 0), w(self, 1), w(self, 2));
-                let fun = if f == Clamp { MF::Clamp } else { MF::SmoothStep };
-                self.add(E::Math { fun, arg: a, arg1: Some(b), arg2: Some(c), arg3: None })
+                let fun = if f == Clamp {
+                    MF::Clamp
+                } else {
+                    MF::SmoothStep
+                };
+                self.add(E::Math {
+                    fun,
+                    arg: a,
+                    arg1: Some(b),
+                    arg2: Some(c),
+                    arg3: None,
+                })
             }
             Mix => {
                 let (a, b) = (w(self, 0), w(self, 1));
-                self.add(E::Math { fun: MF::Mix, arg: a, arg1: Some(b), arg2: Some(v[2]), arg3: None })
+                self.add(E::Math {
+                    fun: MF::Mix,
+                    arg: a,
+                    arg1: Some(b),
+                    arg2: Some(v[2]),
+                    arg3: None,
+                })
             }
             Dot => self.math2(MF::Dot, v[0], v[1]),
             Cross => self.math2(MF::Cross, v[0], v[1]),
@@ -926,15 +1500,31 @@ impl<'k> FnBuilder<'k> {
                 let pos = self.bin(NB::Greater, d, z);
                 let nrm = self.math1(MF::Normalize, v[0]);
                 let zv = self.splat3(z);
-                self.add(E::Select { condition: pos, accept: nrm, reject: zv })
+                self.add(E::Select {
+                    condition: pos,
+                    accept: nrm,
+                    reject: zv,
+                })
             }
             TransformPoint | TransformVector => {
                 let wv = self.lit_f(if f == TransformPoint { 1.0 } else { 0.0 });
-                let x = self.add(E::AccessIndex { base: v[1], index: 0 });
-                let y = self.add(E::AccessIndex { base: v[1], index: 1 });
-                let z = self.add(E::AccessIndex { base: v[1], index: 2 });
+                let x = self.add(E::AccessIndex {
+                    base: v[1],
+                    index: 0,
+                });
+                let y = self.add(E::AccessIndex {
+                    base: v[1],
+                    index: 1,
+                });
+                let z = self.add(E::AccessIndex {
+                    base: v[1],
+                    index: 2,
+                });
                 let v4t = mb.vec4();
-                let p4 = self.add(E::Compose { ty: v4t, components: vec![x, y, z, wv] });
+                let p4 = self.add(E::Compose {
+                    ty: v4t,
+                    components: vec![x, y, z, wv],
+                });
                 let r = self.bin(NB::Multiply, v[0], p4);
                 let xyz = self.xyz(r);
                 if f == TransformVector {
@@ -944,7 +1534,11 @@ impl<'k> FnBuilder<'k> {
                     let z0 = self.lit_f(0.0);
                     let one = self.lit_f(1.0);
                     let is0 = self.bin(NB::Equal, rw, z0);
-                    let d = self.add(E::Select { condition: is0, accept: one, reject: rw });
+                    let d = self.add(E::Select {
+                        condition: is0,
+                        accept: one,
+                        reject: rw,
+                    });
                     let d3 = self.splat3(d);
                     self.bin(NB::Divide, xyz, d3)
                 }
@@ -952,7 +1546,11 @@ impl<'k> FnBuilder<'k> {
             MatMul => self.bin(NB::Multiply, v[1], v[0]),
             Determinant => self.math1(MF::Determinant, v[0]),
             Transpose => self.math1(MF::Transpose, v[0]),
-            TransformNormal | Inverse => return Err(GpuError::Unsupported("matrix inverses (ntransform, normal casts, matrix division)".into())),
+            TransformNormal | Inverse => {
+                return Err(GpuError::Unsupported(
+                    "matrix inverses (ntransform, normal casts, matrix division)".into(),
+                ))
+            }
         })
     }
 
@@ -961,11 +1559,18 @@ impl<'k> FnBuilder<'k> {
     fn random(&mut self, mb: &mut ModuleBuilder, site: u32, ty: Ty) -> Handle<E> {
         let ids = self.add(E::GlobalVariable(mb.globals.point_ids.expect("declared")));
         let p = self.load_point();
-        let slot = self.add(E::Access { base: ids, index: p });
+        let slot = self.add(E::Access {
+            base: ids,
+            index: p,
+        });
         let id = self.add(E::Load { pointer: slot });
         let mut comps = Vec::new();
         for channel in 0..ty.width() as u32 {
-            let mut v = [id, self.lit_u(site.wrapping_mul(0x9E37_79B9) ^ channel), self.lit_u(channel.wrapping_add(0x632B_E5AB))];
+            let mut v = [
+                id,
+                self.lit_u(site.wrapping_mul(0x9E37_79B9) ^ channel),
+                self.lit_u(channel.wrapping_add(0x632B_E5AB)),
+            ];
             for _ in 0..2 {
                 for c in v.iter_mut() {
                     let a = self.lit_u(1664525);
@@ -987,7 +1592,11 @@ impl<'k> FnBuilder<'k> {
             }
             let eight = self.lit_u(8);
             let top = self.bin(NB::ShiftRight, v[0], eight);
-            let f = self.add(E::As { expr: top, kind: ScalarKind::Float, convert: Some(4) });
+            let f = self.add(E::As {
+                expr: top,
+                kind: ScalarKind::Float,
+                convert: Some(4),
+            });
             let den = self.lit_f(16_777_216.0);
             comps.push(self.bin(NB::Divide, f, den));
         }
@@ -995,7 +1604,10 @@ impl<'k> FnBuilder<'k> {
             comps[0]
         } else {
             let t = mb.ty(ty);
-            self.add(E::Compose { ty: t, components: comps })
+            self.add(E::Compose {
+                ty: t,
+                components: comps,
+            })
         }
     }
 }

@@ -4,6 +4,7 @@
 //! (`src/main.rs`, `src/cli/`).
 
 pub mod eval;
+pub mod gpu;
 pub mod interp;
 pub mod linalg;
 pub mod render;

@@ -202,14 +202,18 @@ fn run(cli: Cli) -> Result<(), String> {
             let text = match emit {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
                 Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
-                Emit::Wgsl => match salt_compiler::naga_out::emit(&c.shader.as_ref().expect("ok").kernel) {
-                    Ok(m) => m.wgsl,
-                    Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => {
-                        let ir = salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel);
-                        return Err(format!("{ir}\nerror: {e}"));
+                Emit::Wgsl => {
+                    match salt_compiler::naga_out::emit(&c.shader.as_ref().expect("ok").kernel) {
+                        Ok(m) => m.wgsl,
+                        Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => {
+                            let ir = salt_compiler::ir::print_kernel(
+                                &c.shader.as_ref().expect("ok").kernel,
+                            );
+                            return Err(format!("{ir}\nerror: {e}"));
+                        }
+                        Err(e) => return Err(format!("error: {e}")),
                     }
-                    Err(e) => return Err(format!("error: {e}")),
-                },
+                }
             };
             match output {
                 Some(p) => std::fs::write(&p, text)

@@ -179,6 +179,7 @@ pub fn shade_interp<R: Real>(
     let ci = kernel.outputs.iter().position(|o| o.name == "Ci");
     let oi = kernel.outputs.iter().position(|o| o.name == "Oi");
     let chunks: Vec<usize> = (0..total.div_ceil(BATCH)).collect();
+    let ids = point_ids(pts);
     let results: Vec<Result<BatchPixels, RunError>> = chunks
         .par_iter()
         .map_init(
@@ -198,13 +199,7 @@ pub fn shade_interp<R: Real>(
                         n,
                     )?);
                 }
-                let point_ids: Vec<u32> = (start..end)
-                    .map(|i| {
-                        (pts.pixel[i] as u32)
-                            .wrapping_mul(61)
-                            .wrapping_add((i / (pts.width * pts.height).max(1)) as u32)
-                    })
-                    .collect();
+                let point_ids = ids[start..end].to_vec();
                 let batch = Batch {
                     n,
                     inputs,
@@ -282,3 +277,104 @@ pub fn render_default(
 }
 
 pub use interp::texture::TextureCache;
+
+/// Lays out the kernel's inputs for all points as the GPU backend reads them.
+pub fn gpu_inputs(
+    kernel: &Kernel,
+    layout: &salt_compiler::naga_out::Layout,
+    scene: &Scene,
+    pts: &ShadingPoints,
+) -> Result<(Vec<f32>, Vec<f32>), RunError> {
+    let n = pts.hits.len();
+    let mut inputs = vec![0f32; layout.input_components as usize * n];
+    let mut uniforms = vec![0f32; layout.uniform_components as usize];
+    for (i, inp) in kernel.inputs.iter().enumerate() {
+        let (uniform, base) = layout.inputs[i];
+        match input_for::<f32>(&inp.name, inp.ty, pts, 0..n, scene, n)? {
+            InputData::Uniform(v) if uniform => {
+                uniforms[base as usize..base as usize + v.len()].copy_from_slice(&v)
+            }
+            InputData::Varying(v) => {
+                inputs[base as usize * n..base as usize * n + v.len()].copy_from_slice(&v)
+            }
+            InputData::Uniform(v) => {
+                // A uniform value of a varying slot: repeat it per point.
+                for (c, x) in v.iter().enumerate() {
+                    inputs[(base as usize + c) * n..(base as usize + c + 1) * n].fill(*x);
+                }
+            }
+        }
+    }
+    Ok((inputs, uniforms))
+}
+
+/// The point ids `random()` sees (the same on both backends).
+pub fn point_ids(pts: &ShadingPoints) -> Vec<u32> {
+    let per_sample = (pts.width * pts.height).max(1);
+    (0..pts.hits.len())
+        .map(|i| {
+            (pts.pixel[i] as u32)
+                .wrapping_mul(61)
+                .wrapping_add((i / per_sample) as u32)
+        })
+        .collect()
+}
+
+/// Resolves per-point Ci/Oi (structure of arrays, `n` points) to pixels.
+pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingPoints) -> Image {
+    let n = pts.hits.len();
+    let find = |name: &str| {
+        kernel
+            .outputs
+            .iter()
+            .position(|o| o.name == name)
+            .map(|i| offsets[i] as usize)
+    };
+    let (ci, oi) = (find("Ci"), find("Oi"));
+    let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
+    let weight = 1.0 / (pts.samples * pts.samples) as f32;
+    for i in 0..n {
+        if !pts.covered[i] {
+            continue;
+        }
+        let get = |o: Option<usize>, c: usize, default: f32| {
+            o.map(|b| outputs[(b + c) * n + i]).unwrap_or(default)
+        };
+        let a = match oi {
+            Some(_) => (get(oi, 0, 1.0) + get(oi, 1, 1.0) + get(oi, 2, 1.0)) / 3.0,
+            None => 1.0,
+        };
+        let p = [get(ci, 0, 0.0), get(ci, 1, 0.0), get(ci, 2, 0.0), a];
+        let dst = &mut rgba[pts.pixel[i]];
+        for k in 0..4 {
+            dst[k] += p[k] * weight;
+        }
+    }
+    Image {
+        width: pts.width,
+        height: pts.height,
+        rgba,
+    }
+}
+
+/// Shades every point on the GPU.
+pub fn shade_gpu(
+    gpu: &crate::gpu::Gpu,
+    kernel: &Kernel,
+    scene: &Scene,
+    pts: &ShadingPoints,
+    budget: u32,
+) -> Result<Image, crate::gpu::GpuError> {
+    let m = salt_compiler::naga_out::emit(kernel)?;
+    let (inputs, uniforms) = gpu_inputs(kernel, &m.layout, scene, pts)
+        .map_err(|e| crate::gpu::GpuError::Unsupported(e.to_string()))?;
+    let ids = point_ids(pts);
+    let batch = crate::gpu::GpuBatch {
+        n: pts.hits.len(),
+        inputs: &inputs,
+        uniforms: &uniforms,
+        point_ids: &ids,
+    };
+    let out = gpu.run(kernel, &m, &batch, budget)?;
+    Ok(resolve(kernel, &out, &m.layout.outputs, pts))
+}

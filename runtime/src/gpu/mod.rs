@@ -1,0 +1,508 @@
+//! The wgpu backend: adapter selection, pipelines cached per compiled
+//! kernel, buffers sized to the device's limits (large batches are tiled),
+//! noise textures, and readback.
+//!
+//! It runs the WGSL that `salt_compiler::naga_out` writes, with the binding
+//! layout documented there, so an embedding application can do the same.
+
+use salt_compiler::ir::Kernel;
+use salt_compiler::naga_out::{self, GpuModule, Layout};
+use std::collections::HashMap;
+use std::fmt;
+use std::sync::{Arc, Mutex};
+use wgpu::util::DeviceExt;
+
+/// Why a GPU run could not happen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GpuError {
+    /// No adapter: the message names the fix.
+    NoAdapter(String),
+    /// The kernel uses something the GPU backend does not implement yet.
+    Unsupported(String),
+    /// wgpu or naga rejected something Salt made: an internal error.
+    Internal(String),
+    /// A loop ran past the iteration budget on some point.
+    EndlessLoop { limit: u32 },
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoAdapter(m) => f.write_str(m),
+            GpuError::Unsupported(m) => f.write_str(m),
+            GpuError::Internal(m) => write!(f, "internal GPU error: {m}"),
+            GpuError::EndlessLoop { limit } => write!(
+                f,
+                "a loop ran more than {limit} iterations on the GPU (an endless loop?)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+impl From<naga_out::GpuError> for GpuError {
+    fn from(e: naga_out::GpuError) -> GpuError {
+        match e {
+            naga_out::GpuError::Unsupported(_) => GpuError::Unsupported(e.to_string()),
+            naga_out::GpuError::Invalid(_) => GpuError::Internal(e.to_string()),
+        }
+    }
+}
+
+struct Pipeline {
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+    textures: Vec<(wgpu::TextureView, wgpu::Sampler)>,
+}
+
+/// A wgpu device and the pipelines made on it.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter: wgpu::AdapterInfo,
+    filterable_f32: bool,
+    max_binding: u64,
+    pipelines: Mutex<HashMap<String, Arc<Pipeline>>>,
+}
+
+/// Inputs of one GPU run, laid out as [`Layout`] says.
+pub struct GpuBatch<'a> {
+    pub n: usize,
+    /// `layout.input_components * n` floats, structure of arrays.
+    pub inputs: &'a [f32],
+    pub uniforms: &'a [f32],
+    pub point_ids: &'a [u32],
+}
+
+const HELP: &str = "help: install a Vulkan driver (on Debian/Ubuntu, `apt-get install mesa-vulkan-drivers libvulkan1` gives lavapipe, a CPU Vulkan device), or use --backend interp";
+
+impl Gpu {
+    /// Opens the first adapter wgpu finds (honouring `WGPU_*` variables).
+    pub fn new() -> Result<Gpu, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| GpuError::NoAdapter(format!("no GPU adapter found ({e})\n  {HELP}")))?;
+        let info = adapter.get_info();
+        let filterable_f32 = adapter
+            .features()
+            .contains(wgpu::Features::FLOAT32_FILTERABLE);
+        let required_features = if filterable_f32 {
+            wgpu::Features::FLOAT32_FILTERABLE
+        } else {
+            wgpu::Features::empty()
+        };
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("salt"),
+            required_features,
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| {
+            GpuError::NoAdapter(format!(
+                "cannot open the GPU device {} ({e})\n  {HELP}",
+                info.name
+            ))
+        })?;
+        let max_binding =
+            (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+        Ok(Gpu {
+            device,
+            queue,
+            adapter: info,
+            filterable_f32,
+            max_binding,
+            pipelines: Mutex::default(),
+        })
+    }
+
+    /// "name (driver, backend)" for reports.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({}, {:?})",
+            self.adapter.name, self.adapter.driver_info, self.adapter.backend
+        )
+    }
+
+    fn pipeline(&self, k: &Kernel, m: &GpuModule) -> Result<Arc<Pipeline>, GpuError> {
+        if let Some(p) = self
+            .pipelines
+            .lock()
+            .map_err(|_| GpuError::Internal("pipeline cache poisoned".into()))?
+            .get(&m.wgsl)
+        {
+            return Ok(p.clone());
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(&k.name),
+                source: wgpu::ShaderSource::Wgsl(m.wgsl.as_str().into()),
+            });
+        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let mut entries = vec![
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+            storage(1, true),
+            storage(2, true),
+            storage(3, false),
+            storage(4, true),
+            storage(5, false),
+        ];
+        let mut textures = Vec::new();
+        for (t, nt) in k.noise_textures.iter().enumerate() {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 6 + 2 * t as u32,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float {
+                        filterable: self.filterable_f32,
+                    },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            });
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 7 + 2 * t as u32,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Sampler(if self.filterable_f32 {
+                    wgpu::SamplerBindingType::Filtering
+                } else {
+                    wgpu::SamplerBindingType::NonFiltering
+                }),
+                count: None,
+            });
+            textures.push(self.noise_texture(nt.texels_per_unit));
+        }
+        let layout = self
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("salt"),
+                entries: &entries,
+            });
+        let pl = self
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("salt"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+        let pipeline = self
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(&k.name),
+                layout: Some(&pl),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                cache: None,
+            });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Internal(format!("{e}\n--- WGSL ---\n{}", m.wgsl)));
+        }
+        let p = Arc::new(Pipeline {
+            pipeline,
+            layout,
+            textures,
+        });
+        self.pipelines
+            .lock()
+            .map_err(|_| GpuError::Internal("pipeline cache poisoned".into()))?
+            .insert(m.wgsl.clone(), p.clone());
+        Ok(p)
+    }
+
+    /// Olano's factored texture at a density: rgba32float (zconst, zgrad, wgrad, 0).
+    fn noise_texture(&self, texels: u32) -> (wgpu::TextureView, wgpu::Sampler) {
+        let tex = salt_compiler::noise::reference::texture(texels);
+        let size = tex.size as u32;
+        let data: Vec<f32> = tex
+            .data
+            .iter()
+            .flat_map(|t| [t[0] as f32, t[1] as f32, t[2] as f32, 0.0])
+            .collect();
+        let texture = self.device.create_texture_with_data(
+            &self.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("salt noise texture"),
+                size: wgpu::Extent3d {
+                    width: size,
+                    height: size,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            bytemuck::cast_slice(&data),
+        );
+        let filter = if self.filterable_f32 {
+            wgpu::FilterMode::Linear
+        } else {
+            wgpu::FilterMode::Nearest
+        };
+        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("salt noise sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: filter,
+            min_filter: filter,
+            mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+            ..Default::default()
+        });
+        (
+            texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            sampler,
+        )
+    }
+
+    /// Points per dispatch: limited by the largest binding and by one
+    /// dispatch row of 65,535 workgroups.
+    fn tile(&self, layout: &Layout) -> usize {
+        let per_point = 4 * layout.input_components.max(layout.output_components).max(1) as u64;
+        let by_binding = (self.max_binding / per_point) as usize;
+        let by_dispatch = 65_535 * layout.workgroup_size as usize;
+        by_binding
+            .min(by_dispatch)
+            .max(layout.workgroup_size as usize)
+    }
+
+    /// Runs a kernel on a batch; returns the outputs (structure of arrays,
+    /// `layout.output_components * n`).
+    pub fn run(
+        &self,
+        k: &Kernel,
+        m: &GpuModule,
+        batch: &GpuBatch,
+        budget: u32,
+    ) -> Result<Vec<f32>, GpuError> {
+        let p = self.pipeline(k, m)?;
+        let layout = &m.layout;
+        let n = batch.n;
+        let tile = self.tile(layout);
+        let mut out = vec![0f32; layout.output_components as usize * n];
+        let mut start = 0;
+        while start < n {
+            let len = tile.min(n - start);
+            let inputs = slice_soa(
+                batch.inputs,
+                layout.input_components as usize,
+                n,
+                start,
+                len,
+            );
+            let ids = if batch.point_ids.is_empty() {
+                vec![0u32; len]
+            } else {
+                batch.point_ids[start..start + len].to_vec()
+            };
+            let res = self.dispatch(&p, layout, len, &inputs, batch.uniforms, &ids, budget)?;
+            for c in 0..layout.output_components as usize {
+                out[c * n + start..c * n + start + len]
+                    .copy_from_slice(&res[c * len..(c + 1) * len]);
+            }
+            start += len;
+        }
+        Ok(out)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn dispatch(
+        &self,
+        p: &Pipeline,
+        layout: &Layout,
+        n: usize,
+        inputs: &[f32],
+        uniforms: &[f32],
+        ids: &[u32],
+        budget: u32,
+    ) -> Result<Vec<f32>, GpuError> {
+        let d = &self.device;
+        let workgroups = n.div_ceil(layout.workgroup_size as usize) as u32;
+        let info = [n as u32, workgroups * layout.workgroup_size, budget, 0];
+        let buf = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
+            let mut v = bytes.to_vec();
+            v.resize(v.len().max(16), 0);
+            d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: &v,
+                usage,
+            })
+        };
+        let storage = wgpu::BufferUsages::STORAGE;
+        let scope = d.push_error_scope(wgpu::ErrorFilter::Validation);
+        let info_b = buf(
+            "info",
+            bytemuck::cast_slice(&info),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let in_b = buf("inputs", bytemuck::cast_slice(inputs), storage);
+        let uni_b = buf("uniforms", bytemuck::cast_slice(uniforms), storage);
+        let out_size = (4 * layout.output_components as u64 * n as u64).max(16);
+        let out_b = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("outputs"),
+            size: out_size,
+            usage: storage | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let ids_b = buf("point_ids", bytemuck::cast_slice(ids), storage);
+        let status_b = buf(
+            "status",
+            &vec![0u8; 4 * n],
+            storage | wgpu::BufferUsages::COPY_SRC,
+        );
+        let read_b = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: out_size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let status_read = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("status readback"),
+            size: (4 * n as u64).max(16),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: info_b.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: in_b.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: uni_b.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: out_b.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: ids_b.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 5,
+                resource: status_b.as_entire_binding(),
+            },
+        ];
+        for (t, (view, sampler)) in p.textures.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 6 + 2 * t as u32,
+                resource: wgpu::BindingResource::TextureView(view),
+            });
+            entries.push(wgpu::BindGroupEntry {
+                binding: 7 + 2 * t as u32,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            });
+        }
+        let bg = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("salt"),
+            layout: &p.layout,
+            entries: &entries,
+        });
+        let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("salt"),
+        });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("salt"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&p.pipeline);
+            pass.set_bind_group(0, &bg, &[]);
+            pass.dispatch_workgroups(workgroups, 1, 1);
+        }
+        enc.copy_buffer_to_buffer(&out_b, 0, &read_b, 0, out_size);
+        enc.copy_buffer_to_buffer(&status_b, 0, &status_read, 0, (4 * n as u64).max(16));
+        self.queue.submit([enc.finish()]);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Internal(e.to_string()));
+        }
+        let out = self.read(&read_b)?;
+        let status: Vec<u32> = self.read_u32(&status_read)?;
+        if status.iter().take(n).any(|s| *s != 0) {
+            return Err(GpuError::EndlessLoop { limit: budget });
+        }
+        Ok(out[..layout.output_components as usize * n].to_vec())
+    }
+
+    fn map(&self, b: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        b.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Internal(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| GpuError::Internal(e.to_string()))?
+            .map_err(|e| GpuError::Internal(e.to_string()))?;
+        let view = b
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| GpuError::Internal(e.to_string()))?;
+        let bytes = view.to_vec();
+        drop(view);
+        b.unmap();
+        Ok(bytes)
+    }
+
+    fn read(&self, b: &wgpu::Buffer) -> Result<Vec<f32>, GpuError> {
+        Ok(bytemuck::pod_collect_to_vec(&self.map(b)?))
+    }
+
+    fn read_u32(&self, b: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
+        Ok(bytemuck::pod_collect_to_vec(&self.map(b)?))
+    }
+}
+
+/// Lanes `start..start + len` of a structure-of-arrays buffer.
+fn slice_soa(data: &[f32], comps: usize, n: usize, start: usize, len: usize) -> Vec<f32> {
+    let mut out = Vec::with_capacity(comps * len);
+    for c in 0..comps {
+        out.extend_from_slice(&data[c * n + start..c * n + start + len]);
+    }
+    out
+}
+
+/// Whether GPU tests must fail (not skip) without an adapter.
+pub fn gpu_required() -> bool {
+    std::env::var("SALT_REQUIRE_GPU").is_ok_and(|v| v == "1")
+}

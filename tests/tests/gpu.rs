@@ -1,0 +1,94 @@
+//! GPU backend against the interpreter (the oracle). Without an adapter
+//! these tests skip with a printed reason; with `SALT_REQUIRE_GPU=1` (as
+//! `.ci/run` sets after installing lavapipe) a missing adapter fails them.
+
+use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
+use salt_runtime::interp::RunOptions;
+use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::scene::{Primitive, Scene};
+use std::path::Path;
+use std::sync::OnceLock;
+
+fn gpu() -> Option<&'static Gpu> {
+    static GPU: OnceLock<Result<Gpu, GpuError>> = OnceLock::new();
+    match GPU.get_or_init(Gpu::new) {
+        Ok(g) => Some(g),
+        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}
+
+/// Max per-channel difference between the two backends for a shader.
+fn diff(path: &Path, method: Option<&str>, scene: Primitive, size: usize) -> Result<f32, GpuError> {
+    let g = gpu().expect("checked by caller");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut opts = CompileOptions::default();
+    if let Some(m) = method {
+        opts.lower.noise_method = m.into();
+    }
+    let c = compile_source(&path.display().to_string(), &text, &opts);
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let k = &c.shader.as_ref().unwrap().kernel;
+    let scene = Scene::new(scene);
+    let pts = shading_points(&scene, size, size, 1);
+    let a = shade_gpu(g, k, &scene, &pts, 1_000_000)?;
+    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+    Ok(a.rgba
+        .iter()
+        .zip(&b.rgba)
+        .flat_map(|(x, y)| (0..4).map(move |i| (x[i] - y[i]).abs()))
+        .fold(0.0, f32::max))
+}
+
+#[test]
+fn examples_match_the_interpreter() {
+    if gpu().is_none() {
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let mut ran = 0;
+    for e in std::fs::read_dir(root.join("examples")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "sl") {
+            continue;
+        }
+        match diff(&p, None, Primitive::Sphere, 64) {
+            Ok(d) => {
+                assert!(
+                    d <= 1e-4,
+                    "{}: GPU vs interpreter max difference {d}",
+                    p.display()
+                );
+                println!("{}: max |GPU - interp| = {d:e}", p.display());
+                ran += 1;
+            }
+            Err(GpuError::Unsupported(why)) => {
+                println!("{}: interpreter only ({why})", p.display())
+            }
+            Err(e) => panic!("{}: {e}", p.display()),
+        }
+    }
+    assert!(ran >= 6, "{ran} examples ran on the GPU");
+}
+
+#[test]
+fn every_noise_method_matches_the_interpreter() {
+    if gpu().is_none() {
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let golden = root.join("tests/shaders/noise_golden.sl");
+    for m in salt_compiler::noise::spec::PRESETS.iter().copied().chain([
+        "olano:eval=texture-hw",
+        "perlin02:hash=pcg",
+        "gradient=corner,fade=quintic,hash=mod289",
+    ]) {
+        let d = diff(&golden, Some(m), Primitive::Plane, 64).unwrap();
+        println!("{m}: max |GPU - interp| = {d:e}");
+        assert!(d <= 1e-4, "{m}: GPU vs interpreter max difference {d}");
+    }
+}
