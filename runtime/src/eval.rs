@@ -66,7 +66,10 @@ pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<
             .collect();
         match nums {
             Ok(v) if v.len() == columns => rows.push(v),
-            _ if i == 0 && header.is_none() && rows.is_empty() => header = Some(line.to_string()),
+            // A first line with a non-numeric cell is a header.
+            _ if i == 0 && cells.iter().any(|c| c.parse::<f64>().is_err()) => {
+                header = Some(line.to_string())
+            }
             _ => {
                 return Err(format!(
                     "line {}: expected {columns} numbers, got `{line}`",

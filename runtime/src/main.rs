@@ -2,7 +2,11 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use salt_compiler::{compile_source, CompileOptions, ParamValue};
+use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
 use salt_runtime::interp::RunOptions;
+
+/// Iterations one loop may run per point on the GPU.
+const GPU_LOOP_BUDGET: u32 = 1_000_000;
 use salt_runtime::render::{self, TextureCache};
 use salt_runtime::scene::{Primitive, Scene};
 use std::path::{Path, PathBuf};
@@ -265,13 +269,6 @@ fn run(cli: Cli) -> Result<(), String> {
                 };
                 ps.push((n.trim().to_string(), ParamValue::parse(v)));
             }
-            match backend {
-                Backend::Gpu => {
-                    return Err("error: the GPU backend is not available in this build of Salt\n  help: use --backend interp (or auto, which falls back to the interpreter)".into())
-                }
-                Backend::Auto => eprintln!("note: no GPU backend in this build; rendering with the interpreter"),
-                Backend::Interp => {}
-            }
             let c = compile(&file, &options(&src, &ps))?;
             let shader = c.shader.as_ref().expect("ok");
             let scene = Scene::new(match scene {
@@ -283,8 +280,43 @@ fn run(cli: Cli) -> Result<(), String> {
                 textures: TextureCache::new(vec![dir]),
                 ..RunOptions::default()
             };
-            let img = render::render_default(&shader.kernel, &scene, w, h, samples, &opts)
-                .map_err(|e| runtime_error(&c, &e))?;
+            let pts = render::shading_points(&scene, w, h, samples);
+            let gpu_image = match backend {
+                Backend::Interp => None,
+                Backend::Gpu => {
+                    let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
+                    let img =
+                        render::shade_gpu(&gpu, &shader.kernel, &scene, &pts, GPU_LOOP_BUDGET)
+                            .map_err(|e| format!("error: {e}\n  help: use --backend interp"))?;
+                    Some(img)
+                }
+                Backend::Auto => match Gpu::new() {
+                    Ok(gpu) => {
+                        match render::shade_gpu(&gpu, &shader.kernel, &scene, &pts, GPU_LOOP_BUDGET)
+                        {
+                            Ok(img) => Some(img),
+                            Err(GpuError::Unsupported(why)) => {
+                                eprintln!("note: {why}; rendering with the interpreter");
+                                None
+                            }
+                            Err(e) => return Err(format!("error: {e}")),
+                        }
+                    }
+                    Err(e) => {
+                        let first = e.to_string().lines().next().unwrap_or("").to_string();
+                        eprintln!("note: {first}; rendering with the interpreter");
+                        None
+                    }
+                },
+            };
+            let img = match gpu_image {
+                Some(img) => img,
+                None => {
+                    render::shade_interp::<f32>(&shader.kernel, &scene, &pts, &opts)
+                        .map_err(|e| runtime_error(&c, &e))?
+                        .0
+                }
+            };
             img.save_png(&output).map_err(|e| format!("error: {e}"))?;
             eprintln!("wrote {} ({w}x{h})", output.display());
             Ok(())
@@ -312,11 +344,6 @@ fn eval_command(
         EvalKind::Pnoise => NoiseKind::Pnoise,
         EvalKind::Cellnoise => NoiseKind::Cell,
     };
-    match backend {
-        Backend::Gpu => return Err("error: the GPU backend is not available in this build of Salt\n  help: use --backend interp".into()),
-        Backend::Auto => eprintln!("note: no GPU backend in this build; evaluating with the interpreter"),
-        Backend::Interp => {}
-    }
     let text = match points {
         Some(p) => read(p)?,
         None => {
@@ -344,11 +371,33 @@ fn eval_command(
         quantize_filter_weights: quantize,
         ..RunOptions::default()
     };
-    let values = match precision {
-        Precision::F32 => salt_runtime::eval::eval_rows::<f32>(&kernel, &rows, &opts),
-        Precision::F64 => salt_runtime::eval::eval_rows::<f64>(&kernel, &rows, &opts),
-    }
-    .map_err(|e| format!("error: {e}"))?;
+    let gpu = match (backend, precision) {
+        (Backend::Interp, _) => None,
+        (Backend::Gpu, Precision::F64) => {
+            return Err(
+                "error: --precision f64 runs on the interpreter only (use --backend interp)".into(),
+            )
+        }
+        (Backend::Auto, Precision::F64) => None,
+        (Backend::Gpu, _) => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
+        (Backend::Auto, _) => match Gpu::new() {
+            Ok(g) => Some(g),
+            Err(e) => {
+                eprintln!(
+                    "note: {}; evaluating with the interpreter",
+                    e.to_string().lines().next().unwrap_or("")
+                );
+                None
+            }
+        },
+    };
+    let values = match (&gpu, precision) {
+        (Some(g), _) => gpu_eval(g, &kernel, &rows).map_err(|e| format!("error: {e}"))?,
+        (None, Precision::F32) => salt_runtime::eval::eval_rows::<f32>(&kernel, &rows, &opts)
+            .map_err(|e| format!("error: {e}"))?,
+        (None, Precision::F64) => salt_runtime::eval::eval_rows::<f64>(&kernel, &rows, &opts)
+            .map_err(|e| format!("error: {e}"))?,
+    };
     let mut out = String::new();
     let names = ["x", "y", "z", "w"];
     let head = header
@@ -367,6 +416,36 @@ fn eval_command(
     }
     print!("{out}");
     Ok(())
+}
+
+/// Evaluates a float-input, one-output kernel on the GPU.
+fn gpu_eval(
+    g: &Gpu,
+    kernel: &salt_compiler::ir::Kernel,
+    rows: &[Vec<f64>],
+) -> Result<Vec<f64>, GpuError> {
+    let m = salt_compiler::naga_out::emit(kernel)?;
+    let n = rows.len();
+    let comps = m.layout.input_components as usize;
+    let mut inputs = vec![0f32; comps * n];
+    for (i, r) in rows.iter().enumerate() {
+        for c in 0..comps {
+            inputs[c * n + i] = r.get(c).copied().unwrap_or(0.0) as f32;
+        }
+    }
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let out = g.run(
+        kernel,
+        &m,
+        &GpuBatch {
+            n,
+            inputs: &inputs,
+            uniforms: &[],
+            point_ids: &ids,
+        },
+        GPU_LOOP_BUDGET,
+    )?;
+    Ok(out[..n].iter().map(|v| *v as f64).collect())
 }
 
 fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunError) -> String {

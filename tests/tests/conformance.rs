@@ -10,59 +10,10 @@
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::interp::{self, Batch, Real, RunOptions};
-use salt_runtime::render::{input_for, ShadingPoints};
+use salt_runtime::render::input_for;
 use salt_runtime::scene::{Primitive, Scene};
+use salt_tests::{centre_points, expectations, Expect};
 use std::path::Path;
-
-enum Expect {
-    Value(String, Vec<f64>),
-    Error(usize, usize, String),
-}
-
-fn expectations(text: &str) -> Vec<Expect> {
-    let mut v = Vec::new();
-    for line in text.lines() {
-        let line = line.trim_end_matches('\r');
-        if let Some(rest) = line.strip_prefix("// expect:") {
-            let (name, vals) = rest.split_once('=').expect("expect: NAME = values");
-            let vals = vals
-                .split_whitespace()
-                .map(|x| x.parse().expect("number"))
-                .collect();
-            v.push(Expect::Value(name.trim().to_string(), vals));
-        } else if let Some(rest) = line.strip_prefix("// error:") {
-            let mut parts = rest.trim().splitn(3, ':');
-            let l = parts.next().unwrap().trim().parse().unwrap();
-            let c = parts.next().unwrap().trim().parse().unwrap();
-            v.push(Expect::Error(
-                l,
-                c,
-                parts.next().unwrap().trim().to_string(),
-            ));
-        }
-    }
-    v
-}
-
-/// Four shading points of the default plane around its centre (a 2x2
-/// quad, lane 0 exactly at the centre).
-fn centre_points(scene: &Scene) -> ShadingPoints {
-    let mut hits = Vec::new();
-    for k in 0..4 {
-        let d = [0.001 * (k & 1) as f64, -0.001 * (k >> 1) as f64, 1.0];
-        hits.push(scene.intersect(d).expect("the plane covers the centre"));
-    }
-    ShadingPoints {
-        width: 2,
-        height: 2,
-        samples: 1,
-        hits,
-        covered: vec![true; 4],
-        pixel: vec![0, 1, 2, 3],
-        du: vec![0.0004; 4],
-        dv: vec![0.0004; 4],
-    }
-}
 
 fn run_mode<R: Real>(
     k: &salt_compiler::ir::Kernel,

@@ -92,3 +92,91 @@ fn every_noise_method_matches_the_interpreter() {
         assert!(d <= 1e-4, "{m}: GPU vs interpreter max difference {d}");
     }
 }
+
+/// The value cases of the conformance suite, on the GPU.
+#[test]
+fn conformance_values_on_the_gpu() {
+    use salt_runtime::gpu::GpuBatch;
+    use salt_runtime::render::{gpu_inputs, point_ids};
+    use salt_tests::{centre_points, expectations, Expect};
+    let Some(g) = gpu() else { return };
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
+    let (mut ran, mut unsupported) = (0, Vec::new());
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "sl") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        let expects = expectations(&text);
+        if !expects.iter().any(|e| matches!(e, Expect::Value(..))) {
+            continue;
+        }
+        let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
+        let k = &c.shader.as_ref().unwrap().kernel;
+        let m = match salt_compiler::naga_out::emit(k) {
+            Ok(m) => m,
+            Err(salt_compiler::naga_out::GpuError::Unsupported(w)) => {
+                unsupported.push(format!("{}: {w}", p.display()));
+                continue;
+            }
+            Err(e) => panic!("{}: {e}", p.display()),
+        };
+        let scene = Scene::new(Primitive::Plane);
+        let pts = centre_points(&scene);
+        let (inputs, uniforms) = gpu_inputs(k, &m.layout, &scene, &pts).unwrap();
+        let ids = point_ids(&pts);
+        let out = g
+            .run(
+                k,
+                &m,
+                &GpuBatch {
+                    n: 4,
+                    inputs: &inputs,
+                    uniforms: &uniforms,
+                    point_ids: &ids,
+                },
+                100_000,
+            )
+            .unwrap();
+        for e in &expects {
+            if let Expect::Value(name, want) = e {
+                let o = k.outputs.iter().position(|o| &o.name == name).unwrap();
+                let base = m.layout.outputs[o] as usize;
+                for (c, w) in want.iter().enumerate() {
+                    let got = out[(base + c) * 4] as f64;
+                    assert!(
+                        (got - w).abs() <= 1e-5 * w.abs().max(1.0),
+                        "{}: {name}[{c}] = {got} on the GPU, expected {w}",
+                        p.display()
+                    );
+                }
+            }
+        }
+        ran += 1;
+    }
+    println!(
+        "{ran} conformance cases on the GPU; interpreter only:\n{}",
+        unsupported.join("\n")
+    );
+    assert!(ran >= 45, "only {ran} cases ran on the GPU");
+}
+
+#[test]
+fn endless_loops_stop_on_the_gpu() {
+    let Some(g) = gpu() else { return };
+    let c = compile_source(
+        "t.sl",
+        "surface t() { float i = 0; while (1) { i += 1; } Ci = i; }",
+        &CompileOptions::default(),
+    );
+    let k = &c.shader.as_ref().unwrap().kernel;
+    let scene = Scene::new(Primitive::Plane);
+    let pts = shading_points(&scene, 8, 8, 1);
+    let r = shade_gpu(g, k, &scene, &pts, 1000);
+    assert!(
+        matches!(r, Err(GpuError::EndlessLoop { limit: 1000 })),
+        "{:?}",
+        r.err()
+    );
+}
