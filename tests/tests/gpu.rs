@@ -180,3 +180,49 @@ fn endless_loops_stop_on_the_gpu() {
         r.err()
     );
 }
+
+/// WGSL snapshots of small shaders (`tests/wgsl/NAME.sl` -> `NAME.wgsl`),
+/// so changes to the output are reviewed; `SALT_BLESS=1` rewrites them.
+/// Each output also parses and validates again with naga's WGSL front end.
+#[test]
+fn wgsl_snapshots() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("wgsl");
+    let bless = std::env::var_os("SALT_BLESS").is_some();
+    let mut drift = Vec::new();
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "sl") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        let c = compile_source("snapshot.sl", &text, &CompileOptions::default());
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        let m = salt_compiler::naga_out::emit(&c.shader.unwrap().kernel).unwrap();
+        let reparsed = naga::front::wgsl::parse_str(&m.wgsl).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+            .validate(&reparsed)
+            .unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        let snap = p.with_extension("wgsl");
+        if bless {
+            std::fs::write(&snap, &m.wgsl).unwrap();
+        } else if std::fs::read_to_string(&snap).unwrap_or_default() != m.wgsl {
+            drift.push(snap.display().to_string());
+        }
+        n += 1;
+    }
+    assert!(n >= 5);
+    assert!(drift.is_empty(), "WGSL snapshots changed (SALT_BLESS=1 to accept): {drift:?}");
+}
+
+/// `random()` is an integer hash of (point id, call site, channel): the
+/// backends agree bit for bit.
+#[test]
+fn random_is_identical_on_both_backends() {
+    if gpu().is_none() {
+        return;
+    }
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("wgsl/random.sl");
+    let d = diff(&p, None, Primitive::Plane, 32).unwrap();
+    assert_eq!(d, 0.0);
+}

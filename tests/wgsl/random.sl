@@ -1,0 +1,1 @@
+surface random_color() { Ci = color random(); }
