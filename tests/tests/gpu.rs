@@ -199,10 +199,14 @@ fn wgsl_snapshots() {
         let c = compile_source("snapshot.sl", &text, &CompileOptions::default());
         assert!(c.ok(), "{}", c.render_diagnostics());
         let m = salt_compiler::naga_out::emit(&c.shader.unwrap().kernel).unwrap();
-        let reparsed = naga::front::wgsl::parse_str(&m.wgsl).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-            .validate(&reparsed)
-            .unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        let reparsed = naga::front::wgsl::parse_str(&m.wgsl)
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&reparsed)
+        .unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
         let snap = p.with_extension("wgsl");
         if bless {
             std::fs::write(&snap, &m.wgsl).unwrap();
@@ -212,7 +216,10 @@ fn wgsl_snapshots() {
         n += 1;
     }
     assert!(n >= 5);
-    assert!(drift.is_empty(), "WGSL snapshots changed (SALT_BLESS=1 to accept): {drift:?}");
+    assert!(
+        drift.is_empty(),
+        "WGSL snapshots changed (SALT_BLESS=1 to accept): {drift:?}"
+    );
 }
 
 /// `random()` is an integer hash of (point id, call site, channel): the

@@ -325,7 +325,11 @@ fn outputs_stay_within_documented_bounds_and_noise_averages_one_half() {
         let spec = Spec::preset(name).unwrap();
         for dim in 1..=4 {
             // Whole hash periods of many cells, so the sample mean converges.
-            let n = 1_000_000 / if name == "value-cubic" { 20 } else { 4 };
+            let n = if name == "value-cubic" {
+                100_000
+            } else {
+                1_000_000
+            };
             let pts: Vec<Vec<f64>> = points(dim, n, 5)
                 .into_iter()
                 .map(|p| {
@@ -565,6 +569,32 @@ fn report() {
                 "| {name} | {dim} | {e64:.1e} | {e32:.1e} | {} | {} | {} |",
                 c.alu, c.table_lookups, c.texture_fetches
             );
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Any input, special values included, gives a finite value or NaN on
+    /// every method and dimension: no panic, no out-of-range table index.
+    #[test]
+    fn any_input_is_safe(coords in proptest::collection::vec(proptest::prop_oneof![
+        proptest::num::f64::ANY,
+        proptest::prelude::Just(f64::NAN),
+        proptest::prelude::Just(f64::INFINITY),
+        proptest::prelude::Just(f64::NEG_INFINITY),
+        proptest::prelude::Just(-0.0),
+        -1e30..1e30f64,
+        -3.0..3.0f64,
+    ], 4)) {
+        for name in PRESETS {
+            let spec = Spec::preset(name).unwrap();
+            for dim in 1..=4 {
+                let p = vec![coords[..dim].to_vec()];
+                for v in eval(&spec, NoiseKind::Snoise, dim, &p, false).iter().chain(&eval(&spec, NoiseKind::Snoise, dim, &p, true)) {
+                    proptest::prop_assert!(v.is_nan() || v.abs() <= 2.0, "{} {}D at {:?}: {}", name, dim, p[0], v);
+                }
+            }
         }
     }
 }

@@ -133,6 +133,18 @@ impl Gpu {
         )
     }
 
+    /// Creates (and caches) the pipeline of a kernel ahead of its first run.
+    pub fn prepare(&self, k: &Kernel, m: &GpuModule) -> Result<(), GpuError> {
+        self.pipeline(k, m).map(|_| ())
+    }
+
+    /// Drops cached pipelines (benchmarks measure their creation).
+    pub fn forget_pipelines(&self) {
+        if let Ok(mut p) = self.pipelines.lock() {
+            p.clear();
+        }
+    }
+
     fn pipeline(&self, k: &Kernel, m: &GpuModule) -> Result<Arc<Pipeline>, GpuError> {
         if let Some(p) = self
             .pipelines
