@@ -4,6 +4,7 @@
 //! - `pipeline/perlin02_3d`: pipeline creation from that WGSL;
 //! - `eval4m/{gpu,interp}_{perlin02,olano}_3d`: 4,194,304 points in
 //!   [-64, 64]^3 (upload, dispatch, readback included for the GPU).
+//!
 //! Without an adapter the GPU rows are skipped.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
