@@ -142,26 +142,6 @@ pub fn parse_program(toks: &[PToken]) -> Result<ast::Program, Diagnostics> {
         })
 }
 
-/// Parses a single expression (used by tests and `--param` values).
-pub fn parse_expr(toks: &[PToken]) -> Result<Expr, Diagnostics> {
-    let marked = mark_call_casts(toks);
-    let toks = &marked[..];
-    if let Some(d) = check_nesting(toks) {
-        let mut ds = Diagnostics::default();
-        ds.push(d);
-        return Err(ds);
-    }
-    let stream = toks
-        .iter()
-        .enumerate()
-        .map(|(i, t)| Ok::<_, ParseIssue>((i, t.tok.clone(), i + 1)));
-    grammar::ExprParser::new().parse(toks, stream).map_err(|e| {
-        let mut ds = Diagnostics::default();
-        ds.push(syntax_error(toks, e));
-        ds
-    })
-}
-
 /// Bracket nesting is checked on tokens before parsing: statements nest
 /// through braces, which the expression depth limit does not see.
 fn check_nesting(toks: &[PToken]) -> Option<Diagnostic> {

@@ -1240,44 +1240,14 @@ impl<'a> Lowerer<'a> {
             }
             Op::Area => {
                 let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-                let pu = self.push_expr(
-                    Expr::Deriv {
-                        value: h(0),
-                        wrt_v: false,
-                    },
-                    Ty::Vec3,
-                    span,
-                );
-                let pv = self.push_expr(
-                    Expr::Deriv {
-                        value: h(0),
-                        wrt_v: true,
-                    },
-                    Ty::Vec3,
-                    span,
-                );
+                let (pu, pv) = self.derivs(h(0), Ty::Vec3, span);
                 let a = self.push_expr(Expr::Binary(BinaryOp::Mul, pu, du), Ty::Vec3, span);
                 let b = self.push_expr(Expr::Binary(BinaryOp::Mul, pv, dv), Ty::Vec3, span);
                 let c = self.push_expr(Expr::Math(MathFn::Cross, vec![a, b]), Ty::Vec3, span);
                 self.op(Expr::Math(MathFn::Length, vec![c]), SlTy::FLOAT, span)
             }
             Op::CalculateNormal => {
-                let pu = self.push_expr(
-                    Expr::Deriv {
-                        value: h(0),
-                        wrt_v: false,
-                    },
-                    Ty::Vec3,
-                    span,
-                );
-                let pv = self.push_expr(
-                    Expr::Deriv {
-                        value: h(0),
-                        wrt_v: true,
-                    },
-                    Ty::Vec3,
-                    span,
-                );
+                let (pu, pv) = self.derivs(h(0), Ty::Vec3, span);
                 self.op(Expr::Math(MathFn::Cross, vec![pu, pv]), SlTy::NORMAL, span)
             }
             Op::FilterStep => {
@@ -1314,25 +1284,31 @@ impl<'a> Lowerer<'a> {
         })
     }
 
-    /// `abs(Du(x) * du) + abs(Dv(x) * dv)`.
-    fn filter_width(&mut self, x: H, span: Span) -> Option<H> {
-        let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-        let a = self.push_expr(
+    /// `(Du(x), Dv(x))`.
+    fn derivs(&mut self, x: H, ty: Ty, span: Span) -> (H, H) {
+        let du = self.push_expr(
             Expr::Deriv {
                 value: x,
                 wrt_v: false,
             },
-            Ty::Float,
+            ty,
             span,
         );
-        let b = self.push_expr(
+        let dv = self.push_expr(
             Expr::Deriv {
                 value: x,
                 wrt_v: true,
             },
-            Ty::Float,
+            ty,
             span,
         );
+        (du, dv)
+    }
+
+    /// `abs(Du(x) * du) + abs(Dv(x) * dv)`.
+    fn filter_width(&mut self, x: H, span: Span) -> Option<H> {
+        let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
+        let (a, b) = self.derivs(x, Ty::Float, span);
         let a = self.push_expr(Expr::Binary(BinaryOp::Mul, a, du), Ty::Float, span);
         let b = self.push_expr(Expr::Binary(BinaryOp::Mul, b, dv), Ty::Float, span);
         let a = self.push_expr(Expr::Math(MathFn::Abs, vec![a]), Ty::Float, span);

@@ -560,19 +560,7 @@ impl<'a> Lowerer<'a> {
         match cone {
             Some((axis, angle)) => {
                 let lv = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
-                let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![lv]), Ty::Vec3, span);
-                let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis]), Ty::Vec3, span);
-                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
-                let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle]), Ty::Float, span);
-                let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
-                self.begin_block();
-                self.scoped(body);
-                let b = self.end_block();
-                self.push_stmt(Stmt::If {
-                    cond: inside,
-                    accept: b,
-                    reject: Vec::new(),
-                });
+                self.inside_cone(lv, axis, angle, body, span);
             }
             None => self.scoped(body),
         }
@@ -684,21 +672,26 @@ impl<'a> Lowerer<'a> {
             let (Some(axis), Some(angle), Some(lh)) = (axis, angle, l) else {
                 return;
             };
-            let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![lh]), Ty::Vec3, span);
-            let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis.h]), Ty::Vec3, span);
-            let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
-            let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle.h]), Ty::Float, span);
-            let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
-            self.begin_block();
-            self.scoped(body);
-            let b = self.end_block();
-            self.push_stmt(Stmt::If {
-                cond: inside,
-                accept: b,
-                reject: Vec::new(),
-            });
+            self.inside_cone(lh, axis.h, angle.h, body, span);
         } else {
             self.scoped(body);
         }
+    }
+
+    /// Runs `body` where the angle between `l` and `axis` is within `angle`.
+    fn inside_cone(&mut self, l: H, axis: H, angle: H, body: &'a S, span: Span) {
+        let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![l]), Ty::Vec3, span);
+        let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis]), Ty::Vec3, span);
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
+        let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle]), Ty::Float, span);
+        let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
+        self.begin_block();
+        self.scoped(body);
+        let b = self.end_block();
+        self.push_stmt(Stmt::If {
+            cond: inside,
+            accept: b,
+            reject: Vec::new(),
+        });
     }
 }
