@@ -76,6 +76,22 @@ enum Command {
         #[command(flatten)]
         src: SourceArgs,
     },
+    /// Render a shader on the GPU and the interpreter and compare them per
+    /// pixel: max and RMS difference, and a heat map of where they differ.
+    Diff {
+        file: PathBuf,
+        /// Heat-map PNG (black = equal, up to white at the largest difference).
+        #[arg(short, long, default_value = "diff.png")]
+        output: PathBuf,
+        #[arg(long, default_value = "128x128")]
+        size: String,
+        #[arg(long, value_enum, default_value = "sphere")]
+        scene: SceneKind,
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
     /// Evaluate a noise function at points: CSV in (x[,y[,z[,w]]], then
     /// periods for pnoise), CSV out (the inputs and the value).
     Eval {
@@ -187,7 +203,8 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let mut failed = 0;
             for f in &files {
-                if compile(f, &options(&src, &[])).is_err() {
+                if let Err(e) = compile(f, &options(&src, &[])) {
+                    eprintln!("{e}");
                     failed += 1;
                 }
             }
@@ -228,6 +245,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
         }
+        Command::Diff { file, output, size, scene, params, src } => diff_command(&file, &output, &size, scene, &params, &src),
         Command::Eval {
             noise,
             dim,
@@ -262,13 +280,7 @@ fn run(cli: Cli) -> Result<(), String> {
             if w * h * samples * samples > render::MAX_POINTS {
                 return Err(format!("error: {w}x{h} with {samples}x{samples} samples is more than {} shading points", render::MAX_POINTS));
             }
-            let mut ps = Vec::new();
-            for p in &params {
-                let Some((n, v)) = p.split_once('=') else {
-                    return Err(format!("error: --param expects NAME=VALUE, got `{p}`"));
-                };
-                ps.push((n.trim().to_string(), ParamValue::parse(v)));
-            }
+            let ps = parse_params(&params)?;
             let c = compile(&file, &options(&src, &ps))?;
             let shader = c.shader.as_ref().expect("ok");
             let scene = Scene::new(match scene {
@@ -415,6 +427,50 @@ fn eval_command(
         out.push_str(&format!("{},{v:?}\n", cells.join(",")));
     }
     print!("{out}");
+    Ok(())
+}
+
+fn parse_params(params: &[String]) -> Result<Vec<(String, ParamValue)>, String> {
+    params
+        .iter()
+        .map(|p| match p.split_once('=') {
+            Some((n, v)) => Ok((n.trim().to_string(), ParamValue::parse(v))),
+            None => Err(format!("error: --param expects NAME=VALUE, got `{p}`")),
+        })
+        .collect()
+}
+
+fn diff_command(file: &Path, output: &Path, size: &str, scene: SceneKind, params: &[String], src: &SourceArgs) -> Result<(), String> {
+    let (w, h) = parse_size(size)?;
+    let ps = parse_params(params)?;
+    let c = compile(file, &options(src, &ps))?;
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let scene = Scene::new(match scene {
+        SceneKind::Sphere => Primitive::Sphere,
+        SceneKind::Plane => Primitive::Plane,
+    });
+    let pts = render::shading_points(&scene, w, h, 1);
+    let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
+    let a = render::shade_gpu(&gpu, kernel, &scene, &pts, GPU_LOOP_BUDGET).map_err(|e| format!("error: {e}"))?;
+    let opts = RunOptions { textures: TextureCache::new(vec![file.parent().map(Path::to_path_buf).unwrap_or_default()]), ..RunOptions::default() };
+    let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts).map_err(|e| runtime_error(&c, &e))?.0;
+    let per_pixel: Vec<f32> = a.rgba.iter().zip(&b.rgba).map(|(x, y)| (0..4).map(|i| (x[i] - y[i]).abs()).fold(0.0, f32::max)).collect();
+    let (worst, max) = per_pixel.iter().enumerate().fold((0, 0.0f32), |acc, (i, d)| if *d > acc.1 { (i, *d) } else { acc });
+    let rms = (per_pixel.iter().map(|d| (*d as f64).powi(2)).sum::<f64>() / per_pixel.len() as f64).sqrt();
+    let heat: Vec<u8> = per_pixel
+        .iter()
+        .flat_map(|d| {
+            let t = if max > 0.0 { d / max } else { 0.0 };
+            let r = (t * 3.0).min(1.0);
+            let g = (t * 3.0 - 1.0).clamp(0.0, 1.0);
+            let bl = (t * 3.0 - 2.0).clamp(0.0, 1.0);
+            [(r * 255.0) as u8, (g * 255.0) as u8, (bl * 255.0) as u8, 255]
+        })
+        .collect();
+    image::save_buffer(output, &heat, w as u32, h as u32, image::ColorType::Rgba8).map_err(|e| format!("error: cannot write `{}`: {e}", output.display()))?;
+    println!("device: {}", gpu.describe());
+    println!("max |GPU - interp| = {max:e} at pixel ({}, {}); RMS {rms:e} over {} pixels", worst % w, worst / w, per_pixel.len());
+    eprintln!("wrote {}", output.display());
     Ok(())
 }
 

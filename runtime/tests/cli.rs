@@ -1,0 +1,66 @@
+//! The `salt` binary: exit codes and messages for good and bad use.
+
+use std::process::Command;
+
+fn salt(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_salt"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .expect("salt runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn check_reports_errors_with_exit_1() {
+    let (code, _, err) = salt(&["check", "tests/conformance/err_unknown_ident.sl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("err_unknown_ident.sl:2:29"), "{err}");
+    let (code, _, _) = salt(&["check", "examples/plastic.sl"]);
+    assert_eq!(code, 0);
+}
+
+#[test]
+fn missing_files_and_bad_flags_are_errors_not_panics() {
+    let (code, _, err) = salt(&["check", "no/such/file.sl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read `no/such/file.sl`"), "{err}");
+    let (code, _, err) = salt(&["render", "examples/plastic.sl", "--size", "100000x100000"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("out of range"), "{err}");
+    let (code, _, err) = salt(&["render", "examples/plastic.sl", "--size", "banana"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("WxH"), "{err}");
+    let (code, _, err) = salt(&["eval", "--noise", "perlin03", "--dim", "3", "--points", "examples/plastic.sl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("valid methods are"), "{err}");
+    let (code, _, _) = salt(&["render", "--frobnicate"]);
+    assert_eq!(code, 2, "clap's usage error");
+}
+
+#[test]
+fn eval_prints_csv() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pts = dir.join("p.csv");
+    std::fs::write(&pts, "x,y,z\n3.14,42,7\n-4.2,10,6\n").unwrap();
+    let (code, out, err) = salt(&["eval", "--noise", "perlin02", "--dim", "3", "--precision", "f64", "--backend", "interp", "--points", pts.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "x,y,z,value");
+    let v: f64 = lines[1].rsplit(',').next().unwrap().parse().unwrap();
+    assert!((v - 0.13691995878400012).abs() < 1e-12, "{v}");
+}
+
+#[test]
+fn diff_compares_the_backends() {
+    let (code, out, err) = salt(&["diff", "examples/plastic.sl", "--size", "32x32", "-o", "/tmp/salt-diff-test.png"]);
+    if code != 0 && err.contains("no GPU adapter") && std::env::var("SALT_REQUIRE_GPU").as_deref() != Ok("1") {
+        eprintln!("skipping: {err}");
+        return;
+    }
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("max |GPU - interp|"), "{out}");
+    assert!(std::path::Path::new("/tmp/salt-diff-test.png").exists());
+}
