@@ -245,7 +245,14 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
         }
-        Command::Diff { file, output, size, scene, params, src } => diff_command(&file, &output, &size, scene, &params, &src),
+        Command::Diff {
+            file,
+            output,
+            size,
+            scene,
+            params,
+            src,
+        } => diff_command(&file, &output, &size, scene, &params, &src),
         Command::Eval {
             noise,
             dim,
@@ -440,7 +447,14 @@ fn parse_params(params: &[String]) -> Result<Vec<(String, ParamValue)>, String> 
         .collect()
 }
 
-fn diff_command(file: &Path, output: &Path, size: &str, scene: SceneKind, params: &[String], src: &SourceArgs) -> Result<(), String> {
+fn diff_command(
+    file: &Path,
+    output: &Path,
+    size: &str,
+    scene: SceneKind,
+    params: &[String],
+    src: &SourceArgs,
+) -> Result<(), String> {
     let (w, h) = parse_size(size)?;
     let ps = parse_params(params)?;
     let c = compile(file, &options(src, &ps))?;
@@ -451,12 +465,31 @@ fn diff_command(file: &Path, output: &Path, size: &str, scene: SceneKind, params
     });
     let pts = render::shading_points(&scene, w, h, 1);
     let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
-    let a = render::shade_gpu(&gpu, kernel, &scene, &pts, GPU_LOOP_BUDGET).map_err(|e| format!("error: {e}"))?;
-    let opts = RunOptions { textures: TextureCache::new(vec![file.parent().map(Path::to_path_buf).unwrap_or_default()]), ..RunOptions::default() };
-    let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts).map_err(|e| runtime_error(&c, &e))?.0;
-    let per_pixel: Vec<f32> = a.rgba.iter().zip(&b.rgba).map(|(x, y)| (0..4).map(|i| (x[i] - y[i]).abs()).fold(0.0, f32::max)).collect();
-    let (worst, max) = per_pixel.iter().enumerate().fold((0, 0.0f32), |acc, (i, d)| if *d > acc.1 { (i, *d) } else { acc });
-    let rms = (per_pixel.iter().map(|d| (*d as f64).powi(2)).sum::<f64>() / per_pixel.len() as f64).sqrt();
+    let a = render::shade_gpu(&gpu, kernel, &scene, &pts, GPU_LOOP_BUDGET)
+        .map_err(|e| format!("error: {e}"))?;
+    let opts = RunOptions {
+        textures: TextureCache::new(vec![file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()]),
+        ..RunOptions::default()
+    };
+    let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts)
+        .map_err(|e| runtime_error(&c, &e))?
+        .0;
+    let per_pixel: Vec<f32> = a
+        .rgba
+        .iter()
+        .zip(&b.rgba)
+        .map(|(x, y)| (0..4).map(|i| (x[i] - y[i]).abs()).fold(0.0, f32::max))
+        .collect();
+    let (worst, max) =
+        per_pixel.iter().enumerate().fold(
+            (0, 0.0f32),
+            |acc, (i, d)| if *d > acc.1 { (i, *d) } else { acc },
+        );
+    let rms = (per_pixel.iter().map(|d| (*d as f64).powi(2)).sum::<f64>() / per_pixel.len() as f64)
+        .sqrt();
     let heat: Vec<u8> = per_pixel
         .iter()
         .flat_map(|d| {
@@ -464,12 +497,23 @@ fn diff_command(file: &Path, output: &Path, size: &str, scene: SceneKind, params
             let r = (t * 3.0).min(1.0);
             let g = (t * 3.0 - 1.0).clamp(0.0, 1.0);
             let bl = (t * 3.0 - 2.0).clamp(0.0, 1.0);
-            [(r * 255.0) as u8, (g * 255.0) as u8, (bl * 255.0) as u8, 255]
+            [
+                (r * 255.0) as u8,
+                (g * 255.0) as u8,
+                (bl * 255.0) as u8,
+                255,
+            ]
         })
         .collect();
-    image::save_buffer(output, &heat, w as u32, h as u32, image::ColorType::Rgba8).map_err(|e| format!("error: cannot write `{}`: {e}", output.display()))?;
+    image::save_buffer(output, &heat, w as u32, h as u32, image::ColorType::Rgba8)
+        .map_err(|e| format!("error: cannot write `{}`: {e}", output.display()))?;
     println!("device: {}", gpu.describe());
-    println!("max |GPU - interp| = {max:e} at pixel ({}, {}); RMS {rms:e} over {} pixels", worst % w, worst / w, per_pixel.len());
+    println!(
+        "max |GPU - interp| = {max:e} at pixel ({}, {}); RMS {rms:e} over {} pixels",
+        worst % w,
+        worst / w,
+        per_pixel.len()
+    );
     eprintln!("wrote {}", output.display());
     Ok(())
 }

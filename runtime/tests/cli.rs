@@ -9,7 +9,11 @@ fn salt(args: &[&str]) -> (i32, String, String) {
         .env("XDG_RUNTIME_DIR", "/tmp")
         .output()
         .expect("salt runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -32,7 +36,15 @@ fn missing_files_and_bad_flags_are_errors_not_panics() {
     let (code, _, err) = salt(&["render", "examples/plastic.sl", "--size", "banana"]);
     assert_eq!(code, 1);
     assert!(err.contains("WxH"), "{err}");
-    let (code, _, err) = salt(&["eval", "--noise", "perlin03", "--dim", "3", "--points", "examples/plastic.sl"]);
+    let (code, _, err) = salt(&[
+        "eval",
+        "--noise",
+        "perlin03",
+        "--dim",
+        "3",
+        "--points",
+        "examples/plastic.sl",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("valid methods are"), "{err}");
     let (code, _, _) = salt(&["render", "--frobnicate"]);
@@ -45,7 +57,19 @@ fn eval_prints_csv() {
     std::fs::create_dir_all(&dir).unwrap();
     let pts = dir.join("p.csv");
     std::fs::write(&pts, "x,y,z\n3.14,42,7\n-4.2,10,6\n").unwrap();
-    let (code, out, err) = salt(&["eval", "--noise", "perlin02", "--dim", "3", "--precision", "f64", "--backend", "interp", "--points", pts.to_str().unwrap()]);
+    let (code, out, err) = salt(&[
+        "eval",
+        "--noise",
+        "perlin02",
+        "--dim",
+        "3",
+        "--precision",
+        "f64",
+        "--backend",
+        "interp",
+        "--points",
+        pts.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "x,y,z,value");
@@ -55,8 +79,18 @@ fn eval_prints_csv() {
 
 #[test]
 fn diff_compares_the_backends() {
-    let (code, out, err) = salt(&["diff", "examples/plastic.sl", "--size", "32x32", "-o", "/tmp/salt-diff-test.png"]);
-    if code != 0 && err.contains("no GPU adapter") && std::env::var("SALT_REQUIRE_GPU").as_deref() != Ok("1") {
+    let (code, out, err) = salt(&[
+        "diff",
+        "examples/plastic.sl",
+        "--size",
+        "32x32",
+        "-o",
+        "/tmp/salt-diff-test.png",
+    ]);
+    if code != 0
+        && err.contains("no GPU adapter")
+        && std::env::var("SALT_REQUIRE_GPU").as_deref() != Ok("1")
+    {
         eprintln!("skipping: {err}");
         return;
     }

@@ -21,8 +21,9 @@ fn comp<R: Copy>(r: &Reg<R>, c: usize, n: usize) -> &[R] {
 
 #[inline(always)]
 fn map1<R: Copy>(out: &mut [R], a: &[R], f: impl Fn(R) -> R) {
+    // A uniform operand may feed a varying result (Compose of mixed parts).
     if a.len() == 1 {
-        out[0] = f(a[0]);
+        out.fill(f(a[0]));
     } else {
         for (o, x) in out.iter_mut().zip(a) {
             *o = f(*x);
@@ -50,7 +51,7 @@ fn map2<R: Copy>(out: &mut [R], a: &[R], b: &[R], f: impl Fn(R, R) -> R) {
                 *o = f(*x, y);
             }
         }
-        (true, true) => out[0] = f(a[0], b[0]),
+        (true, true) => out.fill(f(a[0], b[0])),
     }
 }
 
