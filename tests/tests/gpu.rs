@@ -233,3 +233,31 @@ fn random_is_identical_on_both_backends() {
     let d = diff(&p, None, Primitive::Plane, 32).unwrap();
     assert_eq!(d, 0.0);
 }
+
+/// Does the GPU path contract `a * b - c` into a fused multiply-add? With
+/// a = 1 + 2^-12, a * a rounds to 1 + 2^-11 in f32, so the separately
+/// rounded result is 0 and the fused one 2^-24. On lavapipe (CI) the
+/// backends agree exactly: no contraction, and the interpreter (which never
+/// fuses) matches. A driver that fuses would fail here with 5.96e-8.
+#[test]
+fn multiply_add_is_not_fused_on_this_adapter() {
+    let Some(g) = gpu() else { return };
+    let src = "surface fma() { float a = 1 + 0.000244140625 * step(0, s); Ci = color(a * a - (1 + 0.00048828125), 0, 0); Oi = 1; }";
+    let c = compile_source("fma.sl", src, &CompileOptions::default());
+    let k = &c.shader.as_ref().unwrap().kernel;
+    let scene = Scene::new(Primitive::Plane);
+    let pts = shading_points(&scene, 4, 4, 1);
+    let a = shade_gpu(g, k, &scene, &pts, 1000).unwrap();
+    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+    for (x, y) in a.rgba.iter().zip(&b.rgba) {
+        assert_eq!(
+            x[0],
+            y[0],
+            "{}: GPU {} vs interpreter {}",
+            g.describe(),
+            x[0],
+            y[0]
+        );
+    }
+    assert_eq!(b.rgba[5][0], 0.0);
+}
