@@ -807,15 +807,8 @@ impl<'k> FnBuilder<'k> {
                     reject,
                 } => {
                     let c = self.value(*cond);
-                    self.flush();
-                    self.blocks.push(naga::Block::new());
-                    self.block(mb, accept)?;
-                    self.flush();
-                    let a = self.blocks.pop().expect("block");
-                    self.blocks.push(naga::Block::new());
-                    self.block(mb, reject)?;
-                    self.flush();
-                    let r = self.blocks.pop().expect("block");
+                    let a = self.sub_block(mb, accept)?;
+                    let r = self.sub_block(mb, reject)?;
                     self.push(Statement::If {
                         condition: c,
                         accept: a,
@@ -883,10 +876,7 @@ impl<'k> FnBuilder<'k> {
                     self.block(mb, body)?;
                     self.flush();
                     let nb = self.blocks.pop().expect("block");
-                    self.blocks.push(naga::Block::new());
-                    self.block(mb, continuing)?;
-                    self.flush();
-                    let nc = self.blocks.pop().expect("block");
+                    let nc = self.sub_block(mb, continuing)?;
                     self.push(Statement::Loop {
                         body: nb,
                         continuing: nc,
@@ -900,6 +890,15 @@ impl<'k> FnBuilder<'k> {
             }
         }
         Ok(())
+    }
+
+    /// Translates an IR block into a new naga block.
+    fn sub_block(&mut self, mb: &mut ModuleBuilder, b: &Block) -> Result<naga::Block, GpuError> {
+        self.flush();
+        self.blocks.push(naga::Block::new());
+        self.block(mb, b)?;
+        self.flush();
+        Ok(self.blocks.pop().expect("block"))
     }
 
     fn clamp_index(&mut self, i: Handle<E>, len: i32) -> Handle<E> {

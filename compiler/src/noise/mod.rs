@@ -26,10 +26,14 @@ pub fn eval_kernel_with(spec: &spec::Spec, kind: NoiseKind, dim: usize, scaled: 
         ..Kernel::default()
     };
     let names = ["x", "y", "z", "w"];
+    let mut params: Vec<String> = names[..dim].iter().map(|n| n.to_string()).collect();
+    if kind == NoiseKind::Pnoise {
+        params.extend(names[..dim].iter().map(|n| format!("p{n}")));
+    }
     let mut args = Vec::new();
-    for n in names.iter().take(dim) {
+    for name in params {
         k.inputs.push(Input {
-            name: n.to_string(),
+            name,
             ty: Ty::Float,
         });
         let i = k.inputs.len() as u32 - 1;
@@ -40,22 +44,6 @@ pub fn eval_kernel_with(spec: &spec::Spec, kind: NoiseKind, dim: usize, scaled: 
             },
             Span::default(),
         ));
-    }
-    if kind == NoiseKind::Pnoise {
-        for n in names.iter().take(dim) {
-            k.inputs.push(Input {
-                name: format!("p{n}"),
-                ty: Ty::Float,
-            });
-            let i = k.inputs.len() as u32 - 1;
-            args.push(k.exprs.append(
-                Expression {
-                    expr: Expr::Input(i),
-                    ty: Ty::Float,
-                },
-                Span::default(),
-            ));
-        }
     }
     let f = expand::function_with(&mut k, spec, kind, dim, scaled);
     let call = k.exprs.append(
