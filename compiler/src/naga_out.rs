@@ -1225,7 +1225,7 @@ impl<'k> FnBuilder<'k> {
             Expr::Environment { .. } => return Err(GpuError::Unsupported("environment()".into())),
             Expr::Deriv { .. } => {
                 return Err(GpuError::Unsupported(
-                    "derivatives (Du, Dv, area, calculatenormal, filterwidth)".into(),
+                    "an undifferentiated `Deriv` (ir::deriv::differentiate removes them)".into(),
                 ))
             }
         })

@@ -142,6 +142,14 @@ pub fn input_for<R: Real>(
     let w = ty.width();
     let mut out = vec![R::default(); w * n];
     let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
+        // Tangent inputs (see salt_compiler::ir::deriv): d/du and d/dv of
+        // the geometry; s = u and t = v on the analytic primitives.
+        "Du:P" | "Du:Ps" | "Du:I" => |p, i| p.hits[i].dpdu,
+        "Dv:P" | "Dv:Ps" | "Dv:I" => |p, i| p.hits[i].dpdv,
+        "Du:N" | "Du:Ng" => |p, i| p.hits[i].dndu,
+        "Dv:N" | "Dv:Ng" => |p, i| p.hits[i].dndv,
+        "Du:s" | "Du:u" | "Dv:t" | "Dv:v" => |_, _| [1.0; 3],
+        "Du:t" | "Du:v" | "Dv:s" | "Dv:u" => |_, _| [0.0; 3],
         "P" | "Ps" | "I" => |p, i| p.hits[i].p,
         "N" | "Ng" => |p, i| p.hits[i].n,
         "E" | "Ci" | "Oi" | "L" | "Cl" | "Ol" | "time" | "dtime" => |_, _| [0.0; 3],

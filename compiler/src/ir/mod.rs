@@ -19,6 +19,7 @@
 //! - The kernel's inputs (shading-point globals) are read-only; its outputs
 //!   are the final values of locals named in [`Kernel::outputs`].
 
+pub mod deriv;
 mod print;
 
 use crate::diag::Span;
@@ -369,10 +370,8 @@ pub enum Expr {
         dir: Handle<Expression>,
     },
     /// Derivative of a value with respect to the surface parameter u
-    /// (`Du`), or v (`Dv`). Until forward-mode derivatives arrive, backends
-    /// take finite differences across the 2x2 quad of shading points
-    /// (lanes `i ^ 1` and `i ^ 2`), solved for u and v through the quad's
-    /// own differences of the `u` and `v` inputs.
+    /// (`Du`), or v (`Dv`). Lowering writes it; [`deriv::differentiate`]
+    /// replaces it by forward-mode tangents, so backends never see it.
     Deriv {
         value: Handle<Expression>,
         wrt_v: bool,
@@ -478,5 +477,98 @@ impl Kernel {
                 .sum()
         }
         count(&self.body)
+    }
+}
+
+impl Expr {
+    /// The same expression with every operand handle passed through `f`.
+    pub fn map_operands(
+        &self,
+        mut f: impl FnMut(Handle<Expression>) -> Handle<Expression>,
+    ) -> Expr {
+        let mut all = |v: &[Handle<Expression>]| v.iter().map(|h| f(*h)).collect::<Vec<_>>();
+        match self {
+            Expr::Float(_) | Expr::Int(_) | Expr::Bool(_) | Expr::Str(_) | Expr::Input(_) => {
+                self.clone()
+            }
+            Expr::Load(_) | Expr::Random { .. } => self.clone(),
+            Expr::Compose(v) => Expr::Compose(all(v)),
+            Expr::Math(m, v) => Expr::Math(*m, all(v)),
+            Expr::Call(i, v) => Expr::Call(*i, all(v)),
+            Expr::Splat(a) => Expr::Splat(all(&[*a])[0]),
+            Expr::Extract(a, i) => Expr::Extract(all(&[*a])[0], *i),
+            Expr::LoadElem(l, i) => Expr::LoadElem(*l, all(&[*i])[0]),
+            Expr::Unary(op, a) => Expr::Unary(*op, all(&[*a])[0]),
+            Expr::Convert(a) => Expr::Convert(all(&[*a])[0]),
+            Expr::Table(t, i) => Expr::Table(*t, all(&[*i])[0]),
+            Expr::Deriv { value, wrt_v } => Expr::Deriv {
+                value: all(&[*value])[0],
+                wrt_v: *wrt_v,
+            },
+            Expr::Binary(op, a, b) => {
+                let v = all(&[*a, *b]);
+                Expr::Binary(*op, v[0], v[1])
+            }
+            Expr::Select {
+                cond,
+                accept,
+                reject,
+            } => {
+                let v = all(&[*cond, *accept, *reject]);
+                Expr::Select {
+                    cond: v[0],
+                    accept: v[1],
+                    reject: v[2],
+                }
+            }
+            Expr::NoiseTexel { texture, x, y } => {
+                let v = all(&[*x, *y]);
+                Expr::NoiseTexel {
+                    texture: *texture,
+                    x: v[0],
+                    y: v[1],
+                }
+            }
+            Expr::NoiseSample { texture, x, y } => {
+                let v = all(&[*x, *y]);
+                Expr::NoiseSample {
+                    texture: *texture,
+                    x: v[0],
+                    y: v[1],
+                }
+            }
+            Expr::Texture {
+                file,
+                channel,
+                s,
+                t,
+            } => {
+                let v = all(&[*channel, *s, *t]);
+                Expr::Texture {
+                    file: *file,
+                    channel: v[0],
+                    s: v[1],
+                    t: v[2],
+                }
+            }
+            Expr::Environment { file, channel, dir } => {
+                let v = all(&[*channel, *dir]);
+                Expr::Environment {
+                    file: *file,
+                    channel: v[0],
+                    dir: v[1],
+                }
+            }
+        }
+    }
+
+    /// The operand handles of the expression.
+    pub fn operands(&self) -> Vec<Handle<Expression>> {
+        let mut v = Vec::new();
+        self.map_operands(|h| {
+            v.push(h);
+            h
+        });
+        v
     }
 }

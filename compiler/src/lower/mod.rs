@@ -253,6 +253,7 @@ pub fn lower_program(
     diags.extend(lw.diags);
     let mut kernel = lw.k;
     kernel.name = sh.name.name.clone();
+    crate::ir::deriv::differentiate(&mut kernel);
     (
         Some(Lowered {
             kind: sh.kind,

@@ -511,7 +511,12 @@ impl<R: Real> Machine<'_, R> {
                     }
                 }
             }
-            Expr::Deriv { value, wrt_v } => self.deriv(&mut out, *value, *wrt_v, e.ty, batch),
+            Expr::Deriv { .. } => {
+                return Err(RunError::Internal(
+                    "a `Deriv` reached the interpreter (ir::deriv::differentiate removes them)"
+                        .into(),
+                ))
+            }
         }
         self.regs[i] = out;
         Ok(())
@@ -785,57 +790,6 @@ impl<R: Real> Machine<'_, R> {
                 }
             }
             _ => {}
-        }
-    }
-
-    /// Finite differences across the 2x2 quad, solved for u and v.
-    fn deriv(
-        &self,
-        out: &mut Reg<R>,
-        value: salt_compiler::ir::Handle<salt_compiler::ir::Expression>,
-        wrt_v: bool,
-        ty: Ty,
-        batch: &Batch<R>,
-    ) {
-        let n = self.n;
-        let w = ty.width();
-        out.uniform = false;
-        out.vals.clear();
-        out.vals.resize(w * n, R::default());
-        let rv = &self.regs[value.index()];
-        if rv.uniform {
-            return; // constant: derivative 0
-        }
-        let uv = |idx: Option<usize>, lane: usize| -> f64 {
-            match idx.and_then(|i| batch.inputs.get(i)) {
-                Some(InputData::Varying(v)) => v[lane].to_f64(),
-                _ => 0.0,
-            }
-        };
-        for lane in 0..n {
-            let q = lane & !3;
-            if q + 3 >= n {
-                continue;
-            }
-            let (x0, x1, y1) = (q, q + 1, q + 2);
-            let du_x = uv(self.u_input, x1) - uv(self.u_input, x0);
-            let dv_x = uv(self.v_input, x1) - uv(self.v_input, x0);
-            let du_y = uv(self.u_input, y1) - uv(self.u_input, x0);
-            let dv_y = uv(self.v_input, y1) - uv(self.v_input, x0);
-            let det = du_x * dv_y - dv_x * du_y;
-            for c in 0..w {
-                let f = |l: usize| rv.vals[c * n + l].to_f64();
-                let (fx, fy) = (f(x1) - f(x0), f(y1) - f(x0));
-                // [fx, fy] = [[du_x, dv_x], [du_y, dv_y]] [fu, fv]
-                let d = if det.abs() < 1e-300 {
-                    0.0
-                } else if wrt_v {
-                    (du_x * fy - du_y * fx) / det
-                } else {
-                    (fx * dv_y - fy * dv_x) / det
-                };
-                out.vals[c * n + lane] = R::of(d);
-            }
         }
     }
 }

@@ -85,6 +85,8 @@ pub enum RunError {
     /// The kernel needs an input the caller did not supply.
     MissingInput(String),
     Texture(String),
+    /// A broken invariant of the IR (a bug in Salt, not in the shader).
+    Internal(String),
 }
 
 impl fmt::Display for RunError {
@@ -101,6 +103,7 @@ impl fmt::Display for RunError {
                 "the kernel needs input `{n}`, which the scene does not provide"
             ),
             RunError::Texture(m) => f.write_str(m),
+            RunError::Internal(m) => write!(f, "internal error: {m}"),
         }
     }
 }
@@ -136,8 +139,6 @@ pub struct Machine<'k, R> {
     opts: RunOptions,
     printed: Vec<(usize, String)>,
     point_ids: Vec<u32>,
-    u_input: Option<usize>,
-    v_input: Option<usize>,
     /// Machines for the kernel's helper functions, created on first call.
     subs: Vec<Option<Box<Machine<'k, R>>>>,
     /// The noise textures of the top-level kernel.
@@ -171,8 +172,6 @@ impl<'k, R: Real> Machine<'k, R> {
             opts,
             printed: Vec::new(),
             point_ids: Vec::new(),
-            u_input: k.input_index("u"),
-            v_input: k.input_index("v"),
             subs: Vec::new(),
             noise_tex: k
                 .noise_textures

@@ -23,6 +23,9 @@ pub struct Hit {
     pub v: f64,
     pub dpdu: [f64; 3],
     pub dpdv: [f64; 3],
+    /// Derivatives of the (unnormalized) normal `n`.
+    pub dndu: [f64; 3],
+    pub dndv: [f64; 3],
 }
 
 /// Camera and primitive placement.
@@ -122,6 +125,9 @@ impl Scene {
                     v,
                     dpdu: to_cam(dpdu_obj),
                     dpdv: to_cam(dpdv_obj),
+                    // n = P - centre on a unit sphere.
+                    dndu: to_cam(dpdu_obj),
+                    dndv: to_cam(dpdv_obj),
                 })
             }
             Primitive::Plane => {
@@ -142,6 +148,8 @@ impl Scene {
                     v,
                     dpdu: [2.0, 0.0, 0.0],
                     dpdv: [0.0, -2.0, 0.0],
+                    dndu: [0.0; 3],
+                    dndv: [0.0; 3],
                 })
             }
         }
