@@ -8,13 +8,14 @@
 //!
 //! | binding | resource | contents |
 //! |---|---|---|
-//! | 0 | `var<uniform> info: SaltInfo` | `n` points, `row` invocations per dispatch row, `budget` loop iterations |
+//! | 0 | `var<uniform> info: SaltInfo` | `n` points, `row` invocations per dispatch row, `budget` loop iterations, `missing` (bit i: image i could not be loaded) |
 //! | 1 | `var<storage, read> inputs: array<f32>` | varying inputs, structure of arrays: component c of input i at `(base_i + c) * n + point` |
 //! | 2 | `var<storage, read> uniforms: array<f32>` | uniform inputs (coordinate-system matrices, 16 floats each, row-major) |
 //! | 3 | `var<storage, read_write> outputs: array<f32>` | outputs, structure of arrays like the inputs |
 //! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` |
-//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget |
+//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget, 2 if it read a missing image |
 //! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
+//! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`, filtered in code as the interpreter does) |
 //!
 //! [`Layout`] gives the offsets. Matrices follow RenderMan's row-vector
 //! convention: WGSL column j holds row j, so `M_wgsl * v` is `v * M`.
@@ -42,6 +43,11 @@ pub struct Layout {
     pub outputs: Vec<u32>,
     pub output_components: u32,
     pub uses_random: bool,
+    /// Image files read by `texture()`/`environment()` (indices into
+    /// `Kernel::strings`), in binding order after the noise textures.
+    pub images: Vec<u32>,
+    /// Binding of the first image.
+    pub image_binding: u32,
     /// Workgroup size of `main`.
     pub workgroup_size: u32,
 }
@@ -65,6 +71,14 @@ impl Layout {
             l.outputs.push(l.output_components);
             l.output_components += o.ty.width() as u32;
         }
+        for (_, e) in k.exprs.iter() {
+            if let Expr::Texture { file, .. } | Expr::Environment { file, .. } = e.expr {
+                if !l.images.contains(&file) {
+                    l.images.push(file);
+                }
+            }
+        }
+        l.image_binding = 6 + 2 * k.noise_textures.len() as u32;
         l
     }
 }
@@ -142,6 +156,8 @@ struct Globals {
     point_ids: Option<Handle<GlobalVariable>>,
     status: Option<Handle<GlobalVariable>>,
     textures: Vec<(Handle<GlobalVariable>, Handle<GlobalVariable>, u32)>,
+    /// (string index, image) per image file.
+    images: Vec<(u32, Handle<GlobalVariable>)>,
 }
 
 struct ModuleBuilder {
@@ -262,7 +278,7 @@ impl ModuleBuilder {
             Type {
                 name: Some("SaltInfo".into()),
                 inner: TypeInner::Struct {
-                    members: ["n", "row", "budget", "pad"]
+                    members: ["n", "row", "budget", "missing"]
                         .iter()
                         .enumerate()
                         .map(|(i, n)| StructMember {
@@ -306,7 +322,6 @@ impl ModuleBuilder {
         self.globals.outputs = Some(self.global("outputs", rw, 3, farr));
         self.globals.point_ids = Some(self.global("point_ids", read, 4, uarr));
         self.globals.status = Some(self.global("status", rw, 5, uarr));
-        let _ = layout;
         let img = self.ty_inner(
             "texture2d",
             TypeInner::Image {
@@ -335,6 +350,15 @@ impl ModuleBuilder {
             self.globals
                 .textures
                 .push((tex, s, 61 * nt.texels_per_unit));
+        }
+        for (i, file) in layout.images.iter().enumerate() {
+            let g = self.global(
+                &format!("image{i}"),
+                AddressSpace::Handle,
+                layout.image_binding + i as u32,
+                img,
+            );
+            self.globals.images.push((*file, g));
         }
     }
 
@@ -1219,10 +1243,44 @@ impl<'k> FnBuilder<'k> {
                 self.xyz(t)
             }
             Expr::Random { site } => self.random(mb, *site, ty),
-            Expr::Texture { .. } => {
-                return Err(GpuError::Unsupported("texture() of image files".into()))
+            Expr::Texture {
+                file,
+                channel,
+                s,
+                t,
+            } => {
+                let (c, s, t) = (self.value(*channel), self.value(*s), self.value(*t));
+                self.image_sample(mb, *file, c, s, t, ty)
             }
-            Expr::Environment { .. } => return Err(GpuError::Unsupported("environment()".into())),
+            Expr::Environment { file, channel, dir } => {
+                // Latitude-longitude: s from the azimuth around +y, t from
+                // the polar angle (as the interpreter).
+                let d = self.value(*dir);
+                let c = self.value(*channel);
+                let comp = |s: &mut Self, i| s.add(E::AccessIndex { base: d, index: i });
+                let (x, y, z) = (comp(self, 0), comp(self, 1), comp(self, 2));
+                let len = self.math1(MF::Length, d);
+                let tiny = self.lit_f(1e-30);
+                let len = self.math2(MF::Max, len, tiny);
+                let az = self.math2(MF::Atan2, x, z);
+                let tau = self.lit_f(std::f32::consts::TAU);
+                let half = self.lit_f(0.5);
+                let sa = self.bin(NB::Divide, az, tau);
+                let s = self.bin(NB::Add, half, sa);
+                let cy = self.bin(NB::Divide, y, len);
+                let (lo, hi) = (self.lit_f(-1.0), self.lit_f(1.0));
+                let cy = self.add(E::Math {
+                    fun: MF::Clamp,
+                    arg: cy,
+                    arg1: Some(lo),
+                    arg2: Some(hi),
+                    arg3: None,
+                });
+                let polar = self.math1(MF::Acos, cy);
+                let pi = self.lit_f(std::f32::consts::PI);
+                let t = self.bin(NB::Divide, polar, pi);
+                self.image_sample(mb, *file, c, s, t, ty)
+            }
             Expr::Deriv { .. } => {
                 return Err(GpuError::Unsupported(
                     "an undifferentiated `Deriv` (ir::deriv::differentiate removes them)".into(),
@@ -1545,11 +1603,270 @@ impl<'k> FnBuilder<'k> {
             MatMul => self.bin(NB::Multiply, v[1], v[0]),
             Determinant => self.math1(MF::Determinant, v[0]),
             Transpose => self.math1(MF::Transpose, v[0]),
-            TransformNormal | Inverse => {
-                return Err(GpuError::Unsupported(
-                    "matrix inverses (ntransform, normal casts, matrix division)".into(),
-                ))
+            Inverse => self.inverse4(mb, v[0]),
+            TransformNormal => {
+                // n (M^-1)^T: the row vector (n, 0) times the inverse.
+                let inv = self.inverse4(mb, v[0]);
+                let z = self.lit_f(0.0);
+                let comps: Vec<Handle<E>> = (0..3)
+                    .map(|i| {
+                        self.add(E::AccessIndex {
+                            base: v[1],
+                            index: i,
+                        })
+                    })
+                    .chain([z])
+                    .collect();
+                let v4t = mb.vec4();
+                let n4 = self.add(E::Compose {
+                    ty: v4t,
+                    components: comps,
+                });
+                let r = self.bin(NB::Multiply, n4, inv);
+                self.xyz(r)
             }
+        })
+    }
+
+    /// Bilinear, repeating lookup of image `file` at (s, t) (t = 0 is the
+    /// top row; texel centres at half-integers), channels from `channel`
+    /// on, as the interpreter's `Texture::sample`; non-finite (s, t) read
+    /// 0. Reading an image the runtime could not load flags `status` 2.
+    fn image_sample(
+        &mut self,
+        mb: &mut ModuleBuilder,
+        file: u32,
+        channel: Handle<E>,
+        s: Handle<E>,
+        t: Handle<E>,
+        ty: Ty,
+    ) -> Handle<E> {
+        let slot = mb
+            .globals
+            .images
+            .iter()
+            .position(|(f, _)| *f == file)
+            .expect("Layout::of lists every image");
+        let g = mb.globals.images[slot].1;
+        // if ((info.missing >> slot) & 1u) != 0u { status[point] = 2u; }
+        let missing = self.info_field(mb, 3);
+        let sh = self.lit_u(slot as u32);
+        let bits = self.bin(NB::ShiftRight, missing, sh);
+        let one = self.lit_u(1);
+        let bit = self.bin(NB::And, bits, one);
+        let zero = self.lit_u(0);
+        let flagged = self.bin(NB::NotEqual, bit, zero);
+        self.flush();
+        self.blocks.push(naga::Block::new());
+        let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
+        let p = self.load_point();
+        let slot_ptr = self.add(E::Access { base: st, index: p });
+        let two = self.lit_u(2);
+        self.push(Statement::Store {
+            pointer: slot_ptr,
+            value: two,
+        });
+        self.flush();
+        let flag = self.blocks.pop().expect("block");
+        self.push(Statement::If {
+            condition: flagged,
+            accept: flag,
+            reject: naga::Block::new(),
+        });
+        let img = self.add(E::GlobalVariable(g));
+        let level = self.lit_i(0);
+        let dims = self.add(E::ImageQuery {
+            image: img,
+            query: naga::ImageQuery::Size { level: Some(level) },
+        });
+        // Per axis: (fraction, lower texel, upper texel), wrapped.
+        let axis = |b: &mut Self, c: Handle<E>, i: u32| {
+            let n = b.add(E::AccessIndex {
+                base: dims,
+                index: i,
+            });
+            let nf = b.add(E::As {
+                expr: n,
+                kind: ScalarKind::Float,
+                convert: Some(4),
+            });
+            let ni = b.add(E::As {
+                expr: n,
+                kind: ScalarKind::Sint,
+                convert: Some(4),
+            });
+            let fl = b.math1(MF::Floor, c);
+            let fr = b.bin(NB::Subtract, c, fl);
+            let scaled = b.bin(NB::Multiply, fr, nf);
+            let half = b.lit_f(0.5);
+            let x = b.bin(NB::Subtract, scaled, half);
+            let x0 = b.math1(MF::Floor, x);
+            let f = b.bin(NB::Subtract, x, x0);
+            let xi = b.add(E::As {
+                expr: x0,
+                kind: ScalarKind::Sint,
+                convert: Some(4),
+            });
+            // x0 is in [-1, n - 1].
+            let lo = b.bin(NB::Add, xi, ni);
+            let lo = b.bin(NB::Modulo, lo, ni);
+            let one = b.lit_i(1);
+            let hi = b.bin(NB::Add, xi, one);
+            let hi = b.bin(NB::Modulo, hi, ni);
+            (f, lo, hi)
+        };
+        let (fx, x0, x1) = axis(self, s, 0);
+        let (fy, y0, y1) = axis(self, t, 1);
+        let iv2 = mb.ivec2();
+        let texel = |b: &mut Self, x: Handle<E>, y: Handle<E>| {
+            let coord = b.add(E::Compose {
+                ty: iv2,
+                components: vec![x, y],
+            });
+            let level = b.lit_i(0);
+            b.add(E::ImageLoad {
+                image: img,
+                coordinate: coord,
+                array_index: None,
+                sample: None,
+                level: Some(level),
+            })
+        };
+        let (a, b) = (texel(self, x0, y0), texel(self, x1, y0));
+        let (c, d) = (texel(self, x0, y1), texel(self, x1, y1));
+        let mix = |bl: &mut Self, p: Handle<E>, q: Handle<E>, w: Handle<E>| {
+            bl.add(E::Math {
+                fun: MF::Mix,
+                arg: p,
+                arg1: Some(q),
+                arg2: Some(w),
+                arg3: None,
+            })
+        };
+        let top = mix(self, a, b, fx);
+        let bot = mix(self, c, d, fx);
+        let v = mix(self, top, bot, fy);
+        let big = self.lit_f(3.0e38);
+        let abs_s = self.math1(MF::Abs, s);
+        let abs_t = self.math1(MF::Abs, t);
+        let fs = self.bin(NB::LessEqual, abs_s, big);
+        let ft = self.bin(NB::LessEqual, abs_t, big);
+        let finite = self.bin(NB::LogicalAnd, fs, ft);
+        let z = self.lit_f(0.0);
+        let zeros = self.add(E::Splat {
+            size: VectorSize::Quad,
+            value: z,
+        });
+        let v = self.add(E::Select {
+            condition: finite,
+            accept: v,
+            reject: zeros,
+        });
+        let z = self.lit_f(0.0);
+        let ch = self.math2(MF::Max, channel, z);
+        let ch = self.add(E::As {
+            expr: ch,
+            kind: ScalarKind::Uint,
+            convert: Some(4),
+        });
+        let three = self.lit_u(3);
+        let comps: Vec<Handle<E>> = (0..ty.width() as u32)
+            .map(|c| {
+                let k = self.lit_u(c);
+                let i = self.bin(NB::Add, ch, k);
+                let i = self.math2(MF::Min, i, three);
+                self.add(E::Access { base: v, index: i })
+            })
+            .collect();
+        if comps.len() == 1 {
+            comps[0]
+        } else {
+            let t3 = mb.ty(Ty::Vec3);
+            self.add(E::Compose {
+                ty: t3,
+                components: comps,
+            })
+        }
+    }
+
+    /// The inverse of a 4x4 matrix (WGSL has no `inverse`): the adjugate
+    /// over the determinant, each cofactor a 3x3 determinant expanded over
+    /// its six permutations. `m[i][j]` indexes the same way in the IR and
+    /// in WGSL (see `math`), and inversion commutes with transposition.
+    fn inverse4(&mut self, mb: &mut ModuleBuilder, m: Handle<E>) -> Handle<E> {
+        let mut a = [[m; 4]; 4];
+        for (i, row) in a.iter_mut().enumerate() {
+            let col = self.add(E::AccessIndex {
+                base: m,
+                index: i as u32,
+            });
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = self.add(E::AccessIndex {
+                    base: col,
+                    index: j as u32,
+                });
+            }
+        }
+        const PERMS: [([usize; 3], bool); 6] = [
+            ([0, 1, 2], true),
+            ([1, 2, 0], true),
+            ([2, 0, 1], true),
+            ([0, 2, 1], false),
+            ([2, 1, 0], false),
+            ([1, 0, 2], false),
+        ];
+        let others = |k: usize| -> [usize; 3] {
+            let mut o = [0; 3];
+            for (slot, i) in o.iter_mut().zip((0..4).filter(|i| *i != k)) {
+                *slot = i;
+            }
+            o
+        };
+        let mut cof = [[m; 4]; 4];
+        for (r, cof_row) in cof.iter_mut().enumerate() {
+            for (c, cof_rc) in cof_row.iter_mut().enumerate() {
+                let (rows, cols) = (others(r), others(c));
+                let mut acc: Option<Handle<E>> = None;
+                for (p, even) in PERMS {
+                    let x = self.bin(NB::Multiply, a[rows[0]][cols[p[0]]], a[rows[1]][cols[p[1]]]);
+                    let x = self.bin(NB::Multiply, x, a[rows[2]][cols[p[2]]]);
+                    // The cofactor's sign (-1)^(r+c) folds into the term's.
+                    let plus = even == ((r + c) % 2 == 0);
+                    acc = Some(match acc {
+                        Some(s) => self.bin(if plus { NB::Add } else { NB::Subtract }, s, x),
+                        None if plus => x,
+                        None => self.add(E::Unary {
+                            op: naga::UnaryOperator::Negate,
+                            expr: x,
+                        }),
+                    });
+                }
+                *cof_rc = acc.expect("six terms");
+            }
+        }
+        let mut det = self.bin(NB::Multiply, a[0][0], cof[0][0]);
+        for c in 1..4 {
+            let t = self.bin(NB::Multiply, a[0][c], cof[0][c]);
+            det = self.bin(NB::Add, det, t);
+        }
+        let one = self.lit_f(1.0);
+        let inv_det = self.bin(NB::Divide, one, det);
+        let v4t = mb.vec4();
+        let cols: Vec<Handle<E>> = (0..4)
+            .map(|i| {
+                let comps = (0..4)
+                    .map(|j| self.bin(NB::Multiply, cof[j][i], inv_det))
+                    .collect();
+                self.add(E::Compose {
+                    ty: v4t,
+                    components: comps,
+                })
+            })
+            .collect();
+        let mt = mb.ty(Ty::Mat4);
+        self.add(E::Compose {
+            ty: mt,
+            components: cols,
         })
     }
 

@@ -68,6 +68,7 @@ fn bench(c: &mut Criterion) {
                 inputs: &inputs,
                 uniforms: &[],
                 point_ids: &ids,
+                textures: None,
             };
             gpu.run(&k, &m, &batch, 1000).unwrap();
             g.bench_function(format!("gpu_{name}_3d"), |b| {

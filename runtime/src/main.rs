@@ -304,15 +304,27 @@ fn run(cli: Cli) -> Result<(), String> {
                 Backend::Interp => None,
                 Backend::Gpu => {
                     let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
-                    let img =
-                        render::shade_gpu(&gpu, &shader.kernel, &scene, &pts, GPU_LOOP_BUDGET)
-                            .map_err(|e| format!("error: {e}\n  help: use --backend interp"))?;
+                    let img = render::shade_gpu(
+                        &gpu,
+                        &shader.kernel,
+                        &scene,
+                        &pts,
+                        GPU_LOOP_BUDGET,
+                        Some(&opts.textures),
+                    )
+                    .map_err(|e| format!("error: {e}\n  help: use --backend interp"))?;
                     Some(img)
                 }
                 Backend::Auto => match Gpu::new() {
                     Ok(gpu) => {
-                        match render::shade_gpu(&gpu, &shader.kernel, &scene, &pts, GPU_LOOP_BUDGET)
-                        {
+                        match render::shade_gpu(
+                            &gpu,
+                            &shader.kernel,
+                            &scene,
+                            &pts,
+                            GPU_LOOP_BUDGET,
+                            Some(&opts.textures),
+                        ) {
                             Ok(img) => Some(img),
                             Err(GpuError::Unsupported(why)) => {
                                 eprintln!("note: {why}; rendering with the interpreter");
@@ -465,8 +477,6 @@ fn diff_command(
     });
     let pts = render::shading_points(&scene, w, h, 1);
     let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
-    let a = render::shade_gpu(&gpu, kernel, &scene, &pts, GPU_LOOP_BUDGET)
-        .map_err(|e| format!("error: {e}"))?;
     let opts = RunOptions {
         textures: TextureCache::new(vec![file
             .parent()
@@ -474,6 +484,15 @@ fn diff_command(
             .unwrap_or_default()]),
         ..RunOptions::default()
     };
+    let a = render::shade_gpu(
+        &gpu,
+        kernel,
+        &scene,
+        &pts,
+        GPU_LOOP_BUDGET,
+        Some(&opts.textures),
+    )
+    .map_err(|e| format!("error: {e}"))?;
     let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts)
         .map_err(|e| runtime_error(&c, &e))?
         .0;
@@ -542,6 +561,7 @@ fn gpu_eval(
             inputs: &inputs,
             uniforms: &[],
             point_ids: &ids,
+            textures: None,
         },
         GPU_LOOP_BUDGET,
     )?;

@@ -372,6 +372,7 @@ pub fn shade_gpu(
     scene: &Scene,
     pts: &ShadingPoints,
     budget: u32,
+    textures: Option<&interp::TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
     let m = salt_compiler::naga_out::emit(kernel)?;
     let (inputs, uniforms) = gpu_inputs(kernel, &m.layout, scene, pts)
@@ -382,6 +383,7 @@ pub fn shade_gpu(
         inputs: &inputs,
         uniforms: &uniforms,
         point_ids: &ids,
+        textures,
     };
     let out = gpu.run(kernel, &m, &batch, budget)?;
     Ok(resolve(kernel, &out, &m.layout.outputs, pts))

@@ -230,7 +230,7 @@ fn derivatives_agree_between_the_backends() {
         let scene = Scene::new(Primitive::Sphere);
         let pts = shading_points(&scene, SIZE, SIZE, 1);
         let (a, _) = shade_interp::<f32>(&k, &scene, &pts, &RunOptions::default()).unwrap();
-        let b = shade_gpu(&g, &k, &scene, &pts, 100_000).unwrap();
+        let b = shade_gpu(&g, &k, &scene, &pts, 100_000, None).unwrap();
         let mut worst: f32 = 0.0;
         for (x, y) in a.rgba.iter().zip(&b.rgba) {
             for c in 0..3 {

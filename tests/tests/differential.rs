@@ -176,7 +176,7 @@ fn random_shaders_agree_on_both_backends() {
             c.render_diagnostics()
         );
         let k = &c.shader.as_ref().unwrap().kernel;
-        let a = shade_gpu(&gpu, k, &scene, &pts, 100_000)
+        let a = shade_gpu(&gpu, k, &scene, &pts, 100_000, None)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{src}"));
         let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
         for (x, y) in a.rgba.iter().zip(&b.rgba) {

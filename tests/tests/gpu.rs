@@ -35,7 +35,7 @@ fn diff(path: &Path, method: Option<&str>, scene: Primitive, size: usize) -> Res
     let k = &c.shader.as_ref().unwrap().kernel;
     let scene = Scene::new(scene);
     let pts = shading_points(&scene, size, size, 1);
-    let a = shade_gpu(g, k, &scene, &pts, 1_000_000)?;
+    let a = shade_gpu(g, k, &scene, &pts, 1_000_000, None)?;
     let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
     Ok(a.rgba
         .iter()
@@ -66,13 +66,10 @@ fn examples_match_the_interpreter() {
                 println!("{}: max |GPU - interp| = {d:e}", p.display());
                 ran += 1;
             }
-            Err(GpuError::Unsupported(why)) => {
-                println!("{}: interpreter only ({why})", p.display())
-            }
             Err(e) => panic!("{}: {e}", p.display()),
         }
     }
-    assert!(ran >= 6, "{ran} examples ran on the GPU");
+    assert!(ran >= 11, "{ran} examples ran on the GPU");
 }
 
 #[test]
@@ -101,7 +98,7 @@ fn conformance_values_on_the_gpu() {
     use salt_tests::{centre_points, expectations, Expect};
     let Some(g) = gpu() else { return };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
-    let (mut ran, mut unsupported) = (0, Vec::new());
+    let (mut ran, mut unsupported) = (0, Vec::<String>::new());
     for e in std::fs::read_dir(&dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|x| x != "sl") {
@@ -135,6 +132,7 @@ fn conformance_values_on_the_gpu() {
                     inputs: &inputs,
                     uniforms: &uniforms,
                     point_ids: &ids,
+                    textures: None,
                 },
                 100_000,
             )
@@ -159,7 +157,11 @@ fn conformance_values_on_the_gpu() {
         "{ran} conformance cases on the GPU; interpreter only:\n{}",
         unsupported.join("\n")
     );
-    assert!(ran >= 45, "only {ran} cases ran on the GPU");
+    assert!(ran >= 60, "only {ran} cases ran on the GPU");
+    assert!(
+        unsupported.is_empty(),
+        "interpreter-only cases: {unsupported:?}"
+    );
 }
 
 #[test]
@@ -173,7 +175,7 @@ fn endless_loops_stop_on_the_gpu() {
     let k = &c.shader.as_ref().unwrap().kernel;
     let scene = Scene::new(Primitive::Plane);
     let pts = shading_points(&scene, 8, 8, 1);
-    let r = shade_gpu(g, k, &scene, &pts, 1000);
+    let r = shade_gpu(g, k, &scene, &pts, 1000, None);
     assert!(
         matches!(r, Err(GpuError::EndlessLoop { limit: 1000 })),
         "{:?}",
@@ -247,7 +249,7 @@ fn multiply_add_is_not_fused_on_this_adapter() {
     let k = &c.shader.as_ref().unwrap().kernel;
     let scene = Scene::new(Primitive::Plane);
     let pts = shading_points(&scene, 4, 4, 1);
-    let a = shade_gpu(g, k, &scene, &pts, 1000).unwrap();
+    let a = shade_gpu(g, k, &scene, &pts, 1000, None).unwrap();
     let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
     for (x, y) in a.rgba.iter().zip(&b.rgba) {
         assert_eq!(
@@ -260,4 +262,71 @@ fn multiply_add_is_not_fused_on_this_adapter() {
         );
     }
     assert_eq!(b.rgba[5][0], 0.0);
+}
+
+/// `texture()` and `environment()` of an image file on both backends
+/// (bilinear, repeating; the GPU filters in code, so they agree to f32
+/// rounding), and a missing file fails the GPU run only where it is read.
+#[test]
+fn image_textures_match_the_interpreter() {
+    use salt_runtime::render::TextureCache;
+    let Some(g) = gpu() else { return };
+    let dir = std::env::temp_dir().join(format!("salt-gpu-tex-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (w, h) = (5u32, 3u32);
+    let px: Vec<u8> = (0..w * h)
+        .flat_map(|i| {
+            [
+                (i * 17) as u8,
+                (255 - i * 13) as u8,
+                (i * 40 % 256) as u8,
+                255,
+            ]
+        })
+        .collect();
+    image::save_buffer(dir.join("t.png"), &px, w, h, image::ColorType::Rgba8).unwrap();
+    let src = "surface t() {
+        color a = texture(\"t.png\", s * 3.3 - 1, t * 2.1);
+        float b = texture(\"t.png\"[1], t, s);
+        color e = environment(\"t.png\", vector(N) + vector(s, t, 0));
+        Ci = a * 0.5 + b * 0.25 + e * 0.25; Oi = 1;
+    }";
+    let c = compile_source("t.sl", src, &CompileOptions::default());
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let k = &c.shader.as_ref().unwrap().kernel;
+    let scene = Scene::new(Primitive::Plane);
+    let pts = shading_points(&scene, 32, 32, 1);
+    let cache = TextureCache::new(vec![dir.clone()]);
+    let a = shade_gpu(g, k, &scene, &pts, 1000, Some(&cache)).unwrap();
+    let opts = RunOptions {
+        textures: cache.clone(),
+        ..RunOptions::default()
+    };
+    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &opts).unwrap();
+    let d = a
+        .rgba
+        .iter()
+        .zip(&b.rgba)
+        .flat_map(|(x, y)| (0..4).map(move |i| (x[i] - y[i]).abs()))
+        .fold(0.0f32, f32::max);
+    println!("texture/environment: max |GPU - interp| = {d:e}");
+    assert!(d <= 1e-4, "{d}");
+    let spread = a.rgba.iter().map(|p| p[0]).fold(0.0f32, f32::max)
+        - a.rgba.iter().map(|p| p[0]).fold(1.0f32, f32::min);
+    assert!(spread > 0.2, "the lookups vary over the image");
+    // Missing file: read only where s > 2 (never) -> fine; read always -> error.
+    for (cond, ok) in [("s > 2", true), ("s >= 0", false)] {
+        let src = format!(
+            "surface t() {{ Ci = 0; if ({cond}) Ci = texture(\"nope.png\", s, t); Oi = 1; }}"
+        );
+        let c = compile_source("t.sl", &src, &CompileOptions::default());
+        let k = &c.shader.as_ref().unwrap().kernel;
+        let r = shade_gpu(g, k, &scene, &pts, 1000, Some(&cache));
+        match (ok, r) {
+            (true, Ok(_)) => {}
+            (false, Err(GpuError::Texture(m))) => assert!(m.contains("nope.png"), "{m}"),
+            (_, r) => panic!("{cond}: {:?}", r.err()),
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -2,7 +2,7 @@ struct SaltInfo {
     n: u32,
     row: u32,
     budget: u32,
-    pad: u32,
+    missing: u32,
 }
 
 @group(0) @binding(0) 

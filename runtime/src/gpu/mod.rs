@@ -5,6 +5,7 @@
 //! It runs the WGSL that `salt_compiler::naga_out` writes, with the binding
 //! layout documented there, so an embedding application can do the same.
 
+use crate::interp::TextureCache;
 use salt_compiler::ir::Kernel;
 use salt_compiler::naga_out::{self, GpuModule, Layout};
 use std::collections::HashMap;
@@ -23,6 +24,8 @@ pub enum GpuError {
     Internal(String),
     /// A loop ran past the iteration budget on some point.
     EndlessLoop { limit: u32 },
+    /// A point read an image file that could not be loaded.
+    Texture(String),
 }
 
 impl fmt::Display for GpuError {
@@ -31,6 +34,7 @@ impl fmt::Display for GpuError {
             GpuError::NoAdapter(m) => f.write_str(m),
             GpuError::Unsupported(m) => f.write_str(m),
             GpuError::Internal(m) => write!(f, "internal GPU error: {m}"),
+            GpuError::Texture(m) => f.write_str(m),
             GpuError::EndlessLoop { limit } => write!(
                 f,
                 "a loop ran more than {limit} iterations on the GPU (an endless loop?)"
@@ -73,6 +77,9 @@ pub struct GpuBatch<'a> {
     pub inputs: &'a [f32],
     pub uniforms: &'a [f32],
     pub point_ids: &'a [u32],
+    /// Where `texture()`/`environment()` files are found (`None`: the
+    /// current directory only).
+    pub textures: Option<&'a TextureCache>,
 }
 
 const HELP: &str = "help: install a Vulkan driver (on Debian/Ubuntu, `apt-get install mesa-vulkan-drivers libvulkan1` gives lavapipe, a CPU Vulkan device), or use --backend interp";
@@ -214,6 +221,18 @@ impl Gpu {
             });
             textures.push(self.noise_texture(nt.texels_per_unit));
         }
+        for i in 0..m.layout.images.len() as u32 {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: m.layout.image_binding + i,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            });
+        }
         let layout = self
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -301,6 +320,62 @@ impl Gpu {
         )
     }
 
+    /// The kernel's image files as textures, the bit mask of those that
+    /// could not be loaded (bound as 1x1 black; a point that reads one
+    /// fails the run, as in the interpreter) and the first such error.
+    fn images(
+        &self,
+        k: &Kernel,
+        layout: &Layout,
+        cache: Option<&TextureCache>,
+    ) -> Result<(Vec<wgpu::TextureView>, u32, String), GpuError> {
+        if layout.images.len() > 32 {
+            return Err(GpuError::Unsupported(format!(
+                "{} image files in one shader (the GPU backend binds at most 32)",
+                layout.images.len()
+            )));
+        }
+        let default = TextureCache::default();
+        let cache = cache.unwrap_or(&default);
+        let (mut views, mut missing, mut first) = (Vec::new(), 0u32, String::new());
+        for (i, file) in layout.images.iter().enumerate() {
+            let (w, h, data) = match cache.get(&k.strings[*file as usize]) {
+                Ok(t) => {
+                    let (w, h) = t.size();
+                    (w as u32, h as u32, t.rgba32f())
+                }
+                Err(e) => {
+                    missing |= 1 << i;
+                    if first.is_empty() {
+                        first = e;
+                    }
+                    (1, 1, vec![0.0; 4])
+                }
+            };
+            let texture = self.device.create_texture_with_data(
+                &self.queue,
+                &wgpu::TextureDescriptor {
+                    label: Some("salt image"),
+                    size: wgpu::Extent3d {
+                        width: w,
+                        height: h,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                bytemuck::cast_slice(&data),
+            );
+            views.push(texture.create_view(&wgpu::TextureViewDescriptor::default()));
+        }
+        Ok((views, missing, first))
+    }
+
     /// Points per dispatch: limited by the largest binding and by one
     /// dispatch row of 65,535 workgroups.
     fn tile(&self, layout: &Layout) -> usize {
@@ -323,6 +398,7 @@ impl Gpu {
     ) -> Result<Vec<f32>, GpuError> {
         let p = self.pipeline(k, m)?;
         let layout = &m.layout;
+        let images = self.images(k, layout, batch.textures)?;
         let n = batch.n;
         let tile = self.tile(layout);
         let mut out = vec![0f32; layout.output_components as usize * n];
@@ -341,7 +417,16 @@ impl Gpu {
             } else {
                 batch.point_ids[start..start + len].to_vec()
             };
-            let res = self.dispatch(&p, layout, len, &inputs, batch.uniforms, &ids, budget)?;
+            let res = self.dispatch(
+                &p,
+                layout,
+                len,
+                &inputs,
+                batch.uniforms,
+                &ids,
+                &images,
+                budget,
+            )?;
             for c in 0..layout.output_components as usize {
                 out[c * n + start..c * n + start + len]
                     .copy_from_slice(&res[c * len..(c + 1) * len]);
@@ -360,11 +445,17 @@ impl Gpu {
         inputs: &[f32],
         uniforms: &[f32],
         ids: &[u32],
+        (images, missing, missing_error): &(Vec<wgpu::TextureView>, u32, String),
         budget: u32,
     ) -> Result<Vec<f32>, GpuError> {
         let d = &self.device;
         let workgroups = n.div_ceil(layout.workgroup_size as usize) as u32;
-        let info = [n as u32, workgroups * layout.workgroup_size, budget, 0];
+        let info = [
+            n as u32,
+            workgroups * layout.workgroup_size,
+            budget,
+            *missing,
+        ];
         let buf = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
             let mut v = bytes.to_vec();
             v.resize(v.len().max(16), 0);
@@ -444,6 +535,12 @@ impl Gpu {
                 resource: wgpu::BindingResource::Sampler(sampler),
             });
         }
+        for (i, view) in images.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: layout.image_binding + i as u32,
+                resource: wgpu::BindingResource::TextureView(view),
+            });
+        }
         let bg = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("salt"),
             layout: &p.layout,
@@ -469,6 +566,9 @@ impl Gpu {
         }
         let out = self.read(&read_b)?;
         let status: Vec<u32> = self.read_u32(&status_read)?;
+        if status.iter().take(n).any(|s| *s == 2) {
+            return Err(GpuError::Texture(missing_error.clone()));
+        }
         if status.iter().take(n).any(|s| *s != 0) {
             return Err(GpuError::EndlessLoop { limit: budget });
         }

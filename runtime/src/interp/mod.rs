@@ -29,7 +29,7 @@ use salt_compiler::ir::{Block, Kernel, Stmt, Ty};
 use salt_compiler::noise::reference::OlanoTexture;
 use std::fmt;
 use std::sync::Arc;
-use texture::TextureCache;
+pub use texture::TextureCache;
 
 /// Values of one kernel input for a batch.
 #[derive(Clone, Debug)]

@@ -13,6 +13,16 @@ pub struct Texture {
 }
 
 impl Texture {
+    /// (width, height) in texels.
+    pub fn size(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+
+    /// The texels as f32 RGBA, row-major, top row first.
+    pub fn rgba32f(&self) -> Vec<f32> {
+        self.texels.iter().flatten().map(|v| *v as f32).collect()
+    }
+
     /// Bilinear lookup at (s, t) in [0, 1) (repeating); t = 0 is the top row.
     pub fn sample(&self, s: f64, t: f64) -> [f64; 4] {
         if !s.is_finite() || !t.is_finite() || self.texels.is_empty() {

@@ -1,0 +1,5 @@
+surface deriv() {
+    float f = s * s * t;
+    Ci = color(Du(f), Dv(f), 0);
+    Oi = 1;
+}
