@@ -1522,30 +1522,56 @@ impl<'k> FnBuilder<'k> {
                 };
                 self.math2(fun, a, b)
             }
-            Clamp | Smoothstep => {
+            Clamp => {
                 let (a, b, c) = (w(self, 0), w(self, 1), w(self, 2));
-                let fun = if f == Clamp {
-                    MF::Clamp
-                } else {
-                    MF::SmoothStep
-                };
                 self.add(E::Math {
-                    fun,
+                    fun: MF::Clamp,
                     arg: a,
                     arg1: Some(b),
                     arg2: Some(c),
                     arg3: None,
                 })
             }
-            Mix => {
-                let (a, b) = (w(self, 0), w(self, 1));
-                self.add(E::Math {
-                    fun: MF::Mix,
-                    arg: a,
-                    arg1: Some(b),
-                    arg2: Some(v[2]),
-                    arg3: None,
+            // Mix and smoothstep are spelled out with the interpreter's
+            // formulas (drivers evaluate the built-ins differently, and a
+            // one-ulp difference can flip a comparison downstream).
+            Smoothstep => {
+                // x < e0 ? 0 : (x >= e1 ? 1 : t^2 (3 - 2t)), t = (x - e0) / (e1 - e0)
+                let (e0, e1, x) = (w(self, 0), w(self, 1), w(self, 2));
+                let num = self.bin(NB::Subtract, x, e0);
+                let den = self.bin(NB::Subtract, e1, e0);
+                let t = self.bin(NB::Divide, num, den);
+                let (two, three) = (self.lit_f(2.0), self.lit_f(3.0));
+                let three = self.match_width(three, Ty::Float, ty);
+                let tt = self.bin(NB::Multiply, t, two);
+                let k = self.bin(NB::Subtract, three, tt);
+                let t2 = self.bin(NB::Multiply, t, t);
+                let poly = self.bin(NB::Multiply, t2, k);
+                let (zero, one) = (self.lit_f(0.0), self.lit_f(1.0));
+                let zero = self.match_width(zero, Ty::Float, ty);
+                let one = self.match_width(one, Ty::Float, ty);
+                let above = self.bin(NB::GreaterEqual, x, e1);
+                let r = self.add(E::Select {
+                    condition: above,
+                    accept: one,
+                    reject: poly,
+                });
+                let below = self.bin(NB::Less, x, e0);
+                self.add(E::Select {
+                    condition: below,
+                    accept: zero,
+                    reject: r,
                 })
+            }
+            Mix => {
+                // a (1 - t) + b t
+                let (a, b) = (w(self, 0), w(self, 1));
+                let one = self.lit_f(1.0);
+                let one = self.match_width(one, Ty::Float, tys[2]);
+                let omt = self.bin(NB::Subtract, one, v[2]);
+                let x = self.bin(NB::Multiply, a, omt);
+                let y = self.bin(NB::Multiply, b, v[2]);
+                self.bin(NB::Add, x, y)
             }
             Dot => self.math2(MF::Dot, v[0], v[1]),
             Cross => self.math2(MF::Cross, v[0], v[1]),
@@ -1734,14 +1760,11 @@ impl<'k> FnBuilder<'k> {
         };
         let (a, b) = (texel(self, x0, y0), texel(self, x1, y0));
         let (c, d) = (texel(self, x0, y1), texel(self, x1, y1));
+        // p + (q - p) w, as the interpreter's filter.
         let mix = |bl: &mut Self, p: Handle<E>, q: Handle<E>, w: Handle<E>| {
-            bl.add(E::Math {
-                fun: MF::Mix,
-                arg: p,
-                arg1: Some(q),
-                arg2: Some(w),
-                arg3: None,
-            })
+            let d = bl.bin(NB::Subtract, q, p);
+            let dw = bl.bin(NB::Multiply, d, w);
+            bl.bin(NB::Add, p, dw)
         };
         let top = mix(self, a, b, fx);
         let bot = mix(self, c, d, fx);

@@ -7,10 +7,15 @@
 //! && || in conditions, `?:`, if/else, bounded for loops with break and
 //! continue, user functions, the math built-ins sin cos abs floor ceil
 //! mod min max clamp mix step smoothstep sqrt (of abs) pow (of abs) exp (of
-//! clamped) length normalize, the . and ^ operators, `random()`, and noise/snoise/
+//! clamped) length normalize, the . and ^ operators, `random()`, `Du`/`Dv`
+//! (forward-mode derivatives through all of the above), and noise/snoise/
 //! pnoise/cellnoise of every preset in 1-4 dimensions. Values are kept in
 //! moderate ranges (|x| < 1e3) where f32 transcendentals of both backends
-//! agree to ~1e-6.
+//! agree to ~1e-6. Comparisons carry an offset (`a < b + 0.0371`) so that
+//! values equal by construction do not tie: GPU compilers reassociate
+//! (Mesa's NIR folds `s * (1 - w) + s * w` into `s`), so an exact tie
+//! between two differently computed values may break differently (seed
+//! 374 once compared `abs(s) < mix(s, s, 0.3)`).
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::gpu::{gpu_required, Gpu};
@@ -18,14 +23,21 @@ use salt_runtime::interp::RunOptions;
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 
-/// Shaders per CI run. Each needs its own pipeline; on lavapipe with a cold
-/// shader cache that takes ~5 s apiece on 2 cores (the noise-heavy ones
-/// dominate), so CI runs 40; `SALT_DIFF_COUNT=500` runs the 500.
-const SHADERS_PER_RUN: u64 = 40;
+/// Shaders per CI run, split over [`SHARDS`] tests that the harness runs in
+/// parallel. Each shader needs its own pipeline, and on lavapipe compiling
+/// the noise expansions dominates: with a cold shader cache on this 2-core
+/// machine, 40 shaders take 6 s without noise and 25 s with one noise call
+/// each. So one shader in [`NOISE_EVERY`] makes one noise call (the
+/// methods themselves are covered in depth by `gpu.rs` and `noise.rs`).
+/// `SALT_DIFF_COUNT=N` runs N instead.
+const SHADERS_PER_RUN: u64 = 500;
+const SHARDS: u64 = 4;
+const NOISE_EVERY: u64 = 3;
 
 struct Gen {
     state: u64,
     vars: Vec<String>,
+    noise_left: u32,
 }
 
 impl Gen {
@@ -56,7 +68,15 @@ impl Gen {
         let a = self.float(depth - 1);
         let b = self.float(depth - 1);
         let method = salt_compiler::noise::spec::PRESETS[self.next(7)];
-        match self.next(22) {
+        let mut choice = self.next(24);
+        if (17..=21).contains(&choice) {
+            if self.noise_left == 0 {
+                choice = 0;
+            } else {
+                self.noise_left -= 1;
+            }
+        }
+        match choice {
             0 => format!("({a} + {b})"),
             1 => format!("({a} - {b})"),
             2 => format!("({a} * {b})"),
@@ -73,12 +93,14 @@ impl Gen {
             13 => format!("sqrt(abs({a}))"),
             14 => format!("pow(abs({a}) + 0.5, 1.3)"),
             15 => format!("exp(clamp({a}, -3, 3))"),
-            16 => format!("({a} > {b} ? {a} : {b} * 0.5)"),
+            16 => format!("({a} > {b} + 0.0371 ? {a} : {b} * 0.5)"),
             17 => format!("noise(\"{method}\", {a})"),
             18 => format!("snoise(\"{method}\", {a}, {b})"),
             19 => format!("noise(\"{method}\", point({a}, {b}, 0.25))"),
             20 => format!("snoise(\"{method}\", point({b}, 0.5, {a}), {a})"),
-            _ => format!("cellnoise({a} * 3)"),
+            21 => format!("cellnoise({a} * 3)"),
+            22 => format!("Du({a})"),
+            _ => format!("(Dv({a} * {b}) * 0.1)"),
         }
     }
 
@@ -86,7 +108,11 @@ impl Gen {
         let a = self.float(depth);
         let b = self.float(depth);
         let c = self.float(depth);
-        match self.next(6) {
+        let mut choice = self.next(6);
+        if choice == 1 && self.noise_left == 0 {
+            choice = 0;
+        }
+        match choice {
             0 => format!("color({a}, {b}, {c})"),
             1 => format!("color noise(point({a}, {b}, {c}))"),
             2 => format!("(color({a}, {b}, {c}) * {a})"),
@@ -98,6 +124,7 @@ impl Gen {
 
     fn shader(&mut self) -> String {
         self.vars = vec!["s".into()];
+        self.noise_left = u32::from(self.state.is_multiple_of(NOISE_EVERY));
         let mut body = String::new();
         body.push_str("float helper(float x) { if (x > 1) return x * 0.5; return x + 0.25; }\n");
         body.push_str("surface random_shader() {\n");
@@ -108,14 +135,18 @@ impl Gen {
             body.push_str(&format!("    float v{i} = {e};\n"));
             self.vars.push(format!("v{i}"));
         }
-        match self.next(3) {
+        let mut stmt = self.next(3);
+        if stmt == 2 && self.noise_left == 0 {
+            stmt = 0;
+        }
+        match stmt {
             0 => {
                 let a = self.float(1);
                 let b = self.float(1);
                 let ci = self.next(self.vars.len());
                 let c = self.vars[ci].clone();
                 body.push_str(&format!(
-                    "    if ({a} < {b} && {c} != 0) v0 = helper({a}); else v0 = {b};\n"
+                    "    if ({a} < {b} + 0.0371 && {c} != 0) v0 = helper({a}); else v0 = {b};\n"
                 ));
             }
             1 => {
@@ -126,9 +157,10 @@ impl Gen {
                 ));
             }
             _ => {
+                self.noise_left = 0;
                 let p = self.float(1);
                 body.push_str(&format!(
-                    "    v0 = pnoise(point({p}, v0, 0.5), point(4, 4, 4));\n"
+                    "    v0 = pnoise(point({p}, v0, 0.5), point(4, 4, 4)) + Du(v0);\n"
                 ));
             }
         }
@@ -141,7 +173,27 @@ impl Gen {
 }
 
 #[test]
-fn random_shaders_agree_on_both_backends() {
+fn random_shaders_agree_on_both_backends_0() {
+    run_shard(0);
+}
+
+#[test]
+fn random_shaders_agree_on_both_backends_1() {
+    run_shard(1);
+}
+
+#[test]
+fn random_shaders_agree_on_both_backends_2() {
+    run_shard(2);
+}
+
+#[test]
+fn random_shaders_agree_on_both_backends_3() {
+    run_shard(3);
+}
+
+/// Runs the seeds `s` with `s % SHARDS == shard`.
+fn run_shard(shard: u64) {
     let gpu = match Gpu::new() {
         Ok(g) => g,
         Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
@@ -151,13 +203,14 @@ fn random_shaders_agree_on_both_backends() {
         }
     };
     let seeds: Vec<u64> = match std::env::var("SALT_DIFF_SEED") {
-        Ok(s) => vec![s.parse().expect("a seed")],
+        Ok(s) if shard == 0 => vec![s.parse().expect("a seed")],
+        Ok(_) => Vec::new(),
         Err(_) => {
             let n = std::env::var("SALT_DIFF_COUNT")
                 .ok()
                 .and_then(|v| v.parse().ok())
                 .unwrap_or(SHADERS_PER_RUN);
-            (1..=n).collect()
+            (1..=n).filter(|s| s % SHARDS == shard).collect()
         }
     };
     let scene = Scene::new(Primitive::Plane);
@@ -167,6 +220,7 @@ fn random_shaders_agree_on_both_backends() {
         let mut g = Gen {
             state: seed,
             vars: Vec::new(),
+            noise_left: 0,
         };
         let src = g.shader();
         let c = compile_source("random.sl", &src, &CompileOptions::default());
@@ -189,5 +243,8 @@ fn random_shaders_agree_on_both_backends() {
             }
         }
     }
-    println!("worst relative difference {:e} (seed {})", worst.0, worst.1);
+    println!(
+        "shard {shard}: worst relative difference {:e} (seed {})",
+        worst.0, worst.1
+    );
 }
