@@ -3,7 +3,13 @@
 //! - `compile/plastic`: source to validated WGSL;
 //! - `pipeline/perlin02_3d`: pipeline creation from that WGSL;
 //! - `eval4m/{gpu,interp}_{perlin02,olano}_3d`: 4,194,304 points in
-//!   [-64, 64]^3 (upload, dispatch, readback included for the GPU).
+//!   [-64, 64]^3 (upload, dispatch, readback included for the GPU);
+//! - `eval4m/gpu_perlin02_3d_handwritten`: the same points through
+//!   `perlin02_handwritten.wgsl`, Perlin's improved noise written by hand
+//!   in WGSL with Salt's bindings, run by the same host code (its values
+//!   are checked against Salt's kernel first);
+//! - `marble1024/{gpu,interp}`: `examples/marble.sl` shading a 1024x1024
+//!   sphere (visibility excluded).
 //!
 //! Without an adapter the GPU rows are skipped.
 
@@ -14,6 +20,8 @@ use salt_compiler::{compile_source, naga_out, CompileOptions};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
 use salt_runtime::interp::RunOptions;
+use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::scene::{Primitive, Scene};
 
 const N: usize = 4 * 1024 * 1024;
 
@@ -70,16 +78,53 @@ fn bench(c: &mut Criterion) {
                 point_ids: &ids,
                 textures: None,
             };
-            gpu.run(&k, &m, &batch, 1000).unwrap();
+            let salt = gpu.run(&k, &m, &batch, 1000).unwrap();
             g.bench_function(format!("gpu_{name}_3d"), |b| {
                 b.iter(|| gpu.run(&k, &m, &batch, 1000).unwrap())
             });
+            if name == "perlin02" {
+                let hand = handwritten(&m.layout);
+                let out = gpu.run(&k, &hand, &batch, 1000).unwrap();
+                let worst = out
+                    .iter()
+                    .zip(&salt)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0f32, f32::max);
+                assert!(worst <= 1e-5, "hand-written kernel differs by {worst}");
+                g.bench_function("gpu_perlin02_3d_handwritten", |b| {
+                    b.iter(|| gpu.run(&k, &hand, &batch, 1000).unwrap())
+                });
+            }
         }
         let opts = RunOptions::default();
         g.bench_function(format!("interp_{name}_3d"), |b| {
             b.iter(|| eval_rows::<f32>(&k, &pts, &opts).unwrap())
         });
     }
+    g.finish();
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/marble.sl"
+    ))
+    .unwrap();
+    let marble = compile_source("marble.sl", &src, &CompileOptions::default())
+        .shader
+        .unwrap()
+        .kernel;
+    let scene = Scene::new(Primitive::Sphere);
+    let pts = shading_points(&scene, 1024, 1024, 1);
+    let mut g = c.benchmark_group("marble1024");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(pts.hits.len() as u64));
+    if let Some(gpu) = &gpu {
+        g.bench_function("gpu", |b| {
+            b.iter(|| shade_gpu(gpu, &marble, &scene, &pts, 1000, None).unwrap())
+        });
+    }
+    let opts = RunOptions::default();
+    g.bench_function("interp", |b| {
+        b.iter(|| shade_interp::<f32>(&marble, &scene, &pts, &opts).unwrap())
+    });
     g.finish();
     if let Some(gpu) = &gpu {
         let k = eval_kernel(&Spec::preset("perlin02").unwrap(), NoiseKind::Snoise, 3);
@@ -91,6 +136,25 @@ fn bench(c: &mut Criterion) {
             })
         });
         eprintln!("device: {}", gpu.describe());
+    }
+}
+
+/// The hand-written kernel as a module `Gpu::run` accepts (parsed and
+/// validated by naga like Salt's own).
+fn handwritten(layout: &naga_out::Layout) -> naga_out::GpuModule {
+    let wgsl = include_str!("perlin02_handwritten.wgsl");
+    let module = naga::front::wgsl::parse_str(wgsl).unwrap();
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap();
+    naga_out::GpuModule {
+        module,
+        info,
+        wgsl: wgsl.to_string(),
+        layout: layout.clone(),
     }
 }
 
