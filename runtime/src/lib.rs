@@ -1,8 +1,10 @@
 //! salt-runtime: everything that runs a compiled Salt kernel. The IR
-//! interpreter ([`interp`]), the default scene and its ray caster
+//! interpreter ([`interp`]), the debugger built on it ([`debug`]), the
+//! wgpu backend ([`gpu`]), the default scene and its ray caster
 //! ([`scene`]), rendering to images ([`render`]), and the `salt` CLI
-//! (`src/main.rs`, `src/cli/`).
+//! (`src/main.rs`).
 
+pub mod debug;
 pub mod eval;
 pub mod gpu;
 pub mod interp;

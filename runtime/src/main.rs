@@ -5,6 +5,9 @@ use salt_compiler::{compile_source, CompileOptions, ParamValue};
 use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
 use salt_runtime::interp::RunOptions;
 
+const PRINTF_NOTE: &str =
+    "note: printf is dropped on the GPU; `salt debug FILE --pixel X,Y` prints it for one pixel";
+
 /// Iterations one loop may run per point on the GPU.
 const GPU_LOOP_BUDGET: u32 = 1_000_000;
 use salt_runtime::render::{self, TextureCache};
@@ -84,6 +87,35 @@ enum Command {
         #[arg(short, long, default_value = "diff.png")]
         output: PathBuf,
         #[arg(long, default_value = "128x128")]
+        size: String,
+        #[arg(long, value_enum, default_value = "sphere")]
+        scene: SceneKind,
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Trace a shader with the interpreter: every statement one pixel
+    /// executes (`--pixel X,Y`), or the pixels whose outputs are NaN or
+    /// infinite and where the first bad value came from (`--nan`).
+    Debug {
+        file: PathBuf,
+        /// The pixel to trace, X,Y (0,0 is the top left).
+        #[arg(long, value_name = "X,Y")]
+        pixel: Option<String>,
+        /// Find non-finite pixels, write their mask and explain the first.
+        #[arg(long)]
+        nan: bool,
+        /// Only list assignments to these variables (comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        watch: Vec<String>,
+        /// Print the trace as JSON.
+        #[arg(long)]
+        json: bool,
+        /// The mask PNG written by --nan.
+        #[arg(short, long, default_value = "nan_mask.png")]
+        output: PathBuf,
+        #[arg(long, default_value = "256x256")]
         size: String,
         #[arg(long, value_enum, default_value = "sphere")]
         scene: SceneKind,
@@ -224,7 +256,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
                 Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
                 Emit::Wgsl => {
-                    match salt_compiler::naga_out::emit(&c.shader.as_ref().expect("ok").kernel) {
+                    let kernel = &c.shader.as_ref().expect("ok").kernel;
+                    if kernel.uses_printf() {
+                        eprintln!("{PRINTF_NOTE}");
+                    }
+                    match salt_compiler::naga_out::emit(kernel) {
                         Ok(m) => m.wgsl,
                         Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => {
                             let ir = salt_compiler::ir::print_kernel(
@@ -253,6 +289,82 @@ fn run(cli: Cli) -> Result<(), String> {
             params,
             src,
         } => diff_command(&file, &output, &size, scene, &params, &src),
+        Command::Debug {
+            file,
+            pixel,
+            nan,
+            watch,
+            json,
+            output,
+            size,
+            scene,
+            params,
+            src,
+        } => {
+            let (w, h) = parse_size(&size)?;
+            let ps = parse_params(&params)?;
+            let c = compile(&file, &options(&src, &ps))?;
+            let kernel = &c.shader.as_ref().expect("ok").kernel;
+            let scene = Scene::new(match scene {
+                SceneKind::Sphere => Primitive::Sphere,
+                SceneKind::Plane => Primitive::Plane,
+            });
+            let pts = render::shading_points(&scene, w, h, 1);
+            let opts = RunOptions {
+                textures: TextureCache::new(vec![file
+                    .parent()
+                    .map(Path::to_path_buf)
+                    .unwrap_or_default()]),
+                ..RunOptions::default()
+            };
+            let target = match (pixel, nan) {
+                (Some(p), false) => parse_pixel(&p)?,
+                (None, true) => {
+                    let (bad, mask) =
+                        salt_runtime::debug::nonfinite_pixels(kernel, &scene, &pts, &opts)
+                            .map_err(|e| runtime_error(&c, &e))?;
+                    mask.save_png(&output).map_err(|e| format!("error: {e}"))?;
+                    eprintln!(
+                        "{} of {} pixels are not finite; mask written to {}",
+                        bad.len(),
+                        w * h,
+                        output.display()
+                    );
+                    match bad.first() {
+                        Some(p) => *p,
+                        None => return Ok(()),
+                    }
+                }
+                _ => {
+                    return Err(
+                        "error: `salt debug` needs exactly one of --pixel X,Y and --nan".into(),
+                    )
+                }
+            };
+            let t = salt_runtime::debug::trace_pixel(kernel, &scene, &pts, target, &opts).map_err(
+                |e| match e {
+                    salt_runtime::debug::DebugError::Run(e) => runtime_error(&c, &e),
+                    e => format!("error: {e}"),
+                },
+            )?;
+            if nan {
+                if let Some(d) = salt_runtime::debug::explain_nonfinite(&t, &c.sources) {
+                    eprint!("{d}");
+                }
+            }
+            if json {
+                println!(
+                    "{}",
+                    salt_runtime::debug::to_json(&t, kernel, &c.sources, &watch)
+                );
+            } else {
+                print!(
+                    "{}",
+                    salt_runtime::debug::format_text(&t, kernel, &c.sources, &watch)
+                );
+            }
+            Ok(())
+        }
         Command::Eval {
             noise,
             dim,
@@ -300,6 +412,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 ..RunOptions::default()
             };
             let pts = render::shading_points(&scene, w, h, samples);
+            if backend != Backend::Interp && shader.kernel.uses_printf() {
+                eprintln!("{PRINTF_NOTE}");
+            }
             let gpu_image = match backend {
                 Backend::Interp => None,
                 Backend::Gpu => {
@@ -577,6 +692,15 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
         }
         other => format!("error: {other}"),
     }
+}
+
+fn parse_pixel(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("error: --pixel expects X,Y (e.g. 128,64), got `{s}`");
+    let (a, b) = s.split_once(',').ok_or_else(bad)?;
+    Ok((
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ))
 }
 
 fn parse_size(s: &str) -> Result<(usize, usize), String> {

@@ -465,6 +465,19 @@ impl Kernel {
         self.inputs.iter().position(|i| i.name == name)
     }
 
+    /// Whether the kernel has a `printf` (which only the interpreter runs).
+    pub fn uses_printf(&self) -> bool {
+        fn any(b: &Block) -> bool {
+            b.iter().any(|s| match s {
+                Stmt::Printf { .. } => true,
+                Stmt::If { accept, reject, .. } => any(accept) || any(reject),
+                Stmt::Loop { body, continuing } => any(body) || any(continuing),
+                _ => false,
+            })
+        }
+        any(&self.body)
+    }
+
     /// Number of statements in the kernel, nested blocks included.
     pub fn stmt_count(&self) -> usize {
         fn count(b: &Block) -> usize {

@@ -25,7 +25,7 @@ pub mod texture;
 pub use real::Real;
 
 use salt_compiler::diag::Span;
-use salt_compiler::ir::{Block, Kernel, Stmt, Ty};
+use salt_compiler::ir::{Block, Expr, Expression, Handle, Kernel, Local, Stmt, Ty, UnaryOp};
 use salt_compiler::noise::reference::OlanoTexture;
 use std::fmt;
 use std::sync::Arc;
@@ -61,6 +61,34 @@ pub struct RunOptions {
     /// Round bilinear filter weights of noise textures to 8 bits, as most
     /// GPU texture units do (lavapipe filters exactly).
     pub quantize_filter_weights: bool,
+    /// Record a [`TraceEvent`] list for lane 0 (the debugger's view).
+    pub trace: bool,
+}
+
+/// One step of lane 0's execution, in order (see [`RunOptions::trace`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum TraceEvent {
+    /// A store to a local; `span` is the stored expression's.
+    Assign {
+        local: Handle<Local>,
+        /// The element, for arrays.
+        index: Option<i32>,
+        span: Span,
+        value: Vec<f64>,
+    },
+    /// An `if` and the way it went; for a loop's test (`loop_test`),
+    /// `taken` means the loop goes on.
+    Branch {
+        span: Span,
+        taken: bool,
+        loop_test: bool,
+    },
+    /// A loop finished after `iterations` passes of its body.
+    Loop { span: Span, iterations: u64 },
+    /// The first expression whose value was NaN or infinite.
+    NonFinite { span: Span, value: Vec<f64> },
+    /// A `printf` line.
+    Print(String),
 }
 
 impl Default for RunOptions {
@@ -70,6 +98,7 @@ impl Default for RunOptions {
             printf: false,
             textures: TextureCache::default(),
             quantize_filter_weights: false,
+            trace: false,
         }
     }
 }
@@ -115,6 +144,8 @@ impl std::error::Error for RunError {}
 pub struct BatchResult<R> {
     pub outputs: Vec<Vec<R>>,
     pub printed: Vec<(usize, String)>,
+    /// Lane 0's trace when [`RunOptions::trace`] is set.
+    pub trace: Vec<TraceEvent>,
 }
 
 #[derive(Default, Clone)]
@@ -143,6 +174,8 @@ pub struct Machine<'k, R> {
     subs: Vec<Option<Box<Machine<'k, R>>>>,
     /// The noise textures of the top-level kernel.
     noise_tex: Vec<Arc<OlanoTexture>>,
+    trace: Vec<TraceEvent>,
+    seen_nonfinite: bool,
 }
 
 /// Runs a kernel on one batch.
@@ -178,6 +211,8 @@ impl<'k, R: Real> Machine<'k, R> {
                 .iter()
                 .map(|t| salt_compiler::noise::reference::texture(t.texels_per_unit))
                 .collect(),
+            trace: Vec::new(),
+            seen_nonfinite: false,
         }
     }
 
@@ -198,6 +233,8 @@ impl<'k, R: Real> Machine<'k, R> {
         let n = batch.n;
         self.n = n;
         self.printed.clear();
+        self.trace.clear();
+        self.seen_nonfinite = false;
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
         if batch.inputs.len() < self.k.inputs.len() {
@@ -227,6 +264,7 @@ impl<'k, R: Real> Machine<'k, R> {
         Ok(BatchResult {
             outputs,
             printed: std::mem::take(&mut self.printed),
+            trace: std::mem::take(&mut self.trace),
         })
     }
 
@@ -244,16 +282,29 @@ impl<'k, R: Real> Machine<'k, R> {
                 Stmt::Emit(a, b) => {
                     for i in *a..*b {
                         self.eval(i as usize, batch)?;
+                        if self.opts.trace && !self.seen_nonfinite && mask[0] {
+                            self.check_finite(i as usize);
+                        }
                     }
                 }
                 Stmt::Store { local, value } => {
-                    self.store(local.index(), None, value.index(), mask)
+                    self.store(local.index(), None, value.index(), mask);
+                    if self.opts.trace && mask[0] {
+                        self.trace_assign(*local, None, *value);
+                    }
                 }
                 Stmt::StoreElem {
                     local,
                     index,
                     value,
-                } => self.store(local.index(), Some(index.index()), value.index(), mask),
+                } => {
+                    self.store(local.index(), Some(index.index()), value.index(), mask);
+                    if self.opts.trace && mask[0] {
+                        let r = &self.regs[index.index()];
+                        let i = r.ints[0];
+                        self.trace_assign(*local, Some(i), *value);
+                    }
+                }
                 Stmt::If {
                     cond,
                     accept,
@@ -263,6 +314,18 @@ impl<'k, R: Real> Machine<'k, R> {
                     let mut m1: Vec<bool> =
                         (0..self.n).map(|i| mask[i] && eval::truth(c, i)).collect();
                     let mut m2: Vec<bool> = (0..self.n).map(|i| mask[i] && !m1[i]).collect();
+                    if self.opts.trace && mask[0] {
+                        // A loop's test is lowered as `if (!cond) break`.
+                        let test = match (&self.k.exprs[*cond].expr, accept.as_slice()) {
+                            (Expr::Unary(UnaryOp::Not, c), [Stmt::Break]) => Some(*c),
+                            _ => None,
+                        };
+                        self.trace.push(TraceEvent::Branch {
+                            span: self.k.exprs.span(test.unwrap_or(*cond)),
+                            taken: m1[0] != test.is_some(),
+                            loop_test: test.is_some(),
+                        });
+                    }
                     if m1.iter().any(|b| *b) {
                         self.exec(accept, &mut m1, batch)?;
                     }
@@ -281,8 +344,10 @@ impl<'k, R: Real> Machine<'k, R> {
                     });
                     let mut active = mask.clone();
                     let mut iterations = 0u64;
+                    let mut lane0 = 0u64;
                     while active.iter().any(|b| *b) {
                         iterations += 1;
+                        lane0 += u64::from(active[0]);
                         if iterations > self.opts.max_loop_iterations {
                             self.loops.pop();
                             return Err(RunError::EndlessLoop {
@@ -303,6 +368,12 @@ impl<'k, R: Real> Machine<'k, R> {
                         }
                     }
                     let st = self.loops.pop().expect("loop");
+                    if self.opts.trace && mask[0] {
+                        self.trace.push(TraceEvent::Loop {
+                            span: self.loop_span(body),
+                            iterations: lane0,
+                        });
+                    }
                     *mask = st.broke;
                 }
                 Stmt::Break | Stmt::Continue => {
@@ -324,6 +395,9 @@ impl<'k, R: Real> Machine<'k, R> {
                         for lane in 0..self.n {
                             if mask[lane] {
                                 let text = self.format_lane(format, args, lane);
+                                if self.opts.trace && lane == 0 {
+                                    self.trace.push(TraceEvent::Print(text.clone()));
+                                }
                                 self.printed.push((lane, text));
                             }
                         }
@@ -332,6 +406,49 @@ impl<'k, R: Real> Machine<'k, R> {
             }
         }
         Ok(())
+    }
+
+    /// Lane 0's components of a register (floats; ints converted).
+    fn lane0(&self, reg: &Reg<R>, width: usize, int: bool) -> Vec<f64> {
+        if int {
+            return vec![reg.ints.first().copied().unwrap_or(0) as f64];
+        }
+        let stride = if reg.uniform { 1 } else { self.n };
+        (0..width)
+            .map(|c| reg.vals.get(c * stride).map_or(0.0, |v| v.to_f64()))
+            .collect()
+    }
+
+    fn trace_assign(
+        &mut self,
+        local: Handle<Local>,
+        index: Option<i32>,
+        value: Handle<Expression>,
+    ) {
+        let ty = self.k.exprs[value].ty;
+        let v = self.lane0(&self.regs[value.index()], ty.width(), ty == Ty::Int);
+        self.trace.push(TraceEvent::Assign {
+            local,
+            index,
+            span: self.k.exprs.span(value),
+            value: v,
+        });
+    }
+
+    fn check_finite(&mut self, i: usize) {
+        let h = Handle::<Expression>::new(i);
+        let ty = self.k.exprs[h].ty;
+        if !matches!(ty, Ty::Float | Ty::Vec3) {
+            return;
+        }
+        let v = self.lane0(&self.regs[i], ty.width(), false);
+        if v.iter().any(|x| !x.is_finite()) {
+            self.seen_nonfinite = true;
+            self.trace.push(TraceEvent::NonFinite {
+                span: self.k.exprs.span(h),
+                value: v,
+            });
+        }
     }
 
     fn loop_span(&self, body: &Block) -> Span {
