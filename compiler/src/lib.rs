@@ -6,6 +6,7 @@
 //! Every user-facing error is a [`diag::Diagnostic`]; the compiler never
 //! panics on user input.
 
+pub mod api;
 pub mod ast;
 pub mod diag;
 pub mod ir;
@@ -20,7 +21,8 @@ use diag::{Diagnostics, SourceMap};
 use preprocess::{FsResolver, IncludeResolver, Preprocessor};
 use std::path::{Path, PathBuf};
 
-pub use lower::{LightSpec, LowerOptions, ParamValue};
+pub use api::{CompileError, CompiledShader};
+pub use lower::{LightSpec, LowerOptions, ParamInfo, ParamValue};
 
 /// Everything one compilation is given besides the source text.
 #[derive(Clone, Debug, Default)]

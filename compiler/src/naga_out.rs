@@ -46,6 +46,8 @@ pub struct Layout {
     /// Image files read by `texture()`/`environment()` (indices into
     /// `Kernel::strings`), in binding order after the noise textures.
     pub images: Vec<u32>,
+    /// Noise textures (bindings 6 + 2t and 7 + 2t).
+    pub noise_textures: u32,
     /// Binding of the first image.
     pub image_binding: u32,
     /// Workgroup size of `main`.
@@ -78,7 +80,8 @@ impl Layout {
                 }
             }
         }
-        l.image_binding = 6 + 2 * k.noise_textures.len() as u32;
+        l.noise_textures = k.noise_textures.len() as u32;
+        l.image_binding = 6 + 2 * l.noise_textures;
         l
     }
 }

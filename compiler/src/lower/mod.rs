@@ -477,6 +477,20 @@ impl<'a> Lowerer<'a> {
             });
             self.shader_param(p, bound);
         }
+        for (name, _) in &self.opts.params {
+            if !sh.params.iter().any(|p| p.name.name == *name) {
+                let names: Vec<&str> = sh.params.iter().map(|p| p.name.name.as_str()).collect();
+                self.error(
+                    sh.name.span,
+                    format!("`{name}` is not a parameter of shader `{}`", sh.name.name),
+                )
+                .add_note(if names.is_empty() {
+                    "it has no parameters".to_string()
+                } else {
+                    format!("its parameters: {}", names.join(", "))
+                });
+            }
+        }
         let wrap = stmt::has_return(&sh.body);
         self.body_frame(wrap, None, &sh.body, true);
         let body = self.end_block();

@@ -168,71 +168,12 @@ impl Gpu {
                 label: Some(&k.name),
                 source: wgpu::ShaderSource::Wgsl(m.wgsl.as_str().into()),
             });
-        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let mut entries = vec![
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
-            storage(1, true),
-            storage(2, true),
-            storage(3, false),
-            storage(4, true),
-            storage(5, false),
-        ];
-        let mut textures = Vec::new();
-        for (t, nt) in k.noise_textures.iter().enumerate() {
-            entries.push(wgpu::BindGroupLayoutEntry {
-                binding: 6 + 2 * t as u32,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float {
-                        filterable: self.filterable_f32,
-                    },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            });
-            entries.push(wgpu::BindGroupLayoutEntry {
-                binding: 7 + 2 * t as u32,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Sampler(if self.filterable_f32 {
-                    wgpu::SamplerBindingType::Filtering
-                } else {
-                    wgpu::SamplerBindingType::NonFiltering
-                }),
-                count: None,
-            });
-            textures.push(self.noise_texture(nt.texels_per_unit));
-        }
-        for i in 0..m.layout.images.len() as u32 {
-            entries.push(wgpu::BindGroupLayoutEntry {
-                binding: m.layout.image_binding + i,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            });
-        }
+        let entries = bind_group_layout_entries(&m.layout, self.filterable_f32);
+        let textures = k
+            .noise_textures
+            .iter()
+            .map(|nt| self.noise_texture(nt.texels_per_unit))
+            .collect();
         let layout = self
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -603,6 +544,57 @@ impl Gpu {
     fn read_u32(&self, b: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
         Ok(bytemuck::pod_collect_to_vec(&self.map(b)?))
     }
+}
+
+/// The bind group layout entries (group 0) of a Salt kernel with this
+/// layout: what an application needs to dispatch Salt's WGSL on its own
+/// wgpu device (see the README's binding table). `filterable`: whether
+/// the device has `FLOAT32_FILTERABLE` (the noise textures' samplers
+/// filter then; otherwise texture-hw methods read nearest texels).
+pub fn bind_group_layout_entries(
+    layout: &Layout,
+    filterable: bool,
+) -> Vec<wgpu::BindGroupLayoutEntry> {
+    let entry = |binding: u32, ty: wgpu::BindingType| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty,
+        count: None,
+    };
+    let buffer = |ty: wgpu::BufferBindingType| wgpu::BindingType::Buffer {
+        ty,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    let storage = |read_only: bool| buffer(wgpu::BufferBindingType::Storage { read_only });
+    let texture = |filterable: bool| wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable },
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    };
+    let mut entries = vec![
+        entry(0, buffer(wgpu::BufferBindingType::Uniform)),
+        entry(1, storage(true)),
+        entry(2, storage(true)),
+        entry(3, storage(false)),
+        entry(4, storage(true)),
+        entry(5, storage(false)),
+    ];
+    for t in 0..layout.noise_textures {
+        entries.push(entry(6 + 2 * t, texture(filterable)));
+        entries.push(entry(
+            7 + 2 * t,
+            wgpu::BindingType::Sampler(if filterable {
+                wgpu::SamplerBindingType::Filtering
+            } else {
+                wgpu::SamplerBindingType::NonFiltering
+            }),
+        ));
+    }
+    for i in 0..layout.images.len() as u32 {
+        entries.push(entry(layout.image_binding + i, texture(false)));
+    }
+    entries
 }
 
 /// Lanes `start..start + len` of a structure-of-arrays buffer.

@@ -1,0 +1,174 @@
+//! The compiler's embedding API: [`CompiledShader`], a shader compiled from
+//! source with everything an application needs (its IR, WGSL, binding
+//! layout and parameters), and [`CompileError`], which renders as
+//! codespan diagnostics. `salt_runtime::api` runs a `CompiledShader`.
+//!
+//! ```
+//! use salt_compiler::{CompiledShader, CompileOptions, ParamValue};
+//!
+//! let src = "surface tint(float Kd = 0.5; color base = 1) { Ci = Kd * base; }";
+//! let shader = CompiledShader::compile("tint.sl", src, &CompileOptions::default()).unwrap();
+//! assert_eq!(shader.name(), "tint");
+//! assert_eq!(shader.params().len(), 2);
+//! // Parameter values are compile-time constants: binding recompiles.
+//! let red = shader.with_params(&[("base", ParamValue::Triple([1.0, 0.0, 0.0]))]).unwrap();
+//! assert!(red.wgsl().unwrap().wgsl.contains("@compute"));
+//! // Errors carry spans and render like the CLI's.
+//! let err = CompiledShader::compile("bad.sl", "surface s() { Ci = nope; }", &CompileOptions::default())
+//!     .err()
+//!     .unwrap();
+//! assert!(err.to_string().contains("bad.sl:1:20"));
+//! ```
+
+#![deny(missing_docs)]
+
+use crate::ast::ShaderKind;
+use crate::diag::{Diagnostics, SourceMap};
+use crate::ir::Kernel;
+use crate::lower::{ParamInfo, ParamValue};
+use crate::naga_out::{self, GpuModule};
+use crate::preprocess::{FsResolver, IncludeResolver};
+use crate::CompileOptions;
+use std::fmt;
+use std::sync::Arc;
+
+/// An include resolver a [`CompiledShader`] can keep (to recompile when
+/// parameters are bound).
+pub type SharedResolver = Arc<dyn IncludeResolver + Send + Sync>;
+
+/// A shader that compiled without errors.
+pub struct CompiledShader {
+    path: String,
+    text: String,
+    options: CompileOptions,
+    resolver: SharedResolver,
+    sources: SourceMap,
+    warnings: Diagnostics,
+    kind: ShaderKind,
+    name: String,
+    kernel: Kernel,
+    params: Vec<ParamInfo>,
+}
+
+/// A compilation that failed: its diagnostics and the sources they point into.
+pub struct CompileError {
+    /// Every file the diagnostics refer to.
+    pub sources: SourceMap,
+    /// Errors (and any warnings) in source order.
+    pub diagnostics: Diagnostics,
+}
+
+impl fmt::Display for CompileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.diagnostics.render(&self.sources).trim_end())
+    }
+}
+
+impl fmt::Debug for CompileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+impl std::error::Error for CompileError {}
+
+impl CompiledShader {
+    /// Compiles `text` (named `path` in diagnostics; `#include` searches
+    /// its folder, `options.include_dirs`, then Salt's stdlib).
+    pub fn compile(
+        path: &str,
+        text: &str,
+        options: &CompileOptions,
+    ) -> Result<CompiledShader, CompileError> {
+        let resolver = Arc::new(FsResolver {
+            include_dirs: options.include_dirs.clone(),
+        });
+        CompiledShader::compile_with(path, text, options, resolver)
+    }
+
+    /// [`CompiledShader::compile`] with the application's own include
+    /// resolver (e.g. headers from memory or an asset system).
+    pub fn compile_with(
+        path: &str,
+        text: &str,
+        options: &CompileOptions,
+        resolver: SharedResolver,
+    ) -> Result<CompiledShader, CompileError> {
+        let c = crate::compile_with(path, text, options, resolver.as_ref());
+        if !c.ok() {
+            return Err(CompileError {
+                sources: c.sources,
+                diagnostics: c.diagnostics,
+            });
+        }
+        let lowered = c.shader.expect("ok() means a shader");
+        Ok(CompiledShader {
+            path: path.to_string(),
+            text: text.to_string(),
+            options: options.clone(),
+            resolver,
+            sources: c.sources,
+            warnings: c.diagnostics,
+            kind: lowered.kind,
+            name: lowered.name,
+            kernel: lowered.kernel,
+            params: lowered.params,
+        })
+    }
+
+    /// The same shader with parameter values bound. Salt folds parameter
+    /// values into the kernel as constants, so this recompiles; a name that
+    /// is not a parameter, or a value of the wrong type, is a diagnostic.
+    pub fn with_params(
+        &self,
+        values: &[(&str, ParamValue)],
+    ) -> Result<CompiledShader, CompileError> {
+        let mut options = self.options.clone();
+        for (name, v) in values {
+            options.lower.params.retain(|(n, _)| n != name);
+            options.lower.params.push((name.to_string(), v.clone()));
+        }
+        CompiledShader::compile_with(&self.path, &self.text, &options, self.resolver.clone())
+    }
+
+    /// The shader's name (`surface NAME(...)`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Surface, displacement, light, volume or imager.
+    pub fn kind(&self) -> ShaderKind {
+        self.kind
+    }
+
+    /// The shader's parameters, in declaration order.
+    pub fn params(&self) -> &[ParamInfo] {
+        &self.params
+    }
+
+    /// Warnings of the compilation (it had no errors).
+    pub fn warnings(&self) -> &Diagnostics {
+        &self.warnings
+    }
+
+    /// The sources the diagnostics and the IR's spans point into.
+    pub fn sources(&self) -> &SourceMap {
+        &self.sources
+    }
+
+    /// The IR kernel both backends run.
+    pub fn ir(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// The IR as text (`salt compile --emit ir`).
+    pub fn ir_text(&self) -> String {
+        crate::ir::print_kernel(&self.kernel)
+    }
+
+    /// The validated naga module, its WGSL text and binding
+    /// [`Layout`](naga_out::Layout) (see the README's binding table).
+    pub fn wgsl(&self) -> Result<GpuModule, naga_out::GpuError> {
+        naga_out::emit(&self.kernel)
+    }
+}

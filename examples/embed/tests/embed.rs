@@ -1,0 +1,29 @@
+//! The embed example runs, and its three paths agree: Salt's interpreter,
+//! Salt's GPU runtime, and the application's own device running Salt's
+//! WGSL (the GPU paths are required with `SALT_REQUIRE_GPU=1`, as in CI).
+
+#[test]
+fn every_path_runs_and_agrees() {
+    let r = salt_embed_example::run().unwrap();
+    assert_eq!(r.interp.len(), salt_embed_example::POINTS);
+    let spread = r.interp.iter().map(|c| c[0]).fold(f32::MIN, f32::max)
+        - r.interp.iter().map(|c| c[0]).fold(f32::MAX, f32::min);
+    assert!(spread > 0.5, "the pattern varies along the points");
+    assert_eq!(r.image.len(), 64 * 64 * 4);
+    assert!(r.image.chunks(4).filter(|p| p[3] > 0).count() > 64 * 64 / 3);
+    let required = salt_runtime::gpu::gpu_required();
+    for (name, path) in [("Salt GPU", &r.salt_gpu), ("own device", &r.own_device)] {
+        match path {
+            Some(v) => {
+                let worst = v
+                    .iter()
+                    .zip(&r.interp)
+                    .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
+                    .fold(0.0f32, f32::max);
+                println!("{name}: max |GPU - interp| = {worst:e}");
+                assert!(worst <= 1e-4, "{name}: {worst}");
+            }
+            None => assert!(!required, "SALT_REQUIRE_GPU=1 but {name} did not run"),
+        }
+    }
+}

@@ -1,0 +1,392 @@
+//! The runtime's embedding API: run a [`CompiledShader`] on the
+//! application's own shading points ([`Points`] in, [`Outputs`] out) with
+//! the interpreter or the GPU, or render the default scene to RGBA.
+//!
+//! ```
+//! use salt_compiler::{CompiledShader, CompileOptions};
+//! use salt_runtime::api::{run, Backend, Points};
+//!
+//! let src = "surface grad() { Ci = color(s, t, noise(P * 4)); }";
+//! let shader = CompiledShader::compile("grad.sl", src, &CompileOptions::default()).unwrap();
+//! let mut pts = Points::new(2);
+//! pts.set_float("s", &[0.25, 0.75]).unwrap();
+//! pts.set_float("t", &[0.5, 0.5]).unwrap();
+//! pts.set_triple("P", &[[0.1, 0.2, 0.3], [1.5, 2.5, 3.5]]).unwrap();
+//! let out = run(&shader, &pts, Backend::Interpreter).unwrap();
+//! let ci = out.triple("Ci", 1).unwrap();
+//! assert_eq!((ci[0], ci[1]), (0.75, 0.5));
+//! // On a GPU, when there is one, the same call gives the same values.
+//! if let Ok(gpu) = salt_runtime::gpu::Gpu::new() {
+//!     let g = run(&shader, &pts, Backend::Gpu(&gpu)).unwrap();
+//!     assert!((g.triple("Ci", 1).unwrap()[2] - ci[2]).abs() < 1e-5);
+//! }
+//! ```
+//!
+//! Inputs a shader reads but the application does not set take RSL's
+//! defaults: `Cs`, `Os`, `alpha` are 1, `ncomps` 3, other globals 0,
+//! coordinate systems the identity (world = camera) unless set with
+//! [`Points::set_space`]. Derivative inputs (`Du:P`, ...) default to the
+//! parametric convention: dP/du is `dPdu`, dP/dv is `dPdv`, s and u grow
+//! along u, t and v along v.
+
+#![deny(missing_docs)]
+
+use crate::gpu::{Gpu, GpuBatch, GpuError};
+use crate::interp::{Batch, InputData, Machine, RunError, RunOptions};
+use crate::linalg;
+use crate::render::{self, Image, BATCH};
+use crate::scene::{Primitive, Scene};
+use rayon::prelude::*;
+use salt_compiler::diag::{Diagnostic, Diagnostics};
+use salt_compiler::ir::Ty;
+use salt_compiler::CompiledShader;
+use std::collections::HashMap;
+use std::fmt;
+
+/// Loop iterations a point may run before a run fails (both backends).
+pub const LOOP_BUDGET: u32 = 1_000_000;
+
+/// Which backend runs a shader.
+#[derive(Clone, Copy)]
+pub enum Backend<'a> {
+    /// The IR interpreter (f32), Salt's oracle.
+    Interpreter,
+    /// A wgpu device opened with [`Gpu::new`].
+    Gpu(&'a Gpu),
+}
+
+/// Why a run failed. Displays as a rendered diagnostic where it has a span.
+#[derive(Debug)]
+pub enum Error {
+    /// Bad input from the application (wrong length, unknown space).
+    Input(String),
+    /// The interpreter stopped (e.g. an endless loop); `rendered` points
+    /// at the source.
+    Run {
+        /// The interpreter's error.
+        error: RunError,
+        /// The error as a codespan diagnostic, or its message.
+        rendered: String,
+    },
+    /// The GPU backend failed.
+    Gpu(GpuError),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Input(m) => f.write_str(m),
+            Error::Run { rendered, .. } => f.write_str(rendered.trim_end()),
+            Error::Gpu(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+fn run_error(shader: &CompiledShader, error: RunError) -> Error {
+    let rendered = match &error {
+        RunError::EndlessLoop { span, .. } => {
+            let mut ds = Diagnostics::default();
+            ds.push(Diagnostic::error(*span, error.to_string()).with_label("in this loop"));
+            ds.render(shader.sources())
+        }
+        e => e.to_string(),
+    };
+    Error::Run { error, rendered }
+}
+
+/// Shading points supplied by the application: per global, one value per
+/// point.
+#[derive(Clone, Debug, Default)]
+pub struct Points {
+    n: usize,
+    values: HashMap<String, (usize, Vec<f32>)>,
+    spaces: HashMap<String, linalg::Mat>,
+}
+
+impl Points {
+    /// `n` points with nothing set.
+    pub fn new(n: usize) -> Points {
+        Points {
+            n,
+            ..Points::default()
+        }
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Sets a float global (`s`, `t`, `u`, ...), one value per point.
+    pub fn set_float(&mut self, name: &str, v: &[f32]) -> Result<&mut Points, Error> {
+        self.check(name, v.len())?;
+        self.values.insert(name.into(), (1, v.to_vec()));
+        Ok(self)
+    }
+
+    /// Sets a triple global (`P`, `N`, `Cs`, `dPdu`, ...), one per point.
+    pub fn set_triple(&mut self, name: &str, v: &[[f32; 3]]) -> Result<&mut Points, Error> {
+        self.check(name, v.len())?;
+        let soa = (0..3).flat_map(|c| v.iter().map(move |p| p[c])).collect();
+        self.values.insert(name.into(), (3, soa));
+        Ok(self)
+    }
+
+    /// Sets coordinate system `name` as a matrix from that space to camera
+    /// ("current") space, row-major, RenderMan's row-vector convention.
+    pub fn set_space(&mut self, name: &str, to_camera: [f64; 16]) -> &mut Points {
+        self.spaces.insert(name.into(), to_camera);
+        self
+    }
+
+    fn check(&self, name: &str, len: usize) -> Result<(), Error> {
+        if len != self.n {
+            return Err(Error::Input(format!(
+                "`{name}` has {len} values for {} points",
+                self.n
+            )));
+        }
+        Ok(())
+    }
+
+    /// Values of one input as the backends take them: uniform (one value)
+    /// or varying (structure of arrays).
+    fn input(&self, name: &str, ty: Ty) -> Result<InputData<f32>, Error> {
+        if let Some(space) = name
+            .strip_prefix("space:")
+            .or_else(|| name.strip_prefix("space_inv:"))
+        {
+            let m = match (self.spaces.get(space), space) {
+                (Some(m), _) => *m,
+                (None, "world" | "object" | "shader" | "camera" | "current") => linalg::IDENTITY,
+                (None, _) => {
+                    return Err(Error::Input(format!(
+                        "coordinate system \"{space}\" is not set (Points::set_space)"
+                    )))
+                }
+            };
+            let m = if name.starts_with("space_inv:") {
+                linalg::inverse(&m)
+            } else {
+                m
+            };
+            return Ok(InputData::Uniform(m.iter().map(|v| *v as f32).collect()));
+        }
+        let w = ty.width();
+        let alias = match name {
+            "Du:P" | "Du:Ps" | "Du:I" => Some("dPdu"),
+            "Dv:P" | "Dv:Ps" | "Dv:I" => Some("dPdv"),
+            "Ps" => Some("P"),
+            _ => None,
+        };
+        let set = self
+            .values
+            .get(name)
+            .or_else(|| alias.and_then(|a| self.values.get(a)));
+        if let Some((width, v)) = set {
+            if *width != w {
+                return Err(Error::Input(format!(
+                    "`{name}` is a {} here but was set with {width} component(s)",
+                    if w == 3 { "triple" } else { "float" }
+                )));
+            }
+            return Ok(InputData::Varying(v.clone()));
+        }
+        let default = match name {
+            "Cs" | "Os" | "alpha" => 1.0,
+            "ncomps" => 3.0,
+            "Du:s" | "Du:u" | "Dv:t" | "Dv:v" => 1.0,
+            _ => 0.0,
+        };
+        Ok(InputData::Uniform(vec![default; w]))
+    }
+}
+
+/// The outputs of a run: per output, its components as structure of
+/// arrays (component c of point i at `c * n + i`).
+#[derive(Clone, Debug)]
+pub struct Outputs {
+    n: usize,
+    values: Vec<(String, Vec<f32>)>,
+}
+
+impl Outputs {
+    /// Output names (`Ci`, `Oi`, output parameters), in kernel order.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.values.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// All components of an output (structure of arrays).
+    pub fn get(&self, name: &str) -> Option<&[f32]> {
+        self.values
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// A float output at point `i`.
+    pub fn float(&self, name: &str, i: usize) -> Option<f32> {
+        self.get(name)?.get(i).copied()
+    }
+
+    /// A triple output at point `i`.
+    pub fn triple(&self, name: &str, i: usize) -> Option<[f32; 3]> {
+        let v = self.get(name)?;
+        if v.len() < 3 * self.n || i >= self.n {
+            return None;
+        }
+        Some([v[i], v[self.n + i], v[2 * self.n + i]])
+    }
+}
+
+/// Runs a shader on the points with the chosen backend. `random()` sees
+/// point i as id i on both backends.
+pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result<Outputs, Error> {
+    let k = shader.ir();
+    let n = points.n;
+    let inputs = k
+        .inputs
+        .iter()
+        .map(|i| points.input(&i.name, i.ty))
+        .collect::<Result<Vec<_>, _>>()?;
+    let values = match backend {
+        Backend::Interpreter => {
+            let opts = RunOptions {
+                max_loop_iterations: LOOP_BUDGET as u64,
+                ..RunOptions::default()
+            };
+            let chunks: Vec<usize> = (0..n.div_ceil(BATCH)).collect();
+            let parts = chunks
+                .par_iter()
+                .map_init(
+                    || Machine::<f32>::new(k, opts.clone()),
+                    |m, &c| {
+                        let (start, end) = (c * BATCH, ((c + 1) * BATCH).min(n));
+                        let batch = Batch {
+                            n: end - start,
+                            inputs: inputs.iter().map(|d| slice(d, n, start, end)).collect(),
+                            point_ids: (start as u32..end as u32).collect(),
+                        };
+                        m.run(&batch)
+                    },
+                )
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| run_error(shader, e))?;
+            k.outputs
+                .iter()
+                .enumerate()
+                .map(|(o, out)| {
+                    let w = out.ty.width();
+                    let mut v = vec![0f32; w * n];
+                    for (c, part) in parts.iter().enumerate() {
+                        let (start, len) = (c * BATCH, part.outputs[o].len() / w.max(1));
+                        for comp in 0..w {
+                            v[comp * n + start..comp * n + start + len]
+                                .copy_from_slice(&part.outputs[o][comp * len..(comp + 1) * len]);
+                        }
+                    }
+                    (out.name.clone(), v)
+                })
+                .collect()
+        }
+        Backend::Gpu(gpu) => {
+            let m = shader.wgsl().map_err(|e| Error::Gpu(e.into()))?;
+            let layout = &m.layout;
+            let mut varying = vec![0f32; layout.input_components as usize * n];
+            let mut uniforms = vec![0f32; layout.uniform_components as usize];
+            for (i, d) in inputs.iter().enumerate() {
+                let (uniform, base) = layout.inputs[i];
+                let base = base as usize;
+                match d {
+                    InputData::Uniform(v) if uniform => {
+                        uniforms[base..base + v.len()].copy_from_slice(v)
+                    }
+                    InputData::Uniform(v) => {
+                        for (c, x) in v.iter().enumerate() {
+                            varying[(base + c) * n..(base + c + 1) * n].fill(*x);
+                        }
+                    }
+                    InputData::Varying(v) => {
+                        varying[base * n..base * n + v.len()].copy_from_slice(v)
+                    }
+                }
+            }
+            let ids: Vec<u32> = (0..n as u32).collect();
+            let out = gpu
+                .run(
+                    k,
+                    &m,
+                    &GpuBatch {
+                        n,
+                        inputs: &varying,
+                        uniforms: &uniforms,
+                        point_ids: &ids,
+                        textures: None,
+                    },
+                    LOOP_BUDGET,
+                )
+                .map_err(Error::Gpu)?;
+            k.outputs
+                .iter()
+                .zip(&layout.outputs)
+                .map(|(o, base)| {
+                    let (b, w) = (*base as usize, o.ty.width());
+                    (o.name.clone(), out[b * n..(b + w) * n].to_vec())
+                })
+                .collect()
+        }
+    };
+    Ok(Outputs { n, values })
+}
+
+/// Points `start..end` of an input.
+fn slice(d: &InputData<f32>, n: usize, start: usize, end: usize) -> InputData<f32> {
+    match d {
+        InputData::Uniform(v) => InputData::Uniform(v.clone()),
+        InputData::Varying(v) => {
+            let w = v.len() / n.max(1);
+            InputData::Varying(
+                (0..w)
+                    .flat_map(|c| v[c * n + start..c * n + end].iter().copied())
+                    .collect(),
+            )
+        }
+    }
+}
+
+/// Renders a surface shader on Salt's default scene (a sphere or a plane
+/// in front of the camera, one sample per pixel). `Image::to_rgba8` gives
+/// 8-bit RGBA.
+pub fn render(
+    shader: &CompiledShader,
+    width: usize,
+    height: usize,
+    primitive: Primitive,
+    backend: Backend,
+) -> Result<Image, Error> {
+    if width == 0 || height == 0 || width * height > render::MAX_POINTS {
+        return Err(Error::Input(format!(
+            "image size {width}x{height} is out of range (at most {} pixels)",
+            render::MAX_POINTS
+        )));
+    }
+    let scene = Scene::new(primitive);
+    let pts = render::shading_points(&scene, width, height, 1);
+    match backend {
+        Backend::Interpreter => {
+            render::shade_interp::<f32>(shader.ir(), &scene, &pts, &RunOptions::default())
+                .map(|(img, _)| img)
+                .map_err(|e| run_error(shader, e))
+        }
+        Backend::Gpu(gpu) => {
+            render::shade_gpu(gpu, shader.ir(), &scene, &pts, LOOP_BUDGET, None).map_err(Error::Gpu)
+        }
+    }
+}
