@@ -98,3 +98,42 @@ fn diff_compares_the_backends() {
     assert!(out.contains("max |GPU - interp|"), "{out}");
     assert!(std::path::Path::new("/tmp/salt-diff-test.png").exists());
 }
+
+#[test]
+fn debug_traces_a_pixel_and_rejects_bad_use() {
+    let (code, out, err) = salt(&[
+        "debug",
+        "examples/wood.sl",
+        "--pixel",
+        "128,128",
+        "--watch",
+        "r",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("examples/wood.sl:16:9") && out.contains("r = "),
+        "{out}"
+    );
+    assert!(
+        out.contains("outputs:\n") && out.contains("\n  Ci = ("),
+        "{out}"
+    );
+    let (code, out, _) = salt(&["debug", "examples/wood.sl", "--pixel", "128,128", "--json"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.trim_start().starts_with('{') && out.contains("\"kind\": \"assign\""),
+        "{out}"
+    );
+    for (args, msg) in [
+        (vec!["--pixel", "banana"], "--pixel expects X,Y"),
+        (vec!["--pixel", "0,0"], "sees no surface"),
+        (vec!["--pixel", "999,3"], "outside the 256x256 image"),
+        (vec![], "exactly one of --pixel X,Y and --nan"),
+    ] {
+        let mut a = vec!["debug", "examples/wood.sl"];
+        a.extend(args);
+        let (code, _, err) = salt(&a);
+        assert_eq!(code, 1, "{a:?}");
+        assert!(err.contains(msg), "{a:?}: {err}");
+    }
+}
