@@ -6,6 +6,7 @@
 //! (`src/main.rs`).
 
 pub mod api;
+pub mod bench;
 pub mod debug;
 pub mod eval;
 pub mod gpu;

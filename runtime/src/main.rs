@@ -35,9 +35,16 @@ struct SourceArgs {
     /// Define a preprocessor macro: NAME or NAME=VALUE.
     #[arg(short = 'D', value_name = "NAME[=VALUE]")]
     define: Vec<String>,
-    /// Default noise method for noise calls that name none.
+    /// Default noise method for noise calls that name none (`auto`:
+    /// the fastest measured evaluation within --tolerance).
     #[arg(long, default_value = "perlin02")]
     noise: String,
+    /// Max error (vs the exact f64 function) an `auto` noise method must meet.
+    #[arg(long, default_value_t = 1e-3)]
+    tolerance: f64,
+    /// A `salt bench` CSV for `auto` instead of the committed table.
+    #[arg(long, value_name = "CSV")]
+    noise_table: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -55,8 +62,28 @@ enum Command {
         output: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "ir")]
         emit: Emit,
+        /// Say which method each `auto` noise call got, and why.
+        #[arg(long)]
+        explain_noise: bool,
         #[command(flatten)]
         src: SourceArgs,
+    },
+    /// Measure every noise method's speed and accuracy: DIR/bench.csv and
+    /// the chart DIR/speed_vs_accuracy.svg/.png.
+    Bench {
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+        /// Small batches (65,536 points) for a run of under 2 minutes.
+        #[arg(long)]
+        quick: bool,
+        /// auto: the GPU when there is one, and the interpreter.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,4")]
+        dims: Vec<usize>,
+        /// Also write the table `--noise auto` reads to this file.
+        #[arg(long, value_name = "CSV")]
+        write_table: Option<PathBuf>,
     },
     /// Render a surface shader on the default scene to a PNG.
     Render {
@@ -195,7 +222,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn options(src: &SourceArgs, params: &[(String, ParamValue)]) -> CompileOptions {
+fn options(src: &SourceArgs, params: &[(String, ParamValue)]) -> Result<CompileOptions, String> {
     let mut o = CompileOptions {
         defines: src.define.clone(),
         include_dirs: src.include.clone(),
@@ -203,7 +230,15 @@ fn options(src: &SourceArgs, params: &[(String, ParamValue)]) -> CompileOptions 
     };
     o.lower.noise_method = src.noise.clone();
     o.lower.params = params.to_vec();
-    o
+    if !(src.tolerance > 0.0 && src.tolerance.is_finite()) {
+        return Err(format!(
+            "error: --tolerance must be a positive number, not {}",
+            src.tolerance
+        ));
+    }
+    o.lower.tolerance = src.tolerance;
+    o.lower.noise_table = src.noise_table.as_deref().map(read).transpose()?;
+    Ok(o)
 }
 
 fn read(path: &Path) -> Result<String, String> {
@@ -235,7 +270,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let mut failed = 0;
             for f in &files {
-                if let Err(e) = compile(f, &options(&src, &[])) {
+                if let Err(e) = compile(f, &options(&src, &[])?) {
                     eprintln!("{e}");
                     failed += 1;
                 }
@@ -245,13 +280,23 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Bench {
+            out,
+            quick,
+            backend,
+            dims,
+            write_table,
+        } => bench_command(&out, quick, backend, &dims, write_table.as_deref()),
         Command::Compile {
             file,
             output,
             emit,
+            explain_noise,
             src,
         } => {
-            let c = compile(&file, &options(&src, &[]))?;
+            let mut opts = options(&src, &[])?;
+            opts.lower.explain_noise = explain_noise;
+            let c = compile(&file, &opts)?;
             let text = match emit {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
                 Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
@@ -303,7 +348,7 @@ fn run(cli: Cli) -> Result<(), String> {
         } => {
             let (w, h) = parse_size(&size)?;
             let ps = parse_params(&params)?;
-            let c = compile(&file, &options(&src, &ps))?;
+            let c = compile(&file, &options(&src, &ps)?)?;
             let kernel = &c.shader.as_ref().expect("ok").kernel;
             let scene = Scene::new(match scene {
                 SceneKind::Sphere => Primitive::Sphere,
@@ -400,7 +445,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 return Err(format!("error: {w}x{h} with {samples}x{samples} samples is more than {} shading points", render::MAX_POINTS));
             }
             let ps = parse_params(&params)?;
-            let c = compile(&file, &options(&src, &ps))?;
+            let c = compile(&file, &options(&src, &ps)?)?;
             let shader = c.shader.as_ref().expect("ok");
             let scene = Scene::new(match scene {
                 SceneKind::Sphere => Primitive::Sphere,
@@ -584,7 +629,7 @@ fn diff_command(
 ) -> Result<(), String> {
     let (w, h) = parse_size(size)?;
     let ps = parse_params(params)?;
-    let c = compile(file, &options(src, &ps))?;
+    let c = compile(file, &options(src, &ps)?)?;
     let kernel = &c.shader.as_ref().expect("ok").kernel;
     let scene = Scene::new(match scene {
         SceneKind::Sphere => Primitive::Sphere,
@@ -692,6 +737,69 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
         }
         other => format!("error: {other}"),
     }
+}
+
+fn bench_command(
+    out: &Path,
+    quick: bool,
+    backend: Backend,
+    dims: &[usize],
+    table: Option<&Path>,
+) -> Result<(), String> {
+    use salt_runtime::bench;
+    if dims.is_empty() || dims.iter().any(|d| !(1..=4).contains(d)) {
+        return Err("error: --dims takes dimensions 1 to 4 (e.g. 1,2,3,4)".into());
+    }
+    let gpu = match backend {
+        Backend::Interp => None,
+        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
+        Backend::Auto => Gpu::new()
+            .map_err(|e| {
+                eprintln!(
+                    "note: {}; no GPU rows",
+                    e.to_string().lines().next().unwrap_or("")
+                )
+            })
+            .ok(),
+    };
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let opts = bench::BenchOptions {
+        quick,
+        gpu: gpu.is_some(),
+        interp: backend != Backend::Gpu,
+        dims: dims.to_vec(),
+    };
+    let rows = bench::run(&opts, gpu.as_ref());
+    let write = |p: PathBuf, text: String| {
+        std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
+    };
+    write(out.join("bench.csv"), bench::csv(&rows))?;
+    if let Some(t) = table {
+        write(t.to_path_buf(), bench::auto_table(&rows))?;
+    }
+    match bench::chart::write(out, &rows, dims) {
+        Ok(()) => eprintln!(
+            "wrote {0}/bench.csv ({1} rows), {0}/speed_vs_accuracy.svg and .png",
+            out.display(),
+            rows.len()
+        ),
+        Err(e) => eprintln!(
+            "wrote {}/bench.csv ({} rows); no chart: {e}",
+            out.display(),
+            rows.len()
+        ),
+    }
+    for &d in dims {
+        let front = bench::chart::pareto(&bench::chart::points(&rows, d));
+        let names: Vec<String> = front.iter().map(|p| p.0.replace(';', ",")).collect();
+        eprintln!(
+            "Pareto front {d}D ({}): {}",
+            bench::chart::speed_backend(&rows),
+            names.join(" < ")
+        );
+    }
+    Ok(())
 }
 
 fn parse_pixel(s: &str) -> Result<(usize, usize), String> {

@@ -5,7 +5,7 @@ use super::builtins::{self, Op, Special, P};
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Sym, Val, H};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
-use crate::diag::Span;
+use crate::diag::{Diagnostic, Span};
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, NoiseKind, Stmt, Ty, UnaryOp};
 use crate::noise::{expand, spec::Spec};
 
@@ -1695,6 +1695,41 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    /// The evaluation `--noise auto` chooses for a call (see
+    /// [`crate::noise::auto`]); a note says why when explaining.
+    fn auto_noise(
+        &mut self,
+        base: &Spec,
+        dim: usize,
+        scope: crate::noise::auto::Scope,
+        span: Span,
+    ) -> Option<Spec> {
+        use crate::noise::auto;
+        let table = match &self.opts.noise_table {
+            Some(t) => auto::parse_table(t),
+            None => auto::parse_table(auto::DEFAULT_TABLE),
+        };
+        match table.and_then(|t| auto::choose(base, dim, self.opts.tolerance, scope, &t)) {
+            Ok(c) => {
+                if self.opts.explain_noise {
+                    self.diags.push(Diagnostic::note(
+                        span,
+                        format!(
+                            "noise: `{}` chosen: {}",
+                            c.method.replace(';', ","),
+                            c.reason
+                        ),
+                    ));
+                }
+                Some(c.spec)
+            }
+            Err(m) => {
+                self.error(span, format!("cannot choose a noise method: {m}"));
+                None
+            }
+        }
+    }
+
     /// `noise`, `snoise`, `pnoise`, `cellnoise`: domain float, (float,
     /// float), point or (point, float); result float or triple by context;
     /// an optional leading method name (`noise("perlin02", P)`).
@@ -1723,7 +1758,11 @@ impl<'a> Lowerer<'a> {
             method_span = *mspan;
             args = &args[1..];
         }
-        let spec = match Spec::parse(&method_text) {
+        let auto = crate::noise::auto::request(&method_text);
+        if let Some((base, _)) = &auto {
+            method_text = base.clone();
+        }
+        let mut spec = match Spec::parse(&method_text) {
             Ok(s) => s,
             Err(msg) => {
                 let (head, help) = match msg.split_once("; ") {
@@ -1805,6 +1844,9 @@ impl<'a> Lowerer<'a> {
         } else {
             Vec::new()
         };
+        if let Some((_, scope)) = auto {
+            spec = self.auto_noise(&spec, dim as usize, scope, method_span)?;
+        }
         let func = expand::function(&mut self.k, &spec, kind, dim as usize);
         let mut channels = Vec::new();
         for c in 0..ty.ir().width() {

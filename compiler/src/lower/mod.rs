@@ -85,6 +85,12 @@ pub struct LowerOptions {
     pub lights: Vec<LightSpec>,
     /// Noise method used where a call names none (`--noise`).
     pub noise_method: String,
+    /// Max error `auto` noise methods must meet (`--tolerance`).
+    pub tolerance: f64,
+    /// A bench table for `auto` instead of the committed default (CSV text).
+    pub noise_table: Option<String>,
+    /// Explain each `auto` choice with a note (`--explain-noise`).
+    pub explain_noise: bool,
 }
 
 impl Default for LowerOptions {
@@ -93,6 +99,9 @@ impl Default for LowerOptions {
             params: Vec::new(),
             lights: default_lights(),
             noise_method: "perlin02".into(),
+            tolerance: 1e-3,
+            noise_table: None,
+            explain_noise: false,
         }
     }
 }

@@ -3,6 +3,7 @@
 //! independent f64 reference implementations ([`reference`]) that check
 //! the expansion.
 
+pub mod auto;
 pub mod cost;
 pub mod expand;
 pub mod reference;

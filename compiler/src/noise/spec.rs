@@ -115,9 +115,10 @@ impl Spec {
                 PRESETS.join(", ")
             )
         })?;
+        // Keys are separated by `,` (or `;`, as CSV files write them).
         for kv in rest
             .unwrap_or("")
-            .split(',')
+            .split([',', ';'])
             .map(str::trim)
             .filter(|s| !s.is_empty())
         {

@@ -1,0 +1,357 @@
+//! `salt bench`: speed against accuracy for every noise method and
+//! dimension, on the GPU, the interpreter and natively, next to the `noise`
+//! crate; a CSV, a chart ([`chart`]) and the table `--noise auto` reads.
+//!
+//! - **Speed**: one large batch per run (4,194,304 points; 65,536 with
+//!   `--quick`), the median of 5 runs after one warm-up. The GPU is timed
+//!   by wall clock around upload, dispatch and readback (no timestamp
+//!   queries); the interpreter and the native rows use every core (rayon).
+//! - **Accuracy**: the f32 interpreter against the exact f64 value of the
+//!   method's *function* (for texture evaluations: Olano's noise computed
+//!   exactly, so the figure includes the texture's sampling error), on a
+//!   seeded point set uniform in [-64, 64]^d. The GPU computes the same
+//!   IR (checked against the interpreter in `tests/gpu.rs`).
+//! - **Cost**: operations of the emitted helper function
+//!   ([`salt_compiler::noise::cost`]).
+
+pub mod chart;
+
+use crate::eval::eval_rows;
+use crate::gpu::{Gpu, GpuBatch};
+use crate::interp::RunOptions;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use salt_compiler::ir::NoiseKind;
+use salt_compiler::naga_out;
+use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
+use salt_compiler::noise::{cost::cost, eval_kernel, reference};
+use std::time::Instant;
+
+/// What to measure.
+#[derive(Clone, Debug)]
+pub struct BenchOptions {
+    pub quick: bool,
+    pub gpu: bool,
+    pub interp: bool,
+    pub dims: Vec<usize>,
+}
+
+/// One CSV row.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub method: String,
+    pub dim: usize,
+    /// `gpu`, `interp` or `native`.
+    pub backend: &'static str,
+    pub device: String,
+    pub driver: String,
+    pub points: usize,
+    pub runs: usize,
+    pub median_ns: f64,
+    pub min_ns: f64,
+    pub max_ns: f64,
+    /// `None` for peers (not the same function).
+    pub max_error: Option<f64>,
+    pub rms_error: Option<f64>,
+    pub alu: usize,
+    pub table_lookups: usize,
+    pub texture_fetches: usize,
+}
+
+/// Every method the bench measures, as parseable method names: the
+/// presets, hash and gradient variants, and the texture evaluations at 1,
+/// 2, 3, 4, 8 and 16 texels per lattice unit, read exactly and filtered.
+pub fn methods() -> Vec<String> {
+    let mut v: Vec<String> = PRESETS.iter().map(|p| p.to_string()).collect();
+    for m in [
+        "perlin02:hash=mod61",
+        "perlin02:hash=mod289",
+        "perlin02:hash=pcg",
+        "perlin02:gradient=corner",
+        "perlin02:gradient=sphere",
+        "olano:hash=perm256",
+    ] {
+        v.push(m.into());
+    }
+    for t in [1, 2, 3, 4, 8, 16] {
+        for e in ["texture", "texture-hw"] {
+            v.push(format!("olano:eval={e},texels={t}"));
+        }
+    }
+    // One name per distinct method (olano-texture is texture at 4 texels).
+    let mut seen: Vec<Spec> = Vec::new();
+    v.retain(|m| {
+        let s = Spec::parse(m).expect("bench methods parse");
+        let new = !seen.contains(&s);
+        seen.push(s);
+        new
+    });
+    v
+}
+
+/// `n` seeded points uniform in [-64, 64]^dim (row per point).
+pub fn points(dim: usize, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    (0..n)
+        .map(|_| {
+            (0..dim)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    ((s >> 11) as f64 / (1u64 << 53) as f64) * 128.0 - 64.0
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Seed of the accuracy point set of dimension `dim`.
+pub fn accuracy_seed(dim: usize) -> u64 {
+    1000 + dim as u64
+}
+
+/// Max and RMS error of the f32 interpreter against the exact f64 value
+/// of the method's function on `pts`.
+pub fn accuracy(spec: &Spec, dim: usize, pts: &[Vec<f64>]) -> (f64, f64) {
+    let k = eval_kernel(spec, NoiseKind::Snoise, dim);
+    let got = eval_rows::<f32>(&k, pts, &RunOptions::default()).expect("noise kernels run");
+    let exact = Spec {
+        eval: Eval::Alu,
+        ..*spec
+    };
+    let (mut max, mut sum) = (0.0f64, 0.0f64);
+    for (p, g) in pts.iter().zip(&got) {
+        // The reference at the input as the f32 kernel saw it.
+        let q: Vec<f64> = p.iter().map(|x| *x as f32 as f64).collect();
+        let e = (g - reference::snoise(&exact, &q)).abs();
+        max = max.max(e);
+        sum += e * e;
+    }
+    (max, (sum / pts.len() as f64).sqrt())
+}
+
+fn stats(mut ns: Vec<f64>) -> (f64, f64, f64) {
+    ns.sort_by(f64::total_cmp);
+    (ns[ns.len() / 2], ns[0], ns[ns.len() - 1])
+}
+
+/// Times `f` (one evaluation of every point per call): one warm-up, then
+/// `runs` timed calls; nanoseconds per evaluation (median, min, max).
+fn time(runs: usize, n: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
+    f();
+    stats(
+        (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64() * 1e9 / n as f64
+            })
+            .collect(),
+    )
+}
+
+/// Runs the bench; rows in method, dimension, backend order, then peers.
+pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
+    let n = if opts.quick { 65_536 } else { 4 * 1024 * 1024 };
+    let n_acc = if opts.quick { 20_000 } else { 200_000 };
+    let runs = 5;
+    let methods = methods();
+    let cpu = format!("cpu ({} threads)", rayon::current_num_threads());
+    let (gpu_name, gpu_driver) = gpu
+        .map(|g| {
+            (
+                g.adapter.name.clone(),
+                format!("{} {}", g.adapter.driver, g.adapter.driver_info)
+                    .trim()
+                    .to_string(),
+            )
+        })
+        .unwrap_or_default();
+    let bar = ProgressBar::new((methods.len() * opts.dims.len()) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut rows = Vec::new();
+    for &dim in &opts.dims {
+        let speed_pts = points(dim, n, 7 + dim as u64);
+        let acc_pts = points(dim, n_acc, accuracy_seed(dim));
+        let mut soa = vec![0f32; dim * n];
+        for (i, p) in speed_pts.iter().enumerate() {
+            for c in 0..dim {
+                soa[c * n + i] = p[c] as f32;
+            }
+        }
+        let ids: Vec<u32> = (0..n as u32).collect();
+        for m in &methods {
+            bar.set_message(format!("{m} {dim}D"));
+            let spec = Spec::parse(m).expect("bench methods parse");
+            let k = eval_kernel(&spec, NoiseKind::Snoise, dim);
+            let c = cost(&k.functions[0]);
+            let (max_e, rms_e) = accuracy(&spec, dim, &acc_pts);
+            let row = |backend, device: &str, driver: &str, t: (f64, f64, f64)| Row {
+                method: m.clone(),
+                dim,
+                backend,
+                device: device.to_string(),
+                driver: driver.to_string(),
+                points: n,
+                runs,
+                median_ns: t.0,
+                min_ns: t.1,
+                max_ns: t.2,
+                max_error: Some(max_e),
+                rms_error: Some(rms_e),
+                alu: c.alu,
+                table_lookups: c.table_lookups,
+                texture_fetches: c.texture_fetches,
+            };
+            if let (Some(g), true) = (gpu, opts.gpu) {
+                if let Ok(module) = naga_out::emit(&k) {
+                    let batch = GpuBatch {
+                        n,
+                        inputs: &soa,
+                        uniforms: &[],
+                        point_ids: &ids,
+                        textures: None,
+                    };
+                    let mut ok = true;
+                    let t = time(runs, n, || {
+                        ok &= g.run(&k, &module, &batch, 1000).is_ok();
+                    });
+                    if ok {
+                        rows.push(row("gpu", &gpu_name, &gpu_driver, t));
+                    }
+                    g.forget_pipelines();
+                }
+            }
+            if opts.interp {
+                let ro = RunOptions::default();
+                let t = time(runs, n, || {
+                    let _ = eval_rows::<f32>(&k, &speed_pts, &ro);
+                });
+                rows.push(row("interp", &cpu, "salt interpreter f32", t));
+            }
+            let t = time(runs, n, || {
+                let s: f64 = speed_pts
+                    .par_iter()
+                    .map(|p| reference::snoise(&spec, p))
+                    .sum();
+                std::hint::black_box(s);
+            });
+            rows.push(row("native", &cpu, "salt f64 reference (Rust)", t));
+            bar.inc(1);
+        }
+        rows.extend(peers(dim, &speed_pts, runs, &cpu));
+    }
+    bar.finish_and_clear();
+    rows
+}
+
+/// The `noise` crate's gradient noises on the same points (CPU, all
+/// cores): the library a Rust user would otherwise pick. Not the same
+/// functions, so no error columns.
+fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
+    use noise::{NoiseFn, OpenSimplex, Perlin, Value};
+    fn bench<F: Sync>(
+        f: &F,
+        pts: &[Vec<f64>],
+        runs: usize,
+        eval: fn(&F, &[f64]) -> f64,
+    ) -> (f64, f64, f64) {
+        time(runs, pts.len(), || {
+            let s: f64 = pts.par_iter().map(|p| eval(f, p)).sum();
+            std::hint::black_box(s);
+        })
+    }
+    fn at<N: NoiseFn<f64, 2> + NoiseFn<f64, 3> + NoiseFn<f64, 4>>(f: &N, p: &[f64]) -> f64 {
+        match p.len() {
+            2 => NoiseFn::<f64, 2>::get(f, [p[0], p[1]]),
+            3 => NoiseFn::<f64, 3>::get(f, [p[0], p[1], p[2]]),
+            _ => NoiseFn::<f64, 4>::get(f, [p[0], p[1], p[2], p[3]]),
+        }
+    }
+    if dim < 2 {
+        return Vec::new();
+    }
+    let timed = [
+        ("noise-crate:perlin", bench(&Perlin::new(0), pts, runs, at)),
+        ("noise-crate:value", bench(&Value::new(0), pts, runs, at)),
+        (
+            "noise-crate:open-simplex",
+            bench(&OpenSimplex::new(0), pts, runs, at),
+        ),
+    ];
+    timed
+        .into_iter()
+        .map(|(name, t)| Row {
+            method: name.into(),
+            dim,
+            backend: "native",
+            device: cpu.into(),
+            driver: "noise 0.9 (f64)".into(),
+            points: pts.len(),
+            runs,
+            median_ns: t.0,
+            min_ns: t.1,
+            max_ns: t.2,
+            max_error: None,
+            rms_error: None,
+            alu: 0,
+            table_lookups: 0,
+            texture_fetches: 0,
+        })
+        .collect()
+}
+
+/// The CSV text (`bench.csv`).
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches\n",
+    );
+    let err = |e: Option<f64>| e.map_or("not comparable".to_string(), |v| format!("{v:e}"));
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{}\n",
+            r.method.replace(',', ";"),
+            r.dim,
+            r.backend,
+            r.device.replace(',', ";"),
+            r.driver.replace(',', ";"),
+            r.points,
+            r.runs,
+            r.median_ns,
+            r.min_ns,
+            r.max_ns,
+            err(r.max_error),
+            err(r.rms_error),
+            r.alu,
+            r.table_lookups,
+            r.texture_fetches
+        ));
+    }
+    s
+}
+
+/// The table `--noise auto` reads: method, dim, backend, speed, errors of
+/// the Salt methods on the GPU and the interpreter.
+pub fn auto_table(rows: &[Row]) -> String {
+    let mut s = String::from("method,dim,backend,device,median_ns,max_error,rms_error\n");
+    for r in rows
+        .iter()
+        .filter(|r| r.max_error.is_some() && r.backend != "native")
+    {
+        s.push_str(&format!(
+            "{},{},{},{},{:.4},{:e},{:e}\n",
+            r.method.replace(',', ";"),
+            r.dim,
+            r.backend,
+            r.device.replace(',', ";"),
+            r.median_ns,
+            r.max_error.unwrap_or(f64::NAN),
+            r.rms_error.unwrap_or(f64::NAN)
+        ));
+    }
+    s
+}

@@ -1,0 +1,193 @@
+//! `salt bench` and `--noise auto`: the quick bench covers every method and
+//! dimension with finite, positive figures and draws its chart; two error
+//! figures are recomputed through independent code; `auto` picks methods
+//! whose error is really within the tolerance.
+
+use salt_compiler::ir::NoiseKind;
+use salt_compiler::noise::spec::Spec;
+use salt_compiler::noise::{eval_kernel, reference};
+use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::bench::{self, BenchOptions};
+use salt_runtime::eval::eval_rows;
+use salt_runtime::gpu::{gpu_required, Gpu};
+use salt_runtime::interp::RunOptions;
+
+/// Max and RMS of `got - want`.
+fn errors(got: &[f64], want: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut max, mut sum) = (0.0f64, 0.0);
+    for (g, w) in got.iter().zip(want) {
+        max = max.max((g - w).abs());
+        sum += (g - w) * (g - w);
+    }
+    (max, (sum / got.len() as f64).sqrt())
+}
+
+#[test]
+fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
+    let gpu = match Gpu::new() {
+        Ok(g) => Some(g),
+        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
+        Err(_) => None,
+    };
+    let dims = vec![1, 2, 3, 4];
+    let opts = BenchOptions {
+        quick: true,
+        gpu: gpu.is_some(),
+        interp: true,
+        dims: dims.clone(),
+    };
+    let rows = bench::run(&opts, gpu.as_ref());
+    let backends: &[&str] = if gpu.is_some() {
+        &["gpu", "interp", "native"]
+    } else {
+        &["interp", "native"]
+    };
+    for m in bench::methods() {
+        for &d in &dims {
+            for b in backends {
+                let r = rows
+                    .iter()
+                    .find(|r| r.method == m && r.dim == d && r.backend == *b)
+                    .unwrap_or_else(|| panic!("no row for {m} {d}D {b}"));
+                assert!(r.median_ns.is_finite() && r.median_ns > 0.0, "{m} {d}D {b}");
+                assert!(r.min_ns <= r.median_ns && r.median_ns <= r.max_ns);
+                assert!(r.runs >= 5 && r.points > 0);
+                let (max, rms) = (r.max_error.unwrap(), r.rms_error.unwrap());
+                assert!(max.is_finite() && rms.is_finite() && rms <= max, "{m} {d}D");
+            }
+        }
+    }
+    for d in 2..=4 {
+        assert!(rows
+            .iter()
+            .any(|r| r.method == "noise-crate:perlin" && r.dim == d && r.max_error.is_none()));
+    }
+    // The CSV round-trips into the auto table reader.
+    let csv = bench::csv(&rows);
+    assert_eq!(csv.lines().count(), rows.len() + 1);
+    let table = salt_compiler::noise::auto::parse_table(&csv).unwrap();
+    assert_eq!(table.len(), bench::methods().len() * dims.len());
+    let dir = std::env::temp_dir().join(format!("salt-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    bench::chart::write(&dir, &rows, &dims).unwrap();
+    let svg = std::fs::read_to_string(dir.join("speed_vs_accuracy.svg")).unwrap();
+    assert!(svg.len() > 20_000 && svg.contains("Pareto front") && svg.contains("<circle"));
+    let png = image::open(dir.join("speed_vs_accuracy.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(png.dimensions(), (1400, 1100));
+    let dark = png
+        .pixels()
+        .filter(|p| p.0.iter().all(|c| *c < 100))
+        .count();
+    let red = png.pixels().filter(|p| p.0[0] > 200 && p.0[1] < 60).count();
+    assert!(
+        dark > 5_000 && red > 200,
+        "the chart has text, markers and a front ({dark}, {red})"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The bench's error figures for two methods, recomputed through other
+/// code: Perlin's own 3D reference function, and Olano's factored noise
+/// with its planes computed exactly.
+#[test]
+fn error_figures_agree_with_an_independent_computation() {
+    let n = 20_000;
+    // perlin02 3D against `perlin02_3`.
+    let pts = bench::points(3, n, bench::accuracy_seed(3));
+    let spec = Spec::parse("perlin02").unwrap();
+    let got = eval_rows::<f32>(
+        &eval_kernel(&spec, NoiseKind::Snoise, 3),
+        &pts,
+        &RunOptions::default(),
+    )
+    .unwrap();
+    let want = pts
+        .iter()
+        .map(|p| reference::perlin02_3(p[0] as f32 as f64, p[1] as f32 as f64, p[2] as f32 as f64));
+    let (max, rms) = errors(&got, want);
+    let (bmax, brms) = bench::accuracy(&spec, 3, &pts);
+    assert!(
+        (max - bmax).abs() <= 1e-12 && (rms - brms).abs() <= 1e-12,
+        "{max} {bmax} {rms} {brms}"
+    );
+    assert!(max > 0.0 && max < 2e-6, "perlin02 3D f32 error {max}");
+    // The 4-texel factored texture in 2D against Olano's noise with exact planes.
+    let pts = bench::points(2, n, bench::accuracy_seed(2));
+    let spec = Spec::parse("olano-texture").unwrap();
+    let got = eval_rows::<f32>(
+        &eval_kernel(&spec, NoiseKind::Snoise, 2),
+        &pts,
+        &RunOptions::default(),
+    )
+    .unwrap();
+    let tex = reference::texture(4);
+    let want = pts.iter().map(|p| {
+        let q = [p[0] as f32 as f64, p[1] as f32 as f64];
+        spec.scale(2) * reference::olano_factored(&q, &tex, false, true)
+    });
+    let (max, rms) = errors(&got, want);
+    let (bmax, brms) = bench::accuracy(&spec, 2, &pts);
+    assert!(
+        (max - bmax).abs() <= 1e-9 * bmax && (rms - brms).abs() <= 1e-9 * brms,
+        "{max} {bmax} {rms} {brms}"
+    );
+    assert!(rms > 1e-4, "the texture's sampling error shows: {rms}");
+}
+
+/// `noise("auto", P)` under three tolerances: the chosen method's error,
+/// measured on fresh points, is within the tolerance (1.5x slack for the
+/// difference between the table's point set and these).
+#[test]
+fn auto_noise_meets_its_tolerance() {
+    let src = "surface a() { Ci = noise(\"auto\", P); }";
+    let pts = bench::points(3, 20_000, 99);
+    let mut chosen = Vec::new();
+    for tol in [0.2, 0.02, 1e-4] {
+        let mut opts = CompileOptions::default();
+        opts.lower.tolerance = tol;
+        opts.lower.explain_noise = true;
+        let c = compile_source("a.sl", src, &opts);
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        let note = c.render_diagnostics();
+        let method = note
+            .split('`')
+            .nth(1)
+            .unwrap_or_else(|| panic!("no explanation: {note}"))
+            .to_string();
+        assert!(note.contains("chosen"), "{note}");
+        let spec = Spec::parse(&method).unwrap();
+        let (max, _) = bench::accuracy(&spec, 3, &pts);
+        assert!(
+            max <= 1.5 * tol,
+            "tolerance {tol}: {method} has max error {max}"
+        );
+        chosen.push(method);
+    }
+    println!("auto choices for 0.2, 0.02, 1e-4: {chosen:?}");
+    assert!(chosen[2].starts_with("olano"), "{chosen:?}");
+    // Texture density from the tolerance: fewer texels for looser ones.
+    let mut texels = Vec::new();
+    for tol in [0.5, 0.1, 0.01] {
+        let mut opts = CompileOptions::default();
+        opts.lower.tolerance = tol;
+        opts.lower.explain_noise = true;
+        let c = compile_source(
+            "t.sl",
+            "surface t() { Ci = noise(\"olano-texture:texels=auto\", P); }",
+            &opts,
+        );
+        let note = c.render_diagnostics();
+        let method = note.split('`').nth(1).unwrap().to_string();
+        let spec = Spec::parse(&method).unwrap();
+        let (max, _) = bench::accuracy(&spec, 3, &pts);
+        assert!(
+            max <= 1.5 * tol,
+            "texels=auto at {tol}: {method} has max error {max}"
+        );
+        texels.push(spec.texels);
+    }
+    println!("texels=auto for 0.5, 0.1, 0.01: {texels:?}");
+    assert!(texels[0] < texels[1] && texels[1] < texels[2], "{texels:?}");
+}
