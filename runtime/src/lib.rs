@@ -12,5 +12,7 @@ pub mod eval;
 pub mod gpu;
 pub mod interp;
 pub mod linalg;
+pub mod plot;
 pub mod render;
 pub mod scene;
+pub mod stability;

@@ -65,6 +65,11 @@ enum Command {
         /// Say which method each `auto` noise call got, and why.
         #[arg(long)]
         explain_noise: bool,
+        /// List what the kernel was specialized to (folded parameters,
+        /// emitted noise code and textures, derivatives), with
+        /// --explain-noise's notes.
+        #[arg(long)]
+        explain: bool,
         #[command(flatten)]
         src: SourceArgs,
     },
@@ -121,6 +126,15 @@ enum Command {
         params: Vec<String>,
         #[command(flatten)]
         src: SourceArgs,
+    },
+    /// Where each noise method breaks down: coordinate magnitude, texture
+    /// density, smoothness, periods. CSVs and charts under DIR.
+    Stability {
+        #[arg(long, default_value = "stability")]
+        out: PathBuf,
+        /// Fewer points per measurement (under 2 minutes).
+        #[arg(long)]
+        quick: bool,
     },
     /// Trace a shader with the interpreter: every statement one pixel
     /// executes (`--pixel X,Y`), or the pixels whose outputs are NaN or
@@ -280,6 +294,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Stability { out, quick } => stability_command(&out, quick),
         Command::Bench {
             out,
             quick,
@@ -292,11 +307,15 @@ fn run(cli: Cli) -> Result<(), String> {
             output,
             emit,
             explain_noise,
+            explain,
             src,
         } => {
             let mut opts = options(&src, &[])?;
-            opts.lower.explain_noise = explain_noise;
+            opts.lower.explain_noise = explain_noise || explain;
             let c = compile(&file, &opts)?;
+            if explain {
+                eprint!("{}", explain_shader(c.shader.as_ref().expect("ok")));
+            }
             let text = match emit {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
                 Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
@@ -737,6 +756,208 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
         }
         other => format!("error: {other}"),
     }
+}
+
+/// `salt compile --explain`: what the kernel holds and what it left out.
+fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
+    let k = &sh.kernel;
+    let mut out = format!("explain: {} shader `{}`\n", sh.kind.name(), sh.name);
+    let params: Vec<String> = sh
+        .params
+        .iter()
+        .map(|p| format!("{}{}", p.name, if p.bound { " (bound)" } else { "" }))
+        .collect();
+    out.push_str(&format!(
+        "  parameters folded into the kernel as constants: {}\n",
+        if params.is_empty() {
+            "none".into()
+        } else {
+            params.join(", ")
+        }
+    ));
+    let (twins, helpers): (Vec<&str>, Vec<&str>) = k
+        .functions
+        .iter()
+        .map(|f| f.name.as_str())
+        .partition(|n| n.ends_with("_d"));
+    out.push_str(&format!(
+        "  noise code emitted (only the method x kind x dimension the shader calls): {}\n",
+        if helpers.is_empty() {
+            "none".into()
+        } else {
+            helpers.join(", ")
+        }
+    ));
+    let textures: Vec<String> = k
+        .noise_textures
+        .iter()
+        .map(|t| {
+            format!(
+                "{0}x{0} texels ({1} per lattice unit)",
+                61 * t.texels_per_unit,
+                t.texels_per_unit
+            )
+        })
+        .collect();
+    out.push_str(&format!(
+        "  noise textures created: {}\n",
+        if textures.is_empty() {
+            "none".into()
+        } else {
+            textures.join(", ")
+        }
+    ));
+    let tangents: Vec<&str> = k
+        .inputs
+        .iter()
+        .map(|i| i.name.as_str())
+        .filter(|n| n.starts_with("Du:") || n.starts_with("Dv:"))
+        .collect();
+    if tangents.is_empty() && twins.is_empty() {
+        out.push_str("  derivatives: none needed (no tangent code)\n");
+    } else {
+        out.push_str(&format!(
+            "  derivatives: tangent inputs {}; tangent twins of noise code: {}\n",
+            if tangents.is_empty() {
+                "none".into()
+            } else {
+                tangents.join(", ")
+            },
+            if twins.is_empty() {
+                "none".into()
+            } else {
+                twins.join(", ")
+            }
+        ));
+    }
+    out.push_str(&format!(
+        "  kernel: {} expressions, {} statements, {} inputs, {} outputs\n",
+        k.exprs.len(),
+        k.stmt_count(),
+        k.inputs.len(),
+        k.outputs.len()
+    ));
+    out
+}
+
+/// The methods of the magnitude study.
+const MAGNITUDE_METHODS: &[&str] = &[
+    "perlin02",
+    "perlin85",
+    "value",
+    "olano",
+    "perlin02:hash=mod289",
+    "perlin02:hash=pcg",
+];
+
+fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
+    use salt_runtime::stability as st;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let write = |name: &str, text: String| {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
+    };
+    let n = if quick { 2_000 } else { 20_000 };
+    let mag = st::magnitude(MAGNITUDE_METHODS, n);
+    let mut csv = String::from("method,magnitude,mitigated,rms_error,max_error\n");
+    for r in &mag {
+        csv.push_str(&format!(
+            "{},{:e},{},{:e},{:e}\n",
+            r.method, r.magnitude, r.mitigated, r.rms, r.max
+        ));
+    }
+    write("magnitude.csv", csv)?;
+    eprintln!("magnitude where the f32 RMS error first exceeds 1e-3 / 1e-1 (plain; reduced by the period):");
+    let show = |m: Option<f64>| m.map_or("> 1e8".to_string(), |v| format!("{v:.0e}"));
+    for m in MAGNITUDE_METHODS {
+        let has_period = mag.iter().any(|r| r.method == *m && r.mitigated);
+        let b = |mit, t| {
+            if mit && !has_period {
+                "n/a (no period)".to_string()
+            } else {
+                show(st::breakdown(&mag, m, mit, t))
+            }
+        };
+        eprintln!(
+            "  {m:<22} {} / {};  {} / {}",
+            b(false, 1e-3),
+            b(false, 1e-1),
+            b(true, 1e-3),
+            b(true, 1e-1)
+        );
+    }
+    let tex = st::texture_rate(if quick { 5_000 } else { 50_000 });
+    let mut csv = String::from("texels,mode,rms_error,max_error\n");
+    for r in &tex {
+        csv.push_str(&format!(
+            "{},{},{:e},{:e}\n",
+            r.texels, r.mode, r.rms, r.max
+        ));
+    }
+    write("texture_rate.csv", csv)?;
+    let lines = if quick { 20 } else { 200 };
+    let mut csv = String::from("method,fade,max_second_derivative_jump\n");
+    for (m, fade) in [("perlin85", "cubic"), ("perlin02", "quintic")] {
+        let j = st::second_derivative_jump(m, lines);
+        eprintln!("second-derivative jump across cell faces, {m} ({fade} fade): {j:.3e}");
+        csv.push_str(&format!("{m},{fade},{j:e}\n"));
+    }
+    write("smoothness.csv", csv)?;
+    let mut csv = String::from("method,hash,period_along_x\n");
+    for (m, hash) in [
+        ("perlin02", "perm256"),
+        ("olano", "mod61"),
+        ("perlin02:hash=mod289", "mod289"),
+        ("perlin02:hash=pcg", "pcg"),
+    ] {
+        let p = st::measured_period(m, 300);
+        eprintln!(
+            "period along x of {m} ({hash}): {}",
+            p.map_or("none up to 300".into(), |p| p.to_string())
+        );
+        csv.push_str(&format!(
+            "{},{hash},{}\n",
+            m.replace(',', ";"),
+            p.map_or("none".into(), |p| p.to_string())
+        ));
+    }
+    write("periods.csv", csv)?;
+    let mut csv = String::from("method,hash,corr_1d_noise_x_noise_minus_x\n");
+    for (m, hash) in [
+        ("perlin02", "perm256"),
+        ("olano", "mod61"),
+        ("perlin02:hash=mod61", "mod61"),
+        ("perlin02:hash=pcg", "pcg"),
+    ] {
+        let c = st::mirror_correlation(m, n);
+        eprintln!("corr(noise(x), noise(-x)) in 1D of {m} ({hash}): {c:+.3}");
+        csv.push_str(&format!("{},{hash},{c}\n", m.replace(',', ";")));
+    }
+    eprintln!(
+        "x^2 mod 61 takes {} distinct values on 0..61",
+        st::mod61_range()
+    );
+    write("mirror.csv", csv)?;
+    let size = if quick { 128 } else { 384 };
+    for m in ["perlin85", "perlin02"] {
+        st::bump_image(m, size)?
+            .save_png(&out.join(format!("bump_{m}.png")))
+            .map_err(|e| format!("error: {e}"))?;
+    }
+    match st::chart::magnitude(out, &mag, MAGNITUDE_METHODS)
+        .and_then(|_| st::chart::texture_rate(out, &tex))
+    {
+        Ok(()) => eprintln!(
+            "wrote the studies' CSVs, charts and bump images under {}",
+            out.display()
+        ),
+        Err(e) => eprintln!(
+            "wrote the studies' CSVs and bump images under {}; no charts: {e}",
+            out.display()
+        ),
+    }
+    Ok(())
 }
 
 fn bench_command(

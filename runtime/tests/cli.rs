@@ -137,3 +137,24 @@ fn debug_traces_a_pixel_and_rejects_bad_use() {
         assert!(err.contains(msg), "{a:?}: {err}");
     }
 }
+
+#[test]
+fn stability_quick_writes_every_study() {
+    let dir = std::env::temp_dir().join(format!("salt-stability-{}", std::process::id()));
+    let (code, _, err) = salt(&["stability", "--quick", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for f in [
+        "magnitude.csv",
+        "texture_rate.csv",
+        "smoothness.csv",
+        "periods.csv",
+        "mirror.csv",
+        "bump_perlin85.png",
+        "bump_perlin02.png",
+    ] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 50, "{f}: {len} bytes\n{err}");
+    }
+    assert!(err.contains("period along x of olano (mod61): 61"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

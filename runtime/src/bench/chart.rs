@@ -3,37 +3,15 @@
 //! (log), one labelled marker per method, the Pareto front as a line, and
 //! the `noise` crate's Perlin as a vertical speed anchor.
 //!
-//! Text needs a TrueType font: `SALT_FONT`, else DejaVu Sans where Debian
-//! puts it (`fonts-dejavu-core`, which `.ci/run` installs).
+//! Text needs a TrueType font (see [`crate::plot`]).
 
 use super::Row;
+use crate::plot::ensure_font;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Errors below this are drawn here (a log axis has no 0).
 const FLOOR: f64 = 1e-10;
-
-fn font() -> Option<&'static [u8]> {
-    let candidates = [
-        std::env::var("SALT_FONT").unwrap_or_default(),
-        "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".into(),
-        "/usr/share/fonts/dejavu/DejaVuSans.ttf".into(),
-    ];
-    let bytes = candidates
-        .iter()
-        .filter(|p| !p.is_empty())
-        .find_map(|p| std::fs::read(p).ok())?;
-    Some(Box::leak(bytes.into_boxed_slice()))
-}
-
-/// Registers the font once; `false` when there is none.
-fn ensure_font() -> bool {
-    static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *OK.get_or_init(|| match font() {
-        Some(f) => plotters::style::register_font("sans-serif", FontStyle::Normal, f).is_ok(),
-        None => false,
-    })
-}
 
 /// The speed backend the chart uses: the GPU when it was measured.
 pub fn speed_backend(rows: &[Row]) -> &'static str {
@@ -167,11 +145,7 @@ where
 /// Writes `speed_vs_accuracy.svg` and `.png` under `dir`; the title names
 /// the device. Fails (with the reason) when no font is available.
 pub fn write(dir: &std::path::Path, rows: &[Row], dims: &[usize]) -> Result<(), String> {
-    if !ensure_font() {
-        return Err(
-            "no TrueType font for the chart (install fonts-dejavu-core or set SALT_FONT)".into(),
-        );
-    }
+    ensure_font()?;
     let b = speed_backend(rows);
     let device = rows
         .iter()

@@ -2,10 +2,11 @@
 //! dimension, on the GPU, the interpreter and natively, next to the `noise`
 //! crate; a CSV, a chart ([`chart`]) and the table `--noise auto` reads.
 //!
-//! - **Speed**: one large batch per run (4,194,304 points; 65,536 with
-//!   `--quick`), the median of 5 runs after one warm-up. The GPU is timed
-//!   by wall clock around upload, dispatch and readback (no timestamp
-//!   queries); the interpreter and the native rows use every core (rayon).
+//! - **Speed**: one large batch per run, the median of 5 runs after one
+//!   warm-up: 4,194,304 points on the GPU, 1,048,576 on the CPU rows
+//!   (65,536 everywhere with `--quick`). The GPU is timed by wall clock
+//!   around upload, dispatch and readback (no timestamp queries); the
+//!   interpreter and the native rows use every core (rayon).
 //! - **Accuracy**: the f32 interpreter against the exact f64 value of the
 //!   method's *function* (for texture evaluations: Olano's noise computed
 //!   exactly, so the figure includes the texture's sampling error), on a
@@ -154,6 +155,7 @@ fn time(runs: usize, n: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
 /// Runs the bench; rows in method, dimension, backend order, then peers.
 pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
     let n = if opts.quick { 65_536 } else { 4 * 1024 * 1024 };
+    let n_cpu = if opts.quick { n } else { 1024 * 1024 };
     let n_acc = if opts.quick { 20_000 } else { 200_000 };
     let runs = 5;
     let methods = methods();
@@ -196,7 +198,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 backend,
                 device: device.to_string(),
                 driver: driver.to_string(),
-                points: n,
+                points: if backend == "gpu" { n } else { n_cpu },
                 runs,
                 median_ns: t.0,
                 min_ns: t.1,
@@ -226,15 +228,16 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                     g.forget_pipelines();
                 }
             }
+            let cpu_pts = &speed_pts[..n_cpu];
             if opts.interp {
                 let ro = RunOptions::default();
-                let t = time(runs, n, || {
-                    let _ = eval_rows::<f32>(&k, &speed_pts, &ro);
+                let t = time(runs, n_cpu, || {
+                    let _ = eval_rows::<f32>(&k, cpu_pts, &ro);
                 });
                 rows.push(row("interp", &cpu, "salt interpreter f32", t));
             }
-            let t = time(runs, n, || {
-                let s: f64 = speed_pts
+            let t = time(runs, n_cpu, || {
+                let s: f64 = cpu_pts
                     .par_iter()
                     .map(|p| reference::snoise(&spec, p))
                     .sum();
@@ -243,7 +246,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
             rows.push(row("native", &cpu, "salt f64 reference (Rust)", t));
             bar.inc(1);
         }
-        rows.extend(peers(dim, &speed_pts, runs, &cpu));
+        rows.extend(peers(dim, &speed_pts[..n_cpu], runs, &cpu));
     }
     bar.finish_and_clear();
     rows

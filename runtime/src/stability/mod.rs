@@ -1,0 +1,294 @@
+//! `salt stability`: where each noise method stops being good, measured.
+//! Each study writes `DIR/NAME.csv` and a chart ([`chart`]).
+//!
+//! - [`magnitude`]: f32 error against the f64 reference as |p| sweeps
+//!   1e0..1e8, with and without the mitigation of reducing coordinates by
+//!   the hash's period in f64 before they become f32.
+//! - [`texture_rate`]: factored-texture error against Olano's exact noise
+//!   as texels per lattice unit go 1..16, read exactly, filtered exactly,
+//!   and filtered with 8-bit weights (most GPUs; lavapipe filters exactly).
+//! - [`smoothness`]: the jump of the second derivative across a cell face,
+//!   cubic fade against quintic.
+
+pub mod chart;
+
+use crate::eval::eval_rows;
+use crate::interp::RunOptions;
+use salt_compiler::ir::NoiseKind;
+use salt_compiler::noise::spec::{Eval, Hash, Spec};
+use salt_compiler::noise::{eval_kernel, reference};
+
+/// The magnitudes of the sweep: 10^(k/2), k = 0..=16.
+pub fn magnitudes() -> Vec<f64> {
+    (0..=16).map(|k| 10f64.powf(k as f64 / 2.0)).collect()
+}
+
+/// The lattice period of a method's hash in each axis, if it has one.
+pub fn period(spec: &Spec) -> Option<f64> {
+    match spec.hash {
+        Hash::Perm256 => Some(256.0),
+        Hash::Mod61 => Some(61.0),
+        Hash::Mod289 => Some(289.0),
+        Hash::Pcg => None,
+    }
+}
+
+/// One point of the magnitude sweep.
+#[derive(Clone, Debug)]
+pub struct MagnitudeRow {
+    pub method: String,
+    pub magnitude: f64,
+    pub mitigated: bool,
+    pub rms: f64,
+    pub max: f64,
+}
+
+/// Seeded points whose coordinates lie in [m, 2m) (3D).
+fn points_at(m: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut s = seed | 1;
+    (0..n)
+        .map(|_| {
+            (0..3)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    m * (1.0 + (s >> 11) as f64 / (1u64 << 53) as f64)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The 3D f32 interpreter against the f64 reference at the exact point,
+/// plain and (for periodic hashes) with coordinates reduced modulo the
+/// period in f64 first.
+pub fn magnitude(methods: &[&str], n: usize) -> Vec<MagnitudeRow> {
+    let mut rows = Vec::new();
+    for m in methods {
+        let spec = Spec::parse(m).expect("study methods parse");
+        let k = eval_kernel(&spec, NoiseKind::Snoise, 3);
+        for (i, mag) in magnitudes().into_iter().enumerate() {
+            let pts = points_at(mag, n, 31 + i as u64);
+            let want: Vec<f64> = pts.iter().map(|p| reference::snoise(&spec, p)).collect();
+            let mut variants = vec![(false, pts.clone())];
+            if let Some(per) = period(&spec) {
+                let reduced = pts
+                    .iter()
+                    .map(|p| p.iter().map(|x| x.rem_euclid(per)).collect())
+                    .collect();
+                variants.push((true, reduced));
+            }
+            for (mitigated, input) in variants {
+                let got = eval_rows::<f32>(&k, &input, &RunOptions::default())
+                    .expect("noise kernels run");
+                let (mut max, mut sum) = (0.0f64, 0.0);
+                for (g, w) in got.iter().zip(&want) {
+                    let e = (g - w).abs();
+                    max = max.max(e);
+                    sum += e * e;
+                }
+                rows.push(MagnitudeRow {
+                    method: m.to_string(),
+                    magnitude: mag,
+                    mitigated,
+                    rms: (sum / n as f64).sqrt(),
+                    max,
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The first magnitude at which the RMS error exceeds `threshold`
+/// (`None`: not within the sweep).
+pub fn breakdown(
+    rows: &[MagnitudeRow],
+    method: &str,
+    mitigated: bool,
+    threshold: f64,
+) -> Option<f64> {
+    rows.iter()
+        .filter(|r| r.method == method && r.mitigated == mitigated)
+        .find(|r| r.rms > threshold)
+        .map(|r| r.magnitude)
+}
+
+/// One density of the texture study.
+#[derive(Clone, Debug)]
+pub struct TextureRow {
+    pub texels: u32,
+    /// `exact` (texel loads), `filtered` (exact bilinear weights, as
+    /// lavapipe), `filtered-8bit` (weights rounded to 8 bits).
+    pub mode: &'static str,
+    pub rms: f64,
+    pub max: f64,
+}
+
+/// Factored-texture error against Olano's exact noise (3D).
+pub fn texture_rate(n: usize) -> Vec<TextureRow> {
+    let pts = crate::bench::points(3, n, 4242);
+    let olano = Spec::parse("olano").expect("preset");
+    let want: Vec<f64> = pts
+        .iter()
+        .map(|p| {
+            let q: Vec<f64> = p.iter().map(|x| *x as f32 as f64).collect();
+            reference::snoise(&olano, &q)
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for texels in [1, 2, 3, 4, 6, 8, 12, 16] {
+        for (mode, eval, quantize) in [
+            ("exact", Eval::TextureExact, false),
+            ("filtered", Eval::TextureHardware, false),
+            ("filtered-8bit", Eval::TextureHardware, true),
+        ] {
+            let spec = Spec {
+                eval,
+                texels,
+                ..olano
+            };
+            let k = eval_kernel(&spec, NoiseKind::Snoise, 3);
+            let opts = RunOptions {
+                quantize_filter_weights: quantize,
+                ..RunOptions::default()
+            };
+            let got = eval_rows::<f32>(&k, &pts, &opts).expect("noise kernels run");
+            let (mut max, mut sum) = (0.0f64, 0.0);
+            for (g, w) in got.iter().zip(&want) {
+                max = max.max((g - w).abs());
+                sum += (g - w) * (g - w);
+            }
+            rows.push(TextureRow {
+                texels,
+                mode,
+                rms: (sum / n as f64).sqrt(),
+                max,
+            });
+        }
+    }
+    rows
+}
+
+/// Weights of a one-sided second-derivative stencil over the points
+/// 0, h, ..., 6h: exact for polynomials of degree 6 (noise along a line
+/// inside a cell is one, for cubic and quintic fades alike).
+fn one_sided_weights() -> [f64; 7] {
+    // Solve sum_k w_k k^j = 2 * [j == 2] (j = 0..6), h = 1.
+    let n = 7;
+    let mut a = vec![vec![0.0f64; n + 1]; n];
+    for (j, row) in a.iter_mut().enumerate() {
+        for (k, x) in row.iter_mut().take(n).enumerate() {
+            *x = (k as f64).powi(j as i32);
+        }
+        row[n] = if j == 2 { 2.0 } else { 0.0 };
+    }
+    // Gauss-Jordan elimination with partial pivoting.
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|x, y| a[*x][c].abs().total_cmp(&a[*y][c].abs()))
+            .expect("rows");
+        a.swap(c, p);
+        let pivot = a[c].clone();
+        for (r, row) in a.iter_mut().enumerate() {
+            if r != c {
+                let f = row[c] / pivot[c];
+                for (x, pv) in row.iter_mut().zip(&pivot).skip(c) {
+                    *x -= f * pv;
+                }
+            }
+        }
+    }
+    std::array::from_fn(|k| a[k][n] / a[k][k])
+}
+
+/// The largest jump of d²/dx² of a method's f64 noise across the face
+/// x = i, over `lines` seeded lines (y, z fixed) and faces i = -4..4.
+pub fn second_derivative_jump(method: &str, lines: usize) -> f64 {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let w = one_sided_weights();
+    let h = 0.05;
+    let pts = crate::bench::points(2, lines, 77);
+    let mut worst = 0.0f64;
+    for yz in &pts {
+        for face in -4..=4 {
+            let x0 = face as f64;
+            let f = |x: f64| reference::snoise(&spec, &[x, yz[0] + 0.37, yz[1] + 0.61]);
+            let right: f64 = (0..7).map(|k| w[k] * f(x0 + k as f64 * h)).sum::<f64>() / (h * h);
+            let left: f64 = (0..7).map(|k| w[k] * f(x0 - k as f64 * h)).sum::<f64>() / (h * h);
+            worst = worst.max((right - left).abs());
+        }
+    }
+    worst
+}
+
+/// The repetition period of a method along x: the smallest integer shift
+/// T in 1..=max with noise(p + T x) = noise(p) (to 1e-12) at every sample
+/// point, in f64 (`None`: no period up to `max`).
+pub fn measured_period(method: &str, max: u32) -> Option<u32> {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let pts = crate::bench::points(3, 64, 5);
+    let base: Vec<f64> = pts.iter().map(|p| reference::snoise(&spec, p)).collect();
+    (1..=max).find(|t| {
+        pts.iter().zip(&base).all(|(p, b)| {
+            let q = [p[0] + *t as f64, p[1], p[2]];
+            (reference::snoise(&spec, &q) - b).abs() < 1e-12
+        })
+    })
+}
+
+/// A bump-mapped plane lit at a grazing angle, its displacement from the
+/// given noise method: a cubic fade's second-derivative jumps show as
+/// creases along the lattice in the shading.
+pub fn bump_image(method: &str, size: usize) -> Result<crate::render::Image, String> {
+    let src = "surface bumps() {
+        point Pd = P + normalize(N) * 0.12 * noise(P * 4);
+        normal Nf = faceforward(normalize(calculatenormal(Pd)), I);
+        vector H = normalize(vector(0.35, 0.3, -1));
+        /* A tight highlight: its edges follow the normals' curvature. */
+        float spec = pow(max(0, Nf . H), 60);
+        Ci = color(0.1) + color(0.35) * max(0, Nf . H) + color(0.8) * spec;
+        Oi = 1;
+    }";
+    let mut opts = salt_compiler::CompileOptions::default();
+    opts.lower.noise_method = method.into();
+    let c = salt_compiler::compile_source("bumps.sl", src, &opts);
+    let k = &c
+        .shader
+        .as_ref()
+        .ok_or_else(|| c.render_diagnostics())?
+        .kernel;
+    let scene = crate::scene::Scene::new(crate::scene::Primitive::Plane);
+    crate::render::render_default(k, &scene, size, size, 1, &RunOptions::default())
+        .map_err(|e| e.to_string())
+}
+
+/// Correlation of noise(x) with noise(-x) in 1D over seeded points (f64):
+/// about 0 for a hash without symmetry; `x^2 mod 61` gives lattice points
+/// x and -x the same gradient, so 1D gradient noise becomes odd
+/// (correlation -1).
+pub fn mirror_correlation(method: &str, n: usize) -> f64 {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let pts = crate::bench::points(1, n, 11);
+    let a: Vec<f64> = pts.iter().map(|p| reference::snoise(&spec, p)).collect();
+    let b: Vec<f64> = pts
+        .iter()
+        .map(|p| reference::snoise(&spec, &[-p[0]]))
+        .collect();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (ma, mb) = (mean(&a), mean(&b));
+    let cov: f64 = a.iter().zip(&b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma) * (x - ma)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb) * (y - mb)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// The distinct values `x^2 mod 61` takes for x in 0..61 (31: the
+/// quadratic residues and 0).
+pub fn mod61_range() -> usize {
+    let mut v: Vec<u32> = (0..61u32).map(|x| x * x % 61).collect();
+    v.sort_unstable();
+    v.dedup();
+    v.len()
+}

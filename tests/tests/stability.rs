@@ -1,0 +1,86 @@
+//! The stability studies' headline numbers (`salt_runtime::stability`),
+//! each bounded by the measurement and the theory, so a regression fails.
+
+use salt_runtime::stability as st;
+
+/// Hash periods: the lattice repeats after exactly 256 (Perlin's
+/// permutation), 61 (`x^2 mod 61`) and 289 cells; PCG shows none.
+#[test]
+fn hash_periods_are_exact() {
+    assert_eq!(st::measured_period("perlin02", 300), Some(256));
+    assert_eq!(st::measured_period("olano", 300), Some(61));
+    assert_eq!(st::measured_period("perlin02:hash=mod289", 300), Some(289));
+    assert_eq!(st::measured_period("perlin02:hash=pcg", 300), None);
+}
+
+/// `x^2 mod 61` takes 31 values and maps x and -x alike: 1D gradient
+/// noise on it is odd (correlation -1); Perlin's permutation is not.
+#[test]
+fn mod61_mirror_symmetry_shows() {
+    assert_eq!(st::mod61_range(), 31);
+    let olano = st::mirror_correlation("olano", 5000);
+    let perlin = st::mirror_correlation("perlin02", 5000);
+    assert!(olano < -0.999, "{olano}");
+    assert!(perlin.abs() < 0.3, "{perlin}");
+}
+
+/// f32 breakdown: perlin02's RMS error passes 1e-3 beyond |p| = 1e4 (an
+/// f32 ulp there is ~1e-3); reducing coordinates by the period in f64
+/// first moves it at least 100x further (here: beyond the sweep's 1e8).
+#[test]
+fn magnitude_breakdown_and_its_mitigation() {
+    let rows = st::magnitude(&["perlin02", "olano"], 2000);
+    for m in ["perlin02", "olano"] {
+        let plain = st::breakdown(&rows, m, false, 1e-3).expect("f32 breaks down in the sweep");
+        assert!(plain > 1e4 && plain < 1e6, "{m}: {plain}");
+        match st::breakdown(&rows, m, true, 1e-3) {
+            None => {}
+            Some(mit) => assert!(mit >= 100.0 * plain, "{m}: {mit} vs {plain}"),
+        }
+        // Small coordinates are accurate to f32 rounding.
+        let first = rows.iter().find(|r| r.method == m && !r.mitigated).unwrap();
+        assert!(first.rms < 1e-6, "{m}: {}", first.rms);
+    }
+}
+
+/// The cubic fade's second derivative jumps across cell faces (6 - 12t
+/// goes from -6 to 6, times the gradient terms); the quintic's does not.
+#[test]
+fn cubic_fade_has_second_derivative_jumps_quintic_does_not() {
+    let cubic = st::second_derivative_jump("perlin85", 20);
+    let quintic = st::second_derivative_jump("perlin02", 20);
+    assert!(cubic > 1.0, "{cubic}");
+    assert!(quintic < 1e-6, "{quintic}");
+}
+
+/// Texture density: the factored texture's error falls as texels per
+/// unit grow (bilinear interpolation: about 1/t^2 at high density), and
+/// 8-bit filter weights change it by under 0.5%: the sampling error, not
+/// the weights' precision, dominates at every density up to 16.
+#[test]
+fn texture_error_falls_with_density() {
+    let rows = st::texture_rate(3000);
+    for mode in ["exact", "filtered", "filtered-8bit"] {
+        let v: Vec<(u32, f64)> = rows
+            .iter()
+            .filter(|r| r.mode == mode)
+            .map(|r| (r.texels, r.rms))
+            .collect();
+        assert!(v.windows(2).all(|w| w[1].1 < w[0].1), "{mode}: {v:?}");
+        let (t8, t16) = (
+            v.iter().find(|x| x.0 == 8).unwrap().1,
+            v.iter().find(|x| x.0 == 16).unwrap().1,
+        );
+        assert!(t8 / t16 > 2.5, "{mode}: 8 -> 16 texels only {t8} -> {t16}");
+    }
+    let at = |mode: &str, t| {
+        rows.iter()
+            .find(|r| r.mode == mode && r.texels == t)
+            .unwrap()
+            .rms
+    };
+    for t in [1, 4, 16] {
+        let (q, f) = (at("filtered-8bit", t), at("filtered", t));
+        assert!((q - f).abs() < 5e-3 * f, "{t} texels: {q} vs {f}");
+    }
+}
