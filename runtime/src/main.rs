@@ -858,13 +858,21 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
     };
+    let gpu = Gpu::new()
+        .map_err(|e| {
+            eprintln!(
+                "note: {}; interpreter only",
+                e.to_string().lines().next().unwrap_or("")
+            )
+        })
+        .ok();
     let n = if quick { 2_000 } else { 20_000 };
-    let mag = st::magnitude(MAGNITUDE_METHODS, n);
-    let mut csv = String::from("method,magnitude,mitigated,rms_error,max_error\n");
+    let mag = st::magnitude(MAGNITUDE_METHODS, n, gpu.as_ref());
+    let mut csv = String::from("method,backend,magnitude,mitigated,rms_error,max_error\n");
     for r in &mag {
         csv.push_str(&format!(
-            "{},{:e},{},{:e},{:e}\n",
-            r.method, r.magnitude, r.mitigated, r.rms, r.max
+            "{},{},{:e},{},{:e},{:e}\n",
+            r.method, r.backend, r.magnitude, r.mitigated, r.rms, r.max
         ));
     }
     write("magnitude.csv", csv)?;
@@ -876,7 +884,7 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
             if mit && !has_period {
                 "n/a (no period)".to_string()
             } else {
-                show(st::breakdown(&mag, m, mit, t))
+                show(st::breakdown(&mag, m, "interp", mit, t))
             }
         };
         eprintln!(
@@ -939,6 +947,27 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
         st::mod61_range()
     );
     write("mirror.csv", csv)?;
+    let special = st::special_inputs(gpu.as_ref());
+    let mut csv = String::from("method,input,interp,gpu,agree\n");
+    let mut disagree = 0;
+    for r in &special {
+        let ok = r.gpu.is_none_or(|g| st::agree(r.interp, g));
+        disagree += usize::from(!ok);
+        csv.push_str(&format!(
+            "{},{},{},{},{}\n",
+            r.method,
+            r.input,
+            r.interp,
+            r.gpu.map_or("-".into(), |g| g.to_string()),
+            ok
+        ));
+    }
+    write("special_inputs.csv", csv)?;
+    eprintln!(
+        "special inputs: {} results, {disagree} where the backends disagree{}",
+        special.len(),
+        if gpu.is_none() { " (no GPU)" } else { "" }
+    );
     let size = if quick { 128 } else { 384 };
     for m in ["perlin85", "perlin02"] {
         st::bump_image(m, size)?

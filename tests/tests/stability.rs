@@ -1,7 +1,59 @@
 //! The stability studies' headline numbers (`salt_runtime::stability`),
 //! each bounded by the measurement and the theory, so a regression fails.
 
+use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::stability as st;
+
+fn gpu() -> Option<Gpu> {
+    match Gpu::new() {
+        Ok(g) => Some(g),
+        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
+        Err(e) => {
+            eprintln!("skipping the GPU half: {e}");
+            None
+        }
+    }
+}
+
+/// Both backends on the magnitude sweep: the same breakdown points, and
+/// every special input (NaN, infinities, -0, integers and their f32
+/// neighbours, 1e30) gives the same result. (This found a real
+/// difference: float-to-int conversion saturated at 2^31 - 1 in the
+/// interpreter and at 2^31 - 128 on naga's GPU code; both now use the
+/// latter, `ir::float_to_int`.)
+#[test]
+fn the_studies_agree_on_both_backends() {
+    let Some(g) = gpu() else { return };
+    let rows = st::magnitude(&["perlin02", "value"], 1000, Some(&g));
+    for m in ["perlin02", "value"] {
+        for t in [1e-3, 1e-1] {
+            assert_eq!(
+                st::breakdown(&rows, m, "interp", false, t),
+                st::breakdown(&rows, m, "gpu", false, t),
+                "{m} at {t}"
+            );
+        }
+    }
+    let special = st::special_inputs(Some(&g));
+    assert_eq!(special.len(), 7 * st::SPECIAL_INPUTS.len());
+    for r in &special {
+        let gv = r.gpu.expect("GPU ran");
+        assert!(
+            st::agree(r.interp, gv),
+            "{} at {}: interp {} gpu {gv}",
+            r.method,
+            r.input,
+            r.interp
+        );
+    }
+    // NaN propagates through every gradient and value method.
+    for r in special
+        .iter()
+        .filter(|r| r.input == "NaN" && r.method != "cell")
+    {
+        assert!(r.interp.is_nan(), "{}: {}", r.method, r.interp);
+    }
+}
 
 /// Hash periods: the lattice repeats after exactly 256 (Perlin's
 /// permutation), 61 (`x^2 mod 61`) and 289 cells; PCG shows none.
@@ -29,11 +81,12 @@ fn mod61_mirror_symmetry_shows() {
 /// first moves it at least 100x further (here: beyond the sweep's 1e8).
 #[test]
 fn magnitude_breakdown_and_its_mitigation() {
-    let rows = st::magnitude(&["perlin02", "olano"], 2000);
+    let rows = st::magnitude(&["perlin02", "olano"], 2000, None);
     for m in ["perlin02", "olano"] {
-        let plain = st::breakdown(&rows, m, false, 1e-3).expect("f32 breaks down in the sweep");
+        let plain =
+            st::breakdown(&rows, m, "interp", false, 1e-3).expect("f32 breaks down in the sweep");
         assert!(plain > 1e4 && plain < 1e6, "{m}: {plain}");
-        match st::breakdown(&rows, m, true, 1e-3) {
+        match st::breakdown(&rows, m, "interp", true, 1e-3) {
             None => {}
             Some(mit) => assert!(mit >= 100.0 * plain, "{m}: {mit} vs {plain}"),
         }

@@ -15,7 +15,8 @@
 //! - Numbers follow the GPU: f32 arithmetic (f64 in the interpreter's f64
 //!   mode), `mod(a, b) = a - b * floor(a / b)`, `x / 0` is IEEE (inf/NaN),
 //!   an out-of-range array index is clamped to the array, `Int` is i32 with
-//!   wrapping arithmetic.
+//!   wrapping arithmetic, float-to-int conversion saturates
+//!   ([`float_to_int`]).
 //! - The kernel's inputs (shading-point globals) are read-only; its outputs
 //!   are the final values of locals named in [`Kernel::outputs`].
 
@@ -490,6 +491,20 @@ impl Kernel {
                 .sum()
         }
         count(&self.body)
+    }
+}
+
+/// The largest f32 below 2^31: where float-to-int conversion saturates.
+pub const INT_CONVERSION_MAX: f64 = 2147483520.0;
+
+/// Float to `Int` as the IR converts (`Convert`): truncation toward zero,
+/// saturating to [-2^31, 2^31 - 128] (the f32 values an i32 holds, as
+/// WGSL's `i32()` does on naga), NaN to 0.
+pub fn float_to_int(x: f64) -> i32 {
+    if x.is_nan() {
+        0
+    } else {
+        x.clamp(-2147483648.0, INT_CONVERSION_MAX) as i32
     }
 }
 

@@ -492,14 +492,10 @@ impl OlanoTexture {
     }
 }
 
-/// A float lattice coordinate as an integer the way the IR converts it:
-/// saturated to the i32 range, NaN to 0.
+/// A float lattice coordinate as an integer the way the IR converts it
+/// ([`crate::ir::float_to_int`]).
 pub fn clamp_i(x: f64) -> i64 {
-    if x.is_nan() {
-        0
-    } else {
-        x.clamp(i32::MIN as f64, i32::MAX as f64) as i64
-    }
+    crate::ir::float_to_int(x) as i64
 }
 
 /// zconst, zgrad, wgrad of Olano's noise at (x, y): the unscaled 2D noise

@@ -353,9 +353,10 @@ impl<R: Real> Machine<'_, R> {
                     }
                     (_, Ty::Int) => {
                         set_shape(&mut out, ra.uniform, true);
-                        // Truncation toward zero, saturating; NaN -> 0 (as WGSL's i32()).
+                        // Truncation toward zero, saturating to the f32 values
+                        // an i32 holds; NaN -> 0 (as WGSL's i32() on naga).
                         for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
-                            *o = x.to_f64() as i32; // saturates; NaN -> 0
+                            *o = salt_compiler::ir::float_to_int(x.to_f64());
                         }
                     }
                     _ => {

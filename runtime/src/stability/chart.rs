@@ -112,7 +112,7 @@ pub fn magnitude(dir: &Path, rows: &[MagnitudeRow], methods: &[&str]) -> Result<
         for mitigated in [false, true] {
             let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r.method == *m && r.mitigated == mitigated)
+                .filter(|r| r.method == *m && r.backend == "interp" && r.mitigated == mitigated)
                 .map(|r| (r.magnitude, r.rms))
                 .collect();
             if !pts.is_empty() {

@@ -37,6 +37,8 @@ pub fn period(spec: &Spec) -> Option<f64> {
 #[derive(Clone, Debug)]
 pub struct MagnitudeRow {
     pub method: String,
+    /// `interp` or `gpu`.
+    pub backend: &'static str,
     pub magnitude: f64,
     pub mitigated: bool,
     pub rms: f64,
@@ -60,10 +62,10 @@ fn points_at(m: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The 3D f32 interpreter against the f64 reference at the exact point,
-/// plain and (for periodic hashes) with coordinates reduced modulo the
-/// period in f64 first.
-pub fn magnitude(methods: &[&str], n: usize) -> Vec<MagnitudeRow> {
+/// 3D noise in f32 (on the interpreter and, when given, the GPU) against
+/// the f64 reference at the exact point, plain and (for periodic hashes)
+/// with coordinates reduced modulo the period in f64 first.
+pub fn magnitude(methods: &[&str], n: usize, gpu: Option<&crate::gpu::Gpu>) -> Vec<MagnitudeRow> {
     let mut rows = Vec::new();
     for m in methods {
         let spec = Spec::parse(m).expect("study methods parse");
@@ -80,37 +82,77 @@ pub fn magnitude(methods: &[&str], n: usize) -> Vec<MagnitudeRow> {
                 variants.push((true, reduced));
             }
             for (mitigated, input) in variants {
-                let got = eval_rows::<f32>(&k, &input, &RunOptions::default())
-                    .expect("noise kernels run");
-                let (mut max, mut sum) = (0.0f64, 0.0);
-                for (g, w) in got.iter().zip(&want) {
-                    let e = (g - w).abs();
-                    max = max.max(e);
-                    sum += e * e;
+                let mut results = vec![(
+                    "interp",
+                    eval_rows::<f32>(&k, &input, &RunOptions::default())
+                        .expect("noise kernels run"),
+                )];
+                if let Some(g) = gpu.and_then(|g| run_gpu(g, &k, &input)) {
+                    results.push(("gpu", g));
                 }
-                rows.push(MagnitudeRow {
-                    method: m.to_string(),
-                    magnitude: mag,
-                    mitigated,
-                    rms: (sum / n as f64).sqrt(),
-                    max,
-                });
+                for (backend, got) in results {
+                    let (mut max, mut sum) = (0.0f64, 0.0);
+                    for (g, w) in got.iter().zip(&want) {
+                        let e = (g - w).abs();
+                        max = max.max(e);
+                        sum += e * e;
+                    }
+                    rows.push(MagnitudeRow {
+                        method: m.to_string(),
+                        backend,
+                        magnitude: mag,
+                        mitigated,
+                        rms: (sum / n as f64).sqrt(),
+                        max,
+                    });
+                }
             }
         }
     }
     rows
 }
 
-/// The first magnitude at which the RMS error exceeds `threshold`
-/// (`None`: not within the sweep).
+/// An eval kernel on the GPU at rows of points (`None` if it cannot run).
+fn run_gpu(
+    g: &crate::gpu::Gpu,
+    k: &salt_compiler::ir::Kernel,
+    pts: &[Vec<f64>],
+) -> Option<Vec<f64>> {
+    let n = pts.len();
+    let dim = pts.first().map_or(0, Vec::len);
+    let inputs: Vec<f32> = (0..dim)
+        .flat_map(|c| pts.iter().map(move |p| p[c] as f32))
+        .collect();
+    let m = salt_compiler::naga_out::emit(k).ok()?;
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let out = g
+        .run(
+            k,
+            &m,
+            &crate::gpu::GpuBatch {
+                n,
+                inputs: &inputs,
+                uniforms: &[],
+                point_ids: &ids,
+                textures: None,
+            },
+            1000,
+        )
+        .ok()?;
+    Some(out[..n].iter().map(|v| *v as f64).collect())
+}
+
+/// The first magnitude at which the RMS error on `backend` exceeds
+/// `threshold` (`None`: not within the sweep).
 pub fn breakdown(
     rows: &[MagnitudeRow],
     method: &str,
+    backend: &str,
     mitigated: bool,
     threshold: f64,
 ) -> Option<f64> {
     rows.iter()
-        .filter(|r| r.method == method && r.mitigated == mitigated)
+        .filter(|r| r.method == method && r.backend == backend && r.mitigated == mitigated)
         .find(|r| r.rms > threshold)
         .map(|r| r.magnitude)
 }
@@ -291,4 +333,54 @@ pub fn mod61_range() -> usize {
     v.sort_unstable();
     v.dedup();
     v.len()
+}
+
+/// The special inputs of the study, as (label, value).
+pub const SPECIAL_INPUTS: &[(&str, f64)] = &[
+    ("NaN", f64::NAN),
+    ("+inf", f64::INFINITY),
+    ("-inf", f64::NEG_INFINITY),
+    ("-0", -0.0),
+    ("0", 0.0),
+    ("3", 3.0),
+    ("3 - ulp", 2.9999998),
+    ("-3 + ulp", -2.9999998),
+    ("1e30", 1e30),
+    ("-1e30", -1e30),
+];
+
+/// One special input of one method: the value on each backend (3D, the
+/// input in every coordinate).
+#[derive(Clone, Debug)]
+pub struct SpecialRow {
+    pub method: String,
+    pub input: &'static str,
+    pub interp: f32,
+    pub gpu: Option<f32>,
+}
+
+/// Whether two results agree: both NaN, equal infinities, or within 1e-6.
+pub fn agree(a: f32, b: f32) -> bool {
+    (a.is_nan() && b.is_nan()) || a == b || (a - b).abs() <= 1e-6
+}
+
+/// Every preset at every special input, on the interpreter and the GPU.
+pub fn special_inputs(gpu: Option<&crate::gpu::Gpu>) -> Vec<SpecialRow> {
+    let mut rows = Vec::new();
+    for m in salt_compiler::noise::spec::PRESETS {
+        let spec = Spec::parse(m).expect("preset");
+        let k = eval_kernel(&spec, NoiseKind::Snoise, 3);
+        let pts: Vec<Vec<f64>> = SPECIAL_INPUTS.iter().map(|(_, v)| vec![*v; 3]).collect();
+        let interp = eval_rows::<f32>(&k, &pts, &RunOptions::default()).expect("noise kernels run");
+        let on_gpu = gpu.and_then(|g| run_gpu(g, &k, &pts));
+        for (i, (label, _)) in SPECIAL_INPUTS.iter().enumerate() {
+            rows.push(SpecialRow {
+                method: m.to_string(),
+                input: label,
+                interp: interp[i] as f32,
+                gpu: on_gpu.as_ref().map(|v| v[i] as f32),
+            });
+        }
+    }
+    rows
 }
