@@ -840,6 +840,9 @@ fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
     out
 }
 
+/// The methods of the spectrum and statistics study.
+const SPECTRUM_METHODS: &[&str] = &["value", "value-cubic", "perlin85", "perlin02", "olano"];
+
 /// The methods of the magnitude study.
 const MAGNITUDE_METHODS: &[&str] = &[
     "perlin02",
@@ -895,7 +898,7 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
             b(true, 1e-1)
         );
     }
-    let tex = st::texture_rate(if quick { 5_000 } else { 50_000 });
+    let tex = st::texture_rate(if quick { 5_000 } else { 50_000 }, gpu.as_ref());
     let mut csv = String::from("texels,mode,rms_error,max_error\n");
     for r in &tex {
         csv.push_str(&format!(
@@ -912,23 +915,21 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
         csv.push_str(&format!("{m},{fade},{j:e}\n"));
     }
     write("smoothness.csv", csv)?;
-    let mut csv = String::from("method,hash,period_along_x\n");
+    let mut csv = String::from("method,hash,period_x,period_y,period_z\n");
     for (m, hash) in [
         ("perlin02", "perm256"),
         ("olano", "mod61"),
         ("perlin02:hash=mod289", "mod289"),
         ("perlin02:hash=pcg", "pcg"),
     ] {
-        let p = st::measured_period(m, 300);
+        let p: Vec<String> = (0..3)
+            .map(|axis| st::measured_period(m, axis, 300).map_or("none".into(), |p| p.to_string()))
+            .collect();
         eprintln!(
-            "period along x of {m} ({hash}): {}",
-            p.map_or("none up to 300".into(), |p| p.to_string())
+            "period along x, y, z of {m} ({hash}): {} (none: not up to 300)",
+            p.join(", ")
         );
-        csv.push_str(&format!(
-            "{},{hash},{}\n",
-            m.replace(',', ";"),
-            p.map_or("none".into(), |p| p.to_string())
-        ));
+        csv.push_str(&format!("{},{hash},{}\n", m.replace(',', ";"), p.join(",")));
     }
     write("periods.csv", csv)?;
     let mut csv = String::from("method,hash,corr_1d_noise_x_noise_minus_x\n");
@@ -947,6 +948,51 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
         st::mod61_range()
     );
     write("mirror.csv", csv)?;
+    let mut spectra = Vec::new();
+    let mut csv = String::from("method,dim,frequency,power\n");
+    let mut summary = String::from(
+        "method,dim,power_below_0.25,power_above_1,anisotropy_axes_over_diagonals,mean,variance,min,max\n",
+    );
+    let mut hist = String::from("method,dim,bin_low,count\n");
+    for m in SPECTRUM_METHODS {
+        for dim in 1..=4 {
+            let stats = st::statistics(m, dim, n);
+            for (b, c) in stats.histogram.iter().enumerate() {
+                hist.push_str(&format!("{m},{dim},{:.1},{c}\n", -1.2 + 0.1 * b as f64));
+            }
+            // Spectra of 2D slices exist from 2D noise up.
+            let (low, high, aniso) = if dim >= 2 {
+                let power = st::power_spectrum(m, dim);
+                let radial = st::radial(&power);
+                for (f, p) in &radial {
+                    csv.push_str(&format!("{m},{dim},{f},{p:e}\n"));
+                }
+                if dim == 3 {
+                    spectra.push((m.to_string(), radial));
+                }
+                (
+                    st::power_below(&power, 0.25),
+                    1.0 - st::power_below(&power, 1.0),
+                    st::anisotropy(&power),
+                )
+            } else {
+                (f64::NAN, f64::NAN, f64::NAN)
+            };
+            if dim == 3 {
+                eprintln!(
+                    "{m:<12} 3D: power below 0.25 cycles/unit {low:.3}, above 1 {high:.4}; anisotropy {aniso:.3}; mean {:+.4} variance {:.4} range [{:.3}, {:.3}]",
+                    stats.mean, stats.variance, stats.min, stats.max
+                );
+            }
+            summary.push_str(&format!(
+                "{m},{dim},{low},{high},{aniso},{},{},{},{}\n",
+                stats.mean, stats.variance, stats.min, stats.max
+            ));
+        }
+    }
+    write("spectrum.csv", csv)?;
+    write("spectrum_summary.csv", summary)?;
+    write("histogram.csv", hist)?;
     let special = st::special_inputs(gpu.as_ref());
     let mut csv = String::from("method,input,interp,gpu,agree\n");
     let mut disagree = 0;
@@ -976,6 +1022,7 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
     }
     match st::chart::magnitude(out, &mag, MAGNITUDE_METHODS)
         .and_then(|_| st::chart::texture_rate(out, &tex))
+        .and_then(|_| st::chart::spectrum(out, &spectra))
     {
         Ok(()) => eprintln!(
             "wrote the studies' CSVs, charts and bump images under {}",

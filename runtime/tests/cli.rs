@@ -155,6 +155,9 @@ fn stability_quick_writes_every_study() {
         let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
         assert!(len > 50, "{f}: {len} bytes\n{err}");
     }
-    assert!(err.contains("period along x of olano (mod61): 61"), "{err}");
+    assert!(
+        err.contains("period along x, y, z of olano (mod61): 61, 61, 61"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -34,6 +34,25 @@ fn the_studies_agree_on_both_backends() {
             );
         }
     }
+    // The GPU's texture unit (lavapipe filters exactly) gives the
+    // interpreter's figures.
+    let tex = st::texture_rate(2000, Some(&g));
+    for (cpu, gpu) in [("exact", "gpu-exact"), ("filtered", "gpu-filtered")] {
+        for t in [1, 4, 16] {
+            let at = |m: &str| {
+                tex.iter()
+                    .find(|r| r.mode == m && r.texels == t)
+                    .unwrap()
+                    .rms
+            };
+            assert!(
+                (at(cpu) - at(gpu)).abs() <= 1e-3 * at(cpu),
+                "{gpu} {t}: {} vs {}",
+                at(gpu),
+                at(cpu)
+            );
+        }
+    }
     let special = st::special_inputs(Some(&g));
     assert_eq!(special.len(), 7 * st::SPECIAL_INPUTS.len());
     for r in &special {
@@ -59,10 +78,15 @@ fn the_studies_agree_on_both_backends() {
 /// permutation), 61 (`x^2 mod 61`) and 289 cells; PCG shows none.
 #[test]
 fn hash_periods_are_exact() {
-    assert_eq!(st::measured_period("perlin02", 300), Some(256));
-    assert_eq!(st::measured_period("olano", 300), Some(61));
-    assert_eq!(st::measured_period("perlin02:hash=mod289", 300), Some(289));
-    assert_eq!(st::measured_period("perlin02:hash=pcg", 300), None);
+    for axis in 0..3 {
+        assert_eq!(st::measured_period("perlin02", axis, 300), Some(256));
+        assert_eq!(st::measured_period("olano", axis, 300), Some(61));
+        assert_eq!(
+            st::measured_period("perlin02:hash=mod289", axis, 300),
+            Some(289)
+        );
+        assert_eq!(st::measured_period("perlin02:hash=pcg", axis, 300), None);
+    }
 }
 
 /// `x^2 mod 61` takes 31 values and maps x and -x alike: 1D gradient
@@ -112,7 +136,7 @@ fn cubic_fade_has_second_derivative_jumps_quintic_does_not() {
 /// the weights' precision, dominates at every density up to 16.
 #[test]
 fn texture_error_falls_with_density() {
-    let rows = st::texture_rate(3000);
+    let rows = st::texture_rate(3000, None);
     for mode in ["exact", "filtered", "filtered-8bit"] {
         let v: Vec<(u32, f64)> = rows
             .iter()
@@ -135,5 +159,39 @@ fn texture_error_falls_with_density() {
     for t in [1, 4, 16] {
         let (q, f) = (at("filtered-8bit", t), at("filtered", t));
         assert!((q - f).abs() < 5e-3 * f, "{t} texels: {q} vs {f}");
+    }
+}
+
+/// Spectrum and statistics: value noise keeps about twice the
+/// low-frequency power of gradient noise (37% vs 19% below 0.25 cycles
+/// per unit here); Perlin's edge gradients are isotropic (0.99) while
+/// Olano's corner gradients favour the axes (1.14); gradient noise has
+/// mean 0.
+#[test]
+fn spectra_and_statistics() {
+    let p = |m: &str| st::power_spectrum(m, 3);
+    let (value, perlin, olano) = (p("value"), p("perlin02"), p("olano"));
+    let low = |s: &[f64]| st::power_below(s, 0.25);
+    assert!(
+        low(&value) > 1.5 * low(&perlin),
+        "{} vs {}",
+        low(&value),
+        low(&perlin)
+    );
+    let (ap, ao) = (st::anisotropy(&perlin), st::anisotropy(&olano));
+    assert!((0.9..1.1).contains(&ap), "perlin02 anisotropy {ap}");
+    assert!(ao > ap + 0.05, "olano {ao} vs perlin02 {ap}");
+    // Band-limited: little power above 1 cycle per unit.
+    assert!(1.0 - st::power_below(&perlin, 1.0) < 0.1);
+    for m in ["perlin02", "olano", "perlin85"] {
+        let s = st::statistics(m, 3, 20_000);
+        assert!(s.mean.abs() < 0.01, "{m}: mean {}", s.mean);
+        assert!(
+            s.min >= -1.05 && s.max <= 1.05,
+            "{m}: [{}, {}]",
+            s.min,
+            s.max
+        );
+        assert_eq!(s.histogram.iter().sum::<usize>(), 20_000);
     }
 }

@@ -56,10 +56,12 @@ fn lines(
         .x_desc(x_desc)
         .y_desc(y_desc)
         .x_label_formatter(&|v| {
-            if *v < 100.0 {
+            if *v >= 100.0 {
+                format!("{v:.0e}")
+            } else if *v >= 1.0 {
                 format!("{v:.0}")
             } else {
-                format!("{v:.0e}")
+                format!("{v:.2}")
             }
         })
         .y_label_formatter(&|v| format!("{v:.0e}"))
@@ -138,7 +140,7 @@ pub fn magnitude(dir: &Path, rows: &[MagnitudeRow], methods: &[&str]) -> Result<
 /// `texture_rate.png`: RMS error of the factored texture against texels
 /// per lattice unit.
 pub fn texture_rate(dir: &Path, rows: &[TextureRow]) -> Result<(), String> {
-    let series: Vec<Series> = ["exact", "filtered", "filtered-8bit"]
+    let series: Vec<Series> = ["exact", "filtered", "filtered-8bit", "gpu-filtered"]
         .iter()
         .enumerate()
         .map(|(i, mode)| {
@@ -160,5 +162,22 @@ pub fn texture_rate(dir: &Path, rows: &[TextureRow]) -> Result<(), String> {
         "RMS error",
         &series,
         Some((3.0, 4.0)),
+    )
+}
+
+/// `spectrum.png`: radially averaged power spectra, one line per method.
+pub fn spectrum(dir: &Path, spectra: &[(String, Vec<(f64, f64)>)]) -> Result<(), String> {
+    let series: Vec<Series> = spectra
+        .iter()
+        .enumerate()
+        .map(|(i, (m, s))| (m.clone(), s.clone(), false, i))
+        .collect();
+    lines(
+        &dir.join("spectrum.png"),
+        "Radially averaged power spectrum of a 2D slice (3D noise)",
+        "frequency (cycles per lattice unit)",
+        "power",
+        &series,
+        None,
     )
 }

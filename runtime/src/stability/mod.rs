@@ -162,14 +162,15 @@ pub fn breakdown(
 pub struct TextureRow {
     pub texels: u32,
     /// `exact` (texel loads), `filtered` (exact bilinear weights, as
-    /// lavapipe), `filtered-8bit` (weights rounded to 8 bits).
+    /// lavapipe), `filtered-8bit` (weights rounded to 8 bits), on the
+    /// interpreter; `gpu-exact`, `gpu-filtered` (the GPU's texture unit).
     pub mode: &'static str,
     pub rms: f64,
     pub max: f64,
 }
 
 /// Factored-texture error against Olano's exact noise (3D).
-pub fn texture_rate(n: usize) -> Vec<TextureRow> {
+pub fn texture_rate(n: usize, gpu: Option<&crate::gpu::Gpu>) -> Vec<TextureRow> {
     let pts = crate::bench::points(3, n, 4242);
     let olano = Spec::parse("olano").expect("preset");
     let want: Vec<f64> = pts
@@ -196,18 +197,33 @@ pub fn texture_rate(n: usize) -> Vec<TextureRow> {
                 quantize_filter_weights: quantize,
                 ..RunOptions::default()
             };
-            let got = eval_rows::<f32>(&k, &pts, &opts).expect("noise kernels run");
-            let (mut max, mut sum) = (0.0f64, 0.0);
-            for (g, w) in got.iter().zip(&want) {
-                max = max.max((g - w).abs());
-                sum += (g - w) * (g - w);
-            }
-            rows.push(TextureRow {
-                texels,
+            let mut runs = vec![(
                 mode,
-                rms: (sum / n as f64).sqrt(),
-                max,
-            });
+                eval_rows::<f32>(&k, &pts, &opts).expect("noise kernels run"),
+            )];
+            if let (Some(g), false) = (gpu, quantize) {
+                let gpu_mode = if eval == Eval::TextureExact {
+                    "gpu-exact"
+                } else {
+                    "gpu-filtered"
+                };
+                if let Some(v) = run_gpu(g, &k, &pts) {
+                    runs.push((gpu_mode, v));
+                }
+            }
+            for (mode, got) in runs {
+                let (mut max, mut sum) = (0.0f64, 0.0);
+                for (g, w) in got.iter().zip(&want) {
+                    max = max.max((g - w).abs());
+                    sum += (g - w) * (g - w);
+                }
+                rows.push(TextureRow {
+                    texels,
+                    mode,
+                    rms: (sum / n as f64).sqrt(),
+                    max,
+                });
+            }
         }
     }
     rows
@@ -265,16 +281,17 @@ pub fn second_derivative_jump(method: &str, lines: usize) -> f64 {
     worst
 }
 
-/// The repetition period of a method along x: the smallest integer shift
-/// T in 1..=max with noise(p + T x) = noise(p) (to 1e-12) at every sample
-/// point, in f64 (`None`: no period up to `max`).
-pub fn measured_period(method: &str, max: u32) -> Option<u32> {
+/// The repetition period of a method along `axis` (0..3 of 3D noise):
+/// the smallest integer shift T in 1..=max with noise(p + T e) = noise(p)
+/// (to 1e-12) at every sample point, in f64 (`None`: none up to `max`).
+pub fn measured_period(method: &str, axis: usize, max: u32) -> Option<u32> {
     let spec = Spec::parse(method).expect("study methods parse");
     let pts = crate::bench::points(3, 64, 5);
     let base: Vec<f64> = pts.iter().map(|p| reference::snoise(&spec, p)).collect();
     (1..=max).find(|t| {
         pts.iter().zip(&base).all(|(p, b)| {
-            let q = [p[0] + *t as f64, p[1], p[2]];
+            let mut q = [p[0], p[1], p[2]];
+            q[axis] += *t as f64;
             (reference::snoise(&spec, &q) - b).abs() < 1e-12
         })
     })
@@ -383,4 +400,167 @@ pub fn special_inputs(gpu: Option<&crate::gpu::Gpu>) -> Vec<SpecialRow> {
         }
     }
     rows
+}
+
+/// Samples per side of the spectrum's 2D slice, and its spacing in
+/// lattice units (the slice spans 32 cells).
+pub const SPECTRUM_N: usize = 256;
+pub const SPECTRUM_DX: f64 = 0.125;
+
+/// The power spectrum of a 2D slice of a method's `dim`-D noise (2..=4;
+/// the other coordinates 0.5 and 0.25; f64 reference, mean removed):
+/// |F(kx, ky)|^2, row-major, by a separable DFT.
+pub fn power_spectrum(method: &str, dim: usize) -> Vec<f64> {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let n = SPECTRUM_N;
+    let mut re: Vec<f64> = (0..n * n)
+        .map(|i| {
+            let (x, y) = ((i % n) as f64 * SPECTRUM_DX, (i / n) as f64 * SPECTRUM_DX);
+            let p = [x + 0.31, y + 0.17, 0.5, 0.25];
+            reference::snoise(&spec, &p[..dim.clamp(2, 4)])
+        })
+        .collect();
+    let mean = re.iter().sum::<f64>() / re.len() as f64;
+    re.iter_mut().for_each(|v| *v -= mean);
+    let mut im = vec![0.0; n * n];
+    let (cos, sin): (Vec<f64>, Vec<f64>) = (0..n)
+        .map(|k| {
+            let a = -2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            (a.cos(), a.sin())
+        })
+        .unzip();
+    // Rows, then columns.
+    for pass in 0..2 {
+        let at = |line: usize, i: usize| {
+            if pass == 0 {
+                line * n + i
+            } else {
+                i * n + line
+            }
+        };
+        for line in 0..n {
+            let (r0, i0): (Vec<f64>, Vec<f64>) =
+                (0..n).map(|i| (re[at(line, i)], im[at(line, i)])).unzip();
+            for k in 0..n {
+                let (mut sr, mut si) = (0.0, 0.0);
+                for (j, (a, b)) in r0.iter().zip(&i0).enumerate() {
+                    let t = (j * k) % n;
+                    sr += a * cos[t] - b * sin[t];
+                    si += a * sin[t] + b * cos[t];
+                }
+                re[at(line, k)] = sr;
+                im[at(line, k)] = si;
+            }
+        }
+    }
+    re.iter().zip(&im).map(|(a, b)| a * a + b * b).collect()
+}
+
+/// Frequency (cycles per lattice unit, signed) of DFT index `k`.
+fn freq(k: usize) -> f64 {
+    let n = SPECTRUM_N as f64;
+    let k = if k > SPECTRUM_N / 2 {
+        k as f64 - n
+    } else {
+        k as f64
+    };
+    k / (n * SPECTRUM_DX)
+}
+
+/// The radially averaged spectrum: (frequency, mean power) per ring of
+/// width 1/32 cycles per unit, up to the Nyquist frequency (4).
+pub fn radial(power: &[f64]) -> Vec<(f64, f64)> {
+    let n = SPECTRUM_N;
+    let step = 1.0 / (n as f64 * SPECTRUM_DX);
+    let rings = n / 2;
+    let mut sum = vec![0.0; rings];
+    let mut count = vec![0usize; rings];
+    for ky in 0..n {
+        for kx in 0..n {
+            let f = (freq(kx).powi(2) + freq(ky).powi(2)).sqrt();
+            let r = (f / step).round() as usize;
+            if r > 0 && r < rings {
+                sum[r] += power[ky * n + kx];
+                count[r] += 1;
+            }
+        }
+    }
+    (1..rings)
+        .filter(|r| count[*r] > 0)
+        .map(|r| (r as f64 * step, sum[r] / count[r] as f64))
+        .collect()
+}
+
+/// Fraction of the spectrum's power at frequencies below `f` cycles/unit.
+pub fn power_below(power: &[f64], f: f64) -> f64 {
+    let n = SPECTRUM_N;
+    let (mut below, mut total) = (0.0, 0.0);
+    for ky in 0..n {
+        for kx in 0..n {
+            let p = power[ky * n + kx];
+            total += p;
+            if (freq(kx).powi(2) + freq(ky).powi(2)).sqrt() < f {
+                below += p;
+            }
+        }
+    }
+    below / total
+}
+
+/// Anisotropy at 0.25-1 cycles per unit: mean power within 15 degrees of
+/// the axes over mean power within 15 degrees of the diagonals (1 for an
+/// isotropic noise).
+pub fn anisotropy(power: &[f64]) -> f64 {
+    let n = SPECTRUM_N;
+    let (mut axes, mut na, mut diag, mut nd) = (0.0, 0usize, 0.0, 0usize);
+    for ky in 0..n {
+        for kx in 0..n {
+            let (fx, fy) = (freq(kx), freq(ky));
+            let f = (fx * fx + fy * fy).sqrt();
+            if !(0.25..=1.0).contains(&f) {
+                continue;
+            }
+            let a = fy.abs().atan2(fx.abs()).to_degrees(); // 0..90
+            if !(15.0..=75.0).contains(&a) {
+                axes += power[ky * n + kx];
+                na += 1;
+            } else if (a - 45.0).abs() < 15.0 {
+                diag += power[ky * n + kx];
+                nd += 1;
+            }
+        }
+    }
+    (axes / na as f64) / (diag / nd as f64)
+}
+
+/// Mean, variance, min, max and a 24-bin histogram over [-1.2, 1.2] of a
+/// method's `dim`-D noise at seeded points (f64 reference).
+pub struct Statistics {
+    pub mean: f64,
+    pub variance: f64,
+    pub min: f64,
+    pub max: f64,
+    pub histogram: Vec<usize>,
+}
+
+pub fn statistics(method: &str, dim: usize, n: usize) -> Statistics {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let v: Vec<f64> = crate::bench::points(dim, n, 23)
+        .iter()
+        .map(|p| reference::snoise(&spec, p))
+        .collect();
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let variance = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
+    let mut histogram = vec![0; 24];
+    for x in &v {
+        let b = ((x + 1.2) / 0.1).floor().clamp(0.0, 23.0) as usize;
+        histogram[b] += 1;
+    }
+    Statistics {
+        mean,
+        variance,
+        min: v.iter().copied().fold(f64::MAX, f64::min),
+        max: v.iter().copied().fold(f64::MIN, f64::max),
+        histogram,
+    }
 }
