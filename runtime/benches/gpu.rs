@@ -26,19 +26,7 @@ use salt_runtime::scene::{Primitive, Scene};
 const N: usize = 4 * 1024 * 1024;
 
 fn points() -> Vec<Vec<f64>> {
-    let mut s: u64 = 9;
-    (0..N)
-        .map(|_| {
-            (0..3)
-                .map(|_| {
-                    s = s
-                        .wrapping_mul(6364136223846793005)
-                        .wrapping_add(1442695040888963407);
-                    ((s >> 11) as f64 / (1u64 << 53) as f64) * 128.0 - 64.0
-                })
-                .collect()
-        })
-        .collect()
+    salt_runtime::bench::points(3, N, 9)
 }
 
 fn bench(c: &mut Criterion) {

@@ -25,19 +25,7 @@ fn noise(c: &mut Criterion) {
                 },
                 dim,
             );
-            let mut s: u64 = 1;
-            let pts: Vec<Vec<f64>> = (0..n)
-                .map(|_| {
-                    (0..dim)
-                        .map(|_| {
-                            s = s
-                                .wrapping_mul(6364136223846793005)
-                                .wrapping_add(1442695040888963407);
-                            ((s >> 11) as f64 / (1u64 << 53) as f64) * 128.0 - 64.0
-                        })
-                        .collect()
-                })
-                .collect();
+            let pts = salt_runtime::bench::points(dim, n, 1);
             let opts = RunOptions::default();
             g.throughput(Throughput::Elements(n as u64));
             g.bench_function(format!("{name}_{dim}d"), |b| {

@@ -212,6 +212,37 @@ impl Gpu {
         Ok(p)
     }
 
+    /// A sampled rgba32float texture holding `data` (RGBA rows, top first).
+    fn rgba32f_texture(
+        &self,
+        label: &str,
+        width: u32,
+        height: u32,
+        data: &[f32],
+    ) -> wgpu::TextureView {
+        self.device
+            .create_texture_with_data(
+                &self.queue,
+                &wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                bytemuck::cast_slice(data),
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+    }
+
     /// Olano's factored texture at a density: rgba32float (zconst, zgrad, wgrad, 0).
     fn noise_texture(&self, texels: u32) -> (wgpu::TextureView, wgpu::Sampler) {
         let tex = salt_compiler::noise::reference::texture(texels);
@@ -221,25 +252,7 @@ impl Gpu {
             .iter()
             .flat_map(|t| [t[0] as f32, t[1] as f32, t[2] as f32, 0.0])
             .collect();
-        let texture = self.device.create_texture_with_data(
-            &self.queue,
-            &wgpu::TextureDescriptor {
-                label: Some("salt noise texture"),
-                size: wgpu::Extent3d {
-                    width: size,
-                    height: size,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            bytemuck::cast_slice(&data),
-        );
+        let view = self.rgba32f_texture("salt noise texture", size, size, &data);
         let filter = if self.filterable_f32 {
             wgpu::FilterMode::Linear
         } else {
@@ -255,10 +268,7 @@ impl Gpu {
             mipmap_filter: wgpu::MipmapFilterMode::Nearest,
             ..Default::default()
         });
-        (
-            texture.create_view(&wgpu::TextureViewDescriptor::default()),
-            sampler,
-        )
+        (view, sampler)
     }
 
     /// The kernel's image files as textures, the bit mask of those that
@@ -293,26 +303,7 @@ impl Gpu {
                     (1, 1, vec![0.0; 4])
                 }
             };
-            let texture = self.device.create_texture_with_data(
-                &self.queue,
-                &wgpu::TextureDescriptor {
-                    label: Some("salt image"),
-                    size: wgpu::Extent3d {
-                        width: w,
-                        height: h,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba32Float,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                    view_formats: &[],
-                },
-                wgpu::util::TextureDataOrder::LayerMajor,
-                bytemuck::cast_slice(&data),
-            );
-            views.push(texture.create_view(&wgpu::TextureViewDescriptor::default()));
+            views.push(self.rgba32f_texture("salt image", w, h, &data));
         }
         Ok((views, missing, first))
     }
