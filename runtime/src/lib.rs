@@ -14,5 +14,6 @@ pub mod interp;
 pub mod linalg;
 pub mod plot;
 pub mod render;
+pub mod rib;
 pub mod scene;
 pub mod stability;

@@ -284,6 +284,13 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let mut failed = 0;
             for f in &files {
+                if f.extension().is_some_and(|e| e == "rib") {
+                    if let Err(e) = check_rib(f) {
+                        eprintln!("{e}");
+                        failed += 1;
+                    }
+                    continue;
+                }
                 if let Err(e) = compile(f, &options(&src, &[])?) {
                     eprintln!("{e}");
                     failed += 1;
@@ -756,6 +763,32 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
         }
         other => format!("error: {other}"),
     }
+}
+
+/// `salt check scene.rib`: the RIB reader's diagnostics and a summary.
+fn check_rib(path: &Path) -> Result<(), String> {
+    let text = read(path)?;
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (scene, diags) = salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
+    eprint!("{}", diags.render(&sources));
+    if diags.has_errors() {
+        let n = diags.error_count();
+        return Err(format!(
+            "error: {} failed with {n} error{}",
+            path.display(),
+            if n == 1 { "" } else { "s" }
+        ));
+    }
+    eprintln!(
+        "{}: {}x{}, {} light(s), {} object(s), output {}",
+        path.display(),
+        scene.width,
+        scene.height,
+        scene.lights.len(),
+        scene.objects.len(),
+        scene.display.as_deref().unwrap_or("(none)")
+    );
+    Ok(())
 }
 
 /// `salt compile --explain`: what the kernel holds and what it left out.

@@ -161,3 +161,27 @@ fn stability_quick_writes_every_study() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn check_reads_rib_scenes() {
+    let (code, _, err) = salt(&["check", "tests/rib/scene.rib"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("320x240, 2 light(s), 5 object(s), output scene.tif"),
+        "{err}"
+    );
+    let dir = std::env::temp_dir().join(format!("salt-rib-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.rib");
+    std::fs::write(&bad, "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\n").unwrap();
+    let (code, _, err) = salt(&["check", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("bad.rib:2:1") && err.contains("AttributeBegin is never closed"),
+        "{err}"
+    );
+    let (code, _, err) = salt(&["check", "no/such/scene.rib"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

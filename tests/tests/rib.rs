@@ -1,0 +1,197 @@
+//! The RIB reader (`salt_runtime::rib`): a scene with the requests classic
+//! shader collections use (`tests/rib/scene.rib`), and bad scenes that
+//! must give a diagnostic at the right line and column.
+
+use salt_compiler::diag::{Severity, SourceMap};
+use salt_compiler::ParamValue;
+use salt_runtime::rib::{self, Geometry, Projection};
+
+fn read(text: &str) -> (rib::RibScene, SourceMap, salt_compiler::diag::Diagnostics) {
+    let mut sources = SourceMap::new();
+    let (scene, diags) = rib::read(&mut sources, "t.rib", text);
+    (scene, sources, diags)
+}
+
+fn param<'a>(p: &'a [(String, ParamValue)], name: &str) -> &'a ParamValue {
+    &p.iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no {name}"))
+        .1
+}
+
+#[test]
+fn reads_the_classic_requests() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/rib/scene.rib")).unwrap();
+    let (s, sources, diags) = read(&text);
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    assert_eq!((s.width, s.height), (320, 240));
+    assert_eq!(s.projection, Projection::Perspective { fov: 40.0 });
+    assert_eq!(s.screen_window, Some([-1.333, 1.333, -1.0, 1.0]));
+    assert_eq!(
+        (s.clipping, s.pixel_samples, s.exposure),
+        ((0.1, 100.0), (2.0, 2.0), (1.0, 2.2))
+    );
+    assert_eq!(s.display.as_deref(), Some("scene.tif"));
+    assert_eq!(s.shader_paths, ["shaders"]);
+    // Lights, their handles and parameters.
+    assert_eq!(s.lights.len(), 2);
+    assert_eq!(s.lights[0].shader.name, "ambientlight");
+    assert_eq!(
+        *param(&s.lights[0].shader.params, "intensity"),
+        ParamValue::Float(0.1)
+    );
+    assert_eq!(s.lights[1].handle, "2");
+    assert_eq!(
+        *param(&s.lights[1].shader.params, "from"),
+        ParamValue::Triple([0.0, 0.0, -1.0])
+    );
+    // Objects with their attributes.
+    assert_eq!(s.objects.len(), 5);
+    let sphere = &s.objects[0];
+    assert!(matches!(sphere.geometry, Geometry::Sphere { radius, .. } if radius == 1.0));
+    let wood = sphere.attributes.surface.as_ref().unwrap();
+    assert_eq!(wood.name, "wood");
+    assert_eq!(
+        *param(&wood.params, "ringscale"),
+        ParamValue::Float(12.0),
+        "Declare'd type"
+    );
+    assert_eq!(
+        *param(&wood.params, "Kd"),
+        ParamValue::Float(0.7),
+        "inline type"
+    );
+    assert_eq!(
+        *param(&wood.params, "lightwood"),
+        ParamValue::Triple([0.6, 0.3, 0.1])
+    );
+    assert_eq!(sphere.attributes.color, [1.0, 0.5, 0.2]);
+    assert_eq!(sphere.attributes.lights, [0, 1]);
+    // The sphere's pole (object z) lands 1 unit from its centre at z = 5.
+    let m = sphere.to_camera;
+    let pole = [m[8] + m[12], m[9] + m[13], m[10] + m[14]];
+    assert!(
+        (pole[0]).abs() < 1e-12
+            && (pole[1].abs() - 1.0).abs() < 1e-12
+            && (pole[2] - 5.0).abs() < 1e-12,
+        "{pole:?}"
+    );
+    let poly = &s.objects[1];
+    assert_eq!(
+        poly.attributes.lights,
+        [0],
+        "Illuminate 2 0 turned the second light off"
+    );
+    assert_eq!(poly.attributes.opacity, [0.5; 3]);
+    assert!(!poly.attributes.two_sided && poly.attributes.reversed);
+    assert_eq!(
+        poly.attributes.displacement.as_ref().unwrap().name,
+        "dented"
+    );
+    assert!(
+        matches!(&poly.geometry, Geometry::Mesh { faces, st: Some(st), .. } if faces.len() == 1 && st.len() == 4)
+    );
+    // The attribute block restored the color and lights.
+    let disk = &s.objects[2];
+    assert!(matches!(disk.geometry, Geometry::Disk { .. }));
+    assert_eq!(disk.attributes.color, [1.0; 3]);
+    assert_eq!(
+        (disk.to_camera[12], disk.to_camera[14]),
+        (-2.0, 5.0),
+        "instanced under its transform"
+    );
+    assert!(matches!(&s.objects[3].geometry, Geometry::Mesh { faces, .. } if faces.len() == 2));
+    assert!(matches!(s.objects[4].geometry, Geometry::Patch { .. }));
+    assert_eq!(s.imager.as_ref().unwrap().name, "background");
+    assert!(s.spaces.contains_key("worldspace") && s.spaces.contains_key("world"));
+    // Ignored requests are reported once each, as warnings.
+    let warnings: Vec<String> = diags
+        .list
+        .iter()
+        .filter(|d| d.severity == Severity::Warning)
+        .map(|d| d.message.clone())
+        .collect();
+    assert_eq!(warnings.len(), 3, "{warnings:?}");
+    assert!(warnings.iter().any(|w| w.contains("`Frobnicate`")));
+}
+
+/// (RIB text, line, column, message start) of the first error.
+#[test]
+fn bad_scenes_are_diagnosed_at_line_and_column() {
+    let cases: &[(&str, usize, usize, &str)] = &[
+        (
+            "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+            4,
+            1,
+            "WorldEnd closes a AttributeBegin",
+        ),
+        (
+            "WorldBegin\nAttributeEnd\nWorldEnd\n",
+            2,
+            1,
+            "AttributeEnd closes a WorldBegin",
+        ),
+        (
+            "AttributeEnd\n",
+            1,
+            1,
+            "AttributeEnd without AttributeBegin",
+        ),
+        (
+            "WorldBegin\n  AttributeBegin\n",
+            2,
+            3,
+            "AttributeBegin is never closed",
+        ),
+        (
+            "Surface \"plastic\" \"float Kd\" \"red\"\n",
+            1,
+            30,
+            "parameter \"Kd\" is a float, not a string",
+        ),
+        (
+            "Surface \"plastic\" \"Kd\" [0.5\n",
+            1,
+            24,
+            "the file ends inside this array",
+        ),
+        ("Display \"out.tif\n", 1, 9, "unterminated string"),
+        (
+            "Format 100000 100000 1\n",
+            1,
+            1,
+            "Format 100000 x 100000 is out of range",
+        ),
+        ("Translate 1 2\n", 1, 1, "`Translate` takes 3 numbers"),
+        (
+            "WorldBegin\nObjectInstance 3\nWorldEnd\n",
+            2,
+            1,
+            "no object \"3\" was defined",
+        ),
+        ("Illuminate 4 1\n", 1, 1, "no light with handle 4"),
+        (
+            "Projection \"fisheye\"\n",
+            1,
+            12,
+            "unknown projection \"fisheye\"",
+        ),
+        ("Sphere 1 -1 1 360 } \n", 1, 19, "unexpected `}` in RIB"),
+    ];
+    for (text, line, col, msg) in cases {
+        let (_, sources, diags) = read(text);
+        let d = diags
+            .list
+            .iter()
+            .find(|d| d.severity == Severity::Error)
+            .unwrap_or_else(|| panic!("no error for {text:?}"));
+        assert!(d.message.starts_with(msg), "{text:?}: {}", d.message);
+        assert_eq!(
+            sources.line_col(d.span),
+            (*line, *col),
+            "{text:?}: {}",
+            d.message
+        );
+    }
+}
