@@ -1,5 +1,7 @@
 //! The shader library shipped inside the compiler: headers found by
-//! `#include` after the user's own directories, under `<stdlib/NAME>`.
+//! `#include` after the user's own directories, under `<stdlib/NAME>`,
+//! and the standard shaders every RenderMan renderer has, which a RIB
+//! scene may name without a file.
 
 const FILES: &[(&str, &str)] = &[
     ("filterwidth.h", include_str!("../../stdlib/filterwidth.h")),
@@ -20,4 +22,53 @@ pub fn lookup(name: &str) -> Option<&'static str> {
 /// Names of every stdlib file (for tests that check them like user code).
 pub fn names() -> impl Iterator<Item = &'static str> {
     FILES.iter().map(|(n, _)| *n)
+}
+
+/// The standard shaders (`stdlib/shaders/NAME.sl`), by shader name.
+const SHADERS: &[(&str, &str)] = &[
+    ("constant", include_str!("../../stdlib/shaders/constant.sl")),
+    ("matte", include_str!("../../stdlib/shaders/matte.sl")),
+    ("metal", include_str!("../../stdlib/shaders/metal.sl")),
+    (
+        "shinymetal",
+        include_str!("../../stdlib/shaders/shinymetal.sl"),
+    ),
+    ("plastic", include_str!("../../stdlib/shaders/plastic.sl")),
+    (
+        "paintedplastic",
+        include_str!("../../stdlib/shaders/paintedplastic.sl"),
+    ),
+    (
+        "defaultsurface",
+        include_str!("../../stdlib/shaders/defaultsurface.sl"),
+    ),
+    (
+        "ambientlight",
+        include_str!("../../stdlib/shaders/ambientlight.sl"),
+    ),
+    (
+        "distantlight",
+        include_str!("../../stdlib/shaders/distantlight.sl"),
+    ),
+    (
+        "pointlight",
+        include_str!("../../stdlib/shaders/pointlight.sl"),
+    ),
+    (
+        "spotlight",
+        include_str!("../../stdlib/shaders/spotlight.sl"),
+    ),
+    ("fog", include_str!("../../stdlib/shaders/fog.sl")),
+    ("depthcue", include_str!("../../stdlib/shaders/depthcue.sl")),
+    ("bumpy", include_str!("../../stdlib/shaders/bumpy.sl")),
+];
+
+/// The source of a standard shader.
+pub fn standard_shader(name: &str) -> Option<&'static str> {
+    SHADERS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Names of the standard shaders.
+pub fn standard_shader_names() -> impl Iterator<Item = &'static str> {
+    SHADERS.iter().map(|(n, _)| *n)
 }

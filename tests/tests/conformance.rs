@@ -164,3 +164,46 @@ fn diagnostic_snapshots() {
         drift.join("\n")
     );
 }
+
+/// The standard shaders a RIB may name without a file: every one the
+/// RenderMan standard lists is there, compiles without a diagnostic, and
+/// is of the right shader type.
+#[test]
+fn standard_shaders_compile() {
+    use salt_compiler::ast::ShaderKind;
+    let want = [
+        ("constant", ShaderKind::Surface),
+        ("matte", ShaderKind::Surface),
+        ("metal", ShaderKind::Surface),
+        ("shinymetal", ShaderKind::Surface),
+        ("plastic", ShaderKind::Surface),
+        ("paintedplastic", ShaderKind::Surface),
+        ("defaultsurface", ShaderKind::Surface),
+        ("ambientlight", ShaderKind::Light),
+        ("distantlight", ShaderKind::Light),
+        ("pointlight", ShaderKind::Light),
+        ("spotlight", ShaderKind::Light),
+        ("fog", ShaderKind::Volume),
+        ("depthcue", ShaderKind::Volume),
+        ("bumpy", ShaderKind::Displacement),
+    ];
+    assert_eq!(
+        salt_compiler::stdlib::standard_shader_names().count(),
+        want.len()
+    );
+    for (name, kind) in want {
+        let src = salt_compiler::stdlib::standard_shader(name).unwrap_or_else(|| panic!("{name}"));
+        let c = compile_source(
+            &format!("<stdlib/shaders/{name}.sl>"),
+            src,
+            &CompileOptions::default(),
+        );
+        assert!(
+            c.ok() && c.diagnostics.list.is_empty(),
+            "{name}: {}",
+            c.render_diagnostics()
+        );
+        let sh = c.shader.unwrap();
+        assert_eq!((sh.name.as_str(), sh.kind), (name, kind));
+    }
+}

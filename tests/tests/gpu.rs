@@ -51,7 +51,10 @@ fn examples_match_the_interpreter() {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let mut ran = 0;
-    for e in std::fs::read_dir(root.join("examples")).unwrap() {
+    let files = std::fs::read_dir(root.join("examples"))
+        .unwrap()
+        .chain(std::fs::read_dir(root.join("stdlib/shaders")).unwrap());
+    for e in files {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|x| x != "sl") {
             continue;
@@ -69,7 +72,10 @@ fn examples_match_the_interpreter() {
             Err(e) => panic!("{}: {e}", p.display()),
         }
     }
-    assert!(ran >= 11, "{ran} examples ran on the GPU");
+    assert!(
+        ran >= 23,
+        "{ran} examples and standard shaders ran on the GPU"
+    );
 }
 
 #[test]

@@ -1,0 +1,7 @@
+/* depthcue.sl - blend toward a background color with camera depth. */
+volume depthcue(float mindistance = 0, maxdistance = 1; color background = 0)
+{
+    float d = clamp((depth(P) - mindistance) / (maxdistance - mindistance), 0, 1);
+    Ci = mix(Ci, background, d);
+    Oi = mix(Oi, color(1, 1, 1), d);
+}

@@ -1,0 +1,8 @@
+/* metal.sl - specular only, tinted by the surface color. */
+surface metal(float Ka = 1, Ks = 1, roughness = .1)
+{
+    normal Nf = faceforward(normalize(N), I);
+    vector V = -normalize(I);
+    Oi = Os;
+    Ci = Os * Cs * (Ka * ambient() + Ks * specular(Nf, V, roughness));
+}
