@@ -30,7 +30,7 @@ use crate::naga_out::{self, GpuModule};
 use crate::preprocess::{FsResolver, IncludeResolver};
 use crate::CompileOptions;
 use std::fmt;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// An include resolver a [`CompiledShader`] can keep (to recompile when
 /// parameters are bound).
@@ -48,6 +48,8 @@ pub struct CompiledShader {
     name: String,
     kernel: Kernel,
     params: Vec<ParamInfo>,
+    /// The validated module, emitted on first use.
+    module: OnceLock<Result<GpuModule, naga_out::GpuError>>,
 }
 
 /// A compilation that failed: its diagnostics and the sources they point into.
@@ -113,6 +115,7 @@ impl CompiledShader {
             name: lowered.name,
             kernel: lowered.kernel,
             params: lowered.params,
+            module: OnceLock::new(),
         })
     }
 
@@ -167,8 +170,12 @@ impl CompiledShader {
     }
 
     /// The validated naga module, its WGSL text and binding
-    /// [`Layout`](naga_out::Layout) (see the README's binding table).
-    pub fn wgsl(&self) -> Result<GpuModule, naga_out::GpuError> {
-        naga_out::emit(&self.kernel)
+    /// [`Layout`](naga_out::Layout) (see the README's binding table),
+    /// emitted once and kept.
+    pub fn wgsl(&self) -> Result<&GpuModule, naga_out::GpuError> {
+        self.module
+            .get_or_init(|| naga_out::emit(&self.kernel))
+            .as_ref()
+            .map_err(Clone::clone)
     }
 }

@@ -965,6 +965,14 @@ impl<'k> FnBuilder<'k> {
             right: b,
         })
     }
+    /// `select(reject, accept, condition)` in WGSL's argument order.
+    fn select(&mut self, condition: Handle<E>, accept: Handle<E>, reject: Handle<E>) -> Handle<E> {
+        self.add(E::Select {
+            condition,
+            accept,
+            reject,
+        })
+    }
     fn splat3(&mut self, v: Handle<E>) -> Handle<E> {
         self.add(E::Splat {
             size: VectorSize::Tri,
@@ -1149,11 +1157,7 @@ impl<'k> FnBuilder<'k> {
             } => {
                 let c = self.value(*cond);
                 let (a, r) = (self.value(*accept), self.value(*reject));
-                self.add(E::Select {
-                    condition: c,
-                    accept: a,
-                    reject: r,
-                })
+                self.select(c, a, r)
             }
             Expr::Math(f, args) => self.math(mb, *f, args, ty)?,
             Expr::Convert(a) => {
@@ -1299,11 +1303,7 @@ impl<'k> FnBuilder<'k> {
         let z = self.lit_i(0);
         let neg = self.bin(NB::Less, r, z);
         let rp = self.bin(NB::Add, r, mm);
-        self.add(E::Select {
-            condition: neg,
-            accept: rp,
-            reject: r,
-        })
+        self.select(neg, rp, r)
     }
 
     fn binary(
@@ -1325,17 +1325,9 @@ impl<'k> FnBuilder<'k> {
                     let z = self.lit_i(0);
                     let one = self.lit_i(1);
                     let is0 = self.bin(NB::Equal, y, z);
-                    let safe = self.add(E::Select {
-                        condition: is0,
-                        accept: one,
-                        reject: y,
-                    });
+                    let safe = self.select(is0, one, y);
                     let q = self.bin(NB::Divide, x, safe);
-                    self.add(E::Select {
-                        condition: is0,
-                        accept: z,
-                        reject: q,
-                    })
+                    self.select(is0, z, q)
                 }
                 BinaryOp::Mod => {
                     // Euclidean: r = x % |y| adjusted into [0, |y|); y = 0 gives 0.
@@ -1343,24 +1335,12 @@ impl<'k> FnBuilder<'k> {
                     let one = self.lit_i(1);
                     let ay = self.math1(MF::Abs, y);
                     let is0 = self.bin(NB::Equal, ay, z);
-                    let safe = self.add(E::Select {
-                        condition: is0,
-                        accept: one,
-                        reject: ay,
-                    });
+                    let safe = self.select(is0, one, ay);
                     let r = self.bin(NB::Modulo, x, safe);
                     let neg = self.bin(NB::Less, r, z);
                     let rp = self.bin(NB::Add, r, safe);
-                    let r = self.add(E::Select {
-                        condition: neg,
-                        accept: rp,
-                        reject: r,
-                    });
-                    self.add(E::Select {
-                        condition: is0,
-                        accept: z,
-                        reject: r,
-                    })
+                    let r = self.select(neg, rp, r);
+                    self.select(is0, z, r)
                 }
                 BinaryOp::BitAnd => self.bin(NB::And, x, y),
                 BinaryOp::BitXor => self.bin(NB::ExclusiveOr, x, y),
@@ -1554,17 +1534,9 @@ impl<'k> FnBuilder<'k> {
                 let zero = self.match_width(zero, Ty::Float, ty);
                 let one = self.match_width(one, Ty::Float, ty);
                 let above = self.bin(NB::GreaterEqual, x, e1);
-                let r = self.add(E::Select {
-                    condition: above,
-                    accept: one,
-                    reject: poly,
-                });
+                let r = self.select(above, one, poly);
                 let below = self.bin(NB::Less, x, e0);
-                self.add(E::Select {
-                    condition: below,
-                    accept: zero,
-                    reject: r,
-                })
+                self.select(below, zero, r)
             }
             Mix => {
                 // a (1 - t) + b t
@@ -1586,11 +1558,7 @@ impl<'k> FnBuilder<'k> {
                 let pos = self.bin(NB::Greater, d, z);
                 let nrm = self.math1(MF::Normalize, v[0]);
                 let zv = self.splat3(z);
-                self.add(E::Select {
-                    condition: pos,
-                    accept: nrm,
-                    reject: zv,
-                })
+                self.select(pos, nrm, zv)
             }
             TransformPoint | TransformVector => {
                 let wv = self.lit_f(if f == TransformPoint { 1.0 } else { 0.0 });
@@ -1620,11 +1588,7 @@ impl<'k> FnBuilder<'k> {
                     let z0 = self.lit_f(0.0);
                     let one = self.lit_f(1.0);
                     let is0 = self.bin(NB::Equal, rw, z0);
-                    let d = self.add(E::Select {
-                        condition: is0,
-                        accept: one,
-                        reject: rw,
-                    });
+                    let d = self.select(is0, one, rw);
                     let d3 = self.splat3(d);
                     self.bin(NB::Divide, xyz, d3)
                 }
@@ -1783,11 +1747,7 @@ impl<'k> FnBuilder<'k> {
             size: VectorSize::Quad,
             value: z,
         });
-        let v = self.add(E::Select {
-            condition: finite,
-            accept: v,
-            reject: zeros,
-        });
+        let v = self.select(finite, v, zeros);
         let z = self.lit_f(0.0);
         let ch = self.math2(MF::Max, channel, z);
         let ch = self.add(E::As {

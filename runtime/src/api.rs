@@ -322,7 +322,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
             let out = gpu
                 .run(
                     k,
-                    &m,
+                    m,
                     &GpuBatch {
                         n,
                         inputs: &varying,

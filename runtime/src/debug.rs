@@ -7,7 +7,7 @@
 //! pixel) and then explained here, on the interpreter, which is the oracle.
 
 use crate::interp::{Batch, Machine, Real, RunError, RunOptions, TraceEvent};
-use crate::render::{input_for, point_ids, shade_interp, ShadingPoints};
+use crate::render::{input_for, point_id, shade_interp, ShadingPoints};
 use crate::scene::Scene;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -72,7 +72,7 @@ pub fn trace_pixel(
     let batch = Batch {
         n: 1,
         inputs,
-        point_ids: vec![point_ids(pts)[i]],
+        point_ids: vec![point_id(pts, i)],
     };
     let res = Machine::<f32>::new(kernel, opts)
         .run(&batch)
@@ -118,12 +118,28 @@ fn located(sources: &SourceMap, span: Span) -> bool {
     span != Span::default() || !sources.text(span.file).is_empty()
 }
 
+/// The events to list: all but assignments to the compiler's own
+/// variables and, with a non-empty `watch`, to variables not watched.
+fn shown<'t>(
+    t: &'t PixelTrace,
+    k: &'t Kernel,
+    watch: &'t [String],
+) -> impl Iterator<Item = &'t TraceEvent> {
+    t.events.iter().filter(move |e| match e {
+        TraceEvent::Assign { local, .. } => {
+            let name = &k.locals[*local].name;
+            !is_internal(name) && (watch.is_empty() || watch.contains(name))
+        }
+        _ => true,
+    })
+}
+
 /// One line per event, `file:line:col  what`, then the outputs. With a
 /// non-empty `watch`, only assignments to those variables are listed
 /// (branches and loops stay, for context).
 pub fn format_text(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[String]) -> String {
     let mut out = format!("pixel ({}, {})\n", t.pixel.0, t.pixel.1);
-    for e in &t.events {
+    for e in shown(t, k, watch) {
         let line = match e {
             TraceEvent::Assign {
                 local,
@@ -132,9 +148,6 @@ pub fn format_text(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[Str
                 value,
             } => {
                 let name = &k.locals[*local].name;
-                if is_internal(name) || (!watch.is_empty() && !watch.contains(name)) {
-                    continue;
-                }
                 let target = match index {
                     Some(i) => format!("{name}[{i}]"),
                     None => name.clone(),
@@ -191,7 +204,7 @@ pub fn to_json(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[String]
         json!({"file": sources.name(span.file), "line": line, "col": col})
     };
     let mut events = Vec::new();
-    for e in &t.events {
+    for e in shown(t, k, watch) {
         let mut v = match e {
             TraceEvent::Assign {
                 local,
@@ -200,9 +213,6 @@ pub fn to_json(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[String]
                 value,
             } => {
                 let name = &k.locals[*local].name;
-                if is_internal(name) || (!watch.is_empty() && !watch.contains(name)) {
-                    continue;
-                }
                 let mut v = at(*span);
                 v["kind"] = json!("assign");
                 v["name"] = json!(name);

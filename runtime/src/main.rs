@@ -47,6 +47,18 @@ struct SourceArgs {
     noise_table: Option<PathBuf>,
 }
 
+/// What the verbs that shade a scene (render, diff, debug) share.
+#[derive(Args, Clone)]
+struct ShadeArgs {
+    /// Override a shader parameter: NAME=VALUE (a number, 3 or 16 numbers separated by commas, or a string).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    #[arg(long, value_enum, default_value = "sphere")]
+    scene: SceneKind,
+    #[command(flatten)]
+    src: SourceArgs,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Check shaders and print diagnostics (exit 1 on any error).
@@ -100,16 +112,11 @@ enum Command {
         size: String,
         #[arg(long, value_enum, default_value = "auto")]
         backend: Backend,
-        /// Override a shader parameter: NAME=VALUE (a number, 3 or 16 numbers separated by commas, or a string).
-        #[arg(long = "param", value_name = "NAME=VALUE")]
-        params: Vec<String>,
         /// Samples per pixel along each axis (N x N).
         #[arg(long, default_value_t = 1)]
         samples: usize,
-        #[arg(long, value_enum, default_value = "sphere")]
-        scene: SceneKind,
         #[command(flatten)]
-        src: SourceArgs,
+        shade: ShadeArgs,
     },
     /// Render a shader on the GPU and the interpreter and compare them per
     /// pixel: max and RMS difference, and a heat map of where they differ.
@@ -120,12 +127,8 @@ enum Command {
         output: PathBuf,
         #[arg(long, default_value = "128x128")]
         size: String,
-        #[arg(long, value_enum, default_value = "sphere")]
-        scene: SceneKind,
-        #[arg(long = "param", value_name = "NAME=VALUE")]
-        params: Vec<String>,
         #[command(flatten)]
-        src: SourceArgs,
+        shade: ShadeArgs,
     },
     /// Where each noise method breaks down: coordinate magnitude, texture
     /// density, smoothness, periods. CSVs and charts under DIR.
@@ -158,12 +161,8 @@ enum Command {
         output: PathBuf,
         #[arg(long, default_value = "256x256")]
         size: String,
-        #[arg(long, value_enum, default_value = "sphere")]
-        scene: SceneKind,
-        #[arg(long = "param", value_name = "NAME=VALUE")]
-        params: Vec<String>,
         #[command(flatten)]
-        src: SourceArgs,
+        shade: ShadeArgs,
     },
     /// Evaluate a noise function at points: CSV in (x[,y[,z[,w]]], then
     /// periods for pnoise), CSV out (the inputs and the value).
@@ -356,10 +355,8 @@ fn run(cli: Cli) -> Result<(), String> {
             file,
             output,
             size,
-            scene,
-            params,
-            src,
-        } => diff_command(&file, &output, &size, scene, &params, &src),
+            shade,
+        } => diff_command(&file, &output, &size, &shade),
         Command::Debug {
             file,
             pixel,
@@ -368,26 +365,12 @@ fn run(cli: Cli) -> Result<(), String> {
             json,
             output,
             size,
-            scene,
-            params,
-            src,
+            shade,
         } => {
             let (w, h) = parse_size(&size)?;
-            let ps = parse_params(&params)?;
-            let c = compile(&file, &options(&src, &ps)?)?;
+            let (c, scene, opts) = prepare(&file, &shade)?;
             let kernel = &c.shader.as_ref().expect("ok").kernel;
-            let scene = Scene::new(match scene {
-                SceneKind::Sphere => Primitive::Sphere,
-                SceneKind::Plane => Primitive::Plane,
-            });
             let pts = render::shading_points(&scene, w, h, 1);
-            let opts = RunOptions {
-                textures: TextureCache::new(vec![file
-                    .parent()
-                    .map(Path::to_path_buf)
-                    .unwrap_or_default()]),
-                ..RunOptions::default()
-            };
             let target = match (pixel, nan) {
                 (Some(p), false) => parse_pixel(&p)?,
                 (None, true) => {
@@ -458,10 +441,8 @@ fn run(cli: Cli) -> Result<(), String> {
             output,
             size,
             backend,
-            params,
             samples,
-            scene,
-            src,
+            shade,
         } => {
             let (w, h) = parse_size(&size)?;
             if samples == 0 || samples > 16 {
@@ -470,18 +451,8 @@ fn run(cli: Cli) -> Result<(), String> {
             if w * h * samples * samples > render::MAX_POINTS {
                 return Err(format!("error: {w}x{h} with {samples}x{samples} samples is more than {} shading points", render::MAX_POINTS));
             }
-            let ps = parse_params(&params)?;
-            let c = compile(&file, &options(&src, &ps)?)?;
+            let (c, scene, opts) = prepare(&file, &shade)?;
             let shader = c.shader.as_ref().expect("ok");
-            let scene = Scene::new(match scene {
-                SceneKind::Sphere => Primitive::Sphere,
-                SceneKind::Plane => Primitive::Plane,
-            });
-            let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-            let opts = RunOptions {
-                textures: TextureCache::new(vec![dir]),
-                ..RunOptions::default()
-            };
             let pts = render::shading_points(&scene, w, h, samples);
             if backend != Backend::Interp && shader.kernel.uses_printf() {
                 eprintln!("{PRINTF_NOTE}");
@@ -645,24 +616,18 @@ fn parse_params(params: &[String]) -> Result<Vec<(String, ParamValue)>, String> 
         .collect()
 }
 
-fn diff_command(
+/// The shader compiled with the parameter overrides, its scene, and run
+/// options whose texture search starts beside the shader.
+fn prepare(
     file: &Path,
-    output: &Path,
-    size: &str,
-    scene: SceneKind,
-    params: &[String],
-    src: &SourceArgs,
-) -> Result<(), String> {
-    let (w, h) = parse_size(size)?;
-    let ps = parse_params(params)?;
-    let c = compile(file, &options(src, &ps)?)?;
-    let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let scene = Scene::new(match scene {
+    shade: &ShadeArgs,
+) -> Result<(salt_compiler::Compilation, Scene, RunOptions), String> {
+    let ps = parse_params(&shade.params)?;
+    let c = compile(file, &options(&shade.src, &ps)?)?;
+    let scene = Scene::new(match shade.scene {
         SceneKind::Sphere => Primitive::Sphere,
         SceneKind::Plane => Primitive::Plane,
     });
-    let pts = render::shading_points(&scene, w, h, 1);
-    let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
     let opts = RunOptions {
         textures: TextureCache::new(vec![file
             .parent()
@@ -670,6 +635,15 @@ fn diff_command(
             .unwrap_or_default()]),
         ..RunOptions::default()
     };
+    Ok((c, scene, opts))
+}
+
+fn diff_command(file: &Path, output: &Path, size: &str, shade: &ShadeArgs) -> Result<(), String> {
+    let (w, h) = parse_size(size)?;
+    let (c, scene, opts) = prepare(file, shade)?;
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let pts = render::shading_points(&scene, w, h, 1);
+    let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
     let a = render::shade_gpu(
         &gpu,
         kernel,

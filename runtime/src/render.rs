@@ -318,14 +318,15 @@ pub fn gpu_inputs(
 
 /// The point ids `random()` sees (the same on both backends).
 pub fn point_ids(pts: &ShadingPoints) -> Vec<u32> {
+    (0..pts.hits.len()).map(|i| point_id(pts, i)).collect()
+}
+
+/// The id of point `i`: its pixel and sample.
+pub fn point_id(pts: &ShadingPoints, i: usize) -> u32 {
     let per_sample = (pts.width * pts.height).max(1);
-    (0..pts.hits.len())
-        .map(|i| {
-            (pts.pixel[i] as u32)
-                .wrapping_mul(61)
-                .wrapping_add((i / per_sample) as u32)
-        })
-        .collect()
+    (pts.pixel[i] as u32)
+        .wrapping_mul(61)
+        .wrapping_add((i / per_sample) as u32)
 }
 
 /// Resolves per-point Ci/Oi (structure of arrays, `n` points) to pixels.

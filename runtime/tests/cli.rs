@@ -185,3 +185,48 @@ fn check_reads_rib_scenes() {
     assert!(err.contains("cannot read"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn new_option_errors_have_locations_and_exit_1() {
+    // An unknown parameter is a diagnostic at the shader's name.
+    let (code, _, err) = salt(&[
+        "render",
+        "examples/plastic.sl",
+        "--param",
+        "bogus=1",
+        "-o",
+        "/dev/null",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("examples/plastic.sl:2:9") && err.contains("`bogus` is not a parameter"),
+        "{err}"
+    );
+    // A noise table without the columns `auto` needs: a diagnostic at the call.
+    let dir = std::env::temp_dir().join(format!("salt-auto-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (sl, table) = (dir.join("a.sl"), dir.join("table.csv"));
+    std::fs::write(&sl, "surface a() {\n    Ci = noise(\"auto\", P);\n}\n").unwrap();
+    std::fs::write(&table, "method,dim\nolano,3\n").unwrap();
+    let (code, _, err) = salt(&[
+        "check",
+        sl.to_str().unwrap(),
+        "--noise-table",
+        table.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("a.sl:2:16") && err.contains("cannot choose a noise method"),
+        "{err}"
+    );
+    let (code, _, err) = salt(&["check", sl.to_str().unwrap(), "--tolerance", "0"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--tolerance must be a positive number"),
+        "{err}"
+    );
+    let (code, _, err) = salt(&["bench", "--dims", "5", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--dims takes dimensions 1 to 4"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -431,6 +431,21 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// An object or light handle: a number or a string.
+    fn handle(&mut self, name: &str, span: Span, arg: Option<&Arg>) -> Option<String> {
+        match arg {
+            Some(Arg::Num(v, _)) => Some(v.to_string()),
+            Some(Arg::Str(s, _)) => Some(s.clone()),
+            _ => {
+                self.error(
+                    span,
+                    format!("`{name}` needs a handle (a number or a string)"),
+                );
+                None
+            }
+        }
+    }
+
     /// The leading string argument (a shader or file name).
     fn string(&mut self, name: &str, span: Span, args: &[Arg]) -> Option<String> {
         match args.first() {
@@ -628,13 +643,8 @@ impl<'a> Reader<'a> {
             "TransformBegin" => self.push(Block::Transform, span),
             "TransformEnd" => self.pop(Block::Transform, span),
             "ObjectBegin" => {
-                let handle = match args.first() {
-                    Some(Arg::Num(v, _)) => v.to_string(),
-                    Some(Arg::Str(s, _)) => s.clone(),
-                    _ => {
-                        self.error(span, "`ObjectBegin` needs a handle (a number or a string)");
-                        return;
-                    }
+                let Some(handle) = self.handle(name, span, args.first()) else {
+                    return;
                 };
                 self.push(Block::Object, span);
                 // A definition is in its own space: instances place it.
@@ -646,13 +656,8 @@ impl<'a> Reader<'a> {
                 self.defining = None;
             }
             "ObjectInstance" => {
-                let handle = match args.first() {
-                    Some(Arg::Num(v, _)) => v.to_string(),
-                    Some(Arg::Str(s, _)) => s.clone(),
-                    _ => {
-                        self.error(span, "`ObjectInstance` needs a handle");
-                        return;
-                    }
+                let Some(handle) = self.handle(name, span, args.first()) else {
+                    return;
                 };
                 match self.definitions.get(&handle).cloned() {
                     Some(parts) => {
