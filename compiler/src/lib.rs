@@ -11,6 +11,7 @@ pub mod ast;
 pub mod diag;
 pub mod ir;
 pub mod lexer;
+pub mod linalg;
 pub mod lower;
 pub mod naga_out;
 pub mod parse;
@@ -73,38 +74,15 @@ pub fn compile_with(
     resolver: &dyn IncludeResolver,
 ) -> Compilation {
     let mut sources = SourceMap::new();
-    let file = sources.add(path, text);
-    let dir = Path::new(path).parent().map(Path::to_path_buf);
-    let mut pp = Preprocessor::new(&mut sources, resolver);
-    for d in &opts.defines {
-        pp.define(d);
-    }
-    let (tokens, mut diagnostics) = pp.run(file, dir.as_deref());
-    if diagnostics.has_errors() {
+    let (program, mut diagnostics) = parse_shader(&mut sources, path, text, opts, resolver);
+    let Some(program) = program else {
         return Compilation {
             sources,
             diagnostics,
             ast: None,
             shader: None,
         };
-    }
-    let mut program = match parse::parse_program(&tokens) {
-        Ok(p) => p,
-        Err(d) => {
-            diagnostics.extend(d);
-            return Compilation {
-                sources,
-                diagnostics,
-                ast: None,
-                shader: None,
-            };
-        }
     };
-    let prelude = prelude_items(&mut sources, resolver);
-    diagnostics.extend(prelude.1);
-    let user = std::mem::take(&mut program.items);
-    program.items = prelude.0;
-    program.items.extend(user);
     let (shader, d) = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
     diagnostics.extend(d);
     Compilation {
@@ -113,6 +91,42 @@ pub fn compile_with(
         ast: Some(program),
         shader,
     }
+}
+
+/// Preprocesses and parses one shader file into `sources`, with the
+/// prelude's functions before the file's (the input of
+/// [`lower::lower_network`], which connects several files). `None` after
+/// an error.
+pub fn parse_shader(
+    sources: &mut SourceMap,
+    path: &str,
+    text: &str,
+    opts: &CompileOptions,
+    resolver: &dyn IncludeResolver,
+) -> (Option<ast::Program>, Diagnostics) {
+    let file = sources.add(path, text);
+    let dir = Path::new(path).parent().map(Path::to_path_buf);
+    let mut pp = Preprocessor::new(sources, resolver);
+    for d in &opts.defines {
+        pp.define(d);
+    }
+    let (tokens, mut diagnostics) = pp.run(file, dir.as_deref());
+    if diagnostics.has_errors() {
+        return (None, diagnostics);
+    }
+    let mut program = match parse::parse_program(&tokens) {
+        Ok(p) => p,
+        Err(d) => {
+            diagnostics.extend(d);
+            return (None, diagnostics);
+        }
+    };
+    let prelude = prelude_items(sources, resolver);
+    diagnostics.extend(prelude.1);
+    let user = std::mem::take(&mut program.items);
+    program.items = prelude.0;
+    program.items.extend(user);
+    (Some(program), diagnostics)
 }
 
 /// Parses the stdlib prelude (its functions precede the user's, so the

@@ -11,6 +11,7 @@ const PRINTF_NOTE: &str =
 /// Iterations one loop may run per point on the GPU.
 const GPU_LOOP_BUDGET: u32 = 1_000_000;
 use salt_runtime::render::{self, TextureCache};
+use salt_runtime::rib::render as rib_render;
 use salt_runtime::scene::{Primitive, Scene};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -45,6 +46,10 @@ struct SourceArgs {
     /// A `salt bench` CSV for `auto` instead of the committed table.
     #[arg(long, value_name = "CSV")]
     noise_table: Option<PathBuf>,
+    /// Add a directory where RIB scenes' shaders are found (after the
+    /// RIB's own directory; -I directories are searched too).
+    #[arg(long = "shader-path", value_name = "DIR")]
+    shader_path: Vec<PathBuf>,
 }
 
 /// What the verbs that shade a scene (render, diff, debug) share.
@@ -102,11 +107,15 @@ enum Command {
         #[arg(long, value_name = "CSV")]
         write_table: Option<PathBuf>,
     },
-    /// Render a surface shader on the default scene to a PNG.
+    /// Render a surface shader on the default scene, or a RIB scene, to a
+    /// PNG (with alpha).
     Render {
+        /// A shader (.sl) or a scene (.rib).
         file: PathBuf,
-        #[arg(short, long, default_value = "out.png")]
-        output: PathBuf,
+        /// The PNG to write (default: out.png; for a RIB scene, its
+        /// Display name with .png).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
         /// Image size, WxH.
         #[arg(long, default_value = "256x256")]
         size: String,
@@ -283,8 +292,8 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let mut failed = 0;
             for f in &files {
-                if f.extension().is_some_and(|e| e == "rib") {
-                    if let Err(e) = check_rib(f) {
+                if is_rib(f) {
+                    if let Err(e) = check_rib(f, &src) {
                         eprintln!("{e}");
                         failed += 1;
                     }
@@ -444,6 +453,10 @@ fn run(cli: Cli) -> Result<(), String> {
             samples,
             shade,
         } => {
+            if is_rib(&file) {
+                return render_rib(&file, output, backend, &shade.src);
+            }
+            let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
             let (w, h) = parse_size(&size)?;
             if samples == 0 || samples > 16 {
                 return Err("error: --samples must be between 1 and 16".into());
@@ -740,19 +753,47 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
 }
 
 /// `salt check scene.rib`: the RIB reader's diagnostics and a summary.
-fn check_rib(path: &Path) -> Result<(), String> {
+fn is_rib(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == "rib")
+}
+
+/// Reads a RIB scene and compiles its shaders; diagnostics are printed.
+fn load_rib(path: &Path, src: &SourceArgs) -> Result<rib_render::CompiledScene, String> {
     let text = read(path)?;
     let mut sources = salt_compiler::diag::SourceMap::new();
     let (scene, diags) = salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
-    eprint!("{}", diags.render(&sources));
-    if diags.has_errors() {
-        let n = diags.error_count();
-        return Err(format!(
+    let failed = |n: usize| {
+        format!(
             "error: {} failed with {n} error{}",
             path.display(),
             if n == 1 { "" } else { "s" }
-        ));
+        )
+    };
+    eprint!("{}", diags.render(&sources));
+    if diags.has_errors() {
+        return Err(failed(diags.error_count()));
     }
+    let mut shader_paths = src.shader_path.clone();
+    shader_paths.extend(src.include.iter().cloned());
+    let opts = rib_render::SceneOptions {
+        shader_paths,
+        compile: options(src, &[])?,
+    };
+    match rib_render::compile_scene(scene, path, sources, &opts) {
+        Ok(cs) => {
+            eprint!("{}", cs.warnings.render(&cs.sources));
+            Ok(cs)
+        }
+        Err((sources, diags)) => {
+            eprint!("{}", diags.render(&sources));
+            Err(failed(diags.error_count()))
+        }
+    }
+}
+
+fn check_rib(path: &Path, src: &SourceArgs) -> Result<(), String> {
+    let cs = load_rib(path, src)?;
+    let scene = &cs.scene;
     eprintln!(
         "{}: {}x{}, {} light(s), {} object(s), output {}",
         path.display(),
@@ -761,6 +802,46 @@ fn check_rib(path: &Path) -> Result<(), String> {
         scene.lights.len(),
         scene.objects.len(),
         scene.display.as_deref().unwrap_or("(none)")
+    );
+    Ok(())
+}
+
+/// `salt render SCENE.rib`.
+fn render_rib(
+    path: &Path,
+    output: Option<PathBuf>,
+    backend: Backend,
+    src: &SourceArgs,
+) -> Result<(), String> {
+    let cs = load_rib(path, src)?;
+    let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
+    let gpu = match backend {
+        Backend::Interp => None,
+        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
+        Backend::Auto => match Gpu::new() {
+            Ok(g) => Some(g),
+            Err(e) => {
+                let first = e.to_string().lines().next().unwrap_or("").to_string();
+                eprintln!("note: {first}; rendering with the interpreter");
+                None
+            }
+        },
+    };
+    let start = std::time::Instant::now();
+    let img = match &gpu {
+        Some(g) => rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)),
+        None => rib_render::render(&cs, salt_runtime::api::Backend::Interpreter),
+    }
+    .map_err(|e| format!("error: {e}"))?;
+    img.save_png(&output).map_err(|e| format!("error: {e}"))?;
+    let (sx, sy) = rib_render::samples(&cs.scene);
+    eprintln!(
+        "wrote {} ({}x{}, {sx}x{sy} samples, {} object(s), {:.2} s)",
+        output.display(),
+        img.width,
+        img.height,
+        cs.scene.objects.len(),
+        start.elapsed().as_secs_f64()
     );
     Ok(())
 }

@@ -45,6 +45,7 @@ impl Image {
 pub struct ShadingPoints {
     pub width: usize,
     pub height: usize,
+    /// Samples per pixel.
     pub samples: usize,
     /// In quad order: quad q covers pixels (2qx..2qx+1, 2qy..2qy+1).
     pub hits: Vec<Hit>,
@@ -53,6 +54,28 @@ pub struct ShadingPoints {
     pub pixel: Vec<usize>,
     pub du: Vec<f64>,
     pub dv: Vec<f64>,
+    /// The object's `Cs` and `Os` (RIB `Color` and `Opacity`).
+    pub color: [f64; 3],
+    pub opacity: [f64; 3],
+}
+
+impl ShadingPoints {
+    /// No points yet, for an image of `width` x `height` pixels with
+    /// `samples` samples each.
+    pub fn empty(width: usize, height: usize, samples: usize) -> ShadingPoints {
+        ShadingPoints {
+            width,
+            height,
+            samples,
+            hits: Vec::new(),
+            covered: Vec::new(),
+            pixel: Vec::new(),
+            du: Vec::new(),
+            dv: Vec::new(),
+            color: [1.0; 3],
+            opacity: [1.0; 3],
+        }
+    }
 }
 
 /// Casts the camera rays of a w x h image with `samples` x `samples`
@@ -60,16 +83,7 @@ pub struct ShadingPoints {
 pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize) -> ShadingPoints {
     let qw = width.div_ceil(2);
     let qh = height.div_ceil(2);
-    let mut pts = ShadingPoints {
-        width,
-        height,
-        samples,
-        hits: Vec::new(),
-        covered: Vec::new(),
-        pixel: Vec::new(),
-        du: Vec::new(),
-        dv: Vec::new(),
-    };
+    let mut pts = ShadingPoints::empty(width, height, samples * samples);
     for sy in 0..samples {
         for sx in 0..samples {
             let ox = (sx as f64 + 0.5) / samples as f64;
@@ -113,6 +127,27 @@ pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize
     pts
 }
 
+/// Named coordinate systems (space-to-camera matrices) for the `space:`
+/// inputs of a kernel.
+pub trait Spaces: Sync {
+    fn space(&self, name: &str) -> Option<crate::linalg::Mat>;
+}
+
+impl Spaces for Scene {
+    fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
+        Scene::space(self, name)
+    }
+}
+
+impl Spaces for std::collections::HashMap<String, crate::linalg::Mat> {
+    fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
+        match name {
+            "current" | "camera" => Some(crate::linalg::IDENTITY),
+            _ => self.get(name).copied(),
+        }
+    }
+}
+
 /// A shading-point input by name, for lanes `range` of the points
 /// (coordinate systems come from the scene).
 pub fn input_for<R: Real>(
@@ -120,7 +155,7 @@ pub fn input_for<R: Real>(
     ty: Ty,
     pts: &ShadingPoints,
     range: std::ops::Range<usize>,
-    scene: &Scene,
+    scene: &dyn Spaces,
     n: usize,
 ) -> Result<InputData<R>, RunError> {
     if let Some(space) = name
@@ -143,23 +178,33 @@ pub fn input_for<R: Real>(
     let mut out = vec![R::default(); w * n];
     let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
         // Tangent inputs (see salt_compiler::ir::deriv): d/du and d/dv of
-        // the geometry; s = u and t = v on the analytic primitives.
+        // the geometry.
         "Du:P" | "Du:Ps" | "Du:I" => |p, i| p.hits[i].dpdu,
         "Dv:P" | "Dv:Ps" | "Dv:I" => |p, i| p.hits[i].dpdv,
         "Du:N" | "Du:Ng" => |p, i| p.hits[i].dndu,
         "Dv:N" | "Dv:Ng" => |p, i| p.hits[i].dndv,
-        "Du:s" | "Du:u" | "Dv:t" | "Dv:v" => |_, _| [1.0; 3],
-        "Du:t" | "Du:v" | "Dv:s" | "Dv:u" => |_, _| [0.0; 3],
-        "P" | "Ps" | "I" => |p, i| p.hits[i].p,
-        "N" | "Ng" => |p, i| p.hits[i].n,
+        "Du:u" | "Dv:v" => |_, _| [1.0; 3],
+        "Du:v" | "Dv:u" => |_, _| [0.0; 3],
+        "Du:s" => |p, i| [p.hits[i].dsdu; 3],
+        "Dv:s" => |p, i| [p.hits[i].dsdv; 3],
+        "Du:t" => |p, i| [p.hits[i].dtdu; 3],
+        "Dv:t" => |p, i| [p.hits[i].dtdv; 3],
+        "P" | "Ps" => |p, i| p.hits[i].p,
+        "I" => |p, i| p.hits[i].i,
+        "N" => |p, i| p.hits[i].n,
+        "Ng" => |p, i| p.hits[i].ng,
         "E" | "Ci" | "Oi" | "L" | "Cl" | "Ol" | "time" | "dtime" => |_, _| [0.0; 3],
-        "s" | "u" => |p, i| [p.hits[i].u; 3],
-        "t" | "v" => |p, i| [p.hits[i].v; 3],
+        "s" => |p, i| [p.hits[i].s; 3],
+        "t" => |p, i| [p.hits[i].t; 3],
+        "u" => |p, i| [p.hits[i].u; 3],
+        "v" => |p, i| [p.hits[i].v; 3],
         "du" => |p, i| [p.du[i]; 3],
         "dv" => |p, i| [p.dv[i]; 3],
         "dPdu" => |p, i| p.hits[i].dpdu,
         "dPdv" => |p, i| p.hits[i].dpdv,
-        "Cs" | "Os" | "alpha" => |_, _| [1.0; 3],
+        "Cs" => |p, _| p.color,
+        "Os" => |p, _| p.opacity,
+        "alpha" => |_, _| [1.0; 3],
         "ncomps" => |_, _| [3.0; 3],
         other => return Err(RunError::MissingInput(other.to_string())),
     };
@@ -179,7 +224,7 @@ type BatchPixels = (Vec<[f32; 4]>, Vec<(usize, String)>);
 /// image and the printf lines (pixel, text).
 pub fn shade_interp<R: Real>(
     kernel: &Kernel,
-    scene: &Scene,
+    scene: &dyn Spaces,
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<(Image, Vec<(usize, String)>), RunError> {
@@ -246,7 +291,7 @@ pub fn shade_interp<R: Real>(
         .collect();
     let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
     let mut printed = Vec::new();
-    let weight = 1.0 / (pts.samples * pts.samples) as f32;
+    let weight = 1.0 / pts.samples as f32;
     for (c, r) in results.into_iter().enumerate() {
         let (px, pr) = r?;
         printed.extend(pr);
@@ -290,7 +335,7 @@ pub use interp::texture::TextureCache;
 pub fn gpu_inputs(
     kernel: &Kernel,
     layout: &salt_compiler::naga_out::Layout,
-    scene: &Scene,
+    scene: &dyn Spaces,
     pts: &ShadingPoints,
 ) -> Result<(Vec<f32>, Vec<f32>), RunError> {
     let n = pts.hits.len();
@@ -341,7 +386,7 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
     };
     let (ci, oi) = (find("Ci"), find("Oi"));
     let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
-    let weight = 1.0 / (pts.samples * pts.samples) as f32;
+    let weight = 1.0 / pts.samples as f32;
     for i in 0..n {
         if !pts.covered[i] {
             continue;
@@ -370,7 +415,7 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
 pub fn shade_gpu(
     gpu: &crate::gpu::Gpu,
     kernel: &Kernel,
-    scene: &Scene,
+    scene: &dyn Spaces,
     pts: &ShadingPoints,
     budget: u32,
     textures: Option<&interp::TextureCache>,

@@ -43,13 +43,11 @@ pub fn centre_points(scene: &Scene) -> ShadingPoints {
         hits.push(scene.intersect(d).expect("the plane covers the centre"));
     }
     ShadingPoints {
-        width: 2,
-        height: 2,
-        samples: 1,
         hits,
         covered: vec![true; 4],
         pixel: vec![0, 1, 2, 3],
         du: vec![0.0004; 4],
         dv: vec![0.0004; 4],
+        ..ShadingPoints::empty(2, 2, 1)
     }
 }

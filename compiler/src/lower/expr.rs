@@ -189,7 +189,8 @@ impl<'a> Lowerer<'a> {
                 if name == "PI" {
                     return Some(self.op(Expr::Float(std::f64::consts::PI), SlTy::FLOAT, span));
                 }
-                if let Some((l, cl)) = self.light_vars.last().copied() {
+                if let Some(lv) = self.light_vars.last() {
+                    let (l, cl) = (lv.l, lv.cl);
                     if name == "L" {
                         return Some(self.op(Expr::Load(l), SlTy::VECTOR, span));
                     }
@@ -632,6 +633,25 @@ impl<'a> Lowerer<'a> {
         if space == "current" || space == "camera" {
             return None;
         }
+        let known = match (space, self.shader_space) {
+            ("shader", Some(m)) => Some(m),
+            _ => self
+                .opts
+                .spaces
+                .iter()
+                .find(|(n, _)| n == space)
+                .map(|(_, m)| *m),
+        };
+        if let Some(m) = known {
+            // Folded: the scene fixes this space for the whole kernel.
+            let m = if inverse {
+                crate::linalg::inverse(&m)
+            } else {
+                m
+            };
+            let comps: Vec<H> = m.iter().map(|x| self.fconst(*x, span)).collect();
+            return Some(self.push_expr(Expr::Compose(comps), Ty::Mat4, span));
+        }
         if !SPACES.contains(&space) {
             self.warn_once(
                 "space",
@@ -718,7 +738,7 @@ impl<'a> Lowerer<'a> {
         self.push_expr(Expr::Compose(comps), Ty::Vec3, span)
     }
 
-    fn vconst3(&mut self, v: [f64; 3], span: Span) -> H {
+    pub(super) fn vconst3(&mut self, v: [f64; 3], span: Span) -> H {
         let c: Vec<H> = v.iter().map(|x| self.fconst(*x, span)).collect();
         self.push_expr(Expr::Compose(c), Ty::Vec3, span)
     }
@@ -1569,28 +1589,20 @@ impl<'a> Lowerer<'a> {
                     arr: None,
                 })
             }
-            Special::Message => {
-                // surface("name", out) etc.: 0 (value absent) until the
-                // shading system connects shaders; the output is unchanged.
-                if args.is_empty() {
-                    self.error(
-                        span,
-                        format!("`{}` takes (name, output variable)", name.name),
-                    );
-                    return None;
-                }
-                for a in args {
-                    self.expr(a, None)?;
-                }
-                if args.len() >= 2 {
-                    self.lvalue(&args[args.len() - 1])?;
-                }
-                Some(self.op(Expr::Float(0.0), SlTy::FLOAT, span))
-            }
+            Special::Message => self.message(&name.name, args, span),
             Special::Ambient => {
                 if !args.is_empty() {
                     self.error(span, "`ambient` takes no arguments");
                     return None;
+                }
+                if let Some(lights) = self.network_lights(true) {
+                    let p = self.global_load("P", span)?;
+                    let mut sum = self.vconst3([0.0; 3], span);
+                    for light in &lights {
+                        let (_, cl, _) = self.inline_light(light, p, span);
+                        sum = self.push_expr(Expr::Binary(BinaryOp::Add, sum, cl), Ty::Vec3, span);
+                    }
+                    return Some(self.val(sum, SlTy::COLOR));
                 }
                 let mut c = [0.0; 3];
                 for l in &self.opts.lights {
@@ -1605,6 +1617,104 @@ impl<'a> Lowerer<'a> {
             }
             Special::Fresnel => self.fresnel(args, span),
         }
+    }
+
+    /// Message passing: `surface("name", v)`, `displacement(...)`,
+    /// `atmosphere(...)` and, in an `illuminance` loop, `lightsource(...)`
+    /// read a parameter of another shader of the network (see
+    /// `network.rs`): 1 and `v` set when it exists, else 0.
+    fn message(&mut self, func: &str, args: &'a [ast::Expr], span: Span) -> Option<Val> {
+        if args.len() != 2 {
+            self.error(span, format!("`{func}` takes (name, output variable)"));
+            return None;
+        }
+        let n = self.expr(&args[0], None)?;
+        let param = self.str_arg(&n, &args[0])?;
+        let (local, ty, index) = self.lvalue(&args[1])?;
+        let elem = ty.elem();
+        // (condition, value) pairs; the first true one is taken.
+        let mut sources: Vec<(Option<H>, Handle<Local>, SlTy)> = Vec::new();
+        if func == "lightsource" {
+            if let Some(lv) = self.light_vars.last().cloned() {
+                if let Some(counter) = lv.counter {
+                    for (k, params) in lv.params.iter().enumerate() {
+                        if let Some(&(l, t)) = params.get(&param) {
+                            let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
+                            let kc = self.push_expr(Expr::Int(k as i32), Ty::Int, span);
+                            let is =
+                                self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), Ty::Bool, span);
+                            sources.push((Some(is), l, t));
+                        }
+                    }
+                }
+            }
+        } else {
+            let kind = match func {
+                "surface" => crate::ast::ShaderKind::Surface,
+                "displacement" => crate::ast::ShaderKind::Displacement,
+                _ => crate::ast::ShaderKind::Volume,
+            };
+            if kind != self.kind {
+                if let Some(&(l, t)) = self.messages.get(&kind).and_then(|m| m.get(&param)) {
+                    sources.push((None, l, t));
+                }
+            }
+        }
+        // Only values that convert to the variable's type are passed.
+        sources.retain(|(_, _, t)| {
+            t.array.is_none() && elem.base != Base::String && conversion_cost(*t, elem).is_some()
+        });
+        if sources.is_empty() {
+            return Some(self.op(Expr::Float(0.0), SlTy::FLOAT, span));
+        }
+        let current = match index {
+            Some(i) => self.op(Expr::LoadElem(local, i), elem, span),
+            None => self.op(Expr::Load(local), elem, span),
+        };
+        let mut value = current.h;
+        let mut found = self.push_expr(Expr::Bool(false), Ty::Bool, span);
+        for (cond, l, t) in sources.into_iter().rev() {
+            let v = self.op(Expr::Load(l), t, span);
+            let v = self.coerce(v, elem, span)?;
+            match cond {
+                Some(c) => {
+                    value = self.push_expr(
+                        Expr::Select {
+                            cond: c,
+                            accept: v.h,
+                            reject: value,
+                        },
+                        elem.ir(),
+                        span,
+                    );
+                    found = self.push_expr(Expr::Binary(BinaryOp::Or, c, found), Ty::Bool, span);
+                }
+                None => {
+                    value = v.h;
+                    found = self.push_expr(Expr::Bool(true), Ty::Bool, span);
+                }
+            }
+        }
+        match index {
+            Some(i) => self.push_stmt(Stmt::StoreElem {
+                local,
+                index: i,
+                value,
+            }),
+            None => self.store(local, value),
+        }
+        let one = self.push_expr(Expr::Float(1.0), Ty::Float, span);
+        let zero = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+        let r = self.push_expr(
+            Expr::Select {
+                cond: found,
+                accept: one,
+                reject: zero,
+            },
+            Ty::Float,
+            span,
+        );
+        Some(self.val(r, SlTy::FLOAT))
     }
 
     fn str_arg(&mut self, v: &Val, a: &ast::Expr) -> Option<String> {

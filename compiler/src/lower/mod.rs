@@ -13,6 +13,7 @@
 mod builtins;
 mod expr;
 pub mod globals;
+mod network;
 mod stmt;
 pub mod types;
 
@@ -23,6 +24,7 @@ use std::collections::HashMap;
 use types::SlTy;
 
 pub use builtins::is_builtin;
+pub use network::{lower_network, Instance, Network};
 
 type H = Handle<Expression>;
 
@@ -57,6 +59,26 @@ pub enum ParamValue {
 }
 
 impl ParamValue {
+    /// The value as a user wrote it, for messages.
+    pub fn describe(&self) -> String {
+        let nums = |v: &[f64]| {
+            let text: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+            format!(
+                "{} number{} [{}]",
+                v.len(),
+                if v.len() == 1 { "" } else { "s" },
+                text.join(" ")
+            )
+        };
+        match self {
+            ParamValue::Float(f) => nums(&[*f]),
+            ParamValue::Triple(t) => nums(t),
+            ParamValue::Matrix(m) => nums(m),
+            ParamValue::Array(a) => nums(a),
+            ParamValue::Str(s) => format!("the string {s:?}"),
+        }
+    }
+
     /// Parses `--param` text: `0.5`, `1,0,0`, 16 numbers, or a string.
     pub fn parse(text: &str) -> ParamValue {
         let nums: Option<Vec<f64>> = text
@@ -91,6 +113,9 @@ pub struct LowerOptions {
     pub noise_table: Option<String>,
     /// Explain each `auto` choice with a note (`--explain-noise`).
     pub explain_noise: bool,
+    /// Named coordinate systems known at compile time (space to current,
+    /// row vectors): folded as constants instead of read as inputs.
+    pub spaces: Vec<(String, [f64; 16])>,
 }
 
 impl Default for LowerOptions {
@@ -102,6 +127,7 @@ impl Default for LowerOptions {
             tolerance: 1e-3,
             noise_table: None,
             explain_noise: false,
+            spaces: Vec::new(),
         }
     }
 }
@@ -158,6 +184,17 @@ enum FrameKind {
     Plain,
 }
 
+/// The `L` and `Cl` of an `illuminance` loop being lowered, its light
+/// counter and, per light it visits, that light's parameters (for
+/// `lightsource()`).
+#[derive(Clone)]
+struct LightVars {
+    l: Handle<Local>,
+    cl: Handle<Local>,
+    counter: Option<Handle<Local>>,
+    params: Vec<network::ParamMap>,
+}
+
 struct Frame {
     kind: FrameKind,
     id: i32,
@@ -193,8 +230,30 @@ struct Lowerer<'a> {
     inline_stack: Vec<String>,
     random_sites: u32,
     /// `L` and `Cl` of the innermost illuminance loop.
-    light_vars: Vec<(Handle<Local>, Handle<Local>)>,
+    light_vars: Vec<LightVars>,
     warned: Vec<&'static str>,
+    /// The lights of a connected network (`None`: the scene's
+    /// [`LightSpec`]s are inlined instead).
+    network_lights: Option<Vec<network::NetLight<'a>>>,
+    /// Parameters of the shaders already lowered into this kernel, for
+    /// message passing.
+    messages: HashMap<ShaderKind, network::ParamMap>,
+    /// Shader space of the shader being lowered, when known.
+    shader_space: Option<[f64; 16]>,
+    /// Where the scene binds the shader being lowered.
+    bind_span: Option<Span>,
+}
+
+/// The global scope of a program: its functions by name.
+fn function_scope(funcs: &[&FuncDef]) -> HashMap<String, Sym> {
+    let mut by_name: HashMap<String, Vec<usize>> = HashMap::new();
+    for (i, f) in funcs.iter().enumerate() {
+        by_name.entry(f.name.name.clone()).or_default().push(i);
+    }
+    by_name
+        .into_iter()
+        .map(|(n, v)| (n, Sym::Funcs(v)))
+        .collect()
 }
 
 /// Lowers the shader of `program` (the first shader definition, or the one
@@ -213,18 +272,8 @@ pub fn lower_program(
             _ => None,
         })
         .collect();
-    let funcs: Vec<&FuncDef> = program
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            ast::Item::Function(f) => Some(f),
-            _ => None,
-        })
-        .collect();
-    let chosen = match shader {
-        Some(n) => shaders.iter().find(|s| s.name.name == n).copied(),
-        None => shaders.first().copied(),
-    };
+    let funcs = network::program_funcs(program);
+    let chosen = network::find_shader(program, shader);
     let mut lw = Lowerer::new(
         opts,
         chosen.map(|s| s.kind).unwrap_or(ShaderKind::Surface),
@@ -276,14 +325,7 @@ pub fn lower_program(
 
 impl<'a> Lowerer<'a> {
     fn new(opts: &'a LowerOptions, kind: ShaderKind, funcs: Vec<&'a FuncDef>) -> Lowerer<'a> {
-        let mut global_scope = HashMap::new();
-        let mut by_name: HashMap<String, Vec<usize>> = HashMap::new();
-        for (i, f) in funcs.iter().enumerate() {
-            by_name.entry(f.name.name.clone()).or_default().push(i);
-        }
-        for (n, v) in by_name {
-            global_scope.insert(n, Sym::Funcs(v));
-        }
+        let global_scope = function_scope(&funcs);
         let n = funcs.len();
         Lowerer {
             opts,
@@ -305,6 +347,10 @@ impl<'a> Lowerer<'a> {
             random_sites: 0,
             light_vars: Vec::new(),
             warned: Vec::new(),
+            network_lights: None,
+            messages: HashMap::new(),
+            shader_space: None,
+            bind_span: None,
         }
     }
 
@@ -470,11 +516,26 @@ impl<'a> Lowerer<'a> {
 
     fn shader(&mut self, sh: &'a ast::ShaderDef) -> Vec<ParamInfo> {
         self.scopes.push(HashMap::new());
+        let infos = self.shader_params(sh, &self.opts.params);
+        let wrap = stmt::has_return(&sh.body);
+        self.body_frame(wrap, None, &sh.body, true);
+        let body = self.end_block();
+        let mut full = std::mem::take(&mut self.prologue);
+        full.extend(body);
+        self.k.body = full;
+        infos
+    }
+
+    /// Declares a shader's parameters in the current scope, with the
+    /// values `bound` gives (an error names a value for no parameter).
+    fn shader_params(
+        &mut self,
+        sh: &'a ast::ShaderDef,
+        bound_values: &[(String, ParamValue)],
+    ) -> Vec<ParamInfo> {
         let mut infos = Vec::new();
         for p in &sh.params {
-            let bound = self
-                .opts
-                .params
+            let bound = bound_values
                 .iter()
                 .find(|(n, _)| *n == p.name.name)
                 .map(|(_, v)| v.clone());
@@ -486,11 +547,11 @@ impl<'a> Lowerer<'a> {
             });
             self.shader_param(p, bound);
         }
-        for (name, _) in &self.opts.params {
+        for (name, _) in bound_values {
             if !sh.params.iter().any(|p| p.name.name == *name) {
                 let names: Vec<&str> = sh.params.iter().map(|p| p.name.name.as_str()).collect();
                 self.error(
-                    sh.name.span,
+                    self.bind_span.unwrap_or(sh.name.span),
                     format!("`{name}` is not a parameter of shader `{}`", sh.name.name),
                 )
                 .add_note(if names.is_empty() {
@@ -500,12 +561,6 @@ impl<'a> Lowerer<'a> {
                 });
             }
         }
-        let wrap = stmt::has_return(&sh.body);
-        self.body_frame(wrap, None, &sh.body, true);
-        let body = self.end_block();
-        let mut full = std::mem::take(&mut self.prologue);
-        full.extend(body);
-        self.k.body = full;
         infos
     }
 
@@ -534,7 +589,8 @@ impl<'a> Lowerer<'a> {
         let mut str_value = None;
         match (bound, &p.default) {
             (Some(v), _) => {
-                if let Some(s) = self.bind_param_value(local, ty, &v, p.name.span) {
+                let at = self.bind_span.unwrap_or(p.name.span);
+                if let Some(s) = self.bind_param_value(local, &p.name.name, ty, &v, at) {
                     str_value = Some(s);
                 }
             }
@@ -571,6 +627,7 @@ impl<'a> Lowerer<'a> {
     fn bind_param_value(
         &mut self,
         local: Handle<Local>,
+        name: &str,
         ty: SlTy,
         v: &ParamValue,
         span: Span,
@@ -584,7 +641,9 @@ impl<'a> Lowerer<'a> {
                 if ty.base != types::Base::String {
                     self.error(
                         span,
-                        format!("parameter is a {ty}, but the value given is the string {s:?}"),
+                        format!(
+                            "parameter `{name}` is a {ty}, but the value given is the string {s:?}"
+                        ),
                     );
                     return None;
                 }
@@ -596,11 +655,27 @@ impl<'a> Lowerer<'a> {
         };
         let width = ty.ir().width();
         let count = ty.array.unwrap_or(1) as usize;
+        // Points, vectors and normals a scene gives are in the shader's
+        // space (RenderMan's rule for parameter lists).
+        let vals = match (self.shader_space, ty.base, ty.array, vals.len()) {
+            (Some(m), types::Base::Point | types::Base::Vector | types::Base::Normal, None, 3) => {
+                let f = match ty.base {
+                    types::Base::Point => crate::ir::MathFn::TransformPoint,
+                    types::Base::Vector => crate::ir::MathFn::TransformVector,
+                    _ => crate::ir::MathFn::TransformNormal,
+                };
+                crate::linalg::transform(f, &m, [vals[0], vals[1], vals[2]]).to_vec()
+            }
+            _ => vals,
+        };
         let ok = vals.len() == width * count || (vals.len() == 1 && count == 1);
         if !ok || ty.base == types::Base::String {
             self.error(
                 span,
-                format!("value {v:?} does not fit parameter type {ty}"),
+                format!(
+                    "the value given for `{name}` ({}) does not fit its type {ty}",
+                    v.describe()
+                ),
             );
             return None;
         }

@@ -2,7 +2,7 @@
 //! of user functions.
 
 use super::types::{Base, SlTy};
-use super::{Frame, FrameKind, LightSpec, Lowerer, Sym, Val, H};
+use super::{Frame, FrameKind, LightSpec, LightVars, Lowerer, Sym, Val, H};
 use crate::ast::{self, LightLoopKind, ShaderKind, Stmt as S};
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, Stmt, Ty};
@@ -475,6 +475,7 @@ impl<'a> Lowerer<'a> {
             None
         };
         let Some(pos) = pos else { return };
+        let network = self.network_lights(false);
         let lights: Vec<LightSpec> = self
             .opts
             .lights
@@ -482,11 +483,17 @@ impl<'a> Lowerer<'a> {
             .filter(|l| !matches!(l, LightSpec::Ambient { .. }))
             .cloned()
             .collect();
-        if lights.is_empty() {
+        let count = network.as_ref().map_or(lights.len(), Vec::len);
+        if count == 0 {
             // No light reaches the body; it is still checked.
             self.begin_block();
             let (l, cl) = self.light_locals(span);
-            self.light_vars.push((l, cl));
+            self.light_vars.push(LightVars {
+                l,
+                cl,
+                counter: None,
+                params: Vec::new(),
+            });
             self.scoped(body);
             self.light_vars.pop();
             let b = self.end_block();
@@ -512,18 +519,85 @@ impl<'a> Lowerer<'a> {
         });
         self.begin_block();
         let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
-        let n = self.push_expr(Expr::Int(lights.len() as i32), Ty::Int, span);
+        let n = self.push_expr(Expr::Int(count as i32), Ty::Int, span);
         let done = self.push_expr(Expr::Binary(BinaryOp::Ge, i, n), Ty::Bool, span);
         self.push_stmt(Stmt::If {
             cond: done,
             accept: vec![Stmt::Break],
             reject: Vec::new(),
         });
-        // L and Cl of light i, chosen by a select chain.
+        let params = match network {
+            Some(network) => {
+                // Light shader i runs in its own branch.
+                let mut params = Vec::new();
+                for (k, light) in network.iter().enumerate() {
+                    let kc = self.push_expr(Expr::Int(k as i32), Ty::Int, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), Ty::Bool, span);
+                    self.begin_block();
+                    let (l, cl, p) = self.inline_light(light, pos.h, span);
+                    self.store(l_local, l);
+                    self.store(cl_local, cl);
+                    let accept = self.end_block();
+                    self.push_stmt(Stmt::If {
+                        cond: is,
+                        accept,
+                        reject: Vec::new(),
+                    });
+                    params.push(p);
+                }
+                params
+            }
+            None => {
+                self.scene_light_values(&lights, i, pos.h, l_local, cl_local, span);
+                Vec::new()
+            }
+        };
+        self.light_vars.push(LightVars {
+            l: l_local,
+            cl: cl_local,
+            counter: Some(counter),
+            params,
+        });
+        match cone {
+            Some((axis, angle)) => {
+                let lv = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
+                self.inside_cone(lv, axis, angle, body, span);
+            }
+            None => self.scoped(body),
+        }
+        self.light_vars.pop();
+        let b = self.end_block();
+        self.begin_block();
+        let i2 = self.push_expr(Expr::Load(counter), Ty::Int, span);
+        let one = self.push_expr(Expr::Int(1), Ty::Int, span);
+        let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
+        self.store(counter, next);
+        let continuing = self.end_block();
+        self.push_stmt(Stmt::Loop {
+            body: b,
+            continuing,
+        });
+        let frame = self.frames.pop().expect("frame");
+        if frame.needs_check {
+            self.after_loop_check();
+        }
+    }
+
+    /// Stores `L` and `Cl` of scene light `i` (of `lights`), chosen by a
+    /// select chain.
+    fn scene_light_values(
+        &mut self,
+        lights: &[LightSpec],
+        i: H,
+        pos: H,
+        l_local: Handle<Local>,
+        cl_local: Handle<Local>,
+        span: Span,
+    ) {
         let mut l_val: Option<H> = None;
         let mut cl_val: Option<H> = None;
         for (idx, light) in lights.iter().enumerate().rev() {
-            let (l, cl) = self.light_values(light, pos.h, span);
+            let (l, cl) = self.light_values(light, pos, span);
             let (nl, ncl) = match (l_val, cl_val) {
                 (Some(pl), Some(pcl)) => {
                     let k = self.push_expr(Expr::Int(idx as i32), Ty::Int, span);
@@ -556,30 +630,6 @@ impl<'a> Lowerer<'a> {
         }
         self.store(l_local, l_val.expect("a light"));
         self.store(cl_local, cl_val.expect("a light"));
-        self.light_vars.push((l_local, cl_local));
-        match cone {
-            Some((axis, angle)) => {
-                let lv = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
-                self.inside_cone(lv, axis, angle, body, span);
-            }
-            None => self.scoped(body),
-        }
-        self.light_vars.pop();
-        let b = self.end_block();
-        self.begin_block();
-        let i2 = self.push_expr(Expr::Load(counter), Ty::Int, span);
-        let one = self.push_expr(Expr::Int(1), Ty::Int, span);
-        let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
-        self.store(counter, next);
-        let continuing = self.end_block();
-        self.push_stmt(Stmt::Loop {
-            body: b,
-            continuing,
-        });
-        let frame = self.frames.pop().expect("frame");
-        if frame.needs_check {
-            self.after_loop_check();
-        }
     }
 
     fn light_locals(&mut self, span: Span) -> (Handle<Local>, Handle<Local>) {
@@ -588,31 +638,26 @@ impl<'a> Lowerer<'a> {
         (l, cl)
     }
 
-    fn vconst(&mut self, v: [f64; 3], span: Span) -> H {
-        let c: Vec<H> = v.iter().map(|x| self.fconst(*x, span)).collect();
-        self.push_expr(Expr::Compose(c), Ty::Vec3, span)
-    }
-
     /// (L, Cl) of one scene light at surface point `p`.
     fn light_values(&mut self, light: &LightSpec, p: H, span: Span) -> (H, H) {
         match light {
             LightSpec::Distant { dir, color } => {
-                let l = self.vconst([-dir[0], -dir[1], -dir[2]], span);
-                (l, self.vconst(*color, span))
+                let l = self.vconst3([-dir[0], -dir[1], -dir[2]], span);
+                (l, self.vconst3(*color, span))
             }
             LightSpec::Point { pos, color } => {
-                let lp = self.vconst(*pos, span);
+                let lp = self.vconst3(*pos, span);
                 let l = self.push_expr(Expr::Binary(BinaryOp::Sub, lp, p), Ty::Vec3, span);
                 let d2 = self.push_expr(Expr::Math(MathFn::Dot, vec![l, l]), Ty::Float, span);
-                let c = self.vconst(*color, span);
+                let c = self.vconst3(*color, span);
                 (
                     l,
                     self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), Ty::Vec3, span),
                 )
             }
             LightSpec::Ambient { color } => {
-                let z = self.vconst([0.0; 3], span);
-                (z, self.vconst(*color, span))
+                let z = self.vconst3([0.0; 3], span);
+                (z, self.vconst3(*color, span))
             }
         }
     }
@@ -657,18 +702,18 @@ impl<'a> Lowerer<'a> {
         if let Some(l) = l {
             self.store(l_local, l);
         }
-        let cone_args = if solar { args } else { &args[1..] };
-        if cone_args.len() == 2 {
-            let axis = if solar {
-                l.map(|h| Val {
-                    h,
-                    ty: SlTy::VECTOR,
-                    arr: None,
-                })
-            } else {
-                self.expr_as(&cone_args[0], SlTy::VECTOR)
-            };
-            let angle = self.expr_as(&cone_args[1], SlTy::FLOAT);
+        if solar {
+            // Light travels along the axis to every point: the angle (the
+            // size of the source) is checked but gates nothing.
+            if args.len() == 2 {
+                self.expr_as(&args[1], SlTy::FLOAT);
+            }
+            self.scoped(body);
+            return;
+        }
+        if args.len() == 3 {
+            let axis = self.expr_as(&args[1], SlTy::VECTOR);
+            let angle = self.expr_as(&args[2], SlTy::FLOAT);
             let (Some(axis), Some(angle), Some(lh)) = (axis, angle, l) else {
                 return;
             };

@@ -13,6 +13,7 @@
 //! `Format` beyond 16384 pixels a side.
 
 mod lexer;
+pub mod render;
 
 use crate::linalg::{self, Mat};
 use lexer::Token;

@@ -3,7 +3,14 @@
 //! sphere with its poles up, or a square plane facing the camera).
 //!
 //! Visibility runs here, on the CPU, and produces the shading points that
-//! every backend shades; this module never shades.
+//! every backend shades; this module never shades. RIB scenes use the same
+//! [`Hit`]s: [`camera`] (projections and the pixel footprint), [`shapes`]
+//! (RenderMan's primitives in object space) and [`world`] (objects in
+//! camera space and ray casting).
+
+pub mod camera;
+pub mod shapes;
+pub mod world;
 
 use crate::linalg::{self, Mat};
 
@@ -18,14 +25,46 @@ pub enum Primitive {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Hit {
     pub p: [f64; 3],
+    /// Shading normal (interpolated on meshes with `"N"`).
     pub n: [f64; 3],
+    /// Geometric normal.
+    pub ng: [f64; 3],
     pub u: f64,
     pub v: f64,
+    /// Texture coordinates and their derivatives in u and v.
+    pub s: f64,
+    pub t: f64,
+    pub dsdu: f64,
+    pub dsdv: f64,
+    pub dtdu: f64,
+    pub dtdv: f64,
     pub dpdu: [f64; 3],
     pub dpdv: [f64; 3],
     /// Derivatives of the (unnormalized) normal `n`.
     pub dndu: [f64; 3],
     pub dndv: [f64; 3],
+    /// The incident ray direction (unnormalized), eye to `p`.
+    pub i: [f64; 3],
+}
+
+impl Hit {
+    /// A hit whose texture coordinates are its parameters (`s = u`,
+    /// `t = v`), as on RenderMan's quadrics, seen from the origin.
+    pub fn parametric(p: [f64; 3], n: [f64; 3], u: f64, v: f64) -> Hit {
+        Hit {
+            p,
+            n,
+            ng: n,
+            u,
+            v,
+            s: u,
+            t: v,
+            dsdu: 1.0,
+            dtdv: 1.0,
+            i: p,
+            ..Hit::default()
+        }
+    }
 }
 
 /// Camera and primitive placement.
@@ -119,15 +158,12 @@ impl Scene {
                 ];
                 let to_cam = |v: [f64; 3]| [v[0], v[2], v[1]];
                 Some(Hit {
-                    p,
-                    n: q,
-                    u,
-                    v,
                     dpdu: to_cam(dpdu_obj),
                     dpdv: to_cam(dpdv_obj),
                     // n = P - centre on a unit sphere.
                     dndu: to_cam(dpdu_obj),
                     dndv: to_cam(dpdv_obj),
+                    ..Hit::parametric(p, q, u, v)
                 })
             }
             Primitive::Plane => {
@@ -142,14 +178,9 @@ impl Scene {
                 let u = (p[0] + 1.0) / 2.0;
                 let v = (1.0 - p[1]) / 2.0;
                 Some(Hit {
-                    p,
-                    n: [0.0, 0.0, -1.0],
-                    u,
-                    v,
                     dpdu: [2.0, 0.0, 0.0],
                     dpdv: [0.0, -2.0, 0.0],
-                    dndu: [0.0; 3],
-                    dndv: [0.0; 3],
+                    ..Hit::parametric(p, [0.0, 0.0, -1.0], u, v)
                 })
             }
         }
@@ -158,4 +189,24 @@ impl Scene {
 
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+pub fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+pub fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
+    [a[0] * k, a[1] * k, a[2] * k]
 }

@@ -1,7 +1,7 @@
 //! 4x4 matrices in RenderMan's convention: row vectors, `p' = p * M`,
 //! row-major storage (`m[4 * row + col]`), translation in the last row.
 
-use salt_compiler::ir::MathFn;
+use crate::ir::MathFn;
 
 pub type Mat = [f64; 16];
 

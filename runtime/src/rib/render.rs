@@ -1,0 +1,433 @@
+//! Rendering a RIB scene: each object's shaders are found, connected into
+//! one kernel ([`salt_compiler::lower::lower_network`]) and shaded at the
+//! samples primary rays give it; samples are averaged into pixels (Ci
+//! premultiplied, alpha from Oi), then the imager and `Exposure` apply.
+//!
+//! Choices where RenderMan leaves room:
+//! - A shader named `NAME` is `NAME.sl` beside the RIB file, then in the
+//!   `--shader-path`/`-I` directories, then in the RIB's `Option
+//!   "searchpath" "shader"` entries (relative to the RIB file), then
+//!   Salt's standard shaders.
+//! - An object with no `Surface` gets `defaultsurface`. A surface's
+//!   "shader" space is its object's space; a light's is the space where
+//!   `LightSource` was called.
+//! - Visibility keeps the nearest hit of each sample: what lies behind a
+//!   partly transparent surface is not seen (alpha still comes from Oi).
+//! - `Displacement` is bump mapping: the shaders see the displaced P and
+//!   N, but the silhouette is the primitive's.
+
+use super::{Object, RibScene, ShaderRef};
+use crate::api::{self, Backend, Points};
+use crate::interp::{RunOptions, TextureCache};
+use crate::render::{self, Image, ShadingPoints, MAX_POINTS};
+use crate::scene::world::World;
+use rayon::prelude::*;
+use salt_compiler::ast::Program;
+use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap};
+use salt_compiler::ir::Kernel;
+use salt_compiler::lower::{lower_network, Instance, Network};
+use salt_compiler::preprocess::FsResolver;
+use salt_compiler::{stdlib, CompileOptions, CompiledShader};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Loop iterations a point may run on the GPU before it fails.
+const GPU_LOOP_BUDGET: u32 = 1_000_000;
+
+/// Where shaders come from and how they compile.
+#[derive(Clone, Debug, Default)]
+pub struct SceneOptions {
+    /// `--shader-path` and `-I` directories, searched after the RIB's own.
+    pub shader_paths: Vec<PathBuf>,
+    /// Defines, include directories, noise method, tolerance.
+    pub compile: CompileOptions,
+}
+
+/// A scene ready to shade: visibility, one kernel per object, the imager.
+pub struct CompiledScene {
+    pub scene: RibScene,
+    pub world: World,
+    /// Per object of [`RibScene::objects`].
+    pub kernels: Vec<Kernel>,
+    /// Per object, its named coordinate systems (also folded into its
+    /// kernel).
+    pub spaces: Vec<HashMap<String, [f64; 16]>>,
+    pub imager: Option<CompiledShader>,
+    /// Sources of every shader and the RIB file, for diagnostics.
+    pub sources: SourceMap,
+    /// Warnings from the shaders.
+    pub warnings: Diagnostics,
+    /// Directories image textures are looked up in.
+    pub texture_dirs: Vec<PathBuf>,
+}
+
+/// A shader found on disk or in the standard library.
+struct Found {
+    path: String,
+    text: String,
+}
+
+/// Finds shader `name` (see the module docs for the order).
+fn find(name: &str, dirs: &[PathBuf]) -> Option<Found> {
+    let file = if name.ends_with(".sl") {
+        name.to_string()
+    } else {
+        format!("{name}.sl")
+    };
+    for d in dirs {
+        let p = d.join(&file);
+        if let Ok(text) = std::fs::read_to_string(&p) {
+            return Some(Found {
+                path: p.display().to_string(),
+                text,
+            });
+        }
+    }
+    stdlib::standard_shader(name).map(|text| Found {
+        path: format!("<stdlib/shaders/{name}.sl>"),
+        text: text.to_string(),
+    })
+}
+
+/// The directories shaders are searched in, in order.
+fn search_dirs(rib_path: &Path, scene: &RibScene, opts: &SceneOptions) -> Vec<PathBuf> {
+    let base = rib_path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut dirs = vec![base.clone()];
+    dirs.extend(opts.shader_paths.iter().cloned());
+    dirs.extend(
+        scene
+            .shader_paths
+            .iter()
+            .filter(|p| *p != "@")
+            .map(|p| base.join(p)),
+    );
+    dirs
+}
+
+/// Compiles every object's shaders. `sources` holds the RIB file (its
+/// spans are in `scene`); on failure the diagnostics say why.
+pub fn compile_scene(
+    scene: RibScene,
+    rib_path: &Path,
+    mut sources: SourceMap,
+    opts: &SceneOptions,
+) -> Result<CompiledScene, (SourceMap, Diagnostics)> {
+    let mut diags = Diagnostics::default();
+    let dirs = search_dirs(rib_path, &scene, opts);
+    // Parse each shader the scene names once.
+    let mut refs: Vec<&ShaderRef> = Vec::new();
+    for o in &scene.objects {
+        let a = &o.attributes;
+        refs.extend(
+            [&a.surface, &a.displacement, &a.atmosphere]
+                .into_iter()
+                .flatten(),
+        );
+    }
+    refs.extend(scene.lights.iter().map(|l| &l.shader));
+    let resolver = FsResolver {
+        include_dirs: opts.compile.include_dirs.clone(),
+    };
+    let mut programs: Vec<Program> = Vec::new();
+    let mut by_name: HashMap<String, Option<usize>> = HashMap::new();
+    let default_surface = "defaultsurface";
+    let names = refs
+        .iter()
+        .map(|r| (r.name.as_str(), Some(r)))
+        .chain([(default_surface, None)]);
+    for (name, r) in names {
+        if by_name.contains_key(name) {
+            continue;
+        }
+        let Some(found) = find(name, &dirs) else {
+            let searched: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+            let span = r.map(|r| r.span).unwrap_or_default();
+            diags.push(
+                Diagnostic::error(span, format!("cannot find shader `{name}`"))
+                    .with_label("no such shader")
+                    .with_note(format!(
+                        "looked for {name}.sl in: {}, and among Salt's standard shaders",
+                        searched.join(", ")
+                    ))
+                    .with_note("help: add its directory with --shader-path DIR"),
+            );
+            by_name.insert(name.to_string(), None);
+            continue;
+        };
+        let (program, d) = salt_compiler::parse_shader(
+            &mut sources,
+            &found.path,
+            &found.text,
+            &opts.compile,
+            &resolver,
+        );
+        diags.extend(d);
+        by_name.insert(
+            name.to_string(),
+            program.map(|p| {
+                programs.push(p);
+                programs.len() - 1
+            }),
+        );
+    }
+    if diags.has_errors() {
+        return Err((sources, diags));
+    }
+    let program = |name: &str| by_name[name].map(|i| &programs[i]);
+    let instance = |r: &ShaderRef, space: [f64; 16]| {
+        program(&r.name).map(|p| Instance {
+            program: p,
+            shader: None,
+            params: r.params.clone(),
+            shader_space: Some(space),
+            span: Some(r.span),
+        })
+    };
+    let world = World::new(&scene);
+    let mut base_spaces: Vec<(String, [f64; 16])> =
+        scene.spaces.iter().map(|(n, m)| (n.clone(), *m)).collect();
+    base_spaces.extend(world.camera.spaces());
+    let mut kernels = Vec::new();
+    let mut spaces = Vec::new();
+    for o in &scene.objects {
+        let a = &o.attributes;
+        let net = Network {
+            displacement: a
+                .displacement
+                .as_ref()
+                .and_then(|r| instance(r, o.to_camera)),
+            surface: match &a.surface {
+                Some(r) => instance(r, o.to_camera),
+                None => program(default_surface).map(|p| Instance {
+                    program: p,
+                    shader: None,
+                    params: Vec::new(),
+                    shader_space: Some(o.to_camera),
+                    span: None,
+                }),
+            },
+            lights: a
+                .lights
+                .iter()
+                .filter_map(|&l| instance(&scene.lights[l].shader, scene.lights[l].to_camera))
+                .collect(),
+            atmosphere: a.atmosphere.as_ref().and_then(|r| instance(r, o.to_camera)),
+        };
+        let mut lower = opts.compile.lower.clone();
+        lower.lights.clear();
+        lower.spaces = base_spaces.clone();
+        lower.spaces.push(("object".into(), o.to_camera));
+        lower.spaces.push(("shader".into(), o.to_camera));
+        spaces.push(lower.spaces.iter().cloned().collect());
+        let (lowered, d) = lower_network(&net, &lower);
+        diags.extend(d);
+        if let Some(l) = lowered {
+            kernels.push(l.kernel);
+        }
+    }
+    let imager = match &scene.imager {
+        None => None,
+        Some(r) => match find(&r.name, &dirs) {
+            None => {
+                diags.push(
+                    Diagnostic::error(r.span, format!("cannot find imager shader `{}`", r.name))
+                        .with_label("no such shader"),
+                );
+                None
+            }
+            Some(found) => {
+                let mut o = opts.compile.clone();
+                o.lower.params = r.params.clone();
+                match CompiledShader::compile(&found.path, &found.text, &o) {
+                    Ok(s) if s.kind() == salt_compiler::ast::ShaderKind::Imager => Some(s),
+                    Ok(s) => {
+                        diags.push(Diagnostic::error(
+                            r.span,
+                            format!(
+                                "`{}` is a {} shader, not an imager",
+                                r.name,
+                                s.kind().name()
+                            ),
+                        ));
+                        None
+                    }
+                    Err(e) => {
+                        diags.push(
+                            Diagnostic::error(
+                                r.span,
+                                format!("imager `{}` does not compile", r.name),
+                            )
+                            .with_note(e.to_string()),
+                        );
+                        None
+                    }
+                }
+            }
+        },
+    };
+    if diags.has_errors() {
+        return Err((sources, diags));
+    }
+    let base = rib_path.parent().map(Path::to_path_buf).unwrap_or_default();
+    Ok(CompiledScene {
+        world,
+        kernels,
+        spaces,
+        imager,
+        sources,
+        warnings: diags,
+        texture_dirs: vec![base],
+        scene,
+    })
+}
+
+/// Pixel samples along x and y (`PixelSamples`, 1 to 16 each).
+pub fn samples(scene: &RibScene) -> (usize, usize) {
+    let f = |v: f64| (v.round() as usize).clamp(1, 16);
+    (f(scene.pixel_samples.0), f(scene.pixel_samples.1))
+}
+
+/// The shading points of each object: every sample of every pixel whose
+/// nearest hit is that object, with its pixel footprint.
+pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
+    let (w, h) = (cs.scene.width, cs.scene.height);
+    let (sx, sy) = samples(&cs.scene);
+    if w * h * sx * sy > MAX_POINTS {
+        return Err(format!(
+            "{w}x{h} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
+        ));
+    }
+    let rows: Vec<Vec<(usize, usize, crate::scene::Hit, f64, f64)>> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let mut out = Vec::new();
+            for x in 0..w {
+                for j in 0..sy {
+                    for i in 0..sx {
+                        let rx = x as f64 + (i as f64 + 0.5) / sx as f64;
+                        let ry = y as f64 + (j as f64 + 0.5) / sy as f64;
+                        if let Some(hit) = cs.world.trace(rx, ry) {
+                            let (du, dv) = cs.world.camera.footprint(&hit.hit, rx, ry);
+                            out.push((hit.object, y * w + x, hit.hit, du, dv));
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let mut per_object: Vec<ShadingPoints> = cs
+        .scene
+        .objects
+        .iter()
+        .map(|o: &Object| ShadingPoints {
+            color: o.attributes.color,
+            opacity: o.attributes.opacity,
+            ..ShadingPoints::empty(w, h, sx * sy)
+        })
+        .collect();
+    for (object, pixel, hit, du, dv) in rows.into_iter().flatten() {
+        let p = &mut per_object[object];
+        p.hits.push(hit);
+        p.covered.push(true);
+        p.pixel.push(pixel);
+        p.du.push(du);
+        p.dv.push(dv);
+    }
+    Ok(per_object)
+}
+
+/// Renders the scene: shading on `backend`, then the imager and exposure.
+pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
+    let points = visibility(cs)?;
+    let textures = TextureCache::new(cs.texture_dirs.clone());
+    let opts = RunOptions {
+        textures: textures.clone(),
+        max_loop_iterations: GPU_LOOP_BUDGET as u64,
+        ..RunOptions::default()
+    };
+    let (w, h) = (cs.scene.width, cs.scene.height);
+    let mut image = Image {
+        width: w,
+        height: h,
+        rgba: vec![[0.0; 4]; w * h],
+    };
+    for ((kernel, pts), spaces) in cs.kernels.iter().zip(&points).zip(&cs.spaces) {
+        if pts.hits.is_empty() {
+            continue;
+        }
+        let part = match backend {
+            Backend::Interpreter => {
+                render::shade_interp::<f32>(kernel, spaces, pts, &opts)
+                    .map_err(|e| e.to_string())?
+                    .0
+            }
+            Backend::Gpu(gpu) => {
+                render::shade_gpu(gpu, kernel, spaces, pts, GPU_LOOP_BUDGET, Some(&textures))
+                    .map_err(|e| e.to_string())?
+            }
+        };
+        for (dst, src) in image.rgba.iter_mut().zip(&part.rgba) {
+            for c in 0..4 {
+                dst[c] += src[c];
+            }
+        }
+    }
+    if let Some(imager) = &cs.imager {
+        apply_imager(imager, &mut image, backend)?;
+    }
+    let (gain, gamma) = cs.scene.exposure;
+    if gain != 1.0 || gamma != 1.0 {
+        for p in &mut image.rgba {
+            for c in &mut p[..3] {
+                *c = (c.max(0.0) * gain as f32).powf(1.0 / gamma as f32);
+            }
+        }
+    }
+    Ok(image)
+}
+
+/// Runs the imager once per pixel: `Ci` (premultiplied), `Oi` and
+/// `alpha` in, `P` the raster position of the pixel centre.
+fn apply_imager(
+    imager: &CompiledShader,
+    image: &mut Image,
+    backend: Backend,
+) -> Result<(), String> {
+    let n = image.rgba.len();
+    let err = |e: api::Error| format!("imager: {e}");
+    let mut pts = Points::new(n);
+    let ci: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    let oi: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[3]; 3]).collect();
+    let alpha: Vec<f32> = image.rgba.iter().map(|p| p[3]).collect();
+    let pos: Vec<[f32; 3]> = (0..n)
+        .map(|i| {
+            [
+                (i % image.width) as f32 + 0.5,
+                (i / image.width) as f32 + 0.5,
+                0.0,
+            ]
+        })
+        .collect();
+    pts.set_triple("Ci", &ci).map_err(err)?;
+    pts.set_triple("Oi", &oi).map_err(err)?;
+    pts.set_float("alpha", &alpha).map_err(err)?;
+    pts.set_triple("P", &pos).map_err(err)?;
+    let out = api::run(imager, &pts, backend).map_err(err)?;
+    for (i, p) in image.rgba.iter_mut().enumerate() {
+        if let Some(c) = out.triple("Ci", i) {
+            p[..3].copy_from_slice(&c);
+        }
+        if let Some(a) = out.float("alpha", i) {
+            p[3] = a;
+        }
+    }
+    Ok(())
+}
+
+/// The file a scene renders to without `-o`: its `Display` name with a
+/// `.png` extension (Salt writes PNG whatever the display driver).
+pub fn default_output(scene: &RibScene) -> PathBuf {
+    let name = scene.display.as_deref().unwrap_or("out.png");
+    Path::new(name).with_extension("png")
+}

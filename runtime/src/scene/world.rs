@@ -1,0 +1,184 @@
+//! The objects of a RIB scene in camera space, and ray casting against
+//! them: a flat list with a bounding sphere per object (scenes from shader
+//! collections hold a handful of primitives; a BVH would model more than
+//! they need).
+
+use super::camera::Camera;
+use super::shapes::{Local, Shape};
+use super::{dot, scale, sub, Hit};
+use crate::linalg::{self, Mat};
+use crate::rib::RibScene;
+use salt_compiler::ir::MathFn;
+
+/// One primitive of the scene, placed.
+#[derive(Clone, Debug)]
+pub struct Placed {
+    pub shapes: Vec<Shape>,
+    /// Object to camera, and back.
+    pub to_camera: Mat,
+    pub from_camera: Mat,
+    /// Normals flip (`ReverseOrientation`).
+    pub reversed: bool,
+    pub two_sided: bool,
+    /// Bounding sphere in camera space (centre, radius).
+    bound: ([f64; 3], f64),
+}
+
+/// Everything primary rays see.
+#[derive(Clone, Debug)]
+pub struct World {
+    pub camera: Camera,
+    /// One per [`RibScene::objects`] entry, in the same order.
+    pub objects: Vec<Placed>,
+}
+
+/// A hit of a primary ray: which object, where, and its geometry.
+#[derive(Clone, Copy, Debug)]
+pub struct WorldHit {
+    pub object: usize,
+    pub depth: f64,
+    pub hit: Hit,
+}
+
+impl World {
+    pub fn new(scene: &RibScene) -> World {
+        let objects = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let shapes = Shape::from_geometry(&o.geometry);
+                let corners: Vec<[f64; 3]> = shapes
+                    .iter()
+                    .flat_map(Shape::bound_points)
+                    .map(|p| linalg::transform(MathFn::TransformPoint, &o.to_camera, p))
+                    .collect();
+                Placed {
+                    shapes,
+                    to_camera: o.to_camera,
+                    from_camera: linalg::inverse(&o.to_camera),
+                    reversed: o.attributes.reversed,
+                    two_sided: o.attributes.two_sided,
+                    bound: bounding_sphere(&corners),
+                }
+            })
+            .collect();
+        World {
+            camera: Camera::from_rib(scene),
+            objects,
+        }
+    }
+
+    /// The nearest visible hit through raster position (x, y).
+    pub fn trace(&self, x: f64, y: f64) -> Option<WorldHit> {
+        let (o, d) = self.camera.ray(x, y);
+        let mut best: Option<WorldHit> = None;
+        for (idx, obj) in self.objects.iter().enumerate() {
+            let tmax = best.map_or(self.camera.far, |b| b.depth);
+            if !hits_sphere(obj.bound, o, d, self.camera.near, tmax) {
+                continue;
+            }
+            if let Some((t, hit)) = obj.intersect(o, d, self.camera.near, tmax) {
+                best = Some(WorldHit {
+                    object: idx,
+                    depth: t,
+                    hit,
+                });
+            }
+        }
+        best
+    }
+}
+
+impl Placed {
+    /// The nearest hit with t in (tmin, tmax); one-sided objects skip
+    /// hits seen from behind.
+    fn intersect(&self, o: [f64; 3], d: [f64; 3], tmin: f64, tmax: f64) -> Option<(f64, Hit)> {
+        let oo = linalg::transform(MathFn::TransformPoint, &self.from_camera, o);
+        let od = linalg::transform(MathFn::TransformVector, &self.from_camera, d);
+        let mut best: Option<(f64, Hit)> = None;
+        for shape in &self.shapes {
+            let mut lo = tmin;
+            // A one-sided object may hide its back faces in front of a
+            // front face: look again behind each skipped hit.
+            for _ in 0..8 {
+                let hi = best.map_or(tmax, |b| b.0);
+                let Some(rh) = shape.intersect(oo, od, lo, hi) else {
+                    break;
+                };
+                let hit = self.to_hit(&shape.hit_geometry(rh.face, rh.u, rh.v), scale(d, rh.t));
+                if self.two_sided || dot(hit.ng, hit.i) < 0.0 {
+                    best = Some((rh.t, hit));
+                    break;
+                }
+                lo = rh.t * (1.0 + 1e-12) + 1e-12;
+            }
+        }
+        best
+    }
+
+    /// Object-space geometry to a camera-space [`Hit`].
+    fn to_hit(&self, l: &Local, incident: [f64; 3]) -> Hit {
+        let point = |p| linalg::transform(MathFn::TransformPoint, &self.to_camera, p);
+        let vector = |v| linalg::transform(MathFn::TransformVector, &self.to_camera, v);
+        // n' = n (M^-1)^T, with M^-1 = from_camera.
+        let m = &self.from_camera;
+        let flip = if self.reversed { -1.0 } else { 1.0 };
+        let normal = |n: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|c| {
+                flip * (n[0] * m[4 * c] + n[1] * m[4 * c + 1] + n[2] * m[4 * c + 2])
+            })
+        };
+        Hit {
+            p: point(l.p),
+            n: normal(l.n),
+            ng: normal(l.ng),
+            u: l.u,
+            v: l.v,
+            s: l.st[0],
+            t: l.st[1],
+            dsdu: l.dstdu[0],
+            dtdu: l.dstdu[1],
+            dsdv: l.dstdv[0],
+            dtdv: l.dstdv[1],
+            dpdu: vector(l.dpdu),
+            dpdv: vector(l.dpdv),
+            dndu: normal(l.dndu),
+            dndv: normal(l.dndv),
+            i: incident,
+        }
+    }
+}
+
+fn bounding_sphere(points: &[[f64; 3]]) -> ([f64; 3], f64) {
+    if points.is_empty() {
+        return ([0.0; 3], 0.0);
+    }
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for c in 0..3 {
+            lo[c] = lo[c].min(p[c]);
+            hi[c] = hi[c].max(p[c]);
+        }
+    }
+    let centre = scale([lo[0] + hi[0], lo[1] + hi[1], lo[2] + hi[2]], 0.5);
+    let r = points
+        .iter()
+        .map(|p| dot(sub(*p, centre), sub(*p, centre)).sqrt())
+        .fold(0.0, f64::max);
+    (centre, r * (1.0 + 1e-9) + 1e-9)
+}
+
+fn hits_sphere((c, r): ([f64; 3], f64), o: [f64; 3], d: [f64; 3], tmin: f64, tmax: f64) -> bool {
+    let oc = sub(o, c);
+    let a = dot(d, d);
+    let b = dot(oc, d);
+    let cc = dot(oc, oc) - r * r;
+    let disc = b * b - a * cc;
+    if disc < 0.0 {
+        return false;
+    }
+    let s = disc.sqrt();
+    let (t0, t1) = ((-b - s) / a, (-b + s) / a);
+    t1 >= tmin && t0 <= tmax
+}
