@@ -12,13 +12,17 @@ color diffuse(normal Nn)
     return C;
 }
 
+/* Lights with a parameter `__nonspecular` of 1 add no highlight (the
+   convention of RenderMan's standard lights). */
 color specular(normal Nn; vector V; float roughness)
 {
     extern point P;
     color C = 0;
     illuminance(P, Nn, PI / 2) {
+        float nonspecular = 0;
+        lightsource("__nonspecular", nonspecular);
         vector H = normalize(normalize(L) + V);
-        C += Cl * pow(max(0, Nn . H), 1 / roughness);
+        C += Cl * pow(max(0, Nn . H), 1 / roughness) * (1 - nonspecular);
     }
     return C;
 }

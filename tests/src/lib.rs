@@ -1,7 +1,23 @@
 //! Helpers shared by the integration suites in `tests/tests`.
 
+use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
 use salt_runtime::render::ShadingPoints;
 use salt_runtime::scene::Scene;
+use std::sync::OnceLock;
+
+/// The GPU (lavapipe in CI), opened once per test binary; `None` skips a
+/// GPU test, unless `SALT_REQUIRE_GPU=1` makes a missing GPU a failure.
+pub fn gpu() -> Option<&'static Gpu> {
+    static GPU: OnceLock<Result<Gpu, GpuError>> = OnceLock::new();
+    match GPU.get_or_init(Gpu::new) {
+        Ok(g) => Some(g),
+        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}
 
 /// What a conformance file expects, from its header comments.
 pub enum Expect {

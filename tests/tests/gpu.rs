@@ -3,24 +3,12 @@
 //! `.ci/run` sets after installing lavapipe) a missing adapter fails them.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
+use salt_runtime::gpu::GpuError;
 use salt_runtime::interp::RunOptions;
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
+use salt_tests::gpu;
 use std::path::Path;
-use std::sync::OnceLock;
-
-fn gpu() -> Option<&'static Gpu> {
-    static GPU: OnceLock<Result<Gpu, GpuError>> = OnceLock::new();
-    match GPU.get_or_init(Gpu::new) {
-        Ok(g) => Some(g),
-        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
-        Err(e) => {
-            eprintln!("skipping GPU test: {e}");
-            None
-        }
-    }
-}
 
 /// Max per-channel difference between the two backends for a shader.
 fn diff(path: &Path, method: Option<&str>, scene: Primitive, size: usize) -> Result<f32, GpuError> {

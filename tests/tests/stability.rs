@@ -1,19 +1,8 @@
 //! The stability studies' headline numbers (`salt_runtime::stability`),
 //! each bounded by the measurement and the theory, so a regression fails.
 
-use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::stability as st;
-
-fn gpu() -> Option<Gpu> {
-    match Gpu::new() {
-        Ok(g) => Some(g),
-        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
-        Err(e) => {
-            eprintln!("skipping the GPU half: {e}");
-            None
-        }
-    }
-}
+use salt_tests::gpu;
 
 /// Both backends on the magnitude sweep: the same breakdown points, and
 /// every special input (NaN, infinities, -0, integers and their f32
@@ -24,7 +13,7 @@ fn gpu() -> Option<Gpu> {
 #[test]
 fn the_studies_agree_on_both_backends() {
     let Some(g) = gpu() else { return };
-    let rows = st::magnitude(&["perlin02", "value"], 1000, Some(&g));
+    let rows = st::magnitude(&["perlin02", "value"], 1000, Some(g));
     for m in ["perlin02", "value"] {
         for t in [1e-3, 1e-1] {
             assert_eq!(
@@ -36,7 +25,7 @@ fn the_studies_agree_on_both_backends() {
     }
     // The GPU's texture unit (lavapipe filters exactly) gives the
     // interpreter's figures.
-    let tex = st::texture_rate(2000, Some(&g));
+    let tex = st::texture_rate(2000, Some(g));
     for (cpu, gpu) in [("exact", "gpu-exact"), ("filtered", "gpu-filtered")] {
         for t in [1, 4, 16] {
             let at = |m: &str| {
@@ -53,7 +42,7 @@ fn the_studies_agree_on_both_backends() {
             );
         }
     }
-    let special = st::special_inputs(Some(&g));
+    let special = st::special_inputs(Some(g));
     assert_eq!(special.len(), 7 * st::SPECIAL_INPUTS.len());
     for r in &special {
         let gv = r.gpu.expect("GPU ran");

@@ -374,7 +374,7 @@ pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
         }
     }
     if let Some(imager) = &cs.imager {
-        apply_imager(imager, &mut image, backend)?;
+        apply_imager(imager, &mut image, &cs.world.camera, backend)?;
     }
     let (gain, gamma) = cs.scene.exposure;
     if gain != 1.0 || gamma != 1.0 {
@@ -388,15 +388,28 @@ pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
 }
 
 /// Runs the imager once per pixel: `Ci` (premultiplied), `Oi` and
-/// `alpha` in, `P` the raster position of the pixel centre.
+/// `alpha` in, `P` the raster position of the pixel centre. An imager's
+/// current space is raster space, so "screen" and "NDC" are given
+/// relative to it.
 fn apply_imager(
     imager: &CompiledShader,
     image: &mut Image,
+    camera: &crate::scene::camera::Camera,
     backend: Backend,
 ) -> Result<(), String> {
     let n = image.rgba.len();
     let err = |e: api::Error| format!("imager: {e}");
     let mut pts = Points::new(n);
+    let spaces = camera.spaces();
+    let raster_to_camera = spaces
+        .iter()
+        .find(|(s, _)| s == "raster")
+        .expect("raster")
+        .1;
+    let camera_to_raster = crate::linalg::inverse(&raster_to_camera);
+    for (name, to_camera) in &spaces {
+        pts.set_space(name, crate::linalg::mul(to_camera, &camera_to_raster));
+    }
     let ci: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[0], p[1], p[2]]).collect();
     let oi: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[3]; 3]).collect();
     let alpha: Vec<f32> = image.rgba.iter().map(|p| p[3]).collect();

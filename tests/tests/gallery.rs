@@ -1,0 +1,100 @@
+//! The gallery's RIB scenes (`examples/*.rib`) re-rendered on both
+//! backends against their committed images (`docs/gallery/NAME.png`,
+//! written by `salt render examples/NAME.rib -o docs/gallery/NAME.png
+//! --backend interp`; `SALT_BLESS=1` rewrites them from this test).
+//!
+//! Tolerance: a pixel matches when every channel is within 2/255. At most
+//! 0.5% of the pixels may miss, because a sample on a hard edge of a
+//! pattern (a checker square, a cellnoise dot, a gobo threshold) can fall
+//! on either side between f32 on the GPU and the interpreter, or between
+//! machines' libm; a changed look misses on far more. The mean difference
+//! must stay under 0.25/255.
+
+use salt_runtime::api::Backend;
+use salt_runtime::rib::{self, render as rib_render};
+use salt_tests::gpu;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+/// Reads and compiles `examples/NAME.rib`.
+pub fn compiled(name: &str) -> rib_render::CompiledScene {
+    let path = root().join("examples").join(format!("{name}.rib"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (scene, diags) = rib::read(&mut sources, &path.display().to_string(), &text);
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    match rib_render::compile_scene(scene, &path, sources, &rib_render::SceneOptions::default()) {
+        Ok(cs) => {
+            assert!(!cs.warnings.has_errors());
+            cs
+        }
+        Err((sources, d)) => panic!("{}", d.render(&sources)),
+    }
+}
+
+fn check(name: &str, backend: Backend) {
+    let cs = compiled(name);
+    let img = rib_render::render(&cs, backend).unwrap();
+    let got = img.to_rgba8();
+    let file = root().join("docs/gallery").join(format!("{name}.png"));
+    if std::env::var("SALT_BLESS").is_ok_and(|v| v == "1")
+        && matches!(backend, Backend::Interpreter)
+    {
+        img.save_png(&file).unwrap();
+    }
+    let reference = image::open(&file)
+        .unwrap_or_else(|e| panic!("{}: {e}", file.display()))
+        .to_rgba8();
+    assert_eq!(
+        reference.dimensions(),
+        (img.width as u32, img.height as u32)
+    );
+    let diffs: Vec<i32> = got
+        .chunks(4)
+        .zip(reference.as_raw().chunks(4))
+        .map(|(a, b)| {
+            (0..4)
+                .map(|c| (a[c] as i32 - b[c] as i32).abs())
+                .max()
+                .unwrap()
+        })
+        .collect();
+    let off = diffs.iter().filter(|d| **d > 2).count();
+    let mean = diffs.iter().sum::<i32>() as f64 / diffs.len() as f64;
+    let max = diffs.iter().max().copied().unwrap_or(0);
+    eprintln!("{name}: {off} pixels over 2/255, mean {mean:.4}/255, max {max}/255");
+    assert!(
+        off * 200 <= diffs.len() && mean < 0.25,
+        "{name}: {off} of {} pixels differ by more than 2/255 (mean {mean:.3}/255)",
+        diffs.len()
+    );
+    // Something was drawn: most pixels are covered by an object or the imager.
+    assert!(got.chunks(4).filter(|p| p[3] > 0).count() * 4 > diffs.len());
+}
+
+macro_rules! scene_tests {
+    ($($name:ident),*) => {$(
+        mod $name {
+            use super::*;
+
+            #[test]
+            fn interpreter() {
+                check(stringify!($name), Backend::Interpreter);
+            }
+
+            #[test]
+            fn gpu() {
+                let Some(g) = super::gpu() else { return };
+                check(stringify!($name), Backend::Gpu(g));
+            }
+        }
+    )*};
+}
+
+scene_tests!(noises, dented, clouds, spots);
