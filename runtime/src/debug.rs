@@ -7,8 +7,8 @@
 //! pixel) and then explained here, on the interpreter, which is the oracle.
 
 use crate::interp::{Batch, Machine, Real, RunError, RunOptions, TraceEvent};
-use crate::render::{input_for, point_id, shade_interp, ShadingPoints};
-use crate::scene::Scene;
+use crate::render::{input_for, point_id, shade_interp, ShadingPoints, Spaces};
+
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
 use serde_json::json;
@@ -43,7 +43,7 @@ impl std::error::Error for DebugError {}
 /// Traces the first sample of pixel (x, y) with the interpreter in f32.
 pub fn trace_pixel(
     kernel: &Kernel,
-    scene: &Scene,
+    scene: &dyn Spaces,
     pts: &ShadingPoints,
     (x, y): (usize, usize),
     opts: &RunOptions,
@@ -279,7 +279,7 @@ fn nums(v: &[f64]) -> serde_json::Value {
 /// raster order, and the mask image (white where not finite).
 pub fn nonfinite_pixels(
     kernel: &Kernel,
-    scene: &Scene,
+    scene: &dyn Spaces,
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<(Vec<(usize, usize)>, crate::render::Image), RunError> {

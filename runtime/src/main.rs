@@ -106,6 +106,10 @@ enum Command {
         /// Also write the table `--noise auto` reads to this file.
         #[arg(long, value_name = "CSV")]
         write_table: Option<PathBuf>,
+        /// Time these RIB scenes by phase instead (compile, visibility,
+        /// shading per backend): DIR/scenes.csv.
+        #[arg(long, value_name = "RIB", num_args = 1..)]
+        scenes: Vec<PathBuf>,
     },
     /// Render a surface shader on the default scene, or a RIB scene, to a
     /// PNG (with alpha).
@@ -316,7 +320,14 @@ fn run(cli: Cli) -> Result<(), String> {
             backend,
             dims,
             write_table,
-        } => bench_command(&out, quick, backend, &dims, write_table.as_deref()),
+            scenes,
+        } => {
+            if scenes.is_empty() {
+                bench_command(&out, quick, backend, &dims, write_table.as_deref())
+            } else {
+                bench_scenes_command(&out, &scenes, backend)
+            }
+        }
         Command::Compile {
             file,
             output,
@@ -376,6 +387,12 @@ fn run(cli: Cli) -> Result<(), String> {
             size,
             shade,
         } => {
+            if is_rib(&file) {
+                let Some(p) = pixel.filter(|_| !nan) else {
+                    return Err("error: `salt debug SCENE.rib` needs --pixel X,Y (--nan works on one shader)".into());
+                };
+                return debug_rib(&file, parse_pixel(&p)?, &watch, json, &shade.src);
+            }
             let (w, h) = parse_size(&size)?;
             let (c, scene, opts) = prepare(&file, &shade)?;
             let kernel = &c.shader.as_ref().expect("ok").kernel;
@@ -806,6 +823,59 @@ fn check_rib(path: &Path, src: &SourceArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// `salt debug SCENE.rib --pixel X,Y`: the trace of the first sample of
+/// the pixel through its object's connected shaders.
+fn debug_rib(
+    path: &Path,
+    (x, y): (usize, usize),
+    watch: &[String],
+    json: bool,
+    src: &SourceArgs,
+) -> Result<(), String> {
+    let cs = load_rib(path, src)?;
+    let points = rib_render::visibility(&cs).map_err(|e| format!("error: {e}"))?;
+    let (w, h) = (cs.scene.width, cs.scene.height);
+    if x >= w || y >= h {
+        return Err(format!(
+            "error: pixel ({x}, {y}) is outside the {w}x{h} image"
+        ));
+    }
+    let pixel = y * w + x;
+    let Some(object) = points.iter().position(|p| p.pixel.contains(&pixel)) else {
+        return Err(format!("error: pixel ({x}, {y}) sees no object"));
+    };
+    let kernel = &cs.kernels[object];
+    eprintln!(
+        "pixel ({x}, {y}) sees object {} ({})",
+        object + 1,
+        cs.sources.location(cs.scene.objects[object].span)
+    );
+    let opts = RunOptions {
+        textures: TextureCache::new(cs.texture_dirs.clone()),
+        ..RunOptions::default()
+    };
+    let t = salt_runtime::debug::trace_pixel(
+        kernel,
+        &cs.spaces[object],
+        &points[object],
+        (x, y),
+        &opts,
+    )
+    .map_err(|e| format!("error: {e}"))?;
+    if json {
+        println!(
+            "{}",
+            salt_runtime::debug::to_json(&t, kernel, &cs.sources, watch)
+        );
+    } else {
+        print!(
+            "{}",
+            salt_runtime::debug::format_text(&t, kernel, &cs.sources, watch)
+        );
+    }
+    Ok(())
+}
+
 /// `salt render SCENE.rib`.
 fn render_rib(
     path: &Path,
@@ -1121,6 +1191,53 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
             out.display()
         ),
     }
+    Ok(())
+}
+
+/// `salt bench --scenes`.
+fn bench_scenes_command(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result<(), String> {
+    let gpu = match backend {
+        Backend::Interp => None,
+        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
+        Backend::Auto => Gpu::new()
+            .map_err(|e| {
+                eprintln!(
+                    "note: {}; no GPU rows",
+                    e.to_string().lines().next().unwrap_or("")
+                )
+            })
+            .ok(),
+    };
+    let paths: Vec<&Path> = scenes.iter().map(PathBuf::as_path).collect();
+    let rows = salt_runtime::bench::scenes::run(
+        &paths,
+        gpu.as_ref(),
+        backend != Backend::Gpu,
+        &Default::default(),
+    )
+    .map_err(|e| format!("error: {e}"))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let file = out.join("scenes.csv");
+    std::fs::write(&file, salt_runtime::bench::scenes::csv(&rows))
+        .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
+    eprintln!(
+        "{:<10} {:<7} {:>9} {:>10} {:>12} {:>10} {:>12}",
+        "scene", "backend", "points", "compile ms", "visibility ms", "shade ms", "points/s"
+    );
+    for r in &rows {
+        eprintln!(
+            "{:<10} {:<7} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0}",
+            r.scene,
+            r.backend,
+            r.points,
+            r.compile_ms,
+            r.visibility_ms,
+            r.shade_ms,
+            r.points as f64 / (r.shade_ms / 1e3)
+        );
+    }
+    eprintln!("wrote {}", file.display());
     Ok(())
 }
 

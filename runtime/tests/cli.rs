@@ -164,7 +164,12 @@ fn stability_quick_writes_every_study() {
 
 #[test]
 fn check_reads_rib_scenes() {
+    // Its shaders are the gallery's (wood, dented, vignette) and standard ones.
     let (code, _, err) = salt(&["check", "tests/rib/scene.rib"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("error: cannot find shader `wood`"), "{err}");
+    assert!(err.contains("scene.rib:22:13"), "{err}");
+    let (code, _, err) = salt(&["check", "tests/rib/scene.rib", "--shader-path", "examples"]);
     assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("320x240, 2 light(s), 5 object(s), output scene.tif"),
@@ -228,5 +233,83 @@ fn new_option_errors_have_locations_and_exit_1() {
     let (code, _, err) = salt(&["bench", "--dims", "5", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("--dims takes dimensions 1 to 4"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_debug_and_bench_rib_scenes() {
+    let dir = std::env::temp_dir().join(format!("salt-rib-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A scene without an imager keeps its background transparent.
+    let rib = dir.join("ball.rib");
+    std::fs::write(
+        &rib,
+        "Format 64 48 1\nDisplay \"ball.tif\" \"file\" \"rgba\"\nProjection \"perspective\" \"fov\" [30]\n\
+         Translate 0 0 5\nWorldBegin\nLightSource \"distantlight\" 1\nSurface \"plastic\"\n\
+         Sphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let png = dir.join("ball.png");
+    let (code, _, err) = salt(&[
+        "render",
+        rib.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--backend",
+        "interp",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("64x48, 2x2 samples, 1 object(s)"), "{err}");
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (64, 48));
+    assert_eq!(img.get_pixel(0, 0)[3], 0, "background is transparent");
+    assert_eq!(img.get_pixel(32, 24)[3], 255, "the sphere is opaque");
+    // An edge pixel is partly covered: its alpha is between (antialiasing).
+    assert!(img.pixels().any(|p| p[3] > 0 && p[3] < 255));
+
+    let (code, out, err) = salt(&[
+        "debug",
+        "examples/spots.rib",
+        "--pixel",
+        "100,150",
+        "--watch",
+        "inside",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("pixel (100, 150) sees object 1 (examples/spots.rib:"),
+        "{err}"
+    );
+    assert!(
+        out.contains("spots.sl:") && out.contains("inside ="),
+        "{out}"
+    );
+    let (code, _, err) = salt(&["debug", "examples/spots.rib", "--pixel", "2,2"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("pixel (2, 2) sees no object"), "{err}");
+
+    let (code, _, err) = salt(&["render", "no/such/scene.rib"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read `no/such/scene.rib`"), "{err}");
+
+    let out_dir = dir.join("bench");
+    let (code, _, err) = salt(&[
+        "bench",
+        "--scenes",
+        "examples/spots.rib",
+        "--backend",
+        "interp",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(out_dir.join("scenes.csv")).unwrap();
+    let row: Vec<&str> = csv.lines().nth(1).expect("a row").split(',').collect();
+    assert_eq!(
+        (row[0], row[1], row[3], row[4]),
+        ("spots", "interp", "120000", "4"),
+        "{csv}"
+    );
+    assert!(row[10].parse::<f64>().unwrap() > 0.0, "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -103,7 +103,7 @@ fn reads_the_classic_requests() {
     );
     assert!(matches!(&s.objects[3].geometry, Geometry::Mesh { faces, .. } if faces.len() == 2));
     assert!(matches!(s.objects[4].geometry, Geometry::Patch { .. }));
-    assert_eq!(s.imager.as_ref().unwrap().name, "background");
+    assert_eq!(s.imager.as_ref().unwrap().name, "vignette");
     assert!(s.spaces.contains_key("worldspace") && s.spaces.contains_key("world"));
     // Ignored requests are reported once each, as warnings.
     let warnings: Vec<String> = diags
@@ -181,6 +181,81 @@ fn bad_scenes_are_diagnosed_at_line_and_column() {
     ];
     for (text, line, col, msg) in cases {
         let (_, sources, diags) = read(text);
+        let d = diags
+            .list
+            .iter()
+            .find(|d| d.severity == Severity::Error)
+            .unwrap_or_else(|| panic!("no error for {text:?}"));
+        assert!(d.message.starts_with(msg), "{text:?}: {}", d.message);
+        assert_eq!(
+            sources.line_col(d.span),
+            (*line, *col),
+            "{text:?}: {}",
+            d.message
+        );
+    }
+}
+
+/// Shaders a scene names are found and bound when it is compiled; what
+/// does not fit is an error at the RIB request (line, column, message
+/// start).
+#[test]
+fn bad_shader_bindings_are_diagnosed_at_the_request() {
+    let cases: &[(&str, usize, usize, &str)] = &[
+        ("Surface \"nosuch\"\n", 3, 9, "cannot find shader `nosuch`"),
+        (
+            "Surface \"plastic\" \"color Kd\" [1 0 0]\n",
+            3,
+            9,
+            "the value given for `Kd` (3 numbers [1 0 0]) does not fit its type float",
+        ),
+        (
+            "Surface \"plastic\" \"Kz\" [1]\n",
+            3,
+            9,
+            "`Kz` is not a parameter of shader `plastic`",
+        ),
+        (
+            "Surface \"matte\" \"string Kd\" \"x\"\n",
+            3,
+            9,
+            "parameter `Kd` is a float, but the value given is the string \"x\"",
+        ),
+        (
+            "Surface \"pointlight\"\n",
+            3,
+            9,
+            "`pointlight` is a light shader, but it is bound as the surface",
+        ),
+        (
+            "Displacement \"plastic\"\n",
+            3,
+            14,
+            "`plastic` is a surface shader, but it is bound as the displacement",
+        ),
+        (
+            "LightSource \"fog\" 1\n",
+            3,
+            13,
+            "`fog` is a volume shader, but it is bound as the light source",
+        ),
+    ];
+    for (bind, line, col, msg) in cases {
+        let text = format!(
+            "WorldBegin\nLightSource \"distantlight\" 9\n{bind}Sphere 1 -1 1 360\nWorldEnd\n"
+        );
+        let (scene, sources, diags) = read(&text);
+        assert!(!diags.has_errors(), "{}", diags.render(&sources));
+        let err = match salt_runtime::rib::render::compile_scene(
+            scene,
+            std::path::Path::new("t.rib"),
+            sources,
+            &Default::default(),
+        ) {
+            Ok(_) => panic!("{text:?} compiled"),
+            Err(e) => e,
+        };
+        let (sources, diags) = err;
         let d = diags
             .list
             .iter()

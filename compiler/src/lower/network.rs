@@ -5,7 +5,9 @@
 //! The shaders run in the pipeline order of the RenderMan shading model,
 //! as segments of one body:
 //!
-//!     displacement (P, N) -> surface (Ci, Oi) <-> lights -> atmosphere (Ci, Oi)
+//! ```text
+//! displacement (P, N) -> surface (Ci, Oi) <-> lights -> atmosphere (Ci, Oi)
+//! ```
 //!
 //! Connection rules, each with a test in `tests/tests/connection.rs`:
 //! - The segments share the shading globals, so what one writes the next

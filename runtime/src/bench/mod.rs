@@ -16,6 +16,7 @@
 //!   ([`salt_compiler::noise::cost`]).
 
 pub mod chart;
+pub mod scenes;
 
 use crate::eval::eval_rows;
 use crate::gpu::{Gpu, GpuBatch};

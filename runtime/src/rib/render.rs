@@ -287,6 +287,9 @@ pub fn samples(scene: &RibScene) -> (usize, usize) {
     (f(scene.pixel_samples.0), f(scene.pixel_samples.1))
 }
 
+/// A sample's hit: object, pixel, geometry, footprint (du, dv).
+type SampleHit = (usize, usize, crate::scene::Hit, f64, f64);
+
 /// The shading points of each object: every sample of every pixel whose
 /// nearest hit is that object, with its pixel footprint.
 pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
@@ -297,7 +300,7 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
             "{w}x{h} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
         ));
     }
-    let rows: Vec<Vec<(usize, usize, crate::scene::Hit, f64, f64)>> = (0..h)
+    let rows: Vec<Vec<SampleHit>> = (0..h)
         .into_par_iter()
         .map(|y| {
             let mut out = Vec::new();
@@ -337,9 +340,19 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
     Ok(per_object)
 }
 
-/// Renders the scene: shading on `backend`, then the imager and exposure.
+/// Renders the scene: visibility, then [`shade`].
 pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
     let points = visibility(cs)?;
+    shade(cs, &points, backend)
+}
+
+/// Shades each object's points on `backend`, then applies the imager and
+/// exposure.
+pub fn shade(
+    cs: &CompiledScene,
+    points: &[ShadingPoints],
+    backend: Backend,
+) -> Result<Image, String> {
     let textures = TextureCache::new(cs.texture_dirs.clone());
     let opts = RunOptions {
         textures: textures.clone(),
@@ -352,7 +365,7 @@ pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
         height: h,
         rgba: vec![[0.0; 4]; w * h],
     };
-    for ((kernel, pts), spaces) in cs.kernels.iter().zip(&points).zip(&cs.spaces) {
+    for ((kernel, pts), spaces) in cs.kernels.iter().zip(points).zip(&cs.spaces) {
         if pts.hits.is_empty() {
             continue;
         }

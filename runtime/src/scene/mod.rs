@@ -101,11 +101,28 @@ impl Scene {
     }
 
     /// Named coordinate systems as (space -> camera) matrices. World,
-    /// object and shader space coincide in the default scene.
+    /// object and shader space coincide in the default scene; its screen
+    /// spaces are those of a square frame, and raster space is NDC (the
+    /// default scene has no fixed image size).
     pub fn space(&self, name: &str) -> Option<Mat> {
         match name {
             "current" | "camera" => Some(linalg::IDENTITY),
             "world" | "object" | "shader" => Some(self.object_to_camera),
+            "screen" | "NDC" | "raster" => {
+                let camera = camera::Camera {
+                    width: 1,
+                    height: 1,
+                    window: [-1.0, 1.0, -1.0, 1.0],
+                    tan_half_fov: Some((self.fov.to_radians() / 2.0).tan()),
+                    near: 1e-3,
+                    far: f64::INFINITY,
+                };
+                camera
+                    .spaces()
+                    .into_iter()
+                    .find(|(n, _)| n == name)
+                    .map(|(_, m)| m)
+            }
             _ => None,
         }
     }

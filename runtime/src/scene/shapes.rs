@@ -565,7 +565,7 @@ fn hyperboloid(
     let angle = |x: f64, y: f64| y.atan2(x).rem_euclid(TAU);
     // For each candidate t, the line parameter v of the hit's height.
     let finish = |t: f64, v: f64| -> Option<RayHit> {
-        if !(t > tmin && t < tmax) || !(-1e-9..=1.0 + 1e-9).contains(&v) {
+        if !(t > tmin && t < tmax && (-1e-9..=1.0 + 1e-9).contains(&v)) {
             return None;
         }
         let p = add(o, scale(d, t));

@@ -1,0 +1,128 @@
+//! `salt bench --scenes`: whole RIB scenes timed by phase, on each
+//! backend: compiling the scene's shaders (front end and connection, per
+//! object), visibility (CPU ray casting, with each sample's footprint) and
+//! shading (every object's kernel on its points, the imager, exposure).
+//! Shading is the median of 3 runs after one warm-up, so GPU pipelines
+//! are built outside the timing; the GPU figure is wall clock around
+//! upload, dispatch and readback.
+
+use crate::api::Backend;
+use crate::gpu::Gpu;
+use crate::rib::{self, render as rib_render};
+use salt_compiler::diag::SourceMap;
+use std::path::Path;
+use std::time::Instant;
+
+/// One scene on one backend.
+#[derive(Clone, Debug)]
+pub struct SceneRow {
+    pub scene: String,
+    /// `gpu` or `interp`.
+    pub backend: &'static str,
+    pub device: String,
+    pub pixels: usize,
+    pub samples: usize,
+    /// Shading points (samples that hit an object).
+    pub points: usize,
+    pub objects: usize,
+    /// IR expressions over all the scene's kernels.
+    pub kernel_exprs: usize,
+    pub compile_ms: f64,
+    pub visibility_ms: f64,
+    pub shade_ms: f64,
+    pub shade_min_ms: f64,
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Times each scene on the interpreter (when `interp`) and the GPU (when
+/// given).
+pub fn run(
+    scenes: &[&Path],
+    gpu: Option<&Gpu>,
+    interp: bool,
+    opts: &rib_render::SceneOptions,
+) -> Result<Vec<SceneRow>, String> {
+    let mut rows = Vec::new();
+    for path in scenes {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+        let t = Instant::now();
+        let mut sources = SourceMap::new();
+        let (scene, d) = rib::read(&mut sources, &path.display().to_string(), &text);
+        if d.has_errors() {
+            return Err(d.render(&sources));
+        }
+        let cs =
+            rib_render::compile_scene(scene, path, sources, opts).map_err(|(s, d)| d.render(&s))?;
+        let compile_ms = ms(t);
+        let t = Instant::now();
+        let points = rib_render::visibility(&cs)?;
+        let visibility_ms = ms(t);
+        let (sx, sy) = rib_render::samples(&cs.scene);
+        let mut backends: Vec<(&'static str, String, Backend)> = Vec::new();
+        if interp {
+            let cpu = format!("cpu ({} threads)", rayon::current_num_threads());
+            backends.push(("interp", cpu, Backend::Interpreter));
+        }
+        if let Some(g) = gpu {
+            backends.push(("gpu", g.adapter.name.clone(), Backend::Gpu(g)));
+        }
+        for (name, device, backend) in backends {
+            rib_render::shade(&cs, &points, backend)?;
+            let mut times: Vec<f64> = (0..3)
+                .map(|_| {
+                    let t = Instant::now();
+                    rib_render::shade(&cs, &points, backend).map(|_| ms(t))
+                })
+                .collect::<Result<_, _>>()?;
+            times.sort_by(f64::total_cmp);
+            rows.push(SceneRow {
+                scene: path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                backend: name,
+                device,
+                pixels: cs.scene.width * cs.scene.height,
+                samples: sx * sy,
+                points: points.iter().map(|p| p.hits.len()).sum(),
+                objects: cs.kernels.len(),
+                kernel_exprs: cs.kernels.iter().map(|k| k.exprs.len()).sum(),
+                compile_ms,
+                visibility_ms,
+                shade_ms: times[1],
+                shade_min_ms: times[0],
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The rows as CSV (with shading points per second).
+pub fn csv(rows: &[SceneRow]) -> String {
+    let mut out = String::from(
+        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s\n",
+    );
+    for r in rows {
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0}\n",
+            r.scene,
+            r.backend,
+            r.device.replace(',', ";"),
+            r.pixels,
+            r.samples,
+            r.points,
+            r.objects,
+            r.kernel_exprs,
+            r.compile_ms,
+            r.visibility_ms,
+            r.shade_ms,
+            r.shade_min_ms,
+            r.points as f64 / (r.shade_ms / 1e3),
+        ));
+    }
+    out
+}

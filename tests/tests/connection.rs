@@ -1,0 +1,229 @@
+//! The connection step (compiler/src/lower/network.rs): one test per rule,
+//! each a tiny RIB scene (an orthographic camera looking at a plane at
+//! depth 5, 2x2 pixels, one sample) whose pixel holds the value the rule
+//! decides, on both backends.
+
+use salt_runtime::api::Backend;
+use salt_runtime::rib::{self, render as rib_render};
+use salt_tests::gpu;
+
+/// Writes `shaders` (name, source) beside a RIB scene whose world block
+/// is `world` followed by the plane, renders it, and returns pixel (0, 0)
+/// (shaded at P = (-0.5, 0.5, 5)), checking the GPU gives the same.
+fn pixel(test: &str, shaders: &[(&str, &str)], world: &str) -> [f32; 4] {
+    let dir = std::env::temp_dir().join(format!("salt-connection-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in shaders {
+        std::fs::write(dir.join(format!("{name}.sl")), text).unwrap();
+    }
+    let rib_text = format!(
+        "Format 2 2 1\nPixelSamples 1 1\nScreenWindow -1 1 -1 1\nWorldBegin\n{world}\n\
+         Patch \"bilinear\" \"P\" [-2 2 5  2 2 5  -2 -2 5  2 -2 5]\nWorldEnd\n"
+    );
+    let path = dir.join("scene.rib");
+    std::fs::write(&path, &rib_text).unwrap();
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (scene, d) = rib::read(&mut sources, &path.display().to_string(), &rib_text);
+    assert!(!d.has_errors(), "{}", d.render(&sources));
+    let cs = rib_render::compile_scene(scene, &path, sources, &Default::default())
+        .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+    let interp = rib_render::render(&cs, Backend::Interpreter).unwrap().rgba[0];
+    if let Some(g) = gpu() {
+        let on_gpu = rib_render::render(&cs, Backend::Gpu(g)).unwrap().rgba[0];
+        for c in 0..4 {
+            assert!(
+                (on_gpu[c] - interp[c]).abs() <= 1e-5 * interp[c].abs().max(1.0),
+                "{test}: GPU {on_gpu:?} vs interpreter {interp:?}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    interp
+}
+
+fn close(got: [f32; 4], want: [f32; 4]) {
+    for c in 0..4 {
+        assert!(
+            (got[c] - want[c]).abs() < 1e-5,
+            "got {got:?}, want {want:?}"
+        );
+    }
+}
+
+#[test]
+fn displacement_output_is_the_surface_input() {
+    let lift = "displacement lift() { P += vector(0, 0, -0.25); N = normal(0, 3, 0); }";
+    let show = "surface show() { Ci = color(zcomp(P), ycomp(normalize(N)), xcomp(P)); }";
+    let got = pixel(
+        "disp",
+        &[("lift", lift), ("show", show)],
+        "Displacement \"lift\"\nSurface \"show\"",
+    );
+    close(got, [4.75, 1.0, -0.5, 1.0]);
+}
+
+#[test]
+fn a_float_value_promotes_to_a_color_parameter() {
+    let tint = "surface tint(color c = 0) { Ci = c; }";
+    let got = pixel(
+        "promote",
+        &[("tint", tint)],
+        "Surface \"tint\" \"float c\" [0.25]",
+    );
+    close(got, [0.25, 0.25, 0.25, 1.0]);
+}
+
+#[test]
+fn missing_parameters_keep_defaults_and_oi_starts_as_os() {
+    let half = "surface half(float k = 0.5; color c = color(0.1, 0.2, 0.3)) { Ci = c * k; }";
+    let got = pixel(
+        "defaults",
+        &[("half", half)],
+        "Opacity [0.5 0.5 0.5]\nColor [1 0 0]\nSurface \"half\"",
+    );
+    close(got, [0.05, 0.1, 0.15, 0.5]);
+}
+
+#[test]
+fn cs_and_os_come_from_color_and_opacity() {
+    let cs = "surface cs() { Ci = Cs; Oi = Os; }";
+    let got = pixel(
+        "csos",
+        &[("cs", cs)],
+        "Color [0.2 0.4 0.6]\nOpacity [0.25 0.25 0.25]\nSurface \"cs\"",
+    );
+    close(got, [0.2, 0.4, 0.6, 0.25]);
+}
+
+#[test]
+fn lights_are_summed_in_illuminance_and_ambient_lights_only_in_ambient() {
+    let sum = "surface sum() { Ci = ambient() * 100; illuminance(P) { Ci += Cl; } }";
+    let got = pixel(
+        "lights",
+        &[("sum", sum)],
+        "LightSource \"ambientlight\" 1 \"intensity\" [0.01]\n\
+         LightSource \"distantlight\" 2 \"intensity\" [0.3]\n\
+         LightSource \"distantlight\" 3 \"intensity\" [0.4]\nSurface \"sum\"",
+    );
+    close(got, [1.7, 1.7, 1.7, 1.0]);
+}
+
+#[test]
+fn illuminance_sees_l_from_the_surface_to_the_light() {
+    let dir = "surface dir() { illuminance(P) { Ci = color normalize(L); } }";
+    let got = pixel(
+        "ldir",
+        &[("dir", dir)],
+        "LightSource \"pointlight\" 1 \"from\" [-0.5 0.5 1]\nSurface \"dir\"",
+    );
+    close(got, [0.0, 0.0, -1.0, 1.0]);
+}
+
+#[test]
+fn a_point_outside_the_illuminate_cone_gets_no_light() {
+    let sum = "surface sum() { Ci = 0.5; illuminance(P) { Ci += Cl; } }";
+    let got = pixel(
+        "cone",
+        &[("sum", sum)],
+        "LightSource \"spotlight\" 1 \"from\" [0 0 0] \"to\" [10 0 1] \"coneangle\" [0.2]\n\
+         Surface \"sum\"",
+    );
+    close(got, [0.5, 0.5, 0.5, 1.0]);
+}
+
+#[test]
+fn a_light_sits_at_its_shader_space_origin_and_its_points_are_in_that_space() {
+    let at = "light at(point from = point \"shader\" (0, 0, 0)) { \
+              illuminate(P) { Cl = color(P) + 10 * color(from); } }";
+    let show = "surface show() { illuminance(P) { Ci = Cl; } }";
+    let got = pixel(
+        "lightspace",
+        &[("at", at), ("show", show)],
+        "TransformBegin\nTranslate 1 2 3\nLightSource \"at\" 1 \"from\" [0 0 1]\nTransformEnd\n\
+         Surface \"show\"",
+    );
+    // P = (1, 2, 3); from = (0, 0, 1) in the light's space = (1, 2, 4).
+    close(got, [11.0, 22.0, 43.0, 1.0]);
+}
+
+#[test]
+fn the_surface_shader_space_is_the_object_space() {
+    let local = "surface local() { Ci = color transform(\"shader\", P); }";
+    let got = pixel(
+        "shaderspace",
+        &[("local", local)],
+        "Translate 0 0 1\nSurface \"local\"",
+    );
+    // The plane is at depth 5 in its own space and 6 in the camera's; the
+    // ray through pixel (0, 0) meets it at (-0.5, 0.5).
+    close(got, [-0.5, 0.5, 5.0, 1.0]);
+}
+
+#[test]
+fn the_atmosphere_takes_the_surface_outputs() {
+    let white = "surface white() { Ci = 0.8; Oi = 0.5; }";
+    let halve = "volume halve() { Ci *= 0.5; Oi *= 2; }";
+    let got = pixel(
+        "atmosphere",
+        &[("white", white), ("halve", halve)],
+        "Surface \"white\"\nAtmosphere \"halve\"",
+    );
+    close(got, [0.4, 0.4, 0.4, 1.0]);
+}
+
+#[test]
+fn an_object_without_a_surface_gets_defaultsurface() {
+    // defaultsurface: Cs * (Ka + Kd * facing), facing = 1 head on.
+    let got = pixel("default", &[], "Color [0.5 0.5 0.5]");
+    close(got, [0.5, 0.5, 0.5, 1.0]);
+}
+
+#[test]
+fn message_passing_reads_the_other_shaders_parameters() {
+    let dent = "displacement dent(float amount = 0.3) { P += amount * normalize(N); }";
+    let probe = "light probe(float tag = 0) { \
+                 float k = -1; surface(\"Kd\", k); \
+                 illuminate(P) { Cl = k; } }";
+    let surf = "surface surf(float Kd = 0.25) { \
+                float a = -1, missing = 7, t; \
+                float found = displacement(\"amount\", a) + displacement(\"nothing\", missing); \
+                color fromlights = 0, tags = 0; \
+                illuminance(P) { \
+                  fromlights += Cl; \
+                  if (lightsource(\"tag\", t) == 1) tags += t; } \
+                Ci = color(a + 10 * found + 100 * missing, comp(fromlights, 0), comp(tags, 0)); }";
+    let got = pixel(
+        "messages",
+        &[("dent", dent), ("probe", probe), ("surf", surf)],
+        "LightSource \"probe\" 1 \"tag\" [2]\nLightSource \"probe\" 2 \"tag\" [5]\n\
+         LightSource \"distantlight\" 3 \"intensity\" [0]\n\
+         Displacement \"dent\" \"amount\" [0.5]\nSurface \"surf\"",
+    );
+    // displacement("amount") = 0.5 found (1), "nothing" absent (0, and
+    // `missing` stays 7); each probe light read the surface's Kd (0.25);
+    // only the two probes have a tag (2 + 5).
+    close(got, [0.5 + 10.0 + 700.0, 0.5, 7.0, 1.0]);
+}
+
+#[test]
+fn the_atmosphere_reads_surface_parameters_and_specular_skips_nonspecular_lights() {
+    let shiny = "surface shiny(float Kd = 0.75) { \
+                 normal Nf = faceforward(normalize(N), I); \
+                 Ci = specular(Nf, -normalize(I), 0.1); }";
+    let tell = "volume tell() { float k = 0; surface(\"Kd\", k); Ci += color(0, 0, k); }";
+    let lights = "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0 0 1]";
+    let lit = pixel(
+        "specular",
+        &[("shiny", shiny), ("tell", tell)],
+        &format!("{lights}\nSurface \"shiny\"\nAtmosphere \"tell\""),
+    );
+    // Head-on light and viewer: the highlight is Cl = 1.
+    close(lit, [1.0, 1.0, 1.75, 1.0]);
+    let gobo = "light quiet(float __nonspecular = 1) { solar(vector(0, 0, 1), 0) { Cl = 1; } }";
+    let unlit = pixel(
+        "nonspecular",
+        &[("shiny", shiny), ("tell", tell), ("quiet", gobo)],
+        "LightSource \"quiet\" 1\nSurface \"shiny\"\nAtmosphere \"tell\"",
+    );
+    close(unlit, [0.0, 0.0, 0.75, 1.0]);
+}
