@@ -597,17 +597,7 @@ fn eval_command(
             )
         }
         (Backend::Auto, Precision::F64) => None,
-        (Backend::Gpu, _) => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
-        (Backend::Auto, _) => match Gpu::new() {
-            Ok(g) => Some(g),
-            Err(e) => {
-                eprintln!(
-                    "note: {}; evaluating with the interpreter",
-                    e.to_string().lines().next().unwrap_or("")
-                );
-                None
-            }
-        },
+        (b, _) => open_gpu(b, "evaluating with the interpreter")?,
     };
     let values = match (&gpu, precision) {
         (Some(g), _) => gpu_eval(g, &kernel, &rows).map_err(|e| format!("error: {e}"))?,
@@ -770,6 +760,22 @@ fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunEr
 }
 
 /// `salt check scene.rib`: the RIB reader's diagnostics and a summary.
+/// The GPU a `--backend` asks for: none for `interp`, an error for `gpu`
+/// without an adapter, and for `auto` without one a note that the work
+/// (`fallback`, e.g. "rendering with the interpreter") goes on without it.
+fn open_gpu(backend: Backend, fallback: &str) -> Result<Option<Gpu>, String> {
+    match backend {
+        Backend::Interp => Ok(None),
+        Backend::Gpu => Gpu::new().map(Some).map_err(|e| format!("error: {e}")),
+        Backend::Auto => Ok(Gpu::new()
+            .map_err(|e| {
+                let first = e.to_string().lines().next().unwrap_or("").to_string();
+                eprintln!("note: {first}; {fallback}");
+            })
+            .ok()),
+    }
+}
+
 fn is_rib(path: &Path) -> bool {
     path.extension().is_some_and(|e| e == "rib")
 }
@@ -885,18 +891,7 @@ fn render_rib(
 ) -> Result<(), String> {
     let cs = load_rib(path, src)?;
     let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
-    let gpu = match backend {
-        Backend::Interp => None,
-        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
-        Backend::Auto => match Gpu::new() {
-            Ok(g) => Some(g),
-            Err(e) => {
-                let first = e.to_string().lines().next().unwrap_or("").to_string();
-                eprintln!("note: {first}; rendering with the interpreter");
-                None
-            }
-        },
-    };
+    let gpu = open_gpu(backend, "rendering with the interpreter")?;
     let start = std::time::Instant::now();
     let img = match &gpu {
         Some(g) => rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)),
@@ -1196,18 +1191,7 @@ fn stability_command(out: &Path, quick: bool) -> Result<(), String> {
 
 /// `salt bench --scenes`.
 fn bench_scenes_command(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result<(), String> {
-    let gpu = match backend {
-        Backend::Interp => None,
-        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
-        Backend::Auto => Gpu::new()
-            .map_err(|e| {
-                eprintln!(
-                    "note: {}; no GPU rows",
-                    e.to_string().lines().next().unwrap_or("")
-                )
-            })
-            .ok(),
-    };
+    let gpu = open_gpu(backend, "no GPU rows")?;
     let paths: Vec<&Path> = scenes.iter().map(PathBuf::as_path).collect();
     let rows = salt_runtime::bench::scenes::run(
         &paths,
@@ -1252,18 +1236,7 @@ fn bench_command(
     if dims.is_empty() || dims.iter().any(|d| !(1..=4).contains(d)) {
         return Err("error: --dims takes dimensions 1 to 4 (e.g. 1,2,3,4)".into());
     }
-    let gpu = match backend {
-        Backend::Interp => None,
-        Backend::Gpu => Some(Gpu::new().map_err(|e| format!("error: {e}"))?),
-        Backend::Auto => Gpu::new()
-            .map_err(|e| {
-                eprintln!(
-                    "note: {}; no GPU rows",
-                    e.to_string().lines().next().unwrap_or("")
-                )
-            })
-            .ok(),
-    };
+    let gpu = open_gpu(backend, "no GPU rows")?;
     std::fs::create_dir_all(out)
         .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
     let opts = bench::BenchOptions {

@@ -257,7 +257,9 @@ fn the_pixel_footprint_is_the_parameter_step_to_the_next_pixel() {
     assert!(!d.has_errors(), "{}", d.render(&sources));
     let world = salt_runtime::scene::world::World::new(&scene);
     let mut checked = [0; 2];
-    for (x, y) in (0..20).flat_map(|i| (0..15).map(move |j| (i as f64 * 10.0 + 0.5, j as f64 * 10.0 + 0.5))) {
+    for (x, y) in
+        (0..20).flat_map(|i| (0..15).map(move |j| (i as f64 * 10.0 + 0.5, j as f64 * 10.0 + 0.5)))
+    {
         let Some(h) = world.trace(x, y) else { continue };
         // Central differences over the neighbours on both sides, where
         // all four see the same object away from its u = 0 seam.
@@ -268,7 +270,9 @@ fn the_pixel_footprint_is_the_parameter_step_to_the_next_pixel() {
             .collect();
         let (i, n) = (h.hit.i, h.hit.ng);
         let facing = (i[0] * n[0] + i[1] * n[1] + i[2] * n[2]).abs()
-            / ((i[0] * i[0] + i[1] * i[1] + i[2] * i[2]) * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2])).sqrt();
+            / ((i[0] * i[0] + i[1] * i[1] + i[2] * i[2])
+                * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]))
+                .sqrt();
         // Near the silhouette one pixel spans a curved stretch the tangent
         // plane does not follow.
         if near.len() < 4 || facing < 0.5 {
@@ -278,8 +282,14 @@ fn the_pixel_footprint_is_the_parameter_step_to_the_next_pixel() {
         let want_u = d(near[0].hit.u, near[1].hit.u).max(d(near[2].hit.u, near[3].hit.u));
         let want_v = d(near[0].hit.v, near[1].hit.v).max(d(near[2].hit.v, near[3].hit.v));
         let (du, dv) = world.camera.footprint(&h.hit, x, y);
-        assert!((du - want_u).abs() <= 0.05 * want_u, "({x}, {y}): du {du} vs {want_u}");
-        assert!((dv - want_v).abs() <= 0.05 * want_v, "({x}, {y}): dv {dv} vs {want_v}");
+        assert!(
+            (du - want_u).abs() <= 0.05 * want_u,
+            "({x}, {y}): du {du} vs {want_u}"
+        );
+        assert!(
+            (dv - want_v).abs() <= 0.05 * want_v,
+            "({x}, {y}): dv {dv} vs {want_v}"
+        );
         checked[h.object] += 1;
     }
     assert!(checked.iter().all(|c| *c >= 10), "{checked:?}");

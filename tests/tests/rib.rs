@@ -181,19 +181,25 @@ fn bad_scenes_are_diagnosed_at_line_and_column() {
     ];
     for (text, line, col, msg) in cases {
         let (_, sources, diags) = read(text);
-        let d = diags
-            .list
-            .iter()
-            .find(|d| d.severity == Severity::Error)
-            .unwrap_or_else(|| panic!("no error for {text:?}"));
-        assert!(d.message.starts_with(msg), "{text:?}: {}", d.message);
-        assert_eq!(
-            sources.line_col(d.span),
-            (*line, *col),
-            "{text:?}: {}",
-            d.message
-        );
+        assert_first_error(text, &sources, &diags, (*line, *col), msg);
     }
+}
+
+/// The first error of `diags` starts with `msg` and is at `at`.
+fn assert_first_error(
+    text: &str,
+    sources: &SourceMap,
+    diags: &salt_compiler::diag::Diagnostics,
+    at: (usize, usize),
+    msg: &str,
+) {
+    let d = diags
+        .list
+        .iter()
+        .find(|d| d.severity == Severity::Error)
+        .unwrap_or_else(|| panic!("no error for {text:?}"));
+    assert!(d.message.starts_with(msg), "{text:?}: {}", d.message);
+    assert_eq!(sources.line_col(d.span), at, "{text:?}: {}", d.message);
 }
 
 /// Shaders a scene names are found and bound when it is compiled; what
@@ -256,17 +262,6 @@ fn bad_shader_bindings_are_diagnosed_at_the_request() {
             Err(e) => e,
         };
         let (sources, diags) = err;
-        let d = diags
-            .list
-            .iter()
-            .find(|d| d.severity == Severity::Error)
-            .unwrap_or_else(|| panic!("no error for {text:?}"));
-        assert!(d.message.starts_with(msg), "{text:?}: {}", d.message);
-        assert_eq!(
-            sources.line_col(d.span),
-            (*line, *col),
-            "{text:?}: {}",
-            d.message
-        );
+        assert_first_error(&text, &sources, &diags, (*line, *col), msg);
     }
 }

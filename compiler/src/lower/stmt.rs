@@ -298,14 +298,7 @@ impl<'a> Lowerer<'a> {
             self.expr(s, None);
         }
         let continuing = self.end_block();
-        self.push_stmt(Stmt::Loop {
-            body: b,
-            continuing,
-        });
-        let frame = self.frames.pop().expect("frame");
-        if frame.needs_check {
-            self.after_loop_check();
-        }
+        self.close_loop(b, continuing);
     }
 
     fn return_stmt(&mut self, value: Option<&'a ast::Expr>, span: Span) {
@@ -573,14 +566,7 @@ impl<'a> Lowerer<'a> {
         let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
         self.store(counter, next);
         let continuing = self.end_block();
-        self.push_stmt(Stmt::Loop {
-            body: b,
-            continuing,
-        });
-        let frame = self.frames.pop().expect("frame");
-        if frame.needs_check {
-            self.after_loop_check();
-        }
+        self.close_loop(b, continuing);
     }
 
     /// Stores `L` and `Cl` of scene light `i` (of `lights`), chosen by a
@@ -630,6 +616,16 @@ impl<'a> Lowerer<'a> {
         }
         self.store(l_local, l_val.expect("a light"));
         self.store(cl_local, cl_val.expect("a light"));
+    }
+
+    /// Emits a loop whose frame is on top and pops the frame (continuing a
+    /// multi-level jump that went through it).
+    fn close_loop(&mut self, body: crate::ir::Block, continuing: crate::ir::Block) {
+        self.push_stmt(Stmt::Loop { body, continuing });
+        let frame = self.frames.pop().expect("frame");
+        if frame.needs_check {
+            self.after_loop_check();
+        }
     }
 
     fn light_locals(&mut self, span: Span) -> (Handle<Local>, Handle<Local>) {
