@@ -23,7 +23,7 @@ use crate::render::{self, Image, ShadingPoints, MAX_POINTS};
 use crate::scene::world::World;
 use rayon::prelude::*;
 use salt_compiler::ast::Program;
-use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap};
+use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
 use salt_compiler::lower::{lower_network, Instance, Network};
 use salt_compiler::preprocess::FsResolver;
@@ -104,6 +104,82 @@ fn search_dirs(rib_path: &Path, scene: &RibScene, opts: &SceneOptions) -> Vec<Pa
     dirs
 }
 
+/// The shaders a scene names, each parsed once.
+struct Library {
+    programs: Vec<Program>,
+    /// Index into `programs`; `None` when not found or not parsed.
+    by_name: HashMap<String, Option<usize>>,
+}
+
+impl Library {
+    /// Finds and parses each named shader (with the span naming it, for
+    /// the error when it is not found).
+    fn load<'r>(
+        names: impl Iterator<Item = (&'r str, Option<Span>)>,
+        dirs: &[PathBuf],
+        sources: &mut SourceMap,
+        opts: &CompileOptions,
+        diags: &mut Diagnostics,
+    ) -> Library {
+        let resolver = FsResolver {
+            include_dirs: opts.include_dirs.clone(),
+        };
+        let mut lib = Library {
+            programs: Vec::new(),
+            by_name: HashMap::new(),
+        };
+        for (name, span) in names {
+            if lib.by_name.contains_key(name) {
+                continue;
+            }
+            let index = match find(name, dirs) {
+                None => {
+                    diags.push(not_found(name, span.unwrap_or_default(), dirs));
+                    None
+                }
+                Some(found) => {
+                    let (program, d) = salt_compiler::parse_shader(
+                        sources,
+                        &found.path,
+                        &found.text,
+                        opts,
+                        &resolver,
+                    );
+                    diags.extend(d);
+                    program.map(|p| {
+                        lib.programs.push(p);
+                        lib.programs.len() - 1
+                    })
+                }
+            };
+            lib.by_name.insert(name.to_string(), index);
+        }
+        lib
+    }
+
+    fn get(&self, name: &str) -> Option<&Program> {
+        self.by_name
+            .get(name)
+            .copied()
+            .flatten()
+            .map(|i| &self.programs[i])
+    }
+}
+
+fn not_found(name: &str, span: Span, dirs: &[PathBuf]) -> Diagnostic {
+    let searched: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+    Diagnostic::error(span, format!("cannot find shader `{name}`"))
+        .with_label("no such shader")
+        .with_note(format!(
+            "looked for {name}.sl in: {}, and among Salt's standard shaders",
+            searched.join(", ")
+        ))
+        .with_note("help: add its directory with --shader-path DIR")
+}
+
+/// What RenderMan renders an object with when it names no surface.
+const DEFAULT_SURFACE: &str = "defaultsurface";
+
 /// Compiles every object's shaders. `sources` holds the RIB file (its
 /// spans are in `scene`); on failure the diagnostics say why.
 pub fn compile_scene(
@@ -114,7 +190,6 @@ pub fn compile_scene(
 ) -> Result<CompiledScene, (SourceMap, Diagnostics)> {
     let mut diags = Diagnostics::default();
     let dirs = search_dirs(rib_path, &scene, opts);
-    // Parse each shader the scene names once.
     let mut refs: Vec<&ShaderRef> = Vec::new();
     for o in &scene.objects {
         let a = &o.attributes;
@@ -125,146 +200,35 @@ pub fn compile_scene(
         );
     }
     refs.extend(scene.lights.iter().map(|l| &l.shader));
-    let resolver = FsResolver {
-        include_dirs: opts.compile.include_dirs.clone(),
-    };
-    let mut programs: Vec<Program> = Vec::new();
-    let mut by_name: HashMap<String, Option<usize>> = HashMap::new();
-    let default_surface = "defaultsurface";
     let names = refs
         .iter()
-        .map(|r| (r.name.as_str(), Some(r)))
-        .chain([(default_surface, None)]);
-    for (name, r) in names {
-        if by_name.contains_key(name) {
-            continue;
-        }
-        let Some(found) = find(name, &dirs) else {
-            let searched: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
-            let span = r.map(|r| r.span).unwrap_or_default();
-            diags.push(
-                Diagnostic::error(span, format!("cannot find shader `{name}`"))
-                    .with_label("no such shader")
-                    .with_note(format!(
-                        "looked for {name}.sl in: {}, and among Salt's standard shaders",
-                        searched.join(", ")
-                    ))
-                    .with_note("help: add its directory with --shader-path DIR"),
-            );
-            by_name.insert(name.to_string(), None);
-            continue;
-        };
-        let (program, d) = salt_compiler::parse_shader(
-            &mut sources,
-            &found.path,
-            &found.text,
-            &opts.compile,
-            &resolver,
-        );
-        diags.extend(d);
-        by_name.insert(
-            name.to_string(),
-            program.map(|p| {
-                programs.push(p);
-                programs.len() - 1
-            }),
-        );
-    }
+        .map(|r| (r.name.as_str(), Some(r.span)))
+        .chain([(DEFAULT_SURFACE, None)]);
+    let lib = Library::load(names, &dirs, &mut sources, &opts.compile, &mut diags);
     if diags.has_errors() {
         return Err((sources, diags));
     }
-    let program = |name: &str| by_name[name].map(|i| &programs[i]);
-    let instance = |r: &ShaderRef, space: [f64; 16]| {
-        program(&r.name).map(|p| Instance {
-            program: p,
-            shader: None,
-            params: r.params.clone(),
-            shader_space: Some(space),
-            span: Some(r.span),
-        })
-    };
     let world = World::new(&scene);
-    let mut base_spaces: Vec<(String, [f64; 16])> =
+    let mut scene_spaces: Vec<(String, [f64; 16])> =
         scene.spaces.iter().map(|(n, m)| (n.clone(), *m)).collect();
-    base_spaces.extend(world.camera.spaces());
+    scene_spaces.extend(world.camera.spaces());
     let mut kernels = Vec::new();
     let mut spaces = Vec::new();
     for o in &scene.objects {
-        let a = &o.attributes;
-        let net = Network {
-            displacement: a
-                .displacement
-                .as_ref()
-                .and_then(|r| instance(r, o.to_camera)),
-            surface: match &a.surface {
-                Some(r) => instance(r, o.to_camera),
-                None => program(default_surface).map(|p| Instance {
-                    program: p,
-                    shader: None,
-                    params: Vec::new(),
-                    shader_space: Some(o.to_camera),
-                    span: None,
-                }),
-            },
-            lights: a
-                .lights
-                .iter()
-                .filter_map(|&l| instance(&scene.lights[l].shader, scene.lights[l].to_camera))
-                .collect(),
-            atmosphere: a.atmosphere.as_ref().and_then(|r| instance(r, o.to_camera)),
-        };
         let mut lower = opts.compile.lower.clone();
         lower.lights.clear();
-        lower.spaces = base_spaces.clone();
+        lower.spaces = scene_spaces.clone();
         lower.spaces.push(("object".into(), o.to_camera));
         lower.spaces.push(("shader".into(), o.to_camera));
         spaces.push(lower.spaces.iter().cloned().collect());
-        let (lowered, d) = lower_network(&net, &lower);
+        let (lowered, d) = lower_network(&network(&scene, o, &lib), &lower);
         diags.extend(d);
-        if let Some(l) = lowered {
-            kernels.push(l.kernel);
-        }
+        kernels.extend(lowered.map(|l| l.kernel));
     }
-    let imager = match &scene.imager {
-        None => None,
-        Some(r) => match find(&r.name, &dirs) {
-            None => {
-                diags.push(
-                    Diagnostic::error(r.span, format!("cannot find imager shader `{}`", r.name))
-                        .with_label("no such shader"),
-                );
-                None
-            }
-            Some(found) => {
-                let mut o = opts.compile.clone();
-                o.lower.params = r.params.clone();
-                match CompiledShader::compile(&found.path, &found.text, &o) {
-                    Ok(s) if s.kind() == salt_compiler::ast::ShaderKind::Imager => Some(s),
-                    Ok(s) => {
-                        diags.push(Diagnostic::error(
-                            r.span,
-                            format!(
-                                "`{}` is a {} shader, not an imager",
-                                r.name,
-                                s.kind().name()
-                            ),
-                        ));
-                        None
-                    }
-                    Err(e) => {
-                        diags.push(
-                            Diagnostic::error(
-                                r.span,
-                                format!("imager `{}` does not compile", r.name),
-                            )
-                            .with_note(e.to_string()),
-                        );
-                        None
-                    }
-                }
-            }
-        },
-    };
+    let imager = scene
+        .imager
+        .as_ref()
+        .and_then(|r| compile_imager(r, &dirs, &opts.compile, &mut diags));
     if diags.has_errors() {
         return Err((sources, diags));
     }
@@ -279,6 +243,72 @@ pub fn compile_scene(
         texture_dirs: vec![base],
         scene,
     })
+}
+
+/// The shaders bound to object `o` (each in its shader space), from the
+/// parsed `lib`.
+fn network<'l>(scene: &RibScene, o: &Object, lib: &'l Library) -> Network<'l> {
+    let instance = |name: &str, params: &[(String, salt_compiler::ParamValue)], space, span| {
+        lib.get(name).map(|p| Instance {
+            program: p,
+            shader: None,
+            params: params.to_vec(),
+            shader_space: Some(space),
+            span,
+        })
+    };
+    let bound = |r: &ShaderRef, space| instance(&r.name, &r.params, space, Some(r.span));
+    let a = &o.attributes;
+    Network {
+        displacement: a.displacement.as_ref().and_then(|r| bound(r, o.to_camera)),
+        surface: match &a.surface {
+            Some(r) => bound(r, o.to_camera),
+            None => instance(DEFAULT_SURFACE, &[], o.to_camera, None),
+        },
+        lights: a
+            .lights
+            .iter()
+            .filter_map(|&l| bound(&scene.lights[l].shader, scene.lights[l].to_camera))
+            .collect(),
+        atmosphere: a.atmosphere.as_ref().and_then(|r| bound(r, o.to_camera)),
+    }
+}
+
+/// The scene's imager, compiled on its own (it runs on pixels, not on
+/// objects).
+fn compile_imager(
+    r: &ShaderRef,
+    dirs: &[PathBuf],
+    opts: &CompileOptions,
+    diags: &mut Diagnostics,
+) -> Option<CompiledShader> {
+    let Some(found) = find(&r.name, dirs) else {
+        diags.push(not_found(&r.name, r.span, dirs));
+        return None;
+    };
+    let mut o = opts.clone();
+    o.lower.params = r.params.clone();
+    match CompiledShader::compile(&found.path, &found.text, &o) {
+        Ok(s) if s.kind() == salt_compiler::ast::ShaderKind::Imager => Some(s),
+        Ok(s) => {
+            diags.push(Diagnostic::error(
+                r.span,
+                format!(
+                    "`{}` is a {} shader, but it is bound as the imager",
+                    r.name,
+                    s.kind().name()
+                ),
+            ));
+            None
+        }
+        Err(e) => {
+            diags.push(
+                Diagnostic::error(r.span, format!("imager `{}` does not compile", r.name))
+                    .with_note(e.to_string()),
+            );
+            None
+        }
+    }
 }
 
 /// Pixel samples along x and y (`PixelSamples`, 1 to 16 each).
