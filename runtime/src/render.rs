@@ -1,12 +1,12 @@
-//! Rendering an image: visibility (CPU) -> a buffer of shading points in
-//! 2x2 quads -> the kernel on a backend -> pixels.
+//! Rendering an image: visibility (CPU) -> a buffer of shading points ->
+//! the kernel on a backend -> pixels.
 
 use crate::interp::{self, Batch, InputData, Machine, Real, RunError, RunOptions};
 use crate::scene::{Hit, Scene};
 use rayon::prelude::*;
 use salt_compiler::ir::{Kernel, Ty};
 
-/// Lanes per interpreter batch (a multiple of 4: whole quads).
+/// Lanes per interpreter batch.
 pub const BATCH: usize = 1024;
 
 /// The largest image Salt renders (pixels times samples).
@@ -40,14 +40,13 @@ impl Image {
     }
 }
 
-/// The shading points of one image: per point, the hit (or the nearest hit
-/// of its quad for pixels that see nothing) and whether it is covered.
+/// The shading points of one image: per point, the hit (a default one for
+/// samples that see nothing) and whether it is covered.
 pub struct ShadingPoints {
     pub width: usize,
     pub height: usize,
     /// Samples per pixel.
     pub samples: usize,
-    /// In quad order: quad q covers pixels (2qx..2qx+1, 2qy..2qy+1).
     pub hits: Vec<Hit>,
     pub covered: Vec<bool>,
     /// Pixel index of each point.
@@ -79,47 +78,27 @@ impl ShadingPoints {
 }
 
 /// Casts the camera rays of a w x h image with `samples` x `samples`
-/// stratified samples per pixel.
+/// stratified samples per pixel, in raster order per sample; `du`/`dv` are
+/// each hit's pixel footprint from ray differentials (as for RIB scenes).
+/// Pixels that see nothing get a point too (not covered), so the buffer
+/// has one point per pixel and sample.
 pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize) -> ShadingPoints {
-    let qw = width.div_ceil(2);
-    let qh = height.div_ceil(2);
+    let camera = scene.camera(width, height);
     let mut pts = ShadingPoints::empty(width, height, samples * samples);
     for sy in 0..samples {
         for sx in 0..samples {
             let ox = (sx as f64 + 0.5) / samples as f64;
             let oy = (sy as f64 + 0.5) / samples as f64;
-            for qy in 0..qh {
-                for qx in 0..qw {
-                    let mut quad = [(None, 0usize, false); 4];
-                    for (k, q) in quad.iter_mut().enumerate() {
-                        let px = 2 * qx + (k & 1);
-                        let py = 2 * qy + (k >> 1);
-                        let inside = px < width && py < height;
-                        let d = scene.ray(px as f64 + ox, py as f64 + oy, width, height);
-                        let hit = scene.intersect(d);
-                        *q = (
-                            hit,
-                            py.min(height - 1) * width + px.min(width - 1),
-                            inside && hit.is_some(),
-                        );
-                    }
-                    let fallback = quad.iter().find_map(|q| q.0).unwrap_or_default();
-                    let us: Vec<f64> = quad.iter().map(|q| q.0.unwrap_or(fallback).u).collect();
-                    let vs: Vec<f64> = quad.iter().map(|q| q.0.unwrap_or(fallback).v).collect();
-                    // The parametric footprint of a pixel (u wraps on the sphere).
-                    let wrap = |d: f64| {
-                        let d = d.abs();
-                        d.min((1.0 - d).abs())
-                    };
-                    let du = wrap(us[1] - us[0]).max(wrap(us[2] - us[0])).max(1e-6);
-                    let dv = wrap(vs[1] - vs[0]).max(wrap(vs[2] - vs[0])).max(1e-6);
-                    for q in quad {
-                        pts.hits.push(q.0.unwrap_or(fallback));
-                        pts.covered.push(q.2);
-                        pts.pixel.push(q.1);
-                        pts.du.push(du);
-                        pts.dv.push(dv);
-                    }
+            for py in 0..height {
+                for px in 0..width {
+                    let (x, y) = (px as f64 + ox, py as f64 + oy);
+                    let hit = scene.intersect(camera.ray(x, y).1);
+                    let (du, dv) = hit.map_or((1e-6, 1e-6), |h| camera.footprint(&h, x, y));
+                    pts.hits.push(hit.unwrap_or_default());
+                    pts.covered.push(hit.is_some());
+                    pts.pixel.push(py * width + px);
+                    pts.du.push(du);
+                    pts.dv.push(dv);
                 }
             }
         }

@@ -50,8 +50,8 @@ pub fn expectations(text: &str) -> Vec<Expect> {
     v
 }
 
-/// Four shading points of the default plane around its centre (a 2x2
-/// quad, lane 0 exactly at the centre).
+/// Four shading points of the default plane around its centre (lane 0
+/// exactly at the centre).
 pub fn centre_points(scene: &Scene) -> ShadingPoints {
     let mut hits = Vec::new();
     for k in 0..4 {

@@ -108,39 +108,33 @@ impl Scene {
         match name {
             "current" | "camera" => Some(linalg::IDENTITY),
             "world" | "object" | "shader" => Some(self.object_to_camera),
-            "screen" | "NDC" | "raster" => {
-                let camera = camera::Camera {
-                    width: 1,
-                    height: 1,
-                    window: [-1.0, 1.0, -1.0, 1.0],
-                    tan_half_fov: Some((self.fov.to_radians() / 2.0).tan()),
-                    near: 1e-3,
-                    far: f64::INFINITY,
-                };
-                camera
-                    .spaces()
-                    .into_iter()
-                    .find(|(n, _)| n == name)
-                    .map(|(_, m)| m)
-            }
+            "screen" | "NDC" | "raster" => self
+                .camera(1, 1)
+                .spaces()
+                .into_iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, m)| m),
             _ => None,
         }
     }
 
-    /// The camera ray through raster position (x, y) of a w x h image.
-    pub fn ray(&self, x: f64, y: f64, w: usize, h: usize) -> [f64; 3] {
+    /// The scene's camera for a w x h image: the shorter image side spans
+    /// the field of view (as RenderMan's default screen window does).
+    pub fn camera(&self, w: usize, h: usize) -> camera::Camera {
         let aspect = w as f64 / h as f64;
-        let tan = (self.fov.to_radians() / 2.0).tan();
-        // The shorter image side spans the field of view (as RenderMan's
-        // default screen window does).
-        let (sx, sy) = if aspect >= 1.0 {
-            (tan * aspect, tan)
+        let (a, b) = if aspect >= 1.0 {
+            (aspect, 1.0)
         } else {
-            (tan, tan / aspect)
+            (1.0, 1.0 / aspect)
         };
-        let ndc_x = (x / w as f64) * 2.0 - 1.0;
-        let ndc_y = 1.0 - (y / h as f64) * 2.0;
-        [ndc_x * sx, ndc_y * sy, 1.0]
+        camera::Camera {
+            width: w,
+            height: h,
+            window: [-a, a, -b, b],
+            tan_half_fov: Some((self.fov.to_radians() / 2.0).tan()),
+            near: 1e-3,
+            far: f64::INFINITY,
+        }
     }
 
     /// Intersects a camera ray (from the origin) with the primitive.
