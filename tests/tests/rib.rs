@@ -265,3 +265,20 @@ fn bad_shader_bindings_are_diagnosed_at_the_request() {
         assert_first_error(&text, &sources, &diags, (*line, *col), msg);
     }
 }
+
+/// `PointsGeneralPolygons` keeps each polygon's outer loop and skips the
+/// indices of its holes.
+#[test]
+fn general_polygons_skip_their_holes() {
+    let text = "WorldBegin\nPointsGeneralPolygons [2 1] [4 4 3] [0 1 2 3  4 5 6 7  8 9 10] \"P\" [\
+                0 0 0  4 0 0  4 4 0  0 4 0  1 1 0  3 1 0  3 3 0  1 3 0  5 0 0  6 0 0  5 1 0]\nWorldEnd\n";
+    let (s, sources, diags) = read(text);
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    match &s.objects[0].geometry {
+        Geometry::Mesh { faces, p, .. } => {
+            assert_eq!(faces, &vec![vec![0, 1, 2, 3], vec![8, 9, 10]]);
+            assert_eq!(p.len(), 11);
+        }
+        g => panic!("{g:?}"),
+    }
+}

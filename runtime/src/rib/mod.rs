@@ -1042,17 +1042,18 @@ impl<'a> Reader<'a> {
                     self.error(span, format!("`{name}` needs \"P\""));
                     return;
                 };
-                // nloops per polygon (general), then nverts per loop, then indices.
-                let (nverts, verts) = if general {
+                // nloops per polygon (general), then nverts per loop, then
+                // indices. Per polygon: (outer loop's vertices, vertices of
+                // its holes); holes are skipped, only outer loops are kept.
+                let (nverts, verts): (Vec<(f64, usize)>, _) = if general {
                     let mut nv = Vec::new();
                     let mut li = 0;
                     for loops in &arrays[0] {
-                        // Holes are ignored: only each polygon's outer loop is kept.
-                        nv.push((
-                            arrays[1].get(li).copied().unwrap_or(0.0),
-                            (*loops as usize).saturating_sub(1),
-                        ));
-                        li += *loops as usize;
+                        let loops = (*loops).max(0.0) as usize;
+                        let count = |i: usize| arrays[1].get(i).copied().unwrap_or(0.0).max(0.0);
+                        let holes: f64 = (li + 1..li + loops).map(count).sum();
+                        nv.push((count(li), holes as usize));
+                        li += loops;
                     }
                     (nv, &arrays[2])
                 } else {
@@ -1069,9 +1070,7 @@ impl<'a> Reader<'a> {
                         bad = true;
                     }
                     faces.push(face);
-                    at += n;
-                    // Skip the hole loops' indices.
-                    let _ = holes;
+                    at += n + holes;
                 }
                 if bad {
                     self.error(
