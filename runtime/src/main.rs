@@ -388,10 +388,16 @@ fn run(cli: Cli) -> Result<(), String> {
             shade,
         } => {
             if is_rib(&file) {
-                let Some(p) = pixel.filter(|_| !nan) else {
-                    return Err("error: `salt debug SCENE.rib` needs --pixel X,Y (--nan works on one shader)".into());
+                let target = match (pixel, nan) {
+                    (Some(p), false) => Some(parse_pixel(&p)?),
+                    (None, true) => None,
+                    _ => {
+                        return Err(
+                            "error: `salt debug` needs exactly one of --pixel X,Y and --nan".into(),
+                        )
+                    }
                 };
-                return debug_rib(&file, parse_pixel(&p)?, &watch, json, &shade.src);
+                return debug_rib(&file, target, &output, &watch, json, &shade.src);
             }
             let (w, h) = parse_size(&size)?;
             let (c, scene, opts) = prepare(&file, &shade)?;
@@ -829,11 +835,14 @@ fn check_rib(path: &Path, src: &SourceArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// `salt debug SCENE.rib --pixel X,Y`: the trace of the first sample of
-/// the pixel through its object's connected shaders.
+/// `salt debug SCENE.rib`: with a pixel, the trace of its first sample
+/// through its object's connected shaders; without, the pixels of any
+/// object whose outputs are not finite (the mask goes to `mask`), and the
+/// trace of the first one with where its bad value came from.
 fn debug_rib(
     path: &Path,
-    (x, y): (usize, usize),
+    target: Option<(usize, usize)>,
+    mask: &Path,
     watch: &[String],
     json: bool,
     src: &SourceArgs,
@@ -841,14 +850,58 @@ fn debug_rib(
     let cs = load_rib(path, src)?;
     let points = rib_render::visibility(&cs).map_err(|e| format!("error: {e}"))?;
     let (w, h) = (cs.scene.width, cs.scene.height);
-    if x >= w || y >= h {
-        return Err(format!(
-            "error: pixel ({x}, {y}) is outside the {w}x{h} image"
-        ));
-    }
-    let pixel = y * w + x;
-    let Some(object) = points.iter().position(|p| p.pixel.contains(&pixel)) else {
-        return Err(format!("error: pixel ({x}, {y}) sees no object"));
+    let opts = RunOptions {
+        textures: TextureCache::new(cs.texture_dirs.clone()),
+        ..RunOptions::default()
+    };
+    let (x, y, object) = match target {
+        Some((x, y)) => {
+            if x >= w || y >= h {
+                return Err(format!(
+                    "error: pixel ({x}, {y}) is outside the {w}x{h} image"
+                ));
+            }
+            let pixel = y * w + x;
+            let Some(object) = points.iter().position(|p| p.pixel.contains(&pixel)) else {
+                return Err(format!("error: pixel ({x}, {y}) sees no object"));
+            };
+            (x, y, object)
+        }
+        None => {
+            // (raster index, object) of every non-finite pixel.
+            let mut bad = Vec::new();
+            for (object, pts) in points.iter().enumerate() {
+                let (b, _) = salt_runtime::debug::nonfinite_pixels(
+                    &cs.kernels[object],
+                    &cs.spaces[object],
+                    pts,
+                    &opts,
+                )
+                .map_err(|e| format!("error: {e}"))?;
+                bad.extend(b.into_iter().map(|(x, y)| (y * w + x, object)));
+            }
+            bad.sort();
+            bad.dedup_by_key(|b| b.0);
+            let mut img = render::Image {
+                width: w,
+                height: h,
+                rgba: vec![[0.0, 0.0, 0.0, 1.0]; w * h],
+            };
+            for (i, _) in &bad {
+                img.rgba[*i] = [1.0; 4];
+            }
+            img.save_png(mask).map_err(|e| format!("error: {e}"))?;
+            eprintln!(
+                "{} of {} pixels are not finite; mask written to {}",
+                bad.len(),
+                w * h,
+                mask.display()
+            );
+            match bad.first() {
+                Some((i, object)) => (i % w, i / w, *object),
+                None => return Ok(()),
+            }
+        }
     };
     let kernel = &cs.kernels[object];
     eprintln!(
@@ -856,10 +909,6 @@ fn debug_rib(
         object + 1,
         cs.sources.location(cs.scene.objects[object].span)
     );
-    let opts = RunOptions {
-        textures: TextureCache::new(cs.texture_dirs.clone()),
-        ..RunOptions::default()
-    };
     let t = salt_runtime::debug::trace_pixel(
         kernel,
         &cs.spaces[object],
@@ -868,6 +917,11 @@ fn debug_rib(
         &opts,
     )
     .map_err(|e| format!("error: {e}"))?;
+    if target.is_none() {
+        if let Some(d) = salt_runtime::debug::explain_nonfinite(&t, &cs.sources) {
+            eprint!("{d}");
+        }
+    }
     if json {
         println!(
             "{}",

@@ -288,6 +288,41 @@ fn render_debug_and_bench_rib_scenes() {
     assert_eq!(code, 1);
     assert!(err.contains("pixel (2, 2) sees no object"), "{err}");
 
+    // --nan finds the pixels of a planted sqrt(-x) through the scene.
+    std::fs::write(
+        dir.join("nanshader.sl"),
+        "surface nanshader()\n{\n    float b = xcomp(P);\n    Ci = sqrt(b);\n}\n",
+    )
+    .unwrap();
+    let nan_rib = dir.join("nan.rib");
+    std::fs::write(
+        &nan_rib,
+        "Format 40 30 1\nProjection \"perspective\" \"fov\" [40]\nTranslate 0 0 5\nWorldBegin\n\
+         Surface \"nanshader\"\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let mask = dir.join("mask.png");
+    let (code, _, err) = salt(&[
+        "debug",
+        nan_rib.to_str().unwrap(),
+        "--nan",
+        "-o",
+        mask.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("pixels are not finite") && err.contains("nanshader.sl:4:10"),
+        "{err}"
+    );
+    let mask = image::open(&mask).unwrap().to_rgba8();
+    // Only the left half of the sphere (x < 0) is bad.
+    let bad: Vec<u32> = mask
+        .enumerate_pixels()
+        .filter(|p| p.2[0] == 255)
+        .map(|p| p.0)
+        .collect();
+    assert!(!bad.is_empty() && bad.iter().all(|x| *x < 20), "{bad:?}");
+
     let (code, _, err) = salt(&["render", "no/such/scene.rib"]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot read `no/such/scene.rib`"), "{err}");
