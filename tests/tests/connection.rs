@@ -1,7 +1,8 @@
 //! The connection step (compiler/src/lower/network.rs): one test per rule,
 //! each a tiny RIB scene (an orthographic camera looking at a plane at
 //! depth 5, 2x2 pixels, one sample) whose pixel holds the value the rule
-//! decides, on both backends.
+//! decides, on both backends; then the scene rules shaders see (shader
+//! lookup, named spaces, sides, mesh normals).
 
 use salt_runtime::api::Backend;
 use salt_runtime::rib::{self, render as rib_render};
@@ -14,7 +15,9 @@ fn pixel(test: &str, shaders: &[(&str, &str)], world: &str) -> [f32; 4] {
     let dir = std::env::temp_dir().join(format!("salt-connection-{test}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (name, text) in shaders {
-        std::fs::write(dir.join(format!("{name}.sl")), text).unwrap();
+        let file = dir.join(format!("{name}.sl"));
+        std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+        std::fs::write(file, text).unwrap();
     }
     let rib_text = format!(
         "Format 2 2 1\nPixelSamples 1 1\nScreenWindow -1 1 -1 1\nWorldBegin\n{world}\n\
@@ -226,4 +229,62 @@ fn the_atmosphere_reads_surface_parameters_and_specular_skips_nonspecular_lights
         "LightSource \"quiet\" 1\nSurface \"shiny\"\nAtmosphere \"tell\"",
     );
     close(unlit, [0.0, 0.0, 0.75, 1.0]);
+}
+
+#[test]
+fn shaders_are_found_in_the_searchpath() {
+    let tint = "surface tint(color c = 0.5) { Ci = c; }";
+    let got = pixel(
+        "searchpath",
+        &[("lib/shaders/tint", tint)],
+        "Option \"searchpath\" \"shader\" [\"nowhere:lib/shaders:&\"]\nSurface \"tint\"",
+    );
+    close(got, [0.5, 0.5, 0.5, 1.0]);
+}
+
+#[test]
+fn coordinate_systems_are_named_spaces() {
+    let lamp = "surface lamp() { Ci = color transform(\"lamp\", P); }";
+    let got = pixel(
+        "coordsys",
+        &[("lamp", lamp)],
+        "TransformBegin\nTranslate 0 0 2\nCoordinateSystem \"lamp\"\nTransformEnd\nSurface \"lamp\"",
+    );
+    close(got, [-0.5, 0.5, 3.0, 1.0]);
+}
+
+#[test]
+fn one_sided_surfaces_hide_their_back() {
+    let white = "surface white() { Ci = 1; }";
+    let front = pixel("front", &[("white", white)], "Sides 1\nSurface \"white\"");
+    close(front, [1.0, 1.0, 1.0, 1.0]);
+    let back = pixel(
+        "back",
+        &[("white", white)],
+        "Sides 1\nReverseOrientation\nSurface \"white\"",
+    );
+    close(back, [0.0; 4]);
+    let both = pixel(
+        "both",
+        &[("white", white)],
+        "ReverseOrientation\nSurface \"white\"",
+    );
+    close(both, [1.0, 1.0, 1.0, 1.0]);
+}
+
+#[test]
+fn mesh_normals_interpolate_and_ng_stays_geometric() {
+    let show = "surface show() { Ci = color normalize(N) + 10 * color normalize(Ng); }";
+    let got = pixel(
+        "meshn",
+        &[("show", show)],
+        "AttributeBegin\nSurface \"show\"\n\
+         PointsPolygons [3] [0 1 2] \"P\" [-2 2 4  2 2 4  -2 -2 4] \"N\" [0 1 0  0 1 0  1 0 0]\n\
+         AttributeEnd",
+    );
+    // Pixel (0, 0) at (-0.5, 0.5): barycentric weights 0.25, 0.375, 0.375
+    // of the corners' normals; Ng faces the camera.
+    let n = [0.375f32, 0.625, 0.0];
+    let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
+    close(got, [n[0] / len, n[1] / len, -10.0, 1.0]);
 }

@@ -487,3 +487,20 @@ pub fn default_output(scene: &RibScene) -> PathBuf {
     let name = scene.display.as_deref().unwrap_or("out.png");
     Path::new(name).with_extension("png")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Without `-o` a scene renders to its `Display` name as PNG.
+    #[test]
+    fn the_default_output_is_the_display_name_as_png() {
+        let mut scene = RibScene::default();
+        assert_eq!(default_output(&scene), PathBuf::from("out.png"));
+        scene.display = Some("frames/teapot.0001.tif".into());
+        assert_eq!(
+            default_output(&scene),
+            PathBuf::from("frames/teapot.0001.png")
+        );
+    }
+}
