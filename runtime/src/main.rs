@@ -336,40 +336,22 @@ fn run(cli: Cli) -> Result<(), String> {
             explain,
             src,
         } => {
+            if is_rib(&file) {
+                return compile_rib(&file, output.as_deref(), emit, explain, explain_noise, &src);
+            }
             let mut opts = options(&src, &[])?;
             opts.lower.explain_noise = explain_noise || explain;
             let c = compile(&file, &opts)?;
             if explain {
                 eprint!("{}", explain_shader(c.shader.as_ref().expect("ok")));
             }
+            let kernel = &c.shader.as_ref().expect("ok").kernel;
             let text = match emit {
                 Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
-                Emit::Ir => salt_compiler::ir::print_kernel(&c.shader.as_ref().expect("ok").kernel),
-                Emit::Wgsl => {
-                    let kernel = &c.shader.as_ref().expect("ok").kernel;
-                    if kernel.uses_printf() {
-                        eprintln!("{PRINTF_NOTE}");
-                    }
-                    match salt_compiler::naga_out::emit(kernel) {
-                        Ok(m) => m.wgsl,
-                        Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => {
-                            let ir = salt_compiler::ir::print_kernel(
-                                &c.shader.as_ref().expect("ok").kernel,
-                            );
-                            return Err(format!("{ir}\nerror: {e}"));
-                        }
-                        Err(e) => return Err(format!("error: {e}")),
-                    }
-                }
+                Emit::Ir => salt_compiler::ir::print_kernel(kernel),
+                Emit::Wgsl => emit_wgsl(kernel)?,
             };
-            match output {
-                Some(p) => std::fs::write(&p, text)
-                    .map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
-                None => {
-                    print!("{text}");
-                    Ok(())
-                }
-            }
+            write_or_print(output.as_deref(), &text)
         }
         Command::Diff {
             file,
@@ -786,8 +768,13 @@ fn is_rib(path: &Path) -> bool {
     path.extension().is_some_and(|e| e == "rib")
 }
 
-/// Reads a RIB scene and compiles its shaders; diagnostics are printed.
-fn load_rib(path: &Path, src: &SourceArgs) -> Result<rib_render::CompiledScene, String> {
+/// Reads a RIB scene and compiles its shaders; diagnostics are printed
+/// (with `explain_noise`, each `auto` noise choice too).
+fn load_rib(
+    path: &Path,
+    src: &SourceArgs,
+    explain_noise: bool,
+) -> Result<rib_render::CompiledScene, String> {
     let text = read(path)?;
     let mut sources = salt_compiler::diag::SourceMap::new();
     let (scene, diags) = salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
@@ -804,9 +791,11 @@ fn load_rib(path: &Path, src: &SourceArgs) -> Result<rib_render::CompiledScene, 
     }
     let mut shader_paths = src.shader_path.clone();
     shader_paths.extend(src.include.iter().cloned());
+    let mut compile = options(src, &[])?;
+    compile.lower.explain_noise = explain_noise;
     let opts = rib_render::SceneOptions {
         shader_paths,
-        compile: options(src, &[])?,
+        compile,
     };
     match rib_render::compile_scene(scene, path, sources, &opts) {
         Ok(cs) => {
@@ -821,7 +810,7 @@ fn load_rib(path: &Path, src: &SourceArgs) -> Result<rib_render::CompiledScene, 
 }
 
 fn check_rib(path: &Path, src: &SourceArgs) -> Result<(), String> {
-    let cs = load_rib(path, src)?;
+    let cs = load_rib(path, src, false)?;
     let scene = &cs.scene;
     eprintln!(
         "{}: {}x{}, {} light(s), {} object(s), output {}",
@@ -847,7 +836,7 @@ fn debug_rib(
     json: bool,
     src: &SourceArgs,
 ) -> Result<(), String> {
-    let cs = load_rib(path, src)?;
+    let cs = load_rib(path, src, false)?;
     let points = rib_render::visibility(&cs).map_err(|e| format!("error: {e}"))?;
     let (w, h) = (cs.scene.width, cs.scene.height);
     let opts = RunOptions {
@@ -943,7 +932,7 @@ fn render_rib(
     backend: Backend,
     src: &SourceArgs,
 ) -> Result<(), String> {
-    let cs = load_rib(path, src)?;
+    let cs = load_rib(path, src, false)?;
     let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
     let gpu = open_gpu(backend, "rendering with the interpreter")?;
     let start = std::time::Instant::now();
@@ -965,9 +954,120 @@ fn render_rib(
     Ok(())
 }
 
+/// A kernel's WGSL (its IR with the error when naga rejects the module).
+fn emit_wgsl(kernel: &salt_compiler::ir::Kernel) -> Result<String, String> {
+    if kernel.uses_printf() {
+        eprintln!("{PRINTF_NOTE}");
+    }
+    match salt_compiler::naga_out::emit(kernel) {
+        Ok(m) => Ok(m.wgsl),
+        Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => Err(format!(
+            "{}\nerror: {e}",
+            salt_compiler::ir::print_kernel(kernel)
+        )),
+        Err(e) => Err(format!("error: {e}")),
+    }
+}
+
+fn write_or_print(output: Option<&Path>, text: &str) -> Result<(), String> {
+    match output {
+        Some(p) => std::fs::write(p, text)
+            .map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// `salt compile SCENE.rib`: each object's connected kernel (IR or WGSL,
+/// one after the other), and with `--explain` what each was specialized
+/// to by the scene.
+fn compile_rib(
+    path: &Path,
+    output: Option<&Path>,
+    emit: Emit,
+    explain: bool,
+    explain_noise: bool,
+    src: &SourceArgs,
+) -> Result<(), String> {
+    let cs = load_rib(path, src, explain || explain_noise)?;
+    let mut text = String::new();
+    for (i, (o, kernel)) in cs.scene.objects.iter().zip(&cs.kernels).enumerate() {
+        let at = cs.sources.location(o.span);
+        if explain {
+            eprint!("{}", explain_object(&cs, i));
+        }
+        let body = match emit {
+            Emit::Ast => return Err("error: --emit ast is for one shader, not a RIB scene".into()),
+            Emit::Ir => salt_compiler::ir::print_kernel(kernel),
+            Emit::Wgsl => emit_wgsl(kernel)?,
+        };
+        text.push_str(&format!("// object {} ({at})\n{body}\n", i + 1));
+    }
+    write_or_print(output, &text)
+}
+
+/// What object `i`'s kernel connects and what the scene folded into it.
+fn explain_object(cs: &rib_render::CompiledScene, i: usize) -> String {
+    let o = &cs.scene.objects[i];
+    let a = &o.attributes;
+    let mut out = format!(
+        "explain: object {} ({})\n",
+        i + 1,
+        cs.sources.location(o.span)
+    );
+    let shaders: Vec<(&str, &salt_runtime::rib::ShaderRef)> = [
+        ("displacement", a.displacement.as_ref()),
+        ("surface", a.surface.as_ref()),
+        ("atmosphere", a.atmosphere.as_ref()),
+    ]
+    .into_iter()
+    .filter_map(|(role, r)| r.map(|r| (role, r)))
+    .chain(
+        a.lights
+            .iter()
+            .map(|&l| ("light", &cs.scene.lights[l].shader)),
+    )
+    .collect();
+    if a.surface.is_none() {
+        out.push_str("  surface: defaultsurface (the object names none)\n");
+    }
+    for (role, r) in shaders {
+        let show = |v: &ParamValue| match v {
+            ParamValue::Float(f) => f.to_string(),
+            ParamValue::Str(s) => format!("{s:?}"),
+            ParamValue::Triple(t) => format!("({}, {}, {})", t[0], t[1], t[2]),
+            ParamValue::Matrix(m) => format!("{m:?}"),
+            ParamValue::Array(a) => format!("{a:?}"),
+        };
+        let values: Vec<String> = r
+            .params
+            .iter()
+            .map(|(n, v)| format!("{n} = {}", show(v)))
+            .collect();
+        out.push_str(&format!(
+            "  {role} `{}`: values folded as constants: {}\n",
+            r.name,
+            if values.is_empty() {
+                "none (defaults)".into()
+            } else {
+                values.join(", ")
+            }
+        ));
+    }
+    let mut spaces: Vec<&str> = cs.spaces[i].keys().map(String::as_str).collect();
+    spaces.sort_unstable();
+    out.push_str(&format!(
+        "  coordinate systems folded as constants: {}\n",
+        spaces.join(", ")
+    ));
+    out.push_str(&explain_kernel(&cs.kernels[i]));
+    out
+}
+
 /// `salt compile --explain`: what the kernel holds and what it left out.
 fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
-    let k = &sh.kernel;
     let mut out = format!("explain: {} shader `{}`\n", sh.kind.name(), sh.name);
     let params: Vec<String> = sh
         .params
@@ -982,6 +1082,13 @@ fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
             params.join(", ")
         }
     ));
+    out.push_str(&explain_kernel(&sh.kernel));
+    out
+}
+
+/// The noise code, textures, derivative code and size of a kernel.
+fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
+    let mut out = String::new();
     let (twins, helpers): (Vec<&str>, Vec<&str>) = k
         .functions
         .iter()

@@ -323,6 +323,34 @@ fn render_debug_and_bench_rib_scenes() {
         .collect();
     assert!(!bad.is_empty() && bad.iter().all(|x| *x < 20), "{bad:?}");
 
+    let wgsl = dir.join("dented.wgsl");
+    let (code, _, err) = salt(&[
+        "compile",
+        "examples/dented.rib",
+        "--explain",
+        "--emit",
+        "wgsl",
+        "-o",
+        wgsl.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("explain: object 3 (examples/dented.rib:35:5)"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "displacement `dented`: values folded as constants: Km = 0.6, frequency = 1.5"
+        ),
+        "{err}"
+    );
+    let wgsl = std::fs::read_to_string(&wgsl).unwrap();
+    assert_eq!(
+        wgsl.matches("// object ").count(),
+        3,
+        "one kernel per object"
+    );
+
     let (code, _, err) = salt(&["render", "no/such/scene.rib"]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot read `no/such/scene.rib`"), "{err}");
