@@ -61,6 +61,10 @@ const SHADERS: &[(&str, &str)] = &[
     ("fog", include_str!("../../stdlib/shaders/fog.sl")),
     ("depthcue", include_str!("../../stdlib/shaders/depthcue.sl")),
     ("bumpy", include_str!("../../stdlib/shaders/bumpy.sl")),
+    (
+        "background",
+        include_str!("../../stdlib/shaders/background.sl"),
+    ),
 ];
 
 /// The source of a standard shader.

@@ -164,7 +164,7 @@ fn stability_quick_writes_every_study() {
 
 #[test]
 fn check_reads_rib_scenes() {
-    // Its shaders are the gallery's (wood, dented, vignette) and standard ones.
+    // Its shaders are the gallery's (wood, dented) and standard ones.
     let (code, _, err) = salt(&["check", "tests/rib/scene.rib"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("error: cannot find shader `wood`"), "{err}");

@@ -186,6 +186,7 @@ fn standard_shaders_compile() {
         ("fog", ShaderKind::Volume),
         ("depthcue", ShaderKind::Volume),
         ("bumpy", ShaderKind::Displacement),
+        ("background", ShaderKind::Imager),
     ];
     assert_eq!(
         salt_compiler::stdlib::standard_shader_names().count(),

@@ -61,7 +61,7 @@ fn examples_match_the_interpreter() {
         }
     }
     assert!(
-        ran >= 23,
+        ran >= 28,
         "{ran} examples and standard shaders ran on the GPU"
     );
 }

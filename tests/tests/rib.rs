@@ -103,7 +103,7 @@ fn reads_the_classic_requests() {
     );
     assert!(matches!(&s.objects[3].geometry, Geometry::Mesh { faces, .. } if faces.len() == 2));
     assert!(matches!(s.objects[4].geometry, Geometry::Patch { .. }));
-    assert_eq!(s.imager.as_ref().unwrap().name, "vignette");
+    assert_eq!(s.imager.as_ref().unwrap().name, "background");
     assert!(s.spaces.contains_key("worldspace") && s.spaces.contains_key("world"));
     // Ignored requests are reported once each, as warnings.
     let warnings: Vec<String> = diags
