@@ -5,7 +5,7 @@
 //! with y up; the screen window defaults to [-a, a] x [-1, 1] for a frame
 //! aspect a >= 1 (the shorter side spans [-1, 1]); `fov` spans [-1, 1].
 
-use super::{cross, dot, scale, sub, Hit};
+use super::{cross, dot, sub, Hit};
 use crate::linalg::{self, Mat};
 use crate::rib::{Projection, RibScene};
 
@@ -67,33 +67,20 @@ impl Camera {
             (1.0, -n)
         };
         match self.tan_half_fov {
-            Some(k) => [
-                1.0 / k,
-                0.,
-                0.,
-                0.,
-                0.,
-                1.0 / k,
-                0.,
-                0.,
-                0.,
-                0.,
-                a,
-                1.,
-                0.,
-                0.,
-                b,
-                0.,
-            ],
+            Some(k) => {
+                // x/z and y/z scaled: w takes z (row vectors, so column 3).
+                let mut m = affine([1.0 / k, 1.0 / k, a], [0.0, 0.0, b]);
+                m[11] = 1.0;
+                m[15] = 0.0;
+                m
+            }
             None => {
                 let (za, zb) = if f.is_finite() {
                     (1.0 / (f - n), -n / (f - n))
                 } else {
                     (1.0, 0.0)
                 };
-                [
-                    1., 0., 0., 0., 0., 1., 0., 0., 0., 0., za, 0., 0., 0., zb, 1.,
-                ]
+                affine([1.0, 1.0, za], [0.0, 0.0, zb])
             }
         }
     }
@@ -102,42 +89,11 @@ impl Camera {
     /// space-to-camera matrix.
     pub fn spaces(&self) -> Vec<(String, Mat)> {
         let [l, r, b, t] = self.window;
-        let screen_to_ndc: Mat = [
-            1.0 / (r - l),
-            0.,
-            0.,
-            0.,
-            0.,
-            -1.0 / (t - b),
-            0.,
-            0.,
-            0.,
-            0.,
-            1.,
-            0.,
-            -l / (r - l),
-            t / (t - b),
-            0.,
-            1.,
-        ];
-        let ndc_to_raster: Mat = [
-            self.width as f64,
-            0.,
-            0.,
-            0.,
-            0.,
-            self.height as f64,
-            0.,
-            0.,
-            0.,
-            0.,
-            1.,
-            0.,
-            0.,
-            0.,
-            0.,
-            1.,
-        ];
+        let screen_to_ndc = affine(
+            [1.0 / (r - l), -1.0 / (t - b), 1.0],
+            [-l / (r - l), t / (t - b), 0.0],
+        );
+        let ndc_to_raster = affine([self.width as f64, self.height as f64, 1.0], [0.0; 3]);
         let to_screen = self.camera_to_screen();
         let to_ndc = linalg::mul(&to_screen, &screen_to_ndc);
         let to_raster = linalg::mul(&to_ndc, &ndc_to_raster);
@@ -193,14 +149,14 @@ impl Camera {
     }
 }
 
-/// Scales a vector to unit length (zero stays zero).
-pub fn normalize(v: [f64; 3]) -> [f64; 3] {
-    let l = dot(v, v).sqrt();
-    if l > 0.0 {
-        scale(v, 1.0 / l)
-    } else {
-        v
+/// Scales by `s` along the axes, then translates by `t` (row vectors).
+fn affine(s: [f64; 3], t: [f64; 3]) -> Mat {
+    let mut m = linalg::IDENTITY;
+    for c in 0..3 {
+        m[5 * c] = s[c];
+        m[12 + c] = t[c];
     }
+    m
 }
 
 #[cfg(test)]
@@ -229,7 +185,7 @@ mod tests {
             .1;
         let to_raster = linalg::inverse(&raster);
         let (_, d) = cam.ray(37.5, 81.25);
-        let p = scale(d, 4.0);
+        let p = crate::scene::scale(d, 4.0);
         let r = linalg::transform(salt_compiler::ir::MathFn::TransformPoint, &to_raster, p);
         assert!(
             (r[0] - 37.5).abs() < 1e-9 && (r[1] - 81.25).abs() < 1e-9,
