@@ -8,6 +8,7 @@
 //! (RenderMan's primitives in object space) and [`world`] (objects in
 //! camera space and ray casting).
 
+pub mod bvh;
 pub mod camera;
 pub mod shapes;
 pub mod world;

@@ -9,6 +9,7 @@
 //! (step 1e-5 in u and v): one formula serves every primitive and the
 //! error (about 1e-10 relative) is far below f32 shading precision.
 
+use super::bvh::Bvh;
 use super::{add, cross, dot, scale, sub};
 use crate::rib::Geometry;
 use std::f64::consts::TAU;
@@ -89,9 +90,9 @@ pub enum Shape {
     },
     /// Bilinear patches (a `Patch`, or the quads of a mesh): corners in
     /// u-major order, with their st and optional normals.
-    Patches(Vec<Patch>),
+    Patches(Vec<Patch>, Bvh),
     /// Triangles of meshes: corners, st, optional normals.
-    Triangles(Vec<Triangle>),
+    Triangles(Vec<Triangle>, Bvh),
 }
 
 #[derive(Clone, Debug)]
@@ -180,7 +181,7 @@ impl Shape {
                 phimax: rad(*phimax),
                 thetamax: rad(*thetamax),
             }],
-            Geometry::Patch { p } => vec![Shape::Patches(vec![Patch {
+            Geometry::Patch { p } => vec![Shape::patches(vec![Patch {
                 p: *p,
                 st: [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]],
                 n: None,
@@ -218,10 +219,12 @@ impl Shape {
                 }
                 let mut out = Vec::new();
                 if !patches.is_empty() {
-                    out.push(Shape::Patches(patches));
+                    out.push(Shape::patches(patches));
                 }
                 if !tris.is_empty() {
-                    out.push(Shape::Triangles(tris));
+                    let bvh =
+                        Bvh::build(&tris.iter().map(|t| corners_bound(&t.p)).collect::<Vec<_>>());
+                    out.push(Shape::Triangles(tris, bvh));
                 }
                 out
             }
@@ -288,7 +291,7 @@ impl Shape {
                 let rho = major + minor * phi.cos();
                 plain([rho * th.cos(), rho * th.sin(), minor * phi.sin()])
             }
-            Shape::Patches(ps) => {
+            Shape::Patches(ps, _) => {
                 let pa = &ps[face];
                 let w = [(1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v];
                 Sample {
@@ -297,7 +300,7 @@ impl Shape {
                     n: pa.n.as_ref().map(|n| blend3(n, &w)),
                 }
             }
-            Shape::Triangles(ts) => {
+            Shape::Triangles(ts, _) => {
                 let tr = &ts[face];
                 let w = [1.0 - u - v, u, v];
                 Sample {
@@ -457,27 +460,16 @@ impl Shape {
                 })?;
                 hit(t.0, t.1, t.2)
             }
-            Shape::Patches(ps) => {
-                let mut best: Option<RayHit> = None;
-                for (face, pa) in ps.iter().enumerate() {
-                    if let Some((t, u, v)) = bilinear(&pa.p, o, d, tmin, best.map_or(tmax, |b| b.t))
-                    {
-                        best = Some(RayHit { t, u, v, face });
-                    }
-                }
-                best
-            }
-            Shape::Triangles(ts) => {
-                let mut best: Option<RayHit> = None;
-                for (face, tr) in ts.iter().enumerate() {
-                    if let Some((t, u, v)) = triangle(&tr.p, o, d) {
-                        if t > tmin && t < best.map_or(tmax, |b| b.t) {
-                            best = Some(RayHit { t, u, v, face });
-                        }
-                    }
-                }
-                best
-            }
+            Shape::Patches(ps, bvh) => bvh
+                .closest(o, d, tmin, tmax, |f, hi| {
+                    bilinear(&ps[f].p, o, d, tmin, hi).map(|(t, u, v)| (t, (f, u, v)))
+                })
+                .map(|(t, (face, u, v))| RayHit { t, u, v, face }),
+            Shape::Triangles(ts, bvh) => bvh
+                .closest(o, d, tmin, tmax, |f, _| {
+                    triangle(&ts[f].p, o, d).map(|(t, u, v)| (t, (f, u, v)))
+                })
+                .map(|(t, (face, u, v))| RayHit { t, u, v, face }),
         }
     }
 
@@ -507,10 +499,36 @@ impl Shape {
                 let rx = major.abs() + minor.abs();
                 boxed(rx, -minor.abs(), minor.abs())
             }
-            Shape::Patches(ps) => ps.iter().flat_map(|p| p.p).collect(),
-            Shape::Triangles(ts) => ts.iter().flat_map(|t| t.p).collect(),
+            Shape::Patches(ps, _) => ps.iter().flat_map(|p| p.p).collect(),
+            Shape::Triangles(ts, _) => ts.iter().flat_map(|t| t.p).collect(),
         }
     }
+}
+
+impl Shape {
+    fn patches(patches: Vec<Patch>) -> Shape {
+        let bvh = Bvh::build(
+            &patches
+                .iter()
+                .map(|p| corners_bound(&p.p))
+                .collect::<Vec<_>>(),
+        );
+        Shape::Patches(patches, bvh)
+    }
+}
+
+/// The box around some corners (a bilinear patch lies in its corners'
+/// box).
+fn corners_bound(p: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in p {
+        for c in 0..3 {
+            lo[c] = lo[c].min(q[c]);
+            hi[c] = hi[c].max(q[c]);
+        }
+    }
+    (lo, hi)
 }
 
 fn blend3(p: &[[f64; 3]], w: &[f64]) -> [f64; 3] {
