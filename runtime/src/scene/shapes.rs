@@ -112,6 +112,16 @@ pub struct Triangle {
 const STEP: f64 = 1e-5;
 
 impl Shape {
+    fn patches(patches: Vec<Patch>) -> Shape {
+        let bvh = Bvh::build(
+            &patches
+                .iter()
+                .map(|p| corners_bound(&p.p))
+                .collect::<Vec<_>>(),
+        );
+        Shape::Patches(patches, bvh)
+    }
+
     /// The shapes of a RIB geometry (a mesh may give patches and
     /// triangles).
     pub fn from_geometry(g: &Geometry) -> Vec<Shape> {
@@ -502,18 +512,6 @@ impl Shape {
             Shape::Patches(ps, _) => ps.iter().flat_map(|p| p.p).collect(),
             Shape::Triangles(ts, _) => ts.iter().flat_map(|t| t.p).collect(),
         }
-    }
-}
-
-impl Shape {
-    fn patches(patches: Vec<Patch>) -> Shape {
-        let bvh = Bvh::build(
-            &patches
-                .iter()
-                .map(|p| corners_bound(&p.p))
-                .collect::<Vec<_>>(),
-        );
-        Shape::Patches(patches, bvh)
     }
 }
 
