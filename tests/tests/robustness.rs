@@ -133,3 +133,74 @@ fn stdlib_headers_check_like_user_code() {
         assert!(c.ok(), "{name}: {}", c.render_diagnostics());
     }
 }
+
+/// RIB requests with `#` where a number goes.
+const RIB_REQUESTS: &[&str] = &[
+    "Sphere # # # #",
+    "Disk # # #",
+    "Cylinder # # # #",
+    "Cone # # #",
+    "Hyperboloid # # # # # # #",
+    "Torus # # # # #",
+    "Patch \"bilinear\" \"P\" [# # # # # # # # # # # #]",
+    "Polygon \"P\" [# # # # # # # # #]",
+    "PointsPolygons [4] [0 1 2 3] \"P\" [# # # # # # # # # # # #] \"N\" [# # # # # # # # # # # #]",
+    "Translate # # #",
+    "Rotate # # # #",
+    "Scale # # #",
+    "ConcatTransform [# # # # # # # # # # # # # # # #]",
+    "Sides 1",
+    "ReverseOrientation",
+    "Color [# # #]",
+    "Opacity [# # #]",
+    "Surface \"plastic\" \"roughness\" #",
+    "Surface \"screen\" \"density\" #",
+    "Displacement \"dented\" \"Km\" #",
+    "Atmosphere \"fog\" \"distance\" #",
+    "LightSource \"pointlight\" 1 \"from\" [# # #] \"intensity\" #",
+    "LightSource \"spotlight\" 2 \"coneangle\" #",
+    "AttributeBegin",
+    "AttributeEnd",
+];
+
+const RIB_NUMBERS: &[&str] = &[
+    "0", "-0", "1", "-1", "0.5", "2", "360", "-90", "1e-30", "1e30", "-1e30", "7",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Random scenes of real requests with hostile numbers (zero radii,
+    /// flat cones, 1e30 transforms, degenerate patches) are read,
+    /// compiled and rendered (8x8, one sample, the interpreter) without a
+    /// panic; what is wrong is a diagnostic or an error.
+    #[test]
+    fn random_scenes_never_panic(
+        requests in proptest::collection::vec((0..RIB_REQUESTS.len(), proptest::collection::vec(0..RIB_NUMBERS.len(), 16)), 0..12),
+        fov in 0..RIB_NUMBERS.len(),
+    ) {
+        let mut text = format!("Projection \"perspective\" \"fov\" [{}]\nTranslate 0 0 5\nWorldBegin\n", RIB_NUMBERS[fov]);
+        for (r, nums) in &requests {
+            let mut n = nums.iter().cycle();
+            let line: String = RIB_REQUESTS[*r]
+                .split('#')
+                .enumerate()
+                .map(|(i, part)| if i == 0 { part.to_string() } else { format!("{}{part}", RIB_NUMBERS[*n.next().unwrap()]) })
+                .collect();
+            text.push_str(&line);
+            text.push('\n');
+        }
+        text.push_str("WorldEnd\n");
+        let mut sources = salt_compiler::diag::SourceMap::new();
+        let (mut scene, diags) = salt_runtime::rib::read(&mut sources, "fuzz.rib", &text);
+        if !diags.has_errors() {
+            scene.width = 8;
+            scene.height = 8;
+            scene.pixel_samples = (1.0, 1.0);
+            let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/fuzz.rib"));
+            if let Ok(cs) = salt_runtime::rib::render::compile_scene(scene, path, sources, &Default::default()) {
+                let _ = salt_runtime::rib::render::render(&cs, salt_runtime::api::Backend::Interpreter);
+            }
+        }
+    }
+}

@@ -112,6 +112,7 @@ pub struct Triangle {
 const STEP: f64 = 1e-5;
 
 impl Shape {
+    /// Bilinear patches with their hierarchy.
     fn patches(patches: Vec<Patch>) -> Shape {
         let bvh = Bvh::build(
             &patches
