@@ -40,8 +40,8 @@ pub enum InputData<R> {
     Uniform(Vec<R>),
 }
 
-/// A batch of shading points. Lanes come in 2x2 quads (lanes 4k..4k+3 are
-/// pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1)), which `Du`/`Dv` use.
+/// A batch of shading points (lanes are independent: derivatives come
+/// from tangent inputs, not from neighbouring lanes).
 pub struct Batch<R> {
     pub n: usize,
     /// One entry per kernel input, in `Kernel::inputs` order.
