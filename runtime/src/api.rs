@@ -37,7 +37,6 @@ use crate::linalg;
 use crate::render::{self, Image, BATCH};
 use crate::scene::{Primitive, Scene};
 use rayon::prelude::*;
-use salt_compiler::diag::{Diagnostic, Diagnostics};
 use salt_compiler::ir::Ty;
 use salt_compiler::CompiledShader;
 use std::collections::HashMap;
@@ -85,13 +84,9 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 fn run_error(shader: &CompiledShader, error: RunError) -> Error {
-    let rendered = match &error {
-        RunError::EndlessLoop { span, .. } => {
-            let mut ds = Diagnostics::default();
-            ds.push(Diagnostic::error(*span, error.to_string()).with_label("in this loop"));
-            ds.render(shader.sources())
-        }
-        e => e.to_string(),
+    let rendered = match error.diagnostic() {
+        Some(_) => error.render(shader.sources()),
+        None => error.to_string(),
     };
     Error::Run { error, rendered }
 }

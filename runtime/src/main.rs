@@ -737,17 +737,9 @@ fn gpu_eval(
 }
 
 fn runtime_error(c: &salt_compiler::Compilation, e: &salt_runtime::interp::RunError) -> String {
-    match e {
-        salt_runtime::interp::RunError::EndlessLoop { span, .. } => {
-            let mut ds = salt_compiler::diag::Diagnostics::default();
-            ds.push(salt_compiler::diag::Diagnostic::error(*span, e.to_string()).with_label("in this loop").with_note("help: check the loop condition; the budget is RunOptions::max_loop_iterations"));
-            ds.render(&c.sources)
-        }
-        other => format!("error: {other}"),
-    }
+    e.render(&c.sources)
 }
 
-/// `salt check scene.rib`: the RIB reader's diagnostics and a summary.
 /// The GPU a `--backend` asks for: none for `interp`, an error for `gpu`
 /// without an adapter, and for `auto` without one a note that the work
 /// (`fallback`, e.g. "rendering with the interpreter") goes on without it.
@@ -837,7 +829,7 @@ fn debug_rib(
     src: &SourceArgs,
 ) -> Result<(), String> {
     let cs = load_rib(path, src, false)?;
-    let points = rib_render::visibility(&cs).map_err(|e| format!("error: {e}"))?;
+    let points = rib_render::visibility(&cs)?;
     let (w, h) = (cs.scene.width, cs.scene.height);
     let opts = RunOptions {
         textures: TextureCache::new(cs.texture_dirs.clone()),
@@ -939,8 +931,7 @@ fn render_rib(
     let img = match &gpu {
         Some(g) => rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)),
         None => rib_render::render(&cs, salt_runtime::api::Backend::Interpreter),
-    }
-    .map_err(|e| format!("error: {e}"))?;
+    }?;
     img.save_png(&output).map_err(|e| format!("error: {e}"))?;
     let (sx, sy) = rib_render::samples(&cs.scene);
     eprintln!(
@@ -1359,8 +1350,7 @@ fn bench_scenes_command(out: &Path, scenes: &[PathBuf], backend: Backend) -> Res
         gpu.as_ref(),
         backend != Backend::Gpu,
         &Default::default(),
-    )
-    .map_err(|e| format!("error: {e}"))?;
+    )?;
     std::fs::create_dir_all(out)
         .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
     let file = out.join("scenes.csv");

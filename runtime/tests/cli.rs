@@ -351,6 +351,28 @@ fn render_debug_and_bench_rib_scenes() {
         "one kernel per object"
     );
 
+    // An endless loop in a scene's shader stops the render at the loop.
+    std::fs::write(
+        dir.join("forever.sl"),
+        "surface forever()\n{\n    float i = 0;\n    while (1) { i += 1; }\n    Ci = i;\n}\n",
+    )
+    .unwrap();
+    let forever = dir.join("forever.rib");
+    std::fs::write(&forever, "Format 4 4 1\nTranslate 0 0 5\nWorldBegin\nSurface \"forever\"\nSphere 1 -1 1 360\nWorldEnd\n").unwrap();
+    let (code, _, err) = salt(&[
+        "render",
+        forever.to_str().unwrap(),
+        "--backend",
+        "interp",
+        "-o",
+        dir.join("f.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("a loop ran more than") && err.contains("forever.sl:4:12"),
+        "{err}"
+    );
+
     let (code, _, err) = salt(&["render", "no/such/scene.rib"]);
     assert_eq!(code, 1);
     assert!(err.contains("cannot read `no/such/scene.rib`"), "{err}");

@@ -48,7 +48,7 @@ pub fn run(
     let mut rows = Vec::new();
     for path in scenes {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+            .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))?;
         let t = Instant::now();
         let mut sources = SourceMap::new();
         let (scene, d) = rib::read(&mut sources, &path.display().to_string(), &text);

@@ -118,6 +118,35 @@ pub enum RunError {
     Internal(String),
 }
 
+impl RunError {
+    /// The error as a diagnostic at its source, where it has one (an
+    /// endless loop points into the loop).
+    pub fn diagnostic(&self) -> Option<salt_compiler::diag::Diagnostic> {
+        match self {
+            RunError::EndlessLoop { span, .. } => Some(
+                salt_compiler::diag::Diagnostic::error(*span, self.to_string())
+                    .with_label("in this loop")
+                    .with_note(
+                        "help: check the loop condition; the budget is RunOptions::max_loop_iterations",
+                    ),
+            ),
+            _ => None,
+        }
+    }
+
+    /// The diagnostic rendered against `sources`, or `error: MESSAGE`.
+    pub fn render(&self, sources: &salt_compiler::diag::SourceMap) -> String {
+        match self.diagnostic() {
+            Some(d) => {
+                let mut ds = salt_compiler::diag::Diagnostics::default();
+                ds.push(d);
+                ds.render(sources)
+            }
+            None => format!("error: {self}"),
+        }
+    }
+}
+
 impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -327,7 +327,7 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
     let (sx, sy) = samples(&cs.scene);
     if w * h * sx * sy > MAX_POINTS {
         return Err(format!(
-            "{w}x{h} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
+            "error: {w}x{h} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
         ));
     }
     let rows: Vec<Vec<SampleHit>> = (0..h)
@@ -370,7 +370,8 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
     Ok(per_object)
 }
 
-/// Renders the scene: visibility, then [`shade`].
+/// Renders the scene: visibility, then [`shade`]. Errors are the text to
+/// show (a rendered diagnostic where the error has a place in a shader).
 pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
     let points = visibility(cs)?;
     shade(cs, &points, backend)
@@ -402,12 +403,12 @@ pub fn shade(
         let part = match backend {
             Backend::Interpreter => {
                 render::shade_interp::<f32>(kernel, spaces, pts, &opts)
-                    .map_err(|e| e.to_string())?
+                    .map_err(|e| e.render(&cs.sources))?
                     .0
             }
             Backend::Gpu(gpu) => {
                 render::shade_gpu(gpu, kernel, spaces, pts, GPU_LOOP_BUDGET, Some(&textures))
-                    .map_err(|e| e.to_string())?
+                    .map_err(|e| format!("error: {e}"))?
             }
         };
         for (dst, src) in image.rgba.iter_mut().zip(&part.rgba) {
@@ -441,7 +442,7 @@ fn apply_imager(
     backend: Backend,
 ) -> Result<(), String> {
     let n = image.rgba.len();
-    let err = |e: api::Error| format!("imager: {e}");
+    let err = |e: api::Error| format!("error: imager: {e}");
     let mut pts = Points::new(n);
     let spaces = camera.spaces();
     let raster_to_camera = spaces
