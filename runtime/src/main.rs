@@ -58,10 +58,44 @@ struct ShadeArgs {
     /// Override a shader parameter: NAME=VALUE (a number, 3 or 16 numbers separated by commas, or a string).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     params: Vec<String>,
-    #[arg(long, value_enum, default_value = "sphere")]
-    scene: SceneKind,
+    /// The default scene's primitive (default: sphere).
+    #[arg(long, value_enum)]
+    scene: Option<SceneKind>,
     #[command(flatten)]
     src: SourceArgs,
+}
+
+/// What `--size` and `--samples` change in a RIB scene (its `Format` and
+/// `PixelSamples`).
+#[derive(Clone, Copy, Default)]
+struct RibOverrides {
+    size: Option<(usize, usize)>,
+    samples: Option<usize>,
+}
+
+impl RibOverrides {
+    /// The overrides a shading verb's flags give a RIB scene; the flags
+    /// that only make sense for one shader are errors.
+    fn from_flags(
+        size: Option<&str>,
+        samples: Option<usize>,
+        shade: &ShadeArgs,
+    ) -> Result<RibOverrides, String> {
+        if !shade.params.is_empty() || shade.scene.is_some() {
+            return Err("error: --param and --scene are for a single shader; a RIB scene gives its shaders' parameters and its geometry itself".into());
+        }
+        Ok(RibOverrides {
+            size: size.map(parse_size).transpose()?,
+            samples: samples.map(check_samples).transpose()?,
+        })
+    }
+}
+
+fn check_samples(n: usize) -> Result<usize, String> {
+    if n == 0 || n > 16 {
+        return Err("error: --samples must be between 1 and 16".into());
+    }
+    Ok(n)
 }
 
 #[derive(Subcommand)]
@@ -120,14 +154,15 @@ enum Command {
         /// Display name with .png).
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Image size, WxH.
-        #[arg(long, default_value = "256x256")]
-        size: String,
+        /// Image size, WxH (default 256x256; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
         #[arg(long, value_enum, default_value = "auto")]
         backend: Backend,
-        /// Samples per pixel along each axis (N x N).
-        #[arg(long, default_value_t = 1)]
-        samples: usize,
+        /// Samples per pixel along each axis, N x N (default 1; replaces a
+        /// RIB scene's PixelSamples).
+        #[arg(long)]
+        samples: Option<usize>,
         #[command(flatten)]
         shade: ShadeArgs,
     },
@@ -138,8 +173,9 @@ enum Command {
         /// Heat-map PNG (black = equal, up to white at the largest difference).
         #[arg(short, long, default_value = "diff.png")]
         output: PathBuf,
-        #[arg(long, default_value = "128x128")]
-        size: String,
+        /// Image size, WxH (default 128x128; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
         #[command(flatten)]
         shade: ShadeArgs,
     },
@@ -172,8 +208,9 @@ enum Command {
         /// The mask PNG written by --nan.
         #[arg(short, long, default_value = "nan_mask.png")]
         output: PathBuf,
-        #[arg(long, default_value = "256x256")]
-        size: String,
+        /// Image size, WxH (default 256x256; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
         #[command(flatten)]
         shade: ShadeArgs,
     },
@@ -358,7 +395,7 @@ fn run(cli: Cli) -> Result<(), String> {
             output,
             size,
             shade,
-        } => diff_command(&file, &output, &size, &shade),
+        } => diff_command(&file, &output, size.as_deref(), &shade),
         Command::Debug {
             file,
             pixel,
@@ -379,9 +416,10 @@ fn run(cli: Cli) -> Result<(), String> {
                         )
                     }
                 };
-                return debug_rib(&file, target, &output, &watch, json, &shade.src);
+                let ov = RibOverrides::from_flags(size.as_deref(), None, &shade)?;
+                return debug_rib(&file, target, &output, &watch, json, &shade.src, ov);
             }
-            let (w, h) = parse_size(&size)?;
+            let (w, h) = parse_size(size.as_deref().unwrap_or("256x256"))?;
             let (c, scene, opts) = prepare(&file, &shade)?;
             let kernel = &c.shader.as_ref().expect("ok").kernel;
             let pts = render::shading_points(&scene, w, h, 1);
@@ -459,13 +497,12 @@ fn run(cli: Cli) -> Result<(), String> {
             shade,
         } => {
             if is_rib(&file) {
-                return render_rib(&file, output, backend, &shade.src);
+                let ov = RibOverrides::from_flags(size.as_deref(), samples, &shade)?;
+                return render_rib(&file, output, backend, &shade.src, ov);
             }
             let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
-            let (w, h) = parse_size(&size)?;
-            if samples == 0 || samples > 16 {
-                return Err("error: --samples must be between 1 and 16".into());
-            }
+            let (w, h) = parse_size(size.as_deref().unwrap_or("256x256"))?;
+            let samples = check_samples(samples.unwrap_or(1))?;
             if w * h * samples * samples > render::MAX_POINTS {
                 return Err(format!("error: {w}x{h} with {samples}x{samples} samples is more than {} shading points", render::MAX_POINTS));
             }
@@ -632,7 +669,7 @@ fn prepare(
 ) -> Result<(salt_compiler::Compilation, Scene, RunOptions), String> {
     let ps = parse_params(&shade.params)?;
     let c = compile(file, &options(&shade.src, &ps)?)?;
-    let scene = Scene::new(match shade.scene {
+    let scene = Scene::new(match shade.scene.unwrap_or(SceneKind::Sphere) {
         SceneKind::Sphere => Primitive::Sphere,
         SceneKind::Plane => Primitive::Plane,
     });
@@ -646,24 +683,47 @@ fn prepare(
     Ok((c, scene, opts))
 }
 
-fn diff_command(file: &Path, output: &Path, size: &str, shade: &ShadeArgs) -> Result<(), String> {
-    let (w, h) = parse_size(size)?;
-    let (c, scene, opts) = prepare(file, shade)?;
-    let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let pts = render::shading_points(&scene, w, h, 1);
+/// `salt diff`: a shader on the default scene, or a RIB scene, on both
+/// backends.
+fn diff_command(
+    file: &Path,
+    output: &Path,
+    size: Option<&str>,
+    shade: &ShadeArgs,
+) -> Result<(), String> {
     let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
-    let a = render::shade_gpu(
-        &gpu,
-        kernel,
-        &scene,
-        &pts,
-        GPU_LOOP_BUDGET,
-        Some(&opts.textures),
-    )
-    .map_err(|e| format!("error: {e}"))?;
-    let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts)
-        .map_err(|e| runtime_error(&c, &e))?
-        .0;
+    let (a, b) = if is_rib(file) {
+        let cs = load_rib(
+            file,
+            &shade.src,
+            false,
+            RibOverrides::from_flags(size, None, shade)?,
+        )?;
+        let points = rib_render::visibility(&cs)?;
+        (
+            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Gpu(&gpu))?,
+            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Interpreter)?,
+        )
+    } else {
+        let (w, h) = parse_size(size.unwrap_or("128x128"))?;
+        let (c, scene, opts) = prepare(file, shade)?;
+        let kernel = &c.shader.as_ref().expect("ok").kernel;
+        let pts = render::shading_points(&scene, w, h, 1);
+        let a = render::shade_gpu(
+            &gpu,
+            kernel,
+            &scene,
+            &pts,
+            GPU_LOOP_BUDGET,
+            Some(&opts.textures),
+        )
+        .map_err(|e| format!("error: {e}"))?;
+        let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts)
+            .map_err(|e| runtime_error(&c, &e))?
+            .0;
+        (a, b)
+    };
+    let (w, h) = (a.width, a.height);
     let per_pixel: Vec<f32> = a
         .rgba
         .iter()
@@ -766,10 +826,18 @@ fn load_rib(
     path: &Path,
     src: &SourceArgs,
     explain_noise: bool,
+    ov: RibOverrides,
 ) -> Result<rib_render::CompiledScene, String> {
     let text = read(path)?;
     let mut sources = salt_compiler::diag::SourceMap::new();
-    let (scene, diags) = salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
+    let (mut scene, diags) =
+        salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
+    if let Some((w, h)) = ov.size {
+        (scene.width, scene.height) = (w, h);
+    }
+    if let Some(n) = ov.samples {
+        scene.pixel_samples = (n as f64, n as f64);
+    }
     let failed = |n: usize| {
         format!(
             "error: {} failed with {n} error{}",
@@ -802,7 +870,7 @@ fn load_rib(
 }
 
 fn check_rib(path: &Path, src: &SourceArgs) -> Result<(), String> {
-    let cs = load_rib(path, src, false)?;
+    let cs = load_rib(path, src, false, RibOverrides::default())?;
     let scene = &cs.scene;
     eprintln!(
         "{}: {}x{}, {} light(s), {} object(s), output {}",
@@ -827,8 +895,9 @@ fn debug_rib(
     watch: &[String],
     json: bool,
     src: &SourceArgs,
+    ov: RibOverrides,
 ) -> Result<(), String> {
-    let cs = load_rib(path, src, false)?;
+    let cs = load_rib(path, src, false, ov)?;
     let points = rib_render::visibility(&cs)?;
     let (w, h) = (cs.scene.width, cs.scene.height);
     let opts = RunOptions {
@@ -923,8 +992,9 @@ fn render_rib(
     output: Option<PathBuf>,
     backend: Backend,
     src: &SourceArgs,
+    ov: RibOverrides,
 ) -> Result<(), String> {
-    let cs = load_rib(path, src, false)?;
+    let cs = load_rib(path, src, false, ov)?;
     let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
     let gpu = open_gpu(backend, "rendering with the interpreter")?;
     let start = std::time::Instant::now();
@@ -982,7 +1052,7 @@ fn compile_rib(
     explain_noise: bool,
     src: &SourceArgs,
 ) -> Result<(), String> {
-    let cs = load_rib(path, src, explain || explain_noise)?;
+    let cs = load_rib(path, src, explain || explain_noise, RibOverrides::default())?;
     let mut text = String::new();
     for (i, (o, kernel)) in cs.scene.objects.iter().zip(&cs.kernels).enumerate() {
         let at = cs.sources.location(o.span);

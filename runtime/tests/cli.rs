@@ -97,6 +97,27 @@ fn diff_compares_the_backends() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("max |GPU - interp|"), "{out}");
     assert!(std::path::Path::new("/tmp/salt-diff-test.png").exists());
+    // A RIB scene: every object's kernel on both backends.
+    let (code, out, err) = salt(&[
+        "diff",
+        "examples/spots.rib",
+        "--size",
+        "40x30",
+        "-o",
+        "/tmp/salt-diff-rib.png",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("over 1200 pixels"), "{out}");
+    let max: f64 = out
+        .split("max |GPU - interp| = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(max < 1e-4, "{out}");
 }
 
 #[test]
@@ -266,6 +287,28 @@ fn render_debug_and_bench_rib_scenes() {
     assert_eq!(img.get_pixel(32, 24)[3], 255, "the sphere is opaque");
     // An edge pixel is partly covered: its alpha is between (antialiasing).
     assert!(img.pixels().any(|p| p[3] > 0 && p[3] < 255));
+    // --size and --samples replace Format and PixelSamples; --param is for
+    // one shader.
+    let (code, _, err) = salt(&[
+        "render",
+        rib.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--backend",
+        "interp",
+        "--size",
+        "20x10",
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("20x10, 3x3 samples"), "{err}");
+    let (code, _, err) = salt(&["render", rib.to_str().unwrap(), "--param", "Kd=1"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--param and --scene are for a single shader"),
+        "{err}"
+    );
 
     let (code, out, err) = salt(&[
         "debug",
