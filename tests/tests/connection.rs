@@ -175,6 +175,18 @@ fn the_atmosphere_takes_the_surface_outputs() {
 }
 
 #[test]
+fn the_atmosphere_sees_oi_as_os_when_the_surface_leaves_it() {
+    let plain = "surface plain() { Ci = 0.8; }";
+    let halve = "volume halve() { Ci *= 0.5; Oi *= 2; }";
+    let got = pixel(
+        "oi_default",
+        &[("plain", plain), ("halve", halve)],
+        "Opacity [0.25 0.25 0.25]\nSurface \"plain\"\nAtmosphere \"halve\"",
+    );
+    close(got, [0.4, 0.4, 0.4, 0.5]);
+}
+
+#[test]
 fn an_object_without_a_surface_gets_defaultsurface() {
     // defaultsurface: Cs * (Ka + Kd * facing), facing = 1 head on.
     let got = pixel("default", &[], "Color [0.5 0.5 0.5]");

@@ -213,18 +213,20 @@ pub fn lower_network<'a>(
         .unwrap_or_else(|| "network".into());
     let mut lw = Lowerer::new(opts, ShaderKind::Surface, Vec::new());
     lw.network_lights = Some(lights);
-    let mut at = Span::default();
+    // Ci and Oi start as a surface's do (black, Os) whichever shader first
+    // touches them, and exist even when none writes them; their starting
+    // values are placed at the surface's name.
+    let at = surface
+        .as_ref()
+        .and_then(|(_, d)| d.map(|d| d.name.span))
+        .unwrap_or_default();
+    lw.global("Ci", at);
+    lw.global("Oi", at);
     for seg in [displacement, surface, atmosphere].into_iter().flatten() {
         let (inst, Some(def)) = seg else { continue };
         lw.switch_program(def.kind, program_funcs(inst.program), inst);
         lw.segment(def, &inst.params);
-        at = def.name.span;
     }
-    // Ci and Oi exist even when no shader writes them (their starting
-    // values are placed at the last shader's name).
-    lw.kind = ShaderKind::Surface;
-    lw.global("Ci", at);
-    lw.global("Oi", at);
     let body = lw.end_block();
     let mut full = std::mem::take(&mut lw.prologue);
     full.extend(body);
