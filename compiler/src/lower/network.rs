@@ -180,22 +180,22 @@ pub fn lower_network<'a>(
     opts: &'a super::LowerOptions,
 ) -> (Option<Lowered>, Diagnostics) {
     let mut diags = Diagnostics::default();
-    let mut resolve = |inst: &'a Instance<'a>, want, role| resolve(inst, want, role, &mut diags);
-    let displacement = net
-        .displacement
-        .as_ref()
-        .map(|i| (i, resolve(i, ShaderKind::Displacement, "displacement")));
-    let surface = net
-        .surface
-        .as_ref()
-        .map(|i| (i, resolve(i, ShaderKind::Surface, "surface")));
-    let atmosphere = net
-        .atmosphere
-        .as_ref()
-        .map(|i| (i, resolve(i, ShaderKind::Volume, "atmosphere")));
+    // The pipeline's segments in order, each (instance, its shader).
+    let mut segments = Vec::new();
+    for (inst, kind, role) in [
+        (&net.displacement, ShaderKind::Displacement, "displacement"),
+        (&net.surface, ShaderKind::Surface, "surface"),
+        (&net.atmosphere, ShaderKind::Volume, "atmosphere"),
+    ] {
+        if let Some(inst) = inst {
+            if let Some(def) = resolve(inst, kind, role, &mut diags) {
+                segments.push((inst, def));
+            }
+        }
+    }
     let mut lights = Vec::new();
     for inst in &net.lights {
-        if let Some(def) = resolve(inst, ShaderKind::Light, "light source") {
+        if let Some(def) = resolve(inst, ShaderKind::Light, "light source", &mut diags) {
             lights.push(NetLight {
                 def,
                 funcs: program_funcs(inst.program),
@@ -207,23 +207,20 @@ pub fn lower_network<'a>(
     if diags.has_errors() {
         return (None, diags);
     }
-    let name = surface
-        .as_ref()
-        .and_then(|(_, d)| d.map(|d| d.name.name.clone()))
-        .unwrap_or_else(|| "network".into());
+    let surface = segments
+        .iter()
+        .find(|(_, d)| d.kind == ShaderKind::Surface)
+        .map(|(_, d)| &d.name);
+    let name = surface.map_or_else(|| "network".into(), |n| n.name.clone());
     let mut lw = Lowerer::new(opts, ShaderKind::Surface, Vec::new());
     lw.network_lights = Some(lights);
     // Ci and Oi start as a surface's do (black, Os) whichever shader first
     // touches them, and exist even when none writes them; their starting
     // values are placed at the surface's name.
-    let at = surface
-        .as_ref()
-        .and_then(|(_, d)| d.map(|d| d.name.span))
-        .unwrap_or_default();
+    let at = surface.map(|n| n.span).unwrap_or_default();
     lw.global("Ci", at);
     lw.global("Oi", at);
-    for seg in [displacement, surface, atmosphere].into_iter().flatten() {
-        let (inst, Some(def)) = seg else { continue };
+    for (inst, def) in segments {
         lw.switch_program(def.kind, program_funcs(inst.program), inst);
         lw.segment(def, &inst.params);
     }
