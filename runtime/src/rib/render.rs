@@ -59,6 +59,9 @@ pub struct CompiledScene {
     pub warnings: Diagnostics,
     /// Directories image textures are looked up in.
     pub texture_dirs: Vec<PathBuf>,
+    /// Per object, whether its kernel reads `du`/`dv` (only then does
+    /// visibility compute each sample's footprint).
+    pub footprints: Vec<bool>,
 }
 
 /// A shader found on disk or in the standard library.
@@ -208,7 +211,7 @@ pub fn compile_scene(
     if diags.has_errors() {
         return Err((sources, diags));
     }
-    let world = World::new(&scene);
+    let mut world = World::new(&scene);
     let mut scene_spaces: Vec<(String, [f64; 16])> =
         scene.spaces.iter().map(|(n, m)| (n.clone(), *m)).collect();
     scene_spaces.extend(world.camera.spaces());
@@ -225,6 +228,13 @@ pub fn compile_scene(
         diags.extend(d);
         kernels.extend(lowered.map(|l| l.kernel));
     }
+    // Visibility models only the derivatives the kernels read.
+    let reads =
+        |k: &Kernel, names: &[&str]| k.inputs.iter().any(|i| names.contains(&i.name.as_str()));
+    for (placed, k) in world.objects.iter_mut().zip(&kernels) {
+        placed.normal_derivatives = reads(k, &["Du:N", "Dv:N", "Du:Ng", "Dv:Ng"]);
+    }
+    let footprints = kernels.iter().map(|k| reads(k, &["du", "dv"])).collect();
     let imager = scene
         .imager
         .as_ref()
@@ -241,6 +251,7 @@ pub fn compile_scene(
         sources,
         warnings: diags,
         texture_dirs: vec![base],
+        footprints,
         scene,
     })
 }
@@ -340,7 +351,11 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
                         let rx = x as f64 + (i as f64 + 0.5) / sx as f64;
                         let ry = y as f64 + (j as f64 + 0.5) / sy as f64;
                         if let Some(hit) = cs.world.trace(rx, ry) {
-                            let (du, dv) = cs.world.camera.footprint(&hit.hit, rx, ry);
+                            let (du, dv) = if cs.footprints[hit.object] {
+                                cs.world.camera.footprint(&hit.hit, rx, ry)
+                            } else {
+                                (0.0, 0.0)
+                            };
                             out.push((hit.object, y * w + x, hit.hit, du, dv));
                         }
                     }

@@ -323,8 +323,10 @@ impl Shape {
         }
     }
 
-    /// Position, normals and derivatives at (u, v) of face `face`.
-    pub fn hit_geometry(&self, face: usize, u: f64, v: f64) -> Local {
+    /// Position, normals and derivatives at (u, v) of face `face`; the
+    /// normal's derivatives (second differences, two thirds of the work)
+    /// only with `normal_derivatives`, else zero.
+    pub fn hit_geometry(&self, face: usize, u: f64, v: f64, normal_derivatives: bool) -> Local {
         let at = |du: f64, dv: f64| self.eval(face, u + du, v + dv);
         let d = |a: Sample, b: Sample| scale(sub(a.p, b.p), 0.5 / STEP);
         let dst = |a: Sample, b: Sample| {
@@ -349,14 +351,22 @@ impl Shape {
         let dpdv = d(pv, mv);
         let ng = cross(dpdu, dpdv);
         let n = c.n.unwrap_or(ng);
+        let (dndu, dndv) = if normal_derivatives {
+            (
+                scale(sub(normal(STEP, 0.0), normal(-STEP, 0.0)), 0.5 / STEP),
+                scale(sub(normal(0.0, STEP), normal(0.0, -STEP)), 0.5 / STEP),
+            )
+        } else {
+            ([0.0; 3], [0.0; 3])
+        };
         Local {
             p: c.p,
             n,
             ng,
             dpdu,
             dpdv,
-            dndu: scale(sub(normal(STEP, 0.0), normal(-STEP, 0.0)), 0.5 / STEP),
-            dndv: scale(sub(normal(0.0, STEP), normal(0.0, -STEP)), 0.5 / STEP),
+            dndu,
+            dndv,
             u,
             v,
             st: c.st,
@@ -795,7 +805,7 @@ mod tests {
                 .intersect(o, d, 1e-9, f64::INFINITY)
                 .unwrap_or_else(|| panic!("{g:?} missed"));
             let on_ray = add(o, scale(d, h.t));
-            let geo = s.hit_geometry(h.face, h.u, h.v);
+            let geo = s.hit_geometry(h.face, h.u, h.v, true);
             let err = sub(on_ray, geo.p);
             assert!(dot(err, err).sqrt() < 1e-7, "{g:?}: {err:?}");
             assert!(

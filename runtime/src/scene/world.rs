@@ -20,6 +20,9 @@ pub struct Placed {
     /// Normals flip (`ReverseOrientation`).
     pub reversed: bool,
     pub two_sided: bool,
+    /// Whether hits carry the normal's derivatives (only when the object's
+    /// shaders differentiate N; see [`Shape::hit_geometry`]).
+    pub normal_derivatives: bool,
     /// Bounding sphere in camera space (centre, radius).
     bound: ([f64; 3], f64),
 }
@@ -58,6 +61,7 @@ impl World {
                     from_camera: linalg::inverse(&o.to_camera),
                     reversed: o.attributes.reversed,
                     two_sided: o.attributes.two_sided,
+                    normal_derivatives: true,
                     bound: bounding_sphere(&corners),
                 }
             })
@@ -105,7 +109,8 @@ impl Placed {
                 let Some(rh) = shape.intersect(oo, od, lo, hi) else {
                     break;
                 };
-                let hit = self.to_hit(&shape.hit_geometry(rh.face, rh.u, rh.v), scale(d, rh.t));
+                let local = shape.hit_geometry(rh.face, rh.u, rh.v, self.normal_derivatives);
+                let hit = self.to_hit(&local, scale(d, rh.t));
                 if self.two_sided || dot(hit.ng, hit.i) < 0.0 {
                     best = Some((rh.t, hit));
                     break;
