@@ -27,7 +27,8 @@
 //! - Message passing reads the other shaders' parameters (output or not)
 //!   as they are at that point: `displacement("n", v)` in the surface and
 //!   atmosphere, `surface("n", v)` in lights and the atmosphere,
-//!   `atmosphere("n", v)` nowhere earlier than the atmosphere itself, and
+//!   `atmosphere("n", v)` in the lights an atmosphere's own `illuminance`
+//!   loops run (the only code lowered after the atmosphere's parameters), and
 //!   `lightsource("n", v)` in an `illuminance` loop for the light being
 //!   visited. Each returns 1 and converts the value to `v`'s type when the
 //!   parameter exists, and returns 0 and leaves `v` unchanged otherwise.
