@@ -239,6 +239,13 @@ fn bad_shader_bindings_are_diagnosed_at_the_request() {
             14,
             "`plastic` is a surface shader, but it is bound as the displacement",
         ),
+        ("Imager \"nosuch\"\n", 3, 8, "cannot find shader `nosuch`"),
+        (
+            "Imager \"plastic\"\n",
+            3,
+            8,
+            "`plastic` is a surface shader, but it is bound as the imager",
+        ),
         (
             "LightSource \"fog\" 1\n",
             3,

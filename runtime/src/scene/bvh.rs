@@ -93,9 +93,13 @@ impl Bvh {
         }
         let inv = d.map(|x| 1.0 / x);
         let mut best = None;
-        let mut stack = vec![0usize];
-        while let Some(n) = stack.pop() {
-            let node = &self.nodes[n];
+        // Median splits keep the depth under log2(faces) + 1, so a fixed
+        // stack serves every ray without allocating.
+        let mut stack = [0usize; 130];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top]];
             if !slab(node, o, inv, tmin, tmax) {
                 continue;
             }
@@ -109,8 +113,9 @@ impl Bvh {
                     }
                 }
             } else {
-                stack.push(node.first);
-                stack.push(node.first + 1);
+                stack[top] = node.first;
+                stack[top + 1] = node.first + 1;
+                top += 2;
             }
         }
         best

@@ -10,7 +10,7 @@
 //! error (about 1e-10 relative) is far below f32 shading precision.
 
 use super::bvh::Bvh;
-use super::{add, cross, dot, scale, sub};
+use super::{add, bounding_box as corners_bound, cross, dot, scale, sub};
 use crate::rib::Geometry;
 use std::f64::consts::TAU;
 
@@ -524,20 +524,6 @@ impl Shape {
             Shape::Triangles(ts, _) => ts.iter().flat_map(|t| t.p).collect(),
         }
     }
-}
-
-/// The box around some corners (a bilinear patch lies in its corners'
-/// box).
-fn corners_bound(p: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for q in p {
-        for c in 0..3 {
-            lo[c] = lo[c].min(q[c]);
-            hi[c] = hi[c].max(q[c]);
-        }
-    }
-    (lo, hi)
 }
 
 fn blend3(p: &[[f64; 3]], w: &[f64]) -> [f64; 3] {

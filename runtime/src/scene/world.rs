@@ -158,14 +158,7 @@ fn bounding_sphere(points: &[[f64; 3]]) -> ([f64; 3], f64) {
     if points.is_empty() {
         return ([0.0; 3], 0.0);
     }
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in points {
-        for c in 0..3 {
-            lo[c] = lo[c].min(p[c]);
-            hi[c] = hi[c].max(p[c]);
-        }
-    }
+    let (lo, hi) = super::bounding_box(points);
     let centre = scale([lo[0] + hi[0], lo[1] + hi[1], lo[2] + hi[2]], 0.5);
     let r = points
         .iter()
