@@ -496,6 +496,38 @@ fn special_inputs_never_panic_and_are_documented() {
     }
 }
 
+/// Every noise expansion (each preset and combination part, kind and
+/// dimension) is a valid kernel: the backends may assume it.
+#[test]
+fn every_noise_kernel_validates() {
+    use salt_compiler::ir::validate::{validate, Stage};
+    let extra = [
+        "olano:hash=perm256",
+        "gradient=corner,fade=quintic,hash=mod289",
+        "perlin02:hash=pcg",
+        "value:fade=catmull-rom",
+        "olano:eval=texture-hw",
+    ];
+    let mut checked = 0;
+    for name in PRESETS.iter().copied().chain(extra) {
+        let spec = Spec::parse(name).unwrap();
+        for kind in [
+            NoiseKind::Noise,
+            NoiseKind::Snoise,
+            NoiseKind::Pnoise,
+            NoiseKind::Cell,
+        ] {
+            for dim in 1..=4 {
+                let k = eval_kernel(&spec, kind, dim);
+                validate(&k, Stage::Final)
+                    .unwrap_or_else(|e| panic!("{name} {kind:?} {dim}D: {e}"));
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, (PRESETS.len() + extra.len()) * 16);
+}
+
 #[test]
 fn only_the_noise_a_shader_uses_is_emitted() {
     use salt_compiler::{compile_source, CompileOptions};

@@ -22,6 +22,8 @@
 
 pub mod deriv;
 mod print;
+pub mod typifier;
+pub mod validate;
 
 use crate::diag::Span;
 use std::fmt;

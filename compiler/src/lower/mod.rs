@@ -311,9 +311,9 @@ pub fn lower_program(
     diags.extend(lw.diags);
     let mut kernel = lw.k;
     kernel.name = sh.name.name.clone();
-    crate::ir::deriv::differentiate(&mut kernel);
+    let kernel = finish_kernel(kernel, &mut diags, sh.name.span);
     (
-        Some(Lowered {
+        kernel.map(|kernel| Lowered {
             kind: sh.kind,
             name: sh.name.name.clone(),
             kernel,
@@ -321,6 +321,36 @@ pub fn lower_program(
         }),
         diags,
     )
+}
+
+/// Differentiates a lowered kernel, validating it before and after
+/// ([`crate::ir::validate`]). A kernel that fails validation is a bug in
+/// Salt, reported as an internal error at `at` (never a panic); a kernel
+/// from erroneous source is not validated (it was lowered only to find
+/// more errors).
+pub(crate) fn finish_kernel(
+    mut kernel: Kernel,
+    diags: &mut Diagnostics,
+    at: Span,
+) -> Option<Kernel> {
+    use crate::ir::validate::{validate, Stage};
+    if diags.has_errors() {
+        return Some(kernel);
+    }
+    let checked = validate(&kernel, Stage::Lowered).and_then(|_| {
+        crate::ir::deriv::differentiate(&mut kernel);
+        validate(&kernel, Stage::Final)
+    });
+    match checked {
+        Ok(()) => Some(kernel),
+        Err(e) => {
+            diags.push(
+                Diagnostic::error(at, format!("internal error: invalid IR {e}"))
+                    .with_note("this is a bug in Salt; please report it with the shader"),
+            );
+            None
+        }
+    }
 }
 
 impl<'a> Lowerer<'a> {

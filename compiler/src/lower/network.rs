@@ -233,9 +233,9 @@ pub fn lower_network<'a>(
     diags.extend(lw.diags);
     let mut kernel = lw.k;
     kernel.name = name.clone();
-    crate::ir::deriv::differentiate(&mut kernel);
+    let kernel = super::finish_kernel(kernel, &mut diags, at);
     (
-        Some(Lowered {
+        kernel.map(|kernel| Lowered {
             kind: ShaderKind::Surface,
             name,
             kernel,

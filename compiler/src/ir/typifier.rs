@@ -1,0 +1,354 @@
+//! The type of an IR expression, derived from its operands (naga's
+//! typifier). The validator checks every expression's recorded type
+//! against it, so the rules here are the IR's typing rules: what each
+//! operation accepts and what it yields.
+
+use super::{BinaryOp, Expr, Kernel, MathFn, Ty, UnaryOp};
+use std::fmt;
+
+/// Why an expression has no type.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TypeError {
+    /// The operation does not take operands of these types.
+    Operands { op: String, operands: Vec<Ty> },
+    /// The wrong number of operands.
+    Arity {
+        op: String,
+        expected: usize,
+        got: usize,
+    },
+    /// A component index past the value's width.
+    Component { index: u8, ty: Ty },
+    /// An element read of a local that is not an array.
+    NotAnArray { local: String },
+    /// A whole-array read.
+    ArrayLoad { local: String },
+    /// The expression records one type, its operation yields another.
+    Recorded { recorded: Ty, derived: Ty },
+    /// A result type the operation cannot have.
+    Result { op: String, ty: Ty },
+}
+
+impl fmt::Display for TypeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TypeError::Operands { op, operands } => {
+                write!(f, "`{op}` does not take operands {operands:?}")
+            }
+            TypeError::Arity { op, expected, got } => {
+                write!(f, "`{op}` takes {expected} operands, not {got}")
+            }
+            TypeError::Component { index, ty } => write!(f, "component {index} of a {ty:?}"),
+            TypeError::NotAnArray { local } => write!(f, "`{local}` is not an array"),
+            TypeError::ArrayLoad { local } => {
+                write!(f, "`{local}` is an array, read by element only")
+            }
+            TypeError::Recorded { recorded, derived } => {
+                write!(
+                    f,
+                    "recorded as {recorded:?} but its operation yields {derived:?}"
+                )
+            }
+            TypeError::Result { op, ty } => write!(f, "`{op}` cannot yield a {ty:?}"),
+        }
+    }
+}
+
+/// What the typifier reads besides the expression's operands.
+pub struct Context<'k> {
+    /// The body the expression is in (its arena, locals, inputs).
+    pub kernel: &'k Kernel,
+    /// The top-level kernel (helper functions, tables).
+    pub top: &'k Kernel,
+}
+
+fn operands(op: impl Into<String>, tys: &[Ty]) -> TypeError {
+    TypeError::Operands {
+        op: op.into(),
+        operands: tys.to_vec(),
+    }
+}
+
+fn arity(op: impl Into<String>, expected: usize, got: usize) -> Result<(), TypeError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(TypeError::Arity {
+            op: op.into(),
+            expected,
+            got,
+        })
+    }
+}
+
+fn real(t: Ty) -> bool {
+    matches!(t, Ty::Float | Ty::Vec3)
+}
+
+/// The type `expr` yields. `recorded` is the type the expression records;
+/// it decides only where the operation leaves a choice (the target of a
+/// `Convert`, the width of `random()` and of image lookups), and is
+/// checked to be one of the choices.
+pub fn type_of(ctx: &Context, expr: &Expr, recorded: Ty) -> Result<Ty, TypeError> {
+    let k = ctx.kernel;
+    let t = |h: super::Handle<super::Expression>| k.exprs[h].ty;
+    let one_of = |op: &str, allowed: &[Ty]| {
+        if allowed.contains(&recorded) {
+            Ok(recorded)
+        } else {
+            Err(TypeError::Result {
+                op: op.into(),
+                ty: recorded,
+            })
+        }
+    };
+    match expr {
+        Expr::Float(_) => Ok(Ty::Float),
+        Expr::Int(_) => Ok(Ty::Int),
+        Expr::Bool(_) => Ok(Ty::Bool),
+        Expr::Str(_) => Ok(Ty::Str),
+        Expr::Compose(parts) => {
+            let tys: Vec<Ty> = parts.iter().map(|p| t(*p)).collect();
+            if tys.iter().any(|x| *x != Ty::Float) {
+                return Err(operands("compose", &tys));
+            }
+            match parts.len() {
+                3 => Ok(Ty::Vec3),
+                16 => Ok(Ty::Mat4),
+                _ => Err(operands("compose", &tys)),
+            }
+        }
+        Expr::Splat(a) => {
+            if t(*a) != Ty::Float {
+                return Err(operands("splat", &[t(*a)]));
+            }
+            one_of("splat", &[Ty::Vec3, Ty::Mat4])
+        }
+        Expr::Extract(a, i) => {
+            let ty = t(*a);
+            if (*i as usize) < ty.width() && matches!(ty, Ty::Vec3 | Ty::Mat4) {
+                Ok(Ty::Float)
+            } else {
+                Err(TypeError::Component { index: *i, ty })
+            }
+        }
+        Expr::Input(i) => Ok(k.inputs[*i as usize].ty),
+        Expr::Load(l) => {
+            let local = &k.locals[*l];
+            if local.len.is_some() {
+                return Err(TypeError::ArrayLoad {
+                    local: local.name.clone(),
+                });
+            }
+            Ok(local.ty)
+        }
+        Expr::LoadElem(l, i) => {
+            let local = &k.locals[*l];
+            if local.len.is_none() {
+                return Err(TypeError::NotAnArray {
+                    local: local.name.clone(),
+                });
+            }
+            if t(*i) != Ty::Int {
+                return Err(operands("load element", &[t(*i)]));
+            }
+            Ok(local.ty)
+        }
+        Expr::Unary(op, a) => {
+            let ty = t(*a);
+            match (op, ty) {
+                (UnaryOp::Neg, Ty::Int | Ty::Float | Ty::Vec3 | Ty::Mat4) => Ok(ty),
+                (UnaryOp::Not, Ty::Bool) => Ok(Ty::Bool),
+                _ => Err(operands(format!("{op:?}"), &[ty])),
+            }
+        }
+        Expr::Binary(op, a, b) => binary(*op, t(*a), t(*b)),
+        Expr::Select {
+            cond,
+            accept,
+            reject,
+        } => {
+            let (c, a, r) = (t(*cond), t(*accept), t(*reject));
+            if c != Ty::Bool || a != r || a == Ty::Str {
+                return Err(operands("select", &[c, a, r]));
+            }
+            Ok(a)
+        }
+        Expr::Math(f, args) => math(*f, &args.iter().map(|a| t(*a)).collect::<Vec<_>>()),
+        Expr::Convert(a) => {
+            let from = t(*a);
+            match (from, recorded) {
+                (Ty::Int | Ty::Bool | Ty::Float, Ty::Float) | (Ty::Float, Ty::Int) => Ok(recorded),
+                _ => Err(operands(format!("convert to {recorded:?}"), &[from])),
+            }
+        }
+        Expr::Call(f, args) => {
+            let func = &k.functions[*f as usize];
+            let params = &func.body.inputs;
+            arity(&func.name, params.len(), args.len())?;
+            let tys: Vec<Ty> = args.iter().map(|a| t(*a)).collect();
+            if tys.iter().zip(params).any(|(a, p)| *a != p.ty) {
+                return Err(operands(&func.name, &tys));
+            }
+            Ok(func.body.exprs[func.result].ty)
+        }
+        Expr::Table(tb, i) => {
+            if t(*i) != Ty::Int {
+                return Err(operands("table", &[t(*i)]));
+            }
+            Ok(k.tables[*tb as usize].ty)
+        }
+        Expr::NoiseTexel { x, y, .. } => {
+            if (t(*x), t(*y)) != (Ty::Int, Ty::Int) {
+                return Err(operands("noise texel", &[t(*x), t(*y)]));
+            }
+            Ok(Ty::Vec3)
+        }
+        Expr::NoiseSample { x, y, .. } => {
+            if (t(*x), t(*y)) != (Ty::Float, Ty::Float) {
+                return Err(operands("noise sample", &[t(*x), t(*y)]));
+            }
+            Ok(Ty::Vec3)
+        }
+        Expr::Random { .. } => one_of("random", &[Ty::Float, Ty::Vec3]),
+        Expr::Texture {
+            channel, s, t: tt, ..
+        } => {
+            let tys = [t(*channel), t(*s), t(*tt)];
+            if tys != [Ty::Float; 3] {
+                return Err(operands("texture", &tys));
+            }
+            one_of("texture", &[Ty::Float, Ty::Vec3])
+        }
+        Expr::Environment { channel, dir, .. } => {
+            let tys = [t(*channel), t(*dir)];
+            if tys != [Ty::Float, Ty::Vec3] {
+                return Err(operands("environment", &tys));
+            }
+            one_of("environment", &[Ty::Float, Ty::Vec3])
+        }
+        Expr::Deriv { value, .. } => {
+            let ty = t(*value);
+            if !real(ty) {
+                return Err(operands("deriv", &[ty]));
+            }
+            Ok(ty)
+        }
+    }
+}
+
+/// The result of `a op b`.
+pub fn binary(op: BinaryOp, a: Ty, b: Ty) -> Result<Ty, TypeError> {
+    use BinaryOp::*;
+    use Ty::*;
+    let bad = || Err(operands(format!("{op:?}"), &[a, b]));
+    match op {
+        Add | Sub | Mul | Div | Mod => match (a, b) {
+            (Int, Int) => Ok(Int),
+            (Float, Float) => Ok(Float),
+            (Vec3, Vec3) | (Vec3, Float) | (Float, Vec3) => Ok(Vec3),
+            (Mat4, Mat4) if matches!(op, Add | Sub) => Ok(Mat4),
+            (Mat4, Float) if op == Mul => Ok(Mat4),
+            _ => bad(),
+        },
+        Eq | Ne => match (a, b) {
+            (Int, Int) | (Float, Float) | (Vec3, Vec3) | (Bool, Bool) => Ok(Bool),
+            _ => bad(),
+        },
+        Lt | Le | Gt | Ge => match (a, b) {
+            (Int, Int) | (Float, Float) => Ok(Bool),
+            _ => bad(),
+        },
+        And | Or => match (a, b) {
+            (Bool, Bool) => Ok(Bool),
+            _ => bad(),
+        },
+        BitAnd | BitXor | Shr | Shl => match (a, b) {
+            (Int, Int) => Ok(Int),
+            _ => bad(),
+        },
+    }
+}
+
+/// The result of a math function on arguments of these types.
+pub fn math(f: MathFn, args: &[Ty]) -> Result<Ty, TypeError> {
+    use MathFn::*;
+    let name = f.name();
+    let bad = || Err(operands(name, args));
+    // Component-wise functions: every argument of one real type, or
+    // floats beside triples (broadcast).
+    let componentwise = |n: usize| -> Result<Ty, TypeError> {
+        arity(name, n, args.len())?;
+        if !args.iter().all(|t| real(*t)) {
+            return bad();
+        }
+        Ok(if args.contains(&Ty::Vec3) {
+            Ty::Vec3
+        } else {
+            Ty::Float
+        })
+    };
+    match f {
+        Sin | Cos | Tan | Asin | Acos | Atan | Exp | Sqrt | InverseSqrt | Abs | Sign | Floor
+        | Ceil | Round => componentwise(1),
+        Log => componentwise(args.len().clamp(1, 2)),
+        Atan2 | Pow | Min | Max | Step => componentwise(2),
+        Clamp | Mix | Smoothstep => componentwise(3),
+        Dot => {
+            arity(name, 2, args.len())?;
+            if args != [Ty::Vec3, Ty::Vec3] {
+                return bad();
+            }
+            Ok(Ty::Float)
+        }
+        Cross => {
+            arity(name, 2, args.len())?;
+            if args != [Ty::Vec3, Ty::Vec3] {
+                return bad();
+            }
+            Ok(Ty::Vec3)
+        }
+        Length => {
+            arity(name, 1, args.len())?;
+            if args != [Ty::Vec3] {
+                return bad();
+            }
+            Ok(Ty::Float)
+        }
+        Normalize => {
+            arity(name, 1, args.len())?;
+            if args != [Ty::Vec3] {
+                return bad();
+            }
+            Ok(Ty::Vec3)
+        }
+        TransformPoint | TransformVector | TransformNormal => {
+            arity(name, 2, args.len())?;
+            if args != [Ty::Mat4, Ty::Vec3] {
+                return bad();
+            }
+            Ok(Ty::Vec3)
+        }
+        MatMul => {
+            arity(name, 2, args.len())?;
+            if args != [Ty::Mat4, Ty::Mat4] {
+                return bad();
+            }
+            Ok(Ty::Mat4)
+        }
+        Inverse | Transpose => {
+            arity(name, 1, args.len())?;
+            if args != [Ty::Mat4] {
+                return bad();
+            }
+            Ok(Ty::Mat4)
+        }
+        Determinant => {
+            arity(name, 1, args.len())?;
+            if args != [Ty::Mat4] {
+                return bad();
+            }
+            Ok(Ty::Float)
+        }
+    }
+}
