@@ -1,8 +1,6 @@
 //! 4x4 matrices in RenderMan's convention: row vectors, `p' = p * M`,
 //! row-major storage (`m[4 * row + col]`), translation in the last row.
 
-use crate::ir::MathFn;
-
 pub type Mat = [f64; 16];
 
 pub const IDENTITY: Mat = [
@@ -58,25 +56,39 @@ pub fn inverse(m: &Mat) -> Mat {
     adj.map(|v| v / det)
 }
 
-/// Transforms a point (w = 1, with the perspective divide), a vector
-/// (w = 0) or a normal (by the inverse transpose).
-pub fn transform(f: MathFn, m: &Mat, p: [f64; 3]) -> [f64; 3] {
+/// What [`transform`] transforms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transform {
+    /// w = 1, with the perspective divide.
+    Point,
+    /// w = 0.
+    Vector,
+    /// By the inverse transpose.
+    Normal,
+}
+
+/// Transforms a point, a vector or a normal (RenderMan's rules; the IR's
+/// own transforms are in `ir::library`, this is for values the compiler
+/// and the scenes know in advance).
+pub fn transform(f: Transform, m: &Mat, p: [f64; 3]) -> [f64; 3] {
     match f {
-        MathFn::TransformPoint => {
+        Transform::Point => {
             let v: [f64; 4] = std::array::from_fn(|c| {
                 p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c] + m[12 + c]
             });
             let w = if v[3] != 0.0 { v[3] } else { 1.0 };
             [v[0] / w, v[1] / w, v[2] / w]
         }
-        MathFn::TransformNormal => {
+        Transform::Normal => {
             let inv = inverse(m);
             // n' = n * (M^-1)^T
             std::array::from_fn(|c| {
                 p[0] * inv[4 * c] + p[1] * inv[4 * c + 1] + p[2] * inv[4 * c + 2]
             })
         }
-        _ => std::array::from_fn(|c| p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c]),
+        Transform::Vector => {
+            std::array::from_fn(|c| p[0] * m[c] + p[1] * m[4 + c] + p[2] * m[8 + c])
+        }
     }
 }
 

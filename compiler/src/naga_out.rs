@@ -60,7 +60,7 @@ impl Layout {
             workgroup_size: 64,
             ..Layout::default()
         };
-        for i in &k.inputs {
+        for i in k.inputs() {
             if i.ty == Ty::Mat4 {
                 l.inputs.push((true, l.uniform_components));
                 l.uniform_components += 16;
@@ -69,18 +69,18 @@ impl Layout {
                 l.input_components += i.ty.width() as u32;
             }
         }
-        for o in &k.outputs {
+        for o in k.outputs() {
             l.outputs.push(l.output_components);
             l.output_components += o.ty.width() as u32;
         }
-        for (_, e) in k.exprs.iter() {
-            if let Expr::Texture { file, .. } | Expr::Environment { file, .. } = e.expr {
+        for (_, e) in k.exprs().iter() {
+            if let Expr::ImageTexel { file, .. } | Expr::ImageSize { file, .. } = e.expr {
                 if !l.images.contains(&file) {
                     l.images.push(file);
                 }
             }
         }
-        l.noise_textures = k.noise_textures.len() as u32;
+        l.noise_textures = k.noise_textures().len() as u32;
         l.image_binding = 6 + 2 * l.noise_textures;
         l
     }
@@ -128,7 +128,7 @@ pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
     let layout = Layout::of(k);
     b.declare_globals(k, &layout);
     let mut functions = Vec::new();
-    for f in &k.functions {
+    for f in k.functions() {
         let h = b.helper(f)?;
         functions.push(h);
     }
@@ -337,7 +337,7 @@ impl ModuleBuilder {
             },
         );
         let samp = self.ty_inner("sampler", TypeInner::Sampler { comparison: false });
-        for (t, nt) in k.noise_textures.iter().enumerate() {
+        for (t, nt) in k.noise_textures().iter().enumerate() {
             let tex = self.global(
                 &format!("noise_texture{t}"),
                 AddressSpace::Handle,
@@ -363,6 +363,16 @@ impl ModuleBuilder {
             );
             self.globals.images.push((*file, g));
         }
+    }
+
+    /// The global of image file `strings[file]`.
+    fn image(&self, file: u32) -> Handle<GlobalVariable> {
+        self.globals
+            .images
+            .iter()
+            .find(|(f, _)| *f == file)
+            .expect("Layout::of lists every image")
+            .1
     }
 
     /// A private global holding a constant table.
@@ -425,7 +435,7 @@ impl ModuleBuilder {
             name: Some(f.name.clone()),
             ..Default::default()
         };
-        for i in &f.body.inputs {
+        for i in f.body.inputs() {
             let ty = self.ty(i.ty);
             func.arguments.push(FunctionArgument {
                 name: Some(i.name.clone()),
@@ -433,13 +443,13 @@ impl ModuleBuilder {
                 binding: None,
             });
         }
-        let rty = self.ty(f.body.exprs[f.result].ty);
+        let rty = self.ty(f.body.exprs()[f.result].ty);
         func.result = Some(FunctionResult {
             ty: rty,
             binding: None,
         });
         let mut fb = FnBuilder::new(func, Source::Arguments, &f.body);
-        fb.block(self, &f.body.body)?;
+        fb.block(self, f.body.body())?;
         let r = fb.value(f.result);
         fb.flush();
         fb.push(Statement::Return { value: Some(r) });
@@ -521,7 +531,7 @@ impl ModuleBuilder {
             accept: ret,
             reject: naga::Block::new(),
         });
-        for (h, l) in k.locals.iter() {
+        for (h, l) in k.locals().iter() {
             let mut ty = self.ty(l.ty);
             if let Some(len) = l.len {
                 let stride = (l.ty.width() as u32 * 4).max(4);
@@ -557,9 +567,9 @@ impl ModuleBuilder {
             fb.locals.insert(h.index(), lv);
         }
         fb.functions = functions.to_vec();
-        fb.block(self, &k.body)?;
+        fb.block(self, k.body())?;
         // Outputs.
-        for (o, base) in k.outputs.iter().zip(&layout.outputs) {
+        for (o, base) in k.outputs().iter().zip(&layout.outputs) {
             let lv = fb.locals[&o.local.index()];
             let ptr = fb.add(E::LocalVariable(lv));
             let v = fb.add(E::Load { pointer: ptr });
@@ -819,7 +829,7 @@ impl<'k> FnBuilder<'k> {
                     value,
                 } => {
                     let p = self.add(E::LocalVariable(self.locals[&local.index()]));
-                    let len = self.k.locals[*local].len.unwrap_or(1) as i32;
+                    let len = self.k.locals()[*local].len.unwrap_or(1) as i32;
                     let i = self.clamp_index(self.value(*index), len);
                     let a = self.add(E::Access { base: p, index: i });
                     let v = self.value(*value);
@@ -989,7 +999,7 @@ impl<'k> FnBuilder<'k> {
     }
 
     fn ty_of(&self, h: ir::Handle<ir::Expression>) -> Ty {
-        self.k.exprs[h].ty
+        self.k.exprs()[h].ty
     }
 
     /// Widens a float to a vector when the other operand is one.
@@ -1003,7 +1013,7 @@ impl<'k> FnBuilder<'k> {
 
     fn expr(&mut self, mb: &mut ModuleBuilder, i: usize) -> Result<Handle<E>, GpuError> {
         let h = ir::Handle::<ir::Expression>::new(i);
-        let e = &self.k.exprs[h];
+        let e = &self.k.exprs()[h];
         let ty = e.ty;
         Ok(match &e.expr {
             Expr::Float(v) => self.lit_f(*v as f32),
@@ -1036,7 +1046,7 @@ impl<'k> FnBuilder<'k> {
                     })
                 }
             }
-            Expr::Splat(a) => {
+            Expr::Splat(a, _) => {
                 let v = self.value(*a);
                 if ty == Ty::Mat4 {
                     let z = self.lit_f(0.0);
@@ -1136,7 +1146,7 @@ impl<'k> FnBuilder<'k> {
             }
             Expr::LoadElem(l, idx) => {
                 let p = self.add(E::LocalVariable(self.locals[&l.index()]));
-                let len = self.k.locals[*l].len.unwrap_or(1) as i32;
+                let len = self.k.locals()[*l].len.unwrap_or(1) as i32;
                 let i = self.clamp_index(self.value(*idx), len);
                 let a = self.add(E::Access { base: p, index: i });
                 self.add(E::Load { pointer: a })
@@ -1159,8 +1169,8 @@ impl<'k> FnBuilder<'k> {
                 let (a, r) = (self.value(*accept), self.value(*reject));
                 self.select(c, a, r)
             }
-            Expr::Math(f, args) => self.math(mb, *f, args, ty)?,
-            Expr::Convert(a) => {
+            Expr::Math(f, args) => self.math(*f, args),
+            Expr::Convert(a, _) => {
                 let v = self.value(*a);
                 let kind = match ty {
                     Ty::Int => ScalarKind::Sint,
@@ -1185,7 +1195,7 @@ impl<'k> FnBuilder<'k> {
                 r
             }
             Expr::Table(t, idx) => {
-                let table = &self.k.tables[*t as usize];
+                let table = &self.k.tables()[*t as usize];
                 let (g, len) = mb.table(table);
                 let i = self.value(*idx);
                 let i = if len.is_power_of_two() {
@@ -1249,44 +1259,49 @@ impl<'k> FnBuilder<'k> {
                 });
                 self.xyz(t)
             }
-            Expr::Random { site } => self.random(mb, *site, ty),
-            Expr::Texture {
-                file,
-                channel,
-                s,
-                t,
-            } => {
-                let (c, s, t) = (self.value(*channel), self.value(*s), self.value(*t));
-                self.image_sample(mb, *file, c, s, t, ty)
-            }
-            Expr::Environment { file, channel, dir } => {
-                // Latitude-longitude: s from the azimuth around +y, t from
-                // the polar angle (as the interpreter).
-                let d = self.value(*dir);
-                let c = self.value(*channel);
-                let comp = |s: &mut Self, i| s.add(E::AccessIndex { base: d, index: i });
-                let (x, y, z) = (comp(self, 0), comp(self, 1), comp(self, 2));
-                let len = self.math1(MF::Length, d);
-                let tiny = self.lit_f(1e-30);
-                let len = self.math2(MF::Max, len, tiny);
-                let az = self.math2(MF::Atan2, x, z);
-                let tau = self.lit_f(std::f32::consts::TAU);
-                let half = self.lit_f(0.5);
-                let sa = self.bin(NB::Divide, az, tau);
-                let s = self.bin(NB::Add, half, sa);
-                let cy = self.bin(NB::Divide, y, len);
-                let (lo, hi) = (self.lit_f(-1.0), self.lit_f(1.0));
-                let cy = self.add(E::Math {
-                    fun: MF::Clamp,
-                    arg: cy,
-                    arg1: Some(lo),
-                    arg2: Some(hi),
-                    arg3: None,
+            Expr::PointId => {
+                let ids = self.add(E::GlobalVariable(mb.globals.point_ids.expect("declared")));
+                let p = self.load_point();
+                let slot = self.add(E::Access {
+                    base: ids,
+                    index: p,
                 });
-                let polar = self.math1(MF::Acos, cy);
-                let pi = self.lit_f(std::f32::consts::PI);
-                let t = self.bin(NB::Divide, polar, pi);
-                self.image_sample(mb, *file, c, s, t, ty)
+                let id = self.add(E::Load { pointer: slot });
+                self.add(E::As {
+                    expr: id,
+                    kind: ScalarKind::Sint,
+                    convert: None,
+                })
+            }
+            Expr::ImageSize { file, axis } => {
+                let img = self.add(E::GlobalVariable(mb.image(*file)));
+                let level = self.lit_i(0);
+                let dims = self.add(E::ImageQuery {
+                    image: img,
+                    query: naga::ImageQuery::Size { level: Some(level) },
+                });
+                let n = self.add(E::AccessIndex {
+                    base: dims,
+                    index: *axis as u32,
+                });
+                let n = self.add(E::As {
+                    expr: n,
+                    kind: ScalarKind::Sint,
+                    convert: Some(4),
+                });
+                // At least 1, as the interpreter's (a missing image is 1x1).
+                let one = self.lit_i(1);
+                self.math2(MF::Max, n, one)
+            }
+            Expr::ImageTexel {
+                file,
+                channels,
+                channel,
+                x,
+                y,
+            } => {
+                let (c, x, y) = (self.value(*channel), self.value(*x), self.value(*y));
+                self.image_texel(mb, *file, *channels, c, x, y)
             }
             Expr::Deriv { .. } => {
                 return Err(GpuError::Unsupported(
@@ -1397,19 +1412,18 @@ impl<'k> FnBuilder<'k> {
                     y,
                 )
             }
+            // WGSL multiplies vectors (and matrices) by scalars natively.
             BinaryOp::Mul => self.bin(NB::Multiply, x, y),
             BinaryOp::Div => {
                 // naga divides vectors by vectors only.
-                let y = if ta == Ty::Vec3 {
-                    self.match_width(y, tb, Ty::Vec3)
-                } else {
-                    y
-                };
+                let x = self.match_width(x, ta, ty);
+                let y = self.match_width(y, tb, ty);
                 self.bin(NB::Divide, x, y)
             }
             BinaryOp::Mod => {
                 // a - b * floor(a / b)
-                let y = self.match_width(y, tb, ta);
+                let x = self.match_width(x, ta, ty);
+                let y = self.match_width(y, tb, ty);
                 let q = self.bin(NB::Divide, x, y);
                 let f = self.math1(MF::Floor, q);
                 let p = self.bin(NB::Multiply, y, f);
@@ -1441,198 +1455,52 @@ impl<'k> FnBuilder<'k> {
             BinaryOp::And => self.bin(NB::LogicalAnd, x, y),
             BinaryOp::Or => self.bin(NB::LogicalOr, x, y),
             BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {
-                self.bin(NB::And, x, y)
+                unreachable!("the validator admits bit operations on Int only")
             }
         }
     }
 
-    fn math(
-        &mut self,
-        mb: &mut ModuleBuilder,
-        f: MathFn,
-        args: &[ir::Handle<ir::Expression>],
-        ty: Ty,
-    ) -> Result<Handle<E>, GpuError> {
+    fn math(&mut self, f: MathFn, args: &[ir::Handle<ir::Expression>]) -> Handle<E> {
         let v: Vec<Handle<E>> = args.iter().map(|a| self.value(*a)).collect();
-        let tys: Vec<Ty> = args.iter().map(|a| self.ty_of(*a)).collect();
-        // Float arguments of a vector operation are splatted (WGSL wants equal types).
-        let w = |s: &mut Self, i: usize| s.match_width(v[i], tys[i], ty);
-        use MathFn::*;
-        Ok(match f {
-            Sin => self.math1(MF::Sin, v[0]),
-            Cos => self.math1(MF::Cos, v[0]),
-            Tan => self.math1(MF::Tan, v[0]),
-            Asin => self.math1(MF::Asin, v[0]),
-            Acos => self.math1(MF::Acos, v[0]),
-            Atan => self.math1(MF::Atan, v[0]),
-            Atan2 => self.math2(MF::Atan2, v[0], v[1]),
-            Exp => self.math1(MF::Exp, v[0]),
-            Log if v.len() == 2 => {
-                let a = self.math1(MF::Log, v[0]);
-                let b = self.math1(MF::Log, v[1]);
-                self.bin(NB::Divide, a, b)
-            }
-            Log => self.math1(MF::Log, v[0]),
-            Sqrt => self.math1(MF::Sqrt, v[0]),
-            InverseSqrt => {
-                let one = self.lit_f(1.0);
-                let one = self.match_width(one, Ty::Float, ty);
-                let s = self.math1(MF::Sqrt, v[0]);
-                self.bin(NB::Divide, one, s)
-            }
-            Abs => self.math1(MF::Abs, v[0]),
-            Sign => self.math1(MF::Sign, v[0]),
-            Floor => self.math1(MF::Floor, v[0]),
-            Ceil => self.math1(MF::Ceil, v[0]),
-            Round => {
-                // Half away from zero: trunc(x + 0.5 * sign(x)).
-                let s = self.math1(MF::Sign, v[0]);
-                let half = self.lit_f(0.5);
-                let hs = self.bin(NB::Multiply, s, half);
-                let x = self.bin(NB::Add, v[0], hs);
-                self.math1(MF::Trunc, x)
-            }
-            Pow => {
-                let e = w(self, 1);
-                self.math2(MF::Pow, v[0], e)
-            }
-            Min | Max | Step => {
-                let (a, b) = (w(self, 0), w(self, 1));
-                let fun = match f {
-                    Min => MF::Min,
-                    Max => MF::Max,
-                    _ => MF::Step,
-                };
-                self.math2(fun, a, b)
-            }
-            Clamp => {
-                let (a, b, c) = (w(self, 0), w(self, 1), w(self, 2));
-                self.add(E::Math {
-                    fun: MF::Clamp,
-                    arg: a,
-                    arg1: Some(b),
-                    arg2: Some(c),
-                    arg3: None,
-                })
-            }
-            // Mix and smoothstep are spelled out with the interpreter's
-            // formulas (drivers evaluate the built-ins differently, and a
-            // one-ulp difference can flip a comparison downstream).
-            Smoothstep => {
-                // x < e0 ? 0 : (x >= e1 ? 1 : t^2 (3 - 2t)), t = (x - e0) / (e1 - e0)
-                let (e0, e1, x) = (w(self, 0), w(self, 1), w(self, 2));
-                let num = self.bin(NB::Subtract, x, e0);
-                let den = self.bin(NB::Subtract, e1, e0);
-                let t = self.bin(NB::Divide, num, den);
-                let (two, three) = (self.lit_f(2.0), self.lit_f(3.0));
-                let three = self.match_width(three, Ty::Float, ty);
-                let tt = self.bin(NB::Multiply, t, two);
-                let k = self.bin(NB::Subtract, three, tt);
-                let t2 = self.bin(NB::Multiply, t, t);
-                let poly = self.bin(NB::Multiply, t2, k);
-                let (zero, one) = (self.lit_f(0.0), self.lit_f(1.0));
-                let zero = self.match_width(zero, Ty::Float, ty);
-                let one = self.match_width(one, Ty::Float, ty);
-                let above = self.bin(NB::GreaterEqual, x, e1);
-                let r = self.select(above, one, poly);
-                let below = self.bin(NB::Less, x, e0);
-                self.select(below, zero, r)
-            }
-            Mix => {
-                // a (1 - t) + b t
-                let (a, b) = (w(self, 0), w(self, 1));
-                let one = self.lit_f(1.0);
-                let one = self.match_width(one, Ty::Float, tys[2]);
-                let omt = self.bin(NB::Subtract, one, v[2]);
-                let x = self.bin(NB::Multiply, a, omt);
-                let y = self.bin(NB::Multiply, b, v[2]);
-                self.bin(NB::Add, x, y)
-            }
-            Dot => self.math2(MF::Dot, v[0], v[1]),
-            Cross => self.math2(MF::Cross, v[0], v[1]),
-            Length => self.math1(MF::Length, v[0]),
-            Normalize => {
-                // normalize(0) = 0, as the interpreter.
-                let d = self.math2(MF::Dot, v[0], v[0]);
-                let z = self.lit_f(0.0);
-                let pos = self.bin(NB::Greater, d, z);
-                let nrm = self.math1(MF::Normalize, v[0]);
-                let zv = self.splat3(z);
-                self.select(pos, nrm, zv)
-            }
-            TransformPoint | TransformVector => {
-                let wv = self.lit_f(if f == TransformPoint { 1.0 } else { 0.0 });
-                let x = self.add(E::AccessIndex {
-                    base: v[1],
-                    index: 0,
-                });
-                let y = self.add(E::AccessIndex {
-                    base: v[1],
-                    index: 1,
-                });
-                let z = self.add(E::AccessIndex {
-                    base: v[1],
-                    index: 2,
-                });
-                let v4t = mb.vec4();
-                let p4 = self.add(E::Compose {
-                    ty: v4t,
-                    components: vec![x, y, z, wv],
-                });
-                let r = self.bin(NB::Multiply, v[0], p4);
-                let xyz = self.xyz(r);
-                if f == TransformVector {
-                    xyz
-                } else {
-                    let rw = self.add(E::AccessIndex { base: r, index: 3 });
-                    let z0 = self.lit_f(0.0);
-                    let one = self.lit_f(1.0);
-                    let is0 = self.bin(NB::Equal, rw, z0);
-                    let d = self.select(is0, one, rw);
-                    let d3 = self.splat3(d);
-                    self.bin(NB::Divide, xyz, d3)
-                }
-            }
-            MatMul => self.bin(NB::Multiply, v[1], v[0]),
-            Determinant => self.math1(MF::Determinant, v[0]),
-            Transpose => self.math1(MF::Transpose, v[0]),
-            Inverse => self.inverse4(mb, v[0]),
-            TransformNormal => {
-                // n (M^-1)^T: the row vector (n, 0) times the inverse.
-                let inv = self.inverse4(mb, v[0]);
-                let z = self.lit_f(0.0);
-                let comps: Vec<Handle<E>> = (0..3)
-                    .map(|i| {
-                        self.add(E::AccessIndex {
-                            base: v[1],
-                            index: i,
-                        })
-                    })
-                    .chain([z])
-                    .collect();
-                let v4t = mb.vec4();
-                let n4 = self.add(E::Compose {
-                    ty: v4t,
-                    components: comps,
-                });
-                let r = self.bin(NB::Multiply, n4, inv);
-                self.xyz(r)
-            }
-        })
+        let fun = match f {
+            MathFn::Sin => MF::Sin,
+            MathFn::Cos => MF::Cos,
+            MathFn::Tan => MF::Tan,
+            MathFn::Asin => MF::Asin,
+            MathFn::Acos => MF::Acos,
+            MathFn::Atan => MF::Atan,
+            MathFn::Atan2 => MF::Atan2,
+            MathFn::Pow => MF::Pow,
+            MathFn::Exp => MF::Exp,
+            MathFn::Log => MF::Log,
+            MathFn::Sqrt => MF::Sqrt,
+            MathFn::Abs => MF::Abs,
+            MathFn::Floor => MF::Floor,
+            MathFn::Ceil => MF::Ceil,
+            MathFn::Trunc => MF::Trunc,
+            MathFn::Min => MF::Min,
+            MathFn::Max => MF::Max,
+            MathFn::Dot => MF::Dot,
+            MathFn::Cross => MF::Cross,
+            MathFn::Length => MF::Length,
+        };
+        match v.len() {
+            1 => self.math1(fun, v[0]),
+            _ => self.math2(fun, v[0], v[1]),
+        }
     }
 
-    /// Bilinear, repeating lookup of image `file` at (s, t) (t = 0 is the
-    /// top row; texel centres at half-integers), channels from `channel`
-    /// on, as the interpreter's `Texture::sample`; non-finite (s, t) read
-    /// 0. Reading an image the runtime could not load flags `status` 2.
-    fn image_sample(
+    /// Texel (x, y) of image `file`, coordinates clamped to the image,
+    /// `channels` channels from `channel` (clamped to RGBA). Reading an
+    /// image the runtime could not load flags `status` 2.
+    fn image_texel(
         &mut self,
         mb: &mut ModuleBuilder,
         file: u32,
+        channels: u8,
         channel: Handle<E>,
-        s: Handle<E>,
-        t: Handle<E>,
-        ty: Ty,
+        x: Handle<E>,
+        y: Handle<E>,
     ) -> Handle<E> {
         let slot = mb
             .globals
@@ -1672,95 +1540,54 @@ impl<'k> FnBuilder<'k> {
             image: img,
             query: naga::ImageQuery::Size { level: Some(level) },
         });
-        // Per axis: (fraction, lower texel, upper texel), wrapped.
-        let axis = |b: &mut Self, c: Handle<E>, i: u32| {
+        let clamp_axis = |b: &mut Self, c: Handle<E>, i: u32| {
             let n = b.add(E::AccessIndex {
                 base: dims,
                 index: i,
             });
-            let nf = b.add(E::As {
-                expr: n,
-                kind: ScalarKind::Float,
-                convert: Some(4),
-            });
-            let ni = b.add(E::As {
+            let n = b.add(E::As {
                 expr: n,
                 kind: ScalarKind::Sint,
                 convert: Some(4),
             });
-            let fl = b.math1(MF::Floor, c);
-            let fr = b.bin(NB::Subtract, c, fl);
-            let scaled = b.bin(NB::Multiply, fr, nf);
-            let half = b.lit_f(0.5);
-            let x = b.bin(NB::Subtract, scaled, half);
-            let x0 = b.math1(MF::Floor, x);
-            let f = b.bin(NB::Subtract, x, x0);
-            let xi = b.add(E::As {
-                expr: x0,
-                kind: ScalarKind::Sint,
-                convert: Some(4),
-            });
-            // x0 is in [-1, n - 1].
-            let lo = b.bin(NB::Add, xi, ni);
-            let lo = b.bin(NB::Modulo, lo, ni);
             let one = b.lit_i(1);
-            let hi = b.bin(NB::Add, xi, one);
-            let hi = b.bin(NB::Modulo, hi, ni);
-            (f, lo, hi)
-        };
-        let (fx, x0, x1) = axis(self, s, 0);
-        let (fy, y0, y1) = axis(self, t, 1);
-        let iv2 = mb.ivec2();
-        let texel = |b: &mut Self, x: Handle<E>, y: Handle<E>| {
-            let coord = b.add(E::Compose {
-                ty: iv2,
-                components: vec![x, y],
-            });
-            let level = b.lit_i(0);
-            b.add(E::ImageLoad {
-                image: img,
-                coordinate: coord,
-                array_index: None,
-                sample: None,
-                level: Some(level),
+            let hi = b.bin(NB::Subtract, n, one);
+            let lo = b.lit_i(0);
+            b.add(E::Math {
+                fun: MF::Clamp,
+                arg: c,
+                arg1: Some(lo),
+                arg2: Some(hi),
+                arg3: None,
             })
         };
-        let (a, b) = (texel(self, x0, y0), texel(self, x1, y0));
-        let (c, d) = (texel(self, x0, y1), texel(self, x1, y1));
-        // p + (q - p) w, as the interpreter's filter.
-        let mix = |bl: &mut Self, p: Handle<E>, q: Handle<E>, w: Handle<E>| {
-            let d = bl.bin(NB::Subtract, q, p);
-            let dw = bl.bin(NB::Multiply, d, w);
-            bl.bin(NB::Add, p, dw)
-        };
-        let top = mix(self, a, b, fx);
-        let bot = mix(self, c, d, fx);
-        let v = mix(self, top, bot, fy);
-        let big = self.lit_f(3.0e38);
-        let abs_s = self.math1(MF::Abs, s);
-        let abs_t = self.math1(MF::Abs, t);
-        let fs = self.bin(NB::LessEqual, abs_s, big);
-        let ft = self.bin(NB::LessEqual, abs_t, big);
-        let finite = self.bin(NB::LogicalAnd, fs, ft);
-        let z = self.lit_f(0.0);
-        let zeros = self.add(E::Splat {
-            size: VectorSize::Quad,
-            value: z,
+        let xc = clamp_axis(self, x, 0);
+        let yc = clamp_axis(self, y, 1);
+        let iv2 = mb.ivec2();
+        let coord = self.add(E::Compose {
+            ty: iv2,
+            components: vec![xc, yc],
         });
-        let v = self.select(finite, v, zeros);
-        let z = self.lit_f(0.0);
+        let level = self.lit_i(0);
+        let v = self.add(E::ImageLoad {
+            image: img,
+            coordinate: coord,
+            array_index: None,
+            sample: None,
+            level: Some(level),
+        });
+        let (z, three) = (self.lit_i(0), self.lit_i(3));
         let ch = self.math2(MF::Max, channel, z);
-        let ch = self.add(E::As {
-            expr: ch,
-            kind: ScalarKind::Uint,
-            convert: Some(4),
-        });
-        let three = self.lit_u(3);
-        let comps: Vec<Handle<E>> = (0..ty.width() as u32)
+        let comps: Vec<Handle<E>> = (0..channels as i32)
             .map(|c| {
-                let k = self.lit_u(c);
+                let k = self.lit_i(c);
                 let i = self.bin(NB::Add, ch, k);
                 let i = self.math2(MF::Min, i, three);
+                let i = self.add(E::As {
+                    expr: i,
+                    kind: ScalarKind::Uint,
+                    convert: None,
+                });
                 self.add(E::Access { base: v, index: i })
             })
             .collect();
@@ -1770,144 +1597,6 @@ impl<'k> FnBuilder<'k> {
             let t3 = mb.ty(Ty::Vec3);
             self.add(E::Compose {
                 ty: t3,
-                components: comps,
-            })
-        }
-    }
-
-    /// The inverse of a 4x4 matrix (WGSL has no `inverse`): the adjugate
-    /// over the determinant, each cofactor a 3x3 determinant expanded over
-    /// its six permutations. `m[i][j]` indexes the same way in the IR and
-    /// in WGSL (see `math`), and inversion commutes with transposition.
-    fn inverse4(&mut self, mb: &mut ModuleBuilder, m: Handle<E>) -> Handle<E> {
-        let mut a = [[m; 4]; 4];
-        for (i, row) in a.iter_mut().enumerate() {
-            let col = self.add(E::AccessIndex {
-                base: m,
-                index: i as u32,
-            });
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = self.add(E::AccessIndex {
-                    base: col,
-                    index: j as u32,
-                });
-            }
-        }
-        const PERMS: [([usize; 3], bool); 6] = [
-            ([0, 1, 2], true),
-            ([1, 2, 0], true),
-            ([2, 0, 1], true),
-            ([0, 2, 1], false),
-            ([2, 1, 0], false),
-            ([1, 0, 2], false),
-        ];
-        let others = |k: usize| -> [usize; 3] {
-            let mut o = [0; 3];
-            for (slot, i) in o.iter_mut().zip((0..4).filter(|i| *i != k)) {
-                *slot = i;
-            }
-            o
-        };
-        let mut cof = [[m; 4]; 4];
-        for (r, cof_row) in cof.iter_mut().enumerate() {
-            for (c, cof_rc) in cof_row.iter_mut().enumerate() {
-                let (rows, cols) = (others(r), others(c));
-                let mut acc: Option<Handle<E>> = None;
-                for (p, even) in PERMS {
-                    let x = self.bin(NB::Multiply, a[rows[0]][cols[p[0]]], a[rows[1]][cols[p[1]]]);
-                    let x = self.bin(NB::Multiply, x, a[rows[2]][cols[p[2]]]);
-                    // The cofactor's sign (-1)^(r+c) folds into the term's.
-                    let plus = even == ((r + c) % 2 == 0);
-                    acc = Some(match acc {
-                        Some(s) => self.bin(if plus { NB::Add } else { NB::Subtract }, s, x),
-                        None if plus => x,
-                        None => self.add(E::Unary {
-                            op: naga::UnaryOperator::Negate,
-                            expr: x,
-                        }),
-                    });
-                }
-                *cof_rc = acc.expect("six terms");
-            }
-        }
-        let mut det = self.bin(NB::Multiply, a[0][0], cof[0][0]);
-        for c in 1..4 {
-            let t = self.bin(NB::Multiply, a[0][c], cof[0][c]);
-            det = self.bin(NB::Add, det, t);
-        }
-        let one = self.lit_f(1.0);
-        let inv_det = self.bin(NB::Divide, one, det);
-        let v4t = mb.vec4();
-        let cols: Vec<Handle<E>> = (0..4)
-            .map(|i| {
-                let comps = (0..4)
-                    .map(|j| self.bin(NB::Multiply, cof[j][i], inv_det))
-                    .collect();
-                self.add(E::Compose {
-                    ty: v4t,
-                    components: comps,
-                })
-            })
-            .collect();
-        let mt = mb.ty(Ty::Mat4);
-        self.add(E::Compose {
-            ty: mt,
-            components: cols,
-        })
-    }
-
-    /// `random()` (see the interpreter's `random_value`): an integer hash of
-    /// (point id, call site, channel) in u32 arithmetic, 24 bits to [0, 1).
-    fn random(&mut self, mb: &mut ModuleBuilder, site: u32, ty: Ty) -> Handle<E> {
-        let ids = self.add(E::GlobalVariable(mb.globals.point_ids.expect("declared")));
-        let p = self.load_point();
-        let slot = self.add(E::Access {
-            base: ids,
-            index: p,
-        });
-        let id = self.add(E::Load { pointer: slot });
-        let mut comps = Vec::new();
-        for channel in 0..ty.width() as u32 {
-            let mut v = [
-                id,
-                self.lit_u(site.wrapping_mul(0x9E37_79B9) ^ channel),
-                self.lit_u(channel.wrapping_add(0x632B_E5AB)),
-            ];
-            for _ in 0..2 {
-                for c in v.iter_mut() {
-                    let a = self.lit_u(1664525);
-                    let b = self.lit_u(1013904223);
-                    let m = self.bin(NB::Multiply, *c, a);
-                    *c = self.bin(NB::Add, m, b);
-                }
-                let m = self.bin(NB::Multiply, v[1], v[2]);
-                v[0] = self.bin(NB::Add, v[0], m);
-                let m = self.bin(NB::Multiply, v[2], v[0]);
-                v[1] = self.bin(NB::Add, v[1], m);
-                let m = self.bin(NB::Multiply, v[0], v[1]);
-                v[2] = self.bin(NB::Add, v[2], m);
-                for c in v.iter_mut() {
-                    let s = self.lit_u(16);
-                    let sh = self.bin(NB::ShiftRight, *c, s);
-                    *c = self.bin(NB::ExclusiveOr, *c, sh);
-                }
-            }
-            let eight = self.lit_u(8);
-            let top = self.bin(NB::ShiftRight, v[0], eight);
-            let f = self.add(E::As {
-                expr: top,
-                kind: ScalarKind::Float,
-                convert: Some(4),
-            });
-            let den = self.lit_f(16_777_216.0);
-            comps.push(self.bin(NB::Divide, f, den));
-        }
-        if comps.len() == 1 {
-            comps[0]
-        } else {
-            let t = mb.ty(ty);
-            self.add(E::Compose {
-                ty: t,
                 components: comps,
             })
         }

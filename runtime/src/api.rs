@@ -247,7 +247,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
     let k = shader.ir();
     let n = points.n;
     let inputs = k
-        .inputs
+        .inputs()
         .iter()
         .map(|i| points.input(&i.name, i.ty))
         .collect::<Result<Vec<_>, _>>()?;
@@ -274,7 +274,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
                 )
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|e| run_error(shader, e))?;
-            k.outputs
+            k.outputs()
                 .iter()
                 .enumerate()
                 .map(|(o, out)| {
@@ -328,7 +328,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
                     LOOP_BUDGET,
                 )
                 .map_err(Error::Gpu)?;
-            k.outputs
+            k.outputs()
                 .iter()
                 .zip(&layout.outputs)
                 .map(|(o, base)| {

@@ -59,7 +59,7 @@ pub fn trace_pixel(
         .find(|i| pts.pixel[*i] == pixel && pts.covered[*i])
         .ok_or_else(|| DebugError::NoSurface(format!("pixel ({x}, {y}) sees no surface")))?;
     let inputs = kernel
-        .inputs
+        .inputs()
         .iter()
         .map(|inp| input_for::<f32>(&inp.name, inp.ty, pts, i..i + 1, scene, 1))
         .collect::<Result<Vec<_>, _>>()
@@ -78,7 +78,7 @@ pub fn trace_pixel(
         .run(&batch)
         .map_err(DebugError::Run)?;
     let outputs = kernel
-        .outputs
+        .outputs()
         .iter()
         .zip(&res.outputs)
         .map(|(o, v)| (o.name.clone(), v.iter().map(|x| x.to_f64()).collect()))
@@ -127,7 +127,7 @@ fn shown<'t>(
 ) -> impl Iterator<Item = &'t TraceEvent> {
     t.events.iter().filter(move |e| match e {
         TraceEvent::Assign { local, .. } => {
-            let name = &k.locals[*local].name;
+            let name = &k.locals()[*local].name;
             !is_internal(name) && (watch.is_empty() || watch.contains(name))
         }
         _ => true,
@@ -147,7 +147,7 @@ pub fn format_text(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[Str
                 span,
                 value,
             } => {
-                let name = &k.locals[*local].name;
+                let name = &k.locals()[*local].name;
                 let target = match index {
                     Some(i) => format!("{name}[{i}]"),
                     None => name.clone(),
@@ -212,7 +212,7 @@ pub fn to_json(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[String]
                 span,
                 value,
             } => {
-                let name = &k.locals[*local].name;
+                let name = &k.locals()[*local].name;
                 let mut v = at(*span);
                 v["kind"] = json!("assign");
                 v["name"] = json!(name);

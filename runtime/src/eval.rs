@@ -21,7 +21,7 @@ pub fn eval_rows<R: Real>(
             || Machine::<R>::new(kernel, opts.clone()),
             |m, (ci, chunk)| {
                 let n = chunk.len();
-                let inputs = (0..kernel.inputs.len())
+                let inputs = (0..kernel.inputs().len())
                     .map(|j| {
                         InputData::Varying(
                             chunk

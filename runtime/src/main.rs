@@ -1151,7 +1151,7 @@ fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
 fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
     let mut out = String::new();
     let (twins, helpers): (Vec<&str>, Vec<&str>) = k
-        .functions
+        .functions()
         .iter()
         .map(|f| f.name.as_str())
         .partition(|n| n.ends_with("_d"));
@@ -1164,7 +1164,7 @@ fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
         }
     ));
     let textures: Vec<String> = k
-        .noise_textures
+        .noise_textures()
         .iter()
         .map(|t| {
             format!(
@@ -1183,7 +1183,7 @@ fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
         }
     ));
     let tangents: Vec<&str> = k
-        .inputs
+        .inputs()
         .iter()
         .map(|i| i.name.as_str())
         .filter(|n| n.starts_with("Du:") || n.starts_with("Dv:"))
@@ -1207,10 +1207,10 @@ fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
     }
     out.push_str(&format!(
         "  kernel: {} expressions, {} statements, {} inputs, {} outputs\n",
-        k.exprs.len(),
+        k.exprs().len(),
         k.stmt_count(),
-        k.inputs.len(),
-        k.outputs.len()
+        k.inputs().len(),
+        k.outputs().len()
     ));
     out
 }

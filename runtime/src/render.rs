@@ -208,8 +208,8 @@ pub fn shade_interp<R: Real>(
     opts: &RunOptions,
 ) -> Result<(Image, Vec<(usize, String)>), RunError> {
     let total = pts.hits.len();
-    let ci = kernel.outputs.iter().position(|o| o.name == "Ci");
-    let oi = kernel.outputs.iter().position(|o| o.name == "Oi");
+    let ci = kernel.outputs().iter().position(|o| o.name == "Ci");
+    let oi = kernel.outputs().iter().position(|o| o.name == "Oi");
     let chunks: Vec<usize> = (0..total.div_ceil(BATCH)).collect();
     let ids = point_ids(pts);
     let results: Vec<Result<BatchPixels, RunError>> = chunks
@@ -221,7 +221,7 @@ pub fn shade_interp<R: Real>(
                 let end = (start + BATCH).min(total);
                 let n = end - start;
                 let mut inputs = Vec::new();
-                for inp in &kernel.inputs {
+                for inp in kernel.inputs() {
                     inputs.push(input_for::<R>(
                         &inp.name,
                         inp.ty,
@@ -320,7 +320,7 @@ pub fn gpu_inputs(
     let n = pts.hits.len();
     let mut inputs = vec![0f32; layout.input_components as usize * n];
     let mut uniforms = vec![0f32; layout.uniform_components as usize];
-    for (i, inp) in kernel.inputs.iter().enumerate() {
+    for (i, inp) in kernel.inputs().iter().enumerate() {
         let (uniform, base) = layout.inputs[i];
         match input_for::<f32>(&inp.name, inp.ty, pts, 0..n, scene, n)? {
             InputData::Uniform(v) if uniform => {
@@ -358,7 +358,7 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
     let n = pts.hits.len();
     let find = |name: &str| {
         kernel
-            .outputs
+            .outputs()
             .iter()
             .position(|o| o.name == name)
             .map(|i| offsets[i] as usize)

@@ -25,7 +25,7 @@ fn run_mode<R: Real>(
     let scene = Scene::new(Primitive::Plane);
     let pts = centre_points(&scene);
     let mut inputs = Vec::new();
-    for inp in &k.inputs {
+    for inp in k.inputs() {
         inputs.push(
             input_for::<R>(&inp.name, inp.ty, &pts, 0..4, &scene, 4).map_err(|e| e.to_string())?,
         );
@@ -38,7 +38,7 @@ fn run_mode<R: Real>(
     let res = interp::run(k, &batch, &RunOptions::default())
         .map_err(|e| format!("{file} ({mode}): {e}"))?;
     let o = k
-        .outputs
+        .outputs()
         .iter()
         .position(|o| o.name == name)
         .ok_or_else(|| format!("{file}: no output `{name}`"))?;

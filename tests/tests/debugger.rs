@@ -55,7 +55,7 @@ fn traces_match_snapshots_and_the_interpreter() {
             }
             for (out, value) in &t.outputs {
                 let last = t.events.iter().rev().find_map(|e| match e {
-                    TraceEvent::Assign { local, value, .. } if &k.locals[*local].name == out => {
+                    TraceEvent::Assign { local, value, .. } if &k.locals()[*local].name == out => {
                         Some(value)
                     }
                     _ => None,

@@ -22,7 +22,7 @@ fn kernel(src: &str, method: &str) -> salt_compiler::ir::Kernel {
             .as_ref()
             .unwrap()
             .kernel
-            .exprs
+            .exprs()
             .iter()
             .any(|(_, e)| matches!(e.expr, salt_compiler::ir::Expr::Deriv { .. })),
         "differentiate() leaves no Deriv behind"

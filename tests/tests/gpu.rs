@@ -133,7 +133,7 @@ fn conformance_values_on_the_gpu() {
             .unwrap();
         for e in &expects {
             if let Expect::Value(name, want) = e {
-                let o = k.outputs.iter().position(|o| &o.name == name).unwrap();
+                let o = k.outputs().iter().position(|o| &o.name == name).unwrap();
                 let base = m.layout.outputs[o] as usize;
                 for (c, w) in want.iter().enumerate() {
                     let got = out[(base + c) * 4] as f64;

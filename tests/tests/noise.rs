@@ -537,28 +537,28 @@ fn only_the_noise_a_shader_uses_is_emitted() {
         &CompileOptions::default(),
     );
     let k = &c.shader.unwrap().kernel;
-    let names: Vec<&str> = k.functions.iter().map(|f| f.name.as_str()).collect();
+    let names: Vec<&str> = k.functions().iter().map(|f| f.name.as_str()).collect();
     assert_eq!(names, ["salt_noise_perlin02_1"]);
-    assert!(k.noise_textures.is_empty());
+    assert!(k.noise_textures().is_empty());
     let c = compile_source(
         "t.sl",
         "surface t() { Ci = noise(\"olano-texture\", P) + snoise(\"olano-texture\", P, 1); }",
         &CompileOptions::default(),
     );
     let k = &c.shader.unwrap().kernel;
-    let names: Vec<&str> = k.functions.iter().map(|f| f.name.as_str()).collect();
+    let names: Vec<&str> = k.functions().iter().map(|f| f.name.as_str()).collect();
     assert_eq!(
         names,
         ["salt_noise_olano_texture_3", "salt_snoise_olano_texture_4"]
     );
     assert_eq!(
-        k.noise_textures.len(),
+        k.noise_textures().len(),
         1,
         "one texture serves every dimension"
     );
     // Fetch counts: 2 lookups in 3D and 4 in 4D, each 4 exact texel loads.
     let fetches: Vec<usize> = k
-        .functions
+        .functions()
         .iter()
         .map(|f| salt_compiler::noise::cost::cost(f).texture_fetches)
         .collect();
@@ -594,9 +594,9 @@ fn report() {
                 .zip(&g32)
                 .map(|(p, g)| (reference::snoise(&spec, &f32_round(p)) - g).abs())
                 .fold(0.0, f64::max);
-            let mut k = salt_compiler::ir::Kernel::default();
-            let f = salt_compiler::noise::expand::function(&mut k, &spec, NoiseKind::Snoise, dim);
-            let c = salt_compiler::noise::cost::cost(&k.functions[f as usize]);
+            let mut b = salt_compiler::ir::Builder::new("cost");
+            let f = salt_compiler::noise::expand::function(&mut b, &spec, NoiseKind::Snoise, dim);
+            let c = salt_compiler::noise::cost::cost(&b.kernel().functions()[f as usize]);
             println!(
                 "| {name} | {dim} | {e64:.1e} | {e32:.1e} | {} | {} | {} |",
                 c.alu, c.table_lookups, c.texture_fetches

@@ -20,10 +20,14 @@
 //! - The kernel's inputs (shading-point globals) are read-only; its outputs
 //!   are the final values of locals named in [`Kernel::outputs`].
 
+mod builder;
 pub mod deriv;
+pub mod library;
 mod print;
 pub mod typifier;
 pub mod validate;
+
+pub use builder::Builder;
 
 use crate::diag::Span;
 use std::fmt;
@@ -182,8 +186,14 @@ pub enum BinaryOp {
     Shl,
 }
 
-/// Built-in functions the backends implement directly. Each maps onto a
-/// WGSL built-in (or a short WGSL sequence documented on the variant).
+/// The elementary functions every backend provides natively (both WGSL
+/// and Rust's `f32`/`f64` have them). Everything built on them —
+/// `smoothstep`, `mix`, `clamp`, `round`, `normalize`, the transforms,
+/// `inverse`, `random()`, image filtering — is written once, in
+/// [`library`], as IR made of these.
+///
+/// Component-wise functions take arguments of one real type (`Float` or
+/// `Vec3`); [`Builder::math`] splats floats beside triples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MathFn {
     Sin,
@@ -192,41 +202,54 @@ pub enum MathFn {
     Asin,
     Acos,
     Atan,
+    /// `atan2(y, x)`.
     Atan2,
     Pow,
     Exp,
+    /// The natural logarithm.
     Log,
     Sqrt,
-    InverseSqrt,
     Abs,
-    Sign,
     Floor,
     Ceil,
-    /// Round half away from zero (RSL), not WGSL's half-to-even.
-    Round,
+    /// Rounding toward zero.
+    Trunc,
+    /// `if b < a { b } else { a }` (the first argument where unordered).
     Min,
+    /// `if b > a { b } else { a }` (the first argument where unordered).
     Max,
-    Clamp,
-    Mix,
-    Step,
-    Smoothstep,
+    /// `x0 * y0 + x1 * y1 + x2 * y2`, in that order.
     Dot,
     Cross,
+    /// `sqrt(dot(v, v))`.
     Length,
-    Normalize,
-    /// `m * p` with w = 1 and the perspective divide.
-    TransformPoint,
-    /// `m * v` with w = 0.
-    TransformVector,
-    /// `transpose(inverse(m)) * n`.
-    TransformNormal,
-    MatMul,
-    Inverse,
-    Determinant,
-    Transpose,
 }
 
 impl MathFn {
+    /// Every function, for tables and tests.
+    pub const ALL: [MathFn; 20] = [
+        MathFn::Sin,
+        MathFn::Cos,
+        MathFn::Tan,
+        MathFn::Asin,
+        MathFn::Acos,
+        MathFn::Atan,
+        MathFn::Atan2,
+        MathFn::Pow,
+        MathFn::Exp,
+        MathFn::Log,
+        MathFn::Sqrt,
+        MathFn::Abs,
+        MathFn::Floor,
+        MathFn::Ceil,
+        MathFn::Trunc,
+        MathFn::Min,
+        MathFn::Max,
+        MathFn::Dot,
+        MathFn::Cross,
+        MathFn::Length,
+    ];
+
     pub fn name(self) -> &'static str {
         use MathFn::*;
         match self {
@@ -241,29 +264,30 @@ impl MathFn {
             Exp => "exp",
             Log => "log",
             Sqrt => "sqrt",
-            InverseSqrt => "inversesqrt",
             Abs => "abs",
-            Sign => "sign",
             Floor => "floor",
             Ceil => "ceil",
-            Round => "round",
+            Trunc => "trunc",
             Min => "min",
             Max => "max",
-            Clamp => "clamp",
-            Mix => "mix",
-            Step => "step",
-            Smoothstep => "smoothstep",
             Dot => "dot",
             Cross => "cross",
             Length => "length",
-            Normalize => "normalize",
-            TransformPoint => "transform_point",
-            TransformVector => "transform_vector",
-            TransformNormal => "transform_normal",
-            MatMul => "matmul",
-            Inverse => "inverse",
-            Determinant => "determinant",
-            Transpose => "transpose",
+        }
+    }
+
+    /// The function of that name (the textual IR's spelling).
+    pub fn from_name(name: &str) -> Option<MathFn> {
+        MathFn::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// How many arguments it takes.
+    pub fn arity(self) -> usize {
+        use MathFn::*;
+        match self {
+            Atan2 | Pow | Min | Max | Dot | Cross => 2,
+            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | Abs | Floor | Ceil
+            | Trunc | Length => 1,
         }
     }
 }
@@ -282,9 +306,9 @@ pub enum NoiseKind {
 }
 
 /// A pure helper function of the kernel (each used noise expansion is
-/// one, e.g. `salt_snoise_olano_3`). Its body is a kernel whose inputs are
-/// the parameters, whose body is a single `Emit`, and whose value is
-/// `result`.
+/// one, e.g. `salt_snoise_olano_3`, and each tangent twin `NAME_d`). Its
+/// body is a kernel whose inputs are the parameters, with no outputs;
+/// its value is `result`, computed by the body.
 #[derive(Clone)]
 pub struct Function {
     pub name: String,
@@ -308,16 +332,19 @@ pub struct NoiseTexture {
     pub texels_per_unit: u32,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+/// An operation. The type each yields is [`typifier::type_of`]'s.
+#[derive(Clone, Debug)]
 pub enum Expr {
     Float(f64),
     Int(i32),
     Bool(bool),
+    /// An index into the kernel's strings; strings are uniform.
     Str(u32),
     /// Builds a `Vec3` from 3 floats or a `Mat4` from 16 (row-major).
     Compose(Vec<Handle<Expression>>),
-    /// A float copied into every component of a `Vec3` (or `diag` of a `Mat4`).
-    Splat(Handle<Expression>),
+    /// A float copied into every component of a `Vec3`, or onto the
+    /// diagonal of a `Mat4` (the other components 0): the type is given.
+    Splat(Handle<Expression>, Ty),
     /// One component of a `Vec3`/`Mat4`.
     Extract(Handle<Expression>, u8),
     /// A shading-point input (index into [`Kernel::inputs`]).
@@ -333,9 +360,10 @@ pub enum Expr {
         reject: Handle<Expression>,
     },
     Math(MathFn, Vec<Handle<Expression>>),
-    /// Numeric conversion to the expression's type (float <-> int, bool -> float).
-    Convert(Handle<Expression>),
-    /// A call of `Kernel::functions[index]`.
+    /// Numeric conversion to the given type: int -> float, bool -> float
+    /// (0 or 1), float -> int (see [`float_to_int`]).
+    Convert(Handle<Expression>, Ty),
+    /// A call of the kernel's function `index`.
     Call(u32, Vec<Handle<Expression>>),
     /// `tables[table][index]`, the index wrapped into the table.
     Table(u32, Handle<Expression>),
@@ -354,23 +382,26 @@ pub enum Expr {
         x: Handle<Expression>,
         y: Handle<Expression>,
     },
-    /// `random()`: uniform in [0, 1) per component, deterministic per
-    /// shading point and call site.
-    Random {
-        site: u32,
-    },
-    /// `texture(name, s, t)` (bilinear, repeat) of an image file.
-    Texture {
+    /// The shading point's id (an `Int`, the bits of a u32): what
+    /// `random()` hashes ([`library`]).
+    PointId,
+    /// The width (`axis` 0) or height (1) in texels of image file
+    /// `strings[file]`, an `Int` of at least 1.
+    ImageSize {
         file: u32,
-        channel: Handle<Expression>,
-        s: Handle<Expression>,
-        t: Handle<Expression>,
+        axis: u8,
     },
-    /// `environment(name, dir)`: a latitude-longitude image.
-    Environment {
+    /// Texel (x, y) of image file `strings[file]`, channels `channel` to
+    /// `channel + channels - 1` (1 channel: a `Float`, 3: a `Vec3`);
+    /// coordinates clamped to the image, channels to 0..=3 (RGBA). The
+    /// top row is y = 0. Reading an image the runtime could not load is
+    /// a run error at this expression.
+    ImageTexel {
         file: u32,
+        channels: u8,
         channel: Handle<Expression>,
-        dir: Handle<Expression>,
+        x: Handle<Expression>,
+        y: Handle<Expression>,
     },
     /// Derivative of a value with respect to the surface parameter u
     /// (`Du`), or v (`Dv`). Lowering writes it; [`deriv::differentiate`]
@@ -379,6 +410,119 @@ pub enum Expr {
         value: Handle<Expression>,
         wrt_v: bool,
     },
+}
+
+/// Structural identity, floats by their bits (so `0.0` and `-0.0` differ
+/// and a NaN equals itself): what value numbering needs.
+impl PartialEq for Expr {
+    fn eq(&self, o: &Expr) -> bool {
+        use Expr::*;
+        match (self, o) {
+            (Float(a), Float(b)) => a.to_bits() == b.to_bits(),
+            (Int(a), Int(b)) => a == b,
+            (Bool(a), Bool(b)) => a == b,
+            (Str(a), Str(b)) => a == b,
+            (Compose(a), Compose(b)) => a == b,
+            (Splat(a, t), Splat(b, u)) => a == b && t == u,
+            (Extract(a, i), Extract(b, j)) => a == b && i == j,
+            (Input(a), Input(b)) => a == b,
+            (Load(a), Load(b)) => a == b,
+            (LoadElem(a, i), LoadElem(b, j)) => a == b && i == j,
+            (Unary(p, a), Unary(q, b)) => p == q && a == b,
+            (Binary(p, a, b), Binary(q, c, d)) => p == q && a == c && b == d,
+            (
+                Select {
+                    cond: a,
+                    accept: b,
+                    reject: c,
+                },
+                Select {
+                    cond: d,
+                    accept: e,
+                    reject: f,
+                },
+            ) => a == d && b == e && c == f,
+            (Math(f, a), Math(g, b)) => f == g && a == b,
+            (Convert(a, t), Convert(b, u)) => a == b && t == u,
+            (Call(f, a), Call(g, b)) => f == g && a == b,
+            (Table(t, a), Table(u, b)) => t == u && a == b,
+            (
+                NoiseTexel {
+                    texture: t,
+                    x: a,
+                    y: b,
+                },
+                NoiseTexel {
+                    texture: u,
+                    x: c,
+                    y: d,
+                },
+            )
+            | (
+                NoiseSample {
+                    texture: t,
+                    x: a,
+                    y: b,
+                },
+                NoiseSample {
+                    texture: u,
+                    x: c,
+                    y: d,
+                },
+            ) => t == u && a == c && b == d,
+            (PointId, PointId) => true,
+            (ImageSize { file: f, axis: a }, ImageSize { file: g, axis: b }) => f == g && a == b,
+            (
+                ImageTexel {
+                    file: f,
+                    channels: n,
+                    channel: c,
+                    x,
+                    y,
+                },
+                ImageTexel {
+                    file: g,
+                    channels: m,
+                    channel: d,
+                    x: x2,
+                    y: y2,
+                },
+            ) => f == g && n == m && c == d && x == x2 && y == y2,
+            (Deriv { value: a, wrt_v: p }, Deriv { value: b, wrt_v: q }) => a == b && p == q,
+            _ => false,
+        }
+    }
+}
+
+impl Eq for Expr {}
+
+impl std::hash::Hash for Expr {
+    fn hash<S: std::hash::Hasher>(&self, state: &mut S) {
+        std::mem::discriminant(self).hash(state);
+        match self {
+            Expr::Float(v) => v.to_bits().hash(state),
+            Expr::Int(v) => v.hash(state),
+            Expr::Bool(v) => v.hash(state),
+            Expr::Str(v) | Expr::Input(v) => v.hash(state),
+            Expr::Splat(_, t) | Expr::Convert(_, t) => t.hash(state),
+            Expr::Extract(_, i) => i.hash(state),
+            Expr::Load(l) | Expr::LoadElem(l, _) => l.hash(state),
+            Expr::Unary(op, _) => (*op as u8).hash(state),
+            Expr::Binary(op, ..) => (*op as u8).hash(state),
+            Expr::Math(f, _) => f.hash(state),
+            Expr::Call(f, _) | Expr::Table(f, _) => f.hash(state),
+            Expr::NoiseTexel { texture, .. } | Expr::NoiseSample { texture, .. } => {
+                texture.hash(state)
+            }
+            Expr::ImageSize { file, axis } => (file, axis).hash(state),
+            Expr::ImageTexel { file, channels, .. } => (file, channels).hash(state),
+            Expr::Deriv { wrt_v, .. } => wrt_v.hash(state),
+            Expr::Compose(_) | Expr::Select { .. } | Expr::PointId => {}
+        }
+        for o in self.operands() {
+            o.hash(state);
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -445,27 +589,71 @@ pub struct Output {
     pub local: Handle<Local>,
 }
 
-/// One compiled shading kernel.
+/// One compiled shading kernel (or, as a [`Function`]'s body, one helper).
+/// Built by a [`Builder`] (or an IR-to-IR pass of this module) and read
+/// through its accessors: backends see kernels only as `&Kernel`, and
+/// every kernel they see has passed [`validate::validate`].
 #[derive(Clone, Default)]
 pub struct Kernel {
-    pub name: String,
-    pub exprs: Arena<Expression>,
-    pub locals: Arena<Local>,
-    pub inputs: Vec<Input>,
-    pub outputs: Vec<Output>,
+    name: String,
+    exprs: Arena<Expression>,
+    locals: Arena<Local>,
+    inputs: Vec<Input>,
+    outputs: Vec<Output>,
     /// String constants (texture and file names).
-    pub strings: Vec<String>,
+    strings: Vec<String>,
     /// The kernel's code. Named coordinate systems are `Mat4` inputs:
     /// `space:NAME` maps NAME to current space, `space_inv:NAME` the reverse.
-    pub body: Block,
-    pub functions: Vec<Function>,
-    pub tables: Vec<Table>,
-    pub noise_textures: Vec<NoiseTexture>,
+    body: Block,
+    functions: Vec<Function>,
+    tables: Vec<Table>,
+    noise_textures: Vec<NoiseTexture>,
 }
 
 impl Kernel {
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    pub fn exprs(&self) -> &Arena<Expression> {
+        &self.exprs
+    }
+    pub fn locals(&self) -> &Arena<Local> {
+        &self.locals
+    }
+    pub fn inputs(&self) -> &[Input] {
+        &self.inputs
+    }
+    pub fn outputs(&self) -> &[Output] {
+        &self.outputs
+    }
+    pub fn strings(&self) -> &[String] {
+        &self.strings
+    }
+    pub fn body(&self) -> &Block {
+        &self.body
+    }
+    pub fn functions(&self) -> &[Function] {
+        &self.functions
+    }
+    pub fn tables(&self) -> &[Table] {
+        &self.tables
+    }
+    pub fn noise_textures(&self) -> &[NoiseTexture] {
+        &self.noise_textures
+    }
+
+    /// Renames the kernel (a network's kernel takes its object's name).
+    pub fn set_name(&mut self, name: impl Into<String>) {
+        self.name = name.into();
+    }
+
     pub fn input_index(&self, name: &str) -> Option<usize> {
         self.inputs.iter().position(|i| i.name == name)
+    }
+
+    /// The expression behind a handle.
+    pub fn expr(&self, h: Handle<Expression>) -> &Expression {
+        &self.exprs[h]
     }
 
     /// Whether the kernel has a `printf` (which only the interpreter runs).
@@ -475,7 +663,11 @@ impl Kernel {
                 Stmt::Printf { .. } => true,
                 Stmt::If { accept, reject, .. } => any(accept) || any(reject),
                 Stmt::Loop { body, continuing } => any(body) || any(continuing),
-                _ => false,
+                Stmt::Emit(..)
+                | Stmt::Store { .. }
+                | Stmt::StoreElem { .. }
+                | Stmt::Break
+                | Stmt::Continue => false,
             })
         }
         any(&self.body)
@@ -488,7 +680,12 @@ impl Kernel {
                 .map(|s| match s {
                     Stmt::If { accept, reject, .. } => 1 + count(accept) + count(reject),
                     Stmt::Loop { body, continuing } => 1 + count(body) + count(continuing),
-                    _ => 1,
+                    Stmt::Emit(..)
+                    | Stmt::Store { .. }
+                    | Stmt::StoreElem { .. }
+                    | Stmt::Break
+                    | Stmt::Continue
+                    | Stmt::Printf { .. } => 1,
                 })
                 .sum()
         }
@@ -518,18 +715,22 @@ impl Expr {
     ) -> Expr {
         let mut all = |v: &[Handle<Expression>]| v.iter().map(|h| f(*h)).collect::<Vec<_>>();
         match self {
-            Expr::Float(_) | Expr::Int(_) | Expr::Bool(_) | Expr::Str(_) | Expr::Input(_) => {
-                self.clone()
-            }
-            Expr::Load(_) | Expr::Random { .. } => self.clone(),
+            Expr::Float(_)
+            | Expr::Int(_)
+            | Expr::Bool(_)
+            | Expr::Str(_)
+            | Expr::Input(_)
+            | Expr::Load(_)
+            | Expr::PointId
+            | Expr::ImageSize { .. } => self.clone(),
             Expr::Compose(v) => Expr::Compose(all(v)),
             Expr::Math(m, v) => Expr::Math(*m, all(v)),
             Expr::Call(i, v) => Expr::Call(*i, all(v)),
-            Expr::Splat(a) => Expr::Splat(all(&[*a])[0]),
+            Expr::Splat(a, t) => Expr::Splat(all(&[*a])[0], *t),
             Expr::Extract(a, i) => Expr::Extract(all(&[*a])[0], *i),
             Expr::LoadElem(l, i) => Expr::LoadElem(*l, all(&[*i])[0]),
             Expr::Unary(op, a) => Expr::Unary(*op, all(&[*a])[0]),
-            Expr::Convert(a) => Expr::Convert(all(&[*a])[0]),
+            Expr::Convert(a, t) => Expr::Convert(all(&[*a])[0], *t),
             Expr::Table(t, i) => Expr::Table(*t, all(&[*i])[0]),
             Expr::Deriv { value, wrt_v } => Expr::Deriv {
                 value: all(&[*value])[0],
@@ -567,26 +768,20 @@ impl Expr {
                     y: v[1],
                 }
             }
-            Expr::Texture {
+            Expr::ImageTexel {
                 file,
+                channels,
                 channel,
-                s,
-                t,
+                x,
+                y,
             } => {
-                let v = all(&[*channel, *s, *t]);
-                Expr::Texture {
+                let v = all(&[*channel, *x, *y]);
+                Expr::ImageTexel {
                     file: *file,
+                    channels: *channels,
                     channel: v[0],
-                    s: v[1],
-                    t: v[2],
-                }
-            }
-            Expr::Environment { file, channel, dir } => {
-                let v = all(&[*channel, *dir]);
-                Expr::Environment {
-                    file: *file,
-                    channel: v[0],
-                    dir: v[1],
+                    x: v[1],
+                    y: v[2],
                 }
             }
         }

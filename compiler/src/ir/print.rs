@@ -107,7 +107,7 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::Bool(v) => format!("{v}"),
         Expr::Str(i) => format!("{:?}", k.strings[*i as usize]),
         Expr::Compose(c) => format!("compose{c:?}"),
-        Expr::Splat(a) => format!("splat {a:?}"),
+        Expr::Splat(a, t) => format!("splat {a:?} to {t:?}"),
         Expr::Extract(a, i) => format!("{a:?}.{i}"),
         Expr::Input(i) => format!("input {}", k.inputs[*i as usize].name),
         Expr::Load(l) => format!("load {l:?} ({})", k.locals[*l].name),
@@ -120,7 +120,7 @@ fn expr(k: &Kernel, e: &Expr) -> String {
             reject,
         } => format!("select {cond:?} ? {accept:?} : {reject:?}"),
         Expr::Math(f, args) => format!("{}{args:?}", f.name()),
-        Expr::Convert(a) => format!("convert {a:?}"),
+        Expr::Convert(a, t) => format!("convert {a:?} to {t:?}"),
         Expr::Call(f, args) => format!(
             "call {}{args:?}",
             k.functions
@@ -139,24 +139,20 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::NoiseSample { texture, x, y } => {
             format!("sample noise_texture{texture}({x:?}, {y:?})")
         }
-        Expr::Random { site } => format!("random #{site}"),
-        Expr::Texture {
+        Expr::PointId => "point_id".to_string(),
+        Expr::ImageSize { file, axis } => {
+            format!("image_size {:?} {axis}", k.strings[*file as usize])
+        }
+        Expr::ImageTexel {
             file,
+            channels,
             channel,
-            s,
-            t,
-        } => {
-            format!(
-                "texture {:?}[{channel:?}] ({s:?}, {t:?})",
-                k.strings[*file as usize]
-            )
-        }
+            x,
+            y,
+        } => format!(
+            "image_texel {:?} {channels} [{channel:?}] ({x:?}, {y:?})",
+            k.strings[*file as usize]
+        ),
         Expr::Deriv { value, wrt_v } => format!("D{}({value:?})", if *wrt_v { "v" } else { "u" }),
-        Expr::Environment { file, channel, dir } => {
-            format!(
-                "environment {:?}[{channel:?}] ({dir:?})",
-                k.strings[*file as usize]
-            )
-        }
     }
 }

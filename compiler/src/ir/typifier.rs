@@ -54,12 +54,10 @@ impl fmt::Display for TypeError {
     }
 }
 
-/// What the typifier reads besides the expression's operands.
+/// What the typifier reads besides the expression's operands: the body
+/// the expression is in (its arena, locals, inputs, functions, tables).
 pub struct Context<'k> {
-    /// The body the expression is in (its arena, locals, inputs).
     pub kernel: &'k Kernel,
-    /// The top-level kernel (helper functions, tables).
-    pub top: &'k Kernel,
 }
 
 fn operands(op: impl Into<String>, tys: &[Ty]) -> TypeError {
@@ -85,23 +83,10 @@ fn real(t: Ty) -> bool {
     matches!(t, Ty::Float | Ty::Vec3)
 }
 
-/// The type `expr` yields. `recorded` is the type the expression records;
-/// it decides only where the operation leaves a choice (the target of a
-/// `Convert`, the width of `random()` and of image lookups), and is
-/// checked to be one of the choices.
-pub fn type_of(ctx: &Context, expr: &Expr, recorded: Ty) -> Result<Ty, TypeError> {
+/// The type `expr` yields.
+pub fn type_of(ctx: &Context, expr: &Expr) -> Result<Ty, TypeError> {
     let k = ctx.kernel;
     let t = |h: super::Handle<super::Expression>| k.exprs[h].ty;
-    let one_of = |op: &str, allowed: &[Ty]| {
-        if allowed.contains(&recorded) {
-            Ok(recorded)
-        } else {
-            Err(TypeError::Result {
-                op: op.into(),
-                ty: recorded,
-            })
-        }
-    };
     match expr {
         Expr::Float(_) => Ok(Ty::Float),
         Expr::Int(_) => Ok(Ty::Int),
@@ -118,11 +103,17 @@ pub fn type_of(ctx: &Context, expr: &Expr, recorded: Ty) -> Result<Ty, TypeError
                 _ => Err(operands("compose", &tys)),
             }
         }
-        Expr::Splat(a) => {
+        Expr::Splat(a, to) => {
             if t(*a) != Ty::Float {
                 return Err(operands("splat", &[t(*a)]));
             }
-            one_of("splat", &[Ty::Vec3, Ty::Mat4])
+            match to {
+                Ty::Vec3 | Ty::Mat4 => Ok(*to),
+                _ => Err(TypeError::Result {
+                    op: "splat".into(),
+                    ty: *to,
+                }),
+            }
         }
         Expr::Extract(a, i) => {
             let ty = t(*a);
@@ -175,11 +166,11 @@ pub fn type_of(ctx: &Context, expr: &Expr, recorded: Ty) -> Result<Ty, TypeError
             Ok(a)
         }
         Expr::Math(f, args) => math(*f, &args.iter().map(|a| t(*a)).collect::<Vec<_>>()),
-        Expr::Convert(a) => {
+        Expr::Convert(a, to) => {
             let from = t(*a);
-            match (from, recorded) {
-                (Ty::Int | Ty::Bool | Ty::Float, Ty::Float) | (Ty::Float, Ty::Int) => Ok(recorded),
-                _ => Err(operands(format!("convert to {recorded:?}"), &[from])),
+            match (from, to) {
+                (Ty::Int | Ty::Bool, Ty::Float) | (Ty::Float, Ty::Int) => Ok(*to),
+                _ => Err(operands(format!("convert to {to:?}"), &[from])),
             }
         }
         Expr::Call(f, args) => {
@@ -210,22 +201,32 @@ pub fn type_of(ctx: &Context, expr: &Expr, recorded: Ty) -> Result<Ty, TypeError
             }
             Ok(Ty::Vec3)
         }
-        Expr::Random { .. } => one_of("random", &[Ty::Float, Ty::Vec3]),
-        Expr::Texture {
-            channel, s, t: tt, ..
-        } => {
-            let tys = [t(*channel), t(*s), t(*tt)];
-            if tys != [Ty::Float; 3] {
-                return Err(operands("texture", &tys));
+        Expr::PointId => Ok(Ty::Int),
+        Expr::ImageSize { file, axis } => {
+            if *axis > 1 || *file as usize >= k.strings.len() {
+                return Err(operands("image size", &[]));
             }
-            one_of("texture", &[Ty::Float, Ty::Vec3])
+            Ok(Ty::Int)
         }
-        Expr::Environment { channel, dir, .. } => {
-            let tys = [t(*channel), t(*dir)];
-            if tys != [Ty::Float, Ty::Vec3] {
-                return Err(operands("environment", &tys));
+        Expr::ImageTexel {
+            channels,
+            channel,
+            x,
+            y,
+            ..
+        } => {
+            let tys = [t(*channel), t(*x), t(*y)];
+            if tys != [Ty::Int; 3] {
+                return Err(operands("image texel", &tys));
             }
-            one_of("environment", &[Ty::Float, Ty::Vec3])
+            match channels {
+                1 => Ok(Ty::Float),
+                3 => Ok(Ty::Vec3),
+                _ => Err(operands(
+                    format!("image texel of {channels} channels"),
+                    &tys,
+                )),
+            }
         }
         Expr::Deriv { value, .. } => {
             let ty = t(*value);
@@ -274,78 +275,26 @@ pub fn binary(op: BinaryOp, a: Ty, b: Ty) -> Result<Ty, TypeError> {
 pub fn math(f: MathFn, args: &[Ty]) -> Result<Ty, TypeError> {
     use MathFn::*;
     let name = f.name();
+    arity(name, f.arity(), args.len())?;
     let bad = || Err(operands(name, args));
-    // Component-wise functions: every argument of one real type, or
-    // floats beside triples (broadcast).
-    let componentwise = |n: usize| -> Result<Ty, TypeError> {
-        arity(name, n, args.len())?;
-        if !args.iter().all(|t| real(*t)) {
-            return bad();
-        }
-        Ok(if args.contains(&Ty::Vec3) {
-            Ty::Vec3
-        } else {
-            Ty::Float
-        })
-    };
     match f {
-        Sin | Cos | Tan | Asin | Acos | Atan | Exp | Sqrt | InverseSqrt | Abs | Sign | Floor
-        | Ceil | Round => componentwise(1),
-        Log => componentwise(args.len().clamp(1, 2)),
-        Atan2 | Pow | Min | Max | Step => componentwise(2),
-        Clamp | Mix | Smoothstep => componentwise(3),
-        Dot => {
-            arity(name, 2, args.len())?;
-            if args != [Ty::Vec3, Ty::Vec3] {
-                return bad();
+        // Component-wise: every argument of one real type.
+        Sin | Cos | Tan | Asin | Acos | Atan | Atan2 | Pow | Exp | Log | Sqrt | Abs | Floor
+        | Ceil | Trunc | Min | Max => {
+            if real(args[0]) && args.iter().all(|t| *t == args[0]) {
+                Ok(args[0])
+            } else {
+                bad()
             }
-            Ok(Ty::Float)
         }
-        Cross => {
-            arity(name, 2, args.len())?;
+        Dot | Cross => {
             if args != [Ty::Vec3, Ty::Vec3] {
                 return bad();
             }
-            Ok(Ty::Vec3)
+            Ok(if f == Dot { Ty::Float } else { Ty::Vec3 })
         }
         Length => {
-            arity(name, 1, args.len())?;
             if args != [Ty::Vec3] {
-                return bad();
-            }
-            Ok(Ty::Float)
-        }
-        Normalize => {
-            arity(name, 1, args.len())?;
-            if args != [Ty::Vec3] {
-                return bad();
-            }
-            Ok(Ty::Vec3)
-        }
-        TransformPoint | TransformVector | TransformNormal => {
-            arity(name, 2, args.len())?;
-            if args != [Ty::Mat4, Ty::Vec3] {
-                return bad();
-            }
-            Ok(Ty::Vec3)
-        }
-        MatMul => {
-            arity(name, 2, args.len())?;
-            if args != [Ty::Mat4, Ty::Mat4] {
-                return bad();
-            }
-            Ok(Ty::Mat4)
-        }
-        Inverse | Transpose => {
-            arity(name, 1, args.len())?;
-            if args != [Ty::Mat4] {
-                return bad();
-            }
-            Ok(Ty::Mat4)
-        }
-        Determinant => {
-            arity(name, 1, args.len())?;
-            if args != [Ty::Mat4] {
                 return bad();
             }
             Ok(Ty::Float)

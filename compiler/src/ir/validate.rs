@@ -270,21 +270,21 @@ impl<'k> Checker<'k> {
                 Expr::NoiseTexel { texture, .. } | Expr::NoiseSample { texture, .. } => {
                     bad("noise texture", *texture, self.top.noise_textures.len())?
                 }
-                Expr::Texture { file, .. } | Expr::Environment { file, .. } => {
+                Expr::ImageSize { file, .. } | Expr::ImageTexel { file, .. } => {
                     bad("string", *file, k.strings.len())?
                 }
                 Expr::Float(_)
                 | Expr::Int(_)
                 | Expr::Bool(_)
                 | Expr::Compose(_)
-                | Expr::Splat(_)
+                | Expr::Splat(..)
                 | Expr::Extract(..)
                 | Expr::Unary(..)
                 | Expr::Binary(..)
                 | Expr::Select { .. }
                 | Expr::Math(..)
-                | Expr::Convert(_)
-                | Expr::Random { .. }
+                | Expr::Convert(..)
+                | Expr::PointId
                 | Expr::Deriv { .. } => {}
             }
         }
@@ -450,11 +450,8 @@ impl<'k> Checker<'k> {
         if let (Expr::Deriv { .. }, Stage::Final) = (&e.expr, self.stage) {
             return Err(ErrorKind::DerivAfterDifferentiation { expr: i });
         }
-        let ctx = typifier::Context {
-            kernel: self.k,
-            top: self.top,
-        };
-        match typifier::type_of(&ctx, &e.expr, e.ty) {
+        let ctx = typifier::Context { kernel: self.k };
+        match typifier::type_of(&ctx, &e.expr) {
             Ok(t) if t == e.ty => {}
             Ok(t) => {
                 return Err(ErrorKind::Type {

@@ -8,30 +8,31 @@
 //! `spline`, ...) are [`Op::Special`] and check their own arguments.
 
 use super::types::SlTy;
-use crate::ir::MathFn;
+use crate::diag::Span;
+use crate::ir::{BinaryOp, Builder, Expr, Expression, Handle, MathFn};
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A built-in written with the IR library: the argument values in, the
+/// result out (the row's signature has checked and converted them).
+pub type LibFn = fn(&mut Builder, &[Handle<Expression>], Span) -> Handle<Expression>;
+
+#[derive(Clone, Copy, Debug)]
 pub enum Op {
+    /// A primitive every backend provides.
     Math(MathFn),
-    Radians,
-    Degrees,
-    Distance,
+    /// A library function ([`crate::ir::library`]) or a short expansion.
+    Lib(LibFn),
     Faceforward,
-    Reflect,
     Refract,
-    Mod,
     Comp(u8),
     SetComp(u8),
     CompIndex,
     SetCompIndex,
-    Luminance,
     Area,
     Du,
     Dv,
     Deriv,
     CalculateNormal,
     FilterStep,
-    Depth,
     Ptlined,
     ArrayLength,
     /// Functions that check their own arguments.
@@ -81,36 +82,65 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("pow", "T(T,f)", Math(M::Pow)),
     ("exp", "T(T)", Math(M::Exp)),
     ("log", "T(T)", Math(M::Log)),
-    ("log", "f(f,f)", Math(M::Log)),
+    ("log", "f(f,f)", Lib(|b, a, s| b.log_base(a[0], a[1], s))),
     ("sqrt", "T(T)", Math(M::Sqrt)),
-    ("inversesqrt", "T(T)", Math(M::InverseSqrt)),
+    ("inversesqrt", "T(T)", Lib(|b, a, s| b.inversesqrt(a[0], s))),
     ("abs", "T(T)", Math(M::Abs)),
-    ("sign", "T(T)", Math(M::Sign)),
+    ("sign", "T(T)", Lib(|b, a, s| b.sign(a[0], s))),
     ("floor", "T(T)", Math(M::Floor)),
     ("ceil", "T(T)", Math(M::Ceil)),
-    ("round", "T(T)", Math(M::Round)),
-    ("mod", "T(T,T)", Mod),
-    ("mod", "T(T,f)", Mod),
+    ("round", "T(T)", Lib(|b, a, s| b.round(a[0], s))),
+    (
+        "mod",
+        "T(T,T)",
+        Lib(|b, a, s| b.binary(BinaryOp::Mod, a[0], a[1], s)),
+    ),
+    (
+        "mod",
+        "T(T,f)",
+        Lib(|b, a, s| b.binary(BinaryOp::Mod, a[0], a[1], s)),
+    ),
     ("min", "T(T,T)", Math(M::Min)),
     ("max", "T(T,T)", Math(M::Max)),
-    ("clamp", "T(T,T,T)", Math(M::Clamp)),
-    ("mix", "T(T,T,f)", Math(M::Mix)),
-    ("mix", "T(T,T,T)", Math(M::Mix)),
-    ("step", "T(T,T)", Math(M::Step)),
-    ("smoothstep", "T(T,T,T)", Math(M::Smoothstep)),
+    (
+        "clamp",
+        "T(T,T,T)",
+        Lib(|b, a, s| b.clamp(a[0], a[1], a[2], s)),
+    ),
+    ("mix", "T(T,T,f)", Lib(|b, a, s| b.mix(a[0], a[1], a[2], s))),
+    ("mix", "T(T,T,T)", Lib(|b, a, s| b.mix(a[0], a[1], a[2], s))),
+    ("step", "T(T,T)", Lib(|b, a, s| b.step(a[0], a[1], s))),
+    (
+        "smoothstep",
+        "T(T,T,T)",
+        Lib(|b, a, s| b.smoothstep(a[0], a[1], a[2], s)),
+    ),
     ("filterstep", "f(f,f)", FilterStep),
     ("filterstep", "f(f,f,f)", FilterStep),
-    ("radians", "T(T)", Radians),
-    ("degrees", "T(T)", Degrees),
+    (
+        "radians",
+        "T(T)",
+        Lib(|b, a, s| scale(b, a[0], PI / 180.0, s)),
+    ),
+    (
+        "degrees",
+        "T(T)",
+        Lib(|b, a, s| scale(b, a[0], 180.0 / PI, s)),
+    ),
     ("length", "f(G)", Math(M::Length)),
-    ("distance", "f(p,p)", Distance),
-    ("normalize", "G(G)", Math(M::Normalize)),
+    ("distance", "f(p,p)", Lib(distance)),
+    ("normalize", "G(G)", Lib(|b, a, s| b.normalize(a[0], s))),
     ("faceforward", "G(G,v)", Faceforward),
     ("faceforward", "G(G,v,v)", Faceforward),
-    ("reflect", "v(v,v)", Reflect),
+    ("reflect", "v(v,v)", Lib(reflect)),
     ("refract", "v(v,v,f)", Refract),
     ("ptlined", "f(p,p,p)", Ptlined),
-    ("depth", "f(p)", Depth),
+    // Camera depth: z itself (the default clipping leaves it unscaled).
+    (
+        "depth",
+        "f(p)",
+        Lib(|b, a, s| b.push(Expr::Extract(a[0], 2), s)),
+    ),
     ("xcomp", "f(3)", Comp(0)),
     ("ycomp", "f(3)", Comp(1)),
     ("zcomp", "f(3)", Comp(2)),
@@ -121,8 +151,8 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("comp", "f(m,f,f)", CompIndex),
     ("setcomp", "x(3,f,f)", SetCompIndex),
     ("setcomp", "x(m,f,f,f)", SetCompIndex),
-    ("luminance", "f(c)", Luminance),
-    ("determinant", "f(m)", Math(M::Determinant)),
+    ("luminance", "f(c)", Lib(luminance)),
+    ("determinant", "f(m)", Lib(|b, a, s| b.determinant(a[0], s))),
     ("area", "f(p)", Area),
     ("Du", "T(T)", Du),
     ("Dv", "T(T)", Dv),
@@ -177,6 +207,33 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("ambient", "c()", Special(Special::Ambient)),
     ("fresnel", "*", Special(Special::Fresnel)),
 ];
+
+use std::f64::consts::PI;
+
+fn scale(b: &mut Builder, x: Handle<Expression>, k: f64, s: Span) -> Handle<Expression> {
+    let k = b.float(k, s);
+    b.binary(BinaryOp::Mul, x, k, s)
+}
+
+fn distance(b: &mut Builder, a: &[Handle<Expression>], s: Span) -> Handle<Expression> {
+    let d = b.binary(BinaryOp::Sub, a[0], a[1], s);
+    b.math(MathFn::Length, &[d], s)
+}
+
+/// `I - 2 (I.N) N`.
+fn reflect(b: &mut Builder, a: &[Handle<Expression>], s: Span) -> Handle<Expression> {
+    b.reflect(a[0], a[1], s)
+}
+
+/// Rec. 601 weights.
+fn luminance(b: &mut Builder, a: &[Handle<Expression>], s: Span) -> Handle<Expression> {
+    let w: Vec<_> = [0.299, 0.587, 0.114]
+        .iter()
+        .map(|x| b.float(*x, s))
+        .collect();
+    let w = b.push(Expr::Compose(w), s);
+    b.math(MathFn::Dot, &[w, a[0]], s)
+}
 
 /// A parsed signature parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

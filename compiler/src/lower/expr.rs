@@ -15,12 +15,24 @@ const SPACES: &[&str] = &[
 const COLOR_SPACES: &[&str] = &["rgb", "hsv", "hsl", "XYZ", "YIQ"];
 
 impl<'a> Lowerer<'a> {
-    fn val(&self, h: H, ty: SlTy) -> Val {
+    /// The value `h` as RSL type `ty`. The IR type the builder inferred
+    /// must be `ty`'s: a mismatch is a bug in the lowering, reported as an
+    /// internal error rather than left for a backend to trip over.
+    fn val(&mut self, h: H, ty: SlTy) -> Val {
+        if ty != SlTy::VOID && ty.array.is_none() && self.b.ty(h) != ty.ir() {
+            self.error(
+                self.b.kernel().exprs().span(h),
+                format!(
+                    "internal error: a {ty} lowered to IR of type {:?}",
+                    self.b.ty(h)
+                ),
+            );
+        }
         Val { h, ty, arr: None }
     }
 
     fn op(&mut self, expr: Expr, ty: SlTy, span: Span) -> Val {
-        let h = self.push_expr(expr, ty.ir(), span);
+        let h = self.push_expr(expr, span);
         self.val(h, ty)
     }
 
@@ -38,7 +50,7 @@ impl<'a> Lowerer<'a> {
         match conversion_cost(v.ty, to) {
             Some(0 | 1) => Some(Val { ty: to, ..v }),
             Some(_) => {
-                let h = self.push_expr(Expr::Splat(v.h), to.ir(), span);
+                let h = self.push_expr(Expr::Splat(v.h, to.ir()), span);
                 Some(self.val(h, to))
             }
             None => {
@@ -142,7 +154,7 @@ impl<'a> Lowerer<'a> {
                     return None;
                 };
                 let i = self.expr_as(index, SlTy::FLOAT)?;
-                let ih = self.push_expr(Expr::Convert(i.h), Ty::Int, index.span);
+                let ih = self.push_expr(Expr::Convert(i.h, Ty::Int), index.span);
                 Some(self.op(Expr::LoadElem(arr, ih), b.ty.elem(), span))
             }
             ExprKind::Call { name, args } => self.call(name, args, want, span),
@@ -158,7 +170,7 @@ impl<'a> Lowerer<'a> {
                 ..
             }) => {
                 if ty.array.is_some() {
-                    let dummy = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+                    let dummy = self.push_expr(Expr::Float(0.0), span);
                     return Some(Val {
                         h: dummy,
                         ty,
@@ -480,12 +492,16 @@ impl<'a> Lowerer<'a> {
     fn matrix_binary(&mut self, bop: BinaryOp, a: Val, b: Val, span: Span) -> Option<Val> {
         let m = SlTy::MATRIX;
         match (a.ty.base, b.ty.base, bop) {
-            (Base::Matrix, Base::Matrix, BinaryOp::Mul) => {
-                Some(self.op(Expr::Math(MathFn::MatMul, vec![a.h, b.h]), m, span))
-            }
+            (Base::Matrix, Base::Matrix, BinaryOp::Mul) => Some({
+                let h = self.b.matmul(a.h, b.h, span);
+                self.val(h, m)
+            }),
             (Base::Matrix, Base::Matrix, BinaryOp::Div) => {
-                let inv = self.push_expr(Expr::Math(MathFn::Inverse, vec![b.h]), Ty::Mat4, span);
-                Some(self.op(Expr::Math(MathFn::MatMul, vec![a.h, inv]), m, span))
+                let inv = self.b.inverse(b.h, span);
+                Some({
+                    let h = self.b.matmul(a.h, inv, span);
+                    self.val(h, m)
+                })
             }
             (Base::Matrix, Base::Matrix, BinaryOp::Add | BinaryOp::Sub) => {
                 Some(self.op(Expr::Binary(bop, a.h, b.h), m, span))
@@ -497,7 +513,7 @@ impl<'a> Lowerer<'a> {
                 Some(self.op(Expr::Binary(bop, b.h, a.h), m, span))
             }
             (Base::Float, Base::Matrix, BinaryOp::Div) => {
-                let inv = self.push_expr(Expr::Math(MathFn::Inverse, vec![b.h]), Ty::Mat4, span);
+                let inv = self.b.inverse(b.h, span);
                 Some(self.op(Expr::Binary(BinaryOp::Mul, inv, a.h), m, span))
             }
             _ => None,
@@ -603,7 +619,7 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
                 let i = self.expr_as(index, SlTy::FLOAT)?;
-                let ih = self.push_expr(Expr::Convert(i.h), Ty::Int, index.span);
+                let ih = self.push_expr(Expr::Convert(i.h, Ty::Int), index.span);
                 Some((local, ty, Some(ih)))
             }
             _ => {
@@ -650,7 +666,7 @@ impl<'a> Lowerer<'a> {
                 m
             };
             let comps: Vec<H> = m.iter().map(|x| self.fconst(*x, span)).collect();
-            return Some(self.push_expr(Expr::Compose(comps), Ty::Mat4, span));
+            return Some(self.push_expr(Expr::Compose(comps), span));
         }
         if !SPACES.contains(&space) {
             self.warn_once(
@@ -663,22 +679,26 @@ impl<'a> Lowerer<'a> {
         }
         let name = format!("{}:{space}", if inverse { "space_inv" } else { "space" });
         let idx = self.input(&name, Ty::Mat4);
-        Some(self.push_expr(Expr::Input(idx), Ty::Mat4, span))
+        Some(self.push_expr(Expr::Input(idx), span))
+    }
+
+    /// Transforms a point, vector or normal (by `base`) by matrix `m`.
+    fn transform_by(&mut self, base: Base, m: H, v: H, span: Span) -> H {
+        match base {
+            Base::Point => self.b.transform_point(m, v, span),
+            Base::Normal => self.b.transform_normal(m, v, span),
+            _ => self.b.transform_vector(m, v, span),
+        }
     }
 
     /// Transforms a triple between named spaces (`from` to `to`).
     fn transform_between(&mut self, v: Val, from: &str, to: &str, span: Span) -> Val {
-        let f = match v.ty.base {
-            Base::Point => MathFn::TransformPoint,
-            Base::Normal => MathFn::TransformNormal,
-            _ => MathFn::TransformVector,
-        };
         let mut h = v.h;
         if let Some(m) = self.space_matrix(from, false, span) {
-            h = self.push_expr(Expr::Math(f, vec![m, h]), Ty::Vec3, span);
+            h = self.transform_by(v.ty.base, m, h, span);
         }
         if let Some(m) = self.space_matrix(to, true, span) {
-            h = self.push_expr(Expr::Math(f, vec![m, h]), Ty::Vec3, span);
+            h = self.transform_by(v.ty.base, m, h, span);
         }
         self.val(h, v.ty)
     }
@@ -719,7 +739,10 @@ impl<'a> Lowerer<'a> {
             if ty.base == Base::Matrix {
                 // matrix "space" (m): m given in `space`, to current.
                 return match self.space_matrix(name, false, span) {
-                    Some(m) => Some(self.op(Expr::Math(MathFn::MatMul, vec![v.h, m]), ty, span)),
+                    Some(m) => Some({
+                        let h = self.b.matmul(v.h, m, span);
+                        self.val(h, ty)
+                    }),
                     None => Some(v),
                 };
             }
@@ -733,14 +756,14 @@ impl<'a> Lowerer<'a> {
         let mut comps = Vec::new();
         for r in rows {
             let row = self.vconst3(r, span);
-            comps.push(self.push_expr(Expr::Math(MathFn::Dot, vec![row, v]), Ty::Float, span));
+            comps.push(self.push_expr(Expr::Math(MathFn::Dot, vec![row, v]), span));
         }
-        self.push_expr(Expr::Compose(comps), Ty::Vec3, span)
+        self.push_expr(Expr::Compose(comps), span)
     }
 
     pub(super) fn vconst3(&mut self, v: [f64; 3], span: Span) -> H {
         let c: Vec<H> = v.iter().map(|x| self.fconst(*x, span)).collect();
-        self.push_expr(Expr::Compose(c), Ty::Vec3, span)
+        self.push_expr(Expr::Compose(c), span)
     }
 
     /// Converts a colour given in `space` to RGB.
@@ -749,30 +772,29 @@ impl<'a> Lowerer<'a> {
             "hsv" => self.hsv_to_rgb(v.h, span),
             "hsl" => {
                 // hsl -> hsv: v = l + s*min(l, 1-l); s' = v == 0 ? 0 : 2(1 - l/v)
-                let hh = self.push_expr(Expr::Extract(v.h, 0), Ty::Float, span);
-                let s = self.push_expr(Expr::Extract(v.h, 1), Ty::Float, span);
-                let l = self.push_expr(Expr::Extract(v.h, 2), Ty::Float, span);
+                let hh = self.push_expr(Expr::Extract(v.h, 0), span);
+                let s = self.push_expr(Expr::Extract(v.h, 1), span);
+                let l = self.push_expr(Expr::Extract(v.h, 2), span);
                 let one = self.fconst(1.0, span);
-                let oml = self.push_expr(Expr::Binary(BinaryOp::Sub, one, l), Ty::Float, span);
-                let m = self.push_expr(Expr::Math(MathFn::Min, vec![l, oml]), Ty::Float, span);
-                let sm = self.push_expr(Expr::Binary(BinaryOp::Mul, s, m), Ty::Float, span);
-                let vv = self.push_expr(Expr::Binary(BinaryOp::Add, l, sm), Ty::Float, span);
-                let ratio = self.push_expr(Expr::Binary(BinaryOp::Div, l, vv), Ty::Float, span);
-                let omr = self.push_expr(Expr::Binary(BinaryOp::Sub, one, ratio), Ty::Float, span);
+                let oml = self.push_expr(Expr::Binary(BinaryOp::Sub, one, l), span);
+                let m = self.push_expr(Expr::Math(MathFn::Min, vec![l, oml]), span);
+                let sm = self.push_expr(Expr::Binary(BinaryOp::Mul, s, m), span);
+                let vv = self.push_expr(Expr::Binary(BinaryOp::Add, l, sm), span);
+                let ratio = self.push_expr(Expr::Binary(BinaryOp::Div, l, vv), span);
+                let omr = self.push_expr(Expr::Binary(BinaryOp::Sub, one, ratio), span);
                 let two = self.fconst(2.0, span);
-                let s2 = self.push_expr(Expr::Binary(BinaryOp::Mul, two, omr), Ty::Float, span);
+                let s2 = self.push_expr(Expr::Binary(BinaryOp::Mul, two, omr), span);
                 let zero = self.fconst(0.0, span);
-                let isz = self.push_expr(Expr::Binary(BinaryOp::Le, vv, zero), Ty::Bool, span);
+                let isz = self.push_expr(Expr::Binary(BinaryOp::Le, vv, zero), span);
                 let s3 = self.push_expr(
                     Expr::Select {
                         cond: isz,
                         accept: zero,
                         reject: s2,
                     },
-                    Ty::Float,
                     span,
                 );
-                let hsv = self.push_expr(Expr::Compose(vec![hh, s3, vv]), Ty::Vec3, span);
+                let hsv = self.push_expr(Expr::Compose(vec![hh, s3, vv]), span);
                 self.hsv_to_rgb(hsv, span)
             }
             "XYZ" => self.rgb_matrix(
@@ -801,32 +823,28 @@ impl<'a> Lowerer<'a> {
     /// HSV (hue in [0,1)) to RGB: `v * mix(1, clamp(|fract(h + k) * 6 - 3| - 1, 0, 1), s)`
     /// with k = (1, 2/3, 1/3).
     fn hsv_to_rgb(&mut self, c: H, span: Span) -> H {
-        let h = self.push_expr(Expr::Extract(c, 0), Ty::Float, span);
-        let s = self.push_expr(Expr::Extract(c, 1), Ty::Float, span);
-        let v = self.push_expr(Expr::Extract(c, 2), Ty::Float, span);
+        let h = self.push_expr(Expr::Extract(c, 0), span);
+        let s = self.push_expr(Expr::Extract(c, 1), span);
+        let v = self.push_expr(Expr::Extract(c, 2), span);
         let k = self.vconst3([1.0, 2.0 / 3.0, 1.0 / 3.0], span);
-        let hv = self.push_expr(Expr::Splat(h), Ty::Vec3, span);
-        let hk = self.push_expr(Expr::Binary(BinaryOp::Add, hv, k), Ty::Vec3, span);
+        let hv = self.push_expr(Expr::Splat(h, Ty::Vec3), span);
+        let hk = self.push_expr(Expr::Binary(BinaryOp::Add, hv, k), span);
         let one = self.fconst(1.0, span);
-        let ones = self.push_expr(Expr::Splat(one), Ty::Vec3, span);
-        let fr = self.push_expr(Expr::Binary(BinaryOp::Mod, hk, ones), Ty::Vec3, span);
+        let ones = self.push_expr(Expr::Splat(one, Ty::Vec3), span);
+        let fr = self.push_expr(Expr::Binary(BinaryOp::Mod, hk, ones), span);
         let six = self.fconst(6.0, span);
-        let f6 = self.push_expr(Expr::Binary(BinaryOp::Mul, fr, six), Ty::Vec3, span);
+        let f6 = self.push_expr(Expr::Binary(BinaryOp::Mul, fr, six), span);
         let three = self.fconst(3.0, span);
-        let t3 = self.push_expr(Expr::Splat(three), Ty::Vec3, span);
-        let d = self.push_expr(Expr::Binary(BinaryOp::Sub, f6, t3), Ty::Vec3, span);
-        let a = self.push_expr(Expr::Math(MathFn::Abs, vec![d]), Ty::Vec3, span);
-        let am1 = self.push_expr(Expr::Binary(BinaryOp::Sub, a, ones), Ty::Vec3, span);
+        let t3 = self.push_expr(Expr::Splat(three, Ty::Vec3), span);
+        let d = self.push_expr(Expr::Binary(BinaryOp::Sub, f6, t3), span);
+        let a = self.push_expr(Expr::Math(MathFn::Abs, vec![d]), span);
+        let am1 = self.push_expr(Expr::Binary(BinaryOp::Sub, a, ones), span);
         let zero = self.fconst(0.0, span);
-        let zeros = self.push_expr(Expr::Splat(zero), Ty::Vec3, span);
-        let cl = self.push_expr(
-            Expr::Math(MathFn::Clamp, vec![am1, zeros, ones]),
-            Ty::Vec3,
-            span,
-        );
-        let sv = self.push_expr(Expr::Splat(s), Ty::Vec3, span);
-        let mixed = self.push_expr(Expr::Math(MathFn::Mix, vec![ones, cl, sv]), Ty::Vec3, span);
-        self.push_expr(Expr::Binary(BinaryOp::Mul, mixed, v), Ty::Vec3, span)
+        let zeros = self.push_expr(Expr::Splat(zero, Ty::Vec3), span);
+        let cl = self.b.clamp(am1, zeros, ones, span);
+        let sv = self.push_expr(Expr::Splat(s, Ty::Vec3), span);
+        let mixed = self.b.mix(ones, cl, sv, span);
+        self.push_expr(Expr::Binary(BinaryOp::Mul, mixed, v), span)
     }
 
     /// RGB to a colour space (for `ctransform`).
@@ -1054,7 +1072,7 @@ impl<'a> Lowerer<'a> {
         match ret {
             Some((l, ty)) => Some(self.op(Expr::Load(l), ty, span)),
             None => {
-                let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+                let z = self.push_expr(Expr::Float(0.0), span);
                 Some(Val {
                     h: z,
                     ty: SlTy::VOID,
@@ -1074,20 +1092,15 @@ impl<'a> Lowerer<'a> {
     ) -> Option<Val> {
         let h = |i: usize| v[i].h;
         Some(match op {
-            Op::Math(f) => self.op(Expr::Math(f, v.iter().map(|x| x.h).collect()), rty, span),
-            Op::Mod => self.op(Expr::Binary(BinaryOp::Mod, h(0), h(1)), rty, span),
-            Op::Radians | Op::Degrees => {
-                let k = if op == Op::Radians {
-                    std::f64::consts::PI / 180.0
-                } else {
-                    180.0 / std::f64::consts::PI
-                };
-                let c = self.fconst(k, span);
-                self.op(Expr::Binary(BinaryOp::Mul, h(0), c), rty, span)
+            Op::Math(f) => {
+                let args: Vec<H> = v.iter().map(|x| x.h).collect();
+                let h = self.b.math(f, &args, span);
+                self.val(h, rty)
             }
-            Op::Distance => {
-                let d = self.push_expr(Expr::Binary(BinaryOp::Sub, h(0), h(1)), Ty::Vec3, span);
-                self.op(Expr::Math(MathFn::Length, vec![d]), SlTy::FLOAT, span)
+            Op::Lib(f) => {
+                let args: Vec<H> = v.iter().map(|x| x.h).collect();
+                let h = f(&mut self.b, &args, span);
+                self.val(h, rty)
             }
             Op::Faceforward => {
                 // faceforward(N, I [, Nref]) = sign(-I . Nref) * N
@@ -1096,10 +1109,10 @@ impl<'a> Lowerer<'a> {
                 } else {
                     self.geometric_normal(span)?
                 };
-                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![h(1), nref]), Ty::Float, span);
+                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![h(1), nref]), span);
                 let z = self.fconst(0.0, span);
-                let front = self.push_expr(Expr::Binary(BinaryOp::Lt, d, z), Ty::Bool, span);
-                let neg = self.push_expr(Expr::Unary(UnaryOp::Neg, h(0)), Ty::Vec3, span);
+                let front = self.push_expr(Expr::Binary(BinaryOp::Lt, d, z), span);
+                let neg = self.push_expr(Expr::Unary(UnaryOp::Neg, h(0)), span);
                 self.op(
                     Expr::Select {
                         cond: front,
@@ -1110,22 +1123,8 @@ impl<'a> Lowerer<'a> {
                     span,
                 )
             }
-            Op::Reflect => {
-                // I - 2 (I.N) N
-                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![h(0), h(1)]), Ty::Float, span);
-                let two = self.fconst(2.0, span);
-                let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, two), Ty::Float, span);
-                let s = self.push_expr(Expr::Binary(BinaryOp::Mul, h(1), d2), Ty::Vec3, span);
-                self.op(Expr::Binary(BinaryOp::Sub, h(0), s), SlTy::VECTOR, span)
-            }
             Op::Refract => self.refract(h(0), h(1), h(2), span),
             Op::Ptlined => self.ptlined(h(0), h(1), h(2), span),
-            Op::Depth => {
-                // Normalized camera depth between the clipping planes: z / far
-                // with the default clipping (near 0, far 1e30 -> z itself is
-                // returned for unbounded scenes).
-                self.op(Expr::Extract(h(0), 2), SlTy::FLOAT, span)
-            }
             Op::Comp(i) => self.op(Expr::Extract(h(0), i), SlTy::FLOAT, span),
             Op::SetComp(i) => {
                 let (local, ty, idx) = self.lvalue(&args[0])?;
@@ -1134,10 +1133,10 @@ impl<'a> Lowerer<'a> {
                     comps.push(if c == i {
                         h(1)
                     } else {
-                        self.push_expr(Expr::Extract(h(0), c), Ty::Float, span)
+                        self.push_expr(Expr::Extract(h(0), c), span)
                     });
                 }
-                let nv = self.push_expr(Expr::Compose(comps), Ty::Vec3, span);
+                let nv = self.push_expr(Expr::Compose(comps), span);
                 let _ = ty;
                 match idx {
                     Some(ix) => self.push_stmt(Stmt::StoreElem {
@@ -1156,18 +1155,17 @@ impl<'a> Lowerer<'a> {
             Op::CompIndex => {
                 let idx = self.component_index(&args[1..], v, span)?;
                 let width = v[0].ty.ir().width() as u8;
-                let mut acc = self.push_expr(Expr::Extract(h(0), 0), Ty::Float, span);
+                let mut acc = self.push_expr(Expr::Extract(h(0), 0), span);
                 for c in 1..width {
-                    let e = self.push_expr(Expr::Extract(h(0), c), Ty::Float, span);
+                    let e = self.push_expr(Expr::Extract(h(0), c), span);
                     let k = self.fconst(c as f64, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), Ty::Bool, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
                     acc = self.push_expr(
                         Expr::Select {
                             cond: is,
                             accept: e,
                             reject: acc,
                         },
-                        Ty::Float,
                         span,
                     );
                 }
@@ -1180,20 +1178,19 @@ impl<'a> Lowerer<'a> {
                 let width = v[0].ty.ir().width();
                 let mut comps = Vec::new();
                 for c in 0..width {
-                    let e = self.push_expr(Expr::Extract(h(0), c as u8), Ty::Float, span);
+                    let e = self.push_expr(Expr::Extract(h(0), c as u8), span);
                     let k = self.fconst(c as f64, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), Ty::Bool, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
                     comps.push(self.push_expr(
                         Expr::Select {
                             cond: is,
                             accept: x,
                             reject: e,
                         },
-                        Ty::Float,
                         span,
                     ));
                 }
-                let nv = self.push_expr(Expr::Compose(comps), v[0].ty.ir(), span);
+                let nv = self.push_expr(Expr::Compose(comps), span);
                 match ix {
                     Some(i) => self.push_stmt(Stmt::StoreElem {
                         local,
@@ -1208,14 +1205,10 @@ impl<'a> Lowerer<'a> {
                     arr: None,
                 }
             }
-            Op::Luminance => {
-                let w = self.vconst3([0.299, 0.587, 0.114], span);
-                self.op(Expr::Math(MathFn::Dot, vec![w, h(0)]), SlTy::FLOAT, span)
-            }
             Op::Du | Op::Dv => self.op(
                 Expr::Deriv {
                     value: h(0),
-                    wrt_v: op == Op::Dv,
+                    wrt_v: matches!(op, Op::Dv),
                 },
                 rty,
                 span,
@@ -1227,7 +1220,6 @@ impl<'a> Lowerer<'a> {
                         value: h(0),
                         wrt_v: false,
                     },
-                    rty.ir(),
                     span,
                 );
                 let dud = self.push_expr(
@@ -1235,7 +1227,6 @@ impl<'a> Lowerer<'a> {
                         value: h(1),
                         wrt_v: false,
                     },
-                    Ty::Float,
                     span,
                 );
                 let dvn = self.push_expr(
@@ -1243,7 +1234,6 @@ impl<'a> Lowerer<'a> {
                         value: h(0),
                         wrt_v: true,
                     },
-                    rty.ir(),
                     span,
                 );
                 let dvd = self.push_expr(
@@ -1251,23 +1241,22 @@ impl<'a> Lowerer<'a> {
                         value: h(1),
                         wrt_v: true,
                     },
-                    Ty::Float,
                     span,
                 );
-                let a = self.push_expr(Expr::Binary(BinaryOp::Div, dun, dud), rty.ir(), span);
-                let b = self.push_expr(Expr::Binary(BinaryOp::Div, dvn, dvd), rty.ir(), span);
+                let a = self.push_expr(Expr::Binary(BinaryOp::Div, dun, dud), span);
+                let b = self.push_expr(Expr::Binary(BinaryOp::Div, dvn, dvd), span);
                 self.op(Expr::Binary(BinaryOp::Add, a, b), rty, span)
             }
             Op::Area => {
                 let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-                let (pu, pv) = self.derivs(h(0), Ty::Vec3, span);
-                let a = self.push_expr(Expr::Binary(BinaryOp::Mul, pu, du), Ty::Vec3, span);
-                let b = self.push_expr(Expr::Binary(BinaryOp::Mul, pv, dv), Ty::Vec3, span);
-                let c = self.push_expr(Expr::Math(MathFn::Cross, vec![a, b]), Ty::Vec3, span);
+                let (pu, pv) = self.derivs(h(0), span);
+                let a = self.push_expr(Expr::Binary(BinaryOp::Mul, pu, du), span);
+                let b = self.push_expr(Expr::Binary(BinaryOp::Mul, pv, dv), span);
+                let c = self.push_expr(Expr::Math(MathFn::Cross, vec![a, b]), span);
                 self.op(Expr::Math(MathFn::Length, vec![c]), SlTy::FLOAT, span)
             }
             Op::CalculateNormal => {
-                let (pu, pv) = self.derivs(h(0), Ty::Vec3, span);
+                let (pu, pv) = self.derivs(h(0), span);
                 self.op(Expr::Math(MathFn::Cross, vec![pu, pv]), SlTy::NORMAL, span)
             }
             Op::FilterStep => {
@@ -1278,20 +1267,23 @@ impl<'a> Lowerer<'a> {
                 } else {
                     let fw = self.filter_width(h(1), span)?;
                     let half = self.fconst(0.5, span);
-                    let hw = self.push_expr(Expr::Binary(BinaryOp::Mul, fw, half), Ty::Float, span);
+                    let hw = self.push_expr(Expr::Binary(BinaryOp::Mul, fw, half), span);
                     (
-                        self.push_expr(Expr::Binary(BinaryOp::Sub, h(1), hw), Ty::Float, span),
-                        self.push_expr(Expr::Binary(BinaryOp::Add, h(1), hw), Ty::Float, span),
+                        self.push_expr(Expr::Binary(BinaryOp::Sub, h(1), hw), span),
+                        self.push_expr(Expr::Binary(BinaryOp::Add, h(1), hw), span),
                     )
                 };
-                let w = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, x0), Ty::Float, span);
+                let w = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, x0), span);
                 let eps = self.fconst(1e-6, span);
-                let w = self.push_expr(Expr::Math(MathFn::Max, vec![w, eps]), Ty::Float, span);
-                let num = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, h(0)), Ty::Float, span);
-                let r = self.push_expr(Expr::Binary(BinaryOp::Div, num, w), Ty::Float, span);
+                let w = self.push_expr(Expr::Math(MathFn::Max, vec![w, eps]), span);
+                let num = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, h(0)), span);
+                let r = self.push_expr(Expr::Binary(BinaryOp::Div, num, w), span);
                 let z = self.fconst(0.0, span);
                 let o = self.fconst(1.0, span);
-                self.op(Expr::Math(MathFn::Clamp, vec![r, z, o]), SlTy::FLOAT, span)
+                {
+                    let h = self.b.clamp(r, z, o, span);
+                    self.val(h, SlTy::FLOAT)
+                }
             }
             Op::ArrayLength => match v[0].ty.array {
                 Some(n) => self.op(Expr::Float(n as f64), SlTy::FLOAT, span),
@@ -1305,13 +1297,12 @@ impl<'a> Lowerer<'a> {
     }
 
     /// `(Du(x), Dv(x))`.
-    fn derivs(&mut self, x: H, ty: Ty, span: Span) -> (H, H) {
+    fn derivs(&mut self, x: H, span: Span) -> (H, H) {
         let du = self.push_expr(
             Expr::Deriv {
                 value: x,
                 wrt_v: false,
             },
-            ty,
             span,
         );
         let dv = self.push_expr(
@@ -1319,7 +1310,6 @@ impl<'a> Lowerer<'a> {
                 value: x,
                 wrt_v: true,
             },
-            ty,
             span,
         );
         (du, dv)
@@ -1328,17 +1318,17 @@ impl<'a> Lowerer<'a> {
     /// `abs(Du(x) * du) + abs(Dv(x) * dv)`.
     fn filter_width(&mut self, x: H, span: Span) -> Option<H> {
         let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
-        let (a, b) = self.derivs(x, Ty::Float, span);
-        let a = self.push_expr(Expr::Binary(BinaryOp::Mul, a, du), Ty::Float, span);
-        let b = self.push_expr(Expr::Binary(BinaryOp::Mul, b, dv), Ty::Float, span);
-        let a = self.push_expr(Expr::Math(MathFn::Abs, vec![a]), Ty::Float, span);
-        let b = self.push_expr(Expr::Math(MathFn::Abs, vec![b]), Ty::Float, span);
-        Some(self.push_expr(Expr::Binary(BinaryOp::Add, a, b), Ty::Float, span))
+        let (a, b) = self.derivs(x, span);
+        let a = self.push_expr(Expr::Binary(BinaryOp::Mul, a, du), span);
+        let b = self.push_expr(Expr::Binary(BinaryOp::Mul, b, dv), span);
+        let a = self.push_expr(Expr::Math(MathFn::Abs, vec![a]), span);
+        let b = self.push_expr(Expr::Math(MathFn::Abs, vec![b]), span);
+        Some(self.push_expr(Expr::Binary(BinaryOp::Add, a, b), span))
     }
 
     fn global_load(&mut self, name: &str, span: Span) -> Option<H> {
         match self.global(name, span) {
-            Some((l, ty, _)) => Some(self.push_expr(Expr::Load(l), ty.ir(), span)),
+            Some((l, _, _)) => Some(self.push_expr(Expr::Load(l), span)),
             None => {
                 self.error(
                     span,
@@ -1362,8 +1352,8 @@ impl<'a> Lowerer<'a> {
             let r = v[1].h;
             let c = v[2].h;
             let four = self.fconst(4.0, span);
-            let r4 = self.push_expr(Expr::Binary(BinaryOp::Mul, r, four), Ty::Float, span);
-            Some(self.push_expr(Expr::Binary(BinaryOp::Add, r4, c), Ty::Float, span))
+            let r4 = self.push_expr(Expr::Binary(BinaryOp::Mul, r, four), span);
+            Some(self.push_expr(Expr::Binary(BinaryOp::Add, r4, c), span))
         } else {
             let _ = idx_args;
             Some(v[1].h)
@@ -1372,23 +1362,23 @@ impl<'a> Lowerer<'a> {
 
     fn refract(&mut self, i: H, n: H, eta: H, span: Span) -> Val {
         // k = 1 - eta^2 (1 - (I.N)^2); k < 0 ? 0 : eta I - (eta (I.N) + sqrt(k)) N
-        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), Ty::Float, span);
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), span);
         let one = self.fconst(1.0, span);
-        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, d), Ty::Float, span);
-        let om = self.push_expr(Expr::Binary(BinaryOp::Sub, one, d2), Ty::Float, span);
-        let e2 = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, eta), Ty::Float, span);
-        let t = self.push_expr(Expr::Binary(BinaryOp::Mul, e2, om), Ty::Float, span);
-        let k = self.push_expr(Expr::Binary(BinaryOp::Sub, one, t), Ty::Float, span);
+        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, d), span);
+        let om = self.push_expr(Expr::Binary(BinaryOp::Sub, one, d2), span);
+        let e2 = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, eta), span);
+        let t = self.push_expr(Expr::Binary(BinaryOp::Mul, e2, om), span);
+        let k = self.push_expr(Expr::Binary(BinaryOp::Sub, one, t), span);
         let z = self.fconst(0.0, span);
-        let kc = self.push_expr(Expr::Math(MathFn::Max, vec![k, z]), Ty::Float, span);
-        let sk = self.push_expr(Expr::Math(MathFn::Sqrt, vec![kc]), Ty::Float, span);
-        let ed = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, d), Ty::Float, span);
-        let s = self.push_expr(Expr::Binary(BinaryOp::Add, ed, sk), Ty::Float, span);
-        let sn = self.push_expr(Expr::Binary(BinaryOp::Mul, n, s), Ty::Vec3, span);
-        let ei = self.push_expr(Expr::Binary(BinaryOp::Mul, i, eta), Ty::Vec3, span);
-        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, ei, sn), Ty::Vec3, span);
-        let zv = self.push_expr(Expr::Splat(z), Ty::Vec3, span);
-        let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, k, z), Ty::Bool, span);
+        let kc = self.push_expr(Expr::Math(MathFn::Max, vec![k, z]), span);
+        let sk = self.push_expr(Expr::Math(MathFn::Sqrt, vec![kc]), span);
+        let ed = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, d), span);
+        let s = self.push_expr(Expr::Binary(BinaryOp::Add, ed, sk), span);
+        let sn = self.push_expr(Expr::Binary(BinaryOp::Mul, n, s), span);
+        let ei = self.push_expr(Expr::Binary(BinaryOp::Mul, i, eta), span);
+        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, ei, sn), span);
+        let zv = self.push_expr(Expr::Splat(z, Ty::Vec3), span);
+        let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, k, z), span);
         self.op(
             Expr::Select {
                 cond: tir,
@@ -1402,19 +1392,19 @@ impl<'a> Lowerer<'a> {
 
     fn ptlined(&mut self, p0: H, p1: H, q: H, span: Span) -> Val {
         // Distance from q to the segment p0-p1.
-        let d = self.push_expr(Expr::Binary(BinaryOp::Sub, p1, p0), Ty::Vec3, span);
-        let w = self.push_expr(Expr::Binary(BinaryOp::Sub, q, p0), Ty::Vec3, span);
-        let dd = self.push_expr(Expr::Math(MathFn::Dot, vec![d, d]), Ty::Float, span);
-        let wd = self.push_expr(Expr::Math(MathFn::Dot, vec![w, d]), Ty::Float, span);
+        let d = self.push_expr(Expr::Binary(BinaryOp::Sub, p1, p0), span);
+        let w = self.push_expr(Expr::Binary(BinaryOp::Sub, q, p0), span);
+        let dd = self.push_expr(Expr::Math(MathFn::Dot, vec![d, d]), span);
+        let wd = self.push_expr(Expr::Math(MathFn::Dot, vec![w, d]), span);
         let eps = self.fconst(1e-30, span);
-        let dd = self.push_expr(Expr::Math(MathFn::Max, vec![dd, eps]), Ty::Float, span);
-        let t = self.push_expr(Expr::Binary(BinaryOp::Div, wd, dd), Ty::Float, span);
+        let dd = self.push_expr(Expr::Math(MathFn::Max, vec![dd, eps]), span);
+        let t = self.push_expr(Expr::Binary(BinaryOp::Div, wd, dd), span);
         let z = self.fconst(0.0, span);
         let o = self.fconst(1.0, span);
-        let t = self.push_expr(Expr::Math(MathFn::Clamp, vec![t, z, o]), Ty::Float, span);
-        let dt = self.push_expr(Expr::Binary(BinaryOp::Mul, d, t), Ty::Vec3, span);
-        let c = self.push_expr(Expr::Binary(BinaryOp::Add, p0, dt), Ty::Vec3, span);
-        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, q, c), Ty::Vec3, span);
+        let t = self.b.clamp(t, z, o, span);
+        let dt = self.push_expr(Expr::Binary(BinaryOp::Mul, d, t), span);
+        let c = self.push_expr(Expr::Binary(BinaryOp::Add, p0, dt), span);
+        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, q, c), span);
         self.op(Expr::Math(MathFn::Length, vec![r]), SlTy::FLOAT, span)
     }
 
@@ -1438,7 +1428,8 @@ impl<'a> Lowerer<'a> {
                 let ty = want.filter(|w| w.is_triple()).unwrap_or(SlTy::FLOAT);
                 let site = self.random_sites;
                 self.random_sites += 1;
-                Some(self.op(Expr::Random { site }, ty, span))
+                let h = self.b.random(site, ty.ir(), span);
+                Some(self.val(h, ty))
             }
             Special::Transform | Special::VTransform | Special::NTransform => {
                 let base = match sp {
@@ -1507,7 +1498,7 @@ impl<'a> Lowerer<'a> {
                 Some(if ty.is_float() {
                     self.val(z, ty)
                 } else {
-                    self.op(Expr::Splat(z), ty, span)
+                    self.op(Expr::Splat(z, ty.ir()), ty, span)
                 })
             }
             Special::TextureInfo => {
@@ -1540,10 +1531,10 @@ impl<'a> Lowerer<'a> {
                 let mut consts = Vec::new();
                 for a in &args[1..] {
                     let v = self.expr(a, None)?;
-                    match &self.k.exprs[v.h].expr {
+                    match self.b.expr(v.h) {
                         Expr::Float(x) => consts.push(FmtArg::Num(*x)),
                         Expr::Str(i) => {
-                            consts.push(FmtArg::Str(self.k.strings[*i as usize].clone()))
+                            consts.push(FmtArg::Str(self.b.kernel().strings()[*i as usize].clone()))
                         }
                         _ => {
                             self.error(a.span, "`format` arguments must be constants in Salt (strings are compile-time values)");
@@ -1582,7 +1573,7 @@ impl<'a> Lowerer<'a> {
                     format: fmt,
                     args: hs,
                 });
-                let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+                let z = self.push_expr(Expr::Float(0.0), span);
                 Some(Val {
                     h: z,
                     ty: SlTy::VOID,
@@ -1600,7 +1591,7 @@ impl<'a> Lowerer<'a> {
                     let mut sum = self.vconst3([0.0; 3], span);
                     for light in &lights {
                         let (_, cl, _) = self.inline_light(light, p, span);
-                        sum = self.push_expr(Expr::Binary(BinaryOp::Add, sum, cl), Ty::Vec3, span);
+                        sum = self.push_expr(Expr::Binary(BinaryOp::Add, sum, cl), span);
                     }
                     return Some(self.val(sum, SlTy::COLOR));
                 }
@@ -1639,10 +1630,9 @@ impl<'a> Lowerer<'a> {
                 if let Some(counter) = lv.counter {
                     for (k, params) in lv.params.iter().enumerate() {
                         if let Some(&(l, t)) = params.get(&param) {
-                            let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
-                            let kc = self.push_expr(Expr::Int(k as i32), Ty::Int, span);
-                            let is =
-                                self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), Ty::Bool, span);
+                            let i = self.push_expr(Expr::Load(counter), span);
+                            let kc = self.push_expr(Expr::Int(k as i32), span);
+                            let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), span);
                             sources.push((Some(is), l, t));
                         }
                     }
@@ -1672,7 +1662,7 @@ impl<'a> Lowerer<'a> {
             None => self.op(Expr::Load(local), elem, span),
         };
         let mut value = current.h;
-        let mut found = self.push_expr(Expr::Bool(false), Ty::Bool, span);
+        let mut found = self.push_expr(Expr::Bool(false), span);
         for (cond, l, t) in sources.into_iter().rev() {
             let v = self.op(Expr::Load(l), t, span);
             let v = self.coerce(v, elem, span)?;
@@ -1684,14 +1674,13 @@ impl<'a> Lowerer<'a> {
                             accept: v.h,
                             reject: value,
                         },
-                        elem.ir(),
                         span,
                     );
-                    found = self.push_expr(Expr::Binary(BinaryOp::Or, c, found), Ty::Bool, span);
+                    found = self.push_expr(Expr::Binary(BinaryOp::Or, c, found), span);
                 }
                 None => {
                     value = v.h;
-                    found = self.push_expr(Expr::Bool(true), Ty::Bool, span);
+                    found = self.push_expr(Expr::Bool(true), span);
                 }
             }
         }
@@ -1703,15 +1692,14 @@ impl<'a> Lowerer<'a> {
             }),
             None => self.store(local, value),
         }
-        let one = self.push_expr(Expr::Float(1.0), Ty::Float, span);
-        let zero = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+        let one = self.push_expr(Expr::Float(1.0), span);
+        let zero = self.push_expr(Expr::Float(0.0), span);
         let r = self.push_expr(
             Expr::Select {
                 cond: found,
                 accept: one,
                 reject: zero,
             },
-            Ty::Float,
             span,
         );
         Some(self.val(r, SlTy::FLOAT))
@@ -1769,14 +1757,10 @@ impl<'a> Lowerer<'a> {
         } else {
             p
         };
-        let f = match base.base {
-            Base::Point => MathFn::TransformPoint,
-            Base::Normal => MathFn::TransformNormal,
-            _ => MathFn::TransformVector,
-        };
         match vals.len() {
             2 if vals[0].ty.base == Base::Matrix => {
-                Some(self.op(Expr::Math(f, vec![vals[0].h, p.h]), p.ty, span))
+                let h = self.transform_by(base.base, vals[0].h, p.h, span);
+                Some(self.val(h, p.ty))
             }
             2 => {
                 let to = self.str_arg(&vals[0], &args[0])?;
@@ -1785,7 +1769,8 @@ impl<'a> Lowerer<'a> {
             3 if vals[1].ty.base == Base::Matrix => {
                 let from = self.str_arg(&vals[0], &args[0])?;
                 let q = self.transform_between(p, &from, "current", span);
-                Some(self.op(Expr::Math(f, vec![vals[1].h, q.h]), p.ty, span))
+                let h = self.transform_by(base.base, vals[1].h, q.h, span);
+                Some(self.val(h, p.ty))
             }
             3 => {
                 let from = self.str_arg(&vals[0], &args[0])?;
@@ -1942,7 +1927,7 @@ impl<'a> Lowerer<'a> {
                     out.push(v.h);
                 } else {
                     for c in 0..3 {
-                        out.push(this.push_expr(Expr::Extract(v.h, c), Ty::Float, span));
+                        out.push(this.push_expr(Expr::Extract(v.h, c), span));
                     }
                 }
             }
@@ -1957,7 +1942,7 @@ impl<'a> Lowerer<'a> {
         if let Some((_, scope)) = auto {
             spec = self.auto_noise(&spec, dim as usize, scope, method_span)?;
         }
-        let func = expand::function(&mut self.k, &spec, kind, dim as usize);
+        let func = expand::function(&mut self.b, &spec, kind, dim as usize);
         let mut channels = Vec::new();
         for c in 0..ty.ir().width() {
             let mut args: Vec<H> = domain
@@ -1969,12 +1954,12 @@ impl<'a> Lowerer<'a> {
                         *x
                     } else {
                         let o = self.fconst(off, span);
-                        self.push_expr(Expr::Binary(BinaryOp::Add, *x, o), Ty::Float, span)
+                        self.push_expr(Expr::Binary(BinaryOp::Add, *x, o), span)
                     }
                 })
                 .collect();
             args.extend(periods.iter().copied());
-            channels.push(self.push_expr(Expr::Call(func, args), Ty::Float, span));
+            channels.push(self.push_expr(Expr::Call(func, args), span));
         }
         if channels.len() == 1 {
             return Some(self.val(channels[0], ty));
@@ -2037,7 +2022,7 @@ impl<'a> Lowerer<'a> {
             let local = self.new_local("salt_knots", elem.ir(), Some(knots.len() as u32), span);
             for (i, k) in knots.iter().enumerate() {
                 let kv = self.coerce(*k, elem, args[i + 1].span)?;
-                let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
+                let idx = self.push_expr(Expr::Int(i as i32), span);
                 self.push_stmt(Stmt::StoreElem {
                     local,
                     index: idx,
@@ -2064,17 +2049,17 @@ impl<'a> Lowerer<'a> {
         // x = clamp(t, 0, 1) * nseg; seg = min(floor(x), nseg - 1); u = x - seg
         let z = self.fconst(0.0, span);
         let o = self.fconst(1.0, span);
-        let tc = self.push_expr(Expr::Math(MathFn::Clamp, vec![t.h, z, o]), Ty::Float, span);
+        let tc = self.b.clamp(t.h, z, o, span);
         let ns = self.fconst(nseg as f64, span);
-        let x = self.push_expr(Expr::Binary(BinaryOp::Mul, tc, ns), Ty::Float, span);
-        let fl = self.push_expr(Expr::Math(MathFn::Floor, vec![x]), Ty::Float, span);
+        let x = self.push_expr(Expr::Binary(BinaryOp::Mul, tc, ns), span);
+        let fl = self.push_expr(Expr::Math(MathFn::Floor, vec![x]), span);
         let last = self.fconst((nseg - 1) as f64, span);
-        let seg = self.push_expr(Expr::Math(MathFn::Min, vec![fl, last]), Ty::Float, span);
-        let u = self.push_expr(Expr::Binary(BinaryOp::Sub, x, seg), Ty::Float, span);
+        let seg = self.push_expr(Expr::Math(MathFn::Min, vec![fl, last]), span);
+        let u = self.push_expr(Expr::Binary(BinaryOp::Sub, x, seg), span);
         let stp = self.fconst(step as f64, span);
-        let first = self.push_expr(Expr::Binary(BinaryOp::Mul, seg, stp), Ty::Float, span);
-        let u2 = self.push_expr(Expr::Binary(BinaryOp::Mul, u, u), Ty::Float, span);
-        let u3 = self.push_expr(Expr::Binary(BinaryOp::Mul, u2, u), Ty::Float, span);
+        let first = self.push_expr(Expr::Binary(BinaryOp::Mul, seg, stp), span);
+        let u2 = self.push_expr(Expr::Binary(BinaryOp::Mul, u, u), span);
+        let u3 = self.push_expr(Expr::Binary(BinaryOp::Mul, u2, u), span);
         let powers = [u3, u2, u, o];
         let mut acc: Option<H> = None;
         #[allow(clippy::needless_range_loop)] // j indexes the basis columns and the knots
@@ -2087,22 +2072,20 @@ impl<'a> Lowerer<'a> {
                     continue;
                 }
                 let ch = self.fconst(c, span);
-                let term = self.push_expr(Expr::Binary(BinaryOp::Mul, *pw, ch), Ty::Float, span);
+                let term = self.push_expr(Expr::Binary(BinaryOp::Mul, *pw, ch), span);
                 w = Some(match w {
-                    Some(p) => {
-                        self.push_expr(Expr::Binary(BinaryOp::Add, p, term), Ty::Float, span)
-                    }
+                    Some(p) => self.push_expr(Expr::Binary(BinaryOp::Add, p, term), span),
                     None => term,
                 });
             }
             let Some(w) = w else { continue };
             let off = self.fconst(j as f64, span);
-            let ix = self.push_expr(Expr::Binary(BinaryOp::Add, first, off), Ty::Float, span);
-            let ixi = self.push_expr(Expr::Convert(ix), Ty::Int, span);
-            let knot = self.push_expr(Expr::LoadElem(arr, ixi), elem.ir(), span);
-            let term = self.push_expr(Expr::Binary(BinaryOp::Mul, knot, w), elem.ir(), span);
+            let ix = self.push_expr(Expr::Binary(BinaryOp::Add, first, off), span);
+            let ixi = self.push_expr(Expr::Convert(ix, Ty::Int), span);
+            let knot = self.push_expr(Expr::LoadElem(arr, ixi), span);
+            let term = self.push_expr(Expr::Binary(BinaryOp::Mul, knot, w), span);
             acc = Some(match acc {
-                Some(p) => self.push_expr(Expr::Binary(BinaryOp::Add, p, term), elem.ir(), span),
+                Some(p) => self.push_expr(Expr::Binary(BinaryOp::Add, p, term), span),
                 None => term,
             });
         }
@@ -2116,27 +2099,27 @@ impl<'a> Lowerer<'a> {
         let nseg = inner - 1;
         let z = self.fconst(0.0, span);
         let o = self.fconst(1.0, span);
-        let tc = self.push_expr(Expr::Math(MathFn::Clamp, vec![t, z, o]), Ty::Float, span);
+        let tc = self.b.clamp(t, z, o, span);
         let ns = self.fconst(nseg as f64, span);
-        let x = self.push_expr(Expr::Binary(BinaryOp::Mul, tc, ns), Ty::Float, span);
-        let fl = self.push_expr(Expr::Math(MathFn::Floor, vec![x]), Ty::Float, span);
+        let x = self.push_expr(Expr::Binary(BinaryOp::Mul, tc, ns), span);
+        let fl = self.push_expr(Expr::Math(MathFn::Floor, vec![x]), span);
         let last = self.fconst((nseg - 1) as f64, span);
-        let seg = self.push_expr(Expr::Math(MathFn::Min, vec![fl, last]), Ty::Float, span);
-        let u = self.push_expr(Expr::Binary(BinaryOp::Sub, x, seg), Ty::Float, span);
+        let seg = self.push_expr(Expr::Math(MathFn::Min, vec![fl, last]), span);
+        let u = self.push_expr(Expr::Binary(BinaryOp::Sub, x, seg), span);
         let base = if n >= 4 { 1.0 } else { 0.0 };
         let b = self.fconst(base, span);
-        let i0 = self.push_expr(Expr::Binary(BinaryOp::Add, seg, b), Ty::Float, span);
-        let i1 = self.push_expr(Expr::Binary(BinaryOp::Add, i0, o), Ty::Float, span);
-        let i0 = self.push_expr(Expr::Convert(i0), Ty::Int, span);
-        let i1 = self.push_expr(Expr::Convert(i1), Ty::Int, span);
-        let a = self.push_expr(Expr::LoadElem(arr, i0), elem.ir(), span);
-        let c = self.push_expr(Expr::LoadElem(arr, i1), elem.ir(), span);
+        let i0 = self.push_expr(Expr::Binary(BinaryOp::Add, seg, b), span);
+        let i1 = self.push_expr(Expr::Binary(BinaryOp::Add, i0, o), span);
+        let i0 = self.push_expr(Expr::Convert(i0, Ty::Int), span);
+        let i1 = self.push_expr(Expr::Convert(i1, Ty::Int), span);
+        let a = self.push_expr(Expr::LoadElem(arr, i0), span);
+        let c = self.push_expr(Expr::LoadElem(arr, i1), span);
         let uu = if elem.is_float() {
             u
         } else {
-            self.push_expr(Expr::Splat(u), Ty::Vec3, span)
+            self.push_expr(Expr::Splat(u, Ty::Vec3), span)
         };
-        let h = self.push_expr(Expr::Math(MathFn::Mix, vec![a, c, uu]), elem.ir(), span);
+        let h = self.b.mix(a, c, uu, span);
         self.val(h, elem)
     }
 
@@ -2223,17 +2206,14 @@ impl<'a> Lowerer<'a> {
                         let avg = |this: &mut Self, idx: [usize; 4]| {
                             let a = this.push_expr(
                                 Expr::Binary(BinaryOp::Add, ss[idx[0]], ss[idx[1]]),
-                                Ty::Float,
                                 span,
                             );
                             let b = this.push_expr(
                                 Expr::Binary(BinaryOp::Add, ss[idx[2]], ss[idx[3]]),
-                                Ty::Float,
                                 span,
                             );
-                            let c =
-                                this.push_expr(Expr::Binary(BinaryOp::Add, a, b), Ty::Float, span);
-                            this.push_expr(Expr::Binary(BinaryOp::Mul, c, q), Ty::Float, span)
+                            let c = this.push_expr(Expr::Binary(BinaryOp::Add, a, b), span);
+                            this.push_expr(Expr::Binary(BinaryOp::Mul, c, q), span)
                         };
                         (avg(self, [0, 2, 4, 6]), avg(self, [1, 3, 5, 7]))
                     }
@@ -2245,16 +2225,10 @@ impl<'a> Lowerer<'a> {
                         return None;
                     }
                 };
-                Some(self.op(
-                    Expr::Texture {
-                        file: fid,
-                        channel: ch,
-                        s,
-                        t,
-                    },
-                    ty,
-                    span,
-                ))
+                let h = self
+                    .b
+                    .image_lookup(fid, ty.ir().width() as u8, ch, s, t, span);
+                Some(self.val(h, ty))
             }
             Special::Environment => {
                 if pos.len() != 1 && pos.len() != 4 {
@@ -2273,15 +2247,10 @@ impl<'a> Lowerer<'a> {
                 } else {
                     ty
                 };
-                Some(self.op(
-                    Expr::Environment {
-                        file: fid,
-                        channel: ch,
-                        dir: d.h,
-                    },
-                    ty,
-                    span,
-                ))
+                let h = self
+                    .b
+                    .environment(fid, ty.ir().width() as u8, ch, d.h, span);
+                Some(self.val(h, ty))
             }
             Special::Shadow => {
                 for p in pos {
@@ -2296,7 +2265,7 @@ impl<'a> Lowerer<'a> {
                 Some(if ty.is_float() {
                     self.val(z, ty)
                 } else {
-                    self.op(Expr::Splat(z), ty, span)
+                    self.op(Expr::Splat(z, ty.ir()), ty, span)
                 })
             }
             _ => {
@@ -2338,45 +2307,44 @@ impl<'a> Lowerer<'a> {
         let eta = self.expr_as(&args[2], SlTy::FLOAT)?;
         // c = |I.N| / |I|; g^2 = 1/eta^2 - 1 + c^2;
         // Kr = 0.5 ((g-c)/(g+c))^2 (1 + ((c(g+c)-1)/(c(g-c)+1))^2), 1 if g^2 < 0
-        let il = self.push_expr(Expr::Math(MathFn::Normalize, vec![i.h]), Ty::Vec3, span);
-        let nl = self.push_expr(Expr::Math(MathFn::Normalize, vec![n.h]), Ty::Vec3, span);
-        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![il, nl]), Ty::Float, span);
-        let c = self.push_expr(Expr::Math(MathFn::Abs, vec![d]), Ty::Float, span);
+        let il = self.b.normalize(i.h, span);
+        let nl = self.b.normalize(n.h, span);
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![il, nl]), span);
+        let c = self.push_expr(Expr::Math(MathFn::Abs, vec![d]), span);
         let one = self.fconst(1.0, span);
-        let e2 = self.push_expr(Expr::Binary(BinaryOp::Mul, eta.h, eta.h), Ty::Float, span);
-        let inv = self.push_expr(Expr::Binary(BinaryOp::Div, one, e2), Ty::Float, span);
-        let c2 = self.push_expr(Expr::Binary(BinaryOp::Mul, c, c), Ty::Float, span);
-        let g2a = self.push_expr(Expr::Binary(BinaryOp::Sub, inv, one), Ty::Float, span);
-        let g2 = self.push_expr(Expr::Binary(BinaryOp::Add, g2a, c2), Ty::Float, span);
+        let e2 = self.push_expr(Expr::Binary(BinaryOp::Mul, eta.h, eta.h), span);
+        let inv = self.push_expr(Expr::Binary(BinaryOp::Div, one, e2), span);
+        let c2 = self.push_expr(Expr::Binary(BinaryOp::Mul, c, c), span);
+        let g2a = self.push_expr(Expr::Binary(BinaryOp::Sub, inv, one), span);
+        let g2 = self.push_expr(Expr::Binary(BinaryOp::Add, g2a, c2), span);
         let z = self.fconst(0.0, span);
-        let g2c = self.push_expr(Expr::Math(MathFn::Max, vec![g2, z]), Ty::Float, span);
-        let g = self.push_expr(Expr::Math(MathFn::Sqrt, vec![g2c]), Ty::Float, span);
-        let gmc = self.push_expr(Expr::Binary(BinaryOp::Sub, g, c), Ty::Float, span);
-        let gpc = self.push_expr(Expr::Binary(BinaryOp::Add, g, c), Ty::Float, span);
-        let r1 = self.push_expr(Expr::Binary(BinaryOp::Div, gmc, gpc), Ty::Float, span);
-        let r1s = self.push_expr(Expr::Binary(BinaryOp::Mul, r1, r1), Ty::Float, span);
-        let a = self.push_expr(Expr::Binary(BinaryOp::Mul, c, gpc), Ty::Float, span);
-        let a = self.push_expr(Expr::Binary(BinaryOp::Sub, a, one), Ty::Float, span);
-        let b = self.push_expr(Expr::Binary(BinaryOp::Mul, c, gmc), Ty::Float, span);
-        let b = self.push_expr(Expr::Binary(BinaryOp::Add, b, one), Ty::Float, span);
-        let r2 = self.push_expr(Expr::Binary(BinaryOp::Div, a, b), Ty::Float, span);
-        let r2s = self.push_expr(Expr::Binary(BinaryOp::Mul, r2, r2), Ty::Float, span);
-        let t = self.push_expr(Expr::Binary(BinaryOp::Add, one, r2s), Ty::Float, span);
+        let g2c = self.push_expr(Expr::Math(MathFn::Max, vec![g2, z]), span);
+        let g = self.push_expr(Expr::Math(MathFn::Sqrt, vec![g2c]), span);
+        let gmc = self.push_expr(Expr::Binary(BinaryOp::Sub, g, c), span);
+        let gpc = self.push_expr(Expr::Binary(BinaryOp::Add, g, c), span);
+        let r1 = self.push_expr(Expr::Binary(BinaryOp::Div, gmc, gpc), span);
+        let r1s = self.push_expr(Expr::Binary(BinaryOp::Mul, r1, r1), span);
+        let a = self.push_expr(Expr::Binary(BinaryOp::Mul, c, gpc), span);
+        let a = self.push_expr(Expr::Binary(BinaryOp::Sub, a, one), span);
+        let b = self.push_expr(Expr::Binary(BinaryOp::Mul, c, gmc), span);
+        let b = self.push_expr(Expr::Binary(BinaryOp::Add, b, one), span);
+        let r2 = self.push_expr(Expr::Binary(BinaryOp::Div, a, b), span);
+        let r2s = self.push_expr(Expr::Binary(BinaryOp::Mul, r2, r2), span);
+        let t = self.push_expr(Expr::Binary(BinaryOp::Add, one, r2s), span);
         let half = self.fconst(0.5, span);
-        let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, r1s, t), Ty::Float, span);
-        let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, kr, half), Ty::Float, span);
-        let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, g2, z), Ty::Bool, span);
+        let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, r1s, t), span);
+        let kr = self.push_expr(Expr::Binary(BinaryOp::Mul, kr, half), span);
+        let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, g2, z), span);
         let kr = self.push_expr(
             Expr::Select {
                 cond: tir,
                 accept: one,
                 reject: kr,
             },
-            Ty::Float,
             span,
         );
-        let kr = self.push_expr(Expr::Math(MathFn::Clamp, vec![kr, z, one]), Ty::Float, span);
-        let kt = self.push_expr(Expr::Binary(BinaryOp::Sub, one, kr), Ty::Float, span);
+        let kr = self.b.clamp(kr, z, one, span);
+        let kt = self.push_expr(Expr::Binary(BinaryOp::Sub, one, kr), span);
         let (krl, _, kri) = self.lvalue(&args[3])?;
         self.store_maybe_elem(krl, kri, kr);
         let (ktl, _, kti) = self.lvalue(&args[4])?;
@@ -2389,7 +2357,7 @@ impl<'a> Lowerer<'a> {
             let (tl, _, ti) = self.lvalue(&args[6])?;
             self.store_maybe_elem(tl, ti, tv.h);
         }
-        let zz = self.push_expr(Expr::Float(0.0), Ty::Float, span);
+        let zz = self.push_expr(Expr::Float(0.0), span);
         Some(Val {
             h: zz,
             ty: SlTy::VOID,
@@ -2398,11 +2366,11 @@ impl<'a> Lowerer<'a> {
     }
 
     fn reflect_vals(&mut self, i: H, n: H, span: Span) -> H {
-        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), Ty::Float, span);
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), span);
         let two = self.fconst(2.0, span);
-        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, two), Ty::Float, span);
-        let s = self.push_expr(Expr::Binary(BinaryOp::Mul, n, d2), Ty::Vec3, span);
-        self.push_expr(Expr::Binary(BinaryOp::Sub, i, s), Ty::Vec3, span)
+        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, two), span);
+        let s = self.push_expr(Expr::Binary(BinaryOp::Mul, n, d2), span);
+        self.push_expr(Expr::Binary(BinaryOp::Sub, i, s), span)
     }
 
     fn store_maybe_elem(&mut self, local: Handle<Local>, idx: Option<H>, value: H) {

@@ -19,7 +19,7 @@ pub mod types;
 
 use crate::ast::{self, FuncDef, ShaderKind};
 use crate::diag::{Diagnostic, Diagnostics, Span};
-use crate::ir::{Block, Expr, Expression, Handle, Kernel, Local, Output, Stmt, Ty};
+use crate::ir::{Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt, Ty};
 use std::collections::HashMap;
 use types::SlTy;
 
@@ -213,15 +213,15 @@ struct Val {
 struct Lowerer<'a> {
     opts: &'a LowerOptions,
     kind: ShaderKind,
-    k: Kernel,
+    b: Builder,
+    /// The finished body (prologue, then the shader's code).
+    body: Block,
     diags: Diagnostics,
     funcs: Vec<&'a FuncDef>,
     func_called: Vec<bool>,
     scopes: Vec<HashMap<String, Sym>>,
     /// Scope stacks of the callers of the functions being inlined.
     caller_scopes: Vec<Vec<HashMap<String, Sym>>>,
-    blocks: Vec<Block>,
-    emit_start: u32,
     prologue: Block,
     frames: Vec<Frame>,
     next_frame_id: i32,
@@ -308,9 +308,9 @@ pub fn lower_program(
     }
     let params = lw.shader(sh);
     lw.check_uncalled_functions();
+    let mut kernel = lw.finish();
     diags.extend(lw.diags);
-    let mut kernel = lw.k;
-    kernel.name = sh.name.name.clone();
+    kernel.set_name(sh.name.name.clone());
     let kernel = finish_kernel(kernel, &mut diags, sh.name.span);
     (
         kernel.map(|kernel| Lowered {
@@ -360,14 +360,13 @@ impl<'a> Lowerer<'a> {
         Lowerer {
             opts,
             kind,
-            k: Kernel::default(),
+            b: Builder::new(""),
+            body: Vec::new(),
             diags: Diagnostics::default(),
             funcs,
             func_called: vec![false; n],
             scopes: vec![global_scope],
             caller_scopes: Vec::new(),
-            blocks: vec![Vec::new()],
-            emit_start: 0,
             prologue: Vec::new(),
             frames: Vec::new(),
             next_frame_id: 1,
@@ -390,6 +389,13 @@ impl<'a> Lowerer<'a> {
         &mut self.diags.list[i]
     }
 
+    /// The kernel lowered so far, with the assembled body; an ill-typed
+    /// expression the builder met is left in it for the validator.
+    fn finish(&mut self) -> Kernel {
+        let b = std::mem::replace(&mut self.b, Builder::new(""));
+        b.finish(std::mem::take(&mut self.body))
+    }
+
     fn warn_once(&mut self, key: &'static str, span: Span, msg: &str) {
         if !self.warned.contains(&key) {
             self.warned.push(key);
@@ -399,46 +405,25 @@ impl<'a> Lowerer<'a> {
 
     // ---- emission -------------------------------------------------------
 
-    fn push_expr(&mut self, expr: Expr, ty: Ty, span: Span) -> H {
-        self.k.exprs.append(Expression { expr, ty }, span)
-    }
-
-    fn flush(&mut self) {
-        let len = self.k.exprs.len() as u32;
-        if len > self.emit_start {
-            let s = self.emit_start;
-            self.blocks
-                .last_mut()
-                .expect("block")
-                .push(Stmt::Emit(s, len));
-            self.emit_start = len;
-        }
+    /// Appends an expression (typed and value numbered by the builder).
+    fn push_expr(&mut self, expr: Expr, span: Span) -> H {
+        self.b.push(expr, span)
     }
 
     fn push_stmt(&mut self, s: Stmt) {
-        self.flush();
-        self.blocks.last_mut().expect("block").push(s);
+        self.b.stmt(s);
     }
 
     fn begin_block(&mut self) {
-        self.flush();
-        self.blocks.push(Vec::new());
+        self.b.begin_block();
     }
 
     fn end_block(&mut self) -> Block {
-        self.flush();
-        self.blocks.pop().expect("block")
+        self.b.end_block()
     }
 
     fn new_local(&mut self, name: &str, ty: Ty, len: Option<u32>, span: Span) -> Handle<Local> {
-        self.k.locals.append(
-            Local {
-                name: name.to_string(),
-                ty,
-                len,
-            },
-            span,
-        )
+        self.b.local(name, ty, len, span)
     }
 
     fn store(&mut self, local: Handle<Local>, value: H) {
@@ -447,26 +432,14 @@ impl<'a> Lowerer<'a> {
 
     /// Adds `Store(local, expr)` to the kernel prologue (for globals and
     /// flags created in the middle of lowering).
-    fn prologue_store(&mut self, local: Handle<Local>, expr: Expr, ty: Ty, span: Span) {
-        self.flush();
-        let h = self.push_expr(expr, ty, span);
-        self.emit_start = self.k.exprs.len() as u32;
-        self.prologue
-            .push(Stmt::Emit(h.index() as u32, h.index() as u32 + 1));
+    fn prologue_store(&mut self, local: Handle<Local>, expr: Expr, span: Span) {
+        let (h, emit) = self.b.detached(expr, span);
+        self.prologue.push(emit);
         self.prologue.push(Stmt::Store { local, value: h });
     }
 
     fn input(&mut self, name: &str, ty: Ty) -> u32 {
-        match self.k.input_index(name) {
-            Some(i) => i as u32,
-            None => {
-                self.k.inputs.push(crate::ir::Input {
-                    name: name.to_string(),
-                    ty,
-                });
-                (self.k.inputs.len() - 1) as u32
-            }
-        }
+        self.b.input(name, ty)
     }
 
     // ---- scopes ---------------------------------------------------------
@@ -498,36 +471,27 @@ impl<'a> Lowerer<'a> {
         match init {
             Some(src) => {
                 let idx = self.input(src, ty.ir());
-                self.prologue_store(local, Expr::Input(idx), ty.ir(), span);
+                self.prologue_store(local, Expr::Input(idx), span);
             }
             None => {
                 let z = self.prologue_zero(ty.ir(), span);
                 self.prologue.push(Stmt::Store { local, value: z });
             }
         }
-        if globals::outputs(self.kind).contains(&name)
-            && !self.k.outputs.iter().any(|o| o.name == name)
-        {
-            self.k.outputs.push(Output {
-                name: name.to_string(),
-                ty: ty.ir(),
-                local,
-            });
+        if globals::outputs(self.kind).contains(&name) && !self.b.has_output(name) {
+            self.b.output(name, ty.ir(), local);
         }
         Some((local, ty, access == globals::Access::Write))
     }
 
     fn prologue_zero(&mut self, ty: Ty, span: Span) -> H {
-        self.flush();
-        let start = self.k.exprs.len() as u32;
-        let z = self.push_expr(Expr::Float(0.0), Ty::Float, span);
-        let h = if ty == Ty::Float {
-            z
-        } else {
-            self.push_expr(Expr::Splat(z), ty, span)
-        };
-        self.emit_start = self.k.exprs.len() as u32;
-        self.prologue.push(Stmt::Emit(start, self.emit_start));
+        let (z, emit) = self.b.detached(Expr::Float(0.0), span);
+        self.prologue.push(emit);
+        if ty == Ty::Float {
+            return z;
+        }
+        let (h, emit) = self.b.detached(Expr::Splat(z, ty), span);
+        self.prologue.push(emit);
         h
     }
 
@@ -537,7 +501,7 @@ impl<'a> Lowerer<'a> {
             return p;
         }
         let l = self.new_local("salt_jump", Ty::Int, None, span);
-        self.prologue_store(l, Expr::Int(0), Ty::Int, span);
+        self.prologue_store(l, Expr::Int(0), span);
         self.pending = Some(l);
         l
     }
@@ -552,7 +516,7 @@ impl<'a> Lowerer<'a> {
         let body = self.end_block();
         let mut full = std::mem::take(&mut self.prologue);
         full.extend(body);
-        self.k.body = full;
+        self.body = full;
         infos
     }
 
@@ -637,11 +601,7 @@ impl<'a> Lowerer<'a> {
             }
         }
         if p.output {
-            self.k.outputs.push(Output {
-                name: p.name.name.clone(),
-                ty: ty.ir(),
-                local,
-            });
+            self.b.output(&p.name.name, ty.ir(), local);
         }
         self.declare(
             &p.name.name,
@@ -678,7 +638,7 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
                 let id = self.string_id(s);
-                let h = self.push_expr(Expr::Str(id), Ty::Str, span);
+                let h = self.push_expr(Expr::Str(id), span);
                 self.store(local, h);
                 return Some(s.clone());
             }
@@ -690,9 +650,9 @@ impl<'a> Lowerer<'a> {
         let vals = match (self.shader_space, ty.base, ty.array, vals.len()) {
             (Some(m), types::Base::Point | types::Base::Vector | types::Base::Normal, None, 3) => {
                 let f = match ty.base {
-                    types::Base::Point => crate::ir::MathFn::TransformPoint,
-                    types::Base::Vector => crate::ir::MathFn::TransformVector,
-                    _ => crate::ir::MathFn::TransformNormal,
+                    types::Base::Point => crate::linalg::Transform::Point,
+                    types::Base::Vector => crate::linalg::Transform::Vector,
+                    _ => crate::linalg::Transform::Normal,
                 };
                 crate::linalg::transform(f, &m, [vals[0], vals[1], vals[2]]).to_vec()
             }
@@ -719,11 +679,11 @@ impl<'a> Lowerer<'a> {
                 if width == 1 {
                     comps[0]
                 } else {
-                    self.push_expr(Expr::Compose(comps), ty.ir(), span)
+                    self.push_expr(Expr::Compose(comps), span)
                 }
             };
             if ty.array.is_some() {
-                let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
+                let idx = self.push_expr(Expr::Int(i as i32), span);
                 self.push_stmt(Stmt::StoreElem {
                     local,
                     index: idx,
@@ -737,7 +697,7 @@ impl<'a> Lowerer<'a> {
     }
 
     fn fconst(&mut self, v: f64, span: Span) -> H {
-        self.push_expr(Expr::Float(v), Ty::Float, span)
+        self.push_expr(Expr::Float(v), span)
     }
 
     /// A float constant of a float, triple or matrix type (matrices get it
@@ -747,24 +707,18 @@ impl<'a> Lowerer<'a> {
         if ty.ir() == Ty::Float {
             f
         } else {
-            self.push_expr(Expr::Splat(f), ty.ir(), span)
+            self.push_expr(Expr::Splat(f, ty.ir()), span)
         }
     }
 
     fn string_id(&mut self, s: &str) -> u32 {
-        match self.k.strings.iter().position(|x| x == s) {
-            Some(i) => i as u32,
-            None => {
-                self.k.strings.push(s.to_string());
-                (self.k.strings.len() - 1) as u32
-            }
-        }
+        self.b.string(s)
     }
 
     fn zero_local(&mut self, local: Handle<Local>, ty: SlTy, span: Span) {
         if ty.base == types::Base::String {
             let id = self.string_id("");
-            let h = self.push_expr(Expr::Str(id), Ty::Str, span);
+            let h = self.push_expr(Expr::Str(id), span);
             self.store(local, h);
             return;
         }
@@ -781,7 +735,7 @@ impl<'a> Lowerer<'a> {
             Some(n) => {
                 let z = self.fconst_ty(0.0, ty.elem(), span);
                 for i in 0..n {
-                    let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, span);
+                    let idx = self.push_expr(Expr::Int(i as i32), span);
                     self.push_stmt(Stmt::StoreElem {
                         local,
                         index: idx,
@@ -794,7 +748,7 @@ impl<'a> Lowerer<'a> {
 
     fn zero_matrix(&mut self, span: Span) -> H {
         let z = self.fconst(0.0, span);
-        self.push_expr(Expr::Compose(vec![z; 16]), Ty::Mat4, span)
+        self.push_expr(Expr::Compose(vec![z; 16]), span)
     }
 
     /// Evaluates an initializer into a local. Returns the constant value
@@ -817,7 +771,7 @@ impl<'a> Lowerer<'a> {
             }
             for (i, item) in items.iter().enumerate().take(n as usize) {
                 if let Some(v) = self.expr_as(item, ty.elem()) {
-                    let idx = self.push_expr(Expr::Int(i as i32), Ty::Int, item.span);
+                    let idx = self.push_expr(Expr::Int(i as i32), item.span);
                     self.push_stmt(Stmt::StoreElem {
                         local,
                         index: idx,
@@ -853,8 +807,8 @@ impl<'a> Lowerer<'a> {
 
     /// The constant string an expression evaluates to, if known.
     fn str_const(&self, h: H) -> Option<String> {
-        match &self.k.exprs[h].expr {
-            Expr::Str(i) => Some(self.k.strings[*i as usize].clone()),
+        match self.b.expr(h) {
+            Expr::Str(i) => Some(self.b.kernel().strings()[*i as usize].clone()),
             _ => None,
         }
     }
@@ -919,35 +873,23 @@ impl<'a> Lowerer<'a> {
         let (pid, pkind) = (parent.id, parent.kind);
         let span = Span::default();
         let flag = self.pending_flag(span);
-        let load = self.push_expr(Expr::Load(flag), Ty::Int, span);
-        let zero = self.push_expr(Expr::Int(0), Ty::Int, span);
-        let set = self.push_expr(
-            Expr::Binary(crate::ir::BinaryOp::Ne, load, zero),
-            Ty::Bool,
-            span,
-        );
+        let load = self.push_expr(Expr::Load(flag), span);
+        let zero = self.push_expr(Expr::Int(0), span);
+        let set = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Ne, load, zero), span);
         self.begin_block();
-        let brk = self.push_expr(Expr::Int(pid * 2), Ty::Int, span);
-        let is_brk = self.push_expr(
-            Expr::Binary(crate::ir::BinaryOp::Eq, load, brk),
-            Ty::Bool,
-            span,
-        );
+        let brk = self.push_expr(Expr::Int(pid * 2), span);
+        let is_brk = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, brk), span);
         self.begin_block();
-        let z = self.push_expr(Expr::Int(0), Ty::Int, span);
+        let z = self.push_expr(Expr::Int(0), span);
         self.store(flag, z);
         self.push_stmt(Stmt::Break);
         let accept = self.end_block();
         self.begin_block();
         if pkind == FrameKind::Loop {
-            let cont = self.push_expr(Expr::Int(pid * 2 + 1), Ty::Int, span);
-            let is_cont = self.push_expr(
-                Expr::Binary(crate::ir::BinaryOp::Eq, load, cont),
-                Ty::Bool,
-                span,
-            );
+            let cont = self.push_expr(Expr::Int(pid * 2 + 1), span);
+            let is_cont = self.push_expr(Expr::Binary(crate::ir::BinaryOp::Eq, load, cont), span);
             self.begin_block();
-            let z = self.push_expr(Expr::Int(0), Ty::Int, span);
+            let z = self.push_expr(Expr::Int(0), span);
             self.store(flag, z);
             self.push_stmt(Stmt::Continue);
             let a2 = self.end_block();
@@ -991,7 +933,7 @@ impl<'a> Lowerer<'a> {
         }
         let code = self.frames[target].id * 2 + is_continue as i32;
         let flag = self.pending_flag(span);
-        let c = self.push_expr(Expr::Int(code), Ty::Int, span);
+        let c = self.push_expr(Expr::Int(code), span);
         self.store(flag, c);
         for f in &mut self.frames[target + 1..] {
             f.needs_check = true;
@@ -1009,9 +951,7 @@ impl<'a> Lowerer<'a> {
             if f.name.span.file != 0 {
                 continue;
             }
-            let saved_k = std::mem::take(&mut self.k);
-            let saved_blocks = std::mem::replace(&mut self.blocks, vec![Vec::new()]);
-            let saved_emit = std::mem::replace(&mut self.emit_start, 0);
+            let saved_b = std::mem::replace(&mut self.b, Builder::new(""));
             let saved_pro = std::mem::take(&mut self.prologue);
             let saved_globals = std::mem::take(&mut self.globals);
             let saved_pending = self.pending.take();
@@ -1026,9 +966,7 @@ impl<'a> Lowerer<'a> {
                 args.push((l, ty));
             }
             self.inline_body(i, &args, f.name.span);
-            self.k = saved_k;
-            self.blocks = saved_blocks;
-            self.emit_start = saved_emit;
+            self.b = saved_b;
             self.prologue = saved_pro;
             self.globals = saved_globals;
             self.pending = saved_pending;

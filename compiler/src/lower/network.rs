@@ -228,11 +228,11 @@ pub fn lower_network<'a>(
     let body = lw.end_block();
     let mut full = std::mem::take(&mut lw.prologue);
     full.extend(body);
-    lw.k.body = full;
-    lw.k.outputs.retain(|o| o.name == "Ci" || o.name == "Oi");
+    lw.body = full;
+    lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
+    let mut kernel = lw.finish();
     diags.extend(lw.diags);
-    let mut kernel = lw.k;
-    kernel.name = name.clone();
+    kernel.set_name(name.clone());
     let kernel = super::finish_kernel(kernel, &mut diags, at);
     (
         kernel.map(|kernel| Lowered {
@@ -367,9 +367,9 @@ impl<'a> Lowerer<'a> {
         let params = self.segment(light.def, &light.inst.params);
         let l_local = self.globals["L"];
         let cl_local = self.globals["Cl"];
-        let l = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
-        let l = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Neg, l), Ty::Vec3, span);
-        let cl = self.push_expr(Expr::Load(cl_local), Ty::Vec3, span);
+        let l = self.push_expr(Expr::Load(l_local), span);
+        let l = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Neg, l), span);
+        let cl = self.push_expr(Expr::Load(cl_local), span);
         self.leave_segment(saved);
         (l, cl, params)
     }

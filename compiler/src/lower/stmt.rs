@@ -163,7 +163,7 @@ impl<'a> Lowerer<'a> {
             Base::Bool if v.ty.array.is_none() => Some(v.h),
             Base::Float if v.ty.array.is_none() => {
                 let z = self.fconst(0.0, span);
-                Some(self.push_expr(Expr::Binary(BinaryOp::Ne, v.h, z), Ty::Bool, span))
+                Some(self.push_expr(Expr::Binary(BinaryOp::Ne, v.h, z), span))
             }
             _ => {
                 self.error(
@@ -283,7 +283,7 @@ impl<'a> Lowerer<'a> {
         self.begin_block();
         if let Some(c) = cond {
             if let Some(h) = self.condition(c) {
-                let not = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Not, h), Ty::Bool, c.span);
+                let not = self.push_expr(Expr::Unary(crate::ir::UnaryOp::Not, h), c.span);
                 self.push_stmt(Stmt::If {
                     cond: not,
                     accept: vec![Stmt::Break],
@@ -490,7 +490,7 @@ impl<'a> Lowerer<'a> {
             self.scoped(body);
             self.light_vars.pop();
             let b = self.end_block();
-            let f = self.push_expr(Expr::Bool(false), Ty::Bool, span);
+            let f = self.push_expr(Expr::Bool(false), span);
             self.push_stmt(Stmt::If {
                 cond: f,
                 accept: b,
@@ -500,7 +500,7 @@ impl<'a> Lowerer<'a> {
         }
         let (l_local, cl_local) = self.light_locals(span);
         let counter = self.new_local("salt_light", Ty::Int, None, span);
-        let zero = self.push_expr(Expr::Int(0), Ty::Int, span);
+        let zero = self.push_expr(Expr::Int(0), span);
         self.store(counter, zero);
         let id = self.next_frame_id;
         self.next_frame_id += 1;
@@ -511,9 +511,9 @@ impl<'a> Lowerer<'a> {
             ret: None,
         });
         self.begin_block();
-        let i = self.push_expr(Expr::Load(counter), Ty::Int, span);
-        let n = self.push_expr(Expr::Int(count as i32), Ty::Int, span);
-        let done = self.push_expr(Expr::Binary(BinaryOp::Ge, i, n), Ty::Bool, span);
+        let i = self.push_expr(Expr::Load(counter), span);
+        let n = self.push_expr(Expr::Int(count as i32), span);
+        let done = self.push_expr(Expr::Binary(BinaryOp::Ge, i, n), span);
         self.push_stmt(Stmt::If {
             cond: done,
             accept: vec![Stmt::Break],
@@ -524,8 +524,8 @@ impl<'a> Lowerer<'a> {
                 // Light shader i runs in its own branch.
                 let mut params = Vec::new();
                 for (k, light) in network.iter().enumerate() {
-                    let kc = self.push_expr(Expr::Int(k as i32), Ty::Int, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), Ty::Bool, span);
+                    let kc = self.push_expr(Expr::Int(k as i32), span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, kc), span);
                     self.begin_block();
                     let (l, cl, p) = self.inline_light(light, pos.h, span);
                     self.store(l_local, l);
@@ -553,7 +553,7 @@ impl<'a> Lowerer<'a> {
         });
         match cone {
             Some((axis, angle)) => {
-                let lv = self.push_expr(Expr::Load(l_local), Ty::Vec3, span);
+                let lv = self.push_expr(Expr::Load(l_local), span);
                 self.inside_cone(lv, axis, angle, body, span);
             }
             None => self.scoped(body),
@@ -561,9 +561,9 @@ impl<'a> Lowerer<'a> {
         self.light_vars.pop();
         let b = self.end_block();
         self.begin_block();
-        let i2 = self.push_expr(Expr::Load(counter), Ty::Int, span);
-        let one = self.push_expr(Expr::Int(1), Ty::Int, span);
-        let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), Ty::Int, span);
+        let i2 = self.push_expr(Expr::Load(counter), span);
+        let one = self.push_expr(Expr::Int(1), span);
+        let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), span);
         self.store(counter, next);
         let continuing = self.end_block();
         self.close_loop(b, continuing);
@@ -586,8 +586,8 @@ impl<'a> Lowerer<'a> {
             let (l, cl) = self.light_values(light, pos, span);
             let (nl, ncl) = match (l_val, cl_val) {
                 (Some(pl), Some(pcl)) => {
-                    let k = self.push_expr(Expr::Int(idx as i32), Ty::Int, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, k), Ty::Bool, span);
+                    let k = self.push_expr(Expr::Int(idx as i32), span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, i, k), span);
                     (
                         self.push_expr(
                             Expr::Select {
@@ -595,7 +595,6 @@ impl<'a> Lowerer<'a> {
                                 accept: l,
                                 reject: pl,
                             },
-                            Ty::Vec3,
                             span,
                         ),
                         self.push_expr(
@@ -604,7 +603,6 @@ impl<'a> Lowerer<'a> {
                                 accept: cl,
                                 reject: pcl,
                             },
-                            Ty::Vec3,
                             span,
                         ),
                     )
@@ -643,13 +641,10 @@ impl<'a> Lowerer<'a> {
             }
             LightSpec::Point { pos, color } => {
                 let lp = self.vconst3(*pos, span);
-                let l = self.push_expr(Expr::Binary(BinaryOp::Sub, lp, p), Ty::Vec3, span);
-                let d2 = self.push_expr(Expr::Math(MathFn::Dot, vec![l, l]), Ty::Float, span);
+                let l = self.push_expr(Expr::Binary(BinaryOp::Sub, lp, p), span);
+                let d2 = self.push_expr(Expr::Math(MathFn::Dot, vec![l, l]), span);
                 let c = self.vconst3(*color, span);
-                (
-                    l,
-                    self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), Ty::Vec3, span),
-                )
+                (l, self.push_expr(Expr::Binary(BinaryOp::Div, c, d2), span))
             }
             LightSpec::Ambient { color } => {
                 let z = self.vconst3([0.0; 3], span);
@@ -692,8 +687,8 @@ impl<'a> Lowerer<'a> {
             let Some((ps, _, _)) = self.global("Ps", span) else {
                 return;
             };
-            let psv = self.push_expr(Expr::Load(ps), Ty::Vec3, span);
-            Some(self.push_expr(Expr::Binary(BinaryOp::Sub, psv, pos.h), Ty::Vec3, span))
+            let psv = self.push_expr(Expr::Load(ps), span);
+            Some(self.push_expr(Expr::Binary(BinaryOp::Sub, psv, pos.h), span))
         };
         if let Some(l) = l {
             self.store(l_local, l);
@@ -721,11 +716,11 @@ impl<'a> Lowerer<'a> {
 
     /// Runs `body` where the angle between `l` and `axis` is within `angle`.
     fn inside_cone(&mut self, l: H, axis: H, angle: H, body: &'a S, span: Span) {
-        let ln = self.push_expr(Expr::Math(MathFn::Normalize, vec![l]), Ty::Vec3, span);
-        let an = self.push_expr(Expr::Math(MathFn::Normalize, vec![axis]), Ty::Vec3, span);
-        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), Ty::Float, span);
-        let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle]), Ty::Float, span);
-        let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), Ty::Bool, span);
+        let ln = self.b.normalize(l, span);
+        let an = self.b.normalize(axis, span);
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![ln, an]), span);
+        let c = self.push_expr(Expr::Math(MathFn::Cos, vec![angle]), span);
+        let inside = self.push_expr(Expr::Binary(BinaryOp::Ge, d, c), span);
         self.begin_block();
         self.scoped(body);
         let b = self.end_block();

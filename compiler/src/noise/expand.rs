@@ -7,10 +7,9 @@ use super::reference;
 use super::spec::{Eval, Fade, Gradient, Hash, Spec};
 use crate::diag::Span;
 use crate::ir::{
-    BinaryOp, Expr, Expression, Function, Handle, Input, Kernel, MathFn, NoiseKind, NoiseTexture,
-    Stmt, Table, Ty, UnaryOp,
+    BinaryOp, Builder as IrBuilder, Expr, Expression, Handle, MathFn, NoiseKind, NoiseTexture, Ty,
+    UnaryOp,
 };
-use std::collections::HashMap;
 
 type H = Handle<Expression>;
 
@@ -24,14 +23,14 @@ pub const CHANNEL_OFFSETS: [[f64; 4]; 3] = [
 
 /// The index of the helper function for `kind` noise of `spec` in `dim`
 /// dimensions, adding it (and its tables and textures) to `kernel` on first use.
-pub fn function(kernel: &mut Kernel, spec: &Spec, kind: NoiseKind, dim: usize) -> u32 {
+pub fn function(kernel: &mut IrBuilder, spec: &Spec, kind: NoiseKind, dim: usize) -> u32 {
     function_with(kernel, spec, kind, dim, true)
 }
 
 /// [`function`], optionally without the scale to the documented range
 /// (the raw lattice sum, for the exact slice property of corner gradients).
 pub fn function_with(
-    kernel: &mut Kernel,
+    kernel: &mut IrBuilder,
     spec: &Spec,
     kind: NoiseKind,
     dim: usize,
@@ -49,10 +48,12 @@ pub fn function_with(
     } else {
         format!("salt_{kname}_{raw_tag}{}_{dim}", spec.ident())
     };
-    if let Some(i) = kernel.functions.iter().position(|f| f.name == name) {
-        return i as u32;
+    if let Some(i) = kernel.function_index(&name) {
+        return i;
     }
-    let mut b = Builder::default();
+    let mut b = Expander {
+        b: IrBuilder::new(name.clone()),
+    };
     let p: Vec<H> = (0..dim).map(|i| b.param(&format!("p{i}"))).collect();
     let periods: Option<Vec<H>> = (kind == NoiseKind::Pnoise)
         .then(|| (0..dim).map(|i| b.param(&format!("period{i}"))).collect());
@@ -61,8 +62,8 @@ pub fn function_with(
         if kind == NoiseKind::Snoise {
             let two = b.f(2.0);
             let one = b.f(1.0);
-            let t = b.bin(BinaryOp::Mul, c, two, Ty::Float);
-            b.bin(BinaryOp::Sub, t, one, Ty::Float)
+            let t = b.bin(BinaryOp::Mul, c, two);
+            b.bin(BinaryOp::Sub, t, one)
         } else {
             c
         }
@@ -70,7 +71,9 @@ pub fn function_with(
         let raw = match spec.eval {
             Eval::Alu => b.raw(spec, &p, periods.as_deref()),
             Eval::TextureExact | Eval::TextureHardware if periods.is_none() => {
-                let tex = texture_index(kernel, spec.texels);
+                let tex = kernel.noise_texture(NoiseTexture {
+                    texels_per_unit: spec.texels,
+                });
                 b.olano_texture(
                     &p,
                     tex,
@@ -89,147 +92,82 @@ pub fn function_with(
             ),
         };
         let scale = b.f(if scaled { spec.scale(dim) } else { 1.0 });
-        let s = b.bin(BinaryOp::Mul, raw, scale, Ty::Float);
+        let s = b.bin(BinaryOp::Mul, raw, scale);
         if kind == NoiseKind::Snoise {
             s
         } else {
             let half = b.f(0.5);
-            let hs = b.bin(BinaryOp::Mul, s, half, Ty::Float);
-            b.bin(BinaryOp::Add, hs, half, Ty::Float)
+            let hs = b.bin(BinaryOp::Mul, s, half);
+            b.bin(BinaryOp::Add, hs, half)
         }
     };
-    let mut body = b.k;
-    body.body = vec![Stmt::Emit(0, body.exprs.len() as u32)];
-    body.name = name.clone();
-    kernel.functions.push(Function {
-        name,
-        body,
-        result: value,
-    });
-    (kernel.functions.len() - 1) as u32
+    kernel.add_function(b.b, value)
 }
 
-fn texture_index(kernel: &mut Kernel, texels: u32) -> u32 {
-    let t = NoiseTexture {
-        texels_per_unit: texels,
-    };
-    match kernel.noise_textures.iter().position(|x| *x == t) {
-        Some(i) => i as u32,
-        None => {
-            kernel.noise_textures.push(t);
-            (kernel.noise_textures.len() - 1) as u32
-        }
-    }
+/// Appends the expressions of one noise function's body (value numbered
+/// by [`ir::Builder`], so corners share their hash-chain prefixes as
+/// Perlin's reference code shares `A`, `AA`, `AB`...).
+struct Expander {
+    b: IrBuilder,
 }
 
-/// Appends expressions to a function body. Identical expressions are
-/// built once (value numbering), so corners share their hash-chain
-/// prefixes as Perlin's reference code shares `A`, `AA`, `AB`...
-#[derive(Default)]
-struct Builder {
-    k: Kernel,
-    floats: HashMap<u64, H>,
-    ints: HashMap<i32, H>,
-    tables: HashMap<String, u32>,
-    seen: HashMap<String, H>,
-}
-
-impl Builder {
-    fn push(&mut self, expr: Expr, ty: Ty) -> H {
-        // Parameters are distinct even when equal in form.
-        let key = (!matches!(expr, Expr::Input(_))).then(|| format!("{ty:?}{expr:?}"));
-        if let Some(h) = key.as_ref().and_then(|k| self.seen.get(k)) {
-            return *h;
-        }
-        let h = self
-            .k
-            .exprs
-            .append(Expression { expr, ty }, Span::default());
-        if let Some(k) = key {
-            self.seen.insert(k, h);
-        }
-        h
+impl Expander {
+    fn push(&mut self, expr: Expr) -> H {
+        self.b.push(expr, Span::default())
     }
     fn param(&mut self, name: &str) -> H {
-        self.k.inputs.push(Input {
-            name: name.into(),
-            ty: Ty::Float,
-        });
-        let i = self.k.inputs.len() as u32 - 1;
-        self.push(Expr::Input(i), Ty::Float)
+        let i = self.b.param(name, Ty::Float);
+        self.push(Expr::Input(i))
     }
     fn f(&mut self, v: f64) -> H {
-        if let Some(h) = self.floats.get(&v.to_bits()) {
-            return *h;
-        }
-        let h = self.push(Expr::Float(v), Ty::Float);
-        self.floats.insert(v.to_bits(), h);
-        h
+        self.push(Expr::Float(v))
     }
     fn i(&mut self, v: i32) -> H {
-        if let Some(h) = self.ints.get(&v) {
-            return *h;
-        }
-        let h = self.push(Expr::Int(v), Ty::Int);
-        self.ints.insert(v, h);
-        h
+        self.push(Expr::Int(v))
     }
-    fn bin(&mut self, op: BinaryOp, a: H, b: H, ty: Ty) -> H {
-        self.push(Expr::Binary(op, a, b), ty)
+    fn bin(&mut self, op: BinaryOp, a: H, b: H) -> H {
+        self.push(Expr::Binary(op, a, b))
     }
     fn ibin(&mut self, op: BinaryOp, a: H, c: i32) -> H {
         let c = self.i(c);
-        self.bin(op, a, c, Ty::Int)
+        self.bin(op, a, c)
     }
-    fn sel(&mut self, cond: H, accept: H, reject: H, ty: Ty) -> H {
-        self.push(
-            Expr::Select {
-                cond,
-                accept,
-                reject,
-            },
-            ty,
-        )
+    fn sel(&mut self, cond: H, accept: H, reject: H) -> H {
+        self.push(Expr::Select {
+            cond,
+            accept,
+            reject,
+        })
     }
     fn floor(&mut self, a: H) -> H {
-        self.push(Expr::Math(MathFn::Floor, vec![a]), Ty::Float)
+        self.push(Expr::Math(MathFn::Floor, vec![a]))
     }
     fn int_of(&mut self, a: H) -> H {
-        self.push(Expr::Convert(a), Ty::Int)
+        self.push(Expr::Convert(a, Ty::Int))
     }
     fn float_of(&mut self, a: H) -> H {
-        self.push(Expr::Convert(a), Ty::Float)
+        self.push(Expr::Convert(a, Ty::Float))
     }
     fn lerp(&mut self, t: H, a: H, b: H) -> H {
-        let d = self.bin(BinaryOp::Sub, b, a, Ty::Float);
-        let td = self.bin(BinaryOp::Mul, t, d, Ty::Float);
-        self.bin(BinaryOp::Add, a, td, Ty::Float)
+        let d = self.bin(BinaryOp::Sub, b, a);
+        let td = self.bin(BinaryOp::Mul, t, d);
+        self.bin(BinaryOp::Add, a, td)
     }
     fn bit(&mut self, h: H, i: u32) -> H {
         let s = self.ibin(BinaryOp::Shr, h, i as i32);
         let b = self.ibin(BinaryOp::BitAnd, s, 1);
         let one = self.i(1);
-        self.bin(BinaryOp::Eq, b, one, Ty::Bool)
+        self.bin(BinaryOp::Eq, b, one)
     }
     fn table(&mut self, name: &str, ty: Ty, data: impl FnOnce() -> Vec<f64>) -> u32 {
-        if let Some(t) = self.tables.get(name) {
-            return *t;
-        }
-        self.k.tables.push(Table {
-            name: name.into(),
-            ty,
-            data: data(),
-        });
-        let i = self.k.tables.len() as u32 - 1;
-        self.tables.insert(name.into(), i);
-        i
+        self.b.table(name, ty, data)
     }
     fn perm(&mut self, x: H) -> H {
         let t = self.table("salt_perm", Ty::Int, || {
             reference::PERM.iter().map(|v| *v as f64).collect()
         });
         let m = self.ibin(BinaryOp::BitAnd, x, 255);
-        self.push(Expr::Table(t, m), Ty::Int)
+        self.push(Expr::Table(t, m))
     }
 
     /// One application of the hash (see `reference::hash1`).
@@ -238,14 +176,14 @@ impl Builder {
             Hash::Perm256 => self.perm(n),
             Hash::Mod61 => {
                 let r = self.ibin(BinaryOp::Mod, n, 61);
-                let sq = self.bin(BinaryOp::Mul, r, r, Ty::Int);
+                let sq = self.bin(BinaryOp::Mul, r, r);
                 self.ibin(BinaryOp::Mod, sq, 61)
             }
             Hash::Mod289 => {
                 let x = self.ibin(BinaryOp::Mod, n, 289);
                 let a = self.ibin(BinaryOp::Mul, x, 34);
                 let a = self.ibin(BinaryOp::Add, a, 10);
-                let a = self.bin(BinaryOp::Mul, a, x, Ty::Int);
+                let a = self.bin(BinaryOp::Mul, a, x);
                 self.ibin(BinaryOp::Mod, a, 289)
             }
             Hash::Pcg => {
@@ -253,11 +191,11 @@ impl Builder {
                 let s = self.ibin(BinaryOp::Add, s, 2891336453u32 as i32);
                 let sh = self.ibin(BinaryOp::Shr, s, 28);
                 let sh = self.ibin(BinaryOp::Add, sh, 4);
-                let w = self.bin(BinaryOp::Shr, s, sh, Ty::Int);
-                let w = self.bin(BinaryOp::BitXor, w, s, Ty::Int);
+                let w = self.bin(BinaryOp::Shr, s, sh);
+                let w = self.bin(BinaryOp::BitXor, w, s);
                 let w = self.ibin(BinaryOp::Mul, w, 277803737);
                 let hi = self.ibin(BinaryOp::Shr, w, 22);
-                self.bin(BinaryOp::BitXor, hi, w, Ty::Int)
+                self.bin(BinaryOp::BitXor, hi, w)
             }
         }
     }
@@ -267,14 +205,14 @@ impl Builder {
         if hash == Hash::Perm256 {
             let mut h = self.hash1(hash, lattice[0]);
             for l in &lattice[1..] {
-                let s = self.bin(BinaryOp::Add, h, *l, Ty::Int);
+                let s = self.bin(BinaryOp::Add, h, *l);
                 h = self.hash1(hash, s);
             }
             return h;
         }
         let mut h = self.hash1(hash, lattice[lattice.len() - 1]);
         for l in lattice[..lattice.len() - 1].iter().rev() {
-            let s = self.bin(BinaryOp::Add, *l, h, Ty::Int);
+            let s = self.bin(BinaryOp::Add, *l, h);
             h = self.hash1(hash, s);
         }
         h
@@ -285,25 +223,25 @@ impl Builder {
             Fade::Linear => t,
             Fade::Cubic => {
                 // t * t * (3 - 2t)
-                let tt = self.bin(BinaryOp::Mul, t, t, Ty::Float);
+                let tt = self.bin(BinaryOp::Mul, t, t);
                 let two = self.f(2.0);
                 let three = self.f(3.0);
-                let t2 = self.bin(BinaryOp::Mul, two, t, Ty::Float);
-                let d = self.bin(BinaryOp::Sub, three, t2, Ty::Float);
-                self.bin(BinaryOp::Mul, tt, d, Ty::Float)
+                let t2 = self.bin(BinaryOp::Mul, two, t);
+                let d = self.bin(BinaryOp::Sub, three, t2);
+                self.bin(BinaryOp::Mul, tt, d)
             }
             Fade::Quintic | Fade::CatmullRom => {
                 // t^3 * (t * (6t - 15) + 10)
                 let six = self.f(6.0);
                 let fifteen = self.f(15.0);
                 let ten = self.f(10.0);
-                let a = self.bin(BinaryOp::Mul, t, six, Ty::Float);
-                let a = self.bin(BinaryOp::Sub, a, fifteen, Ty::Float);
-                let a = self.bin(BinaryOp::Mul, t, a, Ty::Float);
-                let a = self.bin(BinaryOp::Add, a, ten, Ty::Float);
-                let t2 = self.bin(BinaryOp::Mul, t, t, Ty::Float);
-                let t3 = self.bin(BinaryOp::Mul, t2, t, Ty::Float);
-                self.bin(BinaryOp::Mul, t3, a, Ty::Float)
+                let a = self.bin(BinaryOp::Mul, t, six);
+                let a = self.bin(BinaryOp::Sub, a, fifteen);
+                let a = self.bin(BinaryOp::Mul, t, a);
+                let a = self.bin(BinaryOp::Add, a, ten);
+                let t2 = self.bin(BinaryOp::Mul, t, t);
+                let t3 = self.bin(BinaryOp::Mul, t2, t);
+                self.bin(BinaryOp::Mul, t3, a)
             }
         }
     }
@@ -320,11 +258,11 @@ impl Builder {
                 };
                 let x = self.float_of(r);
                 let den = self.f((m - 1) as f64);
-                let x = self.bin(BinaryOp::Div, x, den, Ty::Float);
+                let x = self.bin(BinaryOp::Div, x, den);
                 let two = self.f(2.0);
-                let x = self.bin(BinaryOp::Mul, x, two, Ty::Float);
+                let x = self.bin(BinaryOp::Mul, x, two);
                 let one = self.f(1.0);
-                self.bin(BinaryOp::Sub, x, one, Ty::Float)
+                self.bin(BinaryOp::Sub, x, one)
             }
             Gradient::Sphere => {
                 let d = off.len();
@@ -345,10 +283,10 @@ impl Builder {
                 let mut sum: Option<H> = None;
                 for (i, o) in off.iter().enumerate() {
                     let idx = self.ibin(BinaryOp::Add, base, i as i32);
-                    let g = self.push(Expr::Table(t, idx), Ty::Float);
-                    let term = self.bin(BinaryOp::Mul, *o, g, Ty::Float);
+                    let g = self.push(Expr::Table(t, idx));
+                    let term = self.bin(BinaryOp::Mul, *o, g);
                     sum = Some(match sum {
-                        Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                        Some(s) => self.bin(BinaryOp::Add, s, term),
                         None => term,
                     });
                 }
@@ -360,17 +298,17 @@ impl Builder {
                 let (x, y, z) = (c(0), c(1), c(2));
                 let h = self.ibin(BinaryOp::BitAnd, h, 15);
                 let eight = self.i(8);
-                let lt8 = self.bin(BinaryOp::Lt, h, eight, Ty::Bool);
-                let u = self.sel(lt8, x, y, Ty::Float);
+                let lt8 = self.bin(BinaryOp::Lt, h, eight);
+                let u = self.sel(lt8, x, y);
                 let four = self.i(4);
-                let lt4 = self.bin(BinaryOp::Lt, h, four, Ty::Bool);
+                let lt4 = self.bin(BinaryOp::Lt, h, four);
                 let twelve = self.i(12);
                 let fourteen = self.i(14);
-                let is12 = self.bin(BinaryOp::Eq, h, twelve, Ty::Bool);
-                let is14 = self.bin(BinaryOp::Eq, h, fourteen, Ty::Bool);
-                let x_or = self.bin(BinaryOp::Or, is12, is14, Ty::Bool);
-                let vz = self.sel(x_or, x, z, Ty::Float);
-                let v = self.sel(lt4, y, vz, Ty::Float);
+                let is12 = self.bin(BinaryOp::Eq, h, twelve);
+                let is14 = self.bin(BinaryOp::Eq, h, fourteen);
+                let x_or = self.bin(BinaryOp::Or, is12, is14);
+                let vz = self.sel(x_or, x, z);
+                let v = self.sel(lt4, y, vz);
                 self.signed_sum(h, u, v)
             }
             Gradient::Edge => {
@@ -383,9 +321,9 @@ impl Builder {
                 let mut b = off[PAIRS[5].1];
                 for (j, (pa, pb)) in PAIRS.iter().enumerate().take(5).rev() {
                     let kj = self.i(j as i32);
-                    let is = self.bin(BinaryOp::Eq, k, kj, Ty::Bool);
-                    a = self.sel(is, off[*pa], a, Ty::Float);
-                    b = self.sel(is, off[*pb], b, Ty::Float);
+                    let is = self.bin(BinaryOp::Eq, k, kj);
+                    a = self.sel(is, off[*pa], a);
+                    b = self.sel(is, off[*pb], b);
                 }
                 self.signed_sum(h, a, b)
             }
@@ -393,10 +331,10 @@ impl Builder {
                 let mut sum: Option<H> = None;
                 for (i, o) in off.iter().enumerate() {
                     let set = self.bit(h, i as u32);
-                    let neg = self.push(Expr::Unary(UnaryOp::Neg, *o), Ty::Float);
-                    let term = self.sel(set, neg, *o, Ty::Float);
+                    let neg = self.push(Expr::Unary(UnaryOp::Neg, *o));
+                    let term = self.sel(set, neg, *o);
                     sum = Some(match sum {
-                        Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                        Some(s) => self.bin(BinaryOp::Add, s, term),
                         None => term,
                     });
                 }
@@ -409,11 +347,11 @@ impl Builder {
     fn signed_sum(&mut self, h: H, u: H, v: H) -> H {
         let b0 = self.bit(h, 0);
         let b1 = self.bit(h, 1);
-        let nu = self.push(Expr::Unary(UnaryOp::Neg, u), Ty::Float);
-        let nv = self.push(Expr::Unary(UnaryOp::Neg, v), Ty::Float);
-        let su = self.sel(b0, nu, u, Ty::Float);
-        let sv = self.sel(b1, nv, v, Ty::Float);
-        self.bin(BinaryOp::Add, su, sv, Ty::Float)
+        let nu = self.push(Expr::Unary(UnaryOp::Neg, u));
+        let nv = self.push(Expr::Unary(UnaryOp::Neg, v));
+        let su = self.sel(b0, nu, u);
+        let sv = self.sel(b1, nv, v);
+        self.bin(BinaryOp::Add, su, sv)
     }
 
     /// Integer lattice coordinate `cell + o`, wrapped by the period.
@@ -422,17 +360,17 @@ impl Builder {
             cell
         } else {
             let of = self.f(o as f64);
-            self.bin(BinaryOp::Add, cell, of, Ty::Float)
+            self.bin(BinaryOp::Add, cell, of)
         };
         let l = self.int_of(c);
         match period {
             Some(p) => {
-                let r = self.push(Expr::Math(MathFn::Round, vec![p]), Ty::Float);
+                let r = self.b.round(p, Span::default());
                 let pi = self.int_of(r);
                 let one = self.i(1);
-                let small = self.bin(BinaryOp::Lt, pi, one, Ty::Bool);
-                let pi = self.sel(small, one, pi, Ty::Int);
-                self.bin(BinaryOp::Mod, l, pi, Ty::Int)
+                let small = self.bin(BinaryOp::Lt, pi, one);
+                let pi = self.sel(small, one, pi);
+                self.bin(BinaryOp::Mod, l, pi)
             }
             None => l,
         }
@@ -443,7 +381,7 @@ impl Builder {
         let d = p.len();
         let cells: Vec<H> = p.iter().map(|x| self.floor(*x)).collect();
         let f: Vec<H> = (0..d)
-            .map(|i| self.bin(BinaryOp::Sub, p[i], cells[i], Ty::Float))
+            .map(|i| self.bin(BinaryOp::Sub, p[i], cells[i]))
             .collect();
         let hd = if spec.gradient == Gradient::Edge && d < 3 {
             3
@@ -462,15 +400,15 @@ impl Builder {
                     let k = (corner >> (2 * i)) & 3;
                     lattice[i] = self.lattice(cells[i], k as i64 - 1, period(i));
                     w = Some(match w {
-                        Some(x) => self.bin(BinaryOp::Mul, x, weights[i][k], Ty::Float),
+                        Some(x) => self.bin(BinaryOp::Mul, x, weights[i][k]),
                         None => weights[i][k],
                     });
                 }
                 let h = self.chain(spec.hash, &lattice);
                 let v = self.gradient(spec, h, &[]);
-                let term = self.bin(BinaryOp::Mul, w.expect("d >= 1"), v, Ty::Float);
+                let term = self.bin(BinaryOp::Mul, w.expect("d >= 1"), v);
                 sum = Some(match sum {
-                    Some(s) => self.bin(BinaryOp::Add, s, term, Ty::Float),
+                    Some(s) => self.bin(BinaryOp::Add, s, term),
                     None => term,
                 });
             }
@@ -484,7 +422,7 @@ impl Builder {
                 self.lattice(cells[i], 1, period(i)),
             ]);
             let one = self.f(1.0);
-            offs.push([f[i], self.bin(BinaryOp::Sub, f[i], one, Ty::Float)]);
+            offs.push([f[i], self.bin(BinaryOp::Sub, f[i], one)]);
         }
         let mut vals = Vec::with_capacity(1 << d);
         for corner in 0..(1usize << d) {
@@ -509,21 +447,21 @@ impl Builder {
     }
 
     fn catmull_rom(&mut self, t: H) -> [H; 4] {
-        let t2 = self.bin(BinaryOp::Mul, t, t, Ty::Float);
-        let t3 = self.bin(BinaryOp::Mul, t2, t, Ty::Float);
+        let t2 = self.bin(BinaryOp::Mul, t, t);
+        let t3 = self.bin(BinaryOp::Mul, t2, t);
         let half = self.f(0.5);
         let mut poly = |c3: f64, c2: f64, c1: f64, c0: f64| {
             let a = self.f(c3);
             let b = self.f(c2);
             let c = self.f(c1);
             let d = self.f(c0);
-            let x = self.bin(BinaryOp::Mul, t3, a, Ty::Float);
-            let y = self.bin(BinaryOp::Mul, t2, b, Ty::Float);
-            let z = self.bin(BinaryOp::Mul, t, c, Ty::Float);
-            let s = self.bin(BinaryOp::Add, x, y, Ty::Float);
-            let s = self.bin(BinaryOp::Add, s, z, Ty::Float);
-            let s = self.bin(BinaryOp::Add, s, d, Ty::Float);
-            self.bin(BinaryOp::Mul, s, half, Ty::Float)
+            let x = self.bin(BinaryOp::Mul, t3, a);
+            let y = self.bin(BinaryOp::Mul, t2, b);
+            let z = self.bin(BinaryOp::Mul, t, c);
+            let s = self.bin(BinaryOp::Add, x, y);
+            let s = self.bin(BinaryOp::Add, s, z);
+            let s = self.bin(BinaryOp::Add, s, d);
+            self.bin(BinaryOp::Mul, s, half)
         };
         [
             poly(-1.0, 2.0, -1.0, 0.0),
@@ -540,75 +478,60 @@ impl Builder {
             let c = self.floor(*x);
             let ci = self.int_of(c);
             let ci = self.ibin(BinaryOp::BitAnd, ci, 255);
-            let s = self.bin(BinaryOp::Add, h, ci, Ty::Int);
+            let s = self.bin(BinaryOp::Add, h, ci);
             h = self.perm(s);
         }
         let s = self.ibin(BinaryOp::Add, h, 101);
         let h2 = self.perm(s);
         let hi = self.ibin(BinaryOp::Mul, h, 256);
-        let v = self.bin(BinaryOp::Add, hi, h2, Ty::Int);
+        let v = self.bin(BinaryOp::Add, hi, h2);
         let v = self.float_of(v);
         let den = self.f(65536.0);
-        self.bin(BinaryOp::Div, v, den, Ty::Float)
+        self.bin(BinaryOp::Div, v, den)
     }
 
     /// One filtered lookup of the factored texture at (x, y) lattice units.
     fn lookup(&mut self, tex: u32, texels: f64, x: H, y: H, hardware: bool) -> H {
         let n = self.f(texels);
-        let u = self.bin(BinaryOp::Mul, x, n, Ty::Float);
-        let v = self.bin(BinaryOp::Mul, y, n, Ty::Float);
+        let u = self.bin(BinaryOp::Mul, x, n);
+        let v = self.bin(BinaryOp::Mul, y, n);
         if hardware {
-            return self.push(
-                Expr::NoiseSample {
-                    texture: tex,
-                    x: u,
-                    y: v,
-                },
-                Ty::Vec3,
-            );
+            return self.push(Expr::NoiseSample {
+                texture: tex,
+                x: u,
+                y: v,
+            });
         }
         let (i0, j0) = (self.floor(u), self.floor(v));
-        let fu = self.bin(BinaryOp::Sub, u, i0, Ty::Float);
-        let fv = self.bin(BinaryOp::Sub, v, j0, Ty::Float);
+        let fu = self.bin(BinaryOp::Sub, u, i0);
+        let fv = self.bin(BinaryOp::Sub, v, j0);
         let (ii, jj) = (self.int_of(i0), self.int_of(j0));
         let ii1 = self.ibin(BinaryOp::Add, ii, 1);
         let jj1 = self.ibin(BinaryOp::Add, jj, 1);
-        let a = self.push(
-            Expr::NoiseTexel {
-                texture: tex,
-                x: ii,
-                y: jj,
-            },
-            Ty::Vec3,
-        );
-        let b = self.push(
-            Expr::NoiseTexel {
-                texture: tex,
-                x: ii1,
-                y: jj,
-            },
-            Ty::Vec3,
-        );
-        let c = self.push(
-            Expr::NoiseTexel {
-                texture: tex,
-                x: ii,
-                y: jj1,
-            },
-            Ty::Vec3,
-        );
-        let d = self.push(
-            Expr::NoiseTexel {
-                texture: tex,
-                x: ii1,
-                y: jj1,
-            },
-            Ty::Vec3,
-        );
+        let a = self.push(Expr::NoiseTexel {
+            texture: tex,
+            x: ii,
+            y: jj,
+        });
+        let b = self.push(Expr::NoiseTexel {
+            texture: tex,
+            x: ii1,
+            y: jj,
+        });
+        let c = self.push(Expr::NoiseTexel {
+            texture: tex,
+            x: ii,
+            y: jj1,
+        });
+        let d = self.push(Expr::NoiseTexel {
+            texture: tex,
+            x: ii1,
+            y: jj1,
+        });
         let vlerp = |s: &mut Self, t: H, p: H, q: H| {
-            let dd = s.bin(BinaryOp::Sub, q, p, Ty::Vec3);
-            let td = s.bin(BinaryOp::Mul, dd, t, Ty::Vec3);
-            s.bin(BinaryOp::Add, p, td, Ty::Vec3)
+            let dd = s.bin(BinaryOp::Sub, q, p);
+            let td = s.bin(BinaryOp::Mul, dd, t);
+            s.bin(BinaryOp::Add, p, td)
         };
         let top = vlerp(self, fu, a, b);
         let bot = vlerp(self, fu, c, d);
@@ -618,7 +541,7 @@ impl Builder {
     /// Olano's noise from the factored texture (see `reference::olano_factored`).
     fn olano_texture(&mut self, p: &[H], tex: u32, density: f64, hardware: bool) -> H {
         let zero = self.f(0.0);
-        let comp = |s: &mut Self, v: H, c: u8| s.push(Expr::Extract(v, c), Ty::Float);
+        let comp = |s: &mut Self, v: H, c: u8| s.push(Expr::Extract(v, c));
         match p.len() {
             1 | 2 => {
                 let y = if p.len() == 2 { p[1] } else { zero };
@@ -627,20 +550,20 @@ impl Builder {
             }
             3 => {
                 let z0 = self.floor(p[2]);
-                let fz = self.bin(BinaryOp::Sub, p[2], z0, Ty::Float);
+                let fz = self.bin(BinaryOp::Sub, p[2], z0);
                 let mut layers = Vec::new();
                 for k in 0..2 {
                     let zk = self.lattice(z0, k, None);
                     let h = self.hash1(Hash::Mod61, zk);
                     let hf = self.float_of(h);
-                    let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
+                    let y = self.bin(BinaryOp::Add, p[1], hf);
                     let t = self.lookup(tex, density, p[0], y, hardware);
                     let zc = comp(self, t, 0);
                     let zg = comp(self, t, 1);
                     let kk = self.f(k as f64);
-                    let dz = self.bin(BinaryOp::Sub, fz, kk, Ty::Float);
-                    let g = self.bin(BinaryOp::Mul, zg, dz, Ty::Float);
-                    layers.push(self.bin(BinaryOp::Add, zc, g, Ty::Float));
+                    let dz = self.bin(BinaryOp::Sub, fz, kk);
+                    let g = self.bin(BinaryOp::Mul, zg, dz);
+                    layers.push(self.bin(BinaryOp::Add, zc, g));
                 }
                 let w = self.fade(Fade::Quintic, fz);
                 self.lerp(w, layers[0], layers[1])
@@ -648,8 +571,8 @@ impl Builder {
             _ => {
                 let z0 = self.floor(p[2]);
                 let w0 = self.floor(p[3]);
-                let fz = self.bin(BinaryOp::Sub, p[2], z0, Ty::Float);
-                let fw = self.bin(BinaryOp::Sub, p[3], w0, Ty::Float);
+                let fz = self.bin(BinaryOp::Sub, p[2], z0);
+                let fw = self.bin(BinaryOp::Sub, p[3], w0);
                 let wz = self.fade(Fade::Quintic, fz);
                 let ww = self.fade(Fade::Quintic, fw);
                 let mut lw = Vec::new();
@@ -659,22 +582,22 @@ impl Builder {
                     let mut lz = Vec::new();
                     for k in 0..2 {
                         let zk = self.lattice(z0, k, None);
-                        let s = self.bin(BinaryOp::Add, zk, hw, Ty::Int);
+                        let s = self.bin(BinaryOp::Add, zk, hw);
                         let h = self.hash1(Hash::Mod61, s);
                         let hf = self.float_of(h);
-                        let y = self.bin(BinaryOp::Add, p[1], hf, Ty::Float);
+                        let y = self.bin(BinaryOp::Add, p[1], hf);
                         let t = self.lookup(tex, density, p[0], y, hardware);
                         let zc = comp(self, t, 0);
                         let zg = comp(self, t, 1);
                         let wg = comp(self, t, 2);
                         let kk = self.f(k as f64);
                         let ll = self.f(l as f64);
-                        let dz = self.bin(BinaryOp::Sub, fz, kk, Ty::Float);
-                        let dw = self.bin(BinaryOp::Sub, fw, ll, Ty::Float);
-                        let a = self.bin(BinaryOp::Mul, zg, dz, Ty::Float);
-                        let b = self.bin(BinaryOp::Mul, wg, dw, Ty::Float);
-                        let s = self.bin(BinaryOp::Add, zc, a, Ty::Float);
-                        lz.push(self.bin(BinaryOp::Add, s, b, Ty::Float));
+                        let dz = self.bin(BinaryOp::Sub, fz, kk);
+                        let dw = self.bin(BinaryOp::Sub, fw, ll);
+                        let a = self.bin(BinaryOp::Mul, zg, dz);
+                        let b = self.bin(BinaryOp::Mul, wg, dw);
+                        let s = self.bin(BinaryOp::Add, zc, a);
+                        lz.push(self.bin(BinaryOp::Add, s, b));
                     }
                     lw.push(self.lerp(wz, lz[0], lz[1]));
                 }

@@ -141,7 +141,7 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
     let mut inputs = vec![0f32; layout.input_components as usize * n];
     let p_soa: Vec<f32> = (0..3).flat_map(|c| p.iter().map(move |q| q[c])).collect();
     let user = [("P", p_soa), ("s", s), ("t", t)];
-    for (i, inp) in kernel.inputs.iter().enumerate() {
+    for (i, inp) in kernel.inputs().iter().enumerate() {
         let (uniform, base) = layout.inputs[i];
         let base = base as usize;
         match user.iter().find(|(name, _)| *name == inp.name) {
@@ -252,7 +252,7 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
     rx.recv()??;
     let out: Vec<f32> = bytemuck::pod_collect_to_vec(&readback.slice(..).get_mapped_range()?);
     let ci = kernel
-        .outputs
+        .outputs()
         .iter()
         .position(|o| o.name == "Ci")
         .ok_or("the shader writes no Ci")?;

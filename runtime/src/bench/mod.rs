@@ -191,7 +191,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
             bar.set_message(format!("{m} {dim}D"));
             let spec = Spec::parse(m).expect("bench methods parse");
             let k = eval_kernel(&spec, NoiseKind::Snoise, dim);
-            let c = cost(&k.functions[0]);
+            let c = cost(&k.functions()[0]);
             let (max_e, rms_e) = accuracy(&spec, dim, &acc_pts);
             let row = |backend, device: &str, driver: &str, t: (f64, f64, f64)| Row {
                 method: m.clone(),

@@ -90,7 +90,7 @@ pub fn run(
                 samples: sx * sy,
                 points: points.iter().map(|p| p.hits.len()).sum(),
                 objects: cs.kernels.len(),
-                kernel_exprs: cs.kernels.iter().map(|k| k.exprs.len()).sum(),
+                kernel_exprs: cs.kernels.iter().map(|k| k.exprs().len()).sum(),
                 compile_ms,
                 visibility_ms,
                 shade_ms: times[1],

@@ -165,12 +165,12 @@ impl Gpu {
         let module = self
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(&k.name),
+                label: Some(k.name()),
                 source: wgpu::ShaderSource::Wgsl(m.wgsl.as_str().into()),
             });
         let entries = bind_group_layout_entries(&m.layout, self.filterable_f32);
         let textures = k
-            .noise_textures
+            .noise_textures()
             .iter()
             .map(|nt| self.noise_texture(nt.texels_per_unit))
             .collect();
@@ -190,7 +190,7 @@ impl Gpu {
         let pipeline = self
             .device
             .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&k.name),
+                label: Some(k.name()),
                 layout: Some(&pl),
                 module: &module,
                 entry_point: Some("main"),
@@ -290,7 +290,7 @@ impl Gpu {
         let cache = cache.unwrap_or(&default);
         let (mut views, mut missing, mut first) = (Vec::new(), 0u32, String::new());
         for (i, file) in layout.images.iter().enumerate() {
-            let (w, h, data) = match cache.get(&k.strings[*file as usize]) {
+            let (w, h, data) = match cache.get(&k.strings()[*file as usize]) {
                 Ok(t) => {
                     let (w, h) = t.size();
                     (w as u32, h as u32, t.rgba32f())

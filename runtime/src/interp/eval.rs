@@ -55,14 +55,6 @@ fn map2<R: Copy>(out: &mut [R], a: &[R], b: &[R], f: impl Fn(R, R) -> R) {
     }
 }
 
-#[inline(always)]
-fn map3<R: Copy>(out: &mut [R], a: &[R], b: &[R], c: &[R], f: impl Fn(R, R, R) -> R) {
-    let g = |s: &[R], i: usize| if s.len() == 1 { s[0] } else { s[i] };
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = f(g(a, i), g(b, i), g(c, i));
-    }
-}
-
 fn rmin<R: Real>(a: R, b: R) -> R {
     if b < a {
         b
@@ -83,32 +75,6 @@ fn b2r<R: Real>(b: bool) -> R {
     } else {
         R::of(0.0)
     }
-}
-
-/// RSL round: half away from zero.
-fn round<R: Real>(x: R) -> R {
-    x.round()
-}
-
-fn sign<R: Real>(x: R) -> R {
-    if x > R::of(0.0) {
-        R::of(1.0)
-    } else if x < R::of(0.0) {
-        R::of(-1.0)
-    } else {
-        R::of(0.0)
-    }
-}
-
-fn smoothstep<R: Real>(e0: R, e1: R, x: R) -> R {
-    if x < e0 {
-        return R::of(0.0);
-    }
-    if x >= e1 {
-        return R::of(1.0);
-    }
-    let t = (x - e0) / (e1 - e0);
-    t * t * (R::of(3.0) - R::of(2.0) * t)
 }
 
 impl<R: Real> Machine<'_, R> {
@@ -138,9 +104,9 @@ impl<R: Real> Machine<'_, R> {
             inputs,
             point_ids: batch.point_ids.clone(),
         };
-        let function = &self.k.functions[f];
+        let function = &self.k.functions()[f];
         if self.subs.len() <= f {
-            self.subs.resize_with(self.k.functions.len(), || None);
+            self.subs.resize_with(self.k.functions().len(), || None);
         }
         let tex = self.noise_tex.clone();
         let opts = self.opts.clone();
@@ -164,7 +130,7 @@ impl<R: Real> Machine<'_, R> {
 
     pub(super) fn eval(&mut self, i: usize, batch: &Batch<R>) -> Result<(), RunError> {
         let k = self.k;
-        let e = &k.exprs[salt_compiler::ir::Handle::new(i)];
+        let e = &k.exprs()[salt_compiler::ir::Handle::new(i)];
         if let Expr::Call(f, args) = &e.expr {
             return self.eval_call(i, *f as usize, args, batch);
         }
@@ -210,7 +176,7 @@ impl<R: Real> Machine<'_, R> {
                     map1(dst, src, |x| x);
                 }
             }
-            Expr::Splat(a) => {
+            Expr::Splat(a, _) => {
                 let ra = r(*a);
                 set_shape(&mut out, ra.uniform, false);
                 let ln = self.lanes_of(ra.uniform);
@@ -231,7 +197,9 @@ impl<R: Real> Machine<'_, R> {
             }
             Expr::Input(idx) => {
                 let Some(data) = batch.inputs.get(*idx as usize) else {
-                    return Err(RunError::MissingInput(k.inputs[*idx as usize].name.clone()));
+                    return Err(RunError::MissingInput(
+                        k.inputs()[*idx as usize].name.clone(),
+                    ));
                 };
                 match data {
                     InputData::Uniform(v) => {
@@ -256,7 +224,7 @@ impl<R: Real> Machine<'_, R> {
             }
             Expr::LoadElem(l, idx) => {
                 let src = &self.locals[l.index()];
-                let len = k.locals[*l].len.unwrap_or(1) as i32;
+                let len = k.locals()[*l].len.unwrap_or(1) as i32;
                 let ri = r(*idx);
                 let int = e.ty == Ty::Int;
                 set_shape(&mut out, false, int);
@@ -278,7 +246,8 @@ impl<R: Real> Machine<'_, R> {
             }
             Expr::Unary(op, a) => {
                 let ra = r(*a);
-                let aty = k.exprs[*a].ty;
+                let aty = k.exprs()[*a].ty;
+                // The validator admits `Not` on Bool only.
                 if aty == Ty::Int {
                     set_shape(&mut out, ra.uniform, true);
                     for (o, x) in out.ints.iter_mut().zip(&ra.ints) {
@@ -341,34 +310,31 @@ impl<R: Real> Machine<'_, R> {
                     }
                 }
             }
-            Expr::Convert(a) => {
+            Expr::Convert(a, to) => {
                 let ra = r(*a);
-                let from = k.exprs[*a].ty;
-                match (from, e.ty) {
-                    (Ty::Int, Ty::Float) => {
-                        set_shape(&mut out, ra.uniform, false);
-                        for (o, x) in out.vals.iter_mut().zip(&ra.ints) {
-                            *o = R::of(*x as f64);
-                        }
+                let from = k.exprs()[*a].ty;
+                if from == Ty::Int {
+                    set_shape(&mut out, ra.uniform, false);
+                    for (o, x) in out.vals.iter_mut().zip(&ra.ints) {
+                        *o = R::of(*x as f64);
                     }
-                    (_, Ty::Int) => {
-                        set_shape(&mut out, ra.uniform, true);
-                        // Truncation toward zero, saturating to the f32 values
-                        // an i32 holds; NaN -> 0 (as WGSL's i32() on naga).
-                        for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
-                            *o = salt_compiler::ir::float_to_int(x.to_f64());
-                        }
+                } else if *to == Ty::Int {
+                    set_shape(&mut out, ra.uniform, true);
+                    // Truncation toward zero, saturating to the f32 values
+                    // an i32 holds; NaN -> 0 (as WGSL's i32() on naga).
+                    for (o, x) in out.ints.iter_mut().zip(&ra.vals) {
+                        *o = salt_compiler::ir::float_to_int(x.to_f64());
                     }
-                    _ => {
-                        set_shape(&mut out, ra.uniform, false);
-                        out.vals.copy_from_slice(&ra.vals);
-                    }
+                } else {
+                    // Bool to Float: booleans are held as 0 and 1 already.
+                    set_shape(&mut out, ra.uniform, false);
+                    out.vals.copy_from_slice(&ra.vals);
                 }
             }
             Expr::Math(f, args) => self.math(&mut out, *f, args, e.ty),
             Expr::Call(..) => unreachable!("calls are evaluated by eval_call"),
             Expr::Table(t, idx) => {
-                let table = &k.tables[*t as usize];
+                let table = &k.tables()[*t as usize];
                 let ri = r(*idx);
                 let int = table.ty == Ty::Int;
                 set_shape(&mut out, ri.uniform, int);
@@ -445,70 +411,46 @@ impl<R: Real> Machine<'_, R> {
                     }
                 }
             }
-            Expr::Random { site } => {
-                set_shape(&mut out, false, false);
+            Expr::PointId => {
+                set_shape(&mut out, false, true);
                 for lane in 0..n {
                     let id = self.point_ids.get(lane).copied().unwrap_or(lane as u32);
-                    for c in 0..w {
-                        out.vals[c * n + lane] = R::of(random_value(id, *site, c as u32));
-                    }
+                    out.ints[lane] = id as i32;
                 }
             }
-            Expr::Texture {
+            Expr::ImageSize { file, axis } => {
+                let name = &k.strings()[*file as usize];
+                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
+                let (w, h) = tex.size();
+                set_shape(&mut out, true, true);
+                out.ints[0] = (if *axis == 0 { w } else { h }).max(1) as i32;
+            }
+            Expr::ImageTexel {
                 file,
+                channels,
                 channel,
-                s,
-                t,
+                x,
+                y,
             } => {
-                let name = &k.strings[*file as usize];
+                let name = &k.strings()[*file as usize];
                 let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
-                set_shape(&mut out, false, false);
-                let (rc, rs, rt) = (r(*channel), r(*s), r(*t));
-                let g = |reg: &Reg<R>, lane: usize| {
+                let (rc, rx, ry) = (r(*channel), r(*x), r(*y));
+                let uni = rc.uniform && rx.uniform && ry.uniform;
+                set_shape(&mut out, uni, false);
+                let ln = self.lanes_of(uni);
+                let at = |reg: &Reg<R>, lane: usize| {
                     if reg.uniform {
-                        reg.vals[0]
+                        reg.ints[0]
                     } else {
-                        reg.vals[lane]
+                        reg.ints[lane]
                     }
-                    .to_f64()
                 };
-                for lane in 0..n {
-                    let ch = g(rc, lane).max(0.0) as usize;
-                    let rgb = tex.sample(g(rs, lane), g(rt, lane));
-                    for c in 0..w {
-                        out.vals[c * n + lane] = R::of(rgb[(ch + c).min(3)]);
-                    }
-                }
-            }
-            Expr::Environment { file, channel, dir } => {
-                let name = &k.strings[*file as usize];
-                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
-                set_shape(&mut out, false, false);
-                let (rc, rd) = (r(*channel), r(*dir));
-                for lane in 0..n {
-                    let ch = if rc.uniform {
-                        rc.vals[0]
-                    } else {
-                        rc.vals[lane]
-                    }
-                    .to_f64()
-                    .max(0.0) as usize;
-                    let d: Vec<f64> = (0..3)
-                        .map(|c| {
-                            if rd.uniform {
-                                rd.vals[c]
-                            } else {
-                                rd.vals[c * n + lane]
-                            }
-                            .to_f64()
-                        })
-                        .collect();
-                    let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-30);
-                    let s = 0.5 + d[0].atan2(d[2]) / (2.0 * std::f64::consts::PI);
-                    let t = (d[1] / len).clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
-                    let rgb = tex.sample(s, t);
-                    for c in 0..w {
-                        out.vals[c * n + lane] = R::of(rgb[(ch + c).min(3)]);
+                for lane in 0..ln {
+                    let texel = tex.texel(at(rx, lane), at(ry, lane));
+                    let ch = at(rc, lane).max(0);
+                    for c in 0..*channels as usize {
+                        let i = (ch + c as i32).min(3) as usize;
+                        out.vals[c * ln + lane] = R::of(texel[i]);
                     }
                 }
             }
@@ -534,7 +476,7 @@ impl<R: Real> Machine<'_, R> {
         let k = self.k;
         let n = self.n;
         let (ra, rb) = (&self.regs[a.index()], &self.regs[b.index()]);
-        let (ta, tb) = (k.exprs[a].ty, k.exprs[b].ty);
+        let (ta, tb) = (k.exprs()[a].ty, k.exprs()[b].ty);
         let uni = ra.uniform && rb.uniform;
         let ln = self.lanes_of(uni);
         if ta == Ty::Int {
@@ -562,7 +504,14 @@ impl<R: Real> Machine<'_, R> {
                     BinaryOp::BitXor => map2(o, x, y, |a, b| a ^ b),
                     BinaryOp::Shr => map2(o, x, y, |a, b| (a as u32).wrapping_shr(b as u32) as i32),
                     BinaryOp::Shl => map2(o, x, y, |a, b| a.wrapping_shl(b as u32)),
-                    _ => o.fill(0),
+                    BinaryOp::Eq
+                    | BinaryOp::Ne
+                    | BinaryOp::Lt
+                    | BinaryOp::Le
+                    | BinaryOp::Gt
+                    | BinaryOp::Ge
+                    | BinaryOp::And
+                    | BinaryOp::Or => unreachable!("comparisons yield Bool, not Int"),
                 }
             } else {
                 out.vals.resize(ln, R::default());
@@ -584,7 +533,18 @@ impl<R: Real> Machine<'_, R> {
                     BinaryOp::Lt => cmp(o, |a, b| a < b),
                     BinaryOp::Le => cmp(o, |a, b| a <= b),
                     BinaryOp::Gt => cmp(o, |a, b| a > b),
-                    _ => cmp(o, |a, b| a >= b),
+                    BinaryOp::Ge => cmp(o, |a, b| a >= b),
+                    BinaryOp::Add
+                    | BinaryOp::Sub
+                    | BinaryOp::Mul
+                    | BinaryOp::Div
+                    | BinaryOp::Mod
+                    | BinaryOp::And
+                    | BinaryOp::Or
+                    | BinaryOp::BitAnd
+                    | BinaryOp::BitXor
+                    | BinaryOp::Shr
+                    | BinaryOp::Shl => unreachable!("the validator types Int operations"),
                 }
             }
             return;
@@ -631,7 +591,9 @@ impl<R: Real> Machine<'_, R> {
                         BinaryOp::Or => {
                             map2(dst, x, y, |a, b| b2r(a != R::of(0.0) || b != R::of(0.0)))
                         }
-                        BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {}
+                        BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {
+                            unreachable!("the validator admits bit operations on Int only")
+                        }
                     }
                 }
             }
@@ -645,17 +607,14 @@ impl<R: Real> Machine<'_, R> {
         args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
         ty: Ty,
     ) {
-        let k = self.k;
         let n = self.n;
         let regs: Vec<&Reg<R>> = args.iter().map(|a| &self.regs[a.index()]).collect();
-        let tys: Vec<Ty> = args.iter().map(|a| k.exprs[*a].ty).collect();
         let uni = regs.iter().all(|r| r.uniform);
         let ln = self.lanes_of(uni);
         let w = ty.width();
         out.uniform = uni;
         out.vals.resize(w * ln, R::default());
-        // Component c of argument i (floats broadcast to every component).
-        let a = |i: usize, c: usize| comp(regs[i], if tys[i].width() == 1 { 0 } else { c }, n);
+        let a = |i: usize, c: usize| comp(regs[i], c, n);
         let g = |i: usize, c: usize, lane: usize| {
             let s = comp(regs[i], c, n);
             if s.len() == 1 {
@@ -665,94 +624,48 @@ impl<R: Real> Machine<'_, R> {
             }
         };
         use MathFn::*;
+        // Component-wise functions: every argument has the result's width.
+        let unary = |out: &mut Reg<R>, op: fn(R) -> R| {
+            for c in 0..w {
+                map1(&mut out.vals[c * ln..(c + 1) * ln], a(0, c), op);
+            }
+        };
+        let binary = |out: &mut Reg<R>, op: fn(R, R) -> R| {
+            for c in 0..w {
+                map2(&mut out.vals[c * ln..(c + 1) * ln], a(0, c), a(1, c), op);
+            }
+        };
         match f {
-            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | InverseSqrt | Abs | Sign
-            | Floor | Ceil | Round
-                if args.len() == 1 =>
-            {
-                for c in 0..w {
-                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
-                    let x = a(0, c);
-                    match f {
-                        Sin => map1(dst, x, |v| v.sin()),
-                        Cos => map1(dst, x, |v| v.cos()),
-                        Tan => map1(dst, x, |v| v.tan()),
-                        Asin => map1(dst, x, |v| v.asin()),
-                        Acos => map1(dst, x, |v| v.acos()),
-                        Atan => map1(dst, x, |v| v.atan()),
-                        Exp => map1(dst, x, |v| v.exp()),
-                        Log => map1(dst, x, |v| v.ln()),
-                        Sqrt => map1(dst, x, |v| v.sqrt()),
-                        InverseSqrt => map1(dst, x, |v| R::of(1.0) / v.sqrt()),
-                        Abs => map1(dst, x, |v| v.abs()),
-                        Sign => map1(dst, x, sign),
-                        Floor => map1(dst, x, |v| v.floor()),
-                        Ceil => map1(dst, x, |v| v.ceil()),
-                        _ => map1(dst, x, round),
-                    }
-                }
-            }
-            Log => {
-                // log(x, base)
-                for c in 0..w {
-                    map2(
-                        &mut out.vals[c * ln..(c + 1) * ln],
-                        a(0, c),
-                        a(1, c),
-                        |x, b| x.ln() / b.ln(),
-                    );
-                }
-            }
-            Atan2 | Pow | Min | Max | Step => {
-                for c in 0..w {
-                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
-                    let (x, y) = (a(0, c), a(1, c));
-                    match f {
-                        Atan2 => map2(dst, x, y, |y, x| y.atan2(x)),
-                        Pow => map2(dst, x, y, |x, e| x.powf(e)),
-                        Min => map2(dst, x, y, rmin),
-                        Max => map2(dst, x, y, rmax),
-                        _ => map2(dst, x, y, |e, x| b2r(x >= e || x.is_nan() || e.is_nan())),
-                    }
-                }
-            }
-            Clamp | Mix | Smoothstep => {
-                for c in 0..w {
-                    let dst = &mut out.vals[c * ln..(c + 1) * ln];
-                    let (x, y, z) = (a(0, c), a(1, c), a(2, c));
-                    match f {
-                        Clamp => map3(dst, x, y, z, |v, lo, hi| rmin(rmax(v, lo), hi)),
-                        Mix => map3(dst, x, y, z, |p, q, t| p * (R::of(1.0) - t) + q * t),
-                        _ => map3(dst, x, y, z, smoothstep),
-                    }
-                }
-            }
+            Sin => unary(out, |v| v.sin()),
+            Cos => unary(out, |v| v.cos()),
+            Tan => unary(out, |v| v.tan()),
+            Asin => unary(out, |v| v.asin()),
+            Acos => unary(out, |v| v.acos()),
+            Atan => unary(out, |v| v.atan()),
+            Exp => unary(out, |v| v.exp()),
+            Log => unary(out, |v| v.ln()),
+            Sqrt => unary(out, |v| v.sqrt()),
+            Abs => unary(out, |v| v.abs()),
+            Floor => unary(out, |v| v.floor()),
+            Ceil => unary(out, |v| v.ceil()),
+            Trunc => unary(out, |v| v.trunc()),
+            Atan2 => binary(out, |y, x| y.atan2(x)),
+            Pow => binary(out, |x, e| x.powf(e)),
+            Min => binary(out, rmin),
+            Max => binary(out, rmax),
             Dot => {
                 for lane in 0..ln {
-                    let mut s = R::of(0.0);
-                    for c in 0..3 {
+                    let mut s = g(0, 0, lane) * g(1, 0, lane);
+                    for c in 1..3 {
                         s = s + g(0, c, lane) * g(1, c, lane);
                     }
                     out.vals[lane] = s;
                 }
             }
-            Length | Normalize => {
+            Length => {
                 for lane in 0..ln {
                     let v = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
-                    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-                    if f == Length {
-                        out.vals[lane] = l;
-                    } else {
-                        // normalize(0) = 0, as OSL and RenderMan renderers do.
-                        let inv = if l > R::of(0.0) {
-                            R::of(1.0) / l
-                        } else {
-                            R::of(0.0)
-                        };
-                        for c in 0..3 {
-                            out.vals[c * ln + lane] = v[c] * inv;
-                        }
-                    }
+                    out.vals[lane] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
                 }
             }
             Cross => {
@@ -764,55 +677,6 @@ impl<R: Real> Machine<'_, R> {
                     out.vals[2 * ln + lane] = x[0] * y[1] - x[1] * y[0];
                 }
             }
-            TransformPoint | TransformVector | TransformNormal | MatMul | Inverse | Determinant
-            | Transpose => {
-                for lane in 0..ln {
-                    let m: [f64; 16] = std::array::from_fn(|c| g(0, c, lane).to_f64());
-                    let res: Vec<f64> = match f {
-                        TransformPoint | TransformVector | TransformNormal => {
-                            let p = [
-                                g(1, 0, lane).to_f64(),
-                                g(1, 1, lane).to_f64(),
-                                g(1, 2, lane).to_f64(),
-                            ];
-                            crate::linalg::transform(f, &m, p).to_vec()
-                        }
-                        MatMul => {
-                            let b: [f64; 16] = std::array::from_fn(|c| g(1, c, lane).to_f64());
-                            crate::linalg::mul(&m, &b).to_vec()
-                        }
-                        Inverse => crate::linalg::inverse(&m).to_vec(),
-                        Transpose => crate::linalg::transpose(&m).to_vec(),
-                        _ => vec![crate::linalg::determinant(&m)],
-                    };
-                    for (c, v) in res.iter().enumerate() {
-                        out.vals[c * ln + lane] = R::of(*v);
-                    }
-                }
-            }
-            _ => {}
         }
     }
-}
-
-/// `random()`: a PCG-style integer hash of (point id, call site, channel)
-/// mapped to [0, 1) with 24 bits (exact in f32).
-pub fn random_value(id: u32, site: u32, channel: u32) -> f64 {
-    let mut v = [
-        id,
-        site.wrapping_mul(0x9E37_79B9) ^ channel,
-        channel.wrapping_add(0x632B_E5AB),
-    ];
-    for _ in 0..2 {
-        v[0] = v[0].wrapping_mul(1664525).wrapping_add(1013904223);
-        v[1] = v[1].wrapping_mul(1664525).wrapping_add(1013904223);
-        v[2] = v[2].wrapping_mul(1664525).wrapping_add(1013904223);
-        v[0] = v[0].wrapping_add(v[1].wrapping_mul(v[2]));
-        v[1] = v[1].wrapping_add(v[2].wrapping_mul(v[0]));
-        v[2] = v[2].wrapping_add(v[0].wrapping_mul(v[1]));
-        v[0] ^= v[0] >> 16;
-        v[1] ^= v[1] >> 16;
-        v[2] ^= v[2] >> 16;
-    }
-    (v[0] >> 8) as f64 / (1u32 << 24) as f64
 }

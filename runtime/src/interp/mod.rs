@@ -227,16 +227,16 @@ impl<'k, R: Real> Machine<'k, R> {
                     ints: Vec::new(),
                     uniform: true
                 };
-                k.exprs.len()
+                k.exprs().len()
             ],
-            locals: vec![Reg::default(); k.locals.len()],
+            locals: vec![Reg::default(); k.locals().len()],
             loops: Vec::new(),
             opts,
             printed: Vec::new(),
             point_ids: Vec::new(),
             subs: Vec::new(),
             noise_tex: k
-                .noise_textures
+                .noise_textures()
                 .iter()
                 .map(|t| salt_compiler::noise::reference::texture(t.texels_per_unit))
                 .collect(),
@@ -253,7 +253,7 @@ impl<'k, R: Real> Machine<'k, R> {
     ) -> Result<Reg<R>, RunError> {
         self.n = batch.n;
         let mut mask = vec![true; batch.n];
-        let body = &self.k.body;
+        let body = self.k.body();
         self.exec(body, &mut mask, batch)?;
         Ok(self.regs[result].clone())
     }
@@ -266,12 +266,12 @@ impl<'k, R: Real> Machine<'k, R> {
         self.seen_nonfinite = false;
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
-        if batch.inputs.len() < self.k.inputs.len() {
+        if batch.inputs.len() < self.k.inputs().len() {
             return Err(RunError::MissingInput(
-                self.k.inputs[batch.inputs.len()].name.clone(),
+                self.k.inputs()[batch.inputs.len()].name.clone(),
             ));
         }
-        for (h, l) in self.k.locals.iter() {
+        for (h, l) in self.k.locals().iter() {
             let size = l.ty.width() * l.len.unwrap_or(1) as usize * n;
             let reg = &mut self.locals[h.index()];
             if l.ty == Ty::Int {
@@ -284,10 +284,10 @@ impl<'k, R: Real> Machine<'k, R> {
             reg.uniform = false;
         }
         let mut mask = vec![true; n];
-        let body = &self.k.body;
+        let body = self.k.body();
         self.exec(body, &mut mask, batch)?;
         let mut outputs = Vec::new();
-        for o in &self.k.outputs {
+        for o in self.k.outputs() {
             outputs.push(self.locals[o.local.index()].vals.clone());
         }
         Ok(BatchResult {
@@ -345,12 +345,12 @@ impl<'k, R: Real> Machine<'k, R> {
                     let mut m2: Vec<bool> = (0..self.n).map(|i| mask[i] && !m1[i]).collect();
                     if self.opts.trace && mask[0] {
                         // A loop's test is lowered as `if (!cond) break`.
-                        let test = match (&self.k.exprs[*cond].expr, accept.as_slice()) {
+                        let test = match (&self.k.exprs()[*cond].expr, accept.as_slice()) {
                             (Expr::Unary(UnaryOp::Not, c), [Stmt::Break]) => Some(*c),
                             _ => None,
                         };
                         self.trace.push(TraceEvent::Branch {
-                            span: self.k.exprs.span(test.unwrap_or(*cond)),
+                            span: self.k.exprs().span(test.unwrap_or(*cond)),
                             taken: m1[0] != test.is_some(),
                             loop_test: test.is_some(),
                         });
@@ -454,19 +454,19 @@ impl<'k, R: Real> Machine<'k, R> {
         index: Option<i32>,
         value: Handle<Expression>,
     ) {
-        let ty = self.k.exprs[value].ty;
+        let ty = self.k.exprs()[value].ty;
         let v = self.lane0(&self.regs[value.index()], ty.width(), ty == Ty::Int);
         self.trace.push(TraceEvent::Assign {
             local,
             index,
-            span: self.k.exprs.span(value),
+            span: self.k.exprs().span(value),
             value: v,
         });
     }
 
     fn check_finite(&mut self, i: usize) {
         let h = Handle::<Expression>::new(i);
-        let ty = self.k.exprs[h].ty;
+        let ty = self.k.exprs()[h].ty;
         if !matches!(ty, Ty::Float | Ty::Vec3) {
             return;
         }
@@ -474,7 +474,7 @@ impl<'k, R: Real> Machine<'k, R> {
         if v.iter().any(|x| !x.is_finite()) {
             self.seen_nonfinite = true;
             self.trace.push(TraceEvent::NonFinite {
-                span: self.k.exprs.span(h),
+                span: self.k.exprs().span(h),
                 value: v,
             });
         }
@@ -485,7 +485,7 @@ impl<'k, R: Real> Machine<'k, R> {
             if let Stmt::Emit(a, _) = s {
                 return self
                     .k
-                    .exprs
+                    .exprs()
                     .span(salt_compiler::ir::Handle::new(*a as usize));
             }
         }
@@ -494,7 +494,7 @@ impl<'k, R: Real> Machine<'k, R> {
 
     fn store(&mut self, local: usize, index: Option<usize>, value: usize, mask: &[bool]) {
         let n = self.n;
-        let l = &self.k.locals[salt_compiler::ir::Handle::new(local)];
+        let l = &self.k.locals()[salt_compiler::ir::Handle::new(local)];
         let (ty, len) = (l.ty, l.len.unwrap_or(1) as usize);
         let w = ty.width();
         let v = &self.regs[value];
@@ -593,7 +593,7 @@ impl<'k, R: Real> Machine<'k, R> {
             }
             let Some(h) = it.next() else { continue };
             let reg = &self.regs[h.index()];
-            let ty = self.k.exprs[*h].ty;
+            let ty = self.k.exprs()[*h].ty;
             let vn = if reg.uniform { 1 } else { self.n };
             let li = if reg.uniform { 0 } else { lane };
             let num = |x: f64| match prec {
@@ -603,7 +603,7 @@ impl<'k, R: Real> Machine<'k, R> {
             match (conv, ty) {
                 ('s', Ty::Str) => {
                     let id = reg.vals[li].to_f64() as usize;
-                    out.push_str(self.k.strings.get(id).map(String::as_str).unwrap_or(""));
+                    out.push_str(self.k.strings().get(id).map(String::as_str).unwrap_or(""));
                 }
                 (_, Ty::Int) => out.push_str(&reg.ints[li].to_string()),
                 (_, t) => {

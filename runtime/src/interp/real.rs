@@ -31,7 +31,7 @@ pub trait Real:
     fn abs(self) -> Self;
     fn floor(self) -> Self;
     fn ceil(self) -> Self;
-    fn round(self) -> Self;
+    fn trunc(self) -> Self;
     fn is_nan(self) -> bool;
     fn is_finite(self) -> bool;
 }
@@ -104,8 +104,8 @@ macro_rules! real {
                 <$t>::ceil(self)
             }
             #[inline(always)]
-            fn round(self) -> Self {
-                <$t>::round(self)
+            fn trunc(self) -> Self {
+                <$t>::trunc(self)
             }
             #[inline(always)]
             fn is_nan(self) -> bool {

@@ -1,5 +1,6 @@
-//! Image textures for `texture()` and `environment()`: PNG files read with
-//! the image crate, sampled bilinearly with wrap-around.
+//! Image textures for `texture()` and `environment()`: files read with
+//! the image crate; the IR reads their texels (`ImageTexel`) and filters
+//! them itself (`ir::library`).
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -18,36 +19,20 @@ impl Texture {
         (self.width, self.height)
     }
 
+    /// Texel (x, y), RGBA, coordinates clamped to the image (y = 0 is the
+    /// top row): the IR's `ImageTexel`.
+    pub fn texel(&self, x: i32, y: i32) -> [f64; 4] {
+        if self.texels.is_empty() {
+            return [0.0; 4];
+        }
+        let x = x.clamp(0, self.width as i32 - 1) as usize;
+        let y = y.clamp(0, self.height as i32 - 1) as usize;
+        self.texels[y * self.width + x]
+    }
+
     /// The texels as f32 RGBA, row-major, top row first.
     pub fn rgba32f(&self) -> Vec<f32> {
         self.texels.iter().flatten().map(|v| *v as f32).collect()
-    }
-
-    /// Bilinear lookup at (s, t) in [0, 1) (repeating); t = 0 is the top row.
-    pub fn sample(&self, s: f64, t: f64) -> [f64; 4] {
-        if !s.is_finite() || !t.is_finite() || self.texels.is_empty() {
-            return [0.0; 4];
-        }
-        let x = s.rem_euclid(1.0) * self.width as f64 - 0.5;
-        let y = t.rem_euclid(1.0) * self.height as f64 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let at = |xi: f64, yi: f64| {
-            let xi = (xi as i64).rem_euclid(self.width as i64) as usize;
-            let yi = (yi as i64).rem_euclid(self.height as i64) as usize;
-            self.texels[yi * self.width + xi]
-        };
-        let (a, b, c, d) = (
-            at(x0, y0),
-            at(x0 + 1.0, y0),
-            at(x0, y0 + 1.0),
-            at(x0 + 1.0, y0 + 1.0),
-        );
-        std::array::from_fn(|i| {
-            let top = a[i] + (b[i] - a[i]) * fx;
-            let bot = c[i] + (d[i] - c[i]) * fx;
-            top + (bot - top) * fy
-        })
     }
 }
 

@@ -230,7 +230,7 @@ pub fn compile_scene(
     }
     // Visibility models only the derivatives the kernels read.
     let reads =
-        |k: &Kernel, names: &[&str]| k.inputs.iter().any(|i| names.contains(&i.name.as_str()));
+        |k: &Kernel, names: &[&str]| k.inputs().iter().any(|i| names.contains(&i.name.as_str()));
     for (placed, k) in world.objects.iter_mut().zip(&kernels) {
         placed.normal_derivatives = reads(k, &["Du:N", "Dv:N", "Du:Ng", "Dv:Ng"]);
     }

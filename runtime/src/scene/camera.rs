@@ -186,7 +186,7 @@ mod tests {
         let to_raster = linalg::inverse(&raster);
         let (_, d) = cam.ray(37.5, 81.25);
         let p = crate::scene::scale(d, 4.0);
-        let r = linalg::transform(salt_compiler::ir::MathFn::TransformPoint, &to_raster, p);
+        let r = linalg::transform(linalg::Transform::Point, &to_raster, p);
         assert!(
             (r[0] - 37.5).abs() < 1e-9 && (r[1] - 81.25).abs() < 1e-9,
             "{r:?}"

@@ -8,7 +8,6 @@ use super::shapes::{Local, Shape};
 use super::{dot, scale, sub, Hit};
 use crate::linalg::{self, Mat};
 use crate::rib::RibScene;
-use salt_compiler::ir::MathFn;
 
 /// One primitive of the scene, placed.
 #[derive(Clone, Debug)]
@@ -53,7 +52,7 @@ impl World {
                 let corners: Vec<[f64; 3]> = shapes
                     .iter()
                     .flat_map(Shape::bound_points)
-                    .map(|p| linalg::transform(MathFn::TransformPoint, &o.to_camera, p))
+                    .map(|p| linalg::transform(linalg::Transform::Point, &o.to_camera, p))
                     .collect();
                 Placed {
                     shapes,
@@ -97,8 +96,8 @@ impl Placed {
     /// The nearest hit with t in (tmin, tmax); one-sided objects skip
     /// hits seen from behind.
     fn intersect(&self, o: [f64; 3], d: [f64; 3], tmin: f64, tmax: f64) -> Option<(f64, Hit)> {
-        let oo = linalg::transform(MathFn::TransformPoint, &self.from_camera, o);
-        let od = linalg::transform(MathFn::TransformVector, &self.from_camera, d);
+        let oo = linalg::transform(linalg::Transform::Point, &self.from_camera, o);
+        let od = linalg::transform(linalg::Transform::Vector, &self.from_camera, d);
         let mut best: Option<(f64, Hit)> = None;
         for shape in &self.shapes {
             let mut lo = tmin;
@@ -123,8 +122,8 @@ impl Placed {
 
     /// Object-space geometry to a camera-space [`Hit`].
     fn to_hit(&self, l: &Local, incident: [f64; 3]) -> Hit {
-        let point = |p| linalg::transform(MathFn::TransformPoint, &self.to_camera, p);
-        let vector = |v| linalg::transform(MathFn::TransformVector, &self.to_camera, v);
+        let point = |p| linalg::transform(linalg::Transform::Point, &self.to_camera, p);
+        let vector = |v| linalg::transform(linalg::Transform::Vector, &self.to_camera, v);
         // n' = n (M^-1)^T, with M^-1 = from_camera.
         let m = &self.from_camera;
         let flip = if self.reversed { -1.0 } else { 1.0 };
