@@ -438,7 +438,7 @@ impl ModuleBuilder {
         for i in f.body.inputs() {
             let ty = self.ty(i.ty);
             func.arguments.push(FunctionArgument {
-                name: Some(i.name.clone()),
+                name: Some(i.name()),
                 ty,
                 binding: None,
             });

@@ -32,15 +32,15 @@
 #![deny(missing_docs)]
 
 use crate::gpu::{Gpu, GpuBatch, GpuError};
-use crate::interp::{Batch, InputData, Machine, RunError, RunOptions};
+use crate::interp::{RunError, RunOptions};
+use crate::kernel::{self, Values};
 use crate::linalg;
-use crate::render::{self, Image, BATCH};
+use crate::render::{self, Image};
 use crate::scene::{Primitive, Scene};
-use rayon::prelude::*;
-use salt_compiler::ir::Ty;
 use salt_compiler::CompiledShader;
 use std::collections::HashMap;
 use std::fmt;
+use std::ops::Range;
 
 /// Loop iterations a point may run before a run fails (both backends).
 pub const LOOP_BUDGET: u32 = 1_000_000;
@@ -150,57 +150,41 @@ impl Points {
         }
         Ok(())
     }
+}
 
-    /// Values of one input as the backends take them: uniform (one value)
-    /// or varying (structure of arrays).
-    fn input(&self, name: &str, ty: Ty) -> Result<InputData<f32>, Error> {
-        if let Some(space) = name
-            .strip_prefix("space:")
-            .or_else(|| name.strip_prefix("space_inv:"))
-        {
-            let m = match (self.spaces.get(space), space) {
-                (Some(m), _) => *m,
-                (None, "world" | "object" | "shader" | "camera" | "current") => linalg::IDENTITY,
-                (None, _) => {
-                    return Err(Error::Input(format!(
-                        "coordinate system \"{space}\" is not set (Points::set_space)"
-                    )))
-                }
-            };
-            let m = if name.starts_with("space_inv:") {
-                linalg::inverse(&m)
-            } else {
-                m
-            };
-            return Ok(InputData::Uniform(m.iter().map(|v| *v as f32).collect()));
-        }
-        let w = ty.width();
-        let alias = match name {
-            "Du:P" | "Du:Ps" | "Du:I" => Some("dPdu"),
-            "Dv:P" | "Dv:Ps" | "Dv:I" => Some("dPdv"),
-            "Ps" => Some("P"),
+impl kernel::Source for Points {
+    fn global(&self, name: &str, _width: usize, range: Range<usize>) -> Option<Values> {
+        let name = if name == "Ps" && !self.values.contains_key("Ps") {
+            "P"
+        } else {
+            name
+        };
+        self.slice(name, range)
+    }
+
+    fn tangent(&self, of: &str, wrt_v: bool, _width: usize, range: Range<usize>) -> Option<Values> {
+        // dP/du is dPdu, dP/dv is dPdv; others take the binder's defaults.
+        match (of, wrt_v) {
+            ("P" | "Ps" | "I", false) => self.slice("dPdu", range),
+            ("P" | "Ps" | "I", true) => self.slice("dPdv", range),
             _ => None,
-        };
-        let set = self
-            .values
-            .get(name)
-            .or_else(|| alias.and_then(|a| self.values.get(a)));
-        if let Some((width, v)) = set {
-            if *width != w {
-                return Err(Error::Input(format!(
-                    "`{name}` is a {} here but was set with {width} component(s)",
-                    if w == 3 { "triple" } else { "float" }
-                )));
-            }
-            return Ok(InputData::Varying(v.clone()));
         }
-        let default = match name {
-            "Cs" | "Os" | "alpha" => 1.0,
-            "ncomps" => 3.0,
-            "Du:s" | "Du:u" | "Dv:t" | "Dv:v" => 1.0,
-            _ => 0.0,
-        };
-        Ok(InputData::Uniform(vec![default; w]))
+    }
+
+    fn space(&self, name: &str) -> Option<linalg::Mat> {
+        self.spaces.get(name).copied()
+    }
+}
+
+impl Points {
+    /// Points `range` of a set value.
+    fn slice(&self, name: &str, range: Range<usize>) -> Option<Values> {
+        let (w, v) = self.values.get(name)?;
+        let part = (0..*w)
+            .flat_map(|c| v[c * self.n + range.start..c * self.n + range.end].iter())
+            .map(|x| *x as f64)
+            .collect();
+        Some(Values::Varying(part))
     }
 }
 
@@ -246,73 +230,22 @@ impl Outputs {
 pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result<Outputs, Error> {
     let k = shader.ir();
     let n = points.n;
-    let inputs = k
-        .inputs()
-        .iter()
-        .map(|i| points.input(&i.name, i.ty))
-        .collect::<Result<Vec<_>, _>>()?;
-    let values = match backend {
+    let input_error = |e: kernel::BindError| Error::Input(e.to_string());
+    // Bind every input once up front, so a bad input is an `Input` error.
+    kernel::bind_all::<f32>(k, points, 0..n.min(1)).map_err(input_error)?;
+    let (values, offsets) = match backend {
         Backend::Interpreter => {
             let opts = RunOptions {
                 max_loop_iterations: LOOP_BUDGET as u64,
                 ..RunOptions::default()
             };
-            let chunks: Vec<usize> = (0..n.div_ceil(BATCH)).collect();
-            let parts = chunks
-                .par_iter()
-                .map_init(
-                    || Machine::<f32>::new(k, opts.clone()),
-                    |m, &c| {
-                        let (start, end) = (c * BATCH, ((c + 1) * BATCH).min(n));
-                        let batch = Batch {
-                            n: end - start,
-                            inputs: inputs.iter().map(|d| slice(d, n, start, end)).collect(),
-                            point_ids: (start as u32..end as u32).collect(),
-                        };
-                        m.run(&batch)
-                    },
-                )
-                .collect::<Result<Vec<_>, _>>()
+            let run = kernel::run_batched::<f32>(k, n, points, &|i| i as u32, &opts)
                 .map_err(|e| run_error(shader, e))?;
-            k.outputs()
-                .iter()
-                .enumerate()
-                .map(|(o, out)| {
-                    let w = out.ty.width();
-                    let mut v = vec![0f32; w * n];
-                    for (c, part) in parts.iter().enumerate() {
-                        let (start, len) = (c * BATCH, part.outputs[o].len() / w.max(1));
-                        for comp in 0..w {
-                            v[comp * n + start..comp * n + start + len]
-                                .copy_from_slice(&part.outputs[o][comp * len..(comp + 1) * len]);
-                        }
-                    }
-                    (out.name.clone(), v)
-                })
-                .collect()
+            (run.values, run.offsets)
         }
         Backend::Gpu(gpu) => {
             let m = shader.wgsl().map_err(|e| Error::Gpu(e.into()))?;
-            let layout = &m.layout;
-            let mut varying = vec![0f32; layout.input_components as usize * n];
-            let mut uniforms = vec![0f32; layout.uniform_components as usize];
-            for (i, d) in inputs.iter().enumerate() {
-                let (uniform, base) = layout.inputs[i];
-                let base = base as usize;
-                match d {
-                    InputData::Uniform(v) if uniform => {
-                        uniforms[base..base + v.len()].copy_from_slice(v)
-                    }
-                    InputData::Uniform(v) => {
-                        for (c, x) in v.iter().enumerate() {
-                            varying[(base + c) * n..(base + c + 1) * n].fill(*x);
-                        }
-                    }
-                    InputData::Varying(v) => {
-                        varying[base * n..base * n + v.len()].copy_from_slice(v)
-                    }
-                }
-            }
+            let (varying, uniforms) = kernel::pack(k, &m.layout, points, n).map_err(input_error)?;
             let ids: Vec<u32> = (0..n as u32).collect();
             let out = gpu
                 .run(
@@ -328,32 +261,19 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
                     LOOP_BUDGET,
                 )
                 .map_err(Error::Gpu)?;
-            k.outputs()
-                .iter()
-                .zip(&layout.outputs)
-                .map(|(o, base)| {
-                    let (b, w) = (*base as usize, o.ty.width());
-                    (o.name.clone(), out[b * n..(b + w) * n].to_vec())
-                })
-                .collect()
+            (out, m.layout.outputs.clone())
         }
     };
+    let values = k
+        .outputs()
+        .iter()
+        .zip(&offsets)
+        .map(|(o, base)| {
+            let (b, w) = (*base as usize, o.ty.width());
+            (o.name.clone(), values[b * n..(b + w) * n].to_vec())
+        })
+        .collect();
     Ok(Outputs { n, values })
-}
-
-/// Points `start..end` of an input.
-fn slice(d: &InputData<f32>, n: usize, start: usize, end: usize) -> InputData<f32> {
-    match d {
-        InputData::Uniform(v) => InputData::Uniform(v.clone()),
-        InputData::Varying(v) => {
-            let w = v.len() / n.max(1);
-            InputData::Varying(
-                (0..w)
-                    .flat_map(|c| v[c * n + start..c * n + end].iter().copied())
-                    .collect(),
-            )
-        }
-    }
 }
 
 /// Renders a surface shader on Salt's default scene (a sphere or a plane

@@ -7,7 +7,7 @@
 //! pixel) and then explained here, on the interpreter, which is the oracle.
 
 use crate::interp::{Batch, Machine, Real, RunError, RunOptions, TraceEvent};
-use crate::render::{input_for, point_id, shade_interp, ShadingPoints, Spaces};
+use crate::render::{point_id, shade_interp, ScenePoints, ShadingPoints, Spaces};
 
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -58,12 +58,9 @@ pub fn trace_pixel(
     let i = (0..pts.hits.len())
         .find(|i| pts.pixel[*i] == pixel && pts.covered[*i])
         .ok_or_else(|| DebugError::NoSurface(format!("pixel ({x}, {y}) sees no surface")))?;
-    let inputs = kernel
-        .inputs()
-        .iter()
-        .map(|inp| input_for::<f32>(&inp.name, inp.ty, pts, i..i + 1, scene, 1))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(DebugError::Run)?;
+    let src = ScenePoints { pts, spaces: scene };
+    let inputs = crate::kernel::bind_all::<f32>(kernel, &src, i..i + 1)
+        .map_err(|e| DebugError::Run(RunError::MissingInput(e.to_string())))?;
     let opts = RunOptions {
         trace: true,
         printf: true,

@@ -1,51 +1,52 @@
 //! Evaluating a kernel at user-supplied points (`salt eval`, tests,
 //! benchmarks): rows of float inputs in, one output value per row out.
 
-use crate::interp::{Batch, InputData, Machine, Real, RunError, RunOptions};
-use crate::render::BATCH;
-use rayon::prelude::*;
+use crate::interp::{Real, RunError, RunOptions};
+use crate::kernel::{self, Values};
 use salt_compiler::ir::Kernel;
+use std::ops::Range;
+
+/// Rows of numbers as a [`kernel::Source`]: column j is the kernel's
+/// input j (a parameter; globals a kernel reads take their defaults).
+struct Rows<'a> {
+    rows: &'a [Vec<f64>],
+    columns: Vec<String>,
+}
+
+impl kernel::Source for Rows<'_> {
+    fn global(&self, _: &str, _: usize, _: Range<usize>) -> Option<Values> {
+        None
+    }
+    fn tangent(&self, _: &str, _: bool, _: usize, _: Range<usize>) -> Option<Values> {
+        None
+    }
+    fn space(&self, _: &str) -> Option<crate::linalg::Mat> {
+        None
+    }
+    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        Some(Values::Varying(
+            self.rows[range]
+                .iter()
+                .map(|r| r.get(j).copied().unwrap_or(0.0))
+                .collect(),
+        ))
+    }
+}
 
 /// Runs `kernel` (float inputs, one float output) on every row; row `i`
-/// gives the inputs in `Kernel::inputs` order.
+/// gives the inputs in `Kernel::inputs` order, and is point id `i`.
 pub fn eval_rows<R: Real>(
     kernel: &Kernel,
     rows: &[Vec<f64>],
     opts: &RunOptions,
 ) -> Result<Vec<f64>, RunError> {
-    let chunks: Vec<&[Vec<f64>]> = rows.chunks(BATCH).collect();
-    let parts: Vec<Result<Vec<f64>, RunError>> = chunks
-        .par_iter()
-        .enumerate()
-        .map_init(
-            || Machine::<R>::new(kernel, opts.clone()),
-            |m, (ci, chunk)| {
-                let n = chunk.len();
-                let inputs = (0..kernel.inputs().len())
-                    .map(|j| {
-                        InputData::Varying(
-                            chunk
-                                .iter()
-                                .map(|r| R::of(r.get(j).copied().unwrap_or(0.0)))
-                                .collect(),
-                        )
-                    })
-                    .collect();
-                let point_ids = (0..n).map(|i| (ci * BATCH + i) as u32).collect();
-                let res = m.run(&Batch {
-                    n,
-                    inputs,
-                    point_ids,
-                })?;
-                Ok(res.outputs[0].iter().map(|v| v.to_f64()).collect())
-            },
-        )
-        .collect();
-    let mut out = Vec::with_capacity(rows.len());
-    for p in parts {
-        out.extend(p?);
-    }
-    Ok(out)
+    let src = Rows {
+        rows,
+        columns: kernel.inputs().iter().map(|i| i.name()).collect(),
+    };
+    let run = kernel::run_batched::<R>(kernel, rows.len(), &src, &|i| i as u32, opts)?;
+    Ok(run.output(0, 1).iter().map(|v| v.to_f64()).collect())
 }
 
 /// Parses CSV rows of numbers; a first line that is not numeric is a

@@ -11,6 +11,7 @@ pub mod debug;
 pub mod eval;
 pub mod gpu;
 pub mod interp;
+pub mod kernel;
 pub use salt_compiler::linalg;
 pub mod plot;
 pub mod render;

@@ -1182,11 +1182,11 @@ fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
             textures.join(", ")
         }
     ));
-    let tangents: Vec<&str> = k
+    let tangents: Vec<String> = k
         .inputs()
         .iter()
-        .map(|i| i.name.as_str())
-        .filter(|n| n.starts_with("Du:") || n.starts_with("Dv:"))
+        .filter(|i| matches!(i.kind, salt_compiler::ir::InputKind::Tangent { .. }))
+        .map(|i| i.name())
         .collect();
     if tangents.is_empty() && twins.is_empty() {
         out.push_str("  derivatives: none needed (no tangent code)\n");

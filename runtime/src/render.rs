@@ -1,13 +1,13 @@
 //! Rendering an image: visibility (CPU) -> a buffer of shading points ->
 //! the kernel on a backend -> pixels.
 
-use crate::interp::{self, Batch, InputData, Machine, Real, RunError, RunOptions};
+use crate::interp::{self, Real, RunError, RunOptions};
+use crate::kernel::{self, Values};
 use crate::scene::{Hit, Scene};
-use rayon::prelude::*;
-use salt_compiler::ir::{Kernel, Ty};
+use salt_compiler::ir::Kernel;
+use std::ops::Range;
 
-/// Lanes per interpreter batch.
-pub const BATCH: usize = 1024;
+pub use kernel::run::BATCH;
 
 /// The largest image Salt renders (pixels times samples).
 pub const MAX_POINTS: usize = 64 * 1024 * 1024;
@@ -127,77 +127,77 @@ impl Spaces for std::collections::HashMap<String, crate::linalg::Mat> {
     }
 }
 
-/// A shading-point input by name, for lanes `range` of the points
-/// (coordinate systems come from the scene).
-pub fn input_for<R: Real>(
-    name: &str,
-    ty: Ty,
-    pts: &ShadingPoints,
-    range: std::ops::Range<usize>,
-    scene: &dyn Spaces,
-    n: usize,
-) -> Result<InputData<R>, RunError> {
-    if let Some(space) = name
-        .strip_prefix("space:")
-        .or_else(|| name.strip_prefix("space_inv:"))
-    {
-        let Some(m) = scene.space(space) else {
-            return Err(RunError::MissingInput(format!(
-                "coordinate system \"{space}\""
-            )));
-        };
-        let m = if name.starts_with("space_inv:") {
-            crate::linalg::inverse(&m)
-        } else {
-            m
-        };
-        return Ok(InputData::Uniform(m.iter().map(|v| R::of(*v)).collect()));
-    }
-    let w = ty.width();
-    let mut out = vec![R::default(); w * n];
-    let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
-        // Tangent inputs (see salt_compiler::ir::deriv): d/du and d/dv of
-        // the geometry.
-        "Du:P" | "Du:Ps" | "Du:I" => |p, i| p.hits[i].dpdu,
-        "Dv:P" | "Dv:Ps" | "Dv:I" => |p, i| p.hits[i].dpdv,
-        "Du:N" | "Du:Ng" => |p, i| p.hits[i].dndu,
-        "Dv:N" | "Dv:Ng" => |p, i| p.hits[i].dndv,
-        "Du:u" | "Dv:v" => |_, _| [1.0; 3],
-        "Du:v" | "Dv:u" => |_, _| [0.0; 3],
-        "Du:s" => |p, i| [p.hits[i].dsdu; 3],
-        "Dv:s" => |p, i| [p.hits[i].dsdv; 3],
-        "Du:t" => |p, i| [p.hits[i].dtdu; 3],
-        "Dv:t" => |p, i| [p.hits[i].dtdv; 3],
-        "P" | "Ps" => |p, i| p.hits[i].p,
-        "I" => |p, i| p.hits[i].i,
-        "N" => |p, i| p.hits[i].n,
-        "Ng" => |p, i| p.hits[i].ng,
-        "E" | "Ci" | "Oi" | "L" | "Cl" | "Ol" | "time" | "dtime" => |_, _| [0.0; 3],
-        "s" => |p, i| [p.hits[i].s; 3],
-        "t" => |p, i| [p.hits[i].t; 3],
-        "u" => |p, i| [p.hits[i].u; 3],
-        "v" => |p, i| [p.hits[i].v; 3],
-        "du" => |p, i| [p.du[i]; 3],
-        "dv" => |p, i| [p.dv[i]; 3],
-        "dPdu" => |p, i| p.hits[i].dpdu,
-        "dPdv" => |p, i| p.hits[i].dpdv,
-        "Cs" => |p, _| p.color,
-        "Os" => |p, _| p.opacity,
-        "alpha" => |_, _| [1.0; 3],
-        "ncomps" => |_, _| [3.0; 3],
-        other => return Err(RunError::MissingInput(other.to_string())),
-    };
-    for (lane, i) in range.enumerate() {
-        let v = field(pts, i);
-        for c in 0..w {
-            out[c * n + lane] = R::of(v[c]);
-        }
-    }
-    Ok(InputData::Varying(out))
+/// The shading points of an image with the coordinate systems of their
+/// scene: the renderer's [`kernel::Source`].
+pub struct ScenePoints<'a> {
+    pub pts: &'a ShadingPoints,
+    pub spaces: &'a dyn Spaces,
 }
 
-/// The pixels of one batch and its printf lines.
-type BatchPixels = (Vec<[f32; 4]>, Vec<(usize, String)>);
+impl kernel::Source for ScenePoints<'_> {
+    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        let p = self.pts;
+        let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
+            "P" | "Ps" => |p, i| p.hits[i].p,
+            "I" => |p, i| p.hits[i].i,
+            "N" => |p, i| p.hits[i].n,
+            "Ng" => |p, i| p.hits[i].ng,
+            "s" => |p, i| [p.hits[i].s; 3],
+            "t" => |p, i| [p.hits[i].t; 3],
+            "u" => |p, i| [p.hits[i].u; 3],
+            "v" => |p, i| [p.hits[i].v; 3],
+            "du" => |p, i| [p.du[i]; 3],
+            "dv" => |p, i| [p.dv[i]; 3],
+            "dPdu" => |p, i| p.hits[i].dpdu,
+            "dPdv" => |p, i| p.hits[i].dpdv,
+            "Cs" => return Some(Values::Uniform(p.color[..width].to_vec())),
+            "Os" => return Some(Values::Uniform(p.opacity[..width].to_vec())),
+            // E, time, dtime, alpha, ncomps, and the outputs' starting
+            // values: RSL's defaults.
+            _ => return None,
+        };
+        Some(varying(p, width, range, field))
+    }
+
+    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
+        // d/du and d/dv of the geometry (see salt_compiler::ir::deriv).
+        let field: fn(&ShadingPoints, usize) -> [f64; 3] = match (of, wrt_v) {
+            ("P" | "Ps" | "I", false) => |p, i| p.hits[i].dpdu,
+            ("P" | "Ps" | "I", true) => |p, i| p.hits[i].dpdv,
+            ("N" | "Ng", false) => |p, i| p.hits[i].dndu,
+            ("N" | "Ng", true) => |p, i| p.hits[i].dndv,
+            ("s", false) => |p, i| [p.hits[i].dsdu; 3],
+            ("s", true) => |p, i| [p.hits[i].dsdv; 3],
+            ("t", false) => |p, i| [p.hits[i].dtdu; 3],
+            ("t", true) => |p, i| [p.hits[i].dtdv; 3],
+            // u and v: the parametric convention.
+            _ => return None,
+        };
+        Some(varying(self.pts, width, range, field))
+    }
+
+    fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
+        self.spaces.space(name)
+    }
+}
+
+/// `field` of points `range`, `width` components, structure of arrays.
+fn varying(
+    pts: &ShadingPoints,
+    width: usize,
+    range: Range<usize>,
+    field: fn(&ShadingPoints, usize) -> [f64; 3],
+) -> Values {
+    let n = range.len();
+    let mut out = vec![0.0; width * n];
+    for (lane, i) in range.enumerate() {
+        let v = field(pts, i);
+        for c in 0..width {
+            out[c * n + lane] = v[c];
+        }
+    }
+    Values::Varying(out)
+}
 
 /// Shades every point with the interpreter and resolves pixels. Returns the
 /// image and the printf lines (pixel, text).
@@ -207,92 +207,15 @@ pub fn shade_interp<R: Real>(
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<(Image, Vec<(usize, String)>), RunError> {
-    let total = pts.hits.len();
-    let ci = kernel.outputs().iter().position(|o| o.name == "Ci");
-    let oi = kernel.outputs().iter().position(|o| o.name == "Oi");
-    let chunks: Vec<usize> = (0..total.div_ceil(BATCH)).collect();
-    let ids = point_ids(pts);
-    let results: Vec<Result<BatchPixels, RunError>> = chunks
-        .par_iter()
-        .map_init(
-            || Machine::<R>::new(kernel, opts.clone()),
-            |m, &c| {
-                let start = c * BATCH;
-                let end = (start + BATCH).min(total);
-                let n = end - start;
-                let mut inputs = Vec::new();
-                for inp in kernel.inputs() {
-                    inputs.push(input_for::<R>(
-                        &inp.name,
-                        inp.ty,
-                        pts,
-                        start..end,
-                        scene,
-                        n,
-                    )?);
-                }
-                let point_ids = ids[start..end].to_vec();
-                let batch = Batch {
-                    n,
-                    inputs,
-                    point_ids,
-                };
-                let res = m.run(&batch)?;
-                let mut px = Vec::with_capacity(n);
-                for lane in 0..n {
-                    let get = |o: Option<usize>, c: usize| {
-                        o.map(|o| res.outputs[o][c * n + lane].to_f64() as f32)
-                    };
-                    let rgb = [
-                        get(ci, 0).unwrap_or(0.0),
-                        get(ci, 1).unwrap_or(0.0),
-                        get(ci, 2).unwrap_or(0.0),
-                    ];
-                    let a = match oi {
-                        Some(_) => {
-                            (get(oi, 0).unwrap_or(1.0)
-                                + get(oi, 1).unwrap_or(1.0)
-                                + get(oi, 2).unwrap_or(1.0))
-                                / 3.0
-                        }
-                        None => 1.0,
-                    };
-                    px.push([rgb[0], rgb[1], rgb[2], a]);
-                }
-                let printed = res
-                    .printed
-                    .into_iter()
-                    .map(|(lane, s)| (pts.pixel[start + lane], s))
-                    .collect();
-                Ok((px, printed))
-            },
-        )
+    let src = ScenePoints { pts, spaces: scene };
+    let run = kernel::run_batched::<R>(kernel, pts.hits.len(), &src, &|i| point_id(pts, i), opts)?;
+    let values: Vec<f32> = run.values.iter().map(|v| v.to_f64() as f32).collect();
+    let printed = run
+        .printed
+        .into_iter()
+        .map(|(i, s)| (pts.pixel[i], s))
         .collect();
-    let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
-    let mut printed = Vec::new();
-    let weight = 1.0 / pts.samples as f32;
-    for (c, r) in results.into_iter().enumerate() {
-        let (px, pr) = r?;
-        printed.extend(pr);
-        for (lane, p) in px.iter().enumerate() {
-            let i = c * BATCH + lane;
-            if !pts.covered[i] {
-                continue;
-            }
-            let dst = &mut rgba[pts.pixel[i]];
-            for k in 0..4 {
-                dst[k] += p[k] * weight;
-            }
-        }
-    }
-    Ok((
-        Image {
-            width: pts.width,
-            height: pts.height,
-            rgba,
-        },
-        printed,
-    ))
+    Ok((resolve(kernel, &values, &run.offsets, pts), printed))
 }
 
 /// Convenience: the default scene, interpreter, f32.
@@ -309,36 +232,6 @@ pub fn render_default(
 }
 
 pub use interp::texture::TextureCache;
-
-/// Lays out the kernel's inputs for all points as the GPU backend reads them.
-pub fn gpu_inputs(
-    kernel: &Kernel,
-    layout: &salt_compiler::naga_out::Layout,
-    scene: &dyn Spaces,
-    pts: &ShadingPoints,
-) -> Result<(Vec<f32>, Vec<f32>), RunError> {
-    let n = pts.hits.len();
-    let mut inputs = vec![0f32; layout.input_components as usize * n];
-    let mut uniforms = vec![0f32; layout.uniform_components as usize];
-    for (i, inp) in kernel.inputs().iter().enumerate() {
-        let (uniform, base) = layout.inputs[i];
-        match input_for::<f32>(&inp.name, inp.ty, pts, 0..n, scene, n)? {
-            InputData::Uniform(v) if uniform => {
-                uniforms[base as usize..base as usize + v.len()].copy_from_slice(&v)
-            }
-            InputData::Varying(v) => {
-                inputs[base as usize * n..base as usize * n + v.len()].copy_from_slice(&v)
-            }
-            InputData::Uniform(v) => {
-                // A uniform value of a varying slot: repeat it per point.
-                for (c, x) in v.iter().enumerate() {
-                    inputs[(base as usize + c) * n..(base as usize + c + 1) * n].fill(*x);
-                }
-            }
-        }
-    }
-    Ok((inputs, uniforms))
-}
 
 /// The point ids `random()` sees (the same on both backends).
 pub fn point_ids(pts: &ShadingPoints) -> Vec<u32> {
@@ -400,7 +293,8 @@ pub fn shade_gpu(
     textures: Option<&interp::TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
     let m = salt_compiler::naga_out::emit(kernel)?;
-    let (inputs, uniforms) = gpu_inputs(kernel, &m.layout, scene, pts)
+    let src = ScenePoints { pts, spaces: scene };
+    let (inputs, uniforms) = kernel::pack(kernel, &m.layout, &src, pts.hits.len())
         .map_err(|e| crate::gpu::GpuError::Unsupported(e.to_string()))?;
     let ids = point_ids(pts);
     let batch = crate::gpu::GpuBatch {

@@ -10,7 +10,8 @@
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::interp::{self, Batch, Real, RunOptions};
-use salt_runtime::render::input_for;
+use salt_runtime::kernel::bind_all;
+use salt_runtime::render::ScenePoints;
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{centre_points, expectations, Expect};
 use std::path::Path;
@@ -24,12 +25,11 @@ fn run_mode<R: Real>(
 ) -> Result<(), String> {
     let scene = Scene::new(Primitive::Plane);
     let pts = centre_points(&scene);
-    let mut inputs = Vec::new();
-    for inp in k.inputs() {
-        inputs.push(
-            input_for::<R>(&inp.name, inp.ty, &pts, 0..4, &scene, 4).map_err(|e| e.to_string())?,
-        );
-    }
+    let src = ScenePoints {
+        pts: &pts,
+        spaces: &scene,
+    };
+    let inputs = bind_all::<R>(k, &src, 0..4).map_err(|e| e.to_string())?;
     let batch = Batch {
         n: 4,
         inputs,

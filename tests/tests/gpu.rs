@@ -88,7 +88,7 @@ fn every_noise_method_matches_the_interpreter() {
 #[test]
 fn conformance_values_on_the_gpu() {
     use salt_runtime::gpu::GpuBatch;
-    use salt_runtime::render::{gpu_inputs, point_ids};
+    use salt_runtime::render::{point_ids, ScenePoints};
     use salt_tests::{centre_points, expectations, Expect};
     let Some(g) = gpu() else { return };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
@@ -115,7 +115,11 @@ fn conformance_values_on_the_gpu() {
         };
         let scene = Scene::new(Primitive::Plane);
         let pts = centre_points(&scene);
-        let (inputs, uniforms) = gpu_inputs(k, &m.layout, &scene, &pts).unwrap();
+        let src = ScenePoints {
+            pts: &pts,
+            spaces: &scene,
+        };
+        let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, &src, 4).unwrap();
         let ids = point_ids(&pts);
         let out = g
             .run(

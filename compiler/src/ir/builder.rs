@@ -20,8 +20,8 @@
 
 use super::typifier::{self, Context, TypeError};
 use super::{
-    Block, Expr, Expression, Function, Handle, Input, Kernel, Local, MathFn, NoiseTexture, Output,
-    Stmt, Table, Ty,
+    Block, Expr, Expression, Function, Handle, Input, InputKind, Kernel, Local, MathFn,
+    NoiseTexture, Output, Stmt, Table, Ty,
 };
 use crate::diag::Span;
 use std::collections::HashMap;
@@ -178,25 +178,22 @@ impl Builder {
         )
     }
 
-    /// The index of input `name`, added on first use.
-    pub fn input(&mut self, name: &str, ty: Ty) -> u32 {
-        match self.k.input_index(name) {
+    /// The index of the input of this kind, added on first use.
+    pub fn input(&mut self, kind: InputKind, ty: Ty) -> u32 {
+        match self.k.input_index(&kind) {
             Some(i) => i as u32,
             None => {
-                self.k.inputs.push(Input {
-                    name: name.to_string(),
-                    ty,
-                });
+                self.k.inputs.push(Input { kind, ty });
                 (self.k.inputs.len() - 1) as u32
             }
         }
     }
 
-    /// A new input (a helper function's parameter), even if one of that
-    /// name exists.
+    /// A new parameter (a helper function's), even if one of that name
+    /// exists.
     pub fn param(&mut self, name: &str, ty: Ty) -> u32 {
         self.k.inputs.push(Input {
-            name: name.to_string(),
+            kind: InputKind::Param(name.to_string()),
             ty,
         });
         (self.k.inputs.len() - 1) as u32

@@ -14,10 +14,10 @@
 //! - A helper function called with a varying argument gets a tangent twin
 //!   (`NAME_d`, parameters: the arguments then their tangents; value: the
 //!   tangent of the result), made once per function and direction-agnostic.
-//! - Inputs that vary over the surface ([`VARYING_INPUTS`]) get tangent
-//!   inputs named `Du:NAME` and `Dv:NAME` that the runtime fills from the
-//!   geometry; other inputs (parameters, `du`, coordinate systems) are
-//!   constant over the surface.
+//! - Globals that vary over the surface ([`VARYING_INPUTS`]) get tangent
+//!   inputs ([`InputKind::Tangent`], printed `Du:NAME` and `Dv:NAME`) that
+//!   the runtime fills from the geometry; other inputs (parameters, `du`,
+//!   coordinate systems) are constant over the surface.
 //! - Tangent zero: integer and boolean values, `floor ceil trunc`, table
 //!   and texel lookups (so `random()`, `texture()` and `environment()`,
 //!   whose filters are not modelled), matrices (taken as constant over
@@ -31,7 +31,8 @@
 //! the interpreter and the GPU.
 
 use super::{
-    BinaryOp, Block, Builder, Expr, Expression, Function, Handle, Local, MathFn, Stmt, Ty, UnaryOp,
+    BinaryOp, Block, Builder, Expr, Expression, Function, Handle, InputKind, Local, MathFn, Stmt,
+    Ty, UnaryOp,
 };
 use crate::diag::Span;
 use std::collections::HashMap;
@@ -40,11 +41,6 @@ type H = Handle<Expression>;
 
 /// Shading-point inputs that vary over the surface and so get tangent inputs.
 pub const VARYING_INPUTS: &[&str] = &["P", "Ps", "I", "N", "Ng", "s", "t", "u", "v"];
-
-/// The name of the tangent input of `name` in direction `dir` (0: u, 1: v).
-pub fn tangent_input(dir: usize, name: &str) -> String {
-    format!("{}:{name}", ["Du", "Dv"][dir])
-}
 
 /// Replaces every `Deriv` of the kernel by forward-mode tangents.
 pub fn differentiate(k: &mut super::Kernel) {
@@ -610,10 +606,19 @@ impl<'a> Rewriter<'a> {
         let (j, ty) = match self.inputs {
             Inputs::Kernel => {
                 let inp = self.b.kernel().inputs[i as usize].clone();
-                if !is_real(inp.ty) || !VARYING_INPUTS.contains(&inp.name.as_str()) {
+                let InputKind::Global(name) = &inp.kind else {
+                    // Parameters and coordinate systems are constant over
+                    // the surface.
+                    return None;
+                };
+                if !is_real(inp.ty) || !VARYING_INPUTS.contains(&name.as_str()) {
                     return None;
                 }
-                (self.b.input(&tangent_input(d, &inp.name), inp.ty), inp.ty)
+                let kind = InputKind::Tangent {
+                    of: name.clone(),
+                    wrt_v: d == 1,
+                };
+                (self.b.input(kind, inp.ty), inp.ty)
             }
             Inputs::Params(n) => {
                 let ty = self.b.kernel().inputs[i as usize].ty;
@@ -639,7 +644,7 @@ impl<'a> Rewriter<'a> {
         let n = f.body.inputs.len() as u32;
         let (mut fb, old, body) = Builder::rebuild(f.body.clone());
         for i in &f.body.inputs {
-            fb.param(&format!("d_{}", i.name), i.ty);
+            fb.param(&format!("d_{}", i.name()), i.ty);
         }
         let (fb, result) = {
             let mut rw = Rewriter::new(&old, &body, &[f.result], 1, Inputs::Params(n), fb);

@@ -574,11 +574,83 @@ pub enum Stmt {
     },
 }
 
-/// A shading-point input the kernel reads (`P`, `N`, `s`, ...).
+/// What a kernel input is. The runtime binds each kind in one place
+/// (`salt_runtime::kernel::bind`), so a kernel's interface is typed, not a
+/// naming convention.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum InputKind {
+    /// A shading global (`P`, `N`, `s`, `du`, `Cs`, ...).
+    Global(String),
+    /// The matrix from coordinate system `name` to current space, or from
+    /// current space to `name` when `inverse`.
+    Space { name: String, inverse: bool },
+    /// The derivative of global `of` along the surface parameter u, or v
+    /// when `wrt_v` (added by `ir::deriv` for the globals that vary).
+    Tangent { of: String, wrt_v: bool },
+    /// A value the caller supplies by name: a helper function's parameter,
+    /// or the coordinates of an evaluation kernel (`salt eval`).
+    Param(String),
+}
+
+impl InputKind {
+    /// The input's name as printed (`P`, `space:world`,
+    /// `space_inv:shader`, `Du:P`, `x`); [`InputKind::parse`] reads it back.
+    pub fn name(&self) -> String {
+        match self {
+            InputKind::Global(n) | InputKind::Param(n) => n.clone(),
+            InputKind::Space { name, inverse } => {
+                format!("{}:{name}", if *inverse { "space_inv" } else { "space" })
+            }
+            InputKind::Tangent { of, wrt_v } => {
+                format!("{}:{of}", if *wrt_v { "Dv" } else { "Du" })
+            }
+        }
+    }
+
+    /// The kind a printed name stands for; `globals` decides whether a
+    /// plain name is a global or a parameter.
+    pub fn parse(text: &str, is_global: impl Fn(&str) -> bool) -> InputKind {
+        let split = text.split_once(':');
+        match split {
+            Some(("space", n)) => InputKind::Space {
+                name: n.into(),
+                inverse: false,
+            },
+            Some(("space_inv", n)) => InputKind::Space {
+                name: n.into(),
+                inverse: true,
+            },
+            Some(("Du", n)) => InputKind::Tangent {
+                of: n.into(),
+                wrt_v: false,
+            },
+            Some(("Dv", n)) => InputKind::Tangent {
+                of: n.into(),
+                wrt_v: true,
+            },
+            _ if is_global(text) => InputKind::Global(text.into()),
+            _ => InputKind::Param(text.into()),
+        }
+    }
+}
+
+/// A shading-point input the kernel reads.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Input {
-    pub name: String,
+    pub kind: InputKind,
     pub ty: Ty,
+}
+
+impl Input {
+    /// The input's printed name (see [`InputKind::name`]).
+    pub fn name(&self) -> String {
+        self.kind.name()
+    }
+
+    /// Whether this is global `name`.
+    pub fn is_global(&self, name: &str) -> bool {
+        matches!(&self.kind, InputKind::Global(n) if n == name)
+    }
 }
 
 /// A value the kernel produces: the final value of `local`.
@@ -602,8 +674,7 @@ pub struct Kernel {
     outputs: Vec<Output>,
     /// String constants (texture and file names).
     strings: Vec<String>,
-    /// The kernel's code. Named coordinate systems are `Mat4` inputs:
-    /// `space:NAME` maps NAME to current space, `space_inv:NAME` the reverse.
+    /// The kernel's code.
     body: Block,
     functions: Vec<Function>,
     tables: Vec<Table>,
@@ -647,8 +718,8 @@ impl Kernel {
         self.name = name.into();
     }
 
-    pub fn input_index(&self, name: &str) -> Option<usize> {
-        self.inputs.iter().position(|i| i.name == name)
+    pub fn input_index(&self, kind: &InputKind) -> Option<usize> {
+        self.inputs.iter().position(|i| i.kind == *kind)
     }
 
     /// The expression behind a handle.

@@ -11,7 +11,7 @@ pub fn print_kernel(k: &Kernel) -> String {
             .body
             .inputs
             .iter()
-            .map(|i| format!("{}: {:?}", i.name, i.ty))
+            .map(|i| format!("{}: {:?}", i.name(), i.ty))
             .collect();
         let _ = writeln!(
             out,
@@ -26,7 +26,7 @@ pub fn print_kernel(k: &Kernel) -> String {
     }
     let _ = writeln!(out, "kernel {} {{", k.name);
     for (i, input) in k.inputs.iter().enumerate() {
-        let _ = writeln!(out, "  input #{i} {}: {:?}", input.name, input.ty);
+        let _ = writeln!(out, "  input #{i} {}: {:?}", input.name(), input.ty);
     }
     for (h, l) in k.locals.iter() {
         let len = l.len.map(|n| format!("[{n}]")).unwrap_or_default();
@@ -109,7 +109,7 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::Compose(c) => format!("compose{c:?}"),
         Expr::Splat(a, t) => format!("splat {a:?} to {t:?}"),
         Expr::Extract(a, i) => format!("{a:?}.{i}"),
-        Expr::Input(i) => format!("input {}", k.inputs[*i as usize].name),
+        Expr::Input(i) => format!("input {}", k.inputs[*i as usize].name()),
         Expr::Load(l) => format!("load {l:?} ({})", k.locals[*l].name),
         Expr::LoadElem(l, i) => format!("load {l:?}[{i:?}]"),
         Expr::Unary(op, a) => format!("{op:?} {a:?}"),

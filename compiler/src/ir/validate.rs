@@ -486,7 +486,7 @@ mod tests {
             ..Kernel::default()
         };
         k.inputs.push(Input {
-            name: "x".into(),
+            kind: crate::ir::InputKind::Param("x".into()),
             ty: Ty::Float,
         });
         let r = k.locals.append(

@@ -677,8 +677,11 @@ impl<'a> Lowerer<'a> {
                 ),
             );
         }
-        let name = format!("{}:{space}", if inverse { "space_inv" } else { "space" });
-        let idx = self.input(&name, Ty::Mat4);
+        let kind = crate::ir::InputKind::Space {
+            name: space.to_string(),
+            inverse,
+        };
+        let idx = self.b.input(kind, Ty::Mat4);
         Some(self.push_expr(Expr::Input(idx), span))
     }
 
@@ -1800,11 +1803,16 @@ impl<'a> Lowerer<'a> {
         span: Span,
     ) -> Option<Spec> {
         use crate::noise::auto;
-        let table = match &self.opts.noise_table {
-            Some(t) => auto::parse_table(t),
-            None => auto::parse_table(auto::DEFAULT_TABLE),
+        // The table is parsed once per compilation, at the first `auto`.
+        let opts = self.opts;
+        let table = self.auto_table.get_or_init(|| {
+            auto::parse_table(opts.noise_table.as_deref().unwrap_or(auto::DEFAULT_TABLE))
+        });
+        let chosen = match table {
+            Ok(t) => auto::choose(base, dim, self.opts.tolerance, scope, t),
+            Err(e) => Err(e.clone()),
         };
-        match table.and_then(|t| auto::choose(base, dim, self.opts.tolerance, scope, &t)) {
+        match chosen {
             Ok(c) => {
                 if self.opts.explain_noise {
                     self.diags.push(Diagnostic::note(

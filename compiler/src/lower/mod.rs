@@ -19,7 +19,7 @@ pub mod types;
 
 use crate::ast::{self, FuncDef, ShaderKind};
 use crate::diag::{Diagnostic, Diagnostics, Span};
-use crate::ir::{Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt, Ty};
+use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Local, Stmt, Ty};
 use std::collections::HashMap;
 use types::SlTy;
 
@@ -242,6 +242,8 @@ struct Lowerer<'a> {
     shader_space: Option<[f64; 16]>,
     /// Where the scene binds the shader being lowered.
     bind_span: Option<Span>,
+    /// The `--noise auto` bench table, parsed at its first use.
+    auto_table: std::cell::OnceCell<Result<Vec<crate::noise::auto::Measured>, String>>,
 }
 
 /// The global scope of a program: its functions by name.
@@ -380,6 +382,7 @@ impl<'a> Lowerer<'a> {
             messages: HashMap::new(),
             shader_space: None,
             bind_span: None,
+            auto_table: std::cell::OnceCell::new(),
         }
     }
 
@@ -438,8 +441,9 @@ impl<'a> Lowerer<'a> {
         self.prologue.push(Stmt::Store { local, value: h });
     }
 
+    /// The input of global `name`.
     fn input(&mut self, name: &str, ty: Ty) -> u32 {
-        self.b.input(name, ty)
+        self.b.input(InputKind::Global(name.to_string()), ty)
     }
 
     // ---- scopes ---------------------------------------------------------

@@ -32,7 +32,7 @@ pub fn eval_kernel_with(spec: &spec::Spec, kind: NoiseKind, dim: usize, scaled: 
     let args: Vec<_> = params
         .iter()
         .map(|name| {
-            let i = b.input(name, Ty::Float);
+            let i = b.param(name, Ty::Float);
             b.push(Expr::Input(i), at)
         })
         .collect();

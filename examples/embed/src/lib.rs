@@ -144,11 +144,11 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
     for (i, inp) in kernel.inputs().iter().enumerate() {
         let (uniform, base) = layout.inputs[i];
         let base = base as usize;
-        match user.iter().find(|(name, _)| *name == inp.name) {
+        match user.iter().find(|(name, _)| inp.is_global(name)) {
             Some((_, v)) if !uniform => inputs[base * n..base * n + v.len()].copy_from_slice(v),
             // Globals the application does not have take RSL's defaults.
             _ => {
-                let d = if matches!(inp.name.as_str(), "Cs" | "Os") {
+                let d = if inp.is_global("Cs") || inp.is_global("Os") {
                     1.0
                 } else {
                     0.0

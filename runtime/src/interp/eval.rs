@@ -197,9 +197,7 @@ impl<R: Real> Machine<'_, R> {
             }
             Expr::Input(idx) => {
                 let Some(data) = batch.inputs.get(*idx as usize) else {
-                    return Err(RunError::MissingInput(
-                        k.inputs()[*idx as usize].name.clone(),
-                    ));
+                    return Err(RunError::MissingInput(k.inputs()[*idx as usize].name()));
                 };
                 match data {
                     InputData::Uniform(v) => {

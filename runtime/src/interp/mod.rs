@@ -268,7 +268,7 @@ impl<'k, R: Real> Machine<'k, R> {
         self.point_ids.extend_from_slice(&batch.point_ids);
         if batch.inputs.len() < self.k.inputs().len() {
             return Err(RunError::MissingInput(
-                self.k.inputs()[batch.inputs.len()].name.clone(),
+                self.k.inputs()[batch.inputs.len()].name(),
             ));
         }
         for (h, l) in self.k.locals().iter() {

@@ -229,12 +229,21 @@ pub fn compile_scene(
         kernels.extend(lowered.map(|l| l.kernel));
     }
     // Visibility models only the derivatives the kernels read.
-    let reads =
-        |k: &Kernel, names: &[&str]| k.inputs().iter().any(|i| names.contains(&i.name.as_str()));
+    use salt_compiler::ir::InputKind;
     for (placed, k) in world.objects.iter_mut().zip(&kernels) {
-        placed.normal_derivatives = reads(k, &["Du:N", "Dv:N", "Du:Ng", "Dv:Ng"]);
+        placed.normal_derivatives = k
+            .inputs()
+            .iter()
+            .any(|i| matches!(&i.kind, InputKind::Tangent { of, .. } if of == "N" || of == "Ng"));
     }
-    let footprints = kernels.iter().map(|k| reads(k, &["du", "dv"])).collect();
+    let footprints = kernels
+        .iter()
+        .map(|k: &Kernel| {
+            k.inputs()
+                .iter()
+                .any(|i| i.is_global("du") || i.is_global("dv"))
+        })
+        .collect();
     let imager = scene
         .imager
         .as_ref()

@@ -1,0 +1,153 @@
+//! Binding kernel inputs to the values of shading points.
+
+use crate::interp::{InputData, Real};
+use crate::linalg::{self, Mat};
+use salt_compiler::ir::{Input, InputKind, Kernel};
+use std::fmt;
+use std::ops::Range;
+
+/// Values a source gives for one input over a range of points: one value
+/// for all of them, or one per point (structure of arrays: all of
+/// component 0, then component 1, ...).
+pub enum Values {
+    Uniform(Vec<f64>),
+    Varying(Vec<f64>),
+}
+
+/// Where shading points come from. Each method returns `None` where the
+/// source has no value, and the binder applies RSL's default.
+pub trait Source: Sync {
+    /// Global `name` (`width` components) at points `range`.
+    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values>;
+    /// The derivative of global `of` along u (or v when `wrt_v`).
+    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values>;
+    /// Coordinate system `name` to current (camera) space, RenderMan's
+    /// row-vector convention.
+    fn space(&self, name: &str) -> Option<Mat>;
+    /// Parameter `name` (evaluation kernels' coordinates).
+    fn param(&self, _name: &str, _range: Range<usize>) -> Option<Values> {
+        None
+    }
+}
+
+/// Why an input has no value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BindError {
+    /// A coordinate system the source does not define.
+    UnknownSpace(String),
+    /// A parameter the source does not supply.
+    MissingParam(String),
+    /// A value with the wrong number of components.
+    Width {
+        input: String,
+        expected: usize,
+        got: usize,
+    },
+}
+
+impl fmt::Display for BindError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BindError::UnknownSpace(s) => write!(f, "coordinate system \"{s}\" is not defined"),
+            BindError::MissingParam(p) => write!(f, "no value for `{p}`"),
+            BindError::Width {
+                input,
+                expected,
+                got,
+            } => write!(
+                f,
+                "`{input}` is a {} here but was given {got} component(s) per point",
+                match expected {
+                    1 => "float",
+                    3 => "triple",
+                    _ => "matrix",
+                }
+            ),
+        }
+    }
+}
+
+impl std::error::Error for BindError {}
+
+/// RSL's value of a global a source does not set: `Cs`, `Os` and `alpha`
+/// are 1, `ncomps` 3, everything else 0.
+fn default_global(name: &str) -> f64 {
+    match name {
+        "Cs" | "Os" | "alpha" => 1.0,
+        "ncomps" => 3.0,
+        _ => 0.0,
+    }
+}
+
+/// The parametric convention for derivatives a source does not give: u
+/// and s grow along u, v and t along v, at unit rate.
+fn default_tangent(of: &str, wrt_v: bool) -> f64 {
+    match (of, wrt_v) {
+        ("u" | "s", false) | ("v" | "t", true) => 1.0,
+        _ => 0.0,
+    }
+}
+
+/// The values of `input` at points `range` of `src`, as the interpreter
+/// takes them.
+pub fn bind<R: Real>(
+    input: &Input,
+    src: &dyn Source,
+    range: Range<usize>,
+) -> Result<InputData<R>, BindError> {
+    let w = input.ty.width();
+    let n = range.len();
+    let values = match &input.kind {
+        InputKind::Global(name) => src
+            .global(name, w, range)
+            .unwrap_or_else(|| Values::Uniform(vec![default_global(name); w])),
+        InputKind::Tangent { of, wrt_v } => src
+            .tangent(of, *wrt_v, w, range)
+            .unwrap_or_else(|| Values::Uniform(vec![default_tangent(of, *wrt_v); w])),
+        InputKind::Space { name, inverse } => {
+            let m = match (src.space(name), name.as_str()) {
+                (Some(m), _) => m,
+                (None, "current" | "camera" | "world" | "object" | "shader") => linalg::IDENTITY,
+                (None, _) => return Err(BindError::UnknownSpace(name.clone())),
+            };
+            let m = if *inverse { linalg::inverse(&m) } else { m };
+            Values::Uniform(m.to_vec())
+        }
+        InputKind::Param(name) => src
+            .param(name, range)
+            .ok_or_else(|| BindError::MissingParam(name.clone()))?,
+    };
+    let (len, expected) = match &values {
+        Values::Uniform(v) => (v.len(), w),
+        Values::Varying(v) => (v.len(), w * n),
+    };
+    if len != expected {
+        return Err(BindError::Width {
+            input: input.name(),
+            expected: w,
+            got: len
+                / if matches!(values, Values::Varying(_)) {
+                    n.max(1)
+                } else {
+                    1
+                },
+        });
+    }
+    Ok(match values {
+        Values::Uniform(v) => InputData::Uniform(v.into_iter().map(R::of).collect()),
+        Values::Varying(v) => InputData::Varying(v.into_iter().map(R::of).collect()),
+    })
+}
+
+/// Every input of `kernel` at points `range`.
+pub fn bind_all<R: Real>(
+    kernel: &Kernel,
+    src: &dyn Source,
+    range: Range<usize>,
+) -> Result<Vec<InputData<R>>, BindError> {
+    kernel
+        .inputs()
+        .iter()
+        .map(|i| bind(i, src, range.clone()))
+        .collect()
+}
