@@ -8,9 +8,19 @@ use std::ops::Range;
 
 /// Rows of numbers as a [`kernel::Source`]: column j is the kernel's
 /// input j (a parameter; globals a kernel reads take their defaults).
-struct Rows<'a> {
+pub struct Rows<'a> {
     rows: &'a [Vec<f64>],
     columns: Vec<String>,
+}
+
+impl<'a> Rows<'a> {
+    /// `rows[i][j]` is input j of `kernel` at point i.
+    pub fn new(kernel: &Kernel, rows: &'a [Vec<f64>]) -> Rows<'a> {
+        Rows {
+            rows,
+            columns: kernel.inputs().iter().map(|i| i.name()).collect(),
+        }
+    }
 }
 
 impl kernel::Source for Rows<'_> {
@@ -41,10 +51,7 @@ pub fn eval_rows<R: Real>(
     rows: &[Vec<f64>],
     opts: &RunOptions,
 ) -> Result<Vec<f64>, RunError> {
-    let src = Rows {
-        rows,
-        columns: kernel.inputs().iter().map(|i| i.name()).collect(),
-    };
+    let src = Rows::new(kernel, rows);
     let run = kernel::run_batched::<R>(kernel, rows.len(), &src, &|i| i as u32, opts)?;
     Ok(run.output(0, 1).iter().map(|v| v.to_f64()).collect())
 }

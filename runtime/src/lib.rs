@@ -1,20 +1,18 @@
-//! salt-runtime: everything that runs a compiled Salt kernel. The
-//! embedding API ([`api`]), the IR
-//! interpreter ([`interp`]), the debugger built on it ([`debug`]), the
-//! wgpu backend ([`gpu`]), the default scene and its ray caster
-//! ([`scene`]), rendering to images ([`render`]), and the `salt` CLI
-//! (`src/main.rs`).
+//! salt-runtime: everything that runs a compiled Salt kernel, and what an
+//! application embeds. The embedding API ([`api`]), the typed kernel
+//! interface ([`kernel`]: binding inputs, batched runs, GPU buffers), the
+//! IR interpreter ([`interp`]), the debugger built on it ([`debug`]), the
+//! wgpu backend ([`gpu`]), visibility ([`scene`]), RIB scenes ([`rib`])
+//! and rendering to images ([`render`]). The `salt` command and its tools
+//! are the `salt-cli` crate.
 
 pub mod api;
-pub mod bench;
 pub mod debug;
 pub mod eval;
 pub mod gpu;
 pub mod interp;
 pub mod kernel;
 pub use salt_compiler::linalg;
-pub mod plot;
 pub mod render;
 pub mod rib;
 pub mod scene;
-pub mod stability;

@@ -3,11 +3,11 @@
 //! figures are recomputed through independent code; `auto` picks methods
 //! whose error is really within the tolerance.
 
+use salt_cli::bench::{self, BenchOptions};
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::spec::Spec;
 use salt_compiler::noise::{eval_kernel, reference};
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::bench::{self, BenchOptions};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::interp::RunOptions;

@@ -1,7 +1,7 @@
-//! The stability studies' headline numbers (`salt_runtime::stability`),
+//! The stability studies' headline numbers (`salt_cli::stability`),
 //! each bounded by the measurement and the theory, so a regression fails.
 
-use salt_runtime::stability as st;
+use salt_cli::stability as st;
 use salt_tests::gpu;
 
 /// Both backends on the magnitude sweep: the same breakdown points, and

@@ -6,10 +6,10 @@
 //! are built outside the timing; the GPU figure is wall clock around
 //! upload, dispatch and readback.
 
-use crate::api::Backend;
-use crate::gpu::Gpu;
-use crate::rib::{self, render as rib_render};
 use salt_compiler::diag::SourceMap;
+use salt_runtime::api::Backend;
+use salt_runtime::gpu::Gpu;
+use salt_runtime::rib::{self, render as rib_render};
 use std::path::Path;
 use std::time::Instant;
 

@@ -12,11 +12,11 @@
 
 pub mod chart;
 
-use crate::eval::eval_rows;
-use crate::interp::RunOptions;
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::spec::{Eval, Hash, Spec};
 use salt_compiler::noise::{eval_kernel, reference};
+use salt_runtime::eval::eval_rows;
+use salt_runtime::interp::RunOptions;
 
 /// The magnitudes of the sweep: 10^(k/2), k = 0..=16.
 pub fn magnitudes() -> Vec<f64> {
@@ -65,7 +65,11 @@ fn points_at(m: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
 /// 3D noise in f32 (on the interpreter and, when given, the GPU) against
 /// the f64 reference at the exact point, plain and (for periodic hashes)
 /// with coordinates reduced modulo the period in f64 first.
-pub fn magnitude(methods: &[&str], n: usize, gpu: Option<&crate::gpu::Gpu>) -> Vec<MagnitudeRow> {
+pub fn magnitude(
+    methods: &[&str],
+    n: usize,
+    gpu: Option<&salt_runtime::gpu::Gpu>,
+) -> Vec<MagnitudeRow> {
     let mut rows = Vec::new();
     for m in methods {
         let spec = Spec::parse(m).expect("study methods parse");
@@ -114,7 +118,7 @@ pub fn magnitude(methods: &[&str], n: usize, gpu: Option<&crate::gpu::Gpu>) -> V
 
 /// An eval kernel on the GPU at rows of points (`None` if it cannot run).
 fn run_gpu(
-    g: &crate::gpu::Gpu,
+    g: &salt_runtime::gpu::Gpu,
     k: &salt_compiler::ir::Kernel,
     pts: &[Vec<f64>],
 ) -> Option<Vec<f64>> {
@@ -129,7 +133,7 @@ fn run_gpu(
         .run(
             k,
             &m,
-            &crate::gpu::GpuBatch {
+            &salt_runtime::gpu::GpuBatch {
                 n,
                 inputs: &inputs,
                 uniforms: &[],
@@ -170,7 +174,7 @@ pub struct TextureRow {
 }
 
 /// Factored-texture error against Olano's exact noise (3D).
-pub fn texture_rate(n: usize, gpu: Option<&crate::gpu::Gpu>) -> Vec<TextureRow> {
+pub fn texture_rate(n: usize, gpu: Option<&salt_runtime::gpu::Gpu>) -> Vec<TextureRow> {
     let pts = crate::bench::points(3, n, 4242);
     let olano = Spec::parse("olano").expect("preset");
     let want: Vec<f64> = pts
@@ -300,7 +304,7 @@ pub fn measured_period(method: &str, axis: usize, max: u32) -> Option<u32> {
 /// A bump-mapped plane lit at a grazing angle, its displacement from the
 /// given noise method: a cubic fade's second-derivative jumps show as
 /// creases along the lattice in the shading.
-pub fn bump_image(method: &str, size: usize) -> Result<crate::render::Image, String> {
+pub fn bump_image(method: &str, size: usize) -> Result<salt_runtime::render::Image, String> {
     let src = "surface bumps() {
         point Pd = P + normalize(N) * 0.12 * noise(P * 4);
         normal Nf = faceforward(normalize(calculatenormal(Pd)), I);
@@ -318,8 +322,8 @@ pub fn bump_image(method: &str, size: usize) -> Result<crate::render::Image, Str
         .as_ref()
         .ok_or_else(|| c.render_diagnostics())?
         .kernel;
-    let scene = crate::scene::Scene::new(crate::scene::Primitive::Plane);
-    crate::render::render_default(k, &scene, size, size, 1, &RunOptions::default())
+    let scene = salt_runtime::scene::Scene::new(salt_runtime::scene::Primitive::Plane);
+    salt_runtime::render::render_default(k, &scene, size, size, 1, &RunOptions::default())
         .map_err(|e| e.to_string())
 }
 
@@ -382,7 +386,7 @@ pub fn agree(a: f32, b: f32) -> bool {
 }
 
 /// Every preset at every special input, on the interpreter and the GPU.
-pub fn special_inputs(gpu: Option<&crate::gpu::Gpu>) -> Vec<SpecialRow> {
+pub fn special_inputs(gpu: Option<&salt_runtime::gpu::Gpu>) -> Vec<SpecialRow> {
     let mut rows = Vec::new();
     for m in salt_compiler::noise::spec::PRESETS {
         let spec = Spec::parse(m).expect("preset");

@@ -26,7 +26,7 @@ use salt_runtime::scene::{Primitive, Scene};
 const N: usize = 4 * 1024 * 1024;
 
 fn points() -> Vec<Vec<f64>> {
-    salt_runtime::bench::points(3, N, 9)
+    salt_cli::bench::points(3, N, 9)
 }
 
 fn bench(c: &mut Criterion) {

@@ -25,7 +25,7 @@ fn noise(c: &mut Criterion) {
                 },
                 dim,
             );
-            let pts = salt_runtime::bench::points(dim, n, 1);
+            let pts = salt_cli::bench::points(dim, n, 1);
             let opts = RunOptions::default();
             g.throughput(Throughput::Elements(n as u64));
             g.bench_function(format!("{name}_{dim}d"), |b| {

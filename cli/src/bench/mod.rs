@@ -18,15 +18,15 @@
 pub mod chart;
 pub mod scenes;
 
-use crate::eval::eval_rows;
-use crate::gpu::{Gpu, GpuBatch};
-use crate::interp::RunOptions;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::naga_out;
 use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
 use salt_compiler::noise::{cost::cost, eval_kernel, reference};
+use salt_runtime::eval::eval_rows;
+use salt_runtime::gpu::{Gpu, GpuBatch};
+use salt_runtime::interp::RunOptions;
 use std::time::Instant;
 
 /// What to measure.

@@ -1,0 +1,142 @@
+//! The command line's shared arguments and their parsing.
+
+use clap::{Args, ValueEnum};
+use salt_compiler::ParamValue;
+use std::path::PathBuf;
+
+/// Options of every verb that reads shaders (as cpp takes them).
+#[derive(Args, Clone)]
+pub(crate) struct SourceArgs {
+    /// Add a directory to the #include search path.
+    #[arg(short = 'I', value_name = "DIR")]
+    pub(crate) include: Vec<PathBuf>,
+    /// Define a preprocessor macro: NAME or NAME=VALUE.
+    #[arg(short = 'D', value_name = "NAME[=VALUE]")]
+    pub(crate) define: Vec<String>,
+    /// Default noise method for noise calls that name none (`auto`:
+    /// the fastest measured evaluation within --tolerance).
+    #[arg(long, default_value = "perlin02")]
+    pub(crate) noise: String,
+    /// Max error (vs the exact f64 function) an `auto` noise method must meet.
+    #[arg(long, default_value_t = 1e-3)]
+    pub(crate) tolerance: f64,
+    /// A `salt bench` CSV for `auto` instead of the committed table.
+    #[arg(long, value_name = "CSV")]
+    pub(crate) noise_table: Option<PathBuf>,
+    /// Add a directory where RIB scenes' shaders are found (after the
+    /// RIB's own directory; -I directories are searched too).
+    #[arg(long = "shader-path", value_name = "DIR")]
+    pub(crate) shader_path: Vec<PathBuf>,
+}
+
+/// What the verbs that shade a scene (render, diff, debug) share.
+#[derive(Args, Clone)]
+pub(crate) struct ShadeArgs {
+    /// Override a shader parameter: NAME=VALUE (a number, 3 or 16 numbers separated by commas, or a string).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub(crate) params: Vec<String>,
+    /// The default scene's primitive (default: sphere).
+    #[arg(long, value_enum)]
+    pub(crate) scene: Option<SceneKind>,
+    #[command(flatten)]
+    pub(crate) src: SourceArgs,
+}
+
+/// What `--size` and `--samples` change in a RIB scene (its `Format` and
+/// `PixelSamples`).
+#[derive(Clone, Copy, Default)]
+pub(crate) struct RibOverrides {
+    pub(crate) size: Option<(usize, usize)>,
+    pub(crate) samples: Option<usize>,
+}
+
+impl RibOverrides {
+    /// The overrides a shading verb's flags give a RIB scene; the flags
+    /// that only make sense for one shader are errors.
+    pub(crate) fn from_flags(
+        size: Option<&str>,
+        samples: Option<usize>,
+        shade: &ShadeArgs,
+    ) -> Result<RibOverrides, String> {
+        if !shade.params.is_empty() || shade.scene.is_some() {
+            return Err("error: --param and --scene are for a single shader; a RIB scene gives its shaders' parameters and its geometry itself".into());
+        }
+        Ok(RibOverrides {
+            size: size.map(parse_size).transpose()?,
+            samples: samples.map(check_samples).transpose()?,
+        })
+    }
+}
+
+pub(crate) fn check_samples(n: usize) -> Result<usize, String> {
+    if n == 0 || n > 16 {
+        return Err("error: --samples must be between 1 and 16".into());
+    }
+    Ok(n)
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum EvalKind {
+    Snoise,
+    Noise,
+    Pnoise,
+    Cellnoise,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+pub(crate) enum Precision {
+    F32,
+    F64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum Emit {
+    Ast,
+    Ir,
+    Wgsl,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+pub(crate) enum Backend {
+    Auto,
+    Gpu,
+    Interp,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum SceneKind {
+    Sphere,
+    Plane,
+}
+
+pub(crate) fn parse_params(params: &[String]) -> Result<Vec<(String, ParamValue)>, String> {
+    params
+        .iter()
+        .map(|p| match p.split_once('=') {
+            Some((n, v)) => Ok((n.trim().to_string(), ParamValue::parse(v))),
+            None => Err(format!("error: --param expects NAME=VALUE, got `{p}`")),
+        })
+        .collect()
+}
+
+pub(crate) fn parse_pixel(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("error: --pixel expects X,Y (e.g. 128,64), got `{s}`");
+    let (a, b) = s.split_once(',').ok_or_else(bad)?;
+    Ok((
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+pub(crate) fn parse_size(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("error: --size expects WxH (e.g. 256x256), got `{s}`");
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: usize = a.trim().parse().map_err(|_| bad())?;
+    let h: usize = b.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(format!(
+            "error: image size {w}x{h} is out of range (1..16384 per side)"
+        ));
+    }
+    Ok((w, h))
+}

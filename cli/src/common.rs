@@ -1,0 +1,211 @@
+//! What the verbs share: compile options from the arguments, reading and
+//! compiling files, loading RIB scenes, and the one backend policy.
+
+use crate::args::{parse_params, Backend, RibOverrides, SceneKind, ShadeArgs, SourceArgs};
+use salt_compiler::{compile_source, CompileOptions, ParamValue};
+use salt_runtime::gpu::Gpu;
+use salt_runtime::interp::RunOptions;
+use salt_runtime::render::TextureCache;
+use salt_runtime::rib::render as rib_render;
+use salt_runtime::scene::{Primitive, Scene};
+use std::path::Path;
+
+pub(crate) const PRINTF_NOTE: &str =
+    "note: printf is dropped on the GPU; `salt debug FILE --pixel X,Y` prints it for one pixel";
+
+/// Iterations one loop may run per point on the GPU.
+pub(crate) const GPU_LOOP_BUDGET: u32 = 1_000_000;
+
+pub(crate) fn options(
+    src: &SourceArgs,
+    params: &[(String, ParamValue)],
+) -> Result<CompileOptions, String> {
+    let mut o = CompileOptions {
+        defines: src.define.clone(),
+        include_dirs: src.include.clone(),
+        ..Default::default()
+    };
+    o.lower.noise_method = src.noise.clone();
+    o.lower.params = params.to_vec();
+    if !(src.tolerance > 0.0 && src.tolerance.is_finite()) {
+        return Err(format!(
+            "error: --tolerance must be a positive number, not {}",
+            src.tolerance
+        ));
+    }
+    o.lower.tolerance = src.tolerance;
+    o.lower.noise_table = src.noise_table.as_deref().map(read).transpose()?;
+    Ok(o)
+}
+
+pub(crate) fn read(path: &Path) -> Result<String, String> {
+    std::fs::read(path)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))
+}
+
+pub(crate) fn compile(
+    path: &Path,
+    opts: &CompileOptions,
+) -> Result<salt_compiler::Compilation, String> {
+    let text = read(path)?;
+    let c = compile_source(&path.display().to_string(), &text, opts);
+    eprint!("{}", c.render_diagnostics());
+    if !c.ok() {
+        let n = c.diagnostics.error_count();
+        return Err(format!(
+            "error: {} failed with {n} error{}",
+            path.display(),
+            if n == 1 { "" } else { "s" }
+        ));
+    }
+    Ok(c)
+}
+
+/// The shader compiled with the parameter overrides, its scene, and run
+/// options whose texture search starts beside the shader.
+pub(crate) fn prepare(
+    file: &Path,
+    shade: &ShadeArgs,
+) -> Result<(salt_compiler::Compilation, Scene, RunOptions), String> {
+    let ps = parse_params(&shade.params)?;
+    let c = compile(file, &options(&shade.src, &ps)?)?;
+    let scene = Scene::new(match shade.scene.unwrap_or(SceneKind::Sphere) {
+        SceneKind::Sphere => Primitive::Sphere,
+        SceneKind::Plane => Primitive::Plane,
+    });
+    let opts = RunOptions {
+        textures: TextureCache::new(vec![file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()]),
+        ..RunOptions::default()
+    };
+    Ok((c, scene, opts))
+}
+
+pub(crate) fn runtime_error(
+    c: &salt_compiler::Compilation,
+    e: &salt_runtime::interp::RunError,
+) -> String {
+    e.render(&c.sources)
+}
+
+/// The GPU a `--backend` asks for: none for `interp`, an error for `gpu`
+/// without an adapter, and for `auto` without one a note that the work
+/// (`fallback`, e.g. "rendering with the interpreter") goes on without it.
+pub(crate) fn open_gpu(backend: Backend, fallback: &str) -> Result<Option<Gpu>, String> {
+    match backend {
+        Backend::Interp => Ok(None),
+        Backend::Gpu => Gpu::new().map(Some).map_err(|e| format!("error: {e}")),
+        Backend::Auto => Ok(Gpu::new()
+            .map_err(|e| {
+                let first = e.to_string().lines().next().unwrap_or("").to_string();
+                eprintln!("note: {first}; {fallback}");
+            })
+            .ok()),
+    }
+}
+
+/// The one backend policy of the verbs that shade: `interp` runs
+/// `on_interp`; `gpu` runs `on_gpu` and fails with its error; `auto` runs
+/// `on_gpu` when an adapter opens, and `on_interp` when none does or the
+/// GPU run fails, saying why on stderr.
+pub(crate) fn shade_with<T>(
+    backend: Backend,
+    on_gpu: impl FnOnce(&Gpu) -> Result<T, String>,
+    on_interp: impl FnOnce() -> Result<T, String>,
+) -> Result<T, String> {
+    let fallback = "rendering with the interpreter";
+    match open_gpu(backend, fallback)? {
+        None => on_interp(),
+        Some(gpu) => match on_gpu(&gpu) {
+            Ok(v) => Ok(v),
+            Err(e) if backend == Backend::Auto => {
+                let why = e.trim_start_matches("error: ");
+                eprintln!("note: {}; {fallback}", why.lines().next().unwrap_or(""));
+                on_interp()
+            }
+            Err(e) => Err(e),
+        },
+    }
+}
+
+pub(crate) fn is_rib(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e == "rib")
+}
+
+/// Reads a RIB scene and compiles its shaders; diagnostics are printed
+/// (with `explain_noise`, each `auto` noise choice too).
+pub(crate) fn load_rib(
+    path: &Path,
+    src: &SourceArgs,
+    explain_noise: bool,
+    ov: RibOverrides,
+) -> Result<rib_render::CompiledScene, String> {
+    let text = read(path)?;
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (mut scene, diags) =
+        salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
+    if let Some((w, h)) = ov.size {
+        (scene.width, scene.height) = (w, h);
+    }
+    if let Some(n) = ov.samples {
+        scene.pixel_samples = (n as f64, n as f64);
+    }
+    let failed = |n: usize| {
+        format!(
+            "error: {} failed with {n} error{}",
+            path.display(),
+            if n == 1 { "" } else { "s" }
+        )
+    };
+    eprint!("{}", diags.render(&sources));
+    if diags.has_errors() {
+        return Err(failed(diags.error_count()));
+    }
+    let mut shader_paths = src.shader_path.clone();
+    shader_paths.extend(src.include.iter().cloned());
+    let mut compile = options(src, &[])?;
+    compile.lower.explain_noise = explain_noise;
+    let opts = rib_render::SceneOptions {
+        shader_paths,
+        compile,
+    };
+    match rib_render::compile_scene(scene, path, sources, &opts) {
+        Ok(cs) => {
+            eprint!("{}", cs.warnings.render(&cs.sources));
+            Ok(cs)
+        }
+        Err((sources, diags)) => {
+            eprint!("{}", diags.render(&sources));
+            Err(failed(diags.error_count()))
+        }
+    }
+}
+
+/// A kernel's WGSL (its IR with the error when naga rejects the module).
+pub(crate) fn emit_wgsl(kernel: &salt_compiler::ir::Kernel) -> Result<String, String> {
+    if kernel.uses_printf() {
+        eprintln!("{PRINTF_NOTE}");
+    }
+    match salt_compiler::naga_out::emit(kernel) {
+        Ok(m) => Ok(m.wgsl),
+        Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => Err(format!(
+            "{}\nerror: {e}",
+            salt_compiler::ir::print_kernel(kernel)
+        )),
+        Err(e) => Err(format!("error: {e}")),
+    }
+}
+
+pub(crate) fn write_or_print(output: Option<&Path>, text: &str) -> Result<(), String> {
+    match output {
+        Some(p) => std::fs::write(p, text)
+            .map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! The `salt` command line: check, compile and render RenderMan shaders.
+//! This file is the command's grammar and dispatch; each verb lives in
+//! `verbs/`, what they share in `common.rs` and `args.rs`.
+
+mod args;
+mod common;
+mod verbs;
+
+use args::{Backend, Emit, EvalKind, Precision, ShadeArgs, SourceArgs};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "salt",
+    version,
+    about = "Salt: a RenderMan-style shading language compiler for procedural noise"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check shaders and print diagnostics (exit 1 on any error).
+    Check {
+        files: Vec<PathBuf>,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Compile a shader and print or write an intermediate form.
+    Compile {
+        file: PathBuf,
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "ir")]
+        emit: Emit,
+        /// Say which method each `auto` noise call got, and why.
+        #[arg(long)]
+        explain_noise: bool,
+        /// List what the kernel was specialized to (folded parameters,
+        /// emitted noise code and textures, derivatives), with
+        /// --explain-noise's notes.
+        #[arg(long)]
+        explain: bool,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Measure every noise method's speed and accuracy: DIR/bench.csv and
+    /// the chart DIR/speed_vs_accuracy.svg/.png.
+    Bench {
+        #[arg(long, default_value = "bench")]
+        out: PathBuf,
+        /// Small batches (65,536 points) for a run of under 2 minutes.
+        #[arg(long)]
+        quick: bool,
+        /// auto: the GPU when there is one, and the interpreter.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,4")]
+        dims: Vec<usize>,
+        /// Also write the table `--noise auto` reads to this file.
+        #[arg(long, value_name = "CSV")]
+        write_table: Option<PathBuf>,
+        /// Time these RIB scenes by phase instead (compile, visibility,
+        /// shading per backend): DIR/scenes.csv.
+        #[arg(long, value_name = "RIB", num_args = 1..)]
+        scenes: Vec<PathBuf>,
+    },
+    /// Render a surface shader on the default scene, or a RIB scene, to a
+    /// PNG (with alpha).
+    Render {
+        /// A shader (.sl) or a scene (.rib).
+        file: PathBuf,
+        /// The PNG to write (default: out.png; for a RIB scene, its
+        /// Display name with .png).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Image size, WxH (default 256x256; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        /// Samples per pixel along each axis, N x N (default 1; replaces a
+        /// RIB scene's PixelSamples).
+        #[arg(long)]
+        samples: Option<usize>,
+        #[command(flatten)]
+        shade: ShadeArgs,
+    },
+    /// Render a shader on the GPU and the interpreter and compare them per
+    /// pixel: max and RMS difference, and a heat map of where they differ.
+    Diff {
+        file: PathBuf,
+        /// Heat-map PNG (black = equal, up to white at the largest difference).
+        #[arg(short, long, default_value = "diff.png")]
+        output: PathBuf,
+        /// Image size, WxH (default 128x128; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
+        #[command(flatten)]
+        shade: ShadeArgs,
+    },
+    /// Where each noise method breaks down: coordinate magnitude, texture
+    /// density, smoothness, periods. CSVs and charts under DIR.
+    Stability {
+        #[arg(long, default_value = "stability")]
+        out: PathBuf,
+        /// Fewer points per measurement (under 2 minutes).
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Trace a shader with the interpreter: every statement one pixel
+    /// executes (`--pixel X,Y`), or the pixels whose outputs are NaN or
+    /// infinite and where the first bad value came from (`--nan`).
+    Debug {
+        file: PathBuf,
+        /// The pixel to trace, X,Y (0,0 is the top left).
+        #[arg(long, value_name = "X,Y")]
+        pixel: Option<String>,
+        /// Find non-finite pixels, write their mask and explain the first.
+        #[arg(long)]
+        nan: bool,
+        /// Only list assignments to these variables (comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        watch: Vec<String>,
+        /// Print the trace as JSON.
+        #[arg(long)]
+        json: bool,
+        /// The mask PNG written by --nan.
+        #[arg(short, long, default_value = "nan_mask.png")]
+        output: PathBuf,
+        /// Image size, WxH (default 256x256; replaces a RIB scene's Format).
+        #[arg(long)]
+        size: Option<String>,
+        #[command(flatten)]
+        shade: ShadeArgs,
+    },
+    /// Evaluate a noise function at points: CSV in (x[,y[,z[,w]]], then
+    /// periods for pnoise), CSV out (the inputs and the value).
+    Eval {
+        /// Noise method: a preset or a combination (e.g. olano:hash=perm256).
+        #[arg(long, default_value = "perlin02")]
+        noise: String,
+        #[arg(long, default_value_t = 3)]
+        dim: usize,
+        /// Which function: snoise (signed, default), noise, pnoise, cellnoise.
+        #[arg(long, value_enum, default_value = "snoise")]
+        kind: EvalKind,
+        /// The points; standard input when absent.
+        #[arg(long)]
+        points: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: Precision,
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        /// Round noise-texture filter weights to 8 bits (as most GPUs do).
+        #[arg(long)]
+        quantize_filter: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            if !msg.is_empty() {
+                eprintln!("{msg}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Check { files, src } => verbs::check::run(&files, &src),
+        Command::Stability { out, quick } => verbs::stability::run(&out, quick),
+        Command::Bench {
+            out,
+            quick,
+            backend,
+            dims,
+            write_table,
+            scenes,
+        } => {
+            if scenes.is_empty() {
+                verbs::bench::run(&out, quick, backend, &dims, write_table.as_deref())
+            } else {
+                verbs::bench::scenes(&out, &scenes, backend)
+            }
+        }
+        Command::Compile {
+            file,
+            output,
+            emit,
+            explain_noise,
+            explain,
+            src,
+        } => verbs::compile::run(&file, output, emit, explain_noise, explain, &src),
+        Command::Diff {
+            file,
+            output,
+            size,
+            shade,
+        } => verbs::diff::run(&file, &output, size.as_deref(), &shade),
+        Command::Debug {
+            file,
+            pixel,
+            nan,
+            watch,
+            json,
+            output,
+            size,
+            shade,
+        } => verbs::debug::run(
+            &file,
+            pixel,
+            nan,
+            &watch,
+            json,
+            &output,
+            size.as_deref(),
+            &shade,
+        ),
+        Command::Eval {
+            noise,
+            dim,
+            kind,
+            points,
+            precision,
+            backend,
+            quantize_filter,
+        } => verbs::eval::run(
+            &noise,
+            dim,
+            kind,
+            points.as_deref(),
+            precision,
+            backend,
+            quantize_filter,
+        ),
+        Command::Render {
+            file,
+            output,
+            size,
+            backend,
+            samples,
+            shade,
+        } => verbs::render::run(&file, output, size.as_deref(), backend, samples, &shade),
+    }
+}

@@ -1,0 +1,93 @@
+//! `salt bench`: every noise method's speed and accuracy, or RIB scenes
+//! timed by phase (`--scenes`).
+
+use crate::args::Backend;
+use crate::common::open_gpu;
+use std::path::{Path, PathBuf};
+
+/// `salt bench --scenes`.
+pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result<(), String> {
+    let gpu = open_gpu(backend, "no GPU rows")?;
+    let paths: Vec<&Path> = scenes.iter().map(PathBuf::as_path).collect();
+    let rows = salt_cli::bench::scenes::run(
+        &paths,
+        gpu.as_ref(),
+        backend != Backend::Gpu,
+        &Default::default(),
+    )?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let file = out.join("scenes.csv");
+    std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
+        .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
+    eprintln!(
+        "{:<10} {:<7} {:>9} {:>10} {:>12} {:>10} {:>12}",
+        "scene", "backend", "points", "compile ms", "visibility ms", "shade ms", "points/s"
+    );
+    for r in &rows {
+        eprintln!(
+            "{:<10} {:<7} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0}",
+            r.scene,
+            r.backend,
+            r.points,
+            r.compile_ms,
+            r.visibility_ms,
+            r.shade_ms,
+            r.points as f64 / (r.shade_ms / 1e3)
+        );
+    }
+    eprintln!("wrote {}", file.display());
+    Ok(())
+}
+
+pub(crate) fn run(
+    out: &Path,
+    quick: bool,
+    backend: Backend,
+    dims: &[usize],
+    table: Option<&Path>,
+) -> Result<(), String> {
+    use salt_cli::bench;
+    if dims.is_empty() || dims.iter().any(|d| !(1..=4).contains(d)) {
+        return Err("error: --dims takes dimensions 1 to 4 (e.g. 1,2,3,4)".into());
+    }
+    let gpu = open_gpu(backend, "no GPU rows")?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let opts = bench::BenchOptions {
+        quick,
+        gpu: gpu.is_some(),
+        interp: backend != Backend::Gpu,
+        dims: dims.to_vec(),
+    };
+    let rows = bench::run(&opts, gpu.as_ref());
+    let write = |p: PathBuf, text: String| {
+        std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
+    };
+    write(out.join("bench.csv"), bench::csv(&rows))?;
+    if let Some(t) = table {
+        write(t.to_path_buf(), bench::auto_table(&rows))?;
+    }
+    match bench::chart::write(out, &rows, dims) {
+        Ok(()) => eprintln!(
+            "wrote {0}/bench.csv ({1} rows), {0}/speed_vs_accuracy.svg and .png",
+            out.display(),
+            rows.len()
+        ),
+        Err(e) => eprintln!(
+            "wrote {}/bench.csv ({} rows); no chart: {e}",
+            out.display(),
+            rows.len()
+        ),
+    }
+    for &d in dims {
+        let front = bench::chart::pareto(&bench::chart::points(&rows, d));
+        let names: Vec<String> = front.iter().map(|p| p.0.replace(';', ",")).collect();
+        eprintln!(
+            "Pareto front {d}D ({}): {}",
+            bench::chart::speed_backend(&rows),
+            names.join(" < ")
+        );
+    }
+    Ok(())
+}

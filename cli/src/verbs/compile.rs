@@ -1,0 +1,208 @@
+//! `salt compile`: a shader's or a RIB scene's kernels as IR, WGSL or
+//! AST, and `--explain`: what each kernel was specialized to.
+
+use crate::args::{Emit, RibOverrides, SourceArgs};
+use crate::common::{compile, emit_wgsl, is_rib, load_rib, options, write_or_print};
+use salt_compiler::ParamValue;
+use salt_runtime::rib::render as rib_render;
+use std::path::{Path, PathBuf};
+
+pub(crate) fn run(
+    file: &Path,
+    output: Option<PathBuf>,
+    emit: Emit,
+    explain_noise: bool,
+    explain: bool,
+    src: &SourceArgs,
+) -> Result<(), String> {
+    if is_rib(file) {
+        return compile_rib(file, output.as_deref(), emit, explain, explain_noise, src);
+    }
+    let mut opts = options(src, &[])?;
+    opts.lower.explain_noise = explain_noise || explain;
+    let c = compile(file, &opts)?;
+    if explain {
+        eprint!("{}", explain_shader(c.shader.as_ref().expect("ok")));
+    }
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let text = match emit {
+        Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
+        Emit::Ir => salt_compiler::ir::print_kernel(kernel),
+        Emit::Wgsl => emit_wgsl(kernel)?,
+    };
+    write_or_print(output.as_deref(), &text)
+}
+
+/// `salt compile SCENE.rib`: each object's connected kernel (IR or WGSL,
+/// one after the other), and with `--explain` what each was specialized
+/// to by the scene.
+pub(crate) fn compile_rib(
+    path: &Path,
+    output: Option<&Path>,
+    emit: Emit,
+    explain: bool,
+    explain_noise: bool,
+    src: &SourceArgs,
+) -> Result<(), String> {
+    let cs = load_rib(path, src, explain || explain_noise, RibOverrides::default())?;
+    let mut text = String::new();
+    for (i, (o, kernel)) in cs.scene.objects.iter().zip(&cs.kernels).enumerate() {
+        let at = cs.sources.location(o.span);
+        if explain {
+            eprint!("{}", explain_object(&cs, i));
+        }
+        let body = match emit {
+            Emit::Ast => return Err("error: --emit ast is for one shader, not a RIB scene".into()),
+            Emit::Ir => salt_compiler::ir::print_kernel(kernel),
+            Emit::Wgsl => emit_wgsl(kernel)?,
+        };
+        text.push_str(&format!("// object {} ({at})\n{body}\n", i + 1));
+    }
+    write_or_print(output, &text)
+}
+
+/// What object `i`'s kernel connects and what the scene folded into it.
+fn explain_object(cs: &rib_render::CompiledScene, i: usize) -> String {
+    let o = &cs.scene.objects[i];
+    let a = &o.attributes;
+    let mut out = format!(
+        "explain: object {} ({})\n",
+        i + 1,
+        cs.sources.location(o.span)
+    );
+    let shaders: Vec<(&str, &salt_runtime::rib::ShaderRef)> = [
+        ("displacement", a.displacement.as_ref()),
+        ("surface", a.surface.as_ref()),
+        ("atmosphere", a.atmosphere.as_ref()),
+    ]
+    .into_iter()
+    .filter_map(|(role, r)| r.map(|r| (role, r)))
+    .chain(
+        a.lights
+            .iter()
+            .map(|&l| ("light", &cs.scene.lights[l].shader)),
+    )
+    .collect();
+    if a.surface.is_none() {
+        out.push_str("  surface: defaultsurface (the object names none)\n");
+    }
+    for (role, r) in shaders {
+        let show = |v: &ParamValue| match v {
+            ParamValue::Float(f) => f.to_string(),
+            ParamValue::Str(s) => format!("{s:?}"),
+            ParamValue::Triple(t) => format!("({}, {}, {})", t[0], t[1], t[2]),
+            ParamValue::Matrix(m) => format!("{m:?}"),
+            ParamValue::Array(a) => format!("{a:?}"),
+        };
+        let values: Vec<String> = r
+            .params
+            .iter()
+            .map(|(n, v)| format!("{n} = {}", show(v)))
+            .collect();
+        out.push_str(&format!(
+            "  {role} `{}`: values folded as constants: {}\n",
+            r.name,
+            if values.is_empty() {
+                "none (defaults)".into()
+            } else {
+                values.join(", ")
+            }
+        ));
+    }
+    let mut spaces: Vec<&str> = cs.spaces[i].keys().map(String::as_str).collect();
+    spaces.sort_unstable();
+    out.push_str(&format!(
+        "  coordinate systems folded as constants: {}\n",
+        spaces.join(", ")
+    ));
+    out.push_str(&explain_kernel(&cs.kernels[i]));
+    out
+}
+
+/// `salt compile --explain`: what the kernel holds and what it left out.
+fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
+    let mut out = format!("explain: {} shader `{}`\n", sh.kind.name(), sh.name);
+    let params: Vec<String> = sh
+        .params
+        .iter()
+        .map(|p| format!("{}{}", p.name, if p.bound { " (bound)" } else { "" }))
+        .collect();
+    out.push_str(&format!(
+        "  parameters folded into the kernel as constants: {}\n",
+        if params.is_empty() {
+            "none".into()
+        } else {
+            params.join(", ")
+        }
+    ));
+    out.push_str(&explain_kernel(&sh.kernel));
+    out
+}
+
+/// The noise code, textures, derivative code and size of a kernel.
+fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
+    let mut out = String::new();
+    let (twins, helpers): (Vec<&str>, Vec<&str>) = k
+        .functions()
+        .iter()
+        .map(|f| f.name.as_str())
+        .partition(|n| n.ends_with("_d"));
+    out.push_str(&format!(
+        "  noise code emitted (only the method x kind x dimension the shader calls): {}\n",
+        if helpers.is_empty() {
+            "none".into()
+        } else {
+            helpers.join(", ")
+        }
+    ));
+    let textures: Vec<String> = k
+        .noise_textures()
+        .iter()
+        .map(|t| {
+            format!(
+                "{0}x{0} texels ({1} per lattice unit)",
+                61 * t.texels_per_unit,
+                t.texels_per_unit
+            )
+        })
+        .collect();
+    out.push_str(&format!(
+        "  noise textures created: {}\n",
+        if textures.is_empty() {
+            "none".into()
+        } else {
+            textures.join(", ")
+        }
+    ));
+    let tangents: Vec<String> = k
+        .inputs()
+        .iter()
+        .filter(|i| matches!(i.kind, salt_compiler::ir::InputKind::Tangent { .. }))
+        .map(|i| i.name())
+        .collect();
+    if tangents.is_empty() && twins.is_empty() {
+        out.push_str("  derivatives: none needed (no tangent code)\n");
+    } else {
+        out.push_str(&format!(
+            "  derivatives: tangent inputs {}; tangent twins of noise code: {}\n",
+            if tangents.is_empty() {
+                "none".into()
+            } else {
+                tangents.join(", ")
+            },
+            if twins.is_empty() {
+                "none".into()
+            } else {
+                twins.join(", ")
+            }
+        ));
+    }
+    out.push_str(&format!(
+        "  kernel: {} expressions, {} statements, {} inputs, {} outputs\n",
+        k.exprs().len(),
+        k.stmt_count(),
+        k.inputs().len(),
+        k.outputs().len()
+    ));
+    out
+}

@@ -1,0 +1,118 @@
+//! `salt eval`: a noise function at points, CSV in and CSV out.
+
+use crate::args::{Backend, EvalKind, Precision};
+use crate::common::{open_gpu, read, GPU_LOOP_BUDGET};
+use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
+use salt_runtime::interp::RunOptions;
+use std::path::Path;
+
+pub(crate) fn run(
+    noise: &str,
+    dim: usize,
+    kind: EvalKind,
+    points: Option<&Path>,
+    precision: Precision,
+    backend: Backend,
+    quantize: bool,
+) -> Result<(), String> {
+    use salt_compiler::ir::NoiseKind;
+    if !(1..=4).contains(&dim) {
+        return Err(format!("error: --dim must be 1, 2, 3 or 4, not {dim}"));
+    }
+    let spec = salt_compiler::noise::spec::Spec::parse(noise).map_err(|e| format!("error: {e}"))?;
+    let kind = match kind {
+        EvalKind::Snoise => NoiseKind::Snoise,
+        EvalKind::Noise => NoiseKind::Noise,
+        EvalKind::Pnoise => NoiseKind::Pnoise,
+        EvalKind::Cellnoise => NoiseKind::Cell,
+    };
+    let text = match points {
+        Some(p) => read(p)?,
+        None => {
+            let mut s = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+                .map_err(|e| format!("error: cannot read standard input: {e}"))?;
+            s
+        }
+    };
+    let columns = if kind == NoiseKind::Pnoise {
+        2 * dim
+    } else {
+        dim
+    };
+    let (header, rows) = salt_runtime::eval::parse_csv(&text, columns).map_err(|e| {
+        format!(
+            "error: {}: {e}",
+            points
+                .map(|p| p.display().to_string())
+                .unwrap_or("<stdin>".into())
+        )
+    })?;
+    let kernel = salt_compiler::noise::eval_kernel(&spec, kind, dim);
+    let opts = RunOptions {
+        quantize_filter_weights: quantize,
+        ..RunOptions::default()
+    };
+    let gpu = match (backend, precision) {
+        (Backend::Interp, _) => None,
+        (Backend::Gpu, Precision::F64) => {
+            return Err(
+                "error: --precision f64 runs on the interpreter only (use --backend interp)".into(),
+            )
+        }
+        (Backend::Auto, Precision::F64) => None,
+        (b, _) => open_gpu(b, "evaluating with the interpreter")?,
+    };
+    let values = match (&gpu, precision) {
+        (Some(g), _) => gpu_eval(g, &kernel, &rows).map_err(|e| format!("error: {e}"))?,
+        (None, Precision::F32) => salt_runtime::eval::eval_rows::<f32>(&kernel, &rows, &opts)
+            .map_err(|e| format!("error: {e}"))?,
+        (None, Precision::F64) => salt_runtime::eval::eval_rows::<f64>(&kernel, &rows, &opts)
+            .map_err(|e| format!("error: {e}"))?,
+    };
+    let mut out = String::new();
+    let names = ["x", "y", "z", "w"];
+    let head = header
+        .map(|h| h.split(',').take(columns).collect::<Vec<_>>().join(","))
+        .unwrap_or_else(|| {
+            let mut v: Vec<String> = names[..dim].iter().map(|s| s.to_string()).collect();
+            if kind == NoiseKind::Pnoise {
+                v.extend(names[..dim].iter().map(|s| format!("p{s}")));
+            }
+            v.join(",")
+        });
+    out.push_str(&format!("{head},value\n"));
+    for (r, v) in rows.iter().zip(values) {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        out.push_str(&format!("{},{v:?}\n", cells.join(",")));
+    }
+    print!("{out}");
+    Ok(())
+}
+
+/// Evaluates a float-input, one-output kernel on the GPU.
+fn gpu_eval(
+    g: &Gpu,
+    kernel: &salt_compiler::ir::Kernel,
+    rows: &[Vec<f64>],
+) -> Result<Vec<f64>, GpuError> {
+    let m = salt_compiler::naga_out::emit(kernel)?;
+    let n = rows.len();
+    let src = salt_runtime::eval::Rows::new(kernel, rows);
+    let (inputs, uniforms) = salt_runtime::kernel::pack(kernel, &m.layout, &src, n)
+        .map_err(|e| GpuError::Unsupported(e.to_string()))?;
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let out = g.run(
+        kernel,
+        &m,
+        &GpuBatch {
+            n,
+            inputs: &inputs,
+            uniforms: &uniforms,
+            point_ids: &ids,
+            textures: None,
+        },
+        GPU_LOOP_BUDGET,
+    )?;
+    Ok(out[..n].iter().map(|v| *v as f64).collect())
+}

@@ -1,0 +1,83 @@
+//! `salt render`: a shader on the default scene, or a RIB scene, to a PNG.
+
+use crate::args::{check_samples, parse_size, Backend, RibOverrides, ShadeArgs, SourceArgs};
+use crate::common::{
+    is_rib, load_rib, prepare, runtime_error, shade_with, GPU_LOOP_BUDGET, PRINTF_NOTE,
+};
+use salt_runtime::render;
+use salt_runtime::rib::render as rib_render;
+use std::path::{Path, PathBuf};
+
+pub(crate) fn run(
+    file: &Path,
+    output: Option<PathBuf>,
+    size: Option<&str>,
+    backend: Backend,
+    samples: Option<usize>,
+    shade: &ShadeArgs,
+) -> Result<(), String> {
+    if is_rib(file) {
+        let ov = RibOverrides::from_flags(size, samples, shade)?;
+        return render_rib(file, output, backend, &shade.src, ov);
+    }
+    let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
+    let (w, h) = parse_size(size.unwrap_or("256x256"))?;
+    let samples = check_samples(samples.unwrap_or(1))?;
+    if w * h * samples * samples > render::MAX_POINTS {
+        return Err(format!(
+            "error: {w}x{h} with {samples}x{samples} samples is more than {} shading points",
+            render::MAX_POINTS
+        ));
+    }
+    let (c, scene, opts) = prepare(file, shade)?;
+    let shader = c.shader.as_ref().expect("ok");
+    let pts = render::shading_points(&scene, w, h, samples);
+    if backend != Backend::Interp && shader.kernel.uses_printf() {
+        eprintln!("{PRINTF_NOTE}");
+    }
+    let img = shade_with(
+        backend,
+        |gpu| {
+            let textures = Some(&opts.textures);
+            render::shade_gpu(gpu, &shader.kernel, &scene, &pts, GPU_LOOP_BUDGET, textures)
+                .map_err(|e| format!("error: {e}\n  help: use --backend interp"))
+        },
+        || {
+            render::shade_interp::<f32>(&shader.kernel, &scene, &pts, &opts)
+                .map(|r| r.0)
+                .map_err(|e| runtime_error(&c, &e))
+        },
+    )?;
+    img.save_png(&output).map_err(|e| format!("error: {e}"))?;
+    eprintln!("wrote {} ({w}x{h})", output.display());
+    Ok(())
+}
+
+/// `salt render SCENE.rib`.
+fn render_rib(
+    path: &Path,
+    output: Option<PathBuf>,
+    backend: Backend,
+    src: &SourceArgs,
+    ov: RibOverrides,
+) -> Result<(), String> {
+    let cs = load_rib(path, src, false, ov)?;
+    let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
+    let start = std::time::Instant::now();
+    let img = shade_with(
+        backend,
+        |g| rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)),
+        || rib_render::render(&cs, salt_runtime::api::Backend::Interpreter),
+    )?;
+    img.save_png(&output).map_err(|e| format!("error: {e}"))?;
+    let (sx, sy) = rib_render::samples(&cs.scene);
+    eprintln!(
+        "wrote {} ({}x{}, {sx}x{sy} samples, {} object(s), {:.2} s)",
+        output.display(),
+        img.width,
+        img.height,
+        cs.scene.objects.len(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

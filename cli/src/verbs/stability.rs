@@ -1,0 +1,200 @@
+//! `salt stability`: where each noise method breaks down.
+
+use salt_runtime::gpu::Gpu;
+use std::path::Path;
+
+/// The methods of the spectrum and statistics study.
+const SPECTRUM_METHODS: &[&str] = &["value", "value-cubic", "perlin85", "perlin02", "olano"];
+
+/// The methods of the magnitude study.
+const MAGNITUDE_METHODS: &[&str] = &[
+    "perlin02",
+    "perlin85",
+    "value",
+    "olano",
+    "perlin02:hash=mod289",
+    "perlin02:hash=pcg",
+];
+
+pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
+    use salt_cli::stability as st;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    let write = |name: &str, text: String| {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
+    };
+    let gpu = Gpu::new()
+        .map_err(|e| {
+            eprintln!(
+                "note: {}; interpreter only",
+                e.to_string().lines().next().unwrap_or("")
+            )
+        })
+        .ok();
+    let n = if quick { 2_000 } else { 20_000 };
+    let mag = st::magnitude(MAGNITUDE_METHODS, n, gpu.as_ref());
+    let mut csv = String::from("method,backend,magnitude,mitigated,rms_error,max_error\n");
+    for r in &mag {
+        csv.push_str(&format!(
+            "{},{},{:e},{},{:e},{:e}\n",
+            r.method, r.backend, r.magnitude, r.mitigated, r.rms, r.max
+        ));
+    }
+    write("magnitude.csv", csv)?;
+    eprintln!("magnitude where the f32 RMS error first exceeds 1e-3 / 1e-1 (plain; reduced by the period):");
+    let show = |m: Option<f64>| m.map_or("> 1e8".to_string(), |v| format!("{v:.0e}"));
+    for m in MAGNITUDE_METHODS {
+        let has_period = mag.iter().any(|r| r.method == *m && r.mitigated);
+        let b = |mit, t| {
+            if mit && !has_period {
+                "n/a (no period)".to_string()
+            } else {
+                show(st::breakdown(&mag, m, "interp", mit, t))
+            }
+        };
+        eprintln!(
+            "  {m:<22} {} / {};  {} / {}",
+            b(false, 1e-3),
+            b(false, 1e-1),
+            b(true, 1e-3),
+            b(true, 1e-1)
+        );
+    }
+    let tex = st::texture_rate(if quick { 5_000 } else { 50_000 }, gpu.as_ref());
+    let mut csv = String::from("texels,mode,rms_error,max_error\n");
+    for r in &tex {
+        csv.push_str(&format!(
+            "{},{},{:e},{:e}\n",
+            r.texels, r.mode, r.rms, r.max
+        ));
+    }
+    write("texture_rate.csv", csv)?;
+    let lines = if quick { 20 } else { 200 };
+    let mut csv = String::from("method,fade,max_second_derivative_jump\n");
+    for (m, fade) in [("perlin85", "cubic"), ("perlin02", "quintic")] {
+        let j = st::second_derivative_jump(m, lines);
+        eprintln!("second-derivative jump across cell faces, {m} ({fade} fade): {j:.3e}");
+        csv.push_str(&format!("{m},{fade},{j:e}\n"));
+    }
+    write("smoothness.csv", csv)?;
+    let mut csv = String::from("method,hash,period_x,period_y,period_z\n");
+    for (m, hash) in [
+        ("perlin02", "perm256"),
+        ("olano", "mod61"),
+        ("perlin02:hash=mod289", "mod289"),
+        ("perlin02:hash=pcg", "pcg"),
+    ] {
+        let p: Vec<String> = (0..3)
+            .map(|axis| st::measured_period(m, axis, 300).map_or("none".into(), |p| p.to_string()))
+            .collect();
+        eprintln!(
+            "period along x, y, z of {m} ({hash}): {} (none: not up to 300)",
+            p.join(", ")
+        );
+        csv.push_str(&format!("{},{hash},{}\n", m.replace(',', ";"), p.join(",")));
+    }
+    write("periods.csv", csv)?;
+    let mut csv = String::from("method,hash,corr_1d_noise_x_noise_minus_x\n");
+    for (m, hash) in [
+        ("perlin02", "perm256"),
+        ("olano", "mod61"),
+        ("perlin02:hash=mod61", "mod61"),
+        ("perlin02:hash=pcg", "pcg"),
+    ] {
+        let c = st::mirror_correlation(m, n);
+        eprintln!("corr(noise(x), noise(-x)) in 1D of {m} ({hash}): {c:+.3}");
+        csv.push_str(&format!("{},{hash},{c}\n", m.replace(',', ";")));
+    }
+    eprintln!(
+        "x^2 mod 61 takes {} distinct values on 0..61",
+        st::mod61_range()
+    );
+    write("mirror.csv", csv)?;
+    let mut spectra = Vec::new();
+    let mut csv = String::from("method,dim,frequency,power\n");
+    let mut summary = String::from(
+        "method,dim,power_below_0.25,power_above_1,anisotropy_axes_over_diagonals,mean,variance,min,max\n",
+    );
+    let mut hist = String::from("method,dim,bin_low,count\n");
+    for m in SPECTRUM_METHODS {
+        for dim in 1..=4 {
+            let stats = st::statistics(m, dim, n);
+            for (b, c) in stats.histogram.iter().enumerate() {
+                hist.push_str(&format!("{m},{dim},{:.1},{c}\n", -1.2 + 0.1 * b as f64));
+            }
+            // Spectra of 2D slices exist from 2D noise up.
+            let (low, high, aniso) = if dim >= 2 {
+                let power = st::power_spectrum(m, dim);
+                let radial = st::radial(&power);
+                for (f, p) in &radial {
+                    csv.push_str(&format!("{m},{dim},{f},{p:e}\n"));
+                }
+                if dim == 3 {
+                    spectra.push((m.to_string(), radial));
+                }
+                (
+                    st::power_below(&power, 0.25),
+                    1.0 - st::power_below(&power, 1.0),
+                    st::anisotropy(&power),
+                )
+            } else {
+                (f64::NAN, f64::NAN, f64::NAN)
+            };
+            if dim == 3 {
+                eprintln!(
+                    "{m:<12} 3D: power below 0.25 cycles/unit {low:.3}, above 1 {high:.4}; anisotropy {aniso:.3}; mean {:+.4} variance {:.4} range [{:.3}, {:.3}]",
+                    stats.mean, stats.variance, stats.min, stats.max
+                );
+            }
+            summary.push_str(&format!(
+                "{m},{dim},{low},{high},{aniso},{},{},{},{}\n",
+                stats.mean, stats.variance, stats.min, stats.max
+            ));
+        }
+    }
+    write("spectrum.csv", csv)?;
+    write("spectrum_summary.csv", summary)?;
+    write("histogram.csv", hist)?;
+    let special = st::special_inputs(gpu.as_ref());
+    let mut csv = String::from("method,input,interp,gpu,agree\n");
+    let mut disagree = 0;
+    for r in &special {
+        let ok = r.gpu.is_none_or(|g| st::agree(r.interp, g));
+        disagree += usize::from(!ok);
+        csv.push_str(&format!(
+            "{},{},{},{},{}\n",
+            r.method,
+            r.input,
+            r.interp,
+            r.gpu.map_or("-".into(), |g| g.to_string()),
+            ok
+        ));
+    }
+    write("special_inputs.csv", csv)?;
+    eprintln!(
+        "special inputs: {} results, {disagree} where the backends disagree{}",
+        special.len(),
+        if gpu.is_none() { " (no GPU)" } else { "" }
+    );
+    let size = if quick { 128 } else { 384 };
+    for m in ["perlin85", "perlin02"] {
+        st::bump_image(m, size)?
+            .save_png(&out.join(format!("bump_{m}.png")))
+            .map_err(|e| format!("error: {e}"))?;
+    }
+    match st::chart::magnitude(out, &mag, MAGNITUDE_METHODS)
+        .and_then(|_| st::chart::texture_rate(out, &tex))
+        .and_then(|_| st::chart::spectrum(out, &spectra))
+    {
+        Ok(()) => eprintln!(
+            "wrote the studies' CSVs, charts and bump images under {}",
+            out.display()
+        ),
+        Err(e) => eprintln!(
+            "wrote the studies' CSVs and bump images under {}; no charts: {e}",
+            out.display()
+        ),
+    }
+    Ok(())
+}
