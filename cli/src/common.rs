@@ -84,12 +84,17 @@ pub(crate) fn prepare(
     Ok((c, scene, opts))
 }
 
+/// An interpreter error as the CLI shows it: the diagnostic at its place
+/// in the shader, or an `error:` line.
 pub(crate) fn runtime_error(
     c: &salt_compiler::Compilation,
     e: &salt_runtime::interp::RunError,
 ) -> String {
     e.render(&c.sources)
+        .unwrap_or_else(|| format!("error: {e}"))
 }
+
+pub(crate) use salt_cli::scene_error;
 
 /// The GPU a `--backend` asks for: none for `interp`, an error for `gpu`
 /// without an adapter, and for `auto` without one a note that the work

@@ -7,3 +7,14 @@
 pub mod bench;
 mod plot;
 pub mod stability;
+
+use salt_runtime::rib::render::SceneError;
+
+/// A scene's error as the command shows it: the diagnostic at its place
+/// in a shader, or an `error:` line.
+pub fn scene_error(e: SceneError) -> String {
+    match &e {
+        SceneError::Run { error, rendered } if error.diagnostic().is_some() => rendered.clone(),
+        _ => format!("error: {e}"),
+    }
+}

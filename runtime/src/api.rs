@@ -84,10 +84,9 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 fn run_error(shader: &CompiledShader, error: RunError) -> Error {
-    let rendered = match error.diagnostic() {
-        Some(_) => error.render(shader.sources()),
-        None => error.to_string(),
-    };
+    let rendered = error
+        .render(shader.sources())
+        .unwrap_or_else(|| error.to_string());
     Error::Run { error, rendered }
 }
 

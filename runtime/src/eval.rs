@@ -56,9 +56,30 @@ pub fn eval_rows<R: Real>(
     Ok(run.output(0, 1).iter().map(|v| v.to_f64()).collect())
 }
 
+/// A CSV line that is not `columns` numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CsvError {
+    /// 1-based.
+    pub line: usize,
+    pub columns: usize,
+    pub text: String,
+}
+
+impl std::fmt::Display for CsvError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "line {}: expected {} numbers, got `{}`",
+            self.line, self.columns, self.text
+        )
+    }
+}
+
+impl std::error::Error for CsvError {}
+
 /// Parses CSV rows of numbers; a first line that is not numeric is a
-/// header. Returns (header, rows) or a message naming the bad line.
-pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<f64>>), String> {
+/// header. Returns (header, rows) or the bad line.
+pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<f64>>), CsvError> {
     let mut header = None;
     let mut rows = Vec::new();
     for (i, line) in text.lines().enumerate() {
@@ -79,10 +100,11 @@ pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<
                 header = Some(line.to_string())
             }
             _ => {
-                return Err(format!(
-                    "line {}: expected {columns} numbers, got `{line}`",
-                    i + 1
-                ))
+                return Err(CsvError {
+                    line: i + 1,
+                    columns,
+                    text: line.to_string(),
+                })
             }
         }
     }

@@ -16,3 +16,4 @@ pub use salt_compiler::linalg;
 pub mod render;
 pub mod rib;
 pub mod scene;
+pub mod texture;

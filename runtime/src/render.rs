@@ -1,7 +1,7 @@
 //! Rendering an image: visibility (CPU) -> a buffer of shading points ->
 //! the kernel on a backend -> pixels.
 
-use crate::interp::{self, Real, RunError, RunOptions};
+use crate::interp::{Real, RunError, RunOptions};
 use crate::kernel::{self, Values};
 use crate::scene::{Hit, Scene};
 use salt_compiler::ir::Kernel;
@@ -28,7 +28,7 @@ impl Image {
             .collect()
     }
 
-    pub fn save_png(&self, path: &std::path::Path) -> Result<(), String> {
+    pub fn save_png(&self, path: &std::path::Path) -> Result<(), SaveError> {
         image::save_buffer(
             path,
             &self.to_rgba8(),
@@ -36,9 +36,29 @@ impl Image {
             self.height as u32,
             image::ColorType::Rgba8,
         )
-        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+        .map_err(|e| SaveError {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })
     }
 }
+
+/// An image that could not be written.
+#[derive(Debug)]
+pub struct SaveError {
+    pub path: std::path::PathBuf,
+    pub reason: String,
+}
+
+impl std::fmt::Display for SaveError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write `{}`: {}", self.path.display(), self.reason)
+    }
+}
+
+impl std::error::Error for SaveError {}
+
+impl Image {}
 
 /// The shading points of one image: per point, the hit (a default one for
 /// samples that see nothing) and whether it is covered.
@@ -231,7 +251,7 @@ pub fn render_default(
     shade_interp::<f32>(kernel, scene, &pts, opts).map(|r| r.0)
 }
 
-pub use interp::texture::TextureCache;
+pub use crate::texture::TextureCache;
 
 /// The point ids `random()` sees (the same on both backends).
 pub fn point_ids(pts: &ShadingPoints) -> Vec<u32> {
@@ -290,7 +310,7 @@ pub fn shade_gpu(
     scene: &dyn Spaces,
     pts: &ShadingPoints,
     budget: u32,
-    textures: Option<&interp::TextureCache>,
+    textures: Option<&TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
     let m = salt_compiler::naga_out::emit(kernel)?;
     let src = ScenePoints { pts, spaces: scene };

@@ -255,7 +255,7 @@ fn the_pixel_footprint_is_the_parameter_step_to_the_next_pixel() {
     let mut sources = salt_compiler::diag::SourceMap::new();
     let (scene, d) = salt_runtime::rib::read(&mut sources, "f.rib", text);
     assert!(!d.has_errors(), "{}", d.render(&sources));
-    let world = salt_runtime::scene::world::World::new(&scene);
+    let world = scene.world();
     let mut checked = [0; 2];
     for (x, y) in
         (0..20).flat_map(|i| (0..15).map(move |j| (i as f64 * 10.0 + 0.5, j as f64 * 10.0 + 0.5)))

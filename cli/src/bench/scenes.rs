@@ -59,7 +59,7 @@ pub fn run(
             rib_render::compile_scene(scene, path, sources, opts).map_err(|(s, d)| d.render(&s))?;
         let compile_ms = ms(t);
         let t = Instant::now();
-        let points = rib_render::visibility(&cs)?;
+        let points = rib_render::visibility(&cs).map_err(crate::scene_error)?;
         let visibility_ms = ms(t);
         let (sx, sy) = rib_render::samples(&cs.scene);
         let mut backends: Vec<(&'static str, String, Backend)> = Vec::new();
@@ -71,13 +71,14 @@ pub fn run(
             backends.push(("gpu", g.adapter.name.clone(), Backend::Gpu(g)));
         }
         for (name, device, backend) in backends {
-            rib_render::shade(&cs, &points, backend)?;
+            rib_render::shade(&cs, &points, backend).map_err(crate::scene_error)?;
             let mut times: Vec<f64> = (0..3)
                 .map(|_| {
                     let t = Instant::now();
                     rib_render::shade(&cs, &points, backend).map(|_| ms(t))
                 })
-                .collect::<Result<_, _>>()?;
+                .collect::<Result<_, _>>()
+                .map_err(crate::scene_error)?;
             times.sort_by(f64::total_cmp);
             rows.push(SceneRow {
                 scene: path

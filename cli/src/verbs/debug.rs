@@ -3,7 +3,7 @@
 //! value came from (`--nan`).
 
 use crate::args::{parse_pixel, parse_size, RibOverrides, ShadeArgs, SourceArgs};
-use crate::common::{is_rib, load_rib, prepare, runtime_error};
+use crate::common::{is_rib, load_rib, prepare, runtime_error, scene_error};
 use salt_runtime::interp::RunOptions;
 use salt_runtime::render::{self, TextureCache};
 use salt_runtime::rib::render as rib_render;
@@ -94,7 +94,7 @@ fn debug_rib(
     ov: RibOverrides,
 ) -> Result<(), String> {
     let cs = load_rib(path, src, false, ov)?;
-    let points = rib_render::visibility(&cs)?;
+    let points = rib_render::visibility(&cs).map_err(scene_error)?;
     let (w, h) = (cs.scene.width, cs.scene.height);
     let opts = RunOptions {
         textures: TextureCache::new(cs.texture_dirs.clone()),

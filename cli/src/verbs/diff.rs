@@ -2,7 +2,7 @@
 //! pixel, with a heat map of where they differ.
 
 use crate::args::{parse_size, RibOverrides, ShadeArgs};
-use crate::common::{is_rib, load_rib, prepare, runtime_error, GPU_LOOP_BUDGET};
+use crate::common::{is_rib, load_rib, prepare, runtime_error, scene_error, GPU_LOOP_BUDGET};
 use salt_runtime::gpu::Gpu;
 use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
@@ -24,10 +24,12 @@ pub(crate) fn run(
             false,
             RibOverrides::from_flags(size, None, shade)?,
         )?;
-        let points = rib_render::visibility(&cs)?;
+        let points = rib_render::visibility(&cs).map_err(scene_error)?;
         (
-            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Gpu(&gpu))?,
-            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Interpreter)?,
+            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Gpu(&gpu))
+                .map_err(scene_error)?,
+            rib_render::shade(&cs, &points, salt_runtime::api::Backend::Interpreter)
+                .map_err(scene_error)?,
         )
     } else {
         let (w, h) = parse_size(size.unwrap_or("128x128"))?;

@@ -2,7 +2,7 @@
 
 use crate::args::{check_samples, parse_size, Backend, RibOverrides, ShadeArgs, SourceArgs};
 use crate::common::{
-    is_rib, load_rib, prepare, runtime_error, shade_with, GPU_LOOP_BUDGET, PRINTF_NOTE,
+    is_rib, load_rib, prepare, runtime_error, scene_error, shade_with, GPU_LOOP_BUDGET, PRINTF_NOTE,
 };
 use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
@@ -66,8 +66,8 @@ fn render_rib(
     let start = std::time::Instant::now();
     let img = shade_with(
         backend,
-        |g| rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)),
-        || rib_render::render(&cs, salt_runtime::api::Backend::Interpreter),
+        |g| rib_render::render(&cs, salt_runtime::api::Backend::Gpu(g)).map_err(scene_error),
+        || rib_render::render(&cs, salt_runtime::api::Backend::Interpreter).map_err(scene_error),
     )?;
     img.save_png(&output).map_err(|e| format!("error: {e}"))?;
     let (sx, sy) = rib_render::samples(&cs.scene);

@@ -5,7 +5,7 @@
 //! It runs the WGSL that `salt_compiler::naga_out` writes, with the binding
 //! layout documented there, so an embedding application can do the same.
 
-use crate::interp::TextureCache;
+use crate::texture::TextureCache;
 use salt_compiler::ir::Kernel;
 use salt_compiler::naga_out::{self, GpuModule, Layout};
 use std::collections::HashMap;
@@ -298,7 +298,7 @@ impl Gpu {
                 Err(e) => {
                     missing |= 1 << i;
                     if first.is_empty() {
-                        first = e;
+                        first = e.to_string();
                     }
                     (1, 1, vec![0.0; 4])
                 }

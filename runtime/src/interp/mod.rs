@@ -20,16 +20,15 @@
 
 mod eval;
 mod real;
-pub mod texture;
 
 pub use real::Real;
 
+use crate::texture::TextureCache;
 use salt_compiler::diag::Span;
 use salt_compiler::ir::{Block, Expr, Expression, Handle, Kernel, Local, Stmt, Ty, UnaryOp};
 use salt_compiler::noise::reference::OlanoTexture;
 use std::fmt;
 use std::sync::Arc;
-pub use texture::TextureCache;
 
 /// Values of one kernel input for a batch.
 #[derive(Clone, Debug)]
@@ -113,7 +112,7 @@ pub enum RunError {
     },
     /// The kernel needs an input the caller did not supply.
     MissingInput(String),
-    Texture(String),
+    Texture(crate::texture::TextureError),
     /// A broken invariant of the IR (a bug in Salt, not in the shader).
     Internal(String),
 }
@@ -134,16 +133,13 @@ impl RunError {
         }
     }
 
-    /// The diagnostic rendered against `sources`, or `error: MESSAGE`.
-    pub fn render(&self, sources: &salt_compiler::diag::SourceMap) -> String {
-        match self.diagnostic() {
-            Some(d) => {
-                let mut ds = salt_compiler::diag::Diagnostics::default();
-                ds.push(d);
-                ds.render(sources)
-            }
-            None => format!("error: {self}"),
-        }
+    /// The diagnostic rendered against `sources`, where the error has
+    /// one (see [`RunError::diagnostic`]).
+    pub fn render(&self, sources: &salt_compiler::diag::SourceMap) -> Option<String> {
+        let d = self.diagnostic()?;
+        let mut ds = salt_compiler::diag::Diagnostics::default();
+        ds.push(d);
+        Some(ds.render(sources))
     }
 }
 
@@ -160,7 +156,7 @@ impl fmt::Display for RunError {
                 f,
                 "the kernel needs input `{n}`, which the scene does not provide"
             ),
-            RunError::Texture(m) => f.write_str(m),
+            RunError::Texture(e) => write!(f, "{e}"),
             RunError::Internal(m) => write!(f, "internal error: {m}"),
         }
     }

@@ -30,63 +30,7 @@ pub struct ShaderRef {
     pub span: Span,
 }
 
-/// The camera projection.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Projection {
-    /// Full field of view in degrees (RenderMan's default: 90).
-    Perspective {
-        fov: f64,
-    },
-    Orthographic,
-}
-
-/// Geometry, in object space, with its primitive variables.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Geometry {
-    Sphere {
-        radius: f64,
-        zmin: f64,
-        zmax: f64,
-        thetamax: f64,
-    },
-    Disk {
-        height: f64,
-        radius: f64,
-        thetamax: f64,
-    },
-    Cylinder {
-        radius: f64,
-        zmin: f64,
-        zmax: f64,
-        thetamax: f64,
-    },
-    Cone {
-        height: f64,
-        radius: f64,
-        thetamax: f64,
-    },
-    Hyperboloid {
-        p1: [f64; 3],
-        p2: [f64; 3],
-        thetamax: f64,
-    },
-    Torus {
-        major: f64,
-        minor: f64,
-        phimin: f64,
-        phimax: f64,
-        thetamax: f64,
-    },
-    /// A bilinear patch: 4 points in u-major order.
-    Patch { p: [[f64; 3]; 4] },
-    /// Convex polygons (one for `Polygon`), vertex indices into `p`.
-    Mesh {
-        faces: Vec<Vec<usize>>,
-        p: Vec<[f64; 3]>,
-        n: Option<Vec<[f64; 3]>>,
-        st: Option<Vec<[f64; 2]>>,
-    },
-}
+pub use crate::scene::geometry::{Geometry, Projection, View};
 
 /// The attributes of an object when it was declared.
 #[derive(Clone, Debug, PartialEq)]
@@ -157,6 +101,32 @@ pub struct RibScene {
     pub spaces: HashMap<String, Mat>,
     /// `Option "searchpath" "shader"` entries.
     pub shader_paths: Vec<String>,
+}
+
+impl RibScene {
+    /// The scene's objects placed before its camera, for ray casting.
+    pub fn world(&self) -> crate::scene::world::World {
+        use crate::scene::world::{Placement, World};
+        let placements = self.objects.iter().map(|o| Placement {
+            geometry: &o.geometry,
+            to_camera: o.to_camera,
+            reversed: o.attributes.reversed,
+            two_sided: o.attributes.two_sided,
+        });
+        World::new(crate::scene::camera::Camera::new(&self.view()), placements)
+    }
+
+    /// What the camera sees: the frame and the projection.
+    pub fn view(&self) -> View {
+        View {
+            width: self.width,
+            height: self.height,
+            pixel_aspect: self.pixel_aspect,
+            projection: self.projection.clone(),
+            screen_window: self.screen_window,
+            clipping: self.clipping,
+        }
+    }
 }
 
 impl Default for RibScene {

@@ -18,9 +18,11 @@
 
 use super::{Object, RibScene, ShaderRef};
 use crate::api::{self, Backend, Points};
-use crate::interp::{RunOptions, TextureCache};
+use crate::gpu::GpuError;
+use crate::interp::{RunError, RunOptions};
 use crate::render::{self, Image, ShadingPoints, MAX_POINTS};
 use crate::scene::world::World;
+use crate::texture::TextureCache;
 use rayon::prelude::*;
 use salt_compiler::ast::Program;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
@@ -211,7 +213,7 @@ pub fn compile_scene(
     if diags.has_errors() {
         return Err((sources, diags));
     }
-    let mut world = World::new(&scene);
+    let mut world = scene.world();
     let mut scene_spaces: Vec<(String, [f64; 16])> =
         scene.spaces.iter().map(|(n, m)| (n.clone(), *m)).collect();
     scene_spaces.extend(world.camera.spaces());
@@ -342,13 +344,15 @@ type SampleHit = (usize, usize, crate::scene::Hit, f64, f64);
 
 /// The shading points of each object: every sample of every pixel whose
 /// nearest hit is that object, with its pixel footprint.
-pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
+pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, SceneError> {
     let (w, h) = (cs.scene.width, cs.scene.height);
     let (sx, sy) = samples(&cs.scene);
     if w * h * sx * sy > MAX_POINTS {
-        return Err(format!(
-            "error: {w}x{h} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
-        ));
+        return Err(SceneError::TooLarge {
+            width: w,
+            height: h,
+            samples: (sx, sy),
+        });
     }
     let rows: Vec<Vec<SampleHit>> = (0..h)
         .into_par_iter()
@@ -394,9 +398,48 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, String> {
     Ok(per_object)
 }
 
-/// Renders the scene: visibility, then [`shade`]. Errors are the text to
-/// show (a rendered diagnostic where the error has a place in a shader).
-pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, String> {
+/// Why a scene does not render.
+#[derive(Debug)]
+pub enum SceneError {
+    /// More shading points than [`MAX_POINTS`].
+    TooLarge {
+        width: usize,
+        height: usize,
+        samples: (usize, usize),
+    },
+    /// An object's kernel stopped (an endless loop, a missing texture);
+    /// `rendered` shows it at its place in the shader where it has one.
+    Run {
+        error: RunError,
+        rendered: String,
+    },
+    Gpu(GpuError),
+    /// The imager failed.
+    Imager(api::Error),
+}
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SceneError::TooLarge {
+                width,
+                height,
+                samples: (sx, sy),
+            } => write!(
+                f,
+                "{width}x{height} pixels with {sx}x{sy} samples is more than {MAX_POINTS} shading points"
+            ),
+            SceneError::Run { rendered, .. } => f.write_str(rendered.trim_end()),
+            SceneError::Gpu(e) => write!(f, "{e}"),
+            SceneError::Imager(e) => write!(f, "imager: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// Renders the scene: visibility, then [`shade`].
+pub fn render(cs: &CompiledScene, backend: Backend) -> Result<Image, SceneError> {
     let points = visibility(cs)?;
     shade(cs, &points, backend)
 }
@@ -407,7 +450,7 @@ pub fn shade(
     cs: &CompiledScene,
     points: &[ShadingPoints],
     backend: Backend,
-) -> Result<Image, String> {
+) -> Result<Image, SceneError> {
     let textures = TextureCache::new(cs.texture_dirs.clone());
     let opts = RunOptions {
         textures: textures.clone(),
@@ -427,12 +470,17 @@ pub fn shade(
         let part = match backend {
             Backend::Interpreter => {
                 render::shade_interp::<f32>(kernel, spaces, pts, &opts)
-                    .map_err(|e| e.render(&cs.sources))?
+                    .map_err(|error| SceneError::Run {
+                        rendered: error
+                            .render(&cs.sources)
+                            .unwrap_or_else(|| error.to_string()),
+                        error,
+                    })?
                     .0
             }
             Backend::Gpu(gpu) => {
                 render::shade_gpu(gpu, kernel, spaces, pts, GPU_LOOP_BUDGET, Some(&textures))
-                    .map_err(|e| format!("error: {e}"))?
+                    .map_err(SceneError::Gpu)?
             }
         };
         for (dst, src) in image.rgba.iter_mut().zip(&part.rgba) {
@@ -464,9 +512,9 @@ fn apply_imager(
     image: &mut Image,
     camera: &crate::scene::camera::Camera,
     backend: Backend,
-) -> Result<(), String> {
+) -> Result<(), SceneError> {
     let n = image.rgba.len();
-    let err = |e: api::Error| format!("error: imager: {e}");
+    let err = SceneError::Imager;
     let mut pts = Points::new(n);
     let spaces = camera.spaces();
     let raster_to_camera = spaces

@@ -5,9 +5,9 @@
 //! with y up; the screen window defaults to [-a, a] x [-1, 1] for a frame
 //! aspect a >= 1 (the shorter side spans [-1, 1]); `fov` spans [-1, 1].
 
+use super::geometry::{Projection, View};
 use super::{cross, dot, sub, Hit};
 use crate::linalg::{self, Mat};
-use crate::rib::{Projection, RibScene};
 
 #[derive(Clone, Debug)]
 pub struct Camera {
@@ -22,7 +22,8 @@ pub struct Camera {
 }
 
 impl Camera {
-    pub fn from_rib(scene: &RibScene) -> Camera {
+    /// The camera of a view.
+    pub fn new(scene: &View) -> Camera {
         let aspect = scene.width as f64 * scene.pixel_aspect / scene.height as f64;
         let window = scene.screen_window.unwrap_or(if aspect >= 1.0 {
             [-aspect, aspect, -1.0, 1.0]
@@ -164,13 +165,14 @@ mod tests {
     use super::*;
 
     fn camera(fov: f64) -> Camera {
-        let scene = RibScene {
+        Camera::new(&View {
             width: 200,
             height: 100,
+            pixel_aspect: 1.0,
             projection: Projection::Perspective { fov },
-            ..RibScene::default()
-        };
-        Camera::from_rib(&scene)
+            screen_window: None,
+            clipping: (1e-9, f64::INFINITY),
+        })
     }
 
     /// The raster space matrix maps a camera-space point to its pixel.

@@ -10,6 +10,7 @@
 
 pub mod bvh;
 pub mod camera;
+pub mod geometry;
 pub mod shapes;
 pub mod world;
 

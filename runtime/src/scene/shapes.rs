@@ -10,8 +10,8 @@
 //! error (about 1e-10 relative) is far below f32 shading precision.
 
 use super::bvh::Bvh;
+use super::geometry::Geometry;
 use super::{add, bounding_box as corners_bound, cross, dot, scale, sub};
-use crate::rib::Geometry;
 use std::f64::consts::TAU;
 
 /// A surface sample: position, texture coordinates, interpolated normal.

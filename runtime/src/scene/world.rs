@@ -4,10 +4,10 @@
 //! they need).
 
 use super::camera::Camera;
+use super::geometry::Geometry;
 use super::shapes::{Local, Shape};
 use super::{dot, scale, sub, Hit};
 use crate::linalg::{self, Mat};
-use crate::rib::RibScene;
 
 /// One primitive of the scene, placed.
 #[derive(Clone, Debug)]
@@ -26,11 +26,20 @@ pub struct Placed {
     bound: ([f64; 3], f64),
 }
 
+/// Where an object of a scene description is and how it faces.
+pub struct Placement<'a> {
+    pub geometry: &'a Geometry,
+    /// Object to camera space.
+    pub to_camera: Mat,
+    pub reversed: bool,
+    pub two_sided: bool,
+}
+
 /// Everything primary rays see.
 #[derive(Clone, Debug)]
 pub struct World {
     pub camera: Camera,
-    /// One per [`RibScene::objects`] entry, in the same order.
+    /// One per placement, in the same order.
     pub objects: Vec<Placed>,
 }
 
@@ -43,12 +52,12 @@ pub struct WorldHit {
 }
 
 impl World {
-    pub fn new(scene: &RibScene) -> World {
-        let objects = scene
-            .objects
-            .iter()
+    /// The world of `camera` and the objects placed in it.
+    pub fn new<'a>(camera: Camera, placements: impl IntoIterator<Item = Placement<'a>>) -> World {
+        let objects = placements
+            .into_iter()
             .map(|o| {
-                let shapes = Shape::from_geometry(&o.geometry);
+                let shapes = Shape::from_geometry(o.geometry);
                 let corners: Vec<[f64; 3]> = shapes
                     .iter()
                     .flat_map(Shape::bound_points)
@@ -58,17 +67,14 @@ impl World {
                     shapes,
                     to_camera: o.to_camera,
                     from_camera: linalg::inverse(&o.to_camera),
-                    reversed: o.attributes.reversed,
-                    two_sided: o.attributes.two_sided,
+                    reversed: o.reversed,
+                    two_sided: o.two_sided,
                     normal_derivatives: true,
                     bound: bounding_sphere(&corners),
                 }
             })
             .collect();
-        World {
-            camera: Camera::from_rib(scene),
-            objects,
-        }
+        World { camera, objects }
     }
 
     /// The nearest visible hit through raster position (x, y).

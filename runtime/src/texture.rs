@@ -36,6 +36,26 @@ impl Texture {
     }
 }
 
+/// Why a texture file cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TextureError {
+    NotFound(String),
+    Unreadable { name: String, reason: String },
+}
+
+impl std::fmt::Display for TextureError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TextureError::NotFound(n) => write!(f, "texture file `{n}` not found"),
+            TextureError::Unreadable { name, reason } => {
+                write!(f, "cannot read texture `{name}`: {reason}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TextureError {}
+
 /// Loaded textures, shared between threads; file names resolve against
 /// the search directories.
 #[derive(Clone, Default)]
@@ -52,11 +72,10 @@ impl TextureCache {
         }
     }
 
-    pub fn get(&self, name: &str) -> Result<Arc<Texture>, String> {
-        let mut map = self
-            .loaded
-            .lock()
-            .map_err(|_| "texture cache poisoned".to_string())?;
+    /// The texture file `name` (loaded on first use, searched in the
+    /// current directory, then the search directories).
+    pub fn get(&self, name: &str) -> Result<Arc<Texture>, TextureError> {
+        let mut map = self.loaded.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(t) = map.get(name) {
             return Ok(t.clone());
         }
@@ -65,9 +84,12 @@ impl TextureCache {
         let path = candidates
             .iter()
             .find(|p| p.is_file())
-            .ok_or_else(|| format!("texture file `{name}` not found"))?;
+            .ok_or_else(|| TextureError::NotFound(name.to_string()))?;
         let img = image::open(path)
-            .map_err(|e| format!("cannot read texture `{name}`: {e}"))?
+            .map_err(|e| TextureError::Unreadable {
+                name: name.to_string(),
+                reason: e.to_string(),
+            })?
             .to_rgba32f();
         let (w, h) = img.dimensions();
         let texels = img
