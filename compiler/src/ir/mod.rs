@@ -23,6 +23,7 @@
 mod builder;
 pub mod deriv;
 pub mod library;
+mod parse;
 mod print;
 pub mod typifier;
 pub mod validate;
@@ -33,6 +34,7 @@ use crate::diag::Span;
 use std::fmt;
 use std::marker::PhantomData;
 
+pub use parse::{parse_kernel, ParseError};
 pub use print::print_kernel;
 
 /// A typed index into an [`Arena`].
@@ -761,6 +763,13 @@ impl Kernel {
                 .sum()
         }
         count(&self.body)
+    }
+}
+
+/// A kernel shows as its textual IR.
+impl fmt::Debug for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&print_kernel(self))
     }
 }
 

@@ -1,7 +1,37 @@
-//! Text form of the IR (`salt compile --emit ir`): one line per expression
-//! inside the `emit` that computes it, blocks indented.
+//! The textual IR (`salt compile --emit ir`, and the `tests/ir/*.ir` file
+//! tests): what [`print_kernel`] writes, [`super::parse::parse_kernel`]
+//! reads back to the same kernel.
+//!
+//! ```text
+//! fn salt_noise_value_1(p0: float) -> %11 {   ; helper functions first
+//!   table salt_perm int [151, 160, ...]
+//!   emit {
+//!     %0: float = input p0
+//!     %1: float = floor %0
+//!     ...
+//!   }
+//! }
+//! kernel NAME {
+//!   noise_texture 4                           ; texels per lattice unit
+//!   string "grid.png"                         ; strings, in index order
+//!   input global P: vec3                      ; global, param, space,
+//!   input du P: vec3                          ; space_inv, du, dv
+//!   local %l0 Ci: vec3                        ; arrays: float[4]
+//!   output Ci = %l0
+//!   emit {
+//!     %0: vec3 = input P
+//!   }
+//!   store %l0 = %0
+//!   if %3 { ... } else { ... }
+//!   loop { ... } continuing { ... }
+//! }
+//! ```
+//!
+//! Every expression line is `%N: TYPE = OPERATION OPERANDS`; an operand
+//! is `%N` (an expression), `%lN` (a local), a number, a type, or a name
+//! (inputs, tables, functions and strings by name). `;` starts a comment.
 
-use super::{Block, Expr, Kernel, Stmt};
+use super::{BinaryOp, Block, Expr, InputKind, Kernel, Stmt, Ty, UnaryOp};
 use std::fmt::Write;
 
 pub fn print_kernel(k: &Kernel) -> String {
@@ -11,33 +41,146 @@ pub fn print_kernel(k: &Kernel) -> String {
             .body
             .inputs
             .iter()
-            .map(|i| format!("{}: {:?}", i.name(), i.ty))
+            .map(|i| format!("{}: {}", i.name(), ty_name(i.ty)))
             .collect();
         let _ = writeln!(
             out,
-            "fn {}({}) -> {:?} = {:?} {{",
+            "fn {}({}) -> {:?} {{",
             f.name,
             params.join(", "),
-            f.body.exprs[f.result].ty,
             f.result
         );
+        declarations(&f.body, false, &mut out);
         block(&f.body, &f.body.body, 1, &mut out);
         out.push_str("}\n");
     }
     let _ = writeln!(out, "kernel {} {{", k.name);
-    for (i, input) in k.inputs.iter().enumerate() {
-        let _ = writeln!(out, "  input #{i} {}: {:?}", input.name(), input.ty);
-    }
-    for (h, l) in k.locals.iter() {
-        let len = l.len.map(|n| format!("[{n}]")).unwrap_or_default();
-        let _ = writeln!(out, "  local {h:?} {}: {:?}{len}", l.name, l.ty);
-    }
-    for o in &k.outputs {
-        let _ = writeln!(out, "  output {} = {:?}", o.name, o.local);
-    }
+    declarations(k, true, &mut out);
     block(k, &k.body, 1, &mut out);
     out.push_str("}\n");
     out
+}
+
+/// The spelling of a type.
+pub(super) fn ty_name(t: Ty) -> &'static str {
+    match t {
+        Ty::Bool => "bool",
+        Ty::Int => "int",
+        Ty::Float => "float",
+        Ty::Vec3 => "vec3",
+        Ty::Mat4 => "mat4",
+        Ty::Str => "str",
+    }
+}
+
+/// The spelling of a binary operator.
+pub(super) fn binary_name(op: BinaryOp) -> &'static str {
+    match op {
+        BinaryOp::Add => "add",
+        BinaryOp::Sub => "sub",
+        BinaryOp::Mul => "mul",
+        BinaryOp::Div => "div",
+        BinaryOp::Mod => "mod",
+        BinaryOp::Eq => "eq",
+        BinaryOp::Ne => "ne",
+        BinaryOp::Lt => "lt",
+        BinaryOp::Le => "le",
+        BinaryOp::Gt => "gt",
+        BinaryOp::Ge => "ge",
+        BinaryOp::And => "and",
+        BinaryOp::Or => "or",
+        BinaryOp::BitAnd => "bitand",
+        BinaryOp::BitXor => "bitxor",
+        BinaryOp::Shr => "shr",
+        BinaryOp::Shl => "shl",
+    }
+}
+
+/// Every binary operator, for the parser.
+pub(super) const BINARY_OPS: [BinaryOp; 17] = [
+    BinaryOp::Add,
+    BinaryOp::Sub,
+    BinaryOp::Mul,
+    BinaryOp::Div,
+    BinaryOp::Mod,
+    BinaryOp::Eq,
+    BinaryOp::Ne,
+    BinaryOp::Lt,
+    BinaryOp::Le,
+    BinaryOp::Gt,
+    BinaryOp::Ge,
+    BinaryOp::And,
+    BinaryOp::Or,
+    BinaryOp::BitAnd,
+    BinaryOp::BitXor,
+    BinaryOp::Shr,
+    BinaryOp::Shl,
+];
+
+/// The declaration keyword and name of an input.
+pub(super) fn input_decl(kind: &InputKind) -> (&'static str, &str) {
+    match kind {
+        InputKind::Global(n) => ("global", n),
+        InputKind::Param(n) => ("param", n),
+        InputKind::Space {
+            name,
+            inverse: false,
+        } => ("space", name),
+        InputKind::Space {
+            name,
+            inverse: true,
+        } => ("space_inv", name),
+        InputKind::Tangent { of, wrt_v: false } => ("du", of),
+        InputKind::Tangent { of, wrt_v: true } => ("dv", of),
+    }
+}
+
+fn declarations(k: &Kernel, top: bool, out: &mut String) {
+    for t in &k.tables {
+        let data: Vec<String> = t
+            .data
+            .iter()
+            .map(|v| {
+                if t.ty == Ty::Int {
+                    format!("{}", *v as i64)
+                } else {
+                    format!("{v:?}")
+                }
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "  table {} {} [{}]",
+            t.name,
+            ty_name(t.ty),
+            data.join(", ")
+        );
+    }
+    for s in &k.strings {
+        let _ = writeln!(out, "  string {s:?}");
+    }
+    if top {
+        for t in &k.noise_textures {
+            let _ = writeln!(out, "  noise_texture {}", t.texels_per_unit);
+        }
+        for i in &k.inputs {
+            let (kw, name) = input_decl(&i.kind);
+            let _ = writeln!(out, "  input {kw} {name}: {}", ty_name(i.ty));
+        }
+    }
+    for (h, l) in k.locals.iter() {
+        let len = l.len.map(|n| format!("[{n}]")).unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "  local %l{} {}: {}{len}",
+            h.index(),
+            l.name,
+            ty_name(l.ty)
+        );
+    }
+    for o in &k.outputs {
+        let _ = writeln!(out, "  output {} = %l{}", o.name, o.local.index());
+    }
 }
 
 fn block(k: &Kernel, b: &Block, depth: usize, out: &mut String) {
@@ -45,25 +188,34 @@ fn block(k: &Kernel, b: &Block, depth: usize, out: &mut String) {
     for s in b {
         match s {
             Stmt::Emit(a, e) => {
+                let _ = writeln!(out, "{pad}emit {{");
                 for i in *a..*e {
-                    let h = super::Handle::new(i as usize);
-                    let x = &k.exprs[h];
-                    let _ = writeln!(out, "{pad}{h:?}: {:?} = {}", x.ty, expr(k, &x.expr));
+                    let h = super::Handle::<super::Expression>::new(i as usize);
+                    match k.exprs.items.get(i as usize) {
+                        Some(x) => {
+                            let _ = writeln!(
+                                out,
+                                "{pad}  {h:?}: {} = {}",
+                                ty_name(x.ty),
+                                expr(k, &x.expr)
+                            );
+                        }
+                        None => {
+                            let _ = writeln!(out, "{pad}  {h:?}: ? = ?");
+                        }
+                    }
                 }
+                let _ = writeln!(out, "{pad}}}");
             }
             Stmt::Store { local, value } => {
-                let _ = writeln!(
-                    out,
-                    "{pad}store {local:?} ({}) = {value:?}",
-                    k.locals[*local].name
-                );
+                let _ = writeln!(out, "{pad}store %l{} = {value:?}", local.index());
             }
             Stmt::StoreElem {
                 local,
                 index,
                 value,
             } => {
-                let _ = writeln!(out, "{pad}store {local:?}[{index:?}] = {value:?}");
+                let _ = writeln!(out, "{pad}store %l{}[{index:?}] = {value:?}", local.index());
             }
             Stmt::If {
                 cond,
@@ -94,65 +246,73 @@ fn block(k: &Kernel, b: &Block, depth: usize, out: &mut String) {
                 let _ = writeln!(out, "{pad}continue");
             }
             Stmt::Printf { format, args } => {
-                let _ = writeln!(out, "{pad}printf {format:?} {args:?}");
+                let args: Vec<String> = args.iter().map(|a| format!(" {a:?}")).collect();
+                let _ = writeln!(out, "{pad}printf {format:?}{}", args.concat());
             }
         }
     }
 }
 
+fn list(hs: &[super::Handle<super::Expression>]) -> String {
+    hs.iter().map(|h| format!(" {h:?}")).collect()
+}
+
 fn expr(k: &Kernel, e: &Expr) -> String {
+    // Names through `get`: an invalid kernel prints too (with `?`).
+    let s = |i: &u32| {
+        format!(
+            "{:?}",
+            k.strings.get(*i as usize).map_or("?", String::as_str)
+        )
+    };
     match e {
-        Expr::Float(v) => format!("{v:?}"),
-        Expr::Int(v) => format!("{v}i"),
-        Expr::Bool(v) => format!("{v}"),
-        Expr::Str(i) => format!("{:?}", k.strings[*i as usize]),
-        Expr::Compose(c) => format!("compose{c:?}"),
-        Expr::Splat(a, t) => format!("splat {a:?} to {t:?}"),
-        Expr::Extract(a, i) => format!("{a:?}.{i}"),
-        Expr::Input(i) => format!("input {}", k.inputs[*i as usize].name()),
-        Expr::Load(l) => format!("load {l:?} ({})", k.locals[*l].name),
-        Expr::LoadElem(l, i) => format!("load {l:?}[{i:?}]"),
-        Expr::Unary(op, a) => format!("{op:?} {a:?}"),
-        Expr::Binary(op, a, b) => format!("{op:?} {a:?} {b:?}"),
+        Expr::Float(v) => format!("float {v:?}"),
+        Expr::Int(v) => format!("int {v}"),
+        Expr::Bool(v) => format!("bool {v}"),
+        Expr::Str(i) => format!("str {}", s(i)),
+        Expr::Compose(c) => format!("compose{}", list(c)),
+        Expr::Splat(a, t) => format!("splat {a:?} {}", ty_name(*t)),
+        Expr::Extract(a, i) => format!("extract {a:?} {i}"),
+        Expr::Input(i) => format!(
+            "input {}",
+            k.inputs.get(*i as usize).map_or("?".into(), |i| i.name())
+        ),
+        Expr::Load(l) => format!("load %l{}", l.index()),
+        Expr::LoadElem(l, i) => format!("load_elem %l{} {i:?}", l.index()),
+        Expr::Unary(UnaryOp::Neg, a) => format!("neg {a:?}"),
+        Expr::Unary(UnaryOp::Not, a) => format!("not {a:?}"),
+        Expr::Binary(op, a, b) => format!("{} {a:?} {b:?}", binary_name(*op)),
         Expr::Select {
             cond,
             accept,
             reject,
-        } => format!("select {cond:?} ? {accept:?} : {reject:?}"),
-        Expr::Math(f, args) => format!("{}{args:?}", f.name()),
-        Expr::Convert(a, t) => format!("convert {a:?} to {t:?}"),
+        } => format!("select {cond:?} {accept:?} {reject:?}"),
+        Expr::Math(f, args) => format!("{}{}", f.name(), list(args)),
+        Expr::Convert(a, t) => format!("convert {a:?} {}", ty_name(*t)),
         Expr::Call(f, args) => format!(
-            "call {}{args:?}",
+            "call {}{}",
             k.functions
                 .get(*f as usize)
-                .map(|f| f.name.as_str())
-                .unwrap_or("?")
+                .map_or("?", |f| f.name.as_str()),
+            list(args)
         ),
         Expr::Table(t, i) => format!(
-            "{}[{i:?}]",
-            k.tables
-                .get(*t as usize)
-                .map(|t| t.name.as_str())
-                .unwrap_or("?")
+            "table {} {i:?}",
+            k.tables.get(*t as usize).map_or("?", |t| t.name.as_str())
         ),
-        Expr::NoiseTexel { texture, x, y } => format!("texel noise_texture{texture}({x:?}, {y:?})"),
-        Expr::NoiseSample { texture, x, y } => {
-            format!("sample noise_texture{texture}({x:?}, {y:?})")
-        }
+        Expr::NoiseTexel { texture, x, y } => format!("noise_texel {texture} {x:?} {y:?}"),
+        Expr::NoiseSample { texture, x, y } => format!("noise_sample {texture} {x:?} {y:?}"),
         Expr::PointId => "point_id".to_string(),
-        Expr::ImageSize { file, axis } => {
-            format!("image_size {:?} {axis}", k.strings[*file as usize])
-        }
+        Expr::ImageSize { file, axis } => format!("image_size {} {axis}", s(file)),
         Expr::ImageTexel {
             file,
             channels,
             channel,
             x,
             y,
-        } => format!(
-            "image_texel {:?} {channels} [{channel:?}] ({x:?}, {y:?})",
-            k.strings[*file as usize]
-        ),
-        Expr::Deriv { value, wrt_v } => format!("D{}({value:?})", if *wrt_v { "v" } else { "u" }),
+        } => format!("image_texel {} {channels} {channel:?} {x:?} {y:?}", s(file)),
+        Expr::Deriv { value, wrt_v } => {
+            format!("deriv_{} {value:?}", if *wrt_v { "v" } else { "u" })
+        }
     }
 }

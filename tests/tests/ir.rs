@@ -1,0 +1,237 @@
+//! The IR as text: file tests and the printer/parser round trip.
+//!
+//! `tests/ir/*.ir` are kernels written in the textual IR (Cranelift's
+//! filetests are the model). A header line
+//! - `; run: NAME=V ... => OUT=V ...` runs the kernel with those inputs
+//!   (globals or parameters; triples as `x,y,z`) on the interpreter and,
+//!   where there is an adapter, on the GPU, and checks the outputs;
+//! - `; error: TEXT` expects the validator to reject the kernel with a
+//!   message containing TEXT.
+//!
+//! The round trip: every kernel the compiler builds for the conformance
+//! suite, the examples, the standard shaders and every noise method
+//! prints, parses back and prints the same text, and what is parsed
+//! validates.
+
+use salt_compiler::ir::validate::{validate, Stage};
+use salt_compiler::ir::{parse_kernel, print_kernel, Kernel};
+use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::gpu::GpuBatch;
+use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::{self, Source, Values};
+use salt_tests::gpu;
+use std::ops::Range;
+use std::path::Path;
+
+/// One `; run:` line: inputs and expected outputs by name.
+struct RunLine {
+    inputs: Vec<(String, Vec<f64>)>,
+    outputs: Vec<(String, Vec<f64>)>,
+}
+
+fn values(text: &str) -> Vec<(String, Vec<f64>)> {
+    text.split_whitespace()
+        .map(|kv| {
+            let (k, v) = kv.split_once('=').expect("NAME=VALUE");
+            let v = v
+                .split(',')
+                .map(|x| x.parse().unwrap_or_else(|_| panic!("a number: `{x}`")))
+                .collect();
+            (k.to_string(), v)
+        })
+        .collect()
+}
+
+fn run_lines(text: &str) -> Vec<RunLine> {
+    text.lines()
+        .filter_map(|l| l.strip_prefix("; run:"))
+        .map(|l| {
+            let (i, o) = l.split_once("=>").expect("; run: INPUTS => OUTPUTS");
+            RunLine {
+                inputs: values(i),
+                outputs: values(o),
+            }
+        })
+        .collect()
+}
+
+/// The run lines as shading points, point i being line i.
+struct Lines<'a>(&'a [RunLine]);
+
+impl Lines<'_> {
+    fn get(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        let n = range.len();
+        let mut out = vec![0.0; width * n];
+        for (lane, i) in range.enumerate() {
+            let (_, v) = self.0[i].inputs.iter().find(|(k, _)| k == name)?;
+            for c in 0..width {
+                out[c * n + lane] = v[c.min(v.len() - 1)];
+            }
+        }
+        Some(Values::Varying(out))
+    }
+}
+
+impl Source for Lines<'_> {
+    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.get(name, width, range)
+    }
+    fn tangent(&self, _: &str, _: bool, _: usize, _: Range<usize>) -> Option<Values> {
+        None
+    }
+    fn space(&self, _: &str) -> Option<salt_runtime::linalg::Mat> {
+        None
+    }
+    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
+        self.get(name, 1, range)
+    }
+}
+
+/// Checks `got` (structure of arrays over the lines) against the lines.
+fn check(file: &str, backend: &str, k: &Kernel, lines: &[RunLine], got: &[f32], offsets: &[u32]) {
+    let n = lines.len();
+    for (i, line) in lines.iter().enumerate() {
+        for (name, want) in &line.outputs {
+            let o = k
+                .outputs()
+                .iter()
+                .position(|o| o.name == *name)
+                .unwrap_or_else(|| panic!("{file}: no output `{name}`"));
+            for (c, w) in want.iter().enumerate() {
+                let g = got[(offsets[o] as usize + c) * n + i] as f64;
+                assert!(
+                    (g - w).abs() <= 1e-6 * w.abs().max(1.0),
+                    "{file} ({backend}), run line {}: {name}[{c}] = {g}, expected {w}",
+                    i + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn file_tests_run_on_every_backend() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("ir");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ir"))
+        .collect();
+    files.sort();
+    let (mut ran, mut rejected) = (0, 0);
+    for path in &files {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).unwrap();
+        let k = parse_kernel(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let expected_error = text
+            .lines()
+            .find_map(|l| l.strip_prefix("; error:"))
+            .map(str::trim);
+        match (validate(&k, Stage::Final), expected_error) {
+            (Ok(()), None) => {}
+            (Err(e), Some(want)) => {
+                assert!(e.to_string().contains(want), "{file}: `{e}` lacks `{want}`");
+                rejected += 1;
+                continue;
+            }
+            (Ok(()), Some(want)) => panic!("{file}: validates, but `{want}` was expected"),
+            (Err(e), None) => panic!("{file}: {e}"),
+        }
+        let lines = run_lines(&text);
+        assert!(!lines.is_empty(), "{file}: no `; run:` line");
+        let src = Lines(&lines);
+        let run = kernel::run_batched::<f32>(
+            &k,
+            lines.len(),
+            &src,
+            &|i| i as u32,
+            &RunOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+        check(&file, "interpreter", &k, &lines, &run.values, &run.offsets);
+        if let Some(g) = gpu() {
+            let m = salt_compiler::naga_out::emit(&k).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let (inputs, uniforms) = kernel::pack(&k, &m.layout, &src, lines.len()).unwrap();
+            let ids: Vec<u32> = (0..lines.len() as u32).collect();
+            let batch = GpuBatch {
+                n: lines.len(),
+                inputs: &inputs,
+                uniforms: &uniforms,
+                point_ids: &ids,
+                textures: None,
+            };
+            let out = g
+                .run(&k, &m, &batch, 100_000)
+                .unwrap_or_else(|e| panic!("{file}: {e}"));
+            check(&file, "gpu", &k, &lines, &out, &m.layout.outputs);
+        }
+        ran += 1;
+    }
+    assert!(ran >= 5 && rejected >= 2, "{ran} run, {rejected} rejected");
+}
+
+/// Print, parse, print: the same text, and a valid kernel.
+fn round_trip(what: &str, k: &Kernel) {
+    let text = print_kernel(k);
+    let parsed = parse_kernel(&text).unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
+    validate(&parsed, Stage::Final).unwrap_or_else(|e| panic!("{what}: {e}"));
+    assert_eq!(print_kernel(&parsed), text, "{what}: the text changed");
+}
+
+#[test]
+fn every_kernel_prints_and_parses_back() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut n = 0;
+    for dir in ["tests/conformance", "examples", "stdlib/shaders"] {
+        for e in std::fs::read_dir(root.join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_none_or(|x| x != "sl") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&p).unwrap();
+            let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
+            let Some(s) = c.shader.as_ref().filter(|_| c.ok()) else {
+                continue;
+            };
+            round_trip(&p.display().to_string(), &s.kernel);
+            n += 1;
+        }
+    }
+    use salt_compiler::ir::NoiseKind;
+    use salt_compiler::noise::{eval_kernel, spec::Spec, spec::PRESETS};
+    for name in PRESETS {
+        let spec = Spec::preset(name).unwrap();
+        for kind in [
+            NoiseKind::Noise,
+            NoiseKind::Snoise,
+            NoiseKind::Pnoise,
+            NoiseKind::Cell,
+        ] {
+            for dim in 1..=4 {
+                round_trip(
+                    &format!("{name} {kind:?} {dim}D"),
+                    &eval_kernel(&spec, kind, dim),
+                );
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 150, "{n} kernels");
+}
+
+#[test]
+fn parse_errors_name_their_line() {
+    let e = parse_kernel("kernel k {\n  emit {\n    %0: float = frobnicate\n  }\n}\n").unwrap_err();
+    assert_eq!(e.line, 3);
+    assert!(e.message.contains("unknown operation `frobnicate`"), "{e}");
+    let e = parse_kernel("kernel k {\n  emit {\n    %1: float = float 1\n  }\n}\n").unwrap_err();
+    assert!(
+        e.message.contains("%1 is written where %0 is expected"),
+        "{e}"
+    );
+    let e = parse_kernel("kernel k {\n  store %l0 = %0\n}\n").unwrap_err();
+    assert_eq!(
+        (e.line, e.message.as_str()),
+        (2, "local %l0 is not declared")
+    );
+}
