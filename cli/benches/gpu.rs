@@ -14,9 +14,10 @@
 //! Without an adapter the GPU rows are skipped.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use salt_compiler::backend::wgsl;
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::{eval_kernel, spec::Spec};
-use salt_compiler::{compile_source, naga_out, CompileOptions};
+use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
 use salt_runtime::interp::RunOptions;
@@ -38,7 +39,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("compile/plastic", |b| {
         b.iter(|| {
             let r = compile_source("plastic.sl", &src, &CompileOptions::default());
-            naga_out::emit(&r.shader.unwrap().kernel).unwrap()
+            wgsl::emit(&r.shader.unwrap().kernel).unwrap()
         })
     });
     let gpu = Gpu::new()
@@ -51,7 +52,7 @@ fn bench(c: &mut Criterion) {
     for name in ["perlin02", "olano"] {
         let k = eval_kernel(&Spec::preset(name).unwrap(), NoiseKind::Snoise, 3);
         if let Some(gpu) = &gpu {
-            let m = naga_out::emit(&k).unwrap();
+            let m = wgsl::emit(&k).unwrap();
             let mut inputs = vec![0f32; 3 * N];
             for (i, p) in pts.iter().enumerate() {
                 for c in 0..3 {
@@ -116,7 +117,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
     if let Some(gpu) = &gpu {
         let k = eval_kernel(&Spec::preset("perlin02").unwrap(), NoiseKind::Snoise, 3);
-        let m = naga_out::emit(&k).unwrap();
+        let m = wgsl::emit(&k).unwrap();
         c.bench_function("pipeline/perlin02_3d", |b| {
             b.iter(|| {
                 gpu.forget_pipelines();
@@ -129,7 +130,7 @@ fn bench(c: &mut Criterion) {
 
 /// The hand-written kernel as a module `Gpu::run` accepts (parsed and
 /// validated by naga like Salt's own).
-fn handwritten(layout: &naga_out::Layout) -> naga_out::GpuModule {
+fn handwritten(layout: &wgsl::Layout) -> wgsl::GpuModule {
     let wgsl = include_str!("perlin02_handwritten.wgsl");
     let module = naga::front::wgsl::parse_str(wgsl).unwrap();
     let info = naga::valid::Validator::new(
@@ -138,7 +139,7 @@ fn handwritten(layout: &naga_out::Layout) -> naga_out::GpuModule {
     )
     .validate(&module)
     .unwrap();
-    naga_out::GpuModule {
+    wgsl::GpuModule {
         module,
         info,
         wgsl: wgsl.to_string(),

@@ -194,9 +194,9 @@ pub(crate) fn emit_wgsl(kernel: &salt_compiler::ir::Kernel) -> Result<String, St
     if kernel.uses_printf() {
         eprintln!("{PRINTF_NOTE}");
     }
-    match salt_compiler::naga_out::emit(kernel) {
+    match salt_compiler::backend::wgsl::emit(kernel) {
         Ok(m) => Ok(m.wgsl),
-        Err(e @ salt_compiler::naga_out::GpuError::Invalid(_)) => Err(format!(
+        Err(e @ salt_compiler::backend::wgsl::GpuError::Invalid(_)) => Err(format!(
             "{}\nerror: {e}",
             salt_compiler::ir::print_kernel(kernel)
         )),

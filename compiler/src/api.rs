@@ -23,10 +23,10 @@
 #![deny(missing_docs)]
 
 use crate::ast::ShaderKind;
+use crate::backend::wgsl::{self, GpuModule};
 use crate::diag::{Diagnostics, SourceMap};
 use crate::ir::Kernel;
 use crate::lower::{ParamInfo, ParamValue};
-use crate::naga_out::{self, GpuModule};
 use crate::preprocess::{FsResolver, IncludeResolver};
 use crate::CompileOptions;
 use std::fmt;
@@ -49,7 +49,7 @@ pub struct CompiledShader {
     kernel: Kernel,
     params: Vec<ParamInfo>,
     /// The validated module, emitted on first use.
-    module: OnceLock<Result<GpuModule, naga_out::GpuError>>,
+    module: OnceLock<Result<GpuModule, wgsl::GpuError>>,
 }
 
 /// A compilation that failed: its diagnostics and the sources they point into.
@@ -170,11 +170,11 @@ impl CompiledShader {
     }
 
     /// The validated naga module, its WGSL text and binding
-    /// [`Layout`](naga_out::Layout) (see the README's binding table),
+    /// [`Layout`](wgsl::Layout) (see the README's binding table),
     /// emitted once and kept.
-    pub fn wgsl(&self) -> Result<&GpuModule, naga_out::GpuError> {
+    pub fn wgsl(&self) -> Result<&GpuModule, wgsl::GpuError> {
         self.module
-            .get_or_init(|| naga_out::emit(&self.kernel))
+            .get_or_init(|| wgsl::emit(&self.kernel))
             .as_ref()
             .map_err(Clone::clone)
     }

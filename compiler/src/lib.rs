@@ -8,12 +8,13 @@
 
 pub mod api;
 pub mod ast;
+pub mod backend;
 pub mod diag;
+pub mod format;
 pub mod ir;
 pub mod lexer;
 pub mod linalg;
 pub mod lower;
-pub mod naga_out;
 pub mod parse;
 pub mod preprocess;
 pub mod stdlib;

@@ -312,7 +312,7 @@ pub fn shade_gpu(
     budget: u32,
     textures: Option<&TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
-    let m = salt_compiler::naga_out::emit(kernel)?;
+    let m = salt_compiler::backend::wgsl::emit(kernel)?;
     let src = ScenePoints { pts, spaces: scene };
     let (inputs, uniforms) = kernel::pack(kernel, &m.layout, &src, pts.hits.len())
         .map_err(|e| crate::gpu::GpuError::Unsupported(e.to_string()))?;

@@ -105,9 +105,9 @@ fn conformance_values_on_the_gpu() {
         }
         let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
         let k = &c.shader.as_ref().unwrap().kernel;
-        let m = match salt_compiler::naga_out::emit(k) {
+        let m = match salt_compiler::backend::wgsl::emit(k) {
             Ok(m) => m,
-            Err(salt_compiler::naga_out::GpuError::Unsupported(w)) => {
+            Err(salt_compiler::backend::wgsl::GpuError::Unsupported(w)) => {
                 unsupported.push(format!("{}: {w}", p.display()));
                 continue;
             }
@@ -198,7 +198,7 @@ fn wgsl_snapshots() {
         let text = std::fs::read_to_string(&p).unwrap();
         let c = compile_source("snapshot.sl", &text, &CompileOptions::default());
         assert!(c.ok(), "{}", c.render_diagnostics());
-        let m = salt_compiler::naga_out::emit(&c.shader.unwrap().kernel).unwrap();
+        let m = salt_compiler::backend::wgsl::emit(&c.shader.unwrap().kernel).unwrap();
         let reparsed = naga::front::wgsl::parse_str(&m.wgsl)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         naga::valid::Validator::new(

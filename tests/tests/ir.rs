@@ -150,7 +150,8 @@ fn file_tests_run_on_every_backend() {
         .unwrap_or_else(|e| panic!("{file}: {e}"));
         check(&file, "interpreter", &k, &lines, &run.values, &run.offsets);
         if let Some(g) = gpu() {
-            let m = salt_compiler::naga_out::emit(&k).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let m =
+                salt_compiler::backend::wgsl::emit(&k).unwrap_or_else(|e| panic!("{file}: {e}"));
             let (inputs, uniforms) = kernel::pack(&k, &m.layout, &src, lines.len()).unwrap();
             let ids: Vec<u32> = (0..lines.len() as u32).collect();
             let batch = GpuBatch {

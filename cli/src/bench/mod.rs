@@ -20,8 +20,8 @@ pub mod scenes;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use salt_compiler::backend::wgsl;
 use salt_compiler::ir::NoiseKind;
-use salt_compiler::naga_out;
 use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
 use salt_compiler::noise::{cost::cost, eval_kernel, reference};
 use salt_runtime::eval::eval_rows;
@@ -211,7 +211,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 texture_fetches: c.texture_fetches,
             };
             if let (Some(g), true) = (gpu, opts.gpu) {
-                if let Ok(module) = naga_out::emit(&k) {
+                if let Ok(module) = wgsl::emit(&k) {
                     let batch = GpuBatch {
                         n,
                         inputs: &soa,

@@ -127,7 +127,7 @@ fn run_gpu(
     let inputs: Vec<f32> = (0..dim)
         .flat_map(|c| pts.iter().map(move |p| p[c] as f32))
         .collect();
-    let m = salt_compiler::naga_out::emit(k).ok()?;
+    let m = salt_compiler::backend::wgsl::emit(k).ok()?;
     let ids: Vec<u32> = (0..n as u32).collect();
     let out = g
         .run(

@@ -96,7 +96,7 @@ fn gpu_eval(
     kernel: &salt_compiler::ir::Kernel,
     rows: &[Vec<f64>],
 ) -> Result<Vec<f64>, GpuError> {
-    let m = salt_compiler::naga_out::emit(kernel)?;
+    let m = salt_compiler::backend::wgsl::emit(kernel)?;
     let n = rows.len();
     let src = salt_runtime::eval::Rows::new(kernel, rows);
     let (inputs, uniforms) = salt_runtime::kernel::pack(kernel, &m.layout, &src, n)

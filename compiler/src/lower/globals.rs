@@ -61,6 +61,14 @@ pub fn lookup(kind: ShaderKind, name: &str) -> Option<(SlTy, Access)> {
     }
 }
 
+/// The globals a shader of `kind` sees.
+pub fn names(kind: ShaderKind) -> impl Iterator<Item = &'static str> {
+    GLOBALS
+        .iter()
+        .filter(move |(_, _, access)| access.as_bytes()[column(kind)] != b'-')
+        .map(|(n, _, _)| *n)
+}
+
 /// Whether `name` is a global of some other shader type (for a helpful
 /// "not available in this shader type" message).
 pub fn exists_elsewhere(name: &str) -> bool {

@@ -11,9 +11,13 @@
 //! against their declared parameter types.
 
 mod builtins;
+mod calls;
 mod expr;
 pub mod globals;
 mod network;
+mod operators;
+mod spaces;
+mod special;
 mod stmt;
 pub mod types;
 

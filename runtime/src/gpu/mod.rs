@@ -2,12 +2,12 @@
 //! kernel, buffers sized to the device's limits (large batches are tiled),
 //! noise textures, and readback.
 //!
-//! It runs the WGSL that `salt_compiler::naga_out` writes, with the binding
+//! It runs the WGSL that `salt_compiler::backend::wgsl` writes, with the binding
 //! layout documented there, so an embedding application can do the same.
 
 use crate::texture::TextureCache;
+use salt_compiler::backend::wgsl::{self, GpuModule, Layout};
 use salt_compiler::ir::Kernel;
-use salt_compiler::naga_out::{self, GpuModule, Layout};
 use std::collections::HashMap;
 use std::fmt;
 use std::sync::{Arc, Mutex};
@@ -45,11 +45,11 @@ impl fmt::Display for GpuError {
 
 impl std::error::Error for GpuError {}
 
-impl From<naga_out::GpuError> for GpuError {
-    fn from(e: naga_out::GpuError) -> GpuError {
+impl From<wgsl::GpuError> for GpuError {
+    fn from(e: wgsl::GpuError) -> GpuError {
         match e {
-            naga_out::GpuError::Unsupported(_) => GpuError::Unsupported(e.to_string()),
-            naga_out::GpuError::Invalid(_) => GpuError::Internal(e.to_string()),
+            wgsl::GpuError::Unsupported(_) => GpuError::Unsupported(e.to_string()),
+            wgsl::GpuError::Invalid(_) => GpuError::Internal(e.to_string()),
         }
     }
 }

@@ -561,55 +561,32 @@ impl<'k, R: Real> Machine<'k, R> {
         args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
         lane: usize,
     ) -> String {
-        let mut out = String::new();
-        let mut it = args.iter();
-        let mut chars = format.chars().peekable();
-        while let Some(c) = chars.next() {
-            if c != '%' {
-                out.push(c);
-                continue;
-            }
-            let mut prec: Option<usize> = None;
-            let mut spec = String::new();
-            while let Some(&d) = chars.peek() {
-                if d.is_ascii_digit() || d == '.' || d == '-' {
-                    spec.push(d);
-                    chars.next();
-                } else {
-                    break;
+        use salt_compiler::format::Arg;
+        let values: Vec<Result<&str, Vec<f64>>> = args
+            .iter()
+            .map(|h| {
+                let reg = &self.regs[h.index()];
+                let ty = self.k.exprs()[*h].ty;
+                let (vn, li) = if reg.uniform { (1, 0) } else { (self.n, lane) };
+                match ty {
+                    Ty::Str => {
+                        let id = reg.vals[li].to_f64() as usize;
+                        Ok(self.k.strings().get(id).map(String::as_str).unwrap_or(""))
+                    }
+                    Ty::Int => Err(vec![reg.ints[li] as f64]),
+                    t => Err((0..t.width())
+                        .map(|c| reg.vals[c * vn + li].to_f64())
+                        .collect()),
                 }
-            }
-            if let Some((_, p)) = spec.split_once('.') {
-                prec = p.parse().ok();
-            }
-            let Some(conv) = chars.next() else { break };
-            if conv == '%' {
-                out.push('%');
-                continue;
-            }
-            let Some(h) = it.next() else { continue };
-            let reg = &self.regs[h.index()];
-            let ty = self.k.exprs()[*h].ty;
-            let vn = if reg.uniform { 1 } else { self.n };
-            let li = if reg.uniform { 0 } else { lane };
-            let num = |x: f64| match prec {
-                Some(p) => format!("{x:.p$}"),
-                None => format!("{x}"),
-            };
-            match (conv, ty) {
-                ('s', Ty::Str) => {
-                    let id = reg.vals[li].to_f64() as usize;
-                    out.push_str(self.k.strings().get(id).map(String::as_str).unwrap_or(""));
-                }
-                (_, Ty::Int) => out.push_str(&reg.ints[li].to_string()),
-                (_, t) => {
-                    let parts: Vec<String> = (0..t.width())
-                        .map(|c| num(reg.vals[c * vn + li].to_f64()))
-                        .collect();
-                    out.push_str(&parts.join(" "));
-                }
-            }
-        }
-        out
+            })
+            .collect();
+        let args: Vec<Arg> = values
+            .iter()
+            .map(|v| match v {
+                Ok(s) => Arg::Str(s),
+                Err(v) => Arg::Num(v),
+            })
+            .collect();
+        salt_compiler::format::format(format, &args)
     }
 }

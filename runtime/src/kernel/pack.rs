@@ -2,8 +2,8 @@
 
 use super::bind::{bind, BindError, Source};
 use crate::interp::InputData;
+use salt_compiler::backend::wgsl::Layout;
 use salt_compiler::ir::Kernel;
-use salt_compiler::naga_out::Layout;
 
 /// The `inputs` (varying, structure of arrays) and `uniforms` buffers of
 /// `n` points of `src`, laid out as `layout` says.

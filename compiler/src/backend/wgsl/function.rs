@@ -1,0 +1,409 @@
+//! One IR body as a naga function: statements, blocks, loops bounded by
+//! the budget, and naga's emission rules (every expression that is not
+//! pre-emitted covered by exactly one `Emit`).
+
+use super::module::ModuleBuilder;
+use super::{GpuError, Layout};
+use crate::ir::{self, Block, Kernel, Stmt, Ty};
+use naga::{
+    BinaryOperator as NB, Expression as E, Function, Handle, Literal, LocalVariable,
+    MathFunction as MF, Span, Statement, SwizzleComponent, VectorSize,
+};
+use std::collections::HashMap;
+
+pub(super) enum Source {
+    /// Helper functions: IR inputs are the function's arguments.
+    Arguments,
+    /// The entry point: IR inputs come from the buffers.
+    Buffers(Layout),
+}
+
+/// Translates one IR body into a naga function, keeping naga's emit rules:
+/// every non-pre-emitted expression is covered by exactly one `Emit`.
+pub(super) struct FnBuilder<'k> {
+    pub(super) f: Function,
+    pub(super) src: Source,
+    pub(super) k: &'k Kernel,
+    pub(super) vals: HashMap<usize, Handle<E>>,
+    pub(super) locals: HashMap<usize, Handle<LocalVariable>>,
+    pub(super) blocks: Vec<naga::Block>,
+    pub(super) emit_start: usize,
+    pub(super) point: Option<Handle<LocalVariable>>,
+    pub(super) functions: Vec<Handle<Function>>,
+    pub(super) loop_counter: u32,
+    /// Nesting depth of each expression as the WGSL writer would inline it.
+    pub(super) depth: HashMap<Handle<E>, u32>,
+}
+
+/// Expressions nested deeper than this get a `let` name, so the WGSL text
+/// stays within WGSL parsers' recursion limits (long noise sums).
+pub(super) const MAX_INLINE_DEPTH: u32 = 24;
+
+pub(super) fn children(e: &E) -> Vec<Handle<E>> {
+    match e {
+        E::Binary { left, right, .. } => vec![*left, *right],
+        E::Unary { expr, .. } | E::As { expr, .. } => vec![*expr],
+        E::Select {
+            condition,
+            accept,
+            reject,
+        } => vec![*condition, *accept, *reject],
+        E::Math {
+            arg,
+            arg1,
+            arg2,
+            arg3,
+            ..
+        } => [Some(*arg), *arg1, *arg2, *arg3]
+            .into_iter()
+            .flatten()
+            .collect(),
+        E::Compose { components, .. } => components.clone(),
+        E::Access { base, index } => vec![*base, *index],
+        E::AccessIndex { base, .. } => vec![*base],
+        E::Splat { value, .. } => vec![*value],
+        E::Swizzle { vector, .. } => vec![*vector],
+        E::Load { pointer } => vec![*pointer],
+        E::Relational { argument, .. } => vec![*argument],
+        _ => Vec::new(),
+    }
+}
+
+pub(super) fn pre_emitted(e: &E) -> bool {
+    matches!(
+        e,
+        E::Literal(_)
+            | E::Constant(_)
+            | E::Override(_)
+            | E::ZeroValue(_)
+            | E::FunctionArgument(_)
+            | E::GlobalVariable(_)
+            | E::LocalVariable(_)
+            | E::CallResult(_)
+    )
+}
+
+impl<'k> FnBuilder<'k> {
+    pub(super) fn new(f: Function, src: Source, k: &'k Kernel) -> FnBuilder<'k> {
+        FnBuilder {
+            f,
+            src,
+            k,
+            vals: HashMap::new(),
+            locals: HashMap::new(),
+            blocks: vec![naga::Block::new()],
+            emit_start: 0,
+            point: None,
+            functions: Vec::new(),
+            loop_counter: 0,
+            depth: HashMap::new(),
+        }
+    }
+
+    pub(super) fn flush(&mut self) {
+        let len = self.f.expressions.len();
+        if len > self.emit_start {
+            let range = self.f.expressions.range_from(self.emit_start);
+            self.blocks
+                .last_mut()
+                .expect("block")
+                .push(Statement::Emit(range), Span::UNDEFINED);
+        }
+        self.emit_start = len;
+    }
+
+    pub(super) fn add(&mut self, e: E) -> Handle<E> {
+        if pre_emitted(&e) {
+            self.flush();
+            let h = self.f.expressions.append(e, Span::UNDEFINED);
+            self.emit_start = self.f.expressions.len();
+            h
+        } else {
+            let d = 1 + children(&e)
+                .iter()
+                .map(|c| self.depth.get(c).copied().unwrap_or(0))
+                .max()
+                .unwrap_or(0);
+            let h = self.f.expressions.append(e, Span::UNDEFINED);
+            if d > MAX_INLINE_DEPTH {
+                self.f
+                    .named_expressions
+                    .insert(h, format!("t{}", h.index()));
+                self.depth.insert(h, 0);
+            } else {
+                self.depth.insert(h, d);
+            }
+            h
+        }
+    }
+
+    pub(super) fn push(&mut self, s: Statement) {
+        self.flush();
+        self.blocks
+            .last_mut()
+            .expect("block")
+            .push(s, Span::UNDEFINED);
+    }
+
+    pub(super) fn finish(mut self) -> Function {
+        self.flush();
+        self.f.body = self.blocks.pop().expect("body");
+        self.f
+    }
+
+    pub(super) fn lit_f(&mut self, v: f32) -> Handle<E> {
+        self.add(E::Literal(Literal::F32(v)))
+    }
+    pub(super) fn lit_i(&mut self, v: i32) -> Handle<E> {
+        self.add(E::Literal(Literal::I32(v)))
+    }
+    pub(super) fn lit_u(&mut self, v: u32) -> Handle<E> {
+        self.add(E::Literal(Literal::U32(v)))
+    }
+
+    pub(super) fn info_field(&mut self, mb: &ModuleBuilder, i: u32) -> Handle<E> {
+        let g = self.add(E::GlobalVariable(mb.globals.info.expect("declared")));
+        let a = self.add(E::AccessIndex { base: g, index: i });
+        self.add(E::Load { pointer: a })
+    }
+
+    pub(super) fn load_point(&mut self) -> Handle<E> {
+        let pv = self.add(E::LocalVariable(self.point.expect("entry point")));
+        self.add(E::Load { pointer: pv })
+    }
+
+    /// `component * n + point` as a u32 index.
+    pub(super) fn soa_index(&mut self, mb: &ModuleBuilder, component: u32) -> Handle<E> {
+        let n = self.info_field(mb, 0);
+        let c = self.lit_u(component);
+        let cn = self.add(E::Binary {
+            op: NB::Multiply,
+            left: c,
+            right: n,
+        });
+        let p = self.load_point();
+        self.add(E::Binary {
+            op: NB::Add,
+            left: cn,
+            right: p,
+        })
+    }
+
+    pub(super) fn value(&self, h: ir::Handle<ir::Expression>) -> Handle<E> {
+        self.vals[&h.index()]
+    }
+
+    pub(super) fn block(&mut self, mb: &mut ModuleBuilder, b: &Block) -> Result<(), GpuError> {
+        for s in b {
+            match s {
+                Stmt::Emit(a, e) => {
+                    for i in *a..*e {
+                        let v = self.expr(mb, i as usize)?;
+                        self.vals.insert(i as usize, v);
+                    }
+                }
+                Stmt::Store { local, value } => {
+                    let p = self.add(E::LocalVariable(self.locals[&local.index()]));
+                    let v = self.value(*value);
+                    self.push(Statement::Store {
+                        pointer: p,
+                        value: v,
+                    });
+                }
+                Stmt::StoreElem {
+                    local,
+                    index,
+                    value,
+                } => {
+                    let p = self.add(E::LocalVariable(self.locals[&local.index()]));
+                    let len = self.k.locals()[*local].len.unwrap_or(1) as i32;
+                    let i = self.clamp_index(self.value(*index), len);
+                    let a = self.add(E::Access { base: p, index: i });
+                    let v = self.value(*value);
+                    self.push(Statement::Store {
+                        pointer: a,
+                        value: v,
+                    });
+                }
+                Stmt::If {
+                    cond,
+                    accept,
+                    reject,
+                } => {
+                    let c = self.value(*cond);
+                    let a = self.sub_block(mb, accept)?;
+                    let r = self.sub_block(mb, reject)?;
+                    self.push(Statement::If {
+                        condition: c,
+                        accept: a,
+                        reject: r,
+                    });
+                }
+                Stmt::Loop { body, continuing } => {
+                    // Bounded: each loop counts its iterations and stops
+                    // (flagging `status`) past the budget, so an endless loop
+                    // cannot hang the GPU.
+                    let u32t = mb.u32();
+                    self.loop_counter += 1;
+                    let counter = self.f.local_variables.append(
+                        LocalVariable {
+                            name: Some(format!("salt_iterations{}", self.loop_counter)),
+                            ty: u32t,
+                            init: None,
+                        },
+                        Span::UNDEFINED,
+                    );
+                    let cp = self.add(E::LocalVariable(counter));
+                    let zero = self.lit_u(0);
+                    self.push(Statement::Store {
+                        pointer: cp,
+                        value: zero,
+                    });
+                    self.flush();
+                    self.blocks.push(naga::Block::new());
+                    let cp = self.add(E::LocalVariable(counter));
+                    let cur = self.add(E::Load { pointer: cp });
+                    let one = self.lit_u(1);
+                    let next = self.add(E::Binary {
+                        op: NB::Add,
+                        left: cur,
+                        right: one,
+                    });
+                    self.push(Statement::Store {
+                        pointer: cp,
+                        value: next,
+                    });
+                    let budget = self.info_field(mb, 2);
+                    let over = self.add(E::Binary {
+                        op: NB::Greater,
+                        left: next,
+                        right: budget,
+                    });
+                    self.flush();
+                    self.blocks.push(naga::Block::new());
+                    let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
+                    let p = self.load_point();
+                    let slot = self.add(E::Access { base: st, index: p });
+                    let one = self.lit_u(1);
+                    self.push(Statement::Store {
+                        pointer: slot,
+                        value: one,
+                    });
+                    self.push(Statement::Break);
+                    self.flush();
+                    let stop = self.blocks.pop().expect("block");
+                    self.push(Statement::If {
+                        condition: over,
+                        accept: stop,
+                        reject: naga::Block::new(),
+                    });
+                    self.block(mb, body)?;
+                    self.flush();
+                    let nb = self.blocks.pop().expect("block");
+                    let nc = self.sub_block(mb, continuing)?;
+                    self.push(Statement::Loop {
+                        body: nb,
+                        continuing: nc,
+                        break_if: None,
+                    });
+                }
+                Stmt::Break => self.push(Statement::Break),
+                Stmt::Continue => self.push(Statement::Continue),
+                // printf has no GPU form; the compiler notes it is dropped.
+                Stmt::Printf { .. } => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Translates an IR block into a new naga block.
+    pub(super) fn sub_block(
+        &mut self,
+        mb: &mut ModuleBuilder,
+        b: &Block,
+    ) -> Result<naga::Block, GpuError> {
+        self.flush();
+        self.blocks.push(naga::Block::new());
+        self.block(mb, b)?;
+        self.flush();
+        Ok(self.blocks.pop().expect("block"))
+    }
+
+    pub(super) fn clamp_index(&mut self, i: Handle<E>, len: i32) -> Handle<E> {
+        let lo = self.lit_i(0);
+        let hi = self.lit_i(len - 1);
+        self.add(E::Math {
+            fun: MF::Clamp,
+            arg: i,
+            arg1: Some(lo),
+            arg2: Some(hi),
+            arg3: None,
+        })
+    }
+
+    pub(super) fn math1(&mut self, fun: MF, a: Handle<E>) -> Handle<E> {
+        self.add(E::Math {
+            fun,
+            arg: a,
+            arg1: None,
+            arg2: None,
+            arg3: None,
+        })
+    }
+    pub(super) fn math2(&mut self, fun: MF, a: Handle<E>, b: Handle<E>) -> Handle<E> {
+        self.add(E::Math {
+            fun,
+            arg: a,
+            arg1: Some(b),
+            arg2: None,
+            arg3: None,
+        })
+    }
+    pub(super) fn bin(&mut self, op: NB, a: Handle<E>, b: Handle<E>) -> Handle<E> {
+        self.add(E::Binary {
+            op,
+            left: a,
+            right: b,
+        })
+    }
+    /// `select(reject, accept, condition)` in WGSL's argument order.
+    pub(super) fn select(
+        &mut self,
+        condition: Handle<E>,
+        accept: Handle<E>,
+        reject: Handle<E>,
+    ) -> Handle<E> {
+        self.add(E::Select {
+            condition,
+            accept,
+            reject,
+        })
+    }
+    pub(super) fn splat3(&mut self, v: Handle<E>) -> Handle<E> {
+        self.add(E::Splat {
+            size: VectorSize::Tri,
+            value: v,
+        })
+    }
+    pub(super) fn xyz(&mut self, v: Handle<E>) -> Handle<E> {
+        use SwizzleComponent::*;
+        self.add(E::Swizzle {
+            size: VectorSize::Tri,
+            vector: v,
+            pattern: [X, Y, Z, W],
+        })
+    }
+
+    pub(super) fn ty_of(&self, h: ir::Handle<ir::Expression>) -> Ty {
+        self.k.exprs()[h].ty
+    }
+
+    /// Widens a float to a vector when the other operand is one.
+    pub(super) fn match_width(&mut self, v: Handle<E>, from: Ty, to: Ty) -> Handle<E> {
+        if from == Ty::Float && to == Ty::Vec3 {
+            self.splat3(v)
+        } else {
+            v
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! Where each kernel input and output lives in the buffers: the binding
+//! layout embedders program against (the table is in the module doc).
+
+use crate::ir::{Expr, Kernel, Ty};
+
+/// Where each kernel input and output lives in the buffers.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Layout {
+    /// Per kernel input: (`uniform` buffer?, base component index).
+    pub inputs: Vec<(bool, u32)>,
+    /// Components per point in the `inputs` buffer.
+    pub input_components: u32,
+    pub uniform_components: u32,
+    /// Per kernel output: base component index in `outputs`.
+    pub outputs: Vec<u32>,
+    pub output_components: u32,
+    pub uses_random: bool,
+    /// Image files read by `texture()`/`environment()` (indices into
+    /// `Kernel::strings`), in binding order after the noise textures.
+    pub images: Vec<u32>,
+    /// Noise textures (bindings 6 + 2t and 7 + 2t).
+    pub noise_textures: u32,
+    /// Binding of the first image.
+    pub image_binding: u32,
+    /// Workgroup size of `main`.
+    pub workgroup_size: u32,
+}
+
+impl Layout {
+    pub fn of(k: &Kernel) -> Layout {
+        let mut l = Layout {
+            workgroup_size: 64,
+            ..Layout::default()
+        };
+        for i in k.inputs() {
+            if i.ty == Ty::Mat4 {
+                l.inputs.push((true, l.uniform_components));
+                l.uniform_components += 16;
+            } else {
+                l.inputs.push((false, l.input_components));
+                l.input_components += i.ty.width() as u32;
+            }
+        }
+        for o in k.outputs() {
+            l.outputs.push(l.output_components);
+            l.output_components += o.ty.width() as u32;
+        }
+        for (_, e) in k.exprs().iter() {
+            if let Expr::ImageTexel { file, .. } | Expr::ImageSize { file, .. } = e.expr {
+                if !l.images.contains(&file) {
+                    l.images.push(file);
+                }
+            }
+        }
+        l.noise_textures = k.noise_textures().len() as u32;
+        l.image_binding = 6 + 2 * l.noise_textures;
+        l
+    }
+}

@@ -1,0 +1,96 @@
+//! The WGSL backend: IR -> `naga::Module` -> validation -> WGSL text.
+//!
+//! `layout` says where inputs and outputs live in the buffers (the API
+//! boundary embedders rely on), `module` declares the module's globals,
+//! helper functions and entry point, `function` translates statements
+//! and keeps naga's emission rules, `expr` translates each IR operation.
+//!
+//! The module has one compute entry point, `main`, over a batch of shading
+//! points (one invocation per point), and one naga function per IR helper
+//! function (the noise expansions, e.g. `salt_snoise_olano_3`).
+//!
+//! Binding layout (group 0), documented in the README for embedders:
+//!
+//! | binding | resource | contents |
+//! |---|---|---|
+//! | 0 | `var<uniform> info: SaltInfo` | `n` points, `row` invocations per dispatch row, `budget` loop iterations, `missing` (bit i: image i could not be loaded) |
+//! | 1 | `var<storage, read> inputs: array<f32>` | varying inputs, structure of arrays: component c of input i at `(base_i + c) * n + point` |
+//! | 2 | `var<storage, read> uniforms: array<f32>` | uniform inputs (coordinate-system matrices, 16 floats each, row-major) |
+//! | 3 | `var<storage, read_write> outputs: array<f32>` | outputs, structure of arrays like the inputs |
+//! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` |
+//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget, 2 if it read a missing image |
+//! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
+//! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`, filtered in code as the interpreter does) |
+//!
+//! [`Layout`] gives the offsets. Matrices follow RenderMan's row-vector
+//! convention: WGSL column j holds row j, so `M_wgsl * v` is `v * M`.
+
+mod expr;
+mod function;
+mod layout;
+mod module;
+
+pub use layout::Layout;
+
+use crate::ir::Kernel;
+use module::ModuleBuilder;
+use std::fmt;
+
+/// Why a kernel cannot run on the GPU (yet), or an internal failure.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GpuError {
+    /// The kernel uses something the GPU backend does not implement.
+    Unsupported(String),
+    /// naga rejected the module: a bug in Salt; carries naga's message.
+    Invalid(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::Unsupported(w) => write!(f, "the GPU backend does not support {w} yet"),
+            GpuError::Invalid(m) => write!(
+                f,
+                "internal error: the generated module failed naga validation: {m}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+/// A validated module and its WGSL text.
+pub struct GpuModule {
+    pub module: naga::Module,
+    pub info: naga::valid::ModuleInfo,
+    pub wgsl: String,
+    pub layout: Layout,
+}
+
+/// Builds, validates and writes the module for a kernel.
+pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
+    let mut b = ModuleBuilder::new();
+    let layout = Layout::of(k);
+    b.declare_globals(k, &layout);
+    let mut functions = Vec::new();
+    for f in k.functions() {
+        let h = b.helper(f)?;
+        functions.push(h);
+    }
+    b.entry(k, &layout, &functions)?;
+    let mut validator = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    );
+    let info = validator
+        .validate(&b.m)
+        .map_err(|e| GpuError::Invalid(format!("{:?}", e.into_inner())))?;
+    let wgsl = naga::back::wgsl::write_string(&b.m, &info, naga::back::wgsl::WriterFlags::empty())
+        .map_err(|e| GpuError::Invalid(e.to_string()))?;
+    Ok(GpuModule {
+        module: b.m,
+        info,
+        wgsl,
+        layout,
+    })
+}

@@ -1,0 +1,668 @@
+//! Calls: user functions (inlined), overload resolution against the
+//! built-in registry, and the built-ins that are registry rows.
+
+use super::builtins::{self, Op, P};
+use super::types::{conversion_cost, Base, SlTy};
+use super::{Lowerer, Sym, Val, H};
+use crate::ast::{self};
+use crate::diag::Span;
+use crate::ir::{BinaryOp, Expr, MathFn, Stmt, Ty, UnaryOp};
+
+impl<'a> Lowerer<'a> {
+    pub(super) fn call(
+        &mut self,
+        name: &'a ast::Ident,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
+        // User functions and their overloads shadow built-ins.
+        if let Some(Sym::Funcs(list)) = self.lookup(&name.name).cloned() {
+            return self.call_user(name, &list, args, want, span);
+        }
+        if let Some(Sym::Var { .. }) = self.lookup(&name.name) {
+            self.error(
+                name.span,
+                format!("`{}` is a variable, not a function", name.name),
+            );
+            return None;
+        }
+        let entries: Vec<(&str, Op)> = builtins::BUILTINS
+            .iter()
+            .filter(|(n, _, _)| *n == name.name)
+            .map(|(_, s, o)| (*s, *o))
+            .collect();
+        if entries.is_empty() {
+            // Suggestions: the built-ins and this file's functions.
+            let mut candidates: Vec<&str> = builtins::BUILTINS.iter().map(|b| b.0).collect();
+            candidates.extend(self.funcs.iter().map(|f| f.name.name.as_str()));
+            candidates.sort_unstable();
+            let best = similar_name(&name.name, &candidates).map(str::to_string);
+            let d = self.error(name.span, format!("unknown function `{}`", name.name));
+            d.label = "not a built-in or a function of this file".into();
+            if let Some(best) = best {
+                d.notes.push(format!("help: did you mean `{best}`?"));
+            }
+            return None;
+        }
+        if let Op::Special(sp) = entries[0].1 {
+            return self.special(sp, name, args, want, span);
+        }
+        // Lower the arguments once; then choose the overload.
+        let mut vals = Vec::new();
+        for a in args {
+            vals.push(self.expr(a, None));
+        }
+        let vals: Option<Vec<Val>> = vals.into_iter().collect();
+        let vals = vals?;
+        let mut best: Option<(u32, usize, Vec<SlTy>, SlTy)> = None;
+        for (i, (sig, _)) in entries.iter().enumerate() {
+            let Some((ret, params)) = builtins::parse_sig(sig) else {
+                continue;
+            };
+            if let Some((cost, tys, rty)) = match_sig(ret, &params, &vals, want) {
+                if best.as_ref().is_none_or(|b| cost < b.0) {
+                    best = Some((cost, i, tys, rty));
+                }
+            }
+        }
+        let Some((_, i, tys, rty)) = best else {
+            let got: Vec<String> = vals.iter().map(|v| v.ty.to_string()).collect();
+            let sigs: Vec<String> = entries
+                .iter()
+                .map(|(s, _)| format!("{}{}", name.name, sig_text(s)))
+                .collect();
+            self.error(
+                span,
+                format!("no form of `{}` takes ({})", name.name, got.join(", ")),
+            )
+            .set_label("wrong arguments")
+            .notes
+            .push(format!("forms: {}", sigs.join("; ")));
+            return None;
+        };
+        let mut hs = Vec::new();
+        for ((v, t), a) in vals.iter().zip(&tys).zip(args) {
+            if matches!(t.base, Base::Void) {
+                hs.push(*v);
+                continue;
+            }
+            hs.push(self.coerce(*v, *t, a.span)?);
+        }
+        self.builtin(entries[i].1, args, &hs, rty, span)
+    }
+
+    pub(super) fn call_user(
+        &mut self,
+        name: &ast::Ident,
+        list: &[usize],
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
+        let mut vals = Vec::new();
+        for a in args {
+            vals.push(self.expr(a, None));
+        }
+        let vals: Option<Vec<Val>> = vals.into_iter().collect();
+        let vals = vals?;
+        // Choose the overload with the cheapest conversions; on a tie, the
+        // one whose return type matches the context, then the latest defined.
+        let mut best: Option<(u32, usize)> = None;
+        for &fi in list.iter().rev() {
+            let f = self.funcs[fi];
+            if f.params.len() != vals.len() {
+                continue;
+            }
+            let mut cost = 0;
+            let mut ok = true;
+            for (p, v) in f.params.iter().zip(&vals) {
+                let pty = SlTy {
+                    array: if p.array.is_some() { v.ty.array } else { None },
+                    ..SlTy::from_ast(p.ty)
+                };
+                match conversion_cost(v.ty, pty) {
+                    Some(c) => cost += c,
+                    None => ok = false,
+                }
+            }
+            if want.is_some_and(|w| SlTy::from_ast(f.ret) != w) {
+                cost += 1;
+            }
+            if ok && best.is_none_or(|b| cost < b.0) {
+                best = Some((cost, fi));
+            }
+        }
+        let Some((_, fi)) = best else {
+            let got: Vec<String> = vals.iter().map(|v| v.ty.to_string()).collect();
+            let f = self.funcs[list[0]];
+            let want_n = f.params.len();
+            let d = if list.len() == 1 && want_n != vals.len() {
+                self.error(
+                    span,
+                    format!(
+                        "`{}` takes {want_n} argument{}, {} given",
+                        name.name,
+                        if want_n == 1 { "" } else { "s" },
+                        vals.len()
+                    ),
+                )
+            } else {
+                self.error(
+                    span,
+                    format!(
+                        "no definition of `{}` takes ({})",
+                        name.name,
+                        got.join(", ")
+                    ),
+                )
+            };
+            d.secondary.push((f.name.span, "defined here".into()));
+            return None;
+        };
+        let f = self.funcs[fi];
+        // Bind each parameter to a local holding the argument.
+        let mut bound = Vec::new();
+        let mut writeback = Vec::new();
+        for ((p, v), a) in f.params.iter().zip(&vals).zip(args) {
+            let pty = SlTy {
+                array: if p.array.is_some() { v.ty.array } else { None },
+                ..SlTy::from_ast(p.ty)
+            };
+            if let Some(arr) = v.arr {
+                // Arrays are passed by reference.
+                bound.push((arr, pty));
+                continue;
+            }
+            let cv = self.coerce(*v, pty, a.span)?;
+            let local = self.new_local(&p.name.name, pty.ir(), None, p.name.span);
+            self.store(local, cv.h);
+            bound.push((local, pty));
+            if p.output {
+                match self.lvalue(a) {
+                    Some((target, tty, idx)) => {
+                        writeback.push((local, pty, target, tty, idx, a.span))
+                    }
+                    None => return None,
+                }
+            }
+        }
+        let ret = self.inline_body(fi, &bound, span);
+        if ret.is_none() && f.ret != ast::BaseType::Void {
+            return None; // the inlining failed and said why
+        }
+        for (local, pty, target, tty, idx, aspan) in writeback {
+            let v = self.op(Expr::Load(local), pty, aspan);
+            let v = self.coerce(v, tty.elem(), aspan)?;
+            match idx {
+                Some(i) => self.push_stmt(Stmt::StoreElem {
+                    local: target,
+                    index: i,
+                    value: v.h,
+                }),
+                None => self.store(target, v.h),
+            }
+        }
+        match ret {
+            Some((l, ty)) => Some(self.op(Expr::Load(l), ty, span)),
+            None => {
+                let z = self.push_expr(Expr::Float(0.0), span);
+                Some(Val {
+                    h: z,
+                    ty: SlTy::VOID,
+                    arr: None,
+                })
+            }
+        }
+    }
+
+    pub(super) fn builtin(
+        &mut self,
+        op: Op,
+        args: &'a [ast::Expr],
+        v: &[Val],
+        rty: SlTy,
+        span: Span,
+    ) -> Option<Val> {
+        let h = |i: usize| v[i].h;
+        Some(match op {
+            Op::Math(f) => {
+                let args: Vec<H> = v.iter().map(|x| x.h).collect();
+                let h = self.b.math(f, &args, span);
+                self.val(h, rty)
+            }
+            Op::Lib(f) => {
+                let args: Vec<H> = v.iter().map(|x| x.h).collect();
+                let h = f(&mut self.b, &args, span);
+                self.val(h, rty)
+            }
+            Op::Faceforward => {
+                // faceforward(N, I [, Nref]) = sign(-I . Nref) * N
+                let nref = if v.len() == 3 {
+                    h(2)
+                } else {
+                    self.geometric_normal(span)?
+                };
+                let d = self.push_expr(Expr::Math(MathFn::Dot, vec![h(1), nref]), span);
+                let z = self.fconst(0.0, span);
+                let front = self.push_expr(Expr::Binary(BinaryOp::Lt, d, z), span);
+                let neg = self.push_expr(Expr::Unary(UnaryOp::Neg, h(0)), span);
+                self.op(
+                    Expr::Select {
+                        cond: front,
+                        accept: h(0),
+                        reject: neg,
+                    },
+                    rty,
+                    span,
+                )
+            }
+            Op::Refract => self.refract(h(0), h(1), h(2), span),
+            Op::Ptlined => self.ptlined(h(0), h(1), h(2), span),
+            Op::Comp(i) => self.op(Expr::Extract(h(0), i), SlTy::FLOAT, span),
+            Op::SetComp(i) => {
+                let (local, ty, idx) = self.lvalue(&args[0])?;
+                let mut comps = Vec::new();
+                for c in 0..3u8 {
+                    comps.push(if c == i {
+                        h(1)
+                    } else {
+                        self.push_expr(Expr::Extract(h(0), c), span)
+                    });
+                }
+                let nv = self.push_expr(Expr::Compose(comps), span);
+                let _ = ty;
+                match idx {
+                    Some(ix) => self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: ix,
+                        value: nv,
+                    }),
+                    None => self.store(local, nv),
+                }
+                Val {
+                    h: nv,
+                    ty: SlTy::VOID,
+                    arr: None,
+                }
+            }
+            Op::CompIndex => {
+                let idx = self.component_index(&args[1..], v, span)?;
+                let width = v[0].ty.ir().width() as u8;
+                let mut acc = self.push_expr(Expr::Extract(h(0), 0), span);
+                for c in 1..width {
+                    let e = self.push_expr(Expr::Extract(h(0), c), span);
+                    let k = self.fconst(c as f64, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
+                    acc = self.push_expr(
+                        Expr::Select {
+                            cond: is,
+                            accept: e,
+                            reject: acc,
+                        },
+                        span,
+                    );
+                }
+                self.val(acc, SlTy::FLOAT)
+            }
+            Op::SetCompIndex => {
+                let (local, _, ix) = self.lvalue(&args[0])?;
+                let idx = self.component_index(&args[1..args.len() - 1], v, span)?;
+                let x = v[v.len() - 1].h;
+                let width = v[0].ty.ir().width();
+                let mut comps = Vec::new();
+                for c in 0..width {
+                    let e = self.push_expr(Expr::Extract(h(0), c as u8), span);
+                    let k = self.fconst(c as f64, span);
+                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
+                    comps.push(self.push_expr(
+                        Expr::Select {
+                            cond: is,
+                            accept: x,
+                            reject: e,
+                        },
+                        span,
+                    ));
+                }
+                let nv = self.push_expr(Expr::Compose(comps), span);
+                match ix {
+                    Some(i) => self.push_stmt(Stmt::StoreElem {
+                        local,
+                        index: i,
+                        value: nv,
+                    }),
+                    None => self.store(local, nv),
+                }
+                Val {
+                    h: nv,
+                    ty: SlTy::VOID,
+                    arr: None,
+                }
+            }
+            Op::Du | Op::Dv => self.op(
+                Expr::Deriv {
+                    value: h(0),
+                    wrt_v: matches!(op, Op::Dv),
+                },
+                rty,
+                span,
+            ),
+            Op::Deriv => {
+                // Deriv(num, den) = Du(num)/Du(den) + Dv(num)/Dv(den)
+                let dun = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: false,
+                    },
+                    span,
+                );
+                let dud = self.push_expr(
+                    Expr::Deriv {
+                        value: h(1),
+                        wrt_v: false,
+                    },
+                    span,
+                );
+                let dvn = self.push_expr(
+                    Expr::Deriv {
+                        value: h(0),
+                        wrt_v: true,
+                    },
+                    span,
+                );
+                let dvd = self.push_expr(
+                    Expr::Deriv {
+                        value: h(1),
+                        wrt_v: true,
+                    },
+                    span,
+                );
+                let a = self.push_expr(Expr::Binary(BinaryOp::Div, dun, dud), span);
+                let b = self.push_expr(Expr::Binary(BinaryOp::Div, dvn, dvd), span);
+                self.op(Expr::Binary(BinaryOp::Add, a, b), rty, span)
+            }
+            Op::Area => {
+                let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
+                let (pu, pv) = self.derivs(h(0), span);
+                let a = self.push_expr(Expr::Binary(BinaryOp::Mul, pu, du), span);
+                let b = self.push_expr(Expr::Binary(BinaryOp::Mul, pv, dv), span);
+                let c = self.push_expr(Expr::Math(MathFn::Cross, vec![a, b]), span);
+                self.op(Expr::Math(MathFn::Length, vec![c]), SlTy::FLOAT, span)
+            }
+            Op::CalculateNormal => {
+                let (pu, pv) = self.derivs(h(0), span);
+                self.op(Expr::Math(MathFn::Cross, vec![pu, pv]), SlTy::NORMAL, span)
+            }
+            Op::FilterStep => {
+                // Box-filtered step: clamp((x1 - e) / (x1 - x0)) over the
+                // filter footprint [x0, x1].
+                let (x0, x1) = if v.len() == 3 {
+                    (h(1), h(2))
+                } else {
+                    let fw = self.filter_width(h(1), span)?;
+                    let half = self.fconst(0.5, span);
+                    let hw = self.push_expr(Expr::Binary(BinaryOp::Mul, fw, half), span);
+                    (
+                        self.push_expr(Expr::Binary(BinaryOp::Sub, h(1), hw), span),
+                        self.push_expr(Expr::Binary(BinaryOp::Add, h(1), hw), span),
+                    )
+                };
+                let w = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, x0), span);
+                let eps = self.fconst(1e-6, span);
+                let w = self.push_expr(Expr::Math(MathFn::Max, vec![w, eps]), span);
+                let num = self.push_expr(Expr::Binary(BinaryOp::Sub, x1, h(0)), span);
+                let r = self.push_expr(Expr::Binary(BinaryOp::Div, num, w), span);
+                let z = self.fconst(0.0, span);
+                let o = self.fconst(1.0, span);
+                {
+                    let h = self.b.clamp(r, z, o, span);
+                    self.val(h, SlTy::FLOAT)
+                }
+            }
+            Op::ArrayLength => match v[0].ty.array {
+                Some(n) => self.op(Expr::Float(n as f64), SlTy::FLOAT, span),
+                None => {
+                    self.error(args[0].span, "`arraylength` needs an array");
+                    return None;
+                }
+            },
+            Op::Special(_) => unreachable!("specials are dispatched before overloads"),
+        })
+    }
+
+    /// `(Du(x), Dv(x))`.
+    pub(super) fn derivs(&mut self, x: H, span: Span) -> (H, H) {
+        let du = self.push_expr(
+            Expr::Deriv {
+                value: x,
+                wrt_v: false,
+            },
+            span,
+        );
+        let dv = self.push_expr(
+            Expr::Deriv {
+                value: x,
+                wrt_v: true,
+            },
+            span,
+        );
+        (du, dv)
+    }
+
+    /// `abs(Du(x) * du) + abs(Dv(x) * dv)`.
+    pub(super) fn filter_width(&mut self, x: H, span: Span) -> Option<H> {
+        let (du, dv) = (self.global_load("du", span)?, self.global_load("dv", span)?);
+        let (a, b) = self.derivs(x, span);
+        let a = self.push_expr(Expr::Binary(BinaryOp::Mul, a, du), span);
+        let b = self.push_expr(Expr::Binary(BinaryOp::Mul, b, dv), span);
+        let a = self.push_expr(Expr::Math(MathFn::Abs, vec![a]), span);
+        let b = self.push_expr(Expr::Math(MathFn::Abs, vec![b]), span);
+        Some(self.push_expr(Expr::Binary(BinaryOp::Add, a, b), span))
+    }
+
+    pub(super) fn global_load(&mut self, name: &str, span: Span) -> Option<H> {
+        match self.global(name, span) {
+            Some((l, _, _)) => Some(self.push_expr(Expr::Load(l), span)),
+            None => {
+                self.error(
+                    span,
+                    format!(
+                        "this needs the global `{name}`, which {} shaders do not have",
+                        self.kind.name()
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn geometric_normal(&mut self, span: Span) -> Option<H> {
+        self.global_load("Ng", span)
+    }
+
+    pub(super) fn component_index(
+        &mut self,
+        idx_args: &[ast::Expr],
+        v: &[Val],
+        span: Span,
+    ) -> Option<H> {
+        if v[0].ty.base == Base::Matrix {
+            // row * 4 + col
+            let r = v[1].h;
+            let c = v[2].h;
+            let four = self.fconst(4.0, span);
+            let r4 = self.push_expr(Expr::Binary(BinaryOp::Mul, r, four), span);
+            Some(self.push_expr(Expr::Binary(BinaryOp::Add, r4, c), span))
+        } else {
+            let _ = idx_args;
+            Some(v[1].h)
+        }
+    }
+
+    pub(super) fn refract(&mut self, i: H, n: H, eta: H, span: Span) -> Val {
+        // k = 1 - eta^2 (1 - (I.N)^2); k < 0 ? 0 : eta I - (eta (I.N) + sqrt(k)) N
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), span);
+        let one = self.fconst(1.0, span);
+        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, d), span);
+        let om = self.push_expr(Expr::Binary(BinaryOp::Sub, one, d2), span);
+        let e2 = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, eta), span);
+        let t = self.push_expr(Expr::Binary(BinaryOp::Mul, e2, om), span);
+        let k = self.push_expr(Expr::Binary(BinaryOp::Sub, one, t), span);
+        let z = self.fconst(0.0, span);
+        let kc = self.push_expr(Expr::Math(MathFn::Max, vec![k, z]), span);
+        let sk = self.push_expr(Expr::Math(MathFn::Sqrt, vec![kc]), span);
+        let ed = self.push_expr(Expr::Binary(BinaryOp::Mul, eta, d), span);
+        let s = self.push_expr(Expr::Binary(BinaryOp::Add, ed, sk), span);
+        let sn = self.push_expr(Expr::Binary(BinaryOp::Mul, n, s), span);
+        let ei = self.push_expr(Expr::Binary(BinaryOp::Mul, i, eta), span);
+        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, ei, sn), span);
+        let zv = self.push_expr(Expr::Splat(z, Ty::Vec3), span);
+        let tir = self.push_expr(Expr::Binary(BinaryOp::Lt, k, z), span);
+        self.op(
+            Expr::Select {
+                cond: tir,
+                accept: zv,
+                reject: r,
+            },
+            SlTy::VECTOR,
+            span,
+        )
+    }
+
+    pub(super) fn ptlined(&mut self, p0: H, p1: H, q: H, span: Span) -> Val {
+        // Distance from q to the segment p0-p1.
+        let d = self.push_expr(Expr::Binary(BinaryOp::Sub, p1, p0), span);
+        let w = self.push_expr(Expr::Binary(BinaryOp::Sub, q, p0), span);
+        let dd = self.push_expr(Expr::Math(MathFn::Dot, vec![d, d]), span);
+        let wd = self.push_expr(Expr::Math(MathFn::Dot, vec![w, d]), span);
+        let eps = self.fconst(1e-30, span);
+        let dd = self.push_expr(Expr::Math(MathFn::Max, vec![dd, eps]), span);
+        let t = self.push_expr(Expr::Binary(BinaryOp::Div, wd, dd), span);
+        let z = self.fconst(0.0, span);
+        let o = self.fconst(1.0, span);
+        let t = self.b.clamp(t, z, o, span);
+        let dt = self.push_expr(Expr::Binary(BinaryOp::Mul, d, t), span);
+        let c = self.push_expr(Expr::Binary(BinaryOp::Add, p0, dt), span);
+        let r = self.push_expr(Expr::Binary(BinaryOp::Sub, q, c), span);
+        self.op(Expr::Math(MathFn::Length, vec![r]), SlTy::FLOAT, span)
+    }
+
+    pub(super) fn reflect_vals(&mut self, i: H, n: H, span: Span) -> H {
+        let d = self.push_expr(Expr::Math(MathFn::Dot, vec![i, n]), span);
+        let two = self.fconst(2.0, span);
+        let d2 = self.push_expr(Expr::Binary(BinaryOp::Mul, d, two), span);
+        let s = self.push_expr(Expr::Binary(BinaryOp::Mul, n, d2), span);
+        self.push_expr(Expr::Binary(BinaryOp::Sub, i, s), span)
+    }
+}
+
+pub(super) fn match_sig(
+    ret: P,
+    params: &[P],
+    vals: &[Val],
+    want: Option<SlTy>,
+) -> Option<(u32, Vec<SlTy>, SlTy)> {
+    if params.len() != vals.len() {
+        return None;
+    }
+    // Bind generics from the first argument that can bind them (prefer a
+    // triple over a float so that mix(color, color, float) is a color mix).
+    let mut generic: Option<SlTy> = None;
+    let mut geometric: Option<SlTy> = None;
+    for (p, v) in params.iter().zip(vals) {
+        match p {
+            P::Generic
+                if builtins::binds(*p, v.ty)
+                    && generic.is_none_or(|g| g.is_float() && !v.ty.is_float()) =>
+            {
+                generic = Some(v.ty);
+            }
+            P::Geometric if builtins::binds(*p, v.ty) && geometric.is_none() => {
+                geometric = Some(v.ty)
+            }
+            _ => {}
+        }
+    }
+    if generic.is_some_and(|g| g.is_float()) && matches!(ret, P::Generic) {
+        if let Some(w) = want.filter(|w| w.is_triple()) {
+            generic = Some(w);
+        }
+    }
+    let mut cost = 0;
+    let mut tys = Vec::new();
+    for (p, v) in params.iter().zip(vals) {
+        let t = match p {
+            P::Fixed(t) => *t,
+            P::Generic => generic?,
+            P::Geometric => geometric?,
+            P::AnyTriple => {
+                if !v.ty.is_triple() {
+                    return None;
+                }
+                v.ty
+            }
+            P::Any => {
+                tys.push(SlTy::VOID);
+                continue;
+            }
+        };
+        cost += conversion_cost(v.ty, t)?;
+        tys.push(t);
+    }
+    let rty = match ret {
+        P::Fixed(t) => t,
+        P::Generic => generic.unwrap_or(SlTy::FLOAT),
+        P::Geometric => geometric.unwrap_or(SlTy::VECTOR),
+        _ => SlTy::FLOAT,
+    };
+    Some((cost, tys, rty))
+}
+
+pub(super) fn sig_text(sig: &str) -> String {
+    let (_, args) = sig.split_once('(').unwrap_or(("", ")"));
+    let names: Vec<&str> = args
+        .trim_end_matches(')')
+        .split(',')
+        .filter(|s| !s.is_empty())
+        .map(|a| match a {
+            "f" => "float",
+            "p" => "point",
+            "v" => "vector",
+            "n" => "normal",
+            "c" => "color",
+            "m" => "matrix",
+            "s" => "string",
+            "T" => "T",
+            "G" => "point|vector|normal",
+            "3" => "triple",
+            _ => "array",
+        })
+        .collect();
+    format!("({})", names.join(", "))
+}
+
+/// The closest name by edit distance (at most 2 edits).
+pub(super) fn similar_name<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str> {
+    fn dist(a: &str, b: &str) -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut cur = vec![i + 1];
+            for (j, cb) in b.iter().enumerate() {
+                cur.push(
+                    (prev[j] + (ca != *cb) as usize)
+                        .min(prev[j + 1] + 1)
+                        .min(cur[j] + 1),
+                );
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    }
+    candidates
+        .iter()
+        .map(|c| (dist(name, c), *c))
+        .filter(|(d, _)| *d <= 2 && *d > 0)
+        .min()
+        .map(|(_, c)| c)
+}

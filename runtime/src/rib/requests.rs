@@ -1,0 +1,507 @@
+//! Each RIB request's effect on the scene: camera and frame requests,
+//! attributes and transforms, lights and shaders, geometry.
+
+use super::reader::{Block, Reader, MAX_SIDE, NO_EFFECT};
+use super::syntax::{is_type, points, rotate, Arg};
+use super::{Geometry, Light, Projection, ShaderRef};
+use crate::linalg::{self, Mat};
+use salt_compiler::diag::{Diagnostic, Span};
+use salt_compiler::ParamValue;
+
+impl Reader<'_> {
+    pub(super) fn request(&mut self, name: &str, span: Span, args: Vec<Arg>) {
+        match name {
+            // The RIB version line says nothing about the scene.
+            "version" => {}
+            "FrameBegin" => {
+                self.frames += 1;
+                if self.frames > 1 {
+                    self.ignore("FrameBegin (frames after the first)", span);
+                }
+                self.push(Block::Frame, span)
+            }
+            "FrameEnd" => self.pop(Block::Frame, span),
+            "WorldBegin" => {
+                self.world_to_camera = self.ctm;
+                self.scene.spaces.insert("world".into(), self.ctm);
+                self.push(Block::World, span);
+            }
+            "WorldEnd" => self.pop(Block::World, span),
+            "AttributeBegin" => self.push(Block::Attribute, span),
+            "AttributeEnd" => self.pop(Block::Attribute, span),
+            "TransformBegin" => self.push(Block::Transform, span),
+            "TransformEnd" => self.pop(Block::Transform, span),
+            "ObjectBegin" => {
+                let Some(handle) = self.handle(name, span, args.first()) else {
+                    return;
+                };
+                self.push(Block::Object, span);
+                // A definition is in its own space: instances place it.
+                self.ctm = linalg::IDENTITY;
+                self.defining = Some(handle);
+            }
+            "ObjectEnd" => {
+                self.pop(Block::Object, span);
+                self.defining = None;
+            }
+            "ObjectInstance" => {
+                let Some(handle) = self.handle(name, span, args.first()) else {
+                    return;
+                };
+                match self.definitions.get(&handle).cloned() {
+                    Some(parts) => {
+                        for (g, m, _) in parts {
+                            let saved = self.ctm;
+                            self.ctm = linalg::mul(&m, &self.ctm);
+                            self.add_geometry(g, span);
+                            self.ctm = saved;
+                        }
+                    }
+                    None => {
+                        self.error(
+                            span,
+                            format!("no object \"{handle}\" was defined (ObjectBegin)"),
+                        );
+                    }
+                }
+            }
+            "Format" => {
+                if let Some(v) = self.numbers(name, span, &args, 3) {
+                    let (w, h) = (v[0], v[1]);
+                    if !(1.0..=MAX_SIDE as f64).contains(&w)
+                        || !(1.0..=MAX_SIDE as f64).contains(&h)
+                    {
+                        self.error(
+                            span,
+                            format!("Format {w} x {h} is out of range (1..{MAX_SIDE} per side)"),
+                        );
+                        return;
+                    }
+                    self.scene.width = w as usize;
+                    self.scene.height = h as usize;
+                    self.scene.pixel_aspect = if v[2] > 0.0 { v[2] } else { 1.0 };
+                }
+            }
+            "Projection" => {
+                let Some(kind) = self.string(name, span, &args) else {
+                    return;
+                };
+                let params = self.params(&args[1..]);
+                self.scene.projection = match kind.as_str() {
+                    "perspective" => Projection::Perspective {
+                        fov: params
+                            .iter()
+                            .find_map(|(n, v)| match (n.as_str(), v) {
+                                ("fov", ParamValue::Float(f)) => Some(*f),
+                                _ => None,
+                            })
+                            .unwrap_or(90.0),
+                    },
+                    "orthographic" => Projection::Orthographic,
+                    other => {
+                        self.error(args[0].span(), format!("unknown projection \"{other}\""))
+                            .add_note("help: Salt knows \"perspective\" and \"orthographic\"");
+                        return;
+                    }
+                };
+            }
+            "ScreenWindow" => {
+                if let Some(v) = self.numbers(name, span, &args, 4) {
+                    self.scene.screen_window = Some([v[0], v[1], v[2], v[3]]);
+                }
+            }
+            "Clipping" => {
+                if let Some(v) = self.numbers(name, span, &args, 2) {
+                    self.scene.clipping = (v[0], v[1]);
+                }
+            }
+            "PixelSamples" => {
+                if let Some(v) = self.numbers(name, span, &args, 2) {
+                    self.scene.pixel_samples = (v[0].clamp(1.0, 16.0), v[1].clamp(1.0, 16.0));
+                }
+            }
+            "Exposure" => {
+                if let Some(v) = self.numbers(name, span, &args, 2) {
+                    self.scene.exposure = (v[0], v[1]);
+                }
+            }
+            "Display" => {
+                if let Some(f) = self.string(name, span, &args) {
+                    if self.scene.display.is_none() {
+                        self.scene.display = Some(f);
+                    }
+                }
+            }
+            "Identity" => {
+                self.ctm = if self.stack.iter().any(|b| b.0 == Block::World) {
+                    self.world_to_camera
+                } else {
+                    linalg::IDENTITY
+                }
+            }
+            "Transform" => {
+                if let Some(v) = self.numbers(name, span, &args, 16) {
+                    let m: Mat = std::array::from_fn(|i| v[i]);
+                    let base = if self.stack.iter().any(|b| b.0 == Block::World) {
+                        self.world_to_camera
+                    } else {
+                        linalg::IDENTITY
+                    };
+                    self.ctm = linalg::mul(&m, &base);
+                }
+            }
+            "ConcatTransform" => {
+                if let Some(v) = self.numbers(name, span, &args, 16) {
+                    self.transform(std::array::from_fn(|i| v[i]));
+                }
+            }
+            "Translate" => {
+                if let Some(v) = self.numbers(name, span, &args, 3) {
+                    self.transform(linalg::translate([v[0], v[1], v[2]]));
+                }
+            }
+            "Scale" => {
+                if let Some(v) = self.numbers(name, span, &args, 3) {
+                    let mut m = linalg::IDENTITY;
+                    m[0] = v[0];
+                    m[5] = v[1];
+                    m[10] = v[2];
+                    self.transform(m);
+                }
+            }
+            "Rotate" => {
+                if let Some(v) = self.numbers(name, span, &args, 4) {
+                    self.transform(rotate(v[0], [v[1], v[2], v[3]]));
+                }
+            }
+            "CoordinateSystem" => {
+                if let Some(n) = self.string(name, span, &args) {
+                    self.scene.spaces.insert(n, self.ctm);
+                }
+            }
+            "Declare" => match args.as_slice() {
+                [Arg::Str(n, _), Arg::Str(t, _)] => {
+                    self.declared.insert(
+                        n.clone(),
+                        t.split_whitespace()
+                            .rfind(|w| is_type(w) || w.contains('['))
+                            .unwrap_or(t)
+                            .to_string(),
+                    );
+                }
+                _ => {
+                    self.error(span, "`Declare` takes a name and a type (two strings)");
+                }
+            },
+            "LightSource" | "AreaLightSource" => {
+                let Some(shader) = self.string(name, span, &args) else {
+                    return;
+                };
+                // An optional handle (number or string) precedes the
+                // parameter pairs.
+                let rest = &args[1..];
+                let (handle, params) = if rest.len() % 2 == 1 {
+                    let h = match &rest[0] {
+                        Arg::Num(v, _) => v.to_string(),
+                        Arg::Str(s, _) => s.clone(),
+                        a => {
+                            self.error(a.span(), "a light handle is a number or a string");
+                            return;
+                        }
+                    };
+                    (h, self.params(&rest[1..]))
+                } else {
+                    (self.scene.lights.len().to_string(), self.params(rest))
+                };
+                let idx = self.scene.lights.len();
+                self.scene.lights.push(Light {
+                    shader: ShaderRef {
+                        name: shader,
+                        params,
+                        span: args[0].span(),
+                    },
+                    to_camera: self.ctm,
+                    handle,
+                });
+                self.attrs.lights.push(idx);
+            }
+            "Illuminate" => {
+                let (h, on) = match args.as_slice() {
+                    [Arg::Num(h, _), Arg::Num(on, _)] => (h.to_string(), *on != 0.0),
+                    [Arg::Str(h, _), Arg::Num(on, _)] => (h.clone(), *on != 0.0),
+                    _ => {
+                        self.error(span, "`Illuminate` takes a light handle and 0 or 1");
+                        return;
+                    }
+                };
+                match self.scene.lights.iter().position(|l| l.handle == h) {
+                    Some(i) => {
+                        self.attrs.lights.retain(|x| *x != i);
+                        if on {
+                            self.attrs.lights.push(i);
+                        }
+                    }
+                    None => {
+                        self.error(span, format!("no light with handle {h}"));
+                    }
+                }
+            }
+            "Surface" => self.attrs.surface = self.shader(name, span, &args),
+            "Displacement" => self.attrs.displacement = self.shader(name, span, &args),
+            "Atmosphere" => self.attrs.atmosphere = self.shader(name, span, &args),
+            "Imager" => self.scene.imager = self.shader(name, span, &args),
+            "Color" => {
+                if let Some(v) = self.numbers(name, span, &args, 3) {
+                    self.attrs.color = [v[0], v[1], v[2]];
+                }
+            }
+            "Opacity" => {
+                if let Some(v) = self.numbers(name, span, &args, 3) {
+                    self.attrs.opacity = [v[0], v[1], v[2]];
+                }
+            }
+            "Sides" => {
+                if let Some(v) = self.numbers(name, span, &args, 1) {
+                    self.attrs.two_sided = v[0] != 1.0;
+                }
+            }
+            "ReverseOrientation" => self.attrs.reversed = !self.attrs.reversed,
+            "Orientation" => {
+                if let Some(o) = self.string(name, span, &args) {
+                    self.attrs.reversed = matches!(o.as_str(), "inside" | "lh");
+                }
+            }
+            "Option" => {
+                let params = self.params(&args[1..]);
+                if matches!(args.first(), Some(Arg::Str(s, _)) if s == "searchpath") {
+                    for (n, v) in params {
+                        if let ("shader", ParamValue::Str(p)) = (n.as_str(), v) {
+                            self.scene.shader_paths.extend(
+                                p.split(':')
+                                    .filter(|s| !s.is_empty() && *s != "&")
+                                    .map(str::to_string),
+                            );
+                        }
+                    }
+                } else {
+                    self.ignore("Option", span);
+                }
+            }
+            "Sphere" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(4)], 4) {
+                    self.params(&args[4..]);
+                    self.add_geometry(
+                        Geometry::Sphere {
+                            radius: v[0],
+                            zmin: v[1],
+                            zmax: v[2],
+                            thetamax: v[3],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Disk" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(3)], 3) {
+                    self.add_geometry(
+                        Geometry::Disk {
+                            height: v[0],
+                            radius: v[1],
+                            thetamax: v[2],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Cylinder" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(4)], 4) {
+                    self.add_geometry(
+                        Geometry::Cylinder {
+                            radius: v[0],
+                            zmin: v[1],
+                            zmax: v[2],
+                            thetamax: v[3],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Cone" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(3)], 3) {
+                    self.add_geometry(
+                        Geometry::Cone {
+                            height: v[0],
+                            radius: v[1],
+                            thetamax: v[2],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Hyperboloid" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(7)], 7) {
+                    self.add_geometry(
+                        Geometry::Hyperboloid {
+                            p1: [v[0], v[1], v[2]],
+                            p2: [v[3], v[4], v[5]],
+                            thetamax: v[6],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Torus" => {
+                if let Some(v) = self.numbers(name, span, &args[..args.len().min(5)], 5) {
+                    self.add_geometry(
+                        Geometry::Torus {
+                            major: v[0],
+                            minor: v[1],
+                            phimin: v[2],
+                            phimax: v[3],
+                            thetamax: v[4],
+                        },
+                        span,
+                    );
+                }
+            }
+            "Patch" => {
+                let Some(kind) = self.string(name, span, &args) else {
+                    return;
+                };
+                let params = self.params(&args[1..]);
+                if kind != "bilinear" {
+                    self.ignore("Patch \"bicubic\"", span);
+                    return;
+                }
+                match points(&params, "P") {
+                    Some(p) if p.len() == 4 => self.add_geometry(
+                        Geometry::Patch {
+                            p: [p[0], p[1], p[2], p[3]],
+                        },
+                        span,
+                    ),
+                    _ => {
+                        self.error(
+                            span,
+                            "a bilinear Patch needs \"P\" with 4 points (12 numbers)",
+                        );
+                    }
+                }
+            }
+            "Polygon" => {
+                let params = self.params(&args);
+                match points(&params, "P") {
+                    Some(p) if p.len() >= 3 => {
+                        let faces = vec![(0..p.len()).collect()];
+                        self.mesh(faces, p, &params, span);
+                    }
+                    _ => {
+                        self.error(span, "a Polygon needs \"P\" with at least 3 points");
+                    }
+                }
+            }
+            "PointsPolygons" | "PointsGeneralPolygons" => {
+                let general = name == "PointsGeneralPolygons";
+                let fixed = if general { 3 } else { 2 };
+                let arrays: Vec<Vec<f64>> = args
+                    .iter()
+                    .take(fixed)
+                    .map(|a| match a {
+                        Arg::Array(v, _) => v
+                            .iter()
+                            .filter_map(|x| match x {
+                                Arg::Num(n, _) => Some(*n),
+                                _ => None,
+                            })
+                            .collect(),
+                        Arg::Num(n, _) => vec![*n],
+                        _ => Vec::new(),
+                    })
+                    .collect();
+                if arrays.len() < fixed {
+                    self.error(
+                        span,
+                        format!("`{name}` needs {fixed} arrays before its parameters"),
+                    );
+                    return;
+                }
+                let params = self.params(&args[fixed..]);
+                let Some(p) = points(&params, "P") else {
+                    self.error(span, format!("`{name}` needs \"P\""));
+                    return;
+                };
+                // nloops per polygon (general), then nverts per loop, then
+                // indices. Per polygon: (outer loop's vertices, vertices of
+                // its holes); holes are skipped, only outer loops are kept.
+                let (nverts, verts): (Vec<(f64, usize)>, _) = if general {
+                    let mut nv = Vec::new();
+                    let mut li = 0;
+                    for loops in &arrays[0] {
+                        let loops = (*loops).max(0.0) as usize;
+                        let count = |i: usize| arrays[1].get(i).copied().unwrap_or(0.0).max(0.0);
+                        let holes: f64 = (li + 1..li + loops).map(count).sum();
+                        nv.push((count(li), holes as usize));
+                        li += loops;
+                    }
+                    (nv, &arrays[2])
+                } else {
+                    (arrays[0].iter().map(|n| (*n, 0)).collect(), &arrays[1])
+                };
+                let mut faces = Vec::new();
+                let mut at = 0usize;
+                let mut bad = false;
+                for (n, holes) in &nverts {
+                    let n = *n as usize;
+                    let face: Vec<usize> =
+                        verts.iter().skip(at).take(n).map(|v| *v as usize).collect();
+                    if face.len() != n || face.iter().any(|v| *v >= p.len()) {
+                        bad = true;
+                    }
+                    faces.push(face);
+                    at += n + holes;
+                }
+                if bad {
+                    self.error(
+                        span,
+                        format!(
+                            "`{name}`: vertex indices run past \"P\" ({} points)",
+                            p.len()
+                        ),
+                    );
+                    return;
+                }
+                self.mesh(faces, p, &params, span);
+            }
+            n if NO_EFFECT.contains(&n) => self.ignore(n, span),
+            other => {
+                if !self.ignored.iter().any(|n| n == other) {
+                    self.ignored.push(other.to_string());
+                    self.diags.push(
+                        Diagnostic::warning(
+                            span,
+                            format!("unknown RIB request `{other}` is ignored"),
+                        )
+                        .with_label("not a request Salt knows"),
+                    );
+                }
+            }
+        }
+    }
+
+    pub(super) fn mesh(
+        &mut self,
+        faces: Vec<Vec<usize>>,
+        p: Vec<[f64; 3]>,
+        params: &[(String, ParamValue)],
+        span: Span,
+    ) {
+        let n = points(params, "N").filter(|v| v.len() == p.len());
+        let st = params.iter().find_map(|(k, v)| match (k.as_str(), v) {
+            ("st", ParamValue::Array(a)) if a.len() == 2 * p.len() => {
+                Some(a.chunks(2).map(|c| [c[0], c[1]]).collect())
+            }
+            _ => None,
+        });
+        self.add_geometry(Geometry::Mesh { faces, p, n, st }, span);
+    }
+}
