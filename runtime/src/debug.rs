@@ -56,7 +56,7 @@ pub fn trace_pixel(
     }
     let pixel = y * pts.width + x;
     let i = (0..pts.hits.len())
-        .find(|i| pts.pixel[*i] == pixel && pts.covered[*i])
+        .find(|i| pts.pixel[*i] == pixel)
         .ok_or_else(|| DebugError::NoSurface(format!("pixel ({x}, {y}) sees no surface")))?;
     let src = ScenePoints { pts, spaces: scene };
     let inputs = crate::kernel::bind_all::<f32>(kernel, &src, i..i + 1)

@@ -3,7 +3,9 @@
 
 use crate::interp::{Real, RunError, RunOptions};
 use crate::kernel::{self, Values};
+use crate::scene::world::World;
 use crate::scene::{Hit, Scene};
+use rayon::prelude::*;
 use salt_compiler::ir::Kernel;
 use std::ops::Range;
 
@@ -58,19 +60,20 @@ impl std::fmt::Display for SaveError {
 
 impl std::error::Error for SaveError {}
 
-impl Image {}
-
-/// The shading points of one image: per point, the hit (a default one for
-/// samples that see nothing) and whether it is covered.
+/// The shading points of one object in an image: the samples whose
+/// nearest hit is that object, each with its hit, pixel, sample number
+/// and pixel footprint (`du`, `dv`). Every scene, the default one and RIB
+/// scenes, produces them the same way ([`visibility`]).
 pub struct ShadingPoints {
     pub width: usize,
     pub height: usize,
     /// Samples per pixel.
     pub samples: usize,
     pub hits: Vec<Hit>,
-    pub covered: Vec<bool>,
-    /// Pixel index of each point.
+    /// Pixel index (row-major) of each point.
     pub pixel: Vec<usize>,
+    /// Which sample of its pixel each point is.
+    pub sample: Vec<u32>,
     pub du: Vec<f64>,
     pub dv: Vec<f64>,
     /// The object's `Cs` and `Os` (RIB `Color` and `Opacity`).
@@ -87,8 +90,8 @@ impl ShadingPoints {
             height,
             samples,
             hits: Vec::new(),
-            covered: Vec::new(),
             pixel: Vec::new(),
+            sample: Vec::new(),
             du: Vec::new(),
             dv: Vec::new(),
             color: [1.0; 3],
@@ -97,33 +100,82 @@ impl ShadingPoints {
     }
 }
 
-/// Casts the camera rays of a w x h image with `samples` x `samples`
-/// stratified samples per pixel, in raster order per sample; `du`/`dv` are
-/// each hit's pixel footprint from ray differentials (as for RIB scenes).
-/// Pixels that see nothing get a point too (not covered), so the buffer
-/// has one point per pixel and sample.
-pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize) -> ShadingPoints {
-    let camera = scene.camera(width, height);
-    let mut pts = ShadingPoints::empty(width, height, samples * samples);
-    for sy in 0..samples {
-        for sx in 0..samples {
-            let ox = (sx as f64 + 0.5) / samples as f64;
-            let oy = (sy as f64 + 0.5) / samples as f64;
-            for py in 0..height {
-                for px in 0..width {
-                    let (x, y) = (px as f64 + ox, py as f64 + oy);
-                    let hit = scene.intersect(camera.ray(x, y).1);
-                    let (du, dv) = hit.map_or((1e-6, 1e-6), |h| camera.footprint(&h, x, y));
-                    pts.hits.push(hit.unwrap_or_default());
-                    pts.covered.push(hit.is_some());
-                    pts.pixel.push(py * width + px);
-                    pts.du.push(du);
-                    pts.dv.push(dv);
+/// What visibility needs to know of an object besides its geometry.
+#[derive(Clone, Copy, Debug)]
+pub struct Surface {
+    pub color: [f64; 3],
+    pub opacity: [f64; 3],
+    /// Whether its shaders read `du`/`dv` (the footprint costs a ray
+    /// differential per sample).
+    pub footprint: bool,
+}
+
+/// Casts the camera rays of the world's image with `sx` x `sy`
+/// stratified samples per pixel: the shading points of each object
+/// (`surfaces[i]` describes object i).
+pub fn visibility(
+    world: &World,
+    (sx, sy): (usize, usize),
+    surfaces: &[Surface],
+) -> Vec<ShadingPoints> {
+    let (w, h) = (world.camera.width, world.camera.height);
+    // (object, pixel, sample, hit, du, dv) per row.
+    type SampleHit = (usize, usize, u32, Hit, f64, f64);
+    let rows: Vec<Vec<SampleHit>> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let mut out = Vec::new();
+            for x in 0..w {
+                for j in 0..sy {
+                    for i in 0..sx {
+                        let rx = x as f64 + (i as f64 + 0.5) / sx as f64;
+                        let ry = y as f64 + (j as f64 + 0.5) / sy as f64;
+                        if let Some(hit) = world.trace(rx, ry) {
+                            let (du, dv) = if surfaces[hit.object].footprint {
+                                world.camera.footprint(&hit.hit, rx, ry)
+                            } else {
+                                (0.0, 0.0)
+                            };
+                            let sample = (j * sx + i) as u32;
+                            out.push((hit.object, y * w + x, sample, hit.hit, du, dv));
+                        }
+                    }
                 }
             }
-        }
+            out
+        })
+        .collect();
+    let mut per_object: Vec<ShadingPoints> = surfaces
+        .iter()
+        .map(|s| ShadingPoints {
+            color: s.color,
+            opacity: s.opacity,
+            ..ShadingPoints::empty(w, h, sx * sy)
+        })
+        .collect();
+    for (object, pixel, sample, hit, du, dv) in rows.into_iter().flatten() {
+        let p = &mut per_object[object];
+        p.hits.push(hit);
+        p.pixel.push(pixel);
+        p.sample.push(sample);
+        p.du.push(du);
+        p.dv.push(dv);
     }
-    pts
+    per_object
+}
+
+/// The default scene's shading points for a w x h image with `samples`
+/// x `samples` samples per pixel ([`visibility`] of its one object).
+pub fn shading_points(scene: &Scene, width: usize, height: usize, samples: usize) -> ShadingPoints {
+    let world = scene.world(width, height);
+    let surface = Surface {
+        color: [1.0; 3],
+        opacity: [1.0; 3],
+        footprint: true,
+    };
+    visibility(&world, (samples, samples), &[surface])
+        .pop()
+        .expect("one object")
 }
 
 /// Named coordinate systems (space-to-camera matrices) for the `space:`
@@ -260,10 +312,9 @@ pub fn point_ids(pts: &ShadingPoints) -> Vec<u32> {
 
 /// The id of point `i`: its pixel and sample.
 pub fn point_id(pts: &ShadingPoints, i: usize) -> u32 {
-    let per_sample = (pts.width * pts.height).max(1);
     (pts.pixel[i] as u32)
         .wrapping_mul(61)
-        .wrapping_add((i / per_sample) as u32)
+        .wrapping_add(pts.sample[i])
 }
 
 /// Resolves per-point Ci/Oi (structure of arrays, `n` points) to pixels.
@@ -280,9 +331,6 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
     let mut rgba = vec![[0.0f32; 4]; pts.width * pts.height];
     let weight = 1.0 / pts.samples as f32;
     for i in 0..n {
-        if !pts.covered[i] {
-            continue;
-        }
         let get = |o: Option<usize>, c: usize, default: f32| {
             o.map(|b| outputs[(b + c) * n + i]).unwrap_or(default)
         };

@@ -60,7 +60,7 @@ pub fn centre_points(scene: &Scene) -> ShadingPoints {
     }
     ShadingPoints {
         hits,
-        covered: vec![true; 4],
+        sample: vec![0; 4],
         pixel: vec![0, 1, 2, 3],
         du: vec![0.0004; 4],
         dv: vec![0.0004; 4],

@@ -37,7 +37,6 @@ fn shade<R: Real>(src: &str, method: &str, prim: Primitive) -> Vec<(Hit, [f64; 3
     let pts = shading_points(&scene, SIZE, SIZE, 1);
     let (img, _) = shade_interp::<R>(&k, &scene, &pts, &RunOptions::default()).unwrap();
     (0..pts.hits.len())
-        .filter(|i| pts.covered[*i])
         .map(|i| {
             let c = img.rgba[pts.pixel[i]];
             (pts.hits[i], [c[0] as f64, c[1] as f64, c[2] as f64])
@@ -167,10 +166,12 @@ fn sphere(u: f64, v: f64) -> [f64; 3] {
     [o[0], o[2], o[1] + 3.5]
 }
 
+/// (N is RenderMan's dPdu x dPdv, not unit length: the displacement
+/// normalizes it, as shaders do.)
 #[test]
 fn calculatenormal_of_a_displaced_sphere_matches_finite_differences() {
     let src = "surface d() {
-        point Pd = P + N * 0.05 * sin(20 * u) * cos(9 * v);
+        point Pd = P + normalize(N) * 0.05 * sin(20 * u) * cos(9 * v);
         normal n = calculatenormal(Pd);
         Ci = color(xcomp(n), ycomp(n), zcomp(n));
         Oi = 1;

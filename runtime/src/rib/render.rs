@@ -23,7 +23,6 @@ use crate::interp::{RunError, RunOptions};
 use crate::render::{self, Image, ShadingPoints, MAX_POINTS};
 use crate::scene::world::World;
 use crate::texture::TextureCache;
-use rayon::prelude::*;
 use salt_compiler::ast::Program;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -339,9 +338,6 @@ pub fn samples(scene: &RibScene) -> (usize, usize) {
     (f(scene.pixel_samples.0), f(scene.pixel_samples.1))
 }
 
-/// A sample's hit: object, pixel, geometry, footprint (du, dv).
-type SampleHit = (usize, usize, crate::scene::Hit, f64, f64);
-
 /// The shading points of each object: every sample of every pixel whose
 /// nearest hit is that object, with its pixel footprint.
 pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, SceneError> {
@@ -354,48 +350,18 @@ pub fn visibility(cs: &CompiledScene) -> Result<Vec<ShadingPoints>, SceneError> 
             samples: (sx, sy),
         });
     }
-    let rows: Vec<Vec<SampleHit>> = (0..h)
-        .into_par_iter()
-        .map(|y| {
-            let mut out = Vec::new();
-            for x in 0..w {
-                for j in 0..sy {
-                    for i in 0..sx {
-                        let rx = x as f64 + (i as f64 + 0.5) / sx as f64;
-                        let ry = y as f64 + (j as f64 + 0.5) / sy as f64;
-                        if let Some(hit) = cs.world.trace(rx, ry) {
-                            let (du, dv) = if cs.footprints[hit.object] {
-                                cs.world.camera.footprint(&hit.hit, rx, ry)
-                            } else {
-                                (0.0, 0.0)
-                            };
-                            out.push((hit.object, y * w + x, hit.hit, du, dv));
-                        }
-                    }
-                }
-            }
-            out
-        })
-        .collect();
-    let mut per_object: Vec<ShadingPoints> = cs
+    let surfaces: Vec<render::Surface> = cs
         .scene
         .objects
         .iter()
-        .map(|o: &Object| ShadingPoints {
+        .zip(&cs.footprints)
+        .map(|(o, footprint)| render::Surface {
             color: o.attributes.color,
             opacity: o.attributes.opacity,
-            ..ShadingPoints::empty(w, h, sx * sy)
+            footprint: *footprint,
         })
         .collect();
-    for (object, pixel, hit, du, dv) in rows.into_iter().flatten() {
-        let p = &mut per_object[object];
-        p.hits.push(hit);
-        p.covered.push(true);
-        p.pixel.push(pixel);
-        p.du.push(du);
-        p.dv.push(dv);
-    }
-    Ok(per_object)
+    Ok(render::visibility(&cs.world, (sx, sy), &surfaces))
 }
 
 /// Why a scene does not render.

@@ -1,12 +1,14 @@
-//! The default scene: a perspective camera at the origin of camera
-//! ("current") space looking down +z, and one analytic primitive (a unit
-//! sphere with its poles up, or a square plane facing the camera).
+//! Visibility, never shading: [`geometry`] (how a scene describes its
+//! primitives and view), [`camera`] (projections and the pixel
+//! footprint), [`shapes`] (RenderMan's primitives in object space),
+//! [`world`] (objects in camera space and ray casting) and [`bvh`].
 //!
-//! Visibility runs here, on the CPU, and produces the shading points that
-//! every backend shades; this module never shades. RIB scenes use the same
-//! [`Hit`]s: [`camera`] (projections and the pixel footprint), [`shapes`]
-//! (RenderMan's primitives in object space) and [`world`] (objects in
-//! camera space and ray casting).
+//! The default scene ([`Scene`]) is a built-in scene of one RenderMan
+//! primitive, a unit sphere with its poles up (`Sphere 1 -1 1 360`) or a
+//! 2x2 bilinear patch facing the camera, before a 40-degree perspective
+//! camera at the origin of camera ("current") space looking down +z. It
+//! becomes a [`world::World`] like any RIB scene, so both are seen by the
+//! same rays and give the same [`Hit`]s.
 
 pub mod bvh;
 pub mod camera;
@@ -111,7 +113,8 @@ impl Scene {
             "current" | "camera" => Some(linalg::IDENTITY),
             "world" | "object" | "shader" => Some(self.object_to_camera),
             "screen" | "NDC" | "raster" => self
-                .camera(1, 1)
+                .world(1, 1)
+                .camera
                 .spaces()
                 .into_iter()
                 .find(|(n, _)| n == name)
@@ -120,83 +123,46 @@ impl Scene {
         }
     }
 
-    /// The scene's camera for a w x h image: the shorter image side spans
-    /// the field of view (as RenderMan's default screen window does).
-    pub fn camera(&self, w: usize, h: usize) -> camera::Camera {
-        let aspect = w as f64 / h as f64;
-        let (a, b) = if aspect >= 1.0 {
-            (aspect, 1.0)
-        } else {
-            (1.0, 1.0 / aspect)
-        };
-        camera::Camera {
+    /// The scene for a w x h image as a world of one object: the sphere
+    /// (RenderMan's `Sphere 1 -1 1 360`) or the plane (a bilinear patch),
+    /// seen by a camera with the scene's field of view.
+    pub fn world(&self, w: usize, h: usize) -> world::World {
+        let view = geometry::View {
             width: w,
             height: h,
-            window: [-a, a, -b, b],
-            tan_half_fov: Some((self.fov.to_radians() / 2.0).tan()),
-            near: 1e-3,
-            far: f64::INFINITY,
-        }
+            pixel_aspect: 1.0,
+            projection: geometry::Projection::Perspective { fov: self.fov },
+            screen_window: None,
+            clipping: (1e-3, f64::INFINITY),
+        };
+        let geometry = match self.primitive {
+            Primitive::Sphere => geometry::Geometry::Sphere {
+                radius: 1.0,
+                zmin: -1.0,
+                zmax: 1.0,
+                thetamax: 360.0,
+            },
+            Primitive::Plane => geometry::Geometry::Patch {
+                p: [
+                    [-1.0, 1.0, 0.0],
+                    [1.0, 1.0, 0.0],
+                    [-1.0, -1.0, 0.0],
+                    [1.0, -1.0, 0.0],
+                ],
+            },
+        };
+        let placement = world::Placement {
+            geometry: &geometry,
+            to_camera: self.object_to_camera,
+            reversed: false,
+            two_sided: true,
+        };
+        world::World::new(camera::Camera::new(&view), [placement])
     }
 
-    /// Intersects a camera ray (from the origin) with the primitive.
+    /// The nearest hit of a camera ray from the origin along `d`.
     pub fn intersect(&self, d: [f64; 3]) -> Option<Hit> {
-        match self.primitive {
-            Primitive::Sphere => {
-                let c = [0.0, 0.0, SPHERE_DISTANCE];
-                let a = dot(d, d);
-                let b = -2.0 * dot(d, c);
-                let cc = dot(c, c) - 1.0;
-                let disc = b * b - 4.0 * a * cc;
-                if disc < 0.0 {
-                    return None;
-                }
-                let t = (-b - disc.sqrt()) / (2.0 * a);
-                let p = [d[0] * t, d[1] * t, d[2] * t];
-                // To object space: undo the translation, then the rotation
-                // (its inverse is its transpose).
-                let q = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
-                let obj = [q[0], q[2], q[1]];
-                let theta = obj[1].atan2(obj[0]).rem_euclid(2.0 * std::f64::consts::PI);
-                let phi = obj[2].clamp(-1.0, 1.0).asin();
-                let u = theta / (2.0 * std::f64::consts::PI);
-                let v = (phi + std::f64::consts::FRAC_PI_2) / std::f64::consts::PI;
-                let two_pi = 2.0 * std::f64::consts::PI;
-                let dpdu_obj = [-two_pi * obj[1], two_pi * obj[0], 0.0];
-                let pi = std::f64::consts::PI;
-                let dpdv_obj = [
-                    -phi.sin() * theta.cos() * pi,
-                    -phi.sin() * theta.sin() * pi,
-                    phi.cos() * pi,
-                ];
-                let to_cam = |v: [f64; 3]| [v[0], v[2], v[1]];
-                Some(Hit {
-                    dpdu: to_cam(dpdu_obj),
-                    dpdv: to_cam(dpdv_obj),
-                    // n = P - centre on a unit sphere.
-                    dndu: to_cam(dpdu_obj),
-                    dndv: to_cam(dpdv_obj),
-                    ..Hit::parametric(p, q, u, v)
-                })
-            }
-            Primitive::Plane => {
-                if d[2] <= 0.0 {
-                    return None;
-                }
-                let t = PLANE_DISTANCE / d[2];
-                let p = [d[0] * t, d[1] * t, PLANE_DISTANCE];
-                if p[0].abs() > 1.0 || p[1].abs() > 1.0 {
-                    return None;
-                }
-                let u = (p[0] + 1.0) / 2.0;
-                let v = (1.0 - p[1]) / 2.0;
-                Some(Hit {
-                    dpdu: [2.0, 0.0, 0.0],
-                    dpdv: [0.0, -2.0, 0.0],
-                    ..Hit::parametric(p, [0.0, 0.0, -1.0], u, v)
-                })
-            }
-        }
+        self.world(1, 1).cast([0.0; 3], d).map(|h| h.hit)
     }
 }
 

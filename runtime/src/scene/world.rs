@@ -80,6 +80,12 @@ impl World {
     /// The nearest visible hit through raster position (x, y).
     pub fn trace(&self, x: f64, y: f64) -> Option<WorldHit> {
         let (o, d) = self.camera.ray(x, y);
+        self.cast(o, d)
+    }
+
+    /// The nearest visible hit of the camera-space ray `o + t d` between
+    /// the clipping planes (t is the depth for the camera's rays).
+    pub fn cast(&self, o: [f64; 3], d: [f64; 3]) -> Option<WorldHit> {
         let mut best: Option<WorldHit> = None;
         for (idx, obj) in self.objects.iter().enumerate() {
             let tmax = best.map_or(self.camera.far, |b| b.depth);

@@ -177,7 +177,10 @@ impl FnBuilder<'_> {
                 let v = self.value(*a);
                 let kind = match ty {
                     Ty::Int => ScalarKind::Sint,
-                    _ => ScalarKind::Float,
+                    Ty::Float => ScalarKind::Float,
+                    Ty::Bool | Ty::Vec3 | Ty::Mat4 | Ty::Str => {
+                        unreachable!("the validator admits conversions to Int and Float only")
+                    }
                 };
                 self.add(E::As {
                     expr: v,
