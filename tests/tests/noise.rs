@@ -12,7 +12,7 @@ use std::path::Path;
 
 fn vectors(name: &str, dim: usize) -> Vec<(Vec<f64>, f64)> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/vectors")
+        .join("vectors")
         .join(name);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let (_, rows) = parse_csv(&text, dim + 1).unwrap();

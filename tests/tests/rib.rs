@@ -289,3 +289,101 @@ fn general_polygons_skip_their_holes() {
         g => panic!("{g:?}"),
     }
 }
+
+/// Every request Salt reads, with every argument shape (none, a number,
+/// a string, an array, many numbers, mixed strings and arrays, an empty
+/// array), inside and outside the world block: the reader reports errors,
+/// never panics.
+#[test]
+fn every_request_survives_every_argument_shape() {
+    const REQUESTS: &[&str] = &[
+        "AreaLightSource",
+        "Atmosphere",
+        "AttributeBegin",
+        "AttributeEnd",
+        "Clipping",
+        "Color",
+        "ConcatTransform",
+        "Cone",
+        "CoordinateSystem",
+        "Cylinder",
+        "Declare",
+        "Disk",
+        "Displacement",
+        "Display",
+        "Exposure",
+        "Format",
+        "FrameBegin",
+        "FrameEnd",
+        "Hyperboloid",
+        "Identity",
+        "Illuminate",
+        "Imager",
+        "LightSource",
+        "ObjectBegin",
+        "ObjectEnd",
+        "ObjectInstance",
+        "Opacity",
+        "Option",
+        "Orientation",
+        "Patch",
+        "PixelSamples",
+        "PointsGeneralPolygons",
+        "PointsPolygons",
+        "Polygon",
+        "Projection",
+        "ReverseOrientation",
+        "Rotate",
+        "Scale",
+        "ScreenWindow",
+        "Sides",
+        "Sphere",
+        "Surface",
+        "Torus",
+        "Transform",
+        "TransformBegin",
+        "TransformEnd",
+        "Translate",
+        "WorldBegin",
+        "WorldEnd",
+        "version",
+        "ShadingRate",
+        "Attribute",
+        "PatchMesh",
+        "NuPatch",
+        "ReadArchive",
+        "Points",
+        "Curves",
+    ];
+    const SHAPES: &[&str] = &[
+        "",
+        "1",
+        "\"a\"",
+        "[1 -1 1 360]",
+        "1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17",
+        "\"P\" [0 0 0 1 0 0 0 1 0]",
+        "[]",
+        "\"float Kd\" [0.5] \"uniform string x\" [\"y\"] 3",
+        "[\"a\" 1] [2 3]",
+        "-1 -1 -1 -1",
+        "1e308 1e308 1e308",
+        "[3] [0 1 2] \"P\" [0 0 0]",
+        "[1] [4] [0 1 2 3] \"P\" []",
+    ];
+    let mut n = 0;
+    for r in REQUESTS {
+        for shape in SHAPES {
+            for world in [false, true] {
+                let text = if world {
+                    format!("WorldBegin\n{r} {shape}\nWorldEnd\n")
+                } else {
+                    format!("{r} {shape}\n")
+                };
+                let mut sources = SourceMap::new();
+                let _ = salt_runtime::rib::read(&mut sources, "fuzz.rib", &text);
+                n += 1;
+            }
+        }
+    }
+    assert_eq!(n, REQUESTS.len() * SHAPES.len() * 2);
+}

@@ -8,6 +8,11 @@ use crate::linalg::{self, Mat};
 use salt_compiler::diag::{Diagnostic, Span};
 use salt_compiler::ParamValue;
 
+/// The arguments from the `n`th on (none when there are fewer).
+fn tail(args: &[Arg], n: usize) -> &[Arg] {
+    args.get(n..).unwrap_or(&[])
+}
+
 impl Reader<'_> {
     pub(super) fn request(&mut self, name: &str, span: Span, args: Vec<Arg>) {
         match name {
@@ -86,7 +91,7 @@ impl Reader<'_> {
                 let Some(kind) = self.string(name, span, &args) else {
                     return;
                 };
-                let params = self.params(&args[1..]);
+                let params = self.params(tail(&args, 1));
                 self.scene.projection = match kind.as_str() {
                     "perspective" => Projection::Perspective {
                         fov: params
@@ -199,7 +204,7 @@ impl Reader<'_> {
                 };
                 // An optional handle (number or string) precedes the
                 // parameter pairs.
-                let rest = &args[1..];
+                let rest = tail(&args, 1);
                 let (handle, params) = if rest.len() % 2 == 1 {
                     let h = match &rest[0] {
                         Arg::Num(v, _) => v.to_string(),
@@ -272,7 +277,7 @@ impl Reader<'_> {
                 }
             }
             "Option" => {
-                let params = self.params(&args[1..]);
+                let params = self.params(tail(&args, 1));
                 if matches!(args.first(), Some(Arg::Str(s, _)) if s == "searchpath") {
                     for (n, v) in params {
                         if let ("shader", ParamValue::Str(p)) = (n.as_str(), v) {
@@ -289,7 +294,7 @@ impl Reader<'_> {
             }
             "Sphere" => {
                 if let Some(v) = self.numbers(name, span, &args[..args.len().min(4)], 4) {
-                    self.params(&args[4..]);
+                    self.params(tail(&args, 4));
                     self.add_geometry(
                         Geometry::Sphere {
                             radius: v[0],
@@ -368,7 +373,7 @@ impl Reader<'_> {
                 let Some(kind) = self.string(name, span, &args) else {
                     return;
                 };
-                let params = self.params(&args[1..]);
+                let params = self.params(tail(&args, 1));
                 if kind != "bilinear" {
                     self.ignore("Patch \"bicubic\"", span);
                     return;

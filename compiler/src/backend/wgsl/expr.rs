@@ -295,7 +295,8 @@ impl FnBuilder<'_> {
                     kind: ScalarKind::Sint,
                     convert: Some(4),
                 });
-                // At least 1, as the interpreter's (a missing image is 1x1).
+                // At least 1, as the IR defines `ImageSize` (the placeholder of a
+                // missing image is 1x1).
                 let one = self.lit_i(1);
                 self.math2(MF::Max, n, one)
             }
@@ -342,7 +343,7 @@ impl FnBuilder<'_> {
                 BinaryOp::Sub => self.bin(NB::Subtract, x, y),
                 BinaryOp::Mul => self.bin(NB::Multiply, x, y),
                 BinaryOp::Div => {
-                    // x / 0 = 0, as the interpreter does.
+                    // x / 0 = 0, as the IR defines integer division.
                     let z = self.lit_i(0);
                     let one = self.lit_i(1);
                     let is0 = self.bin(NB::Equal, y, z);

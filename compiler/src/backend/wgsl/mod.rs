@@ -20,7 +20,7 @@
 //! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` |
 //! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget, 2 if it read a missing image |
 //! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
-//! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`, filtered in code as the interpreter does) |
+//! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`; `ir::library` filters it) |
 //!
 //! [`Layout`] gives the offsets. Matrices follow RenderMan's row-vector
 //! convention: WGSL column j holds row j, so `M_wgsl * v` is `v * M`.
