@@ -29,6 +29,19 @@ pub(crate) struct SourceArgs {
     pub(crate) shader_path: Vec<PathBuf>,
 }
 
+/// Where a RIB scene's image goes when `-o` does not say.
+#[derive(Args, Clone)]
+pub(crate) struct OutputPlace {
+    /// The directory a RIB scene's `Display` name is written under
+    /// (default: the current directory).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) out_dir: Option<PathBuf>,
+    /// Let a RIB scene's `Display` name be absolute or contain `..` (as
+    /// PRMan does); by default such a name is an error.
+    #[arg(long)]
+    pub(crate) allow_any_output: bool,
+}
+
 /// What the verbs that shade a scene (render, diff, debug) share.
 #[derive(Args, Clone)]
 pub(crate) struct ShadeArgs {

@@ -38,10 +38,11 @@ pub(crate) fn options(
     Ok(o)
 }
 
+/// A shader, scene or table file as text (regular files only, within
+/// `salt_compiler::source`'s limits; not UTF-8 is an error with the
+/// byte offset).
 pub(crate) fn read(path: &Path) -> Result<String, String> {
-    std::fs::read(path)
-        .map(|b| String::from_utf8_lossy(&b).into_owned())
-        .map_err(|e| format!("error: cannot read `{}`: {e}", path.display()))
+    salt_compiler::source::read_source(path).map_err(|e| format!("error: {e}"))
 }
 
 pub(crate) fn compile(
@@ -212,5 +213,28 @@ pub(crate) fn write_or_print(output: Option<&Path>, text: &str) -> Result<(), St
             print!("{text}");
             Ok(())
         }
+    }
+}
+
+/// Checks, before any work, that an image can be written to `path`: its
+/// extension names a format Salt writes, and it is not a directory.
+pub(crate) fn check_image_output(path: &Path) -> Result<(), String> {
+    if path.is_dir() {
+        return Err(format!(
+            "error: `{}` is a directory; name the image file (e.g. `{}`)",
+            path.display(),
+            path.join("out.png").display()
+        ));
+    }
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("png") => Ok(()),
+        Some(e) => Err(format!(
+            "error: cannot write `{}`: Salt writes PNG images (.png), not .{e}",
+            path.display()
+        )),
+        None => Err(format!(
+            "error: cannot write `{}`: the image format is chosen by the extension; Salt writes .png",
+            path.display()
+        )),
     }
 }

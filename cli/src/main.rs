@@ -88,6 +88,8 @@ enum Command {
         #[arg(long)]
         samples: Option<usize>,
         #[command(flatten)]
+        place: args::OutputPlace,
+        #[command(flatten)]
         shade: ShadeArgs,
     },
     /// Render a shader on the GPU and the interpreter and compare them per
@@ -249,7 +251,16 @@ fn run(cli: Cli) -> Result<(), String> {
             size,
             backend,
             samples,
+            place,
             shade,
-        } => verbs::render::run(&file, output, size.as_deref(), backend, samples, &shade),
+        } => verbs::render::run(
+            &file,
+            output,
+            size.as_deref(),
+            backend,
+            samples,
+            &place,
+            &shade,
+        ),
     }
 }

@@ -441,3 +441,95 @@ fn render_debug_and_bench_rib_scenes() {
     assert!(row[10].parse::<f64>().unwrap() > 0.0, "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Images go only where they can be written, as PNG, and a failed write
+/// leaves no file; a RIB's `Display` name stays under the output
+/// directory unless allowed.
+#[test]
+fn outputs_are_checked_before_rendering_and_stay_where_asked() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.display().to_string();
+    let render = |out: &str| {
+        salt(&[
+            "render",
+            "examples/plastic.sl",
+            "--size",
+            "8x8",
+            "--backend",
+            "interp",
+            "-o",
+            out,
+        ])
+    };
+    let (code, _, err) = render(&format!("{d}/x"));
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("the image format is chosen by the extension; Salt writes .png"),
+        "{err}"
+    );
+    let (code, _, err) = render(&d);
+    assert_eq!(code, 1);
+    assert!(err.contains("is a directory; name the image file"), "{err}");
+    let jpg = format!("{d}/x.jpg");
+    let (code, _, err) = render(&jpg);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("Salt writes PNG images (.png), not .jpg"),
+        "{err}"
+    );
+    assert!(
+        !std::path::Path::new(&jpg).exists(),
+        "a failed render left {jpg}"
+    );
+    let (code, _, err) = render(&format!("{d}/ok.png"));
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("ok.png").is_file());
+    // A RIB naming an absolute Display: an error at the request...
+    let rib = dir.join("escape.rib");
+    std::fs::write(
+        &rib,
+        "Format 8 8 1\nDisplay \"/etc/salt-should-not-write.tif\" \"file\" \"rgba\"\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let r = rib.display().to_string();
+    let (code, _, err) = salt(&["render", &r, "--backend", "interp"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("escape.rib:2:1") && err.contains("would write outside the output directory"),
+        "{err}"
+    );
+    assert!(!std::path::Path::new("/etc/salt-should-not-write.png").exists());
+    // ...and a relative one lands under --out-dir.
+    std::fs::write(
+        &rib,
+        "Format 8 8 1\nDisplay \"frames/ball.tif\" \"file\" \"rgba\"\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let (code, _, err) = salt(&["render", &r, "--backend", "interp", "--out-dir", &d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("frames/ball.png").is_file(), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `salt eval`: a header is a line of names; anything else that is not
+/// numbers is an error with its line.
+#[test]
+fn eval_headers_are_names_and_bad_rows_are_errors() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pts = dir.join("p.csv");
+    std::fs::write(&pts, "1;2;3\n").unwrap();
+    let p = pts.display().to_string();
+    let (code, _, err) = salt(&["eval", "--dim", "3", "--backend", "interp", "--points", &p]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("line 1: expected 3 numbers, got `1;2;3`"),
+        "{err}"
+    );
+    std::fs::write(&pts, "x,y,z\n0.5,0.25,0.125\n").unwrap();
+    let (code, out, err) = salt(&["eval", "--dim", "3", "--backend", "interp", "--points", &p]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 2, "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -216,21 +216,45 @@ impl Diagnostic {
     }
 }
 
+/// How many diagnostics of one file are shown before the rest are only
+/// counted ("and N more"); all of them still count as errors.
+pub const MAX_SHOWN_PER_FILE: usize = 100;
+
 /// Diagnostics collected by one phase or a whole compilation.
 #[derive(Clone, Debug, Default)]
 pub struct Diagnostics {
     pub list: Vec<Diagnostic>,
+    dedup: Box<Dedup>,
+}
+
+/// What keeps [`Diagnostics`] free of repeats.
+#[derive(Clone, Debug, Default)]
+struct Dedup {
+    /// (span, message) of every diagnostic in the list.
+    seen: std::collections::HashSet<(Span, String)>,
+    /// Where [`Diagnostics::report`] puts a repeat (not kept).
+    repeat: Option<Diagnostic>,
 }
 
 impl Diagnostics {
+    /// Adds a diagnostic; the same message at the same place is reported
+    /// once (user functions are checked at every call site).
     pub fn push(&mut self, d: Diagnostic) {
-        // The same message at the same place is reported once (user functions
-        // are checked at every call site).
-        if !self
-            .list
-            .iter()
-            .any(|o| o.span == d.span && o.message == d.message)
-        {
+        self.push_new(d);
+    }
+
+    /// Adds a diagnostic and returns it, to add notes to; a repeat (see
+    /// [`Diagnostics::push`]) is returned too but not kept.
+    pub fn report(&mut self, d: Diagnostic) -> &mut Diagnostic {
+        if self.dedup.seen.insert((d.span, d.message.clone())) {
+            self.list.push(d);
+            return self.list.last_mut().expect("just pushed");
+        }
+        self.dedup.repeat.insert(d)
+    }
+
+    fn push_new(&mut self, d: Diagnostic) {
+        if self.dedup.seen.insert((d.span, d.message.clone())) {
             self.list.push(d);
         }
     }
@@ -251,14 +275,38 @@ impl Diagnostics {
 
     /// Renders every diagnostic as codespan-reporting does on a terminal
     /// without colours (the form snapshot tests compare).
+    ///
+    /// At most [`MAX_SHOWN_PER_FILE`] per file are shown; a last line
+    /// counts the rest.
     pub fn render(&self, sources: &SourceMap) -> String {
         let config = term::Config::default();
         let mut out = String::new();
+        let mut shown: std::collections::HashMap<FileId, usize> = Default::default();
+        let mut hidden: std::collections::BTreeMap<FileId, (usize, usize)> = Default::default();
         for d in &self.list {
+            let n = shown.entry(d.span.file).or_default();
+            if *n >= MAX_SHOWN_PER_FILE {
+                let h = hidden.entry(d.span.file).or_default();
+                if d.is_error() {
+                    h.0 += 1;
+                } else {
+                    h.1 += 1;
+                }
+                continue;
+            }
+            *n += 1;
             match term::emit_into_string(&config, &sources.files, &d.to_codespan()) {
                 Ok(s) => out.push_str(&s),
                 Err(_) => out.push_str(&format!("{}: {}\n", sources.location(d.span), d.message)),
             }
+        }
+        for (file, (errors, others)) in hidden {
+            out.push_str(&format!(
+                "and {errors} more error{} and {others} more warning{} in {}\n",
+                if errors == 1 { "" } else { "s" },
+                if others == 1 { "" } else { "s" },
+                sources.name(file)
+            ));
         }
         out
     }

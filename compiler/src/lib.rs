@@ -17,6 +17,7 @@ pub mod linalg;
 pub mod lower;
 pub mod parse;
 pub mod preprocess;
+pub mod source;
 pub mod stdlib;
 
 use diag::{Diagnostics, SourceMap};

@@ -16,6 +16,7 @@
 
 use crate::diag::{Diagnostic, Diagnostics, FileId, SourceMap, Span};
 use crate::lexer::{lex, Token};
+use crate::source::{read_source, SourceError};
 use std::collections::{HashMap, VecDeque};
 use std::path::{Path, PathBuf};
 
@@ -30,8 +31,14 @@ pub struct PToken {
 /// what a resolver does; [`FsResolver`] is the one the CLI uses.
 pub trait IncludeResolver {
     /// Returns `(name to show in diagnostics, text)` for `name`, searched
-    /// relative to `including_dir` first (the including file's folder).
-    fn resolve(&self, name: &str, including_dir: Option<&Path>) -> Option<(String, String)>;
+    /// relative to `including_dir` first (the including file's folder):
+    /// [`SourceError::NotFound`] where no candidate exists, another error
+    /// where the first that exists cannot be read.
+    fn resolve(
+        &self,
+        name: &str,
+        including_dir: Option<&Path>,
+    ) -> Result<(String, String), SourceError>;
     /// Where it looked, for the "not found" note.
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String>;
 }
@@ -44,16 +51,22 @@ pub struct FsResolver {
 }
 
 impl IncludeResolver for FsResolver {
-    fn resolve(&self, name: &str, including_dir: Option<&Path>) -> Option<(String, String)> {
+    fn resolve(
+        &self,
+        name: &str,
+        including_dir: Option<&Path>,
+    ) -> Result<(String, String), SourceError> {
         let mut dirs: Vec<PathBuf> = including_dir.map(Path::to_path_buf).into_iter().collect();
         dirs.extend(self.include_dirs.iter().cloned());
         for d in dirs {
             let p = d.join(name);
-            if let Ok(text) = std::fs::read_to_string(&p) {
-                return Some((p.display().to_string(), text));
+            if p.symlink_metadata().is_ok() {
+                return read_source(&p).map(|text| (p.display().to_string(), text));
             }
         }
-        crate::stdlib::lookup(name).map(|t| (format!("<stdlib/{name}>"), t.to_string()))
+        crate::stdlib::lookup(name)
+            .map(|t| (format!("<stdlib/{name}>"), t.to_string()))
+            .ok_or_else(|| SourceError::NotFound(PathBuf::from(name)))
     }
 
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
@@ -103,6 +116,10 @@ pub struct Preprocessor<'a> {
     out: Vec<PToken>,
     depth: usize,
     expanded: usize,
+    /// Nesting of macro-argument pre-expansion.
+    arg_depth: u32,
+    /// Set once the token limit is reported.
+    too_many_tokens: bool,
 }
 
 impl<'a> Preprocessor<'a> {
@@ -116,6 +133,8 @@ impl<'a> Preprocessor<'a> {
             out: Vec::new(),
             depth: 0,
             expanded: 0,
+            arg_depth: 0,
+            too_many_tokens: false,
         }
     }
 
@@ -147,8 +166,7 @@ impl<'a> Preprocessor<'a> {
     }
 
     fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.push(Diagnostic::error(span, msg));
-        self.diags.list.last_mut().expect("just pushed")
+        self.diags.report(Diagnostic::error(span, msg))
     }
 
     fn process_file(&mut self, file: FileId, dir: Option<&Path>) {
@@ -192,10 +210,9 @@ impl<'a> Preprocessor<'a> {
             if conds.last().is_none_or(|c| c.active) {
                 match &t.tok {
                     Token::UnterminatedComment => {
-                        self.error(t.span, "unterminated comment").label =
-                            "this comment is never closed".into();
-                        let last = self.diags.list.last_mut().expect("pushed");
-                        last.notes.push("help: close it with `*/`".into());
+                        let d = self.error(t.span, "unterminated comment");
+                        d.label = "this comment is never closed".into();
+                        d.notes.push("help: close it with `*/`".into());
                     }
                     Token::UnterminatedString => {
                         self.error(t.span, "unterminated string literal").label =
@@ -409,7 +426,7 @@ impl<'a> Preprocessor<'a> {
             return;
         }
         match self.resolver.resolve(&name, dir) {
-            Some((shown, body)) => {
+            Ok((shown, body)) => {
                 let file = match self.sources.find(&shown) {
                     Some(f) => f,
                     None => self.sources.add(shown.clone(), body),
@@ -419,11 +436,15 @@ impl<'a> Preprocessor<'a> {
                 self.process_file(file, sub_dir.as_deref().filter(|_| !shown.starts_with('<')));
                 self.depth -= 1;
             }
-            None => {
+            Err(SourceError::NotFound(_)) => {
                 let searched = self.resolver.searched(dir).join(", ");
                 let d = self.error(span, format!("cannot find include file `{name}`"));
                 d.label = "not found".into();
                 d.notes.push(format!("searched: {searched}"));
+            }
+            Err(e) => {
+                let d = self.error(span, format!("#include \"{name}\": {e}"));
+                d.label = "included here".into();
             }
         }
     }
@@ -471,6 +492,8 @@ impl<'a> Preprocessor<'a> {
             toks: &expanded,
             pos: 0,
             err: None,
+            unevaluated: 0,
+            depth: 0,
         };
         let v = p.ternary();
         if p.err.is_none() && p.pos < expanded.len() {
@@ -496,6 +519,15 @@ impl<'a> Preprocessor<'a> {
     fn macro_id(&mut self, name: &str) -> u32 {
         let n = self.macro_ids.len() as u32;
         *self.macro_ids.entry(name.to_string()).or_insert(n)
+    }
+
+    fn report_too_many_tokens(&mut self, site: Span) {
+        if !self.too_many_tokens {
+            self.too_many_tokens = true;
+            self.error(site, "macro expansion too large").notes.push(format!(
+                "help: expansion produced more than {MAX_EXPANDED_TOKENS} tokens; is a macro exponential?"
+            ));
+        }
     }
 
     /// Expands macros in a token run (cpp's rescanning with hide sets).
@@ -526,13 +558,6 @@ impl<'a> Preprocessor<'a> {
                 );
                 out.push(ht.tok);
                 continue;
-            }
-            self.expanded += mac.body.len();
-            if self.expanded > MAX_EXPANDED_TOKENS {
-                self.error(ht.tok.span, "macro expansion too large").notes.push(format!(
-                    "help: expansion produced more than {MAX_EXPANDED_TOKENS} tokens; is a macro exponential?"
-                ));
-                return out;
             }
             let mut hide = ht.hide.clone();
             hide.push(id);
@@ -577,10 +602,35 @@ impl<'a> Preprocessor<'a> {
                         self.error(site, msg);
                         continue;
                     }
+                    // Arguments are expanded first (cpp's pre-expansion);
+                    // macros in arguments nest no deeper than MAX_DEPTH.
+                    if self.arg_depth >= crate::parse::MAX_DEPTH {
+                        self.error(
+                            site,
+                            format!(
+                                "macro arguments nested deeper than {} levels",
+                                crate::parse::MAX_DEPTH
+                            ),
+                        );
+                        return out;
+                    }
+                    // Pre-expansion reads the arguments again: their tokens
+                    // count too, so deeply nested arguments stop at the
+                    // token limit (time and memory bounded by it).
+                    self.expanded += args.iter().map(Vec::len).sum::<usize>();
+                    if self.expanded > MAX_EXPANDED_TOKENS {
+                        self.report_too_many_tokens(site);
+                        return out;
+                    }
+                    self.arg_depth += 1;
                     let expanded_args: Vec<Vec<PToken>> = args
                         .iter()
                         .map(|a| self.expand(a.iter().map(|h| h.tok.clone()).collect()))
                         .collect();
+                    self.arg_depth -= 1;
+                    if self.expanded > MAX_EXPANDED_TOKENS {
+                        return out;
+                    }
                     substitute(&mac.body, params, &args, &expanded_args, site)
                         .into_iter()
                         .map(|tok| HToken {
@@ -590,6 +640,13 @@ impl<'a> Preprocessor<'a> {
                         .collect()
                 }
             };
+            // Every token an expansion produces counts, arguments included,
+            // so a macro that doubles its argument stops at the limit.
+            self.expanded += produced.len();
+            if self.expanded > MAX_EXPANDED_TOKENS {
+                self.report_too_many_tokens(site);
+                return out;
+            }
             for t in produced.into_iter().rev() {
                 work.push_front(t);
             }
@@ -697,11 +754,18 @@ fn line_text(text: &str, toks: &[PToken]) -> String {
 }
 
 /// Integer expressions of `#if`, as cpp evaluates them (identifiers left
-/// after expansion are 0).
+/// after expansion are 0). `&&`, `||` and `?:` short-circuit: an operand
+/// that is not evaluated cannot fail (`#if 0 && 1/0` is false). Nesting
+/// is limited to [`crate::parse::MAX_DEPTH`] levels of parentheses and
+/// unary operators, so no expression overflows the stack.
 struct CondParser<'t> {
     toks: &'t [PToken],
     pos: usize,
     err: Option<(Span, String)>,
+    /// How many enclosing operands are not evaluated.
+    unevaluated: u32,
+    /// Current nesting of parentheses and unary operators.
+    depth: u32,
 }
 
 impl CondParser<'_> {
@@ -722,16 +786,28 @@ impl CondParser<'_> {
         0
     }
 
+    /// `f` as an operand that is evaluated only when `evaluated`.
+    fn operand(&mut self, evaluated: bool, f: impl FnOnce(&mut Self) -> i64) -> i64 {
+        if !evaluated {
+            self.unevaluated += 1;
+        }
+        let v = f(self);
+        if !evaluated {
+            self.unevaluated -= 1;
+        }
+        v
+    }
+
     fn ternary(&mut self) -> i64 {
         let c = self.binary(0);
         if self.peek() == Some(&Token::Question) {
             self.pos += 1;
-            let a = self.ternary();
+            let a = self.operand(c != 0, Self::ternary);
             if self.peek() != Some(&Token::Colon) {
                 return self.fail("expected `:` in `#if` expression");
             }
             self.pos += 1;
-            let b = self.ternary();
+            let b = self.operand(c == 0, Self::ternary);
             return if c != 0 { a } else { b };
         }
         c
@@ -756,7 +832,12 @@ impl CondParser<'_> {
         let mut l = self.binary(level + 1);
         while let Some(op) = self.peek().filter(|t| LEVELS[level].contains(t)).cloned() {
             self.pos += 1;
-            let r = self.binary(level + 1);
+            let evaluated = match op {
+                Token::OrOr => l == 0,
+                Token::AndAnd => l != 0,
+                _ => true,
+            };
+            let r = self.operand(evaluated, |p| p.binary(level + 1));
             l = match op {
                 Token::OrOr => (l != 0 || r != 0) as i64,
                 Token::AndAnd => (l != 0 && r != 0) as i64,
@@ -774,6 +855,7 @@ impl CondParser<'_> {
                 Token::Plus => l.wrapping_add(r),
                 Token::Minus => l.wrapping_sub(r),
                 Token::Star => l.wrapping_mul(r),
+                Token::Slash | Token::Percent if r == 0 && self.unevaluated > 0 => 0,
                 Token::Slash | Token::Percent if r == 0 => {
                     self.pos -= 1;
                     return self.fail("division by zero in `#if` expression");
@@ -789,6 +871,20 @@ impl CondParser<'_> {
         let Some(t) = self.peek().cloned() else {
             return self.fail("expected a value in `#if` expression");
         };
+        // MAX_DEPTH operators or parentheses around the innermost value.
+        if self.depth > crate::parse::MAX_DEPTH {
+            return self.fail(&format!(
+                "`#if` expression nested deeper than {} levels",
+                crate::parse::MAX_DEPTH
+            ));
+        }
+        self.depth += 1;
+        let v = self.unary_at(t);
+        self.depth -= 1;
+        v
+    }
+
+    fn unary_at(&mut self, t: Token) -> i64 {
         self.pos += 1;
         match t {
             Token::Not => (self.unary() == 0) as i64,

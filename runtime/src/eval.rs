@@ -77,8 +77,9 @@ impl std::fmt::Display for CsvError {
 
 impl std::error::Error for CsvError {}
 
-/// Parses CSV rows of numbers; a first line that is not numeric is a
-/// header. Returns (header, rows) or the bad line.
+/// Parses CSV rows of numbers; a first line of names (every cell starts
+/// with a letter or `_`, as `x,y,z`) is a header. Returns (header, rows)
+/// or the first bad line.
 pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<f64>>), CsvError> {
     let mut header = None;
     let mut rows = Vec::new();
@@ -95,10 +96,7 @@ pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<
             .collect();
         match nums {
             Ok(v) if v.len() == columns => rows.push(v),
-            // A first line with a non-numeric cell is a header.
-            _ if i == 0 && cells.iter().any(|c| c.parse::<f64>().is_err()) => {
-                header = Some(line.to_string())
-            }
+            _ if i == 0 && cells.iter().all(|c| is_name(c)) => header = Some(line.to_string()),
             _ => {
                 return Err(CsvError {
                     line: i + 1,
@@ -109,4 +107,9 @@ pub fn parse_csv(text: &str, columns: usize) -> Result<(Option<String>, Vec<Vec<
         }
     }
     Ok((header, rows))
+}
+
+/// A header cell: a name, not a number or anything else.
+fn is_name(cell: &str) -> bool {
+    cell.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') && cell.parse::<f64>().is_err()
 }

@@ -30,17 +30,31 @@ impl Image {
             .collect()
     }
 
+    /// Writes the image as PNG: to a temporary file beside `path`, then
+    /// renamed, so a failed write leaves no partial file.
     pub fn save_png(&self, path: &std::path::Path) -> Result<(), SaveError> {
-        image::save_buffer(
-            path,
+        let fail = |reason: String| SaveError {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let mut tmp = path.as_os_str().to_owned();
+        tmp.push(".salt-partial");
+        let tmp = std::path::PathBuf::from(tmp);
+        let written = image::save_buffer_with_format(
+            &tmp,
             &self.to_rgba8(),
             self.width as u32,
             self.height as u32,
             image::ColorType::Rgba8,
-        )
-        .map_err(|e| SaveError {
-            path: path.to_path_buf(),
-            reason: e.to_string(),
+            image::ImageFormat::Png,
+        );
+        if let Err(e) = written {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(fail(e.to_string()));
+        }
+        std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            fail(e.to_string())
         })
     }
 }

@@ -36,6 +36,13 @@ impl Texture {
     }
 }
 
+/// The largest texture side Salt reads.
+pub const MAX_TEXTURE_SIDE: u32 = 16384;
+
+/// The most memory one texture may take while decoded (its RGBA f32 texels
+/// are held twice, as f64 for the interpreter and f32 for the GPU).
+pub const MAX_TEXTURE_BYTES: u64 = 1 << 30;
+
 /// Why a texture file cannot be used.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TextureError {
@@ -85,12 +92,33 @@ impl TextureCache {
             .iter()
             .find(|p| p.is_file())
             .ok_or_else(|| TextureError::NotFound(name.to_string()))?;
-        let img = image::open(path)
-            .map_err(|e| TextureError::Unreadable {
+        let unreadable = |e: image::ImageError| TextureError::Unreadable {
+            name: name.to_string(),
+            reason: e.to_string(),
+        };
+        // The decoder's limits keep a small file that declares a huge
+        // image from allocating it.
+        let mut reader = image::ImageReader::open(path)
+            .map_err(|e| unreadable(e.into()))?
+            .with_guessed_format()
+            .map_err(|e| unreadable(e.into()))?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+        limits.max_alloc = Some(MAX_TEXTURE_BYTES);
+        reader.limits(limits);
+        let img = reader.decode().map_err(unreadable)?.to_rgba32f();
+        if img.width() as u64 * img.height() as u64 * 32 > MAX_TEXTURE_BYTES {
+            return Err(TextureError::Unreadable {
                 name: name.to_string(),
-                reason: e.to_string(),
-            })?
-            .to_rgba32f();
+                reason: format!(
+                    "{}x{} texels are more than Salt holds ({MAX_TEXTURE_SIDE} a side, {} MiB)",
+                    img.width(),
+                    img.height(),
+                    MAX_TEXTURE_BYTES >> 20
+                ),
+            });
+        }
         let (w, h) = img.dimensions();
         let texels = img
             .pixels()

@@ -178,6 +178,36 @@ fn bad_scenes_are_diagnosed_at_line_and_column() {
             "unknown projection \"fisheye\"",
         ),
         ("Sphere 1 -1 1 360 } \n", 1, 19, "unexpected `}` in RIB"),
+        (
+            "WorldBegin\nPointsGeneralPolygons [1e12] [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n",
+            2,
+            1,
+            "`PointsGeneralPolygons`: loop counts must be whole numbers from 0 to 10^9",
+        ),
+        (
+            "WorldBegin\nPointsGeneralPolygons [2] [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n",
+            2,
+            1,
+            "`PointsGeneralPolygons`: the loop counts add up to 2, but 1 vertex counts are given",
+        ),
+        (
+            "WorldBegin\nPointsPolygons [4] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n",
+            2,
+            1,
+            "`PointsPolygons`: the vertex counts add up to 4, but 3 vertex indices are given",
+        ),
+        (
+            "WorldBegin\nPointsPolygons [-3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n",
+            2,
+            1,
+            "`PointsPolygons`: vertex counts must be whole numbers",
+        ),
+        (
+            "WorldBegin\nPointsPolygons [3] [0 1 7] \"P\" [0 0 0 1 0 0 0 1 0]\n",
+            2,
+            1,
+            "`PointsPolygons`: vertex index 7 is not one of \"P\"'s 3 points",
+        ),
     ];
     for (text, line, col, msg) in cases {
         let (_, sources, diags) = read(text);
@@ -386,4 +416,47 @@ fn every_request_survives_every_argument_shape() {
         }
     }
     assert_eq!(n, REQUESTS.len() * SHAPES.len() * 2);
+}
+
+/// Instances of instances multiply: 30 levels would make 2^30 spheres.
+/// The reader stops at its primitive limit, with an error at the
+/// instance that crosses it, at once.
+#[test]
+fn an_instance_bomb_stops_at_the_primitive_limit() {
+    let mut text = String::from("ObjectBegin \"o0\"\nSphere 1 -1 1 360\nObjectEnd\n");
+    for k in 1..=30 {
+        let p = k - 1;
+        text.push_str(&format!(
+            "ObjectBegin \"o{k}\"\nObjectInstance \"o{p}\"\nObjectInstance \"o{p}\"\nObjectEnd\n"
+        ));
+    }
+    text.push_str("WorldBegin\nObjectInstance \"o30\"\nWorldEnd\n");
+    let start = std::time::Instant::now();
+    let (scene, sources, diags) = read(&text);
+    assert!(start.elapsed().as_secs() < 10);
+    let e = diags
+        .list
+        .iter()
+        .find(|d| d.severity == Severity::Error)
+        .expect("an error");
+    assert!(
+        e.message
+            .contains(&format!("more than {} primitives", rib::MAX_PRIMITIVES)),
+        "{}",
+        diags.render(&sources)
+    );
+    assert!(scene.objects.len() <= rib::MAX_PRIMITIVES);
+    // Under the limit: 15 levels hold 2^16 - 1 = 65,535 primitives in
+    // definitions, and the world's instance adds 2^15 = 32,768 spheres.
+    let mut text = String::from("ObjectBegin \"o0\"\nSphere 1 -1 1 360\nObjectEnd\n");
+    for k in 1..=15 {
+        let p = k - 1;
+        text.push_str(&format!(
+            "ObjectBegin \"o{k}\"\nObjectInstance \"o{p}\"\nObjectInstance \"o{p}\"\nObjectEnd\n"
+        ));
+    }
+    text.push_str("WorldBegin\nObjectInstance \"o15\"\nWorldEnd\n");
+    let (scene, _, diags) = read(&text);
+    assert!(!diags.has_errors());
+    assert_eq!(scene.objects.len(), 1 << 15);
 }

@@ -24,7 +24,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var v_i: f32;
     var v_sum: f32;
     var v_Ci: vec3<f32>;
-    var salt_iterations1_: u32;
+    var salt_iterations: u32;
 
     let _e5 = info.row;
     point = (gid.x + (gid.y * _e5));
@@ -37,43 +37,42 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     v_i = 0f;
     v_sum = 0f;
     v_i = 0f;
-    salt_iterations1_ = 0u;
     loop {
-        let _e27 = salt_iterations1_;
-        let _e29 = (_e27 + 1u);
-        salt_iterations1_ = _e29;
-        let _e32 = info.budget;
-        if (_e29 > _e32) {
-            let _e36 = point;
-            status[_e36] = 1u;
+        let _e25 = salt_iterations;
+        let _e27 = (_e25 + 1u);
+        salt_iterations = _e27;
+        let _e30 = info.budget;
+        if (_e27 > _e30) {
+            let _e34 = point;
+            status[_e34] = 1u;
             break;
         }
-        let _e40 = v_i;
-        if !((_e40 < 4f)) {
+        let _e38 = v_i;
+        if !((_e38 < 4f)) {
             break;
         }
-        let _e45 = v_i;
-        if (_e45 == 2f) {
+        let _e43 = v_i;
+        if (_e43 == 2f) {
             continue;
         }
-        let _e49 = v_sum;
-        let _e51 = v_i;
-        v_sum = (_e49 + _e51);
+        let _e47 = v_sum;
+        let _e49 = v_i;
+        v_sum = (_e47 + _e49);
         continuing {
-            let _e55 = v_i;
-            v_i = (_e55 + 1f);
+            let _e53 = v_i;
+            v_i = (_e53 + 1f);
         }
     }
-    let _e60 = v_sum;
-    v_Ci = vec3(_e60);
-    let _e64 = v_Ci;
-    let _e68 = info.n;
-    let _e72 = point;
-    outputs[((0u * _e68) + _e72)] = _e64.x;
-    let _e79 = info.n;
-    let _e83 = point;
-    outputs[((1u * _e79) + _e83)] = _e64.y;
-    let _e90 = info.n;
-    let _e94 = point;
-    outputs[((2u * _e90) + _e94)] = _e64.z;
+    let _e58 = v_sum;
+    v_Ci = vec3(_e58);
+    let _e62 = v_Ci;
+    let _e66 = info.n;
+    let _e70 = point;
+    outputs[((0u * _e66) + _e70)] = _e62.x;
+    let _e77 = info.n;
+    let _e81 = point;
+    outputs[((1u * _e77) + _e81)] = _e62.y;
+    let _e88 = info.n;
+    let _e92 = point;
+    outputs[((2u * _e88) + _e92)] = _e62.z;
 }

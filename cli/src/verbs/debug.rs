@@ -3,7 +3,7 @@
 //! value came from (`--nan`).
 
 use crate::args::{parse_pixel, parse_size, RibOverrides, ShadeArgs, SourceArgs};
-use crate::common::{is_rib, load_rib, prepare, runtime_error, scene_error};
+use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
 use salt_runtime::interp::RunOptions;
 use salt_runtime::render::{self, TextureCache};
 use salt_runtime::rib::render as rib_render;
@@ -20,6 +20,9 @@ pub(crate) fn run(
     size: Option<&str>,
     shade: &ShadeArgs,
 ) -> Result<(), String> {
+    if nan {
+        check_image_output(output)?;
+    }
     if is_rib(file) {
         let target = match (pixel, nan) {
             (Some(p), false) => Some(parse_pixel(&p)?),

@@ -2,7 +2,9 @@
 //! pixel, with a heat map of where they differ.
 
 use crate::args::{parse_size, RibOverrides, ShadeArgs};
-use crate::common::{is_rib, load_rib, prepare, runtime_error, scene_error, GPU_LOOP_BUDGET};
+use crate::common::{
+    check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error, GPU_LOOP_BUDGET,
+};
 use salt_runtime::gpu::Gpu;
 use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
@@ -16,6 +18,7 @@ pub(crate) fn run(
     size: Option<&str>,
     shade: &ShadeArgs,
 ) -> Result<(), String> {
+    check_image_output(output)?;
     let gpu = Gpu::new().map_err(|e| format!("error: {e}"))?;
     let (a, b) = if is_rib(file) {
         let cs = load_rib(

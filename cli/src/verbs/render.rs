@@ -1,8 +1,11 @@
 //! `salt render`: a shader on the default scene, or a RIB scene, to a PNG.
 
-use crate::args::{check_samples, parse_size, Backend, RibOverrides, ShadeArgs, SourceArgs};
+use crate::args::{
+    check_samples, parse_size, Backend, OutputPlace, RibOverrides, ShadeArgs, SourceArgs,
+};
 use crate::common::{
-    is_rib, load_rib, prepare, runtime_error, scene_error, shade_with, GPU_LOOP_BUDGET, PRINTF_NOTE,
+    check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error, shade_with,
+    GPU_LOOP_BUDGET, PRINTF_NOTE,
 };
 use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
@@ -14,11 +17,12 @@ pub(crate) fn run(
     size: Option<&str>,
     backend: Backend,
     samples: Option<usize>,
+    place: &OutputPlace,
     shade: &ShadeArgs,
 ) -> Result<(), String> {
     if is_rib(file) {
         let ov = RibOverrides::from_flags(size, samples, shade)?;
-        return render_rib(file, output, backend, &shade.src, ov);
+        return render_rib(file, output, backend, place, &shade.src, ov);
     }
     let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
     let (w, h) = parse_size(size.unwrap_or("256x256"))?;
@@ -30,6 +34,8 @@ pub(crate) fn run(
         ));
     }
     let (c, scene, opts) = prepare(file, shade)?;
+    // After the shader's diagnostics, before any rendering.
+    check_image_output(&output)?;
     let shader = c.shader.as_ref().expect("ok");
     let pts = render::shading_points(&scene, w, h, samples);
     if backend != Backend::Interp && shader.kernel.uses_printf() {
@@ -58,11 +64,31 @@ fn render_rib(
     path: &Path,
     output: Option<PathBuf>,
     backend: Backend,
+    place: &OutputPlace,
     src: &SourceArgs,
     ov: RibOverrides,
 ) -> Result<(), String> {
     let cs = load_rib(path, src, false, ov)?;
-    let output = output.unwrap_or_else(|| rib_render::default_output(&cs.scene));
+    let output = match output {
+        Some(o) => o,
+        None => {
+            let dir = place.out_dir.clone().unwrap_or_default();
+            let out = rib_render::default_output(&cs.scene, &dir, place.allow_any_output).map_err(
+                |d| {
+                    let mut ds = salt_compiler::diag::Diagnostics::default();
+                    ds.push(d);
+                    ds.render(&cs.sources).trim_end().to_string()
+                },
+            )?;
+            // The Display name's folders, under the output directory.
+            if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| format!("error: cannot create `{}`: {e}", parent.display()))?;
+            }
+            out
+        }
+    };
+    check_image_output(&output)?;
     let start = std::time::Instant::now();
     let img = shade_with(
         backend,

@@ -187,7 +187,18 @@ impl<'a> Lowerer<'a> {
                 }
             }
         }
-        let ret = self.inline_body(fi, &bound, span);
+        let ret = if self.checking_uncalled {
+            // Checking an uncalled function needs its callees' signatures,
+            // not their bodies: those are checked on their own, once.
+            let ret_ty = SlTy::from_ast(f.ret);
+            (ret_ty.base != Base::Void).then(|| {
+                let l = self.new_local(&format!("{}_result", f.name.name), ret_ty.ir(), None, span);
+                self.zero_local(l, ret_ty, span);
+                (l, ret_ty)
+            })
+        } else {
+            self.inline_body(fi, &bound, span)
+        };
         if ret.is_none() && f.ret != ast::BaseType::Void {
             return None; // the inlining failed and said why
         }

@@ -32,6 +32,12 @@ pub use network::{lower_network, Instance, Network};
 
 type H = Handle<Expression>;
 
+/// The most IR operations one shader (or one RIB object's network) may
+/// lower to. Functions are inlined, so a shader can grow exponentially
+/// with its source (`f(x) = g(x) + g(x)`, `g(x) = h(x) + h(x)`, ...); the
+/// size is checked at every call as it is inlined.
+pub const MAX_KERNEL_EXPRESSIONS: usize = 500_000;
+
 /// A light of the scene, in current (camera) space, as the compiler inlines
 /// it into `illuminance` loops and `ambient()`.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,16 +69,17 @@ pub enum ParamValue {
 }
 
 impl ParamValue {
-    /// The value as a user wrote it, for messages.
+    /// The value as a user wrote it, for messages: up to 16 numbers are
+    /// listed, longer lists only counted (a message stays short whatever
+    /// a scene holds).
     pub fn describe(&self) -> String {
         let nums = |v: &[f64]| {
+            let plural = if v.len() == 1 { "" } else { "s" };
+            if v.len() > 16 {
+                return format!("{} number{plural}", v.len());
+            }
             let text: Vec<String> = v.iter().map(|x| x.to_string()).collect();
-            format!(
-                "{} number{} [{}]",
-                v.len(),
-                if v.len() == 1 { "" } else { "s" },
-                text.join(" ")
-            )
+            format!("{} number{plural} [{}]", v.len(), text.join(" "))
         };
         match self {
             ParamValue::Float(f) => nums(&[*f]),
@@ -232,6 +239,10 @@ struct Lowerer<'a> {
     pending: Option<Handle<Local>>,
     globals: HashMap<String, Handle<Local>>,
     inline_stack: Vec<String>,
+    /// Set once the kernel passes [`MAX_KERNEL_EXPRESSIONS`] (reported once).
+    too_large: bool,
+    /// While uncalled functions are checked: calls are typed, not inlined.
+    checking_uncalled: bool,
     random_sites: u32,
     /// `L` and `Cl` of the innermost illuminance loop.
     light_vars: Vec<LightVars>,
@@ -379,6 +390,8 @@ impl<'a> Lowerer<'a> {
             pending: None,
             globals: HashMap::new(),
             inline_stack: Vec::new(),
+            too_large: false,
+            checking_uncalled: false,
             random_sites: 0,
             light_vars: Vec::new(),
             warned: Vec::new(),
@@ -390,10 +403,10 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    /// Reports an error, and returns it for notes (a repeat of one already
+    /// reported, from another call of the same function, is not kept).
     fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.push(Diagnostic::error(span, msg));
-        let i = self.diags.list.len() - 1;
-        &mut self.diags.list[i]
+        self.diags.report(Diagnostic::error(span, msg))
     }
 
     /// The kernel lowered so far, with the assembled body; an ill-typed
@@ -950,7 +963,10 @@ impl<'a> Lowerer<'a> {
     }
 
     fn check_uncalled_functions(&mut self) {
-        for i in 0..self.funcs.len() {
+        // Last first: a function is defined before its callers, so checking
+        // a caller marks what it calls, and a chain is checked once, not
+        // once per link.
+        for i in (0..self.funcs.len()).rev() {
             if self.func_called[i] {
                 continue;
             }
@@ -973,7 +989,9 @@ impl<'a> Lowerer<'a> {
                 let l = self.new_local(&p.name.name, ty.ir(), ty.array, p.name.span);
                 args.push((l, ty));
             }
+            self.checking_uncalled = true;
             self.inline_body(i, &args, f.name.span);
+            self.checking_uncalled = false;
             self.b = saved_b;
             self.prologue = saved_pro;
             self.globals = saved_globals;

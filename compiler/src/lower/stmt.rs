@@ -356,6 +356,24 @@ impl<'a> Lowerer<'a> {
             self.error(span, "functions nested more than 64 calls deep");
             return None;
         }
+        if self.b.kernel().exprs().len() > super::MAX_KERNEL_EXPRESSIONS {
+            if !self.too_large {
+                self.too_large = true;
+                let mut chain: Vec<String> = vec![f.name.name.clone()];
+                chain.extend(self.inline_stack.iter().rev().cloned());
+                self.error(
+                    span,
+                    format!(
+                        "the shader grows past {} operations while inlining `{}`",
+                        super::MAX_KERNEL_EXPRESSIONS,
+                        f.name.name
+                    ),
+                )
+                .add_note(format!("inlining {}", chain.join(" <- ")))
+                .add_note("help: every call inlines the function's body, so calls that repeat inside functions (f(x) + f(x)) multiply");
+            }
+            return None;
+        }
         let ret_ty = SlTy::from_ast(f.ret);
         let ret = if ret_ty.base == Base::Void {
             None

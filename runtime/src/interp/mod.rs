@@ -52,7 +52,8 @@ pub struct Batch<R> {
 /// Limits and side channels of a run.
 #[derive(Clone)]
 pub struct RunOptions {
-    /// Iterations one loop may run in one batch before the run fails.
+    /// Loop iterations a batch may run, all loops together (nested loops
+    /// count every inner iteration), before the run fails.
     pub max_loop_iterations: u64,
     /// Collect `printf` output (lane, text).
     pub printf: bool,
@@ -201,6 +202,8 @@ pub struct Machine<'k, R> {
     noise_tex: Vec<Arc<OlanoTexture>>,
     trace: Vec<TraceEvent>,
     seen_nonfinite: bool,
+    /// Loop iterations of this run so far (all loops together).
+    iterations: u64,
 }
 
 /// Runs a kernel on one batch.
@@ -238,6 +241,7 @@ impl<'k, R: Real> Machine<'k, R> {
                 .collect(),
             trace: Vec::new(),
             seen_nonfinite: false,
+            iterations: 0,
         }
     }
 
@@ -260,6 +264,7 @@ impl<'k, R: Real> Machine<'k, R> {
         self.printed.clear();
         self.trace.clear();
         self.seen_nonfinite = false;
+        self.iterations = 0;
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
         if batch.inputs.len() < self.k.inputs().len() {
@@ -368,12 +373,13 @@ impl<'k, R: Real> Machine<'k, R> {
                         continued: vec![false; n],
                     });
                     let mut active = mask.clone();
-                    let mut iterations = 0u64;
                     let mut lane0 = 0u64;
                     while active.iter().any(|b| *b) {
-                        iterations += 1;
+                        // One budget for every iteration of every loop in
+                        // the run, so nested loops are bounded too.
+                        self.iterations += 1;
                         lane0 += u64::from(active[0]);
-                        if iterations > self.opts.max_loop_iterations {
+                        if self.iterations > self.opts.max_loop_iterations {
                             self.loops.pop();
                             return Err(RunError::EndlessLoop {
                                 span: self.loop_span(body),

@@ -33,6 +33,7 @@ pub struct ShaderRef {
 }
 
 pub use crate::scene::geometry::{Geometry, Projection, View};
+pub use reader::{MAX_PRIMITIVES, MAX_SIDE};
 
 /// The attributes of an object when it was declared.
 #[derive(Clone, Debug, PartialEq)]
@@ -96,6 +97,8 @@ pub struct RibScene {
     pub exposure: (f64, f64),
     /// `Display` file name (the default output).
     pub display: Option<String>,
+    /// Where the `Display` request is.
+    pub display_span: Option<Span>,
     pub lights: Vec<Light>,
     pub objects: Vec<Object>,
     pub imager: Option<ShaderRef>,
@@ -143,6 +146,7 @@ impl Default for RibScene {
             pixel_samples: (2.0, 2.0),
             exposure: (1.0, 1.0),
             display: None,
+            display_span: None,
             lights: Vec::new(),
             objects: Vec::new(),
             imager: None,
@@ -170,6 +174,7 @@ pub fn read(sources: &mut SourceMap, path: &str, text: &str) -> (RibScene, Diagn
         definitions: HashMap::new(),
         defining: None,
         frames: 0,
+        primitives: 0,
     };
     let requests = r.requests();
     for (name, span, args) in requests {

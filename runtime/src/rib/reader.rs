@@ -57,6 +57,10 @@ pub(super) const NO_EFFECT: &[&str] = &[
     "Geometry",
 ];
 
+/// The most primitives a scene may hold, counting those inside object
+/// definitions (instances of instances multiply).
+pub const MAX_PRIMITIVES: usize = 100_000;
+
 /// Largest image side `Format` accepts.
 pub const MAX_SIDE: usize = 16384;
 
@@ -99,6 +103,8 @@ pub(super) struct Reader<'a> {
     pub(super) definitions: HashMap<String, Vec<(Geometry, Mat, Span)>>,
     pub(super) defining: Option<String>,
     pub(super) frames: usize,
+    /// Primitives made so far, in the scene and in definitions.
+    pub(super) primitives: usize,
 }
 
 impl Reader<'_> {
@@ -107,9 +113,7 @@ impl Reader<'_> {
     }
 
     pub(super) fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.push(Diagnostic::error(span, msg));
-        let i = self.diags.list.len() - 1;
-        &mut self.diags.list[i]
+        self.diags.report(Diagnostic::error(span, msg))
     }
 
     /// Tokens into (request, span, arguments).
@@ -166,6 +170,7 @@ impl Reader<'_> {
     }
 
     pub(super) fn add_geometry(&mut self, g: Geometry, span: Span) {
+        self.primitives += 1;
         if let Some(h) = self.defining.clone() {
             self.definitions
                 .entry(h)

@@ -28,6 +28,7 @@ use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
 use salt_compiler::lower::{lower_network, Instance, Network};
 use salt_compiler::preprocess::FsResolver;
+use salt_compiler::source::{read_source, SourceError};
 use salt_compiler::{stdlib, CompileOptions, CompiledShader};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -71,8 +72,9 @@ struct Found {
     text: String,
 }
 
-/// Finds shader `name` (see the module docs for the order).
-fn find(name: &str, dirs: &[PathBuf]) -> Option<Found> {
+/// Finds shader `name` (see the module docs for the order): the first
+/// candidate file that exists decides (read within the source limits).
+fn find(name: &str, dirs: &[PathBuf]) -> Result<Found, SourceError> {
     let file = if name.ends_with(".sl") {
         name.to_string()
     } else {
@@ -80,17 +82,28 @@ fn find(name: &str, dirs: &[PathBuf]) -> Option<Found> {
     };
     for d in dirs {
         let p = d.join(&file);
-        if let Ok(text) = std::fs::read_to_string(&p) {
-            return Some(Found {
+        if p.symlink_metadata().is_ok() {
+            return read_source(&p).map(|text| Found {
                 path: p.display().to_string(),
                 text,
             });
         }
     }
-    stdlib::standard_shader(name).map(|text| Found {
-        path: format!("<stdlib/shaders/{name}.sl>"),
-        text: text.to_string(),
-    })
+    stdlib::standard_shader(name)
+        .map(|text| Found {
+            path: format!("<stdlib/shaders/{name}.sl>"),
+            text: text.to_string(),
+        })
+        .ok_or_else(|| SourceError::NotFound(PathBuf::from(file)))
+}
+
+/// The diagnostic for a shader `find` did not give.
+fn unavailable(e: SourceError, name: &str, span: Span, dirs: &[PathBuf]) -> Diagnostic {
+    match e {
+        SourceError::NotFound(_) => not_found(name, span, dirs),
+        e => Diagnostic::error(span, format!("cannot read shader `{name}`: {e}"))
+            .with_label("named here"),
+    }
 }
 
 /// The directories shaders are searched in, in order.
@@ -137,11 +150,11 @@ impl Library {
                 continue;
             }
             let index = match find(name, dirs) {
-                None => {
-                    diags.push(not_found(name, span.unwrap_or_default(), dirs));
+                Err(e) => {
+                    diags.push(unavailable(e, name, span.unwrap_or_default(), dirs));
                     None
                 }
-                Some(found) => {
+                Ok(found) => {
                     let (program, d) = salt_compiler::parse_shader(
                         sources,
                         &found.path,
@@ -303,9 +316,12 @@ fn compile_imager(
     opts: &CompileOptions,
     diags: &mut Diagnostics,
 ) -> Option<CompiledShader> {
-    let Some(found) = find(&r.name, dirs) else {
-        diags.push(not_found(&r.name, r.span, dirs));
-        return None;
+    let found = match find(&r.name, dirs) {
+        Ok(f) => f,
+        Err(e) => {
+            diags.push(unavailable(e, &r.name, r.span, dirs));
+            return None;
+        }
     };
     let mut o = opts.clone();
     o.lower.params = r.params.clone();
@@ -521,10 +537,35 @@ fn apply_imager(
 }
 
 /// The file a scene renders to without `-o`: its `Display` name with a
-/// `.png` extension (Salt writes PNG whatever the display driver).
-pub fn default_output(scene: &RibScene) -> PathBuf {
+/// `.png` extension (Salt writes PNG whatever the display driver), under
+/// `out_dir`. A RIB comes from elsewhere, so unless `allow_any` its name
+/// may not leave `out_dir`: an absolute name or one with `..` is an error
+/// at the `Display` request.
+pub fn default_output(
+    scene: &RibScene,
+    out_dir: &Path,
+    allow_any: bool,
+) -> Result<PathBuf, salt_compiler::diag::Diagnostic> {
     let name = scene.display.as_deref().unwrap_or("out.png");
-    Path::new(name).with_extension("png")
+    let path = Path::new(name).with_extension("png");
+    let escapes = path.is_absolute()
+        || path.components().any(|c| {
+            !matches!(
+                c,
+                std::path::Component::Normal(_) | std::path::Component::CurDir
+            )
+        });
+    if escapes && !allow_any {
+        return Err(salt_compiler::diag::Diagnostic::error(
+            scene.display_span.unwrap_or_default(),
+            format!("`Display \"{name}\"` would write outside the output directory"),
+        )
+        .with_label("named here")
+        .with_note(
+            "help: pass -o FILE, or --allow-any-output to write where the scene says (as PRMan does)",
+        ));
+    }
+    Ok(out_dir.join(path))
 }
 
 #[cfg(test)]
@@ -534,12 +575,35 @@ mod tests {
     /// Without `-o` a scene renders to its `Display` name as PNG.
     #[test]
     fn the_default_output_is_the_display_name_as_png() {
+        let here = Path::new("");
         let mut scene = RibScene::default();
-        assert_eq!(default_output(&scene), PathBuf::from("out.png"));
+        assert_eq!(
+            default_output(&scene, here, false).unwrap(),
+            PathBuf::from("out.png")
+        );
         scene.display = Some("frames/teapot.0001.tif".into());
         assert_eq!(
-            default_output(&scene),
-            PathBuf::from("frames/teapot.0001.png")
+            default_output(&scene, Path::new("renders"), false).unwrap(),
+            PathBuf::from("renders/frames/teapot.0001.png")
         );
+    }
+
+    /// A RIB's `Display` stays under the output directory unless allowed.
+    #[test]
+    fn display_names_do_not_escape_the_output_directory() {
+        let here = Path::new("");
+        for name in ["/etc/x", "../../x", "/dev/null", "a/../../b.tif"] {
+            let scene = RibScene {
+                display: Some(name.into()),
+                ..RibScene::default()
+            };
+            let e = default_output(&scene, here, false).unwrap_err();
+            assert!(
+                e.message
+                    .contains("would write outside the output directory"),
+                "{name}"
+            );
+            assert!(default_output(&scene, here, true).is_ok(), "{name}");
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! Each RIB request's effect on the scene: camera and frame requests,
 //! attributes and transforms, lights and shaders, geometry.
 
-use super::reader::{Block, Reader, MAX_SIDE, NO_EFFECT};
+use super::reader::{Block, Reader, MAX_PRIMITIVES, MAX_SIDE, NO_EFFECT};
 use super::syntax::{is_type, points, rotate, Arg};
 use super::{Geometry, Light, Projection, ShaderRef};
 use crate::linalg::{self, Mat};
@@ -54,6 +54,17 @@ impl Reader<'_> {
                     return;
                 };
                 match self.definitions.get(&handle).cloned() {
+                    Some(parts) if self.primitives + parts.len() > MAX_PRIMITIVES => {
+                        self.error(
+                            span,
+                            format!(
+                                "this instance would make the scene more than {MAX_PRIMITIVES} primitives ({} so far, {} in \"{handle}\")",
+                                self.primitives,
+                                parts.len()
+                            ),
+                        )
+                        .add_note("help: instances of instances multiply; Salt bounds the total so a scene cannot exhaust memory");
+                    }
                     Some(parts) => {
                         for (g, m, _) in parts {
                             let saved = self.ctm;
@@ -134,6 +145,7 @@ impl Reader<'_> {
                 if let Some(f) = self.string(name, span, &args) {
                     if self.scene.display.is_none() {
                         self.scene.display = Some(f);
+                        self.scene.display_span = Some(span);
                     }
                 }
             }
@@ -436,44 +448,96 @@ impl Reader<'_> {
                     return;
                 };
                 // nloops per polygon (general), then nverts per loop, then
-                // indices. Per polygon: (outer loop's vertices, vertices of
-                // its holes); holes are skipped, only outer loops are kept.
-                let (nverts, verts): (Vec<(f64, usize)>, _) = if general {
-                    let mut nv = Vec::new();
+                // indices. Counts are checked against the arrays they index
+                // before anything is built, so a huge or negative count is an
+                // error, not a long loop. Per polygon: the outer loop's
+                // vertices and its holes' (holes are skipped).
+                let counts = |what: &str, v: &[f64], this: &mut Self| -> Option<Vec<usize>> {
+                    let ok = v.iter().all(|x| *x >= 0.0 && x.fract() == 0.0 && *x <= 1e9);
+                    if !ok {
+                        this.error(
+                            span,
+                            format!("`{name}`: {what} must be whole numbers from 0 to 10^9"),
+                        );
+                        return None;
+                    }
+                    Some(v.iter().map(|x| *x as usize).collect())
+                };
+                let must_sum = |what: &str, v: &[usize], len: usize, of: &str, this: &mut Self| {
+                    let total: usize = v.iter().sum();
+                    if total != len {
+                        this.error(
+                            span,
+                            format!(
+                                "`{name}`: the {what} add up to {total}, but {len} {of} are given"
+                            ),
+                        );
+                        return false;
+                    }
+                    true
+                };
+                let (nverts, verts): (Vec<(usize, usize)>, _) = if general {
+                    let (Some(nloops), Some(nv)) = (
+                        counts("loop counts", &arrays[0], self),
+                        counts("vertex counts", &arrays[1], self),
+                    ) else {
+                        return;
+                    };
+                    if !must_sum("loop counts", &nloops, nv.len(), "vertex counts", self)
+                        || !must_sum(
+                            "vertex counts",
+                            &nv,
+                            arrays[2].len(),
+                            "vertex indices",
+                            self,
+                        )
+                    {
+                        return;
+                    }
+                    let mut out = Vec::with_capacity(nloops.len());
                     let mut li = 0;
-                    for loops in &arrays[0] {
-                        let loops = (*loops).max(0.0) as usize;
-                        let count = |i: usize| arrays[1].get(i).copied().unwrap_or(0.0).max(0.0);
-                        let holes: f64 = (li + 1..li + loops).map(count).sum();
-                        nv.push((count(li), holes as usize));
+                    for loops in nloops {
+                        if loops == 0 {
+                            continue;
+                        }
+                        let holes: usize = nv[li + 1..li + loops].iter().sum();
+                        out.push((nv[li], holes));
                         li += loops;
                     }
-                    (nv, &arrays[2])
+                    (out, &arrays[2])
                 } else {
-                    (arrays[0].iter().map(|n| (*n, 0)).collect(), &arrays[1])
-                };
-                let mut faces = Vec::new();
-                let mut at = 0usize;
-                let mut bad = false;
-                for (n, holes) in &nverts {
-                    let n = *n as usize;
-                    let face: Vec<usize> =
-                        verts.iter().skip(at).take(n).map(|v| *v as usize).collect();
-                    if face.len() != n || face.iter().any(|v| *v >= p.len()) {
-                        bad = true;
+                    let Some(nv) = counts("vertex counts", &arrays[0], self) else {
+                        return;
+                    };
+                    if !must_sum(
+                        "vertex counts",
+                        &nv,
+                        arrays[1].len(),
+                        "vertex indices",
+                        self,
+                    ) {
+                        return;
                     }
-                    faces.push(face);
-                    at += n + holes;
-                }
-                if bad {
+                    (nv.into_iter().map(|n| (n, 0)).collect(), &arrays[1])
+                };
+                let bad_index = verts
+                    .iter()
+                    .find(|v| !(**v >= 0.0 && v.fract() == 0.0 && (**v as usize) < p.len()));
+                if let Some(v) = bad_index {
                     self.error(
                         span,
                         format!(
-                            "`{name}`: vertex indices run past \"P\" ({} points)",
+                            "`{name}`: vertex index {v} is not one of \"P\"'s {} points",
                             p.len()
                         ),
                     );
                     return;
+                }
+                let mut faces = Vec::with_capacity(nverts.len());
+                let mut at = 0usize;
+                for (n, holes) in &nverts {
+                    faces.push(verts[at..at + n].iter().map(|v| *v as usize).collect());
+                    at += n + holes;
                 }
                 self.mesh(faces, p, &params, span);
             }

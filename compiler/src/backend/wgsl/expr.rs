@@ -19,7 +19,23 @@ impl FnBuilder<'_> {
         let e = &self.k.exprs()[h];
         let ty = e.ty;
         Ok(match &e.expr {
-            Expr::Float(v) => self.lit_f(*v as f32),
+            Expr::Float(v) if (*v as f32).is_finite() => self.lit_f(*v as f32),
+            Expr::Float(v) => {
+                // Infinity or NaN in f32: its bits from a table, bitcast.
+                let (g, i) = mb.nonfinite((*v as f32).to_bits());
+                let table = self.add(E::GlobalVariable(g));
+                let ix = self.lit_u(i as u32);
+                let slot = self.add(E::Access {
+                    base: table,
+                    index: ix,
+                });
+                let bits = self.add(E::Load { pointer: slot });
+                self.add(E::As {
+                    expr: bits,
+                    kind: ScalarKind::Float,
+                    convert: None,
+                })
+            }
             Expr::Int(v) => self.lit_i(*v),
             Expr::Bool(v) => self.add(E::Literal(Literal::Bool(*v))),
             Expr::Str(v) => self.lit_i(*v as i32),

@@ -30,7 +30,9 @@ pub(super) struct FnBuilder<'k> {
     pub(super) emit_start: usize,
     pub(super) point: Option<Handle<LocalVariable>>,
     pub(super) functions: Vec<Handle<Function>>,
-    pub(super) loop_counter: u32,
+    /// The function's one loop-iteration counter (all loops together;
+    /// WGSL zero-initialises it), made at the first loop.
+    pub(super) iterations: Option<Handle<LocalVariable>>,
     /// Nesting depth of each expression as the WGSL writer would inline it.
     pub(super) depth: HashMap<Handle<E>, u32>,
 }
@@ -95,7 +97,7 @@ impl<'k> FnBuilder<'k> {
             emit_start: 0,
             point: None,
             functions: Vec::new(),
-            loop_counter: 0,
+            iterations: None,
             depth: HashMap::new(),
         }
     }
@@ -240,25 +242,25 @@ impl<'k> FnBuilder<'k> {
                     });
                 }
                 Stmt::Loop { body, continuing } => {
-                    // Bounded: each loop counts its iterations and stops
-                    // (flagging `status`) past the budget, so an endless loop
-                    // cannot hang the GPU.
-                    let u32t = mb.u32();
-                    self.loop_counter += 1;
-                    let counter = self.f.local_variables.append(
-                        LocalVariable {
-                            name: Some(format!("salt_iterations{}", self.loop_counter)),
-                            ty: u32t,
-                            init: None,
-                        },
-                        Span::UNDEFINED,
-                    );
-                    let cp = self.add(E::LocalVariable(counter));
-                    let zero = self.lit_u(0);
-                    self.push(Statement::Store {
-                        pointer: cp,
-                        value: zero,
-                    });
+                    // Bounded: every iteration of every loop counts against
+                    // one budget per point, and a loop past it stops
+                    // (flagging `status`), so no loop nest can hang the GPU.
+                    let counter = match self.iterations {
+                        Some(c) => c,
+                        None => {
+                            let u32t = mb.u32();
+                            let c = self.f.local_variables.append(
+                                LocalVariable {
+                                    name: Some("salt_iterations".into()),
+                                    ty: u32t,
+                                    init: None,
+                                },
+                                Span::UNDEFINED,
+                            );
+                            self.iterations = Some(c);
+                            c
+                        }
+                    };
                     self.flush();
                     self.blocks.push(naga::Block::new());
                     let cp = self.add(E::LocalVariable(counter));

@@ -72,6 +72,7 @@ pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
     let mut b = ModuleBuilder::new();
     let layout = Layout::of(k);
     b.declare_globals(k, &layout);
+    b.collect_nonfinite(k);
     let mut functions = Vec::new();
     for f in k.functions() {
         let h = b.helper(f)?;

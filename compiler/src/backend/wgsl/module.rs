@@ -30,6 +30,9 @@ pub(super) struct ModuleBuilder {
     pub(super) types: HashMap<&'static str, Handle<Type>>,
     pub(super) globals: Globals,
     pub(super) tables: HashMap<String, (Handle<GlobalVariable>, usize)>,
+    /// The bits of the kernel's constants that are not finite in f32, in
+    /// the order of the `salt_nonfinite` table (see [`Self::nonfinite`]).
+    pub(super) nonfinite: Vec<u32>,
 }
 
 pub(super) const F32: Scalar = Scalar {
@@ -56,6 +59,7 @@ impl ModuleBuilder {
             types: HashMap::new(),
             globals: Globals::default(),
             tables: HashMap::new(),
+            nonfinite: Vec::new(),
         }
     }
 
@@ -244,6 +248,39 @@ impl ModuleBuilder {
             .find(|(f, _)| *f == file)
             .expect("Layout::of lists every image")
             .1
+    }
+
+    /// Collects the constants of `k` and its helpers that are infinite or
+    /// NaN in f32. naga accepts no such literal (and its WGSL front end
+    /// folds constant bitcasts back into one), so they are read from a
+    /// private table and bitcast at run time.
+    pub(super) fn collect_nonfinite(&mut self, k: &Kernel) {
+        let bodies = std::iter::once(k).chain(k.functions().iter().map(|f| &f.body));
+        for body in bodies {
+            for (_, e) in body.exprs().iter() {
+                if let ir::Expr::Float(v) = e.expr {
+                    let bits = (v as f32).to_bits();
+                    if !(v as f32).is_finite() && !self.nonfinite.contains(&bits) {
+                        self.nonfinite.push(bits);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The table of the non-finite constants, and the index of `bits`.
+    pub(super) fn nonfinite(&mut self, bits: u32) -> (Handle<GlobalVariable>, usize) {
+        let i = self
+            .nonfinite
+            .iter()
+            .position(|b| *b == bits)
+            .expect("collect_nonfinite saw every constant");
+        let table = ir::Table {
+            name: "salt_nonfinite".into(),
+            ty: Ty::Int,
+            data: self.nonfinite.iter().map(|b| *b as i32 as f64).collect(),
+        };
+        (self.table(&table).0, i)
     }
 
     /// A private global holding a constant table.

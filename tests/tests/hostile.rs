@@ -1,0 +1,399 @@
+//! Hostile input is bounded: each case is the smallest input of a family
+//! that used to crash, hang or grow without bound, with the diagnostic it
+//! now gets (and a generous time bound, so a regression fails rather than
+//! stalls CI).
+
+use salt_compiler::{compile_source, CompileOptions};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+fn compile(path: &str, text: &str) -> salt_compiler::Compilation {
+    compile_source(path, text, &CompileOptions::default())
+}
+
+/// The first error's message.
+fn first_error(c: &salt_compiler::Compilation) -> String {
+    c.diagnostics
+        .list
+        .iter()
+        .find(|d| d.severity == salt_compiler::diag::Severity::Error)
+        .map(|d| d.message.clone())
+        .unwrap_or_else(|| panic!("no error:\n{}", c.render_diagnostics()))
+}
+
+fn quickly<T>(f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let v = f();
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "took {:?}",
+        start.elapsed()
+    );
+    v
+}
+
+/// A scratch directory for files the cases include.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("salt-hostile-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn if_expressions_short_circuit() {
+    let c = compile(
+        "t.sl",
+        "#if 0 && 1/0\nsyntax error\n#endif\nsurface s() { Ci = 1; }\n",
+    );
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let c = compile("t.sl", "#if 1 || 1/0\nsurface s() { Ci = 1; }\n#endif\n");
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let c = compile("t.sl", "#if 1 ? 1 : 1/0\nsurface s() { Ci = 1; }\n#endif\n");
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    // Evaluated, it is still an error.
+    let c = compile("t.sl", "#if 1 && 1/0\n#endif\nsurface s() { Ci = 1; }\n");
+    assert_eq!(first_error(&c), "division by zero in `#if` expression");
+}
+
+#[test]
+fn if_expressions_are_nested_at_most_256_deep() {
+    let limit = salt_compiler::parse::MAX_DEPTH as usize;
+    for (open, close) in [("(", ")"), ("!", "")] {
+        let at = |n: usize| {
+            format!(
+                "#if {}1{}\n#endif\nsurface s() {{ Ci = 1; }}\n",
+                open.repeat(n),
+                close.repeat(n)
+            )
+        };
+        let c = quickly(|| compile("t.sl", &at(limit)));
+        assert!(c.ok(), "{open}: {}", c.render_diagnostics());
+        let c = quickly(|| compile("t.sl", &at(limit + 1)));
+        assert_eq!(
+            first_error(&c),
+            "`#if` expression nested deeper than 256 levels"
+        );
+        // Far beyond the limit (these overflowed the stack before).
+        let c = quickly(|| compile("t.sl", &at(66_000)));
+        assert_eq!(
+            first_error(&c),
+            "`#if` expression nested deeper than 256 levels"
+        );
+    }
+}
+
+#[test]
+fn includes_are_regular_utf8_files_of_bounded_size() {
+    let d = scratch("include");
+    std::fs::create_dir_all(d.join("adir")).unwrap();
+    std::fs::write(d.join("latin1.h"), b"float caf\xe9 = 1;\n").unwrap();
+    let main = d.join("main.sl");
+    let at = |inc: &str| {
+        let text = format!("#include \"{inc}\"\nsurface s() {{ Ci = 1; }}\n");
+        quickly(|| compile(&main.display().to_string(), &text))
+    };
+    let e = first_error(&at("adir"));
+    assert!(
+        e.starts_with("#include \"adir\": cannot read")
+            && e.ends_with("it is a directory, not a file"),
+        "{e}"
+    );
+    let e = first_error(&at("latin1.h"));
+    assert!(
+        e.ends_with("it is not UTF-8 text (byte 9 is not valid UTF-8)"),
+        "{e}"
+    );
+    #[cfg(unix)]
+    {
+        let e = first_error(&at("/dev/zero"));
+        assert!(e.ends_with("it is a device, not a file"), "{e}");
+        let fifo = d.join("pipe.h");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = first_error(&at("pipe.h"));
+            assert!(e.ends_with("it is a FIFO, not a file"), "{e}");
+        }
+    }
+    let e = first_error(&at("missing.h"));
+    assert_eq!(e, "cannot find include file `missing.h`");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Constants beyond f32 (from the shader, `--param` or a RIB) are the
+/// f32 value RSL gives them, infinity, on every backend; they used to
+/// fail naga's validation.
+#[test]
+fn constants_beyond_f32_are_infinite_on_every_backend() {
+    use salt_runtime::api::{run, Backend, Points};
+    let src = "surface s(float k = 1e39) { Ci = color(k, -1e39, 1e39 * 0); }";
+    let shader =
+        salt_compiler::CompiledShader::compile("big.sl", src, &CompileOptions::default()).unwrap();
+    let pts = Points::new(1);
+    let want = |c: [f32; 3]| {
+        assert_eq!(c[0], f32::INFINITY);
+        assert_eq!(c[1], f32::NEG_INFINITY);
+        assert!(c[2].is_nan());
+    };
+    want(
+        run(&shader, &pts, Backend::Interpreter)
+            .unwrap()
+            .triple("Ci", 0)
+            .unwrap(),
+    );
+    let wgsl = shader.wgsl().expect("the module validates");
+    assert!(wgsl.wgsl.contains("bitcast<f32>"), "{}", wgsl.wgsl);
+    // WGSL lets a GPU assume no infinity or NaN in arithmetic (inf * 0
+    // may fold to 0), so the GPU is held to the constants themselves.
+    if let Some(g) = salt_tests::gpu() {
+        let c = run(&shader, &pts, Backend::Gpu(g))
+            .unwrap()
+            .triple("Ci", 0)
+            .unwrap();
+        assert_eq!((c[0], c[1]), (f32::INFINITY, f32::NEG_INFINITY), "{c:?}");
+    }
+    let nan = shader
+        .with_params(&[("k", salt_compiler::ParamValue::Float(f64::NAN))])
+        .unwrap();
+    let ci = run(&nan, &pts, Backend::Interpreter)
+        .unwrap()
+        .triple("Ci", 0)
+        .unwrap();
+    assert!(ci[0].is_nan());
+    if let Some(g) = salt_tests::gpu() {
+        assert!(run(&nan, &pts, Backend::Gpu(g))
+            .unwrap()
+            .triple("Ci", 0)
+            .unwrap()[0]
+            .is_nan());
+    }
+}
+
+#[test]
+fn a_long_parameter_value_is_counted_not_echoed() {
+    let v = salt_compiler::ParamValue::Array(vec![0.5; 1_000_000]);
+    assert_eq!(v.describe(), "1000000 numbers");
+    let short = salt_compiler::ParamValue::Triple([1.0, 2.0, 3.0]);
+    assert_eq!(short.describe(), "3 numbers [1 2 3]");
+    let _ = Path::new("");
+}
+
+/// `f_k(x) = f_{k-1}(x) + f_{k-1}(x)`: 2^22 inlined copies at depth 22.
+/// The size is checked as functions are inlined.
+#[test]
+fn an_inlining_bomb_stops_at_the_kernel_size_limit() {
+    let mut text = String::from("float f0(float x) { return x * 1.5; }\n");
+    for k in 1..=22 {
+        text.push_str(&format!(
+            "float f{k}(float x) {{ return f{}(x) + f{}(x); }}\n",
+            k - 1,
+            k - 1
+        ));
+    }
+    text.push_str("surface s() { Ci = f22(s); }\n");
+    let c = quickly(|| compile("bomb.sl", &text));
+    let e = first_error(&c);
+    assert!(
+        e.starts_with(&format!(
+            "the shader grows past {} operations while inlining",
+            salt_compiler::lower::MAX_KERNEL_EXPRESSIONS
+        )),
+        "{e}"
+    );
+    let notes = &c.diagnostics.list[0].notes;
+    assert!(notes.iter().any(|n| n.contains("<- f22")), "{notes:?}");
+    // Reported once, not at every call that follows.
+    assert_eq!(c.diagnostics.error_count(), 1, "{}", c.render_diagnostics());
+    // Under the limit: 2^10 copies compile.
+    let small = text.replace("Ci = f22(s)", "Ci = f10(s)");
+    assert!(quickly(|| compile("ok.sl", &small)).ok());
+}
+
+/// A chain of 2,000 one-line functions, one with an error that every
+/// caller would repeat: checked in linear time, the error reported once.
+#[test]
+fn a_long_chain_of_functions_is_checked_once() {
+    let mut text = String::from("float g0(float x) { return x + undefined_thing; }\n");
+    for k in 1..2000 {
+        text.push_str(&format!(
+            "float g{k}(float x) {{ return g{}(x); }}\n",
+            k - 1
+        ));
+    }
+    text.push_str("surface s() { Ci = 1; }\n");
+    let c = quickly(|| compile("chain.sl", &text));
+    assert_eq!(c.diagnostics.error_count(), 1, "{}", c.render_diagnostics());
+}
+
+/// 100,000 erroneous lines: linear, and the output shows the first 100.
+#[test]
+fn many_errors_are_counted_after_the_first_hundred() {
+    let mut text = String::from("surface s() {\n");
+    for i in 0..100_000 {
+        text.push_str(&format!("  Ci = nope{i};\n"));
+    }
+    text.push_str("}\n");
+    let c = quickly(|| compile("many.sl", &text));
+    assert_eq!(c.diagnostics.error_count(), 100_000);
+    let shown = quickly(|| c.render_diagnostics());
+    assert_eq!(shown.matches("error: unknown identifier").count(), 100);
+    assert!(
+        shown.ends_with("and 99900 more errors and 0 more warnings in many.sl\n"),
+        "{}",
+        &shown[shown.len() - 200..]
+    );
+}
+
+/// A loop nest: one iteration budget for every loop of a point (a batch
+/// on the interpreter), on both backends. Each loop alone stays far under
+/// the budget; together they pass it.
+#[test]
+fn nested_loops_share_one_iteration_budget() {
+    use salt_runtime::api::{run, Backend, Points};
+    let nest = |n: usize| {
+        format!(
+            "surface s() {{\n  float acc = 0, i, j;\n  for (i = 0; i < {n}; i += 1)\n    for (j = 0; j < {n}; j += 1)\n      acc += 1;\n  Ci = acc;\n}}\n"
+        )
+    };
+    // 10^4 x 10^4 against the default budget of 10^6 (the inner loop alone
+    // runs 10^4 per pass): an error at the loop, quickly.
+    let shader = salt_compiler::CompiledShader::compile(
+        "nest.sl",
+        &nest(10_000),
+        &CompileOptions::default(),
+    )
+    .unwrap();
+    let e = quickly(|| run(&shader, &Points::new(4), Backend::Interpreter)).unwrap_err();
+    assert!(e.to_string().contains("nest.sl:"), "{e}");
+    assert!(
+        e.to_string().contains("iterations (an endless loop?)"),
+        "{e}"
+    );
+    // 100 x 100 = 10,100 iterations against a budget of 1,000, on both
+    // backends (lavapipe ends any one loop past 65,535 iterations by
+    // itself, so the GPU is checked under that).
+    let k =
+        &salt_compiler::CompiledShader::compile("small.sl", &nest(100), &CompileOptions::default())
+            .unwrap()
+            .ir()
+            .clone();
+    let opts = salt_runtime::interp::RunOptions {
+        max_loop_iterations: 1000,
+        ..Default::default()
+    };
+    let pts = Points::new(4);
+    let r = salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts);
+    assert!(
+        matches!(
+            r,
+            Err(salt_runtime::interp::RunError::EndlessLoop { limit: 1000, .. })
+        ),
+        "the interpreter ran a 100 x 100 nest within 1,000 iterations"
+    );
+    if let Some(g) = salt_tests::gpu() {
+        let m = salt_compiler::backend::wgsl::emit(k).unwrap();
+        let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, &pts, 4).unwrap();
+        let ids = [0, 1, 2, 3];
+        let batch = salt_runtime::gpu::GpuBatch {
+            n: 4,
+            inputs: &inputs,
+            uniforms: &uniforms,
+            point_ids: &ids,
+            textures: None,
+        };
+        let r = g.run(k, &m, &batch, 1000);
+        assert!(
+            matches!(
+                r,
+                Err(salt_runtime::gpu::GpuError::EndlessLoop { limit: 1000 })
+            ),
+            "the GPU ran a 100 x 100 nest within 1,000 iterations"
+        );
+    }
+    // 500 x 500 = 250,500 iterations fit the default budget of 1,000,000.
+    let shader =
+        salt_compiler::CompiledShader::compile("fits.sl", &nest(500), &CompileOptions::default())
+            .unwrap();
+    let out = run(&shader, &pts, Backend::Interpreter).unwrap();
+    assert_eq!(out.triple("Ci", 0), Some([250_000.0; 3]));
+}
+
+/// CRC-32 (PNG's), for a hand-made header.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for b in bytes {
+        c ^= *b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A PNG whose header declares 20,000 x 20,000 pixels (a few dozen bytes,
+/// no pixel data): the decoder's limits refuse it before allocating.
+#[test]
+fn a_texture_declaring_a_huge_image_is_refused() {
+    let d = scratch("texture");
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut chunk = |kind: &[u8], data: &[u8]| {
+        png.extend((data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend(data);
+        png.extend(&body);
+        png.extend(crc32(&body).to_be_bytes());
+    };
+    let mut ihdr = Vec::new();
+    ihdr.extend(20_000u32.to_be_bytes());
+    ihdr.extend(20_000u32.to_be_bytes());
+    ihdr.extend([8, 6, 0, 0, 0]);
+    chunk(b"IHDR", &ihdr);
+    chunk(b"IEND", &[]);
+    std::fs::write(d.join("huge.png"), &png).unwrap();
+    let cache = salt_runtime::texture::TextureCache::new(vec![d.clone()]);
+    let e = quickly(|| cache.get("huge.png")).err().expect("refused");
+    assert!(
+        e.to_string().starts_with("cannot read texture `huge.png`"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// `#define m0(x) m1(x x)` 30 times doubles the argument at every level:
+/// every token an expansion produces counts against the limit, argument
+/// pre-expansion included.
+#[test]
+fn a_macro_argument_bomb_stops_at_the_token_limit() {
+    let mut text = String::new();
+    for k in 0..30 {
+        text.push_str(&format!("#define m{k}(x) m{}(x x)\n", k + 1));
+    }
+    text.push_str("#define m30(x) x\nsurface s() { float a = 1; Ci = m0(a); }\n");
+    let c = quickly(|| compile("bomb.sl", &text));
+    assert_eq!(first_error(&c), "macro expansion too large");
+    // Arguments nested in macros: past 256 levels an error; far past it
+    // (the arguments are read again at every level), the token limit.
+    let nested = |n: usize| {
+        format!(
+            "#define id(x) x\nsurface s() {{ Ci = {}1{}; }}\n",
+            "id(".repeat(n),
+            ")".repeat(n)
+        )
+    };
+    let c = quickly(|| compile("deep.sl", &nested(300)));
+    assert_eq!(
+        first_error(&c),
+        "macro arguments nested deeper than 256 levels"
+    );
+    let c = quickly(|| compile("deeper.sl", &nested(100_000)));
+    assert_eq!(first_error(&c), "macro expansion too large");
+    let ok = format!(
+        "#define id(x) x\nsurface s() {{ Ci = {}1{}; }}\n",
+        "id(".repeat(200),
+        ")".repeat(200)
+    );
+    assert!(quickly(|| compile("ok.sl", &ok)).ok());
+}
