@@ -109,15 +109,20 @@ pub enum Stmt {
         vars: Vec<VarDecl>,
     },
     Expr(Expr),
+    /// `if (c1) s1 else if (c2) s2 ... else s`: an `else if` chain is one
+    /// statement with an arm per condition (not an `if` nested in each
+    /// `else`), so a chain of any length nests no deeper than one `if`.
     If {
-        cond: Expr,
-        then: Box<Stmt>,
+        arms: std::collections::VecDeque<(Expr, Box<Stmt>)>,
         otherwise: Option<Box<Stmt>>,
+        /// Statement nesting (see [`Stmt::depth`]).
+        depth: u32,
     },
     While {
         cond: Expr,
         body: Box<Stmt>,
         span: Span,
+        depth: u32,
     },
     For {
         init: Option<Expr>,
@@ -125,6 +130,7 @@ pub enum Stmt {
         step: Option<Expr>,
         body: Box<Stmt>,
         span: Span,
+        depth: u32,
     },
     Break {
         levels: Option<f64>,
@@ -146,8 +152,31 @@ pub enum Stmt {
         args: Vec<Expr>,
         body: Box<Stmt>,
         span: Span,
+        depth: u32,
     },
     Empty,
+}
+
+impl Stmt {
+    /// How deeply statements nest in this one (a simple statement is 1).
+    /// Control statements keep theirs, so this recurses only through
+    /// nested blocks (whose braces the parser bounds).
+    pub fn depth(&self) -> u32 {
+        match self {
+            Stmt::If { depth, .. }
+            | Stmt::While { depth, .. }
+            | Stmt::For { depth, .. }
+            | Stmt::LightLoop { depth, .. } => *depth,
+            Stmt::Block(v) => 1 + v.iter().map(Stmt::depth).max().unwrap_or(0),
+            Stmt::Decl { .. }
+            | Stmt::Expr(_)
+            | Stmt::Break { .. }
+            | Stmt::Continue { .. }
+            | Stmt::Return { .. }
+            | Stmt::Function(_)
+            | Stmt::Empty => 1,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

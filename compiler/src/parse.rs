@@ -25,6 +25,8 @@ pub const MAX_DEPTH: u32 = 256;
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParseIssue {
     TooDeep(usize),
+    /// Statements nested deeper than [`MAX_DEPTH`], at this token.
+    StmtTooDeep(usize),
 }
 
 /// The span of the tokens `l..r`.
@@ -54,6 +56,59 @@ pub fn mk(
         });
     }
     Ok(e)
+}
+
+/// The depth of a statement with body `body`, refusing nesting deeper
+/// than [`MAX_DEPTH`] (so every recursive pass over statements is bounded).
+pub fn nest(
+    _toks: &[PToken],
+    l: usize,
+    body: &ast::Stmt,
+) -> Result<u32, ParseError<usize, Token, ParseIssue>> {
+    let depth = 1 + body.depth();
+    if depth > MAX_DEPTH {
+        return Err(ParseError::User {
+            error: ParseIssue::StmtTooDeep(l),
+        });
+    }
+    Ok(depth)
+}
+
+/// `if (cond) then [else otherwise]`; an `else if` joins the chain of the
+/// `if` it is (one arm more, no deeper).
+pub fn if_else(
+    toks: &[PToken],
+    l: usize,
+    cond: Expr,
+    then: ast::Stmt,
+    otherwise: Option<ast::Stmt>,
+) -> Result<ast::Stmt, ParseError<usize, Token, ParseIssue>> {
+    let d = nest(toks, l, &then)?;
+    match otherwise {
+        Some(ast::Stmt::If {
+            mut arms,
+            otherwise,
+            depth,
+        }) => {
+            arms.push_front((cond, Box::new(then)));
+            Ok(ast::Stmt::If {
+                arms,
+                otherwise,
+                depth: depth.max(d),
+            })
+        }
+        otherwise => {
+            let d = match &otherwise {
+                Some(o) => d.max(nest(toks, l, o)?),
+                None => d,
+            };
+            Ok(ast::Stmt::If {
+                arms: [(cond, Box::new(then))].into(),
+                otherwise: otherwise.map(Box::new),
+                depth: d,
+            })
+        }
+    }
 }
 
 /// The base type a type keyword names.
@@ -251,5 +306,13 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
         ParseError::User {
             error: ParseIssue::TooDeep(l),
         } => too_deep(toks.get(l).map(|t| t.span).unwrap_or_default()),
+        ParseError::User {
+            error: ParseIssue::StmtTooDeep(l),
+        } => Diagnostic::error(
+            toks.get(l).map(|t| t.span).unwrap_or_default(),
+            format!("statements nested deeper than {MAX_DEPTH} levels"),
+        )
+        .with_label("nesting limit reached here")
+        .with_note("help: an `else if` chain does not nest; other statements inside statements do (use a function, or braces and fewer levels)"),
     }
 }

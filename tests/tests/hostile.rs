@@ -397,3 +397,79 @@ fn a_macro_argument_bomb_stops_at_the_token_limit() {
     );
     assert!(quickly(|| compile("ok.sl", &ok)).ok());
 }
+
+/// Statements inside statements nest at most 256 deep, checked as they
+/// are parsed (every later pass recurses over statements): 16,000 `if`s
+/// or 48,000 `for`s are an error, not a stack overflow.
+#[test]
+fn statements_nest_at_most_256_deep() {
+    let limit = salt_compiler::parse::MAX_DEPTH as usize;
+    let ifs = |n: usize| format!("surface s() {{ {}Ci = 1; }}\n", "if (s > 0) ".repeat(n));
+    let c = quickly(|| compile("ifs.sl", &ifs(16_000)));
+    assert_eq!(first_error(&c), "statements nested deeper than 256 levels");
+    let c = quickly(|| compile("ifs.sl", &ifs(limit)));
+    assert_eq!(first_error(&c), "statements nested deeper than 256 levels");
+    let c = quickly(|| compile("ifs.sl", &ifs(limit - 1)));
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let fors = format!(
+        "surface s() {{ float i; {}Ci = 1; }}\n",
+        "for (i = 0; i < 1; i += 1) ".repeat(48_000)
+    );
+    let c = quickly(|| compile("fors.sl", &fors));
+    assert_eq!(first_error(&c), "statements nested deeper than 256 levels");
+}
+
+/// An `else if` chain is a chain: 16,000 arms compile in linear time to
+/// IR and WGSL of linear size, and choose the right arm on both backends.
+#[test]
+fn an_else_if_chain_of_any_length_compiles_flat() {
+    use salt_runtime::api::{run, Backend, Points};
+    let chain = |n: usize| {
+        let mut t =
+            String::from("surface s() {\n  float k = floor(u * 16000);\n  if (k == 0) Ci = 0;\n");
+        for i in 1..n {
+            t.push_str(&format!("  else if (k == {i}) Ci = {i};\n"));
+        }
+        t.push_str("  else Ci = -1;\n}\n");
+        t
+    };
+    let shader = quickly(|| {
+        salt_compiler::CompiledShader::compile(
+            "chain.sl",
+            &chain(16_000),
+            &CompileOptions::default(),
+        )
+    })
+    .unwrap();
+    let mut pts = Points::new(3);
+    pts.set_float("u", &[0.0, 0.5, 0.99999]).unwrap();
+    let out = run(&shader, &pts, Backend::Interpreter).unwrap();
+    assert_eq!(out.float("Ci", 0), Some(0.0));
+    assert_eq!(out.float("Ci", 1), Some(8000.0));
+    assert_eq!(out.float("Ci", 2), Some(15999.0));
+    let wgsl = quickly(|| shader.wgsl().map(|m| m.wgsl.len())).unwrap();
+    assert!(wgsl < 8_000_000, "{wgsl} bytes of WGSL for 16,000 arms");
+    let small = quickly(|| {
+        salt_compiler::CompiledShader::compile(
+            "chain.sl",
+            &chain(1_600),
+            &CompileOptions::default(),
+        )
+    })
+    .unwrap();
+    let small_wgsl = small.wgsl().unwrap().wgsl.len();
+    // Linear: ten times the arms, about ten times the text.
+    assert!(wgsl < 12 * small_wgsl, "{wgsl} vs {small_wgsl}");
+    // The GPU runs a chain of 200 arms (flat too: more than 8); lavapipe's
+    // compile of 16,000 arms alone would take minutes.
+    let gpu_chain = chain(200).replace("16000", "200");
+    let shader =
+        salt_compiler::CompiledShader::compile("chain.sl", &gpu_chain, &CompileOptions::default())
+            .unwrap();
+    let want = run(&shader, &pts, Backend::Interpreter).unwrap();
+    assert_eq!(want.float("Ci", 1), Some(100.0));
+    if let Some(g) = salt_tests::gpu() {
+        let out = run(&shader, &pts, Backend::Gpu(g)).unwrap();
+        assert_eq!(out.get("Ci"), want.get("Ci"));
+    }
+}

@@ -129,8 +129,8 @@ fn emits_light(body: &[S]) -> bool {
                 matches!(kind, LightLoopKind::Illuminate | LightLoopKind::Solar) || any(body)
             }
             S::If {
-                then, otherwise, ..
-            } => any(then) || otherwise.as_deref().is_some_and(any),
+                arms, otherwise, ..
+            } => arms.iter().any(|(_, s)| any(s)) || otherwise.as_deref().is_some_and(any),
             S::While { body, .. } | S::For { body, .. } => any(body),
             S::Block(v) => v.iter().any(any),
             _ => false,

@@ -15,8 +15,8 @@ pub fn has_return(body: &[S]) -> bool {
         match s {
             S::Return { .. } => true,
             S::If {
-                then, otherwise, ..
-            } => any(then) || otherwise.as_deref().is_some_and(any),
+                arms, otherwise, ..
+            } => arms.iter().any(|(_, s)| any(s)) || otherwise.as_deref().is_some_and(any),
             S::While { body, .. } | S::For { body, .. } | S::LightLoop { body, .. } => any(body),
             S::Block(v) => v.iter().any(any),
             _ => false,
@@ -30,7 +30,93 @@ pub fn has_return(body: &[S]) -> bool {
     }
 }
 
+/// `else if` chains up to this many arms lower to nested IR `if`s; longer
+/// ones to a flat sequence (see [`Lowerer::if_chain`]), so IR nesting does
+/// not grow with a chain.
+const NESTED_ARMS: usize = 8;
+
 impl<'a> Lowerer<'a> {
+    /// Arms `i..` of an `if` chain as IR `if`s nested in each `else`.
+    fn if_nested(
+        &mut self,
+        arms: &'a std::collections::VecDeque<(ast::Expr, Box<S>)>,
+        i: usize,
+        otherwise: Option<&'a S>,
+    ) {
+        let (cond, then) = &arms[i];
+        let Some(c) = self.condition(cond) else {
+            return;
+        };
+        self.begin_block();
+        self.scoped(then);
+        let accept = self.end_block();
+        self.begin_block();
+        if i + 1 < arms.len() {
+            self.if_nested(arms, i + 1, otherwise);
+        } else if let Some(o) = otherwise {
+            self.scoped(o);
+        }
+        let reject = self.end_block();
+        self.push_stmt(Stmt::If {
+            cond: c,
+            accept,
+            reject,
+        });
+    }
+
+    /// A long `else if` chain, flat: a `taken` flag, then per arm
+    /// `if (!taken) { if (cond) { taken = 1; arm } }`, then
+    /// `if (!taken) { else }`. Each condition is evaluated only while no
+    /// arm before it was taken, as in the nested form; IR size and depth
+    /// are linear and constant in the chain's length.
+    fn if_chain(
+        &mut self,
+        arms: &'a std::collections::VecDeque<(ast::Expr, Box<S>)>,
+        otherwise: Option<&'a S>,
+    ) {
+        let span = arms[0].0.span;
+        let taken = self.new_local("salt_taken", Ty::Bool, None, span);
+        let f = self.push_expr(Expr::Bool(false), span);
+        self.store(taken, f);
+        let not_taken = |me: &mut Self| {
+            let t = me.push_expr(Expr::Load(taken), span);
+            me.push_expr(Expr::Unary(crate::ir::UnaryOp::Not, t), span)
+        };
+        for (cond, then) in arms {
+            let open = not_taken(self);
+            self.begin_block();
+            if let Some(c) = self.condition(cond) {
+                self.begin_block();
+                let t = self.push_expr(Expr::Bool(true), span);
+                self.store(taken, t);
+                self.scoped(then);
+                let accept = self.end_block();
+                self.push_stmt(Stmt::If {
+                    cond: c,
+                    accept,
+                    reject: Vec::new(),
+                });
+            }
+            let body = self.end_block();
+            self.push_stmt(Stmt::If {
+                cond: open,
+                accept: body,
+                reject: Vec::new(),
+            });
+        }
+        if let Some(o) = otherwise {
+            let open = not_taken(self);
+            self.begin_block();
+            self.scoped(o);
+            let body = self.end_block();
+            self.push_stmt(Stmt::If {
+                cond: open,
+                accept: body,
+                reject: Vec::new(),
+            });
+        }
+    }
+
     pub(super) fn stmt(&mut self, s: &'a S) {
         match s {
             S::Empty => {}
@@ -60,27 +146,11 @@ impl<'a> Lowerer<'a> {
                 }
             }
             S::If {
-                cond,
-                then,
-                otherwise,
-            } => {
-                let Some(c) = self.condition(cond) else {
-                    return;
-                };
-                self.begin_block();
-                self.scoped(then);
-                let accept = self.end_block();
-                self.begin_block();
-                if let Some(o) = otherwise {
-                    self.scoped(o);
-                }
-                let reject = self.end_block();
-                self.push_stmt(Stmt::If {
-                    cond: c,
-                    accept,
-                    reject,
-                });
-            }
+                arms, otherwise, ..
+            } if arms.len() <= NESTED_ARMS => self.if_nested(arms, 0, otherwise.as_deref()),
+            S::If {
+                arms, otherwise, ..
+            } => self.if_chain(arms, otherwise.as_deref()),
             S::While { cond, body, .. } => self.loop_stmt(None, Some(cond), None, body),
             S::For {
                 init,
@@ -142,6 +212,7 @@ impl<'a> Lowerer<'a> {
                 args,
                 body,
                 span,
+                ..
             } => self.light_loop(*kind, args, body, *span),
         }
     }
