@@ -460,3 +460,54 @@ fn an_instance_bomb_stops_at_the_primitive_limit() {
     assert!(!diags.has_errors());
     assert_eq!(scene.objects.len(), 1 << 15);
 }
+
+/// 100,000 distinct unknown requests are each warned about once, in
+/// linear time (the set of reported names was a list searched per
+/// request: 27 s).
+#[test]
+fn many_unknown_requests_are_read_in_linear_time() {
+    let mut text = String::from("WorldBegin\n");
+    for k in 0..100_000 {
+        text.push_str(&format!("Unknown{k} 1 2\n"));
+    }
+    text.push_str("WorldEnd\n");
+    let start = std::time::Instant::now();
+    let (_, _, diags) = read(&text);
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
+    assert_eq!(diags.list.len(), 100_000);
+    assert_eq!(
+        diags.list[99_999].message,
+        "unknown RIB request `Unknown99999` is ignored"
+    );
+}
+
+/// A convex `Polygon` of 300,000 corners (a disk filling half the frame)
+/// is traced in O(log n) per ray: 49,152 rays take 0.4 s, where a fan of
+/// slivers that all overlapped at corner 0 took 17 s (and 146 s at
+/// 640x480 with 2x2 samples).
+#[test]
+fn a_polygon_of_many_corners_is_traced_quickly() {
+    let n = 300_000;
+    let mut text =
+        String::from("Format 256 192 1\nPixelSamples 1 1\nProjection \"perspective\" \"fov\" 40\nTranslate 0 0 3\nWorldBegin\nPolygon \"P\" [");
+    for k in 0..n {
+        let a = k as f64 * std::f64::consts::TAU / n as f64;
+        text.push_str(&format!("{:.6} {:.6} 0 ", a.cos(), a.sin()));
+    }
+    text.push_str("]\nWorldEnd\n");
+    let dir = std::env::temp_dir().join(format!("salt-rib-polygon-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("disk.rib");
+    let (scene, sources, diags) = read(&text);
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    let cs = rib::render::compile_scene(scene, &path, sources, &Default::default())
+        .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+    let start = std::time::Instant::now();
+    let points = rib::render::visibility(&cs).unwrap();
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
+    // The disk of radius 1 at distance 3, under a 40-degree field of
+    // view across the 192 rows, is a circle of 96 (1/3) / tan 20 = 87.9
+    // pixels' radius: 24,286 pixels of one sample each.
+    let hits = points[0].hits.len();
+    assert!((24_000..24_600).contains(&hits), "{hits} hits");
+}

@@ -22,7 +22,7 @@ use crate::linalg::{self, Mat};
 use reader::Reader;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ParamValue;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A shader named by `Surface`, `LightSource`, ... with its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -170,7 +170,7 @@ pub fn read(sources: &mut SourceMap, path: &str, text: &str) -> (RibScene, Diagn
         attrs: Attributes::default(),
         stack: Vec::new(),
         declared: HashMap::new(),
-        ignored: Vec::new(),
+        ignored: HashSet::new(),
         definitions: HashMap::new(),
         defining: None,
         frames: 0,

@@ -6,7 +6,7 @@ use super::syntax::Arg;
 use super::{Attributes, Geometry, Object, RibScene, ShaderRef};
 use crate::linalg::{self, Mat};
 use salt_compiler::diag::{Diagnostic, Diagnostics, FileId, Span};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Requests that do not change a shading-focused render: parsed, then
 /// reported once as ignored.
@@ -98,7 +98,7 @@ pub(super) struct Reader<'a> {
     pub(super) attrs: Attributes,
     pub(super) stack: Vec<(Block, Span, Mat, Attributes)>,
     pub(super) declared: HashMap<String, String>,
-    pub(super) ignored: Vec<String>,
+    pub(super) ignored: HashSet<String>,
     /// `ObjectBegin` definitions: handle -> geometry in the object's space.
     pub(super) definitions: HashMap<String, Vec<(Geometry, Mat, Span)>>,
     pub(super) defining: Option<String>,
@@ -154,8 +154,7 @@ impl Reader<'_> {
     }
 
     pub(super) fn ignore(&mut self, name: &str, span: Span) {
-        if !self.ignored.iter().any(|n| n == name) {
-            self.ignored.push(name.to_string());
+        if self.ignored.insert(name.to_string()) {
             self.diags.push(Diagnostic::warning(
                 span,
                 format!("`{name}` has no effect on Salt's render and is ignored"),

@@ -543,8 +543,7 @@ impl Reader<'_> {
             }
             n if NO_EFFECT.contains(&n) => self.ignore(n, span),
             other => {
-                if !self.ignored.iter().any(|n| n == other) {
-                    self.ignored.push(other.to_string());
+                if self.ignored.insert(other.to_string()) {
                     self.diags.push(
                         Diagnostic::warning(
                             span,

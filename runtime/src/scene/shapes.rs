@@ -111,6 +111,33 @@ pub struct Triangle {
 
 const STEP: f64 = 1e-5;
 
+/// Triangles (corner indices, in the face's winding) that cover a convex
+/// face of `n` corners. Instead of a fan, whose slivers all share corner 0
+/// and so all overlap there in the hierarchy, every other corner is cut
+/// off as an ear and the remaining ring halves: triangles grow
+/// geometrically toward the middle, so a ray meets O(log n) bounds even
+/// for a 300,000-corner `Polygon`. Faces of 3 and 4 corners come out as a
+/// fan would.
+fn convex_triangulation(n: usize) -> Vec<[usize; 3]> {
+    let mut triangles = Vec::with_capacity(n.saturating_sub(2));
+    let mut ring: Vec<usize> = (0..n).collect();
+    while ring.len() > 3 {
+        let mut kept = Vec::with_capacity(ring.len() / 2 + 2);
+        let mut i = 0;
+        while i + 2 < ring.len() {
+            triangles.push([ring[i], ring[i + 1], ring[i + 2]]);
+            kept.push(ring[i]);
+            i += 2;
+        }
+        kept.extend_from_slice(&ring[i..]);
+        ring = kept;
+    }
+    if let [a, b, c] = ring[..] {
+        triangles.push([a, b, c]);
+    }
+    triangles
+}
+
 impl Shape {
     /// Bilinear patches with their hierarchy.
     fn patches(patches: Vec<Patch>) -> Shape {
@@ -217,8 +244,7 @@ impl Shape {
                             n: n.as_ref().map(|n| order.map(|k| n[f[k]])),
                         });
                     } else {
-                        for k in 1..f.len().saturating_sub(1) {
-                            let idx = [0, k, k + 1];
+                        for idx in convex_triangulation(f.len()) {
                             let corner = [0, 1, 2];
                             tris.push(Triangle {
                                 p: idx.map(|j| p[f[j]]),
@@ -747,6 +773,37 @@ fn bilinear(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ear-halving triangulation of a convex face has n - 2
+    /// triangles, each in the face's winding, whose areas add up to the
+    /// face's: it covers the face once.
+    #[test]
+    fn convex_triangulation_covers_the_face_once() {
+        for n in 3..200 {
+            let corner = |k: usize| {
+                let a = k as f64 * std::f64::consts::TAU / n as f64;
+                [a.cos(), a.sin()]
+            };
+            let signed_area = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+            };
+            let face: f64 = (1..n - 1)
+                .map(|k| signed_area(corner(0), corner(k), corner(k + 1)))
+                .sum();
+            let triangles = convex_triangulation(n);
+            assert_eq!(triangles.len(), n - 2, "{n} corners");
+            let mut covered = 0.0;
+            for t in &triangles {
+                let area = signed_area(corner(t[0]), corner(t[1]), corner(t[2]));
+                assert!(area > 0.0, "{n} corners: {t:?} is reversed");
+                covered += area;
+            }
+            assert!(
+                (covered - face).abs() < 1e-9 * face,
+                "{n} corners: {covered} vs {face}"
+            );
+        }
+    }
 
     /// Each primitive's ray hit lies on its parametric surface, and the
     /// normal there points away from the axis (outward).
