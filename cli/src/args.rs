@@ -27,6 +27,11 @@ pub(crate) struct SourceArgs {
     /// RIB's own directory; -I directories are searched too).
     #[arg(long = "shader-path", value_name = "DIR")]
     pub(crate) shader_path: Vec<PathBuf>,
+    /// Let a RIB scene read archives, search paths and textures by
+    /// absolute names or names with `..` (as PRMan does); by default a
+    /// scene reads only under its own folder.
+    #[arg(long)]
+    pub(crate) allow_any_input: bool,
 }
 
 /// Where a RIB scene's image goes when `-o` does not say.

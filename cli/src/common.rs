@@ -82,6 +82,13 @@ pub(crate) fn prepare(
             .unwrap_or_default()]),
         ..RunOptions::default()
     };
+    if let Some(shader) = &c.shader {
+        let mut warnings = salt_compiler::diag::Diagnostics::default();
+        for w in opts.textures.warnings(&shader.kernel) {
+            warnings.push(w);
+        }
+        eprint!("{}", warnings.render(&c.sources));
+    }
     Ok((c, scene, opts))
 }
 
@@ -151,8 +158,15 @@ pub(crate) fn load_rib(
 ) -> Result<rib_render::CompiledScene, String> {
     let text = read(path)?;
     let mut sources = salt_compiler::diag::SourceMap::new();
-    let (mut scene, diags) =
-        salt_runtime::rib::read(&mut sources, &path.display().to_string(), &text);
+    let read_options = salt_runtime::rib::ReadOptions {
+        allow_any_input: src.allow_any_input,
+    };
+    let (mut scene, diags) = salt_runtime::rib::read_with(
+        &mut sources,
+        &path.display().to_string(),
+        &text,
+        &read_options,
+    );
     if let Some((w, h)) = ov.size {
         (scene.width, scene.height) = (w, h);
     }
@@ -177,6 +191,7 @@ pub(crate) fn load_rib(
     let opts = rib_render::SceneOptions {
         shader_paths,
         compile,
+        allow_any_input: src.allow_any_input,
     };
     match rib_render::compile_scene(scene, path, sources, &opts) {
         Ok(cs) => {

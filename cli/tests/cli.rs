@@ -533,3 +533,44 @@ fn eval_headers_are_names_and_bad_rows_are_errors() {
     assert_eq!(out.lines().count(), 2, "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A missing texture warns (at the lookup, once) and the render goes on,
+/// on either backend, as RenderMan renderers do.
+#[test]
+fn a_missing_texture_warns_and_the_render_goes_on() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-tex-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shader = dir.join("lookup.sl");
+    std::fs::write(
+        &shader,
+        "surface lookup() {\n  Ci = 0.5 + texture(\"gone.tif\", s, t);\n  Oi = 1;\n}\n",
+    )
+    .unwrap();
+    let out = dir.join("out.png");
+    for backend in ["interp", "auto"] {
+        let (code, _, err) = salt(&[
+            "render",
+            &shader.display().to_string(),
+            "--size",
+            "4x4",
+            "--backend",
+            backend,
+            "-o",
+            &out.display().to_string(),
+        ]);
+        assert_eq!(code, 0, "{backend}: {err}");
+        assert_eq!(
+            err.matches("warning: texture file `gone.tif` not found")
+                .count(),
+            1,
+            "{err}"
+        );
+        assert!(err.contains("lookup.sl:2:14"), "{err}");
+        let img = image::open(&out).unwrap().to_rgba8();
+        assert!(
+            img.pixels().all(|p| p[0] == 128 || p[0] == 0),
+            "0.5 where the sphere is"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -37,6 +37,7 @@ use crate::kernel::{self, Values};
 use crate::linalg;
 use crate::render::{self, Image};
 use crate::scene::{Primitive, Scene};
+use crate::texture::TextureCache;
 use salt_compiler::CompiledShader;
 use std::collections::HashMap;
 use std::fmt;
@@ -227,6 +228,16 @@ impl Outputs {
 /// Runs a shader on the points with the chosen backend. `random()` sees
 /// point i as id i on both backends.
 pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result<Outputs, Error> {
+    run_with(shader, points, backend, &TextureCache::default())
+}
+
+/// [`run`] with the image textures of `textures` (a RIB scene's, say).
+pub fn run_with(
+    shader: &CompiledShader,
+    points: &Points,
+    backend: Backend,
+    textures: &TextureCache,
+) -> Result<Outputs, Error> {
     let k = shader.ir();
     let n = points.n;
     let input_error = |e: kernel::BindError| Error::Input(e.to_string());
@@ -236,6 +247,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
         Backend::Interpreter => {
             let opts = RunOptions {
                 max_loop_iterations: LOOP_BUDGET as u64,
+                textures: textures.clone(),
                 ..RunOptions::default()
             };
             let run = kernel::run_batched::<f32>(k, n, points, &|i| i as u32, &opts)
@@ -255,7 +267,7 @@ pub fn run(shader: &CompiledShader, points: &Points, backend: Backend) -> Result
                         inputs: &varying,
                         uniforms: &uniforms,
                         point_ids: &ids,
-                        textures: None,
+                        textures: Some(textures),
                     },
                     LOOP_BUDGET,
                 )

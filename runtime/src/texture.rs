@@ -2,6 +2,8 @@
 //! the image crate; the IR reads their texels (`ImageTexel`) and filters
 //! them itself (`ir::library`).
 
+use salt_compiler::diag::Diagnostic;
+use salt_compiler::ir::Kernel;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -47,13 +49,21 @@ pub const MAX_TEXTURE_BYTES: u64 = 1 << 30;
 #[derive(Clone, Debug, PartialEq)]
 pub enum TextureError {
     NotFound(String),
-    Unreadable { name: String, reason: String },
+    /// A RIB scene's texture named by an absolute path or one with `..`.
+    Outside(String),
+    Unreadable {
+        name: String,
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for TextureError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             TextureError::NotFound(n) => write!(f, "texture file `{n}` not found"),
+            TextureError::Outside(n) => {
+                write!(f, "texture file `{n}` is outside the scene's folder")
+            }
             TextureError::Unreadable { name, reason } => {
                 write!(f, "cannot read texture `{name}`: {reason}")
             }
@@ -63,30 +73,110 @@ impl std::fmt::Display for TextureError {
 
 impl std::error::Error for TextureError {}
 
+/// A texture as the cache holds it: loaded, or the error and the 1x1
+/// black texture that stands in for it.
+struct Entry {
+    texture: Arc<Texture>,
+    error: Option<TextureError>,
+    warned: bool,
+}
+
 /// Loaded textures, shared between threads; file names resolve against
 /// the search directories.
+///
+/// As RenderMan renderers do, a texture that cannot be used (missing,
+/// unreadable, too large, or outside a RIB scene's folder) is a warning,
+/// not an error: [`TextureCache::warnings`] reports it once, at the
+/// shader's first lookup of it, and every lookup of it reads 0 on every
+/// backend.
 #[derive(Clone, Default)]
 pub struct TextureCache {
-    pub dirs: Vec<PathBuf>,
-    loaded: Arc<Mutex<HashMap<String, Arc<Texture>>>>,
+    dirs: Vec<PathBuf>,
+    /// Only names that stay under the search directories are read.
+    confined: bool,
+    loaded: Arc<Mutex<HashMap<String, Entry>>>,
 }
 
 impl TextureCache {
+    /// Textures found in the current directory, then in `dirs`.
     pub fn new(dirs: Vec<PathBuf>) -> TextureCache {
         TextureCache {
             dirs,
+            confined: false,
             loaded: Arc::default(),
         }
     }
 
-    /// The texture file `name` (loaded on first use, searched in the
-    /// current directory, then the search directories).
-    pub fn get(&self, name: &str) -> Result<Arc<Texture>, TextureError> {
-        let mut map = self.loaded.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(t) = map.get(name) {
-            return Ok(t.clone());
+    /// Textures found only in `dirs`, under names that stay there (no
+    /// absolute names, no `..`): a RIB scene's.
+    pub fn confined(dirs: Vec<PathBuf>) -> TextureCache {
+        TextureCache {
+            confined: true,
+            ..TextureCache::new(dirs)
         }
-        let mut candidates = vec![PathBuf::from(name)];
+    }
+
+    /// The texture file `name`, loaded on first use; a texture that
+    /// cannot be used reads as one black texel.
+    pub fn get(&self, name: &str) -> Arc<Texture> {
+        let mut map = self.loaded.lock().unwrap_or_else(|e| e.into_inner());
+        map.entry(name.to_string())
+            .or_insert_with(|| match self.load(name) {
+                Ok(t) => Entry {
+                    texture: Arc::new(t),
+                    error: None,
+                    warned: false,
+                },
+                Err(e) => Entry {
+                    texture: Arc::new(Texture {
+                        width: 1,
+                        height: 1,
+                        texels: vec![[0.0; 4]],
+                    }),
+                    error: Some(e),
+                    warned: false,
+                },
+            })
+            .texture
+            .clone()
+    }
+
+    /// Loads the image files `kernel` reads: a warning at the first
+    /// lookup of each that cannot be used (once per cache, whichever
+    /// kernel reads it).
+    pub fn warnings(&self, kernel: &Kernel) -> Vec<Diagnostic> {
+        let mut out = Vec::new();
+        for (file, span) in kernel.image_files() {
+            let name = &kernel.strings()[file as usize];
+            self.get(name);
+            let mut map = self.loaded.lock().unwrap_or_else(|e| e.into_inner());
+            let Some(entry) = map.get_mut(name.as_str()) else {
+                continue;
+            };
+            if let (Some(e), false) = (&entry.error, entry.warned) {
+                entry.warned = true;
+                let mut d =
+                    Diagnostic::warning(span, e.to_string()).with_label("its lookups read 0");
+                if let TextureError::Outside(_) = e {
+                    d = d.with_note(
+                        "help: pass --allow-any-input to read where the shader says (as PRMan does)",
+                    );
+                }
+                out.push(d);
+            }
+        }
+        out
+    }
+
+    fn load(&self, name: &str) -> Result<Texture, TextureError> {
+        let mut candidates = Vec::new();
+        if self.confined {
+            if !crate::rib::stays_inside(name) {
+                return Err(TextureError::Outside(name.to_string()));
+            }
+        } else {
+            candidates.push(PathBuf::from(name));
+        }
         candidates.extend(self.dirs.iter().map(|d| d.join(name)));
         let path = candidates
             .iter()
@@ -120,16 +210,13 @@ impl TextureCache {
             });
         }
         let (w, h) = img.dimensions();
-        let texels = img
-            .pixels()
-            .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64])
-            .collect();
-        let t = Arc::new(Texture {
+        Ok(Texture {
             width: w as usize,
             height: h as usize,
-            texels,
-        });
-        map.insert(name.to_string(), t.clone());
-        Ok(t)
+            texels: img
+                .pixels()
+                .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64])
+                .collect(),
+        })
     }
 }

@@ -312,19 +312,21 @@ fn image_textures_match_the_interpreter() {
     let spread = a.rgba.iter().map(|p| p[0]).fold(0.0f32, f32::max)
         - a.rgba.iter().map(|p| p[0]).fold(1.0f32, f32::min);
     assert!(spread > 0.2, "the lookups vary over the image");
-    // Missing file: read only where s > 2 (never) -> fine; read always -> error.
-    for (cond, ok) in [("s > 2", true), ("s >= 0", false)] {
-        let src = format!(
-            "surface t() {{ Ci = 0; if ({cond}) Ci = texture(\"nope.png\", s, t); Oi = 1; }}"
-        );
-        let c = compile_source("t.sl", &src, &CompileOptions::default());
-        let k = &c.shader.as_ref().unwrap().kernel;
-        let r = shade_gpu(g, k, &scene, &pts, 1000, Some(&cache));
-        match (ok, r) {
-            (true, Ok(_)) => {}
-            (false, Err(GpuError::Texture(m))) => assert!(m.contains("nope.png"), "{m}"),
-            (_, r) => panic!("{cond}: {:?}", r.err()),
-        }
+    // A missing file is one warning, at the shader's first lookup of it,
+    // and reads 0 on both backends (as RenderMan renderers do).
+    let src = "surface t() {\n  Ci = 0.5 + texture(\"nope.png\", s, t);\n  Oi = 1;\n}";
+    let c = compile_source("t.sl", src, &CompileOptions::default());
+    let k = &c.shader.as_ref().unwrap().kernel;
+    let warnings = cache.warnings(k);
+    assert_eq!(warnings.len(), 1);
+    assert_eq!(warnings[0].message, "texture file `nope.png` not found");
+    let (line, col) = c.sources.line_col(warnings[0].span);
+    assert_eq!((line, col), (2, 14), "at `texture(`");
+    assert!(cache.warnings(k).is_empty(), "warned once");
+    let on_gpu = shade_gpu(g, k, &scene, &pts, 1000, Some(&cache)).unwrap();
+    let (interp, _) = shade_interp::<f32>(k, &scene, &pts, &opts).unwrap();
+    for img in [&on_gpu, &interp] {
+        assert!(img.rgba.iter().all(|p| p[..3] == [0.5; 3]));
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -334,7 +334,8 @@ fn crc32(bytes: &[u8]) -> u32 {
 }
 
 /// A PNG whose header declares 20,000 x 20,000 pixels (a few dozen bytes,
-/// no pixel data): the decoder's limits refuse it before allocating.
+/// no pixel data): the decoder's limits refuse it before allocating, with
+/// a warning at the lookup.
 #[test]
 fn a_texture_declaring_a_huge_image_is_refused() {
     let d = scratch("texture");
@@ -354,11 +355,19 @@ fn a_texture_declaring_a_huge_image_is_refused() {
     chunk(b"IEND", &[]);
     std::fs::write(d.join("huge.png"), &png).unwrap();
     let cache = salt_runtime::texture::TextureCache::new(vec![d.clone()]);
-    let e = quickly(|| cache.get("huge.png")).err().expect("refused");
+    let c = compile("t.sl", "surface s() { Ci = texture(\"huge.png\", s, t); }");
+    let kernel = &c.shader.as_ref().expect("compiles").kernel;
+    let warnings = quickly(|| cache.warnings(kernel));
+    assert_eq!(warnings.len(), 1);
     assert!(
-        e.to_string().starts_with("cannot read texture `huge.png`"),
-        "{e}"
+        warnings[0]
+            .message
+            .starts_with("cannot read texture `huge.png`"),
+        "{}",
+        warnings[0].message
     );
+    // It goes on: the texture reads as one black texel.
+    assert_eq!(cache.get("huge.png").size(), (1, 1));
     std::fs::remove_dir_all(&d).ok();
 }
 

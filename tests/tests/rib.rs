@@ -511,3 +511,274 @@ fn a_polygon_of_many_corners_is_traced_quickly() {
     let hits = points[0].hits.len();
     assert!((24_000..24_600).contains(&hits), "{hits} hits");
 }
+
+/// A scratch folder for a test's scene files.
+fn folder(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("salt-rib-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Reads `text` as the file `scene.rib` in `dir`.
+fn read_in(
+    dir: &std::path::Path,
+    text: &str,
+    allow_any_input: bool,
+) -> (rib::RibScene, SourceMap, salt_compiler::diag::Diagnostics) {
+    let mut sources = SourceMap::new();
+    let path = dir.join("scene.rib").display().to_string();
+    let opts = rib::ReadOptions { allow_any_input };
+    let (scene, diags) = rib::read_with(&mut sources, &path, text, &opts);
+    (scene, sources, diags)
+}
+
+/// `ReadArchive` reads another RIB file in place: found beside the scene
+/// or in the archive search path, nested, its errors at its own lines.
+#[test]
+fn archives_are_read_in_place() {
+    let dir = folder("archive");
+    std::fs::create_dir_all(dir.join("parts")).unwrap();
+    std::fs::write(
+        dir.join("ball.rib"),
+        "Sphere 1 -1 1 360\nReadArchive \"floor.rib\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("parts/floor.rib"), "Disk 0 5 360\nTranslate 0 0\n").unwrap();
+    let text = "Option \"searchpath\" \"archive\" [\"parts\"]\nWorldBegin\nColor 1 0 0\n\
+                ReadArchive \"ball.rib\"\nWorldEnd\n";
+    let (scene, sources, diags) = read_in(&dir, text, false);
+    assert_eq!(scene.objects.len(), 2, "{}", diags.render(&sources));
+    assert!(matches!(scene.objects[0].geometry, Geometry::Sphere { .. }));
+    assert!(matches!(scene.objects[1].geometry, Geometry::Disk { .. }));
+    // The archive sees the graphics state where it is read.
+    assert_eq!(scene.objects[1].attributes.color, [1.0, 0.0, 0.0]);
+    let e = diags
+        .list
+        .iter()
+        .find(|d| d.severity == Severity::Error)
+        .expect("the bad Translate in floor.rib");
+    assert!(
+        sources.location(e.span).ends_with("floor.rib:2:1"),
+        "{}",
+        sources.location(e.span)
+    );
+    // Missing: an error at the name.
+    let (_, sources, diags) = read_in(
+        &dir,
+        "WorldBegin\nReadArchive \"nope.rib\"\nWorldEnd\n",
+        false,
+    );
+    let e = &diags.list[0];
+    assert_eq!(e.message, "archive `nope.rib` not found");
+    assert!(sources.location(e.span).ends_with("scene.rib:2:13"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// An archive that reads itself stops at the nesting limit, at once; one
+/// that reads itself three times (3^16 reads) stops at the count of
+/// archives a scene may read.
+#[test]
+fn an_archive_reading_itself_stops_at_the_depth_limit() {
+    let dir = folder("self");
+    std::fs::write(
+        dir.join("loop.rib"),
+        "Sphere 1 -1 1 360\nReadArchive \"loop.rib\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("bomb.rib"),
+        "Sphere 1 -1 1 360\nReadArchive \"bomb.rib\"\nReadArchive \"bomb.rib\"\nReadArchive \"bomb.rib\"\n",
+    )
+    .unwrap();
+    let first_error = |diags: &salt_compiler::diag::Diagnostics| {
+        diags
+            .list
+            .iter()
+            .find(|d| d.severity == Severity::Error)
+            .map(|d| d.message.clone())
+    };
+    let (scene, _, diags) = read_in(
+        &dir,
+        "WorldBegin\nReadArchive \"loop.rib\"\nWorldEnd\n",
+        false,
+    );
+    assert_eq!(
+        first_error(&diags),
+        Some(format!(
+            "archives read one inside the other more than {} deep",
+            rib::MAX_ARCHIVE_DEPTH
+        ))
+    );
+    assert_eq!(scene.objects.len(), rib::MAX_ARCHIVE_DEPTH);
+    let start = std::time::Instant::now();
+    let (scene, _, diags) = read_in(
+        &dir,
+        "WorldBegin\nReadArchive \"bomb.rib\"\nWorldEnd\n",
+        false,
+    );
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
+    assert!(diags.list.iter().any(|d| d.message
+        == format!(
+            "the scene reads more than {} archives",
+            rib::MAX_ARCHIVE_READS
+        )));
+    assert_eq!(scene.objects.len(), rib::MAX_ARCHIVE_READS);
+    assert!(scene.objects.len() <= rib::MAX_PRIMITIVES);
+    // At the limit: 16 archives, one inside the other, are read.
+    for k in 1..=rib::MAX_ARCHIVE_DEPTH {
+        let next = if k < rib::MAX_ARCHIVE_DEPTH {
+            format!("ReadArchive \"a{}.rib\"\n", k + 1)
+        } else {
+            String::new()
+        };
+        std::fs::write(
+            dir.join(format!("a{k}.rib")),
+            format!("Sphere 1 -1 1 360\n{next}"),
+        )
+        .unwrap();
+    }
+    let (scene, sources, diags) = read_in(
+        &dir,
+        "WorldBegin\nReadArchive \"a1.rib\"\nWorldEnd\n",
+        false,
+    );
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    assert_eq!(scene.objects.len(), rib::MAX_ARCHIVE_DEPTH);
+    // One more is an error.
+    std::fs::write(dir.join("a0.rib"), "ReadArchive \"a1.rib\"\n").unwrap();
+    let (_, _, diags) = read_in(
+        &dir,
+        "WorldBegin\nReadArchive \"a0.rib\"\nWorldEnd\n",
+        false,
+    );
+    assert_eq!(
+        diags
+            .list
+            .iter()
+            .find(|d| d.severity == Severity::Error)
+            .map(|d| d.message.clone()),
+        Some(format!(
+            "archives read one inside the other more than {} deep",
+            rib::MAX_ARCHIVE_DEPTH
+        ))
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A RIB reads only under its folder unless any input is allowed: an
+/// absolute or `..` archive is an error at its name, such a search path
+/// entry a warning (and skipped).
+#[test]
+fn a_scene_reads_only_under_its_folder() {
+    let dir = folder("confined");
+    let outside = dir.join("outside.rib");
+    std::fs::write(&outside, "Sphere 1 -1 1 360\n").unwrap();
+    std::fs::create_dir_all(dir.join("scene")).unwrap();
+    let inner = dir.join("scene");
+    for name in [outside.display().to_string(), "../outside.rib".to_string()] {
+        let text = format!("WorldBegin\nReadArchive \"{name}\"\nWorldEnd\n");
+        let (scene, sources, diags) = read_in(&inner, &text, false);
+        assert!(scene.objects.is_empty());
+        let e = &diags.list[0];
+        assert_eq!(
+            e.message,
+            format!("`ReadArchive \"{name}\"` would read outside the scene's folder")
+        );
+        assert!(sources.location(e.span).ends_with("scene.rib:2:13"));
+        assert!(e.notes.iter().any(|n| n.contains("--allow-any-input")));
+        let (scene, sources, diags) = read_in(&inner, &text, true);
+        assert!(!diags.has_errors(), "{}", diags.render(&sources));
+        assert_eq!(scene.objects.len(), 1);
+    }
+    let text = "Option \"searchpath\" \"shader\" [\"/usr/share:..:shaders:@\"]\n";
+    let (scene, _, diags) = read_in(&inner, text, false);
+    assert_eq!(scene.shader_paths, ["shaders", "@"]);
+    let warnings: Vec<&str> = diags.list.iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(
+        warnings,
+        [
+            "shader search path `/usr/share` is outside the scene's folder and is skipped",
+            "shader search path `..` is outside the scene's folder and is skipped"
+        ]
+    );
+    let (scene, _, diags) = read_in(&inner, text, true);
+    assert_eq!(scene.shader_paths, ["/usr/share", "..", "shaders", "@"]);
+    assert!(diags.list.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A RIB scene's shaders find textures in its folder and its texture
+/// search path; a name that leaves the folder is a warning at the lookup
+/// (the lookups read 0) unless any input is allowed.
+#[test]
+fn a_scenes_textures_stay_under_its_folder() {
+    let dir = folder("textures");
+    std::fs::create_dir_all(dir.join("maps")).unwrap();
+    let red = [255u8, 0, 0, 255].repeat(4);
+    image::save_buffer(
+        dir.join("maps/red.png"),
+        &red,
+        2,
+        2,
+        image::ColorType::Rgba8,
+    )
+    .unwrap();
+    // Beside the scene's folder, not in it.
+    let beside = format!("salt-red-{}.png", std::process::id());
+    let outside = std::env::temp_dir().join(&beside);
+    image::save_buffer(&outside, &red, 2, 2, image::ColorType::Rgba8).unwrap();
+    let escaping = format!("../{beside}");
+    std::fs::write(
+        dir.join("lookup.sl"),
+        "surface lookup(string map = \"\") {\n  Ci = texture(map, s, t);\n}\n",
+    )
+    .unwrap();
+    let path = dir.join("scene.rib");
+    let compiled = |map: &str, allow_any_input: bool| {
+        let text = format!(
+            "Option \"searchpath\" \"texture\" [\"maps\"]\nFormat 2 2 1\nWorldBegin\n\
+             Surface \"lookup\" \"map\" \"{map}\"\nPatch \"bilinear\" \"P\" [-2 2 5  2 2 5  -2 -2 5  2 -2 5]\nWorldEnd\n"
+        );
+        let (scene, sources, diags) = read_in(&dir, &text, allow_any_input);
+        assert!(!diags.has_errors(), "{}", diags.render(&sources));
+        let opts = rib::render::SceneOptions {
+            allow_any_input,
+            ..Default::default()
+        };
+        rib::render::compile_scene(scene, &path, sources, &opts)
+            .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)))
+    };
+    let red_pixel = |cs: &rib::render::CompiledScene| {
+        rib::render::render(cs, salt_runtime::api::Backend::Interpreter)
+            .unwrap()
+            .rgba[0]
+    };
+    let cs = compiled("red.png", false);
+    assert!(
+        cs.warnings.list.is_empty(),
+        "{}",
+        cs.warnings.render(&cs.sources)
+    );
+    assert_eq!(red_pixel(&cs)[..3], [1.0, 0.0, 0.0]);
+    let cs = compiled(&escaping, false);
+    let w = &cs.warnings.list[0];
+    assert_eq!(
+        w.message,
+        format!("texture file `{escaping}` is outside the scene's folder")
+    );
+    assert!(
+        cs.sources.location(w.span).ends_with("lookup.sl:2:8"),
+        "{}",
+        cs.sources.location(w.span)
+    );
+    assert_eq!(red_pixel(&cs)[..3], [0.0, 0.0, 0.0]);
+    let cs = compiled(&escaping, true);
+    assert!(
+        cs.warnings.list.is_empty(),
+        "{}",
+        cs.warnings.render(&cs.sources)
+    );
+    assert_eq!(red_pixel(&cs)[..3], [1.0, 0.0, 0.0]);
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::remove_file(&outside).ok();
+}

@@ -2,7 +2,6 @@ struct SaltInfo {
     n: u32,
     row: u32,
     budget: u32,
-    missing: u32,
 }
 
 @group(0) @binding(0) 

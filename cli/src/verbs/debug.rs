@@ -5,7 +5,7 @@
 use crate::args::{parse_pixel, parse_size, RibOverrides, ShadeArgs, SourceArgs};
 use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
 use salt_runtime::interp::RunOptions;
-use salt_runtime::render::{self, TextureCache};
+use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
 use std::path::Path;
 
@@ -100,7 +100,7 @@ fn debug_rib(
     let points = rib_render::visibility(&cs).map_err(scene_error)?;
     let (w, h) = (cs.scene.width, cs.scene.height);
     let opts = RunOptions {
-        textures: TextureCache::new(cs.texture_dirs.clone()),
+        textures: cs.textures.clone(),
         ..RunOptions::default()
     };
     let (x, y, object) = match target {

@@ -715,6 +715,20 @@ impl Kernel {
         &self.noise_textures
     }
 
+    /// The image files the kernel reads (indices into [`Kernel::strings`]),
+    /// each once, in order of their first lookup, with its span.
+    pub fn image_files(&self) -> Vec<(u32, Span)> {
+        let mut files: Vec<(u32, Span)> = Vec::new();
+        for (h, e) in self.exprs.iter() {
+            if let Expr::ImageTexel { file, .. } | Expr::ImageSize { file, .. } = e.expr {
+                if !files.iter().any(|(f, _)| *f == file) {
+                    files.push((file, self.exprs.span(h)));
+                }
+            }
+        }
+        files
+    }
+
     /// Renames the kernel (a network's kernel takes its object's name).
     pub fn set_name(&mut self, name: impl Into<String>) {
         self.name = name.into();

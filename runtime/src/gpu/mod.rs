@@ -24,8 +24,6 @@ pub enum GpuError {
     Internal(String),
     /// A loop ran past the iteration budget on some point.
     EndlessLoop { limit: u32 },
-    /// A point read an image file that could not be loaded.
-    Texture(String),
 }
 
 impl fmt::Display for GpuError {
@@ -34,7 +32,6 @@ impl fmt::Display for GpuError {
             GpuError::NoAdapter(m) => f.write_str(m),
             GpuError::Unsupported(m) => f.write_str(m),
             GpuError::Internal(m) => write!(f, "internal GPU error: {m}"),
-            GpuError::Texture(m) => f.write_str(m),
             GpuError::EndlessLoop { limit } => write!(
                 f,
                 "a loop ran more than {limit} iterations on the GPU (an endless loop?)"
@@ -271,15 +268,14 @@ impl Gpu {
         (view, sampler)
     }
 
-    /// The kernel's image files as textures, the bit mask of those that
-    /// could not be loaded (bound as 1x1 black; a point that reads one
-    /// fails the run, as in the interpreter) and the first such error.
+    /// The kernel's image files as textures (one that could not be
+    /// loaded is one black texel, as in the interpreter).
     fn images(
         &self,
         k: &Kernel,
         layout: &Layout,
         cache: Option<&TextureCache>,
-    ) -> Result<(Vec<wgpu::TextureView>, u32, String), GpuError> {
+    ) -> Result<Vec<wgpu::TextureView>, GpuError> {
         if layout.images.len() > 32 {
             return Err(GpuError::Unsupported(format!(
                 "{} image files in one shader (the GPU backend binds at most 32)",
@@ -288,24 +284,15 @@ impl Gpu {
         }
         let default = TextureCache::default();
         let cache = cache.unwrap_or(&default);
-        let (mut views, mut missing, mut first) = (Vec::new(), 0u32, String::new());
-        for (i, file) in layout.images.iter().enumerate() {
-            let (w, h, data) = match cache.get(&k.strings()[*file as usize]) {
-                Ok(t) => {
-                    let (w, h) = t.size();
-                    (w as u32, h as u32, t.rgba32f())
-                }
-                Err(e) => {
-                    missing |= 1 << i;
-                    if first.is_empty() {
-                        first = e.to_string();
-                    }
-                    (1, 1, vec![0.0; 4])
-                }
-            };
-            views.push(self.rgba32f_texture("salt image", w, h, &data));
-        }
-        Ok((views, missing, first))
+        Ok(layout
+            .images
+            .iter()
+            .map(|file| {
+                let t = cache.get(&k.strings()[*file as usize]);
+                let (w, h) = t.size();
+                self.rgba32f_texture("salt image", w as u32, h as u32, &t.rgba32f())
+            })
+            .collect())
     }
 
     /// Points per dispatch: limited by the largest binding and by one
@@ -377,17 +364,12 @@ impl Gpu {
         inputs: &[f32],
         uniforms: &[f32],
         ids: &[u32],
-        (images, missing, missing_error): &(Vec<wgpu::TextureView>, u32, String),
+        images: &[wgpu::TextureView],
         budget: u32,
     ) -> Result<Vec<f32>, GpuError> {
         let d = &self.device;
         let workgroups = n.div_ceil(layout.workgroup_size as usize) as u32;
-        let info = [
-            n as u32,
-            workgroups * layout.workgroup_size,
-            budget,
-            *missing,
-        ];
+        let info = [n as u32, workgroups * layout.workgroup_size, budget];
         let buf = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
             let mut v = bytes.to_vec();
             v.resize(v.len().max(16), 0);
@@ -498,9 +480,6 @@ impl Gpu {
         }
         let out = self.read(&read_b)?;
         let status: Vec<u32> = self.read_u32(&status_read)?;
-        if status.iter().take(n).any(|s| *s == 2) {
-            return Err(GpuError::Texture(missing_error.clone()));
-        }
         if status.iter().take(n).any(|s| *s != 0) {
             return Err(GpuError::EndlessLoop { limit: budget });
         }

@@ -418,7 +418,7 @@ impl<R: Real> Machine<'_, R> {
             }
             Expr::ImageSize { file, axis } => {
                 let name = &k.strings()[*file as usize];
-                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
+                let tex = self.opts.textures.get(name);
                 let (w, h) = tex.size();
                 set_shape(&mut out, true, true);
                 out.ints[0] = (if *axis == 0 { w } else { h }).max(1) as i32;
@@ -431,7 +431,7 @@ impl<R: Real> Machine<'_, R> {
                 y,
             } => {
                 let name = &k.strings()[*file as usize];
-                let tex = self.opts.textures.get(name).map_err(RunError::Texture)?;
+                let tex = self.opts.textures.get(name);
                 let (rc, rx, ry) = (r(*channel), r(*x), r(*y));
                 let uni = rc.uniform && rx.uniform && ry.uniform;
                 set_shape(&mut out, uni, false);

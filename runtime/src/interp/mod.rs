@@ -107,13 +107,9 @@ impl Default for RunOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunError {
     /// A loop exceeded the iteration budget; the span is inside the loop.
-    EndlessLoop {
-        span: Span,
-        limit: u64,
-    },
+    EndlessLoop { span: Span, limit: u64 },
     /// The kernel needs an input the caller did not supply.
     MissingInput(String),
-    Texture(crate::texture::TextureError),
     /// A broken invariant of the IR (a bug in Salt, not in the shader).
     Internal(String),
 }
@@ -157,7 +153,6 @@ impl fmt::Display for RunError {
                 f,
                 "the kernel needs input `{n}`, which the scene does not provide"
             ),
-            RunError::Texture(e) => write!(f, "{e}"),
             RunError::Internal(m) => write!(f, "internal error: {m}"),
         }
     }

@@ -33,7 +33,7 @@ pub struct ShaderRef {
 }
 
 pub use crate::scene::geometry::{Geometry, Projection, View};
-pub use reader::{MAX_PRIMITIVES, MAX_SIDE};
+pub use reader::{MAX_ARCHIVE_DEPTH, MAX_ARCHIVE_READS, MAX_PRIMITIVES, MAX_SCENE_BYTES, MAX_SIDE};
 
 /// The attributes of an object when it was declared.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,6 +106,8 @@ pub struct RibScene {
     pub spaces: HashMap<String, Mat>,
     /// `Option "searchpath" "shader"` entries.
     pub shader_paths: Vec<String>,
+    /// `Option "searchpath" "texture"` entries.
+    pub texture_paths: Vec<String>,
 }
 
 impl RibScene {
@@ -152,17 +154,59 @@ impl Default for RibScene {
             imager: None,
             spaces: HashMap::new(),
             shader_paths: Vec::new(),
+            texture_paths: Vec::new(),
         }
     }
 }
 
-/// Parses RIB text (`path` names it in diagnostics). Returns the scene
-/// and the diagnostics (errors mean the scene must not be rendered).
+/// How a scene may reach the file system as it is read.
+#[derive(Clone, Debug, Default)]
+pub struct ReadOptions {
+    /// Let `ReadArchive` names and search paths be absolute or contain
+    /// `..` (as PRMan does). By default a RIB, being data from elsewhere,
+    /// reads only under its own folder.
+    pub allow_any_input: bool,
+}
+
+/// Whether a file name from a scene stays under the folder it is resolved
+/// against: relative, with no `..` (nor a root or drive prefix).
+pub fn stays_inside(name: &str) -> bool {
+    let path = std::path::Path::new(name);
+    !path.is_absolute()
+        && path.components().all(|c| {
+            matches!(
+                c,
+                std::path::Component::Normal(_) | std::path::Component::CurDir
+            )
+        })
+}
+
+/// Parses RIB text (`path` names it in diagnostics, and its folder is
+/// where `ReadArchive` looks). Returns the scene and the diagnostics
+/// (errors mean the scene must not be rendered).
 pub fn read(sources: &mut SourceMap, path: &str, text: &str) -> (RibScene, Diagnostics) {
+    read_with(sources, path, text, &ReadOptions::default())
+}
+
+/// [`read`] under `opts`.
+pub fn read_with(
+    sources: &mut SourceMap,
+    path: &str,
+    text: &str,
+    opts: &ReadOptions,
+) -> (RibScene, Diagnostics) {
     let file = sources.add(path, text);
     let mut r = Reader {
-        file,
-        text,
+        sources,
+        folder: std::path::Path::new(path)
+            .parent()
+            .map(std::path::Path::to_path_buf)
+            .unwrap_or_default(),
+        allow_any_input: opts.allow_any_input,
+        archive_paths: Vec::new(),
+        archives_open: 0,
+        bytes_read: text.len(),
+        archives_read: 0,
         diags: Diagnostics::default(),
         scene: RibScene::default(),
         ctm: linalg::IDENTITY,
@@ -176,8 +220,7 @@ pub fn read(sources: &mut SourceMap, path: &str, text: &str) -> (RibScene, Diagn
         frames: 0,
         primitives: 0,
     };
-    let requests = r.requests();
-    for (name, span, args) in requests {
+    for (name, span, args) in r.requests(file, text) {
         r.request(&name, span, args);
     }
     for (b, span, _, _) in std::mem::take(&mut r.stack).into_iter().rev() {

@@ -5,8 +5,9 @@
 use super::syntax::Arg;
 use super::{Attributes, Geometry, Object, RibScene, ShaderRef};
 use crate::linalg::{self, Mat};
-use salt_compiler::diag::{Diagnostic, Diagnostics, FileId, Span};
+use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use std::collections::{HashMap, HashSet};
+use std::path::PathBuf;
 
 /// Requests that do not change a shading-focused render: parsed, then
 /// reported once as ignored.
@@ -42,7 +43,6 @@ pub(super) const NO_EFFECT: &[&str] = &[
     "MakeShadow",
     "MakeCubeFaceEnvironment",
     "MakeLatLongEnvironment",
-    "ReadArchive",
     "Perspective",
     "Skew",
     "Deformation",
@@ -60,6 +60,18 @@ pub(super) const NO_EFFECT: &[&str] = &[
 /// The most primitives a scene may hold, counting those inside object
 /// definitions (instances of instances multiply).
 pub const MAX_PRIMITIVES: usize = 100_000;
+
+/// How deeply `ReadArchive`s may nest (an archive that reads itself
+/// stops here).
+pub const MAX_ARCHIVE_DEPTH: usize = 16;
+
+/// The most `ReadArchive`s one scene may read (an archive read twice
+/// counts twice).
+pub const MAX_ARCHIVE_READS: usize = 10_000;
+
+/// The most RIB text one scene may read, its archives included (each file
+/// is also within the source limit).
+pub const MAX_SCENE_BYTES: usize = 64 * 1024 * 1024;
 
 /// Largest image side `Format` accepts.
 pub const MAX_SIDE: usize = 16384;
@@ -87,8 +99,19 @@ impl Block {
 }
 
 pub(super) struct Reader<'a> {
-    pub(super) file: FileId,
-    pub(super) text: &'a str,
+    /// Every file read so far (the RIB, then its archives).
+    pub(super) sources: &'a mut SourceMap,
+    /// The RIB's folder: archive names and search paths resolve here.
+    pub(super) folder: PathBuf,
+    pub(super) allow_any_input: bool,
+    /// `Option "searchpath" "archive"` entries.
+    pub(super) archive_paths: Vec<String>,
+    /// How many `ReadArchive`s are being read, one inside the other.
+    pub(super) archives_open: usize,
+    /// Bytes of RIB text read so far, archives included.
+    pub(super) bytes_read: usize,
+    /// Archives read so far.
+    pub(super) archives_read: usize,
     pub(super) diags: Diagnostics,
     pub(super) scene: RibScene,
     /// Current transform: current space to camera (before WorldBegin the
@@ -108,10 +131,6 @@ pub(super) struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    pub(super) fn span(&self, r: std::ops::Range<usize>) -> Span {
-        Span::new(self.file, r.start, r.end)
-    }
-
     pub(super) fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
         self.diags.report(Diagnostic::error(span, msg))
     }
@@ -184,4 +203,108 @@ impl Reader<'_> {
             span,
         });
     }
+
+    /// The entries of a search path (`a:b:&`; `&` is the previous value,
+    /// kept, and `@` the default, resolved later). Unless any input is
+    /// allowed, an entry that leaves the scene's folder is skipped with a
+    /// warning: the scene still renders, with what its folder holds.
+    pub(super) fn search_entries(&mut self, kind: &str, value: &str, span: Span) -> Vec<String> {
+        let mut kept = Vec::new();
+        for entry in value.split(':').filter(|e| !e.is_empty() && *e != "&") {
+            if entry == "@" || self.allow_any_input || super::stays_inside(entry) {
+                kept.push(entry.to_string());
+            } else {
+                self.diags.report(
+                    Diagnostic::warning(
+                        span,
+                        format!("{kind} search path `{entry}` is outside the scene's folder and is skipped"),
+                    )
+                    .with_label("named here")
+                    .with_note(ALLOW_ANY_INPUT),
+                );
+            }
+        }
+        kept
+    }
+
+    /// `ReadArchive "name"`: the archive's requests, read in place as if
+    /// its text stood here (found in the scene's folder, then in the
+    /// archive search path).
+    pub(super) fn read_archive(&mut self, name: &str, span: Span) {
+        if !self.allow_any_input && !super::stays_inside(name) {
+            self.error(
+                span,
+                format!("`ReadArchive \"{name}\"` would read outside the scene's folder"),
+            )
+            .set_label("named here")
+            .add_note(ALLOW_ANY_INPUT);
+            return;
+        }
+        if self.archives_open >= MAX_ARCHIVE_DEPTH {
+            self.error(
+                span,
+                format!("archives read one inside the other more than {MAX_ARCHIVE_DEPTH} deep"),
+            )
+            .set_label("does this archive read itself?");
+            return;
+        }
+        if self.archives_read >= MAX_ARCHIVE_READS {
+            self.error(
+                span,
+                format!("the scene reads more than {MAX_ARCHIVE_READS} archives"),
+            )
+            .set_label("one too many");
+            return;
+        }
+        self.archives_read += 1;
+        let mut candidates = vec![self.folder.join(name)];
+        candidates.extend(
+            self.archive_paths
+                .iter()
+                .map(|d| self.folder.join(d).join(name)),
+        );
+        let Some(path) = candidates.iter().find(|p| p.exists()) else {
+            self.error(span, format!("archive `{name}` not found"))
+                .set_label("named here")
+                .add_note(format!(
+                    "looked for {}",
+                    candidates
+                        .iter()
+                        .map(|p| format!("`{}`", p.display()))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            return;
+        };
+        let text = match salt_compiler::source::read_source(path) {
+            Ok(text) => text,
+            Err(e) => {
+                self.error(span, e.to_string()).set_label("named here");
+                return;
+            }
+        };
+        self.bytes_read += text.len();
+        if self.bytes_read > MAX_SCENE_BYTES {
+            self.error(
+                span,
+                format!(
+                    "the scene and its archives hold more than {} MiB of RIB",
+                    MAX_SCENE_BYTES >> 20
+                ),
+            )
+            .set_label("this archive crosses the limit");
+            return;
+        }
+        let file = self.sources.add(path.display().to_string(), text.as_str());
+        let requests = self.requests(file, &text);
+        self.archives_open += 1;
+        for (request, at, args) in requests {
+            self.request(&request, at, args);
+        }
+        self.archives_open -= 1;
+    }
 }
+
+/// How to lift the rule that a scene reads only under its folder.
+const ALLOW_ANY_INPUT: &str =
+    "help: pass --allow-any-input to read where the scene says (as PRMan does)";

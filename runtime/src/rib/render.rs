@@ -43,6 +43,9 @@ pub struct SceneOptions {
     pub shader_paths: Vec<PathBuf>,
     /// Defines, include directories, noise method, tolerance.
     pub compile: CompileOptions,
+    /// Let shaders read textures by absolute names or names with `..`
+    /// (by default a scene's textures stay under its folder).
+    pub allow_any_input: bool,
 }
 
 /// A scene ready to shade: visibility, one kernel per object, the imager.
@@ -59,8 +62,9 @@ pub struct CompiledScene {
     pub sources: SourceMap,
     /// Warnings from the shaders.
     pub warnings: Diagnostics,
-    /// Directories image textures are looked up in.
-    pub texture_dirs: Vec<PathBuf>,
+    /// The scene's image textures: found in the RIB's folder and its
+    /// texture search path, loaded once for every backend.
+    pub textures: TextureCache,
     /// Per object, whether its kernel reads `du`/`dv` (only then does
     /// visibility compute each sample's footprint).
     pub footprints: Vec<bool>,
@@ -266,6 +270,27 @@ pub fn compile_scene(
         return Err((sources, diags));
     }
     let base = rib_path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut texture_dirs = vec![base.clone()];
+    texture_dirs.extend(
+        scene
+            .texture_paths
+            .iter()
+            .filter(|p| *p != "@")
+            .map(|p| base.join(p)),
+    );
+    let textures = if opts.allow_any_input {
+        TextureCache::new(texture_dirs)
+    } else {
+        TextureCache::confined(texture_dirs)
+    };
+    for k in kernels
+        .iter()
+        .chain(imager.as_ref().map(CompiledShader::ir))
+    {
+        for w in textures.warnings(k) {
+            diags.push(w);
+        }
+    }
     Ok(CompiledScene {
         world,
         kernels,
@@ -273,7 +298,7 @@ pub fn compile_scene(
         imager,
         sources,
         warnings: diags,
-        texture_dirs: vec![base],
+        textures,
         footprints,
         scene,
     })
@@ -433,7 +458,7 @@ pub fn shade(
     points: &[ShadingPoints],
     backend: Backend,
 ) -> Result<Image, SceneError> {
-    let textures = TextureCache::new(cs.texture_dirs.clone());
+    let textures = &cs.textures;
     let opts = RunOptions {
         textures: textures.clone(),
         max_loop_iterations: GPU_LOOP_BUDGET as u64,
@@ -461,7 +486,7 @@ pub fn shade(
                     .0
             }
             Backend::Gpu(gpu) => {
-                render::shade_gpu(gpu, kernel, spaces, pts, GPU_LOOP_BUDGET, Some(&textures))
+                render::shade_gpu(gpu, kernel, spaces, pts, GPU_LOOP_BUDGET, Some(textures))
                     .map_err(SceneError::Gpu)?
             }
         };
@@ -472,7 +497,7 @@ pub fn shade(
         }
     }
     if let Some(imager) = &cs.imager {
-        apply_imager(imager, &mut image, &cs.world.camera, backend)?;
+        apply_imager(imager, &mut image, cs, backend)?;
     }
     let (gain, gamma) = cs.scene.exposure;
     if gain != 1.0 || gamma != 1.0 {
@@ -492,9 +517,10 @@ pub fn shade(
 fn apply_imager(
     imager: &CompiledShader,
     image: &mut Image,
-    camera: &crate::scene::camera::Camera,
+    cs: &CompiledScene,
     backend: Backend,
 ) -> Result<(), SceneError> {
+    let camera = &cs.world.camera;
     let n = image.rgba.len();
     let err = SceneError::Imager;
     let mut pts = Points::new(n);
@@ -524,7 +550,7 @@ fn apply_imager(
     pts.set_triple("Oi", &oi).map_err(err)?;
     pts.set_float("alpha", &alpha).map_err(err)?;
     pts.set_triple("P", &pos).map_err(err)?;
-    let out = api::run(imager, &pts, backend).map_err(err)?;
+    let out = api::run_with(imager, &pts, backend, &cs.textures).map_err(err)?;
     for (i, p) in image.rgba.iter_mut().enumerate() {
         if let Some(c) = out.triple("Ci", i) {
             p[..3].copy_from_slice(&c);

@@ -292,12 +292,22 @@ impl Reader<'_> {
                 let params = self.params(tail(&args, 1));
                 if matches!(args.first(), Some(Arg::Str(s, _)) if s == "searchpath") {
                     for (n, v) in params {
-                        if let ("shader", ParamValue::Str(p)) = (n.as_str(), v) {
-                            self.scene.shader_paths.extend(
-                                p.split(':')
-                                    .filter(|s| !s.is_empty() && *s != "&")
-                                    .map(str::to_string),
-                            );
+                        match (n.as_str(), v) {
+                            ("shader", ParamValue::Str(value)) => {
+                                let entries = self.search_entries(&n, &value, span);
+                                self.scene.shader_paths.extend(entries);
+                            }
+                            ("texture", ParamValue::Str(value)) => {
+                                let entries = self.search_entries(&n, &value, span);
+                                self.scene.texture_paths.extend(entries);
+                            }
+                            ("archive", ParamValue::Str(value)) => {
+                                let entries = self.search_entries(&n, &value, span);
+                                self.archive_paths.extend(entries);
+                            }
+                            (other, _) => {
+                                self.ignore(&format!("Option \"searchpath\" \"{other}\""), span)
+                            }
                         }
                     }
                 } else {
@@ -540,6 +550,11 @@ impl Reader<'_> {
                     at += n + holes;
                 }
                 self.mesh(faces, p, &params, span);
+            }
+            "ReadArchive" => {
+                if let Some(archive) = self.string(name, span, &args) {
+                    self.read_archive(&archive, args[0].span());
+                }
             }
             n if NO_EFFECT.contains(&n) => self.ignore(n, span),
             other => {

@@ -6,7 +6,7 @@ use super::lexer::Token;
 use super::reader::Reader;
 use crate::linalg::{self, Mat};
 use logos::Logos;
-use salt_compiler::diag::Span;
+use salt_compiler::diag::{FileId, Span};
 use salt_compiler::ParamValue;
 
 /// One RIB argument.
@@ -33,16 +33,18 @@ impl Arg {
 }
 
 impl Reader<'_> {
-    pub(super) fn requests(&mut self) -> Vec<(String, Span, Vec<Arg>)> {
+    /// The requests of `text` (file `file`), with their arguments.
+    pub(super) fn requests(&mut self, file: FileId, text: &str) -> Vec<(String, Span, Vec<Arg>)> {
+        let span_of = |r: std::ops::Range<usize>| Span::new(file, r.start, r.end);
         let mut out: Vec<(String, Span, Vec<Arg>)> = Vec::new();
-        let lex = Token::lexer(self.text).spanned();
+        let lex = Token::lexer(text).spanned();
         let mut array: Option<(Vec<Arg>, usize)> = None;
         for (tok, range) in lex {
-            let span = self.span(range.clone());
+            let span = span_of(range.clone());
             let arg = match tok {
                 Ok(Token::Name(n)) => {
                     if let Some((_, start)) = array.take() {
-                        let s = self.span(start..start + 1);
+                        let s = span_of(start..start + 1);
                         self.error(s, "this array is not closed before the next request")
                             .set_label("opened here");
                     }
@@ -65,14 +67,14 @@ impl Reader<'_> {
                     continue;
                 }
                 Ok(Token::Close) => match array.take() {
-                    Some((items, start)) => Arg::Array(items, self.span(start..range.end)),
+                    Some((items, start)) => Arg::Array(items, span_of(start..range.end)),
                     None => {
                         self.error(span, "`]` without `[`");
                         continue;
                     }
                 },
                 Err(()) => {
-                    self.error(span, format!("unexpected `{}` in RIB", &self.text[range]))
+                    self.error(span, format!("unexpected `{}` in RIB", &text[range]))
                         .set_label("not a number, string, bracket or request name");
                     continue;
                 }
@@ -86,7 +88,7 @@ impl Reader<'_> {
             }
         }
         if let Some((_, start)) = array {
-            let s = self.span(start..start + 1);
+            let s = span_of(start..start + 1);
             self.error(s, "the file ends inside this array")
                 .set_label("opened here");
         }

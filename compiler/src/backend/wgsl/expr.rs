@@ -311,8 +311,7 @@ impl FnBuilder<'_> {
                     kind: ScalarKind::Sint,
                     convert: Some(4),
                 });
-                // At least 1, as the IR defines `ImageSize` (the placeholder of a
-                // missing image is 1x1).
+                // At least 1, as the IR defines `ImageSize`.
                 let one = self.lit_i(1);
                 self.math2(MF::Max, n, one)
             }
@@ -514,8 +513,8 @@ impl FnBuilder<'_> {
     }
 
     /// Texel (x, y) of image `file`, coordinates clamped to the image,
-    /// `channels` channels from `channel` (clamped to RGBA). Reading an
-    /// image the runtime could not load flags `status` 2.
+    /// `channels` channels from `channel` (clamped to RGBA). An image the
+    /// runtime could not load is bound as one black texel.
     pub(super) fn image_texel(
         &mut self,
         mb: &mut ModuleBuilder,
@@ -532,31 +531,6 @@ impl FnBuilder<'_> {
             .position(|(f, _)| *f == file)
             .expect("Layout::of lists every image");
         let g = mb.globals.images[slot].1;
-        // if ((info.missing >> slot) & 1u) != 0u { status[point] = 2u; }
-        let missing = self.info_field(mb, 3);
-        let sh = self.lit_u(slot as u32);
-        let bits = self.bin(NB::ShiftRight, missing, sh);
-        let one = self.lit_u(1);
-        let bit = self.bin(NB::And, bits, one);
-        let zero = self.lit_u(0);
-        let flagged = self.bin(NB::NotEqual, bit, zero);
-        self.flush();
-        self.blocks.push(naga::Block::new());
-        let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
-        let p = self.load_point();
-        let slot_ptr = self.add(E::Access { base: st, index: p });
-        let two = self.lit_u(2);
-        self.push(Statement::Store {
-            pointer: slot_ptr,
-            value: two,
-        });
-        self.flush();
-        let flag = self.blocks.pop().expect("block");
-        self.push(Statement::If {
-            condition: flagged,
-            accept: flag,
-            reject: naga::Block::new(),
-        });
         let img = self.add(E::GlobalVariable(g));
         let level = self.lit_i(0);
         let dims = self.add(E::ImageQuery {

@@ -1,7 +1,7 @@
 //! Where each kernel input and output lives in the buffers: the binding
 //! layout embedders program against (the table is in the module doc).
 
-use crate::ir::{Expr, Kernel, Ty};
+use crate::ir::{Kernel, Ty};
 
 /// Where each kernel input and output lives in the buffers.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -45,13 +45,7 @@ impl Layout {
             l.outputs.push(l.output_components);
             l.output_components += o.ty.width() as u32;
         }
-        for (_, e) in k.exprs().iter() {
-            if let Expr::ImageTexel { file, .. } | Expr::ImageSize { file, .. } = e.expr {
-                if !l.images.contains(&file) {
-                    l.images.push(file);
-                }
-            }
-        }
+        l.images = k.image_files().into_iter().map(|(file, _)| file).collect();
         l.noise_textures = k.noise_textures().len() as u32;
         l.image_binding = 6 + 2 * l.noise_textures;
         l

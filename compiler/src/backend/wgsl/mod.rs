@@ -13,12 +13,12 @@
 //!
 //! | binding | resource | contents |
 //! |---|---|---|
-//! | 0 | `var<uniform> info: SaltInfo` | `n` points, `row` invocations per dispatch row, `budget` loop iterations, `missing` (bit i: image i could not be loaded) |
+//! | 0 | `var<uniform> info: SaltInfo` | `n` points, `row` invocations per dispatch row, `budget` loop iterations |
 //! | 1 | `var<storage, read> inputs: array<f32>` | varying inputs, structure of arrays: component c of input i at `(base_i + c) * n + point` |
 //! | 2 | `var<storage, read> uniforms: array<f32>` | uniform inputs (coordinate-system matrices, 16 floats each, row-major) |
 //! | 3 | `var<storage, read_write> outputs: array<f32>` | outputs, structure of arrays like the inputs |
 //! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` |
-//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget, 2 if it read a missing image |
+//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 1 if a loop ran past the budget |
 //! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
 //! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`; `ir::library` filters it) |
 //!

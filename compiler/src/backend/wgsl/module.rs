@@ -156,7 +156,7 @@ impl ModuleBuilder {
             Type {
                 name: Some("SaltInfo".into()),
                 inner: TypeInner::Struct {
-                    members: ["n", "row", "budget", "missing"]
+                    members: ["n", "row", "budget"]
                         .iter()
                         .enumerate()
                         .map(|(i, n)| StructMember {
@@ -166,7 +166,7 @@ impl ModuleBuilder {
                             offset: 4 * i as u32,
                         })
                         .collect(),
-                    span: 16,
+                    span: 12,
                 },
             },
             Span::UNDEFINED,
