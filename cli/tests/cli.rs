@@ -574,3 +574,50 @@ fn a_missing_texture_warns_and_the_render_goes_on() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--backend auto` falls back to the interpreter, saying why, when the
+/// GPU cannot run the shader (here: 33 image files, one more than the GPU
+/// backend binds); `--backend gpu` fails with the reason.
+#[test]
+fn auto_falls_back_to_the_interpreter_on_a_gpu_failure() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-auto-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shader = dir.join("many.sl");
+    let lookups: String = (0..33)
+        .map(|i| format!("  Ci += texture(\"t{i}.png\", s, t);\n"))
+        .collect();
+    std::fs::write(
+        &shader,
+        format!("surface many() {{\n  Ci = 0.25;\n{lookups}  Oi = 1;\n}}\n"),
+    )
+    .unwrap();
+    let out = dir.join("out.png").display().to_string();
+    let shader = shader.display().to_string();
+    let run = |backend: &str| {
+        salt(&[
+            "render",
+            &shader,
+            "--size",
+            "4x4",
+            "--backend",
+            backend,
+            "-o",
+            &out,
+        ])
+    };
+    let (code, _, err) = run("auto");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("; rendering with the interpreter"), "{err}");
+    let gpu_required = std::env::var_os("SALT_REQUIRE_GPU").is_some_and(|v| v == "1");
+    if gpu_required {
+        let why = "33 image files in one shader (the GPU backend binds at most 32)";
+        assert!(
+            err.contains(&format!("note: {why}; rendering with the interpreter")),
+            "{err}"
+        );
+        let (code, _, err) = run("gpu");
+        assert_eq!(code, 1);
+        assert!(err.contains(why), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
