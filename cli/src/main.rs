@@ -27,6 +27,10 @@ enum Command {
     /// Print a shell's completion script for salt (bash, zsh, fish,
     /// elvish, powershell), e.g. `salt completions bash > /etc/bash_completion.d/salt`.
     Completions { shell: clap_complete::Shell },
+    /// Run the language server on stdin/stdout (for editors: diagnostics,
+    /// hover, go to definition, symbols, completion; settings from the
+    /// nearest salt.toml, see docs/editors.md).
+    Lsp,
     /// Check shaders and print diagnostics (exit 1 on any error).
     Check {
         files: Vec<PathBuf>,
@@ -216,6 +220,7 @@ fn run(cli: Cli) -> Result<(), String> {
             clap_complete::generate(shell, &mut Cli::command(), "salt", &mut std::io::stdout());
             Ok(())
         }
+        Command::Lsp => salt_lsp::run_stdio(),
         Command::Check { files, src } => verbs::check::run(&files, &src),
         Command::Stability { out, quick } => verbs::stability::run(&out, quick),
         Command::Bench {

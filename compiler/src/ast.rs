@@ -37,6 +37,21 @@ pub enum BaseType {
     Void,
 }
 
+impl BaseType {
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseType::Float => "float",
+            BaseType::Point => "point",
+            BaseType::Vector => "vector",
+            BaseType::Normal => "normal",
+            BaseType::Color => "color",
+            BaseType::Matrix => "matrix",
+            BaseType::String => "string",
+            BaseType::Void => "void",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Detail {
     Uniform,

@@ -80,6 +80,11 @@ impl SourceMap {
             .unwrap_or("<unknown>")
     }
 
+    /// Every file, in the order added.
+    pub fn files(&self) -> impl Iterator<Item = FileId> {
+        0..self.paths.len() as FileId
+    }
+
     /// Index of an already-loaded file with this name.
     pub fn find(&self, name: &str) -> Option<FileId> {
         self.paths

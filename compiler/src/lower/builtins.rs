@@ -312,3 +312,208 @@ pub fn binds(p: P, t: SlTy) -> bool {
         _ => false,
     }
 }
+
+/// (name, usage where the signature is `*`, one-line description) for
+/// every name in [`BUILTINS`] (a test checks both ways), shown by the
+/// language server's hover and completion.
+const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
+    ("sin", "", "Sine of an angle in radians."),
+    ("cos", "", "Cosine of an angle in radians."),
+    ("tan", "", "Tangent of an angle in radians."),
+    ("asin", "", "Arc sine, in radians in [-PI/2, PI/2]."),
+    ("acos", "", "Arc cosine, in radians in [0, PI]."),
+    ("atan", "", "Arc tangent of y, or of y/x in the quadrant of (x, y)."),
+    ("pow", "", "x raised to the power y."),
+    ("exp", "", "e raised to the power x."),
+    ("log", "", "Natural logarithm, or the logarithm in a given base."),
+    ("sqrt", "", "Square root."),
+    ("inversesqrt", "", "1 / sqrt(x)."),
+    ("abs", "", "Absolute value, per component."),
+    ("sign", "", "-1, 0 or 1 by the sign of x."),
+    ("floor", "", "Largest integer not above x."),
+    ("ceil", "", "Smallest integer not below x."),
+    ("round", "", "Nearest integer, halves away from zero."),
+    ("mod", "", "a modulo b, with the sign of b (RSL's mod, not C's fmod)."),
+    ("min", "", "The smaller of a and b, per component."),
+    ("max", "", "The larger of a and b, per component."),
+    ("clamp", "", "x limited to [lo, hi]."),
+    ("mix", "", "Linear blend: a*(1-t) + b*t."),
+    ("step", "", "0 where x < edge, else 1."),
+    ("smoothstep", "", "Hermite ramp from 0 at lo to 1 at hi."),
+    ("filterstep", "", "step() antialiased over the filter width of x."),
+    ("radians", "", "Degrees to radians."),
+    ("degrees", "", "Radians to degrees."),
+    ("length", "", "Euclidean length of a point, vector or normal."),
+    ("distance", "", "Distance between two points."),
+    ("normalize", "", "The vector scaled to unit length."),
+    ("faceforward", "", "N flipped to face against I (against Nref when given)."),
+    ("reflect", "", "I reflected about the unit normal N."),
+    ("refract", "", "I refracted through N with relative index eta; 0 on total internal reflection."),
+    ("ptlined", "", "Distance from point Q to the segment P0-P1."),
+    ("depth", "", "Camera-space depth of a point."),
+    ("xcomp", "", "The x (first) component of a triple."),
+    ("ycomp", "", "The y (second) component of a triple."),
+    ("zcomp", "", "The z (third) component of a triple."),
+    ("setxcomp", "", "Sets the x component of a triple variable."),
+    ("setycomp", "", "Sets the y component of a triple variable."),
+    ("setzcomp", "", "Sets the z component of a triple variable."),
+    ("comp", "", "Component i of a triple, or element (row, column) of a matrix."),
+    ("setcomp", "", "Sets component i of a triple, or element (row, column) of a matrix."),
+    ("luminance", "", "Luminance of a color (Rec. 709 weights)."),
+    ("determinant", "", "Determinant of a matrix."),
+    ("area", "", "Area of the micropolygon at P: length(Du(P)*du ^ Dv(P)*dv)."),
+    ("Du", "", "Derivative with respect to u."),
+    ("Dv", "", "Derivative with respect to v."),
+    ("Deriv", "", "Derivative of num with respect to den."),
+    ("calculatenormal", "", "The geometric normal of a displaced P."),
+    ("noise", "T noise([\"method\",] float|point [, float t])", "Noise in [0, 1]; the optional first string picks the method (perlin02, olano, value, ...)."),
+    ("snoise", "T snoise([\"method\",] float|point [, float t])", "Signed noise in [-1, 1]."),
+    ("pnoise", "T pnoise([\"method\",] p, period)", "Periodic noise in [0, 1] with the given period."),
+    ("cellnoise", "T cellnoise(float|point [, float t])", "A value in [0, 1) constant on each integer cell."),
+    ("random", "T random()", "A uniform random value in [0, 1), different per point and call."),
+    ("transform", "point transform([\"from\",] \"to\", point P) / transform(matrix, P)", "Transforms a point between coordinate systems."),
+    ("vtransform", "vector vtransform([\"from\",] \"to\", vector V)", "Transforms a vector between coordinate systems."),
+    ("ntransform", "normal ntransform([\"from\",] \"to\", normal N)", "Transforms a normal between coordinate systems."),
+    ("ctransform", "color ctransform([\"from\",] \"to\", color C)", "Converts a color between color spaces (rgb, hsv, hsl, xyz, ...)."),
+    ("spline", "T spline([\"basis\",] float t, T v0, T v1, ... | T v[])", "Spline through the values (catmull-rom by default)."),
+    ("texture", "T texture(\"file\"[channel] [, s, t] [, \"param\", value ...])", "Filtered texture lookup; a missing file warns and reads 0."),
+    ("environment", "T environment(\"file\"[channel], vector R [, ...])", "Environment map lookup in direction R."),
+    ("shadow", "float shadow(\"file\"[channel], point P [, ...])", "Shadow map lookup: the fraction of P in shadow."),
+    ("trace", "color trace(point P, vector R)", "Color seen along a ray (the scene's environment)."),
+    ("gather", "gather(\"category\", P, dir, angle, samples, ...) stmt [else stmt]", "Loops over rays sampled in a cone."),
+    ("arraylength", "float arraylength(array)", "Number of elements of an array."),
+    ("push", "push(array, value)", "Appends to a resizable array."),
+    ("pop", "T pop(array)", "Removes and returns the last element of a resizable array."),
+    ("resize", "resize(array, float n)", "Sets the length of a resizable array."),
+    ("reserve", "reserve(array, float n)", "Reserves room in a resizable array."),
+    ("bump", "point bump(float amp, normal N, dP/ds, dP/dt)", "Classic bump: P moved along N by amp."),
+    ("textureinfo", "float textureinfo(\"file\", \"name\", output value)", "Facts about a texture file (resolution, type, ...); 1 if known."),
+    ("concat", "string concat(string, ...)", "The strings joined."),
+    ("printf", "printf(\"format\", ...)", "Prints to stderr (interpreter and debugger only)."),
+    ("format", "string format(\"format\", ...)", "printf into a string."),
+    ("match", "float match(\"pattern\", \"subject\")", "1 where the regular expression matches the subject."),
+    ("surface", "float surface(\"name\", output value)", "Reads an output or parameter of the surface shader."),
+    ("displacement", "float displacement(\"name\", output value)", "Reads an output or parameter of the displacement shader."),
+    ("lightsource", "float lightsource(\"name\", output value)", "Inside illuminance: reads the current light's output."),
+    ("atmosphere", "float atmosphere(\"name\", output value)", "Reads an output or parameter of the atmosphere shader."),
+    ("attribute", "float attribute(\"name\", output value)", "Reads a scene attribute (identifier:name, ...)."),
+    ("option", "float option(\"name\", output value)", "Reads a scene option (Format, ...)."),
+    ("incident", "float incident(\"name\", output value)", "Reads a value of the incident volume shader."),
+    ("opposite", "float opposite(\"name\", output value)", "Reads a value of the opposite volume shader."),
+    ("rendererinfo", "float rendererinfo(\"name\", output value)", "Reads a fact about the renderer (renderer, version, ...)."),
+    ("ambient", "", "Sum of the ambient lights."),
+    ("fresnel", "fresnel(I, N, eta, output Kr, output Kt [, output R, output T])", "Fresnel reflection and transmission coefficients."),
+];
+
+/// What the language server shows for a built-in: its signatures in RSL
+/// notation and a one-line description.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BuiltinDoc {
+    pub name: &'static str,
+    pub signatures: Vec<String>,
+    pub description: &'static str,
+}
+
+/// The documentation of the built-in `name` (`None` for other names).
+pub fn builtin_doc(name: &str) -> Option<BuiltinDoc> {
+    let (name, usage, description) = BUILTIN_DOCS.iter().find(|(n, _, _)| *n == name)?;
+    let signatures = if usage.is_empty() {
+        BUILTINS
+            .iter()
+            .filter(|(n, _, _)| n == name)
+            .map(|(_, sig, _)| render_sig(name, sig))
+            .collect()
+    } else {
+        vec![usage.to_string()]
+    };
+    Some(BuiltinDoc {
+        name,
+        signatures,
+        description,
+    })
+}
+
+/// Every built-in name, once each, in registry order.
+pub fn builtin_names() -> impl Iterator<Item = &'static str> {
+    BUILTIN_DOCS.iter().map(|(n, _, _)| *n)
+}
+
+/// `T(T,f)` for `pow` as `T pow(T, float)`.
+fn render_sig(name: &str, sig: &str) -> String {
+    let word = |c: char| match c {
+        'f' => "float",
+        'p' => "point",
+        'v' => "vector",
+        'n' => "normal",
+        'c' => "color",
+        'm' => "matrix",
+        's' => "string",
+        'x' => "void",
+        '3' => "triple",
+        'T' => "T",
+        'G' => "G",
+        _ => "?",
+    };
+    let mut chars = sig.chars();
+    let ret = chars.next().map(word).unwrap_or("?");
+    let args: Vec<&str> = sig
+        .get(2..sig.len().saturating_sub(1))
+        .unwrap_or("")
+        .split(',')
+        .filter(|a| !a.is_empty())
+        .filter_map(|a| a.chars().next())
+        .map(word)
+        .collect();
+    let mut s = format!("{ret} {name}({})", args.join(", "));
+    if sig.contains('T') {
+        s.push_str("  (T: float or any triple)");
+    } else if sig.contains('G') {
+        s.push_str("  (G: point, vector or normal)");
+    }
+    s
+}
+
+#[cfg(test)]
+mod doc_tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_has_exactly_one_doc_and_every_doc_a_builtin() {
+        for (name, _, _) in BUILTINS {
+            let docs = BUILTIN_DOCS.iter().filter(|(n, _, _)| n == name).count();
+            assert_eq!(docs, 1, "{name} has {docs} doc entries");
+        }
+        for (name, usage, _) in BUILTIN_DOCS {
+            let rows: Vec<_> = BUILTINS.iter().filter(|(n, _, _)| n == name).collect();
+            assert!(!rows.is_empty(), "doc for unknown built-in {name}");
+            let starred = rows.iter().any(|(_, sig, _)| *sig == "*");
+            assert_eq!(
+                starred,
+                !usage.is_empty(),
+                "{name}: usage text iff `*` signature"
+            );
+        }
+    }
+
+    #[test]
+    fn signatures_render_in_rsl_words() {
+        let pow = builtin_doc("pow").unwrap();
+        assert_eq!(
+            pow.signatures,
+            [
+                "T pow(T, T)  (T: float or any triple)",
+                "T pow(T, float)  (T: float or any triple)"
+            ]
+        );
+        assert_eq!(
+            builtin_doc("distance").unwrap().signatures,
+            ["float distance(point, point)"]
+        );
+        assert_eq!(
+            builtin_doc("ambient").unwrap().signatures,
+            ["color ambient()"]
+        );
+        assert!(builtin_doc("noise").unwrap().signatures[0].contains("\"method\""));
+        assert!(builtin_doc("nosuch").is_none());
+    }
+}

@@ -27,7 +27,7 @@ use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Loc
 use std::collections::HashMap;
 use types::SlTy;
 
-pub use builtins::is_builtin;
+pub use builtins::{builtin_doc, builtin_names, is_builtin, BuiltinDoc};
 pub use network::{lower_network, Instance, Network};
 
 type H = Handle<Expression>;
