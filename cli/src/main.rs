@@ -31,6 +31,14 @@ enum Command {
     /// hover, go to definition, symbols, completion; settings from the
     /// nearest salt.toml, see docs/editors.md).
     Lsp,
+    /// Serve the browser playground on 127.0.0.1 (editor with live
+    /// diagnostics, the picture on WebGPU or from the server, sliders,
+    /// click-a-pixel debugging; docs/playground.md).
+    Playground {
+        /// Port to listen on (0: any free port; the URL is printed).
+        #[arg(long, default_value_t = 8317)]
+        port: u16,
+    },
     /// Check shaders and print diagnostics (exit 1 on any error).
     Check {
         files: Vec<PathBuf>,
@@ -221,6 +229,13 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Lsp => salt_lsp::run_stdio(),
+        Command::Playground { port } => {
+            salt_playground::serve(port, salt_playground::Limits::default(), |url| {
+                use std::io::Write;
+                println!("salt playground: {url}");
+                let _ = std::io::stdout().flush();
+            })
+        }
         Command::Check { files, src } => verbs::check::run(&files, &src),
         Command::Stability { out, quick } => verbs::stability::run(&out, quick),
         Command::Bench {

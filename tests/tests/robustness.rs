@@ -119,6 +119,41 @@ fn endless_loop_is_a_runtime_error() {
 }
 
 #[test]
+fn a_deadline_stops_a_run_that_the_loop_budget_would_let_go_on() {
+    use salt_runtime::interp::{RunError, RunOptions};
+    use salt_runtime::render::render_default;
+    use salt_runtime::scene::{Primitive, Scene};
+    let c = compile("surface t() { float i = 0; while (1) { i += 1; } Ci = i; }");
+    let kernel = c.shader.unwrap().kernel;
+    let opts = RunOptions {
+        max_loop_iterations: u64::MAX,
+        deadline: Some(std::time::Instant::now() + std::time::Duration::from_millis(200)),
+        ..RunOptions::default()
+    };
+    let start = std::time::Instant::now();
+    let r = render_default(&kernel, &Scene::new(Primitive::Plane), 64, 64, 1, &opts);
+    assert!(matches!(r, Err(RunError::TimeLimit)), "{:?}", r.err());
+    // Stopped at the deadline, not long after (generous for a loaded machine).
+    assert!(start.elapsed() < std::time::Duration::from_secs(5));
+    // A deadline that has passed stops a kernel without loops too.
+    let c = compile("surface t() { Ci = 1; }");
+    let past = RunOptions {
+        deadline: Some(std::time::Instant::now()),
+        ..RunOptions::default()
+    };
+    std::thread::sleep(std::time::Duration::from_millis(2));
+    let r = render_default(
+        &c.shader.unwrap().kernel,
+        &Scene::new(Primitive::Plane),
+        4,
+        4,
+        1,
+        &past,
+    );
+    assert!(matches!(r, Err(RunError::TimeLimit)));
+}
+
+#[test]
 fn diagnostics_show_file_line_and_source() {
     let c = compile("surface t() {\n  Ci = color(1, unknownthing, 0);\n}\n");
     let text = c.render_diagnostics();

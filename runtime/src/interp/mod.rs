@@ -63,6 +63,10 @@ pub struct RunOptions {
     pub quantize_filter_weights: bool,
     /// Record a [`TraceEvent`] list for lane 0 (the debugger's view).
     pub trace: bool,
+    /// Fail with [`RunError::TimeLimit`] once this instant has passed
+    /// (checked as each batch starts and at every loop iteration): the
+    /// bound of a service that shades other people's shaders.
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// One step of lane 0's execution, in order (see [`RunOptions::trace`]).
@@ -99,6 +103,7 @@ impl Default for RunOptions {
             textures: TextureCache::default(),
             quantize_filter_weights: false,
             trace: false,
+            deadline: None,
         }
     }
 }
@@ -113,6 +118,8 @@ pub enum RunError {
     Failed { span: Span, message: String },
     /// The kernel needs an input the caller did not supply.
     MissingInput(String),
+    /// The run went past [`RunOptions::deadline`].
+    TimeLimit,
     /// A broken invariant of the IR (a bug in Salt, not in the shader).
     Internal(String),
 }
@@ -133,7 +140,7 @@ impl RunError {
                 salt_compiler::diag::Diagnostic::error(*span, self.to_string())
                     .with_label("here, while shading"),
             ),
-            RunError::MissingInput(_) | RunError::Internal(_) => None,
+            RunError::MissingInput(_) | RunError::TimeLimit | RunError::Internal(_) => None,
         }
     }
 
@@ -161,6 +168,7 @@ impl fmt::Display for RunError {
                 f,
                 "the kernel needs input `{n}`, which the scene does not provide"
             ),
+            RunError::TimeLimit => f.write_str("shading took longer than its time limit"),
             RunError::Internal(m) => write!(f, "internal error: {m}"),
         }
     }
@@ -261,6 +269,13 @@ impl<'k, R: Real> Machine<'k, R> {
         Ok(self.regs[result].clone())
     }
 
+    fn check_deadline(&self) -> Result<(), RunError> {
+        match self.opts.deadline {
+            Some(d) if std::time::Instant::now() > d => Err(RunError::TimeLimit),
+            Some(_) | None => Ok(()),
+        }
+    }
+
     pub fn run(&mut self, batch: &Batch<R>) -> Result<BatchResult<R>, RunError> {
         let n = batch.n;
         self.n = n;
@@ -270,6 +285,7 @@ impl<'k, R: Real> Machine<'k, R> {
         self.iterations = 0;
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
+        self.check_deadline()?;
         if batch.inputs.len() < self.k.inputs().len() {
             return Err(RunError::MissingInput(
                 self.k.inputs()[batch.inputs.len()].name(),
@@ -382,6 +398,7 @@ impl<'k, R: Real> Machine<'k, R> {
                         // the run, so nested loops are bounded too.
                         self.iterations += 1;
                         lane0 += u64::from(active[0]);
+                        self.check_deadline()?;
                         if self.iterations > self.opts.max_loop_iterations {
                             self.loops.pop();
                             return Err(RunError::EndlessLoop {

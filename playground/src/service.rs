@@ -1,0 +1,479 @@
+//! The shader service behind the page: each request compiles the user's
+//! source (only the embedded stdlib can be `#include`d: a service reads
+//! no files of the machine it runs on), and answers diagnostics, a PNG
+//! rendered on the CPU, the data the page needs to shade on WebGPU itself,
+//! or a pixel's trace. Every answer is bounded: source size and nesting by
+//! the compiler's limits, image size by [`MAX_SIDE`], loops by the
+//! interpreter's budget, time by the server ([`crate::Limits`]).
+
+use salt_compiler::ast::{ExprKind, Item, UnOp};
+use salt_compiler::diag::{Diagnostic, Severity, SourceMap};
+use salt_compiler::lower::{ParamValue, SceneQueries};
+use salt_compiler::preprocess::IncludeResolver;
+use salt_compiler::source::SourceError;
+use salt_compiler::{Compilation, CompileOptions};
+use salt_runtime::interp::RunOptions;
+use salt_runtime::render;
+use salt_runtime::scene::{Primitive, Scene};
+use serde_json::{json, Value};
+use std::path::Path;
+
+/// The largest image side the service renders.
+pub const MAX_SIDE: usize = 512;
+/// Loop iterations a render may run (all points, all loops), as `salt
+/// render`'s GPU budget per dispatch.
+pub const LOOP_BUDGET: u32 = 1_000_000;
+/// The name the user's source has in diagnostics.
+pub const SOURCE_NAME: &str = "playground.sl";
+
+/// A request the page sends: the source, parameter values, the image.
+pub struct Job {
+    pub source: String,
+    pub params: Vec<(String, ParamValue)>,
+    pub width: usize,
+    pub height: usize,
+    /// When shading must stop ([`RunOptions::deadline`]).
+    pub deadline: Option<std::time::Instant>,
+}
+
+/// An answer: a status code, a content type and the body.
+pub struct Reply {
+    pub status: u16,
+    pub content_type: &'static str,
+    pub body: Vec<u8>,
+    /// Which path shaded the picture (`X-Salt-Path`), for renders.
+    pub path: Option<&'static str>,
+}
+
+impl Reply {
+    pub fn json(status: u16, v: Value) -> Reply {
+        Reply {
+            status,
+            content_type: "application/json",
+            body: v.to_string().into_bytes(),
+            path: None,
+        }
+    }
+
+    pub fn error(status: u16, message: impl Into<String>) -> Reply {
+        Reply::json(status, json!({ "error": message.into() }))
+    }
+}
+
+impl Job {
+    /// Reads `{"source": ..., "params": {name: value}, "width", "height"}`.
+    pub fn parse(v: &Value) -> Result<Job, String> {
+        let source = v["source"]
+            .as_str()
+            .ok_or("the request needs a \"source\" string")?
+            .to_string();
+        let side = |key: &str| -> Result<usize, String> {
+            match &v[key] {
+                Value::Null => Ok(128),
+                n => n
+                    .as_u64()
+                    .filter(|n| (1..=MAX_SIDE as u64).contains(n))
+                    .map(|n| n as usize)
+                    .ok_or_else(|| {
+                        format!("\"{key}\" must be a whole number from 1 to {MAX_SIDE}")
+                    }),
+            }
+        };
+        let mut params = Vec::new();
+        if let Some(map) = v["params"].as_object() {
+            for (name, value) in map {
+                let p = match value {
+                    Value::Number(n) => ParamValue::Float(n.as_f64().unwrap_or(0.0)),
+                    Value::String(s) => ParamValue::Str(s.clone()),
+                    Value::Array(a) if a.len() == 3 => ParamValue::Triple([
+                        a[0].as_f64().unwrap_or(0.0),
+                        a[1].as_f64().unwrap_or(0.0),
+                        a[2].as_f64().unwrap_or(0.0),
+                    ]),
+                    _ => return Err(format!("parameter `{name}`: a number, string or [r, g, b]")),
+                };
+                params.push((name.clone(), p));
+            }
+        }
+        Ok(Job {
+            source,
+            params,
+            width: side("width")?,
+            height: side("height")?,
+            deadline: None,
+        })
+    }
+
+    fn compile(&self) -> Compilation {
+        let mut opts = CompileOptions::default();
+        opts.lower.params = self.params.clone();
+        opts.lower.queries = SceneQueries::default_scene(self.width, self.height);
+        salt_compiler::compile_with(SOURCE_NAME, &self.source, &opts, &StdlibOnly)
+    }
+}
+
+/// `#include` finds the stdlib headers and nothing else.
+struct StdlibOnly;
+
+impl IncludeResolver for StdlibOnly {
+    fn resolve(&self, name: &str, _: Option<&Path>) -> Result<(String, String), SourceError> {
+        salt_compiler::stdlib::lookup(name)
+            .map(|t| (format!("<stdlib/{name}>"), t.to_string()))
+            .ok_or_else(|| SourceError::NotFound(name.into()))
+    }
+
+    fn searched(&self, _: Option<&Path>) -> Vec<String> {
+        vec!["<stdlib> (the playground includes only Salt's own headers)".into()]
+    }
+}
+
+/// The diagnostics as the page shows them: 1-based line and column of
+/// each start and end in the user's source, and the codespan text.
+fn diagnostics_json(c: &Compilation) -> Value {
+    let list: Vec<Value> = c
+        .diagnostics
+        .list
+        .iter()
+        .map(|d| diagnostic_json(d, &c.sources))
+        .collect();
+    json!({ "list": list, "text": c.render_diagnostics() })
+}
+
+fn diagnostic_json(d: &Diagnostic, sources: &SourceMap) -> Value {
+    let own = sources.name(d.span.file) == SOURCE_NAME;
+    let (line, col) = sources.line_col(d.span);
+    let end = salt_compiler::diag::Span {
+        start: d.span.end,
+        ..d.span
+    };
+    let (end_line, end_col) = sources.line_col(end);
+    json!({
+        "severity": match d.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+            Severity::Note => "note",
+        },
+        "message": d.message,
+        "file": sources.name(d.span.file),
+        // Diagnostics in a stdlib header are shown at the top.
+        "line": if own { line } else { 1 },
+        "col": if own { col } else { 1 },
+        "end_line": if own { end_line } else { 1 },
+        "end_col": if own { end_col } else { 1 },
+        "notes": d.notes,
+    })
+}
+
+/// The float parameters with a literal default, as sliders: name, default
+/// and a range that holds it.
+fn sliders(c: &Compilation) -> Vec<Value> {
+    let Some(program) = &c.ast else {
+        return Vec::new();
+    };
+    let Some(shader) = program.items.iter().rev().find_map(|i| match i {
+        Item::Shader(s) => Some(s),
+        Item::Function(_) => None,
+    }) else {
+        return Vec::new();
+    };
+    shader
+        .params
+        .iter()
+        .filter(|p| !p.output && p.ty == salt_compiler::ast::BaseType::Float && p.array.is_none())
+        .filter_map(|p| {
+            let value = match &p.default.as_ref()?.kind {
+                ExprKind::Number(n) => *n,
+                ExprKind::Unary {
+                    op: UnOp::Neg,
+                    operand,
+                } => match operand.kind {
+                    ExprKind::Number(n) => -n,
+                    _ => return None,
+                },
+                _ => return None,
+            };
+            let max = if value > 0.0 { value * 4.0 } else { 1.0 };
+            let min = if value < 0.0 { value * 4.0 } else { 0.0 };
+            Some(json!({ "name": p.name.name, "value": value, "min": min, "max": max }))
+        })
+        .collect()
+}
+
+/// Compiled and checked to be a surface shader, or the reply to send.
+fn surface(job: &Job) -> Result<Compilation, Reply> {
+    let c = job.compile();
+    if !c.ok() {
+        return Err(Reply::json(
+            422,
+            json!({ "error": "the shader has errors", "diagnostics": diagnostics_json(&c) }),
+        ));
+    }
+    let kind = c.shader.as_ref().expect("ok").kind;
+    if kind != salt_compiler::ast::ShaderKind::Surface {
+        return Err(Reply::error(
+            422,
+            format!(
+                "the playground shades surface shaders on a sphere; this is a {} shader (salt render previews it)",
+                kind.name()
+            ),
+        ));
+    }
+    Ok(c)
+}
+
+fn run_options(job: &Job) -> RunOptions {
+    RunOptions {
+        max_loop_iterations: LOOP_BUDGET as u64,
+        deadline: job.deadline,
+        ..RunOptions::default()
+    }
+}
+
+/// The reply for a run that failed.
+fn run_failed(e: &salt_runtime::interp::RunError) -> Reply {
+    match e {
+        salt_runtime::interp::RunError::TimeLimit => Reply::error(
+            503,
+            "the shader took longer than the playground's limit per request",
+        ),
+        other => Reply::error(422, format!("the shader failed: {other}")),
+    }
+}
+
+/// Diagnostics and sliders for the editor.
+pub fn compile(job: &Job) -> Reply {
+    let c = job.compile();
+    let kind = c.shader.as_ref().map(|s| s.kind.name());
+    Reply::json(
+        200,
+        json!({
+            "ok": c.ok(),
+            "kind": kind,
+            "diagnostics": diagnostics_json(&c),
+            "sliders": sliders(&c),
+        }),
+    )
+}
+
+/// The default scene (a sphere) shaded with the interpreter, as PNG.
+pub fn render_png(job: &Job) -> Reply {
+    let c = match surface(job) {
+        Ok(c) => c,
+        Err(r) => return r,
+    };
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let scene = Scene::new(Primitive::Sphere);
+    let pts = render::shading_points(&scene, job.width, job.height, 1);
+    let image = match render::shade_interp::<f32>(kernel, &scene, &pts, &run_options(job)) {
+        Ok((image, _)) => image,
+        Err(e) => return run_failed(&e),
+    };
+    let mut png = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut png, image.width as u32, image.height as u32);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        let written = enc
+            .write_header()
+            .and_then(|mut w| w.write_image_data(&image.to_rgba8()));
+        if let Err(e) = written {
+            return Reply::error(500, format!("PNG encoding failed: {e}"));
+        }
+    }
+    Reply {
+        status: 200,
+        content_type: "image/png",
+        body: png,
+        path: Some("server interpreter (PNG)"),
+    }
+}
+
+/// What the page needs to shade the sphere with Salt's WGSL on WebGPU:
+/// one binary body, `u32` length of a JSON header, the header (the WGSL,
+/// the buffer sizes, where Ci and Oi are among the outputs), padding to
+/// 4 bytes, then the inputs (f32, structure of arrays), the uniforms
+/// (f32), the point ids (u32) and each point's pixel (u32). The page
+/// binds them as `salt render` does (README, "Using Salt's WGSL").
+/// Kernels that sample textures are answered 409: the page falls back to
+/// the PNG.
+pub fn frame(job: &Job) -> Reply {
+    let c = match surface(job) {
+        Ok(c) => c,
+        Err(r) => return r,
+    };
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let m = match salt_compiler::backend::wgsl::emit(kernel) {
+        Ok(m) => m,
+        Err(e) => return Reply::error(409, format!("no WGSL for this kernel: {e}")),
+    };
+    let layout = &m.layout;
+    if layout.noise_textures > 0 || !layout.images.is_empty() || kernel.uses_printf() {
+        return Reply::error(
+            409,
+            "the kernel samples textures or prints, which the page's WebGPU path does not bind",
+        );
+    }
+    let scene = Scene::new(Primitive::Sphere);
+    let pts = render::shading_points(&scene, job.width, job.height, 1);
+    let n = pts.hits.len();
+    let src = render::ScenePoints {
+        pts: &pts,
+        spaces: &scene,
+    };
+    let (inputs, uniforms) = match salt_runtime::kernel::pack(kernel, layout, &src, n) {
+        Ok(v) => v,
+        Err(e) => return Reply::error(409, format!("cannot pack the inputs: {e}")),
+    };
+    let output = |name: &str| {
+        kernel
+            .outputs()
+            .iter()
+            .position(|o| o.name == name)
+            .map(|i| layout.outputs[i])
+    };
+    let header = json!({
+        "wgsl": m.wgsl,
+        "width": job.width,
+        "height": job.height,
+        "points": n,
+        "input_components": layout.input_components,
+        "uniform_count": uniforms.len(),
+        "output_components": layout.output_components,
+        "workgroup_size": layout.workgroup_size,
+        "budget": LOOP_BUDGET,
+        "ci": output("Ci"),
+        "oi": output("Oi"),
+    })
+    .to_string();
+    let mut body = Vec::with_capacity(header.len() + 4 * (inputs.len() + uniforms.len() + 2 * n));
+    body.extend_from_slice(&(header.len() as u32).to_le_bytes());
+    body.extend_from_slice(header.as_bytes());
+    while body.len() % 4 != 0 {
+        body.push(b' ');
+    }
+    for v in inputs.iter().chain(&uniforms) {
+        body.extend_from_slice(&v.to_le_bytes());
+    }
+    for i in 0..n {
+        body.extend_from_slice(&render::point_id(&pts, i).to_le_bytes());
+    }
+    for p in &pts.pixel {
+        body.extend_from_slice(&(*p as u32).to_le_bytes());
+    }
+    Reply {
+        status: 200,
+        content_type: "application/octet-stream",
+        body,
+        path: Some("WebGPU in the page"),
+    }
+}
+
+/// The trace of pixel (x, y) as `salt debug --pixel --json` prints it,
+/// with where the first non-finite value appeared.
+pub fn debug(job: &Job, x: usize, y: usize) -> Reply {
+    let c = match surface(job) {
+        Ok(c) => c,
+        Err(r) => return r,
+    };
+    let kernel = &c.shader.as_ref().expect("ok").kernel;
+    let scene = Scene::new(Primitive::Sphere);
+    let pts = render::shading_points(&scene, job.width, job.height, 1);
+    match salt_runtime::debug::trace_pixel(kernel, &scene, &pts, (x, y), &run_options(job)) {
+        Ok(t) => {
+            let trace: Value =
+                serde_json::from_str(&salt_runtime::debug::to_json(&t, kernel, &c.sources, &[]))
+                    .unwrap_or(Value::Null);
+            let nonfinite = salt_runtime::debug::explain_nonfinite(&t, &c.sources);
+            Reply::json(200, json!({ "trace": trace, "nonfinite": nonfinite }))
+        }
+        Err(salt_runtime::debug::DebugError::Run(e)) => run_failed(&e),
+        Err(e) => Reply::error(422, e.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn job(source: &str) -> Job {
+        Job {
+            source: source.into(),
+            params: Vec::new(),
+            width: 16,
+            height: 16,
+            deadline: None,
+        }
+    }
+
+    #[test]
+    fn diagnostics_carry_line_and_column() {
+        let r = compile(&job("surface s() {\n  Ci = nosuch;\n}\n"));
+        let v: Value = serde_json::from_slice(&r.body).unwrap();
+        assert_eq!(v["ok"], false);
+        let d = &v["diagnostics"]["list"][0];
+        assert_eq!((d["line"].as_u64(), d["col"].as_u64()), (Some(2), Some(8)));
+        assert!(d["message"].as_str().unwrap().contains("nosuch"));
+    }
+
+    #[test]
+    fn sliders_come_from_float_defaults() {
+        let r = compile(&job(
+            "surface s(float Kd = 0.5, off = -1; color c = 1; output float o = 0) { Ci = Kd; }",
+        ));
+        let v: Value = serde_json::from_slice(&r.body).unwrap();
+        let names: Vec<&str> = v["sliders"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["Kd", "off"]);
+        assert_eq!(v["sliders"][1]["min"], -4.0);
+    }
+
+    #[test]
+    fn includes_reach_only_the_stdlib() {
+        let r = compile(&job("#include \"/etc/passwd\"\nsurface s() { Ci = 1; }"));
+        let v: Value = serde_json::from_slice(&r.body).unwrap();
+        assert_eq!(v["ok"], false);
+        let text = v["diagnostics"]["text"].as_str().unwrap();
+        assert!(text.contains("only Salt's own headers"), "{text}");
+        let r = compile(&job(
+            "#include \"noises.h\"\nsurface s() { Ci = fBm(P, 4, 2, 0.5); }",
+        ));
+        let v: Value = serde_json::from_slice(&r.body).unwrap();
+        assert_eq!(v["ok"], true, "{v}");
+    }
+
+    #[test]
+    fn frame_packs_every_point_and_png_matches_its_size() {
+        let j = job("surface s(float Kd = 0.5) { Ci = Kd * noise(P * 4); }");
+        let r = frame(&j);
+        assert_eq!(r.status, 200);
+        let len = u32::from_le_bytes(r.body[..4].try_into().unwrap()) as usize;
+        let header: Value = serde_json::from_slice(&r.body[4..4 + len]).unwrap();
+        let n = header["points"].as_u64().unwrap() as usize;
+        assert!(n > 0 && n < 256, "{n} of 256 pixels see the sphere");
+        let data = (4 + len).div_ceil(4) * 4;
+        let floats = header["input_components"].as_u64().unwrap() as usize * n
+            + header["uniform_count"].as_u64().unwrap() as usize;
+        assert_eq!(r.body.len(), data + 4 * (floats + 2 * n));
+        assert!(header["wgsl"].as_str().unwrap().contains("@compute"));
+        let png = render_png(&j);
+        assert_eq!(png.status, 200);
+        assert_eq!(&png.body[1..4], b"PNG");
+    }
+
+    #[test]
+    fn non_surfaces_and_errors_are_explained() {
+        let r = render_png(&job("light l() { Cl = 1; }"));
+        assert_eq!(r.status, 422);
+        assert!(String::from_utf8_lossy(&r.body).contains("light shader"));
+        let r = render_png(&job("surface s() { Ci = ; }"));
+        assert_eq!(r.status, 422);
+        let r = debug(&job("surface s() { float x = 0; Ci = 1 / x; }"), 8, 8);
+        let v: Value = serde_json::from_slice(&r.body).unwrap();
+        assert!(v["nonfinite"].as_str().is_some(), "{v}");
+        assert!(!v["trace"]["events"].as_array().unwrap().is_empty(), "{v}");
+    }
+}
