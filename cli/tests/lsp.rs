@@ -113,6 +113,16 @@ impl Drop for Client {
     }
 }
 
+/// The labels of a completion answer.
+fn completion_labels(items: &Value) -> Vec<&str> {
+    items
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect()
+}
+
 fn workspace(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("salt-lsp-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -238,12 +248,7 @@ fn editor_session_over_stdio() {
         "textDocument/completion",
         json!({"textDocument": {"uri": doc}, "position": pos("perlin02", 3)}),
     );
-    let labels: Vec<&str> = items
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|i| i["label"].as_str().unwrap())
-        .collect();
+    let labels = completion_labels(&items);
     assert!(
         labels.contains(&"perlin02") && labels.contains(&"olano"),
         "{labels:?}"
@@ -252,12 +257,7 @@ fn editor_session_over_stdio() {
         "textDocument/completion",
         json!({"textDocument": {"uri": doc}, "position": pos("Ci =", 0)}),
     );
-    let labels: Vec<&str> = items
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|i| i["label"].as_str().unwrap())
-        .collect();
+    let labels = completion_labels(&items);
     for want in ["r", "Kd", "Ci", "Cs", "smoothstep", "ringfn", "RINGS"] {
         assert!(labels.contains(&want), "{want} missing from {labels:?}");
     }

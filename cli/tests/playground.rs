@@ -143,6 +143,10 @@ fn check(run: &Value, reference: &image::RgbaImage) {
     }
     assert!(lit > 4000, "the sphere is lit ({lit} pixels)");
     let (d, i, got, want) = worst;
+    eprintln!(
+        "{}: largest difference from salt render {d}/255",
+        run["path"]
+    );
     assert!(
         d <= 2,
         "canvas differs from salt render by {d}/255 at ({}, {}): {got:?} against {want:?}",

@@ -446,25 +446,12 @@ impl Analysis {
                 let what = match s.kind {
                     SymbolKind::Shader(_) => "shader".to_string(),
                     SymbolKind::Function => "function".to_string(),
-                    SymbolKind::Param => format!(
-                        "parameter ({})",
-                        if s.detail.contains("varying ") {
-                            "varying"
-                        } else if s.detail.contains("uniform ") {
-                            "uniform"
-                        } else {
-                            "uniform by default"
-                        }
-                    ),
+                    SymbolKind::Param => {
+                        format!("parameter ({})", storage(&s.detail, "uniform by default"))
+                    }
                     SymbolKind::Local => format!(
                         "local variable ({})",
-                        if s.detail.starts_with("uniform ") {
-                            "uniform"
-                        } else if s.detail.starts_with("varying ") {
-                            "varying"
-                        } else {
-                            "varying by default"
-                        }
+                        storage(&s.detail, "varying by default")
                     ),
                     SymbolKind::Macro => "macro".to_string(),
                 };
@@ -594,6 +581,14 @@ impl Analysis {
             })
             .collect()
     }
+}
+
+/// The storage class a declaration states, else RSL's default for it.
+fn storage<'a>(detail: &'a str, default: &'a str) -> &'a str {
+    detail
+        .split(' ')
+        .find(|w| *w == "uniform" || *w == "varying")
+        .unwrap_or(default)
 }
 
 /// The string completion inside `noise("`, `snoise("` or `pnoise("`: the

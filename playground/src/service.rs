@@ -221,6 +221,15 @@ fn surface(job: &Job) -> Result<Compilation, Reply> {
     Ok(c)
 }
 
+/// A surface shader on the default scene's sphere: the compilation, the
+/// scene and its shading points (one sample per pixel).
+fn on_sphere(job: &Job) -> Result<(Compilation, Scene, render::ShadingPoints), Reply> {
+    let c = surface(job)?;
+    let scene = Scene::new(Primitive::Sphere);
+    let pts = render::shading_points(&scene, job.width, job.height, 1);
+    Ok((c, scene, pts))
+}
+
 fn run_options(job: &Job) -> RunOptions {
     RunOptions {
         max_loop_iterations: LOOP_BUDGET as u64,
@@ -257,13 +266,11 @@ pub fn compile(job: &Job) -> Reply {
 
 /// The default scene (a sphere) shaded with the interpreter, as PNG.
 pub fn render_png(job: &Job) -> Reply {
-    let c = match surface(job) {
-        Ok(c) => c,
+    let (c, scene, pts) = match on_sphere(job) {
+        Ok(v) => v,
         Err(r) => return r,
     };
     let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let scene = Scene::new(Primitive::Sphere);
-    let pts = render::shading_points(&scene, job.width, job.height, 1);
     let image = match render::shade_interp::<f32>(kernel, &scene, &pts, &run_options(job)) {
         Ok((image, _)) => image,
         Err(e) => return run_failed(&e),
@@ -297,8 +304,8 @@ pub fn render_png(job: &Job) -> Reply {
 /// Kernels that sample textures are answered 409: the page falls back to
 /// the PNG.
 pub fn frame(job: &Job) -> Reply {
-    let c = match surface(job) {
-        Ok(c) => c,
+    let (c, scene, pts) = match on_sphere(job) {
+        Ok(v) => v,
         Err(r) => return r,
     };
     let kernel = &c.shader.as_ref().expect("ok").kernel;
@@ -313,8 +320,6 @@ pub fn frame(job: &Job) -> Reply {
             "the kernel samples textures or prints, which the page's WebGPU path does not bind",
         );
     }
-    let scene = Scene::new(Primitive::Sphere);
-    let pts = render::shading_points(&scene, job.width, job.height, 1);
     let n = pts.hits.len();
     let src = render::ScenePoints {
         pts: &pts,
@@ -371,13 +376,11 @@ pub fn frame(job: &Job) -> Reply {
 /// The trace of pixel (x, y) as `salt debug --pixel --json` prints it,
 /// with where the first non-finite value appeared.
 pub fn debug(job: &Job, x: usize, y: usize) -> Reply {
-    let c = match surface(job) {
-        Ok(c) => c,
+    let (c, scene, pts) = match on_sphere(job) {
+        Ok(v) => v,
         Err(r) => return r,
     };
     let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let scene = Scene::new(Primitive::Sphere);
-    let pts = render::shading_points(&scene, job.width, job.height, 1);
     match salt_runtime::debug::trace_pixel(kernel, &scene, &pts, (x, y), &run_options(job)) {
         Ok(t) => {
             let trace: Value =

@@ -67,6 +67,7 @@ fn hostile_requests_get_errors_in_time_and_the_server_goes_on() {
         "/api/render",
         &job("surface s() { while (1) { Ci += 0.1; } }", 64),
     );
+    eprintln!("endless loop: {status} in {:?}", t.elapsed());
     assert!(matches!(status, 422 | 503), "{status} {body}");
     assert!(
         body.contains("loop") || body.contains("longer than"),
@@ -84,6 +85,7 @@ fn hostile_requests_get_errors_in_time_and_the_server_goes_on() {
         "surface s() { float i, x = 0; for (i = 0; i < 5000; i += 1) x += noise(P * i); Ci = x; }";
     let t = Instant::now();
     let (status, body) = http(&addr, "POST", "/api/render", &job(slow, 512));
+    eprintln!("slow shader: {status} in {:?}", t.elapsed());
     assert_eq!(status, 503, "{body}");
     assert!(body.contains("longer than"), "{body}");
     assert!(
