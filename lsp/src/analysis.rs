@@ -146,48 +146,39 @@ fn index_program(program: &ast::Program, sources: &SourceMap) -> Vec<Symbol> {
         match item {
             Item::Shader(s) => {
                 scope.shader = Some(s.kind);
-                out.push(Symbol {
-                    name: s.name.name.clone(),
-                    span: s.name.span,
-                    kind: SymbolKind::Shader(s.kind),
-                    detail: format!(
-                        "{} {}({})",
-                        s.kind.name(),
-                        s.name.name,
-                        params_text(&s.params, sources)
-                    ),
-                    scope: None,
-                });
-                index_params(&s.params, scope, sources, &mut out);
-                index_stmts(&s.body, scope, sources, &mut out);
+                let head = (SymbolKind::Shader(s.kind), s.kind.name(), &s.name);
+                index_item(head, &s.params, &s.body, None, scope, sources, &mut out);
             }
-            Item::Function(f) => index_function(f, None, scope, sources, &mut out),
+            Item::Function(f) => {
+                let head = (SymbolKind::Function, f.ret.name(), &f.name);
+                index_item(head, &f.params, &f.body, None, scope, sources, &mut out);
+            }
         }
     }
     out
 }
 
-fn index_function(
-    f: &ast::FuncDef,
+/// A shader or function (`head`: its kind, the word before its name, and
+/// the name), its parameters and its body's declarations. `outer` is the
+/// item a nested function is declared in.
+fn index_item(
+    (kind, word, name): (SymbolKind, &str, &ast::Ident),
+    params: &[Param],
+    body: &[Stmt],
     outer: Option<Scope>,
     scope: Scope,
     sources: &SourceMap,
     out: &mut Vec<Symbol>,
 ) {
     out.push(Symbol {
-        name: f.name.name.clone(),
-        span: f.name.span,
-        kind: SymbolKind::Function,
-        detail: format!(
-            "{} {}({})",
-            f.ret.name(),
-            f.name.name,
-            params_text(&f.params, sources)
-        ),
+        name: name.name.clone(),
+        span: name.span,
+        kind,
+        detail: format!("{word} {}({})", name.name, params_text(params, sources)),
         scope: outer,
     });
-    index_params(&f.params, scope, sources, out);
-    index_stmts(&f.body, scope, sources, out);
+    index_params(params, scope, sources, out);
+    index_stmts(body, scope, sources, out);
 }
 
 fn params_text(params: &[Param], sources: &SourceMap) -> String {
@@ -285,7 +276,10 @@ fn index_stmt(stmt: &Stmt, scope: Scope, sources: &SourceMap, out: &mut Vec<Symb
             index_stmt(body, scope, sources, out)
         }
         Stmt::Block(v) => index_stmts(v, scope, sources, out),
-        Stmt::Function(f) => index_function(f, Some(scope), scope, sources, out),
+        Stmt::Function(f) => {
+            let head = (SymbolKind::Function, f.ret.name(), &f.name);
+            index_item(head, &f.params, &f.body, Some(scope), scope, sources, out)
+        }
         Stmt::Expr(_)
         | Stmt::Break { .. }
         | Stmt::Continue { .. }

@@ -419,6 +419,15 @@ mod tests {
     }
 
     #[test]
+    fn image_sides_are_accepted_to_the_limit_and_refused_one_past() {
+        let at = |w: usize| Job::parse(&json!({"source": "", "width": w, "height": 1}));
+        assert_eq!(at(MAX_SIDE).unwrap().width, MAX_SIDE);
+        let e = at(MAX_SIDE + 1).err().unwrap();
+        assert_eq!(e, "\"width\" must be a whole number from 1 to 512");
+        assert!(at(0).is_err());
+    }
+
+    #[test]
     fn sliders_come_from_float_defaults() {
         let r = compile(&job(
             "surface s(float Kd = 0.5, off = -1; color c = 1; output float o = 0) { Ci = Kd; }",
