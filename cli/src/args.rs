@@ -32,6 +32,11 @@ pub(crate) struct SourceArgs {
     /// scene reads only under its own folder.
     #[arg(long)]
     pub(crate) allow_any_input: bool,
+    /// Optimization level: 0 (the kernel as lowered), 1 (constants, exact
+    /// algebra, known loads, dead code) or 2 (also value numbering across
+    /// source lines).
+    #[arg(short = 'O', value_name = "LEVEL", default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=2))]
+    pub(crate) opt_level: u32,
 }
 
 /// Where a RIB scene's image goes when `-o` does not say.

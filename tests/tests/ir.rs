@@ -7,6 +7,11 @@
 //!   where there is an adapter, on the GPU, and checks the outputs;
 //! - `; error: TEXT` expects the validator to reject the kernel with a
 //!   message containing TEXT.
+//! - `; rewrites: REASON; REASON` (the optimizer's file tests, `opt_*.ir`)
+//!   expects `-O2` to apply each rule, to print the kernel written after
+//!   the line `; ==> -O2` (`SALT_BLESS=1` rewrites that part), and the
+//!   optimized kernel to compute the same bits as the original on every
+//!   run line, on every backend.
 //!
 //! The round trip: every kernel the compiler builds for the conformance
 //! suite, the examples, the standard shaders and every noise method
@@ -118,11 +123,12 @@ fn file_tests_run_on_every_backend() {
         .filter(|p| p.extension().is_some_and(|e| e == "ir"))
         .collect();
     files.sort();
-    let (mut ran, mut rejected) = (0, 0);
+    let (mut ran, mut rejected, mut optimized_files) = (0, 0, 0);
     for path in &files {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).unwrap();
-        let k = parse_kernel(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let head = text.split("; ==> -O2\n").next().unwrap_or_default();
+        let k = parse_kernel(head).unwrap_or_else(|e| panic!("{file}: {e}"));
         let expected_error = text
             .lines()
             .find_map(|l| l.strip_prefix("; error:"))
@@ -139,20 +145,89 @@ fn file_tests_run_on_every_backend() {
         }
         let lines = run_lines(&text);
         assert!(!lines.is_empty(), "{file}: no `; run:` line");
-        let src = Lines(&lines);
-        let run = kernel::run_batched::<f32>(
-            &k,
-            lines.len(),
-            &src,
-            &|i| i as u32,
-            &RunOptions::default(),
+        let optimized = optimized_as_expected(&file, path, &text, &k);
+        for k in std::iter::once(&k).chain(&optimized) {
+            run_everywhere(&file, k, &lines);
+        }
+        if let Some(o) = &optimized {
+            let src = Lines(&lines);
+            let run = |k: &Kernel| {
+                kernel::run_batched::<f32>(
+                    k,
+                    lines.len(),
+                    &src,
+                    &|i| i as u32,
+                    &RunOptions::default(),
+                )
+                .unwrap()
+            };
+            let (a, b) = (run(&k), run(o));
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&a.values),
+                bits(&b.values),
+                "{file}: -O2 changed the bits"
+            );
+            optimized_files += 1;
+        }
+        ran += 1;
+    }
+    assert!(ran >= 5 && rejected >= 2, "{ran} run, {rejected} rejected");
+    assert!(
+        optimized_files >= 10,
+        "{optimized_files} optimizer file tests"
+    );
+}
+
+/// The `-O2` kernel of an optimizer file test, checked against the text
+/// after `; ==> -O2` and the `; rewrites:` it names (`None`: not an
+/// optimizer test).
+fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Option<Kernel> {
+    use salt_compiler::ir::opt::{optimize, OptLevel};
+    let rewrites = text.lines().find_map(|l| l.strip_prefix("; rewrites:"))?;
+    let mut o = k.clone();
+    let report = optimize(&mut o, OptLevel::O2).unwrap_or_else(|e| panic!("{file}: {e}"));
+    for want in rewrites.split(';').map(str::trim).filter(|w| !w.is_empty()) {
+        let n: usize = report
+            .passes
+            .iter()
+            .filter_map(|(_, c)| c.0.get(want))
+            .sum();
+        assert!(n > 0, "{file}: no `{want}` rewrite in\n{report}");
+    }
+    const MARK: &str = "; ==> -O2\n";
+    let got = print_kernel(&o);
+    let at = text.find(MARK);
+    if std::env::var_os("SALT_BLESS").is_some() {
+        let head = &text[..at.unwrap_or(text.len())];
+        std::fs::write(
+            path,
+            format!("{}{MARK}{got}", head.trim_end().to_string() + "\n"),
         )
-        .unwrap_or_else(|e| panic!("{file}: {e}"));
-        check(&file, "interpreter", &k, &lines, &run.values, &run.offsets);
+        .unwrap();
+    } else {
+        let at = at.unwrap_or_else(|| panic!("{file}: no `; ==> -O2` section"));
+        assert_eq!(
+            got,
+            text[at + MARK.len()..],
+            "{file}: -O2 printed otherwise (SALT_BLESS=1 rewrites it)"
+        );
+    }
+    Some(o)
+}
+
+/// Runs `k` on the run lines on the interpreter and, with an adapter, the
+/// GPU, and checks the expected outputs.
+fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
+    {
+        let src = Lines(lines);
+        let run =
+            kernel::run_batched::<f32>(k, lines.len(), &src, &|i| i as u32, &RunOptions::default())
+                .unwrap_or_else(|e| panic!("{file}: {e}"));
+        check(file, "interpreter", k, lines, &run.values, &run.offsets);
         if let Some(g) = gpu() {
-            let m =
-                salt_compiler::backend::wgsl::emit(&k).unwrap_or_else(|e| panic!("{file}: {e}"));
-            let (inputs, uniforms) = kernel::pack(&k, &m.layout, &src, lines.len()).unwrap();
+            let m = salt_compiler::backend::wgsl::emit(k).unwrap_or_else(|e| panic!("{file}: {e}"));
+            let (inputs, uniforms) = kernel::pack(k, &m.layout, &src, lines.len()).unwrap();
             let ids: Vec<u32> = (0..lines.len() as u32).collect();
             let batch = GpuBatch {
                 n: lines.len(),
@@ -162,13 +237,11 @@ fn file_tests_run_on_every_backend() {
                 textures: None,
             };
             let out = g
-                .run(&k, &m, &batch, 100_000)
+                .run(k, &m, &batch, 100_000)
                 .unwrap_or_else(|e| panic!("{file}: {e}"));
-            check(&file, "gpu", &k, &lines, &out, &m.layout.outputs);
+            check(file, "gpu", k, lines, &out, &m.layout.outputs);
         }
-        ran += 1;
     }
-    assert!(ran >= 5 && rejected >= 2, "{ran} run, {rejected} rejected");
 }
 
 /// Print, parse, print: the same text, and a valid kernel.

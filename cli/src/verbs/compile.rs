@@ -116,7 +116,13 @@ fn explain_object(cs: &rib_render::CompiledScene, i: usize) -> String {
         spaces.join(", ")
     ));
     out.push_str(&explain_kernel(&cs.kernels[i]));
+    out.push_str(&indent(&cs.optimizations[i].to_string()));
     out
+}
+
+/// The optimizer's report under an explanation's heading.
+fn indent(text: &str) -> String {
+    text.lines().map(|l| format!("  {l}\n")).collect()
 }
 
 /// `salt compile --explain`: what the kernel holds and what it left out.
@@ -136,6 +142,7 @@ fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
         }
     ));
     out.push_str(&explain_kernel(&sh.kernel));
+    out.push_str(&indent(&sh.optimization.to_string()));
     out
 }
 

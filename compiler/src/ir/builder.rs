@@ -40,6 +40,10 @@ pub struct Builder {
     numbered_in: Vec<Vec<(Expr, Span)>>,
     /// The first ill-typed expression pushed.
     type_error: Option<(u32, TypeError)>,
+    /// Number equal expressions from different source positions as one
+    /// (the optimizer's global value numbering); the first one's span
+    /// is kept.
+    merge_positions: bool,
 }
 
 impl Builder {
@@ -55,6 +59,7 @@ impl Builder {
             numbered: HashMap::new(),
             numbered_in: vec![Vec::new()],
             type_error: None,
+            merge_positions: false,
         }
     }
 
@@ -74,7 +79,12 @@ impl Builder {
     /// Appends `expr` (or returns the equal expression already in scope).
     pub fn push(&mut self, expr: Expr, span: Span) -> H {
         let numbered = !matches!(expr, Expr::Load(_) | Expr::LoadElem(..));
-        let key = (expr, span);
+        let key_span = if self.merge_positions {
+            Span::default()
+        } else {
+            span
+        };
+        let key = (expr, key_span);
         if numbered {
             if let Some(h) = self.numbered.get(&key) {
                 return *h;
@@ -90,11 +100,11 @@ impl Builder {
             span,
         );
         if numbered {
-            self.numbered.insert((expr.clone(), span), h);
+            self.numbered.insert((expr.clone(), key_span), h);
             self.numbered_in
                 .last_mut()
                 .expect("a block")
-                .push((expr, span));
+                .push((expr, key_span));
         }
         h
     }
@@ -349,6 +359,12 @@ impl Builder {
         let mut b = Builder::new(k.name.clone());
         b.k = k;
         (b, exprs, body)
+    }
+
+    /// Numbers equal expressions as one whatever their source positions
+    /// (see [`Builder::push`]).
+    pub(super) fn merge_positions(&mut self) {
+        self.merge_positions = true;
     }
 
     /// Adds a finished function (a pass's output, e.g. a tangent twin).

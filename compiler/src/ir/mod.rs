@@ -23,8 +23,10 @@
 mod builder;
 pub mod deriv;
 pub mod library;
+pub mod opt;
 mod parse;
 mod print;
+pub mod scalar;
 pub mod typifier;
 pub mod validate;
 

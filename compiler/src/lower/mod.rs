@@ -23,6 +23,7 @@ pub mod types;
 
 use crate::ast::{self, FuncDef, ShaderKind};
 use crate::diag::{Diagnostic, Diagnostics, Span};
+use crate::ir::opt::{OptLevel, Report};
 use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Local, Stmt, Ty};
 use std::collections::HashMap;
 use types::SlTy;
@@ -136,6 +137,8 @@ pub struct LowerOptions {
     pub queries: SceneQueries,
     /// Where `textureinfo()` looks at image files (none: it answers 0).
     pub texture_files: Option<TextureFiles>,
+    /// How hard [`crate::ir::opt`] optimizes the kernel (`-O`).
+    pub opt_level: OptLevel,
 }
 
 /// What `textureinfo()` learns of an image file, at compile time.
@@ -246,6 +249,7 @@ impl Default for LowerOptions {
             spaces: Vec::new(),
             queries: SceneQueries::default_scene(256, 256),
             texture_files: None,
+            opt_level: OptLevel::default(),
         }
     }
 }
@@ -279,6 +283,8 @@ pub struct Lowered {
     pub name: String,
     pub kernel: Kernel,
     pub params: Vec<ParamInfo>,
+    /// What the optimizer did (`salt compile --explain`).
+    pub optimization: Report,
 }
 
 #[derive(Clone, Debug)]
@@ -438,38 +444,41 @@ pub fn lower_program(
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
     kernel.set_name(sh.name.name.clone());
-    let kernel = finish_kernel(kernel, &mut diags, sh.name.span);
+    let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts.opt_level);
     (
-        kernel.map(|kernel| Lowered {
+        kernel.map(|(kernel, optimization)| Lowered {
             kind: sh.kind,
             name: sh.name.name.clone(),
             kernel,
             params,
+            optimization,
         }),
         diags,
     )
 }
 
-/// Differentiates a lowered kernel, validating it before and after
-/// ([`crate::ir::validate`]). A kernel that fails validation is a bug in
-/// Salt, reported as an internal error at `at` (never a panic); a kernel
-/// from erroneous source is not validated (it was lowered only to find
-/// more errors).
+/// Differentiates and optimizes a lowered kernel, validating it before
+/// and after each pass ([`crate::ir::validate`]). A kernel that fails
+/// validation is a bug in Salt, reported as an internal error at `at`
+/// (never a panic); a kernel from erroneous source is neither validated
+/// nor optimized (it was lowered only to find more errors).
 pub(crate) fn finish_kernel(
     mut kernel: Kernel,
     diags: &mut Diagnostics,
     at: Span,
-) -> Option<Kernel> {
+    level: OptLevel,
+) -> Option<(Kernel, Report)> {
     use crate::ir::validate::{validate, Stage};
     if diags.has_errors() {
-        return Some(kernel);
+        return Some((kernel, Report::default()));
     }
     let checked = validate(&kernel, Stage::Lowered).and_then(|_| {
         crate::ir::deriv::differentiate(&mut kernel);
-        validate(&kernel, Stage::Final)
+        validate(&kernel, Stage::Final)?;
+        crate::ir::opt::optimize(&mut kernel, level)
     });
     match checked {
-        Ok(()) => Some(kernel),
+        Ok(report) => Some((kernel, report)),
         Err(e) => {
             diags.push(
                 Diagnostic::error(at, format!("internal error: invalid IR {e}"))

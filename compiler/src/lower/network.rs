@@ -233,13 +233,14 @@ pub fn lower_network<'a>(
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
     kernel.set_name(name.clone());
-    let kernel = super::finish_kernel(kernel, &mut diags, at);
+    let kernel = super::finish_kernel(kernel, &mut diags, at, opts.opt_level);
     (
-        kernel.map(|kernel| Lowered {
+        kernel.map(|(kernel, optimization)| Lowered {
             kind: ShaderKind::Surface,
             name,
             kernel,
             params: Vec::new(),
+            optimization,
         }),
         diags,
     )

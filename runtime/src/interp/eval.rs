@@ -1,6 +1,7 @@
 //! Evaluation of one expression into its register, over all lanes.
 
 use super::{Batch, InputData, Machine, Real, Reg, RunError};
+use salt_compiler::ir::scalar::{self, of_bool as b2r};
 use salt_compiler::ir::{BinaryOp, Expr, MathFn, Ty, UnaryOp};
 
 /// Whether lane `i` of a boolean (or float) register is true.
@@ -52,28 +53,6 @@ fn map2<R: Copy>(out: &mut [R], a: &[R], b: &[R], f: impl Fn(R, R) -> R) {
             }
         }
         (true, true) => out.fill(f(a[0], b[0])),
-    }
-}
-
-fn rmin<R: Real>(a: R, b: R) -> R {
-    if b < a {
-        b
-    } else {
-        a
-    }
-}
-fn rmax<R: Real>(a: R, b: R) -> R {
-    if b > a {
-        b
-    } else {
-        a
-    }
-}
-fn b2r<R: Real>(b: bool) -> R {
-    if b {
-        R::of(1.0)
-    } else {
-        R::of(0.0)
     }
 }
 
@@ -487,21 +466,12 @@ impl<R: Real> Machine<'_, R> {
                     BinaryOp::Add => map2(o, x, y, |a, b| a.wrapping_add(b)),
                     BinaryOp::Sub => map2(o, x, y, |a, b| a.wrapping_sub(b)),
                     BinaryOp::Mul => map2(o, x, y, |a, b| a.wrapping_mul(b)),
-                    BinaryOp::Div => {
-                        map2(o, x, y, |a, b| if b == 0 { 0 } else { a.wrapping_div(b) })
-                    }
-                    BinaryOp::Mod => {
-                        map2(
-                            o,
-                            x,
-                            y,
-                            |a, b| if b == 0 { 0 } else { a.wrapping_rem_euclid(b) },
-                        )
-                    }
+                    BinaryOp::Div => map2(o, x, y, scalar::int_div),
+                    BinaryOp::Mod => map2(o, x, y, scalar::int_mod),
                     BinaryOp::BitAnd => map2(o, x, y, |a, b| a & b),
                     BinaryOp::BitXor => map2(o, x, y, |a, b| a ^ b),
-                    BinaryOp::Shr => map2(o, x, y, |a, b| (a as u32).wrapping_shr(b as u32) as i32),
-                    BinaryOp::Shl => map2(o, x, y, |a, b| a.wrapping_shl(b as u32)),
+                    BinaryOp::Shr => map2(o, x, y, scalar::int_shr),
+                    BinaryOp::Shl => map2(o, x, y, scalar::int_shl),
                     BinaryOp::Eq
                     | BinaryOp::Ne
                     | BinaryOp::Lt
@@ -576,7 +546,7 @@ impl<R: Real> Machine<'_, R> {
                         BinaryOp::Sub => map2(dst, x, y, |a, b| a - b),
                         BinaryOp::Mul => map2(dst, x, y, |a, b| a * b),
                         BinaryOp::Div => map2(dst, x, y, |a, b| a / b),
-                        BinaryOp::Mod => map2(dst, x, y, |a, b| a - b * (a / b).floor()),
+                        BinaryOp::Mod => map2(dst, x, y, scalar::real_mod),
                         BinaryOp::Eq => map2(dst, x, y, |a, b| b2r(a == b)),
                         BinaryOp::Ne => map2(dst, x, y, |a, b| b2r(a != b)),
                         BinaryOp::Lt => map2(dst, x, y, |a, b| b2r(a < b)),
@@ -649,30 +619,29 @@ impl<R: Real> Machine<'_, R> {
             Trunc => unary(out, |v| v.trunc()),
             Atan2 => binary(out, |y, x| y.atan2(x)),
             Pow => binary(out, |x, e| x.powf(e)),
-            Min => binary(out, rmin),
-            Max => binary(out, rmax),
+            Min => binary(out, scalar::real_min),
+            Max => binary(out, scalar::real_max),
             Dot => {
                 for lane in 0..ln {
-                    let mut s = g(0, 0, lane) * g(1, 0, lane);
-                    for c in 1..3 {
-                        s = s + g(0, c, lane) * g(1, c, lane);
-                    }
-                    out.vals[lane] = s;
+                    let x = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
+                    let y = [g(1, 0, lane), g(1, 1, lane), g(1, 2, lane)];
+                    out.vals[lane] = scalar::dot(x, y);
                 }
             }
             Length => {
                 for lane in 0..ln {
                     let v = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
-                    out.vals[lane] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                    out.vals[lane] = scalar::dot(v, v).sqrt();
                 }
             }
             Cross => {
                 for lane in 0..ln {
                     let x = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];
                     let y = [g(1, 0, lane), g(1, 1, lane), g(1, 2, lane)];
-                    out.vals[lane] = x[1] * y[2] - x[2] * y[1];
-                    out.vals[ln + lane] = x[2] * y[0] - x[0] * y[2];
-                    out.vals[2 * ln + lane] = x[0] * y[1] - x[1] * y[0];
+                    let c = scalar::cross(x, y);
+                    for (k, v) in c.into_iter().enumerate() {
+                        out.vals[k * ln + lane] = v;
+                    }
                 }
             }
         }

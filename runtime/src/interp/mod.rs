@@ -19,9 +19,8 @@
 #![allow(clippy::needless_range_loop)]
 
 mod eval;
-mod real;
 
-pub use real::Real;
+pub use salt_compiler::ir::scalar::Real;
 
 use crate::texture::TextureCache;
 use salt_compiler::diag::Span;

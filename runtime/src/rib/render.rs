@@ -55,6 +55,8 @@ pub struct CompiledScene {
     pub world: World,
     /// Per object of [`RibScene::objects`].
     pub kernels: Vec<Kernel>,
+    /// Per object, what the optimizer did to its kernel.
+    pub optimizations: Vec<salt_compiler::ir::opt::Report>,
     /// Per object, its named coordinate systems (also folded into its
     /// kernel).
     pub spaces: Vec<HashMap<String, [f64; 16]>>,
@@ -250,6 +252,7 @@ pub fn compile_scene(
         scene.spaces.iter().map(|(n, m)| (n.clone(), *m)).collect();
     scene_spaces.extend(world.camera.spaces());
     let mut kernels = Vec::new();
+    let mut optimizations = Vec::new();
     let mut spaces = Vec::new();
     for o in &scene.objects {
         let mut lower = opts.compile.lower.clone();
@@ -262,7 +265,10 @@ pub fn compile_scene(
         spaces.push(lower.spaces.iter().cloned().collect());
         let (lowered, d) = lower_network(&network(&scene, o, &lib), &lower);
         diags.extend(d);
-        kernels.extend(lowered.map(|l| l.kernel));
+        if let Some(l) = lowered {
+            kernels.push(l.kernel);
+            optimizations.push(l.optimization);
+        }
     }
     // Visibility models only the derivatives the kernels read.
     use salt_compiler::ir::InputKind;
@@ -299,6 +305,7 @@ pub fn compile_scene(
     Ok(CompiledScene {
         world,
         kernels,
+        optimizations,
         spaces,
         imager,
         sources,

@@ -1,0 +1,293 @@
+//! Algebraic simplification: rewrites that are exact in IEEE f32/f64 and
+//! wrapping i32 (no reassociation of floats, no rule that changes a NaN,
+//! an infinity or the sign of a zero). Each rule names its reason, which
+//! the optimizer counts.
+
+use super::super::{BinaryOp, Builder, Expr, Expression, Handle, MathFn, Ty, UnaryOp};
+use crate::diag::Span;
+
+type H = Handle<Expression>;
+
+/// What an expression becomes.
+pub(super) enum Rewrite {
+    /// An expression already built.
+    Use(H),
+    /// A new expression (pushed, and numbered, by the caller).
+    New(Expr),
+}
+
+fn int(b: &Builder, h: H) -> Option<i32> {
+    match b.expr(h) {
+        Expr::Int(v) => Some(*v),
+        _ => None,
+    }
+}
+
+fn boolean(b: &Builder, h: H) -> Option<bool> {
+    match b.expr(h) {
+        Expr::Bool(v) => Some(*v),
+        _ => None,
+    }
+}
+
+/// A float constant, or a triple splatted from one.
+fn float(b: &Builder, h: H) -> Option<f64> {
+    match b.expr(h) {
+        Expr::Float(v) => Some(*v),
+        Expr::Splat(a, Ty::Vec3) => match b.expr(*a) {
+            Expr::Float(v) => Some(*v),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn is_bits(v: Option<f64>, bits: f64) -> bool {
+    v.is_some_and(|v| v.to_bits() == bits.to_bits())
+}
+
+/// The rewrite of `e` (mapped operands, type `ty`) with its reason, if a
+/// rule applies. New constants are pushed at `span`.
+pub(super) fn rewrite(
+    b: &mut Builder,
+    e: &Expr,
+    ty: Ty,
+    span: Span,
+) -> Option<(Rewrite, &'static str)> {
+    use Rewrite::{New, Use};
+    let same = |b: &Builder, h: H| b.ty(h) == ty;
+    match *e {
+        Expr::Binary(op, x, y) if b.ty(x) == Ty::Int && ty == Ty::Int => {
+            int_rule(b, op, x, y, span)
+        }
+        Expr::Binary(op, x, y) if b.ty(x) == Ty::Int => {
+            // Comparisons of integers.
+            if x == y {
+                let truth = matches!(op, BinaryOp::Eq | BinaryOp::Le | BinaryOp::Ge);
+                return Some((
+                    New(Expr::Bool(truth)),
+                    "integer comparison of a value with itself",
+                ));
+            }
+            bit_test(b, op, x, y, span)
+        }
+        Expr::Binary(BinaryOp::Or, x, y) if one_bit_apart(b, x, y).is_some() => {
+            let (p, a, bit) = one_bit_apart(b, x, y)?;
+            // p == a || p == a | bit  is  p & !bit == a: when p is itself
+            // masked by a constant, one mask does both.
+            let (base, mask) = match *b.expr(p) {
+                Expr::Binary(BinaryOp::BitAnd, v, m) => match int(b, m) {
+                    Some(m) => (v, m & !bit),
+                    None => (p, !bit),
+                },
+                _ => (p, !bit),
+            };
+            let mask = b.int(mask, span);
+            let masked = b.binary(BinaryOp::BitAnd, base, mask, span);
+            let want = b.int(a & !bit, span);
+            Some((
+                New(Expr::Binary(BinaryOp::Eq, masked, want)),
+                "two equalities one bit apart",
+            ))
+        }
+        Expr::Binary(op @ (BinaryOp::And | BinaryOp::Or), x, y) if ty == Ty::Bool => {
+            for (c, other) in [(x, y), (y, x)] {
+                let (Some(v), true) = (boolean(b, c), b.ty(other) == Ty::Bool) else {
+                    continue;
+                };
+                return Some(match (op, v) {
+                    (BinaryOp::And, true) | (BinaryOp::Or, false) => {
+                        (Use(other), "and with true / or with false")
+                    }
+                    _ => (New(Expr::Bool(v)), "and with false / or with true"),
+                });
+            }
+            (x == y && b.ty(x) == Ty::Bool).then_some((Use(x), "and/or of a value with itself"))
+        }
+        Expr::Binary(BinaryOp::Mul, x, y) => {
+            if is_bits(float(b, y), 1.0) && same(b, x) {
+                Some((Use(x), "float multiply by one"))
+            } else if is_bits(float(b, x), 1.0) && same(b, y) {
+                Some((Use(y), "float multiply by one"))
+            } else {
+                None
+            }
+        }
+        Expr::Binary(BinaryOp::Div, x, y) => {
+            (is_bits(float(b, y), 1.0) && same(b, x)).then_some((Use(x), "float divide by one"))
+        }
+        Expr::Binary(BinaryOp::Add, x, y) => {
+            if is_bits(float(b, y), -0.0) && same(b, x) {
+                Some((Use(x), "float add of -0"))
+            } else if is_bits(float(b, x), -0.0) && same(b, y) {
+                Some((Use(y), "float add of -0"))
+            } else {
+                None
+            }
+        }
+        Expr::Binary(BinaryOp::Sub, x, y) => {
+            (is_bits(float(b, y), 0.0) && same(b, x)).then_some((Use(x), "float subtract of +0"))
+        }
+        Expr::Unary(op, x) => match *b.expr(x) {
+            Expr::Unary(inner, y) if inner == op => Some((Use(y), "double negation")),
+            _ => None,
+        },
+        Expr::Select {
+            cond,
+            accept,
+            reject,
+        } => {
+            if accept == reject {
+                return Some((Use(accept), "select of equal values"));
+            }
+            if let Some(c) = boolean(b, cond) {
+                return Some((Use(if c { accept } else { reject }), "select on a constant"));
+            }
+            match *b.expr(cond) {
+                Expr::Unary(UnaryOp::Not, c) => Some((
+                    New(Expr::Select {
+                        cond: c,
+                        accept: reject,
+                        reject: accept,
+                    }),
+                    "select on a negated condition",
+                )),
+                _ => None,
+            }
+        }
+        Expr::Math(MathFn::Min | MathFn::Max, ref args) if args[0] == args[1] => {
+            Some((Use(args[0]), "min/max of a value with itself"))
+        }
+        Expr::Extract(v, i) => match b.expr(v) {
+            Expr::Compose(parts) => Some((Use(parts[i as usize]), "component of a composed value")),
+            Expr::Splat(s, Ty::Vec3) => Some((Use(*s), "component of a splat")),
+            _ => None,
+        },
+        Expr::Table(t, index) => table_index(b, t, index),
+        _ => None,
+    }
+}
+
+/// `(p, a, bit)` when `x` is `p == a` and `y` is `p == a ^ bit` (or the
+/// other way round) for integer constants one bit apart.
+fn one_bit_apart(b: &Builder, x: H, y: H) -> Option<(H, i32, i32)> {
+    let (Expr::Binary(BinaryOp::Eq, p, c), Expr::Binary(BinaryOp::Eq, q, d)) =
+        (b.expr(x), b.expr(y))
+    else {
+        return None;
+    };
+    let (a, other) = (int(b, *c)?, int(b, *d)?);
+    let bit = a ^ other;
+    (p == q && b.ty(*p) == Ty::Int && bit.count_ones() == 1).then_some((*p, a.min(other), bit))
+}
+
+/// Rules on integer operations yielding integers.
+fn int_rule(
+    b: &mut Builder,
+    op: BinaryOp,
+    x: H,
+    y: H,
+    span: Span,
+) -> Option<(Rewrite, &'static str)> {
+    use Rewrite::{New, Use};
+    let (cx, cy) = (int(b, x), int(b, y));
+    let zero = || New(Expr::Int(0));
+    match op {
+        BinaryOp::BitAnd => {
+            if cy == Some(-1) {
+                return Some((Use(x), "and with all ones"));
+            }
+            if cx == Some(-1) {
+                return Some((Use(y), "and with all ones"));
+            }
+            if cx == Some(0) || cy == Some(0) {
+                return Some((zero(), "and with zero"));
+            }
+            if x == y {
+                return Some((Use(x), "and of a value with itself"));
+            }
+            // (v & inner) & outer: one mask.
+            for (masked, outer) in [(x, cy), (y, cx)] {
+                let (Some(outer), Expr::Binary(BinaryOp::BitAnd, v, m)) =
+                    (outer, b.expr(masked).clone())
+                else {
+                    continue;
+                };
+                let Some(inner) = int(b, m) else { continue };
+                if inner & outer == inner {
+                    return Some((Use(masked), "mask of a masked value"));
+                }
+                let m = b.int(inner & outer, span);
+                return Some((
+                    New(Expr::Binary(BinaryOp::BitAnd, v, m)),
+                    "mask of a masked value",
+                ));
+            }
+            None
+        }
+        BinaryOp::BitXor if cy == Some(0) => Some((Use(x), "xor with zero")),
+        BinaryOp::BitXor if cx == Some(0) => Some((Use(y), "xor with zero")),
+        BinaryOp::BitXor if x == y => Some((zero(), "xor of a value with itself")),
+        BinaryOp::Shr | BinaryOp::Shl if cy.is_some_and(|s| s & 31 == 0) => {
+            Some((Use(x), "shift by zero"))
+        }
+        BinaryOp::Add if cy == Some(0) => Some((Use(x), "integer add of zero")),
+        BinaryOp::Add if cx == Some(0) => Some((Use(y), "integer add of zero")),
+        BinaryOp::Sub if cy == Some(0) => Some((Use(x), "integer subtract of zero")),
+        BinaryOp::Sub if x == y => Some((zero(), "integer subtract of a value from itself")),
+        BinaryOp::Mul if cy == Some(1) => Some((Use(x), "integer multiply by one")),
+        BinaryOp::Mul if cx == Some(1) => Some((Use(y), "integer multiply by one")),
+        BinaryOp::Mul if cx == Some(0) || cy == Some(0) => {
+            Some((zero(), "integer multiply by zero"))
+        }
+        BinaryOp::Div if cy == Some(1) => Some((Use(x), "integer divide by one")),
+        _ => None,
+    }
+}
+
+/// `((v >> k) & 1) == 1` is `(v & (1 << k)) != 0`: one operation fewer
+/// (Perlin's gradient sign bits).
+fn bit_test(
+    b: &mut Builder,
+    op: BinaryOp,
+    x: H,
+    y: H,
+    span: Span,
+) -> Option<(Rewrite, &'static str)> {
+    if op != BinaryOp::Eq || int(b, y) != Some(1) {
+        return None;
+    }
+    let Expr::Binary(BinaryOp::BitAnd, shifted, one) = *b.expr(x) else {
+        return None;
+    };
+    if int(b, one) != Some(1) {
+        return None;
+    }
+    let Expr::Binary(BinaryOp::Shr, v, k) = *b.expr(shifted) else {
+        return None;
+    };
+    let k = int(b, k)? & 31;
+    let bit = b.int(1 << k, span);
+    let zero = b.int(0, span);
+    let masked = b.binary(BinaryOp::BitAnd, v, bit, span);
+    Some((
+        Rewrite::New(Expr::Binary(BinaryOp::Ne, masked, zero)),
+        "bit test of a shifted value",
+    ))
+}
+
+/// A table read wraps its index into the table, so masking (or taking
+/// `mod`) by the table's length first is redundant.
+fn table_index(b: &Builder, t: u32, index: H) -> Option<(Rewrite, &'static str)> {
+    let len = b.kernel().tables()[t as usize].data.len() as i32;
+    let Expr::Binary(op, v, m) = *b.expr(index) else {
+        return None;
+    };
+    let m = int(b, m)?;
+    let redundant = match op {
+        BinaryOp::BitAnd => len > 0 && len & (len - 1) == 0 && m & (len - 1) == len - 1,
+        BinaryOp::Mod => m == len,
+        _ => false,
+    };
+    redundant.then_some((Rewrite::New(Expr::Table(t, v)), "table index wraps itself"))
+}
