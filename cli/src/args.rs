@@ -32,11 +32,30 @@ pub(crate) struct SourceArgs {
     /// scene reads only under its own folder.
     #[arg(long)]
     pub(crate) allow_any_input: bool,
+    #[command(flatten)]
+    pub(crate) opt: OptArgs,
+}
+
+/// `-O`, on every verb that compiles.
+#[derive(Args, Clone, Default)]
+pub(crate) struct OptArgs {
     /// Optimization level: 0 (the kernel as lowered), 1 (constants, exact
     /// algebra, known loads, dead code) or 2 (also value numbering across
-    /// source lines).
-    #[arg(short = 'O', value_name = "LEVEL", default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=2))]
-    pub(crate) opt_level: u32,
+    /// source lines). Default 2; `salt debug`: 0.
+    #[arg(short = 'O', value_name = "LEVEL", value_parser = clap::value_parser!(u32).range(0..=2))]
+    pub(crate) level: Option<u32>,
+}
+
+impl OptArgs {
+    /// The level asked for, or `default`.
+    pub(crate) fn or(
+        &self,
+        default: salt_compiler::ir::opt::OptLevel,
+    ) -> salt_compiler::ir::opt::OptLevel {
+        self.level
+            .and_then(salt_compiler::ir::opt::OptLevel::from_number)
+            .unwrap_or(default)
+    }
 }
 
 /// Where a RIB scene's image goes when `-o` does not say.

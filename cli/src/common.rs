@@ -26,8 +26,7 @@ pub(crate) fn options(
         ..Default::default()
     };
     o.lower.noise_method = src.noise.clone();
-    o.lower.opt_level = salt_compiler::ir::opt::OptLevel::from_number(src.opt_level)
-        .ok_or_else(|| format!("error: -O takes 0, 1 or 2, not {}", src.opt_level))?;
+    o.lower.opt_level = src.opt.or(salt_compiler::ir::opt::OptLevel::O2);
     o.lower.params = params.to_vec();
     if !(src.tolerance > 0.0 && src.tolerance.is_finite()) {
         return Err(format!(

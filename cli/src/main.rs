@@ -86,6 +86,8 @@ enum Command {
         /// shading per backend): DIR/scenes.csv.
         #[arg(long, value_name = "RIB", num_args = 1..)]
         scenes: Vec<PathBuf>,
+        #[command(flatten)]
+        opt: args::OptArgs,
     },
     /// Render a shader on the default scene, or a RIB scene, to an image
     /// (PNG, TIFF, EXR or HDR, with alpha where the format has it). A displacement, light, volume or imager shader is shown with
@@ -177,6 +179,8 @@ enum Command {
         /// Round noise-texture filter weights to 8 bits (as most GPUs do).
         #[arg(long)]
         quantize_filter: bool,
+        #[command(flatten)]
+        opt: args::OptArgs,
     },
 }
 
@@ -245,9 +249,11 @@ fn run(cli: Cli) -> Result<(), String> {
             dims,
             write_table,
             scenes,
+            opt,
         } => {
+            let level = opt.or(salt_compiler::ir::opt::OptLevel::O2);
             if scenes.is_empty() {
-                verbs::bench::run(&out, quick, backend, &dims, write_table.as_deref())
+                verbs::bench::run(&out, quick, backend, &dims, write_table.as_deref(), level)
             } else {
                 verbs::bench::scenes(&out, &scenes, backend)
             }
@@ -296,6 +302,7 @@ fn run(cli: Cli) -> Result<(), String> {
             precision,
             backend,
             quantize_filter,
+            opt,
         } => verbs::eval::run(
             &noise,
             dim,
@@ -304,6 +311,7 @@ fn run(cli: Cli) -> Result<(), String> {
             precision,
             backend,
             quantize_filter,
+            opt.or(salt_compiler::ir::opt::OptLevel::O2),
         ),
         Command::Render { file, render } => verbs::render::run(&file, &render),
         Command::Watch {

@@ -1,5 +1,7 @@
 //! Helpers shared by the integration suites in `tests/tests`.
 
+use salt_compiler::ir::opt::OptLevel;
+use salt_compiler::CompileOptions;
 use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
 use salt_runtime::render::ShadingPoints;
 use salt_runtime::scene::Scene;
@@ -17,6 +19,18 @@ pub fn gpu() -> Option<&'static Gpu> {
             None
         }
     }
+}
+
+/// The levels the suites compile at (OSL runs each case unoptimized and
+/// optimized): results must be bit-identical between them on the
+/// interpreter, as the optimizer's passes are exact.
+pub const LEVELS: [OptLevel; 2] = [OptLevel::O0, OptLevel::O2];
+
+/// The default options at optimization level `level`.
+pub fn options_at(level: OptLevel) -> CompileOptions {
+    let mut o = CompileOptions::default();
+    o.lower.opt_level = level;
+    o
 }
 
 /// What a conformance file expects, from its header comments.

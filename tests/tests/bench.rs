@@ -35,8 +35,31 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         gpu: gpu.is_some(),
         interp: true,
         dims: dims.clone(),
+        level: salt_compiler::ir::opt::OptLevel::O2,
     };
     let rows = bench::run(&opts, gpu.as_ref());
+    // The optimizer never adds operations, and it removes some from
+    // Perlin's improved noise (shift by zero, masks before table reads).
+    for r in &rows {
+        assert!(
+            r.alu <= r.alu_unoptimized || r.method.starts_with("noise-crate"),
+            "{} {}D: {} > {} ops",
+            r.method,
+            r.dim,
+            r.alu,
+            r.alu_unoptimized
+        );
+    }
+    let perlin = rows
+        .iter()
+        .find(|r| r.method == "perlin02" && r.dim == 3)
+        .expect("perlin02 3D");
+    assert!(
+        perlin.alu < perlin.alu_unoptimized,
+        "perlin02 3D: {} ops at -O2, {} at -O0",
+        perlin.alu,
+        perlin.alu_unoptimized
+    );
     let backends: &[&str] = if gpu.is_some() {
         &["gpu", "interp", "native"]
     } else {

@@ -1,6 +1,7 @@
 //! The conformance suite: every `tests/conformance/*.sl` states its own
 //! expectation in header comments and runs in every execution mode (the
-//! interpreter in f32 and in f64).
+//! interpreter in f32 and in f64), compiled at `-O0` and at `-O2`, which
+//! must give the same bits.
 //!
 //! - `// expect: NAME = v1 [v2 v3]` — after shading the centre of the
 //!   default plane, output NAME (a global like `Ci` or an output
@@ -13,7 +14,7 @@ use salt_runtime::interp::{self, Batch, Real, RunOptions};
 use salt_runtime::kernel::bind_all;
 use salt_runtime::render::ScenePoints;
 use salt_runtime::scene::{Primitive, Scene};
-use salt_tests::{centre_points, expectations, Expect};
+use salt_tests::{centre_points, expectations, options_at, Expect, LEVELS};
 use std::path::Path;
 
 fn run_mode<R: Real>(
@@ -22,7 +23,7 @@ fn run_mode<R: Real>(
     want: &[f64],
     file: &str,
     mode: &str,
-) -> Result<(), String> {
+) -> Result<Vec<u64>, String> {
     let scene = Scene::new(Primitive::Plane);
     let pts = centre_points(&scene);
     let src = ScenePoints {
@@ -52,7 +53,7 @@ fn run_mode<R: Real>(
             ));
         }
     }
-    Ok(())
+    Ok(got.iter().map(|g| g.to_bits()).collect())
 }
 
 fn check_file(path: &Path) -> Result<(), String> {
@@ -91,11 +92,39 @@ fn check_file(path: &Path) -> Result<(), String> {
             c.render_diagnostics()
         ));
     }
-    let k = &c.shader.as_ref().expect("ok").kernel;
-    for e in &expects {
-        if let Expect::Value(name, want) = e {
-            run_mode::<f32>(k, name, want, &file, "f32")?;
-            run_mode::<f64>(k, name, want, &file, "f64")?;
+    let mut first: Option<Vec<Vec<u64>>> = None;
+    for level in LEVELS {
+        let c = compile_source(&file, &text, &options_at(level));
+        let k = &c
+            .shader
+            .as_ref()
+            .ok_or(format!("{file}: no kernel at {level}"))?
+            .kernel;
+        let mut bits = Vec::new();
+        for e in &expects {
+            if let Expect::Value(name, want) = e {
+                bits.push(run_mode::<f32>(
+                    k,
+                    name,
+                    want,
+                    &file,
+                    &format!("f32 {level}"),
+                )?);
+                bits.push(run_mode::<f64>(
+                    k,
+                    name,
+                    want,
+                    &file,
+                    &format!("f64 {level}"),
+                )?);
+            }
+        }
+        match &first {
+            None => first = Some(bits),
+            Some(b) if *b != bits => {
+                return Err(format!("{file}: {level} computes other bits than -O0"));
+            }
+            Some(_) => {}
         }
     }
     Ok(())

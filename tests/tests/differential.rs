@@ -1,5 +1,6 @@
 //! Differential testing: random well-typed shaders, run on the GPU and on
-//! the interpreter, must agree within 1e-4 (relative to the magnitude).
+//! the interpreter, must agree within 1e-4 (relative to the magnitude);
+//! compiled at `-O0` and `-O2`, the interpreter gives the same bits.
 //!
 //! The generator (seeded, reproducible; a failure prints its seed, replay
 //! with `SALT_DIFF_SEED=N`) covers: float, color and point arithmetic
@@ -17,11 +18,13 @@
 //! between two differently computed values may break differently (seed
 //! 374 once compared `abs(s) < mix(s, s, 0.3)`).
 
-use salt_compiler::{compile_source, CompileOptions};
+use salt_compiler::compile_source;
+use salt_compiler::ir::opt::OptLevel;
 use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::interp::RunOptions;
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
+use salt_tests::{options_at, LEVELS};
 
 /// Shaders per CI run, split over [`SHARDS`] tests that the harness runs in
 /// parallel. Each shader needs its own pipeline, and on lavapipe compiling
@@ -33,6 +36,11 @@ use salt_runtime::scene::{Primitive, Scene};
 const SHADERS_PER_RUN: u64 = 500;
 const SHARDS: u64 = 4;
 const NOISE_EVERY: u64 = 3;
+/// Every shader runs on the interpreter at `-O0` and `-O2` (same bits) and
+/// on the GPU at `-O2`; one in [`GPU_O0_EVERY`] also on the GPU at `-O0`
+/// (each level is its own pipeline, the cost that sizes the run).
+/// `SALT_DIFF_ALL_LEVELS=1` runs every shader on the GPU at both levels.
+const GPU_O0_EVERY: u64 = 5;
 
 struct Gen {
     state: u64,
@@ -213,6 +221,7 @@ fn run_shard(shard: u64) {
             (1..=n).filter(|s| s % SHARDS == shard).collect()
         }
     };
+    let gpu_both_levels = std::env::var_os("SALT_DIFF_ALL_LEVELS").is_some();
     let scene = Scene::new(Primitive::Plane);
     let pts = shading_points(&scene, 8, 8, 1);
     let mut worst = (0.0f32, 0u64);
@@ -223,23 +232,40 @@ fn run_shard(shard: u64) {
             noise_left: 0,
         };
         let src = g.shader();
-        let c = compile_source("random.sl", &src, &CompileOptions::default());
-        assert!(
-            c.ok(),
-            "seed {seed} generated an invalid shader:\n{src}\n{}",
-            c.render_diagnostics()
-        );
-        let k = &c.shader.as_ref().unwrap().kernel;
-        let a = shade_gpu(&gpu, k, &scene, &pts, 100_000, None)
-            .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{src}"));
-        let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
-        for (x, y) in a.rgba.iter().zip(&b.rgba) {
-            for i in 0..4 {
-                let d = (x[i] - y[i]).abs() / y[i].abs().max(1.0);
-                if d > worst.0 {
-                    worst = (d, seed);
+        // The interpreter at -O0 is the oracle; -O2 must give its bits.
+        let mut oracle = None;
+        for level in LEVELS {
+            let c = compile_source("random.sl", &src, &options_at(level));
+            assert!(
+                c.ok(),
+                "seed {seed} generated an invalid shader:\n{src}\n{}",
+                c.render_diagnostics()
+            );
+            let k = &c.shader.as_ref().unwrap().kernel;
+            let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+            let bits = |i: &salt_runtime::render::Image| -> Vec<u32> {
+                i.rgba.iter().flatten().map(|c| c.to_bits()).collect()
+            };
+            match &oracle {
+                None => oracle = Some(bits(&b)),
+                Some(o) => assert!(
+                    *o == bits(&b),
+                    "seed {seed}: the interpreter at {level} differs from -O0 (replay with SALT_DIFF_SEED={seed}):\n{src}"
+                ),
+            }
+            if level == OptLevel::O0 && !(gpu_both_levels || seed % GPU_O0_EVERY == 0) {
+                continue;
+            }
+            let a = shade_gpu(&gpu, k, &scene, &pts, 100_000, None)
+                .unwrap_or_else(|e| panic!("seed {seed} at {level}: {e}\n{src}"));
+            for (x, y) in a.rgba.iter().zip(&b.rgba) {
+                for i in 0..4 {
+                    let d = (x[i] - y[i]).abs() / y[i].abs().max(1.0);
+                    if d > worst.0 {
+                        worst = (d, seed);
+                    }
+                    assert!(d <= 1e-4, "seed {seed} at {level}: GPU {} vs interpreter {} (replay with SALT_DIFF_SEED={seed}):\n{src}", x[i], y[i]);
                 }
-                assert!(d <= 1e-4, "seed {seed}: GPU {} vs interpreter {} (replay with SALT_DIFF_SEED={seed}):\n{src}", x[i], y[i]);
             }
         }
     }

@@ -3,32 +3,52 @@
 //! channel (f32 transcendental differences between machines stay far below
 //! one 8-bit step; a real change of a shader's look exceeds it).
 //! Regenerate with `salt render examples/NAME.sl -o tests/reference/NAME.png --size 96x96`.
+//! Each renders from the kernel at `-O0` and at `-O2`, bit-identically.
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::interp::RunOptions;
-use salt_runtime::render::render_default;
+use salt_runtime::render::{render_default, Image};
 use salt_runtime::scene::{Primitive, Scene};
+use salt_tests::LEVELS;
 use std::path::Path;
+
+/// The shader at `path` rendered on the interpreter, compiled at every
+/// level of [`LEVELS`]: the images must be bit-identical.
+fn render_levels(path: &Path, opts: &CompileOptions, prim: Primitive, w: usize, h: usize) -> Image {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut first: Option<Image> = None;
+    for level in LEVELS {
+        let mut opts = opts.clone();
+        opts.lower.opt_level = level;
+        let c = compile_source(&path.display().to_string(), &text, &opts);
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        let img = render_default(
+            &c.shader.unwrap().kernel,
+            &Scene::new(prim),
+            w,
+            h,
+            1,
+            &RunOptions::default(),
+        )
+        .unwrap();
+        let bits =
+            |i: &Image| -> Vec<u32> { i.rgba.iter().flatten().map(|c| c.to_bits()).collect() };
+        match &first {
+            Some(f) => assert!(
+                bits(f) == bits(&img),
+                "{}: {level} renders other bits than -O0",
+                path.display()
+            ),
+            None => first = Some(img),
+        }
+    }
+    first.expect("a level")
+}
 
 fn check(name: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let path = root.join("examples").join(format!("{name}.sl"));
-    let text = std::fs::read_to_string(&path).unwrap();
-    let c = compile_source(
-        &path.display().to_string(),
-        &text,
-        &CompileOptions::default(),
-    );
-    assert!(c.ok(), "{}", c.render_diagnostics());
-    let img = render_default(
-        &c.shader.unwrap().kernel,
-        &Scene::new(Primitive::Sphere),
-        96,
-        96,
-        1,
-        &RunOptions::default(),
-    )
-    .unwrap();
+    let img = render_levels(&path, &CompileOptions::default(), Primitive::Sphere, 96, 96);
     let got = img.to_rgba8();
     let reference = image::open(root.join("tests/reference").join(format!("{name}.png")))
         .unwrap()
@@ -94,21 +114,10 @@ fn every_example_compiles() {
 fn noise_golden_images_per_method() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let path = root.join("tests/shaders/noise_golden.sl");
-    let text = std::fs::read_to_string(&path).unwrap();
     for method in salt_compiler::noise::spec::PRESETS {
         let mut opts = CompileOptions::default();
         opts.lower.noise_method = method.to_string();
-        let c = compile_source(&path.display().to_string(), &text, &opts);
-        assert!(c.ok(), "{}", c.render_diagnostics());
-        let img = render_default(
-            &c.shader.unwrap().kernel,
-            &Scene::new(Primitive::Plane),
-            128,
-            64,
-            1,
-            &RunOptions::default(),
-        )
-        .unwrap();
+        let img = render_levels(&path, &opts, Primitive::Plane, 128, 64);
         let got = img.to_rgba8();
         let reference = image::open(root.join(format!("tests/reference/noise_{method}.png")))
             .unwrap()

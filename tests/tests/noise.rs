@@ -2,10 +2,11 @@
 //! f64 reference and the shared reference vectors, and the properties each
 //! method must have.
 
+use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::ir::NoiseKind;
-use salt_compiler::noise::eval_kernel;
 use salt_compiler::noise::reference::{self, OlanoTexture};
 use salt_compiler::noise::spec::{Spec, PRESETS};
+use salt_compiler::noise::{eval_kernel, eval_kernel_at};
 use salt_runtime::eval::{eval_rows, parse_csv};
 use salt_runtime::interp::RunOptions;
 use std::path::Path;
@@ -21,14 +22,78 @@ fn vectors(name: &str, dim: usize) -> Vec<(Vec<f64>, f64)> {
         .collect()
 }
 
+/// The noise at `pts` on the interpreter, from the kernel at `-O0` and at
+/// `-O2`, which must agree bit for bit.
 fn eval(spec: &Spec, kind: NoiseKind, dim: usize, pts: &[Vec<f64>], f64_mode: bool) -> Vec<f64> {
-    let k = eval_kernel(spec, kind, dim);
     let opts = RunOptions::default();
-    if f64_mode {
-        eval_rows::<f64>(&k, pts, &opts).unwrap()
-    } else {
-        eval_rows::<f32>(&k, pts, &opts).unwrap()
+    let run = |k: &salt_compiler::ir::Kernel| {
+        if f64_mode {
+            eval_rows::<f64>(k, pts, &opts).unwrap()
+        } else {
+            eval_rows::<f32>(k, pts, &opts).unwrap()
+        }
+    };
+    let plain = run(&eval_kernel(spec, kind, dim));
+    let optimized = run(&eval_kernel_at(spec, kind, dim, OptLevel::O2).unwrap());
+    assert_bits_equal(
+        &plain,
+        &optimized,
+        &format!("{} {kind:?} {dim}D", spec.ident()),
+    );
+    plain
+}
+
+fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
+    if let Some(i) = (0..a.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
+        panic!(
+            "{what}: -O2 gives {} where -O0 gives {} (point {i})",
+            b[i], a[i]
+        );
     }
+}
+
+/// Every method, kind and dimension: `-O2` computes the same bits as
+/// `-O0` on 10,000 points and special inputs, with fewer operations.
+#[test]
+fn optimized_noise_is_bit_identical_and_smaller() {
+    use salt_compiler::ir::opt::Size;
+    let mut report = String::new();
+    for name in PRESETS {
+        let spec = Spec::preset(name).unwrap();
+        for kind in [NoiseKind::Snoise, NoiseKind::Pnoise, NoiseKind::Cell] {
+            for dim in 1..=4 {
+                let mut pts = points(dim, 10_000, 11 + dim as u64);
+                for special in [f64::NAN, f64::INFINITY, -f64::INFINITY, -0.0, 1e30] {
+                    pts.push(vec![special; dim]);
+                }
+                if kind == NoiseKind::Pnoise {
+                    for (i, p) in pts.iter_mut().enumerate() {
+                        p.extend((0..dim).map(|c| ((i + c) % 7) as f64));
+                    }
+                }
+                let plain = eval_kernel(&spec, kind, dim);
+                let optimized = eval_kernel_at(&spec, kind, dim, OptLevel::O2).unwrap();
+                let (before, after) = (Size::of(&plain).ops, Size::of(&optimized).ops);
+                assert!(
+                    after <= before,
+                    "{name} {kind:?} {dim}D: {before} -> {after} ops"
+                );
+                report.push_str(&format!("{name} {kind:?} {dim}D: {before} -> {after}\n"));
+                let opts = RunOptions::default();
+                let a = eval_rows::<f32>(&plain, &pts, &opts).unwrap();
+                let b = eval_rows::<f32>(&optimized, &pts, &opts).unwrap();
+                assert_bits_equal(&a, &b, &format!("{name} {kind:?} {dim}D"));
+            }
+        }
+    }
+    // Perlin's improved noise in 3D: the optimizer's exact rules take the
+    // expansion's 247 operations (its helper, as `salt bench` counts
+    // them) to this bound; see docs/optimizer.md for what is left.
+    let spec = Spec::preset("perlin02").unwrap();
+    let k = eval_kernel_at(&spec, NoiseKind::Snoise, 3, OptLevel::O2).unwrap();
+    let ops = salt_compiler::noise::cost::cost(&k.functions()[0]).alu;
+    assert!(ops <= 208, "perlin02 3D: {ops} ALU ops at -O2\n{report}");
+    eprintln!("{report}");
 }
 
 /// Deterministic pseudo-random points: uniform in [-r, r]^d, plus negative

@@ -21,9 +21,10 @@ pub mod scenes;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use salt_compiler::backend::wgsl;
+use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
-use salt_compiler::noise::{cost::cost, eval_kernel, reference};
+use salt_compiler::noise::{cost::cost, eval_kernel, eval_kernel_at, reference};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
 use salt_runtime::interp::RunOptions;
@@ -36,6 +37,8 @@ pub struct BenchOptions {
     pub gpu: bool,
     pub interp: bool,
     pub dims: Vec<usize>,
+    /// The level the timed kernels are optimized at (`-O`, default 2).
+    pub level: OptLevel,
 }
 
 /// One CSV row.
@@ -55,7 +58,9 @@ pub struct Row {
     /// `None` for peers (not the same function).
     pub max_error: Option<f64>,
     pub rms_error: Option<f64>,
+    /// Operations per evaluation at the bench's level, and unoptimized.
     pub alu: usize,
+    pub alu_unoptimized: usize,
     pub table_lookups: usize,
     pub texture_fetches: usize,
 }
@@ -190,7 +195,9 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
         for m in &methods {
             bar.set_message(format!("{m} {dim}D"));
             let spec = Spec::parse(m).expect("bench methods parse");
-            let k = eval_kernel(&spec, NoiseKind::Snoise, dim);
+            let plain = cost(&eval_kernel(&spec, NoiseKind::Snoise, dim).functions()[0]);
+            let k = eval_kernel_at(&spec, NoiseKind::Snoise, dim, opts.level)
+                .expect("the optimizer keeps an evaluation kernel valid");
             let c = cost(&k.functions()[0]);
             let (max_e, rms_e) = accuracy(&spec, dim, &acc_pts);
             let row = |backend, device: &str, driver: &str, t: (f64, f64, f64)| Row {
@@ -207,6 +214,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 max_error: Some(max_e),
                 rms_error: Some(rms_e),
                 alu: c.alu,
+                alu_unoptimized: plain.alu,
                 table_lookups: c.table_lookups,
                 texture_fetches: c.texture_fetches,
             };
@@ -303,6 +311,7 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
             max_error: None,
             rms_error: None,
             alu: 0,
+            alu_unoptimized: 0,
             table_lookups: 0,
             texture_fetches: 0,
         })
@@ -312,12 +321,12 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
 /// The CSV text (`bench.csv`).
 pub fn csv(rows: &[Row]) -> String {
     let mut s = String::from(
-        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches\n",
+        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches,alu_ops_o0\n",
     );
     let err = |e: Option<f64>| e.map_or("not comparable".to_string(), |v| format!("{v:e}"));
     for r in rows {
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{},{}\n",
             r.method.replace(',', ";"),
             r.dim,
             r.backend,
@@ -332,7 +341,8 @@ pub fn csv(rows: &[Row]) -> String {
             err(r.rms_error),
             r.alu,
             r.table_lookups,
-            r.texture_fetches
+            r.texture_fetches,
+            r.alu_unoptimized
         ));
     }
     s

@@ -46,6 +46,7 @@ pub(crate) fn run(
     backend: Backend,
     dims: &[usize],
     table: Option<&Path>,
+    level: salt_compiler::ir::opt::OptLevel,
 ) -> Result<(), String> {
     use salt_cli::bench;
     if dims.is_empty() || dims.iter().any(|d| !(1..=4).contains(d)) {
@@ -59,6 +60,7 @@ pub(crate) fn run(
         gpu: gpu.is_some(),
         interp: backend != Backend::Gpu,
         dims: dims.to_vec(),
+        level,
     };
     let rows = bench::run(&opts, gpu.as_ref());
     let write = |p: PathBuf, text: String| {

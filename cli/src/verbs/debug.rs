@@ -20,6 +20,11 @@ pub(crate) fn run(
     size: Option<&str>,
     shade: &ShadeArgs,
 ) -> Result<(), String> {
+    // The trace follows the source line by line: the kernel as lowered
+    // unless -O asks otherwise.
+    let mut shade = shade.clone();
+    shade.src.opt.level.get_or_insert(0);
+    let shade = &shade;
     if nan {
         check_image_output(output)?;
     }

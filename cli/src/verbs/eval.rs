@@ -6,6 +6,7 @@ use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
 use salt_runtime::interp::RunOptions;
 use std::path::Path;
 
+#[allow(clippy::too_many_arguments)] // the verb's flags
 pub(crate) fn run(
     noise: &str,
     dim: usize,
@@ -14,6 +15,7 @@ pub(crate) fn run(
     precision: Precision,
     backend: Backend,
     quantize: bool,
+    level: salt_compiler::ir::opt::OptLevel,
 ) -> Result<(), String> {
     use salt_compiler::ir::NoiseKind;
     if !(1..=4).contains(&dim) {
@@ -48,7 +50,8 @@ pub(crate) fn run(
                 .unwrap_or("<stdin>".into())
         )
     })?;
-    let kernel = salt_compiler::noise::eval_kernel(&spec, kind, dim);
+    let kernel = salt_compiler::noise::eval_kernel_at(&spec, kind, dim, level)
+        .map_err(|e| format!("error: internal error: invalid IR {e} (a bug in Salt)"))?;
     let opts = RunOptions {
         quantize_filter_weights: quantize,
         ..RunOptions::default()

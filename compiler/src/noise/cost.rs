@@ -20,29 +20,12 @@ pub fn cost(f: &Function) -> Cost {
     let mut c = Cost::default();
     for (_, e) in f.body.exprs().iter() {
         match e.expr {
-            Expr::Float(_)
-            | Expr::Int(_)
-            | Expr::Bool(_)
-            | Expr::Str(_)
-            | Expr::Input(_)
-            | Expr::PointId
-            | Expr::Extract(..) => {}
             Expr::Table(..) => c.table_lookups += 1,
             Expr::NoiseTexel { .. } | Expr::NoiseSample { .. } | Expr::ImageTexel { .. } => {
                 c.texture_fetches += 1
             }
-            Expr::Compose(_)
-            | Expr::Splat(..)
-            | Expr::Load(_)
-            | Expr::LoadElem(..)
-            | Expr::Unary(..)
-            | Expr::Binary(..)
-            | Expr::Select { .. }
-            | Expr::Math(..)
-            | Expr::Convert(..)
-            | Expr::Call(..)
-            | Expr::ImageSize { .. }
-            | Expr::Deriv { .. } => c.alu += 1,
+            _ if e.expr.is_alu() => c.alu += 1,
+            _ => {}
         }
     }
     c

@@ -20,6 +20,18 @@ pub fn eval_kernel(spec: &spec::Spec, kind: NoiseKind, dim: usize) -> Kernel {
     eval_kernel_with(spec, kind, dim, true)
 }
 
+/// [`eval_kernel`] optimized at `level` (an error is a bug in a pass).
+pub fn eval_kernel_at(
+    spec: &spec::Spec,
+    kind: NoiseKind,
+    dim: usize,
+    level: crate::ir::opt::OptLevel,
+) -> Result<Kernel, crate::ir::validate::ValidationError> {
+    let mut k = eval_kernel(spec, kind, dim);
+    crate::ir::opt::optimize(&mut k, level)?;
+    Ok(k)
+}
+
 /// [`eval_kernel`] of the unscaled lattice sum when `scaled` is false.
 pub fn eval_kernel_with(spec: &spec::Spec, kind: NoiseKind, dim: usize, scaled: bool) -> Kernel {
     let mut b = Builder::new(format!("eval_{}_{dim}", spec.ident()));

@@ -14,7 +14,7 @@
 //!   changes nothing (at most [`MAX_ROUNDS`]).
 //!
 //! Helper functions (noise expansions, tangent twins) are optimized the
-//! same way, each on its own.
+//! same way, each on its own, in the same rounds as the kernel.
 
 mod dce;
 mod fold;
@@ -22,7 +22,7 @@ mod rules;
 mod simplify;
 
 use super::validate::{validate, Stage, ValidationError};
-use super::{Expr, Kernel};
+use super::{Expr, Expression, Handle, Kernel};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -189,70 +189,16 @@ pub fn optimize(k: &mut Kernel, level: OptLevel) -> Result<Report, ValidationErr
     let mut simplified = Counts::default();
     let mut dead = Counts::default();
     let mut out = k.clone();
-    optimize_body(
-        &mut out,
-        None,
-        level,
-        &mut simplified,
-        &mut dead,
-        &mut report.rounds,
-    )?;
-    report.passes = vec![("simplify", simplified), ("dead code", dead)];
-    report.after = Size::of(&out);
-    *k = out;
-    Ok(report)
-}
-
-/// Optimizes a kernel or helper body (and its own helpers) in place.
-fn optimize_body(
-    k: &mut Kernel,
-    mut result: Option<super::Handle<super::Expression>>,
-    level: OptLevel,
-    simplified: &mut Counts,
-    dead: &mut Counts,
-    rounds: &mut usize,
-) -> Result<(), ValidationError> {
-    for i in 0..k.functions.len() {
-        // A helper that calls helpers is typed against the top-level
-        // kernel's functions, which its own builder lacks: left as it is.
-        let calls = k.functions[i]
-            .body
-            .exprs
-            .iter()
-            .any(|(_, e)| matches!(e.expr, Expr::Call(..)));
-        if calls {
-            continue;
-        }
-        let mut f = k.functions[i].clone();
-        let mut r = Some(f.result);
-        let mut body = f.body;
-        optimize_body_with(&mut body, &mut r, level, simplified, dead, rounds)?;
-        f.body = body;
-        f.result = r.expect("a helper keeps its result");
-        k.functions[i] = f;
-    }
-    optimize_body_with(k, &mut result, level, simplified, dead, rounds)
-}
-
-fn optimize_body_with(
-    k: &mut Kernel,
-    result: &mut Option<super::Handle<super::Expression>>,
-    level: OptLevel,
-    simplified: &mut Counts,
-    dead: &mut Counts,
-    rounds: &mut usize,
-) -> Result<(), ValidationError> {
     let max_rounds = if level == OptLevel::O2 { MAX_ROUNDS } else { 1 };
+    let merge = level == OptLevel::O2;
     for round in 0..max_rounds {
-        let mut s = Counts::default();
-        let mut d = Counts::default();
-        let (next, r) = simplify::run(std::mem::take(k), *result, level == OptLevel::O2, &mut s);
-        validate(&next, Stage::Final)?;
-        let (next, r) = dce::run(next, r, &mut d);
-        validate(&next, Stage::Final)?;
-        *k = next;
-        *result = r;
-        *rounds = (*rounds).max(round + 1);
+        let s = each_body(&mut out, |body, result, counts| {
+            simplify::run(body, result, merge, counts)
+        });
+        validate(&out, Stage::Final)?;
+        let d = each_body(&mut out, dce::run);
+        validate(&out, Stage::Final)?;
+        report.rounds = round + 1;
         let changed = s.total() + d.total() > 0;
         simplified.merge(&s);
         dead.merge(&d);
@@ -260,5 +206,37 @@ fn optimize_body_with(
             break;
         }
     }
-    Ok(())
+    report.passes = vec![("simplify", simplified), ("dead code", dead)];
+    report.after = Size::of(&out);
+    *k = out;
+    Ok(report)
+}
+
+/// kernel's own body; the rewrites it counted.
+fn each_body(
+    k: &mut Kernel,
+    mut pass: impl FnMut(
+        Kernel,
+        Option<Handle<Expression>>,
+        &mut Counts,
+    ) -> (Kernel, Option<Handle<Expression>>),
+) -> Counts {
+    let mut counts = Counts::default();
+    for f in &mut k.functions {
+        // A helper that calls helpers is typed against the top-level
+        // kernel's functions, which its own builder lacks: left as it is.
+        if f.body
+            .exprs
+            .iter()
+            .any(|(_, e)| matches!(e.expr, Expr::Call(..)))
+        {
+            continue;
+        }
+        let (body, result) = pass(std::mem::take(&mut f.body), Some(f.result), &mut counts);
+        f.body = body;
+        f.result = result.expect("a helper keeps its value");
+    }
+    let (body, _) = pass(std::mem::take(k), None, &mut counts);
+    *k = body;
+    counts
 }
