@@ -439,6 +439,19 @@ fn render_debug_and_bench_rib_scenes() {
         "{csv}"
     );
     assert!(row[10].parse::<f64>().unwrap() > 0.0, "{csv}");
+    // Specialization on (-O2) and off (-O0): fewer operations, and never
+    // slower beyond this machine's noise.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        let i = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}: {csv}"));
+        row[i].parse::<f64>().unwrap()
+    };
+    assert!(col("kernel_ops") < col("kernel_ops_off"), "{csv}");
+    assert!(col("shade_off_ms") > 0.0, "{csv}");
+    assert!(col("specialization_speedup") >= 0.9, "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -176,7 +176,8 @@ function finish(path) {
 }
 
 // Binds the packed frame as `salt render` binds a kernel (bindings 0-5:
-// info, inputs, uniforms, outputs, point ids, status), runs it, and
+// info, inputs, uniforms, outputs, point ids, status; then the constant
+// tables at `table_binding` when the kernel has them), runs it, and
 // resolves Ci/Oi into the canvas as the renderer does. Returns an error
 // text, or null on success.
 async function shadeOnWebGPU(device, data) {
@@ -194,18 +195,19 @@ async function shadeOnWebGPU(device, data) {
   const uniforms = take(header.uniform_count, Float32Array);
   const ids = take(n, Uint32Array);
   const pixels = take(n, Uint32Array);
+  const tables = take(header.table_count, Uint32Array);
   const wg = header.workgroup_size;
   const groups = Math.max(1, Math.ceil(n / wg));
 
   device.pushErrorScope("validation");
   const module = device.createShaderModule({ code: header.wgsl });
   const entry = (binding, type) => ({ binding, visibility: GPUShaderStage.COMPUTE, buffer: { type } });
-  const layout = device.createBindGroupLayout({
-    entries: [
-      entry(0, "uniform"), entry(1, "read-only-storage"), entry(2, "read-only-storage"),
-      entry(3, "storage"), entry(4, "read-only-storage"), entry(5, "storage"),
-    ],
-  });
+  const layoutEntries = [
+    entry(0, "uniform"), entry(1, "read-only-storage"), entry(2, "read-only-storage"),
+    entry(3, "storage"), entry(4, "read-only-storage"), entry(5, "storage"),
+  ];
+  if (header.table_binding !== null) layoutEntries.push(entry(header.table_binding, "read-only-storage"));
+  const layout = device.createBindGroupLayout({ entries: layoutEntries });
   const pipeline = device.createComputePipeline({
     layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }),
     compute: { module, entryPoint: "main" },
@@ -227,10 +229,11 @@ async function shadeOnWebGPU(device, data) {
   const statusB = buffer(new Uint32Array(Math.max(4, n)), S.STORAGE | S.COPY_SRC);
   const readOut = device.createBuffer({ size: outBytes, usage: S.MAP_READ | S.COPY_DST });
   const readStatus = device.createBuffer({ size: Math.max(16, 4 * n), usage: S.MAP_READ | S.COPY_DST });
-  const group = device.createBindGroup({
-    layout,
-    entries: [info, inB, uniB, outB, idB, statusB].map((b, i) => ({ binding: i, resource: { buffer: b } })),
-  });
+  const groupEntries = [info, inB, uniB, outB, idB, statusB].map((b, i) => ({ binding: i, resource: { buffer: b } }));
+  if (header.table_binding !== null) {
+    groupEntries.push({ binding: header.table_binding, resource: { buffer: buffer(tables, S.STORAGE) } });
+  }
+  const group = device.createBindGroup({ layout, entries: groupEntries });
   const enc = device.createCommandEncoder();
   const pass = enc.beginComputePass();
   pass.setPipeline(pipeline);

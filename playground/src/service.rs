@@ -8,6 +8,7 @@
 
 use salt_compiler::ast::{ExprKind, Item, UnOp};
 use salt_compiler::diag::{Diagnostic, Severity, SourceMap};
+use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::lower::{ParamValue, SceneQueries};
 use salt_compiler::preprocess::IncludeResolver;
 use salt_compiler::source::SourceError;
@@ -105,7 +106,14 @@ impl Job {
     }
 
     fn compile(&self) -> Compilation {
+        self.compile_at(OptLevel::default())
+    }
+
+    /// The compilation at optimization level `level` (the debugger traces
+    /// the kernel as lowered, `-O0`, as `salt debug` does).
+    fn compile_at(&self, level: OptLevel) -> Compilation {
         let mut opts = CompileOptions::default();
+        opts.lower.opt_level = level;
         opts.lower.params = self.params.clone();
         opts.lower.queries = SceneQueries::default_scene(self.width, self.height);
         salt_compiler::compile_with(SOURCE_NAME, &self.source, &opts, &StdlibOnly)
@@ -200,8 +208,8 @@ fn sliders(c: &Compilation) -> Vec<Value> {
 }
 
 /// Compiled and checked to be a surface shader, or the reply to send.
-fn surface(job: &Job) -> Result<Compilation, Reply> {
-    let c = job.compile();
+fn surface(job: &Job, level: OptLevel) -> Result<Compilation, Reply> {
+    let c = job.compile_at(level);
     if !c.ok() {
         return Err(Reply::json(
             422,
@@ -223,8 +231,11 @@ fn surface(job: &Job) -> Result<Compilation, Reply> {
 
 /// A surface shader on the default scene's sphere: the compilation, the
 /// scene and its shading points (one sample per pixel).
-fn on_sphere(job: &Job) -> Result<(Compilation, Scene, render::ShadingPoints), Reply> {
-    let c = surface(job)?;
+fn on_sphere(
+    job: &Job,
+    level: OptLevel,
+) -> Result<(Compilation, Scene, render::ShadingPoints), Reply> {
+    let c = surface(job, level)?;
     let scene = Scene::new(Primitive::Sphere);
     let pts = render::shading_points(&scene, job.width, job.height, 1);
     Ok((c, scene, pts))
@@ -266,7 +277,7 @@ pub fn compile(job: &Job) -> Reply {
 
 /// The default scene (a sphere) shaded with the interpreter, as PNG.
 pub fn render_png(job: &Job) -> Reply {
-    let (c, scene, pts) = match on_sphere(job) {
+    let (c, scene, pts) = match on_sphere(job, OptLevel::O2) {
         Ok(v) => v,
         Err(r) => return r,
     };
@@ -304,7 +315,7 @@ pub fn render_png(job: &Job) -> Reply {
 /// Kernels that sample textures are answered 409: the page falls back to
 /// the PNG.
 pub fn frame(job: &Job) -> Reply {
-    let (c, scene, pts) = match on_sphere(job) {
+    let (c, scene, pts) = match on_sphere(job, OptLevel::O2) {
         Ok(v) => v,
         Err(r) => return r,
     };
@@ -348,6 +359,8 @@ pub fn frame(job: &Job) -> Reply {
         "budget": LOOP_BUDGET,
         "ci": output("Ci"),
         "oi": output("Oi"),
+        "table_count": layout.tables.len(),
+        "table_binding": layout.table_binding,
     })
     .to_string();
     let mut body = Vec::with_capacity(header.len() + 4 * (inputs.len() + uniforms.len() + 2 * n));
@@ -365,6 +378,9 @@ pub fn frame(job: &Job) -> Reply {
     for p in &pts.pixel {
         body.extend_from_slice(&(*p as u32).to_le_bytes());
     }
+    for t in &layout.tables {
+        body.extend_from_slice(&t.to_le_bytes());
+    }
     Reply {
         status: 200,
         content_type: "application/octet-stream",
@@ -376,7 +392,7 @@ pub fn frame(job: &Job) -> Reply {
 /// The trace of pixel (x, y) as `salt debug --pixel --json` prints it,
 /// with where the first non-finite value appeared.
 pub fn debug(job: &Job, x: usize, y: usize) -> Reply {
-    let (c, scene, pts) = match on_sphere(job) {
+    let (c, scene, pts) = match on_sphere(job, OptLevel::O0) {
         Ok(v) => v,
         Err(r) => return r,
     };
@@ -469,7 +485,12 @@ mod tests {
         let data = (4 + len).div_ceil(4) * 4;
         let floats = header["input_components"].as_u64().unwrap() as usize * n
             + header["uniform_count"].as_u64().unwrap() as usize;
-        assert_eq!(r.body.len(), data + 4 * (floats + 2 * n));
+        let tables = header["table_count"].as_u64().unwrap() as usize;
+        assert!(
+            tables >= 256,
+            "noise() reads its permutation table: {tables} words"
+        );
+        assert_eq!(r.body.len(), data + 4 * (floats + 2 * n + tables));
         assert!(header["wgsl"].as_str().unwrap().contains("@compute"));
         let png = render_png(&j);
         assert_eq!(png.status, 200);

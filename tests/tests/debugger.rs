@@ -3,11 +3,13 @@
 //! `SALT_BLESS=1` rewrites them) and against the interpreter's own values,
 //! and `--nan` finding planted non-finite values at their line and column.
 
-use salt_compiler::{compile_source, CompileOptions};
+use salt_compiler::compile_source;
+use salt_compiler::ir::opt::OptLevel;
 use salt_runtime::debug::{self, PixelTrace};
 use salt_runtime::interp::{RunOptions, TraceEvent};
 use salt_runtime::render::{shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
+use salt_tests::options_at;
 use std::path::Path;
 
 const SIZE: usize = 32;
@@ -18,7 +20,8 @@ fn compile(path: &Path) -> salt_compiler::Compilation {
     // tests) keeps the snapshots independent of the checkout; includes
     // are found beside it.
     let name = format!("debug/{}", path.file_name().unwrap().to_string_lossy());
-    let c = compile_source(&name, &text, &CompileOptions::default());
+    // The debugger traces the kernel as lowered (`salt debug` is -O0).
+    let c = compile_source(&name, &text, &options_at(OptLevel::O0));
     assert!(c.ok(), "{}", c.render_diagnostics());
     c
 }
@@ -132,7 +135,7 @@ fn nan_search_finds_the_planted_expression() {
         let src = format!(
             "surface nan() {{\n    float a = s * 2;\n    float b = a - 1;\n    if (b > 0.5)\n        a = {expr};\n    Ci = color(a, b, 0);\n    Oi = 1;\n}}\n"
         );
-        let c = compile_source("nan.sl", &src, &CompileOptions::default());
+        let c = compile_source("nan.sl", &src, &options_at(OptLevel::O0));
         let k = &c.shader.as_ref().unwrap().kernel;
         let scene = Scene::new(Primitive::Plane);
         let pts = shading_points(&scene, SIZE, SIZE, 1);

@@ -32,29 +32,21 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (_e13 >= _e11) {
         return;
     }
-    v_Ci = vec3(0f);
-    let _e20 = info.n;
-    let _e24 = point;
-    let _e28 = inputs[((0u * _e20) + _e24)];
-    v_s = _e28;
-    let _e32 = info.n;
-    let _e36 = point;
-    let _e40 = inputs[((1u * _e32) + _e36)];
-    v_t = _e40;
-    v_Kd = 0.5f;
-    let _e45 = v_s;
-    let _e47 = v_Kd;
-    let _e50 = v_t;
-    let _e54 = v_s;
-    v_Ci = vec3<f32>((_e45 * _e47), (_e50 + 1f), (_e54 - (0.25f * floor((_e54 / 0.25f)))));
-    let _e63 = v_Ci;
-    let _e67 = info.n;
-    let _e71 = point;
-    outputs[((0u * _e67) + _e71)] = _e63.x;
-    let _e78 = info.n;
-    let _e82 = point;
-    outputs[((1u * _e78) + _e82)] = _e63.y;
-    let _e89 = info.n;
-    let _e93 = point;
-    outputs[((2u * _e89) + _e93)] = _e63.z;
+    let _e17 = info.n;
+    let _e21 = point;
+    let _e25 = inputs[((0u * _e17) + _e21)];
+    let _e28 = info.n;
+    let _e32 = point;
+    let _e36 = inputs[((1u * _e28) + _e32)];
+    v_Ci = vec3<f32>((_e25 * 0.5f), (_e36 + 1f), (_e25 - (0.25f * floor((_e25 / 0.25f)))));
+    let _e49 = v_Ci;
+    let _e53 = info.n;
+    let _e57 = point;
+    outputs[((0u * _e53) + _e57)] = _e49.x;
+    let _e64 = info.n;
+    let _e68 = point;
+    outputs[((1u * _e64) + _e68)] = _e49.y;
+    let _e75 = info.n;
+    let _e79 = point;
+    outputs[((2u * _e75) + _e79)] = _e49.z;
 }

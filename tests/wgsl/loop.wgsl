@@ -35,43 +35,40 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     v_Ci = vec3(0f);
     v_i = 0f;
     v_sum = 0f;
-    v_i = 0f;
     loop {
-        let _e25 = salt_iterations;
-        let _e27 = (_e25 + 1u);
-        salt_iterations = _e27;
-        let _e30 = info.budget;
-        if (_e27 > _e30) {
-            let _e34 = point;
-            status[_e34] = 1u;
+        let _e21 = salt_iterations;
+        let _e23 = (_e21 + 1u);
+        salt_iterations = _e23;
+        let _e26 = info.budget;
+        if (_e23 > _e26) {
+            let _e30 = point;
+            status[_e30] = 1u;
             break;
         }
-        let _e38 = v_i;
-        if !((_e38 < 4f)) {
+        let _e34 = v_i;
+        if !((_e34 < 4f)) {
             break;
         }
-        let _e43 = v_i;
-        if (_e43 == 2f) {
+        if (_e34 == 2f) {
             continue;
         }
-        let _e47 = v_sum;
-        let _e49 = v_i;
-        v_sum = (_e47 + _e49);
+        let _e41 = v_sum;
+        v_sum = (_e41 + _e34);
         continuing {
-            let _e53 = v_i;
-            v_i = (_e53 + 1f);
+            let _e45 = v_i;
+            v_i = (_e45 + 1f);
         }
     }
-    let _e58 = v_sum;
-    v_Ci = vec3(_e58);
-    let _e62 = v_Ci;
-    let _e66 = info.n;
-    let _e70 = point;
-    outputs[((0u * _e66) + _e70)] = _e62.x;
-    let _e77 = info.n;
-    let _e81 = point;
-    outputs[((1u * _e77) + _e81)] = _e62.y;
-    let _e88 = info.n;
-    let _e92 = point;
-    outputs[((2u * _e88) + _e92)] = _e62.z;
+    let _e50 = v_sum;
+    v_Ci = vec3(_e50);
+    let _e54 = v_Ci;
+    let _e58 = info.n;
+    let _e62 = point;
+    outputs[((0u * _e58) + _e62)] = _e54.x;
+    let _e69 = info.n;
+    let _e73 = point;
+    outputs[((1u * _e69) + _e73)] = _e54.y;
+    let _e80 = info.n;
+    let _e84 = point;
+    outputs[((2u * _e80) + _e84)] = _e54.z;
 }

@@ -5,6 +5,13 @@
 //! Shading is the median of 3 runs after one warm-up, so GPU pipelines
 //! are built outside the timing; the GPU figure is wall clock around
 //! upload, dispatch and readback.
+//!
+//! Specialization is measured per scene: the kernels optimized as
+//! compiled by default (`-O2`: "on") and as lowered (`-O0`: "off"), their
+//! operation counts and shading times on the same shading points. Both
+//! fold the scene's parameter values and coordinate systems as constants
+//! (Salt has no parameters-as-uniforms mode), so "off" is the optimizer
+//! off.
 
 use salt_compiler::diag::SourceMap;
 use salt_runtime::api::Backend;
@@ -27,10 +34,36 @@ pub struct SceneRow {
     pub objects: usize,
     /// IR expressions over all the scene's kernels.
     pub kernel_exprs: usize,
+    /// Operations over all the kernels and their helpers, at `-O2` and at
+    /// `-O0` ([`salt_compiler::ir::opt::Size`]).
+    pub kernel_ops: usize,
+    pub kernel_ops_off: usize,
     pub compile_ms: f64,
     pub visibility_ms: f64,
     pub shade_ms: f64,
     pub shade_min_ms: f64,
+    /// The median shading time of the `-O0` kernels.
+    pub shade_off_ms: f64,
+}
+
+/// The median of 3 timed runs of `f` after one warm-up.
+fn median_ms<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<(f64, f64), E> {
+    f()?;
+    let mut times = Vec::new();
+    for _ in 0..3 {
+        let t = Instant::now();
+        f()?;
+        times.push(ms(t));
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((times[1], times[0]))
+}
+
+fn ops(cs: &rib_render::CompiledScene) -> usize {
+    cs.kernels
+        .iter()
+        .map(|k| salt_compiler::ir::opt::Size::of(k).ops)
+        .sum()
 }
 
 fn ms(t: Instant) -> f64 {
@@ -58,6 +91,12 @@ pub fn run(
         let cs =
             rib_render::compile_scene(scene, path, sources, opts).map_err(|(s, d)| d.render(&s))?;
         let compile_ms = ms(t);
+        let mut off_opts = opts.clone();
+        off_opts.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
+        let mut sources = SourceMap::new();
+        let (scene, _) = rib::read(&mut sources, &path.display().to_string(), &text);
+        let off = rib_render::compile_scene(scene, path, sources, &off_opts)
+            .map_err(|(s, d)| d.render(&s))?;
         let t = Instant::now();
         // One tile of the whole frame: visibility and shading timed apart.
         let frame = salt_runtime::render::Window::full(cs.scene.width, cs.scene.height);
@@ -73,15 +112,12 @@ pub fn run(
             backends.push(("gpu", g.adapter.name.clone(), Backend::Gpu(g)));
         }
         for (name, device, backend) in backends {
-            rib_render::shade(&cs, &points, backend).map_err(crate::scene_error)?;
-            let mut times: Vec<f64> = (0..3)
-                .map(|_| {
-                    let t = Instant::now();
-                    rib_render::shade(&cs, &points, backend).map(|_| ms(t))
-                })
-                .collect::<Result<_, _>>()
-                .map_err(crate::scene_error)?;
-            times.sort_by(f64::total_cmp);
+            let shade = |cs: &rib_render::CompiledScene| {
+                median_ms(|| rib_render::shade(cs, &points, backend).map(|_| ()))
+                    .map_err(crate::scene_error)
+            };
+            let (shade_ms, shade_min_ms) = shade(&cs)?;
+            let (shade_off_ms, _) = shade(&off)?;
             rows.push(SceneRow {
                 scene: path
                     .file_stem()
@@ -94,10 +130,13 @@ pub fn run(
                 points: points.iter().map(|p| p.hits.len()).sum(),
                 objects: cs.kernels.len(),
                 kernel_exprs: cs.kernels.iter().map(|k| k.exprs().len()).sum(),
+                kernel_ops: ops(&cs),
+                kernel_ops_off: ops(&off),
                 compile_ms,
                 visibility_ms,
-                shade_ms: times[1],
-                shade_min_ms: times[0],
+                shade_ms,
+                shade_min_ms,
+                shade_off_ms,
             });
         }
     }
@@ -107,11 +146,11 @@ pub fn run(
 /// The rows as CSV (with shading points per second).
 pub fn csv(rows: &[SceneRow]) -> String {
     let mut out = String::from(
-        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s\n",
+        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0}\n",
+            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3}\n",
             r.scene,
             r.backend,
             r.device.replace(',', ";"),
@@ -125,6 +164,10 @@ pub fn csv(rows: &[SceneRow]) -> String {
             r.shade_ms,
             r.shade_min_ms,
             r.points as f64 / (r.shade_ms / 1e3),
+            r.kernel_ops,
+            r.kernel_ops_off,
+            r.shade_off_ms,
+            r.shade_off_ms / r.shade_ms,
         ));
     }
     out

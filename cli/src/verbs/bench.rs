@@ -21,19 +21,31 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
     std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
         .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
     eprintln!(
-        "{:<10} {:<7} {:>9} {:>10} {:>12} {:>10} {:>12}",
-        "scene", "backend", "points", "compile ms", "visibility ms", "shade ms", "points/s"
+        "{:<10} {:<7} {:>9} {:>10} {:>12} {:>10} {:>12} {:>14} {:>12} {:>8}",
+        "scene",
+        "backend",
+        "points",
+        "compile ms",
+        "visibility ms",
+        "shade ms",
+        "points/s",
+        "ops -O0 -> -O2",
+        "-O0 shade ms",
+        "speed-up"
     );
     for r in &rows {
         eprintln!(
-            "{:<10} {:<7} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0}",
+            "{:<10} {:<7} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
             r.scene,
             r.backend,
             r.points,
             r.compile_ms,
             r.visibility_ms,
             r.shade_ms,
-            r.points as f64 / (r.shade_ms / 1e3)
+            r.points as f64 / (r.shade_ms / 1e3),
+            format!("{} -> {}", r.kernel_ops_off, r.kernel_ops),
+            r.shade_off_ms,
+            r.shade_off_ms / r.shade_ms
         );
     }
     eprintln!("wrote {}", file.display());

@@ -205,7 +205,9 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
         label: Some("salt kernel"),
         entries: &bind_group_layout_entries(layout, false),
     });
-    let entries: Vec<wgpu::BindGroupEntry> = buffers
+    // The noise tables, uploaded once per kernel (bound after the images).
+    let tables = init("tables", bytemuck::cast_slice(&layout.tables), storage);
+    let mut entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
         .enumerate()
         .map(|(i, b)| wgpu::BindGroupEntry {
@@ -213,6 +215,12 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
             resource: b.as_entire_binding(),
         })
         .collect();
+    if let Some(binding) = layout.table_binding {
+        entries.push(wgpu::BindGroupEntry {
+            binding,
+            resource: tables.as_entire_binding(),
+        });
+    }
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("salt kernel"),
         layout: &bgl,

@@ -62,6 +62,55 @@ struct Pipeline {
     pipeline: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
     textures: Vec<(wgpu::TextureView, wgpu::Sampler)>,
+    /// The kernel's constant tables ([`Layout::tables`]), uploaded once.
+    tables: Option<wgpu::Buffer>,
+    /// The dispatch buffers, kept from one dispatch to the next (and
+    /// replaced by larger ones when a batch outgrows them); the lock also
+    /// serializes dispatches of the pipeline.
+    buffers: Mutex<Buffers>,
+}
+
+/// One buffer of a [`Buffers`] set, with its size in bytes.
+type Slot = Option<(wgpu::Buffer, u64)>;
+
+/// The buffers a dispatch binds or reads back.
+#[derive(Default)]
+struct Buffers {
+    info: Slot,
+    inputs: Slot,
+    uniforms: Slot,
+    outputs: Slot,
+    point_ids: Slot,
+    status: Slot,
+    readback: Slot,
+    status_readback: Slot,
+}
+
+/// The buffer in `slot`, made (or made again, larger) when it holds fewer
+/// than `size` bytes. Sizes grow to a power of two (at least 256 bytes,
+/// and no more than `cap` unless `size` is), so batches of similar sizes
+/// share buffers; every size is a multiple of 8 (wgpu's map alignment).
+fn ensure<'s>(
+    d: &wgpu::Device,
+    slot: &'s mut Slot,
+    label: &str,
+    size: u64,
+    cap: u64,
+    usage: wgpu::BufferUsages,
+) -> &'s wgpu::Buffer {
+    let size = size.next_multiple_of(8);
+    if slot.as_ref().is_none_or(|(_, have)| *have < size) {
+        let rounded = size.max(256).next_power_of_two();
+        let size = if rounded > cap { size } else { rounded };
+        let b = d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        });
+        *slot = Some((b, size));
+    }
+    &slot.as_ref().expect("made above").0
 }
 
 /// A wgpu device and the pipelines made on it.
@@ -204,10 +253,20 @@ impl Gpu {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Internal(format!("{e}\n--- WGSL ---\n{}", m.wgsl)));
         }
+        let tables = (!m.layout.tables.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("salt tables"),
+                    contents: bytemuck::cast_slice(&m.layout.tables),
+                    usage: wgpu::BufferUsages::STORAGE,
+                })
+        });
         let p = Arc::new(Pipeline {
             pipeline,
             layout,
             textures,
+            tables,
+            buffers: Mutex::new(Buffers::default()),
         });
         self.pipelines
             .lock()
@@ -378,51 +437,94 @@ impl Gpu {
         budget: u32,
     ) -> Result<Vec<f32>, GpuError> {
         let d = &self.device;
+        let q = &self.queue;
         let workgroups = n.div_ceil(layout.workgroup_size as usize) as u32;
-        let info = [n as u32, workgroups * layout.workgroup_size, budget];
-        let buf = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
-            let mut v = bytes.to_vec();
-            v.resize(v.len().max(16), 0);
-            d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: &v,
-                usage,
-            })
-        };
+        let info = [n as u32, workgroups * layout.workgroup_size, budget, 0];
+        let mut guard = p
+            .buffers
+            .lock()
+            .map_err(|_| GpuError::Internal("dispatch buffers poisoned".into()))?;
+        let bufs = &mut *guard;
         let storage = wgpu::BufferUsages::STORAGE;
+        let copy_dst = wgpu::BufferUsages::COPY_DST;
+        let cap = self.max_binding;
         let scope = d.push_error_scope(wgpu::ErrorFilter::Validation);
-        let info_b = buf(
+        // Uploads the bytes into a buffer at least as large (bindings see
+        // the whole buffer; the kernel reads only what `info.n` covers).
+        let upload = |slot: &mut Slot, label: &str, bytes: &[u8], usage| {
+            let b = ensure(d, slot, label, bytes.len() as u64, cap, usage | copy_dst);
+            if !bytes.is_empty() {
+                q.write_buffer(b, 0, bytes);
+            }
+        };
+        upload(
+            &mut bufs.info,
             "info",
             bytemuck::cast_slice(&info),
             wgpu::BufferUsages::UNIFORM,
         );
-        let in_b = buf("inputs", bytemuck::cast_slice(inputs), storage);
-        let uni_b = buf("uniforms", bytemuck::cast_slice(uniforms), storage);
-        let out_size = (4 * layout.output_components as u64 * n as u64).max(16);
-        let out_b = d.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("outputs"),
-            size: out_size,
-            usage: storage | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let ids_b = buf("point_ids", bytemuck::cast_slice(ids), storage);
-        let status_b = buf(
-            "status",
-            &vec![0u8; 4 * n],
-            storage | wgpu::BufferUsages::COPY_SRC,
+        upload(
+            &mut bufs.inputs,
+            "inputs",
+            bytemuck::cast_slice(inputs),
+            storage,
         );
-        let read_b = d.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: out_size,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let status_read = d.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("status readback"),
-            size: (4 * n as u64).max(16),
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        upload(
+            &mut bufs.uniforms,
+            "uniforms",
+            bytemuck::cast_slice(uniforms),
+            storage,
+        );
+        upload(
+            &mut bufs.point_ids,
+            "point_ids",
+            bytemuck::cast_slice(ids),
+            storage,
+        );
+        let out_size = (4 * layout.output_components as u64 * n as u64).max(16);
+        let status_size = (4 * n as u64).max(16);
+        let copy_src = wgpu::BufferUsages::COPY_SRC;
+        let read = wgpu::BufferUsages::MAP_READ | copy_dst;
+        ensure(
+            d,
+            &mut bufs.outputs,
+            "outputs",
+            out_size,
+            cap,
+            storage | copy_src,
+        );
+        ensure(
+            d,
+            &mut bufs.status,
+            "status",
+            status_size,
+            cap,
+            storage | copy_src | copy_dst,
+        );
+        ensure(d, &mut bufs.readback, "readback", out_size, cap, read);
+        ensure(
+            d,
+            &mut bufs.status_readback,
+            "status readback",
+            status_size,
+            cap,
+            read,
+        );
+        fn get(slot: &Slot) -> &wgpu::Buffer {
+            &slot.as_ref().expect("ensured above").0
+        }
+        let (info_b, in_b, uni_b, out_b) = (
+            get(&bufs.info),
+            get(&bufs.inputs),
+            get(&bufs.uniforms),
+            get(&bufs.outputs),
+        );
+        let (ids_b, status_b, read_b, status_read) = (
+            get(&bufs.point_ids),
+            get(&bufs.status),
+            get(&bufs.readback),
+            get(&bufs.status_readback),
+        );
         let mut entries = vec![
             wgpu::BindGroupEntry {
                 binding: 0,
@@ -465,6 +567,12 @@ impl Gpu {
                 resource: wgpu::BindingResource::TextureView(view),
             });
         }
+        if let (Some(binding), Some(tables)) = (layout.table_binding, &p.tables) {
+            entries.push(wgpu::BindGroupEntry {
+                binding,
+                resource: tables.as_entire_binding(),
+            });
+        }
         let bg = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("salt"),
             layout: &p.layout,
@@ -473,6 +581,7 @@ impl Gpu {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("salt"),
         });
+        enc.clear_buffer(status_b, 0, Some(status_size));
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("salt"),
@@ -482,14 +591,14 @@ impl Gpu {
             pass.set_bind_group(0, &bg, &[]);
             pass.dispatch_workgroups(workgroups, 1, 1);
         }
-        enc.copy_buffer_to_buffer(&out_b, 0, &read_b, 0, out_size);
-        enc.copy_buffer_to_buffer(&status_b, 0, &status_read, 0, (4 * n as u64).max(16));
+        enc.copy_buffer_to_buffer(out_b, 0, read_b, 0, out_size);
+        enc.copy_buffer_to_buffer(status_b, 0, status_read, 0, status_size);
         self.queue.submit([enc.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Internal(e.to_string()));
         }
-        let out = self.read(&read_b)?;
-        let status: Vec<u32> = self.read_u32(&status_read)?;
+        let out = self.read(read_b, out_size)?;
+        let status: Vec<u32> = self.read_u32(status_read, status_size)?;
         // The first point's failure, if any; a loop past the budget.
         let failures = k.failures();
         if let Some(&code) = status.iter().take(n).find(|s| **s >= wgsl::FAIL_STATUS) {
@@ -510,9 +619,12 @@ impl Gpu {
         Ok(out[..layout.output_components as usize * n].to_vec())
     }
 
-    fn map(&self, b: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    /// The first `len` bytes of a readback buffer (whose size is a
+    /// multiple of 8, as mapping needs).
+    fn map(&self, b: &wgpu::Buffer, len: u64) -> Result<Vec<u8>, GpuError> {
         let (tx, rx) = std::sync::mpsc::channel();
-        b.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let mapped = len.next_multiple_of(8);
+        b.slice(..mapped).map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
         self.device
@@ -522,21 +634,21 @@ impl Gpu {
             .map_err(|e| GpuError::Internal(e.to_string()))?
             .map_err(|e| GpuError::Internal(e.to_string()))?;
         let view = b
-            .slice(..)
+            .slice(..mapped)
             .get_mapped_range()
             .map_err(|e| GpuError::Internal(e.to_string()))?;
-        let bytes = view.to_vec();
+        let bytes = view[..len as usize].to_vec();
         drop(view);
         b.unmap();
         Ok(bytes)
     }
 
-    fn read(&self, b: &wgpu::Buffer) -> Result<Vec<f32>, GpuError> {
-        Ok(bytemuck::pod_collect_to_vec(&self.map(b)?))
+    fn read(&self, b: &wgpu::Buffer, len: u64) -> Result<Vec<f32>, GpuError> {
+        Ok(bytemuck::pod_collect_to_vec(&self.map(b, len)?))
     }
 
-    fn read_u32(&self, b: &wgpu::Buffer) -> Result<Vec<u32>, GpuError> {
-        Ok(bytemuck::pod_collect_to_vec(&self.map(b)?))
+    fn read_u32(&self, b: &wgpu::Buffer, len: u64) -> Result<Vec<u32>, GpuError> {
+        Ok(bytemuck::pod_collect_to_vec(&self.map(b, len)?))
     }
 }
 
@@ -587,6 +699,9 @@ pub fn bind_group_layout_entries(
     }
     for i in 0..layout.images.len() as u32 {
         entries.push(entry(layout.image_binding + i, texture(false)));
+    }
+    if let Some(binding) = layout.table_binding {
+        entries.push(entry(binding, storage(true)));
     }
     entries
 }

@@ -217,8 +217,10 @@ impl FnBuilder<'_> {
                 r
             }
             Expr::Table(t, idx) => {
+                // tables[offset + wrap(idx)], bitcast from the u32 pattern.
                 let table = &self.k.tables()[*t as usize];
-                let (g, len) = mb.table(table);
+                let (g, offset) = mb.table_in_buffer(&table.name);
+                let len = table.data.len();
                 let i = self.value(*idx);
                 let i = if len.is_power_of_two() {
                     let m = self.lit_i(len as i32 - 1);
@@ -226,9 +228,29 @@ impl FnBuilder<'_> {
                 } else {
                     self.euclid_mod_const(i, len as i32)
                 };
+                let i = if offset == 0 {
+                    i
+                } else {
+                    let o = self.lit_i(offset as i32);
+                    self.bin(NB::Add, i, o)
+                };
+                let i = self.add(E::As {
+                    expr: i,
+                    kind: ScalarKind::Uint,
+                    convert: None,
+                });
                 let gp = self.add(E::GlobalVariable(g));
                 let a = self.add(E::Access { base: gp, index: i });
-                self.add(E::Load { pointer: a })
+                let bits = self.add(E::Load { pointer: a });
+                self.add(E::As {
+                    expr: bits,
+                    kind: if table.ty == Ty::Int {
+                        ScalarKind::Sint
+                    } else {
+                        ScalarKind::Float
+                    },
+                    convert: None,
+                })
             }
             Expr::NoiseTexel { texture, x, y } => {
                 let (tex, _, size) = mb.globals.textures[*texture as usize];

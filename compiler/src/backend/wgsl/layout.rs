@@ -22,6 +22,16 @@ pub struct Layout {
     pub noise_textures: u32,
     /// Binding of the first image.
     pub image_binding: u32,
+    /// The kernel's constant tables (permutations, gradients), each once
+    /// by name, as 32-bit patterns (`Int` tables as i32, `Float` tables
+    /// as f32), bound read-only at [`Layout::table_binding`]; the module
+    /// reads table t at its offset here.
+    pub tables: Vec<u32>,
+    /// Each table's name and offset in [`Layout::tables`].
+    pub table_offsets: Vec<(String, u32)>,
+    /// Binding of the tables buffer (after the images), when there are
+    /// tables.
+    pub table_binding: Option<u32>,
     /// Workgroup size of `main`.
     pub workgroup_size: u32,
 }
@@ -48,6 +58,29 @@ impl Layout {
         l.images = k.image_files().into_iter().map(|(file, _)| file).collect();
         l.noise_textures = k.noise_textures().len() as u32;
         l.image_binding = 6 + 2 * l.noise_textures;
+        let bodies = std::iter::once(k).chain(k.functions().iter().map(|f| &f.body));
+        for t in bodies.flat_map(|b| b.tables()) {
+            if l.table_offsets.iter().any(|(n, _)| *n == t.name) {
+                continue;
+            }
+            l.table_offsets
+                .push((t.name.clone(), l.tables.len() as u32));
+            l.tables.extend(t.data.iter().map(|v| match t.ty {
+                Ty::Float => (*v as f32).to_bits(),
+                _ => *v as i32 as u32,
+            }));
+        }
+        if !l.tables.is_empty() {
+            l.table_binding = Some(l.image_binding + l.images.len() as u32);
+        }
         l
+    }
+
+    /// The offset of table `name` in [`Layout::tables`].
+    pub fn table_offset(&self, name: &str) -> Option<u32> {
+        self.table_offsets
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, o)| *o)
     }
 }

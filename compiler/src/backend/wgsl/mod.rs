@@ -21,6 +21,7 @@
 //! | 5 | `var<storage, read_write> status: array<u32>` | per point: 0, 1 if a loop ran past the budget, [`FAIL_STATUS`] + k if the kernel's failure k ([`Kernel::failures`]) stopped it |
 //! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
 //! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`; `ir::library` filters it) |
+//! | 6 + 2T + I | `var<storage, read> salt_tables: array<u32>` | the constant tables, [`Layout::tables`] (only when the kernel has tables: [`Layout::table_binding`]) |
 //!
 //! [`Layout`] gives the offsets. Matrices follow RenderMan's row-vector
 //! convention: WGSL column j holds row j, so `M_wgsl * v` is `v * M`.

@@ -20,6 +20,8 @@ pub(super) struct Globals {
     pub(super) outputs: Option<Handle<GlobalVariable>>,
     pub(super) point_ids: Option<Handle<GlobalVariable>>,
     pub(super) status: Option<Handle<GlobalVariable>>,
+    /// The read-only buffer of every constant table.
+    pub(super) tables: Option<Handle<GlobalVariable>>,
     pub(super) textures: Vec<(Handle<GlobalVariable>, Handle<GlobalVariable>, u32)>,
     /// (string index, image) per image file.
     pub(super) images: Vec<(u32, Handle<GlobalVariable>)>,
@@ -30,6 +32,8 @@ pub(super) struct ModuleBuilder {
     pub(super) types: HashMap<&'static str, Handle<Type>>,
     pub(super) globals: Globals,
     pub(super) tables: HashMap<String, (Handle<GlobalVariable>, usize)>,
+    /// Offsets of the kernel's tables in the tables buffer, by name.
+    pub(super) table_offsets: HashMap<String, u32>,
     /// The bits of the kernel's constants that are not finite in f32, in
     /// the order of the `salt_nonfinite` table (see [`Self::nonfinite`]).
     pub(super) nonfinite: Vec<u32>,
@@ -59,6 +63,7 @@ impl ModuleBuilder {
             types: HashMap::new(),
             globals: Globals::default(),
             tables: HashMap::new(),
+            table_offsets: HashMap::new(),
             nonfinite: Vec::new(),
         }
     }
@@ -238,6 +243,26 @@ impl ModuleBuilder {
             );
             self.globals.images.push((*file, g));
         }
+        if let Some(binding) = layout.table_binding {
+            self.globals.tables = Some(self.global("salt_tables", read, binding, uarr));
+            self.table_offsets = layout.table_offsets.iter().cloned().collect();
+        }
+    }
+
+    /// Where table `name` lives: the tables buffer and the table's offset
+    /// in it.
+    pub(super) fn table_in_buffer(&self, name: &str) -> (Handle<GlobalVariable>, u32) {
+        let g = self
+            .globals
+            .tables
+            .expect("Layout::of gives a kernel with tables a tables buffer");
+        (
+            g,
+            *self
+                .table_offsets
+                .get(name)
+                .expect("Layout::of lists every table"),
+        )
     }
 
     /// The global of image file `strings[file]`.
