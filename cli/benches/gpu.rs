@@ -9,7 +9,11 @@
 //!   in WGSL with Salt's bindings, run by the same host code (its values
 //!   are checked against Salt's kernel first);
 //! - `marble1024/{gpu,interp}`: `examples/marble.sl` shading a 1024x1024
-//!   sphere (visibility excluded).
+//!   sphere (visibility excluded);
+//! - `tables4m/{storage,private}_{perlin02,perlin85}_3d`: the noise tables
+//!   in the read-only storage buffer and in private arrays, on the same
+//!   device and points (the runtime picks private arrays on a CPU adapter,
+//!   the buffer on a GPU).
 //!
 //! Without an adapter the GPU rows are skipped.
 
@@ -42,7 +46,7 @@ fn bench(c: &mut Criterion) {
             wgsl::emit(&r.shader.unwrap().kernel).unwrap()
         })
     });
-    let gpu = Gpu::new()
+    let mut gpu = Gpu::new()
         .map_err(|e| eprintln!("skipping GPU rows: {e}"))
         .ok();
     let pts = points();
@@ -115,6 +119,44 @@ fn bench(c: &mut Criterion) {
         b.iter(|| shade_interp::<f32>(&marble, &scene, &pts, &opts).unwrap())
     });
     g.finish();
+    if let Some(gpu) = gpu.as_mut() {
+        let pts = points();
+        let mut inputs = vec![0f32; 3 * N];
+        for (i, p) in pts.iter().enumerate() {
+            for c in 0..3 {
+                inputs[c * N + i] = p[c] as f32;
+            }
+        }
+        let ids: Vec<u32> = (0..N as u32).collect();
+        let batch = GpuBatch {
+            n: N,
+            inputs: &inputs,
+            uniforms: &[],
+            point_ids: &ids,
+            textures: None,
+        };
+        let mut g = c.benchmark_group("tables4m");
+        g.sample_size(10);
+        g.throughput(Throughput::Elements(N as u64));
+        let chosen = gpu.tables;
+        for name in ["perlin02", "perlin85"] {
+            let k = eval_kernel(&Spec::preset(name).unwrap(), NoiseKind::Snoise, 3);
+            let m = wgsl::emit(&k).unwrap();
+            for (label, placement) in [
+                ("storage", wgsl::TablePlacement::Storage),
+                ("private", wgsl::TablePlacement::Private),
+            ] {
+                gpu.tables = placement;
+                gpu.forget_pipelines();
+                g.bench_function(format!("{label}_{name}_3d"), |b| {
+                    b.iter(|| gpu.run(&k, &m, &batch, 1000).unwrap())
+                });
+            }
+        }
+        gpu.tables = chosen;
+        gpu.forget_pipelines();
+        g.finish();
+    }
     if let Some(gpu) = &gpu {
         let k = eval_kernel(&Spec::preset("perlin02").unwrap(), NoiseKind::Snoise, 3);
         let m = wgsl::emit(&k).unwrap();
@@ -139,11 +181,18 @@ fn handwritten(layout: &wgsl::Layout) -> wgsl::GpuModule {
     )
     .validate(&module)
     .unwrap();
+    // Its permutation is a private array: no tables buffer to bind.
+    let layout = wgsl::Layout {
+        tables: Vec::new(),
+        table_offsets: Vec::new(),
+        table_binding: None,
+        ..layout.clone()
+    };
     wgsl::GpuModule {
         module,
         info,
         wgsl: wgsl.to_string(),
-        layout: layout.clone(),
+        layout,
     }
 }
 

@@ -62,8 +62,10 @@ struct Pipeline {
     pipeline: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
     textures: Vec<(wgpu::TextureView, wgpu::Sampler)>,
-    /// The kernel's constant tables ([`Layout::tables`]), uploaded once.
+    /// The kernel's constant tables ([`Layout::tables`]), uploaded once,
+    /// and their binding (`None`: the module holds them in private arrays).
     tables: Option<wgpu::Buffer>,
+    table_binding: Option<u32>,
     /// The dispatch buffers, kept from one dispatch to the next (and
     /// replaced by larger ones when a batch outgrows them); the lock also
     /// serializes dispatches of the pipeline.
@@ -120,6 +122,10 @@ pub struct Gpu {
     pub adapter: wgpu::AdapterInfo,
     filterable_f32: bool,
     max_binding: u64,
+    /// Where this device's pipelines keep the constant tables: in private
+    /// arrays on a CPU adapter (measured faster on lavapipe), in the
+    /// storage buffer the module was emitted with otherwise.
+    pub tables: wgsl::TablePlacement,
     pipelines: Mutex<HashMap<String, Arc<Pipeline>>>,
 }
 
@@ -175,12 +181,18 @@ impl Gpu {
         })?;
         let max_binding =
             (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+        let tables = if info.device_type == wgpu::DeviceType::Cpu {
+            wgsl::TablePlacement::Private
+        } else {
+            wgsl::TablePlacement::Storage
+        };
         Ok(Gpu {
             device,
             queue,
             adapter: info,
             filterable_f32,
             max_binding,
+            tables,
             pipelines: Mutex::default(),
         })
     }
@@ -214,6 +226,17 @@ impl Gpu {
         {
             return Ok(p.clone());
         }
+        // The module with the tables where this device wants them (the
+        // cache stays keyed by the module the caller emitted).
+        let placed;
+        let m_key = m;
+        let m = if self.tables == wgsl::TablePlacement::Private && m.layout.table_binding.is_some()
+        {
+            placed = wgsl::emit_with(k, wgsl::TablePlacement::Private)?;
+            &placed
+        } else {
+            m
+        };
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = self
             .device
@@ -266,12 +289,13 @@ impl Gpu {
             layout,
             textures,
             tables,
+            table_binding: m.layout.table_binding,
             buffers: Mutex::new(Buffers::default()),
         });
         self.pipelines
             .lock()
             .map_err(|_| GpuError::Internal("pipeline cache poisoned".into()))?
-            .insert(m.wgsl.clone(), p.clone());
+            .insert(m_key.wgsl.clone(), p.clone());
         Ok(p)
     }
 
@@ -567,7 +591,7 @@ impl Gpu {
                 resource: wgpu::BindingResource::TextureView(view),
             });
         }
-        if let (Some(binding), Some(tables)) = (layout.table_binding, &p.tables) {
+        if let (Some(binding), Some(tables)) = (p.table_binding, &p.tables) {
             entries.push(wgpu::BindGroupEntry {
                 binding,
                 resource: tables.as_entire_binding(),

@@ -217,9 +217,7 @@ impl FnBuilder<'_> {
                 r
             }
             Expr::Table(t, idx) => {
-                // tables[offset + wrap(idx)], bitcast from the u32 pattern.
                 let table = &self.k.tables()[*t as usize];
-                let (g, offset) = mb.table_in_buffer(&table.name);
                 let len = table.data.len();
                 let i = self.value(*idx);
                 let i = if len.is_power_of_two() {
@@ -228,6 +226,15 @@ impl FnBuilder<'_> {
                 } else {
                     self.euclid_mod_const(i, len as i32)
                 };
+                let Some((g, offset)) = mb.table_in_buffer(&table.name) else {
+                    // A private array: table[wrap(idx)].
+                    let (g, _) = mb.table(table);
+                    let gp = self.add(E::GlobalVariable(g));
+                    let a = self.add(E::Access { base: gp, index: i });
+                    return Ok(self.add(E::Load { pointer: a }));
+                };
+                // The tables buffer: tables[offset + wrap(idx)], bitcast
+                // from the u32 pattern.
                 let i = if offset == 0 {
                     i
                 } else {

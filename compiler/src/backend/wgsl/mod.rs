@@ -72,10 +72,35 @@ pub struct GpuModule {
     pub layout: Layout,
 }
 
-/// Builds, validates and writes the module for a kernel.
+/// Where the constant tables (noise permutations and gradients) live.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TablePlacement {
+    /// One read-only storage buffer bound once ([`Layout::tables`]): what
+    /// GPUs want (a private array with an initializer is materialised per
+    /// invocation, spilled to local memory). [`emit`]'s choice.
+    #[default]
+    Storage,
+    /// `var<private>` arrays with initializers: faster on CPU Vulkan
+    /// drivers (lavapipe compiles them to constant arrays), so the runtime
+    /// uses them on a CPU adapter.
+    Private,
+}
+
+/// Builds, validates and writes the module for a kernel (tables in a
+/// storage buffer).
 pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
+    emit_with(k, TablePlacement::Storage)
+}
+
+/// [`emit`] with the tables where `placement` says.
+pub fn emit_with(k: &Kernel, placement: TablePlacement) -> Result<GpuModule, GpuError> {
     let mut b = ModuleBuilder::new();
-    let layout = Layout::of(k);
+    let mut layout = Layout::of(k);
+    if placement == TablePlacement::Private {
+        layout.tables.clear();
+        layout.table_offsets.clear();
+        layout.table_binding = None;
+    }
     b.declare_globals(k, &layout);
     b.collect_nonfinite(k);
     let mut functions = Vec::new();

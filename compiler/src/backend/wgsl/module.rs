@@ -249,20 +249,15 @@ impl ModuleBuilder {
         }
     }
 
-    /// Where table `name` lives: the tables buffer and the table's offset
-    /// in it.
-    pub(super) fn table_in_buffer(&self, name: &str) -> (Handle<GlobalVariable>, u32) {
-        let g = self
-            .globals
-            .tables
-            .expect("Layout::of gives a kernel with tables a tables buffer");
-        (
-            g,
-            *self
-                .table_offsets
-                .get(name)
-                .expect("Layout::of lists every table"),
-        )
+    /// Where table `name` lives when the tables are in a buffer: the
+    /// buffer and the table's offset in it (`None`: private arrays).
+    pub(super) fn table_in_buffer(&self, name: &str) -> Option<(Handle<GlobalVariable>, u32)> {
+        let g = self.globals.tables?;
+        let offset = self
+            .table_offsets
+            .get(name)
+            .expect("Layout::of lists every table");
+        Some((g, *offset))
     }
 
     /// The global of image file `strings[file]`.
