@@ -34,6 +34,27 @@ fn points() -> Vec<Vec<f64>> {
     salt_cli::bench::points(3, N, 9)
 }
 
+/// The points as the GPU's structure-of-arrays inputs, and their ids.
+fn soa(pts: &[Vec<f64>]) -> (Vec<f32>, Vec<u32>) {
+    let mut inputs = vec![0f32; 3 * N];
+    for (i, p) in pts.iter().enumerate() {
+        for c in 0..3 {
+            inputs[c * N + i] = p[c] as f32;
+        }
+    }
+    (inputs, (0..N as u32).collect())
+}
+
+fn batch<'a>(inputs: &'a [f32], ids: &'a [u32]) -> GpuBatch<'a> {
+    GpuBatch {
+        n: N,
+        inputs,
+        uniforms: &[],
+        point_ids: ids,
+        textures: None,
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let src = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -57,20 +78,8 @@ fn bench(c: &mut Criterion) {
         let k = eval_kernel(&Spec::preset(name).unwrap(), NoiseKind::Snoise, 3);
         if let Some(gpu) = &gpu {
             let m = wgsl::emit(&k).unwrap();
-            let mut inputs = vec![0f32; 3 * N];
-            for (i, p) in pts.iter().enumerate() {
-                for c in 0..3 {
-                    inputs[c * N + i] = p[c] as f32;
-                }
-            }
-            let ids: Vec<u32> = (0..N as u32).collect();
-            let batch = GpuBatch {
-                n: N,
-                inputs: &inputs,
-                uniforms: &[],
-                point_ids: &ids,
-                textures: None,
-            };
+            let (inputs, ids) = soa(&pts);
+            let batch = batch(&inputs, &ids);
             let salt = gpu.run(&k, &m, &batch, 1000).unwrap();
             g.bench_function(format!("gpu_{name}_3d"), |b| {
                 b.iter(|| gpu.run(&k, &m, &batch, 1000).unwrap())
@@ -120,21 +129,8 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
     if let Some(gpu) = gpu.as_mut() {
-        let pts = points();
-        let mut inputs = vec![0f32; 3 * N];
-        for (i, p) in pts.iter().enumerate() {
-            for c in 0..3 {
-                inputs[c * N + i] = p[c] as f32;
-            }
-        }
-        let ids: Vec<u32> = (0..N as u32).collect();
-        let batch = GpuBatch {
-            n: N,
-            inputs: &inputs,
-            uniforms: &[],
-            point_ids: &ids,
-            textures: None,
-        };
+        let (inputs, ids) = soa(&points());
+        let batch = batch(&inputs, &ids);
         let mut g = c.benchmark_group("tables4m");
         g.sample_size(10);
         g.throughput(Throughput::Elements(N as u64));

@@ -180,20 +180,10 @@ impl<'a> Rewriter<'a> {
                     let continuing = self.sub_block(continuing);
                     self.b.stmt(Stmt::Loop { body, continuing });
                 }
-                Stmt::Break | Stmt::Continue => self.b.stmt(s.clone()),
-                Stmt::Printf { format, args } => {
-                    let args = args.iter().map(|a| self.m(*a)).collect();
-                    self.b.stmt(Stmt::Printf {
-                        format: format.clone(),
-                        args,
-                    });
-                }
-                Stmt::Fail { message, at } => {
-                    let at = self.m(*at);
-                    self.b.stmt(Stmt::Fail {
-                        message: message.clone(),
-                        at,
-                    });
+                Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
+                    if let Some(s) = s.map_leaf(|h| self.m(h)) {
+                        self.b.stmt(s);
+                    }
                 }
             }
         }
@@ -682,30 +672,8 @@ fn needs(
     body: &Block,
     seeds: &[H],
 ) -> (Vec<bool>, std::collections::HashSet<Handle<Local>>) {
-    fn stores(b: &Block, out: &mut Vec<(Handle<Local>, H)>) {
-        for s in b {
-            match s {
-                Stmt::Store { local, value } | Stmt::StoreElem { local, value, .. } => {
-                    out.push((*local, *value))
-                }
-                Stmt::If { accept, reject, .. } => {
-                    stores(accept, out);
-                    stores(reject, out);
-                }
-                Stmt::Loop { body, continuing } => {
-                    stores(body, out);
-                    stores(continuing, out);
-                }
-                Stmt::Emit(..)
-                | Stmt::Break
-                | Stmt::Continue
-                | Stmt::Printf { .. }
-                | Stmt::Fail { .. } => {}
-            }
-        }
-    }
     let mut all_stores = Vec::new();
-    stores(body, &mut all_stores);
+    super::stores_in(body, &mut all_stores);
     let mut need = vec![false; exprs.len()];
     let mut locals = std::collections::HashSet::new();
     for s in seeds {

@@ -586,6 +586,58 @@ pub enum Stmt {
     },
 }
 
+impl Stmt {
+    /// A `break`, `continue`, `printf` or `Fail` with its operand handles
+    /// passed through `f` (what a rewriting pass copies as it is); `None`
+    /// for the other statements.
+    pub fn map_leaf(
+        &self,
+        mut f: impl FnMut(Handle<Expression>) -> Handle<Expression>,
+    ) -> Option<Stmt> {
+        match self {
+            Stmt::Break => Some(Stmt::Break),
+            Stmt::Continue => Some(Stmt::Continue),
+            Stmt::Printf { format, args } => Some(Stmt::Printf {
+                format: format.clone(),
+                args: args.iter().map(|a| f(*a)).collect(),
+            }),
+            Stmt::Fail { message, at } => Some(Stmt::Fail {
+                message: message.clone(),
+                at: f(*at),
+            }),
+            Stmt::Emit(..)
+            | Stmt::Store { .. }
+            | Stmt::StoreElem { .. }
+            | Stmt::If { .. }
+            | Stmt::Loop { .. } => None,
+        }
+    }
+}
+
+/// Every store of a block and its nested blocks: the local and the value.
+pub fn stores_in(b: &Block, out: &mut Vec<(Handle<Local>, Handle<Expression>)>) {
+    for s in b {
+        match s {
+            Stmt::Store { local, value } | Stmt::StoreElem { local, value, .. } => {
+                out.push((*local, *value))
+            }
+            Stmt::If { accept, reject, .. } => {
+                stores_in(accept, out);
+                stores_in(reject, out);
+            }
+            Stmt::Loop { body, continuing } => {
+                stores_in(body, out);
+                stores_in(continuing, out);
+            }
+            Stmt::Emit(..)
+            | Stmt::Break
+            | Stmt::Continue
+            | Stmt::Printf { .. }
+            | Stmt::Fail { .. } => {}
+        }
+    }
+}
+
 /// What a kernel input is. The runtime binds each kind in one place
 /// (`salt_runtime::kernel::bind`), so a kernel's interface is typed, not a
 /// naming convention.

@@ -280,21 +280,10 @@ impl Rebuild<'_, '_> {
                         continuing: ct,
                     });
                 }
-                Stmt::Break => self.b.stmt(Stmt::Break),
-                Stmt::Continue => self.b.stmt(Stmt::Continue),
-                Stmt::Printf { format, args } => {
-                    let args = args.iter().map(|a| self.m(*a)).collect();
-                    self.b.stmt(Stmt::Printf {
-                        format: format.clone(),
-                        args,
-                    });
-                }
-                Stmt::Fail { message, at } => {
-                    let at = self.m(*at);
-                    self.b.stmt(Stmt::Fail {
-                        message: message.clone(),
-                        at,
-                    });
+                Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
+                    if let Some(s) = s.map_leaf(|h| self.m(h)) {
+                        self.b.stmt(s);
+                    }
                 }
             }
         }

@@ -50,40 +50,18 @@ struct Simplify<'a, 'c> {
     counts: &'c mut Counts,
 }
 
-/// The locals a block stores to, nested blocks included.
-fn stored(b: &Block, out: &mut HashSet<Handle<Local>>) {
-    for s in b {
-        match s {
-            Stmt::Store { local, .. } | Stmt::StoreElem { local, .. } => {
-                out.insert(*local);
-            }
-            Stmt::If { accept, reject, .. } => {
-                stored(accept, out);
-                stored(reject, out);
-            }
-            Stmt::Loop { body, continuing } => {
-                stored(body, out);
-                stored(continuing, out);
-            }
-            Stmt::Emit(..)
-            | Stmt::Break
-            | Stmt::Continue
-            | Stmt::Printf { .. }
-            | Stmt::Fail { .. } => {}
-        }
-    }
-}
-
 impl Simplify<'_, '_> {
     fn m(&self, h: H) -> H {
         self.map[h.index()].expect("a validated kernel emits operands before their uses")
     }
 
+    /// Forgets the locals `blocks` store to.
     fn forget(&mut self, blocks: &[&Block]) {
-        let mut locals = HashSet::new();
+        let mut stores = Vec::new();
         for b in blocks {
-            stored(b, &mut locals);
+            super::super::stores_in(b, &mut stores);
         }
+        let locals: HashSet<Handle<Local>> = stores.into_iter().map(|(l, _)| l).collect();
         self.known.retain(|l, _| !locals.contains(l));
     }
 
@@ -218,21 +196,10 @@ impl Simplify<'_, '_> {
                         continuing: ct,
                     });
                 }
-                Stmt::Break => self.b.stmt(Stmt::Break),
-                Stmt::Continue => self.b.stmt(Stmt::Continue),
-                Stmt::Printf { format, args } => {
-                    let args = args.iter().map(|a| self.m(*a)).collect();
-                    self.b.stmt(Stmt::Printf {
-                        format: format.clone(),
-                        args,
-                    });
-                }
-                Stmt::Fail { message, at } => {
-                    let at = self.m(*at);
-                    self.b.stmt(Stmt::Fail {
-                        message: message.clone(),
-                        at,
-                    });
+                Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
+                    if let Some(s) = s.map_leaf(|h| self.m(h)) {
+                        self.b.stmt(s);
+                    }
                 }
             }
         }
