@@ -85,6 +85,16 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
             .iter()
             .any(|r| r.method == "noise-crate:perlin" && r.dim == d && r.max_error.is_none()));
     }
+    // fastnoise-lite, the faster Rust peer, in the dimensions it has.
+    for d in 2..=3 {
+        for m in ["perlin", "value", "open-simplex2"] {
+            let r = rows
+                .iter()
+                .find(|r| r.method == format!("fastnoise-lite:{m}") && r.dim == d)
+                .unwrap_or_else(|| panic!("no fastnoise-lite:{m} {d}D row"));
+            assert!(r.median_ns > 0.0 && r.max_error.is_none(), "{r:?}");
+        }
+    }
     // The CSV round-trips into the auto table reader.
     let csv = bench::csv(&rows);
     assert_eq!(csv.lines().count(), rows.len() + 1);

@@ -71,7 +71,11 @@ where
             .iter()
             .find(|r| r.dim == dim && r.method == "noise-crate:perlin")
             .map(|r| r.median_ns);
-        let xs = pts.iter().map(|p| p.1).chain(anchor);
+        let fastnoise = rows
+            .iter()
+            .find(|r| r.dim == dim && r.method == "fastnoise-lite:perlin")
+            .map(|r| r.median_ns);
+        let xs = pts.iter().map(|p| p.1).chain(anchor).chain(fastnoise);
         let (xmin, xmax) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
         let (ymin, ymax) = pts
             .iter()
@@ -119,6 +123,17 @@ where
                 .map_err(e)?
                 .label("noise crate Perlin (CPU)")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
+        }
+        if let Some(a) = fastnoise {
+            let green = RGBColor(0, 140, 60);
+            chart
+                .draw_series(LineSeries::new(
+                    [(a, ymin / 4.0), (a, ymax * 4.0)],
+                    green.stroke_width(1),
+                ))
+                .map_err(e)?
+                .label("fastnoise-lite Perlin (CPU)")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], green));
         }
         chart
             .draw_series(pts.iter().map(|p| {

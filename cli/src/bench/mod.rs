@@ -262,8 +262,9 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
 }
 
 /// The `noise` crate's gradient noises on the same points (CPU, all
-/// cores): the library a Rust user would otherwise pick. Not the same
-/// functions, so no error columns.
+/// cores): the library a Rust user would otherwise pick, and
+/// `fastnoise-lite`'s (2D and 3D). Not the same functions, so no error
+/// columns.
 fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
     use noise::{NoiseFn, OpenSimplex, Perlin, Value};
     fn bench<F: Sync>(
@@ -295,27 +296,82 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
             bench(&OpenSimplex::new(0), pts, runs, at),
         ),
     ];
-    timed
+    let row = |name: &str, driver: &str, t: (f64, f64, f64)| Row {
+        method: name.into(),
+        dim,
+        backend: "native",
+        device: cpu.into(),
+        driver: driver.into(),
+        points: pts.len(),
+        runs,
+        median_ns: t.0,
+        min_ns: t.1,
+        max_ns: t.2,
+        max_error: None,
+        rms_error: None,
+        alu: 0,
+        alu_unoptimized: 0,
+        table_lookups: 0,
+        texture_fetches: 0,
+    };
+    let mut rows: Vec<Row> = timed
         .into_iter()
-        .map(|(name, t)| Row {
-            method: name.into(),
-            dim,
-            backend: "native",
-            device: cpu.into(),
-            driver: "noise 0.9 (f64)".into(),
-            points: pts.len(),
-            runs,
-            median_ns: t.0,
-            min_ns: t.1,
-            max_ns: t.2,
-            max_error: None,
-            rms_error: None,
-            alu: 0,
-            alu_unoptimized: 0,
-            table_lookups: 0,
-            texture_fetches: 0,
+        .map(|(name, t)| row(name, "noise 0.9 (f64)", t))
+        .collect();
+    if dim <= 3 {
+        rows.extend(
+            fastnoise_lite_peers(dim, pts, runs)
+                .into_iter()
+                .map(|(name, t)| row(name, "fastnoise-lite 1.1.1 (f32)", t)),
+        );
+    }
+    rows
+}
+
+/// `fastnoise-lite`'s noises in 2D and 3D (f32, frequency 1 so that one
+/// unit is one lattice cell, as Salt's), all cores: the fastest Rust peer.
+fn fastnoise_lite_peers(
+    dim: usize,
+    pts: &[Vec<f64>],
+    runs: usize,
+) -> Vec<(&'static str, (f64, f64, f64))> {
+    use fastnoise_lite::{FastNoiseLite, NoiseType};
+    let pts: Vec<[f32; 3]> = pts
+        .iter()
+        .map(|p| {
+            [
+                p[0] as f32,
+                p[1] as f32,
+                p.get(2).copied().unwrap_or(0.0) as f32,
+            ]
         })
-        .collect()
+        .collect();
+    [
+        ("fastnoise-lite:perlin", NoiseType::Perlin),
+        ("fastnoise-lite:value", NoiseType::Value),
+        ("fastnoise-lite:open-simplex2", NoiseType::OpenSimplex2),
+    ]
+    .into_iter()
+    .map(|(name, ty)| {
+        let mut f = FastNoiseLite::new();
+        f.set_noise_type(Some(ty));
+        f.set_frequency(Some(1.0));
+        let t = time(runs, pts.len(), || {
+            let s: f64 = pts
+                .par_iter()
+                .map(|p| {
+                    f64::from(if dim == 2 {
+                        f.get_noise_2d(p[0], p[1])
+                    } else {
+                        f.get_noise_3d(p[0], p[1], p[2])
+                    })
+                })
+                .sum();
+            std::hint::black_box(s);
+        });
+        (name, t)
+    })
+    .collect()
 }
 
 /// The CSV text (`bench.csv`).
