@@ -254,6 +254,15 @@ fn new_option_errors_have_locations_and_exit_1() {
     let (code, _, err) = salt(&["bench", "--dims", "5", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("--dims takes dimensions 1 to 4"), "{err}");
+    // -O takes 0, 1 or 2; one past the last level is refused by the flag parser.
+    let (code, _, err) = salt(&["check", sl.to_str().unwrap(), "-O3"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("'-O <LEVEL>'") && err.contains("0..=2"),
+        "{err}"
+    );
+    let (code, _, err) = salt(&["check", sl.to_str().unwrap(), "-O2", "--tolerance", "0"]);
+    assert_eq!(code, 1, "-O2 is accepted: {err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -447,7 +447,6 @@ impl Gpu {
     }
 
     #[allow(clippy::too_many_arguments)]
-    #[allow(clippy::too_many_arguments)]
     fn dispatch(
         &self,
         p: &Pipeline,
