@@ -7,6 +7,7 @@
 //! are the `salt-cli` crate.
 
 pub mod api;
+pub mod cpu;
 pub mod debug;
 pub mod eval;
 pub mod gpu;

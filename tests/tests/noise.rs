@@ -8,7 +8,7 @@ use salt_compiler::noise::reference::{self, OlanoTexture};
 use salt_compiler::noise::spec::{Spec, PRESETS};
 use salt_compiler::noise::{eval_kernel, eval_kernel_at};
 use salt_runtime::eval::{eval_rows, parse_csv};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::interp::{Engine, RunOptions};
 use std::path::Path;
 
 fn vectors(name: &str, dim: usize) -> Vec<(Vec<f64>, f64)> {
@@ -52,8 +52,18 @@ fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
     }
 }
 
+fn assert_native_equal(pts: &[Vec<f64>], interp: &[f64], native: &[f64], what: &str) {
+    if let Some(i) = (0..interp.len()).find(|&i| interp[i].to_bits() != native[i].to_bits()) {
+        panic!(
+            "{what}: the native backend gives {} where the interpreter gives {} (point {i}: {:?})",
+            native[i], interp[i], pts[i]
+        );
+    }
+}
+
 /// Every method, kind and dimension: `-O2` computes the same bits as
-/// `-O0` on 10,000 points and special inputs, with fewer operations.
+/// `-O0` on 10,000 points and special inputs, with fewer operations; the
+/// native backend computes the interpreter's bits from both.
 #[test]
 fn optimized_noise_is_bit_identical_and_smaller() {
     use salt_compiler::ir::opt::Size;
@@ -83,6 +93,15 @@ fn optimized_noise_is_bit_identical_and_smaller() {
                 let a = eval_rows::<f32>(&plain, &pts, &opts).unwrap();
                 let b = eval_rows::<f32>(&optimized, &pts, &opts).unwrap();
                 assert_bits_equal(&a, &b, &format!("{name} {kind:?} {dim}D"));
+                // The native backend, from either kernel: the same bits.
+                let native = RunOptions {
+                    engine: Engine::Native,
+                    ..RunOptions::default()
+                };
+                for (k, level) in [(&plain, "-O0"), (&optimized, "-O2")] {
+                    let c = eval_rows::<f32>(k, &pts, &native).unwrap();
+                    assert_native_equal(&pts, &a, &c, &format!("{name} {kind:?} {dim}D {level}"));
+                }
             }
         }
     }

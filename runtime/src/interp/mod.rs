@@ -48,9 +48,23 @@ pub struct Batch<R> {
     pub point_ids: Vec<u32>,
 }
 
+/// Which CPU engine runs a kernel (`kernel::run_batched`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Engine {
+    /// This interpreter: the oracle, and the only engine with `printf`
+    /// output, traces and f64.
+    #[default]
+    Interpreter,
+    /// The kernel compiled to machine code ([`crate::cpu`]), bit for bit
+    /// the interpreter's f32 results.
+    Native,
+}
+
 /// Limits and side channels of a run.
 #[derive(Clone)]
 pub struct RunOptions {
+    /// The CPU engine of batched runs.
+    pub engine: Engine,
     /// Loop iterations a batch may run, all loops together (nested loops
     /// count every inner iteration), before the run fails.
     pub max_loop_iterations: u64,
@@ -97,6 +111,7 @@ pub enum TraceEvent {
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
+            engine: Engine::Interpreter,
             max_loop_iterations: 1_000_000,
             printf: false,
             textures: TextureCache::default(),

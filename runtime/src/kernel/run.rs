@@ -1,9 +1,12 @@
-//! Running a kernel over many points on the interpreter.
+//! Running a kernel over many points on the CPU: the interpreter, or the
+//! native backend ([`crate::cpu`]) where [`RunOptions::engine`] asks.
 
 use super::bind::{bind_all, Source};
-use crate::interp::{Batch, Machine, Real, RunError, RunOptions};
+use crate::cpu;
+use crate::interp::{Batch, Engine, Machine, Real, RunError, RunOptions};
 use rayon::prelude::*;
 use salt_compiler::ir::Kernel;
+use std::ops::Range;
 
 /// Lanes per interpreter batch.
 pub const BATCH: usize = 1024;
@@ -30,7 +33,8 @@ impl<R> Run<R> {
 }
 
 /// Runs `kernel` on points `0..n` of `src`, in batches of [`BATCH`] lanes
-/// spread over the cores; point i's `random()` id is `id(i)`.
+/// spread over the cores; point i's `random()` id is `id(i)`. The
+/// interpreter or the native backend runs them (see [`runs_native`]).
 pub fn run_batched<R: Real>(
     kernel: &Kernel,
     n: usize,
@@ -46,39 +50,54 @@ pub fn run_batched<R: Real>(
         total += *w as u32;
     }
     let chunks: Vec<usize> = (0..n.div_ceil(BATCH)).collect();
-    let parts = chunks
-        .par_iter()
-        .map_init(
-            || Machine::<R>::new(kernel, opts.clone()),
-            |m, &c| {
-                let range = c * BATCH..((c + 1) * BATCH).min(n);
-                let inputs = bind_all::<R>(kernel, src, range.clone())
+    let range_of = |c: usize| c * BATCH..((c + 1) * BATCH).min(n);
+    let bind = |range: Range<usize>| {
+        bind_all::<R>(kernel, src, range).map_err(|e| RunError::MissingInput(e.to_string()))
+    };
+    // Per batch: its points, every output component after another (each
+    // `len` values), and its printf lines.
+    type Part<R> = (Range<usize>, Vec<R>, Vec<(usize, String)>);
+    let parts: Vec<Part<R>> = if runs_native::<R>(kernel, opts) {
+        let native = cpu::compiled(kernel).map_err(|e| RunError::Internal(e.to_string()))?;
+        chunks
+            .par_iter()
+            .map(|&c| {
+                let range = range_of(c);
+                let inputs = bind_all::<f32>(kernel, src, range.clone())
                     .map_err(|e| RunError::MissingInput(e.to_string()))?;
-                let batch = Batch {
-                    n: range.len(),
-                    inputs,
-                    point_ids: range.clone().map(id).collect(),
-                };
-                m.run(&batch).map(|r| (range, r))
-            },
-        )
-        .collect::<Result<Vec<_>, RunError>>()?;
+                let ids: Vec<u32> = range.clone().map(id).collect();
+                let out = native.run(&inputs, &ids, range.len(), opts)?;
+                let out = out.into_iter().map(|v| R::of(f64::from(v))).collect();
+                Ok((range, out, Vec::new()))
+            })
+            .collect::<Result<_, RunError>>()?
+    } else {
+        chunks
+            .par_iter()
+            .map_init(
+                || Machine::<R>::new(kernel, opts.clone()),
+                |m, &c| {
+                    let range = range_of(c);
+                    let batch = Batch {
+                        n: range.len(),
+                        inputs: bind(range.clone())?,
+                        point_ids: range.clone().map(id).collect(),
+                    };
+                    let r = m.run(&batch)?;
+                    Ok((range, r.outputs.concat(), r.printed))
+                },
+            )
+            .collect::<Result<_, RunError>>()?
+    };
     let mut values = vec![R::default(); total as usize * n];
     let mut printed = Vec::new();
-    for (range, part) in parts {
+    for (range, part, lines) in parts {
         let len = range.len();
-        for (o, w) in widths.iter().enumerate() {
-            let b = offsets[o] as usize;
-            for c in 0..*w {
-                values[(b + c) * n + range.start..(b + c) * n + range.end]
-                    .copy_from_slice(&part.outputs[o][c * len..(c + 1) * len]);
-            }
+        for row in 0..total as usize {
+            values[row * n + range.start..row * n + range.end]
+                .copy_from_slice(&part[row * len..(row + 1) * len]);
         }
-        printed.extend(
-            part.printed
-                .into_iter()
-                .map(|(lane, s)| (range.start + lane, s)),
-        );
+        printed.extend(lines.into_iter().map(|(lane, s)| (range.start + lane, s)));
     }
     Ok(Run {
         values,
@@ -86,4 +105,13 @@ pub fn run_batched<R: Real>(
         printed,
         n,
     })
+}
+
+/// Whether a run goes to the native CPU backend: asked for, in f32, and
+/// needing nothing only the interpreter does (`printf` output, traces).
+pub fn runs_native<R: Real>(kernel: &Kernel, opts: &RunOptions) -> bool {
+    opts.engine == Engine::Native
+        && std::mem::size_of::<R>() == 4
+        && !opts.trace
+        && !(opts.printf && kernel.uses_printf())
 }

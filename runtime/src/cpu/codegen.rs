@@ -1,0 +1,1174 @@
+//! The IR to Cranelift: one native function per kernel body.
+//!
+//! - The top-level kernel becomes `fn(frame: *mut Frame) -> u32`, a loop
+//!   over the frame's points; each point runs the body once, scalar, and
+//!   writes its outputs into the frame's structure-of-arrays buffer.
+//! - Each helper function becomes `fn(frame, point_id, result, args...)
+//!   -> u32` with its arguments as native values, called by the bodies
+//!   that use it.
+//! - Every expression is a list of native values, one per component
+//!   (`Float`/`Vec3`/`Mat4`: f32; `Int`, `Str`: i32; `Bool`: i8 0 or 1).
+//!   Scalar locals are frontend variables (SSA built by
+//!   `cranelift-frontend`), arrays stack slots of 4-byte elements.
+//! - The status is 0, or a failure: [`STATUS_DEADLINE`] or
+//!   `STATUS_FIRST_SITE + i` for [`Unit::sites`]`[i]` (an endless loop or a
+//!   `Fail`), returned through every caller at once.
+//!
+//! Each operation is written as the interpreter computes it (see
+//! `salt_compiler::ir::scalar`): Cranelift's IEEE f32 arithmetic without
+//! contraction, `floor`/`ceil`/`trunc`/`sqrt`/`fabs` as instructions, the
+//! other elementary functions as calls of the Rust functions the
+//! interpreter uses ([`super::externs`]), guarded integer division.
+
+use super::externs;
+use super::frame;
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::{
+    types, AbiParam, Block as ClifBlock, FuncRef, InstBuilder, MemFlagsData, StackSlot,
+    StackSlotData, StackSlotKind, Type, Value,
+};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
+use cranelift_jit::JITModule;
+use cranelift_module::{FuncId, Linkage, Module};
+use salt_compiler::diag::Span;
+use salt_compiler::ir::{
+    BinaryOp, Block, Expr, Expression, Handle, Kernel, MathFn, Stmt, Ty, UnaryOp,
+    INT_CONVERSION_MAX,
+};
+use std::collections::HashMap;
+
+/// Status: the run's deadline passed.
+pub(super) const STATUS_DEADLINE: u32 = 1;
+/// Status of [`Unit::sites`]`[0]`.
+pub(super) const STATUS_FIRST_SITE: u32 = 2;
+
+/// Loop iterations between two deadline checks.
+const DEADLINE_EVERY: i64 = 1 << 14;
+
+/// Where a run can stop.
+#[derive(Clone, Debug)]
+pub(super) enum Site {
+    /// A loop past the iteration budget; the span is the interpreter's.
+    Loop(Span),
+    /// A `Fail` statement.
+    Fail { span: Span, message: String },
+}
+
+/// Why a kernel cannot be compiled (a broken IR invariant or a
+/// Cranelift error: a bug in Salt, reported, never a panic).
+#[derive(Debug)]
+pub struct CompileError(pub String);
+
+impl std::fmt::Display for CompileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the CPU backend cannot compile this kernel: {}", self.0)
+    }
+}
+
+impl std::error::Error for CompileError {}
+
+type Res<T> = Result<T, CompileError>;
+
+fn err<T>(m: impl Into<String>) -> Res<T> {
+    Err(CompileError(m.into()))
+}
+
+/// What every function of one kernel shares while it is compiled.
+pub(super) struct Unit {
+    pub module: JITModule,
+    pub sites: Vec<Site>,
+    /// Table contents as 32-bit patterns (f32 or i32), at stable addresses.
+    pub tables: Vec<Box<[u32]>>,
+    /// Image files by slot (the `Env`'s `images`).
+    pub image_names: Vec<String>,
+    /// Imported runtime functions by symbol.
+    imports: HashMap<&'static str, FuncId>,
+    functions: usize,
+}
+
+impl Unit {
+    pub fn new(module: JITModule) -> Unit {
+        Unit {
+            module,
+            sites: Vec::new(),
+            tables: Vec::new(),
+            image_names: Vec::new(),
+            imports: HashMap::new(),
+            functions: 0,
+        }
+    }
+
+    fn ptr(&self) -> Type {
+        self.module.target_config().pointer_type()
+    }
+
+    fn import(&mut self, name: &'static str, params: &[Type], ret: Option<Type>) -> Res<FuncId> {
+        if let Some(id) = self.imports.get(name) {
+            return Ok(*id);
+        }
+        let mut sig = self.module.make_signature();
+        sig.params.extend(params.iter().map(|t| AbiParam::new(*t)));
+        sig.returns.extend(ret.map(AbiParam::new));
+        let id = self
+            .module
+            .declare_function(name, Linkage::Import, &sig)
+            .map_err(|e| CompileError(e.to_string()))?;
+        self.imports.insert(name, id);
+        Ok(id)
+    }
+
+    fn image_slot(&mut self, name: &str) -> u32 {
+        match self.image_names.iter().position(|n| n == name) {
+            Some(i) => i as u32,
+            None => {
+                self.image_names.push(name.to_string());
+                self.image_names.len() as u32 - 1
+            }
+        }
+    }
+
+    fn site(&mut self, s: Site) -> u32 {
+        self.sites.push(s);
+        STATUS_FIRST_SITE + self.sites.len() as u32 - 1
+    }
+
+    fn define(&mut self, id: FuncId, func: cranelift_codegen::ir::Function) -> Res<()> {
+        let mut ctx = self.module.make_context();
+        ctx.func = func;
+        self.module
+            .define_function(id, &mut ctx)
+            .map_err(|e| CompileError(format!("{e:?}")))
+    }
+
+    fn fresh_name(&mut self, what: &str) -> String {
+        self.functions += 1;
+        format!("salt_{what}_{}", self.functions)
+    }
+}
+
+/// The native type of each component of `ty`.
+fn clif(ty: Ty) -> Type {
+    match ty {
+        Ty::Float | Ty::Vec3 | Ty::Mat4 => types::F32,
+        Ty::Int | Ty::Str => types::I32,
+        Ty::Bool => types::I8,
+    }
+}
+
+/// Compiles kernel `k` and its helpers; returns the entry function.
+pub(super) fn compile_kernel(unit: &mut Unit, k: &Kernel) -> Res<FuncId> {
+    let helpers = compile_functions(unit, k)?;
+    let ptr = unit.ptr();
+    let mut sig = unit.module.make_signature();
+    sig.params.push(AbiParam::new(ptr));
+    sig.returns.push(AbiParam::new(types::I32));
+    let name = unit.fresh_name("kernel");
+    let id = unit
+        .module
+        .declare_function(&name, Linkage::Export, &sig)
+        .map_err(|e| CompileError(e.to_string()))?;
+    let mut func = cranelift_codegen::ir::Function::with_name_signature(Default::default(), sig);
+    let mut fctx = FunctionBuilderContext::new();
+    {
+        let cfg = unit.module.target_config();
+        let b = FunctionBuilder::new(&mut func, &mut fctx);
+        let mut g = Gen::new(unit, k, b, helpers);
+        g.top()?;
+        g.b.seal_all_blocks();
+        g.b.finalize(cfg);
+    }
+    unit.define(id, func)?;
+    Ok(id)
+}
+
+/// Compiles the helper functions of body `k` (each with its own helpers
+/// first), in `k.functions()` order.
+fn compile_functions(unit: &mut Unit, k: &Kernel) -> Res<Vec<FuncId>> {
+    let mut ids = Vec::new();
+    let ptr = unit.ptr();
+    for f in k.functions() {
+        let helpers = compile_functions(unit, &f.body)?;
+        let mut sig = unit.module.make_signature();
+        sig.params.push(AbiParam::new(ptr));
+        sig.params.push(AbiParam::new(types::I32));
+        sig.params.push(AbiParam::new(ptr));
+        for i in f.body.inputs() {
+            for _ in 0..i.ty.width() {
+                sig.params.push(AbiParam::new(clif(i.ty)));
+            }
+        }
+        sig.returns.push(AbiParam::new(types::I32));
+        let name = unit.fresh_name(&f.name);
+        let id = unit
+            .module
+            .declare_function(&name, Linkage::Local, &sig)
+            .map_err(|e| CompileError(e.to_string()))?;
+        let mut func =
+            cranelift_codegen::ir::Function::with_name_signature(Default::default(), sig);
+        let mut fctx = FunctionBuilderContext::new();
+        {
+            let cfg = unit.module.target_config();
+            let b = FunctionBuilder::new(&mut func, &mut fctx);
+            let mut g = Gen::new(unit, &f.body, b, helpers);
+            g.helper(f.result)?;
+            g.b.seal_all_blocks();
+            g.b.finalize(cfg);
+        }
+        unit.define(id, func)?;
+        ids.push(id);
+    }
+    Ok(ids)
+}
+
+/// Where a body's inputs come from.
+enum Inputs {
+    /// The frame's input slots, at the point in variable `lane`.
+    Frame { lane: Variable },
+    /// A helper's arguments, per input its components.
+    Params(Vec<Vec<Value>>),
+}
+
+/// One function being generated.
+struct Gen<'a, 'f> {
+    unit: &'a mut Unit,
+    k: &'a Kernel,
+    b: FunctionBuilder<'f>,
+    helpers: Vec<FuncId>,
+    helper_refs: Vec<Option<FuncRef>>,
+    refs: HashMap<FuncId, FuncRef>,
+    /// The native values of each emitted expression, per component.
+    vals: Vec<Option<Vec<Value>>>,
+    /// Per local: a variable per component (scalars) or a slot (arrays).
+    scalars: Vec<Vec<Variable>>,
+    arrays: Vec<Option<StackSlot>>,
+    /// Per enclosing loop: where `continue` and `break` go.
+    loops: Vec<(ClifBlock, ClifBlock)>,
+    frame: Value,
+    env: Value,
+    point_id: Value,
+    inputs: Inputs,
+}
+
+impl<'a, 'f> Gen<'a, 'f> {
+    fn new(
+        unit: &'a mut Unit,
+        k: &'a Kernel,
+        b: FunctionBuilder<'f>,
+        helpers: Vec<FuncId>,
+    ) -> Gen<'a, 'f> {
+        let n = helpers.len();
+        Gen {
+            unit,
+            k,
+            b,
+            helpers,
+            helper_refs: vec![None; n],
+            refs: HashMap::new(),
+            vals: vec![None; k.exprs().len()],
+            scalars: Vec::new(),
+            arrays: Vec::new(),
+            loops: Vec::new(),
+            // Placeholders until the entry block defines them.
+            frame: Value::from_u32(0),
+            env: Value::from_u32(0),
+            point_id: Value::from_u32(0),
+            inputs: Inputs::Params(Vec::new()),
+        }
+    }
+
+    fn ptr(&self) -> Type {
+        self.unit.ptr()
+    }
+
+    /// Declares the locals (variables and slots) once per function.
+    fn declare_locals(&mut self) {
+        for (_, l) in self.k.locals().iter() {
+            match l.len {
+                None => {
+                    let vars = (0..l.ty.width())
+                        .map(|_| self.b.declare_var(clif(l.ty)))
+                        .collect();
+                    self.scalars.push(vars);
+                    self.arrays.push(None);
+                }
+                Some(len) => {
+                    let bytes = 4 * l.ty.width() as u32 * len;
+                    let slot = self.b.create_sized_stack_slot(StackSlotData::new(
+                        StackSlotKind::ExplicitSlot,
+                        bytes,
+                        2,
+                    ));
+                    self.scalars.push(Vec::new());
+                    self.arrays.push(Some(slot));
+                }
+            }
+        }
+    }
+
+    /// Every local starts at zero (as the interpreter's do), per point.
+    fn zero_locals(&mut self) {
+        let cfg = self.unit.module.target_config();
+        for (h, l) in self.k.locals().iter() {
+            let i = h.index();
+            if let Some(slot) = self.arrays[i] {
+                let bytes = 4 * l.ty.width() as u64 * u64::from(l.len.unwrap_or(1));
+                let ptr = self.ptr();
+                let addr = self.b.ins().stack_addr(ptr, slot, 0);
+                self.b
+                    .emit_small_memset(cfg, addr, 0, bytes, 4, MemFlagsData::trusted());
+            } else {
+                let z = self.zero(l.ty);
+                for v in self.scalars[i].clone() {
+                    self.b.def_var(v, z);
+                }
+            }
+        }
+    }
+
+    fn zero(&mut self, ty: Ty) -> Value {
+        match clif(ty) {
+            types::F32 => self.b.ins().f32const(0.0f32),
+            t => self.b.ins().iconst(t, 0),
+        }
+    }
+
+    /// The top-level kernel: the loop over the frame's points.
+    fn top(&mut self) -> Res<()> {
+        let ptr = self.ptr();
+        let entry = self.b.create_block();
+        self.b.append_block_params_for_function_params(entry);
+        self.b.switch_to_block(entry);
+        self.frame = self.b.block_params(entry)[0];
+        let fl = MemFlagsData::trusted();
+        self.env = self.b.ins().load(ptr, fl, self.frame, frame::ENV);
+        let n = self.b.ins().load(types::I64, fl, self.frame, frame::N);
+        let outputs = self.b.ins().load(ptr, fl, self.frame, frame::OUTPUTS);
+        let ids = self.b.ins().load(ptr, fl, self.frame, frame::POINT_IDS);
+        let lane = self.b.declare_var(types::I64);
+        let zero = self.b.ins().iconst(types::I64, 0);
+        self.b.def_var(lane, zero);
+        self.inputs = Inputs::Frame { lane };
+        self.declare_locals();
+        let head = self.b.create_block();
+        let point = self.b.create_block();
+        let done = self.b.create_block();
+        self.b.ins().jump(head, &[]);
+
+        self.b.switch_to_block(head);
+        let i = self.b.use_var(lane);
+        let more = self.b.ins().icmp(IntCC::SignedLessThan, i, n);
+        self.b.ins().brif(more, point, &[], done, &[]);
+
+        self.b.switch_to_block(point);
+        let i = self.b.use_var(lane);
+        self.b.ins().store(fl, zero, self.frame, frame::ITERATIONS);
+        let off = self.b.ins().imul_imm_s(i, 4);
+        let at = self.b.ins().iadd(ids, off);
+        self.point_id = self.b.ins().load(types::I32, fl, at, 0);
+        self.zero_locals();
+        let body = self.k.body();
+        self.block(body)?;
+        // Outputs: component c of output o at ((first_o + c) * n + i).
+        let mut first = 0i64;
+        for o in self.k.outputs() {
+            let vars = self.scalars[o.local.index()].clone();
+            for (c, v) in vars.into_iter().enumerate() {
+                let x = self.b.use_var(v);
+                let x = self.output_word(o.ty, x);
+                let row = self.b.ins().imul_imm_s(n, first + c as i64);
+                let idx = self.b.ins().iadd(row, i);
+                let byte = self.b.ins().imul_imm_s(idx, 4);
+                let at = self.b.ins().iadd(outputs, byte);
+                self.b.ins().store(fl, x, at, 0);
+            }
+            first += o.ty.width() as i64;
+        }
+        let next = self.b.ins().iadd_imm_s(i, 1);
+        self.b.def_var(lane, next);
+        self.b.ins().jump(head, &[]);
+
+        self.b.switch_to_block(done);
+        let ok = self.b.ins().iconst(types::I32, 0);
+        self.b.ins().return_(&[ok]);
+        Ok(())
+    }
+
+    /// An output's component as the f32 the interpreter reports.
+    fn output_word(&mut self, ty: Ty, x: Value) -> Value {
+        match ty {
+            Ty::Float | Ty::Vec3 | Ty::Mat4 => x,
+            Ty::Bool => self.bool_to_float(x),
+            Ty::Int | Ty::Str => self.b.ins().fcvt_from_sint(types::F32, x),
+        }
+    }
+
+    fn bool_to_float(&mut self, x: Value) -> Value {
+        let one = self.b.ins().f32const(1.0f32);
+        let zero = self.b.ins().f32const(0.0f32);
+        self.b.ins().select(x, one, zero)
+    }
+
+    /// A helper function's body; its result goes to the result pointer.
+    fn helper(&mut self, result: Handle<Expression>) -> Res<()> {
+        let entry = self.b.create_block();
+        self.b.append_block_params_for_function_params(entry);
+        self.b.switch_to_block(entry);
+        let params = self.b.block_params(entry).to_vec();
+        self.frame = params[0];
+        self.point_id = params[1];
+        let out = params[2];
+        let ptr = self.ptr();
+        let fl = MemFlagsData::trusted();
+        self.env = self.b.ins().load(ptr, fl, self.frame, frame::ENV);
+        let mut args = params[3..].iter().copied();
+        let inputs = self
+            .k
+            .inputs()
+            .iter()
+            .map(|i| args.by_ref().take(i.ty.width()).collect())
+            .collect();
+        self.inputs = Inputs::Params(inputs);
+        self.declare_locals();
+        self.zero_locals();
+        let body = self.k.body();
+        self.block(body)?;
+        let r = self.get(result)?;
+        for (c, v) in r.into_iter().enumerate() {
+            let v = self.b_store_word(v);
+            self.b.ins().store(fl, v, out, 4 * c as i32);
+        }
+        let ok = self.b.ins().iconst(types::I32, 0);
+        self.b.ins().return_(&[ok]);
+        Ok(())
+    }
+
+    /// A value as the 32-bit word memory holds (booleans widened).
+    fn b_store_word(&mut self, v: Value) -> Value {
+        if self.b.func.dfg.value_type(v) == types::I8 {
+            self.b.ins().uextend(types::I32, v)
+        } else {
+            v
+        }
+    }
+
+    /// A word read back as a value of type `ty`.
+    fn load_word(&mut self, ty: Ty, addr: Value, offset: i32) -> Value {
+        let fl = MemFlagsData::trusted();
+        match clif(ty) {
+            types::I8 => {
+                let w = self.b.ins().load(types::I32, fl, addr, offset);
+                self.b.ins().ireduce(types::I8, w)
+            }
+            t => self.b.ins().load(t, fl, addr, offset),
+        }
+    }
+
+    fn get(&self, h: Handle<Expression>) -> Res<Vec<Value>> {
+        match &self.vals[h.index()] {
+            Some(v) => Ok(v.clone()),
+            None => err(format!("{h:?} is used before it is emitted")),
+        }
+    }
+
+    fn get1(&self, h: Handle<Expression>) -> Res<Value> {
+        Ok(self.get(h)?[0])
+    }
+
+    fn func_ref(&mut self, id: FuncId) -> FuncRef {
+        if let Some(r) = self.refs.get(&id) {
+            return *r;
+        }
+        let r = self.unit.module.declare_func_in_func(id, self.b.func);
+        self.refs.insert(id, r);
+        r
+    }
+
+    fn call_import(
+        &mut self,
+        name: &'static str,
+        params: &[Type],
+        ret: Option<Type>,
+        args: &[Value],
+    ) -> Res<Option<Value>> {
+        let id = self.unit.import(name, params, ret)?;
+        let r = self.func_ref(id);
+        let call = self.b.ins().call(r, args);
+        Ok(self.b.inst_results(call).first().copied())
+    }
+
+    /// Starts a fresh block for what follows a jump or return (code the
+    /// IR may still hold after a `break`).
+    fn after_terminator(&mut self) {
+        let next = self.b.create_block();
+        self.b.switch_to_block(next);
+    }
+
+    /// Returns `status` from the function when it is nonzero.
+    fn propagate(&mut self, status: Value) {
+        let fail = self.b.create_block();
+        let ok = self.b.create_block();
+        self.b.ins().brif(status, fail, &[], ok, &[]);
+        self.b.switch_to_block(fail);
+        self.b.ins().return_(&[status]);
+        self.b.switch_to_block(ok);
+    }
+
+    fn block(&mut self, block: &'a Block) -> Res<()> {
+        for s in block {
+            self.stmt(s)?;
+        }
+        Ok(())
+    }
+
+    fn stmt(&mut self, s: &'a Stmt) -> Res<()> {
+        match s {
+            Stmt::Emit(a, b) => {
+                for i in *a..*b {
+                    let h = Handle::new(i as usize);
+                    let v = self.expr(h)?;
+                    self.vals[i as usize] = Some(v);
+                }
+            }
+            Stmt::Store { local, value } => {
+                let v = self.get(*value)?;
+                let vars = self.scalars[local.index()].clone();
+                if vars.len() != v.len() {
+                    return err(format!("store of {value:?} into a local of another type"));
+                }
+                for (var, x) in vars.into_iter().zip(v) {
+                    self.b.def_var(var, x);
+                }
+            }
+            Stmt::StoreElem {
+                local,
+                index,
+                value,
+            } => {
+                let v = self.get(*value)?;
+                let addr = self.element(*local, *index)?;
+                let fl = MemFlagsData::trusted();
+                for (c, x) in v.into_iter().enumerate() {
+                    let x = self.b_store_word(x);
+                    self.b.ins().store(fl, x, addr, 4 * c as i32);
+                }
+            }
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => {
+                let c = self.get1(*cond)?;
+                let (yes, no, merge) = (
+                    self.b.create_block(),
+                    self.b.create_block(),
+                    self.b.create_block(),
+                );
+                self.b.ins().brif(c, yes, &[], no, &[]);
+                self.b.switch_to_block(yes);
+                self.block(accept)?;
+                self.b.ins().jump(merge, &[]);
+                self.b.switch_to_block(no);
+                self.block(reject)?;
+                self.b.ins().jump(merge, &[]);
+                self.b.switch_to_block(merge);
+            }
+            Stmt::Loop { body, continuing } => {
+                let site = self.unit.site(Site::Loop(self.loop_span(body)));
+                let (head, cont, exit) = (
+                    self.b.create_block(),
+                    self.b.create_block(),
+                    self.b.create_block(),
+                );
+                self.b.ins().jump(head, &[]);
+                self.b.switch_to_block(head);
+                self.count_iteration(site)?;
+                self.loops.push((cont, exit));
+                self.block(body)?;
+                self.b.ins().jump(cont, &[]);
+                self.b.switch_to_block(cont);
+                self.block(continuing)?;
+                self.b.ins().jump(head, &[]);
+                self.loops.pop();
+                self.b.switch_to_block(exit);
+            }
+            Stmt::Break | Stmt::Continue => {
+                let Some((cont, exit)) = self.loops.last().copied() else {
+                    return err("a break outside a loop");
+                };
+                let to = if matches!(s, Stmt::Break) { exit } else { cont };
+                self.b.ins().jump(to, &[]);
+                self.after_terminator();
+            }
+            Stmt::Fail { message, at } => {
+                let site = self.unit.site(Site::Fail {
+                    span: self.k.exprs().span(*at),
+                    message: message.clone(),
+                });
+                let st = self.b.ins().iconst(types::I32, i64::from(site));
+                self.b.ins().return_(&[st]);
+                self.after_terminator();
+            }
+            // `printf` runs on the interpreter only; a kernel run with
+            // printf on is given to the interpreter (see `kernel::run`).
+            Stmt::Printf { .. } => {}
+        }
+        Ok(())
+    }
+
+    /// The interpreter's span for a loop: its body's first expression.
+    fn loop_span(&self, body: &Block) -> Span {
+        body.iter()
+            .find_map(|s| match s {
+                Stmt::Emit(a, _) => Some(self.k.exprs().span(Handle::new(*a as usize))),
+                _ => None,
+            })
+            .unwrap_or_default()
+    }
+
+    /// One more iteration of the point's budget; past it, the loop's
+    /// status; every [`DEADLINE_EVERY`] iterations, the deadline.
+    fn count_iteration(&mut self, site: u32) -> Res<()> {
+        let fl = MemFlagsData::trusted();
+        let it = self
+            .b
+            .ins()
+            .load(types::I64, fl, self.frame, frame::ITERATIONS);
+        let it = self.b.ins().iadd_imm_s(it, 1);
+        self.b.ins().store(fl, it, self.frame, frame::ITERATIONS);
+        let budget = self.b.ins().load(types::I64, fl, self.frame, frame::BUDGET);
+        let over = self.b.ins().icmp(IntCC::UnsignedGreaterThan, it, budget);
+        let st = self.b.ins().iconst(types::I32, i64::from(site));
+        let zero = self.b.ins().iconst(types::I32, 0);
+        let status = self.b.ins().select(over, st, zero);
+        self.propagate(status);
+        let low = self.b.ins().band_imm_s(it, DEADLINE_EVERY - 1);
+        let check = self.b.create_block();
+        let go_on = self.b.create_block();
+        self.b.ins().brif(low, go_on, &[], check, &[]);
+        self.b.switch_to_block(check);
+        let ptr = self.ptr();
+        let env = self.env;
+        let past = self
+            .call_import("salt_cpu_past_deadline", &[ptr], Some(types::I32), &[env])?
+            .expect("a result");
+        let st = self.b.ins().iconst(types::I32, i64::from(STATUS_DEADLINE));
+        let zero = self.b.ins().iconst(types::I32, 0);
+        let status = self.b.ins().select(past, st, zero);
+        self.propagate(status);
+        self.b.ins().jump(go_on, &[]);
+        self.b.switch_to_block(go_on);
+        Ok(())
+    }
+
+    /// The address of element `index` (clamped) of array `local`.
+    fn element(
+        &mut self,
+        local: Handle<salt_compiler::ir::Local>,
+        index: Handle<Expression>,
+    ) -> Res<Value> {
+        let l = &self.k.locals()[local];
+        let Some(slot) = self.arrays[local.index()] else {
+            return err(format!("`{}` is not an array", l.name));
+        };
+        let len = i64::from(l.len.unwrap_or(1));
+        let w = l.ty.width() as i64;
+        let i = self.get1(index)?;
+        let i = self.clamp_int(i, 0, len - 1);
+        let i = self.b.ins().sextend(types::I64, i);
+        let off = self.b.ins().imul_imm_s(i, 4 * w);
+        let ptr = self.ptr();
+        let base = self.b.ins().stack_addr(ptr, slot, 0);
+        Ok(self.b.ins().iadd(base, off))
+    }
+
+    fn clamp_int(&mut self, i: Value, lo: i64, hi: i64) -> Value {
+        let lo_v = self.b.ins().iconst(types::I32, lo);
+        let hi_v = self.b.ins().iconst(types::I32, hi);
+        let below = self.b.ins().icmp(IntCC::SignedLessThan, i, lo_v);
+        let i = self.b.ins().select(below, lo_v, i);
+        let above = self.b.ins().icmp(IntCC::SignedGreaterThan, i, hi_v);
+        self.b.ins().select(above, hi_v, i)
+    }
+
+    fn expr(&mut self, h: Handle<Expression>) -> Res<Vec<Value>> {
+        let k = self.k;
+        let e = &k.exprs()[h];
+        let w = e.ty.width();
+        Ok(match &e.expr {
+            Expr::Float(v) => vec![self.b.ins().f32const(*v as f32)],
+            Expr::Int(v) => vec![self.b.ins().iconst(types::I32, i64::from(*v))],
+            Expr::Str(v) => vec![self.b.ins().iconst(types::I32, i64::from(*v))],
+            Expr::Bool(v) => vec![self.b.ins().iconst(types::I8, i64::from(*v))],
+            Expr::Compose(cs) => {
+                let mut out = Vec::with_capacity(cs.len());
+                for c in cs {
+                    out.push(self.get1(*c)?);
+                }
+                out
+            }
+            Expr::Splat(a, ty) => {
+                let x = self.get1(*a)?;
+                if *ty == Ty::Mat4 {
+                    let z = self.b.ins().f32const(0.0f32);
+                    (0..16).map(|c| if c % 5 == 0 { x } else { z }).collect()
+                } else {
+                    vec![x; w]
+                }
+            }
+            Expr::Extract(a, c) => vec![self.get(*a)?[*c as usize]],
+            Expr::Input(idx) => self.input(*idx as usize, e.ty)?,
+            Expr::Load(l) => {
+                let vars = self.scalars[l.index()].clone();
+                vars.into_iter().map(|v| self.b.use_var(v)).collect()
+            }
+            Expr::LoadElem(l, idx) => {
+                let addr = self.element(*l, *idx)?;
+                (0..w)
+                    .map(|c| self.load_word(e.ty, addr, 4 * c as i32))
+                    .collect()
+            }
+            Expr::Unary(op, a) => {
+                let x = self.get(*a)?;
+                match (op, k.exprs()[*a].ty) {
+                    (UnaryOp::Neg, Ty::Int) => vec![self.b.ins().ineg(x[0])],
+                    (UnaryOp::Neg, _) => x.into_iter().map(|v| self.b.ins().fneg(v)).collect(),
+                    (UnaryOp::Not, _) => vec![self.b.ins().bxor_imm_s(x[0], 1)],
+                }
+            }
+            Expr::Binary(op, a, b) => {
+                let (x, y) = (self.get(*a)?, self.get(*b)?);
+                self.binary(*op, k.exprs()[*a].ty, x, y, w)?
+            }
+            Expr::Select {
+                cond,
+                accept,
+                reject,
+            } => {
+                let c = self.get1(*cond)?;
+                let (x, y) = (self.get(*accept)?, self.get(*reject)?);
+                x.into_iter()
+                    .zip(y)
+                    .map(|(x, y)| self.b.ins().select(c, x, y))
+                    .collect()
+            }
+            Expr::Math(f, args) => {
+                let vs = args.iter().map(|a| self.get(*a)).collect::<Res<Vec<_>>>()?;
+                self.math(*f, &vs, w)?
+            }
+            Expr::Convert(a, to) => {
+                let x = self.get1(*a)?;
+                match (k.exprs()[*a].ty, to) {
+                    (Ty::Int, _) => vec![self.b.ins().fcvt_from_sint(types::F32, x)],
+                    (Ty::Bool, _) => vec![self.bool_to_float(x)],
+                    (_, Ty::Int) => vec![self.float_to_int(x)],
+                    (from, to) => return err(format!("conversion of {from:?} to {to:?}")),
+                }
+            }
+            Expr::Call(f, args) => self.call(*f as usize, args, e.ty)?,
+            Expr::Table(t, idx) => vec![self.table(*t as usize, *idx)?],
+            Expr::NoiseTexel { texture, x, y } => {
+                let (x, y) = (self.get1(*x)?, self.get1(*y)?);
+                self.texel_call("salt_cpu_noise_texel", *texture, types::I32, x, y)?
+            }
+            Expr::NoiseSample { texture, x, y } => {
+                let (x, y) = (self.get1(*x)?, self.get1(*y)?);
+                self.texel_call("salt_cpu_noise_sample", *texture, types::F32, x, y)?
+            }
+            Expr::PointId => vec![self.point_id],
+            Expr::ImageSize { file, axis } => {
+                let slot = self.unit.image_slot(&k.strings()[*file as usize]);
+                let ptr = self.ptr();
+                let slot = self.b.ins().iconst(types::I32, i64::from(slot));
+                let axis = self.b.ins().iconst(types::I32, i64::from(*axis));
+                let env = self.env;
+                let size = self.call_import(
+                    "salt_cpu_image_size",
+                    &[ptr, types::I32, types::I32],
+                    Some(types::I32),
+                    &[env, slot, axis],
+                )?;
+                vec![size.expect("a result")]
+            }
+            Expr::ImageTexel {
+                file,
+                channels,
+                channel,
+                x,
+                y,
+            } => {
+                let slot = self.unit.image_slot(&k.strings()[*file as usize]);
+                let (ch, x, y) = (self.get1(*channel)?, self.get1(*x)?, self.get1(*y)?);
+                let n = u32::from(*channels);
+                let out = self.scratch(n);
+                let ptr = self.ptr();
+                let addr = self.b.ins().stack_addr(ptr, out, 0);
+                let slot = self.b.ins().iconst(types::I32, i64::from(slot));
+                let nv = self.b.ins().iconst(types::I32, i64::from(n));
+                let env = self.env;
+                let i32t = types::I32;
+                self.call_import(
+                    "salt_cpu_image_texel",
+                    &[ptr, i32t, i32t, i32t, i32t, i32t, ptr],
+                    None,
+                    &[env, slot, nv, ch, x, y, addr],
+                )?;
+                (0..n)
+                    .map(|c| self.load_word(Ty::Float, addr, 4 * c as i32))
+                    .collect()
+            }
+            Expr::Deriv { .. } => {
+                return err("a `Deriv` reached the backend (ir::deriv removes them)")
+            }
+        })
+    }
+
+    /// A stack slot of `words` 4-byte words for a callee's results.
+    fn scratch(&mut self, words: u32) -> StackSlot {
+        self.b.create_sized_stack_slot(StackSlotData::new(
+            StackSlotKind::ExplicitSlot,
+            4 * words,
+            2,
+        ))
+    }
+
+    fn texel_call(
+        &mut self,
+        name: &'static str,
+        texture: u32,
+        coord: Type,
+        x: Value,
+        y: Value,
+    ) -> Res<Vec<Value>> {
+        let out = self.scratch(3);
+        let ptr = self.ptr();
+        let addr = self.b.ins().stack_addr(ptr, out, 0);
+        let t = self.b.ins().iconst(types::I32, i64::from(texture));
+        let env = self.env;
+        self.call_import(
+            name,
+            &[ptr, types::I32, coord, coord, ptr],
+            None,
+            &[env, t, x, y, addr],
+        )?;
+        Ok((0..3)
+            .map(|c| self.load_word(Ty::Float, addr, 4 * c))
+            .collect())
+    }
+
+    /// Input `idx` of type `ty`: a helper's argument, or the frame's slot
+    /// at the current point (floats; booleans are nonzero floats).
+    fn input(&mut self, idx: usize, ty: Ty) -> Res<Vec<Value>> {
+        let lane = match &self.inputs {
+            Inputs::Params(p) => {
+                return p
+                    .get(idx)
+                    .cloned()
+                    .ok_or_else(|| CompileError(format!("no argument {idx}")))
+            }
+            Inputs::Frame { lane } => *lane,
+        };
+        let fl = MemFlagsData::trusted();
+        let ptr = self.ptr();
+        let slots = self.b.ins().load(ptr, fl, self.frame, frame::INPUTS);
+        let at = (idx * frame::INPUT_SLOT_BYTES) as i32;
+        let base = self.b.ins().load(ptr, fl, slots, at + frame::SLOT_PTR);
+        let comp_stride =
+            self.b
+                .ins()
+                .load(types::I64, fl, slots, at + frame::SLOT_COMPONENT_STRIDE);
+        let lane_stride = self
+            .b
+            .ins()
+            .load(types::I64, fl, slots, at + frame::SLOT_LANE_STRIDE);
+        let i = self.b.use_var(lane);
+        let li = self.b.ins().imul(i, lane_stride);
+        let mut out = Vec::new();
+        for c in 0..ty.width() as i64 {
+            let ci = self.b.ins().imul_imm_s(comp_stride, c);
+            let e = self.b.ins().iadd(ci, li);
+            let byte = self.b.ins().imul_imm_s(e, 4);
+            let at = self.b.ins().iadd(base, byte);
+            let x = self.b.ins().load(types::F32, fl, at, 0);
+            out.push(match ty {
+                Ty::Float | Ty::Vec3 | Ty::Mat4 => x,
+                Ty::Bool => {
+                    let z = self.b.ins().f32const(0.0f32);
+                    self.b.ins().fcmp(FloatCC::NotEqual, x, z)
+                }
+                Ty::Int | Ty::Str => self.float_to_int(x),
+            });
+        }
+        Ok(out)
+    }
+
+    /// [`salt_compiler::ir::float_to_int`]: truncation, saturating to
+    /// [-2^31, INT_CONVERSION_MAX], NaN to 0.
+    fn float_to_int(&mut self, x: Value) -> Value {
+        let max = self.b.ins().f32const(INT_CONVERSION_MAX as f32);
+        let above = self.b.ins().fcmp(FloatCC::GreaterThan, x, max);
+        let x = self.b.ins().select(above, max, x);
+        self.b.ins().fcvt_to_sint_sat(types::I32, x)
+    }
+
+    fn call(&mut self, f: usize, args: &[Handle<Expression>], ty: Ty) -> Res<Vec<Value>> {
+        let Some(id) = self.helpers.get(f).copied() else {
+            return err(format!("no function {f}"));
+        };
+        let r = match self.helper_refs[f] {
+            Some(r) => r,
+            None => {
+                let r = self.func_ref(id);
+                self.helper_refs[f] = Some(r);
+                r
+            }
+        };
+        let out = self.scratch(ty.width() as u32);
+        let ptr = self.ptr();
+        let addr = self.b.ins().stack_addr(ptr, out, 0);
+        let mut vals = vec![self.frame, self.point_id, addr];
+        for a in args {
+            vals.extend(self.get(*a)?);
+        }
+        let call = self.b.ins().call(r, &vals);
+        let status = self.b.inst_results(call)[0];
+        self.propagate(status);
+        Ok((0..ty.width())
+            .map(|c| self.load_word(ty, addr, 4 * c as i32))
+            .collect())
+    }
+
+    /// `tables[t][index]`, the index wrapped into the table.
+    fn table(&mut self, t: usize, idx: Handle<Expression>) -> Res<Value> {
+        let Some(table) = self.k.tables().get(t) else {
+            return err(format!("no table {t}"));
+        };
+        let words: Box<[u32]> = table
+            .data
+            .iter()
+            .map(|v| {
+                if table.ty == Ty::Int {
+                    *v as i32 as u32
+                } else {
+                    (*v as f32).to_bits()
+                }
+            })
+            .collect();
+        let len = words.len() as i64;
+        if len == 0 {
+            return err(format!("table `{}` is empty", table.name));
+        }
+        let base = words.as_ptr() as i64;
+        self.unit.tables.push(words);
+        let ix = self.get1(idx)?;
+        let wrapped = if (len as u64).is_power_of_two() {
+            self.b.ins().band_imm_s(ix, len - 1)
+        } else {
+            let r = self.b.ins().srem_imm_s(ix, len);
+            let neg = self.b.ins().icmp_imm_s(IntCC::SignedLessThan, r, 0);
+            let up = self.b.ins().iadd_imm_s(r, len);
+            self.b.ins().select(neg, up, r)
+        };
+        let ptr = self.ptr();
+        let wrapped = self.b.ins().uextend(types::I64, wrapped);
+        let off = self.b.ins().imul_imm_s(wrapped, 4);
+        let base = self.b.ins().iconst(ptr, base);
+        let at = self.b.ins().iadd(base, off);
+        let ty = if table.ty == Ty::Int {
+            types::I32
+        } else {
+            types::F32
+        };
+        Ok(self
+            .b
+            .ins()
+            .load(ty, MemFlagsData::trusted().with_readonly(), at, 0))
+    }
+
+    fn binary(
+        &mut self,
+        op: BinaryOp,
+        ta: Ty,
+        x: Vec<Value>,
+        y: Vec<Value>,
+        w: usize,
+    ) -> Res<Vec<Value>> {
+        use BinaryOp::*;
+        if ta == Ty::Int {
+            let (a, b) = (x[0], y[0]);
+            let ins = self.b.ins();
+            let v = match op {
+                Add => ins.iadd(a, b),
+                Sub => ins.isub(a, b),
+                Mul => ins.imul(a, b),
+                Div => self.int_div_mod(a, b, false),
+                Mod => self.int_div_mod(a, b, true),
+                BitAnd => ins.band(a, b),
+                BitXor => ins.bxor(a, b),
+                Shr => ins.ushr(a, b),
+                Shl => ins.ishl(a, b),
+                Eq => ins.icmp(IntCC::Equal, a, b),
+                Ne => ins.icmp(IntCC::NotEqual, a, b),
+                Lt => ins.icmp(IntCC::SignedLessThan, a, b),
+                Le => ins.icmp(IntCC::SignedLessThanOrEqual, a, b),
+                Gt => ins.icmp(IntCC::SignedGreaterThan, a, b),
+                Ge => ins.icmp(IntCC::SignedGreaterThanOrEqual, a, b),
+                And | Or => return err("a logical operator on integers"),
+            };
+            return Ok(vec![v]);
+        }
+        if ta == Ty::Bool {
+            let (a, b) = (x[0], y[0]);
+            let ins = self.b.ins();
+            return Ok(vec![match op {
+                And => ins.band(a, b),
+                Or => ins.bor(a, b),
+                Eq => ins.icmp(IntCC::Equal, a, b),
+                Ne => ins.icmp(IntCC::NotEqual, a, b),
+                Add | Sub | Mul | Div | Mod | Lt | Le | Gt | Ge | BitAnd | BitXor | Shr | Shl => {
+                    return err(format!("{op:?} on booleans"))
+                }
+            }]);
+        }
+        if matches!(op, Eq | Ne) && x.len() > 1 {
+            // All components equal (Eq) or any differs (Ne).
+            let mut all = self.b.ins().fcmp(FloatCC::Equal, x[0], y[0]);
+            for c in 1..x.len() {
+                let e = self.b.ins().fcmp(FloatCC::Equal, x[c], y[c]);
+                all = self.b.ins().band(all, e);
+            }
+            return Ok(vec![if op == Eq {
+                all
+            } else {
+                self.b.ins().bxor_imm_s(all, 1)
+            }]);
+        }
+        let comps = w.max(x.len()).max(y.len());
+        let pick = |v: &[Value], c: usize| if v.len() == 1 { v[0] } else { v[c] };
+        let mut out = Vec::with_capacity(comps);
+        for c in 0..comps {
+            let (a, b) = (pick(&x, c), pick(&y, c));
+            let ins = self.b.ins();
+            out.push(match op {
+                Add => ins.fadd(a, b),
+                Sub => ins.fsub(a, b),
+                Mul => ins.fmul(a, b),
+                Div => ins.fdiv(a, b),
+                Mod => {
+                    // a - b * floor(a / b)
+                    let q = ins.fdiv(a, b);
+                    let f = self.b.ins().floor(q);
+                    let m = self.b.ins().fmul(b, f);
+                    self.b.ins().fsub(a, m)
+                }
+                Eq => ins.fcmp(FloatCC::Equal, a, b),
+                Ne => ins.fcmp(FloatCC::NotEqual, a, b),
+                Lt => ins.fcmp(FloatCC::LessThan, a, b),
+                Le => ins.fcmp(FloatCC::LessThanOrEqual, a, b),
+                Gt => ins.fcmp(FloatCC::GreaterThan, a, b),
+                Ge => ins.fcmp(FloatCC::GreaterThanOrEqual, a, b),
+                And | Or | BitAnd | BitXor | Shr | Shl => return err(format!("{op:?} on reals")),
+            });
+        }
+        Ok(out)
+    }
+
+    /// [`salt_compiler::ir::scalar::int_div`] and `int_mod`: 0 for a zero
+    /// divisor, wrapping at `i32::MIN / -1`, the remainder Euclidean.
+    fn int_div_mod(&mut self, a: Value, b: Value, modulo: bool) -> Value {
+        let zero = self.b.ins().iconst(types::I32, 0);
+        let one = self.b.ins().iconst(types::I32, 1);
+        let b_zero = self.b.ins().icmp_imm_s(IntCC::Equal, b, 0);
+        let a_min = self
+            .b
+            .ins()
+            .icmp_imm_s(IntCC::Equal, a, i64::from(i32::MIN));
+        let b_neg1 = self.b.ins().icmp_imm_s(IntCC::Equal, b, -1);
+        let overflow = self.b.ins().band(a_min, b_neg1);
+        let bad = self.b.ins().bor(b_zero, overflow);
+        // A divisor of 1 where the hardware would trap: a / 1 = a is
+        // i32::MIN / -1 wrapped, and a % 1 = 0 is its remainder.
+        let safe_b = self.b.ins().select(bad, one, b);
+        let v = if modulo {
+            let r = self.b.ins().srem(a, safe_b);
+            let neg = self.b.ins().icmp_imm_s(IntCC::SignedLessThan, r, 0);
+            let b_lt0 = self.b.ins().icmp_imm_s(IntCC::SignedLessThan, b, 0);
+            let minus = self.b.ins().isub(r, b);
+            let plus = self.b.ins().iadd(r, b);
+            let up = self.b.ins().select(b_lt0, minus, plus);
+            self.b.ins().select(neg, up, r)
+        } else {
+            self.b.ins().sdiv(a, safe_b)
+        };
+        self.b.ins().select(b_zero, zero, v)
+    }
+
+    /// `op` on each component of `a`.
+    fn each(
+        &mut self,
+        a: &[Value],
+        op: impl Fn(&mut FunctionBuilder<'f>, Value) -> Value,
+    ) -> Vec<Value> {
+        a.iter().map(|v| op(&mut self.b, *v)).collect()
+    }
+
+    fn math(&mut self, f: MathFn, args: &[Vec<Value>], w: usize) -> Res<Vec<Value>> {
+        use MathFn::*;
+        if let Some((name, _, arity)) = externs::math_symbol(f) {
+            let params = vec![types::F32; arity];
+            let mut out = Vec::with_capacity(w);
+            for c in 0..w {
+                let a: Vec<Value> = args.iter().map(|v| v[c]).collect();
+                let r = self.call_import(name, &params, Some(types::F32), &a)?;
+                out.push(r.expect("a result"));
+            }
+            return Ok(out);
+        }
+        let dot = |g: &mut Self, x: &[Value], y: &[Value]| {
+            let a = g.b.ins().fmul(x[0], y[0]);
+            let b = g.b.ins().fmul(x[1], y[1]);
+            let c = g.b.ins().fmul(x[2], y[2]);
+            let s = g.b.ins().fadd(a, b);
+            g.b.ins().fadd(s, c)
+        };
+        Ok(match f {
+            Dot => vec![dot(self, &args[0], &args[1])],
+            Length => {
+                let d = dot(self, &args[0], &args[0]);
+                vec![self.b.ins().sqrt(d)]
+            }
+            Cross => {
+                let (x, y) = (&args[0], &args[1]);
+                let mut out = Vec::with_capacity(3);
+                for (i, j) in [(1, 2), (2, 0), (0, 1)] {
+                    let p = self.b.ins().fmul(x[i], y[j]);
+                    let q = self.b.ins().fmul(x[j], y[i]);
+                    out.push(self.b.ins().fsub(p, q));
+                }
+                out
+            }
+            Sqrt => self.each(&args[0], |b, a| b.ins().sqrt(a)),
+            Abs => self.each(&args[0], |b, a| b.ins().fabs(a)),
+            Floor => self.each(&args[0], |b, a| b.ins().floor(a)),
+            Ceil => self.each(&args[0], |b, a| b.ins().ceil(a)),
+            Trunc => self.each(&args[0], |b, a| b.ins().trunc(a)),
+            Min | Max => {
+                // `if b < a { b } else { a }` (`>` for max).
+                let cc = if f == Min {
+                    FloatCC::LessThan
+                } else {
+                    FloatCC::GreaterThan
+                };
+                (0..w)
+                    .map(|c| {
+                        let (a, b) = (args[0][c], args[1][c]);
+                        let t = self.b.ins().fcmp(cc, b, a);
+                        self.b.ins().select(t, b, a)
+                    })
+                    .collect()
+            }
+            Sin | Cos | Tan | Asin | Acos | Atan | Atan2 | Pow | Exp | Log => {
+                return err(format!("{} has no native symbol", f.name()))
+            }
+        })
+    }
+}

@@ -1,0 +1,153 @@
+//! The Rust functions compiled kernels call: the elementary functions
+//! (the very `f32` methods the interpreter calls, so results are the
+//! interpreter's bit for bit), noise textures, image files and the
+//! deadline. Each is `extern "C"` and never panics: a panic cannot
+//! unwind through generated code.
+
+use super::Env;
+use salt_compiler::ir::MathFn;
+
+macro_rules! unary {
+    ($($name:ident => $f:ident),* $(,)?) => {
+        $(extern "C" fn $name(x: f32) -> f32 {
+            x.$f()
+        })*
+    };
+}
+
+unary!(
+    salt_cpu_sin => sin,
+    salt_cpu_cos => cos,
+    salt_cpu_tan => tan,
+    salt_cpu_asin => asin,
+    salt_cpu_acos => acos,
+    salt_cpu_atan => atan,
+    salt_cpu_exp => exp,
+    salt_cpu_ln => ln,
+);
+
+extern "C" fn salt_cpu_atan2(y: f32, x: f32) -> f32 {
+    y.atan2(x)
+}
+
+extern "C" fn salt_cpu_pow(x: f32, e: f32) -> f32 {
+    x.powf(e)
+}
+
+/// The symbol and address of each math function that compiles to a call
+/// (`None`: the function is a Cranelift instruction or built of them),
+/// and how many arguments it takes.
+pub(super) fn math_symbol(f: MathFn) -> Option<(&'static str, *const u8, usize)> {
+    use MathFn::*;
+    let unary = |name, p: extern "C" fn(f32) -> f32| Some((name, p as *const u8, 1));
+    match f {
+        Sin => unary("salt_cpu_sin", salt_cpu_sin),
+        Cos => unary("salt_cpu_cos", salt_cpu_cos),
+        Tan => unary("salt_cpu_tan", salt_cpu_tan),
+        Asin => unary("salt_cpu_asin", salt_cpu_asin),
+        Acos => unary("salt_cpu_acos", salt_cpu_acos),
+        Atan => unary("salt_cpu_atan", salt_cpu_atan),
+        Exp => unary("salt_cpu_exp", salt_cpu_exp),
+        Log => unary("salt_cpu_ln", salt_cpu_ln),
+        Atan2 => Some(("salt_cpu_atan2", salt_cpu_atan2 as *const u8, 2)),
+        Pow => Some(("salt_cpu_pow", salt_cpu_pow as *const u8, 2)),
+        Sqrt | Abs | Floor | Ceil | Trunc | Min | Max | Dot | Cross | Length => None,
+    }
+}
+
+/// `NoiseTexel`: texel (x, y) of noise texture `tex`, wrapped, into
+/// `out[0..3]`.
+///
+/// # Safety
+/// `env` is the run's [`Env`] and `out` points at 3 writable floats.
+pub(super) unsafe extern "C" fn salt_cpu_noise_texel(
+    env: *const Env,
+    tex: u32,
+    x: i32,
+    y: i32,
+    out: *mut f32,
+) {
+    let env = unsafe { &*env };
+    let t = env.noise_textures[tex as usize].texel(x as i64, y as i64);
+    for (c, v) in t.iter().enumerate() {
+        unsafe { *out.add(c) = *v as f32 };
+    }
+}
+
+/// `NoiseSample`: the bilinear filter of noise texture `tex` at (x, y)
+/// texels, as the interpreter filters, into `out[0..3]`.
+///
+/// # Safety
+/// As [`salt_cpu_noise_texel`].
+pub(super) unsafe extern "C" fn salt_cpu_noise_sample(
+    env: *const Env,
+    tex: u32,
+    x: f32,
+    y: f32,
+    out: *mut f32,
+) {
+    let env = unsafe { &*env };
+    let t = &env.noise_textures[tex as usize];
+    let units = t.texels as f64;
+    let v = t.sample(x as f64 / units, y as f64 / units, env.quantize);
+    for (c, v) in v.iter().enumerate() {
+        unsafe { *out.add(c) = *v as f32 };
+    }
+}
+
+/// `ImageSize`: the width (`axis` 0) or height of image `slot`, at least 1.
+///
+/// # Safety
+/// `env` is the run's [`Env`].
+pub(super) unsafe extern "C" fn salt_cpu_image_size(env: *const Env, slot: u32, axis: u32) -> i32 {
+    let env = unsafe { &*env };
+    let (w, h) = env.images[slot as usize].size();
+    (if axis == 0 { w } else { h }).max(1) as i32
+}
+
+/// `ImageTexel`: `channels` channels from `channel` of texel (x, y) of
+/// image `slot`, into `out`.
+///
+/// # Safety
+/// `env` is the run's [`Env`]; `out` points at `channels` floats.
+pub(super) unsafe extern "C" fn salt_cpu_image_texel(
+    env: *const Env,
+    slot: u32,
+    channels: u32,
+    channel: i32,
+    x: i32,
+    y: i32,
+    out: *mut f32,
+) {
+    let env = unsafe { &*env };
+    let texel = env.images[slot as usize].texel(x, y);
+    let first = channel.max(0);
+    for c in 0..channels as i32 {
+        let i = (first + c).min(3) as usize;
+        unsafe { *out.add(c as usize) = texel[i] as f32 };
+    }
+}
+
+/// 1 once the run's deadline has passed, else 0.
+///
+/// # Safety
+/// `env` is the run's [`Env`].
+pub(super) unsafe extern "C" fn salt_cpu_past_deadline(env: *const Env) -> u32 {
+    let env = unsafe { &*env };
+    u32::from(env.deadline.is_some_and(|d| std::time::Instant::now() > d))
+}
+
+/// The runtime functions by symbol (math functions are listed by
+/// [`math_symbol`]).
+pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 5] {
+    [
+        ("salt_cpu_noise_texel", salt_cpu_noise_texel as *const u8),
+        ("salt_cpu_noise_sample", salt_cpu_noise_sample as *const u8),
+        ("salt_cpu_image_size", salt_cpu_image_size as *const u8),
+        ("salt_cpu_image_texel", salt_cpu_image_texel as *const u8),
+        (
+            "salt_cpu_past_deadline",
+            salt_cpu_past_deadline as *const u8,
+        ),
+    ]
+}

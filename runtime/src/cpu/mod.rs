@@ -1,0 +1,295 @@
+//! The native CPU backend: a validated kernel compiled with Cranelift
+//! into machine code that shades a batch of points, bit for bit as the
+//! interpreter does (f32 mode).
+//!
+//! - [`codegen`] turns each kernel body into a Cranelift function
+//!   (structured control flow onto blocks, locals onto SSA variables,
+//!   every operation as `ir::scalar` defines it).
+//! - [`externs`] are the Rust functions the code calls: the elementary
+//!   functions (the interpreter's own, so results match bit for bit),
+//!   noise textures, image files, the deadline.
+//! - [`CpuKernel::run`] runs one batch: a [`Frame`] points the code at the
+//!   inputs, outputs and point ids; each point runs the whole kernel,
+//!   scalar (points diverge freely; no lane masks).
+//! - [`compiled`] caches compiled kernels by their textual IR, as the GPU
+//!   caches pipelines.
+//!
+//! Differences from the interpreter, by design: the loop budget
+//! ([`RunOptions::max_loop_iterations`]) counts each point's iterations
+//! (the interpreter counts a batch's, lanes together), so a loop the JIT
+//! stops the interpreter stops too; the deadline is checked every 16384
+//! iterations; `printf` and traces run on the interpreter (see
+//! `kernel::run`).
+
+mod codegen;
+mod externs;
+
+pub use codegen::CompileError;
+
+use crate::interp::{InputData, RunError, RunOptions};
+use crate::texture::Texture;
+use codegen::{Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_jit::{JITBuilder, JITModule};
+use salt_compiler::ir::{Kernel, MathFn};
+use salt_compiler::noise::reference::OlanoTexture;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+/// One input of the batch as the code reads it: component c of point i
+/// is `ptr[c * component_stride + i * lane_stride]`.
+#[repr(C)]
+struct InputSlot {
+    ptr: *const f32,
+    component_stride: u64,
+    lane_stride: u64,
+}
+
+/// What the compiled code reads and writes for one batch.
+#[repr(C)]
+struct Frame {
+    inputs: *const InputSlot,
+    /// `(first_o + c) * n + i`: component c of output o at point i.
+    outputs: *mut f32,
+    point_ids: *const u32,
+    n: u64,
+    env: *const Env,
+    /// Loop iterations of the current point (all loops together).
+    iterations: u64,
+    budget: u64,
+}
+
+/// Byte offsets of the frame's fields, for the code generator.
+mod frame {
+    use super::{Frame, InputSlot};
+    use std::mem::{offset_of, size_of};
+    pub const INPUTS: i32 = offset_of!(Frame, inputs) as i32;
+    pub const OUTPUTS: i32 = offset_of!(Frame, outputs) as i32;
+    pub const POINT_IDS: i32 = offset_of!(Frame, point_ids) as i32;
+    pub const N: i32 = offset_of!(Frame, n) as i32;
+    pub const ENV: i32 = offset_of!(Frame, env) as i32;
+    pub const ITERATIONS: i32 = offset_of!(Frame, iterations) as i32;
+    pub const BUDGET: i32 = offset_of!(Frame, budget) as i32;
+    pub const INPUT_SLOT_BYTES: usize = size_of::<InputSlot>();
+    pub const SLOT_PTR: i32 = offset_of!(InputSlot, ptr) as i32;
+    pub const SLOT_COMPONENT_STRIDE: i32 = offset_of!(InputSlot, component_stride) as i32;
+    pub const SLOT_LANE_STRIDE: i32 = offset_of!(InputSlot, lane_stride) as i32;
+}
+
+/// What the runtime functions of one run need.
+struct Env {
+    noise_textures: Vec<Arc<OlanoTexture>>,
+    /// By the kernel's image slot.
+    images: Vec<Arc<Texture>>,
+    quantize: bool,
+    deadline: Option<Instant>,
+}
+
+/// A kernel compiled to native code.
+pub struct CpuKernel {
+    /// Owns the code; freed on drop.
+    module: Option<JITModule>,
+    entry: unsafe extern "C" fn(*mut Frame) -> u32,
+    sites: Vec<Site>,
+    /// Read by the code at fixed addresses.
+    _tables: Vec<Box<[u32]>>,
+    image_names: Vec<String>,
+    noise_textures: Vec<u32>,
+    input_widths: Vec<usize>,
+    input_names: Vec<String>,
+    output_widths: Vec<usize>,
+    /// How long IR to machine code took.
+    pub compile_time: Duration,
+}
+
+// SAFETY: after `finalize_definitions` the module's code and the tables
+// are never written again; running the code reads them and writes only
+// the frame and buffers of its own call, so sharing across threads is
+// sound.
+unsafe impl Send for CpuKernel {}
+unsafe impl Sync for CpuKernel {}
+
+impl Drop for CpuKernel {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: no code of this module can run any more: `entry` is
+            // reachable only through `self`, which is being dropped.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
+fn host_module() -> Result<JITModule, CompileError> {
+    let cerr = |e: &dyn std::fmt::Display| CompileError(e.to_string());
+    let mut flags = settings::builder();
+    flags.set("opt_level", "speed").map_err(|e| cerr(&e))?;
+    flags
+        .set("use_colocated_libcalls", "false")
+        .map_err(|e| cerr(&e))?;
+    flags.set("is_pic", "false").map_err(|e| cerr(&e))?;
+    let isa = cranelift_native::builder()
+        .map_err(|e| cerr(&e))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| cerr(&e))?;
+    let mut b = JITBuilder::with_isa(isa, cranelift_module::default_libcall_names());
+    for f in MathFn::ALL {
+        if let Some((name, ptr, _)) = externs::math_symbol(f) {
+            b.symbol(name, ptr);
+        }
+    }
+    for (name, ptr) in externs::runtime_symbols() {
+        b.symbol(name, ptr);
+    }
+    Ok(JITModule::new(b))
+}
+
+impl CpuKernel {
+    /// Compiles a validated kernel.
+    pub fn compile(k: &Kernel) -> Result<CpuKernel, CompileError> {
+        let start = Instant::now();
+        let mut unit = Unit::new(host_module()?);
+        let id = codegen::compile_kernel(&mut unit, k)?;
+        unit.module
+            .finalize_definitions()
+            .map_err(|e| CompileError(e.to_string()))?;
+        let code = unit.module.get_finalized_function(id);
+        // SAFETY: `id` was compiled with the signature `fn(*mut Frame) ->
+        // u32` (codegen::compile_kernel).
+        let entry = unsafe {
+            std::mem::transmute::<*const u8, unsafe extern "C" fn(*mut Frame) -> u32>(code)
+        };
+        Ok(CpuKernel {
+            module: Some(unit.module),
+            entry,
+            sites: unit.sites,
+            _tables: unit.tables,
+            image_names: unit.image_names,
+            noise_textures: k
+                .noise_textures()
+                .iter()
+                .map(|t| t.texels_per_unit)
+                .collect(),
+            input_widths: k.inputs().iter().map(|i| i.ty.width()).collect(),
+            input_names: k.inputs().iter().map(|i| i.name()).collect(),
+            output_widths: k.outputs().iter().map(|o| o.ty.width()).collect(),
+            compile_time: start.elapsed(),
+        })
+    }
+
+    /// Components of all outputs together.
+    pub fn output_components(&self) -> usize {
+        self.output_widths.iter().sum()
+    }
+
+    /// Runs `n` points: `inputs` in `Kernel::inputs` order (as the
+    /// interpreter takes them), `point_ids` one per point. Returns every
+    /// output, structure of arrays: component c of output o at point i is
+    /// `[(first_o + c) * n + i]`, `first_o` the components before o.
+    pub fn run(
+        &self,
+        inputs: &[InputData<f32>],
+        point_ids: &[u32],
+        n: usize,
+        opts: &RunOptions,
+    ) -> Result<Vec<f32>, RunError> {
+        if opts.deadline.is_some_and(|d| Instant::now() > d) {
+            return Err(RunError::TimeLimit);
+        }
+        if point_ids.len() < n {
+            return Err(RunError::Internal(format!(
+                "{} point ids for {n} points",
+                point_ids.len()
+            )));
+        }
+        let mut slots = Vec::with_capacity(self.input_widths.len());
+        for (i, w) in self.input_widths.iter().enumerate() {
+            let Some(data) = inputs.get(i) else {
+                return Err(RunError::MissingInput(self.input_names[i].clone()));
+            };
+            let (v, need, slot) = match data {
+                InputData::Varying(v) => (v, w * n, (n as u64, 1)),
+                InputData::Uniform(v) => (v, *w, (1, 0)),
+            };
+            if v.len() < need {
+                return Err(RunError::Internal(format!(
+                    "input `{}` has {} values, not {need}",
+                    self.input_names[i],
+                    v.len()
+                )));
+            }
+            slots.push(InputSlot {
+                ptr: v.as_ptr(),
+                component_stride: slot.0,
+                lane_stride: slot.1,
+            });
+        }
+        let env = Env {
+            noise_textures: self
+                .noise_textures
+                .iter()
+                .map(|t| salt_compiler::noise::reference::texture(*t))
+                .collect(),
+            images: self
+                .image_names
+                .iter()
+                .map(|name| opts.textures.get(name))
+                .collect(),
+            quantize: opts.quantize_filter_weights,
+            deadline: opts.deadline,
+        };
+        let mut out = vec![0f32; self.output_components() * n];
+        let mut frame = Frame {
+            inputs: slots.as_ptr(),
+            outputs: out.as_mut_ptr(),
+            point_ids: point_ids.as_ptr(),
+            n: n as u64,
+            env: &env,
+            iterations: 0,
+            budget: opts.max_loop_iterations,
+        };
+        // SAFETY: the frame points at live buffers of the sizes the code
+        // reads and writes (checked above: every input has its values,
+        // `out` every output's), for the whole call.
+        let status = unsafe { (self.entry)(&mut frame) };
+        match status {
+            0 => Ok(out),
+            STATUS_DEADLINE => Err(RunError::TimeLimit),
+            s => match self.sites.get((s - STATUS_FIRST_SITE) as usize) {
+                Some(Site::Loop(span)) => Err(RunError::EndlessLoop {
+                    span: *span,
+                    limit: opts.max_loop_iterations,
+                }),
+                Some(Site::Fail { span, message }) => Err(RunError::Failed {
+                    span: *span,
+                    message: message.clone(),
+                }),
+                None => Err(RunError::Internal(format!("unknown status {s}"))),
+            },
+        }
+    }
+}
+
+/// Compiled kernels kept at most (the least recently compiled go first).
+const CACHE_SIZE: usize = 64;
+
+/// `k` compiled, from the cache when the same IR was compiled before.
+pub fn compiled(k: &Kernel) -> Result<Arc<CpuKernel>, CompileError> {
+    type Cache = Mutex<(HashMap<String, Arc<CpuKernel>>, Vec<String>)>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let key = salt_compiler::ir::print_kernel(k);
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(c) = cache.lock().unwrap_or_else(|e| e.into_inner()).0.get(&key) {
+        return Ok(c.clone());
+    }
+    let c = Arc::new(CpuKernel::compile(k)?);
+    let mut guard = cache.lock().unwrap_or_else(|e| e.into_inner());
+    let (map, order) = &mut *guard;
+    if map.len() >= CACHE_SIZE && !order.is_empty() {
+        let old = order.remove(0);
+        map.remove(&old);
+    }
+    order.push(key.clone());
+    map.insert(key, c.clone());
+    Ok(c)
+}
