@@ -200,11 +200,46 @@ impl Emit {
     }
 }
 
+/// Which backend shades (`--backend`).
 #[derive(Clone, Copy, ValueEnum, PartialEq)]
 pub(crate) enum Backend {
+    /// A hardware GPU when wgpu finds one, otherwise the native CPU
+    /// backend (saying which on stderr)
     Auto,
+    /// Any wgpu adapter, a CPU emulation such as lavapipe included
     Gpu,
+    /// The kernel compiled to machine code (Cranelift): the interpreter's
+    /// results bit for bit
+    Cpu,
+    /// The IR interpreter, Salt's oracle
     Interp,
+}
+
+impl Backend {
+    /// The engine of the CPU work this backend does (all of it, or what
+    /// `auto` falls back to).
+    pub(crate) fn cpu_engine(self) -> salt_runtime::interp::Engine {
+        match self {
+            Backend::Interp | Backend::Gpu => salt_runtime::interp::Engine::Interpreter,
+            Backend::Cpu | Backend::Auto => salt_runtime::interp::Engine::Native,
+        }
+    }
+
+    /// The embedding API's backend for this backend's CPU work.
+    pub(crate) fn cpu_backend(self) -> salt_runtime::api::Backend<'static> {
+        match self.cpu_engine() {
+            salt_runtime::interp::Engine::Interpreter => salt_runtime::api::Backend::Interpreter,
+            salt_runtime::interp::Engine::Native => salt_runtime::api::Backend::Cpu,
+        }
+    }
+
+    /// What shading on the CPU is called in notes.
+    pub(crate) fn cpu_name(self) -> &'static str {
+        match self.cpu_engine() {
+            salt_runtime::interp::Engine::Interpreter => "the interpreter",
+            salt_runtime::interp::Engine::Native => "the CPU backend",
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]

@@ -11,7 +11,7 @@ use salt_runtime::scene::{Primitive, Scene};
 use std::path::Path;
 
 pub(crate) const PRINTF_NOTE: &str =
-    "note: printf is dropped on the GPU; `salt debug FILE --pixel X,Y` prints it for one pixel";
+    "note: printf is dropped on the GPU and the CPU backend; `salt debug FILE --pixel X,Y` prints it for one pixel";
 
 /// Iterations one loop may run per point on the GPU.
 pub(crate) const GPU_LOOP_BUDGET: u32 = 1_000_000;
@@ -112,40 +112,51 @@ pub(crate) fn runtime_error(
 
 pub(crate) use salt_cli::scene_error;
 
-/// The GPU a `--backend` asks for: none for `interp`, an error for `gpu`
-/// without an adapter, and for `auto` without one a note that the work
-/// (`fallback`, e.g. "rendering with the interpreter") goes on without it.
+/// The GPU a `--backend` asks for: none for `interp` and `cpu`, an error
+/// for `gpu` without an adapter; for `auto` a hardware GPU, and without
+/// one a note that the work (`fallback`, e.g. "rendering on the CPU
+/// backend") goes on without it. A CPU emulation (lavapipe) is no faster
+/// than the CPU backend on the same cores, so `auto` passes it by.
 pub(crate) fn open_gpu(backend: Backend, fallback: &str) -> Result<Option<Gpu>, String> {
     match backend {
-        Backend::Interp => Ok(None),
+        Backend::Interp | Backend::Cpu => Ok(None),
         Backend::Gpu => Gpu::new().map(Some).map_err(|e| format!("error: {e}")),
-        Backend::Auto => Ok(Gpu::new()
-            .map_err(|e| {
+        Backend::Auto => match Gpu::new() {
+            Ok(g) if g.is_cpu_emulation() => {
+                eprintln!(
+                    "note: the only GPU adapter is {}, a CPU emulation; {fallback} (--backend gpu uses it)",
+                    g.adapter.name
+                );
+                Ok(None)
+            }
+            Ok(g) => Ok(Some(g)),
+            Err(e) => {
                 let first = e.to_string().lines().next().unwrap_or("").to_string();
                 eprintln!("note: {first}; {fallback}");
-            })
-            .ok()),
+                Ok(None)
+            }
+        },
     }
 }
 
-/// The one backend policy of the verbs that shade: `interp` runs
-/// `on_interp`; `gpu` runs `on_gpu` and fails with its error; `auto` runs
-/// `on_gpu` when an adapter opens, and `on_interp` when none does or the
-/// GPU run fails, saying why on stderr.
+/// The one backend policy of the verbs that shade: `interp` and `cpu`
+/// run `on_cpu` (with [`Backend::cpu_engine`]); `gpu` runs `on_gpu` and
+/// fails with its error; `auto` runs `on_gpu` when a hardware GPU opens,
+/// and `on_cpu` when none does or the GPU run fails, saying why on stderr.
 pub(crate) fn shade_with<T>(
     backend: Backend,
     on_gpu: impl FnOnce(&Gpu) -> Result<T, String>,
-    on_interp: impl FnOnce() -> Result<T, String>,
+    on_cpu: impl FnOnce() -> Result<T, String>,
 ) -> Result<T, String> {
-    let fallback = "rendering with the interpreter";
-    match open_gpu(backend, fallback)? {
-        None => on_interp(),
+    let fallback = format!("rendering on {}", backend.cpu_name());
+    match open_gpu(backend, &fallback)? {
+        None => on_cpu(),
         Some(gpu) => match on_gpu(&gpu) {
             Ok(v) => Ok(v),
             Err(e) if backend == Backend::Auto => {
                 let why = e.trim_start_matches("error: ");
                 eprintln!("note: {}; {fallback}", why.lines().next().unwrap_or(""));
-                on_interp()
+                on_cpu()
             }
             Err(e) => Err(e),
         },

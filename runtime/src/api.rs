@@ -51,8 +51,22 @@ pub const LOOP_BUDGET: u32 = 1_000_000;
 pub enum Backend<'a> {
     /// The IR interpreter (f32), Salt's oracle.
     Interpreter,
+    /// The kernel compiled to machine code ([`crate::cpu`]): the
+    /// interpreter's results, bit for bit, faster.
+    Cpu,
     /// A wgpu device opened with [`Gpu::new`].
     Gpu(&'a Gpu),
+}
+
+impl Backend<'_> {
+    /// The CPU engine of this backend's batched runs (the interpreter for
+    /// the GPU's, which it does not batch on the CPU).
+    pub fn engine(&self) -> crate::interp::Engine {
+        match self {
+            Backend::Cpu => crate::interp::Engine::Native,
+            Backend::Interpreter | Backend::Gpu(_) => crate::interp::Engine::Interpreter,
+        }
+    }
 }
 
 /// Why a run failed. Displays as a rendered diagnostic where it has a span.
@@ -259,8 +273,9 @@ pub fn run_with(
     // Bind every input once up front, so a bad input is an `Input` error.
     kernel::bind_all::<f32>(k, points, 0..n.min(1)).map_err(input_error)?;
     let (values, offsets) = match backend {
-        Backend::Interpreter => {
+        Backend::Interpreter | Backend::Cpu => {
             let opts = RunOptions {
+                engine: backend.engine(),
                 max_loop_iterations: LOOP_BUDGET as u64,
                 textures: textures.clone(),
                 ..RunOptions::default()
@@ -321,8 +336,12 @@ pub fn render(
     let scene = Scene::new(primitive);
     let pts = render::shading_points(&scene, width, height, 1);
     match backend {
-        Backend::Interpreter => {
-            render::shade_interp::<f32>(shader.ir(), &scene, &pts, &RunOptions::default())
+        Backend::Interpreter | Backend::Cpu => {
+            let opts = RunOptions {
+                engine: backend.engine(),
+                ..RunOptions::default()
+            };
+            render::shade_interp::<f32>(shader.ir(), &scene, &pts, &opts)
                 .map(|(img, _)| img)
                 .map_err(|e| run_error(shader, e))
         }

@@ -34,6 +34,7 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         quick: true,
         gpu: gpu.is_some(),
         interp: true,
+        cpu: true,
         dims: dims.clone(),
         level: salt_compiler::ir::opt::OptLevel::O2,
     };
@@ -61,9 +62,9 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         perlin.alu_unoptimized
     );
     let backends: &[&str] = if gpu.is_some() {
-        &["gpu", "interp", "native"]
+        &["gpu", "interp", "cpu", "native"]
     } else {
-        &["interp", "native"]
+        &["interp", "cpu", "native"]
     };
     for m in bench::methods() {
         for &d in &dims {
@@ -78,6 +79,19 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
                 let (max, rms) = (r.max_error.unwrap(), r.rms_error.unwrap());
                 assert!(max.is_finite() && rms.is_finite() && rms <= max, "{m} {d}D");
             }
+        }
+    }
+    // The native backend on one thread too.
+    for m in bench::methods() {
+        for &d in &dims {
+            assert!(
+                rows.iter().any(|r| r.method == m
+                    && r.dim == d
+                    && r.backend == "cpu"
+                    && r.device == "cpu (1 thread)"
+                    && r.median_ns > 0.0),
+                "no one-thread cpu row for {m} {d}D"
+            );
         }
     }
     for d in 2..=4 {

@@ -1,6 +1,7 @@
 //! Differential testing: random well-typed shaders, run on the GPU and on
 //! the interpreter, must agree within 1e-4 (relative to the magnitude);
-//! compiled at `-O0` and `-O2`, the interpreter gives the same bits.
+//! compiled at `-O0` and `-O2`, the interpreter gives the same bits, and
+//! the native CPU backend gives the interpreter's bits at both levels.
 //!
 //! The generator (seeded, reproducible; a failure prints its seed, replay
 //! with `SALT_DIFF_SEED=N`) covers: float, color and point arithmetic
@@ -21,7 +22,7 @@
 use salt_compiler::compile_source;
 use salt_compiler::ir::opt::OptLevel;
 use salt_runtime::gpu::{gpu_required, Gpu};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{options_at, LEVELS};
@@ -200,15 +201,23 @@ fn random_shaders_agree_on_both_backends_3() {
     run_shard(3);
 }
 
+fn bits_of(p: &[f32; 4]) -> [u32; 4] {
+    p.map(f32::to_bits)
+}
+
 /// Runs the seeds `s` with `s % SHARDS == shard`.
 fn run_shard(shard: u64) {
     let gpu = match Gpu::new() {
-        Ok(g) => g,
+        Ok(g) => Some(g),
         Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
         Err(e) => {
-            eprintln!("skipping differential test: {e}");
-            return;
+            eprintln!("skipping the GPU in the differential test: {e}");
+            None
         }
+    };
+    let native = RunOptions {
+        engine: Engine::Native,
+        ..RunOptions::default()
     };
     let seeds: Vec<u64> = match std::env::var("SALT_DIFF_SEED") {
         Ok(s) if shard == 0 => vec![s.parse().expect("a seed")],
@@ -253,10 +262,21 @@ fn run_shard(shard: u64) {
                     "seed {seed}: the interpreter at {level} differs from -O0 (replay with SALT_DIFF_SEED={seed}):\n{src}"
                 ),
             }
+            // The native CPU backend: the interpreter's bits, every seed
+            // at every level.
+            let (c, _) = shade_interp::<f32>(k, &scene, &pts, &native).unwrap();
+            if let Some(i) = (0..b.rgba.len()).find(|&i| bits_of(&c.rgba[i]) != bits_of(&b.rgba[i]))
+            {
+                panic!(
+                    "seed {seed} at {level}: pixel {i} is {:?} on the CPU backend, {:?} on the interpreter (replay with SALT_DIFF_SEED={seed}):\n{src}",
+                    c.rgba[i], b.rgba[i]
+                );
+            }
+            let Some(gpu) = &gpu else { continue };
             if level == OptLevel::O0 && !(gpu_both_levels || seed % GPU_O0_EVERY == 0) {
                 continue;
             }
-            let a = shade_gpu(&gpu, k, &scene, &pts, 100_000, None)
+            let a = shade_gpu(gpu, k, &scene, &pts, 100_000, None)
                 .unwrap_or_else(|e| panic!("seed {seed} at {level}: {e}\n{src}"));
             for (x, y) in a.rgba.iter().zip(&b.rgba) {
                 for i in 0..4 {

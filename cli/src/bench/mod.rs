@@ -36,6 +36,8 @@ pub struct BenchOptions {
     pub quick: bool,
     pub gpu: bool,
     pub interp: bool,
+    /// The native CPU backend's rows (all cores and one thread).
+    pub cpu: bool,
     pub dims: Vec<usize>,
     /// The level the timed kernels are optimized at (`-O`, default 2).
     pub level: OptLevel,
@@ -46,7 +48,8 @@ pub struct BenchOptions {
 pub struct Row {
     pub method: String,
     pub dim: usize,
-    /// `gpu`, `interp` or `native`.
+    /// `gpu`, `interp`, `cpu` (Salt's native backend) or `native`
+    /// (Rust code: the f64 reference and the peers).
     pub backend: &'static str,
     pub device: String,
     pub driver: String,
@@ -245,6 +248,14 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 });
                 rows.push(row("interp", &cpu, "salt interpreter f32", t));
             }
+            if opts.cpu {
+                let native = salt_runtime::cpu::compiled(&k).expect("noise kernels compile");
+                let soa = &soa;
+                let shade = || time_native(&native, dim, soa, n, n_cpu, runs);
+                rows.push(row("cpu", &cpu, "salt cpu (Cranelift)", shade()));
+                let single = single_thread().install(shade);
+                rows.push(row("cpu", "cpu (1 thread)", "salt cpu (Cranelift)", single));
+            }
             let t = time(runs, n_cpu, || {
                 let s: f64 = cpu_pts
                     .par_iter()
@@ -259,6 +270,39 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
     }
     bar.finish_and_clear();
     rows
+}
+
+/// A pool of one thread (the per-core figures).
+fn single_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool")
+}
+
+/// Times the native backend on the first `n_cpu` of `n` points (`soa`:
+/// `dim` components of `n` values), in batches over the pool's threads.
+fn time_native(
+    native: &salt_runtime::cpu::CpuKernel,
+    dim: usize,
+    soa: &[f32],
+    n: usize,
+    n_cpu: usize,
+    runs: usize,
+) -> (f64, f64, f64) {
+    use salt_runtime::cpu::InputView;
+    const CHUNK: usize = 16_384;
+    let ids: Vec<u32> = (0..CHUNK as u32).collect();
+    let ro = RunOptions::default();
+    time(runs, n_cpu, || {
+        (0..n_cpu.div_ceil(CHUNK)).into_par_iter().for_each(|c| {
+            let r = c * CHUNK..((c + 1) * CHUNK).min(n_cpu);
+            let views: Vec<InputView> = (0..dim)
+                .map(|d| InputView::Varying(&soa[d * n + r.start..d * n + r.end]))
+                .collect();
+            std::hint::black_box(native.run_views(&views, &ids, r.len(), &ro).ok());
+        });
+    })
 }
 
 /// The `noise` crate's gradient noises on the same points (CPU, all
@@ -410,7 +454,7 @@ pub fn auto_table(rows: &[Row]) -> String {
     let mut s = String::from("method,dim,backend,device,median_ns,max_error,rms_error\n");
     for r in rows
         .iter()
-        .filter(|r| r.max_error.is_some() && r.backend != "native")
+        .filter(|r| r.max_error.is_some() && matches!(r.backend, "gpu" | "interp"))
     {
         s.push_str(&format!(
             "{},{},{},{},{:.4},{:e},{:e}\n",

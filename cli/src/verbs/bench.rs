@@ -71,6 +71,7 @@ pub(crate) fn run(
         quick,
         gpu: gpu.is_some(),
         interp: backend != Backend::Gpu,
+        cpu: backend != Backend::Gpu,
         dims: dims.to_vec(),
         level,
     };

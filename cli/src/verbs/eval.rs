@@ -53,18 +53,19 @@ pub(crate) fn run(
     let kernel = salt_compiler::noise::eval_kernel_at(&spec, kind, dim, level)
         .map_err(|e| format!("error: internal error: invalid IR {e} (a bug in Salt)"))?;
     let opts = RunOptions {
+        engine: backend.cpu_engine(),
         quantize_filter_weights: quantize,
         ..RunOptions::default()
     };
     let gpu = match (backend, precision) {
-        (Backend::Interp, _) => None,
+        (Backend::Interp | Backend::Cpu, _) => None,
         (Backend::Gpu, Precision::F64) => {
             return Err(
                 "error: --precision f64 runs on the interpreter only (use --backend interp)".into(),
             )
         }
         (Backend::Auto, Precision::F64) => None,
-        (b, _) => open_gpu(b, "evaluating with the interpreter")?,
+        (b, _) => open_gpu(b, "evaluating on the CPU backend")?,
     };
     let values = match (&gpu, precision) {
         (Some(g), _) => gpu_eval(g, &kernel, &rows).map_err(|e| format!("error: {e}"))?,

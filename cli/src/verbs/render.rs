@@ -81,7 +81,8 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
         return render_preview(file, kind, &frame, output, backend, partners, shade);
     }
     let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
-    let (c, scene, opts) = prepare(file, shade, (w, h))?;
+    let (c, scene, mut opts) = prepare(file, shade, (w, h))?;
+    opts.engine = backend.cpu_engine();
     // After the shader's diagnostics, before any rendering.
     check_image_output(&output)?;
     let kernel = &c.shader.as_ref().expect("ok").kernel;
@@ -250,7 +251,7 @@ fn render_rib(
     shade_with(
         backend,
         |g| tiled(salt_runtime::api::Backend::Gpu(g)).map_err(scene_error),
-        || tiled(salt_runtime::api::Backend::Interpreter).map_err(scene_error),
+        || tiled(backend.cpu_backend()).map_err(scene_error),
     )?;
     let (sx, sy) = rib_render::samples(&cs.scene);
     eprintln!(

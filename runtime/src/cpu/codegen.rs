@@ -135,9 +135,16 @@ impl Unit {
     fn define(&mut self, id: FuncId, func: cranelift_codegen::ir::Function) -> Res<()> {
         let mut ctx = self.module.make_context();
         ctx.func = func;
+        if std::env::var_os("SALT_CPU_DUMP").is_some() {
+            ctx.set_disasm(true);
+        }
         self.module
             .define_function(id, &mut ctx)
-            .map_err(|e| CompileError(format!("{e:?}")))
+            .map_err(|e| CompileError(format!("{e:?}")))?;
+        if let Some(code) = ctx.compiled_code().and_then(|c| c.vcode.as_ref()) {
+            eprintln!("{code}");
+        }
+        Ok(())
     }
 
     fn fresh_name(&mut self, what: &str) -> String {

@@ -86,6 +86,14 @@ struct Env {
     deadline: Option<Instant>,
 }
 
+/// The values of one input for [`CpuKernel::run_views`], as
+/// [`InputData`] holds them: `width * n` (component-major) or `width`.
+#[derive(Clone, Copy)]
+pub enum InputView<'a> {
+    Varying(&'a [f32]),
+    Uniform(&'a [f32]),
+}
+
 /// A kernel compiled to native code.
 pub struct CpuKernel {
     /// Owns the code; freed on drop.
@@ -193,6 +201,25 @@ impl CpuKernel {
         n: usize,
         opts: &RunOptions,
     ) -> Result<Vec<f32>, RunError> {
+        let views: Vec<InputView> = inputs
+            .iter()
+            .map(|d| match d {
+                InputData::Varying(v) => InputView::Varying(v),
+                InputData::Uniform(v) => InputView::Uniform(v),
+            })
+            .collect();
+        self.run_views(&views, point_ids, n, opts)
+    }
+
+    /// [`CpuKernel::run`] on borrowed inputs (what a caller holding its
+    /// points as structure-of-arrays slices passes without copying).
+    pub fn run_views(
+        &self,
+        inputs: &[InputView],
+        point_ids: &[u32],
+        n: usize,
+        opts: &RunOptions,
+    ) -> Result<Vec<f32>, RunError> {
         if opts.deadline.is_some_and(|d| Instant::now() > d) {
             return Err(RunError::TimeLimit);
         }
@@ -207,9 +234,9 @@ impl CpuKernel {
             let Some(data) = inputs.get(i) else {
                 return Err(RunError::MissingInput(self.input_names[i].clone()));
             };
-            let (v, need, slot) = match data {
-                InputData::Varying(v) => (v, w * n, (n as u64, 1)),
-                InputData::Uniform(v) => (v, *w, (1, 0)),
+            let (v, need, slot) = match *data {
+                InputView::Varying(v) => (v, w * n, (n as u64, 1)),
+                InputView::Uniform(v) => (v, *w, (1, 0)),
             };
             if v.len() < need {
                 return Err(RunError::Internal(format!(

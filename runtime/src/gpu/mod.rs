@@ -145,6 +145,12 @@ const HELP: &str = "help: install a Vulkan driver (on Debian/Ubuntu, `apt-get in
 
 impl Gpu {
     /// Opens the first adapter wgpu finds (honouring `WGPU_*` variables).
+    /// Whether the adapter is a CPU emulation (lavapipe, SwiftShader,
+    /// WARP), not a GPU.
+    pub fn is_cpu_emulation(&self) -> bool {
+        self.adapter.device_type == wgpu::DeviceType::Cpu
+    }
+
     pub fn new() -> Result<Gpu, GpuError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());

@@ -279,7 +279,8 @@ fn varying(
     Values::Varying(out)
 }
 
-/// Shades every point with the interpreter and resolves pixels. Returns the
+/// Shades every point on the CPU (the interpreter, or the native backend
+/// where `opts.engine` says) and resolves pixels. Returns the
 /// image and the printf lines (pixel, text).
 pub fn shade_interp<R: Real>(
     kernel: &Kernel,

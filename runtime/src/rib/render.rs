@@ -557,6 +557,7 @@ pub fn shade(
 /// A backend ready to shade a scene's tiles.
 enum Shading<'g> {
     Interpreter,
+    Cpu,
     /// The GPU with each kernel's module, emitted once for every tile.
     Gpu(&'g crate::gpu::Gpu, Vec<GpuModule>),
 }
@@ -565,6 +566,7 @@ impl<'g> Shading<'g> {
     fn new(cs: &CompiledScene, backend: Backend<'g>) -> Result<Shading<'g>, SceneError> {
         Ok(match backend {
             Backend::Interpreter => Shading::Interpreter,
+            Backend::Cpu => Shading::Cpu,
             Backend::Gpu(gpu) => Shading::Gpu(
                 gpu,
                 cs.kernels
@@ -579,6 +581,7 @@ impl<'g> Shading<'g> {
     fn backend(&self) -> Backend<'g> {
         match self {
             Shading::Interpreter => Backend::Interpreter,
+            Shading::Cpu => Backend::Cpu,
             Shading::Gpu(gpu, _) => Backend::Gpu(gpu),
         }
     }
@@ -592,6 +595,7 @@ fn shade_prepared(
 ) -> Result<Image, SceneError> {
     let textures = &cs.textures;
     let opts = RunOptions {
+        engine: shading.backend().engine(),
         textures: textures.clone(),
         max_loop_iterations: GPU_LOOP_BUDGET as u64,
         ..RunOptions::default()
@@ -623,7 +627,7 @@ fn shade_prepared(
                 Some(textures),
             )
             .map_err(SceneError::Gpu)?,
-            Shading::Interpreter => {
+            Shading::Interpreter | Shading::Cpu => {
                 render::shade_interp::<f32>(kernel, spaces, pts, &opts)
                     .map_err(|error| SceneError::Run {
                         rendered: error
