@@ -1,7 +1,8 @@
 //! The conformance suite: every `tests/conformance/*.sl` states its own
 //! expectation in header comments and runs in every execution mode (the
-//! interpreter in f32 and in f64), compiled at `-O0` and at `-O2`, which
-//! must give the same bits.
+//! interpreter in f32 and in f64, the native CPU backend), compiled at
+//! `-O0` and at `-O2`, which must give the same bits (the CPU backend the
+//! f32 interpreter's).
 //!
 //! - `// expect: NAME = v1 [v2 v3]` — after shading the centre of the
 //!   default plane, output NAME (a global like `Ci` or an output
@@ -56,6 +57,37 @@ fn run_mode<R: Real>(
     Ok(got.iter().map(|g| g.to_bits()).collect())
 }
 
+/// Output `name` (its first `width` components, at lane 0) on the native
+/// CPU backend, as bits of f32 widened to f64 (what `run_mode` returns).
+fn run_native(
+    k: &salt_compiler::ir::Kernel,
+    name: &str,
+    width: usize,
+    file: &str,
+) -> Result<Vec<u64>, String> {
+    let scene = Scene::new(Primitive::Plane);
+    let pts = centre_points(&scene);
+    let src = ScenePoints {
+        pts: &pts,
+        spaces: &scene,
+    };
+    let inputs = bind_all::<f32>(k, &src, 0..4).map_err(|e| e.to_string())?;
+    let native = salt_runtime::cpu::compiled(k).map_err(|e| format!("{file}: {e}"))?;
+    let out = native
+        .run(&inputs, &[0, 1, 2, 3], 4, &RunOptions::default())
+        .map_err(|e| format!("{file} (cpu): {e}"))?;
+    let mut first = 0;
+    for o in k.outputs() {
+        if o.name == name {
+            return Ok((0..width)
+                .map(|c| f64::from(out[(first + c) * 4]).to_bits())
+                .collect());
+        }
+        first += o.ty.width();
+    }
+    Err(format!("{file}: no output `{name}`"))
+}
+
 fn check_file(path: &Path) -> Result<(), String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
@@ -103,13 +135,16 @@ fn check_file(path: &Path) -> Result<(), String> {
         let mut bits = Vec::new();
         for e in &expects {
             if let Expect::Value(name, want) = e {
-                bits.push(run_mode::<f32>(
-                    k,
-                    name,
-                    want,
-                    &file,
-                    &format!("f32 {level}"),
-                )?);
+                let interp = run_mode::<f32>(k, name, want, &file, &format!("f32 {level}"))?;
+                let native = run_native(k, name, want.len(), &file)?;
+                if native != interp {
+                    return Err(format!(
+                        "{file} ({level}): {name} is {:?} on the CPU backend, {:?} on the interpreter",
+                        native.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
+                        interp.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>()
+                    ));
+                }
+                bits.push(interp);
                 bits.push(run_mode::<f64>(
                     k,
                     name,

@@ -51,7 +51,8 @@ fn check(name: &str, backend: Backend) {
 }
 
 /// Renders the scene `rib` and compares it with the image `file`; no
-/// pixel may be NaN or infinite.
+/// pixel may be NaN or infinite. On the interpreter, the CPU backend's
+/// render must be the same bits.
 fn check_at(rib: &Path, file: &Path, backend: Backend) {
     let name = rib.file_stem().unwrap().to_string_lossy();
     let cs = compiled_at(rib);
@@ -60,6 +61,18 @@ fn check_at(rib: &Path, file: &Path, backend: Backend) {
         img.rgba.iter().all(|p| p.iter().all(|c| c.is_finite())),
         "{name}: a pixel is not finite"
     );
+    // The CPU backend renders the interpreter's image bit for bit.
+    if matches!(backend, Backend::Interpreter) {
+        let native = rib_render::render(&cs, Backend::Cpu).unwrap();
+        let first = (0..img.rgba.len())
+            .find(|&i| img.rgba[i].map(f32::to_bits) != native.rgba[i].map(f32::to_bits));
+        if let Some(i) = first {
+            panic!(
+                "{name}: pixel {i} is {:?} on the CPU backend, {:?} on the interpreter",
+                native.rgba[i], img.rgba[i]
+            );
+        }
+    }
     let got = img.to_rgba8();
     if std::env::var("SALT_BLESS").is_ok_and(|v| v == "1")
         && matches!(backend, Backend::Interpreter)
@@ -154,8 +167,8 @@ mod classic {
 }
 
 /// Tiles change nothing: a scene large enough for several tiles renders
-/// bit-identically tiled and as one tile of the whole frame, on both
-/// backends.
+/// bit-identically tiled and as one tile of the whole frame, on every
+/// backend.
 #[test]
 fn tiled_renders_are_bit_identical_to_one_tile() {
     let mut cs = compiled("noises");
@@ -166,7 +179,7 @@ fn tiled_renders_are_bit_identical_to_one_tile() {
     cs.world = cs.scene.world();
     let (w, h) = (cs.scene.width, cs.scene.height);
     assert!(salt_runtime::render::tiles(w, h, sx * sy).len() >= 3);
-    let mut backends = vec![Backend::Interpreter];
+    let mut backends = vec![Backend::Interpreter, Backend::Cpu];
     if let Some(g) = gpu() {
         backends.push(Backend::Gpu(g));
     }
@@ -186,12 +199,12 @@ fn tiled_renders_are_bit_identical_to_one_tile() {
 }
 
 /// A CropWindow renders just its pixels: the same values as those pixels
-/// of the whole frame, on both backends.
+/// of the whole frame, on every backend.
 #[test]
 fn a_crop_window_renders_its_part_of_the_frame() {
     let rib = root().join("tests/rib/classic/patches.rib");
     let mut cs = compiled_at(&rib);
-    let mut backends = vec![Backend::Interpreter];
+    let mut backends = vec![Backend::Interpreter, Backend::Cpu];
     if let Some(g) = gpu() {
         backends.push(Backend::Gpu(g));
     }

@@ -134,12 +134,9 @@ fn constants_beyond_f32_are_infinite_on_every_backend() {
         assert_eq!(c[1], f32::NEG_INFINITY);
         assert!(c[2].is_nan());
     };
-    want(
-        run(&shader, &pts, Backend::Interpreter)
-            .unwrap()
-            .triple("Ci", 0)
-            .unwrap(),
-    );
+    for backend in [Backend::Interpreter, Backend::Cpu] {
+        want(run(&shader, &pts, backend).unwrap().triple("Ci", 0).unwrap());
+    }
     let wgsl = shader.wgsl().expect("the module validates");
     assert!(wgsl.wgsl.contains("bitcast<f32>"), "{}", wgsl.wgsl);
     // WGSL lets a GPU assume no infinity or NaN in arithmetic (inf * 0
@@ -154,11 +151,10 @@ fn constants_beyond_f32_are_infinite_on_every_backend() {
     let nan = shader
         .with_params(&[("k", salt_compiler::ParamValue::Float(f64::NAN))])
         .unwrap();
-    let ci = run(&nan, &pts, Backend::Interpreter)
-        .unwrap()
-        .triple("Ci", 0)
-        .unwrap();
-    assert!(ci[0].is_nan());
+    for backend in [Backend::Interpreter, Backend::Cpu] {
+        let ci = run(&nan, &pts, backend).unwrap().triple("Ci", 0).unwrap();
+        assert!(ci[0].is_nan());
+    }
     if let Some(g) = salt_tests::gpu() {
         assert!(run(&nan, &pts, Backend::Gpu(g))
             .unwrap()
@@ -244,7 +240,7 @@ fn many_errors_are_counted_after_the_first_hundred() {
 }
 
 /// A loop nest: one iteration budget for every loop of a point (a batch
-/// on the interpreter), on both backends. Each loop alone stays far under
+/// on the interpreter), on every backend. Each loop alone stays far under
 /// the budget; together they pass it.
 #[test]
 fn nested_loops_share_one_iteration_budget() {
@@ -268,6 +264,9 @@ fn nested_loops_share_one_iteration_budget() {
         e.to_string().contains("iterations (an endless loop?)"),
         "{e}"
     );
+    // The CPU backend stops with the same diagnostic, at the same loop.
+    let native = quickly(|| run(&shader, &Points::new(4), Backend::Cpu)).unwrap_err();
+    assert_eq!(native.to_string(), e.to_string());
     // 100 x 100 = 10,100 iterations against a budget of 1,000, on both
     // backends (lavapipe ends any one loop past 65,535 iterations by
     // itself, so the GPU is checked under that).
@@ -281,14 +280,23 @@ fn nested_loops_share_one_iteration_budget() {
         ..Default::default()
     };
     let pts = Points::new(4);
-    let r = salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts);
-    assert!(
-        matches!(
-            r,
-            Err(salt_runtime::interp::RunError::EndlessLoop { limit: 1000, .. })
-        ),
-        "the interpreter ran a 100 x 100 nest within 1,000 iterations"
-    );
+    for engine in [
+        salt_runtime::interp::Engine::Interpreter,
+        salt_runtime::interp::Engine::Native,
+    ] {
+        let opts = salt_runtime::interp::RunOptions {
+            engine,
+            ..opts.clone()
+        };
+        let r = salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts);
+        assert!(
+            matches!(
+                r,
+                Err(salt_runtime::interp::RunError::EndlessLoop { limit: 1000, .. })
+            ),
+            "{engine:?} ran a 100 x 100 nest within 1,000 iterations"
+        );
+    }
     if let Some(g) = salt_tests::gpu() {
         let m = salt_compiler::backend::wgsl::emit(k).unwrap();
         let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, &pts, 4).unwrap();
@@ -313,8 +321,10 @@ fn nested_loops_share_one_iteration_budget() {
     let shader =
         salt_compiler::CompiledShader::compile("fits.sl", &nest(500), &CompileOptions::default())
             .unwrap();
-    let out = run(&shader, &pts, Backend::Interpreter).unwrap();
-    assert_eq!(out.triple("Ci", 0), Some([250_000.0; 3]));
+    for backend in [Backend::Interpreter, Backend::Cpu] {
+        let out = run(&shader, &pts, backend).unwrap();
+        assert_eq!(out.triple("Ci", 0), Some([250_000.0; 3]));
+    }
 }
 
 /// CRC-32 (PNG's), for a hand-made header.
@@ -512,6 +522,10 @@ fn a_resizable_array_past_its_capacity_is_an_error_at_the_push() {
     let e = run(&past, &pts, Backend::Interpreter).unwrap_err();
     assert!(e.to_string().contains(&message), "{e}");
     assert!(e.to_string().contains("past.sl:5:5"), "{e}");
+    let out = run(&at_limit, &pts, Backend::Cpu).unwrap();
+    assert_eq!(out.triple("Ci", 0), Some([want; 3]));
+    let native = run(&past, &pts, Backend::Cpu).unwrap_err();
+    assert_eq!(native.to_string(), e.to_string());
     if let Some(g) = salt_tests::gpu() {
         let out = run(&at_limit, &pts, Backend::Gpu(g)).unwrap();
         assert_eq!(out.triple("Ci", 0), Some([want; 3]));
