@@ -75,6 +75,45 @@ fn eval_prints_csv() {
     assert_eq!(lines[0], "x,y,z,value");
     let v: f64 = lines[1].rsplit(',').next().unwrap().parse().unwrap();
     assert!((v - 0.13691995878400012).abs() < 1e-12, "{v}");
+    // `--backend cpu` prints the f32 interpreter's values, digit for digit.
+    let f32_on = |backend: &str| {
+        let (code, out, err) = salt(&[
+            "eval",
+            "--noise",
+            "olano",
+            "--backend",
+            backend,
+            "--points",
+            pts.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{backend}: {err}");
+        out
+    };
+    assert_eq!(f32_on("cpu"), f32_on("interp"));
+}
+
+/// `salt render --backend cpu` writes the interpreter's image.
+#[test]
+fn the_cpu_backend_renders_the_interpreters_image() {
+    let dir = std::env::temp_dir().join(format!("salt-cli-cpu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let render = |backend: &str| {
+        let out = dir.join(format!("{backend}.png"));
+        let (code, _, err) = salt(&[
+            "render",
+            "examples/noises.rib",
+            "--size",
+            "64x64",
+            "--backend",
+            backend,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{backend}: {err}");
+        image::open(&out).unwrap().to_rgba8().into_raw()
+    };
+    assert!(render("cpu") == render("interp"));
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -600,11 +639,12 @@ fn a_missing_texture_warns_and_the_render_goes_on() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `--backend auto` falls back to the interpreter, saying why, when the
-/// GPU cannot run the shader (here: 33 image files, one more than the GPU
-/// backend binds); `--backend gpu` fails with the reason.
+/// `--backend auto` shades on the CPU backend, saying why, when there is
+/// no hardware GPU or the GPU cannot run the shader (here: 33 image
+/// files, one more than the GPU backend binds); `--backend gpu` fails
+/// with the reason.
 #[test]
-fn auto_falls_back_to_the_interpreter_on_a_gpu_failure() {
+fn auto_falls_back_to_the_cpu_backend() {
     let dir = std::env::temp_dir().join(format!("salt-cli-auto-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let shader = dir.join("many.sl");
@@ -632,14 +672,10 @@ fn auto_falls_back_to_the_interpreter_on_a_gpu_failure() {
     };
     let (code, _, err) = run("auto");
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("; rendering with the interpreter"), "{err}");
+    assert!(err.contains("; rendering on the CPU backend"), "{err}");
     let gpu_required = std::env::var_os("SALT_REQUIRE_GPU").is_some_and(|v| v == "1");
     if gpu_required {
         let why = "33 image files in one shader (the GPU backend binds at most 32)";
-        assert!(
-            err.contains(&format!("note: {why}; rendering with the interpreter")),
-            "{err}"
-        );
         let (code, _, err) = run("gpu");
         assert_eq!(code, 1);
         assert!(err.contains(why), "{err}");

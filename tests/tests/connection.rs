@@ -41,6 +41,12 @@ fn pixel_with_options(
     let cs = rib_render::compile_scene(scene, &path, sources, &Default::default())
         .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
     let interp = rib_render::render(&cs, Backend::Interpreter).unwrap().rgba[0];
+    let native = rib_render::render(&cs, Backend::Cpu).unwrap().rgba[0];
+    assert_eq!(
+        native.map(f32::to_bits),
+        interp.map(f32::to_bits),
+        "{test}: CPU backend {native:?} vs interpreter {interp:?}"
+    );
     if let Some(g) = gpu() {
         let on_gpu = rib_render::render(&cs, Backend::Gpu(g)).unwrap().rgba[0];
         for c in 0..4 {

@@ -135,7 +135,12 @@ fn constants_beyond_f32_are_infinite_on_every_backend() {
         assert!(c[2].is_nan());
     };
     for backend in [Backend::Interpreter, Backend::Cpu] {
-        want(run(&shader, &pts, backend).unwrap().triple("Ci", 0).unwrap());
+        want(
+            run(&shader, &pts, backend)
+                .unwrap()
+                .triple("Ci", 0)
+                .unwrap(),
+        );
     }
     let wgsl = shader.wgsl().expect("the module validates");
     assert!(wgsl.wgsl.contains("bitcast<f32>"), "{}", wgsl.wgsl);

@@ -6,14 +6,15 @@
 //! Each renders from the kernel at `-O0` and at `-O2`, bit-identically.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::render::{render_default, Image};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::LEVELS;
 use std::path::Path;
 
 /// The shader at `path` rendered on the interpreter, compiled at every
-/// level of [`LEVELS`]: the images must be bit-identical.
+/// level of [`LEVELS`]: the images must be bit-identical, and the CPU
+/// backend's the same bits.
 fn render_levels(path: &Path, opts: &CompileOptions, prim: Primitive, w: usize, h: usize) -> Image {
     let text = std::fs::read_to_string(path).unwrap();
     let mut first: Option<Image> = None;
@@ -22,17 +23,21 @@ fn render_levels(path: &Path, opts: &CompileOptions, prim: Primitive, w: usize, 
         opts.lower.opt_level = level;
         let c = compile_source(&path.display().to_string(), &text, &opts);
         assert!(c.ok(), "{}", c.render_diagnostics());
-        let img = render_default(
-            &c.shader.unwrap().kernel,
-            &Scene::new(prim),
-            w,
-            h,
-            1,
-            &RunOptions::default(),
-        )
-        .unwrap();
+        let kernel = &c.shader.unwrap().kernel;
+        let scene = Scene::new(prim);
+        let img = render_default(kernel, &scene, w, h, 1, &RunOptions::default()).unwrap();
         let bits =
             |i: &Image| -> Vec<u32> { i.rgba.iter().flatten().map(|c| c.to_bits()).collect() };
+        let native = RunOptions {
+            engine: Engine::Native,
+            ..RunOptions::default()
+        };
+        let on_cpu = render_default(kernel, &scene, w, h, 1, &native).unwrap();
+        assert!(
+            bits(&on_cpu) == bits(&img),
+            "{}: the CPU backend renders other bits than the interpreter at {level}",
+            path.display()
+        );
         match &first {
             Some(f) => assert!(
                 bits(f) == bits(&img),
