@@ -98,6 +98,12 @@ fn optimized_noise_is_bit_identical_and_smaller() {
                     engine: Engine::Native,
                     ..RunOptions::default()
                 };
+                assert!(
+                    salt_runtime::cpu::compiled(&optimized)
+                        .unwrap()
+                        .is_vectorized(),
+                    "{name} {kind:?} {dim}D runs one point at a time on the CPU backend"
+                );
                 for (k, level) in [(&plain, "-O0"), (&optimized, "-O2")] {
                     let c = eval_rows::<f32>(k, &pts, &native).unwrap();
                     assert_native_equal(&pts, &a, &c, &format!("{name} {kind:?} {dim}D {level}"));

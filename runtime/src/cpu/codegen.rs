@@ -14,6 +14,13 @@
 //!   `STATUS_FIRST_SITE + i` for [`Unit::sites`]`[i]` (an endless loop or a
 //!   `Fail`), returned through every caller at once.
 //!
+//! - In [`Lanes::Four`] mode (kernels without loops, arrays or `Fail`:
+//!   noise evaluations and most patterns) every value is a 4-lane vector
+//!   (f32x4, i32x4; booleans i32x4 masks) and four points run at once:
+//!   `if` is predicated (both arms run; stores select by the mask), and
+//!   what has no vector instruction (elementary functions, table reads,
+//!   integer division, texture reads) runs lane by lane.
+//!
 //! Each operation is written as the interpreter computes it (see
 //! `salt_compiler::ir::scalar`): Cranelift's IEEE f32 arithmetic without
 //! contraction, `floor`/`ceil`/`trunc`/`sqrt`/`fabs` as instructions, the
@@ -153,7 +160,16 @@ impl Unit {
     }
 }
 
-/// The native type of each component of `ty`.
+/// How many points one run of the generated code shades.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Lanes {
+    /// One point per pass, scalar: any kernel.
+    One,
+    /// Four points per pass in SIMD vectors: kernels that [`fits_four`].
+    Four,
+}
+
+/// The native scalar type of each component of `ty`.
 fn clif(ty: Ty) -> Type {
     match ty {
         Ty::Float | Ty::Vec3 | Ty::Mat4 => types::F32,
@@ -162,9 +178,37 @@ fn clif(ty: Ty) -> Type {
     }
 }
 
+/// The native type of each component of `ty` in `lanes` mode.
+fn clif_in(lanes: Lanes, ty: Ty) -> Type {
+    match (lanes, ty) {
+        (Lanes::One, _) => clif(ty),
+        (Lanes::Four, Ty::Float | Ty::Vec3 | Ty::Mat4) => types::F32X4,
+        (Lanes::Four, Ty::Int | Ty::Str | Ty::Bool) => types::I32X4,
+    }
+}
+
+/// Whether a kernel runs four points at once: no loops, `Fail`s or
+/// arrays in it or its helpers (what predication cannot express).
+pub(super) fn fits_four(k: &Kernel) -> bool {
+    fn block_fits(b: &Block) -> bool {
+        b.iter().all(|s| match s {
+            Stmt::Emit(..) | Stmt::Store { .. } | Stmt::Printf { .. } => true,
+            Stmt::If { accept, reject, .. } => block_fits(accept) && block_fits(reject),
+            Stmt::StoreElem { .. }
+            | Stmt::Loop { .. }
+            | Stmt::Break
+            | Stmt::Continue
+            | Stmt::Fail { .. } => false,
+        })
+    }
+    k.locals().iter().all(|(_, l)| l.len.is_none())
+        && block_fits(k.body())
+        && k.functions().iter().all(|f| fits_four(&f.body))
+}
+
 /// Compiles kernel `k` and its helpers; returns the entry function.
-pub(super) fn compile_kernel(unit: &mut Unit, k: &Kernel) -> Res<FuncId> {
-    let helpers = compile_functions(unit, k)?;
+pub(super) fn compile_kernel(unit: &mut Unit, k: &Kernel, lanes: Lanes) -> Res<FuncId> {
+    let helpers = compile_functions(unit, k, lanes)?;
     let ptr = unit.ptr();
     let mut sig = unit.module.make_signature();
     sig.params.push(AbiParam::new(ptr));
@@ -179,7 +223,7 @@ pub(super) fn compile_kernel(unit: &mut Unit, k: &Kernel) -> Res<FuncId> {
     {
         let cfg = unit.module.target_config();
         let b = FunctionBuilder::new(&mut func, &mut fctx);
-        let mut g = Gen::new(unit, k, b, helpers);
+        let mut g = Gen::new(unit, k, b, helpers, lanes);
         g.top()?;
         g.b.seal_all_blocks();
         g.b.finalize(cfg);
@@ -190,18 +234,18 @@ pub(super) fn compile_kernel(unit: &mut Unit, k: &Kernel) -> Res<FuncId> {
 
 /// Compiles the helper functions of body `k` (each with its own helpers
 /// first), in `k.functions()` order.
-fn compile_functions(unit: &mut Unit, k: &Kernel) -> Res<Vec<FuncId>> {
+fn compile_functions(unit: &mut Unit, k: &Kernel, lanes: Lanes) -> Res<Vec<FuncId>> {
     let mut ids = Vec::new();
     let ptr = unit.ptr();
     for f in k.functions() {
-        let helpers = compile_functions(unit, &f.body)?;
+        let helpers = compile_functions(unit, &f.body, lanes)?;
         let mut sig = unit.module.make_signature();
         sig.params.push(AbiParam::new(ptr));
-        sig.params.push(AbiParam::new(types::I32));
+        sig.params.push(AbiParam::new(clif_in(lanes, Ty::Int)));
         sig.params.push(AbiParam::new(ptr));
         for i in f.body.inputs() {
             for _ in 0..i.ty.width() {
-                sig.params.push(AbiParam::new(clif(i.ty)));
+                sig.params.push(AbiParam::new(clif_in(lanes, i.ty)));
             }
         }
         sig.returns.push(AbiParam::new(types::I32));
@@ -216,7 +260,7 @@ fn compile_functions(unit: &mut Unit, k: &Kernel) -> Res<Vec<FuncId>> {
         {
             let cfg = unit.module.target_config();
             let b = FunctionBuilder::new(&mut func, &mut fctx);
-            let mut g = Gen::new(unit, &f.body, b, helpers);
+            let mut g = Gen::new(unit, &f.body, b, helpers, lanes);
             g.helper(f.result)?;
             g.b.seal_all_blocks();
             g.b.finalize(cfg);
@@ -225,6 +269,14 @@ fn compile_functions(unit: &mut Unit, k: &Kernel) -> Res<Vec<FuncId>> {
         ids.push(id);
     }
     Ok(ids)
+}
+
+/// A table's contents as the code reads them.
+#[derive(Clone, Copy)]
+struct TableRef {
+    address: i64,
+    len: i64,
+    ty: Type,
 }
 
 /// Where a body's inputs come from.
@@ -254,6 +306,13 @@ struct Gen<'a, 'f> {
     env: Value,
     point_id: Value,
     inputs: Inputs,
+    lanes: Lanes,
+    /// The lanes an `if` arm runs for (four-lane mode; `None`: all).
+    mask: Option<Value>,
+    /// Integer constants by expression (vector shifts take a scalar
+    /// amount).
+    int_constants: HashMap<usize, i64>,
+    table_refs: HashMap<usize, TableRef>,
 }
 
 impl<'a, 'f> Gen<'a, 'f> {
@@ -262,6 +321,7 @@ impl<'a, 'f> Gen<'a, 'f> {
         k: &'a Kernel,
         b: FunctionBuilder<'f>,
         helpers: Vec<FuncId>,
+        lanes: Lanes,
     ) -> Gen<'a, 'f> {
         let n = helpers.len();
         Gen {
@@ -280,7 +340,101 @@ impl<'a, 'f> Gen<'a, 'f> {
             env: Value::from_u32(0),
             point_id: Value::from_u32(0),
             inputs: Inputs::Params(Vec::new()),
+            lanes,
+            mask: None,
+            int_constants: HashMap::new(),
+            table_refs: HashMap::new(),
         }
+    }
+
+    fn ty(&self, ty: Ty) -> Type {
+        clif_in(self.lanes, ty)
+    }
+
+    fn four(&self) -> bool {
+        self.lanes == Lanes::Four
+    }
+
+    /// A float constant in every lane.
+    fn fconst(&mut self, x: f32) -> Value {
+        let v = self.b.ins().f32const(x);
+        if self.four() {
+            self.b.ins().splat(types::F32X4, v)
+        } else {
+            v
+        }
+    }
+
+    /// A 32-bit integer constant in every lane.
+    fn iconst(&mut self, x: i64) -> Value {
+        let v = self.b.ins().iconst(types::I32, x);
+        if self.four() {
+            self.b.ins().splat(types::I32X4, v)
+        } else {
+            v
+        }
+    }
+
+    /// A boolean constant: 0/1 (i8), or a lane mask of 0/-1.
+    fn bconst(&mut self, b: bool) -> Value {
+        if self.four() {
+            self.iconst(-i64::from(b))
+        } else {
+            self.b.ins().iconst(types::I8, i64::from(b))
+        }
+    }
+
+    /// `c ? x : y` for a boolean `c` of this mode.
+    fn select(&mut self, c: Value, x: Value, y: Value) -> Value {
+        if !self.four() {
+            return self.b.ins().select(c, x, y);
+        }
+        let ty = self.b.func.dfg.value_type(x);
+        let c = if ty == types::I32X4 {
+            c
+        } else {
+            self.b.ins().bitcast(ty, MemFlagsData::new(), c)
+        };
+        self.b.ins().bitselect(c, x, y)
+    }
+
+    fn not(&mut self, b: Value) -> Value {
+        if self.four() {
+            self.b.ins().bnot(b)
+        } else {
+            self.b.ins().bxor_imm_s(b, 1)
+        }
+    }
+
+    /// Runs `f` on each lane's scalars of `args` (four-lane mode) and
+    /// gathers its `results` scalar results into vectors; in one-lane
+    /// mode, `f` on the values themselves.
+    fn per_lane(
+        &mut self,
+        args: &[Value],
+        results: usize,
+        mut f: impl FnMut(&mut Self, &[Value]) -> Res<Vec<Value>>,
+    ) -> Res<Vec<Value>> {
+        if !self.four() {
+            return f(self, args);
+        }
+        let mut out: Vec<Value> = Vec::with_capacity(results);
+        for lane in 0..4u8 {
+            let scalars: Vec<Value> = args
+                .iter()
+                .map(|a| self.b.ins().extractlane(*a, lane))
+                .collect();
+            let r = f(self, &scalars)?;
+            for (i, x) in r.into_iter().enumerate().take(results) {
+                if lane == 0 {
+                    let ty = self.b.func.dfg.value_type(x).by(4).expect("a lane type");
+                    out.push(self.b.ins().splat(ty, x));
+                } else {
+                    out[i] = self.b.ins().insertlane(out[i], x, lane);
+                }
+            }
+        }
+        Ok(out)
     }
 
     fn ptr(&self) -> Type {
@@ -293,7 +447,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             match l.len {
                 None => {
                     let vars = (0..l.ty.width())
-                        .map(|_| self.b.declare_var(clif(l.ty)))
+                        .map(|_| self.b.declare_var(clif_in(self.lanes, l.ty)))
                         .collect();
                     self.scalars.push(vars);
                     self.arrays.push(None);
@@ -333,9 +487,10 @@ impl<'a, 'f> Gen<'a, 'f> {
     }
 
     fn zero(&mut self, ty: Ty) -> Value {
-        match clif(ty) {
-            types::F32 => self.b.ins().f32const(0.0f32),
-            t => self.b.ins().iconst(t, 0),
+        match ty {
+            Ty::Float | Ty::Vec3 | Ty::Mat4 => self.fconst(0.0),
+            Ty::Int | Ty::Str => self.iconst(0),
+            Ty::Bool => self.bconst(false),
         }
     }
 
@@ -371,7 +526,8 @@ impl<'a, 'f> Gen<'a, 'f> {
         self.b.ins().store(fl, zero, self.frame, frame::ITERATIONS);
         let off = self.b.ins().imul_imm_s(i, 4);
         let at = self.b.ins().iadd(ids, off);
-        self.point_id = self.b.ins().load(types::I32, fl, at, 0);
+        let id_ty = self.ty(Ty::Int);
+        self.point_id = self.b.ins().load(id_ty, fl, at, 0);
         self.zero_locals();
         let body = self.k.body();
         self.block(body)?;
@@ -390,7 +546,8 @@ impl<'a, 'f> Gen<'a, 'f> {
             }
             first += o.ty.width() as i64;
         }
-        let next = self.b.ins().iadd_imm_s(i, 1);
+        let step = if self.four() { 4 } else { 1 };
+        let next = self.b.ins().iadd_imm_s(i, step);
         self.b.def_var(lane, next);
         self.b.ins().jump(head, &[]);
 
@@ -405,14 +562,17 @@ impl<'a, 'f> Gen<'a, 'f> {
         match ty {
             Ty::Float | Ty::Vec3 | Ty::Mat4 => x,
             Ty::Bool => self.bool_to_float(x),
-            Ty::Int | Ty::Str => self.b.ins().fcvt_from_sint(types::F32, x),
+            Ty::Int | Ty::Str => {
+                let f = self.ty(Ty::Float);
+                self.b.ins().fcvt_from_sint(f, x)
+            }
         }
     }
 
     fn bool_to_float(&mut self, x: Value) -> Value {
-        let one = self.b.ins().f32const(1.0f32);
-        let zero = self.b.ins().f32const(0.0f32);
-        self.b.ins().select(x, one, zero)
+        let one = self.fconst(1.0);
+        let zero = self.fconst(0.0);
+        self.select(x, one, zero)
     }
 
     /// A helper function's body; its result goes to the result pointer.
@@ -440,13 +600,23 @@ impl<'a, 'f> Gen<'a, 'f> {
         let body = self.k.body();
         self.block(body)?;
         let r = self.get(result)?;
+        let bytes = self.word_bytes();
         for (c, v) in r.into_iter().enumerate() {
             let v = self.b_store_word(v);
-            self.b.ins().store(fl, v, out, 4 * c as i32);
+            self.b.ins().store(fl, v, out, bytes * c as i32);
         }
         let ok = self.b.ins().iconst(types::I32, 0);
         self.b.ins().return_(&[ok]);
         Ok(())
+    }
+
+    /// Bytes of one component in memory: a word, or four.
+    fn word_bytes(&self) -> i32 {
+        if self.four() {
+            16
+        } else {
+            4
+        }
     }
 
     /// A value as the 32-bit word memory holds (booleans widened).
@@ -461,7 +631,7 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// A word read back as a value of type `ty`.
     fn load_word(&mut self, ty: Ty, addr: Value, offset: i32) -> Value {
         let fl = MemFlagsData::trusted();
-        match clif(ty) {
+        match self.ty(ty) {
             types::I8 => {
                 let w = self.b.ins().load(types::I32, fl, addr, offset);
                 self.b.ins().ireduce(types::I8, w)
@@ -543,6 +713,14 @@ impl<'a, 'f> Gen<'a, 'f> {
                     return err(format!("store of {value:?} into a local of another type"));
                 }
                 for (var, x) in vars.into_iter().zip(v) {
+                    let x = match self.mask {
+                        // Lanes outside the arm keep their value.
+                        Some(m) => {
+                            let old = self.b.use_var(var);
+                            self.select(m, x, old)
+                        }
+                        None => x,
+                    };
                     self.b.def_var(var, x);
                 }
             }
@@ -558,6 +736,25 @@ impl<'a, 'f> Gen<'a, 'f> {
                     let x = self.b_store_word(x);
                     self.b.ins().store(fl, x, addr, 4 * c as i32);
                 }
+            }
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } if self.four() => {
+                // Predicated: each arm runs under its lanes' mask.
+                let c = self.get1(*cond)?;
+                let outer = self.mask;
+                let not_c = self.not(c);
+                let (yes, no) = match outer {
+                    Some(m) => (self.b.ins().band(m, c), self.b.ins().band(m, not_c)),
+                    None => (c, not_c),
+                };
+                self.mask = Some(yes);
+                self.block(accept)?;
+                self.mask = Some(no);
+                self.block(reject)?;
+                self.mask = outer;
             }
             Stmt::If {
                 cond,
@@ -702,10 +899,13 @@ impl<'a, 'f> Gen<'a, 'f> {
         let e = &k.exprs()[h];
         let w = e.ty.width();
         Ok(match &e.expr {
-            Expr::Float(v) => vec![self.b.ins().f32const(*v as f32)],
-            Expr::Int(v) => vec![self.b.ins().iconst(types::I32, i64::from(*v))],
-            Expr::Str(v) => vec![self.b.ins().iconst(types::I32, i64::from(*v))],
-            Expr::Bool(v) => vec![self.b.ins().iconst(types::I8, i64::from(*v))],
+            Expr::Float(v) => vec![self.fconst(*v as f32)],
+            Expr::Int(v) => {
+                self.int_constants.insert(h.index(), i64::from(*v));
+                vec![self.iconst(i64::from(*v))]
+            }
+            Expr::Str(v) => vec![self.iconst(i64::from(*v))],
+            Expr::Bool(v) => vec![self.bconst(*v)],
             Expr::Compose(cs) => {
                 let mut out = Vec::with_capacity(cs.len());
                 for c in cs {
@@ -716,7 +916,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             Expr::Splat(a, ty) => {
                 let x = self.get1(*a)?;
                 if *ty == Ty::Mat4 {
-                    let z = self.b.ins().f32const(0.0f32);
+                    let z = self.fconst(0.0);
                     (0..16).map(|c| if c % 5 == 0 { x } else { z }).collect()
                 } else {
                     vec![x; w]
@@ -739,12 +939,13 @@ impl<'a, 'f> Gen<'a, 'f> {
                 match (op, k.exprs()[*a].ty) {
                     (UnaryOp::Neg, Ty::Int) => vec![self.b.ins().ineg(x[0])],
                     (UnaryOp::Neg, _) => x.into_iter().map(|v| self.b.ins().fneg(v)).collect(),
-                    (UnaryOp::Not, _) => vec![self.b.ins().bxor_imm_s(x[0], 1)],
+                    (UnaryOp::Not, _) => vec![self.not(x[0])],
                 }
             }
             Expr::Binary(op, a, b) => {
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
-                self.binary(*op, k.exprs()[*a].ty, x, y, w)?
+                let amount = self.int_constants.get(&b.index()).copied();
+                self.binary(*op, k.exprs()[*a].ty, x, y, w, amount)?
             }
             Expr::Select {
                 cond,
@@ -755,7 +956,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let (x, y) = (self.get(*accept)?, self.get(*reject)?);
                 x.into_iter()
                     .zip(y)
-                    .map(|(x, y)| self.b.ins().select(c, x, y))
+                    .map(|(x, y)| self.select(c, x, y))
                     .collect()
             }
             Expr::Math(f, args) => {
@@ -765,21 +966,32 @@ impl<'a, 'f> Gen<'a, 'f> {
             Expr::Convert(a, to) => {
                 let x = self.get1(*a)?;
                 match (k.exprs()[*a].ty, to) {
-                    (Ty::Int, _) => vec![self.b.ins().fcvt_from_sint(types::F32, x)],
+                    (Ty::Int, _) => {
+                        let f = self.ty(Ty::Float);
+                        vec![self.b.ins().fcvt_from_sint(f, x)]
+                    }
                     (Ty::Bool, _) => vec![self.bool_to_float(x)],
                     (_, Ty::Int) => vec![self.float_to_int(x)],
                     (from, to) => return err(format!("conversion of {from:?} to {to:?}")),
                 }
             }
             Expr::Call(f, args) => self.call(*f as usize, args, e.ty)?,
-            Expr::Table(t, idx) => vec![self.table(*t as usize, *idx)?],
+            Expr::Table(t, idx) => {
+                let base = self.table_base(*t as usize)?;
+                let ix = self.get1(*idx)?;
+                self.per_lane(&[ix], 1, |g, ix| Ok(vec![g.table_read(base, ix[0])]))?
+            }
             Expr::NoiseTexel { texture, x, y } => {
                 let (x, y) = (self.get1(*x)?, self.get1(*y)?);
-                self.texel_call("salt_cpu_noise_texel", *texture, types::I32, x, y)?
+                self.per_lane(&[x, y], 3, |g, xy| {
+                    g.texel_call("salt_cpu_noise_texel", *texture, types::I32, xy[0], xy[1])
+                })?
             }
             Expr::NoiseSample { texture, x, y } => {
                 let (x, y) = (self.get1(*x)?, self.get1(*y)?);
-                self.texel_call("salt_cpu_noise_sample", *texture, types::F32, x, y)?
+                self.per_lane(&[x, y], 3, |g, xy| {
+                    g.texel_call("salt_cpu_noise_sample", *texture, types::F32, xy[0], xy[1])
+                })?
             }
             Expr::PointId => vec![self.point_id],
             Expr::ImageSize { file, axis } => {
@@ -788,13 +1000,19 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let slot = self.b.ins().iconst(types::I32, i64::from(slot));
                 let axis = self.b.ins().iconst(types::I32, i64::from(*axis));
                 let env = self.env;
-                let size = self.call_import(
-                    "salt_cpu_image_size",
-                    &[ptr, types::I32, types::I32],
-                    Some(types::I32),
-                    &[env, slot, axis],
-                )?;
-                vec![size.expect("a result")]
+                let size = self
+                    .call_import(
+                        "salt_cpu_image_size",
+                        &[ptr, types::I32, types::I32],
+                        Some(types::I32),
+                        &[env, slot, axis],
+                    )?
+                    .expect("a result");
+                vec![if self.four() {
+                    self.b.ins().splat(types::I32X4, size)
+                } else {
+                    size
+                }]
             }
             Expr::ImageTexel {
                 file,
@@ -806,27 +1024,33 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let slot = self.unit.image_slot(&k.strings()[*file as usize]);
                 let (ch, x, y) = (self.get1(*channel)?, self.get1(*x)?, self.get1(*y)?);
                 let n = u32::from(*channels);
-                let out = self.scratch(n);
-                let ptr = self.ptr();
-                let addr = self.b.ins().stack_addr(ptr, out, 0);
-                let slot = self.b.ins().iconst(types::I32, i64::from(slot));
-                let nv = self.b.ins().iconst(types::I32, i64::from(n));
-                let env = self.env;
-                let i32t = types::I32;
-                self.call_import(
-                    "salt_cpu_image_texel",
-                    &[ptr, i32t, i32t, i32t, i32t, i32t, ptr],
-                    None,
-                    &[env, slot, nv, ch, x, y, addr],
-                )?;
-                (0..n)
-                    .map(|c| self.load_word(Ty::Float, addr, 4 * c as i32))
-                    .collect()
+                self.per_lane(&[ch, x, y], n as usize, |g, a| {
+                    let out = g.scratch(n);
+                    let ptr = g.ptr();
+                    let addr = g.b.ins().stack_addr(ptr, out, 0);
+                    let slot = g.b.ins().iconst(types::I32, i64::from(slot));
+                    let nv = g.b.ins().iconst(types::I32, i64::from(n));
+                    let env = g.env;
+                    let i32t = types::I32;
+                    g.call_import(
+                        "salt_cpu_image_texel",
+                        &[ptr, i32t, i32t, i32t, i32t, i32t, ptr],
+                        None,
+                        &[env, slot, nv, a[0], a[1], a[2], addr],
+                    )?;
+                    Ok((0..n)
+                        .map(|c| g.load_scalar(types::F32, addr, 4 * c as i32))
+                        .collect())
+                })?
             }
             Expr::Deriv { .. } => {
                 return err("a `Deriv` reached the backend (ir::deriv removes them)")
             }
         })
+    }
+
+    fn load_scalar(&mut self, ty: Type, addr: Value, offset: i32) -> Value {
+        self.b.ins().load(ty, MemFlagsData::trusted(), addr, offset)
     }
 
     /// A stack slot of `words` 4-byte words for a callee's results.
@@ -858,7 +1082,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             &[env, t, x, y, addr],
         )?;
         Ok((0..3)
-            .map(|c| self.load_word(Ty::Float, addr, 4 * c))
+            .map(|c| self.load_scalar(types::F32, addr, 4 * c))
             .collect())
     }
 
@@ -888,18 +1112,21 @@ impl<'a, 'f> Gen<'a, 'f> {
             .ins()
             .load(types::I64, fl, slots, at + frame::SLOT_LANE_STRIDE);
         let i = self.b.use_var(lane);
+        // Four lanes read four consecutive points: the runtime gives this
+        // mode every input varying (lane stride 1).
         let li = self.b.ins().imul(i, lane_stride);
+        let fty = self.ty(Ty::Float);
         let mut out = Vec::new();
         for c in 0..ty.width() as i64 {
             let ci = self.b.ins().imul_imm_s(comp_stride, c);
             let e = self.b.ins().iadd(ci, li);
             let byte = self.b.ins().imul_imm_s(e, 4);
             let at = self.b.ins().iadd(base, byte);
-            let x = self.b.ins().load(types::F32, fl, at, 0);
+            let x = self.b.ins().load(fty, fl, at, 0);
             out.push(match ty {
                 Ty::Float | Ty::Vec3 | Ty::Mat4 => x,
                 Ty::Bool => {
-                    let z = self.b.ins().f32const(0.0f32);
+                    let z = self.fconst(0.0);
                     self.b.ins().fcmp(FloatCC::NotEqual, x, z)
                 }
                 Ty::Int | Ty::Str => self.float_to_int(x),
@@ -911,10 +1138,11 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// [`salt_compiler::ir::float_to_int`]: truncation, saturating to
     /// [-2^31, INT_CONVERSION_MAX], NaN to 0.
     fn float_to_int(&mut self, x: Value) -> Value {
-        let max = self.b.ins().f32const(INT_CONVERSION_MAX as f32);
+        let max = self.fconst(INT_CONVERSION_MAX as f32);
         let above = self.b.ins().fcmp(FloatCC::GreaterThan, x, max);
-        let x = self.b.ins().select(above, max, x);
-        self.b.ins().fcvt_to_sint_sat(types::I32, x)
+        let x = self.select(above, max, x);
+        let ity = self.ty(Ty::Int);
+        self.b.ins().fcvt_to_sint_sat(ity, x)
     }
 
     fn call(&mut self, f: usize, args: &[Handle<Expression>], ty: Ty) -> Res<Vec<Value>> {
@@ -929,7 +1157,8 @@ impl<'a, 'f> Gen<'a, 'f> {
                 r
             }
         };
-        let out = self.scratch(ty.width() as u32);
+        let bytes = self.word_bytes();
+        let out = self.scratch(ty.width() as u32 * bytes as u32 / 4);
         let ptr = self.ptr();
         let addr = self.b.ins().stack_addr(ptr, out, 0);
         let mut vals = vec![self.frame, self.point_id, addr];
@@ -940,12 +1169,15 @@ impl<'a, 'f> Gen<'a, 'f> {
         let status = self.b.inst_results(call)[0];
         self.propagate(status);
         Ok((0..ty.width())
-            .map(|c| self.load_word(ty, addr, 4 * c as i32))
+            .map(|c| self.load_word(ty, addr, bytes * c as i32))
             .collect())
     }
 
-    /// `tables[t][index]`, the index wrapped into the table.
-    fn table(&mut self, t: usize, idx: Handle<Expression>) -> Res<Value> {
+    /// Table `t` of this body, copied once to a stable address.
+    fn table_base(&mut self, t: usize) -> Res<TableRef> {
+        if let Some(r) = self.table_refs.get(&t) {
+            return Ok(*r);
+        }
         let Some(table) = self.k.tables().get(t) else {
             return err(format!("no table {t}"));
         };
@@ -960,13 +1192,26 @@ impl<'a, 'f> Gen<'a, 'f> {
                 }
             })
             .collect();
-        let len = words.len() as i64;
-        if len == 0 {
+        if words.is_empty() {
             return err(format!("table `{}` is empty", table.name));
         }
-        let base = words.as_ptr() as i64;
+        let r = TableRef {
+            address: words.as_ptr() as i64,
+            len: words.len() as i64,
+            ty: if table.ty == Ty::Int {
+                types::I32
+            } else {
+                types::F32
+            },
+        };
         self.unit.tables.push(words);
-        let ix = self.get1(idx)?;
+        self.table_refs.insert(t, r);
+        Ok(r)
+    }
+
+    /// `table[ix]` for a scalar index, wrapped into the table.
+    fn table_read(&mut self, table: TableRef, ix: Value) -> Value {
+        let len = table.len;
         let wrapped = if (len as u64).is_power_of_two() {
             self.b.ins().band_imm_s(ix, len - 1)
         } else {
@@ -978,17 +1223,11 @@ impl<'a, 'f> Gen<'a, 'f> {
         let ptr = self.ptr();
         let wrapped = self.b.ins().uextend(types::I64, wrapped);
         let off = self.b.ins().imul_imm_s(wrapped, 4);
-        let base = self.b.ins().iconst(ptr, base);
+        let base = self.b.ins().iconst(ptr, table.address);
         let at = self.b.ins().iadd(base, off);
-        let ty = if table.ty == Ty::Int {
-            types::I32
-        } else {
-            types::F32
-        };
-        Ok(self
-            .b
+        self.b
             .ins()
-            .load(ty, MemFlagsData::trusted().with_readonly(), at, 0))
+            .load(table.ty, MemFlagsData::trusted().with_readonly(), at, 0)
     }
 
     fn binary(
@@ -998,27 +1237,54 @@ impl<'a, 'f> Gen<'a, 'f> {
         x: Vec<Value>,
         y: Vec<Value>,
         w: usize,
+        constant_b: Option<i64>,
     ) -> Res<Vec<Value>> {
         use BinaryOp::*;
         if ta == Ty::Int {
             let (a, b) = (x[0], y[0]);
-            let ins = self.b.ins();
+            let shift = |g: &mut Self, a: Value, b: Value| {
+                if op == Shr {
+                    g.b.ins().ushr(a, b)
+                } else {
+                    g.b.ins().ishl(a, b)
+                }
+            };
             let v = match op {
-                Add => ins.iadd(a, b),
-                Sub => ins.isub(a, b),
-                Mul => ins.imul(a, b),
-                Div => self.int_div_mod(a, b, false),
-                Mod => self.int_div_mod(a, b, true),
-                BitAnd => ins.band(a, b),
-                BitXor => ins.bxor(a, b),
-                Shr => ins.ushr(a, b),
-                Shl => ins.ishl(a, b),
-                Eq => ins.icmp(IntCC::Equal, a, b),
-                Ne => ins.icmp(IntCC::NotEqual, a, b),
-                Lt => ins.icmp(IntCC::SignedLessThan, a, b),
-                Le => ins.icmp(IntCC::SignedLessThanOrEqual, a, b),
-                Gt => ins.icmp(IntCC::SignedGreaterThan, a, b),
-                Ge => ins.icmp(IntCC::SignedGreaterThanOrEqual, a, b),
+                Add => self.b.ins().iadd(a, b),
+                Sub => self.b.ins().isub(a, b),
+                Mul => self.b.ins().imul(a, b),
+                // No vector division: lane by lane; by a positive constant
+                // without the guards (Cranelift divides by multiplying).
+                Div | Mod => {
+                    return match constant_b.filter(|d| *d > 0) {
+                        Some(d) => self.per_lane(&[a], 1, |g, v| {
+                            Ok(vec![g.int_div_mod_by(v[0], d, op == Mod)])
+                        }),
+                        None => self.per_lane(&[a, b], 1, |g, v| {
+                            Ok(vec![g.int_div_mod(v[0], v[1], op == Mod)])
+                        }),
+                    }
+                }
+                BitAnd => self.b.ins().band(a, b),
+                BitXor => self.b.ins().bxor(a, b),
+                // Vector shifts take one amount for every lane: a constant
+                // one directly, any other lane by lane.
+                Shr | Shl => match (self.four(), constant_b) {
+                    (false, _) => shift(self, a, b),
+                    (true, Some(amount)) => {
+                        let amount = self.b.ins().iconst(types::I32, amount);
+                        shift(self, a, amount)
+                    }
+                    (true, None) => {
+                        return self.per_lane(&[a, b], 1, |g, v| Ok(vec![shift(g, v[0], v[1])]))
+                    }
+                },
+                Eq => self.b.ins().icmp(IntCC::Equal, a, b),
+                Ne => self.b.ins().icmp(IntCC::NotEqual, a, b),
+                Lt => self.b.ins().icmp(IntCC::SignedLessThan, a, b),
+                Le => self.b.ins().icmp(IntCC::SignedLessThanOrEqual, a, b),
+                Gt => self.b.ins().icmp(IntCC::SignedGreaterThan, a, b),
+                Ge => self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, a, b),
                 And | Or => return err("a logical operator on integers"),
             };
             return Ok(vec![v]);
@@ -1043,11 +1309,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let e = self.b.ins().fcmp(FloatCC::Equal, x[c], y[c]);
                 all = self.b.ins().band(all, e);
             }
-            return Ok(vec![if op == Eq {
-                all
-            } else {
-                self.b.ins().bxor_imm_s(all, 1)
-            }]);
+            return Ok(vec![if op == Eq { all } else { self.not(all) }]);
         }
         let comps = w.max(x.len()).max(y.len());
         let pick = |v: &[Value], c: usize| if v.len() == 1 { v[0] } else { v[c] };
@@ -1077,6 +1339,18 @@ impl<'a, 'f> Gen<'a, 'f> {
             });
         }
         Ok(out)
+    }
+
+    /// [`Gen::int_div_mod`] by a constant `d > 0` (no zero divisor, no
+    /// overflow).
+    fn int_div_mod_by(&mut self, a: Value, d: i64, modulo: bool) -> Value {
+        if !modulo {
+            return self.b.ins().sdiv_imm_s(a, d);
+        }
+        let r = self.b.ins().srem_imm_s(a, d);
+        let neg = self.b.ins().icmp_imm_s(IntCC::SignedLessThan, r, 0);
+        let up = self.b.ins().iadd_imm_s(r, d);
+        self.b.ins().select(neg, up, r)
     }
 
     /// [`salt_compiler::ir::scalar::int_div`] and `int_mod`: 0 for a zero
@@ -1125,8 +1399,11 @@ impl<'a, 'f> Gen<'a, 'f> {
             let mut out = Vec::with_capacity(w);
             for c in 0..w {
                 let a: Vec<Value> = args.iter().map(|v| v[c]).collect();
-                let r = self.call_import(name, &params, Some(types::F32), &a)?;
-                out.push(r.expect("a result"));
+                let r = self.per_lane(&a, 1, |g, a| {
+                    let r = g.call_import(name, &params, Some(types::F32), a)?;
+                    Ok(vec![r.expect("a result")])
+                })?;
+                out.push(r[0]);
             }
             return Ok(out);
         }
@@ -1169,7 +1446,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                     .map(|c| {
                         let (a, b) = (args[0][c], args[1][c]);
                         let t = self.b.ins().fcmp(cc, b, a);
-                        self.b.ins().select(t, b, a)
+                        self.select(t, b, a)
                     })
                     .collect()
             }

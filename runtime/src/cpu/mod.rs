@@ -28,7 +28,7 @@ pub use codegen::CompileError;
 
 use crate::interp::{InputData, RunError, RunOptions};
 use crate::texture::Texture;
-use codegen::{Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};
+use codegen::{Lanes, Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_jit::{JITBuilder, JITModule};
 use salt_compiler::ir::{Kernel, MathFn};
@@ -96,6 +96,7 @@ pub enum InputView<'a> {
 
 /// A kernel compiled to native code.
 pub struct CpuKernel {
+    lanes: Lanes,
     /// Owns the code; freed on drop.
     module: Option<JITModule>,
     entry: unsafe extern "C" fn(*mut Frame) -> u32,
@@ -157,7 +158,12 @@ impl CpuKernel {
     pub fn compile(k: &Kernel) -> Result<CpuKernel, CompileError> {
         let start = Instant::now();
         let mut unit = Unit::new(host_module()?);
-        let id = codegen::compile_kernel(&mut unit, k)?;
+        let lanes = if codegen::fits_four(k) {
+            Lanes::Four
+        } else {
+            Lanes::One
+        };
+        let id = codegen::compile_kernel(&mut unit, k, lanes)?;
         unit.module
             .finalize_definitions()
             .map_err(|e| CompileError(e.to_string()))?;
@@ -168,6 +174,7 @@ impl CpuKernel {
             std::mem::transmute::<*const u8, unsafe extern "C" fn(*mut Frame) -> u32>(code)
         };
         Ok(CpuKernel {
+            lanes,
             module: Some(unit.module),
             entry,
             sites: unit.sites,
@@ -183,6 +190,11 @@ impl CpuKernel {
             output_widths: k.outputs().iter().map(|o| o.ty.width()).collect(),
             compile_time: start.elapsed(),
         })
+    }
+
+    /// Whether the code shades four points at once (SIMD), or one.
+    pub fn is_vectorized(&self) -> bool {
+        self.lanes == Lanes::Four
     }
 
     /// Components of all outputs together.
@@ -229,6 +241,21 @@ impl CpuKernel {
                 point_ids.len()
             )));
         }
+        if self.lanes == Lanes::Four {
+            return self.run_four(inputs, point_ids, n, opts);
+        }
+        self.run_slots(inputs, point_ids, n, opts)
+    }
+
+    /// Runs the code on the frame of these inputs (for four-lane code,
+    /// every input varying and `n` a multiple of 4).
+    fn run_slots(
+        &self,
+        inputs: &[InputView],
+        point_ids: &[u32],
+        n: usize,
+        opts: &RunOptions,
+    ) -> Result<Vec<f32>, RunError> {
         let mut slots = Vec::with_capacity(self.input_widths.len());
         for (i, w) in self.input_widths.iter().enumerate() {
             let Some(data) = inputs.get(i) else {
@@ -294,6 +321,60 @@ impl CpuKernel {
                 None => Err(RunError::Internal(format!("unknown status {s}"))),
             },
         }
+    }
+}
+
+impl CpuKernel {
+    /// Four-lane code reads four consecutive points of every input: the
+    /// inputs as varying buffers of a multiple of 4 points (uniform
+    /// values repeated, the last point repeated into the padding), the
+    /// outputs of the padding dropped.
+    fn run_four(
+        &self,
+        inputs: &[InputView],
+        point_ids: &[u32],
+        n: usize,
+        opts: &RunOptions,
+    ) -> Result<Vec<f32>, RunError> {
+        let padded = n.div_ceil(4) * 4;
+        if padded == n && inputs.iter().all(|i| matches!(i, InputView::Varying(_))) {
+            return self.run_slots(inputs, point_ids, n, opts);
+        }
+        let mut buffers = Vec::with_capacity(inputs.len());
+        for (i, w) in self.input_widths.iter().enumerate() {
+            let Some(data) = inputs.get(i) else {
+                return Err(RunError::MissingInput(self.input_names[i].clone()));
+            };
+            let mut b = vec![0f32; w * padded];
+            for c in 0..*w {
+                for p in 0..padded {
+                    let at = p.min(n.saturating_sub(1));
+                    b[c * padded + p] = match *data {
+                        InputView::Varying(v) => v.get(c * n + at),
+                        InputView::Uniform(v) => v.get(c),
+                    }
+                    .copied()
+                    .ok_or_else(|| {
+                        RunError::Internal(format!("input `{}` is short", self.input_names[i]))
+                    })?;
+                }
+            }
+            buffers.push(b);
+        }
+        let views: Vec<InputView> = buffers.iter().map(|b| InputView::Varying(b)).collect();
+        let ids: Vec<u32> = (0..padded)
+            .map(|p| point_ids[p.min(n.saturating_sub(1))])
+            .collect();
+        let out = self.run_slots(&views, &ids, padded, opts)?;
+        if padded == n {
+            return Ok(out);
+        }
+        let rows = self.output_components();
+        let mut trimmed = Vec::with_capacity(rows * n);
+        for r in 0..rows {
+            trimmed.extend_from_slice(&out[r * padded..r * padded + n]);
+        }
+        Ok(trimmed)
     }
 }
 
