@@ -216,28 +216,25 @@ pub(crate) enum Backend {
 }
 
 impl Backend {
-    /// The engine of the CPU work this backend does (all of it, or what
-    /// `auto` falls back to).
-    pub(crate) fn cpu_engine(self) -> salt_runtime::interp::Engine {
+    /// The embedding API's backend for this backend's CPU work (all of
+    /// it, or what `auto` falls back to).
+    pub(crate) fn cpu_backend(self) -> salt_runtime::api::Backend<'static> {
         match self {
-            Backend::Interp | Backend::Gpu => salt_runtime::interp::Engine::Interpreter,
-            Backend::Cpu | Backend::Auto => salt_runtime::interp::Engine::Native,
+            Backend::Interp | Backend::Gpu => salt_runtime::api::Backend::Interpreter,
+            Backend::Cpu | Backend::Auto => salt_runtime::api::Backend::Cpu,
         }
     }
 
-    /// The embedding API's backend for this backend's CPU work.
-    pub(crate) fn cpu_backend(self) -> salt_runtime::api::Backend<'static> {
-        match self.cpu_engine() {
-            salt_runtime::interp::Engine::Interpreter => salt_runtime::api::Backend::Interpreter,
-            salt_runtime::interp::Engine::Native => salt_runtime::api::Backend::Cpu,
-        }
+    /// The engine of that CPU work.
+    pub(crate) fn cpu_engine(self) -> salt_runtime::interp::Engine {
+        self.cpu_backend().engine()
     }
 
     /// What shading on the CPU is called in notes.
     pub(crate) fn cpu_name(self) -> &'static str {
-        match self.cpu_engine() {
-            salt_runtime::interp::Engine::Interpreter => "the interpreter",
-            salt_runtime::interp::Engine::Native => "the CPU backend",
+        match self {
+            Backend::Interp | Backend::Gpu => "the interpreter",
+            Backend::Cpu | Backend::Auto => "the CPU backend",
         }
     }
 }

@@ -500,6 +500,11 @@ fn render_debug_and_bench_rib_scenes() {
     assert!(col("kernel_ops") < col("kernel_ops_off"), "{csv}");
     assert!(col("shade_off_ms") > 0.0, "{csv}");
     assert!(col("specialization_speedup") >= 0.9, "{csv}");
+    // The CPU backend's row, and its compile time (reported, not bounded).
+    let cpu: Vec<&str> = csv.lines().nth(2).expect("a cpu row").split(',').collect();
+    assert_eq!((cpu[0], cpu[1]), ("spots", "cpu"), "{csv}");
+    assert!(cpu[10].parse::<f64>().unwrap() > 0.0, "{csv}");
+    assert!(col("cpu_compile_ms") > 0.0, "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -54,6 +54,9 @@ pub enum Backend<'a> {
     /// The kernel compiled to machine code ([`crate::cpu`]): the
     /// interpreter's results, bit for bit, faster.
     Cpu,
+    /// The CPU backend one point at a time, scalar (what the bench
+    /// compares with [`Backend::Cpu`]'s four SIMD lanes).
+    CpuScalar,
     /// A wgpu device opened with [`Gpu::new`].
     Gpu(&'a Gpu),
 }
@@ -64,6 +67,7 @@ impl Backend<'_> {
     pub fn engine(&self) -> crate::interp::Engine {
         match self {
             Backend::Cpu => crate::interp::Engine::Native,
+            Backend::CpuScalar => crate::interp::Engine::NativeScalar,
             Backend::Interpreter | Backend::Gpu(_) => crate::interp::Engine::Interpreter,
         }
     }
@@ -273,7 +277,7 @@ pub fn run_with(
     // Bind every input once up front, so a bad input is an `Input` error.
     kernel::bind_all::<f32>(k, points, 0..n.min(1)).map_err(input_error)?;
     let (values, offsets) = match backend {
-        Backend::Interpreter | Backend::Cpu => {
+        Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
             let opts = RunOptions {
                 engine: backend.engine(),
                 max_loop_iterations: LOOP_BUDGET as u64,
@@ -336,7 +340,7 @@ pub fn render(
     let scene = Scene::new(primitive);
     let pts = render::shading_points(&scene, width, height, 1);
     match backend {
-        Backend::Interpreter | Backend::Cpu => {
+        Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
             let opts = RunOptions {
                 engine: backend.engine(),
                 ..RunOptions::default()

@@ -11,6 +11,7 @@
 //!   at that position whose message starts with `message`.
 
 use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::cpu::{CpuKernel, Lanes};
 use salt_runtime::interp::{self, Batch, Real, RunOptions};
 use salt_runtime::kernel::bind_all;
 use salt_runtime::render::ScenePoints;
@@ -64,6 +65,7 @@ fn run_native(
     name: &str,
     width: usize,
     file: &str,
+    lanes: Lanes,
 ) -> Result<Vec<u64>, String> {
     let scene = Scene::new(Primitive::Plane);
     let pts = centre_points(&scene);
@@ -72,10 +74,10 @@ fn run_native(
         spaces: &scene,
     };
     let inputs = bind_all::<f32>(k, &src, 0..4).map_err(|e| e.to_string())?;
-    let native = salt_runtime::cpu::compiled(k).map_err(|e| format!("{file}: {e}"))?;
+    let native = CpuKernel::compile_with(k, lanes).map_err(|e| format!("{file}: {e}"))?;
     let out = native
         .run(&inputs, &[0, 1, 2, 3], 4, &RunOptions::default())
-        .map_err(|e| format!("{file} (cpu): {e}"))?;
+        .map_err(|e| format!("{file} (cpu, {lanes:?}): {e}"))?;
     let mut first = 0;
     for o in k.outputs() {
         if o.name == name {
@@ -136,13 +138,15 @@ fn check_file(path: &Path) -> Result<(), String> {
         for e in &expects {
             if let Expect::Value(name, want) = e {
                 let interp = run_mode::<f32>(k, name, want, &file, &format!("f32 {level}"))?;
-                let native = run_native(k, name, want.len(), &file)?;
-                if native != interp {
-                    return Err(format!(
-                        "{file} ({level}): {name} is {:?} on the CPU backend, {:?} on the interpreter",
-                        native.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
-                        interp.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>()
-                    ));
+                for lanes in [Lanes::Four, Lanes::One] {
+                    let native = run_native(k, name, want.len(), &file, lanes)?;
+                    if native != interp {
+                        return Err(format!(
+                            "{file} ({level}): {name} is {:?} on the CPU backend ({lanes:?}), {:?} on the interpreter",
+                            native.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
+                            interp.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>()
+                        ));
+                    }
                 }
                 bits.push(interp);
                 bits.push(run_mode::<f64>(

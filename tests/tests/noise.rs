@@ -7,6 +7,7 @@ use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::reference::{self, OlanoTexture};
 use salt_compiler::noise::spec::{Spec, PRESETS};
 use salt_compiler::noise::{eval_kernel, eval_kernel_at};
+use salt_runtime::cpu::{CpuKernel, Lanes};
 use salt_runtime::eval::{eval_rows, parse_csv};
 use salt_runtime::interp::{Engine, RunOptions};
 use std::path::Path;
@@ -98,12 +99,19 @@ fn optimized_noise_is_bit_identical_and_smaller() {
                     engine: Engine::Native,
                     ..RunOptions::default()
                 };
-                assert!(
-                    salt_runtime::cpu::compiled(&optimized)
-                        .unwrap()
-                        .is_vectorized(),
-                    "{name} {kind:?} {dim}D runs one point at a time on the CPU backend"
-                );
+                // One point at a time, scalar: the same bits too.
+                let scalar = CpuKernel::compile_with(&optimized, Lanes::One).unwrap();
+                assert!(!scalar.is_vectorized());
+                let ids: Vec<u32> = (0..pts.len() as u32).collect();
+                let inputs = salt_runtime::kernel::bind_all::<f32>(
+                    &optimized,
+                    &salt_runtime::eval::Rows::new(&optimized, &pts),
+                    0..pts.len(),
+                )
+                .unwrap();
+                let d = scalar.run(&inputs, &ids, pts.len(), &opts).unwrap();
+                let d: Vec<f64> = d.into_iter().map(f64::from).collect();
+                assert_native_equal(&pts, &a, &d, &format!("{name} {kind:?} {dim}D scalar"));
                 for (k, level) in [(&plain, "-O0"), (&optimized, "-O2")] {
                     let c = eval_rows::<f32>(k, &pts, &native).unwrap();
                     assert_native_equal(&pts, &a, &c, &format!("{name} {kind:?} {dim}D {level}"));

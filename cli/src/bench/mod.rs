@@ -249,7 +249,8 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 rows.push(row("interp", &cpu, "salt interpreter f32", t));
             }
             if opts.cpu {
-                let native = salt_runtime::cpu::compiled(&k).expect("noise kernels compile");
+                let native = salt_runtime::cpu::compiled(&k, salt_runtime::cpu::Lanes::Four)
+                    .expect("noise kernels compile");
                 let soa = &soa;
                 let shade = || time_native(&native, dim, soa, n, n_cpu, runs);
                 rows.push(row("cpu", &cpu, "salt cpu (Cranelift)", shade()));

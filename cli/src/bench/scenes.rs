@@ -24,7 +24,8 @@ use std::time::Instant;
 #[derive(Clone, Debug)]
 pub struct SceneRow {
     pub scene: String,
-    /// `gpu` or `interp`.
+    /// `gpu`, `interp`, `cpu` (the native CPU backend, four SIMD lanes)
+    /// or `cpu-scalar` (the same, one point at a time).
     pub backend: &'static str,
     pub device: String,
     pub pixels: usize,
@@ -44,6 +45,9 @@ pub struct SceneRow {
     pub shade_min_ms: f64,
     /// The median shading time of the `-O0` kernels.
     pub shade_off_ms: f64,
+    /// The longest compilation of one of the scene's kernels to machine
+    /// code (the CPU backend's; every row carries it).
+    pub cpu_compile_ms: f64,
 }
 
 /// The median of 3 timed runs of `f` after one warm-up.
@@ -70,8 +74,8 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// Times each scene on the interpreter (when `interp`) and the GPU (when
-/// given).
+/// Times each scene on the interpreter and the CPU backend (when
+/// `interp`) and the GPU (when given).
 pub fn run(
     scenes: &[&Path],
     gpu: Option<&Gpu>,
@@ -103,10 +107,18 @@ pub fn run(
         let points = rib_render::visibility(&cs, &frame).map_err(crate::scene_error)?;
         let visibility_ms = ms(t);
         let (sx, sy) = rib_render::samples(&cs.scene);
+        let mut cpu_compile_ms = 0f64;
+        for k in &cs.kernels {
+            let native = salt_runtime::cpu::CpuKernel::compile(k)
+                .map_err(|e| format!("error: {}: {e}", path.display()))?;
+            cpu_compile_ms = cpu_compile_ms.max(native.compile_time.as_secs_f64() * 1e3);
+        }
         let mut backends: Vec<(&'static str, String, Backend)> = Vec::new();
         if interp {
             let cpu = format!("cpu ({} threads)", rayon::current_num_threads());
-            backends.push(("interp", cpu, Backend::Interpreter));
+            backends.push(("interp", cpu.clone(), Backend::Interpreter));
+            backends.push(("cpu", cpu.clone(), Backend::Cpu));
+            backends.push(("cpu-scalar", cpu, Backend::CpuScalar));
         }
         if let Some(g) = gpu {
             backends.push(("gpu", g.adapter.name.clone(), Backend::Gpu(g)));
@@ -137,6 +149,7 @@ pub fn run(
                 shade_ms,
                 shade_min_ms,
                 shade_off_ms,
+                cpu_compile_ms,
             });
         }
     }
@@ -146,11 +159,11 @@ pub fn run(
 /// The rows as CSV (with shading points per second).
 pub fn csv(rows: &[SceneRow]) -> String {
     let mut out = String::from(
-        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup\n",
+        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup,cpu_compile_ms\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3}\n",
+            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3},{:.2}\n",
             r.scene,
             r.backend,
             r.device.replace(',', ";"),
@@ -168,6 +181,7 @@ pub fn csv(rows: &[SceneRow]) -> String {
             r.kernel_ops_off,
             r.shade_off_ms,
             r.shade_off_ms / r.shade_ms,
+            r.cpu_compile_ms,
         ));
     }
     out

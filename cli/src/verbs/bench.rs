@@ -21,7 +21,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
     std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
         .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
     eprintln!(
-        "{:<10} {:<7} {:>9} {:>10} {:>12} {:>10} {:>12} {:>14} {:>12} {:>8}",
+        "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>12} {:>14} {:>12} {:>8}",
         "scene",
         "backend",
         "points",
@@ -35,7 +35,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
     );
     for r in &rows {
         eprintln!(
-            "{:<10} {:<7} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
+            "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
             r.scene,
             r.backend,
             r.points,

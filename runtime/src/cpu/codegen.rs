@@ -14,12 +14,15 @@
 //!   `STATUS_FIRST_SITE + i` for [`Unit::sites`]`[i]` (an endless loop or a
 //!   `Fail`), returned through every caller at once.
 //!
-//! - In [`Lanes::Four`] mode (kernels without loops, arrays or `Fail`:
-//!   noise evaluations and most patterns) every value is a 4-lane vector
-//!   (f32x4, i32x4; booleans i32x4 masks) and four points run at once:
-//!   `if` is predicated (both arms run; stores select by the mask), and
-//!   what has no vector instruction (elementary functions, table reads,
-//!   integer division, texture reads) runs lane by lane.
+//! - In [`Lanes::Four`] mode (the default) every value is a 4-lane
+//!   vector (f32x4, i32x4; booleans i32x4 masks) and four points run at
+//!   once with lane masks, as the interpreter runs a batch: every
+//!   expression is computed in all four lanes, stores select by the
+//!   current mask, `if` runs both arms under their masks, a loop runs
+//!   while any lane is in it (`break`/`continue` take lanes out), `Fail`
+//!   fires when any active lane reaches it. What has no vector
+//!   instruction (elementary functions, table reads, integer division,
+//!   texture reads, array elements) runs lane by lane.
 //!
 //! Each operation is written as the interpreter computes it (see
 //! `salt_compiler::ir::scalar`): Cranelift's IEEE f32 arithmetic without
@@ -162,10 +165,10 @@ impl Unit {
 
 /// How many points one run of the generated code shades.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Lanes {
+pub enum Lanes {
     /// One point per pass, scalar: any kernel.
     One,
-    /// Four points per pass in SIMD vectors: kernels that [`fits_four`].
+    /// Four points per pass in SIMD vectors, with lane masks.
     Four,
 }
 
@@ -185,25 +188,6 @@ fn clif_in(lanes: Lanes, ty: Ty) -> Type {
         (Lanes::Four, Ty::Float | Ty::Vec3 | Ty::Mat4) => types::F32X4,
         (Lanes::Four, Ty::Int | Ty::Str | Ty::Bool) => types::I32X4,
     }
-}
-
-/// Whether a kernel runs four points at once: no loops, `Fail`s or
-/// arrays in it or its helpers (what predication cannot express).
-pub(super) fn fits_four(k: &Kernel) -> bool {
-    fn block_fits(b: &Block) -> bool {
-        b.iter().all(|s| match s {
-            Stmt::Emit(..) | Stmt::Store { .. } | Stmt::Printf { .. } => true,
-            Stmt::If { accept, reject, .. } => block_fits(accept) && block_fits(reject),
-            Stmt::StoreElem { .. }
-            | Stmt::Loop { .. }
-            | Stmt::Break
-            | Stmt::Continue
-            | Stmt::Fail { .. } => false,
-        })
-    }
-    k.locals().iter().all(|(_, l)| l.len.is_none())
-        && block_fits(k.body())
-        && k.functions().iter().all(|f| fits_four(&f.body))
 }
 
 /// Compiles kernel `k` and its helpers; returns the entry function.
@@ -307,8 +291,11 @@ struct Gen<'a, 'f> {
     point_id: Value,
     inputs: Inputs,
     lanes: Lanes,
-    /// The lanes an `if` arm runs for (four-lane mode; `None`: all).
-    mask: Option<Value>,
+    /// The lanes the code at hand runs for (four-lane mode).
+    mask: Option<Variable>,
+    /// Per enclosing loop (four-lane mode): the lanes that broke out of
+    /// it, and the lanes that continued.
+    loop_masks: Vec<(Variable, Variable)>,
     /// Integer constants by expression (vector shifts take a scalar
     /// amount).
     int_constants: HashMap<usize, i64>,
@@ -342,6 +329,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             inputs: Inputs::Params(Vec::new()),
             lanes,
             mask: None,
+            loop_masks: Vec::new(),
             int_constants: HashMap::new(),
             table_refs: HashMap::new(),
         }
@@ -396,6 +384,35 @@ impl<'a, 'f> Gen<'a, 'f> {
             self.b.ins().bitcast(ty, MemFlagsData::new(), c)
         };
         self.b.ins().bitselect(c, x, y)
+    }
+
+    /// Four-lane mode: a mask variable of every lane, set for this pass.
+    fn start_mask(&mut self) {
+        if self.four() {
+            let var = *self
+                .mask
+                .get_or_insert_with(|| self.b.declare_var(types::I32X4));
+            let all = self.iconst(-1);
+            self.b.def_var(var, all);
+        }
+    }
+
+    /// The current lanes (four-lane mode).
+    fn lanes_now(&mut self) -> Res<Value> {
+        match self.mask {
+            Some(m) => Ok(self.b.use_var(m)),
+            None => err("a lane mask outside four-lane code"),
+        }
+    }
+
+    fn set_lanes(&mut self, v: Value) -> Res<()> {
+        match self.mask {
+            Some(m) => {
+                self.b.def_var(m, v);
+                Ok(())
+            }
+            None => err("a lane mask outside four-lane code"),
+        }
     }
 
     fn not(&mut self, b: Value) -> Value {
@@ -453,7 +470,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                     self.arrays.push(None);
                 }
                 Some(len) => {
-                    let bytes = 4 * l.ty.width() as u32 * len;
+                    let bytes = self.word_bytes() as u32 * l.ty.width() as u32 * len;
                     let slot = self.b.create_sized_stack_slot(StackSlotData::new(
                         StackSlotKind::ExplicitSlot,
                         bytes,
@@ -472,7 +489,8 @@ impl<'a, 'f> Gen<'a, 'f> {
         for (h, l) in self.k.locals().iter() {
             let i = h.index();
             if let Some(slot) = self.arrays[i] {
-                let bytes = 4 * l.ty.width() as u64 * u64::from(l.len.unwrap_or(1));
+                let bytes =
+                    self.word_bytes() as u64 * l.ty.width() as u64 * u64::from(l.len.unwrap_or(1));
                 let ptr = self.ptr();
                 let addr = self.b.ins().stack_addr(ptr, slot, 0);
                 self.b
@@ -528,6 +546,7 @@ impl<'a, 'f> Gen<'a, 'f> {
         let at = self.b.ins().iadd(ids, off);
         let id_ty = self.ty(Ty::Int);
         self.point_id = self.b.ins().load(id_ty, fl, at, 0);
+        self.start_mask();
         self.zero_locals();
         let body = self.k.body();
         self.block(body)?;
@@ -596,6 +615,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             .collect();
         self.inputs = Inputs::Params(inputs);
         self.declare_locals();
+        self.start_mask();
         self.zero_locals();
         let body = self.k.body();
         self.block(body)?;
@@ -713,15 +733,38 @@ impl<'a, 'f> Gen<'a, 'f> {
                     return err(format!("store of {value:?} into a local of another type"));
                 }
                 for (var, x) in vars.into_iter().zip(v) {
-                    let x = match self.mask {
-                        // Lanes outside the arm keep their value.
-                        Some(m) => {
-                            let old = self.b.use_var(var);
-                            self.select(m, x, old)
-                        }
-                        None => x,
+                    let x = if self.four() {
+                        // Lanes not running keep their value.
+                        let m = self.lanes_now()?;
+                        let old = self.b.use_var(var);
+                        self.select(m, x, old)
+                    } else {
+                        x
                     };
                     self.b.def_var(var, x);
+                }
+            }
+            Stmt::StoreElem {
+                local,
+                index,
+                value,
+            } if self.four() => {
+                let v = self.get(*value)?;
+                let ix = self.get1(*index)?;
+                let m = self.lanes_now()?;
+                for lane in 0..4u8 {
+                    let i = self.b.ins().extractlane(ix, lane);
+                    let on = self.b.ins().extractlane(m, lane);
+                    let addr = self.element_lane(*local, i, lane)?;
+                    let fl = MemFlagsData::trusted();
+                    for (c, x) in v.iter().enumerate() {
+                        let new = self.b.ins().extractlane(*x, lane);
+                        let off = 16 * c as i32;
+                        let ty = self.b.func.dfg.value_type(new);
+                        let old = self.b.ins().load(ty, fl, addr, off);
+                        let x = self.b.ins().select(on, new, old);
+                        self.b.ins().store(fl, x, addr, off);
+                    }
                 }
             }
             Stmt::StoreElem {
@@ -742,19 +785,21 @@ impl<'a, 'f> Gen<'a, 'f> {
                 accept,
                 reject,
             } if self.four() => {
-                // Predicated: each arm runs under its lanes' mask.
+                // Predicated: each arm runs under its lanes' mask; after
+                // it, the lanes of both arms that did not leave a loop.
                 let c = self.get1(*cond)?;
-                let outer = self.mask;
+                let outer = self.lanes_now()?;
                 let not_c = self.not(c);
-                let (yes, no) = match outer {
-                    Some(m) => (self.b.ins().band(m, c), self.b.ins().band(m, not_c)),
-                    None => (c, not_c),
-                };
-                self.mask = Some(yes);
+                let yes = self.b.ins().band(outer, c);
+                let no = self.b.ins().band(outer, not_c);
+                self.set_lanes(yes)?;
                 self.block(accept)?;
-                self.mask = Some(no);
+                let after_yes = self.lanes_now()?;
+                self.set_lanes(no)?;
                 self.block(reject)?;
-                self.mask = outer;
+                let after_no = self.lanes_now()?;
+                let both = self.b.ins().bor(after_yes, after_no);
+                self.set_lanes(both)?;
             }
             Stmt::If {
                 cond,
@@ -776,6 +821,43 @@ impl<'a, 'f> Gen<'a, 'f> {
                 self.b.ins().jump(merge, &[]);
                 self.b.switch_to_block(merge);
             }
+            Stmt::Loop { body, continuing } if self.four() => {
+                // While any lane runs: the body under the running lanes,
+                // then `continuing` under them and the lanes that
+                // continued; the lanes that broke run on after the loop.
+                let site = self.unit.site(Site::Loop(self.loop_span(body)));
+                let broke = self.b.declare_var(types::I32X4);
+                let continued = self.b.declare_var(types::I32X4);
+                let none = self.iconst(0);
+                self.b.def_var(broke, none);
+                self.b.def_var(continued, none);
+                let (head, run, exit) = (
+                    self.b.create_block(),
+                    self.b.create_block(),
+                    self.b.create_block(),
+                );
+                self.b.ins().jump(head, &[]);
+                self.b.switch_to_block(head);
+                let running = self.lanes_now()?;
+                let any = self.b.ins().vany_true(running);
+                self.b.ins().brif(any, run, &[], exit, &[]);
+                self.b.switch_to_block(run);
+                self.count_iteration(site)?;
+                self.loop_masks.push((broke, continued));
+                self.block(body)?;
+                let stayed = self.lanes_now()?;
+                let back = self.b.use_var(continued);
+                let again = self.b.ins().bor(stayed, back);
+                self.set_lanes(again)?;
+                let none = self.iconst(0);
+                self.b.def_var(continued, none);
+                self.block(continuing)?;
+                self.loop_masks.pop();
+                self.b.ins().jump(head, &[]);
+                self.b.switch_to_block(exit);
+                let out = self.b.use_var(broke);
+                self.set_lanes(out)?;
+            }
             Stmt::Loop { body, continuing } => {
                 let site = self.unit.site(Site::Loop(self.loop_span(body)));
                 let (head, cont, exit) = (
@@ -795,6 +877,22 @@ impl<'a, 'f> Gen<'a, 'f> {
                 self.loops.pop();
                 self.b.switch_to_block(exit);
             }
+            Stmt::Break | Stmt::Continue if self.four() => {
+                let Some((broke, continued)) = self.loop_masks.last().copied() else {
+                    return err("a break outside a loop");
+                };
+                let to = if matches!(s, Stmt::Break) {
+                    broke
+                } else {
+                    continued
+                };
+                let now = self.lanes_now()?;
+                let had = self.b.use_var(to);
+                let joined = self.b.ins().bor(had, now);
+                self.b.def_var(to, joined);
+                let none = self.iconst(0);
+                self.set_lanes(none)?;
+            }
             Stmt::Break | Stmt::Continue => {
                 let Some((cont, exit)) = self.loops.last().copied() else {
                     return err("a break outside a loop");
@@ -809,8 +907,17 @@ impl<'a, 'f> Gen<'a, 'f> {
                     message: message.clone(),
                 });
                 let st = self.b.ins().iconst(types::I32, i64::from(site));
-                self.b.ins().return_(&[st]);
-                self.after_terminator();
+                if self.four() {
+                    // Only where a running lane reaches it.
+                    let now = self.lanes_now()?;
+                    let any = self.b.ins().vany_true(now);
+                    let zero = self.b.ins().iconst(types::I32, 0);
+                    let status = self.b.ins().select(any, st, zero);
+                    self.propagate(status);
+                } else {
+                    self.b.ins().return_(&[st]);
+                    self.after_terminator();
+                }
             }
             // `printf` runs on the interpreter only; a kernel run with
             // printf on is given to the interpreter (see `kernel::run`).
@@ -885,6 +992,30 @@ impl<'a, 'f> Gen<'a, 'f> {
         Ok(self.b.ins().iadd(base, off))
     }
 
+    /// Four-lane mode: the address of lane `lane` of element `i` (a scalar,
+    /// clamped) of array `local`, whose element c of component k of lane
+    /// l is at `((c * width + k) * 4 + l) * 4`.
+    fn element_lane(
+        &mut self,
+        local: Handle<salt_compiler::ir::Local>,
+        i: Value,
+        lane: u8,
+    ) -> Res<Value> {
+        let l = &self.k.locals()[local];
+        let Some(slot) = self.arrays[local.index()] else {
+            return err(format!("`{}` is not an array", l.name));
+        };
+        let len = i64::from(l.len.unwrap_or(1));
+        let w = l.ty.width() as i64;
+        let i = self.clamp_int(i, 0, len - 1);
+        let i = self.b.ins().sextend(types::I64, i);
+        let off = self.b.ins().imul_imm_s(i, 16 * w);
+        let off = self.b.ins().iadd_imm_s(off, 4 * i64::from(lane));
+        let ptr = self.ptr();
+        let base = self.b.ins().stack_addr(ptr, slot, 0);
+        Ok(self.b.ins().iadd(base, off))
+    }
+
     fn clamp_int(&mut self, i: Value, lo: i64, hi: i64) -> Value {
         let lo_v = self.b.ins().iconst(types::I32, lo);
         let hi_v = self.b.ins().iconst(types::I32, hi);
@@ -927,6 +1058,26 @@ impl<'a, 'f> Gen<'a, 'f> {
             Expr::Load(l) => {
                 let vars = self.scalars[l.index()].clone();
                 vars.into_iter().map(|v| self.b.use_var(v)).collect()
+            }
+            Expr::LoadElem(l, idx) if self.four() => {
+                let ix = self.get1(*idx)?;
+                let ty = clif(e.ty);
+                let word = if ty == types::I8 { types::I32 } else { ty };
+                let mut out: Vec<Value> = Vec::with_capacity(w);
+                for lane in 0..4u8 {
+                    let i = self.b.ins().extractlane(ix, lane);
+                    let addr = self.element_lane(*l, i, lane)?;
+                    for c in 0..w {
+                        let x = self.load_scalar(word, addr, 16 * c as i32);
+                        if lane == 0 {
+                            let vty = word.by(4).expect("a lane type");
+                            out.push(self.b.ins().splat(vty, x));
+                        } else {
+                            out[c] = self.b.ins().insertlane(out[c], x, lane);
+                        }
+                    }
+                }
+                out
             }
             Expr::LoadElem(l, idx) => {
                 let addr = self.element(*l, *idx)?;

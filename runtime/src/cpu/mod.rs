@@ -9,16 +9,17 @@
 //!   functions (the interpreter's own, so results match bit for bit),
 //!   noise textures, image files, the deadline.
 //! - [`CpuKernel::run`] runs one batch: a [`Frame`] points the code at the
-//!   inputs, outputs and point ids; each point runs the whole kernel,
-//!   scalar (points diverge freely; no lane masks).
+//!   inputs, outputs and point ids; four points run at once in SIMD lanes
+//!   with lane masks ([`Lanes::Four`]), or one at a time, scalar
+//!   ([`Lanes::One`], which `salt bench --scenes` times beside it).
 //! - [`compiled`] caches compiled kernels by their textual IR, as the GPU
 //!   caches pipelines.
 //!
 //! Differences from the interpreter, by design: the loop budget
-//! ([`RunOptions::max_loop_iterations`]) counts each point's iterations
-//! (the interpreter counts a batch's, lanes together), so a loop the JIT
-//! stops the interpreter stops too; the deadline is checked every 16384
-//! iterations; `printf` and traces run on the interpreter (see
+//! ([`RunOptions::max_loop_iterations`]) counts the iterations of four
+//! points together (one point's, scalar; the interpreter counts a batch
+//! of 1024), so a loop the CPU backend stops the interpreter stops too;
+//! the deadline is checked every 16384 iterations; `printf` and traces run on the interpreter (see
 //! `kernel::run`).
 
 mod codegen;
@@ -28,7 +29,8 @@ pub use codegen::CompileError;
 
 use crate::interp::{InputData, RunError, RunOptions};
 use crate::texture::Texture;
-use codegen::{Lanes, Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};
+pub use codegen::Lanes;
+use codegen::{Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_jit::{JITBuilder, JITModule};
 use salt_compiler::ir::{Kernel, MathFn};
@@ -154,15 +156,16 @@ fn host_module() -> Result<JITModule, CompileError> {
 }
 
 impl CpuKernel {
-    /// Compiles a validated kernel.
+    /// Compiles a validated kernel, four points per pass.
     pub fn compile(k: &Kernel) -> Result<CpuKernel, CompileError> {
+        CpuKernel::compile_with(k, Lanes::Four)
+    }
+
+    /// Compiles a validated kernel with `lanes` points per pass (the
+    /// bench compares them; runs use four).
+    pub fn compile_with(k: &Kernel, lanes: Lanes) -> Result<CpuKernel, CompileError> {
         let start = Instant::now();
         let mut unit = Unit::new(host_module()?);
-        let lanes = if codegen::fits_four(k) {
-            Lanes::Four
-        } else {
-            Lanes::One
-        };
         let id = codegen::compile_kernel(&mut unit, k, lanes)?;
         unit.module
             .finalize_definitions()
@@ -381,16 +384,17 @@ impl CpuKernel {
 /// Compiled kernels kept at most (the least recently compiled go first).
 const CACHE_SIZE: usize = 64;
 
-/// `k` compiled, from the cache when the same IR was compiled before.
-pub fn compiled(k: &Kernel) -> Result<Arc<CpuKernel>, CompileError> {
+/// `k` compiled for `lanes`, from the cache when the same IR was
+/// compiled so before.
+pub fn compiled(k: &Kernel, lanes: Lanes) -> Result<Arc<CpuKernel>, CompileError> {
     type Cache = Mutex<(HashMap<String, Arc<CpuKernel>>, Vec<String>)>;
     static CACHE: OnceLock<Cache> = OnceLock::new();
-    let key = salt_compiler::ir::print_kernel(k);
+    let key = format!("{lanes:?}\n{}", salt_compiler::ir::print_kernel(k));
     let cache = CACHE.get_or_init(Default::default);
     if let Some(c) = cache.lock().unwrap_or_else(|e| e.into_inner()).0.get(&key) {
         return Ok(c.clone());
     }
-    let c = Arc::new(CpuKernel::compile(k)?);
+    let c = Arc::new(CpuKernel::compile_with(k, lanes)?);
     let mut guard = cache.lock().unwrap_or_else(|e| e.into_inner());
     let (map, order) = &mut *guard;
     if map.len() >= CACHE_SIZE && !order.is_empty() {

@@ -55,9 +55,12 @@ pub enum Engine {
     /// output, traces and f64.
     #[default]
     Interpreter,
-    /// The kernel compiled to machine code ([`crate::cpu`]), bit for bit
-    /// the interpreter's f32 results.
+    /// The kernel compiled to machine code ([`crate::cpu`]), four points
+    /// at a time in SIMD lanes: bit for bit the interpreter's f32 results.
     Native,
+    /// The same, one point at a time (scalar; `salt bench --scenes`
+    /// compares it).
+    NativeScalar,
 }
 
 /// Limits and side channels of a run.

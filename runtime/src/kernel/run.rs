@@ -58,7 +58,12 @@ pub fn run_batched<R: Real>(
     // `len` values), and its printf lines.
     type Part<R> = (Range<usize>, Vec<R>, Vec<(usize, String)>);
     let parts: Vec<Part<R>> = if runs_native::<R>(kernel, opts) {
-        let native = cpu::compiled(kernel).map_err(|e| RunError::Internal(e.to_string()))?;
+        let lanes = if opts.engine == Engine::NativeScalar {
+            cpu::Lanes::One
+        } else {
+            cpu::Lanes::Four
+        };
+        let native = cpu::compiled(kernel, lanes).map_err(|e| RunError::Internal(e.to_string()))?;
         chunks
             .par_iter()
             .map(|&c| {
@@ -110,7 +115,7 @@ pub fn run_batched<R: Real>(
 /// Whether a run goes to the native CPU backend: asked for, in f32, and
 /// needing nothing only the interpreter does (`printf` output, traces).
 pub fn runs_native<R: Real>(kernel: &Kernel, opts: &RunOptions) -> bool {
-    opts.engine == Engine::Native
+    matches!(opts.engine, Engine::Native | Engine::NativeScalar)
         && std::mem::size_of::<R>() == 4
         && !opts.trace
         && !(opts.printf && kernel.uses_printf())

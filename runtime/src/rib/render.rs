@@ -558,6 +558,7 @@ pub fn shade(
 enum Shading<'g> {
     Interpreter,
     Cpu,
+    CpuScalar,
     /// The GPU with each kernel's module, emitted once for every tile.
     Gpu(&'g crate::gpu::Gpu, Vec<GpuModule>),
 }
@@ -567,6 +568,7 @@ impl<'g> Shading<'g> {
         Ok(match backend {
             Backend::Interpreter => Shading::Interpreter,
             Backend::Cpu => Shading::Cpu,
+            Backend::CpuScalar => Shading::CpuScalar,
             Backend::Gpu(gpu) => Shading::Gpu(
                 gpu,
                 cs.kernels
@@ -582,6 +584,7 @@ impl<'g> Shading<'g> {
         match self {
             Shading::Interpreter => Backend::Interpreter,
             Shading::Cpu => Backend::Cpu,
+            Shading::CpuScalar => Backend::CpuScalar,
             Shading::Gpu(gpu, _) => Backend::Gpu(gpu),
         }
     }
@@ -627,7 +630,7 @@ fn shade_prepared(
                 Some(textures),
             )
             .map_err(SceneError::Gpu)?,
-            Shading::Interpreter | Shading::Cpu => {
+            Shading::Interpreter | Shading::Cpu | Shading::CpuScalar => {
                 render::shade_interp::<f32>(kernel, spaces, pts, &opts)
                     .map_err(|error| SceneError::Run {
                         rendered: error
