@@ -107,6 +107,14 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
                 .find(|r| r.method == format!("fastnoise-lite:{m}") && r.dim == d)
                 .unwrap_or_else(|| panic!("no fastnoise-lite:{m} {d}D row"));
             assert!(r.median_ns > 0.0 && r.max_error.is_none(), "{r:?}");
+            assert!(
+                rows.iter()
+                    .any(|r| r.method == format!("fastnoise-lite:{m}")
+                        && r.dim == d
+                        && r.device == "cpu (1 thread)"
+                        && r.median_ns > 0.0),
+                "no one-thread fastnoise-lite:{m} {d}D row"
+            );
         }
     }
     // The CSV round-trips into the auto table reader.

@@ -22,7 +22,7 @@ use salt_compiler::ir::validate::{validate, Stage};
 use salt_compiler::ir::{parse_kernel, print_kernel, Kernel};
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::gpu::GpuBatch;
-use salt_runtime::interp::RunOptions;
+use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::kernel::{self, Source, Values};
 use salt_tests::gpu;
 use std::ops::Range;
@@ -216,8 +216,8 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
     Some(o)
 }
 
-/// Runs `k` on the run lines on the interpreter and, with an adapter, the
-/// GPU, and checks the expected outputs.
+/// Runs `k` on the run lines on the interpreter, the CPU backend and,
+/// with an adapter, the GPU, and checks the expected outputs.
 fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
     {
         let src = Lines(lines);
@@ -225,6 +225,21 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
             kernel::run_batched::<f32>(k, lines.len(), &src, &|i| i as u32, &RunOptions::default())
                 .unwrap_or_else(|e| panic!("{file}: {e}"));
         check(file, "interpreter", k, lines, &run.values, &run.offsets);
+        // The CPU backend, four lanes and one: the interpreter's bits.
+        for engine in [Engine::Native, Engine::NativeScalar] {
+            let opts = RunOptions {
+                engine,
+                ..RunOptions::default()
+            };
+            let native = kernel::run_batched::<f32>(k, lines.len(), &src, &|i| i as u32, &opts)
+                .unwrap_or_else(|e| panic!("{file} ({engine:?}): {e}"));
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&native.values),
+                bits(&run.values),
+                "{file}: {engine:?} differs from the interpreter"
+            );
+        }
         if let Some(g) = gpu() {
             let m = salt_compiler::backend::wgsl::emit(k).unwrap_or_else(|e| panic!("{file}: {e}"));
             let (inputs, uniforms) = kernel::pack(k, &m.layout, &src, lines.len()).unwrap();

@@ -341,11 +341,11 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
             bench(&OpenSimplex::new(0), pts, runs, at),
         ),
     ];
-    let row = |name: &str, driver: &str, t: (f64, f64, f64)| Row {
+    let row_on = |device: &str, name: &str, driver: &str, t: (f64, f64, f64)| Row {
         method: name.into(),
         dim,
         backend: "native",
-        device: cpu.into(),
+        device: device.into(),
         driver: driver.into(),
         points: pts.len(),
         runs,
@@ -361,14 +361,18 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
     };
     let mut rows: Vec<Row> = timed
         .into_iter()
-        .map(|(name, t)| row(name, "noise 0.9 (f64)", t))
+        .map(|(name, t)| row_on(cpu, name, "noise 0.9 (f64)", t))
         .collect();
     if dim <= 3 {
-        rows.extend(
-            fastnoise_lite_peers(dim, pts, runs)
-                .into_iter()
-                .map(|(name, t)| row(name, "fastnoise-lite 1.1.1 (f32)", t)),
-        );
+        // All cores, and one (the per-core figure beside the CPU
+        // backend's one-thread rows).
+        let driver = "fastnoise-lite 1.1.1 (f32)";
+        for (name, t) in fastnoise_lite_peers(dim, pts, runs) {
+            rows.push(row_on(cpu, name, driver, t));
+        }
+        for (name, t) in single_thread().install(|| fastnoise_lite_peers(dim, pts, runs)) {
+            rows.push(row_on("cpu (1 thread)", name, driver, t));
+        }
     }
     rows
 }
