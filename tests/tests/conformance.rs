@@ -19,6 +19,20 @@ use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{centre_points, expectations, options_at, Expect, LEVELS};
 use std::path::Path;
 
+/// The kernel's inputs at the four points around the default plane's
+/// centre.
+fn centre_inputs<R: Real>(
+    k: &salt_compiler::ir::Kernel,
+) -> Result<Vec<interp::InputData<R>>, String> {
+    let scene = Scene::new(Primitive::Plane);
+    let pts = centre_points(&scene);
+    let src = ScenePoints {
+        pts: &pts,
+        spaces: &scene,
+    };
+    bind_all::<R>(k, &src, 0..4).map_err(|e| e.to_string())
+}
+
 fn run_mode<R: Real>(
     k: &salt_compiler::ir::Kernel,
     name: &str,
@@ -26,13 +40,7 @@ fn run_mode<R: Real>(
     file: &str,
     mode: &str,
 ) -> Result<Vec<u64>, String> {
-    let scene = Scene::new(Primitive::Plane);
-    let pts = centre_points(&scene);
-    let src = ScenePoints {
-        pts: &pts,
-        spaces: &scene,
-    };
-    let inputs = bind_all::<R>(k, &src, 0..4).map_err(|e| e.to_string())?;
+    let inputs = centre_inputs::<R>(k)?;
     let batch = Batch {
         n: 4,
         inputs,
@@ -67,13 +75,7 @@ fn run_native(
     file: &str,
     lanes: Lanes,
 ) -> Result<Vec<u64>, String> {
-    let scene = Scene::new(Primitive::Plane);
-    let pts = centre_points(&scene);
-    let src = ScenePoints {
-        pts: &pts,
-        spaces: &scene,
-    };
-    let inputs = bind_all::<f32>(k, &src, 0..4).map_err(|e| e.to_string())?;
+    let inputs = centre_inputs::<f32>(k)?;
     let native = CpuKernel::compile_with(k, lanes).map_err(|e| format!("{file}: {e}"))?;
     let out = native
         .run(&inputs, &[0, 1, 2, 3], 4, &RunOptions::default())
