@@ -34,8 +34,8 @@ use super::externs;
 use super::frame;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
 use cranelift_codegen::ir::{
-    types, AbiParam, Block as ClifBlock, FuncRef, InstBuilder, MemFlagsData, StackSlot,
-    StackSlotData, StackSlotKind, Type, Value,
+    types, AbiParam, Block as ClifBlock, ConstantData, Endianness, FuncRef, InstBuilder,
+    MemFlagsData, StackSlot, StackSlotData, StackSlotKind, Type, Value,
 };
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
 use cranelift_jit::JITModule;
@@ -372,18 +372,100 @@ impl<'a, 'f> Gen<'a, 'f> {
         }
     }
 
+    /// Four-lane `select(bit k of h is set, -x, x)` (either sense, either
+    /// arm negated; Perlin's gradient signs) as `x ^ (bit k << 31)`: the
+    /// same bits, since negation flips only the sign bit, in two or three
+    /// instructions instead of a test, a negation and a blend.
+    fn sign_flip(
+        &mut self,
+        cond: Handle<Expression>,
+        accept: Handle<Expression>,
+        reject: Handle<Expression>,
+    ) -> Res<Option<Value>> {
+        if !self.four() || self.k.exprs()[accept].ty != Ty::Float {
+            return Ok(None);
+        }
+        let exprs = self.k.exprs();
+        let (base, flip_when_set) = match (&exprs[accept].expr, &exprs[reject].expr) {
+            (Expr::Unary(UnaryOp::Neg, x), _) if *x == reject => (reject, true),
+            (_, Expr::Unary(UnaryOp::Neg, x)) if *x == accept => (accept, false),
+            _ => return Ok(None),
+        };
+        let Expr::Binary(test @ (BinaryOp::Eq | BinaryOp::Ne), masked, than) = exprs[cond].expr
+        else {
+            return Ok(None);
+        };
+        let Expr::Binary(BinaryOp::BitAnd, h, mask) = exprs[masked].expr else {
+            return Ok(None);
+        };
+        let constant = |e: Handle<Expression>| self.int_constants.get(&e.index()).copied();
+        let (Some(mask), Some(than)) = (constant(mask), constant(than)) else {
+            return Ok(None);
+        };
+        let bit = mask as u32;
+        if mask < 0 || !bit.is_power_of_two() {
+            return Ok(None);
+        }
+        // The condition is "bit set" (x & m == m, x & m != 0) or "bit
+        // clear" (x & m == 0, x & m != m).
+        let when_set = match (test, than) {
+            (BinaryOp::Eq, t) if t == mask => true,
+            (BinaryOp::Ne, 0) => true,
+            (BinaryOp::Eq, 0) => false,
+            (BinaryOp::Ne, t) if t == mask => false,
+            _ => return Ok(None),
+        };
+        let (h, x) = (self.get1(h)?, self.get1(base)?);
+        let k = bit.trailing_zeros();
+        let mut signs = self.b.ins().ishl_imm_s(h, i64::from(31 - k));
+        if k > 0 {
+            let sign = self.iconst(i64::from(i32::MIN));
+            signs = self.b.ins().band(signs, sign);
+        }
+        if when_set != flip_when_set {
+            let sign = self.iconst(i64::from(i32::MIN));
+            signs = self.b.ins().bxor(signs, sign);
+        }
+        let bits = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
+        let flipped = self.b.ins().bxor(bits, signs);
+        Ok(Some(self.b.ins().bitcast(
+            types::F32X4,
+            MemFlagsData::new(),
+            flipped,
+        )))
+    }
+
+    /// `-x`: in four-lane mode an `xor` with the sign bits from the
+    /// constant pool (Cranelift's vector `fneg` builds them in two
+    /// instructions each time).
+    fn fneg(&mut self, x: Value) -> Value {
+        if !self.four() {
+            return self.b.ins().fneg(x);
+        }
+        let signs: Vec<u8> = (0..4)
+            .flat_map(|_| (-0.0f32).to_bits().to_le_bytes())
+            .collect();
+        let signs = self.b.func.dfg.constants.insert(ConstantData::from(signs));
+        let signs = self.b.ins().vconst(types::F32X4, signs);
+        self.b.ins().bxor(x, signs)
+    }
+
     /// `c ? x : y` for a boolean `c` of this mode.
     fn select(&mut self, c: Value, x: Value, y: Value) -> Value {
         if !self.four() {
             return self.b.ins().select(c, x, y);
         }
+        // On the integer lanes, so that a condition straight from a
+        // comparison becomes one blend instruction (Cranelift blends only
+        // for a select whose mask it can see is a comparison's).
         let ty = self.b.func.dfg.value_type(x);
-        let c = if ty == types::I32X4 {
-            c
-        } else {
-            self.b.ins().bitcast(ty, MemFlagsData::new(), c)
-        };
-        self.b.ins().bitselect(c, x, y)
+        if ty == types::I32X4 {
+            return self.b.ins().bitselect(c, x, y);
+        }
+        let x = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
+        let y = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), y);
+        let v = self.b.ins().bitselect(c, x, y);
+        self.b.ins().bitcast(ty, MemFlagsData::new(), v)
     }
 
     /// Four-lane mode: a mask variable of every lane, set for this pass.
@@ -445,7 +527,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             for (i, x) in r.into_iter().enumerate().take(results) {
                 if lane == 0 {
                     let ty = self.b.func.dfg.value_type(x).by(4).expect("a lane type");
-                    out.push(self.b.ins().splat(ty, x));
+                    out.push(self.b.ins().scalar_to_vector(ty, x));
                 } else {
                     out[i] = self.b.ins().insertlane(out[i], x, lane);
                 }
@@ -1089,7 +1171,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let x = self.get(*a)?;
                 match (op, k.exprs()[*a].ty) {
                     (UnaryOp::Neg, Ty::Int) => vec![self.b.ins().ineg(x[0])],
-                    (UnaryOp::Neg, _) => x.into_iter().map(|v| self.b.ins().fneg(v)).collect(),
+                    (UnaryOp::Neg, _) => x.into_iter().map(|v| self.fneg(v)).collect(),
                     (UnaryOp::Not, _) => vec![self.not(x[0])],
                 }
             }
@@ -1103,6 +1185,9 @@ impl<'a, 'f> Gen<'a, 'f> {
                 accept,
                 reject,
             } => {
+                if let Some(v) = self.sign_flip(*cond, *accept, *reject)? {
+                    return Ok(vec![v]);
+                }
                 let c = self.get1(*cond)?;
                 let (x, y) = (self.get(*accept)?, self.get(*reject)?);
                 x.into_iter()
@@ -1130,7 +1215,11 @@ impl<'a, 'f> Gen<'a, 'f> {
             Expr::Table(t, idx) => {
                 let base = self.table_base(*t as usize)?;
                 let ix = self.get1(*idx)?;
-                self.per_lane(&[ix], 1, |g, ix| Ok(vec![g.table_read(base, ix[0])]))?
+                if self.four() && (base.len as u64).is_power_of_two() {
+                    vec![self.table_gather(base, ix)]
+                } else {
+                    self.per_lane(&[ix], 1, |g, ix| Ok(vec![g.table_read(base, ix[0])]))?
+                }
             }
             Expr::NoiseTexel { texture, x, y } => {
                 let (x, y) = (self.get1(*x)?, self.get1(*y)?);
@@ -1289,11 +1378,34 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// [`salt_compiler::ir::float_to_int`]: truncation, saturating to
     /// [-2^31, INT_CONVERSION_MAX], NaN to 0.
     fn float_to_int(&mut self, x: Value) -> Value {
+        #[cfg(target_arch = "x86_64")]
+        if self.four() {
+            return self.float_to_int_x86_lanes(x);
+        }
         let max = self.fconst(INT_CONVERSION_MAX as f32);
         let above = self.b.ins().fcmp(FloatCC::GreaterThan, x, max);
         let x = self.select(above, max, x);
         let ity = self.ty(Ty::Int);
         self.b.ins().fcvt_to_sint_sat(ity, x)
+    }
+
+    /// Four-lane [`Gen::float_to_int`] in the four instructions x86 needs
+    /// (Cranelift's saturating conversion takes a dozen): `minps` clamps
+    /// above, keeping NaN; the raw truncation gives `i32::MIN` below
+    /// -2^31, at -inf and at NaN; NaN lanes are then masked to 0.
+    #[cfg(target_arch = "x86_64")]
+    fn float_to_int_x86_lanes(&mut self, x: Value) -> Value {
+        let max = self.fconst(INT_CONVERSION_MAX as f32);
+        // `max < x ? max : x`, the form Cranelift lowers to `minps`.
+        let above = self.b.ins().fcmp(FloatCC::LessThan, max, x);
+        let above = self
+            .b
+            .ins()
+            .bitcast(types::F32X4, MemFlagsData::new(), above);
+        let clamped = self.b.ins().bitselect(above, max, x);
+        let truncated = self.b.ins().x86_cvtt2dq(types::I32X4, clamped);
+        let ordered = self.b.ins().fcmp(FloatCC::Equal, x, x);
+        self.b.ins().band(truncated, ordered)
     }
 
     fn call(&mut self, f: usize, args: &[Handle<Expression>], ty: Ty) -> Res<Vec<Value>> {
@@ -1360,6 +1472,41 @@ impl<'a, 'f> Gen<'a, 'f> {
         Ok(r)
     }
 
+    /// Four-lane `table[ix]` for a table of 2^n entries: the indices
+    /// wrapped and scaled to byte offsets in one vector, taken out two
+    /// at a time as 64-bit halves, and each lane's load put straight into
+    /// its lane.
+    fn table_gather(&mut self, table: TableRef, ix: Value) -> Value {
+        let little = MemFlagsData::new().with_endianness(Endianness::Little);
+        let wrap = self.iconst(table.len - 1);
+        let wrapped = self.b.ins().band(ix, wrap);
+        let offsets = self.b.ins().ishl_imm_s(wrapped, 2);
+        let pairs = self.b.ins().bitcast(types::I64X2, little, offsets);
+        let ptr = self.ptr();
+        let base = self.b.ins().iconst(ptr, table.address);
+        let flags = MemFlagsData::trusted().with_readonly();
+        let mut out = None;
+        for lane in 0..4u8 {
+            let pair = self.b.ins().extractlane(pairs, lane / 2);
+            let offset = if lane % 2 == 0 {
+                let low = self.b.ins().ireduce(types::I32, pair);
+                self.b.ins().uextend(types::I64, low)
+            } else {
+                self.b.ins().ushr_imm_s(pair, 32)
+            };
+            let at = self.b.ins().iadd(base, offset);
+            let x = self.b.ins().load(table.ty, flags, at, 0);
+            out = Some(match out {
+                None => {
+                    let ty = table.ty.by(4).expect("a lane type");
+                    self.b.ins().scalar_to_vector(ty, x)
+                }
+                Some(v) => self.b.ins().insertlane(v, x, lane),
+            });
+        }
+        out.expect("four lanes")
+    }
+
     /// `table[ix]` for a scalar index, wrapped into the table.
     fn table_read(&mut self, table: TableRef, ix: Value) -> Value {
         let len = table.len;
@@ -1408,6 +1555,10 @@ impl<'a, 'f> Gen<'a, 'f> {
                 // without the guards (Cranelift divides by multiplying).
                 Div | Mod => {
                     return match constant_b.filter(|d| *d > 0) {
+                        Some(d) if self.four() => match i32::try_from(d) {
+                            Ok(d) => Ok(vec![self.int_div_mod_by_lanes(a, d, op == Mod)]),
+                            Err(_) => err(format!("an integer divisor {d}")),
+                        },
                         Some(d) => self.per_lane(&[a], 1, |g, v| {
                             Ok(vec![g.int_div_mod_by(v[0], d, op == Mod)])
                         }),
@@ -1490,6 +1641,61 @@ impl<'a, 'f> Gen<'a, 'f> {
             });
         }
         Ok(out)
+    }
+
+    /// Four-lane [`Gen::int_div_mod_by`]: the truncating quotient by a
+    /// multiply-high with [`DivisorMagic`] (x86 and Arm have no vector
+    /// division), the Euclidean remainder from it.
+    fn int_div_mod_by_lanes(&mut self, a: Value, d: i32, modulo: bool) -> Value {
+        if d == 1 {
+            return if modulo { self.iconst(0) } else { a };
+        }
+        let magic = DivisorMagic::of(d);
+        let mut t = self.mul_high(a, magic.multiplier);
+        if magic.multiplier < 0 {
+            t = self.b.ins().iadd(t, a);
+        }
+        let t = self.b.ins().sshr_imm_s(t, i64::from(magic.shift));
+        let negative = self.b.ins().ushr_imm_s(a, 31);
+        let q = self.b.ins().iadd(t, negative);
+        if !modulo {
+            return q;
+        }
+        let divisor = self.iconst(i64::from(d));
+        let qd = self.b.ins().imul(q, divisor);
+        let r = self.b.ins().isub(a, qd);
+        let zero = self.iconst(0);
+        let below = self.b.ins().icmp(IntCC::SignedLessThan, r, zero);
+        let up = self.b.ins().band(below, divisor);
+        self.b.ins().iadd(r, up)
+    }
+
+    /// The high 32 bits of each lane's signed 64-bit product `a * m`.
+    fn mul_high(&mut self, a: Value, m: i32) -> Value {
+        // A vector constant, not a splat: Cranelift folds the widening of
+        // a splat, and the widened product then misses `pmuldq`.
+        let lanes: Vec<u8> = (0..4).flat_map(|_| m.to_le_bytes()).collect();
+        let m = self.b.func.dfg.constants.insert(ConstantData::from(lanes));
+        let m = self.b.ins().vconst(types::I32X4, m);
+        let (a_low, m_low) = (self.b.ins().swiden_low(a), self.b.ins().swiden_low(m));
+        let low = self.b.ins().imul(a_low, m_low);
+        let (a_high, m_high) = (self.b.ins().swiden_high(a), self.b.ins().swiden_high(m));
+        let high = self.b.ins().imul(a_high, m_high);
+        self.shuffle_lanes(low, high, [1, 3, 5, 7])
+    }
+
+    /// The 32-bit lanes `lanes` (0-3 of `a`, 4-7 of `b`) as an i32x4.
+    fn shuffle_lanes(&mut self, a: Value, b: Value, lanes: [u8; 4]) -> Value {
+        let little = MemFlagsData::new().with_endianness(Endianness::Little);
+        let bytes: Vec<u8> = lanes
+            .iter()
+            .flat_map(|l| (0..4).map(move |i| l * 4 + i))
+            .collect();
+        let mask = self.b.func.dfg.immediates.push(ConstantData::from(bytes));
+        let a = self.b.ins().bitcast(types::I8X16, little, a);
+        let b = self.b.ins().bitcast(types::I8X16, little, b);
+        let s = self.b.ins().shuffle(a, b, mask);
+        self.b.ins().bitcast(types::I32X4, little, s)
     }
 
     /// [`Gen::int_div_mod`] by a constant `d > 0` (no zero divisor, no
@@ -1605,5 +1811,103 @@ impl<'a, 'f> Gen<'a, 'f> {
                 return err(format!("{} has no native symbol", f.name()))
             }
         })
+    }
+}
+
+/// The multiplier and shift that divide a 32-bit integer by a constant
+/// `d >= 2` with a multiply-high (Hacker's Delight, 2nd ed., section 10-4):
+/// `q = ((mulhs(a, multiplier) [+ a if multiplier < 0]) >> shift) + (a < 0)`
+/// is `a / d` truncated. Cranelift has the same computation, but not as a
+/// public API, so Salt keeps its own with an exhaustive-edge test.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct DivisorMagic {
+    multiplier: i32,
+    shift: u32,
+}
+
+impl DivisorMagic {
+    fn of(d: i32) -> DivisorMagic {
+        assert!(d >= 2, "a divisor of 2 or more");
+        let d = d as u32;
+        let two31: u32 = 1 << 31;
+        // The largest value whose remainder by d is d - 1, below 2^31.
+        let anc = two31 - 1 - two31 % d;
+        let mut p = 31u32;
+        let (mut q1, mut r1) = (two31 / anc, two31 % anc);
+        let (mut q2, mut r2) = (two31 / d, two31 % d);
+        loop {
+            p += 1;
+            q1 = q1.wrapping_mul(2);
+            r1 = r1.wrapping_mul(2);
+            if r1 >= anc {
+                q1 = q1.wrapping_add(1);
+                r1 = r1.wrapping_sub(anc);
+            }
+            q2 = q2.wrapping_mul(2);
+            r2 = r2.wrapping_mul(2);
+            if r2 >= d {
+                q2 = q2.wrapping_add(1);
+                r2 = r2.wrapping_sub(d);
+            }
+            let delta = d - r2;
+            if !(q1 < delta || (q1 == delta && r1 == 0)) {
+                break;
+            }
+        }
+        DivisorMagic {
+            multiplier: q2.wrapping_add(1) as i32,
+            shift: p - 32,
+        }
+    }
+
+    /// The quotient as the four-lane code computes it, one lane.
+    #[cfg(test)]
+    fn divide(self, a: i32) -> i32 {
+        let product = (i64::from(a) * i64::from(self.multiplier)) >> 32;
+        let mut t = product as i32;
+        if self.multiplier < 0 {
+            t = t.wrapping_add(a);
+        }
+        (t >> self.shift).wrapping_add(((a as u32) >> 31) as i32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::DivisorMagic;
+
+    /// Every divisor up to 4,096, a spread of larger ones and i32::MAX,
+    /// against the edge dividends and a sweep; the four-lane code computes
+    /// exactly `DivisorMagic::divide`.
+    #[test]
+    fn divisor_magic_divides_exactly() {
+        let mut divisors: Vec<i32> = (2..=4096).collect();
+        divisors.extend((13..31).map(|k| (1 << k) + 1));
+        divisors.extend((13..31).map(|k| (1 << k) - 1));
+        divisors.extend([641, 6_700_417, 1_000_000_007, i32::MAX]);
+        let mut dividends: Vec<i32> =
+            vec![0, 1, -1, i32::MIN, i32::MIN + 1, i32::MAX, i32::MAX - 1];
+        let mut x: u32 = 0x9E37_79B9;
+        for _ in 0..2000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            dividends.push(x as i32);
+        }
+        dividends.extend(-3000..3000);
+        for d in divisors {
+            let magic = DivisorMagic::of(d);
+            for k in [-2i64, -1, 0, 1, 2] {
+                for base in [i64::from(i32::MIN), 0, i64::from(i32::MAX)] {
+                    let n = base / i64::from(d) * i64::from(d) + k;
+                    if let Ok(n) = i32::try_from(n) {
+                        assert_eq!(magic.divide(n), n / d, "{n} / {d}");
+                    }
+                }
+            }
+            for &n in &dividends {
+                assert_eq!(magic.divide(n), n / d, "{n} / {d} with {magic:?}");
+            }
+        }
     }
 }
