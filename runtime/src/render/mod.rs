@@ -288,15 +288,34 @@ pub fn shade_interp<R: Real>(
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<(Image, Vec<(usize, String)>), RunError> {
+    let window = &pts.window;
+    let mut image = Image {
+        width: window.width(),
+        height: window.height(),
+        rgba: vec![[0.0f32; 4]; window.width() * window.height()],
+    };
+    let printed = shade_into::<R>(kernel, scene, pts, opts, &mut image.rgba)?;
+    Ok((image, printed))
+}
+
+/// [`shade_interp`] adding each pixel's resolved colour into `rgba` (the
+/// pixels of `pts.window`), as a scene of several objects composes its
+/// frame without an image per object. Returns the printf lines.
+pub fn shade_into<R: Real>(
+    kernel: &Kernel,
+    scene: &dyn Spaces,
+    pts: &ShadingPoints,
+    opts: &RunOptions,
+    rgba: &mut [[f32; 4]],
+) -> Result<Vec<(usize, String)>, RunError> {
     let src = ScenePoints { pts, spaces: scene };
     let run = kernel::run_batched::<R>(kernel, pts.hits.len(), &src, &|i| point_id(pts, i), opts)?;
-    let values: Vec<f32> = run.values.iter().map(|v| v.to_f64() as f32).collect();
-    let printed = run
+    accumulate(kernel, &run.values, &run.offsets, pts, rgba);
+    Ok(run
         .printed
         .into_iter()
         .map(|(i, s)| (pts.pixel[i], s))
-        .collect();
-    Ok((resolve(kernel, &values, &run.offsets, pts), printed))
+        .collect())
 }
 
 /// Convenience: the default scene, interpreter, f32.
@@ -329,6 +348,25 @@ pub fn point_id(pts: &ShadingPoints, i: usize) -> u32 {
 /// Resolves per-point Ci/Oi (structure of arrays, `n` points) to the
 /// pixels of their window.
 pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingPoints) -> Image {
+    let window = &pts.window;
+    let mut rgba = vec![[0.0f32; 4]; window.width() * window.height()];
+    accumulate(kernel, outputs, offsets, pts, &mut rgba);
+    Image {
+        width: window.width(),
+        height: window.height(),
+        rgba,
+    }
+}
+
+/// [`resolve`] adding into the window's pixels `rgba`, from outputs of
+/// any precision (read in place, without a converted copy).
+fn accumulate<V: Real>(
+    kernel: &Kernel,
+    outputs: &[V],
+    offsets: &[u32],
+    pts: &ShadingPoints,
+    rgba: &mut [[f32; 4]],
+) {
     let n = pts.hits.len();
     let find = |name: &str| {
         kernel
@@ -339,11 +377,11 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
     };
     let (ci, oi) = (find("Ci"), find("Oi"));
     let window = &pts.window;
-    let mut rgba = vec![[0.0f32; 4]; window.width() * window.height()];
     let weight = 1.0 / pts.samples as f32;
     for i in 0..n {
         let get = |o: Option<usize>, c: usize, default: f32| {
-            o.map(|b| outputs[(b + c) * n + i]).unwrap_or(default)
+            o.map(|b| outputs[(b + c) * n + i].to_f64() as f32)
+                .unwrap_or(default)
         };
         let a = match oi {
             Some(_) => (get(oi, 0, 1.0) + get(oi, 1, 1.0) + get(oi, 2, 1.0)) / 3.0,
@@ -354,11 +392,6 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
         for k in 0..4 {
             dst[k] += p[k] * weight;
         }
-    }
-    Image {
-        width: window.width(),
-        height: window.height(),
-        rgba,
     }
 }
 

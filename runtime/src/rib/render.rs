@@ -619,31 +619,33 @@ fn shade_prepared(
         if pts.hits.is_empty() {
             continue;
         }
-        let part = match shading {
-            Shading::Gpu(gpu, modules) => render::shade_gpu_module(
-                gpu,
-                kernel,
-                &modules[i],
-                spaces,
-                pts,
-                GPU_LOOP_BUDGET,
-                Some(textures),
-            )
-            .map_err(SceneError::Gpu)?,
+        match shading {
+            Shading::Gpu(gpu, modules) => {
+                let part = render::shade_gpu_module(
+                    gpu,
+                    kernel,
+                    &modules[i],
+                    spaces,
+                    pts,
+                    GPU_LOOP_BUDGET,
+                    Some(textures),
+                )
+                .map_err(SceneError::Gpu)?;
+                for (dst, src) in image.rgba.iter_mut().zip(&part.rgba) {
+                    for c in 0..4 {
+                        dst[c] += src[c];
+                    }
+                }
+            }
             Shading::Interpreter | Shading::Cpu | Shading::CpuScalar => {
-                render::shade_interp::<f32>(kernel, spaces, pts, &opts)
-                    .map_err(|error| SceneError::Run {
+                render::shade_into::<f32>(kernel, spaces, pts, &opts, &mut image.rgba).map_err(
+                    |error| SceneError::Run {
                         rendered: error
                             .render(&cs.sources)
                             .unwrap_or_else(|| error.to_string()),
                         error,
-                    })?
-                    .0
-            }
-        };
-        for (dst, src) in image.rgba.iter_mut().zip(&part.rgba) {
-            for c in 0..4 {
-                dst[c] += src[c];
+                    },
+                )?;
             }
         }
     }
