@@ -505,6 +505,9 @@ fn render_debug_and_bench_rib_scenes() {
     assert_eq!((cpu[0], cpu[1]), ("spots", "cpu"), "{csv}");
     assert!(cpu[10].parse::<f64>().unwrap() > 0.0, "{csv}");
     assert!(col("cpu_compile_ms") > 0.0, "{csv}");
+    // Binding alone is part of shading, so it takes less time.
+    assert!(col("bind_ms") > 0.0, "{csv}");
+    assert!(col("bind_ms") < row[10].parse::<f64>().unwrap(), "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -48,6 +48,9 @@ pub struct SceneRow {
     /// The longest compilation of one of the scene's kernels to machine
     /// code (the CPU backend's; every row carries it).
     pub cpu_compile_ms: f64,
+    /// Binding every kernel's inputs at its points alone (all threads, as
+    /// the backends bind): the part of shading no backend speeds up.
+    pub bind_ms: f64,
 }
 
 /// The median of 3 timed runs of `f` after one warm-up.
@@ -61,6 +64,27 @@ fn median_ms<E>(mut f: impl FnMut() -> Result<(), E>) -> Result<(f64, f64), E> {
     }
     times.sort_by(f64::total_cmp);
     Ok((times[1], times[0]))
+}
+
+/// Binds every kernel's inputs at its points, batch by batch on all
+/// threads as `kernel::run_batched` does, and drops them.
+fn bind_only(
+    cs: &rib_render::CompiledScene,
+    points: &[salt_runtime::render::ShadingPoints],
+) -> Result<(), String> {
+    use rayon::prelude::*;
+    use salt_runtime::kernel::{bind_all, run::BATCH};
+    for ((kernel, pts), spaces) in cs.kernels.iter().zip(points).zip(&cs.spaces) {
+        let src = salt_runtime::render::ScenePoints { pts, spaces };
+        let n = pts.hits.len();
+        (0..n.div_ceil(BATCH))
+            .into_par_iter()
+            .try_for_each(|c| {
+                bind_all::<f32>(kernel, &src, c * BATCH..((c + 1) * BATCH).min(n)).map(|_| ())
+            })
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 fn ops(cs: &rib_render::CompiledScene) -> usize {
@@ -113,6 +137,7 @@ pub fn run(
                 .map_err(|e| format!("error: {}: {e}", path.display()))?;
             cpu_compile_ms = cpu_compile_ms.max(native.compile_time.as_secs_f64() * 1e3);
         }
+        let (bind_ms, _) = median_ms(|| bind_only(&cs, &points))?;
         let mut backends: Vec<(&'static str, String, Backend)> = Vec::new();
         if interp {
             let cpu = format!("cpu ({} threads)", rayon::current_num_threads());
@@ -150,6 +175,7 @@ pub fn run(
                 shade_min_ms,
                 shade_off_ms,
                 cpu_compile_ms,
+                bind_ms,
             });
         }
     }
@@ -159,11 +185,11 @@ pub fn run(
 /// The rows as CSV (with shading points per second).
 pub fn csv(rows: &[SceneRow]) -> String {
     let mut out = String::from(
-        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup,cpu_compile_ms\n",
+        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup,cpu_compile_ms,bind_ms\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3},{:.2}\n",
+            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3},{:.2},{:.2}\n",
             r.scene,
             r.backend,
             r.device.replace(',', ";"),
@@ -182,6 +208,7 @@ pub fn csv(rows: &[SceneRow]) -> String {
             r.shade_off_ms,
             r.shade_off_ms / r.shade_ms,
             r.cpu_compile_ms,
+            r.bind_ms,
         ));
     }
     out

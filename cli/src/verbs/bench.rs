@@ -21,13 +21,14 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
     std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
         .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
     eprintln!(
-        "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>12} {:>14} {:>12} {:>8}",
+        "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>8} {:>12} {:>14} {:>12} {:>8}",
         "scene",
         "backend",
         "points",
         "compile ms",
         "visibility ms",
         "shade ms",
+        "bind ms",
         "points/s",
         "ops -O0 -> -O2",
         "-O0 shade ms",
@@ -35,13 +36,14 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
     );
     for r in &rows {
         eprintln!(
-            "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
+            "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>8.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
             r.scene,
             r.backend,
             r.points,
             r.compile_ms,
             r.visibility_ms,
             r.shade_ms,
+            r.bind_ms,
             r.points as f64 / (r.shade_ms / 1e3),
             format!("{} -> {}", r.kernel_ops_off, r.kernel_ops),
             r.shade_off_ms,
