@@ -30,15 +30,37 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         Err(_) => None,
     };
     let dims = vec![1, 2, 3, 4];
+    // lavapipe spends most of this test compiling pipelines, so the GPU's
+    // rows are timed in 3D only unless SALT_FULL_BENCH=1 asks for every
+    // dimension (the GPU's values in every dimension are tests/noise.rs's).
+    let gpu_dims = if std::env::var_os("SALT_FULL_BENCH").is_some() {
+        dims.clone()
+    } else {
+        vec![3]
+    };
     let opts = BenchOptions {
         quick: true,
-        gpu: gpu.is_some(),
+        gpu: false,
         interp: true,
         cpu: true,
         dims: dims.clone(),
         level: salt_compiler::ir::opt::OptLevel::O2,
     };
-    let rows = bench::run(&opts, gpu.as_ref());
+    let mut rows = bench::run(&opts, None);
+    if let Some(gpu) = &gpu {
+        let on_gpu = BenchOptions {
+            gpu: true,
+            interp: false,
+            cpu: false,
+            dims: gpu_dims.clone(),
+            ..opts
+        };
+        rows.extend(
+            bench::run(&on_gpu, Some(gpu))
+                .into_iter()
+                .filter(|r| r.backend == "gpu"),
+        );
+    }
     // The optimizer never adds operations, and it removes some from
     // Perlin's improved noise (shift by zero, masks before table reads).
     for r in &rows {
@@ -61,14 +83,16 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         perlin.alu,
         perlin.alu_unoptimized
     );
-    let backends: &[&str] = if gpu.is_some() {
-        &["gpu", "interp", "cpu", "native"]
-    } else {
-        &["interp", "cpu", "native"]
+    let backends = |d: usize| -> &[&str] {
+        if gpu.is_some() && gpu_dims.contains(&d) {
+            &["gpu", "interp", "cpu", "native"]
+        } else {
+            &["interp", "cpu", "native"]
+        }
     };
     for m in bench::methods() {
         for &d in &dims {
-            for b in backends {
+            for b in backends(d) {
                 let r = rows
                     .iter()
                     .find(|r| r.method == m && r.dim == d && r.backend == *b)

@@ -343,35 +343,50 @@ impl CpuKernel {
         if padded == n && inputs.iter().all(|i| matches!(i, InputView::Varying(_))) {
             return self.run_slots(inputs, point_ids, n, opts);
         }
-        let mut buffers = Vec::with_capacity(inputs.len());
+        // Only what four-lane code cannot read in place is copied: uniform
+        // inputs (spread to every point) and, in a batch that is not a
+        // multiple of 4, every input (its last point repeated).
+        let mut buffers: Vec<Option<Vec<f32>>> = Vec::with_capacity(inputs.len());
         for (i, w) in self.input_widths.iter().enumerate() {
             let Some(data) = inputs.get(i) else {
                 return Err(RunError::MissingInput(self.input_names[i].clone()));
             };
-            let mut b = vec![0f32; w * padded];
-            for c in 0..*w {
-                for p in 0..padded {
-                    let at = p.min(n.saturating_sub(1));
-                    b[c * padded + p] = match *data {
-                        InputView::Varying(v) => v.get(c * n + at),
-                        InputView::Uniform(v) => v.get(c),
+            let short = || RunError::Internal(format!("input `{}` is short", self.input_names[i]));
+            let buffer = match *data {
+                InputView::Varying(_) if padded == n => None,
+                InputView::Varying(v) => {
+                    let v = v.get(..w * n).ok_or_else(short)?;
+                    let mut b = vec![0f32; w * padded];
+                    for (dst, src) in b.chunks_exact_mut(padded).zip(v.chunks_exact(n)) {
+                        dst[..n].copy_from_slice(src);
+                        dst[n..].fill(src[n - 1]);
                     }
-                    .copied()
-                    .ok_or_else(|| {
-                        RunError::Internal(format!("input `{}` is short", self.input_names[i]))
-                    })?;
+                    Some(b)
                 }
-            }
-            buffers.push(b);
+                InputView::Uniform(v) => {
+                    let v = v.get(..*w).ok_or_else(short)?;
+                    let mut b = vec![0f32; w * padded];
+                    for (c, value) in v.iter().enumerate() {
+                        b[c * padded..(c + 1) * padded].fill(*value);
+                    }
+                    Some(b)
+                }
+            };
+            buffers.push(buffer);
         }
-        let views: Vec<InputView> = buffers.iter().map(|b| InputView::Varying(b)).collect();
-        let ids: Vec<u32> = (0..padded)
-            .map(|p| point_ids[p.min(n.saturating_sub(1))])
+        let views: Vec<InputView> = buffers
+            .iter()
+            .zip(inputs)
+            .map(|(b, data)| match b {
+                Some(b) => InputView::Varying(b),
+                None => *data,
+            })
             .collect();
-        let out = self.run_slots(&views, &ids, padded, opts)?;
         if padded == n {
-            return Ok(out);
+            return self.run_slots(&views, point_ids, n, opts);
         }
+        let ids: Vec<u32> = (0..padded).map(|p| point_ids[p.min(n - 1)]).collect();
+        let out = self.run_slots(&views, &ids, padded, opts)?;
         let rows = self.output_components();
         let mut trimmed = Vec::with_capacity(rows * n);
         for r in 0..rows {
