@@ -73,15 +73,12 @@ fn bind_only(
     points: &[salt_runtime::render::ShadingPoints],
 ) -> Result<(), String> {
     use rayon::prelude::*;
-    use salt_runtime::kernel::{bind_all, run::BATCH};
+    use salt_runtime::kernel::{bind_all, run::batches};
     for ((kernel, pts), spaces) in cs.kernels.iter().zip(points).zip(&cs.spaces) {
         let src = salt_runtime::render::ScenePoints { pts, spaces };
-        let n = pts.hits.len();
-        (0..n.div_ceil(BATCH))
+        batches(pts.hits.len())
             .into_par_iter()
-            .try_for_each(|c| {
-                bind_all::<f32>(kernel, &src, c * BATCH..((c + 1) * BATCH).min(n)).map(|_| ())
-            })
+            .try_for_each(|range| bind_all::<f32>(kernel, &src, range).map(|_| ()))
             .map_err(|e| e.to_string())?;
     }
     Ok(())

@@ -442,12 +442,16 @@ impl<'a, 'f> Gen<'a, 'f> {
         if !self.four() {
             return self.b.ins().fneg(x);
         }
-        let signs: Vec<u8> = (0..4)
-            .flat_map(|_| (-0.0f32).to_bits().to_le_bytes())
-            .collect();
-        let signs = self.b.func.dfg.constants.insert(ConstantData::from(signs));
-        let signs = self.b.ins().vconst(types::F32X4, signs);
+        let signs = self.lane_constant(types::F32X4, (-0.0f32).to_bits());
         self.b.ins().bxor(x, signs)
+    }
+
+    /// A four-lane vector of `ty` with `bits` in every lane, from the
+    /// constant pool.
+    fn lane_constant(&mut self, ty: Type, bits: u32) -> Value {
+        let lanes: Vec<u8> = (0..4).flat_map(|_| bits.to_le_bytes()).collect();
+        let lanes = self.b.func.dfg.constants.insert(ConstantData::from(lanes));
+        self.b.ins().vconst(ty, lanes)
     }
 
     /// `c ? x : y` for a boolean `c` of this mode.
@@ -1674,9 +1678,7 @@ impl<'a, 'f> Gen<'a, 'f> {
     fn mul_high(&mut self, a: Value, m: i32) -> Value {
         // A vector constant, not a splat: Cranelift folds the widening of
         // a splat, and the widened product then misses `pmuldq`.
-        let lanes: Vec<u8> = (0..4).flat_map(|_| m.to_le_bytes()).collect();
-        let m = self.b.func.dfg.constants.insert(ConstantData::from(lanes));
-        let m = self.b.ins().vconst(types::I32X4, m);
+        let m = self.lane_constant(types::I32X4, m as u32);
         let (a_low, m_low) = (self.b.ins().swiden_low(a), self.b.ins().swiden_low(m));
         let low = self.b.ins().imul(a_low, m_low);
         let (a_high, m_high) = (self.b.ins().swiden_high(a), self.b.ins().swiden_high(m));

@@ -11,6 +11,14 @@ use std::ops::Range;
 /// Lanes per interpreter batch.
 pub const BATCH: usize = 1024;
 
+/// The batches a run over `n` points is cut into, in order: `BATCH`
+/// points each, the last one shorter.
+pub fn batches(n: usize) -> Vec<Range<usize>> {
+    (0..n.div_ceil(BATCH))
+        .map(|c| c * BATCH..((c + 1) * BATCH).min(n))
+        .collect()
+}
+
 /// The outputs of a run over `n` points.
 pub struct Run<R> {
     pub n: usize,
@@ -49,8 +57,7 @@ pub fn run_batched<R: Real>(
         offsets.push(total);
         total += *w as u32;
     }
-    let chunks: Vec<usize> = (0..n.div_ceil(BATCH)).collect();
-    let range_of = |c: usize| c * BATCH..((c + 1) * BATCH).min(n);
+    let chunks = batches(n);
     let bind = |range: Range<usize>| {
         bind_all::<R>(kernel, src, range).map_err(|e| RunError::MissingInput(e.to_string()))
     };
@@ -66,8 +73,8 @@ pub fn run_batched<R: Real>(
         let native = cpu::compiled(kernel, lanes).map_err(|e| RunError::Internal(e.to_string()))?;
         chunks
             .par_iter()
-            .map(|&c| {
-                let range = range_of(c);
+            .map(|range| {
+                let range = range.clone();
                 let inputs = bind_all::<f32>(kernel, src, range.clone())
                     .map_err(|e| RunError::MissingInput(e.to_string()))?;
                 let ids: Vec<u32> = range.clone().map(id).collect();
@@ -81,8 +88,8 @@ pub fn run_batched<R: Real>(
             .par_iter()
             .map_init(
                 || Machine::<R>::new(kernel, opts.clone()),
-                |m, &c| {
-                    let range = range_of(c);
+                |m, range| {
+                    let range = range.clone();
                     let batch = Batch {
                         n: range.len(),
                         inputs: bind(range.clone())?,
