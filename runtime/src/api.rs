@@ -271,12 +271,38 @@ pub fn run_with(
     backend: Backend,
     textures: &TextureCache,
 ) -> Result<Outputs, Error> {
-    let k = shader.ir();
     let n = points.n;
+    let (values, offsets) = run_source(shader, points, n, &|i| points.id(i), backend, textures)?;
+    let values = shader
+        .ir()
+        .outputs()
+        .iter()
+        .zip(&offsets)
+        .map(|(o, base)| {
+            let (b, w) = (*base as usize, o.ty.width());
+            (o.name.clone(), values[b * n..(b + w) * n].to_vec())
+        })
+        .collect();
+    Ok(Outputs { n, values })
+}
+
+/// Runs a shader's kernel on points `0..n` of any source, point i with
+/// `random()` id `id(i)`: every output component as a row of `n` values,
+/// and the row each output starts at (the runtime's own callers, such as
+/// an imager reading the frame in place, use it without [`Points`]).
+pub(crate) fn run_source(
+    shader: &CompiledShader,
+    src: &dyn kernel::Source,
+    n: usize,
+    id: &(dyn Fn(usize) -> u32 + Sync),
+    backend: Backend,
+    textures: &TextureCache,
+) -> Result<(Vec<f32>, Vec<u32>), Error> {
+    let k = shader.ir();
     let input_error = |e: kernel::BindError| Error::Input(e.to_string());
     // Bind every input once up front, so a bad input is an `Input` error.
-    kernel::bind_all::<f32>(k, points, 0..n.min(1)).map_err(input_error)?;
-    let (values, offsets) = match backend {
+    kernel::bind_all::<f32>(k, src, 0..n.min(1)).map_err(input_error)?;
+    match backend {
         Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
             let opts = RunOptions {
                 engine: backend.engine(),
@@ -284,14 +310,14 @@ pub fn run_with(
                 textures: textures.clone(),
                 ..RunOptions::default()
             };
-            let run = kernel::run_batched::<f32>(k, n, points, &|i| points.id(i), &opts)
+            let run = kernel::run_batched::<f32>(k, n, src, id, &opts)
                 .map_err(|e| run_error(shader, e))?;
-            (run.values, run.offsets)
+            Ok((run.values, run.offsets))
         }
         Backend::Gpu(gpu) => {
             let m = shader.wgsl().map_err(|e| Error::Gpu(e.into()))?;
-            let (varying, uniforms) = kernel::pack(k, &m.layout, points, n).map_err(input_error)?;
-            let ids: Vec<u32> = (0..n).map(|i| points.id(i)).collect();
+            let (varying, uniforms) = kernel::pack(k, &m.layout, src, n).map_err(input_error)?;
+            let ids: Vec<u32> = (0..n).map(id).collect();
             let out = gpu
                 .run(
                     k,
@@ -306,19 +332,9 @@ pub fn run_with(
                     LOOP_BUDGET,
                 )
                 .map_err(Error::Gpu)?;
-            (out, m.layout.outputs.clone())
+            Ok((out, m.layout.outputs.clone()))
         }
-    };
-    let values = k
-        .outputs()
-        .iter()
-        .zip(&offsets)
-        .map(|(o, base)| {
-            let (b, w) = (*base as usize, o.ty.width());
-            (o.name.clone(), values[b * n..(b + w) * n].to_vec())
-        })
-        .collect();
-    Ok(Outputs { n, values })
+    }
 }
 
 /// Renders a surface shader on Salt's default scene (a sphere or a plane

@@ -636,20 +636,20 @@ impl<'a, 'f> Gen<'a, 'f> {
         self.zero_locals();
         let body = self.k.body();
         self.block(body)?;
-        // Outputs: component c of output o at ((first_o + c) * n + i).
-        let mut first = 0i64;
+        // Outputs: component c of output o in row first_o + c, at i.
+        let mut first = 0i32;
+        let byte = self.b.ins().imul_imm_s(i, 4);
         for o in self.k.outputs() {
             let vars = self.scalars[o.local.index()].clone();
             for (c, v) in vars.into_iter().enumerate() {
                 let x = self.b.use_var(v);
                 let x = self.output_word(o.ty, x);
-                let row = self.b.ins().imul_imm_s(n, first + c as i64);
-                let idx = self.b.ins().iadd(row, i);
-                let byte = self.b.ins().imul_imm_s(idx, 4);
-                let at = self.b.ins().iadd(outputs, byte);
+                let row_at = (first + c as i32) * std::mem::size_of::<*mut f32>() as i32;
+                let row = self.b.ins().load(ptr, fl, outputs, row_at);
+                let at = self.b.ins().iadd(row, byte);
                 self.b.ins().store(fl, x, at, 0);
             }
-            first += o.ty.width() as i64;
+            first += o.ty.width() as i32;
         }
         let step = if self.four() { 4 } else { 1 };
         let next = self.b.ins().iadd_imm_s(i, step);

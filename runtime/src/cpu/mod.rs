@@ -52,8 +52,9 @@ struct InputSlot {
 #[repr(C)]
 struct Frame {
     inputs: *const InputSlot,
-    /// `(first_o + c) * n + i`: component c of output o at point i.
-    outputs: *mut f32,
+    /// One row per output component (component c of output o is row
+    /// `first_o + c`), point i at `rows[r][i]`.
+    outputs: *const *mut f32,
     point_ids: *const u32,
     n: u64,
     env: *const Env,
@@ -94,6 +95,16 @@ struct Env {
 pub enum InputView<'a> {
     Varying(&'a [f32]),
     Uniform(&'a [f32]),
+}
+
+impl<'a> InputView<'a> {
+    /// The view of bound input values.
+    pub fn of(data: &'a InputData<f32>) -> InputView<'a> {
+        match data {
+            InputData::Varying(v) => InputView::Varying(v),
+            InputData::Uniform(v) => InputView::Uniform(v),
+        }
+    }
 }
 
 /// A kernel compiled to native code.
@@ -216,13 +227,7 @@ impl CpuKernel {
         n: usize,
         opts: &RunOptions,
     ) -> Result<Vec<f32>, RunError> {
-        let views: Vec<InputView> = inputs
-            .iter()
-            .map(|d| match d {
-                InputData::Varying(v) => InputView::Varying(v),
-                InputData::Uniform(v) => InputView::Uniform(v),
-            })
-            .collect();
+        let views: Vec<InputView> = inputs.iter().map(InputView::of).collect();
         self.run_views(&views, point_ids, n, opts)
     }
 
@@ -235,6 +240,34 @@ impl CpuKernel {
         n: usize,
         opts: &RunOptions,
     ) -> Result<Vec<f32>, RunError> {
+        let mut out = vec![0f32; self.output_components() * n];
+        let mut rows: Vec<&mut [f32]> = out.chunks_mut(n.max(1)).collect();
+        self.run_into(inputs, point_ids, n, opts, &mut rows)?;
+        Ok(out)
+    }
+
+    /// [`CpuKernel::run_views`] writing each output component's values
+    /// of the `n` points into its row of `rows` (in output order, each
+    /// at least `n` long), as a caller filling one buffer for many
+    /// batches passes the batch's part of every row.
+    pub fn run_into(
+        &self,
+        inputs: &[InputView],
+        point_ids: &[u32],
+        n: usize,
+        opts: &RunOptions,
+        rows: &mut [&mut [f32]],
+    ) -> Result<(), RunError> {
+        if rows.len() != self.output_components() || rows.iter().any(|r| r.len() < n) {
+            return Err(RunError::Internal(format!(
+                "{} output rows for {} components of {n} points",
+                rows.len(),
+                self.output_components()
+            )));
+        }
+        if n == 0 {
+            return Ok(());
+        }
         if opts.deadline.is_some_and(|d| Instant::now() > d) {
             return Err(RunError::TimeLimit);
         }
@@ -245,20 +278,22 @@ impl CpuKernel {
             )));
         }
         if self.lanes == Lanes::Four {
-            return self.run_four(inputs, point_ids, n, opts);
+            return self.run_four(inputs, point_ids, n, opts, rows);
         }
-        self.run_slots(inputs, point_ids, n, opts)
+        self.run_slots(inputs, point_ids, n, opts, rows)
     }
 
     /// Runs the code on the frame of these inputs (for four-lane code,
-    /// every input varying and `n` a multiple of 4).
+    /// every input varying and `n` a multiple of 4), writing `rows`
+    /// (checked by the caller: one per output component, `n` long).
     fn run_slots(
         &self,
         inputs: &[InputView],
         point_ids: &[u32],
         n: usize,
         opts: &RunOptions,
-    ) -> Result<Vec<f32>, RunError> {
+        rows: &mut [&mut [f32]],
+    ) -> Result<(), RunError> {
         let mut slots = Vec::with_capacity(self.input_widths.len());
         for (i, w) in self.input_widths.iter().enumerate() {
             let Some(data) = inputs.get(i) else {
@@ -295,10 +330,10 @@ impl CpuKernel {
             quantize: opts.quantize_filter_weights,
             deadline: opts.deadline,
         };
-        let mut out = vec![0f32; self.output_components() * n];
+        let row_ptrs: Vec<*mut f32> = rows.iter_mut().map(|r| r.as_mut_ptr()).collect();
         let mut frame = Frame {
             inputs: slots.as_ptr(),
-            outputs: out.as_mut_ptr(),
+            outputs: row_ptrs.as_ptr(),
             point_ids: point_ids.as_ptr(),
             n: n as u64,
             env: &env,
@@ -306,11 +341,12 @@ impl CpuKernel {
             budget: opts.max_loop_iterations,
         };
         // SAFETY: the frame points at live buffers of the sizes the code
-        // reads and writes (checked above: every input has its values,
-        // `out` every output's), for the whole call.
+        // reads and writes (checked above: every input has its values;
+        // checked by the callers: a row of at least `n` values per output
+        // component), for the whole call.
         let status = unsafe { (self.entry)(&mut frame) };
         match status {
-            0 => Ok(out),
+            0 => Ok(()),
             STATUS_DEADLINE => Err(RunError::TimeLimit),
             s => match self.sites.get((s - STATUS_FIRST_SITE) as usize) {
                 Some(Site::Loop(span)) => Err(RunError::EndlessLoop {
@@ -338,10 +374,11 @@ impl CpuKernel {
         point_ids: &[u32],
         n: usize,
         opts: &RunOptions,
-    ) -> Result<Vec<f32>, RunError> {
+        rows: &mut [&mut [f32]],
+    ) -> Result<(), RunError> {
         let padded = n.div_ceil(4) * 4;
         if padded == n && inputs.iter().all(|i| matches!(i, InputView::Varying(_))) {
-            return self.run_slots(inputs, point_ids, n, opts);
+            return self.run_slots(inputs, point_ids, n, opts, rows);
         }
         // Only what four-lane code cannot read in place is copied: uniform
         // inputs (spread to every point) and, in a batch that is not a
@@ -383,16 +420,16 @@ impl CpuKernel {
             })
             .collect();
         if padded == n {
-            return self.run_slots(&views, point_ids, n, opts);
+            return self.run_slots(&views, point_ids, n, opts, rows);
         }
         let ids: Vec<u32> = (0..padded).map(|p| point_ids[p.min(n - 1)]).collect();
-        let out = self.run_slots(&views, &ids, padded, opts)?;
-        let rows = self.output_components();
-        let mut trimmed = Vec::with_capacity(rows * n);
-        for r in 0..rows {
-            trimmed.extend_from_slice(&out[r * padded..r * padded + n]);
+        let mut out = vec![0f32; rows.len() * padded];
+        let mut padded_rows: Vec<&mut [f32]> = out.chunks_mut(padded).collect();
+        self.run_slots(&views, &ids, padded, opts, &mut padded_rows)?;
+        for (row, full) in rows.iter_mut().zip(&padded_rows) {
+            row[..n].copy_from_slice(&full[..n]);
         }
-        Ok(trimmed)
+        Ok(())
     }
 }
 

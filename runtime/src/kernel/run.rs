@@ -6,6 +6,7 @@ use crate::cpu;
 use crate::interp::{Batch, Engine, Machine, Real, RunError, RunOptions};
 use rayon::prelude::*;
 use salt_compiler::ir::Kernel;
+use std::any::{Any, TypeId};
 use std::ops::Range;
 
 /// Lanes per interpreter batch.
@@ -61,56 +62,59 @@ pub fn run_batched<R: Real>(
     let bind = |range: Range<usize>| {
         bind_all::<R>(kernel, src, range).map_err(|e| RunError::MissingInput(e.to_string()))
     };
-    // Per batch: its points, every output component after another (each
-    // `len` values), and its printf lines.
-    type Part<R> = (Range<usize>, Vec<R>, Vec<(usize, String)>);
-    let parts: Vec<Part<R>> = if runs_native::<R>(kernel, opts) {
-        let lanes = if opts.engine == Engine::NativeScalar {
-            cpu::Lanes::One
-        } else {
-            cpu::Lanes::Four
-        };
-        let native = cpu::compiled(kernel, lanes).map_err(|e| RunError::Internal(e.to_string()))?;
-        chunks
-            .par_iter()
-            .map(|range| {
-                let range = range.clone();
-                let inputs = bind_all::<f32>(kernel, src, range.clone())
-                    .map_err(|e| RunError::MissingInput(e.to_string()))?;
-                let ids: Vec<u32> = range.clone().map(id).collect();
-                let out = native.run(&inputs, &ids, range.len(), opts)?;
-                let out = out.into_iter().map(|v| R::of(f64::from(v))).collect();
-                Ok((range, out, Vec::new()))
-            })
-            .collect::<Result<_, RunError>>()?
-    } else {
-        chunks
-            .par_iter()
+    let mut values = vec![R::default(); total as usize * n];
+    let native = runs_native::<R>(kernel, opts);
+    // The native code writes f32 (`runs_native` holds only when R is f32).
+    let native_values = (&mut values as &mut dyn Any).downcast_mut::<Vec<f32>>();
+    let printed: Vec<Vec<(usize, String)>> = match native_values {
+        Some(values) if native => {
+            let lanes = if opts.engine == Engine::NativeScalar {
+                cpu::Lanes::One
+            } else {
+                cpu::Lanes::Four
+            };
+            let native =
+                cpu::compiled(kernel, lanes).map_err(|e| RunError::Internal(e.to_string()))?;
+            batch_rows(values, n, &chunks)
+                .into_par_iter()
+                .zip(&chunks)
+                .map(|(mut rows, range)| {
+                    let inputs = bind_all::<f32>(kernel, src, range.clone())
+                        .map_err(|e| RunError::MissingInput(e.to_string()))?;
+                    let views: Vec<cpu::InputView> =
+                        inputs.iter().map(cpu::InputView::of).collect();
+                    let ids: Vec<u32> = range.clone().map(id).collect();
+                    native.run_into(&views, &ids, range.len(), opts, &mut rows)?;
+                    Ok(Vec::new())
+                })
+                .collect::<Result<_, RunError>>()?
+        }
+        _ => batch_rows(&mut values, n, &chunks)
+            .into_par_iter()
+            .zip(&chunks)
             .map_init(
                 || Machine::<R>::new(kernel, opts.clone()),
-                |m, range| {
-                    let range = range.clone();
+                |m, (mut rows, range)| {
                     let batch = Batch {
                         n: range.len(),
                         inputs: bind(range.clone())?,
                         point_ids: range.clone().map(id).collect(),
                     };
                     let r = m.run(&batch)?;
-                    Ok((range, r.outputs.concat(), r.printed))
+                    let components = r.outputs.iter().flat_map(|o| o.chunks_exact(range.len()));
+                    for (row, part) in rows.iter_mut().zip(components) {
+                        row.copy_from_slice(part);
+                    }
+                    let start = range.start;
+                    Ok(r.printed
+                        .into_iter()
+                        .map(|(lane, s)| (start + lane, s))
+                        .collect())
                 },
             )
-            .collect::<Result<_, RunError>>()?
+            .collect::<Result<_, RunError>>()?,
     };
-    let mut values = vec![R::default(); total as usize * n];
-    let mut printed = Vec::new();
-    for (range, part, lines) in parts {
-        let len = range.len();
-        for row in 0..total as usize {
-            values[row * n + range.start..row * n + range.end]
-                .copy_from_slice(&part[row * len..(row + 1) * len]);
-        }
-        printed.extend(lines.into_iter().map(|(lane, s)| (range.start + lane, s)));
-    }
+    let printed = printed.into_iter().flatten().collect();
     Ok(Run {
         values,
         offsets,
@@ -119,11 +123,30 @@ pub fn run_batched<R: Real>(
     })
 }
 
+/// Every batch's part of every output row of `values` (rows of `n`
+/// values): per batch in `chunks`, its range of each row in row order.
+fn batch_rows<'a, V>(
+    values: &'a mut [V],
+    n: usize,
+    chunks: &[Range<usize>],
+) -> Vec<Vec<&'a mut [V]>> {
+    let mut per_batch: Vec<Vec<&mut [V]>> = chunks.iter().map(|_| Vec::new()).collect();
+    if n == 0 {
+        return per_batch;
+    }
+    for row in values.chunks_mut(n) {
+        for (batch, part) in per_batch.iter_mut().zip(row.chunks_mut(BATCH)) {
+            batch.push(part);
+        }
+    }
+    per_batch
+}
+
 /// Whether a run goes to the native CPU backend: asked for, in f32, and
 /// needing nothing only the interpreter does (`printf` output, traces).
 pub fn runs_native<R: Real>(kernel: &Kernel, opts: &RunOptions) -> bool {
     matches!(opts.engine, Engine::Native | Engine::NativeScalar)
-        && std::mem::size_of::<R>() == 4
+        && TypeId::of::<R>() == TypeId::of::<f32>()
         && !opts.trace
         && !(opts.printf && kernel.uses_printf())
 }

@@ -209,51 +209,51 @@ pub struct ScenePoints<'a> {
 impl kernel::Source for ScenePoints<'_> {
     fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
         let p = self.pts;
-        let field: fn(&ShadingPoints, usize) -> [f64; 3] = match name {
-            "P" | "Ps" => |p, i| p.hits[i].p,
-            "I" => |p, i| p.hits[i].i,
-            "N" => |p, i| p.hits[i].n,
-            "Ng" => |p, i| p.hits[i].ng,
-            "s" => |p, i| [p.hits[i].s; 3],
-            "t" => |p, i| [p.hits[i].t; 3],
-            "u" => |p, i| [p.hits[i].u; 3],
-            "v" => |p, i| [p.hits[i].v; 3],
-            "du" => |p, i| [p.du[i]; 3],
-            "dv" => |p, i| [p.dv[i]; 3],
-            "dPdu" => |p, i| p.hits[i].dpdu,
-            "dPdv" => |p, i| p.hits[i].dpdv,
+        let hits = &p.hits[range.clone()];
+        Some(match name {
+            "P" | "Ps" => varying(hits, width, |h| h.p),
+            "I" => varying(hits, width, |h| h.i),
+            "N" => varying(hits, width, |h| h.n),
+            "Ng" => varying(hits, width, |h| h.ng),
+            "s" => varying(hits, width, |h| [h.s; 3]),
+            "t" => varying(hits, width, |h| [h.t; 3]),
+            "u" => varying(hits, width, |h| [h.u; 3]),
+            "v" => varying(hits, width, |h| [h.v; 3]),
+            "du" => Values::Varying(p.du[range].repeat(width)),
+            "dv" => Values::Varying(p.dv[range].repeat(width)),
+            "dPdu" => varying(hits, width, |h| h.dpdu),
+            "dPdv" => varying(hits, width, |h| h.dpdv),
             // A mesh's vertex colours where this batch has them, else the
             // object's (looking at the batch only keeps binding linear).
-            "Cs" if p.hits[range.clone()].iter().any(|h| h.cs.is_some()) => {
-                |p, i| p.hits[i].cs.unwrap_or(p.color)
+            "Cs" if hits.iter().any(|h| h.cs.is_some()) => {
+                varying(hits, width, |h| h.cs.unwrap_or(p.color))
             }
-            "Os" if p.hits[range.clone()].iter().any(|h| h.os.is_some()) => {
-                |p, i| p.hits[i].os.unwrap_or(p.opacity)
+            "Os" if hits.iter().any(|h| h.os.is_some()) => {
+                varying(hits, width, |h| h.os.unwrap_or(p.opacity))
             }
-            "Cs" => return Some(Values::Uniform(p.color[..width].to_vec())),
-            "Os" => return Some(Values::Uniform(p.opacity[..width].to_vec())),
+            "Cs" => Values::Uniform(p.color[..width].to_vec()),
+            "Os" => Values::Uniform(p.opacity[..width].to_vec()),
             // E, time, dtime, alpha, ncomps, and the outputs' starting
             // values: RSL's defaults.
             _ => return None,
-        };
-        Some(varying(p, width, range, field))
+        })
     }
 
     fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
         // d/du and d/dv of the geometry (see salt_compiler::ir::deriv).
-        let field: fn(&ShadingPoints, usize) -> [f64; 3] = match (of, wrt_v) {
-            ("P" | "Ps" | "I", false) => |p, i| p.hits[i].dpdu,
-            ("P" | "Ps" | "I", true) => |p, i| p.hits[i].dpdv,
-            ("N" | "Ng", false) => |p, i| p.hits[i].dndu,
-            ("N" | "Ng", true) => |p, i| p.hits[i].dndv,
-            ("s", false) => |p, i| [p.hits[i].dsdu; 3],
-            ("s", true) => |p, i| [p.hits[i].dsdv; 3],
-            ("t", false) => |p, i| [p.hits[i].dtdu; 3],
-            ("t", true) => |p, i| [p.hits[i].dtdv; 3],
+        let hits = &self.pts.hits[range];
+        Some(match (of, wrt_v) {
+            ("P" | "Ps" | "I", false) => varying(hits, width, |h| h.dpdu),
+            ("P" | "Ps" | "I", true) => varying(hits, width, |h| h.dpdv),
+            ("N" | "Ng", false) => varying(hits, width, |h| h.dndu),
+            ("N" | "Ng", true) => varying(hits, width, |h| h.dndv),
+            ("s", false) => varying(hits, width, |h| [h.dsdu; 3]),
+            ("s", true) => varying(hits, width, |h| [h.dsdv; 3]),
+            ("t", false) => varying(hits, width, |h| [h.dtdu; 3]),
+            ("t", true) => varying(hits, width, |h| [h.dtdv; 3]),
             // u and v: the parametric convention.
             _ => return None,
-        };
-        Some(varying(self.pts, width, range, field))
+        })
     }
 
     fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
@@ -261,20 +261,12 @@ impl kernel::Source for ScenePoints<'_> {
     }
 }
 
-/// `field` of points `range`, `width` components, structure of arrays.
-fn varying(
-    pts: &ShadingPoints,
-    width: usize,
-    range: Range<usize>,
-    field: fn(&ShadingPoints, usize) -> [f64; 3],
-) -> Values {
-    let n = range.len();
-    let mut out = vec![0.0; width * n];
-    for (lane, i) in range.enumerate() {
-        let v = field(pts, i);
-        for c in 0..width {
-            out[c * n + lane] = v[c];
-        }
+/// `field` of `hits`, its first `width` components, structure of arrays
+/// (generic, so each field's read is inlined into its loop).
+fn varying(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Values {
+    let mut out = Vec::with_capacity(width * hits.len());
+    for c in 0..width {
+        out.extend(hits.iter().map(|h| field(h)[c]));
     }
     Values::Varying(out)
 }

@@ -17,7 +17,7 @@
 //!   N, but the silhouette is the primitive's.
 
 use super::{Geometry, Object, RibScene, ShaderRef};
-use crate::api::{self, Backend, Points};
+use crate::api::{self, Backend};
 use crate::gpu::GpuError;
 use crate::interp::{RunError, RunOptions};
 use crate::render::{self, Image, ShadingPoints, Window, MAX_POINTS};
@@ -654,11 +654,12 @@ fn shade_prepared(
     }
     let (gain, gamma) = cs.scene.exposure;
     if gain != 1.0 || gamma != 1.0 {
-        for p in &mut image.rgba {
+        use rayon::prelude::*;
+        image.rgba.par_iter_mut().for_each(|p| {
             for c in &mut p[..3] {
                 *c = (c.max(0.0) * gain as f32).powf(1.0 / gamma as f32);
             }
-        }
+        });
     }
     Ok(image)
 }
@@ -675,9 +676,6 @@ fn apply_imager(
     backend: Backend,
 ) -> Result<(), SceneError> {
     let camera = &cs.world.camera;
-    let n = image.rgba.len();
-    let err = SceneError::Imager;
-    let mut pts = Points::new(n);
     let spaces = camera.spaces();
     let raster_to_camera = spaces
         .iter()
@@ -685,33 +683,119 @@ fn apply_imager(
         .expect("raster")
         .1;
     let camera_to_raster = crate::linalg::inverse(&raster_to_camera);
-    for (name, to_camera) in &spaces {
-        pts.set_space(name, crate::linalg::mul(to_camera, &camera_to_raster));
-    }
-    let ci: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[0], p[1], p[2]]).collect();
-    let oi: Vec<[f32; 3]> = image.rgba.iter().map(|p| [p[3]; 3]).collect();
-    let alpha: Vec<f32> = image.rgba.iter().map(|p| p[3]).collect();
-    let pixels: Vec<(usize, usize, usize)> = window.pixels(cs.scene.width).collect();
-    let pos: Vec<[f32; 3]> = pixels
-        .iter()
-        .map(|(x, y, _)| [*x as f32 + 0.5, *y as f32 + 0.5, 0.0])
-        .collect();
-    let ids: Vec<u32> = pixels.iter().map(|(_, _, p)| *p as u32).collect();
-    pts.set_ids(&ids).map_err(err)?;
-    pts.set_triple("Ci", &ci).map_err(err)?;
-    pts.set_triple("Oi", &oi).map_err(err)?;
-    pts.set_float("alpha", &alpha).map_err(err)?;
-    pts.set_triple("P", &pos).map_err(err)?;
-    let out = api::run_with(imager, &pts, backend, &cs.textures).map_err(err)?;
-    for (i, p) in image.rgba.iter_mut().enumerate() {
-        if let Some(c) = out.triple("Ci", i) {
-            p[..3].copy_from_slice(&c);
+    let pixels = FramePixels {
+        rgba: &image.rgba,
+        window,
+        frame_width: cs.scene.width,
+        spaces: spaces
+            .iter()
+            .map(|(name, to_camera)| {
+                (
+                    name.clone(),
+                    crate::linalg::mul(to_camera, &camera_to_raster),
+                )
+            })
+            .collect(),
+    };
+    let n = image.rgba.len();
+    let (values, offsets) = api::run_source(
+        imager,
+        &pixels,
+        n,
+        &|i| pixels.frame_pixel(i) as u32,
+        backend,
+        &cs.textures,
+    )
+    .map_err(SceneError::Imager)?;
+    let row = |name: &str, width: usize| {
+        let o = imager
+            .ir()
+            .outputs()
+            .iter()
+            .position(|o| o.name == name && o.ty.width() == width)?;
+        let b = offsets[o] as usize;
+        Some(&values[b * n..(b + width) * n])
+    };
+    if let Some(ci) = row("Ci", 3) {
+        for (i, p) in image.rgba.iter_mut().enumerate() {
+            for c in 0..3 {
+                p[c] = ci[c * n + i];
+            }
         }
-        if let Some(a) = out.float("alpha", i) {
-            p[3] = a;
+    }
+    if let Some(alpha) = row("alpha", 1) {
+        for (p, a) in image.rgba.iter_mut().zip(alpha) {
+            p[3] = *a;
         }
     }
     Ok(())
+}
+
+/// An imager's inputs, read from the frame in place: `Ci` (premultiplied)
+/// and `alpha` from the pixels, `Oi` the alpha in every channel, `P` the
+/// raster position of the pixel centre; other globals take RSL's
+/// defaults. Point i is pixel i of the window, row by row.
+struct FramePixels<'a> {
+    rgba: &'a [[f32; 4]],
+    window: &'a Window,
+    frame_width: usize,
+    /// Space-to-raster matrices (an imager's current space is raster).
+    spaces: HashMap<String, crate::linalg::Mat>,
+}
+
+impl FramePixels<'_> {
+    /// The raster position of the window's pixel `i`.
+    fn position(&self, i: usize) -> (usize, usize) {
+        let w = self.window.width();
+        (
+            self.window.columns.start + i % w,
+            self.window.rows.start + i / w,
+        )
+    }
+
+    /// The frame's index of the window's pixel `i` (its `random()` id).
+    fn frame_pixel(&self, i: usize) -> usize {
+        let (x, y) = self.position(i);
+        y * self.frame_width + x
+    }
+}
+
+impl crate::kernel::Source for FramePixels<'_> {
+    fn global(
+        &self,
+        name: &str,
+        width: usize,
+        range: std::ops::Range<usize>,
+    ) -> Option<crate::kernel::Values> {
+        let pixels = &self.rgba[range.clone()];
+        let component: &dyn Fn(usize, usize) -> f32 = match name {
+            "Ci" => &|p, c| pixels[p][c],
+            "Oi" | "alpha" => &|p, _| pixels[p][3],
+            "P" | "Ps" => &|p, c| {
+                let (x, y) = self.position(range.start + p);
+                [x as f32 + 0.5, y as f32 + 0.5, 0.0][c]
+            },
+            _ => return None,
+        };
+        let values = (0..width)
+            .flat_map(|c| (0..pixels.len()).map(move |p| f64::from(component(p, c))))
+            .collect();
+        Some(crate::kernel::Values::Varying(values))
+    }
+
+    fn tangent(
+        &self,
+        _of: &str,
+        _wrt_v: bool,
+        _width: usize,
+        _range: std::ops::Range<usize>,
+    ) -> Option<crate::kernel::Values> {
+        None
+    }
+
+    fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
+        self.spaces.get(name).copied()
+    }
 }
 
 /// The file a scene renders to without `-o`: its `Display` name with a
