@@ -47,7 +47,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let _e138 = (823233320i + (_e134 * _e136));
     let _e167 = ((((_e134 ^ bitcast<i32>((bitcast<u32>(_e134) >> (bitcast<u32>(16i) & 31u)))) * 1664525i) + 1013904223i) + ((((_e136 ^ bitcast<i32>((bitcast<u32>(_e136) >> (bitcast<u32>(16i) & 31u)))) * 1664525i) + 1013904223i) * (((_e138 ^ bitcast<i32>((bitcast<u32>(_e138) >> (bitcast<u32>(16i) & 31u)))) * 1664525i) + 1013904223i)));
     let t179_ = (bitcast<u32>((_e167 ^ bitcast<i32>((bitcast<u32>(_e167) >> (bitcast<u32>(16i) & 31u))))) >> (bitcast<u32>(8i) & 31u));
-    v_Ci = vec3<f32>((f32(bitcast<i32>(t74_)) / 16777216f), (f32(bitcast<i32>(t127_)) / 16777216f), (f32(bitcast<i32>(t179_)) / 16777216f));
+    v_Ci = vec3<f32>((f32(bitcast<i32>(t74_)) * 0.000000059604645f), (f32(bitcast<i32>(t127_)) * 0.000000059604645f), (f32(bitcast<i32>(t179_)) * 0.000000059604645f));
     let _e186 = v_Ci;
     let _e190 = info.n;
     let _e194 = point;

@@ -29,6 +29,7 @@ use std::collections::HashMap;
 type H = Handle<Expression>;
 
 /// A kernel under construction and where its code is being appended.
+#[derive(Clone)]
 pub struct Builder {
     k: Kernel,
     /// Open blocks, innermost last.

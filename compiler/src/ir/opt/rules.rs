@@ -42,6 +42,14 @@ fn float(b: &Builder, h: H) -> Option<f64> {
     }
 }
 
+/// Whether `v` is +-2^k with 2^k and 2^-k both normal f32 values.
+fn is_normal_power_of_two(v: f64) -> bool {
+    let a = v.abs();
+    a.to_bits() & ((1u64 << 52) - 1) == 0
+        && a >= f64::from(f32::MIN_POSITIVE)
+        && a <= 1.0 / f64::from(f32::MIN_POSITIVE)
+}
+
 fn is_bits(v: Option<f64>, bits: f64) -> bool {
     v.is_some_and(|v| v.to_bits() == bits.to_bits())
 }
@@ -114,7 +122,20 @@ pub(super) fn rewrite(
             }
         }
         Expr::Binary(BinaryOp::Div, x, y) => {
-            (is_bits(float(b, y), 1.0) && same(b, x)).then_some((Use(x), "float divide by one"))
+            if is_bits(float(b, y), 1.0) && same(b, x) {
+                return Some((Use(x), "float divide by one"));
+            }
+            // x / 2^k is x * 2^-k: both round the same real number, in f32
+            // and f64, for every x (the reciprocal is a normal f32).
+            let reciprocal = float(b, y).filter(|v| is_normal_power_of_two(*v))?.recip();
+            let mut r = b.float(reciprocal, span);
+            if b.ty(y) == Ty::Vec3 {
+                r = b.push(Expr::Splat(r, Ty::Vec3), span);
+            }
+            Some((
+                New(Expr::Binary(BinaryOp::Mul, x, r)),
+                "float divide by a power of two",
+            ))
         }
         Expr::Binary(BinaryOp::Add, x, y) => {
             if is_bits(float(b, y), -0.0) && same(b, x) {

@@ -9,6 +9,14 @@
 //!   whose arms end up empty is dropped.
 //! - Value numbering: by the builder, per source position, or across
 //!   positions when `merge` is set (-O2).
+//! - At -O2 a loop of a constant trip count (its exit test, the first
+//!   statement of its body, folds to a constant in every iteration, as
+//!   in `for (i = 0; i < 6; i += 1)`) is unrolled: its body and
+//!   continuing block are emitted once per iteration, so what depends on
+//!   the counter folds (an octave's `size` becomes 1, 2, 4, ...). The
+//!   iterations are tried on a copy of the pass's state, which is kept
+//!   only when every exit test folds within [`MAX_UNROLLED_TRIPS`] and
+//!   the copies stay under [`MAX_UNROLLED_EXPRS`] expressions.
 
 use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
@@ -17,6 +25,12 @@ use super::Counts;
 use std::collections::{HashMap, HashSet};
 
 type H = Handle<Expression>;
+
+/// Iterations of a loop unrolled at most.
+pub(super) const MAX_UNROLLED_TRIPS: usize = 16;
+
+/// Expressions an unrolled loop may add at most (its copies together).
+pub(super) const MAX_UNROLLED_EXPRS: usize = 4096;
 
 /// Rewrites `k` (and the handle `result` of a helper's value).
 pub(super) fn run(
@@ -35,6 +49,7 @@ pub(super) fn run(
         b,
         known: HashMap::new(),
         counts,
+        unroll: merge,
     };
     s.block(&body);
     let result = result.map(|r| s.m(r));
@@ -48,6 +63,8 @@ struct Simplify<'a, 'c> {
     /// The value each (non-array) local holds here, where known.
     known: HashMap<Handle<Local>, H>,
     counts: &'c mut Counts,
+    /// Unroll loops of a constant trip count (-O2).
+    unroll: bool,
 }
 
 impl Simplify<'_, '_> {
@@ -113,7 +130,7 @@ impl Simplify<'_, '_> {
         h
     }
 
-    fn block(&mut self, body: &Block) {
+    fn block(&mut self, body: &[Stmt]) {
         for s in body {
             match s {
                 Stmt::Emit(start, end) => {
@@ -180,6 +197,9 @@ impl Simplify<'_, '_> {
                     });
                 }
                 Stmt::Loop { body, continuing } => {
+                    if self.unroll && self.try_unroll(body, continuing) {
+                        continue;
+                    }
                     self.forget(&[body, continuing]);
                     let entry = self.known.clone();
                     self.b.begin_block();
@@ -204,4 +224,80 @@ impl Simplify<'_, '_> {
             }
         }
     }
+
+    /// Unrolls `loop { body } continuing { continuing }` when its trip
+    /// count is a constant: the iterations are simplified on a copy of
+    /// this pass's state, adopted when every exit test folded. Returns
+    /// whether it did.
+    fn try_unroll(&mut self, body: &Block, continuing: &Block) -> bool {
+        let Some((head, exit, rest)) = exit_test(body) else {
+            return false;
+        };
+        if leaves_loop(rest) || leaves_loop(continuing) {
+            return false;
+        }
+        let mut counts = Counts::default();
+        let mut copy = Simplify {
+            old: self.old,
+            b: self.b.clone(),
+            map: self.map.clone(),
+            known: self.known.clone(),
+            counts: &mut counts,
+            unroll: true,
+        };
+        let start = copy.b.kernel().exprs().len();
+        let mut trips = 0;
+        loop {
+            copy.block(head);
+            match *copy.b.expr(copy.m(exit)) {
+                Expr::Bool(true) => break,
+                Expr::Bool(false) if trips < MAX_UNROLLED_TRIPS => {}
+                _ => return false,
+            }
+            copy.block(rest);
+            copy.block(continuing);
+            trips += 1;
+            if copy.b.kernel().exprs().len() - start > MAX_UNROLLED_EXPRS {
+                return false;
+            }
+        }
+        let (b, map, known) = (copy.b, copy.map, copy.known);
+        self.b = b;
+        self.map = map;
+        self.known = known;
+        self.counts.merge(&counts);
+        self.counts.add("loop of a constant trip count unrolled");
+        true
+    }
+}
+
+/// A loop body's leading exit test: the emits before it, the condition
+/// of its `if c { break }`, and the statements after it.
+fn exit_test(body: &Block) -> Option<(&[Stmt], H, &[Stmt])> {
+    let at = body.iter().position(|s| !matches!(s, Stmt::Emit(..)))?;
+    match &body[at] {
+        Stmt::If {
+            cond,
+            accept,
+            reject,
+        } if accept.as_slice() == [Stmt::Break] && reject.is_empty() => {
+            Some((&body[..at], *cond, &body[at + 1..]))
+        }
+        _ => None,
+    }
+}
+
+/// Whether a `break` or `continue` of the enclosing loop is in `b` (not
+/// counting those of loops nested in it).
+fn leaves_loop(b: &[Stmt]) -> bool {
+    b.iter().any(|s| match s {
+        Stmt::Break | Stmt::Continue => true,
+        Stmt::If { accept, reject, .. } => leaves_loop(accept) || leaves_loop(reject),
+        Stmt::Emit(..)
+        | Stmt::Store { .. }
+        | Stmt::StoreElem { .. }
+        | Stmt::Loop { .. }
+        | Stmt::Printf { .. }
+        | Stmt::Fail { .. } => false,
+    })
 }
