@@ -258,15 +258,15 @@ impl CpuKernel {
         opts: &RunOptions,
         rows: &mut [&mut [f32]],
     ) -> Result<(), RunError> {
+        if n == 0 {
+            return Ok(());
+        }
         if rows.len() != self.output_components() || rows.iter().any(|r| r.len() < n) {
             return Err(RunError::Internal(format!(
                 "{} output rows for {} components of {n} points",
                 rows.len(),
                 self.output_components()
             )));
-        }
-        if n == 0 {
-            return Ok(());
         }
         if opts.deadline.is_some_and(|d| Instant::now() > d) {
             return Err(RunError::TimeLimit);

@@ -63,11 +63,11 @@ pub fn run_batched<R: Real>(
         bind_all::<R>(kernel, src, range).map_err(|e| RunError::MissingInput(e.to_string()))
     };
     let mut values = vec![R::default(); total as usize * n];
-    let native = runs_native::<R>(kernel, opts);
+    let on_native = runs_native::<R>(kernel, opts);
     // The native code writes f32 (`runs_native` holds only when R is f32).
     let native_values = (&mut values as &mut dyn Any).downcast_mut::<Vec<f32>>();
     let printed: Vec<Vec<(usize, String)>> = match native_values {
-        Some(values) if native => {
+        Some(values) if on_native => {
             let lanes = if opts.engine == Engine::NativeScalar {
                 cpu::Lanes::One
             } else {
