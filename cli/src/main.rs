@@ -185,6 +185,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    keep_freed_memory();
     let private_runtime = quiet_window_system();
     let cli = Cli::parse();
     let code = match run(cli) {
@@ -200,6 +201,28 @@ fn main() -> ExitCode {
         let _ = std::fs::remove_dir(dir);
     }
     code
+}
+
+/// Tells glibc's allocator to keep freed memory for reuse. Shading
+/// allocates and frees the same batch-sized buffers over and over; by
+/// default glibc returns the top of a heap to the system whenever 128 KB
+/// or more of it is free (and maps larger blocks afresh each time), so
+/// the next batch takes a page fault per 4 KB page it touches again. On
+/// this project's VMs that doubled the interpreter's time on some noise
+/// kernels (`salt bench` on perlin02:hash=pcg: 199,000 page faults and
+/// 165 ns per evaluation, against 12,000 and 62 ns with these settings).
+/// Memory stays bounded by the peak in use: up to 256 MB of free heap is
+/// kept instead of trimmed, and blocks from 32 MB up are still mapped
+/// and unmapped on their own. An application embedding Salt chooses its
+/// own allocator policy; this is the `salt` command's.
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: `mallopt` only sets allocator parameters; it is called
+    // before any other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+    }
 }
 
 /// Mesa's Vulkan drivers probe the Wayland display when wgpu opens them,
