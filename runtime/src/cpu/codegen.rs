@@ -1574,16 +1574,14 @@ impl<'a, 'f> Gen<'a, 'f> {
                 BitAnd => self.b.ins().band(a, b),
                 BitXor => self.b.ins().bxor(a, b),
                 // Vector shifts take one amount for every lane: a constant
-                // one directly, any other lane by lane.
+                // one directly, per-lane amounts as multiplications.
                 Shr | Shl => match (self.four(), constant_b) {
                     (false, _) => shift(self, a, b),
                     (true, Some(amount)) => {
                         let amount = self.b.ins().iconst(types::I32, amount);
                         shift(self, a, amount)
                     }
-                    (true, None) => {
-                        return self.per_lane(&[a, b], 1, |g, v| Ok(vec![shift(g, v[0], v[1])]))
-                    }
+                    (true, None) => self.shift_by_lanes(a, b, op == Shr),
                 },
                 Eq => self.b.ins().icmp(IntCC::Equal, a, b),
                 Ne => self.b.ins().icmp(IntCC::NotEqual, a, b),
@@ -1672,6 +1670,41 @@ impl<'a, 'f> Gen<'a, 'f> {
         let below = self.b.ins().icmp(IntCC::SignedLessThan, r, zero);
         let up = self.b.ins().band(below, divisor);
         self.b.ins().iadd(r, up)
+    }
+
+    /// `a >> b` (logical) or `a << b` with an amount per lane, taken mod
+    /// 32 (SSE has no per-lane shift): `a << k` is `a * 2^k`, and `a >> k`
+    /// the high word of the unsigned product `a * 2^(32 - k)` (k = 0
+    /// keeps `a`). The powers of two are built as floats from their
+    /// exponent and converted: 2^31 converts to `0x8000_0000`, the
+    /// conversion's out-of-range value, which is 2^31 as an unsigned word.
+    fn shift_by_lanes(&mut self, a: Value, b: Value, right: bool) -> Value {
+        let low_bits = self.lane_constant(types::I32X4, 31);
+        let k = self.b.ins().band(b, low_bits);
+        let exponent = if right {
+            let bias = self.lane_constant(types::I32X4, 127 + 32);
+            self.b.ins().isub(bias, k)
+        } else {
+            let bias = self.lane_constant(types::I32X4, 127);
+            self.b.ins().iadd(k, bias)
+        };
+        let bits = self.b.ins().ishl_imm_s(exponent, 23);
+        let power = self
+            .b
+            .ins()
+            .bitcast(types::F32X4, MemFlagsData::new(), bits);
+        let power = self.b.ins().x86_cvtt2dq(types::I32X4, power);
+        if !right {
+            return self.b.ins().imul(a, power);
+        }
+        let (a_low, p_low) = (self.b.ins().uwiden_low(a), self.b.ins().uwiden_low(power));
+        let low = self.b.ins().imul(a_low, p_low);
+        let (a_high, p_high) = (self.b.ins().uwiden_high(a), self.b.ins().uwiden_high(power));
+        let high = self.b.ins().imul(a_high, p_high);
+        let shifted = self.shuffle_lanes(low, high, [1, 3, 5, 7]);
+        let zero = self.iconst(0);
+        let unshifted = self.b.ins().icmp(IntCC::Equal, k, zero);
+        self.b.ins().bitselect(unshifted, a, shifted)
     }
 
     /// The high 32 bits of each lane's signed 64-bit product `a * m`.
