@@ -150,7 +150,22 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
     std::fs::create_dir_all(&dir).unwrap();
     bench::chart::write(&dir, &rows, &dims).unwrap();
     let svg = std::fs::read_to_string(dir.join("speed_vs_accuracy.svg")).unwrap();
-    assert!(svg.len() > 20_000 && svg.contains("Pareto front") && svg.contains("<circle"));
+    // A marker per plotted method and dimension (the GPU's dimensions
+    // when it has rows), and the front's legend; the file's size depends
+    // on how many ticks the measured ranges get, so it is not checked.
+    let plotted: usize = dims
+        .iter()
+        .map(|d| bench::chart::points(&rows, *d).len())
+        .sum();
+    assert!(
+        plotted >= bench::methods().len() - 1,
+        "{plotted} points plotted"
+    );
+    assert!(
+        svg.matches("<circle").count() >= plotted && svg.contains("Pareto front"),
+        "{} markers for {plotted} points",
+        svg.matches("<circle").count()
+    );
     let png = image::open(dir.join("speed_vs_accuracy.png"))
         .unwrap()
         .to_rgb8();
