@@ -57,6 +57,14 @@ impl Window {
         })
     }
 
+    /// The frame position (x, y) of the window's `i`th pixel, row-major
+    /// (what [`Window::pixels`] yields `i`th; the inverse of
+    /// [`Window::local`]).
+    pub fn position(&self, i: usize) -> (usize, usize) {
+        let w = self.width();
+        (self.columns.start + i % w, self.rows.start + i / w)
+    }
+
     /// Where frame pixel `pixel` lies in the window's row-major pixels.
     pub fn local(&self, pixel: usize, frame_width: usize) -> usize {
         let (x, y) = (pixel % frame_width, pixel / frame_width);
@@ -153,6 +161,21 @@ impl Strips {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A window's i-th pixel is where `pixels` puts it, and `local` maps
+    /// it back to i.
+    #[test]
+    fn positions_follow_the_windows_pixel_order() {
+        let window = Window {
+            columns: 3..8,
+            rows: 2..6,
+        };
+        let frame_width = 10;
+        for (i, (x, y, pixel)) in window.pixels(frame_width).enumerate() {
+            assert_eq!(window.position(i), (x, y));
+            assert_eq!(window.local(pixel, frame_width), i);
+        }
+    }
 
     /// Tiles cover every pixel once, in strips of whole rows, and hold at
     /// most `POINTS_PER_TILE` points (one pixel at least).

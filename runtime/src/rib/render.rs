@@ -744,18 +744,9 @@ struct FramePixels<'a> {
 }
 
 impl FramePixels<'_> {
-    /// The raster position of the window's pixel `i`.
-    fn position(&self, i: usize) -> (usize, usize) {
-        let w = self.window.width();
-        (
-            self.window.columns.start + i % w,
-            self.window.rows.start + i / w,
-        )
-    }
-
     /// The frame's index of the window's pixel `i` (its `random()` id).
     fn frame_pixel(&self, i: usize) -> usize {
-        let (x, y) = self.position(i);
+        let (x, y) = self.window.position(i);
         y * self.frame_width + x
     }
 }
@@ -772,7 +763,7 @@ impl crate::kernel::Source for FramePixels<'_> {
             "Ci" => &|p, c| pixels[p][c],
             "Oi" | "alpha" => &|p, _| pixels[p][3],
             "P" | "Ps" => &|p, c| {
-                let (x, y) = self.position(range.start + p);
+                let (x, y) = self.window.position(range.start + p);
                 [x as f32 + 0.5, y as f32 + 0.5, 0.0][c]
             },
             _ => return None,
