@@ -146,13 +146,50 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
     assert_eq!(csv.lines().count(), rows.len() + 1);
     let table = salt_compiler::noise::auto::parse_table(&csv).unwrap();
     assert_eq!(table.len(), bench::methods().len() * dims.len());
+    // The quality columns (3D): Perlin's permutation repeats every 256
+    // cells, Olano's hash (and the texture built from it) every 61, PCG and
+    // fastnoise-lite's prime hashing not up to 300; Perlin's edge gradients
+    // are isotropic to 10% and Olano's corner gradients are not; value noise
+    // keeps more power outside the band than gradient noise.
+    let q = |m: &str| {
+        rows.iter()
+            .find(|r| r.method == m && r.dim == 3)
+            .and_then(|r| r.quality)
+            .unwrap_or_else(|| panic!("no quality for {m}"))
+    };
+    assert_eq!(q("perlin02").period, Some(256));
+    assert_eq!(q("noise-crate:perlin").period, Some(256));
+    assert_eq!(q("olano").period, Some(61));
+    assert_eq!(q("olano:eval=texture-hw,texels=4").period, Some(61));
+    assert_eq!(q("perlin02:hash=pcg").period, None);
+    assert_eq!(q("fastnoise-lite:perlin").period, None);
+    let a = q("perlin02").anisotropy;
+    assert!((0.9..1.1).contains(&a), "perlin02 anisotropy {a}");
+    assert!(q("olano").anisotropy > a + 0.05);
+    assert!(
+        q("value").out_of_band() > 1.5 * q("perlin02").out_of_band(),
+        "{:?} vs {:?}",
+        q("value"),
+        q("perlin02")
+    );
+    // The CSV carries them on the 3D rows.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let perlin = csv
+        .lines()
+        .find(|l| l.starts_with("perlin02,3,interp"))
+        .unwrap();
+    let cells: Vec<&str> = perlin.split(',').collect();
+    assert_eq!(cells[col("period_x")], "256");
+    assert!(cells[col("anisotropy")].parse::<f64>().unwrap() > 0.9);
     let dir = std::env::temp_dir().join(format!("salt-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     bench::chart::write(&dir, &rows, &dims).unwrap();
     let svg = std::fs::read_to_string(dir.join("speed_vs_accuracy.svg")).unwrap();
-    // A marker per plotted method and dimension (the GPU's dimensions
-    // when it has rows), and the front's legend; the file's size depends
-    // on how many ticks the measured ranges get, so it is not checked.
+    // A marker per plotted method and dimension (circles, squares and
+    // triangles by evaluation), the legend of the front and of the peers'
+    // lines; the file's size depends on how many ticks the measured
+    // ranges get, so it is not checked.
     let plotted: usize = dims
         .iter()
         .map(|d| bench::chart::points(&rows, *d).len())
@@ -161,10 +198,18 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         plotted >= bench::methods().len() - 1,
         "{plotted} points plotted"
     );
+    let markers = |svg: &str| {
+        ["<circle", "<rect", "<polygon"]
+            .map(|m| svg.matches(m).count())
+            .iter()
+            .sum::<usize>()
+    };
     assert!(
-        svg.matches("<circle").count() >= plotted && svg.contains("Pareto front"),
+        markers(&svg) >= plotted
+            && svg.contains("Pareto front")
+            && svg.contains("fastnoise-lite (f32) Perlin, CPU: accuracy not comparable"),
         "{} markers for {plotted} points",
-        svg.matches("<circle").count()
+        markers(&svg)
     );
     let png = image::open(dir.join("speed_vs_accuracy.png"))
         .unwrap()
@@ -179,6 +224,19 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         dark > 5_000 && red > 200,
         "the chart has text, markers and a front ({dark}, {red})"
     );
+    // The quality chart: every 3D method and peer with a quality figure
+    // is a marker in each of its three panels.
+    let quality = bench::chart::quality_points(&rows);
+    assert!(
+        quality.len() >= bench::methods().len() - 1 + 6,
+        "{} points",
+        quality.len()
+    );
+    let svg = std::fs::read_to_string(dir.join("speed_vs_quality.svg")).unwrap();
+    assert!(markers(&svg) + svg.matches("<polyline").count() >= 3 * quality.len());
+    assert!(svg.contains("anisotropy") && svg.contains("none up to 300"));
+    let png = image::open(dir.join("speed_vs_quality.png")).unwrap();
+    assert_eq!((png.width(), png.height()), bench::chart::QUALITY_SIZE);
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -30,6 +30,8 @@ use salt_runtime::gpu::{Gpu, GpuBatch};
 use salt_runtime::interp::RunOptions;
 use std::time::Instant;
 
+use crate::stability::{self, Quality};
+
 /// What to measure.
 #[derive(Clone, Debug)]
 pub struct BenchOptions {
@@ -42,6 +44,9 @@ pub struct BenchOptions {
     /// The level the timed kernels are optimized at (`-O`, default 2).
     pub level: OptLevel,
 }
+
+/// The device of the rows timed on one thread (the per-core figures).
+pub const ONE_THREAD: &str = "cpu (1 thread)";
 
 /// One CSV row.
 #[derive(Clone, Debug)]
@@ -66,6 +71,9 @@ pub struct Row {
     pub alu_unoptimized: usize,
     pub table_lookups: usize,
     pub texture_fetches: usize,
+    /// Spectrum and period of the interpreter's values (3D rows of Salt's
+    /// methods only; the same on every backend, which compute one IR).
+    pub quality: Option<Quality>,
 }
 
 /// Every method the bench measures, as parseable method names: the
@@ -203,6 +211,15 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 .expect("the optimizer keeps an evaluation kernel valid");
             let c = cost(&k.functions()[0]);
             let (max_e, rms_e) = accuracy(&spec, dim, &acc_pts);
+            let quality = (dim == 3).then(|| {
+                let slice = stability::spectrum_slice(dim);
+                let values = eval_rows::<f32>(&k, &slice, &RunOptions::default())
+                    .expect("noise kernels run");
+                stability::quality(
+                    &values,
+                    stability::measured_period(m, 0, stability::PERIOD_SEARCH),
+                )
+            });
             let row = |backend, device: &str, driver: &str, t: (f64, f64, f64)| Row {
                 method: m.clone(),
                 dim,
@@ -220,6 +237,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 alu_unoptimized: plain.alu,
                 table_lookups: c.table_lookups,
                 texture_fetches: c.texture_fetches,
+                quality,
             };
             if let (Some(g), true) = (gpu, opts.gpu) {
                 if let Ok(module) = wgsl::emit(&k) {
@@ -255,7 +273,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 let shade = || time_native(&native, dim, soa, n, n_cpu, runs);
                 rows.push(row("cpu", &cpu, "salt cpu (Cranelift)", shade()));
                 let single = single_thread().install(shade);
-                rows.push(row("cpu", "cpu (1 thread)", "salt cpu (Cranelift)", single));
+                rows.push(row("cpu", ONE_THREAD, "salt cpu (Cranelift)", single));
             }
             let t = time(runs, n_cpu, || {
                 let s: f64 = cpu_pts
@@ -358,6 +376,7 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
         alu_unoptimized: 0,
         table_lookups: 0,
         texture_fetches: 0,
+        quality: (dim == 3).then(|| peer_quality(name)).flatten(),
     };
     let mut rows: Vec<Row> = timed
         .into_iter()
@@ -371,10 +390,42 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
             rows.push(row_on(cpu, name, driver, t));
         }
         for (name, t) in single_thread().install(|| fastnoise_lite_peers(dim, pts, runs)) {
-            rows.push(row_on("cpu (1 thread)", name, driver, t));
+            rows.push(row_on(ONE_THREAD, name, driver, t));
         }
     }
     rows
+}
+
+/// The [`Quality`] of a peer's 3D noise, measured as Salt's methods' is
+/// (f64 output of the `noise` crate, f32 of `fastnoise-lite`).
+fn peer_quality(name: &str) -> Option<Quality> {
+    use fastnoise_lite::{FastNoiseLite, NoiseType};
+    use noise::{NoiseFn, OpenSimplex, Perlin, Value};
+    type Noise3 = Box<dyn Fn(&[f64]) -> f64 + Sync>;
+    fn crate_noise(n: impl NoiseFn<f64, 3> + Sync + 'static) -> Noise3 {
+        Box::new(move |p| n.get([p[0], p[1], p[2]]))
+    }
+    let fastnoise = |ty| -> Noise3 {
+        let mut f = FastNoiseLite::new();
+        f.set_noise_type(Some(ty));
+        f.set_frequency(Some(1.0));
+        Box::new(move |p| f64::from(f.get_noise_3d(p[0] as f32, p[1] as f32, p[2] as f32)))
+    };
+    let f = match name {
+        "noise-crate:perlin" => crate_noise(Perlin::new(0)),
+        "noise-crate:value" => crate_noise(Value::new(0)),
+        "noise-crate:open-simplex" => crate_noise(OpenSimplex::new(0)),
+        "fastnoise-lite:perlin" => fastnoise(NoiseType::Perlin),
+        "fastnoise-lite:value" => fastnoise(NoiseType::Value),
+        "fastnoise-lite:open-simplex2" => fastnoise(NoiseType::OpenSimplex2),
+        _ => return None,
+    };
+    let values: Vec<f64> = stability::spectrum_slice(3)
+        .par_iter()
+        .map(|p| f(p))
+        .collect();
+    let period = stability::period_of(&*f, 0, stability::PERIOD_SEARCH);
+    Some(stability::quality(&values, period))
 }
 
 /// `fastnoise-lite`'s noises in 2D and 3D (f32, frequency 1 so that one
@@ -426,12 +477,23 @@ fn fastnoise_lite_peers(
 /// The CSV text (`bench.csv`).
 pub fn csv(rows: &[Row]) -> String {
     let mut s = String::from(
-        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches,alu_ops_o0\n",
+        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches,alu_ops_o0,power_below_band,power_above_band,anisotropy,period_x\n",
     );
     let err = |e: Option<f64>| e.map_or("not comparable".to_string(), |v| format!("{v:e}"));
     for r in rows {
+        let quality = r.quality.map_or(",,,".to_string(), |q| {
+            let period = q
+                .period
+                .map_or(format!("none up to {}", stability::PERIOD_SEARCH), |p| {
+                    p.to_string()
+                });
+            format!(
+                "{:.5},{:.5},{:.4},{period}",
+                q.power_below_band, q.power_above_band, q.anisotropy
+            )
+        });
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{},{},{quality}\n",
             r.method.replace(',', ";"),
             r.dim,
             r.backend,

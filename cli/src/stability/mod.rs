@@ -286,17 +286,23 @@ pub fn second_derivative_jump(method: &str, lines: usize) -> f64 {
 }
 
 /// The repetition period of a method along `axis` (0..3 of 3D noise):
-/// the smallest integer shift T in 1..=max with noise(p + T e) = noise(p)
-/// (to 1e-12) at every sample point, in f64 (`None`: none up to `max`).
+/// [`period_of`] its f64 reference.
 pub fn measured_period(method: &str, axis: usize, max: u32) -> Option<u32> {
     let spec = Spec::parse(method).expect("study methods parse");
+    period_of(&|p: &[f64]| reference::snoise(&spec, p), axis, max)
+}
+
+/// The smallest integer shift T in 1..=max with f(p + T e) = f(p) (to
+/// 1e-12) along `axis` at every one of 64 seeded 3D points (`None`: none
+/// up to `max`).
+pub fn period_of(f: &dyn Fn(&[f64]) -> f64, axis: usize, max: u32) -> Option<u32> {
     let pts = crate::bench::points(3, 64, 5);
-    let base: Vec<f64> = pts.iter().map(|p| reference::snoise(&spec, p)).collect();
+    let base: Vec<f64> = pts.iter().map(|p| f(p)).collect();
     (1..=max).find(|t| {
         pts.iter().zip(&base).all(|(p, b)| {
             let mut q = [p[0], p[1], p[2]];
             q[axis] += *t as f64;
-            (reference::snoise(&spec, &q) - b).abs() < 1e-12
+            (f(&q) - b).abs() < 1e-12
         })
     })
 }
@@ -411,21 +417,39 @@ pub fn special_inputs(gpu: Option<&salt_runtime::gpu::Gpu>) -> Vec<SpecialRow> {
 pub const SPECTRUM_N: usize = 256;
 pub const SPECTRUM_DX: f64 = 0.125;
 
-/// The power spectrum of a 2D slice of a method's `dim`-D noise (2..=4;
-/// the other coordinates 0.5 and 0.25; f64 reference, mean removed):
-/// |F(kx, ky)|^2, row-major, by a separable DFT.
-pub fn power_spectrum(method: &str, dim: usize) -> Vec<f64> {
-    let spec = Spec::parse(method).expect("study methods parse");
+/// The sample points of the spectrum's 2D slice of `dim`-D noise (2..=4;
+/// the other coordinates 0.5 and 0.25), row-major.
+pub fn spectrum_slice(dim: usize) -> Vec<Vec<f64>> {
     let n = SPECTRUM_N;
-    let mut re: Vec<f64> = (0..n * n)
+    (0..n * n)
         .map(|i| {
             let (x, y) = ((i % n) as f64 * SPECTRUM_DX, (i / n) as f64 * SPECTRUM_DX);
-            let p = [x + 0.31, y + 0.17, 0.5, 0.25];
-            reference::snoise(&spec, &p[..dim.clamp(2, 4)])
+            [x + 0.31, y + 0.17, 0.5, 0.25][..dim.clamp(2, 4)].to_vec()
         })
+        .collect()
+}
+
+/// The power spectrum of a 2D slice of a method's `dim`-D noise (f64
+/// reference): [`power_spectrum_of`] its values on [`spectrum_slice`].
+pub fn power_spectrum(method: &str, dim: usize) -> Vec<f64> {
+    let spec = Spec::parse(method).expect("study methods parse");
+    let values: Vec<f64> = spectrum_slice(dim)
+        .iter()
+        .map(|p| reference::snoise(&spec, p))
         .collect();
-    let mean = re.iter().sum::<f64>() / re.len() as f64;
-    re.iter_mut().for_each(|v| *v -= mean);
+    power_spectrum_of(&values)
+}
+
+/// |F(kx, ky)|^2 of `SPECTRUM_N`^2 row-major samples with their mean
+/// removed, row-major, by a separable DFT (lines in parallel). A direct
+/// DFT of 256-sample lines costs about 0.1 s on two cores, so no FFT
+/// crate is pulled in for it.
+pub fn power_spectrum_of(values: &[f64]) -> Vec<f64> {
+    use rayon::prelude::*;
+    let n = SPECTRUM_N;
+    assert_eq!(values.len(), n * n, "a spectrum takes SPECTRUM_N^2 samples");
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let mut re: Vec<f64> = values.iter().map(|v| v - mean).collect();
     let mut im = vec![0.0; n * n];
     let (cos, sin): (Vec<f64>, Vec<f64>) = (0..n)
         .map(|k| {
@@ -433,6 +457,20 @@ pub fn power_spectrum(method: &str, dim: usize) -> Vec<f64> {
             (a.cos(), a.sin())
         })
         .unzip();
+    // The DFT of one line of (re, im).
+    let dft = |r0: &[f64], i0: &[f64]| -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|k| {
+                let (mut sr, mut si) = (0.0, 0.0);
+                for (j, (a, b)) in r0.iter().zip(i0).enumerate() {
+                    let t = (j * k) % n;
+                    sr += a * cos[t] - b * sin[t];
+                    si += a * sin[t] + b * cos[t];
+                }
+                (sr, si)
+            })
+            .collect()
+    };
     // Rows, then columns.
     for pass in 0..2 {
         let at = |line: usize, i: usize| {
@@ -442,18 +480,18 @@ pub fn power_spectrum(method: &str, dim: usize) -> Vec<f64> {
                 i * n + line
             }
         };
-        for line in 0..n {
-            let (r0, i0): (Vec<f64>, Vec<f64>) =
-                (0..n).map(|i| (re[at(line, i)], im[at(line, i)])).unzip();
-            for k in 0..n {
-                let (mut sr, mut si) = (0.0, 0.0);
-                for (j, (a, b)) in r0.iter().zip(&i0).enumerate() {
-                    let t = (j * k) % n;
-                    sr += a * cos[t] - b * sin[t];
-                    si += a * sin[t] + b * cos[t];
-                }
-                re[at(line, k)] = sr;
-                im[at(line, k)] = si;
+        let lines: Vec<Vec<(f64, f64)>> = (0..n)
+            .into_par_iter()
+            .map(|line| {
+                let (r0, i0): (Vec<f64>, Vec<f64>) =
+                    (0..n).map(|i| (re[at(line, i)], im[at(line, i)])).unzip();
+                dft(&r0, &i0)
+            })
+            .collect();
+        for (line, out) in lines.iter().enumerate() {
+            for (k, (r, i)) in out.iter().enumerate() {
+                re[at(line, k)] = *r;
+                im[at(line, k)] = *i;
             }
         }
     }
@@ -535,6 +573,48 @@ pub fn anisotropy(power: &[f64]) -> f64 {
         }
     }
     (axes / na as f64) / (diag / nd as f64)
+}
+
+/// The period search's limit, in lattice cells.
+pub const PERIOD_SEARCH: u32 = 300;
+
+/// What the speed-vs-quality chart plots of one method in 3D, from the
+/// values a backend computed on [`spectrum_slice`] (so a texture
+/// evaluation's sampling error shows) and the method's period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quality {
+    /// Share of the slice's spectral power below 0.25 cycles per lattice
+    /// unit (value noise keeps much of its power there).
+    pub power_below_band: f64,
+    /// Share above 1 cycle per lattice unit (where a texture's sampling
+    /// or a hash's artefacts add power).
+    pub power_above_band: f64,
+    /// Power near the axes over power near the diagonals (1: isotropic).
+    pub anisotropy: f64,
+    /// The repetition period along x (`None`: none up to
+    /// [`PERIOD_SEARCH`]; longer is better).
+    pub period: Option<u32>,
+}
+
+impl Quality {
+    /// The power outside the band of 0.25 to 1 cycles per unit, where
+    /// band-limited lattice noise keeps its energy (lower is better: the
+    /// octaves of fBm then overlap less).
+    pub fn out_of_band(&self) -> f64 {
+        self.power_below_band + self.power_above_band
+    }
+}
+
+/// The [`Quality`] of a noise from its values on the 3D slice and its
+/// period.
+pub fn quality(slice_values: &[f64], period: Option<u32>) -> Quality {
+    let power = power_spectrum_of(slice_values);
+    Quality {
+        power_below_band: power_below(&power, 0.25),
+        power_above_band: 1.0 - power_below(&power, 1.0),
+        anisotropy: anisotropy(&power),
+        period,
+    }
 }
 
 /// Mean, variance, min, max and a 24-bin histogram over [-1.2, 1.2] of a
