@@ -222,6 +222,39 @@ fn wgsl_snapshots() {
     );
 }
 
+/// Bindings 4 (`point_ids`) and 5 (`status`) exist only where they are
+/// used: in kernels that call `random()`, and in kernels where a point can
+/// stop (a loop, bounded by the budget); a noise kernel has neither, and
+/// the layout entries an embedder creates follow the same flags.
+#[test]
+fn point_ids_and_status_are_bound_only_when_used() {
+    let layout = |src: &str| {
+        let c = compile_source("bindings.sl", src, &CompileOptions::default());
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        salt_compiler::backend::wgsl::emit(&c.shader.unwrap().kernel)
+            .unwrap()
+            .layout
+    };
+    let noise = layout("surface s() { Ci = noise(P * 4); }");
+    let random = layout("surface s() { Ci = color random(); }");
+    let looped = layout(
+        "surface s(float n = 3) { float i, t = 0; for (i = 0; i < n * s; i += 1) t += noise(i); Ci = t; }",
+    );
+    assert!(!noise.point_ids && !noise.status, "{noise:?}");
+    assert!(random.point_ids && !random.status, "{random:?}");
+    assert!(!looped.point_ids && looped.status, "{looped:?}");
+    let bindings = |l: &salt_compiler::backend::wgsl::Layout| -> Vec<u32> {
+        salt_runtime::gpu::bind_group_layout_entries(l, false)
+            .iter()
+            .map(|e| e.binding)
+            .filter(|b| (4..=5).contains(b))
+            .collect()
+    };
+    assert_eq!(bindings(&noise), Vec::<u32>::new());
+    assert_eq!(bindings(&random), vec![4]);
+    assert_eq!(bindings(&looped), vec![5]);
+}
+
 /// `random()` is an integer hash of (point id, call site, channel): the
 /// backends agree bit for bit.
 #[test]

@@ -12,10 +12,6 @@ var<storage> inputs: array<f32>;
 var<storage> uniforms: array<f32>;
 @group(0) @binding(3) 
 var<storage, read_write> outputs: array<f32>;
-@group(0) @binding(4) 
-var<storage> point_ids: array<u32>;
-@group(0) @binding(5) 
-var<storage, read_write> status: array<u32>;
 @group(0) @binding(6) 
 var noise_texture0_: texture_2d<f32>;
 @group(0) @binding(7) 

@@ -14,8 +14,6 @@ var<storage> uniforms: array<f32>;
 var<storage, read_write> outputs: array<f32>;
 @group(0) @binding(4) 
 var<storage> point_ids: array<u32>;
-@group(0) @binding(5) 
-var<storage, read_write> status: array<u32>;
 
 @compute @workgroup_size(64, 1, 1) 
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {

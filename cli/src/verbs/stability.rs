@@ -79,15 +79,22 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     }
     write("smoothness.csv", csv)?;
     let mut csv = String::from("method,hash,period_x,period_y,period_z\n");
+    let mut periods = Vec::new();
     for (m, hash) in [
         ("perlin02", "perm256"),
         ("olano", "mod61"),
         ("perlin02:hash=mod289", "mod289"),
         ("perlin02:hash=pcg", "pcg"),
     ] {
-        let p: Vec<String> = (0..3)
-            .map(|axis| st::measured_period(m, axis, 300).map_or("none".into(), |p| p.to_string()))
+        let measured = [0, 1, 2].map(|axis| st::measured_period(m, axis, st::PERIOD_SEARCH));
+        let p: Vec<String> = measured
+            .iter()
+            .map(|p| p.map_or("none".into(), |p| p.to_string()))
             .collect();
+        periods.push((
+            format!("{m} ({hash})").replace("perlin02:hash=", "perlin02 "),
+            measured,
+        ));
         eprintln!(
             "period along x, y, z of {m} ({hash}): {} (none: not up to 300)",
             p.join(", ")
@@ -96,6 +103,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     }
     write("periods.csv", csv)?;
     let mut csv = String::from("method,hash,corr_1d_noise_x_noise_minus_x\n");
+    let mut mirror = Vec::new();
     for (m, hash) in [
         ("perlin02", "perm256"),
         ("olano", "mod61"),
@@ -103,6 +111,10 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
         ("perlin02:hash=pcg", "pcg"),
     ] {
         let c = st::mirror_correlation(m, n);
+        mirror.push((
+            format!("{m} ({hash})").replace("perlin02:hash=", "perlin02 "),
+            c,
+        ));
         eprintln!("corr(noise(x), noise(-x)) in 1D of {m} ({hash}): {c:+.3}");
         csv.push_str(&format!("{},{hash},{c}\n", m.replace(',', ";")));
     }
@@ -117,12 +129,14 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
         "method,dim,power_below_0.25,power_above_1,anisotropy_axes_over_diagonals,mean,variance,min,max\n",
     );
     let mut hist = String::from("method,dim,bin_low,count\n");
+    let mut histograms = Vec::new();
     for m in SPECTRUM_METHODS {
         for dim in 1..=4 {
             let stats = st::statistics(m, dim, n);
             for (b, c) in stats.histogram.iter().enumerate() {
                 hist.push_str(&format!("{m},{dim},{:.1},{c}\n", -1.2 + 0.1 * b as f64));
             }
+            histograms.push((m.to_string(), dim, stats.histogram.clone()));
             // Spectra of 2D slices exist from 2D noise up.
             let (low, high, aniso) = if dim >= 2 {
                 let power = st::power_spectrum(m, dim);
@@ -186,6 +200,8 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     match st::chart::magnitude(out, &mag, MAGNITUDE_METHODS)
         .and_then(|_| st::chart::texture_rate(out, &tex))
         .and_then(|_| st::chart::spectrum(out, &spectra))
+        .and_then(|_| st::chart::periods(out, &periods, &mirror))
+        .and_then(|_| st::chart::histogram(out, &histograms))
     {
         Ok(()) => eprintln!(
             "wrote the studies' CSVs, charts and bump images under {}",

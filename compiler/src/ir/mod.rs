@@ -852,6 +852,35 @@ impl Kernel {
         any(&self.body)
     }
 
+    /// Whether the kernel or one of its helpers reads the point's id
+    /// (`random()` seeds from it): the GPU binds `point_ids` only then.
+    pub fn uses_point_ids(&self) -> bool {
+        std::iter::once(self)
+            .chain(self.functions.iter().map(|f| &f.body))
+            .any(|k| k.exprs.iter().any(|(_, e)| matches!(e.expr, Expr::PointId)))
+    }
+
+    /// Whether a point can stop early in the kernel or one of its helpers:
+    /// a loop (bounded by the iteration budget) or a `Fail`. The GPU binds
+    /// and reads back `status` only then.
+    pub fn can_stop(&self) -> bool {
+        fn any(b: &Block) -> bool {
+            b.iter().any(|s| match s {
+                Stmt::Loop { .. } | Stmt::Fail { .. } => true,
+                Stmt::If { accept, reject, .. } => any(accept) || any(reject),
+                Stmt::Emit(..)
+                | Stmt::Store { .. }
+                | Stmt::StoreElem { .. }
+                | Stmt::Break
+                | Stmt::Continue
+                | Stmt::Printf { .. } => false,
+            })
+        }
+        std::iter::once(self)
+            .chain(self.functions.iter().map(|f| &f.body))
+            .any(|k| any(&k.body))
+    }
+
     /// Number of statements in the kernel, nested blocks included.
     pub fn stmt_count(&self) -> usize {
         fn count(b: &Block) -> usize {

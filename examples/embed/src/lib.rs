@@ -207,11 +207,19 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
     });
     // The noise tables, uploaded once per kernel (bound after the images).
     let tables = init("tables", bytemuck::cast_slice(&layout.tables), storage);
+    // Bindings 4 (point ids) and 5 (status) exist only when the kernel
+    // uses them (`Layout::point_ids`, `Layout::status`).
+    let used = |binding: u32| match binding {
+        4 => layout.point_ids,
+        5 => layout.status,
+        _ => true,
+    };
     let mut entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
-        .enumerate()
-        .map(|(i, b)| wgpu::BindGroupEntry {
-            binding: i as u32,
+        .zip(0u32..)
+        .filter(|(_, i)| used(*i))
+        .map(|(b, i)| wgpu::BindGroupEntry {
+            binding: i,
             resource: b.as_entire_binding(),
         })
         .collect();

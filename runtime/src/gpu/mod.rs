@@ -427,7 +427,9 @@ impl Gpu {
                 start,
                 len,
             );
-            let ids = if batch.point_ids.is_empty() {
+            let ids = if !layout.point_ids {
+                Vec::new()
+            } else if batch.point_ids.is_empty() {
                 vec![0u32; len]
             } else {
                 batch.point_ids[start..start + len].to_vec()
@@ -504,12 +506,14 @@ impl Gpu {
             bytemuck::cast_slice(uniforms),
             storage,
         );
-        upload(
-            &mut bufs.point_ids,
-            "point_ids",
-            bytemuck::cast_slice(ids),
-            storage,
-        );
+        if layout.point_ids {
+            upload(
+                &mut bufs.point_ids,
+                "point_ids",
+                bytemuck::cast_slice(ids),
+                storage,
+            );
+        }
         let out_size = (4 * layout.output_components as u64 * n as u64).max(16);
         let status_size = (4 * n as u64).max(16);
         let copy_src = wgpu::BufferUsages::COPY_SRC;
@@ -522,23 +526,25 @@ impl Gpu {
             cap,
             storage | copy_src,
         );
-        ensure(
-            d,
-            &mut bufs.status,
-            "status",
-            status_size,
-            cap,
-            storage | copy_src | copy_dst,
-        );
         ensure(d, &mut bufs.readback, "readback", out_size, cap, read);
-        ensure(
-            d,
-            &mut bufs.status_readback,
-            "status readback",
-            status_size,
-            cap,
-            read,
-        );
+        if layout.status {
+            ensure(
+                d,
+                &mut bufs.status,
+                "status",
+                status_size,
+                cap,
+                storage | copy_src | copy_dst,
+            );
+            ensure(
+                d,
+                &mut bufs.status_readback,
+                "status readback",
+                status_size,
+                cap,
+                read,
+            );
+        }
         fn get(slot: &Slot) -> &wgpu::Buffer {
             &slot.as_ref().expect("ensured above").0
         }
@@ -548,12 +554,11 @@ impl Gpu {
             get(&bufs.uniforms),
             get(&bufs.outputs),
         );
-        let (ids_b, status_b, read_b, status_read) = (
-            get(&bufs.point_ids),
-            get(&bufs.status),
-            get(&bufs.readback),
-            get(&bufs.status_readback),
-        );
+        let read_b = get(&bufs.readback);
+        // Status and its readback, when the kernel has them.
+        let status_bufs = layout
+            .status
+            .then(|| (get(&bufs.status), get(&bufs.status_readback)));
         let mut entries = vec![
             wgpu::BindGroupEntry {
                 binding: 0,
@@ -571,15 +576,19 @@ impl Gpu {
                 binding: 3,
                 resource: out_b.as_entire_binding(),
             },
-            wgpu::BindGroupEntry {
+        ];
+        if layout.point_ids {
+            entries.push(wgpu::BindGroupEntry {
                 binding: 4,
-                resource: ids_b.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
+                resource: get(&bufs.point_ids).as_entire_binding(),
+            });
+        }
+        if let Some((status_b, _)) = status_bufs {
+            entries.push(wgpu::BindGroupEntry {
                 binding: 5,
                 resource: status_b.as_entire_binding(),
-            },
-        ];
+            });
+        }
         for (t, (view, sampler)) in p.textures.iter().enumerate() {
             entries.push(wgpu::BindGroupEntry {
                 binding: 6 + 2 * t as u32,
@@ -610,7 +619,9 @@ impl Gpu {
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("salt"),
         });
-        enc.clear_buffer(status_b, 0, Some(status_size));
+        if let Some((status_b, _)) = status_bufs {
+            enc.clear_buffer(status_b, 0, Some(status_size));
+        }
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("salt"),
@@ -621,13 +632,18 @@ impl Gpu {
             pass.dispatch_workgroups(workgroups, 1, 1);
         }
         enc.copy_buffer_to_buffer(out_b, 0, read_b, 0, out_size);
-        enc.copy_buffer_to_buffer(status_b, 0, status_read, 0, status_size);
+        if let Some((status_b, status_read)) = status_bufs {
+            enc.copy_buffer_to_buffer(status_b, 0, status_read, 0, status_size);
+        }
         self.queue.submit([enc.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Internal(e.to_string()));
         }
         let out = self.read(read_b, out_size)?;
-        let status: Vec<u32> = self.read_u32(status_read, status_size)?;
+        let status: Vec<u32> = match status_bufs {
+            Some((_, status_read)) => self.read_u32(status_read, status_size)?,
+            None => Vec::new(),
+        };
         // The first point's failure, if any; a loop past the budget.
         let failures = k.failures();
         if let Some(&code) = status.iter().take(n).find(|s| **s >= wgsl::FAIL_STATUS) {
@@ -712,9 +728,13 @@ pub fn bind_group_layout_entries(
         entry(1, storage(true)),
         entry(2, storage(true)),
         entry(3, storage(false)),
-        entry(4, storage(true)),
-        entry(5, storage(false)),
     ];
+    if layout.point_ids {
+        entries.push(entry(4, storage(true)));
+    }
+    if layout.status {
+        entries.push(entry(5, storage(false)));
+    }
     for t in 0..layout.noise_textures {
         entries.push(entry(6 + 2 * t, texture(filterable)));
         entries.push(entry(

@@ -14,7 +14,12 @@ pub struct Layout {
     /// Per kernel output: base component index in `outputs`.
     pub outputs: Vec<u32>,
     pub output_components: u32,
-    pub uses_random: bool,
+    /// Whether binding 4, `point_ids`, exists: the kernel calls
+    /// `random()` ([`Kernel::uses_point_ids`]).
+    pub point_ids: bool,
+    /// Whether binding 5, `status`, exists: a point can stop, in a loop
+    /// past the budget or at a failure ([`Kernel::can_stop`]).
+    pub status: bool,
     /// Image files read by `texture()`/`environment()` (indices into
     /// `Kernel::strings`), in binding order after the noise textures.
     pub images: Vec<u32>,
@@ -55,6 +60,8 @@ impl Layout {
             l.outputs.push(l.output_components);
             l.output_components += o.ty.width() as u32;
         }
+        l.point_ids = k.uses_point_ids();
+        l.status = k.can_stop();
         l.images = k.image_files().into_iter().map(|(file, _)| file).collect();
         l.noise_textures = k.noise_textures().len() as u32;
         l.image_binding = 6 + 2 * l.noise_textures;

@@ -17,8 +17,8 @@
 //! | 1 | `var<storage, read> inputs: array<f32>` | varying inputs, structure of arrays: component c of input i at `(base_i + c) * n + point` |
 //! | 2 | `var<storage, read> uniforms: array<f32>` | uniform inputs (coordinate-system matrices, 16 floats each, row-major) |
 //! | 3 | `var<storage, read_write> outputs: array<f32>` | outputs, structure of arrays like the inputs |
-//! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` |
-//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 0, 1 if a loop ran past the budget, [`FAIL_STATUS`] + k if the kernel's failure k ([`Kernel::failures`]) stopped it |
+//! | 4 | `var<storage, read> point_ids: array<u32>` | per-point ids for `random()` (only when the kernel calls it: [`Layout::point_ids`]) |
+//! | 5 | `var<storage, read_write> status: array<u32>` | per point: 0, 1 if a loop ran past the budget, [`FAIL_STATUS`] + k if the kernel's failure k ([`Kernel::failures`]) stopped it (only when a point can stop: [`Layout::status`]) |
 //! | 6 + 2t, 7 + 2t | `texture_2d<f32>`, `sampler` | noise texture t (rgba32float: zconst, zgrad, wgrad) |
 //! | 6 + 2T + i | `texture_2d<f32>` | image i of [`Layout::images`] (rgba32float, read with `textureLoad`; `ir::library` filters it) |
 //! | 6 + 2T + I | `var<storage, read> salt_tables: array<u32>` | the constant tables, [`Layout::tables`] (only when the kernel has tables: [`Layout::table_binding`]) |

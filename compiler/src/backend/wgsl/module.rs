@@ -203,8 +203,12 @@ impl ModuleBuilder {
         self.globals.inputs = Some(self.global("inputs", read, 1, farr));
         self.globals.uniforms = Some(self.global("uniforms", read, 2, farr));
         self.globals.outputs = Some(self.global("outputs", rw, 3, farr));
-        self.globals.point_ids = Some(self.global("point_ids", read, 4, uarr));
-        self.globals.status = Some(self.global("status", rw, 5, uarr));
+        if layout.point_ids {
+            self.globals.point_ids = Some(self.global("point_ids", read, 4, uarr));
+        }
+        if layout.status {
+            self.globals.status = Some(self.global("status", rw, 5, uarr));
+        }
         let img = self.ty_inner(
             "texture2d",
             TypeInner::Image {
