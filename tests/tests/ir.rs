@@ -324,3 +324,46 @@ fn parse_errors_name_their_line() {
         (2, "local %l0 is not declared")
     );
 }
+
+/// Unrolling stops at its limit: a loop of 16 constant trips unrolls at
+/// `-O2` (and its sum then folds to a constant), one of 17 stays a loop;
+/// at both sizes the optimized kernel computes the `-O0` kernel's bits on
+/// the interpreter and the CPU backend.
+#[test]
+fn unrolling_stops_after_sixteen_trips() {
+    use salt_compiler::ir::opt::OptLevel;
+    use salt_compiler::CompiledShader;
+    use salt_runtime::api::{run, Backend, Points};
+    let n = 64;
+    let mut pts = Points::new(n);
+    let s: Vec<f32> = (0..n).map(|i| i as f32 * 0.173 - 2.0).collect();
+    pts.set_float("s", &s).unwrap();
+    for (trips, unrolled) in [(16, true), (17, false)] {
+        let src = format!(
+            "surface unroll() {{ float i, t = 0; for (i = 0; i < {trips}; i += 1) t += i * s + 1 / (i + 1); Ci = t; }}"
+        );
+        let at = |level| {
+            CompiledShader::compile("unroll.sl", &src, &salt_tests::options_at(level)).unwrap()
+        };
+        let (plain, optimized) = (at(OptLevel::O0), at(OptLevel::O2));
+        assert!(plain.ir().can_stop(), "{trips} trips: -O0 keeps the loop");
+        assert_eq!(
+            !optimized.ir().can_stop(),
+            unrolled,
+            "{trips} trips at -O2:\n{}",
+            optimized.ir_text()
+        );
+        let want = run(&plain, &pts, Backend::Interpreter).unwrap();
+        for backend in [Backend::Interpreter, Backend::Cpu] {
+            let got = run(&optimized, &pts, backend).unwrap();
+            for i in 0..n {
+                let (a, b) = (want.triple("Ci", i).unwrap(), got.triple("Ci", i).unwrap());
+                assert_eq!(
+                    a.map(f32::to_bits),
+                    b.map(f32::to_bits),
+                    "{trips} trips, point {i}"
+                );
+            }
+        }
+    }
+}
