@@ -131,6 +131,9 @@ const FAMILIES: &[(&str, &str, RGBColor)] = &[
     ),
 ];
 
+/// Where the peers start in [`FAMILIES`].
+const PEERS: usize = 4;
+
 fn family_color(method: &str) -> RGBColor {
     let base = method.split(':').next().unwrap_or(method);
     let base = match base {
@@ -240,7 +243,8 @@ fn format_ns(v: &f64) -> String {
     }
 }
 
-/// A vertical line across a panel at a speed, with its legend entry.
+/// A vertical line across a panel at a peer's speed (its legend entry is in
+/// the strip above the panels).
 struct SpeedLine {
     ns: f64,
     color: RGBColor,
@@ -406,14 +410,13 @@ where
         *x += 18 + w as i32 + 22;
         Ok::<(), String>(())
     };
-    let root = area;
-    for (_, name, color) in FAMILIES.iter().take(4) {
+    for (_, name, color) in FAMILIES[..PEERS].iter() {
         let s = Style {
             color: *color,
             shape: Shape::Circle,
             filled: true,
         };
-        item(&mut x, y, &|at| mark(root, at, s), name)?;
+        item(&mut x, y, &|at| mark(area, at, s), name)?;
     }
     let grey = RGBColor(60, 60, 60);
     for (shape, name) in [
@@ -426,7 +429,7 @@ where
             shape,
             filled: true,
         };
-        item(&mut x, y, &|at| mark(root, at, s), name)?;
+        item(&mut x, y, &|at| mark(area, at, s), name)?;
     }
     let hollow = Style {
         color: grey,
@@ -436,7 +439,7 @@ where
     item(
         &mut x,
         y,
-        &|at| mark(root, at, hollow),
+        &|at| mark(area, at, hollow),
         "hash or gradient variant",
     )?;
     x = 16;
@@ -449,7 +452,7 @@ where
                 vec![(px - 8, py), (px + 8, py)]
             };
             for seg in pts.chunks(2) {
-                root.draw(&PathElement::new(seg.to_vec(), color.stroke_width(2)))
+                area.draw(&PathElement::new(seg.to_vec(), color.stroke_width(2)))
                     .map_err(err)?;
             }
             Ok(())
@@ -457,18 +460,18 @@ where
     };
     item(&mut x, y, &line(FRONT, false), "Pareto front (labelled)")?;
     if peer_lines {
-        for (_, name, color) in &FAMILIES[4..] {
+        for (_, name, color) in &FAMILIES[PEERS..] {
             let text = format!("{name} Perlin, CPU: accuracy not comparable (another function)");
             item(&mut x, y, &line(*color, true), &text)?;
         }
     } else {
-        for (_, name, color) in &FAMILIES[4..] {
+        for (_, name, color) in &FAMILIES[PEERS..] {
             let s = Style {
                 color: *color,
                 shape: Shape::Cross,
                 filled: true,
             };
-            item(&mut x, y, &|at| mark(root, at, s), name)?;
+            item(&mut x, y, &|at| mark(area, at, s), name)?;
         }
     }
     Ok(())
@@ -510,7 +513,7 @@ where
         if pts.is_empty() {
             continue;
         }
-        let speeds = FAMILIES[4..]
+        let speeds = FAMILIES[PEERS..]
             .iter()
             .filter_map(|(family, _, color)| {
                 let peer = format!("{family}:perlin");
