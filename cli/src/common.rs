@@ -239,6 +239,7 @@ pub(crate) fn load_rib_text(
         shader_paths,
         compile,
         allow_any_input: src.allow_any_input,
+        specialize: true,
     };
     match rib_render::compile_scene(scene, path, sources, &opts) {
         Ok(cs) => {

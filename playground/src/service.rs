@@ -334,7 +334,7 @@ pub fn frame(job: &Job) -> Reply {
     let n = pts.hits.len();
     let src = render::ScenePoints {
         pts: &pts,
-        spaces: &scene,
+        uniforms: &scene,
     };
     let (inputs, uniforms) = match salt_runtime::kernel::pack(kernel, layout, &src, n) {
         Ok(v) => v,

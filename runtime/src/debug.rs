@@ -7,7 +7,7 @@
 //! pixel) and then explained here, on the interpreter, which is the oracle.
 
 use crate::interp::{Batch, Machine, Real, RunError, RunOptions, TraceEvent};
-use crate::render::{point_id, shade_interp, ScenePoints, ShadingPoints, Spaces};
+use crate::render::{point_id, shade_interp, ScenePoints, ShadingPoints, Uniforms};
 
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -43,7 +43,7 @@ impl std::error::Error for DebugError {}
 /// Traces the first sample of pixel (x, y) with the interpreter in f32.
 pub fn trace_pixel(
     kernel: &Kernel,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     (x, y): (usize, usize),
     opts: &RunOptions,
@@ -58,7 +58,10 @@ pub fn trace_pixel(
     let i = (0..pts.hits.len())
         .find(|i| pts.pixel[*i] == pixel)
         .ok_or_else(|| DebugError::NoSurface(format!("pixel ({x}, {y}) sees no surface")))?;
-    let src = ScenePoints { pts, spaces: scene };
+    let src = ScenePoints {
+        pts,
+        uniforms: scene,
+    };
     let inputs = crate::kernel::bind_all::<f32>(kernel, &src, i..i + 1)
         .map_err(|e| DebugError::Run(RunError::MissingInput(e.to_string())))?;
     let opts = RunOptions {
@@ -276,7 +279,7 @@ fn nums(v: &[f64]) -> serde_json::Value {
 /// is NaN or infinite, in raster order.
 pub fn nonfinite_pixels(
     kernel: &Kernel,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<Vec<(usize, usize)>, RunError> {

@@ -28,7 +28,7 @@ fn centre_inputs<R: Real>(
     let pts = centre_points(&scene);
     let src = ScenePoints {
         pts: &pts,
-        spaces: &scene,
+        uniforms: &scene,
     };
     bind_all::<R>(k, &src, 0..4).map_err(|e| e.to_string())
 }

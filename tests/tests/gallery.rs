@@ -29,11 +29,15 @@ pub fn compiled(name: &str) -> rib_render::CompiledScene {
 
 /// Reads and compiles the scene at `path`.
 fn compiled_at(path: &Path) -> rib_render::CompiledScene {
+    compiled_with(path, &rib_render::SceneOptions::default())
+}
+
+fn compiled_with(path: &Path, opts: &rib_render::SceneOptions) -> rib_render::CompiledScene {
     let text = std::fs::read_to_string(path).unwrap();
     let mut sources = salt_compiler::diag::SourceMap::new();
     let (scene, diags) = rib::read(&mut sources, &path.display().to_string(), &text);
     assert!(!diags.has_errors(), "{}", diags.render(&sources));
-    match rib_render::compile_scene(scene, path, sources, &rib_render::SceneOptions::default()) {
+    match rib_render::compile_scene(scene, path, sources, opts) {
         Ok(cs) => {
             assert!(!cs.warnings.has_errors());
             cs
@@ -223,4 +227,68 @@ fn a_crop_window_renders_its_part_of_the_frame() {
             assert_eq!(*p, whole.rgba[y * whole.width + x], "pixel ({x}, {y})");
         }
     }
+}
+
+/// The gallery unspecialized (`salt bench --scenes`' "off" kernels:
+/// parameter values and coordinate systems read as uniform inputs, no
+/// optimizer) renders the specialized image on every backend: the same
+/// values reach the shaders, only later. Folding computes in f64 what
+/// the unspecialized kernels compute in f32, so pixels agree to 1/255
+/// except where a sample sits on a hard edge (at most 0.1% of them; none
+/// here).
+#[test]
+fn unspecialized_kernels_render_the_specialized_images() {
+    let mut off = rib_render::SceneOptions {
+        specialize: false,
+        ..Default::default()
+    };
+    off.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
+    let (mut params, mut spaces, mut spaces_folded) = (0, 0, 0);
+    for name in ["noises", "dented", "clouds", "spots"] {
+        let path = root().join("examples").join(format!("{name}.rib"));
+        // A quarter of each side at one sample per pixel keeps this test
+        // short; every object is still in the frame.
+        let small = |mut cs: rib_render::CompiledScene| {
+            cs.scene.width /= 4;
+            cs.scene.height /= 4;
+            cs.scene.pixel_samples = (1.0, 1.0);
+            cs.world = cs.scene.world();
+            cs
+        };
+        let (on, cs) = (small(compiled_at(&path)), small(compiled_with(&path, &off)));
+        use salt_compiler::ir::InputKind;
+        let inputs = |k: &salt_compiler::ir::Kernel, param: bool| {
+            k.inputs()
+                .iter()
+                .filter(|i| matches!(i.kind, InputKind::Param(_)) == param)
+                .filter(|i| param || matches!(i.kind, InputKind::Space { .. }))
+                .count()
+        };
+        params += cs.kernels.iter().map(|k| inputs(k, true)).sum::<usize>();
+        spaces += cs.kernels.iter().map(|k| inputs(k, false)).sum::<usize>();
+        spaces_folded += on.kernels.iter().map(|k| inputs(k, false)).sum::<usize>();
+        let want = rib_render::render(&on, Backend::Interpreter)
+            .unwrap()
+            .to_rgba8();
+        let mut backends = vec![("interpreter", Backend::Interpreter), ("cpu", Backend::Cpu)];
+        backends.extend(gpu().map(|g| ("gpu", Backend::Gpu(g))));
+        for (label, backend) in backends {
+            let got = rib_render::render(&cs, backend).unwrap().to_rgba8();
+            let off_pixels = got
+                .chunks(4)
+                .zip(want.chunks(4))
+                .filter(|(a, b)| (0..4).any(|c| (a[c] as i32 - b[c] as i32).abs() > 1))
+                .count();
+            eprintln!("{name} unspecialized on the {label}: {off_pixels} pixels over 1/255");
+            assert!(
+                off_pixels * 1000 <= got.len() / 4,
+                "{name} on the {label}: {off_pixels} pixels differ by more than 1/255"
+            );
+        }
+    }
+    assert!(params >= 4, "{params} parameter inputs over the gallery");
+    assert!(
+        spaces > spaces_folded,
+        "{spaces} coordinate-system inputs unspecialized, {spaces_folded} specialized"
+    );
 }

@@ -117,7 +117,7 @@ fn conformance_values_on_the_gpu() {
         let pts = centre_points(&scene);
         let src = ScenePoints {
             pts: &pts,
-            spaces: &scene,
+            uniforms: &scene,
         };
         let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, &src, 4).unwrap();
         let ids = point_ids(&pts);

@@ -6,12 +6,12 @@
 //! are built outside the timing; the GPU figure is wall clock around
 //! upload, dispatch and readback.
 //!
-//! Specialization is measured per scene: the kernels optimized as
-//! compiled by default (`-O2`: "on") and as lowered (`-O0`: "off"), their
-//! operation counts and shading times on the same shading points. Both
-//! fold the scene's parameter values and coordinate systems as constants
-//! (Salt has no parameters-as-uniforms mode), so "off" is the optimizer
-//! off.
+//! Specialization is measured per scene: the kernels as rendering
+//! compiles them ("on": the scene's parameter values and coordinate
+//! systems folded as constants, `-O2`) and unspecialized ("off": float
+//! and triple parameter values and the coordinate systems read as
+//! uniform inputs, `-O0`, so no folding and no dead-output removal),
+//! their operation counts and shading times on the same shading points.
 
 use salt_compiler::diag::SourceMap;
 use salt_runtime::api::Backend;
@@ -74,8 +74,8 @@ fn bind_only(
 ) -> Result<(), String> {
     use rayon::prelude::*;
     use salt_runtime::kernel::{bind_all, run::batches};
-    for ((kernel, pts), spaces) in cs.kernels.iter().zip(points).zip(&cs.spaces) {
-        let src = salt_runtime::render::ScenePoints { pts, spaces };
+    for ((kernel, pts), uniforms) in cs.kernels.iter().zip(points).zip(&cs.uniforms) {
+        let src = salt_runtime::render::ScenePoints { pts, uniforms };
         batches(pts.hits.len())
             .into_par_iter()
             .try_for_each(|range| bind_all::<f32>(kernel, &src, range).map(|_| ()))
@@ -116,8 +116,11 @@ pub fn run(
         let cs =
             rib_render::compile_scene(scene, path, sources, opts).map_err(|(s, d)| d.render(&s))?;
         let compile_ms = ms(t);
+        // Specialization off: parameters and coordinate systems read as
+        // inputs, no optimizer (so no dead-output removal either).
         let mut off_opts = opts.clone();
         off_opts.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
+        off_opts.specialize = false;
         let mut sources = SourceMap::new();
         let (scene, _) = rib::read(&mut sources, &path.display().to_string(), &text);
         let off = rib_render::compile_scene(scene, path, sources, &off_opts)

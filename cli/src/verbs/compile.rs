@@ -109,7 +109,7 @@ fn explain_object(cs: &rib_render::CompiledScene, i: usize) -> String {
             }
         ));
     }
-    let mut spaces: Vec<&str> = cs.spaces[i].keys().map(String::as_str).collect();
+    let mut spaces: Vec<&str> = cs.uniforms[i].spaces.keys().map(String::as_str).collect();
     spaces.sort_unstable();
     out.push_str(&format!(
         "  coordinate systems folded as constants: {}\n",

@@ -130,7 +130,7 @@ fn debug_rib(
                     bad.extend(
                         salt_runtime::debug::nonfinite_pixels(
                             &cs.kernels[object],
-                            &cs.spaces[object],
+                            &cs.uniforms[object],
                             pts,
                             &opts,
                         )
@@ -158,7 +158,7 @@ fn debug_rib(
     );
     let t = salt_runtime::debug::trace_pixel(
         kernel,
-        &cs.spaces[object],
+        &cs.uniforms[object],
         &points[object],
         (x, y),
         &opts,

@@ -139,6 +139,11 @@ pub struct LowerOptions {
     pub texture_files: Option<TextureFiles>,
     /// How hard [`crate::ir::opt`] optimizes the kernel (`-O`).
     pub opt_level: OptLevel,
+    /// Read the float and triple parameter values a network's instances
+    /// give as uniform kernel inputs (`InputKind::Param("ROLE.NAME")`) instead of
+    /// folding them as constants: the "specialization off" kernels of
+    /// `salt bench --scenes`. Strings, matrices and arrays stay folded.
+    pub params_as_inputs: bool,
 }
 
 /// What `textureinfo()` learns of an image file, at compile time.
@@ -250,6 +255,7 @@ impl Default for LowerOptions {
             queries: SceneQueries::default_scene(256, 256),
             texture_files: None,
             opt_level: OptLevel::default(),
+            params_as_inputs: false,
         }
     }
 }
@@ -285,6 +291,9 @@ pub struct Lowered {
     pub params: Vec<ParamInfo>,
     /// What the optimizer did (`salt compile --explain`).
     pub optimization: Report,
+    /// With [`LowerOptions::params_as_inputs`], the value of each
+    /// parameter input (`InputKind::Param` name, components).
+    pub param_inputs: Vec<(String, Vec<f64>)>,
 }
 
 #[derive(Clone, Debug)]
@@ -373,6 +382,11 @@ struct Lowerer<'a> {
     shader_space: Option<[f64; 16]>,
     /// Where the scene binds the shader being lowered.
     bind_span: Option<Span>,
+    /// The role of the network's shader being lowered (`surface`,
+    /// `light2`, ...): what its parameter inputs' names start with.
+    param_role: String,
+    /// The parameter inputs made so far, with their values.
+    param_inputs: Vec<(String, Vec<f64>)>,
     /// The `--noise auto` bench table, parsed at its first use.
     auto_table: std::cell::OnceCell<Result<Vec<crate::noise::auto::Measured>, String>>,
 }
@@ -452,6 +466,7 @@ pub fn lower_program(
             kernel,
             params,
             optimization,
+            param_inputs: Vec::new(),
         }),
         diags,
     )
@@ -519,6 +534,8 @@ impl<'a> Lowerer<'a> {
             messages: HashMap::new(),
             shader_space: None,
             bind_span: None,
+            param_role: String::new(),
+            param_inputs: Vec::new(),
             auto_table: std::cell::OnceCell::new(),
         }
     }
@@ -820,6 +837,24 @@ impl<'a> Lowerer<'a> {
                     v.describe()
                 ),
             );
+            return None;
+        }
+        let ir_ty = ty.ir();
+        if self.opts.params_as_inputs && ty.array.is_none() && matches!(ir_ty, Ty::Float | Ty::Vec3)
+        {
+            // A float given for a triple is promoted, as when folded.
+            let vals = if vals.len() == 1 {
+                vec![vals[0]; width]
+            } else {
+                vals
+            };
+            let input = format!("{}.{name}", self.param_role);
+            let idx = self.b.input(InputKind::Param(input.clone()), ir_ty);
+            if !self.param_inputs.iter().any(|(n, _)| *n == input) {
+                self.param_inputs.push((input, vals));
+            }
+            let h = self.push_expr(Expr::Input(idx), span);
+            self.store(local, h);
             return None;
         }
         for i in 0..count {

@@ -21,7 +21,9 @@
 //!   `ambient()`. A point outside an `illuminate` cone gets `Cl = 0`.
 //! - A shader's `P` in a light shader is the origin of the light's shader
 //!   space (where `LightSource` placed it).
-//! - Parameter values the scene gives are constants (folded); a float
+//! - Parameter values the scene gives are constants (folded), or with
+//!   `LowerOptions::params_as_inputs` float and triple values are uniform
+//!   inputs `InputKind::Param("ROLE.NAME")` (ROLE `surface`, `light0`, ...); a float
 //!   given for a triple parameter is promoted; a missing one keeps the
 //!   shader's default. `Oi` starts as `Os`, `Ci` as black.
 //! - Message passing reads the other shaders' parameters (output or not)
@@ -77,6 +79,9 @@ pub(super) struct NetLight<'a> {
     pub inst: &'a Instance<'a>,
     /// No `illuminate` or `solar`: the light only adds to `ambient()`.
     pub ambient: bool,
+    /// `light` and its index among the network's lights (see
+    /// [`super::LowerOptions::params_as_inputs`]).
+    pub role: String,
 }
 
 /// What a segment switch saves of the lowerer.
@@ -92,6 +97,7 @@ pub(super) struct SavedSegment<'a> {
     globals: HashMap<String, Handle<Local>>,
     shader_space: Option<[f64; 16]>,
     bind_span: Option<Span>,
+    param_role: String,
 }
 
 /// The functions of a program, in order.
@@ -181,7 +187,7 @@ pub fn lower_network<'a>(
     opts: &'a super::LowerOptions,
 ) -> (Option<Lowered>, Diagnostics) {
     let mut diags = Diagnostics::default();
-    // The pipeline's segments in order, each (instance, its shader).
+    // The pipeline's segments in order, each (instance, its shader, role).
     let mut segments = Vec::new();
     for (inst, kind, role) in [
         (&net.displacement, ShaderKind::Displacement, "displacement"),
@@ -190,7 +196,7 @@ pub fn lower_network<'a>(
     ] {
         if let Some(inst) = inst {
             if let Some(def) = resolve(inst, kind, role, &mut diags) {
-                segments.push((inst, def));
+                segments.push((inst, def, role));
             }
         }
     }
@@ -202,6 +208,7 @@ pub fn lower_network<'a>(
                 funcs: program_funcs(inst.program),
                 inst,
                 ambient: !emits_light(&def.body),
+                role: format!("light{}", lights.len()),
             });
         }
     }
@@ -210,8 +217,8 @@ pub fn lower_network<'a>(
     }
     let surface = segments
         .iter()
-        .find(|(_, d)| d.kind == ShaderKind::Surface)
-        .map(|(_, d)| &d.name);
+        .find(|(_, d, _)| d.kind == ShaderKind::Surface)
+        .map(|(_, d, _)| &d.name);
     let name = surface.map_or_else(|| "network".into(), |n| n.name.clone());
     let mut lw = Lowerer::new(opts, ShaderKind::Surface, Vec::new());
     lw.network_lights = Some(lights);
@@ -221,8 +228,9 @@ pub fn lower_network<'a>(
     let at = surface.map(|n| n.span).unwrap_or_default();
     lw.global("Ci", at);
     lw.global("Oi", at);
-    for (inst, def) in segments {
+    for (inst, def, role) in segments {
         lw.switch_program(def.kind, program_funcs(inst.program), inst);
+        lw.param_role = role.to_string();
         lw.segment(def, &inst.params);
     }
     let body = lw.end_block();
@@ -230,6 +238,7 @@ pub fn lower_network<'a>(
     full.extend(body);
     lw.body = full;
     lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
+    let param_inputs = std::mem::take(&mut lw.param_inputs);
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
     kernel.set_name(name.clone());
@@ -241,6 +250,7 @@ pub fn lower_network<'a>(
             kernel,
             params: Vec::new(),
             optimization,
+            param_inputs,
         }),
         diags,
     )
@@ -283,6 +293,7 @@ impl<'a> Lowerer<'a> {
             globals: std::mem::take(&mut self.globals),
             shader_space: self.shader_space,
             bind_span: self.bind_span,
+            param_role: std::mem::take(&mut self.param_role),
         };
         self.switch_program(kind, funcs, inst);
         saved
@@ -300,6 +311,7 @@ impl<'a> Lowerer<'a> {
         self.globals = s.globals;
         self.shader_space = s.shader_space;
         self.bind_span = s.bind_span;
+        self.param_role = s.param_role;
     }
 
     /// Lowers one shader's parameters and body into the current block;
@@ -348,6 +360,7 @@ impl<'a> Lowerer<'a> {
         span: Span,
     ) -> (super::H, super::H, ParamMap) {
         let saved = self.enter_segment(ShaderKind::Light, light.funcs.clone(), light.inst);
+        self.param_role = light.role.clone();
         let origin = match self.shader_space {
             Some(m) => [m[12], m[13], m[14]],
             None => [0.0; 3],

@@ -24,7 +24,8 @@ pub trait Source: Sync {
     /// Coordinate system `name` to current (camera) space, RenderMan's
     /// row-vector convention.
     fn space(&self, name: &str) -> Option<Mat>;
-    /// Parameter `name` (evaluation kernels' coordinates).
+    /// Parameter `name`: evaluation kernels' coordinates, and the
+    /// parameter values of kernels lowered with parameters as inputs.
     fn param(&self, _name: &str, _range: Range<usize>) -> Option<Values> {
         None
     }

@@ -178,24 +178,46 @@ pub fn scene_points(
         .expect("one object")
 }
 
-/// Named coordinate systems (space-to-camera matrices) for the `space:`
-/// inputs of a kernel.
-pub trait Spaces: Sync {
+/// What a kernel reads that is the same at every point: named coordinate
+/// systems (space-to-camera matrices) for its `space:` inputs and, for a
+/// kernel lowered with its parameters as inputs
+/// (`LowerOptions::params_as_inputs`), the parameter values.
+pub trait Uniforms: Sync {
     fn space(&self, name: &str) -> Option<crate::linalg::Mat>;
+    fn param(&self, _name: &str) -> Option<&[f64]> {
+        None
+    }
 }
 
-impl Spaces for Scene {
+impl Uniforms for Scene {
     fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
         Scene::space(self, name)
     }
 }
 
-impl Spaces for std::collections::HashMap<String, crate::linalg::Mat> {
+/// One scene object's [`Uniforms`].
+#[derive(Clone, Debug, Default)]
+pub struct ObjectUniforms {
+    /// Named coordinate systems, also folded into the kernel when it was
+    /// specialized ("current" and "camera" are the identity).
+    pub spaces: std::collections::HashMap<String, crate::linalg::Mat>,
+    /// Parameter inputs' values (`Lowered::param_inputs`).
+    pub params: Vec<(String, Vec<f64>)>,
+}
+
+impl Uniforms for ObjectUniforms {
     fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
         match name {
             "current" | "camera" => Some(crate::linalg::IDENTITY),
-            _ => self.get(name).copied(),
+            _ => self.spaces.get(name).copied(),
         }
+    }
+
+    fn param(&self, name: &str) -> Option<&[f64]> {
+        self.params
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
     }
 }
 
@@ -203,7 +225,7 @@ impl Spaces for std::collections::HashMap<String, crate::linalg::Mat> {
 /// scene: the renderer's [`kernel::Source`].
 pub struct ScenePoints<'a> {
     pub pts: &'a ShadingPoints,
-    pub spaces: &'a dyn Spaces,
+    pub uniforms: &'a dyn Uniforms,
 }
 
 impl kernel::Source for ScenePoints<'_> {
@@ -257,7 +279,13 @@ impl kernel::Source for ScenePoints<'_> {
     }
 
     fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
-        self.spaces.space(name)
+        self.uniforms.space(name)
+    }
+
+    fn param(&self, name: &str, _range: Range<usize>) -> Option<Values> {
+        self.uniforms
+            .param(name)
+            .map(|v| Values::Uniform(v.to_vec()))
     }
 }
 
@@ -276,7 +304,7 @@ fn varying(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Valu
 /// image and the printf lines (pixel, text).
 pub fn shade_interp<R: Real>(
     kernel: &Kernel,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<(Image, Vec<(usize, String)>), RunError> {
@@ -295,12 +323,15 @@ pub fn shade_interp<R: Real>(
 /// frame without an image per object. Returns the printf lines.
 pub fn shade_into<R: Real>(
     kernel: &Kernel,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     opts: &RunOptions,
     rgba: &mut [[f32; 4]],
 ) -> Result<Vec<(usize, String)>, RunError> {
-    let src = ScenePoints { pts, spaces: scene };
+    let src = ScenePoints {
+        pts,
+        uniforms: scene,
+    };
     let run = kernel::run_batched::<R>(kernel, pts.hits.len(), &src, &|i| point_id(pts, i), opts)?;
     accumulate(kernel, &run.values, &run.offsets, pts, rgba);
     Ok(run
@@ -391,7 +422,7 @@ fn accumulate<V: Real>(
 pub fn shade_gpu(
     gpu: &crate::gpu::Gpu,
     kernel: &Kernel,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     budget: u32,
     textures: Option<&TextureCache>,
@@ -406,12 +437,15 @@ pub fn shade_gpu_module(
     gpu: &crate::gpu::Gpu,
     kernel: &Kernel,
     m: &GpuModule,
-    scene: &dyn Spaces,
+    scene: &dyn Uniforms,
     pts: &ShadingPoints,
     budget: u32,
     textures: Option<&TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
-    let src = ScenePoints { pts, spaces: scene };
+    let src = ScenePoints {
+        pts,
+        uniforms: scene,
+    };
     let (inputs, uniforms) = kernel::pack(kernel, &m.layout, &src, pts.hits.len())
         .map_err(|e| crate::gpu::GpuError::Unsupported(e.to_string()))?;
     let ids = point_ids(pts);

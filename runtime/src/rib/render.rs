@@ -20,7 +20,7 @@ use super::{Geometry, Object, RibScene, ShaderRef};
 use crate::api::{self, Backend};
 use crate::gpu::GpuError;
 use crate::interp::{RunError, RunOptions};
-use crate::render::{self, Image, ShadingPoints, Window, MAX_POINTS};
+use crate::render::{self, Image, ObjectUniforms, ShadingPoints, Window, MAX_POINTS};
 use crate::scene::world::World;
 use crate::texture::TextureCache;
 use salt_compiler::ast::Program;
@@ -38,7 +38,7 @@ use std::path::{Path, PathBuf};
 const GPU_LOOP_BUDGET: u32 = 1_000_000;
 
 /// Where shaders come from and how they compile.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct SceneOptions {
     /// `--shader-path` and `-I` directories, searched after the RIB's own.
     pub shader_paths: Vec<PathBuf>,
@@ -47,6 +47,21 @@ pub struct SceneOptions {
     /// Let shaders read textures by absolute names or names with `..`
     /// (by default a scene's textures stay under its folder).
     pub allow_any_input: bool,
+    /// Fold each object's parameter values and coordinate systems into
+    /// its kernel (what rendering does). `false` reads them as inputs:
+    /// the "specialization off" kernels of `salt bench --scenes`.
+    pub specialize: bool,
+}
+
+impl Default for SceneOptions {
+    fn default() -> Self {
+        SceneOptions {
+            shader_paths: Vec::new(),
+            compile: CompileOptions::default(),
+            allow_any_input: false,
+            specialize: true,
+        }
+    }
 }
 
 /// A scene ready to shade: visibility, one kernel per object, the imager.
@@ -58,8 +73,8 @@ pub struct CompiledScene {
     /// Per object, what the optimizer did to its kernel.
     pub optimizations: Vec<salt_compiler::ir::opt::Report>,
     /// Per object, its named coordinate systems (also folded into its
-    /// kernel).
-    pub spaces: Vec<HashMap<String, [f64; 16]>>,
+    /// kernel when specialized) and parameter inputs' values.
+    pub uniforms: Vec<ObjectUniforms>,
     pub imager: Option<CompiledShader>,
     /// Sources of every shader and the RIB file, for diagnostics.
     pub sources: SourceMap,
@@ -253,7 +268,7 @@ pub fn compile_scene(
     scene_spaces.extend(world.camera.spaces());
     let mut kernels = Vec::new();
     let mut optimizations = Vec::new();
-    let mut spaces = Vec::new();
+    let mut uniforms = Vec::new();
     for o in &scene.objects {
         let mut lower = opts.compile.lower.clone();
         lower.lights.clear();
@@ -262,12 +277,21 @@ pub fn compile_scene(
         lower.spaces.push(("shader".into(), o.to_camera));
         lower.queries = scene.queries(&o.attributes);
         lower.texture_files = Some(textures.files());
-        spaces.push(lower.spaces.iter().cloned().collect());
+        let spaces = lower.spaces.iter().cloned().collect();
+        if !opts.specialize {
+            // Read as inputs, bound from `uniforms` at run time.
+            lower.spaces.clear();
+            lower.params_as_inputs = true;
+        }
         let (lowered, d) = lower_network(&network(&scene, o, &lib), &lower);
         diags.extend(d);
         if let Some(l) = lowered {
             kernels.push(l.kernel);
             optimizations.push(l.optimization);
+            uniforms.push(ObjectUniforms {
+                spaces,
+                params: l.param_inputs,
+            });
         }
     }
     // Visibility models only the derivatives the kernels read.
@@ -306,7 +330,7 @@ pub fn compile_scene(
         world,
         kernels,
         optimizations,
-        spaces,
+        uniforms,
         imager,
         sources,
         warnings: diags,
@@ -615,7 +639,8 @@ fn shade_prepared(
         height: window.height(),
         rgba: vec![[0.0; 4]; window.width() * window.height()],
     };
-    for (i, ((kernel, pts), spaces)) in cs.kernels.iter().zip(points).zip(&cs.spaces).enumerate() {
+    for (i, ((kernel, pts), spaces)) in cs.kernels.iter().zip(points).zip(&cs.uniforms).enumerate()
+    {
         if pts.hits.is_empty() {
             continue;
         }
