@@ -17,6 +17,23 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(90, 90, 90),
 ];
 
+/// The series legend of every chart here, at `position`.
+fn series_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// One line: label, points, thin (a variant), color index.
 type Series = (String, Vec<(f64, f64)>, bool, usize);
 
@@ -96,13 +113,7 @@ fn lines(
             .draw_series(pts.iter().map(|p| Circle::new(*p, 2, c.filled())))
             .map_err(e)?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(e)?;
+    series_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(e)
 }
 
@@ -254,13 +265,7 @@ pub fn periods(
             .label(format!("along {name}"))
             .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 12, y + 4)], c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(e)?;
+    series_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     let n = mirror.len();
     let mut chart = ChartBuilder::on(&right)
         .caption("1D noise against its mirror image", ("sans-serif", 18))
@@ -361,13 +366,7 @@ pub fn histogram(dir: &Path, rows: &[(String, usize, Vec<usize>)]) -> Result<(),
                     PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(e)?;
+        series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     root.present().map_err(e)
 }
