@@ -112,7 +112,8 @@ pub fn visibility(
         .clone()
         .into_par_iter()
         .map(|y| {
-            let mut out = Vec::new();
+            // At most one hit per sample: no growth while tracing.
+            let mut out = Vec::with_capacity(window.columns.len() * sx * sy);
             for x in window.columns.clone() {
                 for j in 0..sy {
                     for i in 0..sx {
@@ -142,6 +143,17 @@ pub fn visibility(
             ..ShadingPoints::empty(w, h, sx * sy)
         })
         .collect();
+    let mut counts = vec![0usize; surfaces.len()];
+    for hit in rows.iter().flatten() {
+        counts[hit.0] += 1;
+    }
+    for (p, n) in per_object.iter_mut().zip(counts) {
+        p.hits.reserve_exact(n);
+        p.pixel.reserve_exact(n);
+        p.sample.reserve_exact(n);
+        p.du.reserve_exact(n);
+        p.dv.reserve_exact(n);
+    }
     for (object, pixel, sample, hit, du, dv) in rows.into_iter().flatten() {
         let p = &mut per_object[object];
         p.hits.push(hit);
