@@ -915,6 +915,7 @@ pub const INT_CONVERSION_MAX: f64 = 2147483520.0;
 /// Float to `Int` as the IR converts (`Convert`): truncation toward zero,
 /// saturating to [-2^31, 2^31 - 128] (the f32 values an i32 holds, as
 /// WGSL's `i32()` does on naga), NaN to 0.
+#[inline]
 pub fn float_to_int(x: f64) -> i32 {
     if x.is_nan() {
         0
