@@ -304,9 +304,21 @@ impl kernel::Source for ScenePoints<'_> {
 /// `field` of `hits`, its first `width` components, structure of arrays
 /// (generic, so each field's read is inlined into its loop).
 fn varying(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Values {
-    let mut out = Vec::with_capacity(width * hits.len());
-    for c in 0..width {
-        out.extend(hits.iter().map(|h| field(h)[c]));
+    let n = hits.len();
+    let mut out = vec![0.0; width * n];
+    if width == 3 {
+        // One pass over the (large) hits, writing all three rows.
+        let (x, rest) = out.split_at_mut(n);
+        let (y, z) = rest.split_at_mut(n);
+        for (((h, x), y), z) in hits.iter().zip(x).zip(y).zip(z) {
+            [*x, *y, *z] = field(h);
+        }
+    } else {
+        for c in 0..width {
+            for (h, o) in hits.iter().zip(&mut out[c * n..(c + 1) * n]) {
+                *o = field(h)[c];
+            }
+        }
     }
     Values::Varying(out)
 }
