@@ -66,8 +66,9 @@ enum Command {
         #[command(flatten)]
         src: SourceArgs,
     },
-    /// Measure every noise method's speed and accuracy: DIR/bench.csv and
-    /// the chart DIR/speed_vs_accuracy.svg/.png.
+    /// Measure every noise method's speed, accuracy and (3D) quality:
+    /// DIR/bench.csv and the charts DIR/speed_vs_accuracy.svg/.png and
+    /// DIR/speed_vs_quality.svg/.png.
     Bench {
         #[arg(long, default_value = "bench")]
         out: PathBuf,

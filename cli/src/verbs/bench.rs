@@ -87,9 +87,14 @@ pub(crate) fn run(
     }
     match bench::chart::write(out, &rows, dims) {
         Ok(()) => eprintln!(
-            "wrote {0}/bench.csv ({1} rows), {0}/speed_vs_accuracy.svg and .png",
+            "wrote {0}/bench.csv ({1} rows), {0}/speed_vs_accuracy.svg and .png{2}",
             out.display(),
-            rows.len()
+            rows.len(),
+            if dims.contains(&3) {
+                format!(", {}/speed_vs_quality.svg and .png", out.display())
+            } else {
+                String::new()
+            }
         ),
         Err(e) => eprintln!(
             "wrote {}/bench.csv ({} rows); no chart: {e}",
