@@ -1,8 +1,9 @@
 //! The connection step (compiler/src/lower/network.rs): one test per rule,
 //! each a tiny RIB scene (an orthographic camera looking at a plane at
 //! depth 5, 2x2 pixels, one sample) whose pixel holds the value the rule
-//! decides, on both backends; then the scene rules shaders see (shader
-//! lookup, named spaces, sides, mesh normals).
+//! decides, on both backends, and the same unspecialized (parameter
+//! values and spaces read as inputs); then the scene rules shaders see
+//! (shader lookup, named spaces, sides, mesh normals).
 
 use salt_runtime::api::Backend;
 use salt_runtime::rib::{self, render as rib_render};
@@ -55,6 +56,24 @@ fn pixel_with_options(
                 "{test}: GPU {on_gpu:?} vs interpreter {interp:?}"
             );
         }
+    }
+    // Unspecialized (parameter values and spaces read as inputs, -O0),
+    // every rule gives the same pixel.
+    let mut off = rib_render::SceneOptions {
+        specialize: false,
+        ..Default::default()
+    };
+    off.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (scene, _) = rib::read(&mut sources, &path.display().to_string(), &rib_text);
+    let cs = rib_render::compile_scene(scene, &path, sources, &off)
+        .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+    let unspecialized = rib_render::render(&cs, Backend::Interpreter).unwrap().rgba[0];
+    for c in 0..4 {
+        assert!(
+            (unspecialized[c] - interp[c]).abs() <= 1e-5 * interp[c].abs().max(1.0),
+            "{test}: unspecialized {unspecialized:?} vs specialized {interp:?}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
     interp

@@ -229,7 +229,8 @@ fn a_crop_window_renders_its_part_of_the_frame() {
     }
 }
 
-/// The gallery unspecialized (`salt bench --scenes`' "off" kernels:
+/// The gallery and the classic-style scenes unspecialized (`salt bench
+/// --scenes`' "off" kernels:
 /// parameter values and coordinate systems read as uniform inputs, no
 /// optimizer) renders the specialized image on every backend: the same
 /// values reach the shaders, only later. Folding computes in f64 what
@@ -244,8 +245,12 @@ fn unspecialized_kernels_render_the_specialized_images() {
     };
     off.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
     let (mut params, mut spaces, mut spaces_folded) = (0, 0, 0);
-    for name in ["noises", "dented", "clouds", "spots"] {
-        let path = root().join("examples").join(format!("{name}.rib"));
+    let gallery = ["noises", "dented", "clouds", "spots"].map(|n| format!("examples/{n}.rib"));
+    let classic =
+        ["patches", "nurbs_subdiv", "points_curves"].map(|n| format!("tests/rib/classic/{n}.rib"));
+    for file in gallery.iter().chain(&classic) {
+        let path = root().join(file);
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         // A quarter of each side at one sample per pixel keeps this test
         // short; every object is still in the frame.
         let small = |mut cs: rib_render::CompiledScene| {
