@@ -68,12 +68,16 @@ fn pixel_with_options(
     let (scene, _) = rib::read(&mut sources, &path.display().to_string(), &rib_text);
     let cs = rib_render::compile_scene(scene, &path, sources, &off)
         .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
-    let unspecialized = rib_render::render(&cs, Backend::Interpreter).unwrap().rgba[0];
-    for c in 0..4 {
-        assert!(
-            (unspecialized[c] - interp[c]).abs() <= 1e-5 * interp[c].abs().max(1.0),
-            "{test}: unspecialized {unspecialized:?} vs specialized {interp:?}"
-        );
+    let mut backends = vec![("interpreter", Backend::Interpreter), ("cpu", Backend::Cpu)];
+    backends.extend(gpu().map(|g| ("gpu", Backend::Gpu(g))));
+    for (label, backend) in backends {
+        let unspecialized = rib_render::render(&cs, backend).unwrap().rgba[0];
+        for c in 0..4 {
+            assert!(
+                (unspecialized[c] - interp[c]).abs() <= 1e-5 * interp[c].abs().max(1.0),
+                "{test}: unspecialized on the {label} {unspecialized:?} vs specialized {interp:?}"
+            );
+        }
     }
     std::fs::remove_dir_all(&dir).ok();
     interp

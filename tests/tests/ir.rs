@@ -328,7 +328,7 @@ fn parse_errors_name_their_line() {
 /// Unrolling stops at its limit: a loop of 16 constant trips unrolls at
 /// `-O2` (and its sum then folds to a constant), one of 17 stays a loop;
 /// at both sizes the optimized kernel computes the `-O0` kernel's bits on
-/// the interpreter and the CPU backend.
+/// the interpreter and the CPU backend, and its values on the GPU.
 #[test]
 fn unrolling_stops_after_sixteen_trips() {
     use salt_compiler::ir::opt::OptLevel;
@@ -363,6 +363,19 @@ fn unrolling_stops_after_sixteen_trips() {
                     b.map(f32::to_bits),
                     "{trips} trips, point {i}"
                 );
+            }
+        }
+        // The GPU within f32 rounding of the sum.
+        if let Some(g) = gpu() {
+            let got = run(&optimized, &pts, Backend::Gpu(g)).unwrap();
+            for i in 0..n {
+                let (a, b) = (want.triple("Ci", i).unwrap(), got.triple("Ci", i).unwrap());
+                for c in 0..3 {
+                    assert!(
+                        (a[c] - b[c]).abs() <= 1e-5 * a[c].abs().max(1.0),
+                        "{trips} trips, point {i}: GPU {b:?} vs {a:?}"
+                    );
+                }
             }
         }
     }

@@ -359,7 +359,8 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
             bench(&OpenSimplex::new(0), pts, runs, at),
         ),
     ];
-    let row_on = |device: &str, name: &str, driver: &str, t: (f64, f64, f64)| Row {
+    let quality_of = |name: &str| (dim == 3).then(|| peer_quality(name)).flatten();
+    let row_on = |device: &str, name: &str, driver: &str, t: (f64, f64, f64), quality| Row {
         method: name.into(),
         dim,
         backend: "native",
@@ -376,21 +377,26 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
         alu_unoptimized: 0,
         table_lookups: 0,
         texture_fetches: 0,
-        quality: (dim == 3).then(|| peer_quality(name)).flatten(),
+        quality,
     };
     let mut rows: Vec<Row> = timed
         .into_iter()
-        .map(|(name, t)| row_on(cpu, name, "noise 0.9 (f64)", t))
+        .map(|(name, t)| row_on(cpu, name, "noise 0.9 (f64)", t, quality_of(name)))
         .collect();
     if dim <= 3 {
         // All cores, and one (the per-core figure beside the CPU
-        // backend's one-thread rows).
+        // backend's one-thread rows), with each noise's quality measured
+        // once.
         let driver = "fastnoise-lite 1.1.1 (f32)";
+        let mut measured = Vec::new();
         for (name, t) in fastnoise_lite_peers(dim, pts, runs) {
-            rows.push(row_on(cpu, name, driver, t));
+            let quality = quality_of(name);
+            measured.push((name, quality));
+            rows.push(row_on(cpu, name, driver, t, quality));
         }
         for (name, t) in single_thread().install(|| fastnoise_lite_peers(dim, pts, runs)) {
-            rows.push(row_on(ONE_THREAD, name, driver, t));
+            let quality = measured.iter().find(|m| m.0 == name).and_then(|m| m.1);
+            rows.push(row_on(ONE_THREAD, name, driver, t, quality));
         }
     }
     rows

@@ -836,20 +836,7 @@ impl Kernel {
 
     /// Whether the kernel has a `printf` (which only the interpreter runs).
     pub fn uses_printf(&self) -> bool {
-        fn any(b: &Block) -> bool {
-            b.iter().any(|s| match s {
-                Stmt::Printf { .. } => true,
-                Stmt::If { accept, reject, .. } => any(accept) || any(reject),
-                Stmt::Loop { body, continuing } => any(body) || any(continuing),
-                Stmt::Emit(..)
-                | Stmt::Store { .. }
-                | Stmt::StoreElem { .. }
-                | Stmt::Break
-                | Stmt::Continue
-                | Stmt::Fail { .. } => false,
-            })
-        }
-        any(&self.body)
+        any_stmt(&self.body, &|s| matches!(s, Stmt::Printf { .. }))
     }
 
     /// Whether the kernel or one of its helpers reads the point's id
@@ -864,21 +851,13 @@ impl Kernel {
     /// a loop (bounded by the iteration budget) or a `Fail`. The GPU binds
     /// and reads back `status` only then.
     pub fn can_stop(&self) -> bool {
-        fn any(b: &Block) -> bool {
-            b.iter().any(|s| match s {
-                Stmt::Loop { .. } | Stmt::Fail { .. } => true,
-                Stmt::If { accept, reject, .. } => any(accept) || any(reject),
-                Stmt::Emit(..)
-                | Stmt::Store { .. }
-                | Stmt::StoreElem { .. }
-                | Stmt::Break
-                | Stmt::Continue
-                | Stmt::Printf { .. } => false,
-            })
-        }
         std::iter::once(self)
             .chain(self.functions.iter().map(|f| &f.body))
-            .any(|k| any(&k.body))
+            .any(|k| {
+                any_stmt(&k.body, &|s| {
+                    matches!(s, Stmt::Loop { .. } | Stmt::Fail { .. })
+                })
+            })
     }
 
     /// Number of statements in the kernel, nested blocks included.
@@ -900,6 +879,23 @@ impl Kernel {
         }
         count(&self.body)
     }
+}
+
+/// Whether `b` or a block nested in it has a statement `f` holds for.
+fn any_stmt(b: &Block, f: &impl Fn(&Stmt) -> bool) -> bool {
+    b.iter().any(|s| {
+        f(s) || match s {
+            Stmt::If { accept, reject, .. } => any_stmt(accept, f) || any_stmt(reject, f),
+            Stmt::Loop { body, continuing } => any_stmt(body, f) || any_stmt(continuing, f),
+            Stmt::Emit(..)
+            | Stmt::Store { .. }
+            | Stmt::StoreElem { .. }
+            | Stmt::Break
+            | Stmt::Continue
+            | Stmt::Printf { .. }
+            | Stmt::Fail { .. } => false,
+        }
+    })
 }
 
 /// A kernel shows as its textual IR.

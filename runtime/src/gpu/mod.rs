@@ -645,9 +645,9 @@ impl Gpu {
             None => Vec::new(),
         };
         // The first point's failure, if any; a loop past the budget.
-        let failures = k.failures();
         if let Some(&code) = status.iter().take(n).find(|s| **s >= wgsl::FAIL_STATUS) {
-            let (message, span) = failures
+            let (message, span) = k
+                .failures()
                 .get((code - wgsl::FAIL_STATUS) as usize)
                 .cloned()
                 .unwrap_or_else(|| {
