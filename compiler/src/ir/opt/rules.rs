@@ -64,6 +64,14 @@ pub(super) fn rewrite(
 ) -> Option<(Rewrite, &'static str)> {
     use Rewrite::{New, Use};
     let same = |b: &Builder, h: H| b.ty(h) == ty;
+    if ty == Ty::Vec3 {
+        if let Some(scalar) = of_splats(b, e, span) {
+            return Some((
+                New(Expr::Splat(scalar, Ty::Vec3)),
+                "component-wise operation of splats",
+            ));
+        }
+    }
     match *e {
         Expr::Binary(op, x, y) if b.ty(x) == Ty::Int && ty == Ty::Int => {
             int_rule(b, op, x, y, span)
@@ -187,6 +195,46 @@ pub(super) fn rewrite(
         Expr::Table(t, index) => table_index(b, t, index),
         _ => None,
     }
+}
+
+/// `op(splat a, splat b)` as the float `op(a, b)`, built, when `e` is a
+/// component-wise triple operation whose triple operands are all splats
+/// (a float operand, as in `v * f`, counts as its own splat): every
+/// component computes the same value from the same operands, so the
+/// value is computed once and splatted (specular's `pow` of a splatted
+/// cosine, `1 - t` in `mix`).
+fn of_splats(b: &mut Builder, e: &Expr, span: Span) -> Option<H> {
+    let scalar = |b: &Builder, h: H| match b.ty(h) {
+        Ty::Float => Some(h),
+        Ty::Vec3 => match *b.expr(h) {
+            Expr::Splat(a, Ty::Vec3) if b.ty(a) == Ty::Float => Some(a),
+            _ => None,
+        },
+        Ty::Int | Ty::Bool | Ty::Mat4 | Ty::Str => None,
+    };
+    let op = match e {
+        Expr::Binary(
+            op @ (BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div | BinaryOp::Mod),
+            x,
+            y,
+        ) => Expr::Binary(*op, scalar(b, *x)?, scalar(b, *y)?),
+        Expr::Unary(UnaryOp::Neg, x) => Expr::Unary(UnaryOp::Neg, scalar(b, *x)?),
+        Expr::Math(f, args) if !matches!(f, MathFn::Dot | MathFn::Cross | MathFn::Length) => {
+            let args = args.iter().map(|a| scalar(b, *a)).collect::<Option<Vec<H>>>()?;
+            Expr::Math(*f, args)
+        }
+        Expr::Select {
+            cond,
+            accept,
+            reject,
+        } if b.ty(*cond) == Ty::Bool => Expr::Select {
+            cond: *cond,
+            accept: scalar(b, *accept)?,
+            reject: scalar(b, *reject)?,
+        },
+        _ => return None,
+    };
+    Some(b.push(op, span))
 }
 
 /// `(p, a, bit)` when `x` is `p == a` and `y` is `p == a ^ bit` (or the
