@@ -784,18 +784,28 @@ impl crate::kernel::Source for FramePixels<'_> {
         range: std::ops::Range<usize>,
     ) -> Option<crate::kernel::Values> {
         let pixels = &self.rgba[range.clone()];
-        let component: &dyn Fn(usize, usize) -> f32 = match name {
-            "Ci" => &|p, c| pixels[p][c],
-            "Oi" | "alpha" => &|p, _| pixels[p][3],
-            "P" | "Ps" => &|p, c| {
-                let (x, y) = self.window.position(range.start + p);
-                [x as f32 + 0.5, y as f32 + 0.5, 0.0][c]
-            },
+        let mut values = Vec::with_capacity(width * pixels.len());
+        match name {
+            "Ci" => {
+                for c in 0..width {
+                    values.extend(pixels.iter().map(|p| f64::from(p[c])));
+                }
+            }
+            "Oi" | "alpha" => {
+                for _ in 0..width {
+                    values.extend(pixels.iter().map(|p| f64::from(p[3])));
+                }
+            }
+            "P" | "Ps" => {
+                for c in 0..width {
+                    values.extend(range.clone().map(|i| {
+                        let (x, y) = self.window.position(i);
+                        [x as f64 + 0.5, y as f64 + 0.5, 0.0][c]
+                    }));
+                }
+            }
             _ => return None,
-        };
-        let values = (0..width)
-            .flat_map(|c| (0..pixels.len()).map(move |p| f64::from(component(p, c))))
-            .collect();
+        }
         Some(crate::kernel::Values::Varying(values))
     }
 

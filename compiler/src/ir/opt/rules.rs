@@ -220,7 +220,10 @@ fn of_splats(b: &mut Builder, e: &Expr, span: Span) -> Option<H> {
         ) => Expr::Binary(*op, scalar(b, *x)?, scalar(b, *y)?),
         Expr::Unary(UnaryOp::Neg, x) => Expr::Unary(UnaryOp::Neg, scalar(b, *x)?),
         Expr::Math(f, args) if !matches!(f, MathFn::Dot | MathFn::Cross | MathFn::Length) => {
-            let args = args.iter().map(|a| scalar(b, *a)).collect::<Option<Vec<H>>>()?;
+            let args = args
+                .iter()
+                .map(|a| scalar(b, *a))
+                .collect::<Option<Vec<H>>>()?;
             Expr::Math(*f, args)
         }
         Expr::Select {
