@@ -17,6 +17,8 @@
 //!   iterations are tried on a copy of the pass's state, which is kept
 //!   only when every exit test folds within [`MAX_UNROLLED_TRIPS`] and
 //!   the copies stay under [`MAX_UNROLLED_EXPRS`] expressions.
+//! - At -O2 a loop that stays a loop has its loop-invariant expressions
+//!   ([`loop_invariants`]) computed once before it.
 
 use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
@@ -50,6 +52,7 @@ pub(super) fn run(
         known: HashMap::new(),
         counts,
         unroll: merge,
+        hoisted: HashSet::new(),
     };
     s.block(&body);
     let result = result.map(|r| s.m(r));
@@ -63,8 +66,12 @@ struct Simplify<'a, 'c> {
     /// The value each (non-array) local holds here, where known.
     known: HashMap<Handle<Local>, H>,
     counts: &'c mut Counts,
-    /// Unroll loops of a constant trip count (-O2).
+    /// Unroll loops of a constant trip count and hoist loop-invariant
+    /// expressions (-O2).
     unroll: bool,
+    /// Expressions of a loop computed before it (their emits in the loop
+    /// are skipped).
+    hoisted: HashSet<H>,
 }
 
 impl Simplify<'_, '_> {
@@ -135,7 +142,10 @@ impl Simplify<'_, '_> {
             match s {
                 Stmt::Emit(start, end) => {
                     for i in *start..*end {
-                        self.expr(Handle::new(i as usize));
+                        let h = Handle::new(i as usize);
+                        if !self.hoisted.contains(&h) {
+                            self.expr(h);
+                        }
                     }
                 }
                 Stmt::Store { local, value } => {
@@ -200,6 +210,9 @@ impl Simplify<'_, '_> {
                     if self.unroll && self.try_unroll(body, continuing) {
                         continue;
                     }
+                    if self.unroll {
+                        self.hoist(&[body, continuing]);
+                    }
                     self.forget(&[body, continuing]);
                     let entry = self.known.clone();
                     self.b.begin_block();
@@ -225,6 +238,25 @@ impl Simplify<'_, '_> {
         }
     }
 
+    /// Computes before a loop the expressions of its `blocks` that every
+    /// iteration computes alike ([`loop_invariants`]), so the loop reads
+    /// them. Every expression is pure and total (a division by zero is
+    /// 0, a table index wraps), so one computed where an `if` inside the
+    /// loop would have skipped it changes no result.
+    fn hoist(&mut self, blocks: &[&Block]) {
+        for h in loop_invariants(self.old, self.b.kernel(), blocks) {
+            let free = matches!(
+                self.old[h].expr,
+                Expr::Float(_) | Expr::Int(_) | Expr::Bool(_) | Expr::Str(_) | Expr::Input(_)
+            );
+            self.expr(h);
+            self.hoisted.insert(h);
+            if !free {
+                self.counts.add("loop-invariant expression hoisted");
+            }
+        }
+    }
+
     /// Unrolls `loop { body } continuing { continuing }` when its trip
     /// count is a constant: the iterations are simplified on a copy of
     /// this pass's state, adopted when every exit test folded. Returns
@@ -244,6 +276,7 @@ impl Simplify<'_, '_> {
             known: self.known.clone(),
             counts: &mut counts,
             unroll: true,
+            hoisted: self.hoisted.clone(),
         };
         let start = copy.b.kernel().exprs().len();
         let mut trips = 0;
@@ -261,13 +294,78 @@ impl Simplify<'_, '_> {
                 return false;
             }
         }
-        let (b, map, known) = (copy.b, copy.map, copy.known);
+        let (b, map, known, hoisted) = (copy.b, copy.map, copy.known, copy.hoisted);
         self.b = b;
         self.map = map;
         self.known = known;
+        self.hoisted = hoisted;
         self.counts.merge(&counts);
         self.counts.add("loop of a constant trip count unrolled");
         true
+    }
+}
+
+/// The expressions emitted in a loop's `blocks` (nested blocks
+/// included) whose value is the same in every iteration: no load of a
+/// local the loop stores, no derivative (its value depends on which
+/// lanes run it), no call of a helper that can stop (its loop budget
+/// error must come only where the call runs), and every operand computed
+/// before the loop or itself invariant. In handle order, operands first.
+fn loop_invariants(old: &Arena<Expression>, k: &Kernel, blocks: &[&Block]) -> Vec<H> {
+    let mut stores = Vec::new();
+    let mut inside = Vec::new();
+    for b in blocks {
+        super::super::stores_in(b, &mut stores);
+        emitted_in(b, &mut inside);
+    }
+    let stored: HashSet<Handle<Local>> = stores.into_iter().map(|(l, _)| l).collect();
+    let emitted: HashSet<H> = inside.iter().copied().collect();
+    inside.sort_by_key(|h| h.index());
+    let mut invariant = HashSet::new();
+    for h in inside {
+        let e = &old[h].expr;
+        let movable = match e {
+            Expr::Load(l) | Expr::LoadElem(l, _) => !stored.contains(l),
+            Expr::Deriv { .. } => false,
+            Expr::Call(f, _) => k
+                .functions()
+                .get(*f as usize)
+                .is_some_and(|f| !f.body.can_stop()),
+            _ => true,
+        };
+        if movable
+            && e.operands()
+                .iter()
+                .all(|o| !emitted.contains(o) || invariant.contains(o))
+        {
+            invariant.insert(h);
+        }
+    }
+    let mut out: Vec<H> = invariant.into_iter().collect();
+    out.sort_by_key(|h| h.index());
+    out
+}
+
+/// The expressions `b`'s emits compute, nested blocks included.
+fn emitted_in(b: &[Stmt], out: &mut Vec<H>) {
+    for s in b {
+        match s {
+            Stmt::Emit(start, end) => out.extend((*start..*end).map(|i| Handle::new(i as usize))),
+            Stmt::If { accept, reject, .. } => {
+                emitted_in(accept, out);
+                emitted_in(reject, out);
+            }
+            Stmt::Loop { body, continuing } => {
+                emitted_in(body, out);
+                emitted_in(continuing, out);
+            }
+            Stmt::Store { .. }
+            | Stmt::StoreElem { .. }
+            | Stmt::Break
+            | Stmt::Continue
+            | Stmt::Printf { .. }
+            | Stmt::Fail { .. } => {}
+        }
     }
 }
 
