@@ -34,27 +34,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     v_i = 0f;
     v_sum = 0f;
     loop {
-        let _e21 = salt_iterations;
-        let _e23 = (_e21 + 1u);
-        salt_iterations = _e23;
-        let _e26 = info.budget;
-        if (_e23 > _e26) {
-            let _e30 = point;
-            status[_e30] = 1u;
+        let _e24 = salt_iterations;
+        let _e26 = (_e24 + 1u);
+        salt_iterations = _e26;
+        let _e29 = info.budget;
+        if (_e26 > _e29) {
+            let _e33 = point;
+            status[_e33] = 1u;
             break;
         }
-        let _e34 = v_i;
-        if !((_e34 < 4f)) {
+        let _e37 = v_i;
+        if !((_e37 < 4f)) {
             break;
         }
-        if (_e34 == 2f) {
+        if (_e37 == 2f) {
             continue;
         }
-        let _e41 = v_sum;
-        v_sum = (_e41 + _e34);
+        let _e42 = v_sum;
+        v_sum = (_e42 + _e37);
         continuing {
-            let _e45 = v_i;
-            v_i = (_e45 + 1f);
+            let _e46 = v_i;
+            v_i = (_e46 + 1f);
         }
     }
     let _e50 = v_sum;

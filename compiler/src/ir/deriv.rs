@@ -175,10 +175,18 @@ impl<'a> Rewriter<'a> {
                         reject,
                     });
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body,
+                    continuing,
+                    span,
+                } => {
                     let body = self.sub_block(body);
                     let continuing = self.sub_block(continuing);
-                    self.b.stmt(Stmt::Loop { body, continuing });
+                    self.b.stmt(Stmt::Loop {
+                        body,
+                        continuing,
+                        span: *span,
+                    });
                 }
                 Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
                     if let Some(s) = s.map_leaf(|h| self.m(h)) {

@@ -564,10 +564,12 @@ pub enum Stmt {
         reject: Block,
     },
     /// Runs `body`, then `continuing`, until a `Break`. `Continue` jumps to
-    /// `continuing`.
+    /// `continuing`. `span` is where the loop's diagnostics point (the
+    /// loop budget error): its condition, or the loop statement.
     Loop {
         body: Block,
         continuing: Block,
+        span: Span,
     },
     Break,
     Continue,
@@ -625,7 +627,9 @@ pub fn stores_in(b: &Block, out: &mut Vec<(Handle<Local>, Handle<Expression>)>) 
                 stores_in(accept, out);
                 stores_in(reject, out);
             }
-            Stmt::Loop { body, continuing } => {
+            Stmt::Loop {
+                body, continuing, ..
+            } => {
                 stores_in(body, out);
                 stores_in(continuing, out);
             }
@@ -816,7 +820,9 @@ impl Kernel {
                         walk(k, accept, out);
                         walk(k, reject, out);
                     }
-                    Stmt::Loop { body, continuing } => {
+                    Stmt::Loop {
+                        body, continuing, ..
+                    } => {
                         walk(k, body, out);
                         walk(k, continuing, out);
                     }
@@ -866,7 +872,9 @@ impl Kernel {
             b.iter()
                 .map(|s| match s {
                     Stmt::If { accept, reject, .. } => 1 + count(accept) + count(reject),
-                    Stmt::Loop { body, continuing } => 1 + count(body) + count(continuing),
+                    Stmt::Loop {
+                        body, continuing, ..
+                    } => 1 + count(body) + count(continuing),
                     Stmt::Emit(..)
                     | Stmt::Store { .. }
                     | Stmt::StoreElem { .. }
@@ -886,7 +894,9 @@ fn any_stmt(b: &Block, f: &impl Fn(&Stmt) -> bool) -> bool {
     b.iter().any(|s| {
         f(s) || match s {
             Stmt::If { accept, reject, .. } => any_stmt(accept, f) || any_stmt(reject, f),
-            Stmt::Loop { body, continuing } => any_stmt(body, f) || any_stmt(continuing, f),
+            Stmt::Loop {
+                body, continuing, ..
+            } => any_stmt(body, f) || any_stmt(continuing, f),
             Stmt::Emit(..)
             | Stmt::Store { .. }
             | Stmt::StoreElem { .. }

@@ -480,7 +480,11 @@ impl Parser {
                     } else {
                         Vec::new()
                     };
-                    out.push(Stmt::Loop { body, continuing });
+                    out.push(Stmt::Loop {
+                        body,
+                        continuing,
+                        span: Span::default(),
+                    });
                 }
                 "break" => out.push(Stmt::Break),
                 "continue" => out.push(Stmt::Continue),

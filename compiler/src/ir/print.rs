@@ -230,7 +230,9 @@ fn block(k: &Kernel, b: &Block, depth: usize, out: &mut String) {
                 }
                 let _ = writeln!(out, "{pad}}}");
             }
-            Stmt::Loop { body, continuing } => {
+            Stmt::Loop {
+                body, continuing, ..
+            } => {
                 let _ = writeln!(out, "{pad}loop {{");
                 block(k, body, depth + 1, out);
                 if !continuing.is_empty() {

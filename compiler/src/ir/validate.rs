@@ -415,7 +415,9 @@ impl<'k> Checker<'k> {
                 self.block(accept)?;
                 self.block(reject)?;
             }
-            Stmt::Loop { body, continuing } => {
+            Stmt::Loop {
+                body, continuing, ..
+            } => {
                 self.loops += 1;
                 // `continuing` runs in the body's scope (as in naga).
                 self.open.push(Vec::new());
@@ -742,6 +744,7 @@ mod tests {
             vec![Stmt::Loop {
                 body: vec![Stmt::Break],
                 continuing: vec![],
+                span: Span::default(),
             }],
         );
         assert_eq!(validate(&k, Stage::Final), Ok(()));

@@ -1038,6 +1038,8 @@ impl<'a> Lowerer<'a> {
             self.push_stmt(Stmt::Loop {
                 body: b,
                 continuing: Vec::new(),
+                // One trip at most: the loop budget never stops it.
+                span: crate::diag::Span::default(),
             });
         }
         let frame = self.frames.pop().expect("frame");

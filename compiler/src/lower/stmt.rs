@@ -151,14 +151,17 @@ impl<'a> Lowerer<'a> {
             S::If {
                 arms, otherwise, ..
             } => self.if_chain(arms, otherwise.as_deref()),
-            S::While { cond, body, .. } => self.loop_stmt(None, Some(cond), None, body),
+            S::While {
+                cond, body, span, ..
+            } => self.loop_stmt(None, Some(cond), None, body, *span),
             S::For {
                 init,
                 cond,
                 step,
                 body,
+                span,
                 ..
-            } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body),
+            } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body, *span),
             S::Break { levels, span } | S::Continue { levels, span } => {
                 let is_continue = matches!(s, S::Continue { .. });
                 let n = levels.unwrap_or(1.0);
@@ -359,6 +362,7 @@ impl<'a> Lowerer<'a> {
         cond: Option<&'a ast::Expr>,
         step: Option<&'a ast::Expr>,
         body: &'a S,
+        span: Span,
     ) {
         if let Some(i) = init {
             self.expr(i, None);
@@ -389,7 +393,8 @@ impl<'a> Lowerer<'a> {
             self.expr(s, None);
         }
         let continuing = self.end_block();
-        self.close_loop(b, continuing);
+        // The loop's diagnostics point at its condition, else at it.
+        self.close_loop(b, continuing, cond.map_or(span, |c| c.span));
     }
 
     fn return_stmt(&mut self, value: Option<&'a ast::Expr>, span: Span) {
@@ -675,7 +680,7 @@ impl<'a> Lowerer<'a> {
         let next = self.push_expr(Expr::Binary(BinaryOp::Add, i2, one), span);
         self.store(counter, next);
         let continuing = self.end_block();
-        self.close_loop(b, continuing);
+        self.close_loop(b, continuing, span);
     }
 
     /// Stores `L` and `Cl` of scene light `i` (of `lights`), chosen by a
@@ -727,8 +732,12 @@ impl<'a> Lowerer<'a> {
 
     /// Emits a loop whose frame is on top and pops the frame (continuing a
     /// multi-level jump that went through it).
-    fn close_loop(&mut self, body: crate::ir::Block, continuing: crate::ir::Block) {
-        self.push_stmt(Stmt::Loop { body, continuing });
+    fn close_loop(&mut self, body: crate::ir::Block, continuing: crate::ir::Block, span: Span) {
+        self.push_stmt(Stmt::Loop {
+            body,
+            continuing,
+            span,
+        });
         let frame = self.frames.pop().expect("frame");
         if frame.needs_check {
             self.after_loop_check();

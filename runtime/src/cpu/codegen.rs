@@ -907,11 +907,15 @@ impl<'a, 'f> Gen<'a, 'f> {
                 self.b.ins().jump(merge, &[]);
                 self.b.switch_to_block(merge);
             }
-            Stmt::Loop { body, continuing } if self.four() => {
+            Stmt::Loop {
+                body,
+                continuing,
+                span,
+            } if self.four() => {
                 // While any lane runs: the body under the running lanes,
                 // then `continuing` under them and the lanes that
                 // continued; the lanes that broke run on after the loop.
-                let site = self.unit.site(Site::Loop(self.loop_span(body)));
+                let site = self.unit.site(Site::Loop(*span));
                 let broke = self.b.declare_var(types::I32X4);
                 let continued = self.b.declare_var(types::I32X4);
                 let none = self.iconst(0);
@@ -944,8 +948,12 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let out = self.b.use_var(broke);
                 self.set_lanes(out)?;
             }
-            Stmt::Loop { body, continuing } => {
-                let site = self.unit.site(Site::Loop(self.loop_span(body)));
+            Stmt::Loop {
+                body,
+                continuing,
+                span,
+            } => {
+                let site = self.unit.site(Site::Loop(*span));
                 let (head, cont, exit) = (
                     self.b.create_block(),
                     self.b.create_block(),
@@ -1010,16 +1018,6 @@ impl<'a, 'f> Gen<'a, 'f> {
             Stmt::Printf { .. } => {}
         }
         Ok(())
-    }
-
-    /// The interpreter's span for a loop: its body's first expression.
-    fn loop_span(&self, body: &Block) -> Span {
-        body.iter()
-            .find_map(|s| match s {
-                Stmt::Emit(a, _) => Some(self.k.exprs().span(Handle::new(*a as usize))),
-                _ => None,
-            })
-            .unwrap_or_default()
     }
 
     /// One more iteration of the point's budget; past it, the loop's

@@ -402,7 +402,11 @@ impl<'k, R: Real> Machine<'k, R> {
                         mask[i] = m1[i] || m2[i];
                     }
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body,
+                    continuing,
+                    span,
+                } => {
                     let n = self.n;
                     self.loops.push(LoopState {
                         broke: vec![false; n],
@@ -419,7 +423,7 @@ impl<'k, R: Real> Machine<'k, R> {
                         if self.iterations > self.opts.max_loop_iterations {
                             self.loops.pop();
                             return Err(RunError::EndlessLoop {
-                                span: self.loop_span(body),
+                                span: *span,
                                 limit: self.opts.max_loop_iterations,
                             });
                         }
@@ -438,7 +442,7 @@ impl<'k, R: Real> Machine<'k, R> {
                     let st = self.loops.pop().expect("loop");
                     if self.opts.trace && mask[0] {
                         self.trace.push(TraceEvent::Loop {
-                            span: self.loop_span(body),
+                            span: *span,
                             iterations: lane0,
                         });
                     }
@@ -525,18 +529,6 @@ impl<'k, R: Real> Machine<'k, R> {
                 value: v,
             });
         }
-    }
-
-    fn loop_span(&self, body: &Block) -> Span {
-        for s in body {
-            if let Stmt::Emit(a, _) = s {
-                return self
-                    .k
-                    .exprs()
-                    .span(salt_compiler::ir::Handle::new(*a as usize));
-            }
-        }
-        Span::default()
     }
 
     fn store(&mut self, local: usize, index: Option<usize>, value: usize, mask: &[bool]) {

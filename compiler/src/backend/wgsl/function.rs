@@ -246,7 +246,9 @@ impl<'k> FnBuilder<'k> {
                         reject: r,
                     });
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body, continuing, ..
+                } => {
                     // Bounded: every iteration of every loop counts against
                     // one budget per point, and a loop past it stops
                     // (flagging `status`), so no loop nest can hang the GPU.

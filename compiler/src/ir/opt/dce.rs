@@ -53,7 +53,9 @@ fn overwritten(k: &Kernel, b: &Block, out: &mut HashSet<*const Stmt>) {
                 overwritten(k, reject, out);
                 pending.clear();
             }
-            Stmt::Loop { body, continuing } => {
+            Stmt::Loop {
+                body, continuing, ..
+            } => {
                 overwritten(k, body, out);
                 overwritten(k, continuing, out);
                 pending.clear();
@@ -117,7 +119,9 @@ impl Liveness<'_> {
                         self.roots(reject);
                     }
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body, continuing, ..
+                } => {
                     self.roots(body);
                     self.roots(continuing);
                 }
@@ -268,7 +272,11 @@ impl Rebuild<'_, '_> {
                         reject: r,
                     });
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body,
+                    continuing,
+                    span,
+                } => {
                     self.b.begin_block();
                     self.block(body);
                     let bd = self.b.end_block();
@@ -278,6 +286,7 @@ impl Rebuild<'_, '_> {
                     self.b.stmt(Stmt::Loop {
                         body: bd,
                         continuing: ct,
+                        span: *span,
                     });
                 }
                 Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {

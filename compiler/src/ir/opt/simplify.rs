@@ -206,7 +206,11 @@ impl Simplify<'_, '_> {
                         reject: r,
                     });
                 }
-                Stmt::Loop { body, continuing } => {
+                Stmt::Loop {
+                    body,
+                    continuing,
+                    span,
+                } => {
                     if self.unroll && self.try_unroll(body, continuing) {
                         continue;
                     }
@@ -227,6 +231,7 @@ impl Simplify<'_, '_> {
                     self.b.stmt(Stmt::Loop {
                         body: bd,
                         continuing: ct,
+                        span: *span,
                     });
                 }
                 Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
@@ -355,7 +360,9 @@ fn emitted_in(b: &[Stmt], out: &mut Vec<H>) {
                 emitted_in(accept, out);
                 emitted_in(reject, out);
             }
-            Stmt::Loop { body, continuing } => {
+            Stmt::Loop {
+                body, continuing, ..
+            } => {
                 emitted_in(body, out);
                 emitted_in(continuing, out);
             }
