@@ -7,7 +7,8 @@
 //!   where there is an adapter, on the GPU, and checks the outputs;
 //! - `; error: TEXT` expects the validator to reject the kernel with a
 //!   message containing TEXT.
-//! - `; rewrites: REASON; REASON` (the optimizer's file tests, `opt_*.ir`)
+//! - `; rewrites: REASON; REASON xN` (the optimizer's file tests, `opt_*.ir`;
+//!   `xN`: exactly N such rewrites)
 //!   expects `-O2` to apply each rule, to print the kernel written after
 //!   the line `; ==> -O2` (`SALT_BLESS=1` rewrites that part), and the
 //!   optimized kernel to compute the same bits as the original on every
@@ -188,12 +189,20 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
     let mut o = k.clone();
     let report = optimize(&mut o, OptLevel::O2).unwrap_or_else(|e| panic!("{file}: {e}"));
     for want in rewrites.split(';').map(str::trim).filter(|w| !w.is_empty()) {
+        // `REASON xN`: exactly N such rewrites; `REASON`: at least one.
+        let (want, times) = match want.rsplit_once(" x").map(|(r, n)| (r, n.parse::<usize>())) {
+            Some((reason, Ok(n))) => (reason, Some(n)),
+            _ => (want, None),
+        };
         let n: usize = report
             .passes
             .iter()
             .filter_map(|(_, c)| c.0.get(want))
             .sum();
         assert!(n > 0, "{file}: no `{want}` rewrite in\n{report}");
+        if let Some(times) = times {
+            assert_eq!(n, times, "{file}: `{want}` rewrites in\n{report}");
+        }
     }
     const MARK: &str = "; ==> -O2\n";
     let got = print_kernel(&o);

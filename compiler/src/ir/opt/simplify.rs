@@ -250,6 +250,10 @@ impl Simplify<'_, '_> {
     /// loop would have skipped it changes no result.
     fn hoist(&mut self, blocks: &[&Block]) {
         for h in loop_invariants(self.old, self.b.kernel(), blocks) {
+            // An enclosing loop may have hoisted it already.
+            if self.hoisted.contains(&h) {
+                continue;
+            }
             let free = matches!(
                 self.old[h].expr,
                 Expr::Float(_) | Expr::Int(_) | Expr::Bool(_) | Expr::Str(_) | Expr::Input(_)
