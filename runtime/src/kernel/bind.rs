@@ -12,6 +12,10 @@ use std::ops::Range;
 pub enum Values {
     Uniform(Vec<f64>),
     Varying(Vec<f64>),
+    /// Varying values that are f32 already: a source's own f32 data (the
+    /// frame's pixels), or what [`Source::global_f32`] rounds as it
+    /// gathers. An f32 kernel takes them as they are.
+    VaryingF32(Vec<f32>),
 }
 
 /// Where shading points come from. Each method returns `None` where the
@@ -21,6 +25,22 @@ pub trait Source: Sync {
     fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values>;
     /// The derivative of global `of` along u (or v when `wrt_v`).
     fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values>;
+    /// [`Source::global`] for an f32 kernel: a source that keeps f64
+    /// values may round them in the pass that gathers them
+    /// ([`Values::VaryingF32`]), saving the binder a pass.
+    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.global(name, width, range)
+    }
+    /// [`Source::tangent`] for an f32 kernel, as [`Source::global_f32`].
+    fn tangent_f32(
+        &self,
+        of: &str,
+        wrt_v: bool,
+        width: usize,
+        range: Range<usize>,
+    ) -> Option<Values> {
+        self.tangent(of, wrt_v, width, range)
+    }
     /// Coordinate system `name` to current (camera) space, RenderMan's
     /// row-vector convention.
     fn space(&self, name: &str) -> Option<Mat>;
@@ -98,13 +118,20 @@ pub fn bind<R: Real>(
 ) -> Result<InputData<R>, BindError> {
     let w = input.ty.width();
     let n = range.len();
+    let f32_kernel = std::any::TypeId::of::<R>() == std::any::TypeId::of::<f32>();
     let values = match &input.kind {
-        InputKind::Global(name) => src
-            .global(name, w, range)
-            .unwrap_or_else(|| Values::Uniform(vec![default_global(name); w])),
-        InputKind::Tangent { of, wrt_v } => src
-            .tangent(of, *wrt_v, w, range)
-            .unwrap_or_else(|| Values::Uniform(vec![default_tangent(of, *wrt_v); w])),
+        InputKind::Global(name) => if f32_kernel {
+            src.global_f32(name, w, range)
+        } else {
+            src.global(name, w, range)
+        }
+        .unwrap_or_else(|| Values::Uniform(vec![default_global(name); w])),
+        InputKind::Tangent { of, wrt_v } => if f32_kernel {
+            src.tangent_f32(of, *wrt_v, w, range)
+        } else {
+            src.tangent(of, *wrt_v, w, range)
+        }
+        .unwrap_or_else(|| Values::Uniform(vec![default_tangent(of, *wrt_v); w])),
         InputKind::Space { name, inverse } => {
             let m = match (src.space(name), name.as_str()) {
                 (Some(m), _) => m,
@@ -121,22 +148,37 @@ pub fn bind<R: Real>(
     let (len, expected) = match &values {
         Values::Uniform(v) => (v.len(), w),
         Values::Varying(v) => (v.len(), w * n),
+        Values::VaryingF32(v) => (v.len(), w * n),
     };
     if len != expected {
         return Err(BindError::Width {
             input: input.name(),
             expected: w,
             got: len
-                / if matches!(values, Values::Varying(_)) {
-                    n.max(1)
-                } else {
+                / if matches!(values, Values::Uniform(_)) {
                     1
+                } else {
+                    n.max(1)
                 },
         });
     }
     Ok(match values {
         Values::Uniform(v) => InputData::Uniform(v.into_iter().map(R::of).collect()),
         Values::Varying(v) => InputData::Varying(v.into_iter().map(R::of).collect()),
+        Values::VaryingF32(v) => {
+            // An f32 kernel takes the rows as they are; an f64 one widens
+            // them (exactly).
+            match (Box::new(v) as Box<dyn std::any::Any>).downcast::<Vec<R>>() {
+                Ok(rows) => InputData::Varying(*rows),
+                Err(v) => InputData::Varying(
+                    v.downcast::<Vec<f32>>()
+                        .expect("the rows are f32")
+                        .into_iter()
+                        .map(|x| R::of(f64::from(x)))
+                        .collect(),
+                ),
+            }
+        }
     })
 }
 

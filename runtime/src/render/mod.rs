@@ -242,52 +242,25 @@ pub struct ScenePoints<'a> {
 
 impl kernel::Source for ScenePoints<'_> {
     fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
-        let p = self.pts;
-        let hits = &p.hits[range.clone()];
-        Some(match name {
-            "P" | "Ps" => varying(hits, width, |h| h.p),
-            "I" => varying(hits, width, |h| h.i),
-            "N" => varying(hits, width, |h| h.n),
-            "Ng" => varying(hits, width, |h| h.ng),
-            "s" => varying(hits, width, |h| [h.s; 3]),
-            "t" => varying(hits, width, |h| [h.t; 3]),
-            "u" => varying(hits, width, |h| [h.u; 3]),
-            "v" => varying(hits, width, |h| [h.v; 3]),
-            "du" => Values::Varying(p.du[range].repeat(width)),
-            "dv" => Values::Varying(p.dv[range].repeat(width)),
-            "dPdu" => varying(hits, width, |h| h.dpdu),
-            "dPdv" => varying(hits, width, |h| h.dpdv),
-            // A mesh's vertex colours where this batch has them, else the
-            // object's (looking at the batch only keeps binding linear).
-            "Cs" if hits.iter().any(|h| h.cs.is_some()) => {
-                varying(hits, width, |h| h.cs.unwrap_or(p.color))
-            }
-            "Os" if hits.iter().any(|h| h.os.is_some()) => {
-                varying(hits, width, |h| h.os.unwrap_or(p.opacity))
-            }
-            "Cs" => Values::Uniform(p.color[..width].to_vec()),
-            "Os" => Values::Uniform(p.opacity[..width].to_vec()),
-            // E, time, dtime, alpha, ncomps, and the outputs' starting
-            // values: RSL's defaults.
-            _ => return None,
-        })
+        self.global_rows::<f64>(name, width, range)
     }
 
     fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
-        // d/du and d/dv of the geometry (see salt_compiler::ir::deriv).
-        let hits = &self.pts.hits[range];
-        Some(match (of, wrt_v) {
-            ("P" | "Ps" | "I", false) => varying(hits, width, |h| h.dpdu),
-            ("P" | "Ps" | "I", true) => varying(hits, width, |h| h.dpdv),
-            ("N" | "Ng", false) => varying(hits, width, |h| h.dndu),
-            ("N" | "Ng", true) => varying(hits, width, |h| h.dndv),
-            ("s", false) => varying(hits, width, |h| [h.dsdu; 3]),
-            ("s", true) => varying(hits, width, |h| [h.dsdv; 3]),
-            ("t", false) => varying(hits, width, |h| [h.dtdu; 3]),
-            ("t", true) => varying(hits, width, |h| [h.dtdv; 3]),
-            // u and v: the parametric convention.
-            _ => return None,
-        })
+        self.tangent_rows::<f64>(of, wrt_v, width, range)
+    }
+
+    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.global_rows::<f32>(name, width, range)
+    }
+
+    fn tangent_f32(
+        &self,
+        of: &str,
+        wrt_v: bool,
+        width: usize,
+        range: Range<usize>,
+    ) -> Option<Values> {
+        self.tangent_rows::<f32>(of, wrt_v, width, range)
     }
 
     fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
@@ -301,26 +274,115 @@ impl kernel::Source for ScenePoints<'_> {
     }
 }
 
+impl ScenePoints<'_> {
+    /// Global `name` with its varying rows gathered as `T`.
+    fn global_rows<T: Row>(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        let p = self.pts;
+        let hits = &p.hits[range.clone()];
+        let repeat = |v: &[f64]| {
+            let row: Vec<T> = v.iter().map(|x| T::of(*x)).collect();
+            T::values(row.repeat(width))
+        };
+        Some(match name {
+            "P" | "Ps" => varying::<T>(hits, width, |h| h.p),
+            "I" => varying::<T>(hits, width, |h| h.i),
+            "N" => varying::<T>(hits, width, |h| h.n),
+            "Ng" => varying::<T>(hits, width, |h| h.ng),
+            "s" => varying::<T>(hits, width, |h| [h.s; 3]),
+            "t" => varying::<T>(hits, width, |h| [h.t; 3]),
+            "u" => varying::<T>(hits, width, |h| [h.u; 3]),
+            "v" => varying::<T>(hits, width, |h| [h.v; 3]),
+            "du" => repeat(&p.du[range]),
+            "dv" => repeat(&p.dv[range]),
+            "dPdu" => varying::<T>(hits, width, |h| h.dpdu),
+            "dPdv" => varying::<T>(hits, width, |h| h.dpdv),
+            // A mesh's vertex colours where this batch has them, else the
+            // object's (looking at the batch only keeps binding linear).
+            "Cs" if hits.iter().any(|h| h.cs.is_some()) => {
+                varying::<T>(hits, width, |h| h.cs.unwrap_or(p.color))
+            }
+            "Os" if hits.iter().any(|h| h.os.is_some()) => {
+                varying::<T>(hits, width, |h| h.os.unwrap_or(p.opacity))
+            }
+            "Cs" => Values::Uniform(p.color[..width].to_vec()),
+            "Os" => Values::Uniform(p.opacity[..width].to_vec()),
+            // E, time, dtime, alpha, ncomps, and the outputs' starting
+            // values: RSL's defaults.
+            _ => return None,
+        })
+    }
+
+    /// d/du and d/dv of the geometry (see salt_compiler::ir::deriv), its
+    /// rows gathered as `T`.
+    fn tangent_rows<T: Row>(
+        &self,
+        of: &str,
+        wrt_v: bool,
+        width: usize,
+        range: Range<usize>,
+    ) -> Option<Values> {
+        let hits = &self.pts.hits[range];
+        Some(match (of, wrt_v) {
+            ("P" | "Ps" | "I", false) => varying::<T>(hits, width, |h| h.dpdu),
+            ("P" | "Ps" | "I", true) => varying::<T>(hits, width, |h| h.dpdv),
+            ("N" | "Ng", false) => varying::<T>(hits, width, |h| h.dndu),
+            ("N" | "Ng", true) => varying::<T>(hits, width, |h| h.dndv),
+            ("s", false) => varying::<T>(hits, width, |h| [h.dsdu; 3]),
+            ("s", true) => varying::<T>(hits, width, |h| [h.dsdv; 3]),
+            ("t", false) => varying::<T>(hits, width, |h| [h.dtdu; 3]),
+            ("t", true) => varying::<T>(hits, width, |h| [h.dtdv; 3]),
+            // u and v: the parametric convention.
+            _ => return None,
+        })
+    }
+}
+
+/// The element type binding gathers a hit field's rows into: f64, or f32
+/// for an f32 kernel (rounded in the same pass).
+trait Row: Copy + Default {
+    fn of(v: f64) -> Self;
+    fn values(rows: Vec<Self>) -> Values;
+}
+
+impl Row for f64 {
+    fn of(v: f64) -> f64 {
+        v
+    }
+    fn values(rows: Vec<f64>) -> Values {
+        Values::Varying(rows)
+    }
+}
+
+impl Row for f32 {
+    fn of(v: f64) -> f32 {
+        v as f32
+    }
+    fn values(rows: Vec<f32>) -> Values {
+        Values::VaryingF32(rows)
+    }
+}
+
 /// `field` of `hits`, its first `width` components, structure of arrays
 /// (generic, so each field's read is inlined into its loop).
-fn varying(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Values {
+fn varying<T: Row>(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Values {
     let n = hits.len();
-    let mut out = vec![0.0; width * n];
+    let mut out = vec![T::default(); width * n];
     if width == 3 {
         // One pass over the (large) hits, writing all three rows.
         let (x, rest) = out.split_at_mut(n);
         let (y, z) = rest.split_at_mut(n);
         for (((h, x), y), z) in hits.iter().zip(x).zip(y).zip(z) {
-            [*x, *y, *z] = field(h);
+            let [a, b, c] = field(h);
+            [*x, *y, *z] = [T::of(a), T::of(b), T::of(c)];
         }
     } else {
         for c in 0..width {
             for (h, o) in hits.iter().zip(&mut out[c * n..(c + 1) * n]) {
-                *o = field(h)[c];
+                *o = T::of(field(h)[c]);
             }
         }
     }
-    Values::Varying(out)
+    T::values(out)
 }
 
 /// Shades every point on the CPU (the interpreter, or the native backend

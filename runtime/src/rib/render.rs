@@ -783,30 +783,31 @@ impl crate::kernel::Source for FramePixels<'_> {
         width: usize,
         range: std::ops::Range<usize>,
     ) -> Option<crate::kernel::Values> {
+        // The frame is f32: its rows are exact in either precision.
         let pixels = &self.rgba[range.clone()];
         let mut values = Vec::with_capacity(width * pixels.len());
         match name {
             "Ci" => {
                 for c in 0..width {
-                    values.extend(pixels.iter().map(|p| f64::from(p[c])));
+                    values.extend(pixels.iter().map(|p| p[c]));
                 }
             }
             "Oi" | "alpha" => {
                 for _ in 0..width {
-                    values.extend(pixels.iter().map(|p| f64::from(p[3])));
+                    values.extend(pixels.iter().map(|p| p[3]));
                 }
             }
             "P" | "Ps" => {
                 for c in 0..width {
                     values.extend(range.clone().map(|i| {
                         let (x, y) = self.window.position(i);
-                        [x as f64 + 0.5, y as f64 + 0.5, 0.0][c]
+                        [x as f32 + 0.5, y as f32 + 0.5, 0.0][c]
                     }));
                 }
             }
             _ => return None,
         }
-        Some(crate::kernel::Values::Varying(values))
+        Some(crate::kernel::Values::VaryingF32(values))
     }
 
     fn tangent(
