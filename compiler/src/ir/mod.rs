@@ -616,30 +616,41 @@ impl Stmt {
     }
 }
 
-/// Every store of a block and its nested blocks: the local and the value.
-pub fn stores_in(b: &Block, out: &mut Vec<(Handle<Local>, Handle<Expression>)>) {
+/// Calls `f` on every statement of `b`, each before the statements
+/// nested in it, in order: the one block walker the kernel's queries
+/// share.
+pub fn visit_stmts(b: &[Stmt], f: &mut impl FnMut(&Stmt)) {
     for s in b {
+        f(s);
         match s {
-            Stmt::Store { local, value } | Stmt::StoreElem { local, value, .. } => {
-                out.push((*local, *value))
-            }
             Stmt::If { accept, reject, .. } => {
-                stores_in(accept, out);
-                stores_in(reject, out);
+                visit_stmts(accept, f);
+                visit_stmts(reject, f);
             }
             Stmt::Loop {
                 body, continuing, ..
             } => {
-                stores_in(body, out);
-                stores_in(continuing, out);
+                visit_stmts(body, f);
+                visit_stmts(continuing, f);
             }
             Stmt::Emit(..)
+            | Stmt::Store { .. }
+            | Stmt::StoreElem { .. }
             | Stmt::Break
             | Stmt::Continue
             | Stmt::Printf { .. }
             | Stmt::Fail { .. } => {}
         }
     }
+}
+
+/// Every store of a block and its nested blocks: the local and the value.
+pub fn stores_in(b: &Block, out: &mut Vec<(Handle<Local>, Handle<Expression>)>) {
+    visit_stmts(b, &mut |s| {
+        if let Stmt::Store { local, value } | Stmt::StoreElem { local, value, .. } = s {
+            out.push((*local, *value));
+        }
+    });
 }
 
 /// What a kernel input is. The runtime binds each kind in one place
@@ -812,31 +823,12 @@ impl Kernel {
     /// The kernel's `Fail` statements in order (the GPU numbers them so):
     /// each message and the source it points at.
     pub fn failures(&self) -> Vec<(String, Span)> {
-        fn walk(k: &Kernel, b: &Block, out: &mut Vec<(String, Span)>) {
-            for s in b {
-                match s {
-                    Stmt::Fail { message, at } => out.push((message.clone(), k.exprs.span(*at))),
-                    Stmt::If { accept, reject, .. } => {
-                        walk(k, accept, out);
-                        walk(k, reject, out);
-                    }
-                    Stmt::Loop {
-                        body, continuing, ..
-                    } => {
-                        walk(k, body, out);
-                        walk(k, continuing, out);
-                    }
-                    Stmt::Emit(..)
-                    | Stmt::Store { .. }
-                    | Stmt::StoreElem { .. }
-                    | Stmt::Break
-                    | Stmt::Continue
-                    | Stmt::Printf { .. } => {}
-                }
-            }
-        }
         let mut out = Vec::new();
-        walk(self, &self.body, &mut out);
+        visit_stmts(&self.body, &mut |s| {
+            if let Stmt::Fail { message, at } = s {
+                out.push((message.clone(), self.exprs.span(*at)));
+            }
+        });
         out
     }
 
@@ -868,44 +860,17 @@ impl Kernel {
 
     /// Number of statements in the kernel, nested blocks included.
     pub fn stmt_count(&self) -> usize {
-        fn count(b: &Block) -> usize {
-            b.iter()
-                .map(|s| match s {
-                    Stmt::If { accept, reject, .. } => 1 + count(accept) + count(reject),
-                    Stmt::Loop {
-                        body, continuing, ..
-                    } => 1 + count(body) + count(continuing),
-                    Stmt::Emit(..)
-                    | Stmt::Store { .. }
-                    | Stmt::StoreElem { .. }
-                    | Stmt::Break
-                    | Stmt::Continue
-                    | Stmt::Printf { .. }
-                    | Stmt::Fail { .. } => 1,
-                })
-                .sum()
-        }
-        count(&self.body)
+        let mut n = 0;
+        visit_stmts(&self.body, &mut |_| n += 1);
+        n
     }
 }
 
 /// Whether `b` or a block nested in it has a statement `f` holds for.
 fn any_stmt(b: &Block, f: &impl Fn(&Stmt) -> bool) -> bool {
-    b.iter().any(|s| {
-        f(s) || match s {
-            Stmt::If { accept, reject, .. } => any_stmt(accept, f) || any_stmt(reject, f),
-            Stmt::Loop {
-                body, continuing, ..
-            } => any_stmt(body, f) || any_stmt(continuing, f),
-            Stmt::Emit(..)
-            | Stmt::Store { .. }
-            | Stmt::StoreElem { .. }
-            | Stmt::Break
-            | Stmt::Continue
-            | Stmt::Printf { .. }
-            | Stmt::Fail { .. } => false,
-        }
-    })
+    let mut found = false;
+    visit_stmts(b, &mut |s| found |= f(s));
+    found
 }
 
 /// A kernel shows as its textual IR.

@@ -331,6 +331,7 @@ fn loop_invariants(old: &Arena<Expression>, k: &Kernel, blocks: &[&Block]) -> Ve
     let emitted: HashSet<H> = inside.iter().copied().collect();
     inside.sort_by_key(|h| h.index());
     let mut invariant = HashSet::new();
+    let mut out = Vec::new();
     for h in inside {
         let e = &old[h].expr;
         let movable = match e {
@@ -348,36 +349,19 @@ fn loop_invariants(old: &Arena<Expression>, k: &Kernel, blocks: &[&Block]) -> Ve
                 .all(|o| !emitted.contains(o) || invariant.contains(o))
         {
             invariant.insert(h);
+            out.push(h);
         }
     }
-    let mut out: Vec<H> = invariant.into_iter().collect();
-    out.sort_by_key(|h| h.index());
     out
 }
 
 /// The expressions `b`'s emits compute, nested blocks included.
 fn emitted_in(b: &[Stmt], out: &mut Vec<H>) {
-    for s in b {
-        match s {
-            Stmt::Emit(start, end) => out.extend((*start..*end).map(|i| Handle::new(i as usize))),
-            Stmt::If { accept, reject, .. } => {
-                emitted_in(accept, out);
-                emitted_in(reject, out);
-            }
-            Stmt::Loop {
-                body, continuing, ..
-            } => {
-                emitted_in(body, out);
-                emitted_in(continuing, out);
-            }
-            Stmt::Store { .. }
-            | Stmt::StoreElem { .. }
-            | Stmt::Break
-            | Stmt::Continue
-            | Stmt::Printf { .. }
-            | Stmt::Fail { .. } => {}
+    super::super::visit_stmts(b, &mut |s| {
+        if let Stmt::Emit(start, end) = s {
+            out.extend((*start..*end).map(|i| Handle::new(i as usize)));
         }
-    }
+    });
 }
 
 /// A loop body's leading exit test: the emits before it, the condition
