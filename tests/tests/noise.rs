@@ -513,6 +513,58 @@ fn cellnoise_is_constant_within_a_cell_and_in_zero_one() {
     assert!(va.iter().all(|v| (0.0..1.0).contains(v)));
 }
 
+/// A perm256 chain reads the two neighbours of a lattice point along an
+/// axis from one entry of the pair table: half the reads of the plain
+/// chain, which periodic noise keeps (its neighbours wrap at the period).
+#[test]
+fn perm_chains_read_one_pair_for_two_neighbours() {
+    let reads = |name: &str, kind: NoiseKind, dim: usize| {
+        let spec = Spec::preset(name).unwrap();
+        let mut b = salt_compiler::ir::Builder::new("reads");
+        let f = salt_compiler::noise::expand::function(&mut b, &spec, kind, dim);
+        salt_compiler::noise::cost::cost(&b.kernel().functions()[f as usize]).table_lookups
+    };
+    // 3D: 1 + 2 + 4 pair reads for 8 corners (the plain chain: 2 + 4 + 8).
+    assert_eq!(reads("perlin02", NoiseKind::Snoise, 3), 7);
+    assert_eq!(reads("value", NoiseKind::Snoise, 3), 7);
+    assert_eq!(reads("perlin02", NoiseKind::Snoise, 4), 15);
+    // 2D perlin02 hashes (x, y, 0): 1 + 2 pair reads, then 4 plain ones.
+    assert_eq!(reads("perlin02", NoiseKind::Snoise, 2), 7);
+    // Catmull-Rom's offsets -1, 0 | 1, 2 pair up: 2 + 8 + 32 for 64 points.
+    assert_eq!(reads("value-cubic", NoiseKind::Snoise, 3), 42);
+    assert_eq!(reads("perlin02", NoiseKind::Pnoise, 3), 14);
+}
+
+/// Lattice neighbours are integer neighbours: beyond 2^24, where
+/// `floor(x) + 1` rounds back to `floor(x)` in f32, the neighbour is still
+/// `floor(x) + 1`, and below the saturated conversion the add wraps as the
+/// IR's integers do. The noise's fraction is 0 there, so its value is the
+/// lower corner's: the reference's, the same at -O0 and -O2.
+#[test]
+fn lattice_neighbours_are_integer_neighbours() {
+    assert_eq!(reference::lattice(16_777_216.0, 1), 16_777_217);
+    assert_eq!(reference::lattice(-3.0, -1), -4);
+    assert_eq!(reference::lattice(1e30, 1), 2_147_483_521);
+    assert_eq!(reference::lattice(-1e30, -1), i32::MAX as i64);
+    assert_eq!(reference::lattice(f64::NAN, 1), 1);
+    for name in ["perlin02", "value", "value-cubic", "olano"] {
+        let spec = Spec::preset(name).unwrap();
+        let pts = vec![vec![16_777_216.0, 3.0e7, -1e30]; 1];
+        let plain = eval_kernel(&spec, NoiseKind::Snoise, 3);
+        let optimized = eval_kernel_at(&spec, NoiseKind::Snoise, 3, OptLevel::O2).unwrap();
+        let opts = RunOptions::default();
+        let a = eval_rows::<f32>(&plain, &pts, &opts).unwrap();
+        let b = eval_rows::<f32>(&optimized, &pts, &opts).unwrap();
+        assert_bits_equal(&a, &b, name);
+        let want = reference::snoise(&spec, &pts[0]);
+        assert!(
+            a[0].is_finite() && (a[0] - want).abs() < 1e-6,
+            "{name}: {} vs {want}",
+            a[0]
+        );
+    }
+}
+
 #[test]
 fn hash_periods_are_exact() {
     use salt_compiler::noise::spec::Hash;

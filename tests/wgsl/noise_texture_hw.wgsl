@@ -20,10 +20,11 @@ var noise_sampler0_: sampler;
 fn salt_noise_gcorner_fquintic_hmod61_etexturehardware_t4_3_(p0_: f32, p1_: f32, p2_: f32) -> f32 {
     let _e3 = floor(p2_);
     let _e4 = (p2_ - _e3);
+    let _e5 = i32(_e3);
     let _e9 = abs(61i);
     let _e10 = (_e9 == 0i);
     let _e11 = select(_e9, 1i, _e10);
-    let _e12 = (i32(_e3) % _e11);
+    let _e12 = (_e5 % _e11);
     let _e16 = select(select(_e12, (_e12 + _e11), (_e12 < 0i)), 0i, _e10);
     let _e20 = abs(61i);
     let _e21 = (_e20 == 0i);
@@ -33,18 +34,18 @@ fn salt_noise_gcorner_fquintic_hmod61_etexturehardware_t4_3_(p0_: f32, p1_: f32,
     let _e42 = textureSampleLevel(noise_texture0_, noise_sampler0_, vec2<f32>(((_e31 + 0.5f) / 244f), ((((p1_ + f32(select(select(_e23, (_e23 + _e22), (_e23 < 0i)), 0i, _e21))) * 4f) + 0.5f) / 244f)), 0.0);
     let _e43 = _e42.xyz;
     let _e47 = (_e43.x + (_e43.y * _e4));
-    let _e53 = abs(61i);
-    let _e54 = (_e53 == 0i);
-    let _e55 = select(_e53, 1i, _e54);
-    let _e56 = (i32((_e3 + 1f)) % _e55);
-    let _e60 = select(select(_e56, (_e56 + _e55), (_e56 < 0i)), 0i, _e54);
-    let _e64 = abs(61i);
-    let _e65 = (_e64 == 0i);
-    let _e66 = select(_e64, 1i, _e65);
-    let _e67 = ((_e60 * _e60) % _e66);
-    let _e84 = textureSampleLevel(noise_texture0_, noise_sampler0_, vec2<f32>(((_e31 + 0.5f) / 244f), ((((p1_ + f32(select(select(_e67, (_e67 + _e66), (_e67 < 0i)), 0i, _e65))) * 4f) + 0.5f) / 244f)), 0.0);
-    let _e85 = _e84.xyz;
-    return ((((_e47 + ((((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f)) * ((_e85.x + (_e85.y * (_e4 - 1f))) - _e47))) * 0.6666667f) * 0.5f) + 0.5f);
+    let _e52 = abs(61i);
+    let _e53 = (_e52 == 0i);
+    let _e54 = select(_e52, 1i, _e53);
+    let _e55 = ((_e5 + 1i) % _e54);
+    let _e59 = select(select(_e55, (_e55 + _e54), (_e55 < 0i)), 0i, _e53);
+    let _e63 = abs(61i);
+    let _e64 = (_e63 == 0i);
+    let _e65 = select(_e63, 1i, _e64);
+    let _e66 = ((_e59 * _e59) % _e65);
+    let _e83 = textureSampleLevel(noise_texture0_, noise_sampler0_, vec2<f32>(((_e31 + 0.5f) / 244f), ((((p1_ + f32(select(select(_e66, (_e66 + _e65), (_e66 < 0i)), 0i, _e64))) * 4f) + 0.5f) / 244f)), 0.0);
+    let _e84 = _e83.xyz;
+    return ((((_e47 + ((((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f)) * ((_e84.x + (_e84.y * (_e4 - 1f))) - _e47))) * 0.6666667f) * 0.5f) + 0.5f);
 }
 
 @compute @workgroup_size(64, 1, 1) 

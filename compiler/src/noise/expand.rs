@@ -170,6 +170,109 @@ impl Expander {
         self.push(Expr::Table(t, m))
     }
 
+    /// The hash (`reference::chain`) of every lattice point `floor(p) + o`
+    /// around the cell with floored coordinates `cells`, `o` taken from
+    /// `offsets` on each axis: indexed by `sum(k_i * n^i)` for offset
+    /// `offsets[k_i]` on axis i, `n = offsets.len()`; `hd - cells.len()`
+    /// zero coordinates appended to each point.
+    fn corner_hashes(
+        &mut self,
+        hash: Hash,
+        cells: &[H],
+        offsets: &[i64],
+        periods: Option<&[H]>,
+        hd: usize,
+    ) -> Vec<H> {
+        if hash == Hash::Perm256 && periods.is_none() {
+            let cells: Vec<H> = cells.iter().map(|c| self.lattice(*c, 0, None)).collect();
+            return self.perm_pair_chains(&cells, offsets, hd);
+        }
+        let n = offsets.len();
+        let lattice: Vec<Vec<H>> = cells
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let period = periods.map(|ps| ps[i]);
+                offsets
+                    .iter()
+                    .map(|o| self.lattice(*c, *o, period))
+                    .collect()
+            })
+            .collect();
+        let zero = self.i(0);
+        (0..n.pow(cells.len() as u32))
+            .map(|corner| {
+                let mut point = vec![zero; hd];
+                let mut k = corner;
+                for (axis, l) in lattice.iter().enumerate() {
+                    point[axis] = l[k % n];
+                    k /= n;
+                }
+                self.chain(hash, &point)
+            })
+            .collect()
+    }
+
+    /// [`Self::corner_hashes`] for perm256 without periods. Offsets come in
+    /// pairs `o, o + 1`, and the two points hash the sums `h + c + o` and
+    /// `h + c + o + 1`, so one read of the pair table (`perm[i] |
+    /// perm[i + 1] << 16`) gives both: half the table reads of the chain
+    /// on every axis (7 instead of 14 for the 8 corners in 3D). The low
+    /// half is used unmasked: every consumer (the next axis's index, a
+    /// gradient's `h & 15`, a value's `h & 255`) reads only its low bits,
+    /// which the high half does not reach.
+    fn perm_pair_chains(&mut self, cells: &[H], offsets: &[i64], hd: usize) -> Vec<H> {
+        let pairs = self.table("salt_perm_pairs", Ty::Int, || {
+            (0..256)
+                .map(|i| {
+                    (reference::PERM[i] as i32 | (reference::PERM[(i + 1) % 256] as i32) << 16)
+                        as f64
+                })
+                .collect()
+        });
+        let mut hashes: Vec<H> = Vec::new();
+        let mut stride = 1;
+        for (axis, c) in cells.iter().enumerate() {
+            let prefixes: Vec<Option<H>> = if axis == 0 {
+                vec![None]
+            } else {
+                hashes.iter().copied().map(Some).collect()
+            };
+            let mut next = vec![*c; prefixes.len() * offsets.len()];
+            for (j, prefix) in prefixes.into_iter().enumerate() {
+                for (k, o) in offsets.iter().enumerate().step_by(2) {
+                    debug_assert_eq!(offsets[k + 1], o + 1, "offsets come in pairs");
+                    let point = if *o == 0 {
+                        *c
+                    } else {
+                        self.ibin(BinaryOp::Add, *c, *o as i32)
+                    };
+                    let sum = match prefix {
+                        Some(h) => self.bin(BinaryOp::Add, h, point),
+                        None => point,
+                    };
+                    let index = self.ibin(BinaryOp::BitAnd, sum, 255);
+                    let pair = self.push(Expr::Table(pairs, index));
+                    next[j + k * stride] = pair;
+                    next[j + (k + 1) * stride] = self.ibin(BinaryOp::Shr, pair, 16);
+                }
+            }
+            hashes = next;
+            stride *= offsets.len();
+        }
+        let zero = self.i(0);
+        for _ in cells.len()..hd {
+            hashes = hashes
+                .into_iter()
+                .map(|h| {
+                    let s = self.bin(BinaryOp::Add, h, zero);
+                    self.perm(s)
+                })
+                .collect();
+        }
+        hashes
+    }
+
     /// One application of the hash (see `reference::hash1`).
     fn hash1(&mut self, hash: Hash, n: H) -> H {
         match hash {
@@ -354,15 +457,16 @@ impl Expander {
         self.bin(BinaryOp::Add, su, sv)
     }
 
-    /// Integer lattice coordinate `cell + o`, wrapped by the period.
+    /// Integer lattice coordinate `int(cell) + o` (a wrapping integer
+    /// add: the neighbours of a cell are integer neighbours), wrapped by
+    /// the period.
     fn lattice(&mut self, cell: H, o: i64, period: Option<H>) -> H {
-        let c = if o == 0 {
-            cell
+        let c = self.int_of(cell);
+        let l = if o == 0 {
+            c
         } else {
-            let of = self.f(o as f64);
-            self.bin(BinaryOp::Add, cell, of)
+            self.ibin(BinaryOp::Add, c, o as i32)
         };
-        let l = self.int_of(c);
         match period {
             Some(p) => {
                 let r = self.b.round(p, Span::default());
@@ -388,23 +492,19 @@ impl Expander {
         } else {
             d
         };
-        let zero_i = self.i(0);
-        let period = |i: usize| periods.map(|ps| ps[i]);
         if spec.fade == Fade::CatmullRom {
             let weights: Vec<[H; 4]> = f.iter().map(|t| self.catmull_rom(*t)).collect();
             let mut sum: Option<H> = None;
-            for corner in 0..4usize.pow(d as u32) {
-                let mut lattice = vec![zero_i; hd];
+            let hashes = self.corner_hashes(spec.hash, &cells, &[-1, 0, 1, 2], periods, hd);
+            for (corner, h) in hashes.into_iter().enumerate() {
                 let mut w: Option<H> = None;
-                for i in 0..d {
+                for (i, weights) in weights.iter().enumerate() {
                     let k = (corner >> (2 * i)) & 3;
-                    lattice[i] = self.lattice(cells[i], k as i64 - 1, period(i));
                     w = Some(match w {
-                        Some(x) => self.bin(BinaryOp::Mul, x, weights[i][k]),
-                        None => weights[i][k],
+                        Some(x) => self.bin(BinaryOp::Mul, x, weights[k]),
+                        None => weights[k],
                     });
                 }
-                let h = self.chain(spec.hash, &lattice);
                 let v = self.gradient(spec, h, &[]);
                 let term = self.bin(BinaryOp::Mul, w.expect("d >= 1"), v);
                 sum = Some(match sum {
@@ -414,26 +514,15 @@ impl Expander {
             }
             return sum.expect("corners");
         }
-        let mut lat = Vec::new();
         let mut offs = Vec::new();
-        for i in 0..d {
-            lat.push([
-                self.lattice(cells[i], 0, period(i)),
-                self.lattice(cells[i], 1, period(i)),
-            ]);
+        for fi in &f {
             let one = self.f(1.0);
-            offs.push([f[i], self.bin(BinaryOp::Sub, f[i], one)]);
+            offs.push([*fi, self.bin(BinaryOp::Sub, *fi, one)]);
         }
+        let hashes = self.corner_hashes(spec.hash, &cells, &[0, 1], periods, hd);
         let mut vals = Vec::with_capacity(1 << d);
-        for corner in 0..(1usize << d) {
-            let mut lattice = vec![zero_i; hd];
-            let mut off = Vec::with_capacity(d);
-            for i in 0..d {
-                let o = (corner >> i) & 1;
-                lattice[i] = lat[i][o];
-                off.push(offs[i][o]);
-            }
-            let h = self.chain(spec.hash, &lattice);
+        for (corner, h) in hashes.into_iter().enumerate() {
+            let off: Vec<H> = (0..d).map(|i| offs[i][(corner >> i) & 1]).collect();
             vals.push(self.gradient(spec, h, &off));
         }
         for fi in f.iter().take(d) {

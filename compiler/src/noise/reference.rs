@@ -353,8 +353,7 @@ pub fn raw(spec: &Spec, p: &[f64], periods: Option<&[f64]>) -> f64 {
     };
     let hd = hash_dims(spec, d);
     let lattice_of = |i: usize, o: i64| -> i64 {
-        let c = cells[i] + o as f64;
-        let l = clamp_i(c);
+        let l = lattice(cells[i], o);
         match periods {
             Some(per) => l.rem_euclid(clamp_i(per.get(i).copied().unwrap_or(1.0).round()).max(1)),
             None => l,
@@ -492,6 +491,14 @@ impl OlanoTexture {
     }
 }
 
+/// The integer lattice coordinate `o` cells from `cell` (a floored
+/// coordinate): converted as the IR converts, then a wrapping i32 add,
+/// so neighbours are integer neighbours even where `cell + 1` rounds to
+/// `cell` in f32 (beyond 2^24) or the conversion saturates.
+pub fn lattice(cell: f64, o: i64) -> i64 {
+    (clamp_i(cell) as i32).wrapping_add(o as i32) as i64
+}
+
 /// A float lattice coordinate as an integer the way the IR converts it
 /// ([`crate::ir::float_to_int`]).
 pub fn clamp_i(x: f64) -> i64 {
@@ -530,7 +537,7 @@ pub fn olano_factored(p: &[f64], tex: &OlanoTexture, quantize: bool, exact_plane
             tex.sample(x, y, quantize)
         }
     };
-    let h = |n: f64| hash1(Hash::Mod61, clamp_i(n)) as f64;
+    let h = |n: i64| hash1(Hash::Mod61, n);
     match p.len() {
         1 => look(p[0], 0.0)[0],
         2 => look(p[0], p[1])[0],
@@ -539,7 +546,7 @@ pub fn olano_factored(p: &[f64], tex: &OlanoTexture, quantize: bool, exact_plane
             let fz = p[2] - z0;
             let l: Vec<f64> = (0..2)
                 .map(|k| {
-                    let t = look(p[0], p[1] + h(z0 + k as f64));
+                    let t = look(p[0], p[1] + h(lattice(z0, k)) as f64);
                     t[0] + t[1] * (fz - k as f64)
                 })
                 .collect();
@@ -552,8 +559,10 @@ pub fn olano_factored(p: &[f64], tex: &OlanoTexture, quantize: bool, exact_plane
             for (l, lwv) in lw.iter_mut().enumerate() {
                 let mut lz = [0.0; 2];
                 for (k, lzv) in lz.iter_mut().enumerate() {
-                    let shift = h(z0 + k as f64 + h(w0 + l as f64));
-                    let t = look(p[0], p[1] + shift);
+                    let shift = h((lattice(z0, k as i64) as i32)
+                        .wrapping_add(h(lattice(w0, l as i64)) as i32)
+                        as i64);
+                    let t = look(p[0], p[1] + shift as f64);
                     *lzv = t[0] + t[1] * (fz - k as f64) + t[2] * (fw - l as f64);
                 }
                 *lwv = lerp(fade(fz), lz[0], lz[1]);

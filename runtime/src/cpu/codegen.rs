@@ -1475,15 +1475,14 @@ impl<'a, 'f> Gen<'a, 'f> {
     }
 
     /// Four-lane `table[ix]` for a table of 2^n entries: the indices
-    /// wrapped and scaled to byte offsets in one vector, taken out two
-    /// at a time as 64-bit halves, and each lane's load put straight into
-    /// its lane.
+    /// wrapped in one vector, taken out two at a time as 64-bit halves,
+    /// and each lane's load (scaled by the addressing mode) put straight
+    /// into its lane.
     fn table_gather(&mut self, table: TableRef, ix: Value) -> Value {
         let little = MemFlagsData::new().with_endianness(Endianness::Little);
         let wrap = self.iconst(table.len - 1);
         let wrapped = self.b.ins().band(ix, wrap);
-        let offsets = self.b.ins().ishl_imm_s(wrapped, 2);
-        let pairs = self.b.ins().bitcast(types::I64X2, little, offsets);
+        let pairs = self.b.ins().bitcast(types::I64X2, little, wrapped);
         let ptr = self.ptr();
         let base = self.b.ins().iconst(ptr, table.address);
         let flags = MemFlagsData::trusted().with_readonly();
@@ -1496,6 +1495,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             } else {
                 self.b.ins().ushr_imm_s(pair, 32)
             };
+            let offset = self.b.ins().ishl_imm_s(offset, 2);
             let at = self.b.ins().iadd(base, offset);
             let x = self.b.ins().load(table.ty, flags, at, 0);
             out = Some(match out {
