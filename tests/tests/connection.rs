@@ -481,3 +481,69 @@ fn a_patch_mesh_has_its_own_parameters() {
         assert!((got[c] - want).abs() < 1e-4, "{got:?}");
     }
 }
+
+/// The -O2 kernel of the one object of the [`pixel`] scene with `world`.
+fn object_kernel_ops(test: &str, shaders: &[(&str, &str)], world: &str) -> usize {
+    let dir = std::env::temp_dir().join(format!("salt-connection-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in shaders {
+        std::fs::write(dir.join(format!("{name}.sl")), text).unwrap();
+    }
+    let rib_text = format!(
+        "Format 2 2 1\nWorldBegin\n{world}\nPatch \"bilinear\" \"P\" [-2 2 5  2 2 5  -2 -2 5  2 -2 5]\nWorldEnd\n"
+    );
+    let path = dir.join("scene.rib");
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (scene, d) = rib::read(&mut sources, &path.display().to_string(), &rib_text);
+    assert!(!d.has_errors(), "{}", d.render(&sources));
+    let cs = rib_render::compile_scene(scene, &path, sources, &Default::default())
+        .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(cs.kernels.len(), 1);
+    let outputs: Vec<&str> = cs.kernels[0]
+        .outputs()
+        .iter()
+        .map(|o| o.name.as_str())
+        .collect();
+    assert_eq!(outputs, ["Ci", "Oi"], "{test}");
+    salt_compiler::ir::opt::Size::of(&cs.kernels[0]).ops
+}
+
+/// An object's kernel outputs `Ci` and `Oi` only, so what only an output
+/// parameter no other segment reads needs is dead code at -O2; read by
+/// the atmosphere (`surface("extra", v)`), it stays.
+#[test]
+fn output_parameters_no_segment_reads_are_dead_code() {
+    let with_output = "surface tagged(output varying float extra = 0) { \
+                       extra = noise(P * 7) + noise(P * 13); Ci = Cs; }";
+    let without = "surface tagged() { Ci = Cs; }";
+    let reader = "volume reader() { float e = 0; surface(\"extra\", e); Ci += e; }";
+    let keep_none = "volume reader() { Ci += 0.5; }";
+    let dead = object_kernel_ops(
+        "dead-output",
+        &[("tagged", with_output)],
+        "Surface \"tagged\"",
+    );
+    let plain = object_kernel_ops("no-output", &[("tagged", without)], "Surface \"tagged\"");
+    assert_eq!(dead, plain, "the unread output's noise is gone");
+    let read = object_kernel_ops(
+        "read-output",
+        &[("tagged", with_output), ("reader", reader)],
+        "Atmosphere \"reader\"\nSurface \"tagged\"",
+    );
+    let unread = object_kernel_ops(
+        "unread-output",
+        &[("tagged", with_output), ("reader", keep_none)],
+        "Atmosphere \"reader\"\nSurface \"tagged\"",
+    );
+    assert!(
+        read > unread + 20,
+        "the atmosphere reads it: {read} vs {unread} ops"
+    );
+    let got = pixel(
+        "read-output-pixel",
+        &[("tagged", with_output), ("reader", reader)],
+        "Atmosphere \"reader\"\nSurface \"tagged\"",
+    );
+    assert!(got[0] != 1.0, "the atmosphere added the noise: {got:?}");
+}

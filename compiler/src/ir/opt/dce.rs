@@ -298,3 +298,56 @@ impl Rebuild<'_, '_> {
         }
     }
 }
+
+/// Removes the helper functions that nothing calls any more (every call
+/// folded away or dead), from the kernel's body down through the helpers
+/// it calls, and renumbers the calls of those that stay. A backend would
+/// otherwise compile them (the CPU backend and the GPU's shader compiler
+/// both do), and `Size` would count their operations.
+pub(super) fn dead_helpers(k: &mut Kernel, counts: &mut Counts) {
+    fn calls(body: &Kernel) -> Vec<usize> {
+        body.exprs
+            .iter()
+            .filter_map(|(_, e)| match e.expr {
+                Expr::Call(f, _) => Some(f as usize),
+                _ => None,
+            })
+            .collect()
+    }
+    let mut live = vec![false; k.functions.len()];
+    let mut pending = calls(k);
+    while let Some(f) = pending.pop() {
+        if !std::mem::replace(&mut live[f], true) {
+            pending.extend(calls(&k.functions[f].body));
+        }
+    }
+    if live.iter().all(|l| *l) {
+        return;
+    }
+    let mut renumbered = vec![None; live.len()];
+    let mut next = 0;
+    for (f, l) in live.iter().enumerate() {
+        if *l {
+            renumbered[f] = Some(next);
+            next += 1;
+        } else {
+            counts.add("helper nothing calls");
+        }
+    }
+    let renumber = |body: &mut Kernel| {
+        for e in &mut body.exprs.items {
+            if let Expr::Call(f, _) = &mut e.expr {
+                *f = renumbered[*f as usize].expect("a called helper is live");
+            }
+        }
+    };
+    renumber(k);
+    let mut f = 0;
+    k.functions.retain(|_| {
+        f += 1;
+        live[f - 1]
+    });
+    for f in &mut k.functions {
+        renumber(&mut f.body);
+    }
+}

@@ -196,7 +196,8 @@ pub fn optimize(k: &mut Kernel, level: OptLevel) -> Result<Report, ValidationErr
             simplify::run(body, result, merge, counts)
         });
         validate(&out, Stage::Final)?;
-        let d = each_body(&mut out, dce::run);
+        let mut d = each_body(&mut out, dce::run);
+        dce::dead_helpers(&mut out, &mut d);
         validate(&out, Stage::Final)?;
         report.rounds = round + 1;
         let changed = s.total() + d.total() > 0;
@@ -212,6 +213,7 @@ pub fn optimize(k: &mut Kernel, level: OptLevel) -> Result<Report, ValidationErr
     Ok(report)
 }
 
+/// Runs `pass` on each helper function's body, then on the top-level
 /// kernel's own body; the rewrites it counted.
 fn each_body(
     k: &mut Kernel,
