@@ -24,7 +24,7 @@ use salt_compiler::backend::wgsl;
 use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
-use salt_compiler::noise::{cost::cost, eval_kernel, eval_kernel_at, reference};
+use salt_compiler::noise::{cost::kernel_cost, eval_kernel, eval_kernel_at, reference};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
 use salt_runtime::interp::RunOptions;
@@ -206,10 +206,10 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
         for m in &methods {
             bar.set_message(format!("{m} {dim}D"));
             let spec = Spec::parse(m).expect("bench methods parse");
-            let plain = cost(&eval_kernel(&spec, NoiseKind::Snoise, dim).functions()[0]);
+            let plain = kernel_cost(&eval_kernel(&spec, NoiseKind::Snoise, dim));
             let k = eval_kernel_at(&spec, NoiseKind::Snoise, dim, opts.level)
                 .expect("the optimizer keeps an evaluation kernel valid");
-            let c = cost(&k.functions()[0]);
+            let c = kernel_cost(&k);
             let (max_e, rms_e) = accuracy(&spec, dim, &acc_pts);
             let quality = (dim == 3).then(|| {
                 let slice = stability::spectrum_slice(dim);
