@@ -187,11 +187,6 @@ pub(super) fn rewrite(
         Expr::Math(MathFn::Min | MathFn::Max, ref args) if args[0] == args[1] => {
             Some((Use(args[0]), "min/max of a value with itself"))
         }
-        Expr::Math(MathFn::Floor | MathFn::Ceil | MathFn::Trunc, ref args)
-            if integral(b, args[0], INTEGRAL_DEPTH) =>
-        {
-            Some((Use(args[0]), "floor, ceil or trunc of an integer value"))
-        }
         Expr::Extract(v, i) => match b.expr(v) {
             Expr::Compose(parts) => Some((Use(parts[i as usize]), "component of a composed value")),
             Expr::Splat(s, Ty::Vec3) => Some((Use(*s), "component of a splat")),
@@ -199,35 +194,6 @@ pub(super) fn rewrite(
         },
         Expr::Table(t, index) => table_index(b, t, index),
         _ => None,
-    }
-}
-
-/// How deep [`integral`] looks through operations.
-const INTEGRAL_DEPTH: u32 = 6;
-
-/// Whether every component of `h` is an integer, an infinity or NaN in
-/// any precision, so that `floor`, `ceil` and `trunc` return it unchanged
-/// (the sign of a zero included): a floor, ceil or trunc, an integer
-/// constant, an int or bool converted, and the sum, difference, product,
-/// negation, absolute value, min, max or select of such values. The
-/// rounded sum or product of two integers is an integer: it is exact
-/// below 2^24 (2^53 in f64), and every float beyond is one.
-fn integral(b: &Builder, h: H, depth: u32) -> bool {
-    if depth == 0 {
-        return false;
-    }
-    let sub = |x: H| integral(b, x, depth - 1);
-    match b.expr(h) {
-        Expr::Float(v) => !v.is_finite() || v.trunc() == *v,
-        Expr::Math(MathFn::Floor | MathFn::Ceil | MathFn::Trunc, _) => true,
-        Expr::Convert(x, Ty::Float) => matches!(b.ty(*x), Ty::Int | Ty::Bool),
-        Expr::Splat(x, Ty::Vec3) | Expr::Unary(UnaryOp::Neg, x) | Expr::Extract(x, _) => sub(*x),
-        Expr::Math(MathFn::Abs, args) => sub(args[0]),
-        Expr::Math(MathFn::Min | MathFn::Max, args) => sub(args[0]) && sub(args[1]),
-        Expr::Compose(parts) => b.ty(h) == Ty::Vec3 && parts.iter().all(|p| sub(*p)),
-        Expr::Binary(BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul, x, y) => sub(*x) && sub(*y),
-        Expr::Select { accept, reject, .. } => sub(*accept) && sub(*reject),
-        _ => false,
     }
 }
 

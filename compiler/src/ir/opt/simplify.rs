@@ -19,13 +19,8 @@
 //!   the copies stay under [`MAX_UNROLLED_EXPRS`] expressions.
 //! - At -O2 a loop that stays a loop has its loop-invariant expressions
 //!   ([`loop_invariants`]) computed once before it.
-//! - At -O2 a call of a tiny helper (straight-line, at most
-//!   [`MAX_INLINED_OPS`] operations: `cellnoise`, not a gradient noise)
-//!   is replaced by the helper's expressions on the call's arguments, so
-//!   they fold and simplify with the caller's (a `floor` of an argument
-//!   the caller already floored goes).
 
-use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt, Ty};
+use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
 use super::rules::{self, Rewrite};
 use super::Counts;
@@ -38,10 +33,6 @@ pub(super) const MAX_UNROLLED_TRIPS: usize = 16;
 
 /// Expressions an unrolled loop may add at most (its copies together).
 pub(super) const MAX_UNROLLED_EXPRS: usize = 4096;
-
-/// Operations a helper may have to be inlined (-O2): `cellnoise` has 17
-/// in 3D, the cheapest gradient noise 80.
-pub(super) const MAX_INLINED_OPS: usize = 32;
 
 /// Rewrites `k` (and the handle `result` of a helper's value).
 pub(super) fn run(
@@ -116,22 +107,7 @@ impl Simplify<'_, '_> {
             return;
         }
         let mapped = e.expr.map_operands(|o| self.m(o));
-        if let Expr::Call(f, args) = &mapped {
-            if self.unroll {
-                if let Some(v) = self.inline(*f, args, span) {
-                    self.counts.add("tiny helper inlined");
-                    self.map[h.index()] = Some(v);
-                    return;
-                }
-            }
-        }
-        let new = self.emit(mapped, ty, span);
-        self.map[h.index()] = Some(new);
-    }
-
-    /// `e` (its operands already mapped) folded, rewritten or pushed.
-    fn emit(&mut self, mapped: Expr, ty: Ty, span: crate::diag::Span) -> H {
-        if let Some(v) = fold::fold(self.b.kernel(), &mapped, ty) {
+        let new = if let Some(v) = fold::fold(self.b.kernel(), &mapped, ty) {
             self.counts.add("constant folded");
             fold::emit(&mut self.b, &v, ty, span)
         } else if let Some((rw, reason)) = rules::rewrite(&mut self.b, &mapped, ty, span) {
@@ -142,54 +118,8 @@ impl Simplify<'_, '_> {
             }
         } else {
             self.push(mapped, span)
-        }
-    }
-
-    /// The value of helper `f` on `args`, its expressions emitted here,
-    /// when the helper is tiny: a body of emits only (no locals, loops or
-    /// `if`s), no calls, derivatives or strings, at most
-    /// [`MAX_INLINED_OPS`] operations. Its tables join the kernel's (by
-    /// name, as the backends already share them).
-    fn inline(&mut self, f: u32, args: &[H], span: crate::diag::Span) -> Option<H> {
-        let helper = self.b.functions().get(f as usize)?;
-        let body = &helper.body;
-        let straight = body.body().iter().all(|s| matches!(s, Stmt::Emit(..)));
-        let mut ops = 0;
-        for (_, e) in body.exprs().iter() {
-            match e.expr {
-                Expr::Call(..)
-                | Expr::Deriv { .. }
-                | Expr::Load(_)
-                | Expr::LoadElem(..)
-                | Expr::Str(_)
-                | Expr::ImageSize { .. }
-                | Expr::ImageTexel { .. } => return None,
-                _ if e.expr.is_alu() => ops += 1,
-                _ => {}
-            }
-        }
-        if !straight || ops > MAX_INLINED_OPS || !body.locals().is_empty() {
-            return None;
-        }
-        let (body, result) = (body.clone(), helper.result);
-        let mut map: Vec<Option<H>> = vec![None; body.exprs().len()];
-        for (h, e) in body.exprs().iter() {
-            let operand = |o: H| map[o.index()].expect("a helper's operands come first");
-            let mapped = match &e.expr {
-                Expr::Input(i) => {
-                    map[h.index()] = Some(args[*i as usize]);
-                    continue;
-                }
-                Expr::Table(t, index) => {
-                    let table = &body.tables()[*t as usize];
-                    let t = self.b.table(&table.name, table.ty, || table.data.clone());
-                    Expr::Table(t, operand(*index))
-                }
-                other => other.map_operands(operand),
-            };
-            map[h.index()] = Some(self.emit(mapped, e.ty, span));
-        }
-        map[result.index()]
+        };
+        self.map[h.index()] = Some(new);
     }
 
     /// Pushes `e`, counting a merge with an equal expression.
