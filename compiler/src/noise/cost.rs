@@ -1,5 +1,6 @@
 //! The hardware-independent cost of a noise expansion: operations of the
-//! emitted code, counted from the IR of its helper function.
+//! emitted code, counted from the IR of its helper function ([`cost`]) or
+//! of a whole evaluation kernel and its helpers ([`kernel_cost`]).
 
 use crate::ir::{Expr, Function, Kernel};
 
