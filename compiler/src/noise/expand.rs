@@ -166,6 +166,11 @@ impl Expander {
         let t = self.table("salt_perm", Ty::Int, || {
             reference::PERM.iter().map(|v| *v as f64).collect()
         });
+        self.read256(t, x)
+    }
+
+    /// Entry `x & 255` of the 256-entry table `t`.
+    fn read256(&mut self, t: u32, x: H) -> H {
         let m = self.ibin(BinaryOp::BitAnd, x, 255);
         self.push(Expr::Table(t, m))
     }
@@ -251,8 +256,7 @@ impl Expander {
                         Some(h) => self.bin(BinaryOp::Add, h, point),
                         None => point,
                     };
-                    let index = self.ibin(BinaryOp::BitAnd, sum, 255);
-                    let pair = self.push(Expr::Table(pairs, index));
+                    let pair = self.read256(pairs, sum);
                     next[j + k * stride] = pair;
                     next[j + (k + 1) * stride] = self.ibin(BinaryOp::Shr, pair, 16);
                 }
