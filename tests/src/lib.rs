@@ -3,7 +3,7 @@
 use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::CompileOptions;
 use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
-use salt_runtime::render::ShadingPoints;
+use salt_runtime::render::{HitColumns, ShadingPoints};
 use salt_runtime::scene::Scene;
 use std::sync::OnceLock;
 
@@ -73,7 +73,7 @@ pub fn centre_points(scene: &Scene) -> ShadingPoints {
         hits.push(scene.intersect(d).expect("the plane covers the centre"));
     }
     ShadingPoints {
-        hits,
+        hits: HitColumns::from_hits(&hits, [1.0; 3], [1.0; 3]),
         sample: vec![0; 4],
         pixel: vec![0, 1, 2, 3],
         du: vec![0.0004; 4],

@@ -39,7 +39,7 @@ fn shade<R: Real>(src: &str, method: &str, prim: Primitive) -> Vec<(Hit, [f64; 3
     (0..pts.hits.len())
         .map(|i| {
             let c = img.rgba[pts.pixel[i]];
-            (pts.hits[i], [c[0] as f64, c[1] as f64, c[2] as f64])
+            (pts.hits.get(i), [c[0] as f64, c[1] as f64, c[2] as f64])
         })
         .collect()
 }

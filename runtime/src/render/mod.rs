@@ -2,6 +2,7 @@
 //! the kernel on a backend -> pixels, one tile at a time ([`tiles`]),
 //! written out a band of rows at a time ([`output`]).
 
+pub mod hits;
 pub mod output;
 pub mod tiles;
 
@@ -9,6 +10,8 @@ use crate::interp::{Real, RunError, RunOptions};
 use crate::kernel::{self, Values};
 use crate::scene::world::World;
 use crate::scene::{Hit, Scene};
+pub use hits::HitColumns;
+use hits::{rows1, rows3};
 use rayon::prelude::*;
 use salt_compiler::backend::wgsl::GpuModule;
 use salt_compiler::ir::Kernel;
@@ -53,7 +56,7 @@ pub struct ShadingPoints {
     pub window: Window,
     /// Samples per pixel.
     pub samples: usize,
-    pub hits: Vec<Hit>,
+    pub hits: HitColumns,
     /// Pixel index (row-major) of each point.
     pub pixel: Vec<usize>,
     /// Which sample of its pixel each point is.
@@ -74,7 +77,7 @@ impl ShadingPoints {
             height,
             window: Window::full(width, height),
             samples,
-            hits: Vec::new(),
+            hits: HitColumns::default(),
             pixel: Vec::new(),
             sample: Vec::new(),
             du: Vec::new(),
@@ -143,12 +146,15 @@ pub fn visibility(
             ..ShadingPoints::empty(w, h, sx * sy)
         })
         .collect();
-    let mut counts = vec![0usize; surfaces.len()];
-    for hit in rows.iter().flatten() {
-        counts[hit.0] += 1;
+    // Per object: its points, and whether any has a vertex colour
+    // (opacity), which gives the object those columns.
+    let mut counts = vec![(0usize, false, false); surfaces.len()];
+    for (object, _, _, hit, _, _) in rows.iter().flatten() {
+        let c = &mut counts[*object];
+        *c = (c.0 + 1, c.1 || hit.cs.is_some(), c.2 || hit.os.is_some());
     }
-    for (p, n) in per_object.iter_mut().zip(counts) {
-        p.hits.reserve_exact(n);
+    for (p, (n, colors, opacities)) in per_object.iter_mut().zip(counts) {
+        p.hits = HitColumns::with_capacity(n, colors, opacities);
         p.pixel.reserve_exact(n);
         p.sample.reserve_exact(n);
         p.du.reserve_exact(n);
@@ -156,7 +162,7 @@ pub fn visibility(
     }
     for (object, pixel, sample, hit, du, dv) in rows.into_iter().flatten() {
         let p = &mut per_object[object];
-        p.hits.push(hit);
+        p.hits.push(&hit, p.color, p.opacity);
         p.pixel.push(pixel);
         p.sample.push(sample);
         p.du.push(du);
@@ -278,34 +284,35 @@ impl ScenePoints<'_> {
     /// Global `name` with its varying rows gathered as `T`.
     fn global_rows<T: Row>(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
         let p = self.pts;
-        let hits = &p.hits[range.clone()];
+        let h = &p.hits;
+        let r = range.clone();
         let repeat = |v: &[f64]| {
             let row: Vec<T> = v.iter().map(|x| T::of(*x)).collect();
             T::values(row.repeat(width))
         };
         Some(match name {
-            "P" | "Ps" => varying::<T>(hits, width, |h| h.p),
-            "I" => varying::<T>(hits, width, |h| h.i),
-            "N" => varying::<T>(hits, width, |h| h.n),
-            "Ng" => varying::<T>(hits, width, |h| h.ng),
-            "s" => varying::<T>(hits, width, |h| [h.s; 3]),
-            "t" => varying::<T>(hits, width, |h| [h.t; 3]),
-            "u" => varying::<T>(hits, width, |h| [h.u; 3]),
-            "v" => varying::<T>(hits, width, |h| [h.v; 3]),
+            "P" | "Ps" => varying::<T>(rows3(&h.p, r), width),
+            "I" => varying::<T>(rows3(&h.i, r), width),
+            "N" => varying::<T>(rows3(&h.n, r), width),
+            "Ng" => varying::<T>(rows3(&h.ng, r), width),
+            "s" => varying::<T>(rows1(&h.s, r), width),
+            "t" => varying::<T>(rows1(&h.t, r), width),
+            "u" => varying::<T>(rows1(&h.u, r), width),
+            "v" => varying::<T>(rows1(&h.v, r), width),
             "du" => repeat(&p.du[range]),
             "dv" => repeat(&p.dv[range]),
-            "dPdu" => varying::<T>(hits, width, |h| h.dpdu),
-            "dPdv" => varying::<T>(hits, width, |h| h.dpdv),
-            // A mesh's vertex colours where this batch has them, else the
-            // object's (looking at the batch only keeps binding linear).
-            "Cs" if hits.iter().any(|h| h.cs.is_some()) => {
-                varying::<T>(hits, width, |h| h.cs.unwrap_or(p.color))
-            }
-            "Os" if hits.iter().any(|h| h.os.is_some()) => {
-                varying::<T>(hits, width, |h| h.os.unwrap_or(p.opacity))
-            }
-            "Cs" => Values::Uniform(p.color[..width].to_vec()),
-            "Os" => Values::Uniform(p.opacity[..width].to_vec()),
+            "dPdu" => varying::<T>(rows3(&h.dpdu, r), width),
+            "dPdv" => varying::<T>(rows3(&h.dpdv, r), width),
+            // A mesh's vertex colours where the object has them (the
+            // points without hold the object's), else the object's.
+            "Cs" => match &h.cs {
+                Some(cs) => varying::<T>(rows3(cs, r), width),
+                None => Values::Uniform(p.color[..width].to_vec()),
+            },
+            "Os" => match &h.os {
+                Some(os) => varying::<T>(rows3(os, r), width),
+                None => Values::Uniform(p.opacity[..width].to_vec()),
+            },
             // E, time, dtime, alpha, ncomps, and the outputs' starting
             // values: RSL's defaults.
             _ => return None,
@@ -321,16 +328,17 @@ impl ScenePoints<'_> {
         width: usize,
         range: Range<usize>,
     ) -> Option<Values> {
-        let hits = &self.pts.hits[range];
+        let h = &self.pts.hits;
+        let r = range;
         Some(match (of, wrt_v) {
-            ("P" | "Ps" | "I", false) => varying::<T>(hits, width, |h| h.dpdu),
-            ("P" | "Ps" | "I", true) => varying::<T>(hits, width, |h| h.dpdv),
-            ("N" | "Ng", false) => varying::<T>(hits, width, |h| h.dndu),
-            ("N" | "Ng", true) => varying::<T>(hits, width, |h| h.dndv),
-            ("s", false) => varying::<T>(hits, width, |h| [h.dsdu; 3]),
-            ("s", true) => varying::<T>(hits, width, |h| [h.dsdv; 3]),
-            ("t", false) => varying::<T>(hits, width, |h| [h.dtdu; 3]),
-            ("t", true) => varying::<T>(hits, width, |h| [h.dtdv; 3]),
+            ("P" | "Ps" | "I", false) => varying::<T>(rows3(&h.dpdu, r), width),
+            ("P" | "Ps" | "I", true) => varying::<T>(rows3(&h.dpdv, r), width),
+            ("N" | "Ng", false) => varying::<T>(rows3(&h.dndu, r), width),
+            ("N" | "Ng", true) => varying::<T>(rows3(&h.dndv, r), width),
+            ("s", false) => varying::<T>(rows1(&h.dsdu, r), width),
+            ("s", true) => varying::<T>(rows1(&h.dsdv, r), width),
+            ("t", false) => varying::<T>(rows1(&h.dtdu, r), width),
+            ("t", true) => varying::<T>(rows1(&h.dtdv, r), width),
             // u and v: the parametric convention.
             _ => return None,
         })
@@ -339,7 +347,7 @@ impl ScenePoints<'_> {
 
 /// The element type binding gathers a hit field's rows into: f64, or f32
 /// for an f32 kernel (rounded in the same pass).
-trait Row: Copy + Default {
+trait Row: Copy {
     fn of(v: f64) -> Self;
     fn values(rows: Vec<Self>) -> Values;
 }
@@ -362,25 +370,12 @@ impl Row for f32 {
     }
 }
 
-/// `field` of `hits`, its first `width` components, structure of arrays
-/// (generic, so each field's read is inlined into its loop).
-fn varying<T: Row>(hits: &[Hit], width: usize, field: impl Fn(&Hit) -> [f64; 3]) -> Values {
-    let n = hits.len();
-    let mut out = vec![T::default(); width * n];
-    if width == 3 {
-        // One pass over the (large) hits, writing all three rows.
-        let (x, rest) = out.split_at_mut(n);
-        let (y, z) = rest.split_at_mut(n);
-        for (((h, x), y), z) in hits.iter().zip(x).zip(y).zip(z) {
-            let [a, b, c] = field(h);
-            [*x, *y, *z] = [T::of(a), T::of(b), T::of(c)];
-        }
-    } else {
-        for c in 0..width {
-            for (h, o) in hits.iter().zip(&mut out[c * n..(c + 1) * n]) {
-                *o = T::of(field(h)[c]);
-            }
-        }
+/// The first `width` of a field's component columns, one after another
+/// (structure of arrays), as `T`.
+fn varying<T: Row>(columns: [&[f64]; 3], width: usize) -> Values {
+    let mut out = Vec::with_capacity(width * columns[0].len());
+    for col in &columns[..width] {
+        out.extend(col.iter().map(|x| T::of(*x)));
     }
     T::values(out)
 }

@@ -454,15 +454,16 @@ pub fn visibility(cs: &CompiledScene, window: &Window) -> Result<Vec<ShadingPoin
         {
             continue;
         }
-        for h in &mut pts.hits {
-            let ([s, t], [[ss, st], [ts, tt]]) = super::map_texture_coordinates(tc, h.s, h.t);
-            let (dsdu, dsdv, dtdu, dtdv) = (h.dsdu, h.dsdv, h.dtdu, h.dtdv);
-            h.s = s;
-            h.t = t;
-            h.dsdu = ss * dsdu + st * dtdu;
-            h.dsdv = ss * dsdv + st * dtdv;
-            h.dtdu = ts * dsdu + tt * dtdu;
-            h.dtdv = ts * dsdv + tt * dtdv;
+        let h = &mut pts.hits;
+        for k in 0..h.len() {
+            let ([s, t], [[ss, st], [ts, tt]]) = super::map_texture_coordinates(tc, h.s[k], h.t[k]);
+            let (dsdu, dsdv, dtdu, dtdv) = (h.dsdu[k], h.dsdv[k], h.dtdu[k], h.dtdv[k]);
+            h.s[k] = s;
+            h.t[k] = t;
+            h.dsdu[k] = ss * dsdu + st * dtdu;
+            h.dsdv[k] = ss * dsdv + st * dtdv;
+            h.dtdu[k] = ts * dsdu + tt * dtdu;
+            h.dtdv[k] = ts * dsdv + tt * dtdv;
         }
     }
     Ok(points)
@@ -798,11 +799,26 @@ impl crate::kernel::Source for FramePixels<'_> {
                 }
             }
             "P" | "Ps" => {
+                // Walk the window's rows from the range's first pixel
+                // (no division per pixel).
+                let columns = &self.window.columns;
+                let (x0, y0) = self.window.position(range.start);
+                let (mut x, mut y) = (Vec::new(), Vec::new());
+                let mut at = (x0, y0);
+                for _ in range.clone() {
+                    x.push(at.0 as f32 + 0.5);
+                    y.push(at.1 as f32 + 0.5);
+                    at.0 += 1;
+                    if at.0 == columns.end {
+                        at = (columns.start, at.1 + 1);
+                    }
+                }
                 for c in 0..width {
-                    values.extend(range.clone().map(|i| {
-                        let (x, y) = self.window.position(i);
-                        [x as f32 + 0.5, y as f32 + 0.5, 0.0][c]
-                    }));
+                    match c {
+                        0 => values.extend_from_slice(&x),
+                        1 => values.extend_from_slice(&y),
+                        _ => values.resize(values.len() + pixels.len(), 0.0),
+                    }
                 }
             }
             _ => return None,
