@@ -2,11 +2,13 @@
 //! becomes its value.
 //!
 //! Values are computed with the interpreter's own scalar semantics
-//! ([`scalar`]), in both of its precisions: a float result is folded only
-//! where f32 and f64 evaluation give the same finite value, so a folded
-//! kernel runs bit-identically to the unfolded one in either precision
-//! (and the GPU, which computes in f32, sees the value it would compute
-//! on exact hardware). Integer and boolean results are exact in both.
+//! ([`scalar`]), in both of its precisions: a float result is folded to
+//! the f64 value where that value, read as f32 (as an f32 run reads every
+//! float constant), is exactly the f32 result, and both are finite. So a
+//! folded kernel runs bit-identically to the unfolded one in either
+//! precision (and the GPU, which computes in f32, sees the value it would
+//! compute on exact hardware). Integer and boolean results are exact in
+//! both.
 
 use super::super::scalar::{self, Real};
 use super::super::{float_to_int, BinaryOp, Builder, Expr, Handle, Kernel, MathFn, Ty, UnaryOp};
@@ -46,9 +48,11 @@ pub(super) fn value_of(k: &Kernel, h: H) -> Option<Value> {
     }
 }
 
-/// A float result both precisions agree on, if it is finite.
+/// The constant for a float result computed in both precisions, if it
+/// is finite and gives the f32 result when rounded to f32.
 fn agreed(single: f32, double: f64) -> Option<f64> {
-    (single.is_finite() && (single as f64).to_bits() == double.to_bits()).then_some(double)
+    (single.is_finite() && double.is_finite() && (double as f32).to_bits() == single.to_bits())
+        .then_some(double)
 }
 
 /// A boolean both precisions agree on.
