@@ -172,3 +172,78 @@ fn noise_examples_render_with_every_method() {
         }
     }
 }
+
+/// Resolving points into pixels (which runs in parallel on large sets of
+/// points in pixel order) sums each pixel's samples in point order: the
+/// bits of one serial pass, with points spread unevenly over the pixels.
+#[test]
+fn resolved_pixels_sum_their_samples_in_point_order() {
+    use salt_runtime::render::{resolve, HitColumns, ShadingPoints, Window};
+    let c = compile_source(
+        "s.sl",
+        "surface s() { Ci = 1; Oi = 1; }",
+        &CompileOptions::default(),
+    );
+    let kernel = &c.shader.unwrap().kernel;
+    let (w, h, samples) = (300, 200, 4);
+    let window = Window {
+        columns: 10..290,
+        rows: 5..195,
+    };
+    let mut pixel = Vec::new();
+    let mut seed = 12345u32;
+    let mut next = || {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        seed
+    };
+    for y in window.rows.clone() {
+        for x in window.columns.clone() {
+            for _ in 0..next() % (samples as u32 + 1) {
+                pixel.push(y * w + x);
+            }
+        }
+    }
+    let n = pixel.len();
+    assert!(n > 100_000, "{n} points");
+    let mut offsets = Vec::new();
+    let mut total = 0;
+    for o in kernel.outputs() {
+        offsets.push(total as u32);
+        total += o.ty.width();
+    }
+    let outputs: Vec<f32> = (0..total * n)
+        .map(|_| (next() >> 8) as f32 / 65536.0)
+        .collect();
+    let pts = ShadingPoints {
+        window: window.clone(),
+        hits: HitColumns::from_hits(&vec![Default::default(); n], [1.0; 3], [1.0; 3]),
+        sample: vec![0; n],
+        du: vec![0.0; n],
+        dv: vec![0.0; n],
+        pixel: pixel.clone(),
+        ..ShadingPoints::empty(w, h, samples)
+    };
+    let image = resolve(kernel, &outputs, &offsets, &pts);
+    let at = |name: &str, c: usize, i: usize| {
+        let o = kernel
+            .outputs()
+            .iter()
+            .position(|o| o.name == name)
+            .unwrap();
+        outputs[(offsets[o] as usize + c) * n + i]
+    };
+    let mut want = vec![[0f32; 4]; window.width() * window.height()];
+    for (i, p) in pixel.iter().enumerate() {
+        let a = (at("Oi", 0, i) + at("Oi", 1, i) + at("Oi", 2, i)) / 3.0;
+        let v = [at("Ci", 0, i), at("Ci", 1, i), at("Ci", 2, i), a];
+        let dst = &mut want[window.local(*p, w)];
+        for k in 0..4 {
+            dst[k] += v[k] * (1.0 / samples as f32);
+        }
+    }
+    let bits = |px: &[[f32; 4]]| -> Vec<u32> { px.iter().flatten().map(|c| c.to_bits()).collect() };
+    assert!(
+        bits(&image.rgba) == bits(&want),
+        "the resolved pixels differ from one pass"
+    );
+}

@@ -95,6 +95,12 @@ impl<T> Default for Arena<T> {
     }
 }
 
+impl<T: PartialEq> PartialEq for Arena<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.items == o.items && self.spans == o.spans
+    }
+}
+
 impl<T: Clone> Clone for Arena<T> {
     fn clone(&self) -> Self {
         Arena {
@@ -318,6 +324,12 @@ pub struct Function {
     pub name: String,
     pub body: Kernel,
     pub result: Handle<Expression>,
+}
+
+impl PartialEq for Function {
+    fn eq(&self, o: &Self) -> bool {
+        self.name == o.name && self.body == o.body && self.result == o.result
+    }
 }
 
 /// A constant table (permutation, gradient vectors), read by [`Expr::Table`].
@@ -758,6 +770,34 @@ pub struct Kernel {
     functions: Vec<Function>,
     tables: Vec<Table>,
     noise_textures: Vec<NoiseTexture>,
+}
+
+/// Structural identity, spans included and floats (constants and table
+/// entries) by their bits: the same code and the same diagnostics, what a
+/// cache of compiled kernels needs (`salt_runtime::cpu::compiled`).
+impl PartialEq for Kernel {
+    fn eq(&self, o: &Self) -> bool {
+        let same_tables = self.tables.len() == o.tables.len()
+            && self.tables.iter().zip(&o.tables).all(|(a, b)| {
+                a.name == b.name
+                    && a.ty == b.ty
+                    && a.data.len() == b.data.len()
+                    && a.data
+                        .iter()
+                        .zip(&b.data)
+                        .all(|(x, y)| x.to_bits() == y.to_bits())
+            });
+        self.name == o.name
+            && self.exprs == o.exprs
+            && self.locals == o.locals
+            && self.inputs == o.inputs
+            && self.outputs == o.outputs
+            && self.strings == o.strings
+            && self.body == o.body
+            && self.functions == o.functions
+            && same_tables
+            && self.noise_textures == o.noise_textures
+    }
 }
 
 impl Kernel {

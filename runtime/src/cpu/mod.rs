@@ -35,7 +35,6 @@ use cranelift_codegen::settings::{self, Configurable};
 use cranelift_jit::{JITBuilder, JITModule};
 use salt_compiler::ir::{Kernel, MathFn};
 use salt_compiler::noise::reference::OlanoTexture;
-use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -436,24 +435,31 @@ impl CpuKernel {
 /// Compiled kernels kept at most (the least recently compiled go first).
 const CACHE_SIZE: usize = 64;
 
-/// `k` compiled for `lanes`, from the cache when the same IR was
-/// compiled so before.
+/// `k` compiled for `lanes`, from the cache when the same IR (spans
+/// included, `Kernel`'s structural identity) was compiled so before. A
+/// lookup compares kernels, which costs far less than printing one as a
+/// key (0.02-0.12 ms for each of spots' kernels, on every shade).
 pub fn compiled(k: &Kernel, lanes: Lanes) -> Result<Arc<CpuKernel>, CompileError> {
-    type Cache = Mutex<(HashMap<String, Arc<CpuKernel>>, Vec<String>)>;
+    /// Oldest first.
+    type Cache = Mutex<Vec<(Lanes, Kernel, Arc<CpuKernel>)>>;
     static CACHE: OnceLock<Cache> = OnceLock::new();
-    let key = format!("{lanes:?}\n{}", salt_compiler::ir::print_kernel(k));
     let cache = CACHE.get_or_init(Default::default);
-    if let Some(c) = cache.lock().unwrap_or_else(|e| e.into_inner()).0.get(&key) {
+    let same = |(l, kernel, _): &(Lanes, Kernel, Arc<CpuKernel>)| {
+        *l == lanes && kernel.exprs().len() == k.exprs().len() && kernel == k
+    };
+    if let Some((_, _, c)) = cache
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .iter()
+        .find(|e| same(e))
+    {
         return Ok(c.clone());
     }
     let c = Arc::new(CpuKernel::compile_with(k, lanes)?);
-    let mut guard = cache.lock().unwrap_or_else(|e| e.into_inner());
-    let (map, order) = &mut *guard;
-    if map.len() >= CACHE_SIZE && !order.is_empty() {
-        let old = order.remove(0);
-        map.remove(&old);
+    let mut entries = cache.lock().unwrap_or_else(|e| e.into_inner());
+    if entries.len() >= CACHE_SIZE {
+        entries.remove(0);
     }
-    order.push(key.clone());
-    map.insert(key, c.clone());
+    entries.push((lanes, k.clone(), c.clone()));
     Ok(c)
 }

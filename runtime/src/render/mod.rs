@@ -464,6 +464,11 @@ pub fn resolve(kernel: &Kernel, outputs: &[f32], offsets: &[u32], pts: &ShadingP
 
 /// [`resolve`] adding into the window's pixels `rgba`, from outputs of
 /// any precision (read in place, without a converted copy).
+///
+/// Points in pixel order (as [`visibility`] writes them) are added in
+/// parallel: the runs they are cut into end between pixels, so each
+/// writes its own pixels, and every pixel sums its samples in the same
+/// order as one pass would (the same bits).
 fn accumulate<V: Real>(
     kernel: &Kernel,
     outputs: &[V],
@@ -481,23 +486,52 @@ fn accumulate<V: Real>(
     };
     let (ci, oi) = (find("Ci"), find("Oi"));
     let window = &pts.window;
+    let local = |i: usize| window.local(pts.pixel[i], pts.width);
     let weight = 1.0 / pts.samples as f32;
-    for i in 0..n {
-        let get = |o: Option<usize>, c: usize, default: f32| {
-            o.map(|b| outputs[(b + c) * n + i].to_f64() as f32)
-                .unwrap_or(default)
-        };
-        let a = match oi {
-            Some(_) => (get(oi, 0, 1.0) + get(oi, 1, 1.0) + get(oi, 2, 1.0)) / 3.0,
-            None => 1.0,
-        };
-        let p = [get(ci, 0, 0.0), get(ci, 1, 0.0), get(ci, 2, 0.0), a];
-        let dst = &mut rgba[window.local(pts.pixel[i], pts.width)];
-        for k in 0..4 {
-            dst[k] += p[k] * weight;
+    // Adds points `range` into `pixels`, the window's pixels from `first`.
+    let add = |range: Range<usize>, pixels: &mut [[f32; 4]], first: usize| {
+        for i in range {
+            let get = |o: Option<usize>, c: usize, default: f32| {
+                o.map(|b| outputs[(b + c) * n + i].to_f64() as f32)
+                    .unwrap_or(default)
+            };
+            let a = match oi {
+                Some(_) => (get(oi, 0, 1.0) + get(oi, 1, 1.0) + get(oi, 2, 1.0)) / 3.0,
+                None => 1.0,
+            };
+            let p = [get(ci, 0, 0.0), get(ci, 1, 0.0), get(ci, 2, 0.0), a];
+            let dst = &mut pixels[local(i) - first];
+            for k in 0..4 {
+                dst[k] += p[k] * weight;
+            }
         }
+    };
+    let in_order = pts.pixel.windows(2).all(|w| w[0] <= w[1]);
+    if !in_order || n < 2 * ACCUMULATE_RUN {
+        add(0..n, rgba, 0);
+        return;
     }
+    // Runs of about ACCUMULATE_RUN points, each ending where the pixel
+    // changes, with the window's pixels from the run's first to its last.
+    let mut runs = Vec::new();
+    let (mut start, mut rest, mut taken) = (0, rgba, 0);
+    while start < n {
+        let mut end = (start + ACCUMULATE_RUN).min(n);
+        while end < n && pts.pixel[end] == pts.pixel[end - 1] {
+            end += 1;
+        }
+        let (first, last) = (local(start), local(end - 1));
+        let (_, from_first) = std::mem::take(&mut rest).split_at_mut(first - taken);
+        let (mine, after) = from_first.split_at_mut(last + 1 - first);
+        runs.push((start..end, mine, first));
+        (rest, taken, start) = (after, last + 1, end);
+    }
+    runs.into_par_iter()
+        .for_each(|(range, pixels, first)| add(range, pixels, first));
 }
+
+/// Points per parallel run of [`accumulate`].
+const ACCUMULATE_RUN: usize = 16 * 1024;
 
 /// Shades every point on the GPU.
 pub fn shade_gpu(
