@@ -299,6 +299,10 @@ struct Gen<'a, 'f> {
     /// Integer constants by expression (vector shifts take a scalar
     /// amount).
     int_constants: HashMap<usize, i64>,
+    /// Float constants by expression, per component (f32, as the code
+    /// computes them): what an elementary function of constants is
+    /// evaluated from at compile time ([`externs::math_of_constants`]).
+    float_constants: HashMap<usize, Vec<f32>>,
     table_refs: HashMap<usize, TableRef>,
 }
 
@@ -331,6 +335,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             mask: None,
             loop_masks: Vec::new(),
             int_constants: HashMap::new(),
+            float_constants: HashMap::new(),
             table_refs: HashMap::new(),
         }
     }
@@ -1114,7 +1119,10 @@ impl<'a, 'f> Gen<'a, 'f> {
         let e = &k.exprs()[h];
         let w = e.ty.width();
         Ok(match &e.expr {
-            Expr::Float(v) => vec![self.fconst(*v as f32)],
+            Expr::Float(v) => {
+                self.float_constants.insert(h.index(), vec![*v as f32]);
+                vec![self.fconst(*v as f32)]
+            }
             Expr::Int(v) => {
                 self.int_constants.insert(h.index(), i64::from(*v));
                 vec![self.iconst(i64::from(*v))]
@@ -1126,10 +1134,21 @@ impl<'a, 'f> Gen<'a, 'f> {
                 for c in cs {
                     out.push(self.get1(*c)?);
                 }
+                let constants: Option<Vec<f32>> = cs
+                    .iter()
+                    .map(|c| self.float_constants.get(&c.index()).map(|v| v[0]))
+                    .collect();
+                if let Some(c) = constants {
+                    self.float_constants.insert(h.index(), c);
+                }
                 out
             }
             Expr::Splat(a, ty) => {
                 let x = self.get1(*a)?;
+                if let (Some(c), false) = (self.float_constants.get(&a.index()), *ty == Ty::Mat4) {
+                    let c = vec![c[0]; w];
+                    self.float_constants.insert(h.index(), c);
+                }
                 if *ty == Ty::Mat4 {
                     let z = self.fconst(0.0);
                     (0..16).map(|c| if c % 5 == 0 { x } else { z }).collect()
@@ -1198,6 +1217,11 @@ impl<'a, 'f> Gen<'a, 'f> {
                     .collect()
             }
             Expr::Math(f, args) => {
+                if let Some(c) = self.math_of_constants(*f, args, w) {
+                    let out = c.iter().map(|x| self.fconst(*x)).collect();
+                    self.float_constants.insert(h.index(), c);
+                    return Ok(out);
+                }
                 let vs = args.iter().map(|a| self.get(*a)).collect::<Res<Vec<_>>>()?;
                 self.math(*f, &vs, w)?
             }
@@ -1780,6 +1804,29 @@ impl<'a, 'f> Gen<'a, 'f> {
         op: impl Fn(&mut FunctionBuilder<'f>, Value) -> Value,
     ) -> Vec<Value> {
         a.iter().map(|v| op(&mut self.b, *v)).collect()
+    }
+
+    /// An elementary function that compiles to a call, of constant
+    /// arguments, evaluated now by the function the code would call (so
+    /// with the same bits): the optimizer leaves `cos(pi / 2)` to the
+    /// backends, since f32 and f64 round it differently, and a light's
+    /// cone test would otherwise call `cos` at every point.
+    fn math_of_constants(
+        &self,
+        f: MathFn,
+        args: &[Handle<Expression>],
+        w: usize,
+    ) -> Option<Vec<f32>> {
+        let constants: Vec<&Vec<f32>> = args
+            .iter()
+            .map(|a| self.float_constants.get(&a.index()))
+            .collect::<Option<_>>()?;
+        (0..w)
+            .map(|c| {
+                let a: Vec<f32> = constants.iter().map(|v| v[c]).collect();
+                externs::math_of_constants(f, &a)
+            })
+            .collect()
     }
 
     fn math(&mut self, f: MathFn, args: &[Vec<Value>], w: usize) -> Res<Vec<Value>> {

@@ -55,6 +55,29 @@ pub(super) fn math_symbol(f: MathFn) -> Option<(&'static str, *const u8, usize)>
     }
 }
 
+/// `f` of constant arguments, by the function compiled code calls
+/// (`None`: `f` is an instruction, not a call, or the arity is wrong).
+pub(super) fn math_of_constants(f: MathFn, args: &[f32]) -> Option<f32> {
+    use MathFn::*;
+    Some(match (f, args) {
+        (Sin, [x]) => salt_cpu_sin(*x),
+        (Cos, [x]) => salt_cpu_cos(*x),
+        (Tan, [x]) => salt_cpu_tan(*x),
+        (Asin, [x]) => salt_cpu_asin(*x),
+        (Acos, [x]) => salt_cpu_acos(*x),
+        (Atan, [x]) => salt_cpu_atan(*x),
+        (Exp, [x]) => salt_cpu_exp(*x),
+        (Log, [x]) => salt_cpu_ln(*x),
+        (Atan2, [y, x]) => salt_cpu_atan2(*y, *x),
+        (Pow, [x, e]) => salt_cpu_pow(*x, *e),
+        (
+            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Atan2 | Pow | Sqrt | Abs | Floor
+            | Ceil | Trunc | Min | Max | Dot | Cross | Length,
+            _,
+        ) => return None,
+    })
+}
+
 /// `NoiseTexel`: texel (x, y) of noise texture `tex`, wrapped, into
 /// `out[0..3]`.
 ///

@@ -12,8 +12,8 @@
 //!   inputs, outputs and point ids; four points run at once in SIMD lanes
 //!   with lane masks ([`Lanes::Four`]), or one at a time, scalar
 //!   ([`Lanes::One`], which `salt bench --scenes` times beside it).
-//! - [`compiled`] caches compiled kernels by their textual IR, as the GPU
-//!   caches pipelines.
+//! - [`compiled`] caches compiled kernels, found by comparing kernels
+//!   structurally (as the GPU caches pipelines by their WGSL).
 //!
 //! Differences from the interpreter, by design: the loop budget
 //! ([`RunOptions::max_loop_iterations`]) counts the iterations of four
