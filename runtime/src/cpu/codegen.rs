@@ -18,7 +18,8 @@
 //!   vector (f32x4, i32x4; booleans i32x4 masks) and four points run at
 //!   once with lane masks, as the interpreter runs a batch: every
 //!   expression is computed in all four lanes, stores select by the
-//!   current mask, `if` runs both arms under their masks, a loop runs
+//!   current mask, `if` runs both arms under their masks (jumping over a
+//!   heavy arm that no lane takes: [`SKIPPED_ARM_WEIGHT`]), a loop runs
 //!   while any lane is in it (`break`/`continue` take lanes out), `Fail`
 //!   fires when any active lane reaches it. What has no vector
 //!   instruction (elementary functions, table reads, integer division,
@@ -78,6 +79,58 @@ impl std::fmt::Display for CompileError {
 impl std::error::Error for CompileError {}
 
 type Res<T> = Result<T, CompileError>;
+
+/// The [`arm_weight`] from which a four-lane `if` arm is jumped over when
+/// no lane takes it: a helper call, or about 32 vector instructions.
+const SKIPPED_ARM_WEIGHT: usize = 32;
+
+/// About how many vector instructions (or lane-by-lane calls) a block
+/// runs: what decides whether testing for a lane is worth it.
+fn arm_weight(k: &Kernel, block: &Block) -> usize {
+    block
+        .iter()
+        .map(|s| match s {
+            Stmt::Emit(a, b) => (*a..*b)
+                .map(|i| expr_weight(&k.exprs()[Handle::new(i as usize)].expr))
+                .sum(),
+            Stmt::If { accept, reject, .. } => arm_weight(k, accept) + arm_weight(k, reject),
+            Stmt::Loop {
+                body, continuing, ..
+            } => arm_weight(k, body) + arm_weight(k, continuing),
+            Stmt::Store { .. } | Stmt::StoreElem { .. } | Stmt::Printf { .. } => 1,
+            Stmt::Break | Stmt::Continue | Stmt::Fail { .. } => 0,
+        })
+        .sum()
+}
+
+fn expr_weight(e: &Expr) -> usize {
+    match e {
+        Expr::Call(..) => SKIPPED_ARM_WEIGHT,
+        Expr::Math(f, _) if externs::math_symbol(*f).is_some() => 4,
+        Expr::LoadElem(..)
+        | Expr::Table(..)
+        | Expr::NoiseTexel { .. }
+        | Expr::NoiseSample { .. }
+        | Expr::ImageSize { .. }
+        | Expr::ImageTexel { .. } => 4,
+        Expr::Float(_)
+        | Expr::Int(_)
+        | Expr::Bool(_)
+        | Expr::Str(_)
+        | Expr::Compose(_)
+        | Expr::Splat(..)
+        | Expr::Extract(..)
+        | Expr::Input(_)
+        | Expr::Load(_)
+        | Expr::Unary(..)
+        | Expr::Binary(..)
+        | Expr::Select { .. }
+        | Expr::Math(..)
+        | Expr::Convert(..)
+        | Expr::PointId
+        | Expr::Deriv { .. } => 1,
+    }
+}
 
 fn err<T>(m: impl Into<String>) -> Res<T> {
     Err(CompileError(m.into()))
@@ -808,6 +861,24 @@ impl<'a, 'f> Gen<'a, 'f> {
         Ok(())
     }
 
+    /// One arm of a four-lane `if`, under `lanes`: an arm of at least
+    /// [`SKIPPED_ARM_WEIGHT`] is jumped over when no lane takes it (as the
+    /// interpreter skips an arm without lanes), a lighter one runs
+    /// predicated, where the test would cost more than it saves.
+    fn arm(&mut self, block: &'a Block, lanes: Value) -> Res<()> {
+        if arm_weight(self.k, block) < SKIPPED_ARM_WEIGHT {
+            return self.block(block);
+        }
+        let (run, after) = (self.b.create_block(), self.b.create_block());
+        let any = self.b.ins().vany_true(lanes);
+        self.b.ins().brif(any, run, &[], after, &[]);
+        self.b.switch_to_block(run);
+        self.block(block)?;
+        self.b.ins().jump(after, &[]);
+        self.b.switch_to_block(after);
+        Ok(())
+    }
+
     fn stmt(&mut self, s: &'a Stmt) -> Res<()> {
         match s {
             Stmt::Emit(a, b) => {
@@ -884,10 +955,10 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let yes = self.b.ins().band(outer, c);
                 let no = self.b.ins().band(outer, not_c);
                 self.set_lanes(yes)?;
-                self.block(accept)?;
+                self.arm(accept, yes)?;
                 let after_yes = self.lanes_now()?;
                 self.set_lanes(no)?;
-                self.block(reject)?;
+                self.arm(reject, no)?;
                 let after_no = self.lanes_now()?;
                 let both = self.b.ins().bor(after_yes, after_no);
                 self.set_lanes(both)?;
