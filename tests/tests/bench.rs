@@ -105,19 +105,41 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
             }
         }
     }
-    // The native backend on one thread too.
+    // The native backend on one thread too, in 2D and 3D with its speed
+    // against fastnoise-lite's Perlin noise timed in alternation: a ratio
+    // near the two rows' (the pairs are timed apart from the rows, on a
+    // machine whose speed drifts, so only within a factor of 3).
     for m in bench::methods() {
         for &d in &dims {
-            assert!(
-                rows.iter().any(|r| r.method == m
-                    && r.dim == d
-                    && r.backend == "cpu"
-                    && r.device == "cpu (1 thread)"
-                    && r.median_ns > 0.0),
-                "no one-thread cpu row for {m} {d}D"
-            );
+            let r = rows
+                .iter()
+                .find(|r| {
+                    r.method == m
+                        && r.dim == d
+                        && r.backend == "cpu"
+                        && r.device == "cpu (1 thread)"
+                        && r.median_ns > 0.0
+                })
+                .unwrap_or_else(|| panic!("no one-thread cpu row for {m} {d}D"));
+            let fastnoise = rows.iter().find(|p| {
+                p.method == "fastnoise-lite:perlin" && p.dim == d && p.device == "cpu (1 thread)"
+            });
+            match (r.vs_fastnoise_lite, fastnoise) {
+                (Some(vs), Some(p)) => {
+                    let rows_ratio = p.median_ns / r.median_ns;
+                    assert!(
+                        vs.is_finite() && vs > rows_ratio / 3.0 && vs < rows_ratio * 3.0,
+                        "{m} {d}D: {vs} times fastnoise-lite paired, {rows_ratio} by rows"
+                    );
+                }
+                (None, None) => assert!(!(2..=3).contains(&d), "{m} {d}D"),
+                (vs, p) => panic!("{m} {d}D: {vs:?} against {p:?}"),
+            }
         }
     }
+    assert!(rows
+        .iter()
+        .all(|r| r.vs_fastnoise_lite.is_none() || r.device == "cpu (1 thread)"));
     for d in 2..=4 {
         assert!(rows
             .iter()
@@ -181,6 +203,13 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         .unwrap();
     let cells: Vec<&str> = perlin.split(',').collect();
     assert_eq!(cells[col("period_x")], "256");
+    assert_eq!(cells[col("vs_fastnoise_lite")], "");
+    let one_thread = csv
+        .lines()
+        .find(|l| l.starts_with("perlin02,3,cpu,cpu (1 thread)"))
+        .unwrap();
+    let cells: Vec<&str> = one_thread.split(',').collect();
+    assert!(cells[col("vs_fastnoise_lite")].parse::<f64>().unwrap() > 0.0);
     assert!(cells[col("anisotropy")].parse::<f64>().unwrap() > 0.9);
     let dir = std::env::temp_dir().join(format!("salt-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

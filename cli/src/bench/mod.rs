@@ -74,6 +74,10 @@ pub struct Row {
     /// Spectrum and period of the interpreter's values (3D rows of Salt's
     /// methods only; the same on every backend, which compute one IR).
     pub quality: Option<Quality>,
+    /// On the CPU backend's one-thread rows in 2D and 3D: how many times
+    /// faster than `fastnoise-lite`'s Perlin noise on one thread, timed
+    /// in alternation with it ([`paired_ratio`]).
+    pub vs_fastnoise_lite: Option<f64>,
 }
 
 /// Every method the bench measures, as parseable method names: the
@@ -154,6 +158,31 @@ fn stats(mut ns: Vec<f64>) -> (f64, f64, f64) {
     (ns[ns.len() / 2], ns[0], ns[ns.len() - 1])
 }
 
+/// How many times faster `a` runs than `b`: the two timed in
+/// alternation (a warm-up of each, then `pairs` pairs), the median over
+/// pairs of b's time over a's. On a shared machine whose speed drifts,
+/// both sides of each pair see the same moment, where two rows timed
+/// seconds apart need not.
+fn paired_ratio(pairs: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> f64 {
+    a();
+    b();
+    let mut ratios: Vec<f64> = (0..pairs)
+        .map(|_| {
+            let t = Instant::now();
+            a();
+            let ta = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            b();
+            t.elapsed().as_secs_f64() / ta
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios[ratios.len() / 2]
+}
+
+/// Pairs of runs behind [`Row::vs_fastnoise_lite`].
+const PAIRS: usize = 9;
+
 /// Times `f` (one evaluation of every point per call): one warm-up, then
 /// `runs` timed calls; nanoseconds per evaluation (median, min, max).
 fn time(runs: usize, n: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
@@ -203,6 +232,14 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
             }
         }
         let ids: Vec<u32> = (0..n as u32).collect();
+        // fastnoise-lite has 2D and 3D noise.
+        let peer_dim = dim == 2 || dim == 3;
+        let peer_pts = if peer_dim {
+            fastnoise_lite_points(&speed_pts[..n_cpu])
+        } else {
+            Vec::new()
+        };
+        let perlin = fastnoise_lite(fastnoise_lite::NoiseType::Perlin);
         for m in &methods {
             bar.set_message(format!("{m} {dim}D"));
             let spec = Spec::parse(m).expect("bench methods parse");
@@ -221,6 +258,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 )
             });
             let row = |backend, device: &str, driver: &str, t: (f64, f64, f64)| Row {
+                vs_fastnoise_lite: None,
                 method: m.clone(),
                 dim,
                 backend,
@@ -270,10 +308,21 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                 let native = salt_runtime::cpu::compiled(&k, salt_runtime::cpu::Lanes::Four)
                     .expect("noise kernels compile");
                 let soa = &soa;
-                let shade = || time_native(&native, dim, soa, n, n_cpu, runs);
+                let shade = || time(runs, n_cpu, native_pass(&native, dim, soa, n, n_cpu));
                 rows.push(row("cpu", &cpu, "salt cpu (Cranelift)", shade()));
-                let single = single_thread().install(shade);
-                rows.push(row("cpu", ONE_THREAD, "salt cpu (Cranelift)", single));
+                let single = single_thread().install(|| {
+                    let t = shade();
+                    let vs = peer_dim.then(|| {
+                        paired_ratio(PAIRS, native_pass(&native, dim, soa, n, n_cpu), || {
+                            std::hint::black_box(fastnoise_lite_sum(&perlin, dim, &peer_pts));
+                        })
+                    });
+                    (t, vs)
+                });
+                rows.push(Row {
+                    vs_fastnoise_lite: single.1,
+                    ..row("cpu", ONE_THREAD, "salt cpu (Cranelift)", single.0)
+                });
             }
             let t = time(runs, n_cpu, || {
                 let s: f64 = cpu_pts
@@ -299,21 +348,21 @@ fn single_thread() -> rayon::ThreadPool {
         .expect("a one-thread pool")
 }
 
-/// Times the native backend on the first `n_cpu` of `n` points (`soa`:
-/// `dim` components of `n` values), in batches over the pool's threads.
-fn time_native(
-    native: &salt_runtime::cpu::CpuKernel,
+/// One pass of the native backend over the first `n_cpu` of `n` points
+/// (`soa`: `dim` components of `n` values), in batches over the pool's
+/// threads.
+fn native_pass<'a>(
+    native: &'a salt_runtime::cpu::CpuKernel,
     dim: usize,
-    soa: &[f32],
+    soa: &'a [f32],
     n: usize,
     n_cpu: usize,
-    runs: usize,
-) -> (f64, f64, f64) {
+) -> impl FnMut() + 'a {
     use salt_runtime::cpu::InputView;
     const CHUNK: usize = 16_384;
     let ids: Vec<u32> = (0..CHUNK as u32).collect();
     let ro = RunOptions::default();
-    time(runs, n_cpu, || {
+    move || {
         (0..n_cpu.div_ceil(CHUNK)).into_par_iter().for_each(|c| {
             let r = c * CHUNK..((c + 1) * CHUNK).min(n_cpu);
             let views: Vec<InputView> = (0..dim)
@@ -321,7 +370,7 @@ fn time_native(
                 .collect();
             std::hint::black_box(native.run_views(&views, &ids, r.len(), &ro).ok());
         });
-    })
+    }
 }
 
 /// The `noise` crate's gradient noises on the same points (CPU, all
@@ -361,6 +410,7 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
     ];
     let quality_of = |name: &str| (dim == 3).then(|| peer_quality(name)).flatten();
     let row_on = |device: &str, name: &str, driver: &str, t: (f64, f64, f64), quality| Row {
+        vs_fastnoise_lite: None,
         method: name.into(),
         dim,
         backend: "native",
@@ -405,16 +455,14 @@ fn peers(dim: usize, pts: &[Vec<f64>], runs: usize, cpu: &str) -> Vec<Row> {
 /// The [`Quality`] of a peer's 3D noise, measured as Salt's methods' is
 /// (f64 output of the `noise` crate, f32 of `fastnoise-lite`).
 fn peer_quality(name: &str) -> Option<Quality> {
-    use fastnoise_lite::{FastNoiseLite, NoiseType};
+    use fastnoise_lite::NoiseType;
     use noise::{NoiseFn, OpenSimplex, Perlin, Value};
     type Noise3 = Box<dyn Fn(&[f64]) -> f64 + Sync>;
     fn crate_noise(n: impl NoiseFn<f64, 3> + Sync + 'static) -> Noise3 {
         Box::new(move |p| n.get([p[0], p[1], p[2]]))
     }
     let fastnoise = |ty| -> Noise3 {
-        let mut f = FastNoiseLite::new();
-        f.set_noise_type(Some(ty));
-        f.set_frequency(Some(1.0));
+        let f = fastnoise_lite(ty);
         Box::new(move |p| f64::from(f.get_noise_3d(p[0] as f32, p[1] as f32, p[2] as f32)))
     };
     let f = match name {
@@ -434,16 +482,18 @@ fn peer_quality(name: &str) -> Option<Quality> {
     Some(stability::quality(&values, period))
 }
 
-/// `fastnoise-lite`'s noises in 2D and 3D (f32, frequency 1 so that one
-/// unit is one lattice cell, as Salt's), all cores: the fastest Rust peer.
-fn fastnoise_lite_peers(
-    dim: usize,
-    pts: &[Vec<f64>],
-    runs: usize,
-) -> Vec<(&'static str, (f64, f64, f64))> {
-    use fastnoise_lite::{FastNoiseLite, NoiseType};
-    let pts: Vec<[f32; 3]> = pts
-        .iter()
+/// A `fastnoise-lite` noise at frequency 1 (one unit is one lattice
+/// cell, as in Salt).
+fn fastnoise_lite(ty: fastnoise_lite::NoiseType) -> fastnoise_lite::FastNoiseLite {
+    let mut f = fastnoise_lite::FastNoiseLite::new();
+    f.set_noise_type(Some(ty));
+    f.set_frequency(Some(1.0));
+    f
+}
+
+/// Points as `fastnoise-lite` takes them (f32; z = 0 in 2D).
+fn fastnoise_lite_points(pts: &[Vec<f64>]) -> Vec<[f32; 3]> {
+    pts.iter()
         .map(|p| {
             [
                 p[0] as f32,
@@ -451,7 +501,32 @@ fn fastnoise_lite_peers(
                 p.get(2).copied().unwrap_or(0.0) as f32,
             ]
         })
-        .collect();
+        .collect()
+}
+
+/// The sum of `f` over `pts` in `dim` (2 or 3) dimensions, on the pool's
+/// threads.
+fn fastnoise_lite_sum(f: &fastnoise_lite::FastNoiseLite, dim: usize, pts: &[[f32; 3]]) -> f64 {
+    pts.par_iter()
+        .map(|p| {
+            f64::from(if dim == 2 {
+                f.get_noise_2d(p[0], p[1])
+            } else {
+                f.get_noise_3d(p[0], p[1], p[2])
+            })
+        })
+        .sum()
+}
+
+/// `fastnoise-lite`'s noises in 2D and 3D, on the pool's threads: the
+/// fastest Rust peer.
+fn fastnoise_lite_peers(
+    dim: usize,
+    pts: &[Vec<f64>],
+    runs: usize,
+) -> Vec<(&'static str, (f64, f64, f64))> {
+    use fastnoise_lite::NoiseType;
+    let pts = fastnoise_lite_points(pts);
     [
         ("fastnoise-lite:perlin", NoiseType::Perlin),
         ("fastnoise-lite:value", NoiseType::Value),
@@ -459,21 +534,9 @@ fn fastnoise_lite_peers(
     ]
     .into_iter()
     .map(|(name, ty)| {
-        let mut f = FastNoiseLite::new();
-        f.set_noise_type(Some(ty));
-        f.set_frequency(Some(1.0));
+        let f = fastnoise_lite(ty);
         let t = time(runs, pts.len(), || {
-            let s: f64 = pts
-                .par_iter()
-                .map(|p| {
-                    f64::from(if dim == 2 {
-                        f.get_noise_2d(p[0], p[1])
-                    } else {
-                        f.get_noise_3d(p[0], p[1], p[2])
-                    })
-                })
-                .sum();
-            std::hint::black_box(s);
+            std::hint::black_box(fastnoise_lite_sum(&f, dim, &pts));
         });
         (name, t)
     })
@@ -483,7 +546,7 @@ fn fastnoise_lite_peers(
 /// The CSV text (`bench.csv`).
 pub fn csv(rows: &[Row]) -> String {
     let mut s = String::from(
-        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches,alu_ops_o0,power_below_band,power_above_band,anisotropy,period_x\n",
+        "method,dim,backend,device,driver,points,runs,median_ns,min_ns,max_ns,max_error,rms_error,alu_ops,table_lookups,texture_fetches,alu_ops_o0,power_below_band,power_above_band,anisotropy,period_x,vs_fastnoise_lite\n",
     );
     let err = |e: Option<f64>| e.map_or("not comparable".to_string(), |v| format!("{v:e}"));
     for r in rows {
@@ -499,7 +562,7 @@ pub fn csv(rows: &[Row]) -> String {
             )
         });
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{},{},{quality}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{},{},{},{},{},{quality},{}\n",
             r.method.replace(',', ";"),
             r.dim,
             r.backend,
@@ -515,7 +578,9 @@ pub fn csv(rows: &[Row]) -> String {
             r.alu,
             r.table_lookups,
             r.texture_fetches,
-            r.alu_unoptimized
+            r.alu_unoptimized,
+            r.vs_fastnoise_lite
+                .map_or(String::new(), |v| format!("{v:.3}"))
         ));
     }
     s
