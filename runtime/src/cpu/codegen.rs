@@ -103,32 +103,20 @@ fn arm_weight(k: &Kernel, block: &Block) -> usize {
         .sum()
 }
 
+/// A helper call weighs a whole arm; what runs lane by lane (a call per
+/// lane, a load per lane) 4; the rest as the optimizer counts operations
+/// ([`Expr::is_alu`]: constants and inputs are free).
 fn expr_weight(e: &Expr) -> usize {
     match e {
         Expr::Call(..) => SKIPPED_ARM_WEIGHT,
-        Expr::Math(f, _) if externs::math_symbol(*f).is_some() => 4,
+        Expr::Math(f, _) if externs::math_extern(*f).is_some() => 4,
         Expr::LoadElem(..)
         | Expr::Table(..)
         | Expr::NoiseTexel { .. }
         | Expr::NoiseSample { .. }
         | Expr::ImageSize { .. }
         | Expr::ImageTexel { .. } => 4,
-        Expr::Float(_)
-        | Expr::Int(_)
-        | Expr::Bool(_)
-        | Expr::Str(_)
-        | Expr::Compose(_)
-        | Expr::Splat(..)
-        | Expr::Extract(..)
-        | Expr::Input(_)
-        | Expr::Load(_)
-        | Expr::Unary(..)
-        | Expr::Binary(..)
-        | Expr::Select { .. }
-        | Expr::Math(..)
-        | Expr::Convert(..)
-        | Expr::PointId
-        | Expr::Deriv { .. } => 1,
+        other => usize::from(other.is_alu()),
     }
 }
 
@@ -354,7 +342,7 @@ struct Gen<'a, 'f> {
     int_constants: HashMap<usize, i64>,
     /// Float constants by expression, per component (f32, as the code
     /// computes them): what an elementary function of constants is
-    /// evaluated from at compile time ([`externs::math_of_constants`]).
+    /// evaluated from at compile time ([`externs::MathExtern::eval`]).
     float_constants: HashMap<usize, Vec<f32>>,
     table_refs: HashMap<usize, TableRef>,
 }
@@ -1892,18 +1880,19 @@ impl<'a, 'f> Gen<'a, 'f> {
             .iter()
             .map(|a| self.float_constants.get(&a.index()))
             .collect::<Option<_>>()?;
+        let function = externs::math_extern(f)?;
         (0..w)
             .map(|c| {
                 let a: Vec<f32> = constants.iter().map(|v| v[c]).collect();
-                externs::math_of_constants(f, &a)
+                function.eval(&a)
             })
             .collect()
     }
 
     fn math(&mut self, f: MathFn, args: &[Vec<Value>], w: usize) -> Res<Vec<Value>> {
         use MathFn::*;
-        if let Some((name, _, arity)) = externs::math_symbol(f) {
-            let params = vec![types::F32; arity];
+        if let Some(function) = externs::math_extern(f) {
+            let (name, params) = (function.name, vec![types::F32; function.arity()]);
             let mut out = Vec::with_capacity(w);
             for c in 0..w {
                 let a: Vec<Value> = args.iter().map(|v| v[c]).collect();

@@ -34,13 +34,59 @@ extern "C" fn salt_cpu_pow(x: f32, e: f32) -> f32 {
     x.powf(e)
 }
 
-/// The symbol and address of each math function that compiles to a call
-/// (`None`: the function is a Cranelift instruction or built of them),
-/// and how many arguments it takes.
-pub(super) fn math_symbol(f: MathFn) -> Option<(&'static str, *const u8, usize)> {
+/// A math function that compiles to a call of a Rust function: its
+/// symbol, and the function, which the code calls and which
+/// [`MathExtern::eval`] calls at compile time.
+#[derive(Clone, Copy)]
+pub(super) struct MathExtern {
+    pub name: &'static str,
+    function: MathFunction,
+}
+
+#[derive(Clone, Copy)]
+enum MathFunction {
+    Unary(extern "C" fn(f32) -> f32),
+    Binary(extern "C" fn(f32, f32) -> f32),
+}
+
+impl MathExtern {
+    pub fn address(&self) -> *const u8 {
+        match self.function {
+            MathFunction::Unary(f) => f as *const u8,
+            MathFunction::Binary(f) => f as *const u8,
+        }
+    }
+
+    pub fn arity(&self) -> usize {
+        match self.function {
+            MathFunction::Unary(_) => 1,
+            MathFunction::Binary(_) => 2,
+        }
+    }
+
+    /// The function of `args` (`None`: not [`MathExtern::arity`] of them).
+    pub fn eval(&self, args: &[f32]) -> Option<f32> {
+        match (self.function, args) {
+            (MathFunction::Unary(f), [x]) => Some(f(*x)),
+            (MathFunction::Binary(f), [x, y]) => Some(f(*x, *y)),
+            (MathFunction::Unary(_) | MathFunction::Binary(_), _) => None,
+        }
+    }
+}
+
+/// The Rust function behind math function `f` (`None`: `f` is a
+/// Cranelift instruction or built of them).
+pub(super) fn math_extern(f: MathFn) -> Option<MathExtern> {
     use MathFn::*;
-    let unary = |name, p: extern "C" fn(f32) -> f32| Some((name, p as *const u8, 1));
-    match f {
+    let unary = |name, f| MathExtern {
+        name,
+        function: MathFunction::Unary(f),
+    };
+    let binary = |name, f| MathExtern {
+        name,
+        function: MathFunction::Binary(f),
+    };
+    Some(match f {
         Sin => unary("salt_cpu_sin", salt_cpu_sin),
         Cos => unary("salt_cpu_cos", salt_cpu_cos),
         Tan => unary("salt_cpu_tan", salt_cpu_tan),
@@ -49,32 +95,9 @@ pub(super) fn math_symbol(f: MathFn) -> Option<(&'static str, *const u8, usize)>
         Atan => unary("salt_cpu_atan", salt_cpu_atan),
         Exp => unary("salt_cpu_exp", salt_cpu_exp),
         Log => unary("salt_cpu_ln", salt_cpu_ln),
-        Atan2 => Some(("salt_cpu_atan2", salt_cpu_atan2 as *const u8, 2)),
-        Pow => Some(("salt_cpu_pow", salt_cpu_pow as *const u8, 2)),
-        Sqrt | Abs | Floor | Ceil | Trunc | Min | Max | Dot | Cross | Length => None,
-    }
-}
-
-/// `f` of constant arguments, by the function compiled code calls
-/// (`None`: `f` is an instruction, not a call, or the arity is wrong).
-pub(super) fn math_of_constants(f: MathFn, args: &[f32]) -> Option<f32> {
-    use MathFn::*;
-    Some(match (f, args) {
-        (Sin, [x]) => salt_cpu_sin(*x),
-        (Cos, [x]) => salt_cpu_cos(*x),
-        (Tan, [x]) => salt_cpu_tan(*x),
-        (Asin, [x]) => salt_cpu_asin(*x),
-        (Acos, [x]) => salt_cpu_acos(*x),
-        (Atan, [x]) => salt_cpu_atan(*x),
-        (Exp, [x]) => salt_cpu_exp(*x),
-        (Log, [x]) => salt_cpu_ln(*x),
-        (Atan2, [y, x]) => salt_cpu_atan2(*y, *x),
-        (Pow, [x, e]) => salt_cpu_pow(*x, *e),
-        (
-            Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Atan2 | Pow | Sqrt | Abs | Floor
-            | Ceil | Trunc | Min | Max | Dot | Cross | Length,
-            _,
-        ) => return None,
+        Atan2 => binary("salt_cpu_atan2", salt_cpu_atan2),
+        Pow => binary("salt_cpu_pow", salt_cpu_pow),
+        Sqrt | Abs | Floor | Ceil | Trunc | Min | Max | Dot | Cross | Length => return None,
     })
 }
 
@@ -161,7 +184,7 @@ pub(super) unsafe extern "C" fn salt_cpu_past_deadline(env: *const Env) -> u32 {
 }
 
 /// The runtime functions by symbol (math functions are listed by
-/// [`math_symbol`]).
+/// [`math_extern`]).
 pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 5] {
     [
         ("salt_cpu_noise_texel", salt_cpu_noise_texel as *const u8),

@@ -155,8 +155,8 @@ fn host_module() -> Result<JITModule, CompileError> {
         .map_err(|e| cerr(&e))?;
     let mut b = JITBuilder::with_isa(isa, cranelift_module::default_libcall_names());
     for f in MathFn::ALL {
-        if let Some((name, ptr, _)) = externs::math_symbol(f) {
-            b.symbol(name, ptr);
+        if let Some(e) = externs::math_extern(f) {
+            b.symbol(e.name, e.address());
         }
     }
     for (name, ptr) in externs::runtime_symbols() {
