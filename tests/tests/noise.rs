@@ -120,7 +120,7 @@ fn optimized_noise_is_bit_identical_and_smaller() {
         }
     }
     // Perlin's improved noise in 3D: the optimizer's exact rules take the
-    // expansion's 235 operations (as `salt bench` counts them) to this
+    // expansion's 211 operations (as `salt bench` counts them) to this
     // bound; see docs/optimizer.md for what is left.
     let spec = Spec::preset("perlin02").unwrap();
     let k = eval_kernel_at(&spec, NoiseKind::Snoise, 3, OptLevel::O2).unwrap();

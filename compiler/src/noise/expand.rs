@@ -153,11 +153,11 @@ impl Expander {
         let td = self.bin(BinaryOp::Mul, t, d);
         self.bin(BinaryOp::Add, a, td)
     }
+    /// Whether bit `i` of `h` is set: `(h & 2^i) != 0`.
     fn bit(&mut self, h: H, i: u32) -> H {
-        let s = self.ibin(BinaryOp::Shr, h, i as i32);
-        let b = self.ibin(BinaryOp::BitAnd, s, 1);
-        let one = self.i(1);
-        self.bin(BinaryOp::Eq, b, one)
+        let b = self.ibin(BinaryOp::BitAnd, h, 1 << i);
+        let zero = self.i(0);
+        self.bin(BinaryOp::Ne, b, zero)
     }
     fn table(&mut self, name: &str, ty: Ty, data: impl FnOnce() -> Vec<f64>) -> u32 {
         self.b.table(name, ty, data)
@@ -409,11 +409,10 @@ impl Expander {
                 let u = self.sel(lt8, x, y);
                 let four = self.i(4);
                 let lt4 = self.bin(BinaryOp::Lt, h, four);
+                // h == 12 || h == 14, for h in 0..16.
+                let h13 = self.ibin(BinaryOp::BitAnd, h, 13);
                 let twelve = self.i(12);
-                let fourteen = self.i(14);
-                let is12 = self.bin(BinaryOp::Eq, h, twelve);
-                let is14 = self.bin(BinaryOp::Eq, h, fourteen);
-                let x_or = self.bin(BinaryOp::Or, is12, is14);
+                let x_or = self.bin(BinaryOp::Eq, h13, twelve);
                 let vz = self.sel(x_or, x, z);
                 let v = self.sel(lt4, y, vz);
                 self.signed_sum(h, u, v)

@@ -317,8 +317,9 @@ fn int_rule(
     }
 }
 
-/// `((v >> k) & 1) == 1` is `(v & (1 << k)) != 0`: one operation fewer
-/// (Perlin's gradient sign bits).
+/// `((v >> k) & m) != 0` is `(v & (m << k)) != 0`, and the same for
+/// `== 0` and (with `m` = 1) `== 1`: one operation fewer (Perlin's
+/// gradient sign bits, of a permutation pair's high half too).
 fn bit_test(
     b: &mut Builder,
     op: BinaryOp,
@@ -326,24 +327,26 @@ fn bit_test(
     y: H,
     span: Span,
 ) -> Option<(Rewrite, &'static str)> {
-    if op != BinaryOp::Eq || int(b, y) != Some(1) {
-        return None;
-    }
-    let Expr::Binary(BinaryOp::BitAnd, shifted, one) = *b.expr(x) else {
+    let Expr::Binary(BinaryOp::BitAnd, shifted, m) = *b.expr(x) else {
         return None;
     };
-    if int(b, one) != Some(1) {
-        return None;
-    }
+    let m = int(b, m)? as u32;
+    let test = match (op, int(b, y)?) {
+        (BinaryOp::Eq | BinaryOp::Ne, 0) => op,
+        (BinaryOp::Eq, 1) if m == 1 => BinaryOp::Ne,
+        _ => return None,
+    };
     let Expr::Binary(BinaryOp::Shr, v, k) = *b.expr(shifted) else {
         return None;
     };
-    let k = int(b, k)? & 31;
-    let bit = b.int(1 << k, span);
+    // `>>` is logical: the bits of `m` that `<< k` drops would have
+    // met only the zeros shifted in.
+    let wide = m << (int(b, k)? & 31);
+    let wide = b.int(wide as i32, span);
     let zero = b.int(0, span);
-    let masked = b.binary(BinaryOp::BitAnd, v, bit, span);
+    let masked = b.binary(BinaryOp::BitAnd, v, wide, span);
     Some((
-        Rewrite::New(Expr::Binary(BinaryOp::Ne, masked, zero)),
+        Rewrite::New(Expr::Binary(test, masked, zero)),
         "bit test of a shifted value",
     ))
 }
