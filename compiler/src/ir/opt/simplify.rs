@@ -19,13 +19,8 @@
 //!   the copies stay under [`MAX_UNROLLED_EXPRS`] expressions.
 //! - At -O2 a loop that stays a loop has its loop-invariant expressions
 //!   ([`loop_invariants`]) computed once before it.
-//! - At -O2 the top-level kernel's one call of a straight-line helper
-//!   that nothing else calls, outside any loop, is replaced by the
-//!   helper's expressions on the call's arguments ([`inlined_once`]):
-//!   the code does not grow, and the backends lose a call per point.
 
-use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt, Ty};
-use crate::diag::Span;
+use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
 use super::rules::{self, Rewrite};
 use super::Counts;
@@ -50,11 +45,6 @@ pub(super) fn run(
     if merge {
         b.merge_positions();
     }
-    let inline_once = if merge && result.is_none() {
-        inlined_once(b.kernel(), &old)
-    } else {
-        HashSet::new()
-    };
     let mut s = Simplify {
         map: vec![None; old.len()],
         old: &old,
@@ -63,8 +53,6 @@ pub(super) fn run(
         counts,
         unroll: merge,
         hoisted: HashSet::new(),
-        inline_once,
-        loop_depth: 0,
     };
     s.block(&body);
     let result = result.map(|r| s.m(r));
@@ -84,10 +72,6 @@ struct Simplify<'a, 'c> {
     /// Expressions of a loop computed before it (their emits in the loop
     /// are skipped).
     hoisted: HashSet<H>,
-    /// Helpers whose one call is inlined where it is met outside a loop.
-    inline_once: HashSet<u32>,
-    /// Loops around the statement being rewritten.
-    loop_depth: usize,
 }
 
 impl Simplify<'_, '_> {
@@ -123,21 +107,7 @@ impl Simplify<'_, '_> {
             return;
         }
         let mapped = e.expr.map_operands(|o| self.m(o));
-        if let Expr::Call(f, args) = &mapped {
-            if self.loop_depth == 0 && self.inline_once.remove(f) {
-                let v = self.inline(*f, args, span);
-                self.counts.add("helper called once inlined");
-                self.map[h.index()] = Some(v);
-                return;
-            }
-        }
-        let new = self.emit(mapped, ty, span);
-        self.map[h.index()] = Some(new);
-    }
-
-    /// `mapped` (its operands already mapped) folded, rewritten or pushed.
-    fn emit(&mut self, mapped: Expr, ty: Ty, span: Span) -> H {
-        if let Some(v) = fold::fold(self.b.kernel(), &mapped, ty) {
+        let new = if let Some(v) = fold::fold(self.b.kernel(), &mapped, ty) {
             self.counts.add("constant folded");
             fold::emit(&mut self.b, &v, ty, span)
         } else if let Some((rw, reason)) = rules::rewrite(&mut self.b, &mapped, ty, span) {
@@ -148,38 +118,12 @@ impl Simplify<'_, '_> {
             }
         } else {
             self.push(mapped, span)
-        }
-    }
-
-    /// The value of straight-line helper `f` ([`inlined_once`]) on `args`:
-    /// its expressions emitted here, with the call's span, folded and
-    /// simplified with the caller's. Its tables join the kernel's (by
-    /// name, as the backends already share them).
-    fn inline(&mut self, f: u32, args: &[H], span: Span) -> H {
-        let helper = &self.b.kernel().functions()[f as usize];
-        let (body, result) = (helper.body.clone(), helper.result);
-        let mut map: Vec<Option<H>> = vec![None; body.exprs().len()];
-        for (h, e) in body.exprs().iter() {
-            let operand = |o: H| map[o.index()].expect("a helper's operands come first");
-            let mapped = match &e.expr {
-                Expr::Input(i) => {
-                    map[h.index()] = Some(args[*i as usize]);
-                    continue;
-                }
-                Expr::Table(t, index) => {
-                    let table = &body.tables()[*t as usize];
-                    let t = self.b.table(&table.name, table.ty, || table.data.clone());
-                    Expr::Table(t, operand(*index))
-                }
-                other => other.map_operands(operand),
-            };
-            map[h.index()] = Some(self.emit(mapped, e.ty, span));
-        }
-        map[result.index()].expect("a helper's value is one of its expressions")
+        };
+        self.map[h.index()] = Some(new);
     }
 
     /// Pushes `e`, counting a merge with an equal expression.
-    fn push(&mut self, e: Expr, span: Span) -> H {
+    fn push(&mut self, e: Expr, span: crate::diag::Span) -> H {
         let before = self.b.kernel().exprs().len();
         let h = self.b.push(e, span);
         if h.index() < before
@@ -267,12 +211,28 @@ impl Simplify<'_, '_> {
                     continuing,
                     span,
                 } => {
-                    self.loop_depth += 1;
-                    let unrolled = self.unroll && self.try_unroll(body, continuing);
-                    if !unrolled {
-                        self.rewrite_loop(body, continuing, *span);
+                    if self.unroll && self.try_unroll(body, continuing) {
+                        continue;
                     }
-                    self.loop_depth -= 1;
+                    if self.unroll {
+                        self.hoist(&[body, continuing]);
+                    }
+                    self.forget(&[body, continuing]);
+                    let entry = self.known.clone();
+                    self.b.begin_block();
+                    self.block(body);
+                    let bd = self.b.end_block();
+                    // `continue` may come from anywhere in the body.
+                    self.known = entry.clone();
+                    self.b.begin_block();
+                    self.block(continuing);
+                    let ct = self.b.end_block();
+                    self.known = entry;
+                    self.b.stmt(Stmt::Loop {
+                        body: bd,
+                        continuing: ct,
+                        span: *span,
+                    });
                 }
                 Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
                     if let Some(s) = s.map_leaf(|h| self.m(h)) {
@@ -281,30 +241,6 @@ impl Simplify<'_, '_> {
                 }
             }
         }
-    }
-
-    /// A loop that stays a loop: its invariants hoisted (-O2), then its
-    /// blocks rewritten knowing only what no iteration changes.
-    fn rewrite_loop(&mut self, body: &Block, continuing: &Block, span: Span) {
-        if self.unroll {
-            self.hoist(&[body, continuing]);
-        }
-        self.forget(&[body, continuing]);
-        let entry = self.known.clone();
-        self.b.begin_block();
-        self.block(body);
-        let bd = self.b.end_block();
-        // `continue` may come from anywhere in the body.
-        self.known = entry.clone();
-        self.b.begin_block();
-        self.block(continuing);
-        let ct = self.b.end_block();
-        self.known = entry;
-        self.b.stmt(Stmt::Loop {
-            body: bd,
-            continuing: ct,
-            span,
-        });
     }
 
     /// Computes before a loop the expressions of its `blocks` that every
@@ -350,8 +286,6 @@ impl Simplify<'_, '_> {
             counts: &mut counts,
             unroll: true,
             hoisted: self.hoisted.clone(),
-            inline_once: self.inline_once.clone(),
-            loop_depth: self.loop_depth,
         };
         let start = copy.b.kernel().exprs().len();
         let mut trips = 0;
@@ -459,51 +393,4 @@ fn leaves_loop(b: &[Stmt]) -> bool {
         | Stmt::Printf { .. }
         | Stmt::Fail { .. } => false,
     })
-}
-
-/// The helpers that the top-level kernel (arena `old`) calls exactly once
-/// and no helper calls, whose body is straight-line: emits only, no
-/// locals, calls, derivatives, strings or image reads (so nothing in it
-/// can stop, and its expressions can be emitted as they are where the
-/// call was).
-fn inlined_once(k: &Kernel, old: &Arena<Expression>) -> HashSet<u32> {
-    let mut calls: HashMap<u32, usize> = HashMap::new();
-    let bodies = std::iter::once(old).chain(k.functions().iter().map(|f| f.body.exprs()));
-    for arena in bodies {
-        for (_, e) in arena.iter() {
-            if let Expr::Call(f, _) = e.expr {
-                *calls.entry(f).or_default() += 1;
-            }
-        }
-    }
-    let called_by_helpers = |f: u32| {
-        k.functions().iter().any(|g| {
-            g.body
-                .exprs()
-                .iter()
-                .any(|(_, e)| matches!(e.expr, Expr::Call(c, _) if c == f))
-        })
-    };
-    calls
-        .into_iter()
-        .filter(|&(f, n)| n == 1 && !called_by_helpers(f))
-        .map(|(f, _)| f)
-        .filter(|&f| {
-            let body = &k.functions()[f as usize].body;
-            body.locals().is_empty()
-                && body.body().iter().all(|s| matches!(s, Stmt::Emit(..)))
-                && body.exprs().iter().all(|(_, e)| {
-                    !matches!(
-                        e.expr,
-                        Expr::Call(..)
-                            | Expr::Deriv { .. }
-                            | Expr::Load(_)
-                            | Expr::LoadElem(..)
-                            | Expr::Str(_)
-                            | Expr::ImageSize { .. }
-                            | Expr::ImageTexel { .. }
-                    )
-                })
-        })
-        .collect()
 }
