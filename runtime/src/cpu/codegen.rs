@@ -1,8 +1,9 @@
 //! The IR to Cranelift: one native function per kernel body.
 //!
 //! - The top-level kernel becomes `fn(frame: *mut Frame) -> u32`, a loop
-//!   over the frame's points; each point runs the body once, scalar, and
-//!   writes its outputs into the frame's structure-of-arrays buffer.
+//!   over the frame's points (the input slots and output rows read once
+//!   before it); each point runs the body once, scalar, and writes its
+//!   outputs into the frame's structure-of-arrays buffer.
 //! - Each helper function becomes `fn(frame, point_id, result, args...)
 //!   -> u32` with its arguments as native values, called by the bodies
 //!   that use it.
@@ -306,10 +307,24 @@ struct TableRef {
 
 /// Where a body's inputs come from.
 enum Inputs {
-    /// The frame's input slots, at the point in variable `lane`.
-    Frame { lane: Variable },
+    /// The frame's input slots (each read once, before the loop over
+    /// the points), at the point in variable `lane`.
+    Frame {
+        lane: Variable,
+        slots: Vec<InputSlot>,
+    },
     /// A helper's arguments, per input its components.
     Params(Vec<Vec<Value>>),
+}
+
+/// Where the values of one kernel input lie: component `c` of the point
+/// at lane `i` is the f32 at `base + 4 * (c * component_stride + i *
+/// lane_stride)`.
+#[derive(Clone, Copy)]
+struct InputSlot {
+    base: Value,
+    component_stride: Value,
+    lane_stride: Value,
 }
 
 /// One function being generated.
@@ -659,7 +674,30 @@ impl<'a, 'f> Gen<'a, 'f> {
         let lane = self.b.declare_var(types::I64);
         let zero = self.b.ins().iconst(types::I64, 0);
         self.b.def_var(lane, zero);
-        self.inputs = Inputs::Frame { lane };
+        // The slots and output rows do not change during a run: read
+        // once here, not at every point (the loop's stores and calls
+        // would keep Cranelift from hoisting the loads).
+        let slots_at = self.b.ins().load(ptr, fl, self.frame, frame::INPUTS);
+        let slots = (0..self.k.inputs().len())
+            .map(|idx| {
+                let at = (idx * frame::INPUT_SLOT_BYTES) as i32;
+                let mut field =
+                    |ty: Type, offset: i32| self.b.ins().load(ty, fl, slots_at, at + offset);
+                InputSlot {
+                    base: field(ptr, frame::SLOT_PTR),
+                    component_stride: field(types::I64, frame::SLOT_COMPONENT_STRIDE),
+                    lane_stride: field(types::I64, frame::SLOT_LANE_STRIDE),
+                }
+            })
+            .collect();
+        let output_words: usize = self.k.outputs().iter().map(|o| o.ty.width()).sum();
+        let rows: Vec<Value> = (0..output_words)
+            .map(|r| {
+                let row_at = r as i32 * std::mem::size_of::<*mut f32>() as i32;
+                self.b.ins().load(ptr, fl, outputs, row_at)
+            })
+            .collect();
+        self.inputs = Inputs::Frame { lane, slots };
         self.declare_locals();
         let head = self.b.create_block();
         let point = self.b.create_block();
@@ -683,19 +721,17 @@ impl<'a, 'f> Gen<'a, 'f> {
         let body = self.k.body();
         self.block(body)?;
         // Outputs: component c of output o in row first_o + c, at i.
-        let mut first = 0i32;
+        let mut first = 0;
         let byte = self.b.ins().imul_imm_s(i, 4);
         for o in self.k.outputs() {
             let vars = self.scalars[o.local.index()].clone();
             for (c, v) in vars.into_iter().enumerate() {
                 let x = self.b.use_var(v);
                 let x = self.output_word(o.ty, x);
-                let row_at = (first + c as i32) * std::mem::size_of::<*mut f32>() as i32;
-                let row = self.b.ins().load(ptr, fl, outputs, row_at);
-                let at = self.b.ins().iadd(row, byte);
+                let at = self.b.ins().iadd(rows[first + c], byte);
                 self.b.ins().store(fl, x, at, 0);
             }
-            first += o.ty.width() as i32;
+            first += o.ty.width();
         }
         let step = if self.four() { 4 } else { 1 };
         let next = self.b.ins().iadd_imm_s(i, step);
@@ -1414,39 +1450,30 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// Input `idx` of type `ty`: a helper's argument, or the frame's slot
     /// at the current point (floats; booleans are nonzero floats).
     fn input(&mut self, idx: usize, ty: Ty) -> Res<Vec<Value>> {
-        let lane = match &self.inputs {
+        let (lane, slot) = match &self.inputs {
             Inputs::Params(p) => {
                 return p
                     .get(idx)
                     .cloned()
                     .ok_or_else(|| CompileError(format!("no argument {idx}")))
             }
-            Inputs::Frame { lane } => *lane,
+            Inputs::Frame { lane, slots } => match slots.get(idx) {
+                Some(slot) => (*lane, *slot),
+                None => return err(format!("no input {idx}")),
+            },
         };
         let fl = MemFlagsData::trusted();
-        let ptr = self.ptr();
-        let slots = self.b.ins().load(ptr, fl, self.frame, frame::INPUTS);
-        let at = (idx * frame::INPUT_SLOT_BYTES) as i32;
-        let base = self.b.ins().load(ptr, fl, slots, at + frame::SLOT_PTR);
-        let comp_stride =
-            self.b
-                .ins()
-                .load(types::I64, fl, slots, at + frame::SLOT_COMPONENT_STRIDE);
-        let lane_stride = self
-            .b
-            .ins()
-            .load(types::I64, fl, slots, at + frame::SLOT_LANE_STRIDE);
         let i = self.b.use_var(lane);
         // Four lanes read four consecutive points: the runtime gives this
         // mode every input varying (lane stride 1).
-        let li = self.b.ins().imul(i, lane_stride);
+        let li = self.b.ins().imul(i, slot.lane_stride);
         let fty = self.ty(Ty::Float);
         let mut out = Vec::new();
         for c in 0..ty.width() as i64 {
-            let ci = self.b.ins().imul_imm_s(comp_stride, c);
+            let ci = self.b.ins().imul_imm_s(slot.component_stride, c);
             let e = self.b.ins().iadd(ci, li);
             let byte = self.b.ins().imul_imm_s(e, 4);
-            let at = self.b.ins().iadd(base, byte);
+            let at = self.b.ins().iadd(slot.base, byte);
             let x = self.b.ins().load(fty, fl, at, 0);
             out.push(match ty {
                 Ty::Float | Ty::Vec3 | Ty::Mat4 => x,
