@@ -381,6 +381,8 @@ impl<'a> Rewriter<'a> {
                         let y = self.tmul(tb, q, span);
                         self.tsub(ta, y, span)
                     }
+                    // The sign flips where s < 0, and so does the slope.
+                    BinaryOp::FlipSign => ta.map(|ta| self.b.push(Expr::Binary(*op, ta, mb), span)),
                     // Comparisons, logic and bit operations yield no reals.
                     BinaryOp::Eq
                     | BinaryOp::Ne
@@ -709,6 +711,9 @@ fn needs(
                     need[a.index()] = true;
                     need[b.index()] = true;
                 }
+                Expr::Binary(BinaryOp::FlipSign, x, _) => {
+                    need[x.index()] = true;
+                }
                 Expr::Select { accept, reject, .. } => {
                     need[accept.index()] = true;
                     need[reject.index()] = true;
@@ -727,7 +732,8 @@ fn needs(
                         need[o.index()] = true;
                     }
                 }
-                // No tangent flows through these (see `Rewriter::tangent`).
+                // No tangent flows through these (see `Rewriter::tangent`):
+                // comparisons, logic and integer operations.
                 Expr::Float(_)
                 | Expr::Int(_)
                 | Expr::Bool(_)

@@ -170,7 +170,7 @@ pub enum UnaryOp {
 }
 
 /// Component-wise binary operators (both operands of one type, except
-/// `Mul`/`Div` of `Vec3` by `Float` and matrix products).
+/// `Mul`/`Div` of `Vec3` by `Float`, matrix products and `FlipSign`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinaryOp {
     Add,
@@ -194,6 +194,12 @@ pub enum BinaryOp {
     BitXor,
     Shr,
     Shl,
+    /// `FlipSign(x, s)`: the `Float` `x` with its sign bit flipped where
+    /// the `Int` `s` is negative (its bit 31 set), else `x` unchanged
+    /// (Julia's `flipsign`). `-x` flips only the sign bit, so this is
+    /// `s < 0 ? -x : x` bit for bit, NaN included: Perlin's gradient signs
+    /// `bit k of h ? -x : x` are `FlipSign(x, h << (31 - k))`.
+    FlipSign,
 }
 
 /// The elementary functions every backend provides natively (both WGSL

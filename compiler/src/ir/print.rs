@@ -93,11 +93,12 @@ pub(super) fn binary_name(op: BinaryOp) -> &'static str {
         BinaryOp::BitXor => "bitxor",
         BinaryOp::Shr => "shr",
         BinaryOp::Shl => "shl",
+        BinaryOp::FlipSign => "flipsign",
     }
 }
 
 /// Every binary operator, for the parser.
-pub(super) const BINARY_OPS: [BinaryOp; 17] = [
+pub(super) const BINARY_OPS: [BinaryOp; 18] = [
     BinaryOp::Add,
     BinaryOp::Sub,
     BinaryOp::Mul,
@@ -115,6 +116,7 @@ pub(super) const BINARY_OPS: [BinaryOp; 17] = [
     BinaryOp::BitXor,
     BinaryOp::Shr,
     BinaryOp::Shl,
+    BinaryOp::FlipSign,
 ];
 
 /// The declaration keyword and name of an input.

@@ -197,6 +197,17 @@ pub fn int_shl(a: i32, b: i32) -> i32 {
     a.wrapping_shl(b as u32)
 }
 
+/// [`BinaryOp::FlipSign`]: `x` negated (its sign bit flipped) where `s`
+/// has bit 31 set.
+#[inline(always)]
+pub fn flip_sign<R: Real>(x: R, s: i32) -> R {
+    if s < 0 {
+        -x
+    } else {
+        x
+    }
+}
+
 /// An integer operation yielding an `Int` (`None`: the operation is a
 /// comparison or not defined on integers).
 pub fn int_binary(op: BinaryOp, a: i32, b: i32) -> Option<i32> {
@@ -211,7 +222,7 @@ pub fn int_binary(op: BinaryOp, a: i32, b: i32) -> Option<i32> {
         BitXor => a ^ b,
         Shr => int_shr(a, b),
         Shl => int_shl(a, b),
-        Eq | Ne | Lt | Le | Gt | Ge | And | Or => return None,
+        Eq | Ne | Lt | Le | Gt | Ge | And | Or | FlipSign => return None,
     })
 }
 
@@ -225,7 +236,9 @@ pub fn compare<T: PartialOrd>(op: BinaryOp, a: T, b: T) -> Option<bool> {
         Le => a <= b,
         Gt => a > b,
         Ge => a >= b,
-        Add | Sub | Mul | Div | Mod | And | Or | BitAnd | BitXor | Shr | Shl => return None,
+        Add | Sub | Mul | Div | Mod | And | Or | BitAnd | BitXor | Shr | Shl | FlipSign => {
+            return None
+        }
     })
 }
 
@@ -238,7 +251,9 @@ pub fn real_binary<R: Real>(op: BinaryOp, a: R, b: R) -> Option<R> {
         Mul => a * b,
         Div => a / b,
         Mod => real_mod(a, b),
-        Eq | Ne | Lt | Le | Gt | Ge | And | Or | BitAnd | BitXor | Shr | Shl => return None,
+        Eq | Ne | Lt | Le | Gt | Ge | And | Or | BitAnd | BitXor | Shr | Shl | FlipSign => {
+            return None
+        }
     })
 }
 

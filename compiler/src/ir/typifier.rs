@@ -268,6 +268,10 @@ pub fn binary(op: BinaryOp, a: Ty, b: Ty) -> Result<Ty, TypeError> {
             (Int, Int) => Ok(Int),
             _ => bad(),
         },
+        FlipSign => match (a, b) {
+            (Float, Int) => Ok(Float),
+            _ => bad(),
+        },
     }
 }
 

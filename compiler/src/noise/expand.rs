@@ -8,7 +8,6 @@ use super::spec::{Eval, Fade, Gradient, Hash, Spec};
 use crate::diag::Span;
 use crate::ir::{
     BinaryOp, Builder as IrBuilder, Expr, Expression, Handle, MathFn, NoiseKind, NoiseTexture, Ty,
-    UnaryOp,
 };
 
 type H = Handle<Expression>;
@@ -152,12 +151,6 @@ impl Expander {
         let d = self.bin(BinaryOp::Sub, b, a);
         let td = self.bin(BinaryOp::Mul, t, d);
         self.bin(BinaryOp::Add, a, td)
-    }
-    /// Whether bit `i` of `h` is set: `(h & 2^i) != 0`.
-    fn bit(&mut self, h: H, i: u32) -> H {
-        let b = self.ibin(BinaryOp::BitAnd, h, 1 << i);
-        let zero = self.i(0);
-        self.bin(BinaryOp::Ne, b, zero)
     }
     fn table(&mut self, name: &str, ty: Ty, data: impl FnOnce() -> Vec<f64>) -> u32 {
         self.b.table(name, ty, data)
@@ -436,9 +429,7 @@ impl Expander {
             Gradient::Corner => {
                 let mut sum: Option<H> = None;
                 for (i, o) in off.iter().enumerate() {
-                    let set = self.bit(h, i as u32);
-                    let neg = self.push(Expr::Unary(UnaryOp::Neg, *o));
-                    let term = self.sel(set, neg, *o);
+                    let term = self.negated_by_bit(*o, h, i as u32);
                     sum = Some(match sum {
                         Some(s) => self.bin(BinaryOp::Add, s, term),
                         None => term,
@@ -451,13 +442,15 @@ impl Expander {
 
     /// `(bit 0 ? -u : u) + (bit 1 ? -v : v)`.
     fn signed_sum(&mut self, h: H, u: H, v: H) -> H {
-        let b0 = self.bit(h, 0);
-        let b1 = self.bit(h, 1);
-        let nu = self.push(Expr::Unary(UnaryOp::Neg, u));
-        let nv = self.push(Expr::Unary(UnaryOp::Neg, v));
-        let su = self.sel(b0, nu, u);
-        let sv = self.sel(b1, nv, v);
+        let su = self.negated_by_bit(u, h, 0);
+        let sv = self.negated_by_bit(v, h, 1);
         self.bin(BinaryOp::Add, su, sv)
+    }
+
+    /// `bit i of h ? -x : x`, as `FlipSign(x, h << (31 - i))`.
+    fn negated_by_bit(&mut self, x: H, h: H, i: u32) -> H {
+        let signs = self.ibin(BinaryOp::Shl, h, 31 - i as i32);
+        self.bin(BinaryOp::FlipSign, x, signs)
     }
 
     /// Integer lattice coordinate `int(cell) + o` (a wrapping integer

@@ -433,67 +433,27 @@ impl<'a, 'f> Gen<'a, 'f> {
         }
     }
 
-    /// Four-lane `select(bit k of h is set, -x, x)` (either sense, either
-    /// arm negated; Perlin's gradient signs) as `x ^ (bit k << 31)`: the
-    /// same bits, since negation flips only the sign bit, in two or three
-    /// instructions instead of a test, a negation and a blend.
-    fn sign_flip(
-        &mut self,
-        cond: Handle<Expression>,
-        accept: Handle<Expression>,
-        reject: Handle<Expression>,
-    ) -> Res<Option<Value>> {
-        if !self.four() || self.k.exprs()[accept].ty != Ty::Float {
-            return Ok(None);
-        }
-        let exprs = self.k.exprs();
-        let (base, flip_when_set) = match (&exprs[accept].expr, &exprs[reject].expr) {
-            (Expr::Unary(UnaryOp::Neg, x), _) if *x == reject => (reject, true),
-            (_, Expr::Unary(UnaryOp::Neg, x)) if *x == accept => (accept, false),
-            _ => return Ok(None),
+    /// [`BinaryOp::FlipSign`]: `x ^ (s & 0x8000_0000)` on the bits (the
+    /// mask left out where `s` is a shift left by 31, whose other bits
+    /// are zero).
+    fn flip_sign(&mut self, x: Handle<Expression>, s: Handle<Expression>) -> Res<Value> {
+        let (float, int) = if self.four() {
+            (types::F32X4, types::I32X4)
+        } else {
+            (types::F32, types::I32)
         };
-        let Expr::Binary(test @ (BinaryOp::Eq | BinaryOp::Ne), masked, than) = exprs[cond].expr
-        else {
-            return Ok(None);
+        let only_sign = match self.k.exprs()[s].expr {
+            Expr::Binary(BinaryOp::Shl, _, k) => self.int_constants.get(&k.index()) == Some(&31),
+            _ => false,
         };
-        let Expr::Binary(BinaryOp::BitAnd, h, mask) = exprs[masked].expr else {
-            return Ok(None);
-        };
-        let constant = |e: Handle<Expression>| self.int_constants.get(&e.index()).copied();
-        let (Some(mask), Some(than)) = (constant(mask), constant(than)) else {
-            return Ok(None);
-        };
-        let bit = mask as u32;
-        if mask < 0 || !bit.is_power_of_two() {
-            return Ok(None);
-        }
-        // The condition is "bit set" (x & m == m, x & m != 0) or "bit
-        // clear" (x & m == 0, x & m != m).
-        let when_set = match (test, than) {
-            (BinaryOp::Eq, t) if t == mask => true,
-            (BinaryOp::Ne, 0) => true,
-            (BinaryOp::Eq, 0) => false,
-            (BinaryOp::Ne, t) if t == mask => false,
-            _ => return Ok(None),
-        };
-        let (h, x) = (self.get1(h)?, self.get1(base)?);
-        let k = bit.trailing_zeros();
-        let mut signs = self.b.ins().ishl_imm_s(h, i64::from(31 - k));
-        if k > 0 {
+        let (x, mut signs) = (self.get1(x)?, self.get1(s)?);
+        if !only_sign {
             let sign = self.iconst(i64::from(i32::MIN));
             signs = self.b.ins().band(signs, sign);
         }
-        if when_set != flip_when_set {
-            let sign = self.iconst(i64::from(i32::MIN));
-            signs = self.b.ins().bxor(signs, sign);
-        }
-        let bits = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
+        let bits = self.b.ins().bitcast(int, MemFlagsData::new(), x);
         let flipped = self.b.ins().bxor(bits, signs);
-        Ok(Some(self.b.ins().bitcast(
-            types::F32X4,
-            MemFlagsData::new(),
-            flipped,
-        )))
+        Ok(self.b.ins().bitcast(float, MemFlagsData::new(), flipped))
     }
 
     /// `-x`: in four-lane mode an `xor` with the sign bits from the
@@ -1291,6 +1251,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                     (UnaryOp::Not, _) => vec![self.not(x[0])],
                 }
             }
+            Expr::Binary(BinaryOp::FlipSign, x, s) => vec![self.flip_sign(*x, *s)?],
             Expr::Binary(op, a, b) => {
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
                 let amount = self.int_constants.get(&b.index()).copied();
@@ -1301,9 +1262,6 @@ impl<'a, 'f> Gen<'a, 'f> {
                 accept,
                 reject,
             } => {
-                if let Some(v) = self.sign_flip(*cond, *accept, *reject)? {
-                    return Ok(vec![v]);
-                }
                 let c = self.get1(*cond)?;
                 let (x, y) = (self.get(*accept)?, self.get(*reject)?);
                 x.into_iter()
@@ -1698,6 +1656,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 Gt => self.b.ins().icmp(IntCC::SignedGreaterThan, a, b),
                 Ge => self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, a, b),
                 And | Or => return err("a logical operator on integers"),
+                FlipSign => return err("a sign flip of an integer"),
             };
             return Ok(vec![v]);
         }
@@ -1709,9 +1668,8 @@ impl<'a, 'f> Gen<'a, 'f> {
                 Or => ins.bor(a, b),
                 Eq => ins.icmp(IntCC::Equal, a, b),
                 Ne => ins.icmp(IntCC::NotEqual, a, b),
-                Add | Sub | Mul | Div | Mod | Lt | Le | Gt | Ge | BitAnd | BitXor | Shr | Shl => {
-                    return err(format!("{op:?} on booleans"))
-                }
+                Add | Sub | Mul | Div | Mod | Lt | Le | Gt | Ge | BitAnd | BitXor | Shr | Shl
+                | FlipSign => return err(format!("{op:?} on booleans")),
             }]);
         }
         if matches!(op, Eq | Ne) && x.len() > 1 {
@@ -1748,6 +1706,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 Gt => ins.fcmp(FloatCC::GreaterThan, a, b),
                 Ge => ins.fcmp(FloatCC::GreaterThanOrEqual, a, b),
                 And | Or | BitAnd | BitXor | Shr | Shl => return err(format!("{op:?} on reals")),
+                FlipSign => return err("FlipSign reached the component-wise operations"),
             });
         }
         Ok(out)

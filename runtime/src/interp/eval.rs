@@ -33,7 +33,7 @@ fn map1<R: Copy>(out: &mut [R], a: &[R], f: impl Fn(R) -> R) {
 }
 
 #[inline(always)]
-fn map2<R: Copy>(out: &mut [R], a: &[R], b: &[R], f: impl Fn(R, R) -> R) {
+fn map2<A: Copy, B: Copy, R: Copy>(out: &mut [R], a: &[A], b: &[B], f: impl Fn(A, B) -> R) {
     match (a.len() == 1, b.len() == 1) {
         (false, false) => {
             for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
@@ -480,6 +480,7 @@ impl<R: Real> Machine<'_, R> {
                     | BinaryOp::Ge
                     | BinaryOp::And
                     | BinaryOp::Or => unreachable!("comparisons yield Bool, not Int"),
+                    BinaryOp::FlipSign => unreachable!("the validator types FlipSign's x as Float"),
                 }
             } else {
                 out.vals.resize(ln, R::default());
@@ -512,7 +513,8 @@ impl<R: Real> Machine<'_, R> {
                     | BinaryOp::BitAnd
                     | BinaryOp::BitXor
                     | BinaryOp::Shr
-                    | BinaryOp::Shl => unreachable!("the validator types Int operations"),
+                    | BinaryOp::Shl
+                    | BinaryOp::FlipSign => unreachable!("the validator types Int operations"),
                 }
             }
             return;
@@ -521,6 +523,7 @@ impl<R: Real> Machine<'_, R> {
         out.uniform = uni;
         out.vals.resize(w * ln, R::default());
         match op {
+            BinaryOp::FlipSign => map2(&mut out.vals, comp(ra, 0, n), &rb.ints, scalar::flip_sign),
             BinaryOp::Eq | BinaryOp::Ne if ta.width() > 1 => {
                 // All components equal (Eq) / any differs (Ne).
                 let wa = ta.width();
@@ -559,7 +562,11 @@ impl<R: Real> Machine<'_, R> {
                         BinaryOp::Or => {
                             map2(dst, x, y, |a, b| b2r(a != R::of(0.0) || b != R::of(0.0)))
                         }
-                        BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {
+                        BinaryOp::BitAnd
+                        | BinaryOp::BitXor
+                        | BinaryOp::Shr
+                        | BinaryOp::Shl
+                        | BinaryOp::FlipSign => {
                             unreachable!("the validator admits bit operations on Int only")
                         }
                     }

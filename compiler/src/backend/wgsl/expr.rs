@@ -447,6 +447,7 @@ impl FnBuilder<'_> {
                 BinaryOp::Ge => self.bin(NB::GreaterEqual, x, y),
                 BinaryOp::And => self.bin(NB::LogicalAnd, x, y),
                 BinaryOp::Or => self.bin(NB::LogicalOr, x, y),
+                BinaryOp::FlipSign => unreachable!("the validator types FlipSign's x as Float"),
             };
         }
         match op {
@@ -505,6 +506,22 @@ impl FnBuilder<'_> {
             BinaryOp::Ge => self.bin(NB::GreaterEqual, x, y),
             BinaryOp::And => self.bin(NB::LogicalAnd, x, y),
             BinaryOp::Or => self.bin(NB::LogicalOr, x, y),
+            BinaryOp::FlipSign => {
+                // bitcast<f32>(bitcast<u32>(x) ^ (bitcast<u32>(s) & 0x80000000u))
+                let bits = |e: &mut Self, expr, kind| {
+                    e.add(E::As {
+                        expr,
+                        kind,
+                        convert: None,
+                    })
+                };
+                let ux = bits(self, x, ScalarKind::Uint);
+                let us = bits(self, y, ScalarKind::Uint);
+                let sign = self.lit_u(0x8000_0000);
+                let s = self.bin(NB::And, us, sign);
+                let flipped = self.bin(NB::ExclusiveOr, ux, s);
+                bits(self, flipped, ScalarKind::Float)
+            }
             BinaryOp::BitAnd | BinaryOp::BitXor | BinaryOp::Shr | BinaryOp::Shl => {
                 unreachable!("the validator admits bit operations on Int only")
             }

@@ -156,6 +156,9 @@ pub(super) fn fold(k: &Kernel, e: &Expr, ty: Ty) -> Option<Value> {
                 _ => None,
             },
             (Value::Real(x), Value::Real(y)) => real_op(*op, &x, &y, ty.width()),
+            (Value::Real(x), Value::Int(s)) if *op == BinaryOp::FlipSign => Some(Value::Real(
+                x.iter().map(|v| scalar::flip_sign(*v, s)).collect(),
+            )),
             _ => None,
         },
         Expr::Math(f, args) => {

@@ -172,6 +172,9 @@ pub(super) fn rewrite(
             if let Some(c) = boolean(b, cond) {
                 return Some((Use(if c { accept } else { reject }), "select on a constant"));
             }
+            if let Some(flip) = sign_flip(b, cond, accept, reject, span) {
+                return Some((New(flip), "select of a value and its negation by a bit"));
+            }
             match *b.expr(cond) {
                 Expr::Unary(UnaryOp::Not, c) => Some((
                     New(Expr::Select {
@@ -193,8 +196,51 @@ pub(super) fn rewrite(
             _ => None,
         },
         Expr::Table(t, index) => table_index(b, t, index),
+        Expr::Binary(BinaryOp::FlipSign, x, s) => match int(b, s)? {
+            s if s < 0 => Some((New(Expr::Unary(UnaryOp::Neg, x)), "sign flip by a constant")),
+            _ => Some((Use(x), "sign flip by a constant")),
+        },
         _ => None,
     }
+}
+
+/// `select(bit k of h, a, b)` where one arm is the other negated, as
+/// `FlipSign(c, h << (31 - k))` with `c` the arm taken where the bit is
+/// clear (`-c` is the other, since negation flips only the sign bit):
+/// Perlin's gradient signs in two operations instead of a mask, a test,
+/// a negation and a select. Bit tests are `(h & 2^k) != 0` or `== 2^k`
+/// (set), `== 0` or `!= 2^k` (clear), and `h < 0` (bit 31).
+fn sign_flip(b: &mut Builder, cond: H, accept: H, reject: H, span: Span) -> Option<Expr> {
+    if b.ty(accept) != Ty::Float {
+        return None;
+    }
+    let negation_of = |b: &Builder, n: H, x: H| *b.expr(n) == Expr::Unary(UnaryOp::Neg, x);
+    if !negation_of(b, accept, reject) && !negation_of(b, reject, accept) {
+        return None;
+    }
+    let Expr::Binary(test, tested, than) = *b.expr(cond) else {
+        return None;
+    };
+    let than = int(b, than)?;
+    if test == BinaryOp::Lt && than == 0 && b.ty(tested) == Ty::Int {
+        return Some(Expr::Binary(BinaryOp::FlipSign, reject, tested));
+    }
+    let Expr::Binary(BinaryOp::BitAnd, h, mask) = *b.expr(tested) else {
+        return None;
+    };
+    let mask = int(b, mask)?;
+    if mask.count_ones() != 1 {
+        return None;
+    }
+    let accept_when_set = match (test, than == 0, than == mask) {
+        (BinaryOp::Ne, true, _) | (BinaryOp::Eq, _, true) => true,
+        (BinaryOp::Eq, true, _) | (BinaryOp::Ne, _, true) => false,
+        _ => return None,
+    };
+    let clear = if accept_when_set { reject } else { accept };
+    let k = b.int(31 - mask.trailing_zeros() as i32, span);
+    let signs = b.binary(BinaryOp::Shl, h, k, span);
+    Some(Expr::Binary(BinaryOp::FlipSign, clear, signs))
 }
 
 /// `op(splat a, splat b)` as the float `op(a, b)`, built, when `e` is a
