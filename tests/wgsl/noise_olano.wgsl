@@ -83,19 +83,19 @@ fn salt_snoise_olano_2_(p0_: f32, p1_: f32) -> f32 {
     let _e139 = select(_e137, 1i, _e138);
     let _e140 = ((_e133 * _e133) % _e139);
     let _e144 = select(select(_e140, (_e140 + _e139), (_e140 < 0i)), 0i, _e138);
-    let t151_ = bitcast<i32>((bitcast<u32>(_e57) << (bitcast<u32>(31i) & 31u)));
-    let t164_ = bitcast<i32>((bitcast<u32>(_e57) << (bitcast<u32>(30i) & 31u)));
-    let _e171 = (bitcast<f32>((bitcast<u32>(_e4) ^ (bitcast<u32>(t151_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t164_) & 2147483648u))));
-    let t177_ = bitcast<i32>((bitcast<u32>(_e79) << (bitcast<u32>(31i) & 31u)));
-    let t189_ = bitcast<i32>((bitcast<u32>(_e79) << (bitcast<u32>(30i) & 31u)));
-    let t202_ = bitcast<i32>((bitcast<u32>(_e122) << (bitcast<u32>(31i) & 31u)));
-    let t214_ = bitcast<i32>((bitcast<u32>(_e122) << (bitcast<u32>(30i) & 31u)));
-    let _e221 = (bitcast<f32>((bitcast<u32>(_e4) ^ (bitcast<u32>(t202_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t214_) & 2147483648u))));
-    let t227_ = bitcast<i32>((bitcast<u32>(_e144) << (bitcast<u32>(31i) & 31u)));
-    let t239_ = bitcast<i32>((bitcast<u32>(_e144) << (bitcast<u32>(30i) & 31u)));
-    let _e256 = (((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f));
-    let _e259 = (_e171 + (_e256 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t177_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t189_) & 2147483648u)))) - _e171)));
-    return (_e259 + ((((_e5 * _e5) * _e5) * ((_e5 * ((_e5 * 6f) - 15f)) + 10f)) * ((_e221 + (_e256 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t227_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t239_) & 2147483648u)))) - _e221))) - _e259)));
+    let t149_ = bitcast<i32>((bitcast<u32>(_e57) << 31u));
+    let t160_ = bitcast<i32>((bitcast<u32>(_e57) << 30u));
+    let _e167 = (bitcast<f32>((bitcast<u32>(_e4) ^ (bitcast<u32>(t149_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t160_) & 2147483648u))));
+    let t171_ = bitcast<i32>((bitcast<u32>(_e79) << 31u));
+    let t181_ = bitcast<i32>((bitcast<u32>(_e79) << 30u));
+    let t192_ = bitcast<i32>((bitcast<u32>(_e122) << 31u));
+    let t202_ = bitcast<i32>((bitcast<u32>(_e122) << 30u));
+    let _e209 = (bitcast<f32>((bitcast<u32>(_e4) ^ (bitcast<u32>(t192_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t202_) & 2147483648u))));
+    let t213_ = bitcast<i32>((bitcast<u32>(_e144) << 31u));
+    let t223_ = bitcast<i32>((bitcast<u32>(_e144) << 30u));
+    let _e240 = (((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f));
+    let _e243 = (_e167 + (_e240 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t171_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t181_) & 2147483648u)))) - _e167)));
+    return (_e243 + ((((_e5 * _e5) * _e5) * ((_e5 * ((_e5 * 6f) - 15f)) + 10f)) * ((_e209 + (_e240 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t213_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t223_) & 2147483648u)))) - _e209))) - _e243)));
 }
 
 @compute @workgroup_size(64, 1, 1) 

@@ -411,19 +411,25 @@ impl FnBuilder<'_> {
                 BinaryOp::BitAnd => self.bin(NB::And, x, y),
                 BinaryOp::BitXor => self.bin(NB::ExclusiveOr, x, y),
                 BinaryOp::Shr | BinaryOp::Shl => {
-                    // A logical shift of the 32-bit pattern by (y mod 32).
+                    // A logical shift of the 32-bit pattern by (y mod 32):
+                    // a constant amount is written reduced.
                     let ux = self.add(E::As {
                         expr: x,
                         kind: ScalarKind::Uint,
                         convert: None,
                     });
-                    let uy = self.add(E::As {
-                        expr: y,
-                        kind: ScalarKind::Uint,
-                        convert: None,
-                    });
-                    let m = self.lit_u(31);
-                    let uy = self.bin(NB::And, uy, m);
+                    let uy = match self.k.exprs()[b].expr {
+                        Expr::Int(amount) => self.lit_u(amount as u32 & 31),
+                        _ => {
+                            let uy = self.add(E::As {
+                                expr: y,
+                                kind: ScalarKind::Uint,
+                                convert: None,
+                            });
+                            let m = self.lit_u(31);
+                            self.bin(NB::And, uy, m)
+                        }
+                    };
                     let s = self.bin(
                         if op == BinaryOp::Shr {
                             NB::ShiftRight
