@@ -349,6 +349,10 @@ struct Gen<'a, 'f> {
     lanes: Lanes,
     /// The lanes the code at hand runs for (four-lane mode).
     mask: Option<Variable>,
+    /// Whether the mask is still the all-lanes value its pass began with
+    /// (no `if`, loop or `return` has set it since): a store then needs
+    /// no blend.
+    all_lanes: bool,
     /// Per enclosing loop (four-lane mode): the lanes that broke out of
     /// it, and the lanes that continued.
     loop_masks: Vec<(Variable, Variable)>,
@@ -389,6 +393,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             inputs: Inputs::Params(Vec::new()),
             lanes,
             mask: None,
+            all_lanes: false,
             loop_masks: Vec::new(),
             int_constants: HashMap::new(),
             float_constants: HashMap::new(),
@@ -501,6 +506,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                 .get_or_insert_with(|| self.b.declare_var(types::I32X4));
             let all = self.iconst(-1);
             self.b.def_var(var, all);
+            self.all_lanes = true;
         }
     }
 
@@ -513,6 +519,7 @@ impl<'a, 'f> Gen<'a, 'f> {
     }
 
     fn set_lanes(&mut self, v: Value) -> Res<()> {
+        self.all_lanes = false;
         match self.mask {
             Some(m) => {
                 self.b.def_var(m, v);
@@ -880,10 +887,15 @@ impl<'a, 'f> Gen<'a, 'f> {
                 }
                 for (var, x) in vars.into_iter().zip(v) {
                     let x = if self.four() {
-                        // Lanes not running keep their value.
-                        let m = self.lanes_now()?;
-                        let old = self.b.use_var(var);
-                        self.select(m, x, old)
+                        // Lanes not running keep their value (where the
+                        // mask may have lost a lane since the pass began).
+                        if self.all_lanes {
+                            x
+                        } else {
+                            let m = self.lanes_now()?;
+                            let old = self.b.use_var(var);
+                            self.select(m, x, old)
+                        }
                     } else {
                         x
                     };
