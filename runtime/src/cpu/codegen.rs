@@ -337,6 +337,8 @@ struct Gen<'a, 'f> {
     refs: HashMap<FuncId, FuncRef>,
     /// The native values of each emitted expression, per component.
     vals: Vec<Option<Vec<Value>>>,
+    /// Bounds of integer values, by expression ([`Gen::int_bounds`]).
+    bounds: Vec<Option<(i64, i64)>>,
     /// Per local: a variable per component (scalars) or a slot (arrays).
     scalars: Vec<Vec<Variable>>,
     arrays: Vec<Option<StackSlot>>,
@@ -383,6 +385,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             helper_refs: vec![None; n],
             refs: HashMap::new(),
             vals: vec![None; k.exprs().len()],
+            bounds: vec![None; k.exprs().len()],
             scalars: Vec::new(),
             arrays: Vec::new(),
             loops: Vec::new(),
@@ -875,6 +878,7 @@ impl<'a, 'f> Gen<'a, 'f> {
             Stmt::Emit(a, b) => {
                 for i in *a..*b {
                     let h = Handle::new(i as usize);
+                    self.bounds[i as usize] = self.int_bounds(h);
                     let v = self.expr(h)?;
                     self.vals[i as usize] = Some(v);
                 }
@@ -1264,6 +1268,13 @@ impl<'a, 'f> Gen<'a, 'f> {
                 }
             }
             Expr::Binary(BinaryOp::FlipSign, x, s) => vec![self.flip_sign(*x, *s)?],
+            Expr::Binary(op @ (BinaryOp::Div | BinaryOp::Mod), a, b)
+                if self.small_division(*a, *b).is_some() =>
+            {
+                let (d, multiplier, shift) = self.small_division(*a, *b).expect("checked");
+                let x = self.get1(*a)?;
+                vec![self.int_div_mod_small(x, d, multiplier, shift, *op == BinaryOp::Mod)]
+            }
             Expr::Binary(op, a, b) => {
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
                 let amount = self.int_constants.get(&b.index()).copied();
@@ -1724,6 +1735,111 @@ impl<'a, 'f> Gen<'a, 'f> {
         Ok(out)
     }
 
+    /// Bounds `(low, high)` of integer expression `h`'s value where they
+    /// follow from its operands' (computed in emission order, so operands
+    /// have theirs): constants, `mod` by a positive constant, masks by a
+    /// non-negative one, logical right shifts, integer tables' entries,
+    /// and sums, differences and products that cannot wrap.
+    fn int_bounds(&self, h: Handle<Expression>) -> Option<(i64, i64)> {
+        let e = &self.k.exprs()[h];
+        if e.ty != Ty::Int {
+            return None;
+        }
+        let of = |x: Handle<Expression>| self.bounds[x.index()];
+        let constant = |x: Handle<Expression>| self.int_constants.get(&x.index()).copied();
+        let fits = |lo: i64, hi: i64| {
+            (lo >= i64::from(i32::MIN) && hi <= i64::from(i32::MAX)).then_some((lo, hi))
+        };
+        match e.expr {
+            Expr::Int(c) => Some((i64::from(c), i64::from(c))),
+            Expr::Table(t, _) => {
+                let data = &self.k.tables()[t as usize].data;
+                let lo = data.iter().copied().reduce(f64::min)?;
+                let hi = data.iter().copied().reduce(f64::max)?;
+                fits(lo as i64, hi as i64)
+            }
+            Expr::Binary(op, x, y) => match op {
+                // Euclidean: in [0, c - 1].
+                BinaryOp::Mod => constant(y).filter(|c| *c > 0).map(|c| (0, c - 1)),
+                BinaryOp::BitAnd => match (constant(x), constant(y)) {
+                    (_, Some(m)) | (Some(m), _) if m >= 0 => Some((0, m)),
+                    _ => None,
+                },
+                BinaryOp::Shr => {
+                    let k = constant(y)? & 31;
+                    match of(x) {
+                        Some((lo, hi)) if lo >= 0 => Some((lo >> k, hi >> k)),
+                        _ if k > 0 => Some((0, i64::from(u32::MAX >> k))),
+                        _ => None,
+                    }
+                }
+                BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul => {
+                    let ((a0, a1), (b0, b1)) = (of(x)?, of(y)?);
+                    match op {
+                        BinaryOp::Add => fits(a0 + b0, a1 + b1),
+                        BinaryOp::Sub => fits(a0 - b1, a1 - b0),
+                        _ => {
+                            let p = [a0 * b0, a0 * b1, a1 * b0, a1 * b1];
+                            fits(*p.iter().min()?, *p.iter().max()?)
+                        }
+                    }
+                }
+                BinaryOp::Div
+                | BinaryOp::BitXor
+                | BinaryOp::Shl
+                | BinaryOp::Eq
+                | BinaryOp::Ne
+                | BinaryOp::Lt
+                | BinaryOp::Le
+                | BinaryOp::Gt
+                | BinaryOp::Ge
+                | BinaryOp::And
+                | BinaryOp::Or
+                | BinaryOp::FlipSign => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// For a four-lane `a / d` or `a mod d` with `d >= 2` constant and `a`
+    /// known to lie in `[0, high]`: `(d, m, s)` such that `(x * m) >> s`
+    /// (an unsigned 32-bit multiply and a logical shift) is `x / d` for
+    /// every such `x` ([`small_divisor_magic`]).
+    fn small_division(
+        &self,
+        a: Handle<Expression>,
+        b: Handle<Expression>,
+    ) -> Option<(i64, u32, u32)> {
+        if !self.four() {
+            return None;
+        }
+        let d = self
+            .int_constants
+            .get(&b.index())
+            .copied()
+            .filter(|d| *d >= 2)?;
+        let (low, high) = self.bounds[a.index()]?;
+        if low < 0 {
+            return None;
+        }
+        let (m, s) = small_divisor_magic(d as u64, high as u64)?;
+        Some((d, m, s))
+    }
+
+    /// `a / d` or `a mod d` by [`Gen::small_division`]'s magic: the
+    /// dividend is not negative, so no sign fix-up either way.
+    fn int_div_mod_small(&mut self, a: Value, d: i64, m: u32, s: u32, modulo: bool) -> Value {
+        let multiplier = self.iconst(i64::from(m as i32));
+        let product = self.b.ins().imul(a, multiplier);
+        let q = self.b.ins().ushr_imm_s(product, i64::from(s));
+        if !modulo {
+            return q;
+        }
+        let divisor = self.iconst(d);
+        let qd = self.b.ins().imul(q, divisor);
+        self.b.ins().isub(a, qd)
+    }
+
     /// Four-lane [`Gen::int_div_mod_by`]: the truncating quotient by a
     /// multiply-high with [`DivisorMagic`] (x86 and Arm have no vector
     /// division), the Euclidean remainder from it.
@@ -1952,6 +2068,18 @@ impl<'a, 'f> Gen<'a, 'f> {
     }
 }
 
+/// `(m, s)` with `floor(x * m / 2^s) == floor(x / d)` for every `x` in
+/// `[0, high]` and `high * m < 2^32`, the smallest such `s`: with `m =
+/// ceil(2^s / d)` and `e = m * d - 2^s`, `x * m / 2^s` is `x / d + x * e /
+/// (d * 2^s)`, which stays below the next integer while `x * e < 2^s`.
+fn small_divisor_magic(d: u64, high: u64) -> Option<(u32, u32)> {
+    (0..32).find_map(|s| {
+        let m = (1u64 << s).div_ceil(d);
+        let e = m * d - (1u64 << s);
+        (high * e < 1u64 << s && high * m < 1u64 << 32).then_some((m as u32, s))
+    })
+}
+
 /// The multiplier and shift that divide a 32-bit integer by a constant
 /// `d >= 2` with a multiply-high (Hacker's Delight, 2nd ed., section 10-4):
 /// `q = ((mulhs(a, multiplier) [+ a if multiplier < 0]) >> shift) + (a < 0)`
@@ -2012,7 +2140,7 @@ impl DivisorMagic {
 
 #[cfg(test)]
 mod tests {
-    use super::DivisorMagic;
+    use super::{small_divisor_magic, DivisorMagic};
 
     /// Every divisor up to 4,096, a spread of larger ones and i32::MAX,
     /// against the edge dividends and a sweep; the four-lane code computes
@@ -2047,5 +2175,30 @@ mod tests {
                 assert_eq!(magic.divide(n), n / d, "{n} / {d} with {magic:?}");
             }
         }
+    }
+
+    /// The small-dividend magic divides every dividend of its range
+    /// exactly, for every divisor up to 300 and ranges that reach the
+    /// hashes' (a square below 61^2, Olano's; below 289 * 9,802, the
+    /// mod-289 permutation's) and beyond; the ranges it refuses are
+    /// refused because no shift satisfies both conditions.
+    #[test]
+    fn small_divisor_magic_divides_its_range_exactly() {
+        let mut found = 0;
+        for d in 2u64..=300 {
+            for high in [d - 1, 255, 3600, 83_521, 1 << 17, 2_835_000] {
+                let Some((m, s)) = small_divisor_magic(d, high) else {
+                    continue;
+                };
+                found += 1;
+                for x in 0..=high {
+                    let q = (x as u32).wrapping_mul(m) >> s;
+                    assert_eq!(u64::from(q), x / d, "{x} / {d} by ({m}, {s}) up to {high}");
+                }
+            }
+        }
+        assert!(found > 1000, "{found} magics");
+        assert_eq!(small_divisor_magic(61, 3600).map(|(_, s)| s), Some(17));
+        assert_eq!(small_divisor_magic(7, u64::from(u32::MAX)), None);
     }
 }
