@@ -1275,6 +1275,15 @@ impl<'a, 'f> Gen<'a, 'f> {
                 let x = self.get1(*a)?;
                 vec![self.int_div_mod_small(x, d, multiplier, shift, *op == BinaryOp::Mod)]
             }
+            Expr::Binary(op @ (BinaryOp::Shr | BinaryOp::Shl), a, b)
+                if self.four()
+                    && !self.int_constants.contains_key(&b.index())
+                    && self.bounds[b.index()].is_some_and(|(lo, hi)| lo >= 1 && hi <= 31) =>
+            {
+                // A per-lane amount known to be in 1..=31: no wrap, no 0.
+                let (x, y) = (self.get1(*a)?, self.get1(*b)?);
+                vec![self.shift_by_lanes(x, y, *op == BinaryOp::Shr, true)]
+            }
             Expr::Binary(op, a, b) => {
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
                 let amount = self.int_constants.get(&b.index()).copied();
@@ -1670,7 +1679,7 @@ impl<'a, 'f> Gen<'a, 'f> {
                         let amount = self.b.ins().iconst(types::I32, amount);
                         shift(self, a, amount)
                     }
-                    (true, None) => self.shift_by_lanes(a, b, op == Shr),
+                    (true, None) => self.shift_by_lanes(a, b, op == Shr, false),
                 },
                 Eq => self.b.ins().icmp(IntCC::Equal, a, b),
                 Ne => self.b.ins().icmp(IntCC::NotEqual, a, b),
@@ -1873,9 +1882,15 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// keeps `a`). The powers of two are built as floats from their
     /// exponent and converted: 2^31 converts to `0x8000_0000`, the
     /// conversion's out-of-range value, which is 2^31 as an unsigned word.
-    fn shift_by_lanes(&mut self, a: Value, b: Value, right: bool) -> Value {
-        let low_bits = self.lane_constant(types::I32X4, 31);
-        let k = self.b.ins().band(b, low_bits);
+    /// `in_range`: every amount is known to be in 1..=31 (PCG's `(state
+    /// >> 28) + 4`), so neither the mod 32 nor the k = 0 case is needed.
+    fn shift_by_lanes(&mut self, a: Value, b: Value, right: bool, in_range: bool) -> Value {
+        let k = if in_range {
+            b
+        } else {
+            let low_bits = self.lane_constant(types::I32X4, 31);
+            self.b.ins().band(b, low_bits)
+        };
         let exponent = if right {
             let bias = self.lane_constant(types::I32X4, 127 + 32);
             self.b.ins().isub(bias, k)
@@ -1897,6 +1912,9 @@ impl<'a, 'f> Gen<'a, 'f> {
         let (a_high, p_high) = (self.b.ins().uwiden_high(a), self.b.ins().uwiden_high(power));
         let high = self.b.ins().imul(a_high, p_high);
         let shifted = self.shuffle_lanes(low, high, [1, 3, 5, 7]);
+        if in_range {
+            return shifted;
+        }
         let zero = self.iconst(0);
         let unshifted = self.b.ins().icmp(IntCC::Equal, k, zero);
         self.b.ins().bitselect(unshifted, a, shifted)
