@@ -339,6 +339,8 @@ struct Gen<'a, 'f> {
     vals: Vec<Option<Vec<Value>>>,
     /// Bounds of integer values, by expression ([`Gen::int_bounds`]).
     bounds: Vec<Option<(i64, i64)>>,
+    /// The smallest and largest entry of each table.
+    table_bounds: Vec<Option<(i64, i64)>>,
     /// Per local: a variable per component (scalars) or a slot (arrays).
     scalars: Vec<Vec<Variable>>,
     arrays: Vec<Option<StackSlot>>,
@@ -386,6 +388,15 @@ impl<'a, 'f> Gen<'a, 'f> {
             refs: HashMap::new(),
             vals: vec![None; k.exprs().len()],
             bounds: vec![None; k.exprs().len()],
+            table_bounds: k
+                .tables()
+                .iter()
+                .map(|t| {
+                    let lo = t.data.iter().copied().reduce(f64::min)?;
+                    let hi = t.data.iter().copied().reduce(f64::max)?;
+                    Some((lo as i64, hi as i64))
+                })
+                .collect(),
             scalars: Vec::new(),
             arrays: Vec::new(),
             loops: Vec::new(),
@@ -1268,13 +1279,6 @@ impl<'a, 'f> Gen<'a, 'f> {
                 }
             }
             Expr::Binary(BinaryOp::FlipSign, x, s) => vec![self.flip_sign(*x, *s)?],
-            Expr::Binary(op @ (BinaryOp::Div | BinaryOp::Mod), a, b)
-                if self.small_division(*a, *b).is_some() =>
-            {
-                let (d, multiplier, shift) = self.small_division(*a, *b).expect("checked");
-                let x = self.get1(*a)?;
-                vec![self.int_div_mod_small(x, d, multiplier, shift, *op == BinaryOp::Mod)]
-            }
             Expr::Binary(op @ (BinaryOp::Shr | BinaryOp::Shl), a, b)
                 if self.four()
                     && !self.int_constants.contains_key(&b.index())
@@ -1285,6 +1289,13 @@ impl<'a, 'f> Gen<'a, 'f> {
                 vec![self.shift_by_lanes(x, y, *op == BinaryOp::Shr, true)]
             }
             Expr::Binary(op, a, b) => {
+                if let (BinaryOp::Div | BinaryOp::Mod, Some((d, multiplier, shift))) =
+                    (op, self.small_division(*a, *b))
+                {
+                    let x = self.get1(*a)?;
+                    let modulo = *op == BinaryOp::Mod;
+                    return Ok(vec![self.int_div_mod_small(x, d, multiplier, shift, modulo)]);
+                }
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
                 let amount = self.int_constants.get(&b.index()).copied();
                 self.binary(*op, k.exprs()[*a].ty, x, y, w, amount)?
@@ -1762,10 +1773,8 @@ impl<'a, 'f> Gen<'a, 'f> {
         match e.expr {
             Expr::Int(c) => Some((i64::from(c), i64::from(c))),
             Expr::Table(t, _) => {
-                let data = &self.k.tables()[t as usize].data;
-                let lo = data.iter().copied().reduce(f64::min)?;
-                let hi = data.iter().copied().reduce(f64::max)?;
-                fits(lo as i64, hi as i64)
+                let (lo, hi) = self.table_bounds[t as usize]?;
+                fits(lo, hi)
             }
             Expr::Binary(op, x, y) => match op {
                 // Euclidean: in [0, c - 1].
