@@ -272,10 +272,21 @@ pub(crate) fn write_or_print(output: Option<&Path>, text: &str) -> Result<(), St
     match output {
         Some(p) => std::fs::write(p, text)
             .map_err(|e| format!("error: cannot write `{}`: {e}", p.display())),
-        None => {
-            print!("{text}");
-            Ok(())
+        None => print_stdout(text),
+    }
+}
+
+/// Writes `text` to standard output. A reader that stops early (`salt
+/// eval ... | head`) is not an error: the rest is dropped, as Unix tools
+/// do, where `print!` would panic on the closed pipe.
+pub(crate) fn print_stdout(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("error: cannot write to standard output: {e}"))
         }
+        _ => Ok(()),
     }
 }
 

@@ -606,6 +606,47 @@ fn eval_headers_are_names_and_bad_rows_are_errors() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A reader that stops early (`salt eval | head -1`) ends the output, not
+/// the program: exit 0 and no panic on the closed pipe.
+#[test]
+fn eval_into_a_closed_pipe_is_not_a_panic() {
+    use std::io::{Read, Write};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_salt"))
+        .args(["eval", "--dim", "1", "--backend", "interp"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("salt runs");
+    // Far more output than a pipe buffers, so the writer meets the
+    // closed end.
+    let points: String = (0..200_000).map(|i| format!("{}.5\n", i % 1000)).collect();
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(points.as_bytes()).unwrap();
+    drop(stdin);
+    let mut stdout = child.stdout.take().unwrap();
+    let mut first = [0u8; 16];
+    stdout.read_exact(&mut first).unwrap();
+    drop(stdout);
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(
+        &first[..6],
+        b"x,valu",
+        "{}",
+        String::from_utf8_lossy(&first)
+    );
+    assert!(status.success(), "{status}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
 /// A missing texture warns (at the lookup, once) and the render goes on,
 /// on either backend, as RenderMan renderers do.
 #[test]

@@ -79,18 +79,12 @@ pub(crate) fn run(
             eprint!("{d}");
         }
     }
-    if json {
-        println!(
-            "{}",
-            salt_runtime::debug::to_json(&t, kernel, &c.sources, watch)
-        );
+    let text = if json {
+        salt_runtime::debug::to_json(&t, kernel, &c.sources, watch) + "\n"
     } else {
-        print!(
-            "{}",
-            salt_runtime::debug::format_text(&t, kernel, &c.sources, watch)
-        );
-    }
-    Ok(())
+        salt_runtime::debug::format_text(&t, kernel, &c.sources, watch)
+    };
+    crate::common::print_stdout(&text)
 }
 
 /// `salt debug SCENE.rib`: with a pixel, the trace of its first sample
@@ -169,18 +163,12 @@ fn debug_rib(
             eprint!("{d}");
         }
     }
-    if json {
-        println!(
-            "{}",
-            salt_runtime::debug::to_json(&t, kernel, &cs.sources, watch)
-        );
+    let text = if json {
+        salt_runtime::debug::to_json(&t, kernel, &cs.sources, watch) + "\n"
     } else {
-        print!(
-            "{}",
-            salt_runtime::debug::format_text(&t, kernel, &cs.sources, watch)
-        );
-    }
-    Ok(())
+        salt_runtime::debug::format_text(&t, kernel, &cs.sources, watch)
+    };
+    crate::common::print_stdout(&text)
 }
 
 /// Looks for non-finite pixels tile by tile (`bad_in` gives those of one

@@ -90,8 +90,7 @@ pub(crate) fn run(
         let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
         out.push_str(&format!("{},{v:?}\n", cells.join(",")));
     }
-    print!("{out}");
-    Ok(())
+    crate::common::print_stdout(&out)
 }
 
 /// Evaluates a float-input, one-output kernel on the GPU.
