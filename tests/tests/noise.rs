@@ -120,12 +120,13 @@ fn optimized_noise_is_bit_identical_and_smaller() {
         }
     }
     // Perlin's improved noise in 3D: the optimizer's exact rules take the
-    // expansion's 179 operations (as `salt bench` counts them) to this
-    // bound; see docs/optimizer.md for what is left.
+    // expansion's 147 operations (as `salt bench` counts them; the edge
+    // selectors in the permutation pairs' spare bits) to this bound; see
+    // docs/optimizer.md for what is left.
     let spec = Spec::preset("perlin02").unwrap();
     let k = eval_kernel_at(&spec, NoiseKind::Snoise, 3, OptLevel::O2).unwrap();
     let ops = salt_compiler::noise::cost::kernel_cost(&k).alu;
-    assert!(ops <= 171, "perlin02 3D: {ops} ALU ops at -O2\n{report}");
+    assert!(ops <= 139, "perlin02 3D: {ops} ALU ops at -O2\n{report}");
     eprintln!("{report}");
 }
 

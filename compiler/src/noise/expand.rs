@@ -103,6 +103,77 @@ pub fn function_with(
     kernel.add_function(b.b, value)
 }
 
+/// Perlin's 3D edge gradient of `h & 15` (`reference::grad3`) as a
+/// byte that signed comparisons and shifts read: the gradient's two
+/// non-zero axes `a < b` in bits 7..6 (`10`: x and y, `11`: x and z,
+/// `00`: y and z), the sign of `a`'s term in bit 5 and of `b`'s in bit 4.
+/// The permutation tables carry it in their entries' spare bits, so a
+/// corner's gradient costs two comparisons, two selects, two shifts, two
+/// sign flips and an add ([`Expander::selected_edge`]) instead of a mask
+/// and four tests of `h`.
+fn edge_selector(perm: u8) -> u8 {
+    let h = perm & 15;
+    // grad3: u = h < 8 ? x : y; v = h < 4 ? y : h in {12, 14} ? x : z;
+    // u negated by bit 0 and v by bit 1.
+    let u = if h < 8 { 0 } else { 1 };
+    let v = if h < 4 {
+        1
+    } else if h == 12 || h == 14 {
+        0
+    } else {
+        2
+    };
+    let (su, sv) = (h & 1, (h >> 1) & 1);
+    let ((a, sa), (b, sb)) = if u < v {
+        ((u, su), (v, sv))
+    } else {
+        ((v, sv), (u, su))
+    };
+    let axes = match (a, b) {
+        (0, 1) => 0b10,
+        (0, 2) => 0b11,
+        (1, 2) => 0b00,
+        other => unreachable!("grad3 takes two different axes, not {other:?}"),
+    };
+    axes << 6 | sa << 5 | sb << 4
+}
+
+/// A lattice point's hash as the chain left it, read by the corner's
+/// gradient in the form it needs.
+#[derive(Clone, Copy)]
+enum CornerHash {
+    /// A computed hash or a `salt_perm` entry.
+    Plain(H),
+    /// A `salt_perm_edge` entry: the permutation value in bits 0..7, its
+    /// edge selector in bits 24..31.
+    Selected(H),
+    /// The low half of a `salt_perm_pairs` entry (the value in bits 0..7,
+    /// its selector in 8..15).
+    PairLow(H),
+    /// The high half of a `salt_perm_pairs` entry (bits 16..23, its
+    /// selector in 24..31).
+    PairHigh(H),
+}
+
+impl CornerHash {
+    /// The hash value (its low bits are the permutation value).
+    fn hash(self, e: &mut Expander) -> H {
+        match self {
+            CornerHash::Plain(h) | CornerHash::Selected(h) | CornerHash::PairLow(h) => h,
+            CornerHash::PairHigh(pair) => e.ibin(BinaryOp::Shr, pair, 16),
+        }
+    }
+
+    /// A word with the edge selector in bits 24..31, where the hash has one.
+    fn edge_word(self, e: &mut Expander) -> Option<H> {
+        match self {
+            CornerHash::Plain(_) => None,
+            CornerHash::Selected(h) | CornerHash::PairHigh(h) => Some(h),
+            CornerHash::PairLow(pair) => Some(e.ibin(BinaryOp::Shl, pair, 16)),
+        }
+    }
+}
+
 /// Appends the expressions of one noise function's body (value numbered
 /// by [`ir::Builder`], so corners share their hash-chain prefixes as
 /// Perlin's reference code shares `A`, `AA`, `AB`...).
@@ -156,9 +227,25 @@ impl Expander {
         self.b.table(name, ty, data)
     }
     fn perm(&mut self, x: H) -> H {
-        let t = self.table("salt_perm", Ty::Int, || {
-            reference::PERM.iter().map(|v| *v as f64).collect()
-        });
+        self.perm_of(false, x)
+    }
+
+    /// `perm[x & 255]`, with `selected` from the table whose entries
+    /// carry their edge selector in bits 24..31 (for edge gradients
+    /// only: `cellnoise` multiplies its permutation values).
+    fn perm_of(&mut self, selected: bool, x: H) -> H {
+        let t = if selected {
+            self.table("salt_perm_edge", Ty::Int, || {
+                reference::PERM
+                    .iter()
+                    .map(|v| (*v as u32 | (edge_selector(*v) as u32) << 24) as i32 as f64)
+                    .collect()
+            })
+        } else {
+            self.table("salt_perm", Ty::Int, || {
+                reference::PERM.iter().map(|v| *v as f64).collect()
+            })
+        };
         self.read256(t, x)
     }
 
@@ -172,7 +259,9 @@ impl Expander {
     /// around the cell with floored coordinates `cells`, `o` taken from
     /// `offsets` on each axis: indexed by `sum(k_i * n^i)` for offset
     /// `offsets[k_i]` on axis i, `n = offsets.len()`; `hd - cells.len()`
-    /// zero coordinates appended to each point.
+    /// zero coordinates appended to each point. With `edge`, a perm256
+    /// chain reads the permutation table whose entries carry their edge
+    /// selectors ([`edge_selector`]).
     fn corner_hashes(
         &mut self,
         hash: Hash,
@@ -180,7 +269,8 @@ impl Expander {
         offsets: &[i64],
         periods: Option<&[H]>,
         hd: usize,
-    ) -> Vec<H> {
+        edge: bool,
+    ) -> Vec<CornerHash> {
         if hash == Hash::Perm256 && periods.is_none() {
             let cells: Vec<H> = cells.iter().map(|c| self.lattice(*c, 0, None)).collect();
             return self.perm_pair_chains(&cells, offsets, hd);
@@ -198,6 +288,7 @@ impl Expander {
             })
             .collect();
         let zero = self.i(0);
+        let selected = edge && hash == Hash::Perm256;
         (0..n.pow(cells.len() as u32))
             .map(|corner| {
                 let mut point = vec![zero; hd];
@@ -206,7 +297,12 @@ impl Expander {
                     point[axis] = l[k % n];
                     k /= n;
                 }
-                self.chain(hash, &point)
+                let h = self.chain(hash, &point, selected);
+                if selected {
+                    CornerHash::Selected(h)
+                } else {
+                    CornerHash::Plain(h)
+                }
             })
             .collect()
     }
@@ -214,29 +310,31 @@ impl Expander {
     /// [`Self::corner_hashes`] for perm256 without periods. Offsets come in
     /// pairs `o, o + 1`, and the two points hash the sums `h + c + o` and
     /// `h + c + o + 1`, so one read of the pair table (`perm[i] |
-    /// perm[i + 1] << 16`) gives both: half the table reads of the chain
-    /// on every axis (7 instead of 14 for the 8 corners in 3D). The low
-    /// half is used unmasked: every consumer (the next axis's index, a
-    /// gradient's `h & 15`, a value's `h & 255`) reads only its low bits,
-    /// which the high half does not reach.
-    fn perm_pair_chains(&mut self, cells: &[H], offsets: &[i64], hd: usize) -> Vec<H> {
+    /// perm[i + 1] << 16`, with each half's edge selector in its spare
+    /// bits 8..15) gives both: half the table reads of the chain on every
+    /// axis (7 instead of 14 for the 8 corners in 3D). The low half is
+    /// used unmasked: every consumer (the next axis's index, a gradient's
+    /// `h & 15`, a value's `h & 255`) reads only its low bits, which the
+    /// selectors and the high half do not reach.
+    fn perm_pair_chains(&mut self, cells: &[H], offsets: &[i64], hd: usize) -> Vec<CornerHash> {
         let pairs = self.table("salt_perm_pairs", Ty::Int, || {
             (0..256)
                 .map(|i| {
-                    (reference::PERM[i] as i32 | (reference::PERM[(i + 1) % 256] as i32) << 16)
+                    let half = |v: u8| v as u32 | (edge_selector(v) as u32) << 8;
+                    (half(reference::PERM[i]) | half(reference::PERM[(i + 1) % 256]) << 16) as i32
                         as f64
                 })
                 .collect()
         });
-        let mut hashes: Vec<H> = Vec::new();
+        let mut hashes: Vec<CornerHash> = Vec::new();
         let mut stride = 1;
         for (axis, c) in cells.iter().enumerate() {
             let prefixes: Vec<Option<H>> = if axis == 0 {
                 vec![None]
             } else {
-                hashes.iter().copied().map(Some).collect()
+                hashes.iter().map(|h| Some(h.hash(self))).collect()
             };
-            let mut next = vec![*c; prefixes.len() * offsets.len()];
+            let mut next = vec![CornerHash::Plain(*c); prefixes.len() * offsets.len()];
             for (j, prefix) in prefixes.into_iter().enumerate() {
                 for (k, o) in offsets.iter().enumerate().step_by(2) {
                     debug_assert_eq!(offsets[k + 1], o + 1, "offsets come in pairs");
@@ -250,20 +348,22 @@ impl Expander {
                         None => point,
                     };
                     let pair = self.read256(pairs, sum);
-                    next[j + k * stride] = pair;
-                    next[j + (k + 1) * stride] = self.ibin(BinaryOp::Shr, pair, 16);
+                    next[j + k * stride] = CornerHash::PairLow(pair);
+                    next[j + (k + 1) * stride] = CornerHash::PairHigh(pair);
                 }
             }
             hashes = next;
             stride *= offsets.len();
         }
+        // Below 3D the edge gradient hashes zero coordinates up to 3D.
         let zero = self.i(0);
         for _ in cells.len()..hd {
             hashes = hashes
                 .into_iter()
                 .map(|h| {
+                    let h = h.hash(self);
                     let s = self.bin(BinaryOp::Add, h, zero);
-                    self.perm(s)
+                    CornerHash::Selected(self.perm_of(true, s))
                 })
                 .collect();
         }
@@ -272,8 +372,13 @@ impl Expander {
 
     /// One application of the hash (see `reference::hash1`).
     fn hash1(&mut self, hash: Hash, n: H) -> H {
+        self.hash1_of(hash, n, false)
+    }
+
+    /// [`Self::hash1`], perm256 reading the selector-carrying table with `selected`.
+    fn hash1_of(&mut self, hash: Hash, n: H, selected: bool) -> H {
         match hash {
-            Hash::Perm256 => self.perm(n),
+            Hash::Perm256 => self.perm_of(selected, n),
             Hash::Mod61 => {
                 let r = self.ibin(BinaryOp::Mod, n, 61);
                 let sq = self.bin(BinaryOp::Mul, r, r);
@@ -300,13 +405,14 @@ impl Expander {
         }
     }
 
-    /// The hash of a lattice point (see `reference::chain`).
-    fn chain(&mut self, hash: Hash, lattice: &[H]) -> H {
+    /// The hash of a lattice point (see `reference::chain`); perm256 reads
+    /// the selector-carrying table with `selected`.
+    fn chain(&mut self, hash: Hash, lattice: &[H], selected: bool) -> H {
         if hash == Hash::Perm256 {
-            let mut h = self.hash1(hash, lattice[0]);
+            let mut h = self.hash1_of(hash, lattice[0], selected);
             for l in &lattice[1..] {
                 let s = self.bin(BinaryOp::Add, h, *l);
-                h = self.hash1(hash, s);
+                h = self.hash1_of(hash, s, selected);
             }
             return h;
         }
@@ -347,7 +453,13 @@ impl Expander {
     }
 
     /// The corner's gradient function (see `reference::gradient`).
-    fn gradient(&mut self, spec: &Spec, h: H, off: &[H]) -> H {
+    fn gradient(&mut self, spec: &Spec, corner: CornerHash, off: &[H]) -> H {
+        if spec.gradient == Gradient::Edge && off.len() <= 3 {
+            if let Some(word) = corner.edge_word(self) {
+                return self.selected_edge(word, off);
+            }
+        }
+        let h = corner.hash(self);
         match spec.gradient {
             Gradient::Value | Gradient::Cell => {
                 let m = reference::hash_modulus(spec.hash);
@@ -440,6 +552,27 @@ impl Expander {
         }
     }
 
+    /// Perlin's 3D edge gradient from a word with the corner's
+    /// [`edge_selector`] in bits 24..31: the gradient's two axes `a < b`
+    /// by two signed comparisons (`w < 0`: `a` is x; `w < -2^30`: `b` is
+    /// y), their signs by bits 29 and 28. The same sum as the
+    /// `h & 15` tests give, its terms in axis order (`u + v` commutes).
+    fn selected_edge(&mut self, word: H, off: &[H]) -> H {
+        let zero = self.f(0.0);
+        let c = |i: usize| off.get(i).copied().unwrap_or(zero);
+        let (x, y, z) = (c(0), c(1), c(2));
+        let izero = self.i(0);
+        let a_is_x = self.bin(BinaryOp::Lt, word, izero);
+        let a = self.sel(a_is_x, x, y);
+        let b_is_y = self.ibin(BinaryOp::Lt, word, -(1 << 30));
+        let b = self.sel(b_is_y, y, z);
+        let sa = self.ibin(BinaryOp::Shl, word, 2);
+        let a = self.bin(BinaryOp::FlipSign, a, sa);
+        let sb = self.ibin(BinaryOp::Shl, word, 3);
+        let b = self.bin(BinaryOp::FlipSign, b, sb);
+        self.bin(BinaryOp::Add, a, b)
+    }
+
     /// `(bit 0 ? -u : u) + (bit 1 ? -v : v)`.
     fn signed_sum(&mut self, h: H, u: H, v: H) -> H {
         let su = self.negated_by_bit(u, h, 0);
@@ -491,7 +624,8 @@ impl Expander {
         if spec.fade == Fade::CatmullRom {
             let weights: Vec<[H; 4]> = f.iter().map(|t| self.catmull_rom(*t)).collect();
             let mut sum: Option<H> = None;
-            let hashes = self.corner_hashes(spec.hash, &cells, &[-1, 0, 1, 2], periods, hd);
+            let edge = spec.gradient == Gradient::Edge;
+            let hashes = self.corner_hashes(spec.hash, &cells, &[-1, 0, 1, 2], periods, hd, edge);
             for (corner, h) in hashes.into_iter().enumerate() {
                 let mut w: Option<H> = None;
                 for (i, weights) in weights.iter().enumerate() {
@@ -515,7 +649,8 @@ impl Expander {
             let one = self.f(1.0);
             offs.push([*fi, self.bin(BinaryOp::Sub, *fi, one)]);
         }
-        let hashes = self.corner_hashes(spec.hash, &cells, &[0, 1], periods, hd);
+        let edge = spec.gradient == Gradient::Edge;
+        let hashes = self.corner_hashes(spec.hash, &cells, &[0, 1], periods, hd, edge);
         let mut vals = Vec::with_capacity(1 << d);
         for (corner, h) in hashes.into_iter().enumerate() {
             let off: Vec<H> = (0..d).map(|i| offs[i][(corner >> i) & 1]).collect();
@@ -687,6 +822,65 @@ impl Expander {
                     lw.push(self.lerp(wz, lz[0], lz[1]));
                 }
                 self.lerp(ww, lw[0], lw[1])
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::edge_selector;
+
+    /// Perlin's `grad3` on f32, as the expansion wrote it before the selectors.
+    fn grad3(h: u8, x: f32, y: f32, z: f32) -> f32 {
+        let h = h & 15;
+        let u = if h < 8 { x } else { y };
+        let v = if h < 4 {
+            y
+        } else if h == 12 || h == 14 {
+            x
+        } else {
+            z
+        };
+        (if h & 1 == 0 { u } else { -u }) + (if h & 2 == 0 { v } else { -v })
+    }
+
+    /// What `Expander::selected_edge` computes from a word whose bits
+    /// 24..31 are `selector`.
+    fn selected(selector: u8, x: f32, y: f32, z: f32) -> f32 {
+        let word = ((selector as u32) << 24 | 0x00ab_cdef) as i32;
+        let a = if word < 0 { x } else { y };
+        let b = if word < -(1 << 30) { y } else { z };
+        let flip = |v: f32, s: i32| f32::from_bits(v.to_bits() ^ (s as u32 & 0x8000_0000));
+        flip(a, word << 2) + flip(b, word << 3)
+    }
+
+    #[test]
+    fn selectors_give_perlins_gradients_bit_for_bit() {
+        let values = [
+            0.0f32,
+            -0.0,
+            0.25,
+            -0.75,
+            1.0,
+            0.999_999_9,
+            -1.0,
+            0.3,
+            1e-30,
+        ];
+        for perm in 0..=255u8 {
+            for &x in &values {
+                for &y in &values {
+                    for &z in &values {
+                        let (want, got) =
+                            (grad3(perm, x, y, z), selected(edge_selector(perm), x, y, z));
+                        assert_eq!(
+                            want.to_bits(),
+                            got.to_bits(),
+                            "perm {perm}: grad3({x}, {y}, {z}) = {want}, selected {got}"
+                        );
+                    }
+                }
             }
         }
     }

@@ -512,6 +512,37 @@ impl<'a, 'f> Gen<'a, 'f> {
         self.b.ins().bitcast(ty, MemFlagsData::new(), v)
     }
 
+    /// In four-lane mode, `w` where `cond` is `w < 0` for an integer `w`:
+    /// a select on it needs no comparison on x86, whose `blendvps` takes
+    /// each lane's choice from its sign bit (the edge gradients' `a is x`
+    /// test; `tests/ir/select_by_sign.ir`).
+    #[cfg(target_arch = "x86_64")]
+    fn sign_condition(&self, cond: Handle<Expression>) -> Option<Handle<Expression>> {
+        match self.k.exprs()[cond].expr {
+            Expr::Binary(BinaryOp::Lt, w, zero)
+                if self.four()
+                    && self.k.exprs()[w].ty == Ty::Int
+                    && self.int_constants.get(&zero.index()) == Some(&0) =>
+            {
+                Some(w)
+            }
+            _ => None,
+        }
+    }
+
+    /// `w < 0 ? x : y` lane by lane, by `blendvps` on `w`'s sign bits.
+    #[cfg(target_arch = "x86_64")]
+    fn select_by_sign_x86_lanes(&mut self, w: Value, x: Value, y: Value) -> Value {
+        let ty = self.b.func.dfg.value_type(x);
+        if ty == types::I32X4 {
+            return self.b.ins().blendv(w, x, y);
+        }
+        let x = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
+        let y = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), y);
+        let v = self.b.ins().blendv(w, x, y);
+        self.b.ins().bitcast(ty, MemFlagsData::new(), v)
+    }
+
     /// Four-lane mode: a mask variable of every lane, set for this pass.
     fn start_mask(&mut self) {
         if self.four() {
@@ -1305,8 +1336,17 @@ impl<'a, 'f> Gen<'a, 'f> {
                 accept,
                 reject,
             } => {
-                let c = self.get1(*cond)?;
                 let (x, y) = (self.get(*accept)?, self.get(*reject)?);
+                #[cfg(target_arch = "x86_64")]
+                if let Some(w) = self.sign_condition(*cond) {
+                    let w = self.get1(w)?;
+                    return Ok(x
+                        .into_iter()
+                        .zip(y)
+                        .map(|(x, y)| self.select_by_sign_x86_lanes(w, x, y))
+                        .collect());
+                }
+                let c = self.get1(*cond)?;
                 x.into_iter()
                     .zip(y)
                     .map(|(x, y)| self.select(c, x, y))
