@@ -92,6 +92,7 @@ pub fn methods() -> Vec<String> {
         "perlin02:gradient=corner",
         "perlin02:gradient=sphere",
         "olano:hash=perm256",
+        "value:hash=mod289",
     ] {
         v.push(m.into());
     }

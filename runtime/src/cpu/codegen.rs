@@ -1320,12 +1320,12 @@ impl<'a, 'f> Gen<'a, 'f> {
                 vec![self.shift_by_lanes(x, y, *op == BinaryOp::Shr, true)]
             }
             Expr::Binary(op, a, b) => {
-                if let (BinaryOp::Div | BinaryOp::Mod, Some((d, multiplier, shift))) =
-                    (op, self.small_division(*a, *b))
+                if let (BinaryOp::Div | BinaryOp::Mod, Some((d, how))) =
+                    (op, self.bounded_division(*a, *b))
                 {
                     let x = self.get1(*a)?;
                     let modulo = *op == BinaryOp::Mod;
-                    return Ok(vec![self.int_div_mod_small(x, d, multiplier, shift, modulo)]);
+                    return Ok(vec![self.int_div_mod_bounded(x, d, how, modulo)]);
                 }
                 let (x, y) = (self.get(*a)?, self.get(*b)?);
                 let amount = self.int_constants.get(&b.index()).copied();
@@ -1860,14 +1860,13 @@ impl<'a, 'f> Gen<'a, 'f> {
     }
 
     /// For a four-lane `a / d` or `a mod d` with `d >= 2` constant and `a`
-    /// known to lie in `[0, high]`: `(d, m, s)` such that `(x * m) >> s`
-    /// (an unsigned 32-bit multiply and a logical shift) is `x / d` for
-    /// every such `x` ([`small_divisor_magic`]).
-    fn small_division(
+    /// known to lie in `[0, high]`: `d` and the cheapest exact way
+    /// ([`BoundedDivision`]).
+    fn bounded_division(
         &self,
         a: Handle<Expression>,
         b: Handle<Expression>,
-    ) -> Option<(i64, u32, u32)> {
+    ) -> Option<(i64, BoundedDivision)> {
         if !self.four() {
             return None;
         }
@@ -1880,16 +1879,45 @@ impl<'a, 'f> Gen<'a, 'f> {
         if low < 0 {
             return None;
         }
-        let (m, s) = small_divisor_magic(d as u64, high as u64)?;
-        Some((d, m, s))
+        if high < d {
+            return Some((d, BoundedDivision::Below));
+        }
+        if let Some((m, s)) = small_divisor_magic(d as u64, high as u64) {
+            return Some((d, BoundedDivision::Magic { m, s }));
+        }
+        (high + d < 1 << 24).then_some((d, BoundedDivision::Float))
     }
 
-    /// `a / d` or `a mod d` by [`Gen::small_division`]'s magic: the
+    /// `a / d` or `a mod d` as [`Gen::bounded_division`] chose: the
     /// dividend is not negative, so no sign fix-up either way.
-    fn int_div_mod_small(&mut self, a: Value, d: i64, m: u32, s: u32, modulo: bool) -> Value {
-        let multiplier = self.iconst(i64::from(m as i32));
-        let product = self.b.ins().imul(a, multiplier);
-        let q = self.b.ins().ushr_imm_s(product, i64::from(s));
+    fn int_div_mod_bounded(
+        &mut self,
+        a: Value,
+        d: i64,
+        how: BoundedDivision,
+        modulo: bool,
+    ) -> Value {
+        let q = match how {
+            BoundedDivision::Below => {
+                return if modulo { a } else { self.iconst(0) };
+            }
+            BoundedDivision::Magic { m, s } => {
+                let multiplier = self.iconst(i64::from(m as i32));
+                let product = self.b.ins().imul(a, multiplier);
+                self.b.ins().ushr_imm_s(product, i64::from(s))
+            }
+            BoundedDivision::Float => {
+                let af = self.b.ins().fcvt_from_sint(types::F32X4, a);
+                let df = self.fconst(d as f32);
+                let quotient = self.b.ins().fdiv(af, df);
+                // In [0, 2^24): any truncating conversion is exact.
+                if cfg!(target_arch = "x86_64") {
+                    self.b.ins().x86_cvtt2dq(types::I32X4, quotient)
+                } else {
+                    self.b.ins().fcvt_to_sint_sat(types::I32X4, quotient)
+                }
+            }
+        };
         if !modulo {
             return q;
         }
@@ -2133,6 +2161,24 @@ impl<'a, 'f> Gen<'a, 'f> {
             }
         })
     }
+}
+
+/// How a four-lane `a / d` or `a mod d` (`d >= 2`) is computed for a
+/// dividend known to lie in `[0, high]`.
+#[derive(Clone, Copy)]
+enum BoundedDivision {
+    /// `high < d`: the quotient is 0 and the remainder `a`.
+    Below,
+    /// `(a * m) >> s`, a 32-bit multiply and a shift
+    /// ([`small_divisor_magic`]).
+    Magic { m: u32, s: u32 },
+    /// `high + d < 2^24`: the f32 quotient `a / d`, truncated. Exact:
+    /// `a` and `d` are f32 integers, and with `a = q d + r`, `0 <= r < d`,
+    /// the exact `a / d` lies in `[q, q + 1 - 1/d]`, while rounding moves
+    /// it by at most half an ulp, below `(q + 1) 2^-24 < 1/d`; so the
+    /// rounded quotient is at least `q` (an f32) and below `q + 1`. The
+    /// mod-289 hash's `(34x + 10) x`, below 2^22, takes this path.
+    Float,
 }
 
 /// `(m, s)` with `floor(x * m / 2^s) == floor(x / d)` for every `x` in
