@@ -701,10 +701,14 @@ impl Expander {
             let s = self.bin(BinaryOp::Add, h, ci);
             h = self.perm(s);
         }
-        let s = self.ibin(BinaryOp::Add, h, 101);
-        let h2 = self.perm(s);
-        let hi = self.ibin(BinaryOp::Mul, h, 256);
-        let v = self.bin(BinaryOp::Add, hi, h2);
+        // `h * 256 + perm[h + 101]` in one read: `h` is a permutation
+        // value, so a 256-entry table holds every outcome.
+        let t = self.table("salt_cell_value", Ty::Int, || {
+            (0..256)
+                .map(|h| (h * 256 + i32::from(reference::PERM[(h as usize + 101) % 256])) as f64)
+                .collect()
+        });
+        let v = self.read256(t, h);
         let v = self.float_of(v);
         let den = self.f(65536.0);
         self.bin(BinaryOp::Div, v, den)
@@ -831,18 +835,11 @@ impl Expander {
 mod tests {
     use super::edge_selector;
 
-    /// Perlin's `grad3` on f32, as the expansion wrote it before the selectors.
+    /// Perlin's `grad3` on f32: the reference's f64 sum of two f32 values
+    /// is exact, so rounding it gives the f32 sum (zeros' signs included).
     fn grad3(h: u8, x: f32, y: f32, z: f32) -> f32 {
-        let h = h & 15;
-        let u = if h < 8 { x } else { y };
-        let v = if h < 4 {
-            y
-        } else if h == 12 || h == 14 {
-            x
-        } else {
-            z
-        };
-        (if h & 1 == 0 { u } else { -u }) + (if h & 2 == 0 { v } else { -v })
+        crate::noise::reference::grad3(i64::from(h), f64::from(x), f64::from(y), f64::from(z))
+            as f32
     }
 
     /// What `Expander::selected_edge` computes from a word whose bits

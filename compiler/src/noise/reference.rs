@@ -36,7 +36,8 @@ fn lerp(t: f64, a: f64, b: f64) -> f64 {
     a + t * (b - a)
 }
 
-fn grad3(hash: i64, x: f64, y: f64, z: f64) -> f64 {
+/// Perlin's 3D gradient of `hash & 15` (his 2002 reference's `grad`).
+pub(crate) fn grad3(hash: i64, x: f64, y: f64, z: f64) -> f64 {
     let h = hash & 15;
     let u = if h < 8 { x } else { y };
     let v = if h < 4 {
