@@ -647,6 +647,31 @@ fn eval_into_a_closed_pipe_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
 }
 
+/// Standard output that cannot be written (a full disk) is an error with
+/// exit 1, not a panic and not a silent success.
+#[test]
+fn eval_into_a_full_device_is_an_error() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let pts = std::env::temp_dir().join(format!("salt-cli-full-{}.csv", std::process::id()));
+    std::fs::write(&pts, "0.5\n1.25\n2.75\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_salt"))
+        .args(["eval", "--dim", "1", "--backend", "interp", "--points"])
+        .arg(&pts)
+        .stdout(full)
+        .output()
+        .expect("salt runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("error: cannot write to standard output"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    std::fs::remove_file(&pts).ok();
+}
+
 /// A missing texture warns (at the lookup, once) and the render goes on,
 /// on either backend, as RenderMan renderers do.
 #[test]

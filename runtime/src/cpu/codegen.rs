@@ -502,13 +502,24 @@ impl<'a, 'f> Gen<'a, 'f> {
         // On the integer lanes, so that a condition straight from a
         // comparison becomes one blend instruction (Cranelift blends only
         // for a select whose mask it can see is a comparison's).
+        self.on_int_lanes(x, y, |g, x, y| g.b.ins().bitselect(c, x, y))
+    }
+
+    /// `blend(x, y)` computed on `x` and `y` as `i32x4` (bit casts there
+    /// and back for floats).
+    fn on_int_lanes(
+        &mut self,
+        x: Value,
+        y: Value,
+        blend: impl FnOnce(&mut Self, Value, Value) -> Value,
+    ) -> Value {
         let ty = self.b.func.dfg.value_type(x);
         if ty == types::I32X4 {
-            return self.b.ins().bitselect(c, x, y);
+            return blend(self, x, y);
         }
         let x = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
         let y = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), y);
-        let v = self.b.ins().bitselect(c, x, y);
+        let v = blend(self, x, y);
         self.b.ins().bitcast(ty, MemFlagsData::new(), v)
     }
 
@@ -533,14 +544,7 @@ impl<'a, 'f> Gen<'a, 'f> {
     /// `w < 0 ? x : y` lane by lane, by `blendvps` on `w`'s sign bits.
     #[cfg(target_arch = "x86_64")]
     fn select_by_sign_x86_lanes(&mut self, w: Value, x: Value, y: Value) -> Value {
-        let ty = self.b.func.dfg.value_type(x);
-        if ty == types::I32X4 {
-            return self.b.ins().blendv(w, x, y);
-        }
-        let x = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), x);
-        let y = self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), y);
-        let v = self.b.ins().blendv(w, x, y);
-        self.b.ins().bitcast(ty, MemFlagsData::new(), v)
+        self.on_int_lanes(x, y, |g, x, y| g.b.ins().blendv(w, x, y))
     }
 
     /// Four-lane mode: a mask variable of every lane, set for this pass.
