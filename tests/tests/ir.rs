@@ -61,18 +61,28 @@ fn run_lines(text: &str) -> Vec<RunLine> {
         .collect()
 }
 
-/// The run lines as shading points, point i being line i.
-struct Lines<'a>(&'a [RunLine]);
+/// The run lines as shading points, point i being line i; with
+/// `uniform_where_equal`, an input the same on every line of a batch is
+/// bound as a uniform value (as a scene binds parameters), which the
+/// backends read in their own way (four-lane CPU code: four copies).
+struct Lines<'a> {
+    lines: &'a [RunLine],
+    uniform_where_equal: bool,
+}
 
 impl Lines<'_> {
     fn get(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
         let n = range.len();
         let mut out = vec![0.0; width * n];
-        for (lane, i) in range.enumerate() {
-            let (_, v) = self.0[i].inputs.iter().find(|(k, _)| k == name)?;
+        for (lane, i) in range.clone().enumerate() {
+            let (_, v) = self.lines[i].inputs.iter().find(|(k, _)| k == name)?;
             for c in 0..width {
                 out[c * n + lane] = v[c.min(v.len() - 1)];
             }
+        }
+        let equal = (0..width).all(|c| out[c * n..(c + 1) * n].iter().all(|x| *x == out[c * n]));
+        if self.uniform_where_equal && n > 0 && equal {
+            return Some(Values::Uniform((0..width).map(|c| out[c * n]).collect()));
         }
         Some(Values::Varying(out))
     }
@@ -151,7 +161,10 @@ fn file_tests_run_on_every_backend() {
             run_everywhere(&file, k, &lines);
         }
         if let Some(o) = &optimized {
-            let src = Lines(&lines);
+            let src = Lines {
+                lines: &lines,
+                uniform_where_equal: false,
+            };
             let run = |k: &Kernel| {
                 kernel::run_batched::<f32>(
                     k,
@@ -229,25 +242,37 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
 /// with an adapter, the GPU, and checks the expected outputs.
 fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
     {
-        let src = Lines(lines);
+        let src = Lines {
+            lines,
+            uniform_where_equal: false,
+        };
         let run =
             kernel::run_batched::<f32>(k, lines.len(), &src, &|i| i as u32, &RunOptions::default())
                 .unwrap_or_else(|e| panic!("{file}: {e}"));
         check(file, "interpreter", k, lines, &run.values, &run.offsets);
-        // The CPU backend, four lanes and one: the interpreter's bits.
-        for engine in [Engine::Native, Engine::NativeScalar] {
-            let opts = RunOptions {
-                engine,
-                ..RunOptions::default()
-            };
-            let native = kernel::run_batched::<f32>(k, lines.len(), &src, &|i| i as u32, &opts)
-                .unwrap_or_else(|e| panic!("{file} ({engine:?}): {e}"));
-            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(
-                bits(&native.values),
-                bits(&run.values),
-                "{file}: {engine:?} differs from the interpreter"
-            );
+        // The CPU backend, four lanes and one, with every input varying
+        // and with the inputs equal on every line uniform: the
+        // interpreter's bits.
+        let uniform = Lines {
+            lines,
+            uniform_where_equal: true,
+        };
+        for engine in [Engine::Interpreter, Engine::Native, Engine::NativeScalar] {
+            for (source, binding) in [(&src, "varying"), (&uniform, "uniform where equal")] {
+                let opts = RunOptions {
+                    engine,
+                    ..RunOptions::default()
+                };
+                let native =
+                    kernel::run_batched::<f32>(k, lines.len(), source, &|i| i as u32, &opts)
+                        .unwrap_or_else(|e| panic!("{file} ({engine:?}): {e}"));
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&native.values),
+                    bits(&run.values),
+                    "{file}: {engine:?} with inputs {binding} differs from the interpreter"
+                );
+            }
         }
         if let Some(g) = gpu() {
             let m = salt_compiler::backend::wgsl::emit(k).unwrap_or_else(|e| panic!("{file}: {e}"));

@@ -1509,8 +1509,10 @@ impl<'a, 'f> Gen<'a, 'f> {
         };
         let fl = MemFlagsData::trusted();
         let i = self.b.use_var(lane);
-        // Four lanes read four consecutive points: the runtime gives this
-        // mode every input varying (lane stride 1).
+        // Four lanes read four consecutive floats: four points of a
+        // varying input (lane stride 1), or the four copies the runtime
+        // makes of a uniform's component (component stride 4, lane
+        // stride 0).
         let li = self.b.ins().imul(i, slot.lane_stride);
         let fty = self.ty(Ty::Float);
         let mut out = Vec::new();

@@ -279,15 +279,17 @@ impl CpuKernel {
         if self.lanes == Lanes::Four {
             return self.run_four(inputs, point_ids, n, opts, rows);
         }
-        self.run_slots(inputs, point_ids, n, opts, rows)
+        let slots: Vec<SlotData> = inputs.iter().map(|v| SlotData::View(*v)).collect();
+        self.run_slots(&slots, point_ids, n, opts, rows)
     }
 
     /// Runs the code on the frame of these inputs (for four-lane code,
-    /// every input varying and `n` a multiple of 4), writing `rows`
-    /// (checked by the caller: one per output component, `n` long).
+    /// every input varying or [`SlotData::Quad`], and `n` a multiple of
+    /// 4), writing `rows` (checked by the caller: one per output
+    /// component, `n` long).
     fn run_slots(
         &self,
-        inputs: &[InputView],
+        inputs: &[SlotData],
         point_ids: &[u32],
         n: usize,
         opts: &RunOptions,
@@ -299,8 +301,9 @@ impl CpuKernel {
                 return Err(RunError::MissingInput(self.input_names[i].clone()));
             };
             let (v, need, slot) = match *data {
-                InputView::Varying(v) => (v, w * n, (n as u64, 1)),
-                InputView::Uniform(v) => (v, *w, (1, 0)),
+                SlotData::View(InputView::Varying(v)) => (v, w * n, (n as u64, 1)),
+                SlotData::View(InputView::Uniform(v)) => (v, *w, (1, 0)),
+                SlotData::Quad(v) => (v, 4 * w, (4, 0)),
             };
             if v.len() < need {
                 return Err(RunError::Internal(format!(
@@ -364,9 +367,10 @@ impl CpuKernel {
 
 impl CpuKernel {
     /// Four-lane code reads four consecutive points of every input: the
-    /// inputs as varying buffers of a multiple of 4 points (uniform
-    /// values repeated, the last point repeated into the padding), the
-    /// outputs of the padding dropped.
+    /// varying inputs as buffers of a multiple of 4 points (the last
+    /// point repeated into the padding), each uniform value four times
+    /// (read in place for every point, [`SlotData::Quad`]), the outputs of
+    /// the padding dropped.
     fn run_four(
         &self,
         inputs: &[InputView],
@@ -376,12 +380,7 @@ impl CpuKernel {
         rows: &mut [&mut [f32]],
     ) -> Result<(), RunError> {
         let padded = n.div_ceil(4) * 4;
-        if padded == n && inputs.iter().all(|i| matches!(i, InputView::Varying(_))) {
-            return self.run_slots(inputs, point_ids, n, opts, rows);
-        }
-        // Only what four-lane code cannot read in place is copied: uniform
-        // inputs (spread to every point) and, in a batch that is not a
-        // multiple of 4, every input (its last point repeated).
+        // Only what four-lane code cannot read in place is copied.
         let mut buffers: Vec<Option<Vec<f32>>> = Vec::with_capacity(inputs.len());
         for (i, w) in self.input_widths.iter().enumerate() {
             let Some(data) = inputs.get(i) else {
@@ -401,35 +400,42 @@ impl CpuKernel {
                 }
                 InputView::Uniform(v) => {
                     let v = v.get(..*w).ok_or_else(short)?;
-                    let mut b = vec![0f32; w * padded];
-                    for (c, value) in v.iter().enumerate() {
-                        b[c * padded..(c + 1) * padded].fill(*value);
-                    }
-                    Some(b)
+                    Some(v.iter().flat_map(|x| [*x; 4]).collect())
                 }
             };
             buffers.push(buffer);
         }
-        let views: Vec<InputView> = buffers
+        let slots: Vec<SlotData> = buffers
             .iter()
             .zip(inputs)
-            .map(|(b, data)| match b {
-                Some(b) => InputView::Varying(b),
-                None => *data,
+            .map(|(b, data)| match (b, data) {
+                (Some(b), InputView::Uniform(_)) => SlotData::Quad(b),
+                (Some(b), InputView::Varying(_)) => SlotData::View(InputView::Varying(b)),
+                (None, _) => SlotData::View(*data),
             })
             .collect();
         if padded == n {
-            return self.run_slots(&views, point_ids, n, opts, rows);
+            return self.run_slots(&slots, point_ids, n, opts, rows);
         }
         let ids: Vec<u32> = (0..padded).map(|p| point_ids[p.min(n - 1)]).collect();
         let mut out = vec![0f32; rows.len() * padded];
         let mut padded_rows: Vec<&mut [f32]> = out.chunks_mut(padded).collect();
-        self.run_slots(&views, &ids, padded, opts, &mut padded_rows)?;
+        self.run_slots(&slots, &ids, padded, opts, &mut padded_rows)?;
         for (row, full) in rows.iter_mut().zip(&padded_rows) {
             row[..n].copy_from_slice(&full[..n]);
         }
         Ok(())
     }
+}
+
+/// An input as [`CpuKernel::run_slots`] hands it to the code.
+#[derive(Clone, Copy)]
+enum SlotData<'a> {
+    View(InputView<'a>),
+    /// A uniform value's components, each four times: four-lane code
+    /// loads a component's four copies at every point (component stride
+    /// 4, lane stride 0).
+    Quad(&'a [f32]),
 }
 
 /// Compiled kernels kept at most (the least recently compiled go first).

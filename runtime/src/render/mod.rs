@@ -486,7 +486,8 @@ fn accumulate<V: Real>(
     };
     let (ci, oi) = (find("Ci"), find("Oi"));
     let window = &pts.window;
-    let local = |i: usize| window.local(pts.pixel[i], pts.width);
+    let indexing = window.indexing(pts.width);
+    let local = |i: usize| indexing.local(pts.pixel[i]);
     let weight = 1.0 / pts.samples as f32;
     // Adds points `range` into `pixels`, the window's pixels from `first`.
     let add = |range: Range<usize>, pixels: &mut [[f32; 4]], first: usize| {

@@ -70,6 +70,50 @@ impl Window {
         let (x, y) = (pixel % frame_width, pixel / frame_width);
         (y - self.rows.start) * self.width() + (x - self.columns.start)
     }
+
+    /// [`Window::local`] and the frame pixel of [`Window::position`] for
+    /// a frame `frame_width` wide, for per-point use: an offset where the
+    /// window spans whole rows of the frame (every tile but those of a
+    /// row too wide for one), where a division per pixel cost shading as
+    /// much as a small kernel's arithmetic (spots: a third of
+    /// accumulating a tile).
+    pub fn indexing(&self, frame_width: usize) -> PixelIndexing<'_> {
+        PixelIndexing {
+            window: self,
+            frame_width,
+            whole_rows: (self.columns == (0..frame_width)).then_some(self.rows.start * frame_width),
+        }
+    }
+}
+
+/// See [`Window::indexing`].
+#[derive(Clone, Copy)]
+pub struct PixelIndexing<'a> {
+    window: &'a Window,
+    frame_width: usize,
+    /// The frame pixel of the window's first, where it spans whole rows.
+    whole_rows: Option<usize>,
+}
+
+impl PixelIndexing<'_> {
+    /// [`Window::local`].
+    pub fn local(&self, pixel: usize) -> usize {
+        match self.whole_rows {
+            Some(first) => pixel - first,
+            None => self.window.local(pixel, self.frame_width),
+        }
+    }
+
+    /// The frame pixel of the window's `i`th.
+    pub fn frame_pixel(&self, i: usize) -> usize {
+        match self.whole_rows {
+            Some(first) => first + i,
+            None => {
+                let (x, y) = self.window.position(i);
+                y * self.frame_width + x
+            }
+        }
+    }
 }
 
 /// The tiles of a `width` x `height` image with `samples` samples per
@@ -166,14 +210,20 @@ mod tests {
     /// it back to i.
     #[test]
     fn positions_follow_the_windows_pixel_order() {
-        let window = Window {
-            columns: 3..8,
-            rows: 2..6,
-        };
         let frame_width = 10;
-        for (i, (x, y, pixel)) in window.pixels(frame_width).enumerate() {
-            assert_eq!(window.position(i), (x, y));
-            assert_eq!(window.local(pixel, frame_width), i);
+        // Part of some rows, and whole rows (the offset path).
+        for columns in [3..8, 0..10] {
+            let window = Window {
+                columns,
+                rows: 2..6,
+            };
+            let indexing = window.indexing(frame_width);
+            for (i, (x, y, pixel)) in window.pixels(frame_width).enumerate() {
+                assert_eq!(window.position(i), (x, y));
+                assert_eq!(window.local(pixel, frame_width), i);
+                assert_eq!(indexing.local(pixel), i);
+                assert_eq!(indexing.frame_pixel(i), pixel);
+            }
         }
     }
 

@@ -712,7 +712,6 @@ fn apply_imager(
     let pixels = FramePixels {
         rgba: &image.rgba,
         window,
-        frame_width: cs.scene.width,
         spaces: spaces
             .iter()
             .map(|(name, to_camera)| {
@@ -724,11 +723,13 @@ fn apply_imager(
             .collect(),
     };
     let n = image.rgba.len();
+    // The frame's index of the window's pixel `i` is its `random()` id.
+    let indexing = window.indexing(cs.scene.width);
     let (values, offsets) = api::run_source(
         imager,
         &pixels,
         n,
-        &|i| pixels.frame_pixel(i) as u32,
+        &|i| indexing.frame_pixel(i) as u32,
         backend,
         &cs.textures,
     )
@@ -764,18 +765,11 @@ fn apply_imager(
 struct FramePixels<'a> {
     rgba: &'a [[f32; 4]],
     window: &'a Window,
-    frame_width: usize,
     /// Space-to-raster matrices (an imager's current space is raster).
     spaces: HashMap<String, crate::linalg::Mat>,
 }
 
-impl FramePixels<'_> {
-    /// The frame's index of the window's pixel `i` (its `random()` id).
-    fn frame_pixel(&self, i: usize) -> usize {
-        let (x, y) = self.window.position(i);
-        y * self.frame_width + x
-    }
-}
+impl FramePixels<'_> {}
 
 impl crate::kernel::Source for FramePixels<'_> {
     fn global(
@@ -803,7 +797,10 @@ impl crate::kernel::Source for FramePixels<'_> {
                 // (no division per pixel).
                 let columns = &self.window.columns;
                 let (x0, y0) = self.window.position(range.start);
-                let (mut x, mut y) = (Vec::new(), Vec::new());
+                let (mut x, mut y) = (
+                    Vec::with_capacity(range.len()),
+                    Vec::with_capacity(range.len()),
+                );
                 let mut at = (x0, y0);
                 for _ in range.clone() {
                     x.push(at.0 as f32 + 0.5);
