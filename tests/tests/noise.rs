@@ -534,6 +534,28 @@ fn perm_chains_read_one_pair_for_two_neighbours() {
     // Catmull-Rom's offsets -1, 0 | 1, 2 pair up: 2 + 8 + 32 for 64 points.
     assert_eq!(reads("value-cubic", NoiseKind::Snoise, 3), 42);
     assert_eq!(reads("perlin02", NoiseKind::Pnoise, 3), 14);
+    // The table of edge selectors serves the edge gradients up to 3D:
+    // periodic 2D reads it, 4D (32 gradients from `h & 31`) does not.
+    let tables = |dim: usize| {
+        let spec = Spec::preset("perlin02").unwrap();
+        let mut b = salt_compiler::ir::Builder::new("tables");
+        let f = salt_compiler::noise::expand::function(&mut b, &spec, NoiseKind::Pnoise, dim);
+        let body = &b.kernel().functions()[f as usize].body;
+        body.tables()
+            .iter()
+            .map(|t| t.name.clone())
+            .collect::<Vec<_>>()
+    };
+    assert!(
+        tables(2).iter().any(|t| t == "salt_perm_edge"),
+        "{:?}",
+        tables(2)
+    );
+    assert!(
+        !tables(4).iter().any(|t| t == "salt_perm_edge"),
+        "{:?}",
+        tables(4)
+    );
 }
 
 /// Lattice neighbours are integer neighbours: beyond 2^24, where

@@ -624,7 +624,7 @@ impl Expander {
         if spec.fade == Fade::CatmullRom {
             let weights: Vec<[H; 4]> = f.iter().map(|t| self.catmull_rom(*t)).collect();
             let mut sum: Option<H> = None;
-            let edge = spec.gradient == Gradient::Edge;
+            let edge = spec.gradient == Gradient::Edge && d <= 3;
             let hashes = self.corner_hashes(spec.hash, &cells, &[-1, 0, 1, 2], periods, hd, edge);
             for (corner, h) in hashes.into_iter().enumerate() {
                 let mut w: Option<H> = None;
@@ -649,7 +649,8 @@ impl Expander {
             let one = self.f(1.0);
             offs.push([*fi, self.bin(BinaryOp::Sub, *fi, one)]);
         }
-        let edge = spec.gradient == Gradient::Edge;
+        // Edge selectors serve the gradients up to 3D (see `gradient`).
+        let edge = spec.gradient == Gradient::Edge && d <= 3;
         let hashes = self.corner_hashes(spec.hash, &cells, &[0, 1], periods, hd, edge);
         let mut vals = Vec::with_capacity(1 << d);
         for (corner, h) in hashes.into_iter().enumerate() {
