@@ -769,8 +769,6 @@ struct FramePixels<'a> {
     spaces: HashMap<String, crate::linalg::Mat>,
 }
 
-impl FramePixels<'_> {}
-
 impl crate::kernel::Source for FramePixels<'_> {
     fn global(
         &self,
