@@ -74,9 +74,8 @@ impl Window {
     /// [`Window::local`] and the frame pixel of [`Window::position`] for
     /// a frame `frame_width` wide, for per-point use: an offset where the
     /// window spans whole rows of the frame (every tile but those of a
-    /// row too wide for one), where a division per pixel cost shading as
-    /// much as a small kernel's arithmetic (spots: a third of
-    /// accumulating a tile).
+    /// row too wide for one), instead of a division per point (about a
+    /// fifth of accumulating spots' tile).
     pub fn indexing(&self, frame_width: usize) -> PixelIndexing<'_> {
         PixelIndexing {
             window: self,
