@@ -103,6 +103,13 @@ pub fn function_with(
     kernel.add_function(b.b, value)
 }
 
+/// Whether `spec`'s gradients in `d` dimensions come from the edge
+/// selectors ([`edge_selector`]): Perlin's edge gradients up to 3D (4D
+/// picks among 32 edges from `h & 31`).
+fn reads_edge_selectors(spec: &Spec, d: usize) -> bool {
+    spec.gradient == Gradient::Edge && d <= 3
+}
+
 /// Perlin's 3D edge gradient of `h & 15` (`reference::grad3`) as a
 /// byte that signed comparisons and shifts read: the gradient's two
 /// non-zero axes `a < b` in bits 7..6 (`10`: x and y, `11`: x and z,
@@ -454,7 +461,7 @@ impl Expander {
 
     /// The corner's gradient function (see `reference::gradient`).
     fn gradient(&mut self, spec: &Spec, corner: CornerHash, off: &[H]) -> H {
-        if spec.gradient == Gradient::Edge && off.len() <= 3 {
+        if reads_edge_selectors(spec, off.len()) {
             if let Some(word) = corner.edge_word(self) {
                 return self.selected_edge(word, off);
             }
@@ -624,7 +631,7 @@ impl Expander {
         if spec.fade == Fade::CatmullRom {
             let weights: Vec<[H; 4]> = f.iter().map(|t| self.catmull_rom(*t)).collect();
             let mut sum: Option<H> = None;
-            let edge = spec.gradient == Gradient::Edge && d <= 3;
+            let edge = reads_edge_selectors(spec, d);
             let hashes = self.corner_hashes(spec.hash, &cells, &[-1, 0, 1, 2], periods, hd, edge);
             for (corner, h) in hashes.into_iter().enumerate() {
                 let mut w: Option<H> = None;
@@ -649,8 +656,7 @@ impl Expander {
             let one = self.f(1.0);
             offs.push([*fi, self.bin(BinaryOp::Sub, *fi, one)]);
         }
-        // Edge selectors serve the gradients up to 3D (see `gradient`).
-        let edge = spec.gradient == Gradient::Edge && d <= 3;
+        let edge = reads_edge_selectors(spec, d);
         let hashes = self.corner_hashes(spec.hash, &cells, &[0, 1], periods, hd, edge);
         let mut vals = Vec::with_capacity(1 << d);
         for (corner, h) in hashes.into_iter().enumerate() {

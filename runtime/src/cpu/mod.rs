@@ -279,17 +279,16 @@ impl CpuKernel {
         if self.lanes == Lanes::Four {
             return self.run_four(inputs, point_ids, n, opts, rows);
         }
-        let slots: Vec<SlotData> = inputs.iter().map(|v| SlotData::View(*v)).collect();
-        self.run_slots(&slots, point_ids, n, opts, rows)
+        self.run_slots(inputs, point_ids, n, opts, rows)
     }
 
     /// Runs the code on the frame of these inputs (for four-lane code,
     /// every input varying or [`SlotData::Quad`], and `n` a multiple of
     /// 4), writing `rows` (checked by the caller: one per output
     /// component, `n` long).
-    fn run_slots(
+    fn run_slots<'a>(
         &self,
-        inputs: &[SlotData],
+        inputs: &[impl Into<SlotData<'a>> + Copy],
         point_ids: &[u32],
         n: usize,
         opts: &RunOptions,
@@ -300,7 +299,7 @@ impl CpuKernel {
             let Some(data) = inputs.get(i) else {
                 return Err(RunError::MissingInput(self.input_names[i].clone()));
             };
-            let (v, need, slot) = match *data {
+            let (v, need, slot) = match (*data).into() {
                 SlotData::View(InputView::Varying(v)) => (v, w * n, (n as u64, 1)),
                 SlotData::View(InputView::Uniform(v)) => (v, *w, (1, 0)),
                 SlotData::Quad(v) => (v, 4 * w, (4, 0)),
@@ -380,6 +379,9 @@ impl CpuKernel {
         rows: &mut [&mut [f32]],
     ) -> Result<(), RunError> {
         let padded = n.div_ceil(4) * 4;
+        if padded == n && inputs.iter().all(|i| matches!(i, InputView::Varying(_))) {
+            return self.run_slots(inputs, point_ids, n, opts, rows);
+        }
         // Only what four-lane code cannot read in place is copied.
         let mut buffers: Vec<Option<Vec<f32>>> = Vec::with_capacity(inputs.len());
         for (i, w) in self.input_widths.iter().enumerate() {
@@ -436,6 +438,12 @@ enum SlotData<'a> {
     /// loads a component's four copies at every point (component stride
     /// 4, lane stride 0).
     Quad(&'a [f32]),
+}
+
+impl<'a> From<InputView<'a>> for SlotData<'a> {
+    fn from(v: InputView<'a>) -> SlotData<'a> {
+        SlotData::View(v)
+    }
 }
 
 /// Compiled kernels kept at most (the least recently compiled go first).
