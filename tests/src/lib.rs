@@ -21,6 +21,29 @@ pub fn gpu() -> Option<&'static Gpu> {
     }
 }
 
+/// The bits every backend and level must reproduce of an `f32`: its own,
+/// except that every NaN is one value. IEEE 754 and WGSL leave a NaN's
+/// sign and payload unspecified, and a fused multiply-add returns
+/// whichever NaN operand its instruction form reads first, which the
+/// register allocator picks (docs/optimizer.md, "Fused multiply-add").
+pub fn value_bits(x: f32) -> u32 {
+    if x.is_nan() {
+        f32::NAN.to_bits()
+    } else {
+        x.to_bits()
+    }
+}
+
+/// [`value_bits`] of an `f64` (an interpreter value widened, or a value
+/// of the f64 interpreter).
+pub fn value_bits64(x: f64) -> u64 {
+    if x.is_nan() {
+        f64::NAN.to_bits()
+    } else {
+        x.to_bits()
+    }
+}
+
 /// The levels the suites compile at (OSL runs each case unoptimized and
 /// optimized): results must be bit-identical between them on the
 /// interpreter, as the optimizer's passes are exact.

@@ -16,7 +16,7 @@ use salt_runtime::interp::{self, Batch, Real, RunOptions};
 use salt_runtime::kernel::bind_all;
 use salt_runtime::render::ScenePoints;
 use salt_runtime::scene::{Primitive, Scene};
-use salt_tests::{centre_points, expectations, options_at, Expect, LEVELS};
+use salt_tests::{centre_points, expectations, options_at, value_bits64, Expect, LEVELS};
 use std::path::Path;
 
 /// The kernel's inputs at the four points around the default plane's
@@ -63,7 +63,7 @@ fn run_mode<R: Real>(
             ));
         }
     }
-    Ok(got.iter().map(|g| g.to_bits()).collect())
+    Ok(got.iter().map(|g| value_bits64(*g)).collect())
 }
 
 /// Output `name` (its first `width` components, at lane 0) on the native
@@ -84,7 +84,7 @@ fn run_native(
     for o in k.outputs() {
         if o.name == name {
             return Ok((0..width)
-                .map(|c| f64::from(out[(first + c) * 4]).to_bits())
+                .map(|c| value_bits64(f64::from(out[(first + c) * 4])))
                 .collect());
         }
         first += o.ty.width();

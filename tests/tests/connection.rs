@@ -7,7 +7,7 @@
 
 use salt_runtime::api::Backend;
 use salt_runtime::rib::{self, render as rib_render};
-use salt_tests::gpu;
+use salt_tests::{gpu, value_bits};
 
 /// Writes `shaders` (name, source) beside a RIB scene whose world block
 /// is `world` followed by the plane, renders it, and returns pixel (0, 0)
@@ -44,8 +44,8 @@ fn pixel_with_options(
     let interp = rib_render::render(&cs, Backend::Interpreter).unwrap().rgba[0];
     let native = rib_render::render(&cs, Backend::Cpu).unwrap().rgba[0];
     assert_eq!(
-        native.map(f32::to_bits),
-        interp.map(f32::to_bits),
+        native.map(value_bits),
+        interp.map(value_bits),
         "{test}: CPU backend {native:?} vs interpreter {interp:?}"
     );
     if let Some(g) = gpu() {

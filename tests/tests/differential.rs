@@ -25,7 +25,7 @@ use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
-use salt_tests::{options_at, LEVELS};
+use salt_tests::{options_at, value_bits, LEVELS};
 
 /// Shaders per CI run, split over [`SHARDS`] tests that the harness runs in
 /// parallel. Each shader needs its own pipeline, and on lavapipe compiling
@@ -202,7 +202,7 @@ fn random_shaders_agree_on_both_backends_3() {
 }
 
 fn bits_of(p: &[f32; 4]) -> [u32; 4] {
-    p.map(f32::to_bits)
+    p.map(value_bits)
 }
 
 /// Runs the seeds `s` with `s % SHARDS == shard`.
@@ -253,7 +253,7 @@ fn run_shard(shard: u64) {
             let k = &c.shader.as_ref().unwrap().kernel;
             let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
             let bits = |i: &salt_runtime::render::Image| -> Vec<u32> {
-                i.rgba.iter().flatten().map(|c| c.to_bits()).collect()
+                i.rgba.iter().flatten().map(|c| value_bits(*c)).collect()
             };
             match &oracle {
                 None => oracle = Some(bits(&b)),

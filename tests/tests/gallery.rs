@@ -12,7 +12,7 @@
 
 use salt_runtime::api::Backend;
 use salt_runtime::rib::{self, render as rib_render};
-use salt_tests::gpu;
+use salt_tests::{gpu, value_bits};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -69,7 +69,7 @@ fn check_at(rib: &Path, file: &Path, backend: Backend) {
     if matches!(backend, Backend::Interpreter) {
         let native = rib_render::render(&cs, Backend::Cpu).unwrap();
         let first = (0..img.rgba.len())
-            .find(|&i| img.rgba[i].map(f32::to_bits) != native.rgba[i].map(f32::to_bits));
+            .find(|&i| img.rgba[i].map(value_bits) != native.rgba[i].map(value_bits));
         if let Some(i) = first {
             panic!(
                 "{name}: pixel {i} is {:?} on the CPU backend, {:?} on the interpreter",
@@ -197,7 +197,7 @@ fn tiled_renders_are_bit_identical_to_one_tile() {
             .rgba
             .iter()
             .zip(&whole.rgba)
-            .all(|(a, b)| a.map(f32::to_bits) == b.map(f32::to_bits));
+            .all(|(a, b)| a.map(value_bits) == b.map(value_bits));
         assert!(same, "tiled and whole differ");
     }
 }

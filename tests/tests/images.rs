@@ -9,7 +9,7 @@ use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::render::{render_default, Image};
 use salt_runtime::scene::{Primitive, Scene};
-use salt_tests::LEVELS;
+use salt_tests::{value_bits, LEVELS};
 use std::path::Path;
 
 /// The shader at `path` rendered on the interpreter, compiled at every
@@ -27,7 +27,7 @@ fn render_levels(path: &Path, opts: &CompileOptions, prim: Primitive, w: usize, 
         let scene = Scene::new(prim);
         let img = render_default(kernel, &scene, w, h, 1, &RunOptions::default()).unwrap();
         let bits =
-            |i: &Image| -> Vec<u32> { i.rgba.iter().flatten().map(|c| c.to_bits()).collect() };
+            |i: &Image| -> Vec<u32> { i.rgba.iter().flatten().map(|c| value_bits(*c)).collect() };
         let native = RunOptions {
             engine: Engine::Native,
             ..RunOptions::default()
@@ -241,7 +241,8 @@ fn resolved_pixels_sum_their_samples_in_point_order() {
             dst[k] += v[k] * (1.0 / samples as f32);
         }
     }
-    let bits = |px: &[[f32; 4]]| -> Vec<u32> { px.iter().flatten().map(|c| c.to_bits()).collect() };
+    let bits =
+        |px: &[[f32; 4]]| -> Vec<u32> { px.iter().flatten().map(|c| value_bits(*c)).collect() };
     assert!(
         bits(&image.rgba) == bits(&want),
         "the resolved pixels differ from one pass"

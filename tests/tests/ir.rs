@@ -3,8 +3,10 @@
 //! `tests/ir/*.ir` are kernels written in the textual IR (Cranelift's
 //! filetests are the model). A header line
 //! - `; run: NAME=V ... => OUT=V ...` runs the kernel with those inputs
-//!   (globals or parameters; triples as `x,y,z`) on the interpreter and,
-//!   where there is an adapter, on the GPU, and checks the outputs;
+//!   (globals or parameters; triples as `x,y,z`) on the interpreter, the
+//!   CPU backend and, where there is an adapter, on the GPU, and checks
+//!   the outputs; `; run-cpu:` checks them on the interpreter and the CPU
+//!   backend only (a rounding WGSL leaves to the driver, as `fma`'s);
 //! - `; error: TEXT` expects the validator to reject the kernel with a
 //!   message containing TEXT.
 //! - `; rewrites: REASON; REASON xN` (the optimizer's file tests, `opt_*.ir`;
@@ -25,7 +27,7 @@ use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::gpu::GpuBatch;
 use salt_runtime::interp::{Engine, RunOptions};
 use salt_runtime::kernel::{self, Source, Values};
-use salt_tests::gpu;
+use salt_tests::{gpu, value_bits};
 use std::ops::Range;
 use std::path::Path;
 
@@ -33,6 +35,8 @@ use std::path::Path;
 struct RunLine {
     inputs: Vec<(String, Vec<f64>)>,
     outputs: Vec<(String, Vec<f64>)>,
+    /// `false` for `; run-cpu:`: the GPU's outputs are not checked.
+    on_gpu: bool,
 }
 
 fn values(text: &str) -> Vec<(String, Vec<f64>)> {
@@ -50,12 +54,16 @@ fn values(text: &str) -> Vec<(String, Vec<f64>)> {
 
 fn run_lines(text: &str) -> Vec<RunLine> {
     text.lines()
-        .filter_map(|l| l.strip_prefix("; run:"))
-        .map(|l| {
+        .filter_map(|l| {
+            let everywhere = l.strip_prefix("; run:").map(|r| (r, true));
+            everywhere.or_else(|| l.strip_prefix("; run-cpu:").map(|r| (r, false)))
+        })
+        .map(|(l, on_gpu)| {
             let (i, o) = l.split_once("=>").expect("; run: INPUTS => OUTPUTS");
             RunLine {
                 inputs: values(i),
                 outputs: values(o),
+                on_gpu,
             }
         })
         .collect()
@@ -107,6 +115,9 @@ impl Source for Lines<'_> {
 fn check(file: &str, backend: &str, k: &Kernel, lines: &[RunLine], got: &[f32], offsets: &[u32]) {
     let n = lines.len();
     for (i, line) in lines.iter().enumerate() {
+        if backend == "gpu" && !line.on_gpu {
+            continue;
+        }
         for (name, want) in &line.outputs {
             let o = k
                 .outputs()
@@ -176,7 +187,7 @@ fn file_tests_run_on_every_backend() {
                 .unwrap()
             };
             let (a, b) = (run(&k), run(o));
-            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let bits = |v: &[f32]| v.iter().map(|x| value_bits(*x)).collect::<Vec<_>>();
             assert_eq!(
                 bits(&a.values),
                 bits(&b.values),
@@ -266,7 +277,7 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
                 let native =
                     kernel::run_batched::<f32>(k, lines.len(), source, &|i| i as u32, &opts)
                         .unwrap_or_else(|e| panic!("{file} ({engine:?}): {e}"));
-                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                let bits = |v: &[f32]| v.iter().map(|x| value_bits(*x)).collect::<Vec<_>>();
                 assert_eq!(
                     bits(&native.values),
                     bits(&run.values),
@@ -393,8 +404,8 @@ fn unrolling_stops_after_sixteen_trips() {
             for i in 0..n {
                 let (a, b) = (want.triple("Ci", i).unwrap(), got.triple("Ci", i).unwrap());
                 assert_eq!(
-                    a.map(f32::to_bits),
-                    b.map(f32::to_bits),
+                    a.map(value_bits),
+                    b.map(value_bits),
                     "{trips} trips, point {i}"
                 );
             }

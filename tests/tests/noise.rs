@@ -10,6 +10,7 @@ use salt_compiler::noise::{eval_kernel, eval_kernel_at};
 use salt_runtime::cpu::{CpuKernel, Lanes};
 use salt_runtime::eval::{eval_rows, parse_csv};
 use salt_runtime::interp::{Engine, RunOptions};
+use salt_tests::value_bits64;
 use std::path::Path;
 
 fn vectors(name: &str, dim: usize) -> Vec<(Vec<f64>, f64)> {
@@ -45,7 +46,7 @@ fn eval(spec: &Spec, kind: NoiseKind, dim: usize, pts: &[Vec<f64>], f64_mode: bo
 }
 
 fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
-    if let Some(i) = (0..a.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
+    if let Some(i) = (0..a.len()).find(|&i| value_bits64(a[i]) != value_bits64(b[i])) {
         panic!(
             "{what}: -O2 gives {} where -O0 gives {} (point {i})",
             b[i], a[i]
@@ -54,7 +55,8 @@ fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
 }
 
 fn assert_native_equal(pts: &[Vec<f64>], interp: &[f64], native: &[f64], what: &str) {
-    if let Some(i) = (0..interp.len()).find(|&i| interp[i].to_bits() != native[i].to_bits()) {
+    if let Some(i) = (0..interp.len()).find(|&i| value_bits64(interp[i]) != value_bits64(native[i]))
+    {
         panic!(
             "{what}: the native backend gives {} where the interpreter gives {} (point {i}: {:?})",
             native[i], interp[i], pts[i]
@@ -119,14 +121,14 @@ fn optimized_noise_is_bit_identical_and_smaller() {
             }
         }
     }
-    // Perlin's improved noise in 3D: the optimizer's exact rules take the
-    // expansion's 147 operations (as `salt bench` counts them; the edge
-    // selectors in the permutation pairs' spare bits) to this bound; see
-    // docs/optimizer.md for what is left.
+    // Perlin's improved noise in 3D at most 130 operations (as `salt
+    // bench` counts them): the expansion's 134 (the edge selectors in the
+    // permutation pairs' spare bits, the fades and lerps fused) and the
+    // optimizer's exact rules give 126; see docs/optimizer.md.
     let spec = Spec::preset("perlin02").unwrap();
     let k = eval_kernel_at(&spec, NoiseKind::Snoise, 3, OptLevel::O2).unwrap();
     let ops = salt_compiler::noise::cost::kernel_cost(&k).alu;
-    assert!(ops <= 139, "perlin02 3D: {ops} ALU ops at -O2\n{report}");
+    assert!(ops <= 130, "perlin02 3D: {ops} ALU ops at -O2\n{report}");
     eprintln!("{report}");
 }
 

@@ -93,9 +93,9 @@ fn salt_snoise_olano_2_(p0_: f32, p1_: f32) -> f32 {
     let _e209 = (bitcast<f32>((bitcast<u32>(_e4) ^ (bitcast<u32>(t192_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t202_) & 2147483648u))));
     let t213_ = bitcast<i32>((bitcast<u32>(_e144) << 31u));
     let t223_ = bitcast<i32>((bitcast<u32>(_e144) << 30u));
-    let _e240 = (((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f));
-    let _e243 = (_e167 + (_e240 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t171_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t181_) & 2147483648u)))) - _e167)));
-    return (_e243 + ((((_e5 * _e5) * _e5) * ((_e5 * ((_e5 * 6f) - 15f)) + 10f)) * ((_e209 + (_e240 * ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t213_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t223_) & 2147483648u)))) - _e209))) - _e243)));
+    let _e238 = (((_e4 * _e4) * _e4) * fma(_e4, fma(_e4, 6f, -15f), 10f));
+    let _e240 = fma(_e238, ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t171_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e5) ^ (bitcast<u32>(t181_) & 2147483648u)))) - _e167), _e167);
+    return fma((((_e5 * _e5) * _e5) * fma(_e5, fma(_e5, 6f, -15f), 10f)), (fma(_e238, ((bitcast<f32>((bitcast<u32>(_e7) ^ (bitcast<u32>(t213_) & 2147483648u))) + bitcast<f32>((bitcast<u32>(_e8) ^ (bitcast<u32>(t223_) & 2147483648u)))) - _e209), _e209) - _e240), _e240);
 }
 
 @compute @workgroup_size(64, 1, 1) 

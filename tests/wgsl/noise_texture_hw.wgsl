@@ -45,7 +45,7 @@ fn salt_noise_gcorner_fquintic_hmod61_etexturehardware_t4_3_(p0_: f32, p1_: f32,
     let _e66 = ((_e59 * _e59) % _e65);
     let _e83 = textureSampleLevel(noise_texture0_, noise_sampler0_, vec2<f32>(((_e31 + 0.5f) / 244f), ((((p1_ + f32(select(select(_e66, (_e66 + _e65), (_e66 < 0i)), 0i, _e64))) * 4f) + 0.5f) / 244f)), 0.0);
     let _e84 = _e83.xyz;
-    return ((((_e47 + ((((_e4 * _e4) * _e4) * ((_e4 * ((_e4 * 6f) - 15f)) + 10f)) * ((_e84.x + (_e84.y * (_e4 - 1f))) - _e47))) * 0.6666667f) * 0.5f) + 0.5f);
+    return (((fma((((_e4 * _e4) * _e4) * fma(_e4, fma(_e4, 6f, -15f), 10f)), ((_e84.x + (_e84.y * (_e4 - 1f))) - _e47), _e47) * 0.6666667f) * 0.5f) + 0.5f);
 }
 
 @compute @workgroup_size(64, 1, 1) 

@@ -569,6 +569,13 @@ impl<'a> Rewriter<'a> {
                 let dt = self.math(Dot, &[a[0], ta?], span);
                 self.div(dt, r, span)
             }
+            Fma => {
+                // ta b + a tb + tc
+                let x = self.tmul(ta, a[1], span);
+                let y = ts[1].map(|tb| self.mul(a[0], tb, span));
+                let xy = self.tadd(x, y, span);
+                self.tadd(xy, ts[2], span)?
+            }
         })
     }
 

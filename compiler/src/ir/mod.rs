@@ -239,11 +239,16 @@ pub enum MathFn {
     Cross,
     /// `sqrt(dot(v, v))`.
     Length,
+    /// `fma(a, b, c)`: `a * b + c` rounded once (IEEE 754's
+    /// fusedMultiplyAdd; Rust's `mul_add`, WGSL's `fma`). The noise
+    /// library writes its fades and lerps with it; no rule contracts a
+    /// shader's own `a * b + c`, which rounds twice.
+    Fma,
 }
 
 impl MathFn {
     /// Every function, for tables and tests.
-    pub const ALL: [MathFn; 20] = [
+    pub const ALL: [MathFn; 21] = [
         MathFn::Sin,
         MathFn::Cos,
         MathFn::Tan,
@@ -264,6 +269,7 @@ impl MathFn {
         MathFn::Dot,
         MathFn::Cross,
         MathFn::Length,
+        MathFn::Fma,
     ];
 
     pub fn name(self) -> &'static str {
@@ -289,6 +295,7 @@ impl MathFn {
             Dot => "dot",
             Cross => "cross",
             Length => "length",
+            Fma => "fma",
         }
     }
 
@@ -301,6 +308,7 @@ impl MathFn {
     pub fn arity(self) -> usize {
         use MathFn::*;
         match self {
+            Fma => 3,
             Atan2 | Pow | Min | Max | Dot | Cross => 2,
             Sin | Cos | Tan | Asin | Acos | Atan | Exp | Log | Sqrt | Abs | Floor | Ceil
             | Trunc | Length => 1,

@@ -41,6 +41,65 @@ pub trait Real:
     fn trunc(self) -> Self;
     fn is_nan(self) -> bool;
     fn is_finite(self) -> bool;
+    /// `self * b + c` rounded once ([`MathFn::Fma`]).
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `out[i] = a[i] * b[i] + c[i]` rounded once, an operand of length
+    /// 1 standing for every row (a uniform).
+    fn mul_add_rows(out: &mut [Self], a: &[Self], b: &[Self], c: &[Self]);
+}
+
+/// [`Real::mul_add_rows`] as plain Rust: with the CPU's FMA instructions
+/// where the compiler may use them, otherwise one libm `fma` call per row.
+#[inline(always)]
+fn mul_add_rows_portable<R: Real>(out: &mut [R], a: &[R], b: &[R], c: &[R]) {
+    let at = |s: &[R], i: usize| if s.len() == 1 { s[0] } else { s[i] };
+    match (a.len() == 1, b.len() == 1, c.len() == 1) {
+        // The noise library's shapes: a lerp (all varying) and the fades
+        // (a varying value times a varying or constant, plus a constant).
+        (false, false, false) => {
+            for (((o, x), y), z) in out.iter_mut().zip(a).zip(b).zip(c) {
+                *o = x.mul_add(*y, *z);
+            }
+        }
+        (false, true, true) => {
+            let (y, z) = (b[0], c[0]);
+            for (o, x) in out.iter_mut().zip(a) {
+                *o = x.mul_add(y, z);
+            }
+        }
+        (false, false, true) => {
+            let z = c[0];
+            for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+                *o = x.mul_add(*y, z);
+            }
+        }
+        _ => {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = at(a, i).mul_add(at(b, i), at(c, i));
+            }
+        }
+    }
+}
+
+/// [`mul_add_rows_portable`] compiled for CPUs with FMA, so that each
+/// row is one `vfmadd` instead of a call.
+///
+/// # Safety
+/// The CPU must have the FMA extension.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn mul_add_rows_fma<R: Real>(out: &mut [R], a: &[R], b: &[R], c: &[R]) {
+    mul_add_rows_portable(out, a, b, c)
+}
+
+/// The fastest [`Real::mul_add_rows`] this CPU runs.
+fn mul_add_rows_native<R: Real>(out: &mut [R], a: &[R], b: &[R], c: &[R]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has FMA, checked just above.
+        return unsafe { mul_add_rows_fma(out, a, b, c) };
+    }
+    mul_add_rows_portable(out, a, b, c)
 }
 
 macro_rules! real {
@@ -121,6 +180,13 @@ macro_rules! real {
             #[inline(always)]
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
+            }
+            #[inline(always)]
+            fn mul_add(self, b: Self, c: Self) -> Self {
+                <$t>::mul_add(self, b, c)
+            }
+            fn mul_add_rows(out: &mut [Self], a: &[Self], b: &[Self], c: &[Self]) {
+                mul_add_rows_native(out, a, b, c)
             }
         }
     };
@@ -257,9 +323,9 @@ pub fn real_binary<R: Real>(op: BinaryOp, a: R, b: R) -> Option<R> {
     })
 }
 
-/// A component-wise math function of one or two reals (`None`: `Dot`,
-/// `Cross` and `Length`, which take triples).
-pub fn real_math<R: Real>(f: MathFn, a: R, b: R) -> Option<R> {
+/// A component-wise math function of its [`MathFn::arity`] first reals
+/// (`None`: `Dot`, `Cross` and `Length`, which take triples).
+pub fn real_math<R: Real>(f: MathFn, [a, b, c]: [R; 3]) -> Option<R> {
     use MathFn::*;
     Some(match f {
         Sin => a.sin(),
@@ -279,6 +345,7 @@ pub fn real_math<R: Real>(f: MathFn, a: R, b: R) -> Option<R> {
         Pow => a.powf(b),
         Min => real_min(a, b),
         Max => real_max(a, b),
+        Fma => a.mul_add(b, c),
         Dot | Cross | Length => return None,
     })
 }

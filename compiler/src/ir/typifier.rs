@@ -284,7 +284,7 @@ pub fn math(f: MathFn, args: &[Ty]) -> Result<Ty, TypeError> {
     match f {
         // Component-wise: every argument of one real type.
         Sin | Cos | Tan | Asin | Acos | Atan | Atan2 | Pow | Exp | Log | Sqrt | Abs | Floor
-        | Ceil | Trunc | Min | Max => {
+        | Ceil | Trunc | Min | Max | Fma => {
             if real(args[0]) && args.iter().all(|t| *t == args[0]) {
                 Ok(args[0])
             } else {

@@ -225,10 +225,14 @@ impl Expander {
     fn float_of(&mut self, a: H) -> H {
         self.push(Expr::Convert(a, Ty::Float))
     }
+    /// `x * y + z`, rounded once.
+    fn fma(&mut self, x: H, y: H, z: H) -> H {
+        self.push(Expr::Math(MathFn::Fma, vec![x, y, z]))
+    }
+    /// `a + t (b - a)`, the product and sum one fused operation.
     fn lerp(&mut self, t: H, a: H, b: H) -> H {
         let d = self.bin(BinaryOp::Sub, b, a);
-        let td = self.bin(BinaryOp::Mul, t, d);
-        self.bin(BinaryOp::Add, a, td)
+        self.fma(t, d, a)
     }
     fn table(&mut self, name: &str, ty: Ty, data: impl FnOnce() -> Vec<f64>) -> u32 {
         self.b.table(name, ty, data)
@@ -435,23 +439,20 @@ impl Expander {
         match fade {
             Fade::Linear => t,
             Fade::Cubic => {
-                // t * t * (3 - 2t)
+                // t * t * (3 - 2t), the inner polynomial fused
                 let tt = self.bin(BinaryOp::Mul, t, t);
-                let two = self.f(2.0);
+                let minus_two = self.f(-2.0);
                 let three = self.f(3.0);
-                let t2 = self.bin(BinaryOp::Mul, two, t);
-                let d = self.bin(BinaryOp::Sub, three, t2);
+                let d = self.fma(t, minus_two, three);
                 self.bin(BinaryOp::Mul, tt, d)
             }
             Fade::Quintic | Fade::CatmullRom => {
-                // t^3 * (t * (6t - 15) + 10)
+                // t^3 * (t * (6t - 15) + 10), Horner's steps fused
                 let six = self.f(6.0);
-                let fifteen = self.f(15.0);
+                let minus_fifteen = self.f(-15.0);
                 let ten = self.f(10.0);
-                let a = self.bin(BinaryOp::Mul, t, six);
-                let a = self.bin(BinaryOp::Sub, a, fifteen);
-                let a = self.bin(BinaryOp::Mul, t, a);
-                let a = self.bin(BinaryOp::Add, a, ten);
+                let a = self.fma(t, six, minus_fifteen);
+                let a = self.fma(t, a, ten);
                 let t2 = self.bin(BinaryOp::Mul, t, t);
                 let t3 = self.bin(BinaryOp::Mul, t2, t);
                 self.bin(BinaryOp::Mul, t3, a)

@@ -2147,6 +2147,11 @@ impl<'a, 'f> Gen<'a, 'f> {
             Floor => self.each(&args[0], |b, a| b.ins().floor(a)),
             Ceil => self.each(&args[0], |b, a| b.ins().ceil(a)),
             Trunc => self.each(&args[0], |b, a| b.ins().trunc(a)),
+            // `vfmadd` where the CPU has FMA, otherwise Cranelift calls
+            // libm's `fmaf` per lane: rounded once either way.
+            Fma => (0..w)
+                .map(|c| self.b.ins().fma(args[0][c], args[1][c], args[2][c]))
+                .collect(),
             Min | Max => {
                 // `if b < a { b } else { a }` (`>` for max).
                 let cc = if f == Min {

@@ -97,7 +97,7 @@ pub(super) fn math_extern(f: MathFn) -> Option<MathExtern> {
         Log => unary("salt_cpu_ln", salt_cpu_ln),
         Atan2 => binary("salt_cpu_atan2", salt_cpu_atan2),
         Pow => binary("salt_cpu_pow", salt_cpu_pow),
-        Sqrt | Abs | Floor | Ceil | Trunc | Min | Max | Dot | Cross | Length => return None,
+        Sqrt | Abs | Floor | Ceil | Trunc | Min | Max | Dot | Cross | Length | Fma => return None,
     })
 }
 

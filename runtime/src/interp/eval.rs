@@ -628,6 +628,12 @@ impl<R: Real> Machine<'_, R> {
             Pow => binary(out, |x, e| x.powf(e)),
             Min => binary(out, scalar::real_min),
             Max => binary(out, scalar::real_max),
+            Fma => {
+                for c in 0..w {
+                    let rows = &mut out.vals[c * ln..(c + 1) * ln];
+                    R::mul_add_rows(rows, a(0, c), a(1, c), a(2, c));
+                }
+            }
             Dot => {
                 for lane in 0..ln {
                     let x = [g(0, 0, lane), g(0, 1, lane), g(0, 2, lane)];

@@ -557,11 +557,15 @@ impl FnBuilder<'_> {
             MathFn::Dot => MF::Dot,
             MathFn::Cross => MF::Cross,
             MathFn::Length => MF::Length,
+            MathFn::Fma => MF::Fma,
         };
-        match v.len() {
-            1 => self.math1(fun, v[0]),
-            _ => self.math2(fun, v[0], v[1]),
-        }
+        self.add(E::Math {
+            fun,
+            arg: v[0],
+            arg1: v.get(1).copied(),
+            arg2: v.get(2).copied(),
+            arg3: None,
+        })
     }
 
     /// Texel (x, y) of image `file`, coordinates clamped to the image,

@@ -120,9 +120,10 @@ fn math_op(f: MathFn, args: &[Vec<f64>], width: usize) -> Option<Value> {
             .map(|c| {
                 let a = at(&args[0], c);
                 let b = args.get(1).map_or(a, |v| at(v, c));
+                let d = args.get(2).map_or(a, |v| at(v, c));
                 agreed(
-                    scalar::real_math(f, a as f32, b as f32)?,
-                    scalar::real_math(f, a, b)?,
+                    scalar::real_math(f, [a as f32, b as f32, d as f32])?,
+                    scalar::real_math(f, [a, b, d])?,
                 )
             })
             .collect::<Option<Vec<f64>>>()
