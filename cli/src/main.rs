@@ -256,7 +256,11 @@ fn run(cli: Cli) -> Result<(), String> {
             clap_complete::generate(shell, &mut Cli::command(), "salt", &mut std::io::stdout());
             Ok(())
         }
-        Command::Lsp => salt_lsp::run_stdio(),
+        // LSP: exit code 1 for an `exit` without `shutdown` (no message).
+        Command::Lsp => match salt_lsp::run_stdio()? {
+            salt_lsp::Exit::AfterShutdown => Ok(()),
+            salt_lsp::Exit::WithoutShutdown => Err(String::new()),
+        },
         Command::Playground { port } => {
             salt_playground::serve(port, salt_playground::Limits::default(), |url| {
                 use std::io::Write;

@@ -70,6 +70,56 @@ impl Client {
         self.stdin.flush().unwrap();
     }
 
+    /// Writes bytes as they are (a hostile client's frames).
+    fn send_raw(&mut self, bytes: &[u8]) {
+        self.stdin.write_all(bytes).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    /// `initialize` and `initialized`.
+    fn initialize(&mut self) {
+        let init = self.request("initialize", json!({"processId": null, "capabilities": {}}));
+        assert_eq!(init["serverInfo"]["name"], "salt");
+        self.notify("initialized", json!({}));
+    }
+
+    /// Sends a request and returns the whole response (result or error;
+    /// notifications that arrive first are skipped).
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.send(json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        loop {
+            let m = self.next();
+            if m["id"] == json!(id) {
+                return m;
+            }
+        }
+    }
+
+    /// The exit code once the server has exited by itself.
+    fn exit_code(&mut self) -> i32 {
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status.code().expect("an exit code, not a signal");
+            }
+            assert!(start.elapsed() < ANSWER_WITHIN, "salt lsp did not exit");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// The server's resident memory, in MiB.
+    fn rss_mib(&self) -> u64 {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.id())).unwrap();
+        let kb: u64 = status
+            .lines()
+            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap();
+        kb / 1024
+    }
+
     fn notify(&mut self, method: &str, params: Value) {
         self.send(json!({"jsonrpc": "2.0", "method": method, "params": params}));
     }
@@ -77,16 +127,9 @@ impl Client {
     /// Sends a request and returns its result (notifications that arrive
     /// first are skipped).
     fn request(&mut self, method: &str, params: Value) -> Value {
-        let id = self.next_id;
-        self.next_id += 1;
-        self.send(json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
-        loop {
-            let m = self.next();
-            if m["id"] == json!(id) {
-                assert!(m.get("error").is_none(), "{method} failed: {m}");
-                return m["result"].clone();
-            }
-        }
+        let m = self.call(method, params);
+        assert!(m.get("error").is_none(), "{method} failed: {m}");
+        m["result"].clone()
     }
 
     fn next(&mut self) -> Value {
@@ -354,4 +397,250 @@ vim.cmd("qall!")
     let col = BROKEN.lines().nth(4).unwrap().find("Kdd").unwrap();
     assert_eq!(got, format!("4:{col}:unknown identifier `Kdd`\n"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A request every abuse below is followed by: the server must still
+/// answer it (null: the document is not open).
+fn still_answers(c: &mut Client) {
+    let r = c.call(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": "file:///nowhere.sl"}, "position": {"line": 0, "character": 0}}),
+    );
+    assert_eq!(r["result"], Value::Null, "{r}");
+}
+
+/// The next message, which must be an error answer with a null id.
+fn error_answer(c: &mut Client) -> (i64, String) {
+    let m = c.next();
+    assert_eq!(m["id"], Value::Null, "{m}");
+    (
+        m["error"]["code"].as_i64().unwrap(),
+        m["error"]["message"].as_str().unwrap().to_string(),
+    )
+}
+
+#[test]
+fn malformed_frames_are_answered_and_the_server_goes_on() {
+    let mut c = Client::start();
+    c.initialize();
+    let frame = |body: &str| format!("Content-Length: {}\r\n\r\n{body}", body.len());
+    let cases: Vec<(Vec<u8>, i64)> = vec![
+        (frame("{not json").into_bytes(), -32700),
+        (
+            b"Content-Length: 4\r\n\r\n\xff\xfe\xfd\xfc".to_vec(),
+            -32700,
+        ),
+        (
+            frame("[{\"jsonrpc\":\"2.0\",\"id\":1,\"method\":\"x\"}]").into_bytes(),
+            -32600,
+        ),
+        (b"Content-Length: lots\r\n\r\n".to_vec(), -32700),
+        // Without a length the body is read as headers, up to the next
+        // frame's header.
+        (
+            b"Content-Type: application/json\r\n\r\n{\"jsonrpc\":\"2.0\"}".to_vec(),
+            -32700,
+        ),
+        (
+            b"Content-Length: 18446744073709551615\r\n\r\n".to_vec(),
+            -32700,
+        ),
+        (b"Content-Length: 99999999999\r\n\r\n".to_vec(), -32700),
+    ];
+    for (bad, code) in cases {
+        c.send_raw(&bad);
+        let (got, message) = error_answer(&mut c);
+        assert_eq!(got, code, "{}: {message}", String::from_utf8_lossy(&bad));
+        still_answers(&mut c);
+    }
+    // LF-only headers are read.
+    let body = json!({"jsonrpc": "2.0", "id": 900, "method": "textDocument/hover",
+        "params": {"textDocument": {"uri": "file:///nowhere.sl"}, "position": {"line": 0, "character": 0}}})
+    .to_string();
+    c.send_raw(format!("Content-Length: {}\n\n{body}", body.len()).as_bytes());
+    assert_eq!(c.next()["id"], 900);
+    // A length of 2,000,000,000 is neither allocated nor waited for whole:
+    // the frame is past the limit, and its bytes are skipped as they come.
+    let before = c.rss_mib();
+    c.send_raw(b"Content-Length: 2000000000\r\n\r\n");
+    let (code, _) = error_answer(&mut c);
+    assert_eq!(code, -32700);
+    still_answers(&mut c);
+    assert!(
+        c.rss_mib() < before + 64,
+        "{} MiB after, {before} before",
+        c.rss_mib()
+    );
+    assert_eq!(c.call("shutdown", Value::Null)["result"], Value::Null);
+    c.notify("exit", Value::Null);
+    assert_eq!(c.exit_code(), 0);
+}
+
+#[test]
+fn the_lifecycle_is_lsp_3_17s() {
+    // A request before `initialize`: ServerNotInitialized.
+    let mut c = Client::start();
+    let r = c.call("textDocument/hover", json!({}));
+    assert_eq!(r["error"]["code"], -32002, "{r}");
+    // Between `initialize` and `initialized` requests are answered.
+    let init = c.request("initialize", json!({"processId": null, "capabilities": {}}));
+    assert!(init["capabilities"].is_object());
+    still_answers(&mut c);
+    c.notify("initialized", json!({}));
+    // A second `initialize` is refused.
+    assert_eq!(
+        c.call("initialize", json!({"capabilities": {}}))["error"]["code"],
+        -32600
+    );
+    // After `shutdown`: InvalidRequest, then `exit` is a clean exit.
+    assert_eq!(c.call("shutdown", Value::Null)["result"], Value::Null);
+    let r = c.call(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": "file:///x.sl"}, "position": {"line": 0, "character": 0}}),
+    );
+    assert_eq!(r["error"]["code"], -32600, "{r}");
+    c.notify("exit", Value::Null);
+    assert_eq!(c.exit_code(), 0);
+
+    // `exit` without `shutdown`: exit code 1.
+    let mut c = Client::start();
+    c.initialize();
+    c.notify("exit", Value::Null);
+    assert_eq!(c.exit_code(), 1);
+}
+
+/// A document whose analysis takes a while: four shaders that each
+/// inline until the compiler's size limit.
+fn heavy_document() -> String {
+    let mut src = String::from("float f0(float x) { return noise(x) + x; }\n");
+    for i in 1..18 {
+        src.push_str(&format!(
+            "float f{i}(float x) {{ return f{}(x) + f{}(x * 2); }}\n",
+            i - 1,
+            i - 1
+        ));
+    }
+    for k in 0..4 {
+        src.push_str(&format!("surface heavy{k}() {{ Ci = f17(s + {k}); }}\n"));
+    }
+    src
+}
+
+#[test]
+fn a_heavy_document_delays_no_other_and_changes_recompile_their_own() {
+    let dir = workspace("heavy");
+    let heavy = uri(&dir.join("heavy.sl"));
+    let light = uri(&dir.join("light.sl"));
+    let other = uri(&dir.join("other.sl"));
+    let mut c = Client::start();
+    c.initialize();
+    let open = |c: &mut Client, uri: &str, text: &str| {
+        c.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri, "languageId": "rsl", "version": 1, "text": text}}),
+        );
+    };
+    let light_text = "surface small(float Kd = 0.5) {\n    Ci = Kd;\n}\n";
+    open(&mut c, &light, light_text);
+    open(&mut c, &other, "surface other() { Ci = 1; }\n");
+    // Both light documents are published once.
+    let mut seen = HashSetOf::default();
+    while !(seen.has(&light) && seen.has(&other)) {
+        let m = c.next();
+        if m["method"] == "textDocument/publishDiagnostics" {
+            seen.add(m["params"]["uri"].as_str().unwrap());
+        }
+    }
+    open(&mut c, &heavy, &heavy_document());
+    // A hover in the light document is answered before the heavy one's
+    // analysis ends.
+    let id = 77;
+    c.send(
+        json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/hover",
+        "params": {"textDocument": {"uri": light}, "position": {"line": 1, "character": 10}}}),
+    );
+    let mut heavy_published = false;
+    let hover = loop {
+        let m = c.next();
+        if m["id"] == id {
+            break m;
+        }
+        if m["params"]["uri"] == heavy {
+            heavy_published = true;
+        }
+    };
+    assert!(!heavy_published, "the hover waited for the heavy document");
+    let text = hover["result"]["contents"]["value"].as_str();
+    assert!(text.is_some_and(|t| t.contains("Kd")), "{hover}");
+    // One change to the light document publishes it and nothing else.
+    while !heavy_published {
+        let m = c.next();
+        heavy_published = m["params"]["uri"] == heavy;
+    }
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": light, "version": 2},
+               "contentChanges": [{"text": "surface small() { Ci = nosuch; }\n"}]}),
+    );
+    let diags = c.diagnostics_for(&light);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    // Nothing else is published in the next second.
+    let quiet = c.messages.recv_timeout(Duration::from_secs(1));
+    assert!(quiet.is_err(), "{quiet:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The URIs seen so far.
+#[derive(Default)]
+struct HashSetOf(std::collections::HashSet<String>);
+
+impl HashSetOf {
+    fn add(&mut self, s: &str) {
+        self.0.insert(s.to_string());
+    }
+    fn has(&self, s: &str) -> bool {
+        self.0.contains(s)
+    }
+}
+
+#[test]
+fn untitled_documents_and_huge_buffers_get_valid_answers() {
+    let mut c = Client::start();
+    c.initialize();
+    let untitled = "untitled:Untitled-1";
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": untitled, "languageId": "rsl", "version": 1,
+               "text": "#include \"inc/h.h\"\nsurface s() { Ci = 1; }\n"}}),
+    );
+    let diags = c.diagnostics_for(untitled);
+    assert!(
+        diags[0]["message"].as_str().unwrap().contains("inc/h.h"),
+        "{diags:?}"
+    );
+    let def = c.request(
+        "textDocument/definition",
+        json!({"textDocument": {"uri": untitled}, "position": {"line": 0, "character": 12}}),
+    );
+    if !def.is_null() {
+        let target = def["uri"].as_str().unwrap();
+        assert!(target.starts_with("file:///"), "{def}");
+    }
+    // A buffer past the limit: one diagnostic saying so, no analysis.
+    let big = format!("surface s() {{ Ci = 1; }}\n{}", "// x\n".repeat(17 << 18));
+    let doc = "file:///tmp/salt-lsp-big.sl";
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": doc, "languageId": "rsl", "version": 1, "text": big}}),
+    );
+    let diags = c.diagnostics_for(doc);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        diags[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("more than the 16777216"),
+        "{diags:?}"
+    );
+    still_answers(&mut c);
 }

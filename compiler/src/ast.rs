@@ -58,24 +58,24 @@ pub enum Detail {
     Varying,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Ident {
     pub name: String,
     pub span: Span,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Program {
     pub items: Vec<Item>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub enum Item {
     Shader(ShaderDef),
     Function(FuncDef),
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct ShaderDef {
     pub kind: ShaderKind,
     pub kind_span: Span,
@@ -86,7 +86,7 @@ pub struct ShaderDef {
 
 /// A formal parameter of a shader or function; one per name (the grammar
 /// splits `float a = 1, b = 2` groups).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Param {
     pub output: bool,
     pub detail: Option<Detail>,
@@ -98,7 +98,7 @@ pub struct Param {
     pub default: Option<Expr>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct FuncDef {
     pub ret: BaseType,
     pub ret_span: Span,
@@ -107,14 +107,14 @@ pub struct FuncDef {
     pub body: Vec<Stmt>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct VarDecl {
     pub name: Ident,
     pub array: Option<Option<Box<Expr>>>,
     pub init: Option<Expr>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub enum Stmt {
     Decl {
         external: bool,
@@ -246,17 +246,27 @@ pub enum UnOp {
     Not,
 }
 
-#[derive(Clone, Debug)]
+/// An expression. A chain of binary operators leaning left (`a + b - c
+/// ...`, `x * y / z`: what generated code writes, as long as the source)
+/// is handled in loops, not by recursion: [`Expr::chain`] walks it, the
+/// lowering folds over it, and dropping and printing it take no stack
+/// per link. Every other kind of nesting counts in [`Expr::depth`].
 pub struct Expr {
     pub kind: ExprKind,
     pub span: Span,
-    /// Nesting depth of this node (the parser refuses trees deeper than
+    /// Nesting depth of this node, not counting the left operands of
+    /// binary operators (the parser refuses trees deeper than
     /// [`crate::parse::MAX_DEPTH`], so later recursive passes cannot
     /// overflow the stack).
     pub depth: u32,
 }
 
-#[derive(Clone, Debug)]
+/// The right operands of a left-leaning chain of binary operators, first
+/// applied first: each operator, its right operand and the span of the
+/// node it makes (see [`Expr::chain`]).
+pub type ChainLinks<'e> = Vec<(BinOp, &'e Expr, Span)>;
+
+#[derive(Debug)]
 pub enum ExprKind {
     Number(f64),
     Str(String),
@@ -302,6 +312,21 @@ pub enum ExprKind {
 }
 
 impl Expr {
+    /// The leftmost operand of the chain of binary operators this
+    /// expression heads, and the links after it in the order they apply
+    /// (an expression that is not a binary operation is its own first
+    /// operand, with no links).
+    pub fn chain(&self) -> (&Expr, ChainLinks<'_>) {
+        let mut links = Vec::new();
+        let mut first = self;
+        while let ExprKind::Binary { op, lhs, rhs } = &first.kind {
+            links.push((*op, &**rhs, first.span));
+            first = lhs;
+        }
+        links.reverse();
+        (first, links)
+    }
+
     pub fn new(kind: ExprKind, span: Span) -> Expr {
         let depth = 1 + match &kind {
             ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Ident(_) => 0,
@@ -310,7 +335,8 @@ impl Expr {
             }
             ExprKind::Index { base, index } => base.depth.max(index.depth),
             ExprKind::Unary { operand, .. } | ExprKind::Cast { operand, .. } => operand.depth,
-            ExprKind::Binary { lhs, rhs, .. } => lhs.depth.max(rhs.depth),
+            // The left operand is the chain's, at this node's level.
+            ExprKind::Binary { lhs, rhs, .. } => (lhs.depth - 1).max(rhs.depth),
             ExprKind::Assign { target, value, .. } => target.depth.max(value.depth),
             ExprKind::Cond {
                 cond,
@@ -319,5 +345,46 @@ impl Expr {
             } => cond.depth.max(then.depth).max(otherwise.depth),
         };
         Expr { kind, span, depth }
+    }
+}
+
+impl Drop for Expr {
+    /// Takes a chain of binary operators apart link by link, so dropping
+    /// a long one does not recurse along it.
+    fn drop(&mut self) {
+        let leaf = || Expr {
+            kind: ExprKind::Number(0.0),
+            span: Span::default(),
+            depth: 1,
+        };
+        let ExprKind::Binary { lhs, .. } = &mut self.kind else {
+            return;
+        };
+        let mut next = std::mem::replace(&mut **lhs, leaf());
+        while let ExprKind::Binary { lhs, .. } = &mut next.kind {
+            // The node replaced here is dropped with a leaf on its left.
+            next = std::mem::replace(&mut **lhs, leaf());
+        }
+    }
+}
+
+impl std::fmt::Debug for Expr {
+    /// A chain of two or more binary operators prints flat, as its first
+    /// operand and its links (so printing a long one does not recurse
+    /// along it).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (first, links) = self.chain();
+        if links.len() < 2 {
+            return f
+                .debug_struct("Expr")
+                .field("kind", &self.kind)
+                .field("span", &self.span)
+                .finish();
+        }
+        f.debug_struct("Chain")
+            .field("first", first)
+            .field("links", &links)
+            .field("span", &self.span)
+            .finish()
     }
 }

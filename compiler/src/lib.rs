@@ -19,6 +19,7 @@ pub mod parse;
 pub mod preprocess;
 pub mod source;
 pub mod stdlib;
+pub mod stop;
 
 use diag::{Diagnostics, SourceMap};
 use preprocess::{FsResolver, IncludeResolver, Preprocessor};

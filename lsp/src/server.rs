@@ -1,7 +1,16 @@
 //! The protocol loop: documents open in the editor, their diagnostics
 //! (published on open, and [`DEBOUNCE`] after the last change), and the
 //! requests an editor sends (hover, definition, document symbols,
-//! completion, shutdown).
+//! completion, shutdown), under LSP 3.17's lifecycle.
+//!
+//! The loop itself never compiles: each document is analyzed on a thread
+//! of its own (at most [`MAX_COMPILES`] at once), with a cancel flag the
+//! loop sets when the text changes under it, so a heavy document delays
+//! no other and a stale compile stops early. A request about a document
+//! whose analysis is due or running waits for that analysis only; the
+//! others are answered at once. A change recompiles the document and the
+//! open documents whose last analysis read it (its includers), nothing
+//! else. A document over [`MAX_DOCUMENT_BYTES`] is not analyzed.
 
 // `lsp_types::Uri` caches parsed parts in a `Cell`, but its `Hash` and
 // `Eq` read only the URI's text, which never changes: a sound map key.
@@ -9,7 +18,8 @@
 
 use crate::analysis::{self, Analysis, CompletionKind, SymbolKind};
 use crate::config::{workspace_settings, ClientSettings};
-use crate::text::{offset, path_to_uri, range, uri_to_path};
+use crate::text::{offset, path_to_uri, range, uri_to_path, LineIndex};
+use crossbeam_channel::Sender;
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, RequestId, Response};
 use lsp_types::{
     CompletionItem, CompletionItemKind, CompletionOptions, DiagnosticRelatedInformation,
@@ -23,121 +33,171 @@ use salt_compiler::source::SourceError;
 use salt_compiler::CompileOptions;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// How long after the last change a document is compiled (an editor sends
 /// a change per keystroke).
 pub const DEBOUNCE: Duration = Duration::from_millis(150);
 
-/// Serves one client over stdin/stdout until it sends `exit`.
-pub fn run_stdio() -> Result<(), String> {
-    let (connection, io_threads) = Connection::stdio();
-    serve(connection)?;
-    io_threads
-        .join()
-        .map_err(|e| format!("error: language server I/O: {e}"))
+/// The largest document the server analyzes: the compiler's limit on a
+/// source file.
+pub const MAX_DOCUMENT_BYTES: usize = salt_compiler::source::MAX_SOURCE_BYTES as usize;
+
+/// Documents analyzed at once.
+pub const MAX_COMPILES: usize = 2;
+
+/// The longest one analysis may take before it stops with an error.
+pub const ANALYSIS_TIME: Duration = Duration::from_secs(30);
+
+/// How a session ended: LSP asks for exit code 0 after `shutdown` and 1
+/// otherwise (an `exit` without it, or the client hanging up).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exit {
+    AfterShutdown,
+    WithoutShutdown,
+}
+
+/// Serves one client over stdin/stdout until it sends `exit` or hangs up.
+pub fn run_stdio() -> Result<Exit, String> {
+    let (connection, io_threads) = crate::transport::stdio();
+    let exit = serve(connection);
+    io_threads.join()?;
+    Ok(exit)
+}
+
+/// Where the session is in LSP's lifecycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Before `initialize`: requests are answered ServerNotInitialized.
+    Starting,
+    Running,
+    /// After `shutdown`: requests are answered InvalidRequest.
+    ShuttingDown,
 }
 
 /// Serves one client over `connection` (stdio, or an in-memory pair in
 /// tests) until it sends `exit` or hangs up.
-pub fn serve(connection: Connection) -> Result<(), String> {
-    let protocol = |e: lsp_server::ProtocolError| format!("error: language server protocol: {e}");
-    let (id, params) = connection.initialize_start().map_err(protocol)?;
-    let init: InitializeParams = serde_json::from_value(params).unwrap_or_default();
-    let client = init
-        .initialization_options
-        .and_then(|o| serde_json::from_value::<ClientSettings>(o).ok())
-        .unwrap_or_default();
-    let capabilities = ServerCapabilities {
-        text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
-        hover_provider: Some(lsp_types::HoverProviderCapability::Simple(true)),
-        definition_provider: Some(OneOf::Left(true)),
-        document_symbol_provider: Some(OneOf::Left(true)),
-        completion_provider: Some(CompletionOptions {
-            trigger_characters: Some(vec!["\"".into()]),
-            ..CompletionOptions::default()
-        }),
-        ..ServerCapabilities::default()
-    };
-    let result = serde_json::json!({
-        "capabilities": capabilities,
-        "serverInfo": { "name": "salt", "version": env!("CARGO_PKG_VERSION") },
-    });
-    connection.initialize_finish(id, result).map_err(protocol)?;
+pub fn serve(connection: Connection) -> Exit {
+    let (finished_tx, finished) = crossbeam_channel::unbounded();
     let mut server = Server {
-        connection: &connection,
-        client,
+        sender: connection.sender.clone(),
+        client: ClientSettings::default(),
         docs: HashMap::new(),
         published: HashMap::new(),
+        finished_tx,
+        compiling: 0,
+        phase: Phase::Starting,
+    };
+    let shut = |server: &Server| {
+        if server.phase == Phase::ShuttingDown {
+            Exit::AfterShutdown
+        } else {
+            Exit::WithoutShutdown
+        }
     };
     loop {
-        let message = match server.next_deadline() {
-            Some(deadline) => {
-                let wait = deadline.saturating_duration_since(Instant::now());
-                match connection.receiver.recv_timeout(wait) {
-                    Ok(m) => m,
-                    Err(crossbeam_timeout) if crossbeam_timeout.is_timeout() => {
-                        server.check_due();
-                        continue;
-                    }
-                    Err(_) => return Ok(()),
-                }
-            }
-            None => match connection.receiver.recv() {
-                Ok(m) => m,
-                Err(_) => return Ok(()),
-            },
+        server.start_due();
+        let timeout = match server.next_deadline() {
+            Some(at) => crossbeam_channel::at(at),
+            None => crossbeam_channel::never(),
         };
-        match message {
-            Message::Request(req) => {
-                if connection.handle_shutdown(&req).map_err(protocol)? {
-                    return Ok(());
+        crossbeam_channel::select! {
+            recv(connection.receiver) -> m => match m {
+                Ok(Message::Request(req)) => server.request(req),
+                Ok(Message::Notification(n)) if n.method == "exit" => return shut(&server),
+                Ok(Message::Notification(n)) => server.notification(n),
+                Ok(Message::Response(_)) => {}
+                Err(_) => return shut(&server),
+            },
+            recv(finished) -> f => {
+                if let Ok(f) = f {
+                    server.finished(f);
                 }
-                server.request(req);
-            }
-            Message::Notification(n) => {
-                if n.method == "exit" {
-                    return Ok(());
-                }
-                server.notification(n);
-            }
-            Message::Response(_) => {}
+            },
+            recv(timeout) -> _ => {},
         }
     }
 }
 
+/// One open document.
 struct Document {
-    text: String,
+    text: Arc<str>,
     version: i32,
     /// The last analysis of a text that parsed (queries use it while the
     /// user's text has a syntax error).
     index: Option<Analysis>,
-    /// Changed and not yet compiled since.
+    /// Changed (itself or a file it reads) and not analyzed since: due
+    /// [`DEBOUNCE`] after this.
     changed_at: Option<Instant>,
+    /// Bumped at every change: an analysis of an older generation is
+    /// stale.
+    generation: u64,
+    /// The analysis running, and the flag that cancels it.
+    running: Option<Arc<AtomicBool>>,
+    /// The files its last analysis read (its includes).
+    reads: HashSet<PathBuf>,
+    /// Requests waiting for the analysis that is due or running.
+    waiting: Vec<Request>,
 }
 
-struct Server<'a> {
-    connection: &'a Connection,
+impl Document {
+    fn busy(&self) -> bool {
+        self.changed_at.is_some() || self.running.is_some()
+    }
+
+    /// The text changed (or a file it reads did): the running analysis
+    /// is stale, a new one is due.
+    fn touch(&mut self, now: Instant) {
+        self.generation += 1;
+        self.changed_at = Some(now);
+        if let Some(cancel) = &self.running {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+/// An analysis that ended, for the loop.
+struct Finished {
+    uri: Uri,
+    generation: u64,
+    version: i32,
+    analysis: Analysis,
+    config_error: Option<String>,
+}
+
+struct Server {
+    sender: Sender<Message>,
     client: ClientSettings,
     docs: HashMap<Uri, Document>,
     /// For each open document, the files its last diagnostics went to
     /// (a file that no longer has any is sent an empty list).
     published: HashMap<Uri, HashSet<Uri>>,
+    finished_tx: Sender<Finished>,
+    /// Analyses running.
+    compiling: usize,
+    phase: Phase,
 }
 
 /// Open documents before the file system, so an unsaved header is what a
 /// shader including it sees.
-struct OverlayResolver<'a> {
+struct OverlayResolver {
     fs: FsResolver,
-    open: HashMap<PathBuf, &'a str>,
+    open: HashMap<PathBuf, Arc<str>>,
+    /// The document is a file (a document without one, `untitled:...`,
+    /// has no folder: its includes are found on the include path only,
+    /// not relative to the server's working directory).
+    in_folder: bool,
 }
 
-impl IncludeResolver for OverlayResolver<'_> {
+impl IncludeResolver for OverlayResolver {
     fn resolve(
         &self,
         name: &str,
         including_dir: Option<&Path>,
     ) -> Result<(String, String), SourceError> {
+        let including_dir = including_dir.filter(|d| self.in_folder || !d.as_os_str().is_empty());
         let dirs = including_dir
             .map(Path::to_path_buf)
             .into_iter()
@@ -155,128 +215,137 @@ impl IncludeResolver for OverlayResolver<'_> {
     }
 
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
+        let including_dir = including_dir.filter(|d| self.in_folder || !d.as_os_str().is_empty());
         self.fs.searched(including_dir)
     }
 }
 
-impl Server<'_> {
+/// The name a document is compiled under: its path, or for a document
+/// with no file (`untitled:...`) its URI, which names no folder.
+fn compile_path(uri: &Uri) -> String {
+    uri_to_path(uri).unwrap_or_else(|| uri.as_str().to_string())
+}
+
+impl Server {
     fn send(&self, message: Message) {
         // The client hanging up ends the loop at the next receive.
-        let _ = self.connection.sender.send(message);
+        let _ = self.sender.send(message);
     }
 
     fn next_deadline(&self) -> Option<Instant> {
         self.docs
             .values()
+            .filter(|d| d.running.is_none())
             .filter_map(|d| d.changed_at)
             .min()
             .map(|t| t + DEBOUNCE)
     }
 
-    fn check_due(&mut self) {
+    /// Starts the analyses that are due, as many as may run.
+    fn start_due(&mut self) {
         let now = Instant::now();
-        let due: Vec<Uri> = self
+        let mut due: Vec<(Instant, Uri)> = self
             .docs
             .iter()
-            .filter(|(_, d)| d.changed_at.is_some_and(|t| t + DEBOUNCE <= now))
-            .map(|(u, _)| u.clone())
+            .filter(|(_, d)| d.running.is_none())
+            .filter_map(|(u, d)| d.changed_at.map(|t| (t, u.clone())))
+            .filter(|(t, _)| *t + DEBOUNCE <= now)
             .collect();
-        for uri in due {
-            self.check(&uri);
+        due.sort_by_key(|(t, _)| *t);
+        for (_, uri) in due {
+            if self.compiling >= MAX_COMPILES {
+                return;
+            }
+            self.start(&uri);
         }
     }
 
-    fn notification(&mut self, n: Notification) {
-        match n.method.as_str() {
-            "textDocument/didOpen" => {
-                let Ok(p) =
-                    serde_json::from_value::<lsp_types::DidOpenTextDocumentParams>(n.params)
-                else {
-                    return;
-                };
-                let doc = p.text_document;
-                self.docs.insert(
-                    doc.uri.clone(),
-                    Document {
-                        text: doc.text,
-                        version: doc.version,
-                        index: None,
-                        changed_at: None,
-                    },
-                );
-                self.check(&doc.uri);
-                self.recheck_others(&doc.uri);
-            }
-            "textDocument/didChange" => {
-                let Ok(p) =
-                    serde_json::from_value::<lsp_types::DidChangeTextDocumentParams>(n.params)
-                else {
-                    return;
-                };
-                // Full synchronization: the last change is the whole text.
-                if let (Some(doc), Some(change)) = (
-                    self.docs.get_mut(&p.text_document.uri),
-                    p.content_changes.into_iter().last(),
-                ) {
-                    doc.text = change.text;
-                    doc.version = p.text_document.version;
-                    doc.changed_at = Some(Instant::now());
-                }
-                // Shaders including this file see its new text too.
-                let now = Instant::now();
-                for d in self.docs.values_mut() {
-                    d.changed_at.get_or_insert(now);
-                }
-            }
-            "textDocument/didClose" => {
-                let Ok(p) =
-                    serde_json::from_value::<lsp_types::DidCloseTextDocumentParams>(n.params)
-                else {
-                    return;
-                };
-                let uri = p.text_document.uri;
-                self.docs.remove(&uri);
-                for file in self.published.remove(&uri).unwrap_or_default() {
-                    self.publish(file, Vec::new(), None);
-                }
-            }
-            _ => {}
-        }
-    }
-
-    /// Other open documents may include the one just opened.
-    fn recheck_others(&mut self, opened: &Uri) {
-        let now = Instant::now();
-        for (uri, d) in self.docs.iter_mut() {
-            if uri != opened {
-                d.changed_at.get_or_insert(now);
-            }
-        }
-    }
-
-    /// Compiles a document and publishes its diagnostics.
-    fn check(&mut self, uri: &Uri) {
-        let Some(doc) = self.docs.get(uri) else {
+    /// Starts analyzing `uri` on a thread of its own (or, for a document
+    /// too large to analyze, publishes why at once).
+    fn start(&mut self, uri: &Uri) {
+        let path = compile_path(uri);
+        let (mut opts, config_error) = self.compile_options(&path);
+        let open: HashMap<PathBuf, Arc<str>> = self
+            .docs
+            .iter()
+            .filter_map(|(u, d)| Some((PathBuf::from(uri_to_path(u)?), d.text.clone())))
+            .collect();
+        let Some(doc) = self.docs.get_mut(uri) else {
             return;
         };
-        let path = uri_to_path(uri).unwrap_or_else(|| uri.as_str().to_string());
-        let (opts, config_error) = self.compile_options(&path);
+        doc.changed_at = None;
+        if doc.text.len() > MAX_DOCUMENT_BYTES {
+            let message = format!(
+                "this document is {} bytes, more than the {MAX_DOCUMENT_BYTES} Salt analyzes (the compiler's limit on a source file)",
+                doc.text.len()
+            );
+            let version = doc.version;
+            let waiting = std::mem::take(&mut doc.waiting);
+            let d = lsp_types::Diagnostic {
+                range: Range::default(),
+                severity: Some(DiagnosticSeverity::ERROR),
+                source: Some("salt".into()),
+                message,
+                ..lsp_types::Diagnostic::default()
+            };
+            self.publish(uri.clone(), vec![d], Some(version));
+            for req in waiting {
+                self.answer(req);
+            }
+            return;
+        }
+        let cancel = Arc::new(AtomicBool::new(false));
+        doc.running = Some(cancel.clone());
+        opts.lower.stop = salt_compiler::stop::Stop {
+            deadline: Some(Instant::now() + ANALYSIS_TIME),
+            cancel: Some(cancel),
+        };
+        let (text, version, generation) = (doc.text.clone(), doc.version, doc.generation);
         let resolver = OverlayResolver {
             fs: FsResolver {
                 include_dirs: opts.include_dirs.clone(),
             },
-            open: self
-                .docs
-                .iter()
-                .filter_map(|(u, d)| Some((PathBuf::from(uri_to_path(u)?), d.text.as_str())))
-                .collect(),
+            open,
+            in_folder: uri_to_path(uri).is_some(),
         };
-        let analysis = analysis::analyze(&path, &doc.text, &opts, &resolver);
-        let version = doc.version;
+        let done = self.finished_tx.clone();
+        let uri = uri.clone();
+        self.compiling += 1;
+        std::thread::spawn(move || {
+            let analysis = analysis::analyze(&path, &text, &opts, &resolver);
+            let _ = done.send(Finished {
+                uri,
+                generation,
+                version,
+                analysis,
+                config_error,
+            });
+        });
+    }
 
+    /// An analysis ended: publish it unless the document changed since.
+    fn finished(&mut self, f: Finished) {
+        self.compiling -= 1;
+        let Some(doc) = self.docs.get_mut(&f.uri) else {
+            return;
+        };
+        doc.running = None;
+        if doc.generation != f.generation {
+            // Stale: the analysis of the new text is due.
+            return;
+        }
+        doc.reads = f
+            .analysis
+            .sources
+            .files()
+            .map(|id| f.analysis.sources.name(id))
+            .filter(|name| !name.starts_with('<'))
+            .map(PathBuf::from)
+            .collect();
+        let uri = f.uri;
         let mut by_file: HashMap<Uri, Vec<lsp_types::Diagnostic>> = HashMap::new();
         by_file.insert(uri.clone(), Vec::new());
-        if let Some(e) = config_error {
+        if let Some(e) = f.config_error {
             by_file
                 .entry(uri.clone())
                 .or_default()
@@ -288,26 +357,140 @@ impl Server<'_> {
                     ..lsp_types::Diagnostic::default()
                 });
         }
-        for d in &analysis.diagnostics {
-            let (file_uri, lsp) = to_lsp(&analysis, d, uri);
+        let mut lines: HashMap<salt_compiler::diag::FileId, LineIndex> = HashMap::new();
+        for d in &f.analysis.diagnostics {
+            let (file_uri, lsp) = to_lsp(&f.analysis, d, &uri, &mut lines);
             by_file.entry(file_uri).or_default().push(lsp);
         }
         let files: HashSet<Uri> = by_file.keys().cloned().collect();
-        for stale in self.published.get(uri).into_iter().flatten() {
+        for stale in self.published.get(&uri).into_iter().flatten() {
             if !files.contains(stale) {
                 by_file.entry(stale.clone()).or_default();
             }
         }
         for (file, diags) in by_file {
-            let v = (&file == uri).then_some(version);
+            let v = (file == uri).then_some(f.version);
             self.publish(file, diags, v);
         }
         self.published.insert(uri.clone(), files);
+        let doc = self.docs.get_mut(&uri).expect("checked above");
+        if f.analysis.parsed || doc.index.is_none() {
+            doc.index = Some(f.analysis);
+        }
+        for req in std::mem::take(&mut doc.waiting) {
+            self.answer(req);
+        }
+    }
 
-        let doc = self.docs.get_mut(uri).expect("checked above");
-        doc.changed_at = None;
-        if analysis.parsed || doc.index.is_none() {
-            doc.index = Some(analysis);
+    fn notification(&mut self, n: Notification) {
+        if self.phase == Phase::Starting {
+            // Before `initialize` notifications are dropped (but `exit`).
+            return;
+        }
+        match n.method.as_str() {
+            "textDocument/didOpen" => {
+                let Ok(p) =
+                    serde_json::from_value::<lsp_types::DidOpenTextDocumentParams>(n.params)
+                else {
+                    return;
+                };
+                let doc = p.text_document;
+                let now = Instant::now();
+                let mut d = Document {
+                    text: doc.text.into(),
+                    version: doc.version,
+                    index: None,
+                    changed_at: None,
+                    generation: 0,
+                    running: None,
+                    reads: HashSet::new(),
+                    waiting: Vec::new(),
+                };
+                // Analyzed at once, not after the debounce.
+                d.touch(now - DEBOUNCE);
+                self.docs.insert(doc.uri.clone(), d);
+                self.touch_readers(&doc.uri, now);
+            }
+            "textDocument/didChange" => {
+                let Ok(p) =
+                    serde_json::from_value::<lsp_types::DidChangeTextDocumentParams>(n.params)
+                else {
+                    return;
+                };
+                let uri = p.text_document.uri;
+                // Full synchronization: the last change is the whole text.
+                let (Some(doc), Some(change)) = (
+                    self.docs.get_mut(&uri),
+                    p.content_changes.into_iter().last(),
+                ) else {
+                    return;
+                };
+                doc.text = change.text.into();
+                doc.version = p.text_document.version;
+                let now = Instant::now();
+                doc.touch(now);
+                self.touch_readers(&uri, now);
+            }
+            "textDocument/didClose" => {
+                let Ok(p) =
+                    serde_json::from_value::<lsp_types::DidCloseTextDocumentParams>(n.params)
+                else {
+                    return;
+                };
+                let uri = p.text_document.uri;
+                if let Some(mut doc) = self.docs.remove(&uri) {
+                    if let Some(cancel) = &doc.running {
+                        cancel.store(true, Ordering::Relaxed);
+                    }
+                    for req in std::mem::take(&mut doc.waiting) {
+                        self.send(Message::Response(Response::new_ok(
+                            req.id,
+                            serde_json::Value::Null,
+                        )));
+                    }
+                }
+                for file in self.published.remove(&uri).unwrap_or_default() {
+                    self.publish(file, Vec::new(), None);
+                }
+                // Its includers read the file on disk again.
+                self.touch_readers(&uri, Instant::now());
+            }
+            "$/cancelRequest" => {
+                let Ok(p) = serde_json::from_value::<lsp_types::CancelParams>(n.params) else {
+                    return;
+                };
+                let id: RequestId = match p.id {
+                    lsp_types::NumberOrString::Number(n) => n.into(),
+                    lsp_types::NumberOrString::String(s) => s.into(),
+                };
+                let mut cancelled = Vec::new();
+                for doc in self.docs.values_mut() {
+                    doc.waiting.retain(|r| {
+                        let keep = r.id != id;
+                        if !keep {
+                            cancelled.push(r.id.clone());
+                        }
+                        keep
+                    });
+                }
+                for id in cancelled {
+                    self.reply_error(id, ErrorCode::RequestCanceled, "cancelled".into());
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The open documents whose last analysis read `uri`'s file are due
+    /// again (they include it).
+    fn touch_readers(&mut self, uri: &Uri, now: Instant) {
+        let Some(path) = uri_to_path(uri).map(PathBuf::from) else {
+            return;
+        };
+        for (u, d) in self.docs.iter_mut() {
+            if u != uri && d.reads.contains(&path) {
+                d.touch(now);
+            }
         }
     }
 
@@ -342,7 +525,77 @@ impl Server<'_> {
         )));
     }
 
+    /// Answers `initialize`.
+    fn initialize(&mut self, req: Request) {
+        let init: InitializeParams = serde_json::from_value(req.params).unwrap_or_default();
+        self.client = init
+            .initialization_options
+            .and_then(|o| serde_json::from_value::<ClientSettings>(o).ok())
+            .unwrap_or_default();
+        let capabilities = ServerCapabilities {
+            text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
+            hover_provider: Some(lsp_types::HoverProviderCapability::Simple(true)),
+            definition_provider: Some(OneOf::Left(true)),
+            document_symbol_provider: Some(OneOf::Left(true)),
+            completion_provider: Some(CompletionOptions {
+                trigger_characters: Some(vec!["\"".into()]),
+                ..CompletionOptions::default()
+            }),
+            ..ServerCapabilities::default()
+        };
+        let result = serde_json::json!({
+            "capabilities": capabilities,
+            "serverInfo": { "name": "salt", "version": env!("CARGO_PKG_VERSION") },
+        });
+        self.phase = Phase::Running;
+        self.send(Message::Response(Response::new_ok(req.id, result)));
+    }
+
+    /// A request, by where the session is: `initialize` first, nothing
+    /// after `shutdown`, and a request about a document whose analysis is
+    /// due waits for it.
     fn request(&mut self, req: Request) {
+        match (self.phase, req.method.as_str()) {
+            (Phase::Starting, "initialize") => self.initialize(req),
+            (Phase::Starting, _) => self.reply_error(
+                req.id,
+                ErrorCode::ServerNotInitialized,
+                "the first request must be `initialize`".into(),
+            ),
+            (Phase::ShuttingDown, method) => self.reply_error(
+                req.id,
+                ErrorCode::InvalidRequest,
+                format!("`{method}` after `shutdown`: the server is shutting down"),
+            ),
+            (Phase::Running, "initialize") => self.reply_error(
+                req.id,
+                ErrorCode::InvalidRequest,
+                "`initialize` was already answered".into(),
+            ),
+            (Phase::Running, "shutdown") => {
+                self.phase = Phase::ShuttingDown;
+                for doc in self.docs.values() {
+                    if let Some(cancel) = &doc.running {
+                        cancel.store(true, Ordering::Relaxed);
+                    }
+                }
+                self.send(Message::Response(Response::new_ok(
+                    req.id,
+                    serde_json::Value::Null,
+                )));
+            }
+            (Phase::Running, _) => {
+                let doc = document_of(&req).and_then(|u| self.docs.get_mut(&u));
+                match doc {
+                    Some(doc) if doc.busy() => doc.waiting.push(req),
+                    Some(_) | None => self.answer(req),
+                }
+            }
+        }
+    }
+
+    /// Answers a request from the documents' last analyses.
+    fn answer(&mut self, req: Request) {
         let id = req.id.clone();
         let result = match req.method.as_str() {
             "textDocument/hover" => {
@@ -409,9 +662,6 @@ impl Server<'_> {
             }
         };
         let uri = p.text_document.uri;
-        if self.docs.get(&uri).is_some_and(|d| d.changed_at.is_some()) {
-            self.check(&uri);
-        }
         let Some(doc) = self.docs.get(&uri) else {
             return Ok(serde_json::Value::Null);
         };
@@ -448,6 +698,8 @@ impl Server<'_> {
                 .include_dirs,
         };
         if let Some(target) = analysis::include_target(&doc.text, off, dir, &resolver) {
+            // A file URI names an absolute path; a header found relative to
+            // the server's folder (a relative -I) is made absolute.
             let target = Path::new(&target)
                 .canonicalize()
                 .map(|p| p.display().to_string())
@@ -513,9 +765,6 @@ impl Server<'_> {
     }
 
     fn symbols(&mut self, uri: &Uri) -> serde_json::Value {
-        if self.docs.get(uri).is_some_and(|d| d.changed_at.is_some()) {
-            self.check(uri);
-        }
         let Some(index) = self.docs.get(uri).and_then(|d| d.index.as_ref()) else {
             return serde_json::Value::Null;
         };
@@ -568,7 +817,12 @@ fn location(index: &Analysis, file: &str, span: Span) -> Option<Location> {
 /// A compiler diagnostic as the protocol has it, and the document it
 /// belongs to: its own file, or `doc` (at the start) for a diagnostic in a
 /// file that has no path (the embedded stdlib).
-fn to_lsp(index: &Analysis, d: &Diagnostic, doc: &Uri) -> (Uri, lsp_types::Diagnostic) {
+fn to_lsp(
+    index: &Analysis,
+    d: &Diagnostic,
+    doc: &Uri,
+    lines: &mut HashMap<salt_compiler::diag::FileId, LineIndex>,
+) -> (Uri, lsp_types::Diagnostic) {
     let name = index.sources.name(d.span.file);
     let real = !name.starts_with('<');
     let file_uri = if real {
@@ -578,7 +832,10 @@ fn to_lsp(index: &Analysis, d: &Diagnostic, doc: &Uri) -> (Uri, lsp_types::Diagn
     };
     let text = index.sources.text(d.span.file);
     let r = if real {
-        range(text, d.span.start as usize, d.span.end as usize)
+        let at = lines
+            .entry(d.span.file)
+            .or_insert_with(|| LineIndex::new(text));
+        at.range(text, d.span.start as usize, d.span.end as usize)
     } else {
         Range::new(Position::new(0, 0), Position::new(0, 0))
     };
@@ -619,4 +876,10 @@ fn to_lsp(index: &Analysis, d: &Diagnostic, doc: &Uri) -> (Uri, lsp_types::Diagn
             ..lsp_types::Diagnostic::default()
         },
     )
+}
+
+/// The document a request is about, where its parameters name one.
+fn document_of(req: &Request) -> Option<Uri> {
+    let uri = req.params.get("textDocument")?.get("uri")?;
+    serde_json::from_value(uri.clone()).ok()
 }

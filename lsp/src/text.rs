@@ -37,6 +37,41 @@ pub fn offset(text: &str, pos: Position) -> usize {
     line_end
 }
 
+/// Where the lines of a text start, so many positions in it cost a
+/// binary search each rather than a count from the start (a document's
+/// diagnostics would otherwise cost their number times its length).
+pub struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub fn new(text: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        LineIndex { starts }
+    }
+
+    /// [`position`] of byte `offset` in `text` (the text indexed).
+    pub fn position(&self, text: &str, offset: usize) -> Position {
+        let offset = floor_char_boundary(text, offset.min(text.len()));
+        let line = self.starts.partition_point(|s| *s <= offset) - 1;
+        let start = self.starts[line];
+        let character = text[start..offset].encode_utf16().count() as u32;
+        Position {
+            line: line as u32,
+            character,
+        }
+    }
+
+    /// [`range`] of `start..end` in `text` (the text indexed).
+    pub fn range(&self, text: &str, start: usize, end: usize) -> Range {
+        Range {
+            start: self.position(text, start),
+            end: self.position(text, end.max(start)),
+        }
+    }
+}
+
 pub fn range(text: &str, start: usize, end: usize) -> Range {
     Range {
         start: position(text, start),
@@ -76,8 +111,12 @@ pub fn uri_to_path(uri: &Uri) -> Option<String> {
     String::from_utf8(out).ok()
 }
 
-/// The `file://` URI of an absolute path.
+/// The `file://` URI of an absolute path (`None` for a relative one,
+/// which no file URI can name).
 pub fn path_to_uri(path: &str) -> Option<Uri> {
+    if !path.starts_with('/') {
+        return None;
+    }
     let mut s = String::from("file://");
     for b in path.bytes() {
         if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
@@ -104,6 +143,12 @@ mod tests {
         for at in [0, x, y, text.len()] {
             assert_eq!(offset(text, position(text, at)), at);
         }
+        let index = LineIndex::new(text);
+        for at in 0..=text.len() {
+            if text.is_char_boundary(at) {
+                assert_eq!(index.position(text, at), position(text, at), "{at}");
+            }
+        }
         // Past the end of a line: the line's end.
         assert_eq!(offset(text, Position::new(0, 40)), 1);
         assert_eq!(offset(text, Position::new(9, 0)), text.len());
@@ -116,5 +161,9 @@ mod tests {
         assert_eq!(uri.as_str(), "file:///tmp/my%20shaders/w%C3%B6od.sl");
         assert_eq!(uri_to_path(&uri).unwrap(), p);
         assert!(uri_to_path(&Uri::from_str("untitled:Untitled-1").unwrap()).is_none());
+        assert!(
+            path_to_uri("inc/h.h").is_none(),
+            "a relative path has no file URI"
+        );
     }
 }

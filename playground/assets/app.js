@@ -38,7 +38,13 @@ let timer = null;
 let generation = 0;
 
 async function post(path, body) {
-  return fetch(path, { method: "POST", body: JSON.stringify(body) });
+  // The server takes JSON only (a page of another site cannot send it
+  // without the browser asking first, which the server never allows).
+  return fetch(path, {
+    method: "POST",
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify(body),
+  });
 }
 
 function request() {

@@ -4,7 +4,10 @@
 //! rendered on the CPU, the data the page needs to shade on WebGPU itself,
 //! or a pixel's trace. Every answer is bounded: source size and nesting by
 //! the compiler's limits, image size by [`MAX_SIDE`], loops by the
-//! interpreter's budget, time by the server ([`crate::Limits`]).
+//! interpreter's budget, a trace by [`MAX_TRACE_EVENTS`], time (compiling
+//! and shading) and memory by the server ([`crate::Limits`]). Texture
+//! lookups read no file: the playground's shaders see black textures,
+//! with a warning.
 
 use salt_compiler::ast::{ExprKind, Item, UnOp};
 use salt_compiler::diag::{Diagnostic, Severity, SourceMap};
@@ -16,6 +19,7 @@ use salt_compiler::{Compilation, CompileOptions};
 use salt_runtime::interp::RunOptions;
 use salt_runtime::render;
 use salt_runtime::scene::{Primitive, Scene};
+use salt_runtime::texture::TextureCache;
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -26,6 +30,9 @@ pub const MAX_SIDE: usize = 512;
 pub const LOOP_BUDGET: u32 = 1_000_000;
 /// The name the user's source has in diagnostics.
 pub const SOURCE_NAME: &str = "playground.sl";
+/// The most events a debug trace holds (a trace past it ends with a
+/// `truncated` event): about 10 MB of JSON.
+pub const MAX_TRACE_EVENTS: usize = 100_000;
 
 /// A request the page sends: the source, parameter values, the image.
 pub struct Job {
@@ -33,8 +40,11 @@ pub struct Job {
     pub params: Vec<(String, ParamValue)>,
     pub width: usize,
     pub height: usize,
-    /// When shading must stop ([`RunOptions::deadline`]).
+    /// When compiling and shading must stop ([`RunOptions::deadline`]).
     pub deadline: Option<std::time::Instant>,
+    /// The most working memory shading may take ([`RunOptions::max_memory`];
+    /// `None`: the runtime's default).
+    pub memory: Option<usize>,
 }
 
 /// An answer: a status code, a content type and the body.
@@ -80,21 +90,30 @@ impl Job {
                     }),
             }
         };
+        let map = match &v["params"] {
+            Value::Null => &serde_json::Map::new(),
+            Value::Object(map) => map,
+            _ => return Err("\"params\" must be an object of {name: value}".into()),
+        };
         let mut params = Vec::new();
-        if let Some(map) = v["params"].as_object() {
-            for (name, value) in map {
-                let p = match value {
-                    Value::Number(n) => ParamValue::Float(n.as_f64().unwrap_or(0.0)),
-                    Value::String(s) => ParamValue::Str(s.clone()),
-                    Value::Array(a) if a.len() == 3 => ParamValue::Triple([
-                        a[0].as_f64().unwrap_or(0.0),
-                        a[1].as_f64().unwrap_or(0.0),
-                        a[2].as_f64().unwrap_or(0.0),
-                    ]),
-                    _ => return Err(format!("parameter `{name}`: a number, string or [r, g, b]")),
-                };
-                params.push((name.clone(), p));
-            }
+        for (name, value) in map {
+            let wrong =
+                || format!("parameter `{name}`: a number, a string or [r, g, b] of numbers");
+            let p = match value {
+                Value::Number(n) => ParamValue::Float(n.as_f64().ok_or_else(wrong)?),
+                Value::String(s) => ParamValue::Str(s.clone()),
+                Value::Array(a) if a.len() == 3 => {
+                    let mut t = [0.0; 3];
+                    for (slot, x) in t.iter_mut().zip(a) {
+                        *slot = x.as_f64().ok_or_else(wrong)?;
+                    }
+                    ParamValue::Triple(t)
+                }
+                Value::Array(_) | Value::Null | Value::Bool(_) | Value::Object(_) => {
+                    return Err(wrong())
+                }
+            };
+            params.push((name.clone(), p));
         }
         Ok(Job {
             source,
@@ -102,6 +121,7 @@ impl Job {
             width: side("width")?,
             height: side("height")?,
             deadline: None,
+            memory: None,
         })
     }
 
@@ -116,6 +136,7 @@ impl Job {
         opts.lower.opt_level = level;
         opts.lower.params = self.params.clone();
         opts.lower.queries = SceneQueries::default_scene(self.width, self.height);
+        opts.lower.stop.deadline = self.deadline;
         salt_compiler::compile_with(SOURCE_NAME, &self.source, &opts, &StdlibOnly)
     }
 }
@@ -241,11 +262,21 @@ fn on_sphere(
     Ok((c, scene, pts))
 }
 
+/// The service's textures: none (it reads no file of the machine it runs
+/// on, as its `#include` reads only Salt's own headers).
+fn textures() -> TextureCache {
+    TextureCache::no_files("the playground reads no image files")
+}
+
 fn run_options(job: &Job) -> RunOptions {
+    let defaults = RunOptions::default();
     RunOptions {
         max_loop_iterations: LOOP_BUDGET as u64,
         deadline: job.deadline,
-        ..RunOptions::default()
+        max_memory: job.memory.unwrap_or(defaults.max_memory),
+        max_trace_events: MAX_TRACE_EVENTS,
+        textures: textures(),
+        ..defaults
     }
 }
 
@@ -256,13 +287,19 @@ fn run_failed(e: &salt_runtime::interp::RunError) -> Reply {
             503,
             "the shader took longer than the playground's limit per request",
         ),
+        salt_runtime::interp::RunError::Memory { .. } => Reply::error(413, e.to_string()),
         other => Reply::error(422, format!("the shader failed: {other}")),
     }
 }
 
 /// Diagnostics and sliders for the editor.
 pub fn compile(job: &Job) -> Reply {
-    let c = job.compile();
+    let mut c = job.compile();
+    if let Some(shader) = &c.shader {
+        for w in textures().warnings(&shader.kernel) {
+            c.diagnostics.push(w);
+        }
+    }
     let kind = c.shader.as_ref().map(|s| s.kind.name());
     Reply::json(
         200,
@@ -421,6 +458,7 @@ mod tests {
             width: 16,
             height: 16,
             deadline: None,
+            memory: None,
         }
     }
 

@@ -182,6 +182,10 @@ pub fn format_text(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[Str
                 ),
             ),
             TraceEvent::Print(text) => (Span::default(), format!("printf: {text}")),
+            TraceEvent::Truncated { limit } => (
+                Span::default(),
+                format!("... the trace stops here, after {limit} events"),
+            ),
         };
         let loc = if located(sources, line.0) {
             sources.location(line.0)
@@ -243,6 +247,7 @@ pub fn to_json(t: &PixelTrace, k: &Kernel, sources: &SourceMap, watch: &[String]
                 v
             }
             TraceEvent::Print(text) => json!({"kind": "printf", "text": text}),
+            TraceEvent::Truncated { limit } => json!({"kind": "truncated", "limit": limit}),
         };
         if let Some(o) = v.as_object_mut() {
             o.retain(|_, x| !x.is_null());

@@ -51,6 +51,12 @@ pub enum TextureError {
     NotFound(String),
     /// A RIB scene's texture named by an absolute path or one with `..`.
     Outside(String),
+    /// A cache that reads no files ([`TextureCache::no_files`]) was asked
+    /// for one; the reason is the cache's.
+    Refused {
+        name: String,
+        reason: &'static str,
+    },
     Unreadable {
         name: String,
         reason: String,
@@ -63,6 +69,9 @@ impl std::fmt::Display for TextureError {
             TextureError::NotFound(n) => write!(f, "texture file `{n}` not found"),
             TextureError::Outside(n) => {
                 write!(f, "texture file `{n}` is outside the scene's folder")
+            }
+            TextureError::Refused { name, reason } => {
+                write!(f, "texture file `{name}` is not read: {reason}")
             }
             TextureError::Unreadable { name, reason } => {
                 write!(f, "cannot read texture `{name}`: {reason}")
@@ -94,6 +103,8 @@ pub struct TextureCache {
     dirs: Vec<PathBuf>,
     /// Only names that stay under the search directories are read.
     confined: bool,
+    /// No name is read, for this reason (a service's cache).
+    refused: Option<&'static str>,
     loaded: Arc<Mutex<HashMap<String, Entry>>>,
 }
 
@@ -103,7 +114,18 @@ impl TextureCache {
         TextureCache {
             dirs,
             confined: false,
+            refused: None,
             loaded: Arc::default(),
+        }
+    }
+
+    /// A cache that reads no file at all (every lookup reads 0, with the
+    /// warning `reason`): a service's, which must not show the files of
+    /// the machine it runs on.
+    pub fn no_files(reason: &'static str) -> TextureCache {
+        TextureCache {
+            refused: Some(reason),
+            ..TextureCache::new(Vec::new())
         }
     }
 
@@ -171,6 +193,12 @@ impl TextureCache {
     /// The file a texture name stands for: the name itself (unless
     /// confined), then under each search directory.
     fn locate(&self, name: &str) -> Result<PathBuf, TextureError> {
+        if let Some(reason) = self.refused {
+            return Err(TextureError::Refused {
+                name: name.to_string(),
+                reason,
+            });
+        }
         let mut candidates = Vec::new();
         if self.confined {
             if !crate::rib::stays_inside(name) {

@@ -1,5 +1,7 @@
 //! Helpers shared by the integration suites in `tests/tests`.
 
+pub mod generate;
+
 use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::CompileOptions;
 use salt_runtime::gpu::{gpu_required, Gpu, GpuError};
@@ -19,6 +21,30 @@ pub fn gpu() -> Option<&'static Gpu> {
             None
         }
     }
+}
+
+/// `k` (emitted as `m`) on the GPU at points `0..n` of `src` (point ids
+/// `0..n`), with loop budget `budget`: its outputs, or the GPU's error
+/// (inputs that cannot be packed are `Unsupported`).
+pub fn run_on_gpu(
+    g: &Gpu,
+    k: &salt_compiler::ir::Kernel,
+    m: &salt_compiler::backend::wgsl::GpuModule,
+    src: &dyn salt_runtime::kernel::Source,
+    n: usize,
+    budget: u32,
+) -> Result<Vec<f32>, GpuError> {
+    let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, src, n)
+        .map_err(|e| GpuError::Unsupported(format!("cannot pack the inputs: {e}")))?;
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let batch = salt_runtime::gpu::GpuBatch {
+        n,
+        inputs: &inputs,
+        uniforms: &uniforms,
+        point_ids: &ids,
+        textures: None,
+    };
+    g.run(k, m, &batch, budget)
 }
 
 /// The bits every backend and level must reproduce of an `f32`: its own,

@@ -304,16 +304,7 @@ fn nested_loops_share_one_iteration_budget() {
     }
     if let Some(g) = salt_tests::gpu() {
         let m = salt_compiler::backend::wgsl::emit(k).unwrap();
-        let (inputs, uniforms) = salt_runtime::kernel::pack(k, &m.layout, &pts, 4).unwrap();
-        let ids = [0, 1, 2, 3];
-        let batch = salt_runtime::gpu::GpuBatch {
-            n: 4,
-            inputs: &inputs,
-            uniforms: &uniforms,
-            point_ids: &ids,
-            textures: None,
-        };
-        let r = g.run(k, &m, &batch, 1000);
+        let r = salt_tests::run_on_gpu(g, k, &m, &pts, 4, 1000);
         assert!(
             matches!(
                 r,
@@ -536,5 +527,267 @@ fn a_resizable_array_past_its_capacity_is_an_error_at_the_push() {
         assert_eq!(out.triple("Ci", 0), Some([want; 3]));
         let e = run(&past, &pts, Backend::Gpu(g)).unwrap_err();
         assert!(e.to_string().contains(&message), "{e}");
+    }
+}
+
+/// The source position of a compilation's first error (line, column).
+fn first_error_at(c: &salt_compiler::Compilation) -> (usize, usize) {
+    let d = c
+        .diagnostics
+        .list
+        .iter()
+        .find(|d| d.severity == salt_compiler::diag::Severity::Error)
+        .expect("an error");
+    c.sources.line_col(d.span)
+}
+
+#[test]
+fn format_fields_past_100_characters_are_errors_at_the_format_string() {
+    let max = salt_compiler::format::MAX_FIELD;
+    for call in ["format", "printf"] {
+        let src = |spec: &str| {
+            let value = if call == "format" {
+                format!("string q = format(\"{spec}\", 1);")
+            } else {
+                format!("printf(\"{spec}\", 1);")
+            };
+            format!("surface s() {{\n  {value}\n  Ci = 1;\n}}\n")
+        };
+        let c = compile("t.sl", &src(&format!("%.{max}f")));
+        assert!(c.ok(), "{call} at the limit: {}", c.render_diagnostics());
+        for past in [
+            format!("%.{}f", max + 1),
+            format!("%{}d", max + 1),
+            "%.65536f".into(),
+            "%.2147483647f".into(),
+            "%.99999999999999999999999999g".into(),
+        ] {
+            let c = quickly(|| compile("t.sl", &src(&past)));
+            let e = first_error(&c);
+            assert!(
+                e.contains(&past) && e.contains("more than 100 characters"),
+                "{e}"
+            );
+            let col = src(&past).lines().nth(1).unwrap().find('"').unwrap() + 1;
+            assert_eq!(first_error_at(&c), (2, col), "{call} {past}");
+        }
+    }
+}
+
+#[test]
+fn nested_constant_loops_unroll_within_a_bounded_attempt() {
+    let nest = |depth: usize| {
+        let names: Vec<String> = (0..depth).map(|k| format!("i{k}")).collect();
+        let mut src = format!("surface s() {{\n  float x = 0, {};\n", names.join(", "));
+        for n in &names {
+            src.push_str(&format!("  for ({n} = 0; {n} < 16; {n} += 1)\n"));
+        }
+        src.push_str("    x += 1;\n  Ci = x;\n}\n");
+        src
+    };
+    // Loops that multiply out to 16^8 copies: each attempt to unroll stops
+    // at its work bound, and the kernel keeps the loops that did not pay.
+    for depth in [6, 8, 12] {
+        let c = quickly(|| compile("nest.sl", &nest(depth)));
+        assert!(c.ok(), "{}", c.render_diagnostics());
+        let k = &c.shader.as_ref().unwrap().kernel;
+        assert!(
+            k.exprs().len() < 100_000,
+            "{depth} deep: {} expressions",
+            k.exprs().len()
+        );
+    }
+    // Unrolled or not, the value is the loops': 16^4 on every backend.
+    use salt_runtime::api::{run, Backend, Points};
+    let shader =
+        salt_compiler::CompiledShader::compile("nest.sl", &nest(4), &CompileOptions::default())
+            .unwrap();
+    for backend in [Backend::Interpreter, Backend::Cpu] {
+        let out = run(&shader, &Points::new(4), backend).unwrap();
+        assert_eq!(out.triple("Ci", 0), Some([65_536.0; 3]));
+    }
+}
+
+#[test]
+fn many_functions_cost_linear_time() {
+    // 32,000 functions took over two minutes when each call copied the
+    // table of every function.
+    let mut src = String::new();
+    for i in 0..32_000 {
+        src.push_str(&format!(
+            "float f{i}(float x) {{ extern vector I; return x + xcomp(I); }}\n"
+        ));
+    }
+    src.push_str("surface s() { Ci = f31999(1); }\n");
+    let c = quickly(|| compile("many.sl", &src));
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    // Each one an error: the same, with 32,000 diagnostics counted.
+    let broken = src.replace("extern vector I; ", "");
+    let c = quickly(|| compile("many.sl", &broken));
+    assert_eq!(c.diagnostics.error_count(), 32_000);
+}
+
+#[test]
+fn a_compilation_stops_at_its_deadline_or_when_cancelled() {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let src =
+        "surface s() { float i, x = 0; for (i = 0; i < 8; i += 1) x += noise(P * i); Ci = x; }";
+    let mut opts = CompileOptions::default();
+    opts.lower.stop = salt_compiler::stop::Stop::at(Instant::now());
+    let c = compile_source("t.sl", src, &opts);
+    assert!(!c.ok());
+    assert_eq!(
+        first_error(&c),
+        "compilation stopped: it took longer than its time limit"
+    );
+    assert_eq!(first_error_at(&c), (1, 9), "at the shader's name");
+    let cancel = Arc::new(AtomicBool::new(true));
+    opts.lower.stop = salt_compiler::stop::Stop {
+        deadline: None,
+        cancel: Some(cancel.clone()),
+    };
+    let c = compile_source("t.sl", src, &opts);
+    assert_eq!(first_error(&c), "compilation cancelled");
+    cancel.store(false, std::sync::atomic::Ordering::Relaxed);
+    assert!(compile_source("t.sl", src, &opts).ok());
+}
+
+#[test]
+fn a_flat_chain_of_one_operator_is_not_nesting() {
+    use salt_runtime::api::{run, Backend, Points};
+    let limit = salt_compiler::parse::MAX_DEPTH as usize;
+    // Generated code writes long sums: 100,000 terms, of one operator and
+    // of several, compile and run.
+    for (terms, op) in [(limit + 1, "+"), (100_000, "+"), (20_000, " * 1 + ")] {
+        let src = format!("surface s() {{ Ci = {}; }}\n", vec!["1"; terms].join(op));
+        let shader = quickly(|| {
+            salt_compiler::CompiledShader::compile("sum.sl", &src, &CompileOptions::default())
+        })
+        .unwrap_or_else(|e| panic!("{terms} terms: {e}"));
+        for backend in [Backend::Interpreter, Backend::Cpu] {
+            let out = run(&shader, &Points::new(4), backend).unwrap();
+            assert_eq!(
+                out.triple("Ci", 0),
+                Some([terms as f32; 3]),
+                "{terms} terms"
+            );
+        }
+    }
+    // A chain in the other direction is nesting, as before.
+    let right = format!(
+        "surface s() {{ Ci = {}1{}; }}\n",
+        "1 + (".repeat(limit + 1),
+        ")".repeat(limit + 1)
+    );
+    let c = quickly(|| compile("t.sl", &right));
+    assert_eq!(first_error(&c), "expression nested too deeply");
+}
+
+#[test]
+fn working_memory_and_traces_are_bounded_before_they_grow() {
+    use salt_runtime::api::Points;
+    use salt_runtime::interp::{RunError, RunOptions};
+    let src = "surface s() { color a[65536]; color b[65536]; a[3] = 1; b[4] = a[3]; Ci = b[4]; }";
+    let k = salt_compiler::CompiledShader::compile("big.sl", src, &CompileOptions::default())
+        .unwrap()
+        .ir()
+        .clone();
+    let needed = salt_runtime::interp::working_memory::<f32>(&k, 64);
+    let pts = Points::new(64);
+    let at = |limit: usize| RunOptions {
+        max_memory: limit,
+        ..RunOptions::default()
+    };
+    let r = salt_runtime::kernel::run_batched::<f32>(&k, 64, &pts, &|i| i as u32, &at(needed - 1));
+    assert!(
+        matches!(r, Err(RunError::Memory { limit, .. }) if limit == needed - 1),
+        "one byte short"
+    );
+    let r = salt_runtime::kernel::run_batched::<f32>(&k, 64, &pts, &|i| i as u32, &at(needed));
+    let ci = r.expect("at the limit").output(0, 3)[0];
+    assert_eq!(ci, 1.0);
+    // A trace stops at its event limit, with a last event that says so.
+    let long = "surface s() { float i, x = 0; for (i = 0; i < 100000; i += 1) x += 1; Ci = x; }";
+    let k = salt_compiler::CompiledShader::compile("long.sl", long, &CompileOptions::default())
+        .unwrap()
+        .ir()
+        .clone();
+    let batch = salt_runtime::interp::Batch::<f32> {
+        n: 1,
+        inputs: salt_runtime::kernel::bind_all(&k, &Points::new(1), 0..1).unwrap(),
+        point_ids: vec![0],
+    };
+    let opts = RunOptions {
+        trace: true,
+        max_trace_events: 1000,
+        ..RunOptions::default()
+    };
+    let r = salt_runtime::interp::run(&k, &batch, &opts).unwrap();
+    assert_eq!(r.trace.len(), 1001);
+    assert_eq!(
+        r.trace.last(),
+        Some(&salt_runtime::interp::TraceEvent::Truncated { limit: 1000 })
+    );
+}
+
+#[test]
+fn the_kernel_size_limit_holds_at_every_statement() {
+    // Each `color a[65536]` is zeroed element by element: seven fit in
+    // 500,000 operations, the eighth is an error at its declaration.
+    let arrays = |n: usize| {
+        let mut src = String::from("surface s() {\n");
+        for k in 0..n {
+            src.push_str(&format!("    color a{k}[65536];\n"));
+        }
+        src.push_str("    Ci = a0[1];\n}\n");
+        src
+    };
+    let c = quickly(|| compile("a.sl", &arrays(7)));
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let c = quickly(|| compile("a.sl", &arrays(150)));
+    assert_eq!(
+        first_error(&c),
+        "the shader grows past 500000 operations here"
+    );
+    assert_eq!(first_error_at(&c), (9, 5), "at the eighth declaration");
+    assert_eq!(c.diagnostics.error_count(), 1, "reported once");
+}
+
+#[test]
+fn large_local_arrays_run_in_a_small_stack_on_every_cpu_engine() {
+    use salt_runtime::api::Points;
+    use salt_runtime::interp::{Engine, RunOptions};
+    // 65,536 points four lanes wide are 3 MiB: more than a thread's stack
+    // (the CPU backend keeps arrays in its frame), so the interpreter runs
+    // it; 2,048 fit, and the CPU backend runs them, alike.
+    for n in [2048, 65_536] {
+        let src = format!(
+            "surface s() {{ point a[{n}]; float i = floor(s * 3); a[i] = P; Ci = color a[i] + color a[{n} - 1]; }}"
+        );
+        let k = salt_compiler::CompiledShader::compile("a.sl", &src, &CompileOptions::default())
+            .unwrap()
+            .ir()
+            .clone();
+        assert_eq!(salt_runtime::cpu::fits_stack(&k), n == 2048);
+        let out = std::thread::Builder::new()
+            .stack_size(2 << 20)
+            .spawn(move || {
+                let pts = Points::new(8);
+                let run = |engine| {
+                    let opts = RunOptions {
+                        engine,
+                        ..RunOptions::default()
+                    };
+                    salt_runtime::kernel::run_batched::<f32>(&k, 8, &pts, &|i| i as u32, &opts)
+                        .unwrap()
+                        .values
+                };
+                (run(Engine::Interpreter), run(Engine::Native))
+            })
+            .unwrap()
+            .join()
+            .expect("no stack overflow");
+        assert_eq!(out.0, out.1, "{n}");
     }
 }

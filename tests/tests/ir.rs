@@ -211,7 +211,8 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
     use salt_compiler::ir::opt::{optimize, OptLevel};
     let rewrites = text.lines().find_map(|l| l.strip_prefix("; rewrites:"))?;
     let mut o = k.clone();
-    let report = optimize(&mut o, OptLevel::O2).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let report = optimize(&mut o, OptLevel::O2, &Default::default())
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
     for want in rewrites.split(';').map(str::trim).filter(|w| !w.is_empty()) {
         // `REASON xN`: exactly N such rewrites; `REASON`: at least one.
         let (want, times) = match want.rsplit_once(" x").map(|(r, n)| (r, n.parse::<usize>())) {

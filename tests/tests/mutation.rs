@@ -9,8 +9,17 @@
 //! from its number (`SALT_FUZZ_FIRST=N SALT_FUZZ_CASES=1`). A crash found
 //! here becomes a committed regression case in `tests/regressions/`,
 //! which every run checks first.
+//!
+//! A second fuzzer generates programs from the grammar
+//! ([`salt_tests::generate`]) and runs each through `check`, the WGSL
+//! writer, the interpreter and the CPU backend (which must agree bit for
+//! bit), the GPU for one case in [`GPU_EVERY`], and the services' request
+//! handlers (the playground's compile, render and debug; the language
+//! server's analysis): `SALT_GEN_CASES` (default 1,500),
+//! `SALT_GEN_FIRST=N SALT_GEN_CASES=1` replays case N.
 
 use salt_compiler::{compile_source, CompileOptions};
+use salt_tests::generate::Rng;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -50,24 +59,6 @@ fn corpus() -> Vec<(PathBuf, String)> {
             (p, text)
         })
         .collect()
-}
-
-/// SplitMix64: a tiny deterministic generator, so that every case is
-/// reproducible from its number alone (the test needs no `rand`).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
 }
 
 const SHADER_TOKENS: &[&str] = &[
@@ -414,7 +405,18 @@ fn mutated_inputs_never_panic_or_stall() {
         let rib = path.extension().is_some_and(|x| x == "rib");
         let mutated = mutate(text, rib, &mut rng);
         match run_caught(path, &mutated) {
-            Ok(timings) => record(timings, format!("case {case}")),
+            Ok(timings) => {
+                // A slow case is kept for replay, as a crash is.
+                if timings.iter().any(|t| t.elapsed.as_secs() >= 10) {
+                    let saved = std::env::temp_dir().join(format!(
+                        "salt-fuzz-slow-{case}.{}",
+                        if rib { "rib" } else { "sl" }
+                    ));
+                    std::fs::write(&saved, &mutated).ok();
+                    println!("case {case} is slow: {}", saved.display());
+                }
+                record(timings, format!("case {case}"))
+            }
             Err(()) => {
                 let saved = std::env::temp_dir().join(format!(
                     "salt-fuzz-{case}.{}",
@@ -446,4 +448,157 @@ fn mutated_inputs_never_panic_or_stall() {
     for (verb, elapsed, case, _) in &slowest {
         assert!(elapsed.as_secs() < 10, "{case} took {elapsed:?} to {verb}");
     }
+}
+
+/// One generated case in this many also runs on the GPU (each is a
+/// pipeline to compile; the differential suite covers the GPU's values).
+const GPU_EVERY: u64 = 50;
+
+/// The playground's and the language server's handlers on `src`.
+fn services(src: &str) {
+    let job = salt_playground::service::Job {
+        source: src.to_string(),
+        params: Vec::new(),
+        width: 6,
+        height: 6,
+        deadline: Some(Instant::now() + Duration::from_secs(10)),
+        memory: Some(256 << 20),
+    };
+    let _ = salt_playground::service::compile(&job);
+    let _ = salt_playground::service::render_png(&job);
+    let _ = salt_playground::service::debug(&job, 3, 3);
+    let _ = salt_lsp::analysis::analyze(
+        "gen.sl",
+        src,
+        &CompileOptions::default(),
+        &salt_compiler::preprocess::FsResolver {
+            include_dirs: Vec::new(),
+        },
+    );
+}
+
+/// How far a generated program got.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Reached {
+    /// Diagnosed (an error, as designed for some programs).
+    Diagnosed,
+    /// Compiled, and ran (or failed alike) on every CPU engine.
+    Ran,
+}
+
+/// One generated case in this many also goes through the services'
+/// request handlers.
+const SERVICES_EVERY: u64 = 3;
+
+/// Runs one generated program everywhere it can go; `Err` is a
+/// disagreement between backends, or a well-typed program refused.
+fn run_generated(seed: u64, program: &salt_tests::generate::Program) -> Result<Reached, String> {
+    use salt_runtime::interp::{Engine, RunOptions};
+    let src = program.source.as_str();
+    let c = compile_source("gen.sl", src, &CompileOptions::default());
+    if seed.is_multiple_of(SERVICES_EVERY) {
+        services(src);
+    }
+    let Some(shader) = c.shader.as_ref().filter(|_| c.ok()) else {
+        if !program.hostile {
+            return Err(format!(
+                "a well-typed program was refused:\n{}",
+                c.render_diagnostics()
+            ));
+        }
+        return Ok(Reached::Diagnosed);
+    };
+    let k = &shader.kernel;
+    let wgsl = salt_compiler::backend::wgsl::emit(k);
+    let pts = salt_runtime::api::Points::new(4);
+    let run = |engine| {
+        let opts = RunOptions {
+            engine,
+            max_loop_iterations: 10_000,
+            ..RunOptions::default()
+        };
+        salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts)
+    };
+    match (run(Engine::Interpreter), run(Engine::Native)) {
+        (Ok(a), Ok(b)) => {
+            let bits = |v: &[f32]| {
+                v.iter()
+                    .map(|x| salt_tests::value_bits(*x))
+                    .collect::<Vec<_>>()
+            };
+            if bits(&a.values) != bits(&b.values) {
+                return Err(format!(
+                    "the CPU backend and the interpreter disagree: {:?} vs {:?}",
+                    &b.values[..b.values.len().min(12)],
+                    &a.values[..a.values.len().min(12)]
+                ));
+            }
+        }
+        (Err(_), Err(_)) => {}
+        (a, b) => {
+            return Err(format!(
+                "one engine failed: interpreter {:?}, CPU backend {:?}",
+                a.err(),
+                b.err()
+            ))
+        }
+    }
+    if seed.is_multiple_of(GPU_EVERY) {
+        if let (Some(g), Ok(m)) = (salt_tests::gpu(), wgsl) {
+            // Any failure is the GPU's to report; only a panic would fail.
+            let _ = salt_tests::run_on_gpu(g, k, &m, &pts, 4, 10_000);
+        }
+    }
+    Ok(Reached::Ran)
+}
+
+#[test]
+fn generated_programs_never_panic_stall_or_disagree() {
+    let cases = env_number("SALT_GEN_CASES", 1_500);
+    let first = env_number("SALT_GEN_FIRST", 0);
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let started = Instant::now();
+    let mut failures = Vec::new();
+    let mut ran = 0;
+    let mut slowest = (Duration::ZERO, 0);
+    for seed in first..first + cases {
+        let program = salt_tests::generate::program(seed);
+        let src = &program.source;
+        let t = Instant::now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| run_generated(seed, &program)));
+        if t.elapsed() > slowest.0 {
+            slowest = (t.elapsed(), seed);
+        }
+        let save = |why: &str| {
+            let saved = std::env::temp_dir().join(format!("salt-gen-{seed}.sl"));
+            std::fs::write(&saved, src).ok();
+            format!("case {seed} {why}: {}", saved.display())
+        };
+        match outcome {
+            Ok(Ok(Reached::Ran)) => ran += 1,
+            Ok(Ok(Reached::Diagnosed)) => {}
+            Ok(Err(e)) => failures.push(save(&e)),
+            Err(_) => failures.push(save("panicked")),
+        }
+    }
+    std::panic::set_hook(hook);
+    println!(
+        "{cases} generated programs in {:.1} s: {ran} compiled and ran on every CPU engine, {} failures; slowest case {} ({:.0} ms)",
+        started.elapsed().as_secs_f64(),
+        failures.len(),
+        slowest.1,
+        slowest.0.as_secs_f64() * 1e3
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(
+        ran * 2 >= cases as usize,
+        "only {ran} of {cases} programs compiled"
+    );
+    assert!(
+        slowest.0 < Duration::from_secs(10),
+        "case {} took {:?}",
+        slowest.1,
+        slowest.0
+    );
 }

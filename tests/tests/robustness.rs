@@ -85,15 +85,12 @@ fn deep_parentheses_are_an_error() {
 }
 
 #[test]
-fn long_operator_chain_is_an_error() {
+fn a_long_operator_chain_compiles() {
+    // A chain leaning left is one nesting level (tests/hostile.rs has the
+    // limits); 10,000 terms once were "nested too deeply".
     let e = format!("surface t() {{ Ci = 1{}; }}", " + 1".repeat(10_000));
     let c = compile(&e);
-    assert!(!c.ok());
-    assert!(c
-        .diagnostics
-        .list
-        .iter()
-        .any(|d| d.message == "expression nested too deeply"));
+    assert!(c.ok(), "{}", c.render_diagnostics());
 }
 
 #[test]

@@ -350,7 +350,68 @@ impl Builder {
     }
 }
 
+/// What a [`Builder`] held at one moment, to go back to with
+/// [`Builder::rollback`] (an optimizer's attempt that did not pay).
+pub(super) struct Checkpoint {
+    exprs: usize,
+    blocks: usize,
+    stmts: usize,
+    emit_start: u32,
+    numbered: usize,
+    typed: bool,
+    locals: usize,
+    inputs: usize,
+    strings: usize,
+    tables: usize,
+    noise_textures: usize,
+    functions: usize,
+}
+
 impl Builder {
+    /// Where the builder is now, in its innermost open block.
+    pub(super) fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            exprs: self.k.exprs.len(),
+            blocks: self.blocks.len(),
+            stmts: self.blocks.last().map_or(0, Vec::len),
+            emit_start: self.emit_start,
+            numbered: self.numbered_in.last().map_or(0, Vec::len),
+            typed: self.type_error.is_some(),
+            locals: self.k.locals.len(),
+            inputs: self.k.inputs.len(),
+            strings: self.k.strings.len(),
+            tables: self.k.tables.len(),
+            noise_textures: self.k.noise_textures.len(),
+            functions: self.k.functions.len(),
+        }
+    }
+
+    /// Forgets everything appended since `c`, whose block must be the
+    /// innermost open one again (blocks opened since have ended). Costs
+    /// what was appended, not the kernel's size.
+    pub(super) fn rollback(&mut self, c: Checkpoint) {
+        debug_assert_eq!(self.blocks.len(), c.blocks, "rollback in another block");
+        if let Some(list) = self.numbered_in.last_mut() {
+            for key in list.drain(c.numbered.min(list.len())..) {
+                self.numbered.remove(&key);
+            }
+        }
+        if let Some(b) = self.blocks.last_mut() {
+            b.truncate(c.stmts);
+        }
+        self.emit_start = c.emit_start;
+        self.k.exprs.truncate(c.exprs);
+        if !c.typed {
+            self.type_error = None;
+        }
+        self.k.locals.truncate(c.locals);
+        self.k.inputs.truncate(c.inputs);
+        self.k.strings.truncate(c.strings);
+        self.k.tables.truncate(c.tables);
+        self.k.noise_textures.truncate(c.noise_textures);
+        self.k.functions.truncate(c.functions);
+    }
+
     /// A builder that re-emits `k`'s code: it keeps the kernel's locals,
     /// inputs, outputs, strings, functions and tables, and returns the
     /// old expressions and body for an IR-to-IR pass to translate.

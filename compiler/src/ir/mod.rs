@@ -125,6 +125,12 @@ impl<T> Arena<T> {
     pub fn span(&self, h: Handle<T>) -> Span {
         self.spans[h.index()]
     }
+    /// Drops the items from `len` on (a pass going back to a
+    /// [`builder::Checkpoint`]).
+    pub(crate) fn truncate(&mut self, len: usize) {
+        self.items.truncate(len);
+        self.spans.truncate(len);
+    }
     pub fn iter(&self) -> impl Iterator<Item = (Handle<T>, &T)> {
         self.items
             .iter()

@@ -103,7 +103,7 @@ impl<'a> Lowerer<'a> {
                     }
                 }
             }
-            ExprKind::Binary { op, lhs, rhs } => self.binary(*op, lhs, rhs, want, span),
+            ExprKind::Binary { .. } => self.binary_chain(e, want),
             ExprKind::Assign { op, target, value } => self.assign(*op, target, value, span),
             ExprKind::Cond {
                 cond,
@@ -127,6 +127,22 @@ impl<'a> Lowerer<'a> {
                 };
                 let a = self.coerce(a, ty, then.span)?;
                 let b = self.coerce(b, ty, otherwise.span)?;
+                if ty.base == Base::String {
+                    // Strings are values known at compile time: the
+                    // condition must be too.
+                    return match self.b.expr(c) {
+                        Expr::Bool(true) => Some(a),
+                        Expr::Bool(false) => Some(b),
+                        _ => {
+                            self.error(
+                                cond.span,
+                                "a `?:` between strings needs a condition known at compile time",
+                            )
+                            .add_note("note: Salt's strings are compile-time values (texture names, spaces)");
+                            None
+                        }
+                    };
+                }
                 Some(self.op(
                     Expr::Select {
                         cond: c,
@@ -247,7 +263,8 @@ impl<'a> Lowerer<'a> {
         // Suggestions come from the variables in scope and the shader
         // type's globals (not from functions: this is not a call).
         let mut in_scope: Vec<&str> = super::globals::names(self.kind).collect();
-        for scope in &self.scopes {
+        // The first scope holds the global functions only.
+        for scope in self.scopes.iter().skip(1) {
             for (n, sym) in scope {
                 if matches!(sym, Sym::Var { .. }) && !n.starts_with("salt_") {
                     in_scope.push(n);

@@ -144,6 +144,9 @@ pub struct LowerOptions {
     /// folding them as constants: the "specialization off" kernels of
     /// `salt bench --scenes`. Strings, matrices and arrays stay folded.
     pub params_as_inputs: bool,
+    /// When to give up (a service's deadline, an editor's cancel flag):
+    /// the lowering and the optimizer check it as they go.
+    pub stop: crate::stop::Stop,
 }
 
 /// What `textureinfo()` learns of an image file, at compile time.
@@ -256,6 +259,7 @@ impl Default for LowerOptions {
             texture_files: None,
             opt_level: OptLevel::default(),
             params_as_inputs: false,
+            stop: crate::stop::Stop::default(),
         }
     }
 }
@@ -363,6 +367,8 @@ struct Lowerer<'a> {
     inline_stack: Vec<String>,
     /// Set once the kernel passes [`MAX_KERNEL_EXPRESSIONS`] (reported once).
     too_large: bool,
+    /// Set once [`LowerOptions::stop`] says so: nothing more is lowered.
+    stopped: Option<crate::stop::Stopped>,
     /// While uncalled functions are checked: calls are typed, not inlined.
     checking_uncalled: bool,
     random_sites: u32,
@@ -455,10 +461,11 @@ pub fn lower_program(
     }
     let params = lw.shader(sh);
     lw.check_uncalled_functions();
+    lw.report_stop(sh.name.span);
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
     kernel.set_name(sh.name.name.clone());
-    let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts.opt_level);
+    let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts);
     (
         kernel.map(|(kernel, optimization)| Lowered {
             kind: sh.kind,
@@ -481,20 +488,27 @@ pub(crate) fn finish_kernel(
     mut kernel: Kernel,
     diags: &mut Diagnostics,
     at: Span,
-    level: OptLevel,
+    opts: &LowerOptions,
 ) -> Option<(Kernel, Report)> {
+    use crate::ir::opt::OptError;
     use crate::ir::validate::{validate, Stage};
     if diags.has_errors() {
         return Some((kernel, Report::default()));
     }
-    let checked = validate(&kernel, Stage::Lowered).and_then(|_| {
-        crate::ir::deriv::differentiate(&mut kernel);
-        validate(&kernel, Stage::Final)?;
-        crate::ir::opt::optimize(&mut kernel, level)
-    });
+    let checked = validate(&kernel, Stage::Lowered)
+        .map_err(OptError::Invalid)
+        .and_then(|_| {
+            crate::ir::deriv::differentiate(&mut kernel);
+            validate(&kernel, Stage::Final).map_err(OptError::Invalid)?;
+            crate::ir::opt::optimize(&mut kernel, opts.opt_level, &opts.stop)
+        });
     match checked {
         Ok(report) => Some((kernel, report)),
-        Err(e) => {
+        Err(OptError::Stopped(why)) => {
+            diags.push(stopped_diagnostic(why, at));
+            None
+        }
+        Err(OptError::Invalid(e)) => {
             diags.push(
                 Diagnostic::error(at, format!("internal error: invalid IR {e}"))
                     .with_note("this is a bug in Salt; please report it with the shader"),
@@ -502,6 +516,17 @@ pub(crate) fn finish_kernel(
             None
         }
     }
+}
+
+/// The error of a compilation that [`LowerOptions::stop`] ended, at the
+/// shader's name.
+pub(crate) fn stopped_diagnostic(why: crate::stop::Stopped, at: Span) -> Diagnostic {
+    Diagnostic::error(at, why.to_string()).with_note(match why {
+        crate::stop::Stopped::Deadline => {
+            "help: the service compiling this shader bounds the time a compilation may take"
+        }
+        crate::stop::Stopped::Cancelled => "the text changed before the compilation finished",
+    })
 }
 
 impl<'a> Lowerer<'a> {
@@ -525,6 +550,7 @@ impl<'a> Lowerer<'a> {
             globals: HashMap::new(),
             inline_stack: Vec::new(),
             too_large: false,
+            stopped: None,
             checking_uncalled: false,
             random_sites: 0,
             light_vars: Vec::new(),
@@ -548,6 +574,22 @@ impl<'a> Lowerer<'a> {
 
     /// The kernel lowered so far, with the assembled body; an ill-typed
     /// expression the builder met is left in it for the validator.
+    /// Whether lowering must stop now ([`LowerOptions::stop`]); once it
+    /// has, every later statement and call is skipped.
+    fn stopping(&mut self) -> bool {
+        if self.stopped.is_none() {
+            self.stopped = self.opts.stop.check().err();
+        }
+        self.stopped.is_some()
+    }
+
+    /// The error of a lowering that stopped, at `at`.
+    fn report_stop(&mut self, at: Span) {
+        if let Some(why) = self.stopped {
+            self.diags.push(stopped_diagnostic(why, at));
+        }
+    }
+
     fn finish(&mut self) -> Kernel {
         let b = std::mem::replace(&mut self.b, Builder::new(""));
         b.finish(std::mem::take(&mut self.body))
@@ -1139,6 +1181,9 @@ impl<'a> Lowerer<'a> {
         for i in (0..self.funcs.len()).rev() {
             if self.func_called[i] {
                 continue;
+            }
+            if self.stopping() {
+                return;
             }
             let f = self.funcs[i];
             // Library headers are checked by their own tests, not in every shader.

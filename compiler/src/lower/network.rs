@@ -239,10 +239,11 @@ pub fn lower_network<'a>(
     lw.body = full;
     lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
     let param_inputs = std::mem::take(&mut lw.param_inputs);
+    lw.report_stop(at);
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
     kernel.set_name(name.clone());
-    let kernel = super::finish_kernel(kernel, &mut diags, at, opts.opt_level);
+    let kernel = super::finish_kernel(kernel, &mut diags, at, opts);
     (
         kernel.map(|(kernel, optimization)| Lowered {
             kind: ShaderKind::Surface,

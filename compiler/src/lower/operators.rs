@@ -8,28 +8,43 @@ use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, MathFn};
 
 impl<'a> Lowerer<'a> {
-    pub(super) fn binary(
-        &mut self,
-        op: BinOp,
-        lhs: &'a ast::Expr,
-        rhs: &'a ast::Expr,
-        want: Option<SlTy>,
-        span: Span,
-    ) -> Option<Val> {
-        if matches!(op, BinOp::And | BinOp::Or) {
-            let a = self.condition(lhs);
-            let b = self.condition(rhs);
-            let bop = if op == BinOp::And {
-                BinaryOp::And
+    /// A chain of binary operators (`a + b * c - d`: `e` and its left
+    /// operands), folded from its first operand in a loop, so a sum of
+    /// thousands of terms costs no stack. `&&` and `||` take conditions.
+    pub(super) fn binary_chain(&mut self, e: &'a ast::Expr, want: Option<SlTy>) -> Option<Val> {
+        let (first, links) = e.chain();
+        let logical = |op: BinOp| matches!(op, BinOp::And | BinOp::Or);
+        let mut acc = match links.first() {
+            Some((op, ..)) if logical(*op) => {
+                let c = self.condition(first);
+                c.map(|h| self.val(h, SlTy::BOOL))
+            }
+            Some(_) | None => self.expr(first, want),
+        };
+        let mut left_span = first.span;
+        for (op, rhs, span) in links {
+            acc = if logical(op) {
+                let a = acc.and_then(|v| self.truth(v, left_span));
+                let b = self.condition(rhs);
+                let bop = if op == BinOp::And {
+                    BinaryOp::And
+                } else {
+                    BinaryOp::Or
+                };
+                match (a, b) {
+                    (Some(a), Some(b)) => Some(self.op(Expr::Binary(bop, a, b), SlTy::BOOL, span)),
+                    _ => None,
+                }
             } else {
-                BinaryOp::Or
+                let b = self.expr(rhs, want);
+                match (acc, b) {
+                    (Some(a), Some(b)) => self.binary_vals(op, a, b, span, left_span, rhs.span),
+                    _ => None,
+                }
             };
-            return Some(self.op(Expr::Binary(bop, a?, b?), SlTy::BOOL, span));
+            left_span = span;
         }
-        let a = self.expr(lhs, want);
-        let b = self.expr(rhs, want);
-        let (a, b) = (a?, b?);
-        self.binary_vals(op, a, b, span, lhs.span, rhs.span)
+        acc
     }
 
     pub(super) fn binary_vals(

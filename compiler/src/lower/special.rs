@@ -124,6 +124,10 @@ impl<'a> Lowerer<'a> {
                 };
                 let f = self.expr(first, Some(SlTy::STRING))?;
                 let fmt = self.str_arg(&f, first)?;
+                if let Err(e) = crate::format::check(&fmt) {
+                    self.error(first.span, e);
+                    return None;
+                }
                 // Constants only: (a string, or a number).
                 let mut consts: Vec<(Option<String>, [f64; 1])> = Vec::new();
                 for a in &args[1..] {
@@ -167,6 +171,10 @@ impl<'a> Lowerer<'a> {
                 };
                 let f = self.expr(first, Some(SlTy::STRING))?;
                 let fmt = self.str_arg(&f, first)?;
+                if let Err(e) = crate::format::check(&fmt) {
+                    self.error(first.span, e);
+                    return None;
+                }
                 let mut hs = Vec::new();
                 for a in &args[1..] {
                     let v = self.expr(a, None)?;

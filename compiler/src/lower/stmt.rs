@@ -118,6 +118,35 @@ impl<'a> Lowerer<'a> {
     }
 
     pub(super) fn stmt(&mut self, s: &'a S) {
+        if self.stopping() || self.too_large {
+            return;
+        }
+        self.lower_stmt(s);
+        // Whatever grew the kernel (a declaration's zeroed array, a long
+        // expression), the size limit holds at every statement, not only
+        // where calls are inlined.
+        let at = match s {
+            S::Decl { ty_span, .. } => Some(*ty_span),
+            S::Expr(e) => Some(e.span),
+            S::Return { span, .. } => Some(*span),
+            _ => None,
+        };
+        if let Some(span) = at {
+            if !self.too_large && self.b.kernel().exprs().len() > super::MAX_KERNEL_EXPRESSIONS {
+                self.too_large = true;
+                self.error(
+                    span,
+                    format!(
+                        "the shader grows past {} operations here",
+                        super::MAX_KERNEL_EXPRESSIONS
+                    ),
+                )
+                .add_note("note: a local array is zeroed element by element: each element counts");
+            }
+        }
+    }
+
+    fn lower_stmt(&mut self, s: &'a S) {
         match s {
             S::Empty => {}
             S::Expr(e) => {
@@ -442,6 +471,9 @@ impl<'a> Lowerer<'a> {
     ) -> Option<(Handle<Local>, SlTy)> {
         let f = self.funcs[fi];
         self.func_called[fi] = true;
+        if self.stopping() {
+            return None;
+        }
         if self.inline_stack.contains(&f.name.name) {
             self.error(span, format!("recursive call of `{}`", f.name.name))
                 .notes
@@ -483,10 +515,13 @@ impl<'a> Lowerer<'a> {
             self.zero_local(l, ret_ty, f.name.span);
             Some((l, ret_ty))
         };
-        // The body sees the global functions, the functions visible where it
-        // was defined (approximated by the caller's), and its parameters.
+        // The body sees the global functions (the first scope, which holds
+        // them only and stays in place: copying it per call made a
+        // program of n functions cost n^2), the functions visible where
+        // it was defined (approximated by the caller's local ones), and
+        // its parameters.
         let mut visible_funcs = HashMap::new();
-        for scope in &self.scopes {
+        for scope in self.scopes.iter().skip(1) {
             for (n, s) in scope {
                 if let Sym::Funcs(_) = s {
                     visible_funcs.insert(n.clone(), s.clone());
@@ -505,7 +540,8 @@ impl<'a> Lowerer<'a> {
                 },
             );
         }
-        let caller = std::mem::replace(&mut self.scopes, vec![visible_funcs, params]);
+        let caller = self.scopes.split_off(1.min(self.scopes.len()));
+        self.scopes.extend([visible_funcs, params]);
         self.caller_scopes.push(caller);
         self.inline_stack.push(f.name.name.clone());
         let saved_lights = std::mem::take(&mut self.light_vars);
@@ -513,7 +549,9 @@ impl<'a> Lowerer<'a> {
         self.body_frame(wrap, ret, &f.body, false);
         self.light_vars = saved_lights;
         self.inline_stack.pop();
-        self.scopes = self.caller_scopes.pop().expect("caller");
+        let caller = self.caller_scopes.pop().expect("caller");
+        self.scopes.truncate(1);
+        self.scopes.extend(caller);
         ret
     }
 

@@ -26,9 +26,9 @@ pub fn eval_kernel_at(
     kind: NoiseKind,
     dim: usize,
     level: crate::ir::opt::OptLevel,
-) -> Result<Kernel, crate::ir::validate::ValidationError> {
+) -> Result<Kernel, crate::ir::opt::OptError> {
     let mut k = eval_kernel(spec, kind, dim);
-    crate::ir::opt::optimize(&mut k, level)?;
+    crate::ir::opt::optimize(&mut k, level, &crate::stop::Stop::default())?;
     Ok(k)
 }
 

@@ -20,7 +20,9 @@
 //! points together (one point's, scalar; the interpreter counts a batch
 //! of 1024), so a loop the CPU backend stops the interpreter stops too;
 //! the deadline is checked every 16384 iterations; `printf` and traces run on the interpreter (see
-//! `kernel::run`).
+//! `kernel::run`), and so do kernels whose local arrays would take more
+//! than [`MAX_ARRAY_BYTES`] of the native stack ([`fits_stack`]: the code
+//! keeps arrays in its stack frame, and a thread's stack is 2 MiB).
 
 mod codegen;
 mod externs;
@@ -448,6 +450,23 @@ impl<'a> From<InputView<'a>> for SlotData<'a> {
 
 /// Compiled kernels kept at most (the least recently compiled go first).
 const CACHE_SIZE: usize = 64;
+
+/// The most bytes of local arrays a kernel keeps in its native stack
+/// frame (four lanes of each element): an eighth of the 2 MiB a thread
+/// has (rayon's workers included).
+pub const MAX_ARRAY_BYTES: u64 = 256 << 10;
+
+/// Whether `k`'s local arrays fit the native stack frame (four lanes of
+/// each element) within [`MAX_ARRAY_BYTES`]; the interpreter runs a
+/// kernel that does not, with the same results.
+pub fn fits_stack(k: &Kernel) -> bool {
+    let bytes: u64 = k
+        .locals()
+        .iter()
+        .filter_map(|(_, l)| l.len.map(|n| u64::from(n) * l.ty.width() as u64 * 16))
+        .sum();
+    bytes <= MAX_ARRAY_BYTES
+}
 
 /// `k` compiled for `lanes`, from the cache when the same IR (spans
 /// included, `Kernel`'s structural identity) was compiled so before. A

@@ -83,7 +83,22 @@ pub struct RunOptions {
     /// (checked as each batch starts and at every loop iteration): the
     /// bound of a service that shades other people's shaders.
     pub deadline: Option<std::time::Instant>,
+    /// The most bytes of working memory a run may take: the
+    /// interpreter's registers and locals for the points it shades at
+    /// once, on every thread ([`working_memory`]). Past it the run fails
+    /// with [`RunError::Memory`] before it allocates.
+    pub max_memory: usize,
+    /// The most events a trace records ([`RunOptions::trace`]); past it
+    /// the trace ends with [`TraceEvent::Truncated`] (the first
+    /// non-finite value is still recorded).
+    pub max_trace_events: usize,
 }
+
+/// The default of [`RunOptions::max_memory`]: 4 GiB.
+pub const MAX_MEMORY: usize = 4 << 30;
+
+/// The default of [`RunOptions::max_trace_events`].
+pub const MAX_TRACE_EVENTS: usize = 100_000;
 
 /// One step of lane 0's execution, in order (see [`RunOptions::trace`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -109,6 +124,9 @@ pub enum TraceEvent {
     NonFinite { span: Span, value: Vec<f64> },
     /// A `printf` line.
     Print(String),
+    /// The trace stopped recording here, after `limit` events
+    /// ([`RunOptions::max_trace_events`]).
+    Truncated { limit: usize },
 }
 
 impl Default for RunOptions {
@@ -121,6 +139,8 @@ impl Default for RunOptions {
             quantize_filter_weights: false,
             trace: false,
             deadline: None,
+            max_memory: MAX_MEMORY,
+            max_trace_events: MAX_TRACE_EVENTS,
         }
     }
 }
@@ -137,6 +157,9 @@ pub enum RunError {
     MissingInput(String),
     /// The run went past [`RunOptions::deadline`].
     TimeLimit,
+    /// The run would need `needed` bytes of working memory, more than
+    /// [`RunOptions::max_memory`] (`limit`).
+    Memory { needed: usize, limit: usize },
     /// A broken invariant of the IR (a bug in Salt, not in the shader).
     Internal(String),
 }
@@ -157,7 +180,10 @@ impl RunError {
                 salt_compiler::diag::Diagnostic::error(*span, self.to_string())
                     .with_label("here, while shading"),
             ),
-            RunError::MissingInput(_) | RunError::TimeLimit | RunError::Internal(_) => None,
+            RunError::MissingInput(_)
+            | RunError::TimeLimit
+            | RunError::Memory { .. }
+            | RunError::Internal(_) => None,
         }
     }
 
@@ -186,6 +212,12 @@ impl fmt::Display for RunError {
                 "the kernel needs input `{n}`, which the scene does not provide"
             ),
             RunError::TimeLimit => f.write_str("shading took longer than its time limit"),
+            RunError::Memory { needed, limit } => write!(
+                f,
+                "shading would take {} MiB of working memory (values and locals of every point shaded at once), more than the limit of {} MiB",
+                needed.div_ceil(1 << 20),
+                limit >> 20
+            ),
             RunError::Internal(m) => write!(f, "internal error: {m}"),
         }
     }
@@ -232,6 +264,26 @@ pub struct Machine<'k, R> {
     seen_nonfinite: bool,
     /// Loop iterations of this run so far (all loops together).
     iterations: u64,
+}
+
+/// The bytes of working memory a machine running `k` over `n` lanes of
+/// `R` takes at most: a register per expression and each local, at
+/// their full width in every lane, for the kernel and each helper it
+/// calls (each helper has its machine).
+pub fn working_memory<R: Real>(k: &Kernel, n: usize) -> usize {
+    fn values(k: &Kernel) -> usize {
+        let regs: usize = k.exprs().iter().map(|(_, e)| e.ty.width().max(1)).sum();
+        let locals: usize = k
+            .locals()
+            .iter()
+            .map(|(_, l)| l.ty.width().max(1) * l.len.unwrap_or(1) as usize)
+            .sum();
+        let helpers: usize = k.functions().iter().map(|f| values(&f.body)).sum();
+        regs + locals + helpers
+    }
+    values(k)
+        .saturating_mul(n)
+        .saturating_mul(std::mem::size_of::<R>().max(std::mem::size_of::<i32>()))
 }
 
 /// Runs a kernel on one batch.
@@ -303,6 +355,13 @@ impl<'k, R: Real> Machine<'k, R> {
         self.point_ids.clear();
         self.point_ids.extend_from_slice(&batch.point_ids);
         self.check_deadline()?;
+        let needed = working_memory::<R>(self.k, n);
+        if needed > self.opts.max_memory {
+            return Err(RunError::Memory {
+                needed,
+                limit: self.opts.max_memory,
+            });
+        }
         if batch.inputs.len() < self.k.inputs().len() {
             return Err(RunError::MissingInput(
                 self.k.inputs()[batch.inputs.len()].name(),
@@ -386,7 +445,7 @@ impl<'k, R: Real> Machine<'k, R> {
                             (Expr::Unary(UnaryOp::Not, c), [Stmt::Break]) => Some(*c),
                             _ => None,
                         };
-                        self.trace.push(TraceEvent::Branch {
+                        self.record(TraceEvent::Branch {
                             span: self.k.exprs().span(test.unwrap_or(*cond)),
                             taken: m1[0] != test.is_some(),
                             loop_test: test.is_some(),
@@ -441,7 +500,7 @@ impl<'k, R: Real> Machine<'k, R> {
                     }
                     let st = self.loops.pop().expect("loop");
                     if self.opts.trace && mask[0] {
-                        self.trace.push(TraceEvent::Loop {
+                        self.record(TraceEvent::Loop {
                             span: *span,
                             iterations: lane0,
                         });
@@ -476,7 +535,7 @@ impl<'k, R: Real> Machine<'k, R> {
                             if mask[lane] {
                                 let text = self.format_lane(format, args, lane);
                                 if self.opts.trace && lane == 0 {
-                                    self.trace.push(TraceEvent::Print(text.clone()));
+                                    self.record(TraceEvent::Print(text.clone()));
                                 }
                                 self.printed.push((lane, text));
                             }
@@ -486,6 +545,18 @@ impl<'k, R: Real> Machine<'k, R> {
             }
         }
         Ok(())
+    }
+
+    /// Adds `e` to the trace, or ends the trace with
+    /// [`TraceEvent::Truncated`] once it holds
+    /// [`RunOptions::max_trace_events`] events.
+    fn record(&mut self, e: TraceEvent) {
+        let limit = self.opts.max_trace_events;
+        match self.trace.len().cmp(&limit) {
+            std::cmp::Ordering::Less => self.trace.push(e),
+            std::cmp::Ordering::Equal => self.trace.push(TraceEvent::Truncated { limit }),
+            std::cmp::Ordering::Greater => {}
+        }
     }
 
     /// Lane 0's components of a register (floats; ints converted).
@@ -507,7 +578,7 @@ impl<'k, R: Real> Machine<'k, R> {
     ) {
         let ty = self.k.exprs()[value].ty;
         let v = self.lane0(&self.regs[value.index()], ty.width(), ty == Ty::Int);
-        self.trace.push(TraceEvent::Assign {
+        self.record(TraceEvent::Assign {
             local,
             index,
             span: self.k.exprs().span(value),

@@ -89,30 +89,42 @@ pub fn run_batched<R: Real>(
                 })
                 .collect::<Result<_, RunError>>()?
         }
-        _ => batch_rows(&mut values, n, &chunks)
-            .into_par_iter()
-            .zip(&chunks)
-            .map_init(
-                || Machine::<R>::new(kernel, opts.clone()),
-                |m, (mut rows, range)| {
-                    let batch = Batch {
-                        n: range.len(),
-                        inputs: bind(range.clone())?,
-                        point_ids: range.clone().map(id).collect(),
-                    };
-                    let r = m.run(&batch)?;
-                    let components = r.outputs.iter().flat_map(|o| o.chunks_exact(range.len()));
-                    for (row, part) in rows.iter_mut().zip(components) {
-                        row.copy_from_slice(part);
-                    }
-                    let start = range.start;
-                    Ok(r.printed
-                        .into_iter()
-                        .map(|(lane, s)| (start + lane, s))
-                        .collect())
-                },
-            )
-            .collect::<Result<_, RunError>>()?,
+        _ => {
+            // Every thread holds a machine's working memory at once.
+            let threads = rayon::current_num_threads().min(chunks.len()).max(1);
+            let needed =
+                crate::interp::working_memory::<R>(kernel, n.min(BATCH)).saturating_mul(threads);
+            if needed > opts.max_memory {
+                return Err(RunError::Memory {
+                    needed,
+                    limit: opts.max_memory,
+                });
+            }
+            batch_rows(&mut values, n, &chunks)
+                .into_par_iter()
+                .zip(&chunks)
+                .map_init(
+                    || Machine::<R>::new(kernel, opts.clone()),
+                    |m, (mut rows, range)| {
+                        let batch = Batch {
+                            n: range.len(),
+                            inputs: bind(range.clone())?,
+                            point_ids: range.clone().map(id).collect(),
+                        };
+                        let r = m.run(&batch)?;
+                        let components = r.outputs.iter().flat_map(|o| o.chunks_exact(range.len()));
+                        for (row, part) in rows.iter_mut().zip(components) {
+                            row.copy_from_slice(part);
+                        }
+                        let start = range.start;
+                        Ok(r.printed
+                            .into_iter()
+                            .map(|(lane, s)| (start + lane, s))
+                            .collect())
+                    },
+                )
+                .collect::<Result<_, RunError>>()?
+        }
     };
     let printed = printed.into_iter().flatten().collect();
     Ok(Run {
@@ -143,10 +155,12 @@ fn batch_rows<'a, V>(
 }
 
 /// Whether a run goes to the native CPU backend: asked for, in f32, and
-/// needing nothing only the interpreter does (`printf` output, traces).
+/// needing nothing only the interpreter does (`printf` output, traces,
+/// local arrays past the native stack's share, [`cpu::fits_stack`]).
 pub fn runs_native<R: Real>(kernel: &Kernel, opts: &RunOptions) -> bool {
     matches!(opts.engine, Engine::Native | Engine::NativeScalar)
         && TypeId::of::<R>() == TypeId::of::<f32>()
         && !opts.trace
         && !(opts.printf && kernel.uses_printf())
+        && cpu::fits_stack(kernel)
 }

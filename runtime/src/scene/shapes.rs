@@ -305,6 +305,14 @@ impl Shape {
                         });
                     } else {
                         for idx in convex_triangulation(f.len()) {
+                            // A triangle of coincident or collinear corners
+                            // is never hit; left in, the many a polygon of
+                            // repeated corners makes would only widen the
+                            // hierarchy's boxes.
+                            let [a, b, c] = idx.map(|j| p[f[j]]);
+                            if cross(sub(b, a), sub(c, a)) == [0.0; 3] {
+                                continue;
+                            }
                             let corner = [0, 1, 2];
                             tris.push(Triangle {
                                 p: idx.map(|j| p[f[j]]),
@@ -936,6 +944,44 @@ mod tests {
                 "{g:?}: normal faces inward"
             );
         }
+    }
+
+    /// A polygon's coincident and collinear corners make no triangles:
+    /// a square whose corners repeat 75,000 times each is two triangles,
+    /// and 300,000 corners at one point none.
+    #[test]
+    fn degenerate_corners_make_no_triangles() {
+        let triangles = |p: Vec<[f64; 3]>| {
+            let shapes = Shape::from_geometry(&Geometry::Mesh {
+                faces: vec![(0..p.len()).collect()],
+                p,
+                n: None,
+                st: None,
+                colors: None,
+                uv: None,
+            });
+            shapes
+                .iter()
+                .map(|s| match s {
+                    Shape::Triangles(t, _) => t.len(),
+                    _ => 0,
+                })
+                .sum::<usize>()
+        };
+        let square = [
+            [-1.0, -1.0, 5.0],
+            [1.0, -1.0, 5.0],
+            [1.0, 1.0, 5.0],
+            [-1.0, 1.0, 5.0],
+        ];
+        let repeated: Vec<[f64; 3]> = square
+            .iter()
+            .flat_map(|c| std::iter::repeat_n(*c, 75_000))
+            .collect();
+        assert_eq!(triangles(repeated), 2);
+        assert_eq!(triangles(vec![[0.0, 0.0, 5.0]; 300_000]), 0);
+        let line = vec![[0.0, 0.0, 5.0], [1.0, 0.0, 5.0], [3.0, 0.0, 5.0]];
+        assert_eq!(triangles(line), 0, "collinear corners");
     }
 
     /// A bilinear patch and a mesh quad give the same (u, v) parameters.

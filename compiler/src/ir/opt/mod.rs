@@ -23,6 +23,7 @@ mod simplify;
 
 use super::validate::{validate, Stage, ValidationError};
 use super::{Expr, Expression, Handle, Kernel};
+use crate::stop::{Stop, Stopped};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -174,9 +175,29 @@ impl Expr {
     }
 }
 
-/// Optimizes `k` at `level`, validating after every pass. An error is a
-/// bug in a pass (the kernel is left as it was).
-pub fn optimize(k: &mut Kernel, level: OptLevel) -> Result<Report, ValidationError> {
+/// Why [`optimize`] did not finish.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OptError {
+    /// A pass produced invalid IR: a bug in the pass.
+    Invalid(ValidationError),
+    /// [`Stop`] said so (between passes, or in an unrolling attempt).
+    Stopped(Stopped),
+}
+
+impl fmt::Display for OptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OptError::Invalid(e) => e.fmt(f),
+            OptError::Stopped(why) => why.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for OptError {}
+
+/// Optimizes `k` at `level`, validating after every pass, until `stop`
+/// says to give up. An error leaves the kernel as it was.
+pub fn optimize(k: &mut Kernel, level: OptLevel, stop: &Stop) -> Result<Report, OptError> {
     let mut report = Report {
         level,
         before: Size::of(k),
@@ -193,12 +214,14 @@ pub fn optimize(k: &mut Kernel, level: OptLevel) -> Result<Report, ValidationErr
     let merge = level == OptLevel::O2;
     for round in 0..max_rounds {
         let s = each_body(&mut out, |body, result, counts| {
-            simplify::run(body, result, merge, counts)
+            simplify::run(body, result, merge, stop, counts)
         });
-        validate(&out, Stage::Final)?;
+        stop.check().map_err(OptError::Stopped)?;
+        validate(&out, Stage::Final).map_err(OptError::Invalid)?;
         let mut d = each_body(&mut out, dce::run);
         dce::dead_helpers(&mut out, &mut d);
-        validate(&out, Stage::Final)?;
+        validate(&out, Stage::Final).map_err(OptError::Invalid)?;
+        stop.check().map_err(OptError::Stopped)?;
         report.rounds = round + 1;
         let changed = s.total() + d.total() > 0;
         simplified.merge(&s);

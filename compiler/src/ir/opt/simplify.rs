@@ -14,16 +14,23 @@
 //!   in `for (i = 0; i < 6; i += 1)`) is unrolled: its body and
 //!   continuing block are emitted once per iteration, so what depends on
 //!   the counter folds (an octave's `size` becomes 1, 2, 4, ...). The
-//!   iterations are tried on a copy of the pass's state, which is kept
-//!   only when every exit test folds within [`MAX_UNROLLED_TRIPS`] and
-//!   the copies stay under [`MAX_UNROLLED_EXPRS`] expressions.
+//!   iterations are emitted where the loop stood and kept only when
+//!   every exit test folds within [`MAX_UNROLLED_TRIPS`], the copies stay
+//!   under [`MAX_UNROLLED_EXPRS`] expressions and the attempt (loops
+//!   nested in it tried too) visits at most [`MAX_UNROLL_WORK`]
+//!   expressions; otherwise the builder goes back to where the loop
+//!   began (a [`Checkpoint`], whose cost is what the attempt appended,
+//!   not the kernel's size). So nested loops that would multiply out
+//!   cost a bounded attempt each, not the product of their trip counts.
 //! - At -O2 a loop that stays a loop has its loop-invariant expressions
 //!   ([`loop_invariants`]) computed once before it.
 
+use super::super::builder::Checkpoint;
 use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
 use super::rules::{self, Rewrite};
 use super::Counts;
+use crate::stop::Stop;
 use std::collections::{HashMap, HashSet};
 
 type H = Handle<Expression>;
@@ -34,11 +41,18 @@ pub(super) const MAX_UNROLLED_TRIPS: usize = 16;
 /// Expressions an unrolled loop may add at most (its copies together).
 pub(super) const MAX_UNROLLED_EXPRS: usize = 4096;
 
+/// Expressions one attempt to unroll a loop may visit at most, the
+/// attempts of the loops nested in it included: what bounds the time of
+/// an attempt that fails (four visits for each expression an unrolled
+/// loop may add).
+pub(super) const MAX_UNROLL_WORK: usize = 4 * MAX_UNROLLED_EXPRS;
+
 /// Rewrites `k` (and the handle `result` of a helper's value).
 pub(super) fn run(
     k: Kernel,
     result: Option<H>,
     merge: bool,
+    stop: &Stop,
     counts: &mut Counts,
 ) -> (Kernel, Option<H>) {
     let (mut b, old, body) = Builder::rebuild(k);
@@ -53,6 +67,8 @@ pub(super) fn run(
         counts,
         unroll: merge,
         hoisted: HashSet::new(),
+        work: None,
+        stop,
     };
     s.block(&body);
     let result = result.map(|r| s.m(r));
@@ -72,6 +88,13 @@ struct Simplify<'a, 'c> {
     /// Expressions of a loop computed before it (their emits in the loop
     /// are skipped).
     hoisted: HashSet<H>,
+    /// Expressions the unrolling attempt under way may still visit
+    /// ([`MAX_UNROLL_WORK`]); `None` outside attempts. At `Some(0)` the
+    /// attempt has failed and every block returns at once.
+    work: Option<usize>,
+    /// Checked at each unrolled iteration: an attempt that is stopped
+    /// fails (and [`super::optimize`] then reports the stop).
+    stop: &'c Stop,
 }
 
 impl Simplify<'_, '_> {
@@ -89,7 +112,18 @@ impl Simplify<'_, '_> {
         self.known.retain(|l, _| !locals.contains(l));
     }
 
+    /// Whether the unrolling attempt under way has used up its work.
+    fn out_of_work(&self) -> bool {
+        self.work == Some(0)
+    }
+
     fn expr(&mut self, h: H) {
+        if let Some(w) = &mut self.work {
+            if *w == 0 {
+                return;
+            }
+            *w -= 1;
+        }
         let e = &self.old[h];
         let span = self.old.span(h);
         let ty = e.ty;
@@ -139,6 +173,9 @@ impl Simplify<'_, '_> {
 
     fn block(&mut self, body: &[Stmt]) {
         for s in body {
+            if self.out_of_work() {
+                return;
+            }
             match s {
                 Stmt::Emit(start, end) => {
                     for i in *start..*end {
@@ -146,6 +183,9 @@ impl Simplify<'_, '_> {
                         if !self.hoisted.contains(&h) {
                             self.expr(h);
                         }
+                    }
+                    if self.out_of_work() {
+                        return;
                     }
                 }
                 Stmt::Store { local, value } => {
@@ -214,6 +254,11 @@ impl Simplify<'_, '_> {
                     if self.unroll && self.try_unroll(body, continuing) {
                         continue;
                     }
+                    // What this loop hoists is computed before it, in this
+                    // block: once the loop is emitted, a later visit of
+                    // the same code (the next iteration of an enclosing
+                    // loop being unrolled) must compute it again.
+                    let outer_hoisted = self.unroll.then(|| self.hoisted.clone());
                     if self.unroll {
                         self.hoist(&[body, continuing]);
                     }
@@ -233,6 +278,9 @@ impl Simplify<'_, '_> {
                         continuing: ct,
                         span: *span,
                     });
+                    if let Some(h) = outer_hoisted {
+                        self.hoisted = h;
+                    }
                 }
                 Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
                     if let Some(s) = s.map_leaf(|h| self.m(h)) {
@@ -267,9 +315,10 @@ impl Simplify<'_, '_> {
     }
 
     /// Unrolls `loop { body } continuing { continuing }` when its trip
-    /// count is a constant: the iterations are simplified on a copy of
-    /// this pass's state, adopted when every exit test folded. Returns
-    /// whether it did.
+    /// count is a constant: the iterations are simplified in place, and
+    /// undone (the builder rolled back to a [`Checkpoint`], the pass's
+    /// state restored) unless every exit test folded within the bounds.
+    /// Returns whether it unrolled.
     fn try_unroll(&mut self, body: &Block, continuing: &Block) -> bool {
         let Some((head, exit, rest)) = exit_test(body) else {
             return false;
@@ -277,40 +326,85 @@ impl Simplify<'_, '_> {
         if leaves_loop(rest) || leaves_loop(continuing) {
             return false;
         }
-        let mut counts = Counts::default();
-        let mut copy = Simplify {
-            old: self.old,
-            b: self.b.clone(),
-            map: self.map.clone(),
-            known: self.known.clone(),
-            counts: &mut counts,
-            unroll: true,
-            hoisted: self.hoisted.clone(),
-        };
-        let start = copy.b.kernel().exprs().len();
-        let mut trips = 0;
-        loop {
-            copy.block(head);
-            match *copy.b.expr(copy.m(exit)) {
-                Expr::Bool(true) => break,
-                Expr::Bool(false) if trips < MAX_UNROLLED_TRIPS => {}
-                _ => return false,
-            }
-            copy.block(rest);
-            copy.block(continuing);
-            trips += 1;
-            if copy.b.kernel().exprs().len() - start > MAX_UNROLLED_EXPRS {
-                return false;
-            }
+        let outermost = self.work.is_none();
+        if outermost {
+            self.work = Some(MAX_UNROLL_WORK);
         }
-        let (b, map, known, hoisted) = (copy.b, copy.map, copy.known, copy.hoisted);
-        self.b = b;
-        self.map = map;
-        self.known = known;
-        self.hoisted = hoisted;
-        self.counts.merge(&counts);
-        self.counts.add("loop of a constant trip count unrolled");
-        true
+        let before = Attempt::start(self, &[body, continuing]);
+        let start = self.b.kernel().exprs().len();
+        let mut trips = 0;
+        let unrolled = loop {
+            self.block(head);
+            if self.out_of_work() {
+                break false;
+            }
+            match *self.b.expr(self.m(exit)) {
+                Expr::Bool(true) => break true,
+                Expr::Bool(false) if trips < MAX_UNROLLED_TRIPS => {}
+                _ => break false,
+            }
+            self.block(rest);
+            self.block(continuing);
+            trips += 1;
+            if self.out_of_work()
+                || self.b.kernel().exprs().len() - start > MAX_UNROLLED_EXPRS
+                || self.stop.check().is_err()
+            {
+                break false;
+            }
+        };
+        if outermost {
+            self.work = None;
+        }
+        before.end(self, unrolled);
+        if unrolled {
+            self.counts.add("loop of a constant trip count unrolled");
+        }
+        unrolled
+    }
+}
+
+/// The state of a [`Simplify`] before an unrolling attempt: enough to
+/// undo it, at the cost of the loop's size.
+struct Attempt {
+    checkpoint: Checkpoint,
+    /// The translations of the loop's expressions.
+    map: Vec<(H, Option<H>)>,
+    known: HashMap<Handle<Local>, H>,
+    hoisted: HashSet<H>,
+    /// The rewrites counted before the attempt (the attempt's own are
+    /// kept only if it unrolls).
+    counts: Counts,
+}
+
+impl Attempt {
+    fn start(s: &mut Simplify, blocks: &[&Block]) -> Attempt {
+        let mut inside = Vec::new();
+        for b in blocks {
+            emitted_in(b, &mut inside);
+        }
+        Attempt {
+            checkpoint: s.b.checkpoint(),
+            map: inside.iter().map(|h| (*h, s.map[h.index()])).collect(),
+            known: s.known.clone(),
+            hoisted: s.hoisted.clone(),
+            counts: std::mem::take(&mut *s.counts),
+        }
+    }
+
+    /// Keeps the attempt's work (`keep`) or undoes it.
+    fn end(self, s: &mut Simplify, keep: bool) {
+        let attempt = std::mem::replace(&mut *s.counts, self.counts);
+        if keep {
+            s.counts.merge(&attempt);
+            return;
+        }
+        s.b.rollback(self.checkpoint);
+        for (h, v) in self.map {
+            s.map[h.index()] = v;
+        }
+        s.known = self.known;
+        s.hoisted = self.hoisted;
     }
 }
 
