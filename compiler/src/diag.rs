@@ -300,7 +300,12 @@ impl Diagnostics {
                 continue;
             }
             *n += 1;
-            match term::emit_into_string(&config, &sources.files, &d.to_codespan()) {
+            let cs = d.to_codespan();
+            let rendered = match Excerpts::of(sources, &cs) {
+                Some((excerpts, cut)) => term::emit_into_string(&config, &excerpts, &cut),
+                None => term::emit_into_string(&config, &sources.files, &cs),
+            };
+            match rendered {
                 Ok(s) => out.push_str(&s),
                 Err(_) => out.push_str(&format!("{}: {}\n", sources.location(d.span), d.message)),
             }
@@ -333,6 +338,234 @@ impl Diagnostics {
             ));
         }
         out
+    }
+}
+
+/// A source line longer than this (in bytes) is shown cut around its
+/// labels, with `...` where text is left out (as rustc does), so that a
+/// diagnostic on a RIB exporter's 2 MB line is a few hundred bytes.
+pub const MAX_SHOWN_LINE: usize = 240;
+
+/// Bytes of a cut line shown before its first label.
+const SHOWN_BEFORE: usize = 60;
+
+/// The files a diagnostic points into, with its long lines cut: each
+/// labelled line longer than [`MAX_SHOWN_LINE`] keeps a window around its
+/// first label. Line numbers are the file's, and columns are counted in
+/// the whole line, so the `file:line:col` header stays exact.
+struct Excerpts<'s> {
+    sources: &'s SourceMap,
+    /// The files that have cut lines, by id.
+    cut: std::collections::HashMap<usize, Excerpt>,
+}
+
+/// One file's text with its long labelled lines cut.
+struct Excerpt {
+    text: String,
+    /// Where each line starts in `text`.
+    starts: Vec<usize>,
+    /// Per line: where its window starts in the original text and how
+    /// many bytes of `...` precede it, for the lines that are cut.
+    windows: std::collections::HashMap<usize, (usize, usize)>,
+    /// Where each line starts in the original text.
+    original_starts: Vec<usize>,
+}
+
+impl Excerpt {
+    /// `text`, with the lines in `windows` (line index -> original byte
+    /// range) cut to their window.
+    fn new(text: &str, starts: Vec<usize>, keep: &[(usize, std::ops::Range<usize>)]) -> Excerpt {
+        let mut out = String::new();
+        let mut new_starts = Vec::with_capacity(starts.len());
+        let mut windows = std::collections::HashMap::new();
+        for (line, start) in starts.iter().enumerate() {
+            let end = starts.get(line + 1).copied().unwrap_or(text.len());
+            new_starts.push(out.len());
+            let full = &text[*start..end];
+            match keep.iter().find(|(l, _)| *l == line) {
+                Some((_, w)) => {
+                    let body_end = start + full.trim_end_matches(['\n', '\r']).len();
+                    let prefix = if w.start > *start { "..." } else { "" };
+                    out.push_str(prefix);
+                    out.push_str(&text[w.clone()]);
+                    if w.end < body_end {
+                        out.push_str("...");
+                    }
+                    out.push_str(&text[body_end..end]);
+                    windows.insert(line, (w.start, prefix.len()));
+                }
+                None => out.push_str(full),
+            }
+        }
+        Excerpt {
+            text: out,
+            starts: new_starts,
+            windows,
+            original_starts: starts,
+        }
+    }
+
+    /// The line of an original byte offset.
+    fn original_line(&self, offset: usize) -> usize {
+        self.original_starts
+            .partition_point(|s| *s <= offset)
+            .saturating_sub(1)
+    }
+
+    /// Where an original byte offset is in the cut text (clamped into its
+    /// line's window).
+    fn map(&self, offset: usize) -> usize {
+        let line = self.original_line(offset);
+        let (original, cut) = (self.original_starts[line], self.starts[line]);
+        match self.windows.get(&line) {
+            None => cut + (offset - original),
+            Some(&(window, prefix)) => {
+                let next = self
+                    .starts
+                    .get(line + 1)
+                    .copied()
+                    .unwrap_or(self.text.len());
+                (cut + prefix + offset.saturating_sub(window)).min(next)
+            }
+        }
+    }
+}
+
+/// The largest char boundary of `text` at or below `i`.
+fn floor_boundary(text: &str, mut i: usize) -> usize {
+    i = i.min(text.len());
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+impl<'s> Excerpts<'s> {
+    /// The diagnostic `d` over files with its long lines cut, or `None`
+    /// when none of its labels is on a long line.
+    fn of(
+        sources: &'s SourceMap,
+        d: &CsDiagnostic<usize>,
+    ) -> Option<(Excerpts<'s>, CsDiagnostic<usize>)> {
+        let mut keep: std::collections::HashMap<usize, Vec<(usize, std::ops::Range<usize>)>> =
+            Default::default();
+        let mut starts_of: std::collections::HashMap<usize, Vec<usize>> = Default::default();
+        for label in &d.labels {
+            let text = sources.text(label.file_id as FileId);
+            let starts = starts_of
+                .entry(label.file_id)
+                .or_insert_with(|| codespan_reporting::files::line_starts(text).collect());
+            for at in [label.range.start, label.range.end] {
+                let at = at.min(text.len());
+                let line = starts.partition_point(|s| *s <= at).saturating_sub(1);
+                let (start, end) = (
+                    starts[line],
+                    starts.get(line + 1).copied().unwrap_or(text.len()),
+                );
+                if end - start <= MAX_SHOWN_LINE {
+                    continue;
+                }
+                let lines = keep.entry(label.file_id).or_default();
+                if lines.iter().any(|(l, _)| *l == line) {
+                    continue;
+                }
+                let from = floor_boundary(text, at.saturating_sub(SHOWN_BEFORE).max(start));
+                let to = floor_boundary(text, (from + MAX_SHOWN_LINE).min(end));
+                lines.push((line, from..to));
+            }
+        }
+        if keep.is_empty() {
+            return None;
+        }
+        let cut: std::collections::HashMap<usize, Excerpt> = keep
+            .into_iter()
+            .map(|(file, lines)| {
+                let text = sources.text(file as FileId);
+                let starts = starts_of.remove(&file).unwrap_or_default();
+                (file, Excerpt::new(text, starts, &lines))
+            })
+            .collect();
+        let mut d = d.clone();
+        for label in &mut d.labels {
+            if let Some(e) = cut.get(&label.file_id) {
+                let start = e.map(label.range.start);
+                label.range = start..e.map(label.range.end).max(start);
+            }
+        }
+        Some((Excerpts { sources, cut }, d))
+    }
+}
+
+impl<'a> codespan_reporting::files::Files<'a> for Excerpts<'_> {
+    type FileId = usize;
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, id: usize) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(self.sources.name(id as FileId))
+    }
+
+    fn source(&'a self, id: usize) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(match self.cut.get(&id) {
+            Some(e) => &e.text,
+            None => self.sources.text(id as FileId),
+        })
+    }
+
+    fn line_index(
+        &'a self,
+        id: usize,
+        byte: usize,
+    ) -> Result<usize, codespan_reporting::files::Error> {
+        match self.cut.get(&id) {
+            Some(e) => Ok(e.starts.partition_point(|s| *s <= byte).saturating_sub(1)),
+            None => self.sources.files.line_index(id, byte),
+        }
+    }
+
+    fn line_range(
+        &'a self,
+        id: usize,
+        line: usize,
+    ) -> Result<std::ops::Range<usize>, codespan_reporting::files::Error> {
+        match self.cut.get(&id) {
+            Some(e) => {
+                let start =
+                    *e.starts
+                        .get(line)
+                        .ok_or(codespan_reporting::files::Error::LineTooLarge {
+                            given: line,
+                            max: e.starts.len().saturating_sub(1),
+                        })?;
+                Ok(start..e.starts.get(line + 1).copied().unwrap_or(e.text.len()))
+            }
+            None => self.sources.files.line_range(id, line),
+        }
+    }
+
+    /// Columns count characters from the start of the whole line, cut or
+    /// not.
+    fn column_number(
+        &'a self,
+        id: usize,
+        line: usize,
+        byte: usize,
+    ) -> Result<usize, codespan_reporting::files::Error> {
+        let Some((e, &(window, prefix))) = self
+            .cut
+            .get(&id)
+            .and_then(|e| Some((e, e.windows.get(&line)?)))
+        else {
+            let source = self.source(id)?;
+            let range = self.line_range(id, line)?;
+            return Ok(codespan_reporting::files::column_index(source, range, byte) + 1);
+        };
+        let original = self.sources.text(id as FileId);
+        let at = floor_boundary(
+            original,
+            window + byte.saturating_sub(e.starts[line] + prefix),
+        );
+        Ok(original[e.original_starts[line]..at].chars().count() + 1)
     }
 }
 

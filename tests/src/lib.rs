@@ -47,6 +47,35 @@ pub fn run_on_gpu(
     g.run(k, m, &batch, budget)
 }
 
+/// Runs `f` with panics on this thread unreported (the fuzzers catch a
+/// panic per case and report them together). Other threads' panics are
+/// reported as usual: the hook is installed once, for the process, and
+/// is silent only on threads inside `quietly`, so tests running beside a
+/// fuzzer in the same binary keep their messages.
+pub fn quietly<T>(f: impl FnOnce() -> T) -> T {
+    use std::cell::Cell;
+    thread_local! {
+        static QUIET: Cell<bool> = const { Cell::new(false) };
+    }
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(Cell::get) {
+                default(info);
+            }
+        }));
+    });
+    struct Reset(bool);
+    impl Drop for Reset {
+        fn drop(&mut self) {
+            QUIET.with(|q| q.set(self.0));
+        }
+    }
+    let _reset = Reset(QUIET.with(|q| q.replace(true)));
+    f()
+}
+
 /// The bits every backend and level must reproduce of an `f32`: its own,
 /// except that every NaN is one value. IEEE 754 and WGSL leave a NaN's
 /// sign and payload unspecified, and a fused multiply-add returns

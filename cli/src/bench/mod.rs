@@ -11,7 +11,7 @@
 //!   method's *function* (for texture evaluations: Olano's noise computed
 //!   exactly, so the figure includes the texture's sampling error), on a
 //!   seeded point set uniform in [-64, 64]^d. The GPU computes the same
-//!   IR (checked against the interpreter in `tests/gpu.rs`).
+//!   IR (checked against the interpreter in `tests/tests/it/gpu.rs`).
 //! - **Cost**: operations of the emitted helper function
 //!   ([`salt_compiler::noise::cost`]).
 

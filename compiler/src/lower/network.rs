@@ -9,7 +9,7 @@
 //! displacement (P, N) -> surface (Ci, Oi) <-> lights -> atmosphere (Ci, Oi)
 //! ```
 //!
-//! Connection rules, each with a test in `tests/tests/connection.rs`:
+//! Connection rules, each with a test in `tests/tests/it/connection.rs`:
 //! - The segments share the shading globals, so what one writes the next
 //!   reads: the displaced `P` and `N` are the surface's, the surface's
 //!   `Ci`/`Oi` are the atmosphere's input.

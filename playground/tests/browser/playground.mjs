@@ -1,7 +1,7 @@
 // Drives the playground in Debian's Chromium with playwright-core:
 // loads the page, types an error into a shader and reads the diagnostic,
 // fixes it, reads back the canvas, and traces a pixel. Prints one JSON
-// object on stdout for the Rust test (cli/tests/playground.rs) to check.
+// object on stdout for the Rust test (cli/tests/it/playground.rs) to check.
 //
 //   node playground.mjs URL SHADER_FILE [--webgpu]
 import { chromium } from "playwright-core";

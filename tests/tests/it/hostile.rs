@@ -791,3 +791,55 @@ fn large_local_arrays_run_in_a_small_stack_on_every_cpu_engine() {
         assert_eq!(out.0, out.1, "{n}");
     }
 }
+
+#[test]
+fn a_diagnostic_on_a_2_mb_line_shows_a_window_of_it() {
+    // A shader whose one line is 2 MB, with an error near its end, and a
+    // RIB exporter's mesh on one line with one bad value in the middle.
+    let pad = format!("/* {} */ ", "padding ".repeat(250_000));
+    let src = format!("surface s() {{ float x = 0; {pad}Ci = nosuch; }}\n");
+    let c = compile("long.sl", &src);
+    let text = c.render_diagnostics();
+    let col = src.find("nosuch").unwrap() + 1;
+    assert!(text.contains(&format!("long.sl:1:{col}")), "{text}");
+    assert!(
+        text.contains("1 │ ...") && text.contains("padding padding"),
+        "{text}"
+    );
+    assert!(text.contains("nosuch"), "{text}");
+    for line in text.lines() {
+        assert!(line.len() < 400, "{} bytes: {}...", line.len(), &line[..80]);
+    }
+    assert!(text.len() < 2000, "{} bytes", text.len());
+    // The caret is under the name.
+    let shown = text.lines().find(|l| l.contains("Ci = nosuch")).unwrap();
+    let caret = text.lines().find(|l| l.contains("^^^^^^")).unwrap();
+    assert_eq!(shown.find("nosuch"), caret.find('^'), "{text}");
+
+    let mesh: String = (0..300_000)
+        .map(|i| {
+            if i == 150_000 {
+                "nan ".to_string()
+            } else {
+                format!("{} ", i % 7)
+            }
+        })
+        .collect();
+    let rib = format!("WorldBegin\nPointsPolygons [3] [0 1 2] \"P\" [{mesh}]\nWorldEnd\n");
+    let mut sources = salt_compiler::diag::SourceMap::new();
+    let (_, diags) = salt_runtime::rib::read(&mut sources, "mesh.rib", &rib);
+    let text = diags.render(&sources);
+    assert!(
+        text.contains("mesh.rib:2:") && text.contains(" ..."),
+        "{text}"
+    );
+    for line in text.lines() {
+        assert!(line.len() < 400, "{} bytes", line.len());
+    }
+    assert!(
+        text.len() < 4000,
+        "{} bytes:\n{}",
+        text.len(),
+        &text[..text.len().min(2000)]
+    );
+}

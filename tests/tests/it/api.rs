@@ -4,7 +4,6 @@
 
 use salt_compiler::{CompileOptions, CompiledShader, ParamValue};
 use salt_runtime::api::{run, Backend, Error, Points};
-use salt_runtime::gpu::{gpu_required, Gpu};
 
 fn shader(src: &str) -> CompiledShader {
     CompiledShader::compile("api.sl", src, &CompileOptions::default()).unwrap()
@@ -72,10 +71,8 @@ fn endless_loops_are_errors_with_a_span() {
 /// Several shaders on the same 5,000 user points on both backends.
 #[test]
 fn gpu_and_interpreter_agree_on_user_points() {
-    let gpu = match Gpu::new() {
-        Ok(g) => g,
-        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
-        Err(e) => return eprintln!("skipping: {e}"),
+    let Some(gpu) = salt_tests::gpu() else {
+        return;
     };
     let n = 5000;
     let p: Vec<[f32; 3]> = (0..n)
@@ -100,7 +97,7 @@ fn gpu_and_interpreter_agree_on_user_points() {
     ] {
         let s = shader(src);
         let a = run(&s, &pts, Backend::Interpreter).unwrap();
-        let b = run(&s, &pts, Backend::Gpu(&gpu)).unwrap();
+        let b = run(&s, &pts, Backend::Gpu(gpu)).unwrap();
         let (x, y) = (a.get("Ci").unwrap(), b.get("Ci").unwrap());
         let worst = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0f32, f32::max);
         let spread = x.iter().fold(0.0f32, |m, v| m.max(v.abs()));

@@ -370,8 +370,10 @@ fn mutated_inputs_never_panic_or_stall() {
     let cases = env_number("SALT_FUZZ_CASES", 20_000);
     let first = env_number("SALT_FUZZ_FIRST", 0);
     // Panics are caught per case and reported together (quietly).
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    salt_tests::quietly(|| mutate_the_corpus(&corpus, cases, first));
+}
+
+fn mutate_the_corpus(corpus: &[(PathBuf, String)], cases: u64, first: u64) {
     let mut crashes = Vec::new();
     let mut slowest: Vec<(&'static str, Duration, String, usize)> = Vec::new();
     let mut record = |timings: Vec<Timing>, case: String| {
@@ -431,7 +433,6 @@ fn mutated_inputs_never_panic_or_stall() {
             }
         }
     }
-    std::panic::set_hook(hook);
     println!(
         "{cases} cases from {} files in {:.1} s; {} crashes",
         corpus.len(),
@@ -556,8 +557,10 @@ fn run_generated(seed: u64, program: &salt_tests::generate::Program) -> Result<R
 fn generated_programs_never_panic_stall_or_disagree() {
     let cases = env_number("SALT_GEN_CASES", 1_500);
     let first = env_number("SALT_GEN_FIRST", 0);
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    salt_tests::quietly(|| generate(cases, first));
+}
+
+fn generate(cases: u64, first: u64) {
     let started = Instant::now();
     let mut failures = Vec::new();
     let mut ran = 0;
@@ -582,7 +585,6 @@ fn generated_programs_never_panic_stall_or_disagree() {
             Err(_) => failures.push(save("panicked")),
         }
     }
-    std::panic::set_hook(hook);
     println!(
         "{cases} generated programs in {:.1} s: {ran} compiled and ran on every CPU engine, {} failures; slowest case {} ({:.0} ms)",
         started.elapsed().as_secs_f64(),

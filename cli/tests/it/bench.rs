@@ -9,7 +9,6 @@ use salt_compiler::noise::spec::Spec;
 use salt_compiler::noise::{eval_kernel, reference};
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::eval::eval_rows;
-use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::interp::RunOptions;
 
 /// Max and RMS of `got - want`.
@@ -24,15 +23,11 @@ fn errors(got: &[f64], want: impl Iterator<Item = f64>) -> (f64, f64) {
 
 #[test]
 fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
-    let gpu = match Gpu::new() {
-        Ok(g) => Some(g),
-        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
-        Err(_) => None,
-    };
+    let gpu = salt_tests::gpu();
     let dims = vec![1, 2, 3, 4];
     // lavapipe spends most of this test compiling pipelines, so the GPU's
     // rows are timed in 3D only unless SALT_FULL_BENCH=1 asks for every
-    // dimension (the GPU's values in every dimension are tests/noise.rs's).
+    // dimension (the GPU's values in every dimension are tests/tests/it/noise.rs's).
     let gpu_dims = if std::env::var_os("SALT_FULL_BENCH").is_some() {
         dims.clone()
     } else {
@@ -47,7 +42,7 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
         level: salt_compiler::ir::opt::OptLevel::O2,
     };
     let mut rows = bench::run(&opts, None);
-    if let Some(gpu) = &gpu {
+    if let Some(gpu) = gpu {
         let on_gpu = BenchOptions {
             gpu: true,
             interp: false,

@@ -5,7 +5,6 @@
 //! render holds one shading point, so a pixel's value pairs with its hit.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::gpu::{gpu_required, Gpu};
 use salt_runtime::interp::{Real, RunOptions};
 use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
 use salt_runtime::scene::{Hit, Primitive, Scene};
@@ -214,10 +213,8 @@ fn calculatenormal_of_a_displaced_sphere_matches_finite_differences() {
 /// The same derivative shaders on the GPU and the interpreter (f32).
 #[test]
 fn derivatives_agree_between_the_backends() {
-    let g = match Gpu::new() {
-        Ok(g) => g,
-        Err(e) if gpu_required() => panic!("SALT_REQUIRE_GPU=1 but no GPU: {e}"),
-        Err(e) => return eprintln!("skipping GPU test: {e}"),
+    let Some(g) = salt_tests::gpu() else {
+        return;
     };
     let src = "#include \"filterwidth.h\"
     surface d() {
@@ -231,7 +228,7 @@ fn derivatives_agree_between_the_backends() {
         let scene = Scene::new(Primitive::Sphere);
         let pts = shading_points(&scene, SIZE, SIZE, 1);
         let (a, _) = shade_interp::<f32>(&k, &scene, &pts, &RunOptions::default()).unwrap();
-        let b = shade_gpu(&g, &k, &scene, &pts, 100_000, None).unwrap();
+        let b = shade_gpu(g, &k, &scene, &pts, 100_000, None).unwrap();
         let mut worst: f32 = 0.0;
         for (x, y) in a.rgba.iter().zip(&b.rgba) {
             for c in 0..3 {
