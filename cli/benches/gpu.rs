@@ -24,8 +24,8 @@ use salt_compiler::noise::{eval_kernel, spec::Spec};
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
-use salt_runtime::interp::RunOptions;
-use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shade_gpu, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 
 const N: usize = 4 * 1024 * 1024;
@@ -125,7 +125,7 @@ fn bench(c: &mut Criterion) {
     }
     let opts = RunOptions::default();
     g.bench_function("interp", |b| {
-        b.iter(|| shade_interp::<f32>(&marble, &scene, &pts, &opts).unwrap())
+        b.iter(|| shade_cpu::<f32>(&marble, &scene, &pts, &opts).unwrap())
     });
     g.finish();
     if let Some(gpu) = gpu.as_mut() {

@@ -7,7 +7,7 @@ use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::eval_kernel;
 use salt_compiler::noise::spec::{Spec, PRESETS};
 use salt_runtime::eval::eval_rows;
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 
 fn noise(c: &mut Criterion) {
     let mut g = c.benchmark_group("noise");

@@ -9,8 +9,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::interp::RunOptions;
-use salt_runtime::render::{shade_interp, shading_points};
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 use std::path::Path;
 
@@ -44,7 +44,7 @@ fn shade(c: &mut Criterion) {
     g.throughput(Throughput::Elements(pts.hits.len() as u64));
     g.sample_size(20);
     g.bench_function("plastic_512", |b| {
-        b.iter(|| shade_interp::<f32>(kernel, &scene, &pts, &opts).expect("runs"))
+        b.iter(|| shade_cpu::<f32>(kernel, &scene, &pts, &opts).expect("runs"))
     });
     g.finish();
 }

@@ -2,6 +2,7 @@
 
 use clap::{Args, ValueEnum};
 use salt_compiler::ParamValue;
+use salt_runtime::backend::Choice;
 use std::path::PathBuf;
 
 /// Options of every verb that reads shaders (as cpp takes them).
@@ -81,8 +82,8 @@ pub(crate) struct RenderArgs {
     /// Image size, WxH (default 256x256; replaces a RIB scene's Format).
     #[arg(long)]
     pub(crate) size: Option<String>,
-    #[arg(long, value_enum, default_value = "auto")]
-    pub(crate) backend: Backend,
+    #[arg(long, value_parser = backend_choice(), default_value = "auto")]
+    pub(crate) backend: Choice,
     /// Samples per pixel along each axis, N x N (default 1; replaces a
     /// RIB scene's PixelSamples).
     #[arg(long)]
@@ -200,43 +201,12 @@ impl Emit {
     }
 }
 
-/// Which backend shades (`--backend`).
-#[derive(Clone, Copy, ValueEnum, PartialEq)]
-pub(crate) enum Backend {
-    /// A hardware GPU when wgpu finds one, otherwise the native CPU
-    /// backend (saying which on stderr)
-    Auto,
-    /// Any wgpu adapter, a CPU emulation such as lavapipe included
-    Gpu,
-    /// The kernel compiled to machine code (Cranelift): the interpreter's
-    /// results bit for bit
-    Cpu,
-    /// The IR interpreter, Salt's oracle
-    Interp,
-}
-
-impl Backend {
-    /// The embedding API's backend for this backend's CPU work (all of
-    /// it, or what `auto` falls back to).
-    pub(crate) fn cpu_backend(self) -> salt_runtime::api::Backend<'static> {
-        match self {
-            Backend::Interp | Backend::Gpu => salt_runtime::api::Backend::Interpreter,
-            Backend::Cpu | Backend::Auto => salt_runtime::api::Backend::Cpu,
-        }
-    }
-
-    /// The engine of that CPU work.
-    pub(crate) fn cpu_engine(self) -> salt_runtime::interp::Engine {
-        self.cpu_backend().engine()
-    }
-
-    /// What shading on the CPU is called in notes.
-    pub(crate) fn cpu_name(self) -> &'static str {
-        match self {
-            Backend::Interp | Backend::Gpu => "the interpreter",
-            Backend::Cpu | Backend::Auto => "the CPU backend",
-        }
-    }
+/// `--backend`: the runtime's choices (`salt_runtime::backend::Choice`),
+/// each with its help line.
+pub(crate) fn backend_choice() -> impl clap::builder::TypedValueParser<Value = Choice> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(Choice::ALL.map(|c| PossibleValue::new(c.name()).help(c.describe())))
+        .map(|name| Choice::from_name(&name).expect("a name clap accepted is a choice"))
 }
 
 #[derive(Clone, Copy, ValueEnum)]

@@ -1,10 +1,11 @@
 //! What the verbs share: compile options from the arguments, reading and
 //! compiling files, loading RIB scenes, and the one backend policy.
 
-use crate::args::{parse_params, Backend, RibOverrides, SceneKind, ShadeArgs, SourceArgs};
+use crate::args::{parse_params, RibOverrides, SceneKind, ShadeArgs, SourceArgs};
 use salt_compiler::{compile_source, CompileOptions, ParamValue};
+use salt_runtime::backend::{Backend, Choice};
 use salt_runtime::gpu::Gpu;
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::TextureCache;
 use salt_runtime::rib::render as rib_render;
 use salt_runtime::scene::{Primitive, Scene};
@@ -12,9 +13,6 @@ use std::path::Path;
 
 pub(crate) const PRINTF_NOTE: &str =
     "note: printf is dropped on the GPU and the CPU backend; `salt debug FILE --pixel X,Y` prints it for one pixel";
-
-/// Iterations one loop may run per point on the GPU.
-pub(crate) const GPU_LOOP_BUDGET: u32 = 1_000_000;
 
 pub(crate) fn options(
     src: &SourceArgs,
@@ -104,7 +102,7 @@ pub(crate) fn prepare(
 /// in the shader, or an `error:` line.
 pub(crate) fn runtime_error(
     c: &salt_compiler::Compilation,
-    e: &salt_runtime::interp::RunError,
+    e: &salt_runtime::kernel::RunError,
 ) -> String {
     e.render(&c.sources)
         .unwrap_or_else(|| format!("error: {e}"))
@@ -112,55 +110,25 @@ pub(crate) fn runtime_error(
 
 pub(crate) use salt_cli::scene_error;
 
-/// The GPU a `--backend` asks for: none for `interp` and `cpu`, an error
-/// for `gpu` without an adapter; for `auto` a hardware GPU, and without
-/// one a note that the work (`fallback`, e.g. "rendering on the CPU
-/// backend") goes on without it. A CPU emulation (lavapipe) is no faster
-/// than the CPU backend on the same cores, so `auto` passes it by.
-pub(crate) fn open_gpu(backend: Backend, fallback: &str) -> Result<Option<Gpu>, String> {
-    match backend {
-        Backend::Interp | Backend::Cpu => Ok(None),
-        Backend::Gpu => Gpu::new().map(Some).map_err(|e| format!("error: {e}")),
-        Backend::Auto => match Gpu::new() {
-            Ok(g) if g.is_cpu_emulation() => {
-                eprintln!(
-                    "note: the only GPU adapter is {}, a CPU emulation; {fallback} (--backend gpu uses it)",
-                    g.adapter.name
-                );
-                Ok(None)
-            }
-            Ok(g) => Ok(Some(g)),
-            Err(e) => {
-                let first = e.to_string().lines().next().unwrap_or("").to_string();
-                eprintln!("note: {first}; {fallback}");
-                Ok(None)
-            }
-        },
+/// The GPU a `--backend` asks for ([`Choice::open_gpu`]), saying on
+/// stderr why `auto` found none and what goes on without it
+/// (`fallback`, e.g. "evaluating on the CPU backend").
+pub(crate) fn open_gpu(choice: Choice, fallback: &str) -> Result<Option<Gpu>, String> {
+    let (gpu, why) = choice.open_gpu().map_err(|e| format!("error: {e}"))?;
+    if let Some(why) = why {
+        eprintln!("note: {why}; {fallback}");
     }
+    Ok(gpu)
 }
 
-/// The one backend policy of the verbs that shade: `interp` and `cpu`
-/// run `on_cpu` (with [`Backend::cpu_engine`]); `gpu` runs `on_gpu` and
-/// fails with its error; `auto` runs `on_gpu` when a hardware GPU opens,
-/// and `on_cpu` when none does or the GPU run fails, saying why on stderr.
+/// The one backend policy ([`Choice::shade`]) for rendering, its notes on
+/// stderr.
 pub(crate) fn shade_with<T>(
-    backend: Backend,
+    choice: Choice,
     on_gpu: impl FnOnce(&Gpu) -> Result<T, String>,
-    on_cpu: impl FnOnce() -> Result<T, String>,
+    on_cpu: impl FnOnce(Backend<'static>) -> Result<T, String>,
 ) -> Result<T, String> {
-    let fallback = format!("rendering on {}", backend.cpu_name());
-    match open_gpu(backend, &fallback)? {
-        None => on_cpu(),
-        Some(gpu) => match on_gpu(&gpu) {
-            Ok(v) => Ok(v),
-            Err(e) if backend == Backend::Auto => {
-                let why = e.trim_start_matches("error: ");
-                eprintln!("note: {}; {fallback}", why.lines().next().unwrap_or(""));
-                on_cpu()
-            }
-            Err(e) => Err(e),
-        },
-    }
+    choice.shade("rendering", on_gpu, on_cpu, &mut |note| eprintln!("{note}"))
 }
 
 pub(crate) fn is_rib(path: &Path) -> bool {

@@ -6,8 +6,9 @@ mod args;
 mod common;
 mod verbs;
 
-use args::{Backend, Emit, EvalKind, Precision, ShadeArgs, SourceArgs};
+use args::{backend_choice, Emit, EvalKind, Precision, ShadeArgs, SourceArgs};
 use clap::{Parser, Subcommand};
+use salt_runtime::backend::Choice;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -76,8 +77,8 @@ enum Command {
         #[arg(long)]
         quick: bool,
         /// auto: the GPU when there is one, and the interpreter.
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: Backend,
+        #[arg(long, value_parser = backend_choice(), default_value = "auto")]
+        backend: Choice,
         #[arg(long, value_delimiter = ',', default_value = "1,2,3,4")]
         dims: Vec<usize>,
         /// Also write the table `--noise auto` reads to this file.
@@ -175,8 +176,8 @@ enum Command {
         points: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "f32")]
         precision: Precision,
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: Backend,
+        #[arg(long, value_parser = backend_choice(), default_value = "auto")]
+        backend: Choice,
         /// Round noise-texture filter weights to 8 bits (as most GPUs do).
         #[arg(long)]
         quantize_filter: bool,

@@ -16,7 +16,8 @@ use salt_compiler::lower::{ParamValue, SceneQueries};
 use salt_compiler::preprocess::IncludeResolver;
 use salt_compiler::source::SourceError;
 use salt_compiler::{Compilation, CompileOptions};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::backend::LOOP_BUDGET;
+use salt_runtime::kernel::{RunError, RunOptions};
 use salt_runtime::render;
 use salt_runtime::scene::{Primitive, Scene};
 use salt_runtime::texture::TextureCache;
@@ -25,9 +26,6 @@ use std::path::Path;
 
 /// The largest image side the service renders.
 pub const MAX_SIDE: usize = 512;
-/// Loop iterations a render may run (all points, all loops), as `salt
-/// render`'s GPU budget per dispatch.
-pub const LOOP_BUDGET: u32 = 1_000_000;
 /// The name the user's source has in diagnostics.
 pub const SOURCE_NAME: &str = "playground.sl";
 /// The most events a debug trace holds (a trace past it ends with a
@@ -271,7 +269,6 @@ fn textures() -> TextureCache {
 fn run_options(job: &Job) -> RunOptions {
     let defaults = RunOptions::default();
     RunOptions {
-        max_loop_iterations: LOOP_BUDGET as u64,
         deadline: job.deadline,
         max_memory: job.memory.unwrap_or(defaults.max_memory),
         max_trace_events: MAX_TRACE_EVENTS,
@@ -281,13 +278,13 @@ fn run_options(job: &Job) -> RunOptions {
 }
 
 /// The reply for a run that failed.
-fn run_failed(e: &salt_runtime::interp::RunError) -> Reply {
+fn run_failed(e: &RunError) -> Reply {
     match e {
-        salt_runtime::interp::RunError::TimeLimit => Reply::error(
+        RunError::TimeLimit => Reply::error(
             503,
             "the shader took longer than the playground's limit per request",
         ),
-        salt_runtime::interp::RunError::Memory { .. } => Reply::error(413, e.to_string()),
+        RunError::Memory { .. } => Reply::error(413, e.to_string()),
         other => Reply::error(422, format!("the shader failed: {other}")),
     }
 }
@@ -319,7 +316,7 @@ pub fn render_png(job: &Job) -> Reply {
         Err(r) => return r,
     };
     let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let image = match render::shade_interp::<f32>(kernel, &scene, &pts, &run_options(job)) {
+    let image = match render::shade_cpu::<f32>(kernel, &scene, &pts, &run_options(job)) {
         Ok((image, _)) => image,
         Err(e) => return run_failed(&e),
     };

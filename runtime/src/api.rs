@@ -31,9 +31,9 @@
 
 #![deny(missing_docs)]
 
-use crate::gpu::{Gpu, GpuBatch, GpuError};
-use crate::interp::{RunError, RunOptions};
+use crate::gpu::{GpuBatch, GpuError};
 use crate::kernel::{self, Values};
+use crate::kernel::{RunError, RunOptions};
 use crate::linalg;
 use crate::render::{self, Image};
 use crate::scene::{Primitive, Scene};
@@ -43,35 +43,9 @@ use std::collections::HashMap;
 use std::fmt;
 use std::ops::Range;
 
-/// Loop iterations a point may run before a run fails (both backends).
-pub const LOOP_BUDGET: u32 = 1_000_000;
-
-/// Which backend runs a shader.
-#[derive(Clone, Copy)]
-pub enum Backend<'a> {
-    /// The IR interpreter (f32), Salt's oracle.
-    Interpreter,
-    /// The kernel compiled to machine code ([`crate::cpu`]): the
-    /// interpreter's results, bit for bit, faster.
-    Cpu,
-    /// The CPU backend one point at a time, scalar (what the bench
-    /// compares with [`Backend::Cpu`]'s four SIMD lanes).
-    CpuScalar,
-    /// A wgpu device opened with [`Gpu::new`].
-    Gpu(&'a Gpu),
-}
-
-impl Backend<'_> {
-    /// The CPU engine of this backend's batched runs (the interpreter for
-    /// the GPU's, which it does not batch on the CPU).
-    pub fn engine(&self) -> crate::interp::Engine {
-        match self {
-            Backend::Cpu => crate::interp::Engine::Native,
-            Backend::CpuScalar => crate::interp::Engine::NativeScalar,
-            Backend::Interpreter | Backend::Gpu(_) => crate::interp::Engine::Interpreter,
-        }
-    }
-}
+/// The one backend type and loop budget ([`crate::backend`]), here for
+/// embedders.
+pub use crate::backend::{Backend, LOOP_BUDGET};
 
 /// Why a run failed. Displays as a rendered diagnostic where it has a span.
 #[derive(Debug)]
@@ -305,8 +279,7 @@ pub(crate) fn run_source(
     match backend {
         Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
             let opts = RunOptions {
-                engine: backend.engine(),
-                max_loop_iterations: LOOP_BUDGET as u64,
+                backend: backend.on_cpu(),
                 textures: textures.clone(),
                 ..RunOptions::default()
             };
@@ -358,10 +331,10 @@ pub fn render(
     match backend {
         Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
             let opts = RunOptions {
-                engine: backend.engine(),
+                backend: backend.on_cpu(),
                 ..RunOptions::default()
             };
-            render::shade_interp::<f32>(shader.ir(), &scene, &pts, &opts)
+            render::shade_cpu::<f32>(shader.ir(), &scene, &pts, &opts)
                 .map(|(img, _)| img)
                 .map_err(|e| run_error(shader, e))
         }

@@ -6,8 +6,9 @@
 //! A backend mismatch is found with `salt diff` (GPU vs interpreter per
 //! pixel) and then explained here, on the interpreter, which is the oracle.
 
-use crate::interp::{Batch, Machine, Real, RunError, RunOptions, TraceEvent};
-use crate::render::{point_id, shade_interp, ScenePoints, ShadingPoints, Uniforms};
+use crate::interp::{Batch, Machine, Real, TraceEvent};
+use crate::kernel::{RunError, RunOptions};
+use crate::render::{point_id, shade_cpu, ScenePoints, ShadingPoints, Uniforms};
 
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -288,7 +289,7 @@ pub fn nonfinite_pixels(
     pts: &ShadingPoints,
     opts: &RunOptions,
 ) -> Result<Vec<(usize, usize)>, RunError> {
-    let (img, _) = shade_interp::<f32>(kernel, scene, pts, opts)?;
+    let (img, _) = shade_cpu::<f32>(kernel, scene, pts, opts)?;
     Ok(pts
         .window
         .pixels(pts.width)

@@ -1,8 +1,9 @@
 //! Evaluating a kernel at user-supplied points (`salt eval`, tests,
 //! benchmarks): rows of float inputs in, one output value per row out.
 
-use crate::interp::{Real, RunError, RunOptions};
+use crate::interp::Real;
 use crate::kernel::{self, Values};
+use crate::kernel::{RunError, RunOptions};
 use salt_compiler::ir::Kernel;
 use std::ops::Range;
 

@@ -1,5 +1,6 @@
 //! salt-runtime: everything that runs a compiled Salt kernel, and what an
-//! application embeds. The embedding API ([`api`]), the typed kernel
+//! application embeds. The embedding API ([`api`]), which backend shades
+//! and the policy that picks it ([`backend`]), the typed kernel
 //! interface ([`kernel`]: binding inputs, batched runs, GPU buffers), the
 //! IR interpreter ([`interp`]), the debugger built on it ([`debug`]), the
 //! wgpu backend ([`gpu`]), visibility ([`scene`]), RIB scenes ([`rib`])
@@ -7,6 +8,7 @@
 //! are the `salt-cli` crate.
 
 pub mod api;
+pub mod backend;
 pub mod cpu;
 pub mod debug;
 pub mod eval;

@@ -27,7 +27,7 @@ use salt_compiler::noise::spec::{Eval, Spec, PRESETS};
 use salt_compiler::noise::{cost::kernel_cost, eval_kernel, eval_kernel_at, reference};
 use salt_runtime::eval::eval_rows;
 use salt_runtime::gpu::{Gpu, GpuBatch};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 use std::time::Instant;
 
 use crate::stability::{self, Quality};

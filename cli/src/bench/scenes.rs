@@ -14,7 +14,7 @@
 //! their operation counts and shading times on the same shading points.
 
 use salt_compiler::diag::SourceMap;
-use salt_runtime::api::Backend;
+use salt_runtime::backend::Backend;
 use salt_runtime::gpu::Gpu;
 use salt_runtime::rib::{self, render as rib_render};
 use std::path::Path;

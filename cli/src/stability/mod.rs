@@ -16,7 +16,7 @@ use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::spec::{Eval, Hash, Spec};
 use salt_compiler::noise::{eval_kernel, reference};
 use salt_runtime::eval::eval_rows;
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 
 /// The magnitudes of the sweep: 10^(k/2), k = 0..=16.
 pub fn magnitudes() -> Vec<f64> {

@@ -1,18 +1,18 @@
 //! `salt bench`: every noise method's speed and accuracy, or RIB scenes
 //! timed by phase (`--scenes`).
 
-use crate::args::Backend;
 use crate::common::open_gpu;
+use salt_runtime::backend::Choice;
 use std::path::{Path, PathBuf};
 
 /// `salt bench --scenes`.
-pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result<(), String> {
+pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<(), String> {
     let gpu = open_gpu(backend, "no GPU rows")?;
     let paths: Vec<&Path> = scenes.iter().map(PathBuf::as_path).collect();
     let rows = salt_cli::bench::scenes::run(
         &paths,
         gpu.as_ref(),
-        backend != Backend::Gpu,
+        backend != Choice::Gpu,
         &Default::default(),
     )?;
     std::fs::create_dir_all(out)
@@ -57,7 +57,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Backend) -> Result
 pub(crate) fn run(
     out: &Path,
     quick: bool,
-    backend: Backend,
+    backend: Choice,
     dims: &[usize],
     table: Option<&Path>,
     level: salt_compiler::ir::opt::OptLevel,
@@ -72,8 +72,8 @@ pub(crate) fn run(
     let opts = bench::BenchOptions {
         quick,
         gpu: gpu.is_some(),
-        interp: backend != Backend::Gpu,
-        cpu: backend != Backend::Gpu,
+        interp: backend != Choice::Gpu,
+        cpu: backend != Choice::Gpu,
         dims: dims.to_vec(),
         level,
     };

@@ -4,7 +4,7 @@
 
 use crate::args::{parse_pixel, parse_size, RibOverrides, ShadeArgs, SourceArgs};
 use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::{self, Window};
 use salt_runtime::rib::render as rib_render;
 use std::path::Path;

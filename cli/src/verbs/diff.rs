@@ -2,9 +2,8 @@
 //! pixel, with a heat map of where they differ.
 
 use crate::args::{parse_size, RibOverrides, ShadeArgs};
-use crate::common::{
-    check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error, GPU_LOOP_BUDGET,
-};
+use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
+use salt_runtime::backend::{Backend, LOOP_BUDGET};
 use salt_runtime::gpu::Gpu;
 use salt_runtime::render;
 use salt_runtime::rib::render as rib_render;
@@ -28,9 +27,8 @@ pub(crate) fn run(
             RibOverrides::from_flags(size, None, shade)?,
         )?;
         (
-            rib_render::render(&cs, salt_runtime::api::Backend::Gpu(&gpu)).map_err(scene_error)?,
-            rib_render::render(&cs, salt_runtime::api::Backend::Interpreter)
-                .map_err(scene_error)?,
+            rib_render::render(&cs, Backend::Gpu(&gpu)).map_err(scene_error)?,
+            rib_render::render(&cs, Backend::Interpreter).map_err(scene_error)?,
         )
     } else {
         let (w, h) = parse_size(size.unwrap_or("128x128"))?;
@@ -42,11 +40,11 @@ pub(crate) fn run(
             kernel,
             &scene,
             &pts,
-            GPU_LOOP_BUDGET,
+            LOOP_BUDGET,
             Some(&opts.textures),
         )
         .map_err(|e| format!("error: {e}"))?;
-        let b = render::shade_interp::<f32>(kernel, &scene, &pts, &opts)
+        let b = render::shade_cpu::<f32>(kernel, &scene, &pts, &opts)
             .map_err(|e| runtime_error(&c, &e))?
             .0;
         (a, b)

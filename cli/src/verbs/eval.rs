@@ -1,9 +1,10 @@
 //! `salt eval`: a noise function at points, CSV in and CSV out.
 
-use crate::args::{Backend, EvalKind, Precision};
-use crate::common::{open_gpu, read, GPU_LOOP_BUDGET};
+use crate::args::{EvalKind, Precision};
+use crate::common::{open_gpu, read};
+use salt_runtime::backend::{Choice, LOOP_BUDGET};
 use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
-use salt_runtime::interp::RunOptions;
+use salt_runtime::kernel::RunOptions;
 use std::path::Path;
 
 #[allow(clippy::too_many_arguments)] // the verb's flags
@@ -13,7 +14,7 @@ pub(crate) fn run(
     kind: EvalKind,
     points: Option<&Path>,
     precision: Precision,
-    backend: Backend,
+    backend: Choice,
     quantize: bool,
     level: salt_compiler::ir::opt::OptLevel,
 ) -> Result<(), String> {
@@ -53,18 +54,18 @@ pub(crate) fn run(
     let kernel = salt_compiler::noise::eval_kernel_at(&spec, kind, dim, level)
         .map_err(|e| format!("error: internal error: invalid IR {e} (a bug in Salt)"))?;
     let opts = RunOptions {
-        engine: backend.cpu_engine(),
+        backend: backend.on_cpu(),
         quantize_filter_weights: quantize,
         ..RunOptions::default()
     };
     let gpu = match (backend, precision) {
-        (Backend::Interp | Backend::Cpu, _) => None,
-        (Backend::Gpu, Precision::F64) => {
+        (Choice::Interpreter | Choice::Cpu, _) => None,
+        (Choice::Gpu, Precision::F64) => {
             return Err(
                 "error: --precision f64 runs on the interpreter only (use --backend interp)".into(),
             )
         }
-        (Backend::Auto, Precision::F64) => None,
+        (Choice::Auto, Precision::F64) => None,
         (b, _) => open_gpu(b, "evaluating on the CPU backend")?,
     };
     let values = match (&gpu, precision) {
@@ -115,7 +116,7 @@ fn gpu_eval(
             point_ids: &ids,
             textures: None,
         },
-        GPU_LOOP_BUDGET,
+        LOOP_BUDGET,
     )?;
     Ok(out[..n].iter().map(|v| *v as f64).collect())
 }

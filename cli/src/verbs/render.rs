@@ -1,14 +1,16 @@
 //! `salt render`: a shader on the default scene, or a RIB scene, to a PNG.
 
 use crate::args::{
-    check_samples, parse_params, parse_size, Backend, OutputPlace, PartnerArgs, RenderArgs,
-    RibOverrides, SceneKind, ShadeArgs,
+    check_samples, parse_params, parse_size, OutputPlace, PartnerArgs, RenderArgs, RibOverrides,
+    SceneKind, ShadeArgs,
 };
 use crate::common::{
     check_image_output, is_rib, load_rib, load_rib_text, options, prepare, read, runtime_error,
-    scene_error, shade_with, GPU_LOOP_BUDGET, PRINTF_NOTE,
+    scene_error, shade_with, PRINTF_NOTE,
 };
 use salt_compiler::ast::ShaderKind;
+use salt_runtime::backend::{Backend, Choice, LOOP_BUDGET};
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::{self, ImageWriter, Strips, Window};
 use salt_runtime::rib::preview;
 use salt_runtime::rib::render as rib_render;
@@ -81,12 +83,11 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
         return render_preview(file, kind, &frame, output, backend, partners, shade);
     }
     let output = output.unwrap_or_else(|| PathBuf::from("out.png"));
-    let (c, scene, mut opts) = prepare(file, shade, (w, h))?;
-    opts.engine = backend.cpu_engine();
+    let (c, scene, opts) = prepare(file, shade, (w, h))?;
     // After the shader's diagnostics, before any rendering.
     check_image_output(&output)?;
     let kernel = &c.shader.as_ref().expect("ok").kernel;
-    if backend != Backend::Interp && kernel.uses_printf() {
+    if backend != Choice::Interpreter && kernel.uses_printf() {
         eprintln!("{PRINTF_NOTE}");
     }
     // Tile by tile, each strip of rows written as it completes.
@@ -113,21 +114,17 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
             tiled(&mut |tile| {
                 let textures = Some(&opts.textures);
                 let pts = points(tile);
-                render::shade_gpu_module(
-                    gpu,
-                    kernel,
-                    &module,
-                    &scene,
-                    &pts,
-                    GPU_LOOP_BUDGET,
-                    textures,
-                )
-                .map_err(gpu_error)
+                render::shade_gpu_module(gpu, kernel, &module, &scene, &pts, LOOP_BUDGET, textures)
+                    .map_err(gpu_error)
             })
         },
-        || {
+        |on_cpu| {
+            let opts = RunOptions {
+                backend: on_cpu,
+                ..opts.clone()
+            };
             tiled(&mut |tile| {
-                render::shade_interp::<f32>(kernel, &scene, &points(tile), &opts)
+                render::shade_cpu::<f32>(kernel, &scene, &points(tile), &opts)
                     .map(|r| r.0)
                     .map_err(|e| runtime_error(&c, &e))
             })
@@ -166,7 +163,7 @@ fn render_preview(
     kind: ShaderKind,
     frame: &preview::Frame,
     output: PathBuf,
-    backend: Backend,
+    backend: Choice,
     partners: &PartnerArgs,
     shade: &ShadeArgs,
 ) -> Result<(), String> {
@@ -212,7 +209,7 @@ fn render_preview(
 fn render_rib(
     cs: &rib_render::CompiledScene,
     output: Option<PathBuf>,
-    backend: Backend,
+    backend: Choice,
     place: &OutputPlace,
 ) -> Result<(), String> {
     let output = match output {
@@ -240,7 +237,7 @@ fn render_rib(
     let crop = rib_render::crop_window(&cs.scene);
     let (w, h) = (crop.width(), crop.height());
     // Strip by strip into the file: the frame is never held whole.
-    let tiled = |backend: salt_runtime::api::Backend| {
+    let tiled = |backend: Backend| {
         let mut file =
             ImageWriter::create(&output, w, h).map_err(rib_render::SceneError::Output)?;
         rib_render::render_strips(cs, backend, |_, strip| {
@@ -250,8 +247,8 @@ fn render_rib(
     };
     shade_with(
         backend,
-        |g| tiled(salt_runtime::api::Backend::Gpu(g)).map_err(scene_error),
-        || tiled(backend.cpu_backend()).map_err(scene_error),
+        |g| tiled(Backend::Gpu(g)).map_err(scene_error),
+        |on_cpu| tiled(on_cpu).map_err(scene_error),
     )?;
     let (sx, sy) = rib_render::samples(&cs.scene);
     eprintln!(

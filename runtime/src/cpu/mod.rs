@@ -29,7 +29,8 @@ mod externs;
 
 pub use codegen::CompileError;
 
-use crate::interp::{InputData, RunError, RunOptions};
+use crate::interp::InputData;
+use crate::kernel::{RunError, RunOptions};
 use crate::texture::Texture;
 pub use codegen::Lanes;
 use codegen::{Site, Unit, STATUS_DEADLINE, STATUS_FIRST_SITE};

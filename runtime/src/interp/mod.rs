@@ -22,11 +22,10 @@ mod eval;
 
 pub use salt_compiler::ir::scalar::Real;
 
-use crate::texture::TextureCache;
+use crate::kernel::{RunError, RunOptions};
 use salt_compiler::diag::Span;
 use salt_compiler::ir::{Block, Expr, Expression, Handle, Kernel, Local, Stmt, Ty, UnaryOp};
 use salt_compiler::noise::reference::OlanoTexture;
-use std::fmt;
 use std::sync::Arc;
 
 /// Values of one kernel input for a batch.
@@ -47,58 +46,6 @@ pub struct Batch<R> {
     /// A stable id per lane (pixel index * samples + sample) for `random()`.
     pub point_ids: Vec<u32>,
 }
-
-/// Which CPU engine runs a kernel (`kernel::run_batched`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Engine {
-    /// This interpreter: the oracle, and the only engine with `printf`
-    /// output, traces and f64.
-    #[default]
-    Interpreter,
-    /// The kernel compiled to machine code ([`crate::cpu`]), four points
-    /// at a time in SIMD lanes: bit for bit the interpreter's f32 results.
-    Native,
-    /// The same, one point at a time (scalar; `salt bench --scenes`
-    /// compares it).
-    NativeScalar,
-}
-
-/// Limits and side channels of a run.
-#[derive(Clone)]
-pub struct RunOptions {
-    /// The CPU engine of batched runs.
-    pub engine: Engine,
-    /// Loop iterations a batch may run, all loops together (nested loops
-    /// count every inner iteration), before the run fails.
-    pub max_loop_iterations: u64,
-    /// Collect `printf` output (lane, text).
-    pub printf: bool,
-    pub textures: TextureCache,
-    /// Round bilinear filter weights of noise textures to 8 bits, as most
-    /// GPU texture units do (lavapipe filters exactly).
-    pub quantize_filter_weights: bool,
-    /// Record a [`TraceEvent`] list for lane 0 (the debugger's view).
-    pub trace: bool,
-    /// Fail with [`RunError::TimeLimit`] once this instant has passed
-    /// (checked as each batch starts and at every loop iteration): the
-    /// bound of a service that shades other people's shaders.
-    pub deadline: Option<std::time::Instant>,
-    /// The most bytes of working memory a run may take: the
-    /// interpreter's registers and locals for the points it shades at
-    /// once, on every thread ([`working_memory`]). Past it the run fails
-    /// with [`RunError::Memory`] before it allocates.
-    pub max_memory: usize,
-    /// The most events a trace records ([`RunOptions::trace`]); past it
-    /// the trace ends with [`TraceEvent::Truncated`] (the first
-    /// non-finite value is still recorded).
-    pub max_trace_events: usize,
-}
-
-/// The default of [`RunOptions::max_memory`]: 4 GiB.
-pub const MAX_MEMORY: usize = 4 << 30;
-
-/// The default of [`RunOptions::max_trace_events`].
-pub const MAX_TRACE_EVENTS: usize = 100_000;
 
 /// One step of lane 0's execution, in order (see [`RunOptions::trace`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -128,102 +75,6 @@ pub enum TraceEvent {
     /// ([`RunOptions::max_trace_events`]).
     Truncated { limit: usize },
 }
-
-impl Default for RunOptions {
-    fn default() -> Self {
-        RunOptions {
-            engine: Engine::Interpreter,
-            max_loop_iterations: 1_000_000,
-            printf: false,
-            textures: TextureCache::default(),
-            quantize_filter_weights: false,
-            trace: false,
-            deadline: None,
-            max_memory: MAX_MEMORY,
-            max_trace_events: MAX_TRACE_EVENTS,
-        }
-    }
-}
-
-/// A failure while running a kernel.
-#[derive(Clone, Debug, PartialEq)]
-pub enum RunError {
-    /// A loop exceeded the iteration budget; the span is inside the loop.
-    EndlessLoop { span: Span, limit: u64 },
-    /// The shader stopped itself (a `Fail`: a resizable array grown past
-    /// its capacity); the span is the operation's.
-    Failed { span: Span, message: String },
-    /// The kernel needs an input the caller did not supply.
-    MissingInput(String),
-    /// The run went past [`RunOptions::deadline`].
-    TimeLimit,
-    /// The run would need `needed` bytes of working memory, more than
-    /// [`RunOptions::max_memory`] (`limit`).
-    Memory { needed: usize, limit: usize },
-    /// A broken invariant of the IR (a bug in Salt, not in the shader).
-    Internal(String),
-}
-
-impl RunError {
-    /// The error as a diagnostic at its source, where it has one (an
-    /// endless loop points into the loop).
-    pub fn diagnostic(&self) -> Option<salt_compiler::diag::Diagnostic> {
-        match self {
-            RunError::EndlessLoop { span, .. } => Some(
-                salt_compiler::diag::Diagnostic::error(*span, self.to_string())
-                    .with_label("in this loop")
-                    .with_note(
-                        "help: check the loop condition; the budget is RunOptions::max_loop_iterations",
-                    ),
-            ),
-            RunError::Failed { span, .. } => Some(
-                salt_compiler::diag::Diagnostic::error(*span, self.to_string())
-                    .with_label("here, while shading"),
-            ),
-            RunError::MissingInput(_)
-            | RunError::TimeLimit
-            | RunError::Memory { .. }
-            | RunError::Internal(_) => None,
-        }
-    }
-
-    /// The diagnostic rendered against `sources`, where the error has
-    /// one (see [`RunError::diagnostic`]).
-    pub fn render(&self, sources: &salt_compiler::diag::SourceMap) -> Option<String> {
-        let d = self.diagnostic()?;
-        let mut ds = salt_compiler::diag::Diagnostics::default();
-        ds.push(d);
-        Some(ds.render(sources))
-    }
-}
-
-impl fmt::Display for RunError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            RunError::EndlessLoop { limit, .. } => {
-                write!(
-                    f,
-                    "a loop ran more than {limit} iterations (an endless loop?)"
-                )
-            }
-            RunError::Failed { message, .. } => f.write_str(message),
-            RunError::MissingInput(n) => write!(
-                f,
-                "the kernel needs input `{n}`, which the scene does not provide"
-            ),
-            RunError::TimeLimit => f.write_str("shading took longer than its time limit"),
-            RunError::Memory { needed, limit } => write!(
-                f,
-                "shading would take {} MiB of working memory (values and locals of every point shaded at once), more than the limit of {} MiB",
-                needed.div_ceil(1 << 20),
-                limit >> 20
-            ),
-            RunError::Internal(m) => write!(f, "internal error: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for RunError {}
 
 /// The outputs of a batch: one SoA vector per `Kernel::outputs` entry, and
 /// `printf` lines.

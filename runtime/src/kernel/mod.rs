@@ -8,11 +8,15 @@
 //! - [`run`]: batches over rayon on the interpreter, outputs as one
 //!   structure-of-arrays buffer, the layout the GPU writes.
 //! - [`pack`]: the inputs of all points in the GPU's buffer layout.
+//! - [`options`]: what a CPU run is given ([`RunOptions`]: its backend,
+//!   limits and side channels) and how it fails ([`RunError`]).
 
 pub mod bind;
+pub mod options;
 pub mod pack;
 pub mod run;
 
 pub use bind::{bind, bind_all, BindError, Source, Values};
+pub use options::{RunError, RunOptions, MAX_MEMORY, MAX_TRACE_EVENTS};
 pub use pack::pack;
 pub use run::{run_batched, Run};

@@ -1,9 +1,11 @@
 //! Running a kernel over many points on the CPU: the interpreter, or the
-//! native backend ([`crate::cpu`]) where [`RunOptions::engine`] asks.
+//! native backend ([`crate::cpu`]) where [`RunOptions::backend`] asks.
 
 use super::bind::{bind_all, Source};
+use super::{RunError, RunOptions};
+use crate::backend::Backend;
 use crate::cpu;
-use crate::interp::{Batch, Engine, Machine, Real, RunError, RunOptions};
+use crate::interp::{Batch, Machine, Real};
 use rayon::prelude::*;
 use salt_compiler::ir::Kernel;
 use std::any::{Any, TypeId};
@@ -68,7 +70,7 @@ pub fn run_batched<R: Real>(
     let native_values = (&mut values as &mut dyn Any).downcast_mut::<Vec<f32>>();
     let printed: Vec<Vec<(usize, String)>> = match native_values {
         Some(values) if on_native => {
-            let lanes = if opts.engine == Engine::NativeScalar {
+            let lanes = if matches!(opts.backend, Backend::CpuScalar) {
                 cpu::Lanes::One
             } else {
                 cpu::Lanes::Four
@@ -158,7 +160,7 @@ fn batch_rows<'a, V>(
 /// needing nothing only the interpreter does (`printf` output, traces,
 /// local arrays past the native stack's share, [`cpu::fits_stack`]).
 pub fn runs_native<R: Real>(kernel: &Kernel, opts: &RunOptions) -> bool {
-    matches!(opts.engine, Engine::Native | Engine::NativeScalar)
+    opts.backend.is_native()
         && TypeId::of::<R>() == TypeId::of::<f32>()
         && !opts.trace
         && !(opts.printf && kernel.uses_printf())

@@ -6,8 +6,9 @@ pub mod hits;
 pub mod output;
 pub mod tiles;
 
-use crate::interp::{Real, RunError, RunOptions};
+use crate::interp::Real;
 use crate::kernel::{self, Values};
+use crate::kernel::{RunError, RunOptions};
 use crate::scene::world::World;
 use crate::scene::{Hit, Scene};
 pub use hits::HitColumns;
@@ -380,10 +381,10 @@ fn varying<T: Row>(columns: [&[f64]; 3], width: usize) -> Values {
     T::values(out)
 }
 
-/// Shades every point on the CPU (the interpreter, or the native backend
-/// where `opts.engine` says) and resolves pixels. Returns the
+/// Shades every point on the CPU (the interpreter, or the CPU backend
+/// where `opts.backend` says) and resolves pixels. Returns the
 /// image and the printf lines (pixel, text).
-pub fn shade_interp<R: Real>(
+pub fn shade_cpu<R: Real>(
     kernel: &Kernel,
     scene: &dyn Uniforms,
     pts: &ShadingPoints,
@@ -399,7 +400,7 @@ pub fn shade_interp<R: Real>(
     Ok((image, printed))
 }
 
-/// [`shade_interp`] adding each pixel's resolved colour into `rgba` (the
+/// [`shade_cpu`] adding each pixel's resolved colour into `rgba` (the
 /// pixels of `pts.window`), as a scene of several objects composes its
 /// frame without an image per object. Returns the printf lines.
 pub fn shade_into<R: Real>(
@@ -432,7 +433,7 @@ pub fn render_default(
     opts: &RunOptions,
 ) -> Result<Image, RunError> {
     let pts = shading_points(scene, width, height, samples);
-    shade_interp::<f32>(kernel, scene, &pts, opts).map(|r| r.0)
+    shade_cpu::<f32>(kernel, scene, &pts, opts).map(|r| r.0)
 }
 
 pub use crate::texture::TextureCache;

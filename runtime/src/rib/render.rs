@@ -17,9 +17,10 @@
 //!   N, but the silhouette is the primitive's.
 
 use super::{Geometry, Object, RibScene, ShaderRef};
-use crate::api::{self, Backend};
+use crate::api;
+use crate::backend::{Backend, LOOP_BUDGET};
 use crate::gpu::GpuError;
-use crate::interp::{RunError, RunOptions};
+use crate::kernel::{RunError, RunOptions};
 use crate::render::{self, Image, ObjectUniforms, ShadingPoints, Window, MAX_POINTS};
 use crate::scene::world::World;
 use crate::texture::TextureCache;
@@ -33,9 +34,6 @@ use salt_compiler::source::{read_source, SourceError};
 use salt_compiler::{stdlib, CompileOptions, CompiledShader};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-
-/// Loop iterations a point may run on the GPU before it fails.
-const GPU_LOOP_BUDGET: u32 = 1_000_000;
 
 /// Where shaders come from and how they compile.
 #[derive(Clone, Debug)]
@@ -579,39 +577,25 @@ pub fn shade(
     shade_prepared(cs, points, &Shading::new(cs, backend)?)
 }
 
-/// A backend ready to shade a scene's tiles.
-enum Shading<'g> {
-    Interpreter,
-    Cpu,
-    CpuScalar,
-    /// The GPU with each kernel's module, emitted once for every tile.
-    Gpu(&'g crate::gpu::Gpu, Vec<GpuModule>),
+/// A backend ready to shade a scene's tiles: for the GPU, each kernel's
+/// module, emitted once for every tile.
+struct Shading<'g> {
+    backend: Backend<'g>,
+    modules: Vec<GpuModule>,
 }
 
 impl<'g> Shading<'g> {
     fn new(cs: &CompiledScene, backend: Backend<'g>) -> Result<Shading<'g>, SceneError> {
-        Ok(match backend {
-            Backend::Interpreter => Shading::Interpreter,
-            Backend::Cpu => Shading::Cpu,
-            Backend::CpuScalar => Shading::CpuScalar,
-            Backend::Gpu(gpu) => Shading::Gpu(
-                gpu,
-                cs.kernels
-                    .iter()
-                    .map(salt_compiler::backend::wgsl::emit)
-                    .collect::<Result<_, _>>()
-                    .map_err(|e| SceneError::Gpu(e.into()))?,
-            ),
-        })
-    }
-
-    fn backend(&self) -> Backend<'g> {
-        match self {
-            Shading::Interpreter => Backend::Interpreter,
-            Shading::Cpu => Backend::Cpu,
-            Shading::CpuScalar => Backend::CpuScalar,
-            Shading::Gpu(gpu, _) => Backend::Gpu(gpu),
-        }
+        let modules = match backend {
+            Backend::Gpu(_) => cs
+                .kernels
+                .iter()
+                .map(salt_compiler::backend::wgsl::emit)
+                .collect::<Result<_, _>>()
+                .map_err(|e| SceneError::Gpu(e.into()))?,
+            Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => Vec::new(),
+        };
+        Ok(Shading { backend, modules })
     }
 }
 
@@ -623,9 +607,8 @@ fn shade_prepared(
 ) -> Result<Image, SceneError> {
     let textures = &cs.textures;
     let opts = RunOptions {
-        engine: shading.backend().engine(),
+        backend: shading.backend.on_cpu(),
         textures: textures.clone(),
-        max_loop_iterations: GPU_LOOP_BUDGET as u64,
         ..RunOptions::default()
     };
     let Some(window) = points.first().map(|p| p.window.clone()) else {
@@ -645,15 +628,15 @@ fn shade_prepared(
         if pts.hits.is_empty() {
             continue;
         }
-        match shading {
-            Shading::Gpu(gpu, modules) => {
+        match shading.backend {
+            Backend::Gpu(gpu) => {
                 let part = render::shade_gpu_module(
                     gpu,
                     kernel,
-                    &modules[i],
+                    &shading.modules[i],
                     spaces,
                     pts,
-                    GPU_LOOP_BUDGET,
+                    LOOP_BUDGET,
                     Some(textures),
                 )
                 .map_err(SceneError::Gpu)?;
@@ -663,7 +646,7 @@ fn shade_prepared(
                     }
                 }
             }
-            Shading::Interpreter | Shading::Cpu | Shading::CpuScalar => {
+            Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
                 render::shade_into::<f32>(kernel, spaces, pts, &opts, &mut image.rgba).map_err(
                     |error| SceneError::Run {
                         rendered: error
@@ -676,7 +659,7 @@ fn shade_prepared(
         }
     }
     if let Some(imager) = &cs.imager {
-        apply_imager(imager, &mut image, &window, cs, shading.backend())?;
+        apply_imager(imager, &mut image, &window, cs, shading.backend)?;
     }
     let (gain, gamma) = cs.scene.exposure;
     if gain != 1.0 || gamma != 1.0 {

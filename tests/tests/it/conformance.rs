@@ -12,8 +12,9 @@
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::cpu::{CpuKernel, Lanes};
-use salt_runtime::interp::{self, Batch, Real, RunOptions};
+use salt_runtime::interp::{self, Batch, Real};
 use salt_runtime::kernel::bind_all;
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::ScenePoints;
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{centre_points, expectations, options_at, value_bits64, Expect, LEVELS};

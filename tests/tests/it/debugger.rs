@@ -6,8 +6,9 @@
 use salt_compiler::compile_source;
 use salt_compiler::ir::opt::OptLevel;
 use salt_runtime::debug::{self, PixelTrace};
-use salt_runtime::interp::{RunOptions, TraceEvent};
-use salt_runtime::render::{shade_interp, shading_points};
+use salt_runtime::interp::TraceEvent;
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::options_at;
 use std::path::Path;
@@ -47,7 +48,7 @@ fn traces_match_snapshots_and_the_interpreter() {
         let path = dir.join(format!("{name}.sl"));
         let c = compile(&path);
         let k = &c.shader.as_ref().unwrap().kernel;
-        let (img, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+        let (img, _) = shade_cpu::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
         let mut text = String::new();
         for pixel in [(4, 16), (13, 16), (28, 16)] {
             let t = trace(&c, pixel);

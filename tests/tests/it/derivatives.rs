@@ -5,8 +5,9 @@
 //! render holds one shading point, so a pixel's value pairs with its hit.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::interp::{Real, RunOptions};
-use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::interp::Real;
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shade_gpu, shading_points};
 use salt_runtime::scene::{Hit, Primitive, Scene};
 
 const SIZE: usize = 24;
@@ -34,7 +35,7 @@ fn shade<R: Real>(src: &str, method: &str, prim: Primitive) -> Vec<(Hit, [f64; 3
     let k = kernel(src, method);
     let scene = Scene::new(prim);
     let pts = shading_points(&scene, SIZE, SIZE, 1);
-    let (img, _) = shade_interp::<R>(&k, &scene, &pts, &RunOptions::default()).unwrap();
+    let (img, _) = shade_cpu::<R>(&k, &scene, &pts, &RunOptions::default()).unwrap();
     (0..pts.hits.len())
         .map(|i| {
             let c = img.rgba[pts.pixel[i]];
@@ -227,7 +228,7 @@ fn derivatives_agree_between_the_backends() {
         let k = kernel(src, m);
         let scene = Scene::new(Primitive::Sphere);
         let pts = shading_points(&scene, SIZE, SIZE, 1);
-        let (a, _) = shade_interp::<f32>(&k, &scene, &pts, &RunOptions::default()).unwrap();
+        let (a, _) = shade_cpu::<f32>(&k, &scene, &pts, &RunOptions::default()).unwrap();
         let b = shade_gpu(g, &k, &scene, &pts, 100_000, None).unwrap();
         let mut worst: f32 = 0.0;
         for (x, y) in a.rgba.iter().zip(&b.rgba) {

@@ -21,9 +21,10 @@
 
 use salt_compiler::compile_source;
 use salt_compiler::ir::opt::OptLevel;
+use salt_runtime::backend::Backend;
 use salt_runtime::gpu::{gpu_required, Gpu};
-use salt_runtime::interp::{Engine, RunOptions};
-use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shade_gpu, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{options_at, value_bits, LEVELS};
 
@@ -216,7 +217,7 @@ fn run_shard(shard: u64) {
         }
     };
     let native = RunOptions {
-        engine: Engine::Native,
+        backend: Backend::Cpu,
         ..RunOptions::default()
     };
     let seeds: Vec<u64> = match std::env::var("SALT_DIFF_SEED") {
@@ -251,7 +252,7 @@ fn run_shard(shard: u64) {
                 c.render_diagnostics()
             );
             let k = &c.shader.as_ref().unwrap().kernel;
-            let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+            let (b, _) = shade_cpu::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
             let bits = |i: &salt_runtime::render::Image| -> Vec<u32> {
                 i.rgba.iter().flatten().map(|c| value_bits(*c)).collect()
             };
@@ -264,7 +265,7 @@ fn run_shard(shard: u64) {
             }
             // The native CPU backend: the interpreter's bits, every seed
             // at every level.
-            let (c, _) = shade_interp::<f32>(k, &scene, &pts, &native).unwrap();
+            let (c, _) = shade_cpu::<f32>(k, &scene, &pts, &native).unwrap();
             if let Some(i) = (0..b.rgba.len()).find(|&i| bits_of(&c.rgba[i]) != bits_of(&b.rgba[i]))
             {
                 panic!(

@@ -4,8 +4,8 @@
 
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::gpu::GpuError;
-use salt_runtime::interp::RunOptions;
-use salt_runtime::render::{shade_gpu, shade_interp, shading_points};
+use salt_runtime::kernel::RunOptions;
+use salt_runtime::render::{shade_cpu, shade_gpu, shading_points};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::gpu;
 use std::path::Path;
@@ -24,7 +24,7 @@ fn diff(path: &Path, method: Option<&str>, scene: Primitive, size: usize) -> Res
     let scene = Scene::new(scene);
     let pts = shading_points(&scene, size, size, 1);
     let a = shade_gpu(g, k, &scene, &pts, 1_000_000, None)?;
-    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+    let (b, _) = shade_cpu::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
     Ok(a.rgba
         .iter()
         .zip(&b.rgba)
@@ -281,7 +281,7 @@ fn multiply_add_is_not_fused_on_this_adapter() {
     let scene = Scene::new(Primitive::Plane);
     let pts = shading_points(&scene, 4, 4, 1);
     let a = shade_gpu(g, k, &scene, &pts, 1000, None).unwrap();
-    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
+    let (b, _) = shade_cpu::<f32>(k, &scene, &pts, &RunOptions::default()).unwrap();
     for (x, y) in a.rgba.iter().zip(&b.rgba) {
         assert_eq!(
             x[0],
@@ -333,7 +333,7 @@ fn image_textures_match_the_interpreter() {
         textures: cache.clone(),
         ..RunOptions::default()
     };
-    let (b, _) = shade_interp::<f32>(k, &scene, &pts, &opts).unwrap();
+    let (b, _) = shade_cpu::<f32>(k, &scene, &pts, &opts).unwrap();
     let d = a
         .rgba
         .iter()
@@ -357,7 +357,7 @@ fn image_textures_match_the_interpreter() {
     assert_eq!((line, col), (2, 14), "at `texture(`");
     assert!(cache.warnings(k).is_empty(), "warned once");
     let on_gpu = shade_gpu(g, k, &scene, &pts, 1000, Some(&cache)).unwrap();
-    let (interp, _) = shade_interp::<f32>(k, &scene, &pts, &opts).unwrap();
+    let (interp, _) = shade_cpu::<f32>(k, &scene, &pts, &opts).unwrap();
     for img in [&on_gpu, &interp] {
         assert!(img.rgba.iter().all(|p| p[..3] == [0.5; 3]));
     }

@@ -280,24 +280,24 @@ fn nested_loops_share_one_iteration_budget() {
             .unwrap()
             .ir()
             .clone();
-    let opts = salt_runtime::interp::RunOptions {
+    let opts = salt_runtime::kernel::RunOptions {
         max_loop_iterations: 1000,
         ..Default::default()
     };
     let pts = Points::new(4);
     for engine in [
-        salt_runtime::interp::Engine::Interpreter,
-        salt_runtime::interp::Engine::Native,
+        salt_runtime::backend::Backend::Interpreter,
+        salt_runtime::backend::Backend::Cpu,
     ] {
-        let opts = salt_runtime::interp::RunOptions {
-            engine,
+        let opts = salt_runtime::kernel::RunOptions {
+            backend: engine,
             ..opts.clone()
         };
         let r = salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts);
         assert!(
             matches!(
                 r,
-                Err(salt_runtime::interp::RunError::EndlessLoop { limit: 1000, .. })
+                Err(salt_runtime::kernel::RunError::EndlessLoop { limit: 1000, .. })
             ),
             "{engine:?} ran a 100 x 100 nest within 1,000 iterations"
         );
@@ -687,7 +687,7 @@ fn a_flat_chain_of_one_operator_is_not_nesting() {
 #[test]
 fn working_memory_and_traces_are_bounded_before_they_grow() {
     use salt_runtime::api::Points;
-    use salt_runtime::interp::{RunError, RunOptions};
+    use salt_runtime::kernel::{RunError, RunOptions};
     let src = "surface s() { color a[65536]; color b[65536]; a[3] = 1; b[4] = a[3]; Ci = b[4]; }";
     let k = salt_compiler::CompiledShader::compile("big.sl", src, &CompileOptions::default())
         .unwrap()
@@ -757,7 +757,8 @@ fn the_kernel_size_limit_holds_at_every_statement() {
 #[test]
 fn large_local_arrays_run_in_a_small_stack_on_every_cpu_engine() {
     use salt_runtime::api::Points;
-    use salt_runtime::interp::{Engine, RunOptions};
+    use salt_runtime::backend::Backend;
+    use salt_runtime::kernel::RunOptions;
     // 65,536 points four lanes wide are 3 MiB: more than a thread's stack
     // (the CPU backend keeps arrays in its frame), so the interpreter runs
     // it; 2,048 fit, and the CPU backend runs them, alike.
@@ -776,14 +777,14 @@ fn large_local_arrays_run_in_a_small_stack_on_every_cpu_engine() {
                 let pts = Points::new(8);
                 let run = |engine| {
                     let opts = RunOptions {
-                        engine,
+                        backend: engine,
                         ..RunOptions::default()
                     };
                     salt_runtime::kernel::run_batched::<f32>(&k, 8, &pts, &|i| i as u32, &opts)
                         .unwrap()
                         .values
                 };
-                (run(Engine::Interpreter), run(Engine::Native))
+                (run(Backend::Interpreter), run(Backend::Cpu))
             })
             .unwrap()
             .join()

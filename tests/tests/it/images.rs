@@ -6,7 +6,8 @@
 //! Each renders from the kernel at `-O0` and at `-O2`, bit-identically.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::interp::{Engine, RunOptions};
+use salt_runtime::backend::Backend;
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::{render_default, Image};
 use salt_runtime::scene::{Primitive, Scene};
 use salt_tests::{value_bits, LEVELS};
@@ -29,7 +30,7 @@ fn render_levels(path: &Path, opts: &CompileOptions, prim: Primitive, w: usize, 
         let bits =
             |i: &Image| -> Vec<u32> { i.rgba.iter().flatten().map(|c| value_bits(*c)).collect() };
         let native = RunOptions {
-            engine: Engine::Native,
+            backend: Backend::Cpu,
             ..RunOptions::default()
         };
         let on_cpu = render_default(kernel, &scene, w, h, 1, &native).unwrap();

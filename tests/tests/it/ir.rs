@@ -24,8 +24,9 @@
 use salt_compiler::ir::validate::{validate, Stage};
 use salt_compiler::ir::{parse_kernel, print_kernel, Kernel};
 use salt_compiler::{compile_source, CompileOptions};
+use salt_runtime::backend::Backend;
 use salt_runtime::gpu::GpuBatch;
-use salt_runtime::interp::{Engine, RunOptions};
+use salt_runtime::kernel::RunOptions;
 use salt_runtime::kernel::{self, Source, Values};
 use salt_tests::{gpu, value_bits};
 use std::ops::Range;
@@ -269,10 +270,10 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
             lines,
             uniform_where_equal: true,
         };
-        for engine in [Engine::Interpreter, Engine::Native, Engine::NativeScalar] {
+        for engine in [Backend::Interpreter, Backend::Cpu, Backend::CpuScalar] {
             for (source, binding) in [(&src, "varying"), (&uniform, "uniform where equal")] {
                 let opts = RunOptions {
-                    engine,
+                    backend: engine,
                     ..RunOptions::default()
                 };
                 let native =

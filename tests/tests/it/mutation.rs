@@ -301,7 +301,7 @@ fn run_shader(text: &str) -> Vec<Timing> {
         });
         let start = Instant::now();
         let scene = salt_runtime::scene::Scene::new(salt_runtime::scene::Primitive::Sphere);
-        let opts = salt_runtime::interp::RunOptions {
+        let opts = salt_runtime::kernel::RunOptions {
             max_loop_iterations: 10_000,
             ..Default::default()
         };
@@ -494,7 +494,8 @@ const SERVICES_EVERY: u64 = 3;
 /// Runs one generated program everywhere it can go; `Err` is a
 /// disagreement between backends, or a well-typed program refused.
 fn run_generated(seed: u64, program: &salt_tests::generate::Program) -> Result<Reached, String> {
-    use salt_runtime::interp::{Engine, RunOptions};
+    use salt_runtime::backend::Backend;
+    use salt_runtime::kernel::RunOptions;
     let src = program.source.as_str();
     let c = compile_source("gen.sl", src, &CompileOptions::default());
     if seed.is_multiple_of(SERVICES_EVERY) {
@@ -514,13 +515,13 @@ fn run_generated(seed: u64, program: &salt_tests::generate::Program) -> Result<R
     let pts = salt_runtime::api::Points::new(4);
     let run = |engine| {
         let opts = RunOptions {
-            engine,
+            backend: engine,
             max_loop_iterations: 10_000,
             ..RunOptions::default()
         };
         salt_runtime::kernel::run_batched::<f32>(k, 4, &pts, &|i| i as u32, &opts)
     };
-    match (run(Engine::Interpreter), run(Engine::Native)) {
+    match (run(Backend::Interpreter), run(Backend::Cpu)) {
         (Ok(a), Ok(b)) => {
             let bits = |v: &[f32]| {
                 v.iter()

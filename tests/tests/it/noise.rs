@@ -7,9 +7,10 @@ use salt_compiler::ir::NoiseKind;
 use salt_compiler::noise::reference::{self, OlanoTexture};
 use salt_compiler::noise::spec::{Spec, PRESETS};
 use salt_compiler::noise::{eval_kernel, eval_kernel_at};
+use salt_runtime::backend::Backend;
 use salt_runtime::cpu::{CpuKernel, Lanes};
 use salt_runtime::eval::{eval_rows, parse_csv};
-use salt_runtime::interp::{Engine, RunOptions};
+use salt_runtime::kernel::RunOptions;
 use salt_tests::value_bits64;
 use std::path::Path;
 
@@ -98,7 +99,7 @@ fn optimized_noise_is_bit_identical_and_smaller() {
                 assert_bits_equal(&a, &b, &format!("{name} {kind:?} {dim}D"));
                 // The native backend, from either kernel: the same bits.
                 let native = RunOptions {
-                    engine: Engine::Native,
+                    backend: Backend::Cpu,
                     ..RunOptions::default()
                 };
                 // One point at a time, scalar: the same bits too.

@@ -95,7 +95,7 @@ fn a_long_operator_chain_compiles() {
 
 #[test]
 fn endless_loop_is_a_runtime_error() {
-    use salt_runtime::interp::{RunError, RunOptions};
+    use salt_runtime::kernel::{RunError, RunOptions};
     use salt_runtime::render::render_default;
     use salt_runtime::scene::{Primitive, Scene};
     let c = compile("surface t() { float i = 0; while (1) { i += 1; } Ci = i; }");
@@ -117,7 +117,7 @@ fn endless_loop_is_a_runtime_error() {
 
 #[test]
 fn a_deadline_stops_a_run_that_the_loop_budget_would_let_go_on() {
-    use salt_runtime::interp::{RunError, RunOptions};
+    use salt_runtime::kernel::{RunError, RunOptions};
     use salt_runtime::render::render_default;
     use salt_runtime::scene::{Primitive, Scene};
     let c = compile("surface t() { float i = 0; while (1) { i += 1; } Ci = i; }");
