@@ -956,6 +956,37 @@ pub fn float_to_int(x: f64) -> i32 {
 }
 
 impl Expr {
+    /// Whether the expression is an operation a backend executes
+    /// (constants, inputs and component extractions are free; table and
+    /// texture reads are counted apart).
+    pub fn is_alu(&self) -> bool {
+        match self {
+            Expr::Float(_)
+            | Expr::Int(_)
+            | Expr::Bool(_)
+            | Expr::Str(_)
+            | Expr::Input(_)
+            | Expr::PointId
+            | Expr::Extract(..)
+            | Expr::Table(..)
+            | Expr::NoiseTexel { .. }
+            | Expr::NoiseSample { .. }
+            | Expr::ImageTexel { .. } => false,
+            Expr::Compose(_)
+            | Expr::Splat(..)
+            | Expr::Load(_)
+            | Expr::LoadElem(..)
+            | Expr::Unary(..)
+            | Expr::Binary(..)
+            | Expr::Select { .. }
+            | Expr::Math(..)
+            | Expr::Convert(..)
+            | Expr::Call(..)
+            | Expr::ImageSize { .. }
+            | Expr::Deriv { .. } => true,
+        }
+    }
+
     /// The same expression with every operand handle passed through `f`.
     pub fn map_operands(
         &self,

@@ -22,7 +22,9 @@
 //! 4. **Stage**: after [`super::deriv::differentiate`] no `Deriv` is left.
 //! 5. **Calls**: helper functions exist, take as many arguments as they
 //!    have parameters, of the parameters' types; their bodies validate
-//!    too (as functions: no outputs, a result emitted in the body).
+//!    too (as functions: no outputs, a result emitted in the body, no
+//!    helpers of their own and no calls: only the top-level kernel
+//!    calls, so a `Call`'s index always means the kernel's function).
 
 use super::typifier::{self, TypeError};
 use super::{Block, Expr, Handle, Kernel, Stmt, Ty};
@@ -84,6 +86,9 @@ pub enum ErrorKind {
     FunctionResult,
     /// A table that is empty or of a type tables cannot hold.
     BadTable { table: u32 },
+    /// A helper function's body calls a function, or holds functions of
+    /// its own.
+    CallInHelper { expr: Option<u32> },
 }
 
 impl fmt::Display for ValidationError {
@@ -124,6 +129,15 @@ impl fmt::Display for ValidationError {
             }
             ErrorKind::BadTable { table } => {
                 write!(f, "table {table} is empty or not of Int or Float")
+            }
+            ErrorKind::CallInHelper { expr: Some(e) } => {
+                write!(
+                    f,
+                    "%{e} calls a function inside a helper (only the kernel calls)"
+                )
+            }
+            ErrorKind::CallInHelper { expr: None } => {
+                f.write_str("a helper holds functions of its own")
             }
         }
     }
@@ -213,6 +227,19 @@ impl<'k> Checker<'k> {
     }
 
     fn function(mut self, result: Handle<super::Expression>) -> Res {
+        if !self.k.functions.is_empty() {
+            return Err(ErrorKind::CallInHelper { expr: None });
+        }
+        if let Some((h, _)) = self
+            .k
+            .exprs
+            .iter()
+            .find(|(_, e)| matches!(e.expr, Expr::Call(..)))
+        {
+            return Err(ErrorKind::CallInHelper {
+                expr: Some(h.index() as u32),
+            });
+        }
         self.handles()?;
         if result.index() >= self.k.exprs.len() {
             return Err(ErrorKind::FunctionResult);
@@ -839,6 +866,37 @@ mod tests {
         let e = validate(&k, Stage::Final).unwrap_err();
         assert_eq!(e.function, "f");
         assert_eq!(e.kind, ErrorKind::FunctionResult);
+    }
+
+    #[test]
+    fn helpers_call_nothing_and_hold_no_functions() {
+        let f = helper_body(vec![(Expr::Input(0), Ty::Float)], vec![Stmt::Emit(0, 1)]);
+        // A helper calling (itself, here): refused at the call.
+        let calling = helper_body(
+            vec![
+                (Expr::Input(0), Ty::Float),
+                (Expr::Call(0, vec![h(0)]), Ty::Float),
+            ],
+            vec![Stmt::Emit(0, 2)],
+        );
+        let k = with_helper(calling, 1, vec![(Expr::Float(1.0), Ty::Float)]);
+        let e = validate(&k, Stage::Final).unwrap_err();
+        assert_eq!(
+            (e.function.as_str(), e.kind),
+            ("f", ErrorKind::CallInHelper { expr: Some(1) })
+        );
+        // A helper holding one of its own.
+        let mut owning = f.clone();
+        owning.functions.push(Function {
+            name: "g".into(),
+            body: f,
+            result: h(0),
+        });
+        let k = with_helper(owning, 0, vec![(Expr::Float(1.0), Ty::Float)]);
+        assert_eq!(
+            err(&k, Stage::Final),
+            ErrorKind::CallInHelper { expr: None }
+        );
     }
 
     #[test]

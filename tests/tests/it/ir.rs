@@ -209,7 +209,7 @@ fn file_tests_run_on_every_backend() {
 /// after `; ==> -O2` and the `; rewrites:` it names (`None`: not an
 /// optimizer test).
 fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Option<Kernel> {
-    use salt_compiler::ir::opt::{optimize, OptLevel};
+    use salt_compiler::ir::opt::{optimize, OptLevel, Reason};
     let rewrites = text.lines().find_map(|l| l.strip_prefix("; rewrites:"))?;
     let mut o = k.clone();
     let report = optimize(&mut o, OptLevel::O2, &Default::default())
@@ -220,11 +220,9 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
             Some((reason, Ok(n))) => (reason, Some(n)),
             _ => (want, None),
         };
-        let n: usize = report
-            .passes
-            .iter()
-            .filter_map(|(_, c)| c.0.get(want))
-            .sum();
+        let reason = Reason::from_text(want)
+            .unwrap_or_else(|| panic!("{file}: `{want}` is no optimizer reason"));
+        let n: usize = report.passes.iter().map(|(_, c)| c.of(reason)).sum();
         assert!(n > 0, "{file}: no `{want}` rewrite in\n{report}");
         if let Some(times) = times {
             assert_eq!(n, times, "{file}: `{want}` rewrites in\n{report}");
@@ -426,4 +424,34 @@ fn unrolling_stops_after_sixteen_trips() {
             }
         }
     }
+}
+
+/// Every optimizer reason is named by an optimizer file test's
+/// `; rewrites:` line, so each rule has a case that shows it applies.
+#[test]
+fn every_optimizer_reason_has_a_file_test() {
+    use salt_compiler::ir::opt::Reason;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("ir");
+    let mut named = std::collections::HashSet::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
+        for line in text.lines().filter_map(|l| l.strip_prefix("; rewrites:")) {
+            for want in line.split(';').map(str::trim).filter(|w| !w.is_empty()) {
+                let want = want.rsplit_once(" x").map_or(want, |(r, n)| {
+                    if n.parse::<usize>().is_ok() {
+                        r
+                    } else {
+                        want
+                    }
+                });
+                named.insert(Reason::from_text(want).expect("a reason"));
+            }
+        }
+    }
+    let missing: Vec<&str> = Reason::ALL
+        .iter()
+        .filter(|r| !named.contains(r))
+        .map(|r| r.text())
+        .collect();
+    assert!(missing.is_empty(), "no file test names: {missing:?}");
 }

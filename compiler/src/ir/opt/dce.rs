@@ -7,34 +7,83 @@
 
 use super::super::{Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::Counts;
+use super::Reason;
 use std::collections::HashSet;
 
 type H = Handle<Expression>;
 
-/// Whether a statement of `b` has an effect, given the locals read.
-fn effects(read: &HashSet<Handle<Local>>, dead: &HashSet<*const Stmt>, b: &Block) -> bool {
-    b.iter().any(|s| match s {
-        Stmt::Store { local, .. } | Stmt::StoreElem { local, .. } => {
-            read.contains(local) && !dead.contains(&(s as *const Stmt))
-        }
-        Stmt::If { accept, reject, .. } => {
-            effects(read, dead, accept) || effects(read, dead, reject)
-        }
-        Stmt::Loop { .. }
+/// A statement's place in a preorder walk of the body (a statement before
+/// the blocks nested in it): every walk of this pass counts statements
+/// alike, dropped ones included, so an id names one statement in all of
+/// them (where an address would depend on where the body lives).
+type StmtId = usize;
+
+/// The statements of `b`, nested ones included.
+fn count(b: &Block) -> usize {
+    b.iter().map(|s| 1 + nested(s)).sum()
+}
+
+/// The statements nested in `s`.
+fn nested(s: &Stmt) -> usize {
+    match s {
+        Stmt::If { accept, reject, .. } => count(accept) + count(reject),
+        Stmt::Loop {
+            body, continuing, ..
+        } => count(body) + count(continuing),
+        Stmt::Emit(..)
+        | Stmt::Store { .. }
+        | Stmt::StoreElem { .. }
         | Stmt::Break
         | Stmt::Continue
         | Stmt::Printf { .. }
-        | Stmt::Fail { .. } => true,
-        Stmt::Emit(..) => false,
-    })
+        | Stmt::Fail { .. } => 0,
+    }
 }
 
-/// The stores of `b` (and its nested blocks) that a later store of the
-/// same block overwrites with no load of the local between; any other
-/// statement between them keeps the first (it may read the local).
-fn overwritten(k: &Kernel, b: &Block, out: &mut HashSet<*const Stmt>) {
-    let mut pending: std::collections::HashMap<Handle<Local>, *const Stmt> = Default::default();
+/// Whether a statement of `b` (whose first statement is `first`) has an
+/// effect, given the locals read and the stores overwritten.
+fn effects(
+    read: &HashSet<Handle<Local>>,
+    dead: &HashSet<StmtId>,
+    b: &Block,
+    first: StmtId,
+) -> bool {
+    let mut id = first;
     for s in b {
+        let this = id;
+        id += 1;
+        let effect = match s {
+            Stmt::Store { local, .. } | Stmt::StoreElem { local, .. } => {
+                read.contains(local) && !dead.contains(&this)
+            }
+            Stmt::If { accept, reject, .. } => {
+                effects(read, dead, accept, id) || effects(read, dead, reject, id + count(accept))
+            }
+            Stmt::Loop { .. }
+            | Stmt::Break
+            | Stmt::Continue
+            | Stmt::Printf { .. }
+            | Stmt::Fail { .. } => true,
+            Stmt::Emit(..) => false,
+        };
+        if effect {
+            return true;
+        }
+        id += nested(s);
+    }
+    false
+}
+
+/// The stores of `b` (first statement `first`; nested blocks included)
+/// that a later store of the same block overwrites with no load of the
+/// local between; any other statement between them keeps the first (it
+/// may read the local).
+fn overwritten(k: &Kernel, b: &Block, first: StmtId, out: &mut HashSet<StmtId>) {
+    let mut pending: std::collections::HashMap<Handle<Local>, StmtId> = Default::default();
+    let mut id = first;
+    for s in b {
+        let this = id;
+        id += 1;
         match s {
             Stmt::Emit(start, end) => {
                 for i in *start as usize..*end as usize {
@@ -44,20 +93,20 @@ fn overwritten(k: &Kernel, b: &Block, out: &mut HashSet<*const Stmt>) {
                 }
             }
             Stmt::Store { local, .. } if k.locals[*local].len.is_none() => {
-                if let Some(first) = pending.insert(*local, s as *const Stmt) {
-                    out.insert(first);
+                if let Some(earlier) = pending.insert(*local, this) {
+                    out.insert(earlier);
                 }
             }
             Stmt::If { accept, reject, .. } => {
-                overwritten(k, accept, out);
-                overwritten(k, reject, out);
+                overwritten(k, accept, id, out);
+                overwritten(k, reject, id + count(accept), out);
                 pending.clear();
             }
             Stmt::Loop {
                 body, continuing, ..
             } => {
-                overwritten(k, body, out);
-                overwritten(k, continuing, out);
+                overwritten(k, body, id, out);
+                overwritten(k, continuing, id + count(body), out);
                 pending.clear();
             }
             Stmt::Store { .. }
@@ -67,13 +116,14 @@ fn overwritten(k: &Kernel, b: &Block, out: &mut HashSet<*const Stmt>) {
             | Stmt::Printf { .. }
             | Stmt::Fail { .. } => pending.clear(),
         }
+        id += nested(s);
     }
 }
 
 struct Liveness<'a> {
     k: &'a Kernel,
     /// Stores a later one overwrites.
-    overwritten: &'a HashSet<*const Stmt>,
+    overwritten: &'a HashSet<StmtId>,
     live: Vec<bool>,
     read: HashSet<Handle<Local>>,
 }
@@ -89,12 +139,15 @@ impl Liveness<'_> {
         }
     }
 
-    fn roots(&mut self, b: &Block) {
+    /// Marks what the effects of `b` (first statement `first`) need.
+    fn roots(&mut self, b: &Block, first: StmtId) {
+        let mut id = first;
         for s in b {
+            let this = id;
+            id += 1;
             match s {
                 Stmt::Store { local, value }
-                    if self.read.contains(local)
-                        && !self.overwritten.contains(&(s as *const Stmt)) =>
+                    if self.read.contains(local) && !self.overwritten.contains(&this) =>
                 {
                     self.mark(*value)
                 }
@@ -111,19 +164,20 @@ impl Liveness<'_> {
                     accept,
                     reject,
                 } => {
-                    if effects(&self.read, self.overwritten, accept)
-                        || effects(&self.read, self.overwritten, reject)
+                    let r = id + count(accept);
+                    if effects(&self.read, self.overwritten, accept, id)
+                        || effects(&self.read, self.overwritten, reject, r)
                     {
                         self.mark(*cond);
-                        self.roots(accept);
-                        self.roots(reject);
+                        self.roots(accept, id);
+                        self.roots(reject, r);
                     }
                 }
                 Stmt::Loop {
                     body, continuing, ..
                 } => {
-                    self.roots(body);
-                    self.roots(continuing);
+                    self.roots(body, id);
+                    self.roots(continuing, id + count(body));
                 }
                 Stmt::Printf { args, .. } => args.iter().for_each(|a| self.mark(*a)),
                 Stmt::Fail { at, .. } => self.mark(*at),
@@ -133,6 +187,7 @@ impl Liveness<'_> {
                 | Stmt::Break
                 | Stmt::Continue => {}
             }
+            id += nested(s);
         }
     }
 }
@@ -150,7 +205,7 @@ pub(super) fn run(k: Kernel, result: Option<H>, counts: &mut Counts) -> (Kernel,
         read
     };
     let mut dead_stores = HashSet::new();
-    overwritten(&k, &k.body, &mut dead_stores);
+    overwritten(&k, &k.body, 0, &mut dead_stores);
     let mut lv = Liveness {
         k: &k,
         overwritten: &dead_stores,
@@ -165,7 +220,7 @@ pub(super) fn run(k: Kernel, result: Option<H>, counts: &mut Counts) -> (Kernel,
         if let Some(r) = result {
             lv.mark(r);
         }
-        lv.roots(&k.body);
+        lv.roots(&k.body, 0);
         let read = loaded(&lv.live);
         if read == lv.read {
             break;
@@ -183,7 +238,7 @@ pub(super) fn run(k: Kernel, result: Option<H>, counts: &mut Counts) -> (Kernel,
         overwritten: &dead_stores,
         counts,
     };
-    r.block(&body);
+    r.block(&body, 0);
     let result = result.map(|h| r.map[h.index()].expect("the result is live"));
     (r.b.finish_block(), result)
 }
@@ -194,7 +249,7 @@ struct Rebuild<'a, 'c> {
     map: Vec<Option<H>>,
     live: &'a [bool],
     read: &'a HashSet<Handle<Local>>,
-    overwritten: &'a HashSet<*const Stmt>,
+    overwritten: &'a HashSet<StmtId>,
     counts: &'c mut Counts,
 }
 
@@ -203,96 +258,108 @@ impl Rebuild<'_, '_> {
         self.map[h.index()].expect("operands of live code are live")
     }
 
-    fn block(&mut self, body: &Block) {
+    /// Re-emits the live code of `body` (first statement `first`).
+    fn block(&mut self, body: &Block, first: StmtId) {
+        let mut id = first;
         for s in body {
-            match s {
-                Stmt::Emit(start, end) => {
-                    for i in *start as usize..*end as usize {
-                        if !self.live[i] {
-                            self.counts.add("unused expression");
-                            continue;
-                        }
-                        let h = Handle::new(i);
-                        let e = self.old[h].expr.map_operands(|o| self.m(o));
-                        self.map[i] = Some(self.b.push(e, self.old.span(h)));
-                    }
-                }
-                Stmt::Store { local, value } => {
-                    if !self.read.contains(local) {
-                        self.counts.add("store to a local nothing reads");
+            let this = id;
+            id += 1;
+            self.stmt(s, this, id);
+            id += nested(s);
+        }
+    }
+
+    /// Re-emits statement `s` (id `this`; its nested statements start at
+    /// `inner`) if it is live.
+    fn stmt(&mut self, s: &Stmt, this: StmtId, inner: StmtId) {
+        match s {
+            Stmt::Emit(start, end) => {
+                for i in *start as usize..*end as usize {
+                    if !self.live[i] {
+                        self.counts.add(Reason::UnusedExpression);
                         continue;
                     }
-                    if self.overwritten.contains(&(s as *const Stmt)) {
-                        self.counts.add("store overwritten before a load");
-                        continue;
-                    }
-                    let value = self.m(*value);
-                    self.b.stmt(Stmt::Store {
-                        local: *local,
-                        value,
-                    });
+                    let h = Handle::new(i);
+                    let e = self.old[h].expr.map_operands(|o| self.m(o));
+                    self.map[i] = Some(self.b.push(e, self.old.span(h)));
                 }
-                Stmt::StoreElem {
-                    local,
+            }
+            Stmt::Store { local, value } => {
+                if !self.read.contains(local) {
+                    self.counts.add(Reason::UnreadStore);
+                    return;
+                }
+                if self.overwritten.contains(&this) {
+                    self.counts.add(Reason::OverwrittenStore);
+                    return;
+                }
+                let value = self.m(*value);
+                self.b.stmt(Stmt::Store {
+                    local: *local,
+                    value,
+                });
+            }
+            Stmt::StoreElem {
+                local,
+                index,
+                value,
+            } => {
+                if !self.read.contains(local) {
+                    self.counts.add(Reason::UnreadStore);
+                    return;
+                }
+                let (index, value) = (self.m(*index), self.m(*value));
+                self.b.stmt(Stmt::StoreElem {
+                    local: *local,
                     index,
                     value,
-                } => {
-                    if !self.read.contains(local) {
-                        self.counts.add("store to a local nothing reads");
-                        continue;
-                    }
-                    let (index, value) = (self.m(*index), self.m(*value));
-                    self.b.stmt(Stmt::StoreElem {
-                        local: *local,
-                        index,
-                        value,
-                    });
+                });
+            }
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => {
+                let r = inner + count(accept);
+                if !effects(self.read, self.overwritten, accept, inner)
+                    && !effects(self.read, self.overwritten, reject, r)
+                {
+                    self.counts.add(Reason::IfWithoutEffect);
+                    return;
                 }
-                Stmt::If {
+                let cond = self.m(*cond);
+                self.b.begin_block();
+                self.block(accept, inner);
+                let a = self.b.end_block();
+                self.b.begin_block();
+                self.block(reject, r);
+                let r = self.b.end_block();
+                self.b.stmt(Stmt::If {
                     cond,
-                    accept,
-                    reject,
-                } => {
-                    if !effects(self.read, self.overwritten, accept)
-                        && !effects(self.read, self.overwritten, reject)
-                    {
-                        self.counts.add("if without an effect");
-                        continue;
-                    }
-                    let cond = self.m(*cond);
-                    self.b.begin_block();
-                    self.block(accept);
-                    let a = self.b.end_block();
-                    self.b.begin_block();
-                    self.block(reject);
-                    let r = self.b.end_block();
-                    self.b.stmt(Stmt::If {
-                        cond,
-                        accept: a,
-                        reject: r,
-                    });
-                }
-                Stmt::Loop {
-                    body,
-                    continuing,
-                    span,
-                } => {
-                    self.b.begin_block();
-                    self.block(body);
-                    let bd = self.b.end_block();
-                    self.b.begin_block();
-                    self.block(continuing);
-                    let ct = self.b.end_block();
-                    self.b.stmt(Stmt::Loop {
-                        body: bd,
-                        continuing: ct,
-                        span: *span,
-                    });
-                }
-                Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
-                    if let Some(s) = s.map_leaf(|h| self.m(h)) {
-                        self.b.stmt(s);
-                    }
+                    accept: a,
+                    reject: r,
+                });
+            }
+            Stmt::Loop {
+                body,
+                continuing,
+                span,
+            } => {
+                self.b.begin_block();
+                self.block(body, inner);
+                let bd = self.b.end_block();
+                self.b.begin_block();
+                self.block(continuing, inner + count(body));
+                let ct = self.b.end_block();
+                self.b.stmt(Stmt::Loop {
+                    body: bd,
+                    continuing: ct,
+                    span: *span,
+                });
+            }
+            Stmt::Break | Stmt::Continue | Stmt::Printf { .. } | Stmt::Fail { .. } => {
+                if let Some(s) = s.map_leaf(|h| self.m(h)) {
+                    self.b.stmt(s);
                 }
             }
         }
@@ -300,25 +367,16 @@ impl Rebuild<'_, '_> {
 }
 
 /// Removes the helper functions that nothing calls any more (every call
-/// folded away or dead), from the kernel's body down through the helpers
-/// it calls, and renumbers the calls of those that stay. A backend would
+/// folded away or dead), and renumbers the kernel's calls of those that
+/// stay. A backend would
 /// otherwise compile them (the CPU backend and the GPU's shader compiler
 /// both do), and `Size` would count their operations.
 pub(super) fn dead_helpers(k: &mut Kernel, counts: &mut Counts) {
-    fn calls(body: &Kernel) -> Vec<usize> {
-        body.exprs
-            .iter()
-            .filter_map(|(_, e)| match e.expr {
-                Expr::Call(f, _) => Some(f as usize),
-                _ => None,
-            })
-            .collect()
-    }
+    // Only the kernel calls (helpers call nothing: the validator's rule).
     let mut live = vec![false; k.functions.len()];
-    let mut pending = calls(k);
-    while let Some(f) = pending.pop() {
-        if !std::mem::replace(&mut live[f], true) {
-            pending.extend(calls(&k.functions[f].body));
+    for (_, e) in k.exprs.iter() {
+        if let Expr::Call(f, _) = e.expr {
+            live[f as usize] = true;
         }
     }
     if live.iter().all(|l| *l) {
@@ -331,23 +389,17 @@ pub(super) fn dead_helpers(k: &mut Kernel, counts: &mut Counts) {
             renumbered[f] = Some(next);
             next += 1;
         } else {
-            counts.add("helper nothing calls");
+            counts.add(Reason::UncalledHelper);
         }
     }
-    let renumber = |body: &mut Kernel| {
-        for e in &mut body.exprs.items {
-            if let Expr::Call(f, _) = &mut e.expr {
-                *f = renumbered[*f as usize].expect("a called helper is live");
-            }
+    for e in &mut k.exprs.items {
+        if let Expr::Call(f, _) = &mut e.expr {
+            *f = renumbered[*f as usize].expect("a called helper is live");
         }
-    };
-    renumber(k);
+    }
     let mut f = 0;
     k.functions.retain(|_| {
         f += 1;
         live[f - 1]
     });
-    for f in &mut k.functions {
-        renumber(&mut f.body);
-    }
 }

@@ -18,11 +18,14 @@
 
 mod dce;
 mod fold;
+mod reason;
 mod rules;
 mod simplify;
 
+pub use reason::Reason;
+
 use super::validate::{validate, Stage, ValidationError};
-use super::{Expr, Expression, Handle, Kernel};
+use super::{Expression, Handle, Kernel};
 use crate::stop::{Stop, Stopped};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -61,11 +64,16 @@ pub const MAX_ROUNDS: usize = 4;
 
 /// Rewrites by reason.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Counts(pub BTreeMap<&'static str, usize>);
+pub struct Counts(pub BTreeMap<Reason, usize>);
 
 impl Counts {
-    fn add(&mut self, reason: &'static str) {
+    fn add(&mut self, reason: Reason) {
         *self.0.entry(reason).or_default() += 1;
+    }
+
+    /// The rewrites counted under `reason`.
+    pub fn of(&self, reason: Reason) -> usize {
+        self.0.get(&reason).copied().unwrap_or(0)
     }
 
     pub fn total(&self) -> usize {
@@ -74,7 +82,7 @@ impl Counts {
 
     fn merge(&mut self, other: &Counts) {
         for (k, v) in &other.0 {
-            *self.0.entry(k).or_default() += v;
+            *self.0.entry(*k).or_default() += v;
         }
     }
 }
@@ -142,39 +150,6 @@ impl fmt::Display for Report {
     }
 }
 
-impl Expr {
-    /// Whether the expression is an operation a backend executes
-    /// (constants, inputs and component extractions are free; table and
-    /// texture reads are counted apart).
-    pub fn is_alu(&self) -> bool {
-        match self {
-            Expr::Float(_)
-            | Expr::Int(_)
-            | Expr::Bool(_)
-            | Expr::Str(_)
-            | Expr::Input(_)
-            | Expr::PointId
-            | Expr::Extract(..)
-            | Expr::Table(..)
-            | Expr::NoiseTexel { .. }
-            | Expr::NoiseSample { .. }
-            | Expr::ImageTexel { .. } => false,
-            Expr::Compose(_)
-            | Expr::Splat(..)
-            | Expr::Load(_)
-            | Expr::LoadElem(..)
-            | Expr::Unary(..)
-            | Expr::Binary(..)
-            | Expr::Select { .. }
-            | Expr::Math(..)
-            | Expr::Convert(..)
-            | Expr::Call(..)
-            | Expr::ImageSize { .. }
-            | Expr::Deriv { .. } => true,
-        }
-    }
-}
-
 /// Why [`optimize`] did not finish.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OptError {
@@ -195,26 +170,67 @@ impl fmt::Display for OptError {
 
 impl std::error::Error for OptError {}
 
-/// Optimizes `k` at `level`, validating after every pass, until `stop`
-/// says to give up. An error leaves the kernel as it was.
+/// What the optimizer does, by name: what a level turns on
+/// ([`Options::at`]), or any mix of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// The level reported (and what it turns on, by default).
+    pub level: OptLevel,
+    /// Run the passes at all (every level but -O0).
+    pub simplify: bool,
+    /// Number equal expressions as one across source positions (a
+    /// debugger's span may then point at the first).
+    pub merge_positions: bool,
+    /// Unroll loops of a constant trip count.
+    pub unroll: bool,
+    /// Compute loop-invariant expressions before their loop.
+    pub hoist: bool,
+    /// Rounds of the passes at most (a round that rewrites nothing ends
+    /// them).
+    pub rounds: usize,
+}
+
+impl Options {
+    /// What `level` turns on: at -O1 one round of folding, exact algebra,
+    /// known loads, constant `if`s and dead code; at -O2 as many as
+    /// [`MAX_ROUNDS`], with value numbering across positions, unrolling
+    /// and hoisting.
+    pub fn at(level: OptLevel) -> Options {
+        let o2 = level == OptLevel::O2;
+        Options {
+            level,
+            simplify: level != OptLevel::O0,
+            merge_positions: o2,
+            unroll: o2,
+            hoist: o2,
+            rounds: if o2 { MAX_ROUNDS } else { 1 },
+        }
+    }
+}
+
+/// Optimizes `k` at `level` ([`Options::at`]; see [`optimize_with`]).
 pub fn optimize(k: &mut Kernel, level: OptLevel, stop: &Stop) -> Result<Report, OptError> {
+    optimize_with(k, &Options::at(level), stop)
+}
+
+/// Optimizes `k` as `options` say, validating after every pass, until
+/// `stop` says to give up. An error leaves the kernel as it was.
+pub fn optimize_with(k: &mut Kernel, options: &Options, stop: &Stop) -> Result<Report, OptError> {
     let mut report = Report {
-        level,
+        level: options.level,
         before: Size::of(k),
         ..Report::default()
     };
-    if level == OptLevel::O0 {
+    if !options.simplify {
         report.after = report.before;
         return Ok(report);
     }
     let mut simplified = Counts::default();
     let mut dead = Counts::default();
     let mut out = k.clone();
-    let max_rounds = if level == OptLevel::O2 { MAX_ROUNDS } else { 1 };
-    let merge = level == OptLevel::O2;
-    for round in 0..max_rounds {
+    for round in 0..options.rounds {
         let s = each_body(&mut out, |body, result, counts| {
-            simplify::run(body, result, merge, stop, counts)
+            simplify::run(body, result, options, stop, counts)
         });
         stop.check().map_err(OptError::Stopped)?;
         validate(&out, Stage::Final).map_err(OptError::Invalid)?;
@@ -247,16 +263,9 @@ fn each_body(
     ) -> (Kernel, Option<Handle<Expression>>),
 ) -> Counts {
     let mut counts = Counts::default();
+    // Helpers call nothing (the validator's rule), so each is a body of
+    // its own, whose builder needs no other function.
     for f in &mut k.functions {
-        // A helper that calls helpers is typed against the top-level
-        // kernel's functions, which its own builder lacks: left as it is.
-        if f.body
-            .exprs
-            .iter()
-            .any(|(_, e)| matches!(e.expr, Expr::Call(..)))
-        {
-            continue;
-        }
         let (body, result) = pass(std::mem::take(&mut f.body), Some(f.result), &mut counts);
         f.body = body;
         f.result = result.expect("a helper keeps its value");

@@ -4,6 +4,7 @@
 //! the optimizer counts.
 
 use super::super::{BinaryOp, Builder, Expr, Expression, Handle, MathFn, Ty, UnaryOp};
+use super::Reason;
 use crate::diag::Span;
 
 type H = Handle<Expression>;
@@ -56,20 +57,12 @@ fn is_bits(v: Option<f64>, bits: f64) -> bool {
 
 /// The rewrite of `e` (mapped operands, type `ty`) with its reason, if a
 /// rule applies. New constants are pushed at `span`.
-pub(super) fn rewrite(
-    b: &mut Builder,
-    e: &Expr,
-    ty: Ty,
-    span: Span,
-) -> Option<(Rewrite, &'static str)> {
+pub(super) fn rewrite(b: &mut Builder, e: &Expr, ty: Ty, span: Span) -> Option<(Rewrite, Reason)> {
     use Rewrite::{New, Use};
     let same = |b: &Builder, h: H| b.ty(h) == ty;
     if ty == Ty::Vec3 {
         if let Some(scalar) = of_splats(b, e, span) {
-            return Some((
-                New(Expr::Splat(scalar, Ty::Vec3)),
-                "component-wise operation of splats",
-            ));
+            return Some((New(Expr::Splat(scalar, Ty::Vec3)), Reason::SplatOperation));
         }
     }
     match *e {
@@ -80,10 +73,7 @@ pub(super) fn rewrite(
             // Comparisons of integers.
             if x == y {
                 let truth = matches!(op, BinaryOp::Eq | BinaryOp::Le | BinaryOp::Ge);
-                return Some((
-                    New(Expr::Bool(truth)),
-                    "integer comparison of a value with itself",
-                ));
+                return Some((New(Expr::Bool(truth)), Reason::IntegerComparisonSelf));
             }
             bit_test(b, op, x, y, span)
         }
@@ -103,7 +93,7 @@ pub(super) fn rewrite(
             let want = b.int(a & !bit, span);
             Some((
                 New(Expr::Binary(BinaryOp::Eq, masked, want)),
-                "two equalities one bit apart",
+                Reason::TwoEqualitiesOneBitApart,
             ))
         }
         Expr::Binary(op @ (BinaryOp::And | BinaryOp::Or), x, y) if ty == Ty::Bool => {
@@ -113,25 +103,25 @@ pub(super) fn rewrite(
                 };
                 return Some(match (op, v) {
                     (BinaryOp::And, true) | (BinaryOp::Or, false) => {
-                        (Use(other), "and with true / or with false")
+                        (Use(other), Reason::AndOrTrueFalse)
                     }
-                    _ => (New(Expr::Bool(v)), "and with false / or with true"),
+                    _ => (New(Expr::Bool(v)), Reason::AndOrFalseTrue),
                 });
             }
-            (x == y && b.ty(x) == Ty::Bool).then_some((Use(x), "and/or of a value with itself"))
+            (x == y && b.ty(x) == Ty::Bool).then_some((Use(x), Reason::AndOrSelf))
         }
         Expr::Binary(BinaryOp::Mul, x, y) => {
             if is_bits(float(b, y), 1.0) && same(b, x) {
-                Some((Use(x), "float multiply by one"))
+                Some((Use(x), Reason::FloatMultiplyByOne))
             } else if is_bits(float(b, x), 1.0) && same(b, y) {
-                Some((Use(y), "float multiply by one"))
+                Some((Use(y), Reason::FloatMultiplyByOne))
             } else {
                 None
             }
         }
         Expr::Binary(BinaryOp::Div, x, y) => {
             if is_bits(float(b, y), 1.0) && same(b, x) {
-                return Some((Use(x), "float divide by one"));
+                return Some((Use(x), Reason::FloatDivideByOne));
             }
             // x / 2^k is x * 2^-k: both round the same real number, in f32
             // and f64, for every x (the reciprocal is a normal f32).
@@ -142,23 +132,22 @@ pub(super) fn rewrite(
             }
             Some((
                 New(Expr::Binary(BinaryOp::Mul, x, r)),
-                "float divide by a power of two",
+                Reason::FloatDivideByPowerOfTwo,
             ))
         }
         Expr::Binary(BinaryOp::Add, x, y) => {
             if is_bits(float(b, y), -0.0) && same(b, x) {
-                Some((Use(x), "float add of -0"))
+                Some((Use(x), Reason::FloatAddOfNegativeZero))
             } else if is_bits(float(b, x), -0.0) && same(b, y) {
-                Some((Use(y), "float add of -0"))
+                Some((Use(y), Reason::FloatAddOfNegativeZero))
             } else {
                 None
             }
         }
-        Expr::Binary(BinaryOp::Sub, x, y) => {
-            (is_bits(float(b, y), 0.0) && same(b, x)).then_some((Use(x), "float subtract of +0"))
-        }
+        Expr::Binary(BinaryOp::Sub, x, y) => (is_bits(float(b, y), 0.0) && same(b, x))
+            .then_some((Use(x), Reason::FloatSubtractOfPositiveZero)),
         Expr::Unary(op, x) => match *b.expr(x) {
-            Expr::Unary(inner, y) if inner == op => Some((Use(y), "double negation")),
+            Expr::Unary(inner, y) if inner == op => Some((Use(y), Reason::DoubleNegation)),
             _ => None,
         },
         Expr::Select {
@@ -167,13 +156,16 @@ pub(super) fn rewrite(
             reject,
         } => {
             if accept == reject {
-                return Some((Use(accept), "select of equal values"));
+                return Some((Use(accept), Reason::SelectOfEqualValues));
             }
             if let Some(c) = boolean(b, cond) {
-                return Some((Use(if c { accept } else { reject }), "select on a constant"));
+                return Some((
+                    Use(if c { accept } else { reject }),
+                    Reason::SelectOnConstant,
+                ));
             }
             if let Some(flip) = sign_flip(b, cond, accept, reject, span) {
-                return Some((New(flip), "select of a value and its negation by a bit"));
+                return Some((New(flip), Reason::SelectOfNegationByBit));
             }
             match *b.expr(cond) {
                 Expr::Unary(UnaryOp::Not, c) => Some((
@@ -182,23 +174,26 @@ pub(super) fn rewrite(
                         accept: reject,
                         reject: accept,
                     }),
-                    "select on a negated condition",
+                    Reason::SelectOnNegatedCondition,
                 )),
                 _ => None,
             }
         }
         Expr::Math(MathFn::Min | MathFn::Max, ref args) if args[0] == args[1] => {
-            Some((Use(args[0]), "min/max of a value with itself"))
+            Some((Use(args[0]), Reason::MinMaxSelf))
         }
         Expr::Extract(v, i) => match b.expr(v) {
-            Expr::Compose(parts) => Some((Use(parts[i as usize]), "component of a composed value")),
-            Expr::Splat(s, Ty::Vec3) => Some((Use(*s), "component of a splat")),
+            Expr::Compose(parts) => Some((Use(parts[i as usize]), Reason::ComponentOfComposed)),
+            Expr::Splat(s, Ty::Vec3) => Some((Use(*s), Reason::ComponentOfSplat)),
             _ => None,
         },
         Expr::Table(t, index) => table_index(b, t, index),
         Expr::Binary(BinaryOp::FlipSign, x, s) => match int(b, s)? {
-            s if s < 0 => Some((New(Expr::Unary(UnaryOp::Neg, x)), "sign flip by a constant")),
-            _ => Some((Use(x), "sign flip by a constant")),
+            s if s < 0 => Some((
+                New(Expr::Unary(UnaryOp::Neg, x)),
+                Reason::SignFlipByConstant,
+            )),
+            _ => Some((Use(x), Reason::SignFlipByConstant)),
         },
         _ => None,
     }
@@ -300,29 +295,23 @@ fn one_bit_apart(b: &Builder, x: H, y: H) -> Option<(H, i32, i32)> {
 }
 
 /// Rules on integer operations yielding integers.
-fn int_rule(
-    b: &mut Builder,
-    op: BinaryOp,
-    x: H,
-    y: H,
-    span: Span,
-) -> Option<(Rewrite, &'static str)> {
+fn int_rule(b: &mut Builder, op: BinaryOp, x: H, y: H, span: Span) -> Option<(Rewrite, Reason)> {
     use Rewrite::{New, Use};
     let (cx, cy) = (int(b, x), int(b, y));
     let zero = || New(Expr::Int(0));
     match op {
         BinaryOp::BitAnd => {
             if cy == Some(-1) {
-                return Some((Use(x), "and with all ones"));
+                return Some((Use(x), Reason::AndAllOnes));
             }
             if cx == Some(-1) {
-                return Some((Use(y), "and with all ones"));
+                return Some((Use(y), Reason::AndAllOnes));
             }
             if cx == Some(0) || cy == Some(0) {
-                return Some((zero(), "and with zero"));
+                return Some((zero(), Reason::AndZero));
             }
             if x == y {
-                return Some((Use(x), "and of a value with itself"));
+                return Some((Use(x), Reason::AndSelf));
             }
             // (v & inner) & outer: one mask.
             for (masked, outer) in [(x, cy), (y, cx)] {
@@ -333,32 +322,32 @@ fn int_rule(
                 };
                 let Some(inner) = int(b, m) else { continue };
                 if inner & outer == inner {
-                    return Some((Use(masked), "mask of a masked value"));
+                    return Some((Use(masked), Reason::MaskOfMasked));
                 }
                 let m = b.int(inner & outer, span);
                 return Some((
                     New(Expr::Binary(BinaryOp::BitAnd, v, m)),
-                    "mask of a masked value",
+                    Reason::MaskOfMasked,
                 ));
             }
             None
         }
-        BinaryOp::BitXor if cy == Some(0) => Some((Use(x), "xor with zero")),
-        BinaryOp::BitXor if cx == Some(0) => Some((Use(y), "xor with zero")),
-        BinaryOp::BitXor if x == y => Some((zero(), "xor of a value with itself")),
+        BinaryOp::BitXor if cy == Some(0) => Some((Use(x), Reason::XorZero)),
+        BinaryOp::BitXor if cx == Some(0) => Some((Use(y), Reason::XorZero)),
+        BinaryOp::BitXor if x == y => Some((zero(), Reason::XorSelf)),
         BinaryOp::Shr | BinaryOp::Shl if cy.is_some_and(|s| s & 31 == 0) => {
-            Some((Use(x), "shift by zero"))
+            Some((Use(x), Reason::ShiftByZero))
         }
-        BinaryOp::Add if cy == Some(0) => Some((Use(x), "integer add of zero")),
-        BinaryOp::Add if cx == Some(0) => Some((Use(y), "integer add of zero")),
-        BinaryOp::Sub if cy == Some(0) => Some((Use(x), "integer subtract of zero")),
-        BinaryOp::Sub if x == y => Some((zero(), "integer subtract of a value from itself")),
-        BinaryOp::Mul if cy == Some(1) => Some((Use(x), "integer multiply by one")),
-        BinaryOp::Mul if cx == Some(1) => Some((Use(y), "integer multiply by one")),
+        BinaryOp::Add if cy == Some(0) => Some((Use(x), Reason::IntegerAddZero)),
+        BinaryOp::Add if cx == Some(0) => Some((Use(y), Reason::IntegerAddZero)),
+        BinaryOp::Sub if cy == Some(0) => Some((Use(x), Reason::IntegerSubtractZero)),
+        BinaryOp::Sub if x == y => Some((zero(), Reason::IntegerSubtractSelf)),
+        BinaryOp::Mul if cy == Some(1) => Some((Use(x), Reason::IntegerMultiplyByOne)),
+        BinaryOp::Mul if cx == Some(1) => Some((Use(y), Reason::IntegerMultiplyByOne)),
         BinaryOp::Mul if cx == Some(0) || cy == Some(0) => {
-            Some((zero(), "integer multiply by zero"))
+            Some((zero(), Reason::IntegerMultiplyByZero))
         }
-        BinaryOp::Div if cy == Some(1) => Some((Use(x), "integer divide by one")),
+        BinaryOp::Div if cy == Some(1) => Some((Use(x), Reason::IntegerDivideByOne)),
         _ => None,
     }
 }
@@ -366,13 +355,7 @@ fn int_rule(
 /// `((v >> k) & m) != 0` is `(v & (m << k)) != 0`, and the same for
 /// `== 0` and (with `m` = 1) `== 1`: one operation fewer (Perlin's
 /// gradient sign bits, of a permutation pair's high half too).
-fn bit_test(
-    b: &mut Builder,
-    op: BinaryOp,
-    x: H,
-    y: H,
-    span: Span,
-) -> Option<(Rewrite, &'static str)> {
+fn bit_test(b: &mut Builder, op: BinaryOp, x: H, y: H, span: Span) -> Option<(Rewrite, Reason)> {
     let Expr::Binary(BinaryOp::BitAnd, shifted, m) = *b.expr(x) else {
         return None;
     };
@@ -393,13 +376,13 @@ fn bit_test(
     let masked = b.binary(BinaryOp::BitAnd, v, wide, span);
     Some((
         Rewrite::New(Expr::Binary(test, masked, zero)),
-        "bit test of a shifted value",
+        Reason::BitTestOfShifted,
     ))
 }
 
 /// A table read wraps its index into the table, so masking (or taking
 /// `mod`) by the table's length first is redundant.
-fn table_index(b: &Builder, t: u32, index: H) -> Option<(Rewrite, &'static str)> {
+fn table_index(b: &Builder, t: u32, index: H) -> Option<(Rewrite, Reason)> {
     let len = b.kernel().tables()[t as usize].data.len() as i32;
     let Expr::Binary(op, v, m) = *b.expr(index) else {
         return None;
@@ -410,5 +393,5 @@ fn table_index(b: &Builder, t: u32, index: H) -> Option<(Rewrite, &'static str)>
         BinaryOp::Mod => m == len,
         _ => false,
     };
-    redundant.then_some((Rewrite::New(Expr::Table(t, v)), "table index wraps itself"))
+    redundant.then_some((Rewrite::New(Expr::Table(t, v)), Reason::TableIndexWraps))
 }

@@ -8,8 +8,8 @@
 //! - An `if` on a constant condition becomes the arm it takes; an `if`
 //!   whose arms end up empty is dropped.
 //! - Value numbering: by the builder, per source position, or across
-//!   positions when `merge` is set (-O2).
-//! - At -O2 a loop of a constant trip count (its exit test, the first
+//!   positions ([`Options::merge_positions`], -O2).
+//! - With [`Options::unroll`] (-O2) a loop of a constant trip count (its exit test, the first
 //!   statement of its body, folds to a constant in every iteration, as
 //!   in `for (i = 0; i < 6; i += 1)`) is unrolled: its body and
 //!   continuing block are emitted once per iteration, so what depends on
@@ -22,14 +22,16 @@
 //!   began (a [`Checkpoint`], whose cost is what the attempt appended,
 //!   not the kernel's size). So nested loops that would multiply out
 //!   cost a bounded attempt each, not the product of their trip counts.
-//! - At -O2 a loop that stays a loop has its loop-invariant expressions
-//!   ([`loop_invariants`]) computed once before it.
+//! - With [`Options::hoist`] (-O2) a loop that stays a loop has its
+//!   loop-invariant expressions ([`loop_invariants`]) computed once
+//!   before it.
 
 use super::super::builder::Checkpoint;
 use super::super::{Arena, Block, Builder, Expr, Expression, Handle, Kernel, Local, Stmt};
 use super::fold;
 use super::rules::{self, Rewrite};
-use super::Counts;
+use super::Reason;
+use super::{Counts, Options};
 use crate::stop::Stop;
 use std::collections::{HashMap, HashSet};
 
@@ -51,12 +53,12 @@ pub(super) const MAX_UNROLL_WORK: usize = 4 * MAX_UNROLLED_EXPRS;
 pub(super) fn run(
     k: Kernel,
     result: Option<H>,
-    merge: bool,
+    options: &Options,
     stop: &Stop,
     counts: &mut Counts,
 ) -> (Kernel, Option<H>) {
     let (mut b, old, body) = Builder::rebuild(k);
-    if merge {
+    if options.merge_positions {
         b.merge_positions();
     }
     let mut s = Simplify {
@@ -65,7 +67,8 @@ pub(super) fn run(
         b,
         known: HashMap::new(),
         counts,
-        unroll: merge,
+        unroll: options.unroll,
+        hoist: options.hoist,
         hoisted: HashSet::new(),
         work: None,
         stop,
@@ -82,9 +85,10 @@ struct Simplify<'a, 'c> {
     /// The value each (non-array) local holds here, where known.
     known: HashMap<Handle<Local>, H>,
     counts: &'c mut Counts,
-    /// Unroll loops of a constant trip count and hoist loop-invariant
-    /// expressions (-O2).
+    /// Unroll loops of a constant trip count ([`Options::unroll`]).
     unroll: bool,
+    /// Hoist loop-invariant expressions ([`Options::hoist`]).
+    hoist: bool,
     /// Expressions of a loop computed before it (their emits in the loop
     /// are skipped).
     hoisted: HashSet<H>,
@@ -130,7 +134,7 @@ impl Simplify<'_, '_> {
         if let Expr::Load(l) = e.expr {
             if let Some(v) = self.known.get(&l) {
                 self.map[h.index()] = Some(*v);
-                self.counts.add("load of a known value");
+                self.counts.add(Reason::KnownLoad);
                 return;
             }
             let n = self.b.push(Expr::Load(l), span);
@@ -142,7 +146,7 @@ impl Simplify<'_, '_> {
         }
         let mapped = e.expr.map_operands(|o| self.m(o));
         let new = if let Some(v) = fold::fold(self.b.kernel(), &mapped, ty) {
-            self.counts.add("constant folded");
+            self.counts.add(Reason::ConstantFolded);
             fold::emit(&mut self.b, &v, ty, span)
         } else if let Some((rw, reason)) = rules::rewrite(&mut self.b, &mapped, ty, span) {
             self.counts.add(reason);
@@ -166,7 +170,7 @@ impl Simplify<'_, '_> {
                 Expr::Float(_) | Expr::Int(_) | Expr::Bool(_)
             )
         {
-            self.counts.add("equal to an earlier expression");
+            self.counts.add(Reason::EqualExpression);
         }
         h
     }
@@ -191,7 +195,7 @@ impl Simplify<'_, '_> {
                 Stmt::Store { local, value } => {
                     let value = self.m(*value);
                     if self.known.get(local) == Some(&value) {
-                        self.counts.add("store of the value the local holds");
+                        self.counts.add(Reason::StoreOfHeldValue);
                         continue;
                     }
                     self.b.stmt(Stmt::Store {
@@ -222,7 +226,7 @@ impl Simplify<'_, '_> {
                 } => {
                     let c = self.m(*cond);
                     if let Expr::Bool(taken) = *self.b.expr(c) {
-                        self.counts.add("if on a constant condition");
+                        self.counts.add(Reason::ConstantIf);
                         self.block(if taken { accept } else { reject });
                         continue;
                     }
@@ -237,7 +241,7 @@ impl Simplify<'_, '_> {
                     self.known = saved;
                     self.forget(&[accept, reject]);
                     if a.is_empty() && r.is_empty() {
-                        self.counts.add("if with empty arms");
+                        self.counts.add(Reason::EmptyIf);
                         continue;
                     }
                     self.b.stmt(Stmt::If {
@@ -258,8 +262,8 @@ impl Simplify<'_, '_> {
                     // block: once the loop is emitted, a later visit of
                     // the same code (the next iteration of an enclosing
                     // loop being unrolled) must compute it again.
-                    let outer_hoisted = self.unroll.then(|| self.hoisted.clone());
-                    if self.unroll {
+                    let outer_hoisted = self.hoist.then(|| self.hoisted.clone());
+                    if self.hoist {
                         self.hoist(&[body, continuing]);
                     }
                     self.forget(&[body, continuing]);
@@ -309,7 +313,7 @@ impl Simplify<'_, '_> {
             self.expr(h);
             self.hoisted.insert(h);
             if !free {
-                self.counts.add("loop-invariant expression hoisted");
+                self.counts.add(Reason::LoopInvariantHoisted);
             }
         }
     }
@@ -358,7 +362,7 @@ impl Simplify<'_, '_> {
         }
         before.end(self, unrolled);
         if unrolled {
-            self.counts.add("loop of a constant trip count unrolled");
+            self.counts.add(Reason::LoopUnrolled);
         }
         unrolled
     }

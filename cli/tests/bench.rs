@@ -103,9 +103,8 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
     // The native backend on one thread too, in 2D and 3D with its speed
     // against fastnoise-lite's Perlin noise timed in alternation: a ratio
     // near the two rows' (the pairs are timed apart from the rows, on a
-    // machine whose speed drifts and beside the other suites of this test
-    // binary, so only within a factor of 8: a pairing that is broken is
-    // off by far more).
+    // machine whose speed drifts, so only within a factor of 3; this test
+    // is a binary of its own, so no other suite runs beside it).
     for m in bench::methods() {
         for &d in &dims {
             let r = rows
@@ -125,7 +124,7 @@ fn quick_bench_covers_every_method_and_dimension_and_draws_the_chart() {
                 (Some(vs), Some(p)) => {
                     let rows_ratio = p.median_ns / r.median_ns;
                     assert!(
-                        vs.is_finite() && vs > rows_ratio / 8.0 && vs < rows_ratio * 8.0,
+                        vs.is_finite() && vs > rows_ratio / 3.0 && vs < rows_ratio * 3.0,
                         "{m} {d}D: {vs} times fastnoise-lite paired, {rows_ratio} by rows"
                     );
                 }
