@@ -26,6 +26,7 @@ pub mod library;
 pub mod opt;
 mod parse;
 mod print;
+pub mod ranges;
 pub mod scalar;
 pub mod typifier;
 pub mod validate;

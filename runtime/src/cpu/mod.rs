@@ -171,14 +171,14 @@ fn host_module() -> Result<JITModule, CompileError> {
 impl CpuKernel {
     /// Compiles a validated kernel, four points per pass.
     pub fn compile(k: &Kernel) -> Result<CpuKernel, CompileError> {
-        CpuKernel::compile_with(k, Lanes::Four)
+        CpuKernel::compile_with(k, Lanes::Four, Isa::host())
     }
 
     /// Compiles a validated kernel with `lanes` points per pass (the
     /// bench compares them; runs use four).
-    pub fn compile_with(k: &Kernel, lanes: Lanes) -> Result<CpuKernel, CompileError> {
+    pub fn compile_with(k: &Kernel, lanes: Lanes, isa: Isa) -> Result<CpuKernel, CompileError> {
         let start = Instant::now();
-        let mut unit = Unit::new(host_module()?);
+        let mut unit = Unit::new(host_module()?, isa);
         let id = codegen::compile_kernel(&mut unit, k, lanes)?;
         unit.module
             .finalize_definitions()
@@ -449,6 +449,28 @@ impl<'a> From<InputView<'a>> for SlotData<'a> {
     }
 }
 
+/// Which instructions the generated code may use beyond Cranelift's
+/// portable ones. Each x86-64 instruction Salt emits (`blendvps` for a
+/// select on a sign, `cvttps2dq` for conversions and per-lane shifts) has
+/// a portable path beside it, which other hosts take and which the
+/// suites run on x86-64 too, so both are tested.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    X86,
+    Portable,
+}
+
+impl Isa {
+    /// This host's: [`Isa::X86`] on x86-64, [`Isa::Portable`] elsewhere.
+    pub fn host() -> Isa {
+        if cfg!(target_arch = "x86_64") {
+            Isa::X86
+        } else {
+            Isa::Portable
+        }
+    }
+}
+
 /// Compiled kernels kept at most (the least recently compiled go first).
 const CACHE_SIZE: usize = 64;
 
@@ -474,12 +496,17 @@ pub fn fits_stack(k: &Kernel) -> bool {
 /// lookup compares kernels, which costs far less than printing one as a
 /// key (0.02-0.12 ms for each of spots' kernels, on every shade).
 pub fn compiled(k: &Kernel, lanes: Lanes) -> Result<Arc<CpuKernel>, CompileError> {
+    compiled_for(k, lanes, Isa::host())
+}
+
+/// [`compiled`] for the instructions of `isa`.
+pub fn compiled_for(k: &Kernel, lanes: Lanes, isa: Isa) -> Result<Arc<CpuKernel>, CompileError> {
     /// Oldest first.
-    type Cache = Mutex<Vec<(Lanes, Kernel, Arc<CpuKernel>)>>;
+    type Cache = Mutex<Vec<((Lanes, Isa), Kernel, Arc<CpuKernel>)>>;
     static CACHE: OnceLock<Cache> = OnceLock::new();
     let cache = CACHE.get_or_init(Default::default);
-    let same = |(l, kernel, _): &(Lanes, Kernel, Arc<CpuKernel>)| {
-        *l == lanes && kernel.exprs().len() == k.exprs().len() && kernel == k
+    let same = |(l, kernel, _): &((Lanes, Isa), Kernel, Arc<CpuKernel>)| {
+        *l == (lanes, isa) && kernel.exprs().len() == k.exprs().len() && kernel == k
     };
     if let Some((_, _, c)) = cache
         .lock()
@@ -489,11 +516,11 @@ pub fn compiled(k: &Kernel, lanes: Lanes) -> Result<Arc<CpuKernel>, CompileError
     {
         return Ok(c.clone());
     }
-    let c = Arc::new(CpuKernel::compile_with(k, lanes)?);
+    let c = Arc::new(CpuKernel::compile_with(k, lanes, isa)?);
     let mut entries = cache.lock().unwrap_or_else(|e| e.into_inner());
     if entries.len() >= CACHE_SIZE {
         entries.remove(0);
     }
-    entries.push((lanes, k.clone(), c.clone()));
+    entries.push(((lanes, isa), k.clone(), c.clone()));
     Ok(c)
 }

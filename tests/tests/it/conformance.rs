@@ -1,8 +1,9 @@
 //! The conformance suite: every `tests/conformance/*.sl` states its own
 //! expectation in header comments and runs in every execution mode (the
-//! interpreter in f32 and in f64, the native CPU backend), compiled at
-//! `-O0` and at `-O2`, which must give the same bits (the CPU backend the
-//! f32 interpreter's).
+//! interpreter in f32 and in f64, the native CPU backend at one lane and
+//! at four, with x86-64's instructions and with the portable paths that
+//! other hosts take), compiled at `-O0` and at `-O2`, which must give the
+//! same bits (the CPU backend the f32 interpreter's).
 //!
 //! - `// expect: NAME = v1 [v2 v3]` — after shading the centre of the
 //!   default plane, output NAME (a global like `Ci` or an output
@@ -11,7 +12,7 @@
 //!   at that position whose message starts with `message`.
 
 use salt_compiler::{compile_source, CompileOptions};
-use salt_runtime::cpu::{CpuKernel, Lanes};
+use salt_runtime::cpu::{CpuKernel, Isa, Lanes};
 use salt_runtime::interp::{self, Batch, Real};
 use salt_runtime::kernel::bind_all;
 use salt_runtime::kernel::RunOptions;
@@ -75,12 +76,13 @@ fn run_native(
     width: usize,
     file: &str,
     lanes: Lanes,
+    isa: Isa,
 ) -> Result<Vec<u64>, String> {
     let inputs = centre_inputs::<f32>(k)?;
-    let native = CpuKernel::compile_with(k, lanes).map_err(|e| format!("{file}: {e}"))?;
+    let native = CpuKernel::compile_with(k, lanes, isa).map_err(|e| format!("{file}: {e}"))?;
     let out = native
         .run(&inputs, &[0, 1, 2, 3], 4, &RunOptions::default())
-        .map_err(|e| format!("{file} (cpu, {lanes:?}): {e}"))?;
+        .map_err(|e| format!("{file} (cpu, {lanes:?}, {isa:?}): {e}"))?;
     let mut first = 0;
     for o in k.outputs() {
         if o.name == name {
@@ -141,11 +143,15 @@ fn check_file(path: &Path) -> Result<(), String> {
         for e in &expects {
             if let Expect::Value(name, want) = e {
                 let interp = run_mode::<f32>(k, name, want, &file, &format!("f32 {level}"))?;
-                for lanes in [Lanes::Four, Lanes::One] {
-                    let native = run_native(k, name, want.len(), &file, lanes)?;
+                for (lanes, isa) in [
+                    (Lanes::Four, Isa::host()),
+                    (Lanes::Four, Isa::Portable),
+                    (Lanes::One, Isa::host()),
+                ] {
+                    let native = run_native(k, name, want.len(), &file, lanes, isa)?;
                     if native != interp {
                         return Err(format!(
-                            "{file} ({level}): {name} is {:?} on the CPU backend ({lanes:?}), {:?} on the interpreter",
+                            "{file} ({level}): {name} is {:?} on the CPU backend ({lanes:?}, {isa:?}), {:?} on the interpreter",
                             native.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
                             interp.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>()
                         ));

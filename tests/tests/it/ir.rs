@@ -25,6 +25,7 @@ use salt_compiler::ir::validate::{validate, Stage};
 use salt_compiler::ir::{parse_kernel, print_kernel, Kernel};
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::backend::Backend;
+use salt_runtime::cpu::{compiled_for, Isa, Lanes};
 use salt_runtime::gpu::GpuBatch;
 use salt_runtime::kernel::RunOptions;
 use salt_runtime::kernel::{self, Source, Values};
@@ -285,6 +286,20 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
                 );
             }
         }
+        // The portable paths beside the x86-64 instructions, four lanes.
+        let portable = compiled_for(k, Lanes::Four, Isa::Portable)
+            .unwrap_or_else(|e| panic!("{file} (portable): {e}"));
+        let inputs = kernel::bind_all::<f32>(k, &src, 0..lines.len()).unwrap();
+        let ids: Vec<u32> = (0..lines.len() as u32).collect();
+        let out = portable
+            .run(&inputs, &ids, lines.len(), &RunOptions::default())
+            .unwrap_or_else(|e| panic!("{file} (portable): {e}"));
+        let bits = |v: &[f32]| v.iter().map(|x| value_bits(*x)).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&out),
+            bits(&run.values),
+            "{file}: the portable four-lane code differs from the interpreter"
+        );
         if let Some(g) = gpu() {
             let m = salt_compiler::backend::wgsl::emit(k).unwrap_or_else(|e| panic!("{file}: {e}"));
             let (inputs, uniforms) = kernel::pack(k, &m.layout, &src, lines.len()).unwrap();

@@ -103,7 +103,9 @@ fn optimized_noise_is_bit_identical_and_smaller() {
                     ..RunOptions::default()
                 };
                 // One point at a time, scalar: the same bits too.
-                let scalar = CpuKernel::compile_with(&optimized, Lanes::One).unwrap();
+                let scalar =
+                    CpuKernel::compile_with(&optimized, Lanes::One, salt_runtime::cpu::Isa::host())
+                        .unwrap();
                 assert!(!scalar.is_vectorized());
                 let ids: Vec<u32> = (0..pts.len() as u32).collect();
                 let inputs = salt_runtime::kernel::bind_all::<f32>(
