@@ -125,11 +125,144 @@ pub enum Severity {
     Note,
 }
 
+/// A diagnostic's kind, stable across releases: tools and tests match on
+/// it (or on its [`Code::id`]), never on a message's text.
+/// docs/diagnostics.md has a section per code with an example.
+macro_rules! codes {
+    ($($(#[$doc:meta])* $name:ident => ($id:literal, $slug:literal),)*) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Code {
+            $($(#[$doc])* $name,)*
+        }
+
+        impl Code {
+            /// Every code, in the order docs/diagnostics.md lists them.
+            pub const ALL: &'static [Code] = &[$(Code::$name,)*];
+
+            /// The code as tools print it (`T001`).
+            pub fn id(self) -> &'static str {
+                match self {
+                    $(Code::$name => $id,)*
+                }
+            }
+
+            /// Its name (`type-mismatch`).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Code::$name => $slug,)*
+                }
+            }
+        }
+    };
+}
+
+codes! {
+    /// A comment or string literal that never closes.
+    Unterminated => ("P001", "unterminated"),
+    /// A character that begins no token of RSL.
+    UnexpectedCharacter => ("P002", "unexpected-character"),
+    /// A preprocessor directive that is malformed, unknown or out of place (#elif without #if, ...).
+    Directive => ("P003", "directive"),
+    /// An #include that is malformed, nested too deeply, or names a file that cannot be found or read.
+    Include => ("P004", "include"),
+    /// An #if expression that cannot be evaluated (an unexpected token, a division by zero).
+    IfExpression => ("P005", "if-expression"),
+    /// A macro call with the wrong number of arguments, arguments that do not close, or an expansion past the token limit.
+    MacroExpansion => ("P006", "macro-expansion"),
+    /// An #error directive.
+    UserError => ("P007", "user-error"),
+    /// A #warning directive.
+    UserWarning => ("P008", "user-warning"),
+    /// A syntax error: an unexpected token or the end of the file.
+    Syntax => ("S001", "syntax"),
+    /// Expressions, brackets or statements nested past 256 levels.
+    Nesting => ("S002", "nesting"),
+    /// A name that no variable, parameter, function, global or built-in declares.
+    UnknownName => ("N001", "unknown-name"),
+    /// A variable called as a function, a function used as a value, or assigned to.
+    NotAFunction => ("N002", "not-a-function"),
+    /// A function reading a shader global without `extern`, or an `extern` that names nothing of its type.
+    ExternNeeded => ("N003", "extern"),
+    /// A global variable the shader's type does not have (Ci in a light shader, L outside illuminance).
+    GlobalUnavailable => ("N004", "global-unavailable"),
+    /// A value bound to a parameter the shader lacks, or of the wrong type.
+    ParameterBinding => ("N005", "parameter-binding"),
+    /// Operands or values of types that do not combine or convert.
+    TypeMismatch => ("T001", "type-mismatch"),
+    /// A call whose arguments match no form of the function (built-in or the shader's own).
+    NoMatchingForm => ("T002", "no-matching-form"),
+    /// A built-in called with arguments it does not take (their number, order or kind).
+    WrongArguments => ("T003", "wrong-arguments"),
+    /// An assignment to something that cannot be assigned (a read-only global, an expression).
+    NotAssignable => ("T004", "not-assignable"),
+    /// An array declared or used wrongly (its size, its initializer, an index of a non-array).
+    ArrayUse => ("T005", "array"),
+    /// A value that must be known at compile time and is not (a string chosen at run time).
+    NotKnownAtCompileTime => ("T006", "compile-time-value"),
+    /// A coordinate or colour system that is not known (a space the scene must define).
+    UnknownSpace => ("T007", "unknown-space"),
+    /// An unknown noise method, spline basis or texture parameter.
+    UnknownOption => ("T008", "unknown-option"),
+    /// break, continue or return where it cannot go.
+    ControlFlow => ("C001", "control-flow"),
+    /// illuminance, illuminate or solar in a shader type that cannot have it.
+    ShaderTypeStatement => ("C002", "shader-type-statement"),
+    /// A function that calls itself, or calls nested past 64 deep (functions are inlined).
+    Recursion => ("C003", "recursion"),
+    /// A shader whose IR grows past 500,000 operations.
+    KernelTooLarge => ("L001", "kernel-too-large"),
+    /// A printf/format width or precision past 100 characters.
+    FormatField => ("L002", "format-field"),
+    /// A compilation stopped by its deadline or cancelled (a service's limit).
+    CompilationStopped => ("L003", "compilation-stopped"),
+    /// A file without the shader asked for (or without any).
+    NoShader => ("H001", "no-shader"),
+    /// A file with more than one shader: only the first is compiled.
+    ExtraShader => ("H002", "extra-shader"),
+    /// A shader bound in a role it cannot play, or missing, in a RIB object's network.
+    Network => ("H003", "network"),
+    /// A call Salt runs without its full effect (trace, shadow, bump, gather, ctransform to hsv), said once.
+    Unsupported => ("W001", "unsupported"),
+    /// A texture file that cannot be used: its lookups read 0.
+    TextureFile => ("W002", "texture-file"),
+    /// Why `auto` chose a noise method (--explain-noise).
+    NoiseChoice => ("W003", "noise-choice"),
+    /// A broken invariant of Salt's IR: a bug in Salt.
+    Internal => ("I001", "internal"),
+    /// A loop that ran past the iteration budget while shading.
+    EndlessLoop => ("X001", "endless-loop"),
+    /// A shader that stopped itself while shading (an array grown past its capacity).
+    ShaderFailed => ("X002", "shader-failed"),
+    /// Where the first NaN or infinite value of a pixel appeared (salt debug --nan).
+    NonFinite => ("X003", "non-finite"),
+    /// RIB that does not tokenize or whose arguments have the wrong shape.
+    RibSyntax => ("R001", "rib-syntax"),
+    /// A RIB request that is unknown, ignored, or given values out of range.
+    RibRequest => ("R002", "rib-request"),
+    /// A primitive whose counts, arrays or parameters do not agree.
+    RibPrimitive => ("R003", "rib-primitive"),
+    /// A Begin without its End, or an End without its Begin.
+    RibNesting => ("R004", "rib-nesting"),
+    /// A scene past one of its limits (primitives, archives, RIB size, diced vertices).
+    RibLimit => ("R005", "rib-limit"),
+    /// A name that would read or write outside the scene's folder.
+    RibOutside => ("R006", "rib-outside"),
+    /// A shader, archive, object or light the scene names and does not have.
+    RibMissing => ("R007", "rib-missing"),
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.id())
+    }
+}
+
 /// One message for the user: a primary span, optional secondary labels and
-/// notes ("help: ...").
+/// notes ("help: ..."), and its kind ([`Code`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,
+    pub code: Code,
     pub message: String,
     pub span: Span,
     pub label: String,
@@ -138,9 +271,10 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
-    pub fn error(span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn error(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
+            code,
             message: message.into(),
             span,
             label: String::new(),
@@ -149,17 +283,17 @@ impl Diagnostic {
         }
     }
 
-    pub fn warning(span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn warning(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
-            ..Diagnostic::error(span, message)
+            ..Diagnostic::error(code, span, message)
         }
     }
 
-    pub fn note(span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn note(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Note,
-            ..Diagnostic::error(span, message)
+            ..Diagnostic::error(code, span, message)
         }
     }
 
@@ -216,6 +350,7 @@ impl Diagnostic {
             );
         }
         d.with_message(self.message.clone())
+            .with_code(self.code.id())
             .with_labels(labels)
             .with_notes(self.notes.clone())
     }
@@ -321,7 +456,8 @@ impl Diagnostics {
         out
     }
 
-    /// One line per diagnostic: `file:line:col: severity: message`.
+    /// One line per diagnostic: `file:line:col: severity: message [CODE]`
+    /// (what editors' error formats and `grep` read).
     pub fn render_short(&self, sources: &SourceMap) -> String {
         let mut out = String::new();
         for d in &self.list {
@@ -331,10 +467,11 @@ impl Diagnostics {
                 Severity::Note => "note",
             };
             out.push_str(&format!(
-                "{}: {}: {}\n",
+                "{}: {}: {} [{}]\n",
                 sources.location(d.span),
                 sev,
-                d.message
+                d.message,
+                d.code
             ));
         }
         out

@@ -5,6 +5,7 @@
 //! preprocessed stream; [`sp`] maps a token range back to its source span.
 
 use crate::ast::{self, Expr, ExprKind};
+use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, Span};
 use crate::lexer::Token;
 use crate::preprocess::PToken;
@@ -302,7 +303,7 @@ fn check_nesting(toks: &[PToken]) -> Option<Diagnostic> {
 }
 
 fn too_deep(span: Span) -> Diagnostic {
-    Diagnostic::error(span, "expression nested too deeply")
+    Diagnostic::error(Code::Nesting, span, "expression nested too deeply")
         .with_label("nesting limit reached here")
         .with_note(format!(
             "help: Salt accepts at most {MAX_DEPTH} levels of nesting; split the expression"
@@ -351,7 +352,7 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
         } => {
             let span = toks.get(l).map(|t| t.span).unwrap_or_default();
             let mut d =
-                Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
+                Diagnostic::error(Code::Syntax, span, format!("syntax error: unexpected {}", describe(&tok)))
                     .with_label("unexpected here");
             if !expected.is_empty() {
                 d = d.with_note(format!("expected {}", expected_list(&expected)));
@@ -367,7 +368,7 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
         }
         ParseError::UnrecognizedEof { expected, .. } => {
             let span = toks.last().map(|t| t.span).unwrap_or_default();
-            let mut d = Diagnostic::error(
+            let mut d = Diagnostic::error(Code::Syntax,
                 Span {
                     start: span.end,
                     ..span
@@ -382,18 +383,18 @@ fn syntax_error(toks: &[PToken], e: ParseError<usize, Token, ParseIssue>) -> Dia
         }
         ParseError::ExtraToken { token: (l, tok, _) } => {
             let span = toks.get(l).map(|t| t.span).unwrap_or_default();
-            Diagnostic::error(span, format!("syntax error: unexpected {}", describe(&tok)))
+            Diagnostic::error(Code::Syntax, span, format!("syntax error: unexpected {}", describe(&tok)))
         }
         ParseError::InvalidToken { location } => {
             let span = toks.get(location).map(|t| t.span).unwrap_or_default();
-            Diagnostic::error(span, "syntax error: invalid token")
+            Diagnostic::error(Code::Syntax, span, "syntax error: invalid token")
         }
         ParseError::User {
             error: ParseIssue::TooDeep(l),
         } => too_deep(toks.get(l).map(|t| t.span).unwrap_or_default()),
         ParseError::User {
             error: ParseIssue::StmtTooDeep(l),
-        } => Diagnostic::error(
+        } => Diagnostic::error(Code::Nesting,
             toks.get(l).map(|t| t.span).unwrap_or_default(),
             format!("statements nested deeper than {MAX_DEPTH} levels"),
         )

@@ -14,6 +14,7 @@
 //! `#define B A`), and silently leaving the name behind produces a confusing
 //! "unknown identifier" later.
 
+use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, FileId, SourceMap, Span};
 use crate::lexer::{lex, Token};
 use crate::source::{read_source, SourceError};
@@ -165,8 +166,8 @@ impl<'a> Preprocessor<'a> {
         (self.out, self.diags)
     }
 
-    fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.report(Diagnostic::error(span, msg))
+    fn error(&mut self, code: Code, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
+        self.diags.report(Diagnostic::error(code, span, msg))
     }
 
     fn process_file(&mut self, file: FileId, dir: Option<&Path>) {
@@ -210,17 +211,17 @@ impl<'a> Preprocessor<'a> {
             if conds.last().is_none_or(|c| c.active) {
                 match &t.tok {
                     Token::UnterminatedComment => {
-                        let d = self.error(t.span, "unterminated comment");
+                        let d = self.error(Code::Unterminated, t.span, "unterminated comment");
                         d.label = "this comment is never closed".into();
                         d.notes.push("help: close it with `*/`".into());
                     }
                     Token::UnterminatedString => {
-                        self.error(t.span, "unterminated string literal").label =
-                            "missing closing `\"`".into();
+                        self.error(Code::Unterminated, t.span, "unterminated string literal")
+                            .label = "missing closing `\"`".into();
                     }
                     Token::Unknown(c) => {
                         let msg = format!("unexpected character `{}`", c.escape_default());
-                        self.error(t.span, msg);
+                        self.error(Code::UnexpectedCharacter, t.span, msg);
                     }
                     _ => pending.push(t.clone()),
                 }
@@ -231,8 +232,12 @@ impl<'a> Preprocessor<'a> {
             self.expand_into_output(pending);
         }
         for c in conds {
-            self.error(c.span, "unterminated conditional directive")
-                .label = "this `#if` has no `#endif`".into();
+            self.error(
+                Code::Directive,
+                c.span,
+                "unterminated conditional directive",
+            )
+            .label = "this `#if` has no `#endif`".into();
         }
     }
 
@@ -256,7 +261,11 @@ impl<'a> Preprocessor<'a> {
                     Some(n) => self.macros.contains_key(&n),
                     None => {
                         if active {
-                            self.error(first.span, format!("`#{name}` needs a macro name"));
+                            self.error(
+                                Code::Directive,
+                                first.span,
+                                format!("`#{name}` needs a macro name"),
+                            );
                         }
                         false
                     }
@@ -282,11 +291,11 @@ impl<'a> Preprocessor<'a> {
             }
             "elif" => {
                 let Some(c) = conds.last() else {
-                    self.error(first.span, "`#elif` without `#if`");
+                    self.error(Code::Directive, first.span, "`#elif` without `#if`");
                     return;
                 };
                 if c.else_seen {
-                    self.error(first.span, "`#elif` after `#else`");
+                    self.error(Code::Directive, first.span, "`#elif` after `#else`");
                 }
                 let (parent, taken) = (c.parent_active, c.taken);
                 let v = parent && !taken && self.eval_condition(&line[1..], first.span);
@@ -298,7 +307,7 @@ impl<'a> Preprocessor<'a> {
                 Some(c) => {
                     if c.else_seen {
                         let s = first.span;
-                        self.error(s, "second `#else` in one conditional");
+                        self.error(Code::Directive, s, "second `#else` in one conditional");
                         return;
                     }
                     c.else_seen = true;
@@ -306,12 +315,12 @@ impl<'a> Preprocessor<'a> {
                     c.taken = true;
                 }
                 None => {
-                    self.error(first.span, "`#else` without `#if`");
+                    self.error(Code::Directive, first.span, "`#else` without `#if`");
                 }
             },
             "endif" => {
                 if conds.pop().is_none() {
-                    self.error(first.span, "`#endif` without `#if`");
+                    self.error(Code::Directive, first.span, "`#endif` without `#if`");
                 }
             }
             _ if !active => {}
@@ -320,22 +329,25 @@ impl<'a> Preprocessor<'a> {
                 if let Some(n) = line.get(1).and_then(|t| t.tok.word()) {
                     self.macros.remove(&n);
                 } else {
-                    self.error(first.span, "`#undef` needs a macro name");
+                    self.error(Code::Directive, first.span, "`#undef` needs a macro name");
                 }
             }
             "include" => self.include(first, &line[1..], dir, text),
             "pragma" | "line" | "ident" => {}
             "error" => {
                 let msg = line_text(text, &line[1..]);
-                self.error(span, format!("#error {msg}"));
+                self.error(Code::UserError, span, format!("#error {msg}"));
             }
             "warning" => {
                 let msg = line_text(text, &line[1..]);
-                self.diags
-                    .push(Diagnostic::warning(span, format!("#warning {msg}")));
+                self.diags.push(Diagnostic::warning(
+                    Code::UserWarning,
+                    span,
+                    format!("#warning {msg}"),
+                ));
             }
             _ => {
-                self.error(first.span, format!("unknown preprocessor directive `#{name}`")).notes.push(
+                self.error(Code::Directive, first.span, format!("unknown preprocessor directive `#{name}`")).notes.push(
                     "help: Salt knows #include #define #undef #if #ifdef #ifndef #elif #else #endif #error #pragma"
                         .into(),
                 );
@@ -345,11 +357,15 @@ impl<'a> Preprocessor<'a> {
 
     fn define_directive(&mut self, define: &PToken, rest: &[PToken]) {
         let Some(name_tok) = rest.first() else {
-            self.error(define.span, "`#define` needs a macro name");
+            self.error(Code::Directive, define.span, "`#define` needs a macro name");
             return;
         };
         let Some(name) = name_tok.tok.word() else {
-            self.error(name_tok.span, "macro names must be identifiers");
+            self.error(
+                Code::Directive,
+                name_tok.span,
+                "macro names must be identifiers",
+            );
             return;
         };
         let mut body_start = 1;
@@ -371,7 +387,11 @@ impl<'a> Preprocessor<'a> {
                         t => match t.word() {
                             Some(p) => ps.push(p),
                             None => {
-                                self.error(rest[j].span, "expected a macro parameter name");
+                                self.error(
+                                    Code::Directive,
+                                    rest[j].span,
+                                    "expected a macro parameter name",
+                                );
                                 return;
                             }
                         },
@@ -379,7 +399,11 @@ impl<'a> Preprocessor<'a> {
                     j += 1;
                 }
                 if !ok {
-                    self.error(lp.span, "unclosed parameter list in `#define`");
+                    self.error(
+                        Code::Directive,
+                        lp.span,
+                        "unclosed parameter list in `#define`",
+                    );
                     return;
                 }
                 params = Some(ps);
@@ -407,18 +431,26 @@ impl<'a> Preprocessor<'a> {
                         )
                     }
                     _ => {
-                        self.error(t.span, "expected `>` to close the include name");
+                        self.error(
+                            Code::Include,
+                            t.span,
+                            "expected `>` to close the include name",
+                        );
                         return;
                     }
                 }
             }
             _ => {
-                self.error(directive.span, "`#include` expects \"file\" or <file>");
+                self.error(
+                    Code::Include,
+                    directive.span,
+                    "`#include` expects \"file\" or <file>",
+                );
                 return;
             }
         };
         if self.depth >= MAX_INCLUDE_DEPTH {
-            self.error(span, "#include nested too deeply")
+            self.error(Code::Include, span, "#include nested too deeply")
                 .notes
                 .push(format!(
                     "help: more than {MAX_INCLUDE_DEPTH} levels; does this file include itself?"
@@ -438,12 +470,16 @@ impl<'a> Preprocessor<'a> {
             }
             Err(SourceError::NotFound(_)) => {
                 let searched = self.resolver.searched(dir).join(", ");
-                let d = self.error(span, format!("cannot find include file `{name}`"));
+                let d = self.error(
+                    Code::Include,
+                    span,
+                    format!("cannot find include file `{name}`"),
+                );
                 d.label = "not found".into();
                 d.notes.push(format!("searched: {searched}"));
             }
             Err(e) => {
-                let d = self.error(span, format!("#include \"{name}\": {e}"));
+                let d = self.error(Code::Include, span, format!("#include \"{name}\": {e}"));
                 d.label = "included here".into();
             }
         }
@@ -465,7 +501,11 @@ impl<'a> Preprocessor<'a> {
                     _ => (None, 1),
                 };
                 let Some(name) = name else {
-                    self.error(toks[i].span, "`defined` needs a macro name");
+                    self.error(
+                        Code::Directive,
+                        toks[i].span,
+                        "`defined` needs a macro name",
+                    );
                     return false;
                 };
                 let v = if self.macros.contains_key(&name) {
@@ -485,7 +525,7 @@ impl<'a> Preprocessor<'a> {
         }
         let expanded = self.expand(resolved);
         if expanded.is_empty() {
-            self.error(at, "`#if` with no expression");
+            self.error(Code::Directive, at, "`#if` with no expression");
             return false;
         }
         let mut p = CondParser {
@@ -504,7 +544,7 @@ impl<'a> Preprocessor<'a> {
         }
         match p.err {
             Some((span, msg)) => {
-                self.error(span, msg);
+                self.error(Code::IfExpression, span, msg);
                 false
             }
             None => v != 0,
@@ -524,7 +564,7 @@ impl<'a> Preprocessor<'a> {
     fn report_too_many_tokens(&mut self, site: Span) {
         if !self.too_many_tokens {
             self.too_many_tokens = true;
-            self.error(site, "macro expansion too large").notes.push(format!(
+            self.error(Code::MacroExpansion, site, "macro expansion too large").notes.push(format!(
                 "help: expansion produced more than {MAX_EXPANDED_TOKENS} tokens; is a macro exponential?"
             ));
         }
@@ -552,7 +592,7 @@ impl<'a> Preprocessor<'a> {
             let id = self.macro_id(name);
             if ht.hide.contains(&id) {
                 let msg = format!("macro `{name}` expands to itself");
-                self.error(ht.tok.span, msg).notes.push(
+                self.error(Code::MacroExpansion, ht.tok.span, msg).notes.push(
                     "help: a macro is not expanded again inside its own expansion; rename the macro or the name it produces"
                         .into(),
                 );
@@ -582,6 +622,7 @@ impl<'a> Preprocessor<'a> {
                     }
                     let Some(args) = collect_args(&mut work) else {
                         self.error(
+                            Code::MacroExpansion,
                             site,
                             format!("unterminated argument list of macro `{name}`"),
                         );
@@ -599,13 +640,14 @@ impl<'a> Preprocessor<'a> {
                             if params.len() == 1 { "" } else { "s" },
                             args.len()
                         );
-                        self.error(site, msg);
+                        self.error(Code::MacroExpansion, site, msg);
                         continue;
                     }
                     // Arguments are expanded first (cpp's pre-expansion);
                     // macros in arguments nest no deeper than MAX_DEPTH.
                     if self.arg_depth >= crate::parse::MAX_DEPTH {
                         self.error(
+                            Code::MacroExpansion,
                             site,
                             format!(
                                 "macro arguments nested deeper than {} levels",

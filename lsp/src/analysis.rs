@@ -94,7 +94,7 @@ pub fn analyze(
             .collect();
         if shaders.is_empty() {
             // A header: its functions are checked where a shader calls them.
-            diagnostics.retain(|d| !d.message.starts_with("no shader definition"));
+            diagnostics.retain(|d| d.code != salt_compiler::diag::Code::NoShader);
         }
         for name in shaders.iter().skip(1) {
             let opts = CompileOptions {

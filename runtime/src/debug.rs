@@ -9,6 +9,7 @@
 use crate::interp::{Batch, Machine, Real, TraceEvent};
 use crate::kernel::{RunError, RunOptions};
 use crate::render::{point_id, shade_cpu, ScenePoints, ShadingPoints, Uniforms};
+use salt_compiler::diag::Code;
 
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
@@ -299,23 +300,28 @@ pub fn nonfinite_pixels(
         .collect())
 }
 
-/// The first non-finite value of a trace as a rendered diagnostic.
-pub fn explain_nonfinite(t: &PixelTrace, sources: &SourceMap) -> Option<String> {
+/// The first non-finite value of a trace as a diagnostic at the
+/// expression that computed it.
+pub fn nonfinite_diagnostic(t: &PixelTrace) -> Option<Diagnostic> {
     t.events.iter().find_map(|e| match e {
-        TraceEvent::NonFinite { span, value } => {
-            let mut ds = Diagnostics::default();
-            ds.push(
-                Diagnostic::warning(
-                    *span,
-                    format!(
-                        "the first non-finite value at pixel ({}, {}) appears here",
-                        t.pixel.0, t.pixel.1
-                    ),
-                )
-                .with_label(format!("this is {}", show(value))),
-            );
-            Some(ds.render(sources))
-        }
+        TraceEvent::NonFinite { span, value } => Some(
+            Diagnostic::warning(
+                Code::NonFinite,
+                *span,
+                format!(
+                    "the first non-finite value at pixel ({}, {}) appears here",
+                    t.pixel.0, t.pixel.1
+                ),
+            )
+            .with_label(format!("this is {}", show(value))),
+        ),
         _ => None,
     })
+}
+
+/// [`nonfinite_diagnostic`] rendered against `sources`.
+pub fn explain_nonfinite(t: &PixelTrace, sources: &SourceMap) -> Option<String> {
+    let mut ds = Diagnostics::default();
+    ds.push(nonfinite_diagnostic(t)?);
+    Some(ds.render(sources))
 }

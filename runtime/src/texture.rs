@@ -2,6 +2,7 @@
 //! the image crate; the IR reads their texels (`ImageTexel`) and filters
 //! them itself (`ir::library`).
 
+use salt_compiler::diag::Code;
 use salt_compiler::diag::Diagnostic;
 use salt_compiler::ir::Kernel;
 use std::collections::HashMap;
@@ -177,8 +178,8 @@ impl TextureCache {
             };
             if let (Some(e), false) = (&entry.error, entry.warned) {
                 entry.warned = true;
-                let mut d =
-                    Diagnostic::warning(span, e.to_string()).with_label("its lookups read 0");
+                let mut d = Diagnostic::warning(Code::TextureFile, span, e.to_string())
+                    .with_label("its lookups read 0");
                 if let TextureError::Outside(_) = e {
                     d = d.with_note(
                         "help: pass --allow-any-input to read where the shader says (as PRMan does)",

@@ -227,7 +227,10 @@ fn check_reads_rib_scenes() {
     // Its shaders are the gallery's (wood, dented) and standard ones.
     let (code, _, err) = salt(&["check", "tests/rib/scene.rib"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("error: cannot find shader `wood`"), "{err}");
+    assert!(
+        err.contains("error[R007]: cannot find shader `wood`"),
+        "{err}"
+    );
     assert!(err.contains("scene.rib:22:13"), "{err}");
     let (code, _, err) = salt(&["check", "tests/rib/scene.rib", "--shader-path", "examples"]);
     assert_eq!(code, 0, "{err}");
@@ -698,7 +701,7 @@ fn a_missing_texture_warns_and_the_render_goes_on() {
         ]);
         assert_eq!(code, 0, "{backend}: {err}");
         assert_eq!(
-            err.matches("warning: texture file `gone.tif` not found")
+            err.matches("warning[W002]: texture file `gone.tif` not found")
                 .count(),
             1,
             "{err}"
@@ -813,12 +816,12 @@ fn hostile_inputs_run_under_a_one_gigabyte_limit() {
     for (args, message) in [
         (
             &["check", "inlining.sl"][..],
-            "error: the shader grows past 500000 operations while inlining",
+            "error[L001]: the shader grows past 500000 operations while inlining",
         ),
-        (&["check", "macros.sl"], "error: macro expansion too large"),
+        (&["check", "macros.sl"], "error[P006]: macro expansion too large"),
         (
             &["check", "mesh.rib"],
-            "error: `PointsGeneralPolygons`: loop counts must be whole numbers from 0 to 10^9",
+            "error[R003]: `PointsGeneralPolygons`: loop counts must be whole numbers from 0 to 10^9",
         ),
     ] {
         let (code, err) = salt_limited(LIMIT_KIB, &dir, args);

@@ -5,6 +5,7 @@ use super::builtins::{self, Op, P};
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Sym, Val, H};
 use crate::ast::{self};
+use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, MathFn, Stmt, Ty, UnaryOp};
 
@@ -22,6 +23,7 @@ impl<'a> Lowerer<'a> {
         }
         if let Some(Sym::Var { .. }) = self.lookup(&name.name) {
             self.error(
+                Code::NotAFunction,
                 name.span,
                 format!("`{}` is a variable, not a function", name.name),
             );
@@ -38,7 +40,11 @@ impl<'a> Lowerer<'a> {
             candidates.extend(self.funcs.iter().map(|f| f.name.name.as_str()));
             candidates.sort_unstable();
             let best = similar_name(&name.name, &candidates).map(str::to_string);
-            let d = self.error(name.span, format!("unknown function `{}`", name.name));
+            let d = self.error(
+                Code::UnknownName,
+                name.span,
+                format!("unknown function `{}`", name.name),
+            );
             d.label = "not a built-in or a function of this file".into();
             if let Some(best) = best {
                 d.notes.push(format!("help: did you mean `{best}`?"));
@@ -73,6 +79,7 @@ impl<'a> Lowerer<'a> {
                 .map(|(s, _)| format!("{}{}", name.name, sig_text(s)))
                 .collect();
             self.error(
+                Code::NoMatchingForm,
                 span,
                 format!("no form of `{}` takes ({})", name.name, got.join(", ")),
             )
@@ -139,6 +146,7 @@ impl<'a> Lowerer<'a> {
             let want_n = f.params.len();
             let d = if list.len() == 1 && want_n != vals.len() {
                 self.error(
+                    Code::NoMatchingForm,
                     span,
                     format!(
                         "`{}` takes {want_n} argument{}, {} given",
@@ -149,6 +157,7 @@ impl<'a> Lowerer<'a> {
                 )
             } else {
                 self.error(
+                    Code::NoMatchingForm,
                     span,
                     format!(
                         "no definition of `{}` takes ({})",
@@ -455,6 +464,7 @@ impl<'a> Lowerer<'a> {
             Some((l, _, _)) => Some(self.push_expr(Expr::Load(l), span)),
             None => {
                 self.error(
+                    Code::GlobalUnavailable,
                     span,
                     format!(
                         "this needs the global `{name}`, which {} shaders do not have",

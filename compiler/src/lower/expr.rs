@@ -6,6 +6,7 @@ use super::calls::similar_name;
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Sym, Val, H};
 use crate::ast::{self, BinOp, ExprKind, UnOp};
+use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{Expr, Handle, Local, Ty, UnaryOp};
 
@@ -16,6 +17,7 @@ impl<'a> Lowerer<'a> {
     pub(super) fn val(&mut self, h: H, ty: SlTy) -> Val {
         if ty != SlTy::VOID && ty.array.is_none() && self.b.ty(h) != ty.ir() {
             self.error(
+                Code::Internal,
                 self.b.kernel().exprs().span(h),
                 format!(
                     "internal error: a {ty} lowered to IR of type {:?}",
@@ -50,6 +52,7 @@ impl<'a> Lowerer<'a> {
             }
             None => {
                 let mut d = crate::diag::Diagnostic::error(
+                    Code::TypeMismatch,
                     span,
                     format!("type mismatch: expected {to}, found {}", v.ty),
                 )
@@ -80,7 +83,11 @@ impl<'a> Lowerer<'a> {
             ExprKind::Ident(name) => self.ident(name, span),
             ExprKind::Tuple(items) => self.tuple(items, want, span),
             ExprKind::ArrayLit(_) => {
-                self.error(span, "`{ ... }` is only allowed as an array initializer");
+                self.error(
+                    Code::ArrayUse,
+                    span,
+                    "`{ ... }` is only allowed as an array initializer",
+                );
                 None
             }
             ExprKind::Unary { op, operand } => {
@@ -98,7 +105,11 @@ impl<'a> Lowerer<'a> {
                         Some(self.op(Expr::Unary(UnaryOp::Not, c), SlTy::BOOL, span))
                     }
                     _ => {
-                        self.error(span, format!("cannot negate a {}", v.ty));
+                        self.error(
+                            Code::TypeMismatch,
+                            span,
+                            format!("cannot negate a {}", v.ty),
+                        );
                         None
                     }
                 }
@@ -117,6 +128,7 @@ impl<'a> Lowerer<'a> {
                 let ty = self.common_type(a.ty, b.ty).or(want);
                 let Some(ty) = ty else {
                     self.error(
+                        Code::TypeMismatch,
                         span,
                         format!(
                             "the branches of `?:` have different types: {} and {}",
@@ -134,7 +146,7 @@ impl<'a> Lowerer<'a> {
                         Expr::Bool(true) => Some(a),
                         Expr::Bool(false) => Some(b),
                         _ => {
-                            self.error(
+                            self.error(Code::NotKnownAtCompileTime,
                                 cond.span,
                                 "a `?:` between strings needs a condition known at compile time",
                             )
@@ -159,9 +171,13 @@ impl<'a> Lowerer<'a> {
             ExprKind::Index { base, index } => {
                 let b = self.expr(base, None)?;
                 let Some(arr) = b.arr else {
-                    self.error(base.span, format!("cannot index a {}", b.ty))
-                        .notes
-                        .push("help: use xcomp()/comp() for components of a triple".into());
+                    self.error(
+                        Code::TypeMismatch,
+                        base.span,
+                        format!("cannot index a {}", b.ty),
+                    )
+                    .notes
+                    .push("help: use xcomp()/comp() for components of a triple".into());
                     return None;
                 };
                 let i = self.expr_as(index, SlTy::FLOAT)?;
@@ -191,6 +207,7 @@ impl<'a> Lowerer<'a> {
                 if ty.base == Base::String {
                     let Some(s) = str_value else {
                         self.error(
+                            Code::NotKnownAtCompileTime,
                             span,
                             format!("the value of string `{name}` is not known at compile time"),
                         );
@@ -203,6 +220,7 @@ impl<'a> Lowerer<'a> {
             }
             Some(Sym::Funcs(_)) => {
                 self.error(
+                    Code::NotAFunction,
                     span,
                     format!("`{name}` is a function; call it with `{name}(...)`"),
                 );
@@ -225,6 +243,7 @@ impl<'a> Lowerer<'a> {
                     .filter(|_| !self.inline_stack.is_empty())
                 {
                     self.error(
+                        Code::ExternNeeded,
                         span,
                         format!("global `{name}` is not visible in a function without `extern`"),
                     )
@@ -245,6 +264,7 @@ impl<'a> Lowerer<'a> {
     pub(super) fn unknown_name(&mut self, name: &str, span: Span) {
         if (name == "L" || name == "Cl") && self.kind == crate::ast::ShaderKind::Surface {
             self.error(
+                Code::GlobalUnavailable,
                 span,
                 format!("`{name}` is only defined inside an `illuminance` loop"),
             );
@@ -253,6 +273,7 @@ impl<'a> Lowerer<'a> {
         if super::globals::exists_elsewhere(name) {
             let kinds = super::globals::kinds_with(name).join(", ");
             self.error(
+                Code::GlobalUnavailable,
                 span,
                 format!("`{name}` is not available in {} shaders", self.kind.name()),
             )
@@ -273,7 +294,11 @@ impl<'a> Lowerer<'a> {
         }
         in_scope.sort_unstable();
         let best = similar_name(name, &in_scope).map(str::to_string);
-        let d = self.error(span, format!("unknown identifier `{name}`"));
+        let d = self.error(
+            Code::UnknownName,
+            span,
+            format!("unknown identifier `{name}`"),
+        );
         d.label = "not declared".into();
         if let Some(best) = best {
             d.notes.push(format!("help: did you mean `{best}`?"));
@@ -305,7 +330,7 @@ impl<'a> Lowerer<'a> {
                 Some(self.op(Expr::Compose(hs?), SlTy::MATRIX, span))
             }
             n => {
-                self.error(span, format!("a parenthesized list must have 3 (a triple) or 16 (a matrix) elements, not {n}"));
+                self.error(Code::ArrayUse, span, format!("a parenthesized list must have 3 (a triple) or 16 (a matrix) elements, not {n}"));
                 None
             }
         }
@@ -367,7 +392,11 @@ impl<'a> Lowerer<'a> {
                     Some((local, ty, None))
                 }
                 Some(Sym::Funcs(_)) => {
-                    self.error(target.span, format!("cannot assign to function `{name}`"));
+                    self.error(
+                        Code::NotAFunction,
+                        target.span,
+                        format!("cannot assign to function `{name}`"),
+                    );
                     None
                 }
                 None => {
@@ -379,6 +408,7 @@ impl<'a> Lowerer<'a> {
                         && super::globals::lookup(self.kind, name).is_some()
                     {
                         self.error(
+                            Code::ExternNeeded,
                             target.span,
                             format!(
                                 "global `{name}` is not visible in a function without `extern`"
@@ -402,7 +432,11 @@ impl<'a> Lowerer<'a> {
             ExprKind::Index { base, index } => {
                 let (local, ty, _) = self.lvalue(base)?;
                 if ty.array.is_none() {
-                    self.error(base.span, format!("cannot index a {ty}"));
+                    self.error(
+                        Code::TypeMismatch,
+                        base.span,
+                        format!("cannot index a {ty}"),
+                    );
                     return None;
                 }
                 let i = self.expr_as(index, SlTy::FLOAT)?;
@@ -410,8 +444,12 @@ impl<'a> Lowerer<'a> {
                 Some((local, ty, Some(ih)))
             }
             _ => {
-                self.error(target.span, "this cannot be assigned to")
-                    .set_label("not a variable");
+                self.error(
+                    Code::NotAssignable,
+                    target.span,
+                    "this cannot be assigned to",
+                )
+                .set_label("not a variable");
                 None
             }
         }
@@ -423,6 +461,7 @@ impl<'a> Lowerer<'a> {
             .map(|g| g.0.to_string())
             .unwrap_or_else(|| "float".into());
         self.error(
+            Code::NotAssignable,
             span,
             format!("cannot assign to `{name}`: it is read-only in {kind} shaders"),
         )

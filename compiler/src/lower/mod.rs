@@ -22,6 +22,7 @@ mod stmt;
 pub mod types;
 
 use crate::ast::{self, FuncDef, ShaderKind};
+use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, Span};
 use crate::ir::opt::{OptLevel, Report};
 use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Local, Stmt, Ty};
@@ -440,7 +441,7 @@ pub fn lower_program(
             Some(n) => format!("no shader named `{n}` in this file"),
             None => "no shader definition in this file".to_string(),
         };
-        diags.push(Diagnostic::error(span, msg).with_note(
+        diags.push(Diagnostic::error(Code::NoShader, span, msg).with_note(
             "help: a shader starts with `surface`, `displacement`, `light`, `volume` or `imager`, then its name",
         ));
         return (None, diags);
@@ -449,6 +450,7 @@ pub fn lower_program(
         if shader.is_none() {
             diags.push(
                 Diagnostic::warning(
+                    Code::ExtraShader,
                     extra.name.span,
                     format!(
                         "only the first shader is compiled; `{}` is ignored",
@@ -510,8 +512,12 @@ pub(crate) fn finish_kernel(
         }
         Err(OptError::Invalid(e)) => {
             diags.push(
-                Diagnostic::error(at, format!("internal error: invalid IR {e}"))
-                    .with_note("this is a bug in Salt; please report it with the shader"),
+                Diagnostic::error(
+                    Code::Internal,
+                    at,
+                    format!("internal error: invalid IR {e}"),
+                )
+                .with_note("this is a bug in Salt; please report it with the shader"),
             );
             None
         }
@@ -521,7 +527,7 @@ pub(crate) fn finish_kernel(
 /// The error of a compilation that [`LowerOptions::stop`] ended, at the
 /// shader's name.
 pub(crate) fn stopped_diagnostic(why: crate::stop::Stopped, at: Span) -> Diagnostic {
-    Diagnostic::error(at, why.to_string()).with_note(match why {
+    Diagnostic::error(Code::CompilationStopped, at, why.to_string()).with_note(match why {
         crate::stop::Stopped::Deadline => {
             "help: the service compiling this shader bounds the time a compilation may take"
         }
@@ -568,12 +574,10 @@ impl<'a> Lowerer<'a> {
 
     /// Reports an error, and returns it for notes (a repeat of one already
     /// reported, from another call of the same function, is not kept).
-    fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.report(Diagnostic::error(span, msg))
+    fn error(&mut self, code: Code, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
+        self.diags.report(Diagnostic::error(code, span, msg))
     }
 
-    /// The kernel lowered so far, with the assembled body; an ill-typed
-    /// expression the builder met is left in it for the validator.
     /// Whether lowering must stop now ([`LowerOptions::stop`]); once it
     /// has, every later statement and call is skipped.
     fn stopping(&mut self) -> bool {
@@ -590,15 +594,17 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    /// The kernel lowered so far, with the assembled body; an ill-typed
+    /// expression the builder met is left in it for the validator.
     fn finish(&mut self) -> Kernel {
         let b = std::mem::replace(&mut self.b, Builder::new(""));
         b.finish(std::mem::take(&mut self.body))
     }
 
-    fn warn_once(&mut self, key: &'static str, span: Span, msg: &str) {
+    fn warn_once(&mut self, code: Code, key: &'static str, span: Span, msg: &str) {
         if !self.warned.contains(&key) {
             self.warned.push(key);
-            self.diags.push(Diagnostic::warning(span, msg));
+            self.diags.push(Diagnostic::warning(code, span, msg));
         }
     }
 
@@ -757,6 +763,7 @@ impl<'a> Lowerer<'a> {
             if !sh.params.iter().any(|p| p.name.name == *name) {
                 let names: Vec<&str> = sh.params.iter().map(|p| p.name.name.as_str()).collect();
                 self.error(
+                    Code::ParameterBinding,
                     self.bind_span.unwrap_or(sh.name.span),
                     format!("`{name}` is not a parameter of shader `{}`", sh.name.name),
                 )
@@ -785,6 +792,7 @@ impl<'a> Lowerer<'a> {
         };
         if p.array.is_some() && len.is_none() {
             self.error(
+                Code::ArrayUse,
                 p.name.span,
                 "array parameter needs a constant size or an initializer",
             );
@@ -842,6 +850,7 @@ impl<'a> Lowerer<'a> {
             ParamValue::Str(s) => {
                 if ty.base != types::Base::String {
                     self.error(
+                        Code::ParameterBinding,
                         span,
                         format!(
                             "parameter `{name}` is a {ty}, but the value given is the string {s:?}"
@@ -873,6 +882,7 @@ impl<'a> Lowerer<'a> {
         let ok = vals.len() == width * count || (vals.len() == 1 && count == 1);
         if !ok || ty.base == types::Base::String {
             self.error(
+                Code::ParameterBinding,
                 span,
                 format!(
                     "the value given for `{name}` ({}) does not fit its type {ty}",
@@ -993,6 +1003,7 @@ impl<'a> Lowerer<'a> {
             // A resizable array's initializer sets its length.
             if items.len() as u32 != n && !self.lengths.contains_key(&local) {
                 self.error(
+                    Code::ArrayUse,
                     init.span,
                     format!(
                         "array of {n} elements initialized with {} values",
@@ -1013,7 +1024,11 @@ impl<'a> Lowerer<'a> {
             return None;
         }
         if ty.array.is_some() {
-            self.error(init.span, "an array is initialized with `{ ... }`");
+            self.error(
+                Code::ArrayUse,
+                init.span,
+                "an array is initialized with `{ ... }`",
+            );
             return None;
         }
         let v = self.expr_as(init, ty)?;
@@ -1030,7 +1045,11 @@ impl<'a> Lowerer<'a> {
                 Some(n as u32)
             }
             _ => {
-                self.error(e.span, "array size must be a positive whole number");
+                self.error(
+                    Code::ArrayUse,
+                    e.span,
+                    "array size must be a positive whole number",
+                );
                 None
             }
         }

@@ -40,6 +40,7 @@
 use super::types::SlTy;
 use super::{Lowered, Lowerer, ParamValue, Sym};
 use crate::ast::{self, FuncDef, LightLoopKind, ShaderDef, ShaderKind, Stmt as S};
+use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, Span};
 use crate::ir::{Expr, Handle, Local, Ty};
 use std::collections::HashMap;
@@ -155,6 +156,7 @@ fn resolve<'p>(
     let Some(def) = find_shader(inst.program, inst.shader.as_deref()) else {
         let name = inst.shader.as_deref().unwrap_or("(first)");
         diags.push(Diagnostic::error(
+            Code::Network,
             inst.span.unwrap_or_default(),
             format!("no shader `{name}` to use as the {role}"),
         ));
@@ -163,6 +165,7 @@ fn resolve<'p>(
     if def.kind != want {
         diags.push(
             Diagnostic::error(
+                Code::Network,
                 inst.span.unwrap_or(def.name.span),
                 format!(
                     "`{}` is a {} shader, but it is bound as the {role}",

@@ -4,6 +4,7 @@
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Val};
 use crate::ast::{self, BinOp};
+use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, MathFn};
 
@@ -58,6 +59,7 @@ impl<'a> Lowerer<'a> {
     ) -> Option<Val> {
         let mismatch = |this: &mut Self| {
             this.error(
+                Code::TypeMismatch,
                 span,
                 format!(
                     "operator `{}` cannot combine {} and {}",
@@ -118,6 +120,7 @@ impl<'a> Lowerer<'a> {
                 };
                 if ordered && !ty.is_float() {
                     self.error(
+                        Code::TypeMismatch,
                         span,
                         format!("`{}` compares floats, not {}", op.symbol(), ty),
                     );

@@ -4,6 +4,7 @@
 use super::types::{Base, SlTy};
 use super::{Lowerer, Val, H};
 use crate::ast::{self};
+use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, MathFn, Ty};
 
@@ -40,6 +41,7 @@ impl<'a> Lowerer<'a> {
         }
         if !SPACES.contains(&space) {
             self.warn_once(
+                Code::UnknownSpace,
                 "space",
                 span,
                 &format!(
@@ -85,7 +87,7 @@ impl<'a> Lowerer<'a> {
     ) -> Option<Val> {
         let v = self.expr(operand, Some(ty))?;
         if ty.base == Base::Void || ty.base == Base::String {
-            self.error(span, format!("cannot cast to {ty}"));
+            self.error(Code::TypeMismatch, span, format!("cannot cast to {ty}"));
             return None;
         }
         let v = if v.ty.is_triple() && ty.is_triple() {
@@ -98,12 +100,16 @@ impl<'a> Lowerer<'a> {
         };
         if ty.base == Base::Color {
             if !COLOR_SPACES.contains(&name.as_str()) {
-                self.error(*sspan, format!("unknown color space \"{name}\""))
-                    .notes
-                    .push(format!(
-                        "help: valid color spaces are {}",
-                        COLOR_SPACES.join(", ")
-                    ));
+                self.error(
+                    Code::UnknownSpace,
+                    *sspan,
+                    format!("unknown color space \"{name}\""),
+                )
+                .notes
+                .push(format!(
+                    "help: valid color spaces are {}",
+                    COLOR_SPACES.join(", ")
+                ));
                 return None;
             }
             return Some(self.color_to_rgb(v, name, span));
@@ -121,7 +127,11 @@ impl<'a> Lowerer<'a> {
             }
             return Some(self.transform_between(v, name, "current", span));
         }
-        self.error(*sspan, format!("a {ty} cast takes no space name"));
+        self.error(
+            Code::TypeMismatch,
+            *sspan,
+            format!("a {ty} cast takes no space name"),
+        );
         None
     }
 
@@ -243,6 +253,7 @@ impl<'a> Lowerer<'a> {
             ),
             "hsv" | "hsl" => {
                 self.warn_once(
+                    Code::Unsupported,
                     "ctransform",
                     span,
                     "ctransform to hsv/hsl is not supported; the colour is returned as rgb",
@@ -270,6 +281,7 @@ impl<'a> Lowerer<'a> {
         let last = *vals.last()?;
         if !last.ty.is_geometric() && !last.ty.is_float() {
             self.error(
+                Code::TypeMismatch,
                 args[args.len() - 1].span,
                 format!(
                     "`{}` transforms a point, vector or normal, not a {}",
@@ -314,6 +326,7 @@ impl<'a> Lowerer<'a> {
             }
             _ => {
                 self.error(
+                    Code::WrongArguments,
                     span,
                     format!(
                         "`{}` takes (tospace, p), (fromspace, tospace, p) or (matrix, p)",

@@ -6,6 +6,7 @@ use super::spaces::COLOR_SPACES;
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Val, H};
 use crate::ast::{self, ExprKind};
+use crate::diag::Code;
 use crate::diag::{Diagnostic, Span};
 use crate::ir::library::SPLINE_BASES;
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, NoiseKind, Stmt};
@@ -25,7 +26,7 @@ impl<'a> Lowerer<'a> {
             Special::Noise(kind) => self.noise(kind, name, args, want, span),
             Special::Random => {
                 if !args.is_empty() {
-                    self.error(span, "`random` takes no arguments");
+                    self.error(Code::WrongArguments, span, "`random` takes no arguments");
                     return None;
                 }
                 let ty = want.filter(|w| w.is_triple()).unwrap_or(SlTy::FLOAT);
@@ -62,6 +63,7 @@ impl<'a> Lowerer<'a> {
                     ),
                     _ => {
                         self.error(
+                            Code::WrongArguments,
                             span,
                             "`ctransform` takes (tospace, color) or (fromspace, tospace, color)",
                         );
@@ -70,12 +72,16 @@ impl<'a> Lowerer<'a> {
                 };
                 for s in [&from, &to] {
                     if !COLOR_SPACES.contains(&s.as_str()) {
-                        self.error(span, format!("unknown color space \"{s}\""))
-                            .notes
-                            .push(format!(
-                                "help: valid color spaces are {}",
-                                COLOR_SPACES.join(", ")
-                            ));
+                        self.error(
+                            Code::UnknownSpace,
+                            span,
+                            format!("unknown color space \"{s}\""),
+                        )
+                        .notes
+                        .push(format!(
+                            "help: valid color spaces are {}",
+                            COLOR_SPACES.join(", ")
+                        ));
                         return None;
                     }
                 }
@@ -92,6 +98,7 @@ impl<'a> Lowerer<'a> {
                     self.expr(a, None)?;
                 }
                 self.warn_once(
+                    Code::Unsupported,
                     "trace",
                     span,
                     "`trace` returns black: Salt does not ray trace from shaders",
@@ -119,13 +126,13 @@ impl<'a> Lowerer<'a> {
             }
             Special::Format => {
                 let Some(first) = args.first() else {
-                    self.error(span, "`format` needs a format string");
+                    self.error(Code::WrongArguments, span, "`format` needs a format string");
                     return None;
                 };
                 let f = self.expr(first, Some(SlTy::STRING))?;
                 let fmt = self.str_arg(&f, first)?;
                 if let Err(e) = crate::format::check(&fmt) {
-                    self.error(first.span, e);
+                    self.error(Code::FormatField, first.span, e);
                     return None;
                 }
                 // Constants only: (a string, or a number).
@@ -137,7 +144,7 @@ impl<'a> Lowerer<'a> {
                         Expr::Str(i) => consts
                             .push((Some(self.b.kernel().strings()[*i as usize].clone()), [0.0])),
                         _ => {
-                            self.error(a.span, "`format` arguments must be constants in Salt (strings are compile-time values)");
+                            self.error(Code::NotKnownAtCompileTime, a.span, "`format` arguments must be constants in Salt (strings are compile-time values)");
                             return None;
                         }
                     }
@@ -155,7 +162,11 @@ impl<'a> Lowerer<'a> {
             }
             Special::Match => {
                 if args.len() != 2 {
-                    self.error(span, "`match` takes (pattern, subject)");
+                    self.error(
+                        Code::WrongArguments,
+                        span,
+                        "`match` takes (pattern, subject)",
+                    );
                     return None;
                 }
                 let p = self.expr(&args[0], Some(SlTy::STRING))?;
@@ -166,13 +177,13 @@ impl<'a> Lowerer<'a> {
             }
             Special::Printf => {
                 let Some(first) = args.first() else {
-                    self.error(span, "`printf` needs a format string");
+                    self.error(Code::WrongArguments, span, "`printf` needs a format string");
                     return None;
                 };
                 let f = self.expr(first, Some(SlTy::STRING))?;
                 let fmt = self.str_arg(&f, first)?;
                 if let Err(e) = crate::format::check(&fmt) {
-                    self.error(first.span, e);
+                    self.error(Code::FormatField, first.span, e);
                     return None;
                 }
                 let mut hs = Vec::new();
@@ -194,7 +205,7 @@ impl<'a> Lowerer<'a> {
             Special::Message => self.message(&name.name, args, span),
             Special::Ambient => {
                 if !args.is_empty() {
-                    self.error(span, "`ambient` takes no arguments");
+                    self.error(Code::WrongArguments, span, "`ambient` takes no arguments");
                     return None;
                 }
                 if let Some(lights) = self.network_lights(true) {
@@ -227,7 +238,11 @@ impl<'a> Lowerer<'a> {
     /// `network.rs`): 1 and `v` set when it exists, else 0.
     pub(super) fn message(&mut self, func: &str, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         if args.len() != 2 {
-            self.error(span, format!("`{func}` takes (name, output variable)"));
+            self.error(
+                Code::WrongArguments,
+                span,
+                format!("`{func}` takes (name, output variable)"),
+            );
             return None;
         }
         let n = self.expr(&args[0], None)?;
@@ -320,13 +335,21 @@ impl<'a> Lowerer<'a> {
 
     pub(super) fn str_arg(&mut self, v: &Val, a: &ast::Expr) -> Option<String> {
         if v.ty.base != Base::String {
-            self.error(a.span, format!("expected a string, found {}", v.ty));
+            self.error(
+                Code::NotKnownAtCompileTime,
+                a.span,
+                format!("expected a string, found {}", v.ty),
+            );
             return None;
         }
         match self.str_const(v.h) {
             Some(s) => Some(s),
             None => {
-                self.error(a.span, "this string is not known at compile time");
+                self.error(
+                    Code::NotKnownAtCompileTime,
+                    a.span,
+                    "this string is not known at compile time",
+                );
                 None
             }
         }
@@ -355,6 +378,7 @@ impl<'a> Lowerer<'a> {
             Ok(c) => {
                 if self.opts.explain_noise {
                     self.diags.push(Diagnostic::note(
+                        Code::NoiseChoice,
                         span,
                         format!(
                             "noise: `{}` chosen: {}",
@@ -366,7 +390,11 @@ impl<'a> Lowerer<'a> {
                 Some(c.spec)
             }
             Err(m) => {
-                self.error(span, format!("cannot choose a noise method: {m}"));
+                self.error(
+                    Code::UnknownOption,
+                    span,
+                    format!("cannot choose a noise method: {m}"),
+                );
                 None
             }
         }
@@ -393,7 +421,11 @@ impl<'a> Lowerer<'a> {
         }) = args.first()
         {
             if kind == NoiseKind::Cell {
-                self.error(*mspan, "`cellnoise` takes no method name");
+                self.error(
+                    Code::WrongArguments,
+                    *mspan,
+                    "`cellnoise` takes no method name",
+                );
                 return None;
             }
             method_text = m.clone();
@@ -411,7 +443,7 @@ impl<'a> Lowerer<'a> {
                     Some((h, rest)) => (h.to_string(), format!("help: {rest}")),
                     None => (msg.clone(), String::new()),
                 };
-                let d = self.error(method_span, head);
+                let d = self.error(Code::UnknownOption, method_span, head);
                 d.set_label("not a noise method");
                 if !help.is_empty() {
                     d.add_note(help);
@@ -454,6 +486,7 @@ impl<'a> Lowerer<'a> {
                 "(float), (float, float), (point), (point, float)"
             };
             self.error(
+                Code::NoMatchingForm,
                 span,
                 format!("no form of `{}` takes ({})", name.name, got.join(", ")),
             )
@@ -532,15 +565,20 @@ impl<'a> Lowerer<'a> {
             basis = b.clone();
             if !SPLINE_BASES.iter().any(|(n, _, _)| *n == basis) {
                 let names: Vec<&str> = SPLINE_BASES.iter().map(|b| b.0).collect();
-                self.error(*bspan, format!("unknown spline basis \"{basis}\""))
-                    .notes
-                    .push(format!("help: valid bases are {}", names.join(", ")));
+                self.error(
+                    Code::UnknownOption,
+                    *bspan,
+                    format!("unknown spline basis \"{basis}\""),
+                )
+                .notes
+                .push(format!("help: valid bases are {}", names.join(", ")));
                 return None;
             }
             args = &args[1..];
         }
         if args.len() < 2 {
             self.error(
+                Code::WrongArguments,
                 span,
                 "`spline` needs a parameter and at least 4 knots (or an array)",
             );
@@ -554,6 +592,7 @@ impl<'a> Lowerer<'a> {
                 (Some(l), Some(n)) => (l, a.ty.elem(), n),
                 _ => {
                     self.error(
+                        Code::WrongArguments,
                         args[1].span,
                         "`spline` with one knot argument needs an array",
                     );
@@ -594,6 +633,7 @@ impl<'a> Lowerer<'a> {
         let step = SPLINE_BASES[index].1;
         if n < 4 || (n - 4) % step != 0 {
             self.error(
+                Code::WrongArguments,
                 span,
                 format!("a {basis} spline needs 4 + {step}k knots, not {n}"),
             );
@@ -614,7 +654,7 @@ impl<'a> Lowerer<'a> {
         span: Span,
     ) -> Option<Val> {
         let Some(first) = args.first() else {
-            self.error(span, "expected a texture file name");
+            self.error(Code::WrongArguments, span, "expected a texture file name");
             return None;
         };
         // name or name[channel]
@@ -637,6 +677,7 @@ impl<'a> Lowerer<'a> {
         let (pos, params) = rest.split_at(npos);
         if params.len() % 2 != 0 {
             self.error(
+                Code::WrongArguments,
                 params[params.len() - 1].span,
                 "texture parameters come in \"name\", value pairs",
             );
@@ -650,6 +691,7 @@ impl<'a> Lowerer<'a> {
                 ];
                 if !KNOWN.contains(&pname.as_str()) {
                     self.error(
+                        Code::UnknownOption,
                         pair[0].span,
                         format!("unknown texture parameter \"{pname}\""),
                     )
@@ -699,6 +741,7 @@ impl<'a> Lowerer<'a> {
                     }
                     _ => {
                         self.error(
+                            Code::WrongArguments,
                             span,
                             "`texture` takes (name), (name, s, t) or (name, s1, t1, ..., s4, t4)",
                         );
@@ -713,6 +756,7 @@ impl<'a> Lowerer<'a> {
             Special::Environment => {
                 if pos.len() != 1 && pos.len() != 4 {
                     self.error(
+                        Code::WrongArguments,
                         span,
                         "`environment` takes (name, direction) or (name, D1, D2, D3, D4)",
                     );
@@ -737,6 +781,7 @@ impl<'a> Lowerer<'a> {
                     self.expr(p, None)?;
                 }
                 self.warn_once(
+                    Code::Unsupported,
                     "shadow",
                     span,
                     "`shadow` returns 0 (unshadowed): Salt has no shadow maps",
@@ -752,7 +797,11 @@ impl<'a> Lowerer<'a> {
                 // bump(name, N, dPds, dPdt [, s, t]): without bump maps the
                 // normal is returned unchanged.
                 let Some(n) = pos.first() else {
-                    self.error(span, "`bump` takes (name, N, dPds, dPdt)");
+                    self.error(
+                        Code::WrongArguments,
+                        span,
+                        "`bump` takes (name, N, dPds, dPdt)",
+                    );
                     return None;
                 };
                 let nv = self.expr_as(n, SlTy::NORMAL)?;
@@ -760,6 +809,7 @@ impl<'a> Lowerer<'a> {
                     self.expr(p, None)?;
                 }
                 self.warn_once(
+                    Code::Unsupported,
                     "bump",
                     span,
                     "`bump` returns its normal unchanged: Salt has no bump-map files",
@@ -777,6 +827,7 @@ impl<'a> Lowerer<'a> {
     pub(super) fn fresnel(&mut self, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         if args.len() != 5 && args.len() != 7 {
             self.error(
+                Code::WrongArguments,
                 span,
                 "`fresnel` takes (I, N, eta, Kr, Kt) or (I, N, eta, Kr, Kt, R, T)",
             );
@@ -891,7 +942,7 @@ impl<'a> Lowerer<'a> {
     /// the same. The variables keep their values, as they do on a miss.
     fn gather(&mut self, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         if args.len() < 5 || args.len().is_multiple_of(2) {
-            self.error(
+            self.error(Code::WrongArguments,
                 span,
                 format!("`gather` takes a category, a point, a direction, a cone angle and a sample count, then pairs of an output name and a variable ({} arguments given)", args.len()),
             );
@@ -911,6 +962,7 @@ impl<'a> Lowerer<'a> {
                 ast::ExprKind::Ident(_) | ast::ExprKind::Index { .. }
             ) {
                 self.error(
+                    Code::WrongArguments,
                     pair[1].span,
                     "`gather` writes its results to variables; this is not one",
                 );
@@ -918,7 +970,7 @@ impl<'a> Lowerer<'a> {
             }
             self.expr(&pair[1], None)?;
         }
-        self.warn_once(
+        self.warn_once(Code::Unsupported,
             "gather",
             span,
             "`gather` finds no hits: Salt does not ray trace from shaders, so every sample misses and the `else` branch runs",
@@ -1013,6 +1065,7 @@ impl<'a> Lowerer<'a> {
     fn texture_info(&mut self, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         let [file, name, target] = args else {
             self.error(
+                Code::WrongArguments,
                 span,
                 "`textureinfo` takes (file name, what, output variable)",
             );
@@ -1026,6 +1079,7 @@ impl<'a> Lowerer<'a> {
             Some(files) => files.0.facts(&file_name),
             None => {
                 self.warn_once(
+                    Code::Unsupported,
                     "textureinfo",
                     span,
                     "`textureinfo` answers 0 here: this compilation has no texture search",
@@ -1047,13 +1101,14 @@ impl<'a> Lowerer<'a> {
     /// `arraylength(a)`: a resizable array's length, a fixed one's size.
     fn array_length(&mut self, args: &'a [ast::Expr], span: Span) -> Option<Val> {
         let [array] = args else {
-            self.error(span, "`arraylength` takes 1 argument");
+            self.error(Code::WrongArguments, span, "`arraylength` takes 1 argument");
             return None;
         };
         // Any array, read-only ones included.
         let v = self.expr(array, None)?;
         let (Some(local), Some(capacity)) = (v.arr, v.ty.array) else {
             self.error(
+                Code::WrongArguments,
                 array.span,
                 format!("`arraylength` takes an array, not a {}", v.ty),
             );
@@ -1081,6 +1136,7 @@ impl<'a> Lowerer<'a> {
         };
         if args.len() != arity {
             self.error(
+                Code::WrongArguments,
                 span,
                 format!(
                     "`{name}` takes {arity} argument{}",
@@ -1092,13 +1148,14 @@ impl<'a> Lowerer<'a> {
         let (local, ty, index) = self.lvalue(&args[0])?;
         let (Some(capacity), None) = (ty.array, index) else {
             self.error(
+                Code::WrongArguments,
                 args[0].span,
                 format!("`{name}` takes an array variable, not a {}", ty.elem()),
             );
             return None;
         };
         let Some(length) = self.lengths.get(&local).copied() else {
-            self.error(args[0].span, format!("`{name}` changes the length of a resizable array; this one has a fixed size of {capacity}"))
+            self.error(Code::WrongArguments, args[0].span, format!("`{name}` changes the length of a resizable array; this one has a fixed size of {capacity}"))
                 .notes
                 .push("help: declare it without a size, as `float a[];`".into());
             return None;

@@ -4,6 +4,7 @@
 use super::types::{Base, SlTy};
 use super::{Frame, FrameKind, LightSpec, LightVars, Lowerer, Sym, Val, H};
 use crate::ast::{self, LightLoopKind, ShaderKind, Stmt as S};
+use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, Stmt, Ty};
 use std::collections::HashMap;
@@ -135,6 +136,7 @@ impl<'a> Lowerer<'a> {
             if !self.too_large && self.b.kernel().exprs().len() > super::MAX_KERNEL_EXPRESSIONS {
                 self.too_large = true;
                 self.error(
+                    Code::KernelTooLarge,
                     span,
                     format!(
                         "the shader grows past {} operations here",
@@ -196,6 +198,7 @@ impl<'a> Lowerer<'a> {
                 let n = levels.unwrap_or(1.0);
                 if n < 1.0 || n.fract() != 0.0 {
                     self.error(
+                        Code::ControlFlow,
                         *span,
                         "the level of `break`/`continue` must be a whole number >= 1",
                     );
@@ -217,10 +220,11 @@ impl<'a> Lowerer<'a> {
                 match target {
                     Some(t) => self.jump(t, is_continue, *span),
                     None if n as usize == 1 => {
-                        self.error(*span, format!("`{word}` outside a loop"));
+                        self.error(Code::ControlFlow, *span, format!("`{word}` outside a loop"));
                     }
                     None => {
                         self.error(
+                            Code::ControlFlow,
                             *span,
                             format!("`{word} {n}` leaves more loops than enclose it"),
                         );
@@ -270,6 +274,7 @@ impl<'a> Lowerer<'a> {
             }
             _ => {
                 self.error(
+                    Code::TypeMismatch,
                     span,
                     format!("a condition must be a comparison, not a {}", v.ty),
                 )
@@ -281,7 +286,7 @@ impl<'a> Lowerer<'a> {
 
     fn local_decl(&mut self, v: &'a ast::VarDecl, base: SlTy, ty_span: Span) {
         if base.base == Base::Void {
-            self.error(ty_span, "variables cannot be `void`");
+            self.error(Code::ArrayUse, ty_span, "variables cannot be `void`");
             return;
         }
         let len = match &v.array {
@@ -363,6 +368,7 @@ impl<'a> Lowerer<'a> {
                 },
                 None => {
                     let d = self.error(
+                        Code::ExternNeeded,
                         name.span,
                         format!(
                             "`extern {}` names no variable of the caller or global",
@@ -377,6 +383,7 @@ impl<'a> Lowerer<'a> {
         if let Sym::Var { ty: vty, .. } = &sym {
             if super::types::conversion_cost(*vty, ty).is_none_or(|c| c > 1) {
                 self.error(
+                    Code::ExternNeeded,
                     ty_span,
                     format!("`extern {ty} {}`, but it is a {vty}", name.name),
                 );
@@ -428,7 +435,7 @@ impl<'a> Lowerer<'a> {
 
     fn return_stmt(&mut self, value: Option<&'a ast::Expr>, span: Span) {
         let Some(fi) = self.frames.iter().rposition(|f| f.kind != FrameKind::Loop) else {
-            self.error(span, "`return` outside a function");
+            self.error(Code::ControlFlow, span, "`return` outside a function");
             return;
         };
         let ret = self.frames[fi].ret;
@@ -440,6 +447,7 @@ impl<'a> Lowerer<'a> {
             }
             (Some((_, ty)), None) => {
                 self.error(
+                    Code::ControlFlow,
                     span,
                     format!("this function returns a {ty}; `return` needs a value"),
                 );
@@ -451,7 +459,11 @@ impl<'a> Lowerer<'a> {
                 } else {
                     "a void function"
                 };
-                self.error(v.span, format!("{what} cannot return a value"));
+                self.error(
+                    Code::ControlFlow,
+                    v.span,
+                    format!("{what} cannot return a value"),
+                );
             }
             (None, None) => {}
         }
@@ -475,13 +487,21 @@ impl<'a> Lowerer<'a> {
             return None;
         }
         if self.inline_stack.contains(&f.name.name) {
-            self.error(span, format!("recursive call of `{}`", f.name.name))
-                .notes
-                .push("help: RSL functions are inlined and cannot call themselves".into());
+            self.error(
+                Code::Recursion,
+                span,
+                format!("recursive call of `{}`", f.name.name),
+            )
+            .notes
+            .push("help: RSL functions are inlined and cannot call themselves".into());
             return None;
         }
         if self.inline_stack.len() > 64 {
-            self.error(span, "functions nested more than 64 calls deep");
+            self.error(
+                Code::Recursion,
+                span,
+                "functions nested more than 64 calls deep",
+            );
             return None;
         }
         if self.b.kernel().exprs().len() > super::MAX_KERNEL_EXPRESSIONS {
@@ -489,7 +509,7 @@ impl<'a> Lowerer<'a> {
                 self.too_large = true;
                 let mut chain: Vec<String> = vec![f.name.name.clone()];
                 chain.extend(self.inline_stack.iter().rev().cloned());
-                self.error(
+                self.error(Code::KernelTooLarge,
                     span,
                     format!(
                         "the shader grows past {} operations while inlining `{}`",
@@ -559,7 +579,7 @@ impl<'a> Lowerer<'a> {
         match kind {
             LightLoopKind::Illuminance => {
                 if !matches!(self.kind, ShaderKind::Surface | ShaderKind::Volume) {
-                    self.error(span, format!("`illuminance` is only allowed in surface and volume shaders, not in a {} shader", self.kind.name()))
+                    self.error(Code::ShaderTypeStatement, span, format!("`illuminance` is only allowed in surface and volume shaders, not in a {} shader", self.kind.name()))
                         .notes
                         .push("help: light shaders use `illuminate` or `solar`".into());
                     return;
@@ -574,6 +594,7 @@ impl<'a> Lowerer<'a> {
                 };
                 if self.kind != ShaderKind::Light {
                     self.error(
+                        Code::ShaderTypeStatement,
                         span,
                         format!(
                             "`{word}` is only allowed in light shaders, not in a {} shader",
@@ -602,7 +623,7 @@ impl<'a> Lowerer<'a> {
             }
         }
         if rest.is_empty() || rest.len() == 2 || rest.len() > 3 {
-            self.error(span, "`illuminance` takes (position), or (position, axis, angle), after an optional category");
+            self.error(Code::WrongArguments, span, "`illuminance` takes (position), or (position, axis, angle), after an optional category");
             return;
         }
         if rest.iter().any(Option::is_none) {
@@ -821,7 +842,7 @@ impl<'a> Lowerer<'a> {
             } else {
                 "`illuminate(position)` or `illuminate(position, axis, angle)`"
             };
-            self.error(span, format!("expected {form}"));
+            self.error(Code::WrongArguments, span, format!("expected {form}"));
             return;
         }
         let Some((l_local, _, _)) = self.global("L", span) else {

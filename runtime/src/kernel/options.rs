@@ -4,6 +4,7 @@
 
 use crate::backend::Backend;
 use crate::texture::TextureCache;
+use salt_compiler::diag::Code;
 use salt_compiler::diag::Span;
 use std::fmt;
 
@@ -87,14 +88,14 @@ impl RunError {
     pub fn diagnostic(&self) -> Option<salt_compiler::diag::Diagnostic> {
         match self {
             RunError::EndlessLoop { span, .. } => Some(
-                salt_compiler::diag::Diagnostic::error(*span, self.to_string())
+                salt_compiler::diag::Diagnostic::error(Code::EndlessLoop, *span, self.to_string())
                     .with_label("in this loop")
                     .with_note(
                         "help: check the loop condition; the budget is RunOptions::max_loop_iterations",
                     ),
             ),
             RunError::Failed { span, .. } => Some(
-                salt_compiler::diag::Diagnostic::error(*span, self.to_string())
+                salt_compiler::diag::Diagnostic::error(Code::ShaderFailed, *span, self.to_string())
                     .with_label("here, while shading"),
             ),
             RunError::MissingInput(_)

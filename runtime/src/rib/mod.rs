@@ -22,6 +22,7 @@ mod syntax;
 
 use crate::linalg::{self, Mat};
 use reader::Reader;
+use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ParamValue;
 use std::collections::{HashMap, HashSet};
@@ -396,9 +397,13 @@ pub fn read_with(
     }
     for (b, span, _, _) in std::mem::take(&mut r.stack).into_iter().rev() {
         r.diags.push(
-            Diagnostic::error(span, format!("{}Begin is never closed", b.name()))
-                .with_label("opened here")
-                .with_note(format!("help: add {}End", b.name())),
+            Diagnostic::error(
+                Code::RibNesting,
+                span,
+                format!("{}Begin is never closed", b.name()),
+            )
+            .with_label("opened here")
+            .with_note(format!("help: add {}End", b.name())),
         );
     }
     (r.scene, r.diags)

@@ -10,6 +10,7 @@ use super::syntax::{points, Arg};
 use super::Geometry;
 use crate::linalg;
 use crate::scene::tessellate::{self, Basis, Diced, MeshAxis, NurbsAxis};
+use salt_compiler::diag::Code;
 use salt_compiler::diag::Span;
 use salt_compiler::ParamValue;
 
@@ -65,6 +66,7 @@ impl Reader<'_> {
             Some([n]) if n.fract() == 0.0 && *n >= min as f64 && *n <= 1e6 => Some(*n as usize),
             _ => {
                 self.error(
+                    Code::RibPrimitive,
                     a.map_or(span, Arg::span),
                     format!("`{name}`: {what} must be a whole number from {min} to 10^6"),
                 );
@@ -76,6 +78,7 @@ impl Reader<'_> {
     fn add_diced(&mut self, name: &str, d: Diced, span: Span) {
         if d.p.len() > MAX_DICED_VERTICES {
             self.error(
+                Code::RibLimit,
                 span,
                 format!(
                     "`{name}` dices into {} vertices, more than {MAX_DICED_VERTICES}",
@@ -127,7 +130,7 @@ impl Reader<'_> {
                 Some(Arg::Str(s, sp)) => match Basis::named(s) {
                     Some(b) => b,
                     None => {
-                        self.error(*sp, format!("unknown basis \"{s}\""))
+                        self.error(Code::RibPrimitive, *sp, format!("unknown basis \"{s}\""))
                             .add_note("help: RIB's bases are \"bezier\", \"b-spline\", \"catmull-rom\", \"hermite\" and \"power\", or 16 numbers");
                         return;
                     }
@@ -138,12 +141,17 @@ impl Reader<'_> {
                         step: 1,
                     },
                     _ => {
-                        self.error(a.span(), "a basis matrix has 16 numbers");
+                        self.error(
+                            Code::RibPrimitive,
+                            a.span(),
+                            "a basis matrix has 16 numbers",
+                        );
                         return;
                     }
                 },
                 _ => {
                     self.error(
+                        Code::RibPrimitive,
                         span,
                         format!("`{name}` takes a u basis and step, then a v basis and step"),
                     );
@@ -157,7 +165,7 @@ impl Reader<'_> {
                     *n as usize
                 }
                 Some(Arg::Num(_, sp)) => {
-                    self.error(*sp, "a basis step is 1, 2, 3 or 4");
+                    self.error(Code::RibPrimitive, *sp, "a basis step is 1, 2, 3 or 4");
                     return;
                 }
                 _ => b.step,
@@ -171,6 +179,7 @@ impl Reader<'_> {
     pub(super) fn patch_mesh(&mut self, name: &str, span: Span, args: &[Arg]) {
         let Some(kind) = string_of(args.first()) else {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!("`{name}` needs \"bilinear\" or \"bicubic\" first"),
             );
@@ -181,6 +190,7 @@ impl Reader<'_> {
             "bilinear" => false,
             other => {
                 self.error(
+                    Code::RibPrimitive,
                     args[0].span(),
                     format!("`{name}`: unknown patch type \"{other}\""),
                 );
@@ -196,6 +206,7 @@ impl Reader<'_> {
                 Some("nonperiodic") => Some(false),
                 _ => {
                     this.error(
+                        Code::RibPrimitive,
                         a.map_or(span, Arg::span),
                         format!("`{name}`: a wrap mode is \"periodic\" or \"nonperiodic\""),
                     );
@@ -214,11 +225,12 @@ impl Reader<'_> {
         };
         let params = self.params(rest);
         let Some(p) = points(&params, "P") else {
-            self.error(span, format!("`{name}` needs \"P\""));
+            self.error(Code::RibPrimitive, span, format!("`{name}` needs \"P\""));
             return;
         };
         if p.len() != nu * nv {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!(
                     "`{name}`: {nu} x {nv} control points need {} in \"P\", not {}",
@@ -256,7 +268,7 @@ impl Reader<'_> {
                 self.add_diced(name, d, span)
             }
             None => {
-                self.error(
+                self.error(Code::RibPrimitive,
                     span,
                     format!("`{name}`: {nu} x {nv} control points do not make whole patches with steps {} and {}", ub.step, vb.step),
                 );
@@ -274,7 +286,7 @@ impl Reader<'_> {
                 numbers_of(args.get(at + 3)),
                 numbers_of(args.get(at + 4)),
             ) else {
-                this.error(span, format!("`{name}` takes, per direction, a count, an order, knots, and the parameter range"));
+                this.error(Code::RibPrimitive, span, format!("`{name}` takes, per direction, a count, an order, knots, and the parameter range"));
                 return None;
             };
             let a = NurbsAxis {
@@ -286,6 +298,7 @@ impl Reader<'_> {
             };
             if let Err(e) = a.check() {
                 this.error(
+                    Code::RibPrimitive,
                     args.get(at + 2).map_or(span, Arg::span),
                     format!("`{name}`: {e}"),
                 );
@@ -305,11 +318,16 @@ impl Reader<'_> {
             _ => None,
         };
         let Some(pw) = pw else {
-            self.error(span, format!("`{name}` needs \"P\" or \"Pw\""));
+            self.error(
+                Code::RibPrimitive,
+                span,
+                format!("`{name}` needs \"P\" or \"Pw\""),
+            );
             return;
         };
         if pw.len() != u.count * v.count {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!(
                     "`{name}`: {} x {} control points are needed, {} given",
@@ -332,6 +350,7 @@ impl Reader<'_> {
         let scheme = string_of(args.first());
         if scheme.as_deref() != Some("catmull-clark") {
             self.error(
+                Code::RibPrimitive,
                 args.first().map_or(span, Arg::span),
                 format!("`{name}`: Salt subdivides \"catmull-clark\" meshes"),
             );
@@ -339,6 +358,7 @@ impl Reader<'_> {
         }
         let (Some(nverts), Some(verts)) = (numbers_of(args.get(1)), numbers_of(args.get(2))) else {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!("`{name}` needs the vertex counts and the vertex indices"),
             );
@@ -358,13 +378,14 @@ impl Reader<'_> {
         }
         let params = self.params(args.get(at..).unwrap_or(&[]));
         let Some(p) = points(&params, "P") else {
-            self.error(span, format!("`{name}` needs \"P\""));
+            self.error(Code::RibPrimitive, span, format!("`{name}` needs \"P\""));
             return;
         };
         let whole = |v: &[f64]| v.iter().all(|x| *x >= 0.0 && x.fract() == 0.0 && *x <= 1e9);
         let total: f64 = nverts.iter().sum();
         if !whole(&nverts) || nverts.iter().any(|n| *n < 3.0) || total != verts.len() as f64 {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!(
                     "`{name}`: the vertex counts (3 or more each) must add up to the {} indices",
@@ -375,6 +396,7 @@ impl Reader<'_> {
         }
         if !whole(&verts) || verts.iter().any(|v| *v as usize >= p.len()) {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!(
                     "`{name}`: a vertex index is not one of \"P\"'s {} points",
@@ -410,7 +432,7 @@ impl Reader<'_> {
     pub(super) fn points_request(&mut self, name: &str, span: Span, args: &[Arg]) {
         let params = self.params(args);
         let Some(p) = points(&params, "P") else {
-            self.error(span, format!("`{name}` needs \"P\""));
+            self.error(Code::RibPrimitive, span, format!("`{name}` needs \"P\""));
             return;
         };
         let widths = floats(&params, "width")
@@ -419,6 +441,7 @@ impl Reader<'_> {
             .unwrap_or_else(|| vec![1.0]);
         if p.len() * 8 > MAX_DICED_VERTICES {
             self.error(
+                Code::RibLimit,
                 span,
                 format!(
                     "`{name}`: {} points are more than {}",
@@ -440,6 +463,7 @@ impl Reader<'_> {
             Some("linear") => None,
             _ => {
                 self.error(
+                    Code::RibPrimitive,
                     args.first().map_or(span, Arg::span),
                     format!("`{name}` needs \"linear\" or \"cubic\" first"),
                 );
@@ -448,6 +472,7 @@ impl Reader<'_> {
         };
         let Some(counts) = numbers_of(args.get(1)) else {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!("`{name}` needs the vertex count of each curve"),
             );
@@ -458,6 +483,7 @@ impl Reader<'_> {
             Some("nonperiodic") => false,
             _ => {
                 self.error(
+                    Code::RibPrimitive,
                     args.get(2).map_or(span, Arg::span),
                     format!("`{name}`: a wrap mode is \"periodic\" or \"nonperiodic\""),
                 );
@@ -466,7 +492,7 @@ impl Reader<'_> {
         };
         let params = self.params(args.get(3..).unwrap_or(&[]));
         let Some(p) = points(&params, "P") else {
-            self.error(span, format!("`{name}` needs \"P\""));
+            self.error(Code::RibPrimitive, span, format!("`{name}` needs \"P\""));
             return;
         };
         let whole = counts
@@ -474,6 +500,7 @@ impl Reader<'_> {
             .all(|x| *x >= 2.0 && x.fract() == 0.0 && *x <= 1e9);
         if !whole || counts.iter().sum::<f64>() != p.len() as f64 {
             self.error(
+                Code::RibPrimitive,
                 span,
                 format!(
                     "`{name}`: the vertex counts (2 or more each) must add up to \"P\"'s {} points",
@@ -485,6 +512,7 @@ impl Reader<'_> {
         let counts: Vec<usize> = counts.iter().map(|c| *c as usize).collect();
         if p.len() * 16 > MAX_DICED_VERTICES {
             self.error(
+                Code::RibLimit,
                 span,
                 format!(
                     "`{name}`: {} control points are more than {}",

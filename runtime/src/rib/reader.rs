@@ -5,6 +5,7 @@
 use super::syntax::Arg;
 use super::{Attributes, Geometry, Object, RibScene, ShaderRef};
 use crate::linalg::{self, Mat};
+use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
@@ -123,8 +124,13 @@ pub(super) struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    pub(super) fn error(&mut self, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
-        self.diags.report(Diagnostic::error(span, msg))
+    pub(super) fn error(
+        &mut self,
+        code: Code,
+        span: Span,
+        msg: impl Into<String>,
+    ) -> &mut Diagnostic {
+        self.diags.report(Diagnostic::error(code, span, msg))
     }
 
     /// Tokens into (request, span, arguments).
@@ -153,6 +159,7 @@ impl Reader<'_> {
             }
             Some((open, ospan, ctm, attrs)) => {
                 self.error(
+                    Code::RibNesting,
                     span,
                     format!("{}End closes a {}Begin", b.name(), open.name()),
                 )
@@ -160,7 +167,11 @@ impl Reader<'_> {
                 self.stack.push((open, ospan, ctm, attrs));
             }
             None => {
-                self.error(span, format!("{}End without {}Begin", b.name(), b.name()));
+                self.error(
+                    Code::RibNesting,
+                    span,
+                    format!("{}End without {}Begin", b.name(), b.name()),
+                );
             }
         }
     }
@@ -168,6 +179,7 @@ impl Reader<'_> {
     pub(super) fn ignore(&mut self, name: &str, span: Span) {
         if self.ignored.insert(name.to_string()) {
             self.diags.push(Diagnostic::warning(
+                Code::RibRequest,
                 span,
                 format!("`{name}` has no effect on Salt's render and is ignored"),
             ));
@@ -182,7 +194,7 @@ impl Reader<'_> {
 
     pub(super) fn add_geometry(&mut self, g: Geometry, span: Span) {
         if self.primitives == MAX_PRIMITIVES {
-            self.error(
+            self.error(Code::RibLimit,
                 span,
                 format!("the scene has more than {MAX_PRIMITIVES} primitives; this one and the rest are left out"),
             )
@@ -218,7 +230,7 @@ impl Reader<'_> {
                 kept.push(entry.to_string());
             } else {
                 self.diags.report(
-                    Diagnostic::warning(
+                    Diagnostic::warning(Code::RibOutside,
                         span,
                         format!("{kind} search path `{entry}` is outside the scene's folder and is skipped"),
                     )
@@ -236,6 +248,7 @@ impl Reader<'_> {
     pub(super) fn read_archive(&mut self, name: &str, span: Span) {
         if !self.allow_any_input && !super::stays_inside(name) {
             self.error(
+                Code::RibOutside,
                 span,
                 format!("`ReadArchive \"{name}\"` would read outside the scene's folder"),
             )
@@ -245,6 +258,7 @@ impl Reader<'_> {
         }
         if self.archives_open >= MAX_ARCHIVE_DEPTH {
             self.error(
+                Code::RibLimit,
                 span,
                 format!("archives read one inside the other more than {MAX_ARCHIVE_DEPTH} deep"),
             )
@@ -253,6 +267,7 @@ impl Reader<'_> {
         }
         if self.archives_read >= MAX_ARCHIVE_READS {
             self.error(
+                Code::RibLimit,
                 span,
                 format!("the scene reads more than {MAX_ARCHIVE_READS} archives"),
             )
@@ -267,28 +282,34 @@ impl Reader<'_> {
                 .map(|d| self.folder.join(d).join(name)),
         );
         let Some(path) = candidates.iter().find(|p| p.exists()) else {
-            self.error(span, format!("archive `{name}` not found"))
-                .set_label("named here")
-                .add_note(format!(
-                    "looked for {}",
-                    candidates
-                        .iter()
-                        .map(|p| format!("`{}`", p.display()))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ));
+            self.error(
+                Code::RibMissing,
+                span,
+                format!("archive `{name}` not found"),
+            )
+            .set_label("named here")
+            .add_note(format!(
+                "looked for {}",
+                candidates
+                    .iter()
+                    .map(|p| format!("`{}`", p.display()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
             return;
         };
         let text = match salt_compiler::source::read_source(path) {
             Ok(text) => text,
             Err(e) => {
-                self.error(span, e.to_string()).set_label("named here");
+                self.error(Code::RibMissing, span, e.to_string())
+                    .set_label("named here");
                 return;
             }
         };
         self.bytes_read += text.len();
         if self.bytes_read > MAX_SCENE_BYTES {
             self.error(
+                Code::RibLimit,
                 span,
                 format!(
                     "the scene and its archives hold more than {} MiB of RIB",

@@ -26,6 +26,7 @@ use crate::scene::world::World;
 use crate::texture::TextureCache;
 use salt_compiler::ast::Program;
 use salt_compiler::backend::wgsl::GpuModule;
+use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
 use salt_compiler::lower::{lower_network, Instance, Network};
@@ -121,8 +122,12 @@ fn find(name: &str, dirs: &[PathBuf]) -> Result<Found, SourceError> {
 fn unavailable(e: SourceError, name: &str, span: Span, dirs: &[PathBuf]) -> Diagnostic {
     match e {
         SourceError::NotFound(_) => not_found(name, span, dirs),
-        e => Diagnostic::error(span, format!("cannot read shader `{name}`: {e}"))
-            .with_label("named here"),
+        e => Diagnostic::error(
+            Code::RibMissing,
+            span,
+            format!("cannot read shader `{name}`: {e}"),
+        )
+        .with_label("named here"),
     }
 }
 
@@ -205,13 +210,17 @@ impl Library {
 
 fn not_found(name: &str, span: Span, dirs: &[PathBuf]) -> Diagnostic {
     let searched: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
-    Diagnostic::error(span, format!("cannot find shader `{name}`"))
-        .with_label("no such shader")
-        .with_note(format!(
-            "looked for {name}.sl in: {}, and among Salt's standard shaders",
-            searched.join(", ")
-        ))
-        .with_note("help: add its directory with --shader-path DIR")
+    Diagnostic::error(
+        Code::RibMissing,
+        span,
+        format!("cannot find shader `{name}`"),
+    )
+    .with_label("no such shader")
+    .with_note(format!(
+        "looked for {name}.sl in: {}, and among Salt's standard shaders",
+        searched.join(", ")
+    ))
+    .with_note("help: add its directory with --shader-path DIR")
 }
 
 /// What RenderMan renders an object with when it names no surface.
@@ -388,6 +397,7 @@ fn compile_imager(
         Ok(s) if s.kind() == salt_compiler::ast::ShaderKind::Imager => Some(s),
         Ok(s) => {
             diags.push(Diagnostic::error(
+                Code::Network,
                 r.span,
                 format!(
                     "`{}` is a {} shader, but it is bound as the imager",
@@ -399,8 +409,12 @@ fn compile_imager(
         }
         Err(e) => {
             diags.push(
-                Diagnostic::error(r.span, format!("imager `{}` does not compile", r.name))
-                    .with_note(e.to_string()),
+                Diagnostic::error(
+                    Code::Network,
+                    r.span,
+                    format!("imager `{}` does not compile", r.name),
+                )
+                .with_note(e.to_string()),
             );
             None
         }
@@ -844,7 +858,7 @@ pub fn default_output(
             )
         });
     if escapes && !allow_any {
-        return Err(salt_compiler::diag::Diagnostic::error(
+        return Err(salt_compiler::diag::Diagnostic::error(Code::RibOutside,
             scene.display_span.unwrap_or_default(),
             format!("`Display \"{name}\"` would write outside the output directory"),
         )

@@ -5,6 +5,7 @@ use super::reader::{Block, Reader, MAX_PRIMITIVES, MAX_SIDE, NO_EFFECT};
 use super::syntax::{is_type, points, rotate, Arg};
 use super::{Geometry, Light, Projection, ShaderRef};
 use crate::linalg::{self, Mat};
+use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Span};
 use salt_compiler::ParamValue;
 
@@ -71,7 +72,7 @@ impl Reader<'_> {
                 };
                 match self.definitions.get(&handle).cloned() {
                     Some(parts) if self.primitives + parts.len() > MAX_PRIMITIVES => {
-                        self.error(
+                        self.error(Code::RibLimit,
                             span,
                             format!(
                                 "this instance would make the scene more than {MAX_PRIMITIVES} primitives ({} so far, {} in \"{handle}\")",
@@ -91,6 +92,7 @@ impl Reader<'_> {
                     }
                     None => {
                         self.error(
+                            Code::RibMissing,
                             span,
                             format!("no object \"{handle}\" was defined (ObjectBegin)"),
                         );
@@ -104,6 +106,7 @@ impl Reader<'_> {
                         || !(1.0..=MAX_SIDE as f64).contains(&h)
                     {
                         self.error(
+                            Code::RibLimit,
                             span,
                             format!("Format {w} x {h} is out of range (1..{MAX_SIDE} per side)"),
                         );
@@ -131,8 +134,12 @@ impl Reader<'_> {
                     },
                     "orthographic" => Projection::Orthographic,
                     other => {
-                        self.error(args[0].span(), format!("unknown projection \"{other}\""))
-                            .add_note("help: Salt knows \"perspective\" and \"orthographic\"");
+                        self.error(
+                            Code::RibRequest,
+                            args[0].span(),
+                            format!("unknown projection \"{other}\""),
+                        )
+                        .add_note("help: Salt knows \"perspective\" and \"orthographic\"");
                         return;
                     }
                 };
@@ -223,7 +230,11 @@ impl Reader<'_> {
                     );
                 }
                 _ => {
-                    self.error(span, "`Declare` takes a name and a type (two strings)");
+                    self.error(
+                        Code::RibRequest,
+                        span,
+                        "`Declare` takes a name and a type (two strings)",
+                    );
                 }
             },
             "LightSource" | "AreaLightSource" => {
@@ -238,7 +249,11 @@ impl Reader<'_> {
                         Arg::Num(v, _) => v.to_string(),
                         Arg::Str(s, _) => s.clone(),
                         a => {
-                            self.error(a.span(), "a light handle is a number or a string");
+                            self.error(
+                                Code::RibRequest,
+                                a.span(),
+                                "a light handle is a number or a string",
+                            );
                             return;
                         }
                     };
@@ -263,7 +278,11 @@ impl Reader<'_> {
                     [Arg::Num(h, _), Arg::Num(on, _)] => (h.to_string(), *on != 0.0),
                     [Arg::Str(h, _), Arg::Num(on, _)] => (h.clone(), *on != 0.0),
                     _ => {
-                        self.error(span, "`Illuminate` takes a light handle and 0 or 1");
+                        self.error(
+                            Code::RibRequest,
+                            span,
+                            "`Illuminate` takes a light handle and 0 or 1",
+                        );
                         return;
                     }
                 };
@@ -275,7 +294,7 @@ impl Reader<'_> {
                         }
                     }
                     None => {
-                        self.error(span, format!("no light with handle {h}"));
+                        self.error(Code::RibMissing, span, format!("no light with handle {h}"));
                     }
                 }
             }
@@ -313,7 +332,7 @@ impl Reader<'_> {
                         "lh" => !left_handed,
                         "rh" => left_handed,
                         other => {
-                            self.error(
+                            self.error(Code::RibRequest,
                                 args[0].span(),
                                 format!("unknown orientation \"{other}\""),
                             )
@@ -489,6 +508,7 @@ impl Reader<'_> {
                 let params = self.params(tail(&args, 1));
                 if kind != "bilinear" {
                     self.error(
+                        Code::RibPrimitive,
                         args[0].span(),
                         format!("`Patch`: unknown patch type \"{kind}\""),
                     );
@@ -503,6 +523,7 @@ impl Reader<'_> {
                     ),
                     _ => {
                         self.error(
+                            Code::RibPrimitive,
                             span,
                             "a bilinear Patch needs \"P\" with 4 points (12 numbers)",
                         );
@@ -517,7 +538,11 @@ impl Reader<'_> {
                         self.mesh(faces, p, &params, span);
                     }
                     _ => {
-                        self.error(span, "a Polygon needs \"P\" with at least 3 points");
+                        self.error(
+                            Code::RibPrimitive,
+                            span,
+                            "a Polygon needs \"P\" with at least 3 points",
+                        );
                     }
                 }
             }
@@ -541,6 +566,7 @@ impl Reader<'_> {
                     .collect();
                 if arrays.len() < fixed {
                     self.error(
+                        Code::RibPrimitive,
                         span,
                         format!("`{name}` needs {fixed} arrays before its parameters"),
                     );
@@ -548,7 +574,7 @@ impl Reader<'_> {
                 }
                 let params = self.params(&args[fixed..]);
                 let Some(p) = points(&params, "P") else {
-                    self.error(span, format!("`{name}` needs \"P\""));
+                    self.error(Code::RibPrimitive, span, format!("`{name}` needs \"P\""));
                     return;
                 };
                 // nloops per polygon (general), then nverts per loop, then
@@ -560,6 +586,7 @@ impl Reader<'_> {
                     let ok = v.iter().all(|x| *x >= 0.0 && x.fract() == 0.0 && *x <= 1e9);
                     if !ok {
                         this.error(
+                            Code::RibPrimitive,
                             span,
                             format!("`{name}`: {what} must be whole numbers from 0 to 10^9"),
                         );
@@ -571,6 +598,7 @@ impl Reader<'_> {
                     let total: usize = v.iter().sum();
                     if total != len {
                         this.error(
+                            Code::RibPrimitive,
                             span,
                             format!(
                                 "`{name}`: the {what} add up to {total}, but {len} {of} are given"
@@ -629,6 +657,7 @@ impl Reader<'_> {
                     .find(|v| !(**v >= 0.0 && v.fract() == 0.0 && (**v as usize) < p.len()));
                 if let Some(v) = bad_index {
                     self.error(
+                        Code::RibPrimitive,
                         span,
                         format!(
                             "`{name}`: vertex index {v} is not one of \"P\"'s {} points",
@@ -655,6 +684,7 @@ impl Reader<'_> {
                 if self.ignored.insert(other.to_string()) {
                     self.diags.push(
                         Diagnostic::warning(
+                            Code::RibRequest,
                             span,
                             format!("unknown RIB request `{other}` is ignored"),
                         )

@@ -6,6 +6,7 @@ use super::lexer::Token;
 use super::reader::Reader;
 use crate::linalg::{self, Mat};
 use logos::Logos;
+use salt_compiler::diag::Code;
 use salt_compiler::diag::{FileId, Span};
 use salt_compiler::ParamValue;
 
@@ -45,8 +46,12 @@ impl Reader<'_> {
                 Ok(Token::Name(n)) => {
                     if let Some((_, start)) = array.take() {
                         let s = span_of(start..start + 1);
-                        self.error(s, "this array is not closed before the next request")
-                            .set_label("opened here");
+                        self.error(
+                            Code::RibSyntax,
+                            s,
+                            "this array is not closed before the next request",
+                        )
+                        .set_label("opened here");
                     }
                     out.push((n, span, Vec::new()));
                     continue;
@@ -54,13 +59,13 @@ impl Reader<'_> {
                 Ok(Token::Number(v)) => Arg::Num(v, span),
                 Ok(Token::Str(s)) => Arg::Str(s, span),
                 Ok(Token::UnterminatedStr) => {
-                    self.error(span, "unterminated string")
+                    self.error(Code::RibSyntax, span, "unterminated string")
                         .set_label("no closing quote");
                     continue;
                 }
                 Ok(Token::Open) => {
                     if array.is_some() {
-                        self.error(span, "RIB arrays do not nest");
+                        self.error(Code::RibSyntax, span, "RIB arrays do not nest");
                         continue;
                     }
                     array = Some((Vec::new(), range.start));
@@ -69,13 +74,17 @@ impl Reader<'_> {
                 Ok(Token::Close) => match array.take() {
                     Some((items, start)) => Arg::Array(items, span_of(start..range.end)),
                     None => {
-                        self.error(span, "`]` without `[`");
+                        self.error(Code::RibSyntax, span, "`]` without `[`");
                         continue;
                     }
                 },
                 Err(()) => {
-                    self.error(span, format!("unexpected `{}` in RIB", &text[range]))
-                        .set_label("not a number, string, bracket or request name");
+                    self.error(
+                        Code::RibSyntax,
+                        span,
+                        format!("unexpected `{}` in RIB", &text[range]),
+                    )
+                    .set_label("not a number, string, bracket or request name");
                     continue;
                 }
             };
@@ -83,13 +92,13 @@ impl Reader<'_> {
                 (Some((items, _)), _) if !matches!(arg, Arg::Array(..)) => items.push(arg),
                 (_, Some(req)) => req.2.push(arg),
                 (_, None) => {
-                    self.error(arg.span(), "a value before any request");
+                    self.error(Code::RibSyntax, arg.span(), "a value before any request");
                 }
             }
         }
         if let Some((_, start)) = array {
             let s = span_of(start..start + 1);
-            self.error(s, "the file ends inside this array")
+            self.error(Code::RibSyntax, s, "the file ends inside this array")
                 .set_label("opened here");
         }
         out
@@ -119,6 +128,7 @@ impl Reader<'_> {
             _ => {
                 let got = args.iter().map(Arg::kind).collect::<Vec<_>>().join(", ");
                 self.error(
+                    Code::RibSyntax,
                     span,
                     format!("`{name}` takes {n} number{}", if n == 1 { "" } else { "s" }),
                 )
@@ -139,6 +149,7 @@ impl Reader<'_> {
             Some(Arg::Str(s, _)) => Some(s.clone()),
             _ => {
                 self.error(
+                    Code::RibSyntax,
                     span,
                     format!("`{name}` needs a handle (a number or a string)"),
                 );
@@ -157,7 +168,11 @@ impl Reader<'_> {
             },
             other => {
                 let sp = other.map_or(span, Arg::span);
-                self.error(sp, format!("`{name}` needs a name (a string) first"));
+                self.error(
+                    Code::RibSyntax,
+                    sp,
+                    format!("`{name}` needs a name (a string) first"),
+                );
                 None
             }
         }
@@ -170,6 +185,7 @@ impl Reader<'_> {
         while i < args.len() {
             let Arg::Str(key, kspan) = &args[i] else {
                 self.error(
+                    Code::RibSyntax,
                     args[i].span(),
                     format!(
                         "expected a parameter name (a string), found {}",
@@ -180,7 +196,11 @@ impl Reader<'_> {
                 continue;
             };
             let Some(value) = args.get(i + 1) else {
-                self.error(*kspan, format!("parameter \"{key}\" has no value"));
+                self.error(
+                    Code::RibSyntax,
+                    *kspan,
+                    format!("parameter \"{key}\" has no value"),
+                );
                 break;
             };
             let words: Vec<&str> = key.split_whitespace().collect();
@@ -224,6 +244,7 @@ impl Reader<'_> {
         if want_string || (base.is_none() && !strings.is_empty()) {
             if strings.len() != items.len() || strings.is_empty() {
                 self.error(
+                    Code::RibSyntax,
                     v.span(),
                     format!("parameter \"{name}\" is a string, not {}", v.kind()),
                 );
@@ -234,6 +255,7 @@ impl Reader<'_> {
         if nums.len() != items.len() || nums.is_empty() {
             let what = base.as_deref().unwrap_or("number");
             self.error(
+                Code::RibSyntax,
                 v.span(),
                 format!("parameter \"{name}\" is a {what}, not a string"),
             )

@@ -236,7 +236,10 @@ fn many_errors_are_counted_after_the_first_hundred() {
     let c = quickly(|| compile("many.sl", &text));
     assert_eq!(c.diagnostics.error_count(), 100_000);
     let shown = quickly(|| c.render_diagnostics());
-    assert_eq!(shown.matches("error: unknown identifier").count(), 100);
+    assert_eq!(
+        shown.matches("error[N001]: unknown identifier").count(),
+        100
+    );
     assert!(
         shown.ends_with("and 99900 more errors and 0 more warnings in many.sl\n"),
         "{}",

@@ -10,6 +10,7 @@ mod conformance;
 mod connection;
 mod debugger;
 mod derivatives;
+mod diagnostics;
 mod differential;
 mod gallery;
 mod gpu;
