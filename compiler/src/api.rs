@@ -27,7 +27,7 @@ use crate::backend::wgsl::{self, GpuModule};
 use crate::diag::{Diagnostics, SourceMap};
 use crate::ir::Kernel;
 use crate::lower::{ParamInfo, ParamValue};
-use crate::preprocess::{FsResolver, IncludeResolver};
+use crate::preprocess::{IncludeResolver, SearchPath};
 use crate::CompileOptions;
 use std::fmt;
 use std::sync::{Arc, OnceLock};
@@ -82,9 +82,7 @@ impl CompiledShader {
         text: &str,
         options: &CompileOptions,
     ) -> Result<CompiledShader, CompileError> {
-        let resolver = Arc::new(FsResolver {
-            include_dirs: options.include_dirs.clone(),
-        });
+        let resolver = Arc::new(SearchPath::files(options.include_dirs.clone()));
         CompiledShader::compile_with(path, text, options, resolver)
     }
 

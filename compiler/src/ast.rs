@@ -82,6 +82,8 @@ pub struct ShaderDef {
     pub name: Ident,
     pub params: Vec<Param>,
     pub body: Vec<Stmt>,
+    /// The whole definition, through its closing brace.
+    pub span: Span,
 }
 
 /// A formal parameter of a shader or function; one per name (the grammar
@@ -105,6 +107,8 @@ pub struct FuncDef {
     pub name: Ident,
     pub params: Vec<Param>,
     pub body: Vec<Stmt>,
+    /// The whole definition, through its closing brace.
+    pub span: Span,
 }
 
 #[derive(Debug)]
@@ -159,7 +163,11 @@ pub enum Stmt {
         value: Option<Expr>,
         span: Span,
     },
-    Block(Vec<Stmt>),
+    /// `{ ... }`: its declarations are visible to its end.
+    Block {
+        body: Vec<Stmt>,
+        span: Span,
+    },
     Function(Box<FuncDef>),
     /// `illuminance`, `illuminate` and `solar` with their arguments.
     LightLoop {
@@ -182,7 +190,7 @@ impl Stmt {
             | Stmt::While { depth, .. }
             | Stmt::For { depth, .. }
             | Stmt::LightLoop { depth, .. } => *depth,
-            Stmt::Block(v) => 1 + v.iter().map(Stmt::depth).max().unwrap_or(0),
+            Stmt::Block { body: v, .. } => 1 + v.iter().map(Stmt::depth).max().unwrap_or(0),
             Stmt::Decl { .. }
             | Stmt::Expr(_)
             | Stmt::Break { .. }

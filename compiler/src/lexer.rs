@@ -188,6 +188,38 @@ pub enum Token {
     Unknown(char),
 }
 
+/// The type names the lexer reserves (what editors highlight as types).
+pub const TYPE_WORDS: &[&str] = &[
+    "float", "point", "vector", "normal", "color", "matrix", "string", "void",
+];
+
+/// The other words the lexer reserves.
+pub const KEYWORDS: &[&str] = &[
+    "uniform",
+    "varying",
+    "output",
+    "extern",
+    "if",
+    "else",
+    "for",
+    "while",
+    "break",
+    "continue",
+    "return",
+    "illuminance",
+    "illuminate",
+    "solar",
+    "surface",
+    "displacement",
+    "light",
+    "volume",
+    "imager",
+];
+
+/// Words that are keywords only where a statement starts (elsewhere
+/// identifiers): `gather`.
+pub const STATEMENT_WORDS: &[&str] = &["gather"];
+
 /// Lexer errors carry nothing: the span says where, and the preprocessor
 /// turns them into [`Token::Unknown`].
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -348,5 +380,37 @@ impl fmt::Display for Token {
             Token::Unknown(c) => return write!(f, "{c}"),
         };
         f.write_str(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The word lists are the lexer's: each word lexes as a keyword, and
+    /// every word-shaped `#[token]` of this file is listed.
+    #[test]
+    fn word_lists_match_the_lexer() {
+        for w in TYPE_WORDS.iter().chain(KEYWORDS) {
+            let toks = lex(w);
+            assert_eq!(toks.len(), 1, "{w}");
+            assert!(!matches!(toks[0].0, Token::Ident(_)), "{w} lexes as a name");
+            assert_eq!(toks[0].0.to_string(), *w);
+        }
+        for w in STATEMENT_WORDS {
+            assert!(matches!(&lex(w)[0].0, Token::Ident(n) if n == w));
+        }
+        let source = include_str!("lexer.rs");
+        let declared: Vec<&str> = source
+            .split("#[token(\"")
+            .skip(1)
+            .filter_map(|rest| rest.split('"').next())
+            .filter(|w| w.chars().all(|c| c.is_ascii_alphabetic()) && !w.is_empty())
+            .collect();
+        let mut listed: Vec<&str> = TYPE_WORDS.iter().chain(KEYWORDS).copied().collect();
+        listed.sort_unstable();
+        let mut declared = declared;
+        declared.sort_unstable();
+        assert_eq!(declared, listed);
     }
 }

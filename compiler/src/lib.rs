@@ -15,6 +15,7 @@ pub mod ir;
 pub mod lexer;
 pub mod linalg;
 pub mod lower;
+pub mod model;
 pub mod parse;
 pub mod preprocess;
 pub mod source;
@@ -22,7 +23,7 @@ pub mod stdlib;
 pub mod stop;
 
 use diag::{Diagnostics, SourceMap};
-use preprocess::{FsResolver, IncludeResolver, Preprocessor};
+use preprocess::{Directives, IncludeResolver, Preprocessor, SearchPath};
 use std::path::{Path, PathBuf};
 
 pub use api::{CompileError, CompiledShader};
@@ -63,9 +64,7 @@ impl Compilation {
 /// Compiles source text; `path` names the file for diagnostics and the
 /// `#include` search (its folder is searched first).
 pub fn compile_source(path: &str, text: &str, opts: &CompileOptions) -> Compilation {
-    let resolver = FsResolver {
-        include_dirs: opts.include_dirs.clone(),
-    };
+    let resolver = SearchPath::files(opts.include_dirs.clone());
     compile_with(path, text, opts, &resolver)
 }
 
@@ -77,8 +76,9 @@ pub fn compile_with(
     resolver: &dyn IncludeResolver,
 ) -> Compilation {
     let mut sources = SourceMap::new();
-    let (program, mut diagnostics) = parse_shader(&mut sources, path, text, opts, resolver);
-    let Some(program) = program else {
+    let parsed = parse_shader(&mut sources, path, text, opts, resolver);
+    let mut diagnostics = parsed.diagnostics;
+    let Some(program) = parsed.program else {
         return Compilation {
             sources,
             diagnostics,
@@ -86,50 +86,63 @@ pub fn compile_with(
             shader: None,
         };
     };
-    let (shader, d) = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
-    diagnostics.extend(d);
+    let lowering = lower::lower_program(&program, &opts.lower, opts.shader.as_deref());
+    diagnostics.extend(lowering.diagnostics);
     Compilation {
         sources,
         diagnostics,
         ast: Some(program),
-        shader,
+        shader: lowering.shader,
     }
+}
+
+/// A shader file preprocessed and parsed: the program (`None` after an
+/// error), the diagnostics and what the preprocessor did.
+pub struct Parsed {
+    pub program: Option<ast::Program>,
+    pub diagnostics: Diagnostics,
+    pub directives: Directives,
 }
 
 /// Preprocesses and parses one shader file into `sources`, with the
 /// prelude's functions before the file's (the input of
-/// [`lower::lower_network`], which connects several files). `None` after
-/// an error.
+/// [`lower::lower_network`], which connects several files).
 pub fn parse_shader(
     sources: &mut SourceMap,
     path: &str,
     text: &str,
     opts: &CompileOptions,
     resolver: &dyn IncludeResolver,
-) -> (Option<ast::Program>, Diagnostics) {
+) -> Parsed {
     let file = sources.add(path, text);
     let dir = Path::new(path).parent().map(Path::to_path_buf);
     let mut pp = Preprocessor::new(sources, resolver);
     for d in &opts.defines {
         pp.define(d);
     }
-    let (tokens, mut diagnostics) = pp.run(file, dir.as_deref());
-    if diagnostics.has_errors() {
-        return (None, diagnostics);
+    let pre = pp.run(file, dir.as_deref());
+    let mut parsed = Parsed {
+        program: None,
+        diagnostics: pre.diagnostics,
+        directives: pre.directives,
+    };
+    if parsed.diagnostics.has_errors() {
+        return parsed;
     }
-    let mut program = match parse::parse_program(&tokens) {
+    let mut program = match parse::parse_program(&pre.tokens) {
         Ok(p) => p,
         Err(d) => {
-            diagnostics.extend(d);
-            return (None, diagnostics);
+            parsed.diagnostics.extend(d);
+            return parsed;
         }
     };
     let prelude = prelude_items(sources, resolver);
-    diagnostics.extend(prelude.1);
+    parsed.diagnostics.extend(prelude.1);
     let user = std::mem::take(&mut program.items);
     program.items = prelude.0;
     program.items.extend(user);
-    (Some(program), diagnostics)
+    parsed.program = Some(program);
+    parsed
 }
 
 /// Parses the stdlib prelude (its functions precede the user's, so the
@@ -139,8 +152,9 @@ fn prelude_items(
     resolver: &dyn IncludeResolver,
 ) -> (Vec<ast::Item>, Diagnostics) {
     let file = sources.add("<stdlib/prelude.sl>", stdlib::PRELUDE);
-    let (tokens, mut diags) = Preprocessor::new(sources, resolver).run(file, None);
-    match parse::parse_program(&tokens) {
+    let pre = Preprocessor::new(sources, resolver).run(file, None);
+    let mut diags = pre.diagnostics;
+    match parse::parse_program(&pre.tokens) {
         Ok(p) => (p.items, diags),
         Err(d) => {
             diags.extend(d);

@@ -29,7 +29,7 @@ pub struct PToken {
 }
 
 /// Finds `#include`d files. The compiler does no file I/O of its own beyond
-/// what a resolver does; [`FsResolver`] is the one the CLI uses.
+/// what a resolver does; [`SearchPath`] is the one Salt's tools use.
 pub trait IncludeResolver {
     /// Returns `(name to show in diagnostics, text)` for `name`, searched
     /// relative to `including_dir` first (the including file's folder):
@@ -44,23 +44,84 @@ pub trait IncludeResolver {
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String>;
 }
 
-/// Searches the including file's folder, then `-I` directories, then the
-/// embedded stdlib.
-#[derive(Clone, Debug, Default)]
-pub struct FsResolver {
-    pub include_dirs: Vec<PathBuf>,
+/// Where files may come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// Folders on disk (and the overlays standing in for their files),
+    /// then the embedded stdlib.
+    Files,
+    /// The embedded stdlib headers only: nothing of the machine is read
+    /// (the playground).
+    StdlibOnly,
 }
 
-impl IncludeResolver for FsResolver {
+/// The include resolver Salt's tools use: the including file's folder,
+/// then the `-I` folders, then the embedded stdlib. An overlay (an
+/// editor's unsaved buffer) stands in for the file at its path.
+#[derive(Clone, Debug)]
+pub struct SearchPath {
+    pub reach: Reach,
+    pub include_dirs: Vec<PathBuf>,
+    /// Texts read in place of the files at these paths.
+    pub overlays: HashMap<PathBuf, std::sync::Arc<str>>,
+    /// Whether a file named without a folder (`a.sl`) has its own folder,
+    /// the working directory, searched. An editor's `untitled:` buffer
+    /// names no folder: its includes come from `-I` and the stdlib.
+    pub working_dir: bool,
+}
+
+impl Default for SearchPath {
+    fn default() -> SearchPath {
+        SearchPath {
+            reach: Reach::Files,
+            include_dirs: Vec::new(),
+            overlays: HashMap::new(),
+            working_dir: true,
+        }
+    }
+}
+
+impl SearchPath {
+    /// The including folder, then `include_dirs`, then the stdlib.
+    pub fn files(include_dirs: Vec<PathBuf>) -> SearchPath {
+        SearchPath {
+            include_dirs,
+            ..SearchPath::default()
+        }
+    }
+
+    /// The stdlib headers and nothing else.
+    pub fn stdlib_only() -> SearchPath {
+        SearchPath {
+            reach: Reach::StdlibOnly,
+            ..SearchPath::default()
+        }
+    }
+
+    /// The folders searched, in order.
+    fn folders(&self, including_dir: Option<&Path>) -> Vec<PathBuf> {
+        if self.reach == Reach::StdlibOnly {
+            return Vec::new();
+        }
+        let own = including_dir.filter(|d| self.working_dir || !d.as_os_str().is_empty());
+        own.map(Path::to_path_buf)
+            .into_iter()
+            .chain(self.include_dirs.iter().cloned())
+            .collect()
+    }
+}
+
+impl IncludeResolver for SearchPath {
     fn resolve(
         &self,
         name: &str,
         including_dir: Option<&Path>,
     ) -> Result<(String, String), SourceError> {
-        let mut dirs: Vec<PathBuf> = including_dir.map(Path::to_path_buf).into_iter().collect();
-        dirs.extend(self.include_dirs.iter().cloned());
-        for d in dirs {
+        for d in self.folders(including_dir) {
             let p = d.join(name);
+            if let Some(text) = self.overlays.get(&p) {
+                return Ok((p.display().to_string(), text.to_string()));
+            }
             if p.symlink_metadata().is_ok() {
                 return read_source(&p).map(|text| (p.display().to_string(), text));
             }
@@ -71,12 +132,15 @@ impl IncludeResolver for FsResolver {
     }
 
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
-        let mut v: Vec<String> = including_dir
+        let mut v: Vec<String> = self
+            .folders(including_dir)
+            .iter()
             .map(|d| d.display().to_string())
-            .into_iter()
             .collect();
-        v.extend(self.include_dirs.iter().map(|d| d.display().to_string()));
-        v.push("<stdlib>".into());
+        v.push(match self.reach {
+            Reach::Files => "<stdlib>".into(),
+            Reach::StdlibOnly => "<stdlib> (only Salt's own headers: no file is read)".into(),
+        });
         v
     }
 }
@@ -85,6 +149,57 @@ impl IncludeResolver for FsResolver {
 struct Macro {
     params: Option<Vec<String>>,
     body: Vec<PToken>,
+    /// Its entry in [`Directives::macros`].
+    def: usize,
+}
+
+/// What the preprocessor did, for tools (hover, go-to-definition): each
+/// `#define` it ran, each macro name it expanded and each `#include`. Only
+/// what the active branches of `#if` hold is here.
+#[derive(Clone, Debug, Default)]
+pub struct Directives {
+    pub macros: Vec<MacroDef>,
+    /// Where a macro name was written and expanded, once per place.
+    pub expansions: Vec<Expansion>,
+    pub includes: Vec<IncludeSite>,
+}
+
+/// One `#define` (or `-D`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MacroDef {
+    pub name: String,
+    /// The name in the `#define` line (for `-D`, its value in the
+    /// `<command line -DNAME>` source).
+    pub span: Span,
+    /// The definition as written: `#define SQ(x) ((x)*(x))`.
+    pub text: String,
+}
+
+/// A macro name in the source that was expanded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Expansion {
+    pub span: Span,
+    /// Index into [`Directives::macros`].
+    pub def: usize,
+}
+
+/// One `#include` line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IncludeSite {
+    /// The whole directive, `#` to the end of the name.
+    pub span: Span,
+    pub name: String,
+    /// The file it read, as diagnostics name it (`<stdlib/noises.h>` for
+    /// a stdlib header); `None` where it was not found or not read.
+    pub file: Option<String>,
+}
+
+/// The preprocessor's output: tokens for the parser, its diagnostics and
+/// what it did.
+pub struct Preprocessed {
+    pub tokens: Vec<PToken>,
+    pub diagnostics: Diagnostics,
+    pub directives: Directives,
 }
 
 struct Cond {
@@ -121,6 +236,9 @@ pub struct Preprocessor<'a> {
     arg_depth: u32,
     /// Set once the token limit is reported.
     too_many_tokens: bool,
+    directives: Directives,
+    /// The places already in `directives.expansions`.
+    expanded_at: std::collections::HashSet<Span>,
 }
 
 impl<'a> Preprocessor<'a> {
@@ -136,6 +254,8 @@ impl<'a> Preprocessor<'a> {
             expanded: 0,
             arg_depth: 0,
             too_many_tokens: false,
+            directives: Directives::default(),
+            expanded_at: Default::default(),
         }
     }
 
@@ -156,14 +276,34 @@ impl<'a> Preprocessor<'a> {
                 span: Span::new(file, s, e),
             })
             .collect();
-        self.macros.insert(name, Macro { params: None, body });
+        let def = self.record_macro(MacroDef {
+            text: format!("-D{name}={value}"),
+            span: Span::new(file, 0, value.len()),
+            name: name.clone(),
+        });
+        self.macros.insert(
+            name,
+            Macro {
+                params: None,
+                body,
+                def,
+            },
+        );
     }
 
-    /// Preprocesses one file already in the source map; returns the token
-    /// stream for the parser.
-    pub fn run(mut self, file: FileId, dir: Option<&Path>) -> (Vec<PToken>, Diagnostics) {
+    fn record_macro(&mut self, def: MacroDef) -> usize {
+        self.directives.macros.push(def);
+        self.directives.macros.len() - 1
+    }
+
+    /// Preprocesses one file already in the source map.
+    pub fn run(mut self, file: FileId, dir: Option<&Path>) -> Preprocessed {
         self.process_file(file, dir);
-        (self.out, self.diags)
+        Preprocessed {
+            tokens: self.out,
+            diagnostics: self.diags,
+            directives: self.directives,
+        }
     }
 
     fn error(&mut self, code: Code, span: Span, msg: impl Into<String>) -> &mut Diagnostic {
@@ -324,7 +464,7 @@ impl<'a> Preprocessor<'a> {
                 }
             }
             _ if !active => {}
-            "define" => self.define_directive(first, &line[1..]),
+            "define" => self.define_directive(first, &line[1..], text),
             "undef" => {
                 if let Some(n) = line.get(1).and_then(|t| t.tok.word()) {
                     self.macros.remove(&n);
@@ -332,7 +472,7 @@ impl<'a> Preprocessor<'a> {
                     self.error(Code::Directive, first.span, "`#undef` needs a macro name");
                 }
             }
-            "include" => self.include(first, &line[1..], dir, text),
+            "include" => self.include(first, &line[1..], span, dir, text),
             "pragma" | "line" | "ident" => {}
             "error" => {
                 let msg = line_text(text, &line[1..]);
@@ -355,7 +495,7 @@ impl<'a> Preprocessor<'a> {
         }
     }
 
-    fn define_directive(&mut self, define: &PToken, rest: &[PToken]) {
+    fn define_directive(&mut self, define: &PToken, rest: &[PToken], text: &str) {
         let Some(name_tok) = rest.first() else {
             self.error(Code::Directive, define.span, "`#define` needs a macro name");
             return;
@@ -411,10 +551,23 @@ impl<'a> Preprocessor<'a> {
             }
         }
         let body = rest[body_start..].to_vec();
-        self.macros.insert(name, Macro { params, body });
+        let def = self.record_macro(MacroDef {
+            text: format!("#define {}", line_text(text, rest)),
+            span: name_tok.span,
+            name: name.clone(),
+        });
+        self.macros.insert(name, Macro { params, body, def });
     }
 
-    fn include(&mut self, directive: &PToken, rest: &[PToken], dir: Option<&Path>, text: &str) {
+    /// `#include` (`line`: the whole directive).
+    fn include(
+        &mut self,
+        directive: &PToken,
+        rest: &[PToken],
+        line: Span,
+        dir: Option<&Path>,
+        text: &str,
+    ) {
         let (name, span) = match rest.first() {
             Some(PToken {
                 tok: Token::Str(s),
@@ -457,8 +610,15 @@ impl<'a> Preprocessor<'a> {
                 ));
             return;
         }
+        let site = self.directives.includes.len();
+        self.directives.includes.push(IncludeSite {
+            span: line,
+            name: name.clone(),
+            file: None,
+        });
         match self.resolver.resolve(&name, dir) {
             Ok((shown, body)) => {
+                self.directives.includes[site].file = Some(shown.clone());
                 let file = match self.sources.find(&shown) {
                     Some(f) => f,
                     None => self.sources.add(shown.clone(), body),
@@ -682,6 +842,12 @@ impl<'a> Preprocessor<'a> {
                         .collect()
                 }
             };
+            if self.expanded_at.insert(site) {
+                self.directives.expansions.push(Expansion {
+                    span: site,
+                    def: mac.def,
+                });
+            }
             // Every token an expansion produces counts, arguments included,
             // so a macro that doubles its argument stops at the limit.
             self.expanded += produced.len();

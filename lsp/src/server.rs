@@ -16,7 +16,7 @@
 // `Eq` read only the URI's text, which never changes: a sound map key.
 #![allow(clippy::mutable_key_type)]
 
-use crate::analysis::{self, Analysis, CompletionKind, SymbolKind};
+use crate::analysis::{self, Analysis, CompletionKind};
 use crate::config::{workspace_settings, ClientSettings};
 use crate::text::{offset, path_to_uri, range, uri_to_path, LineIndex};
 use crossbeam_channel::Sender;
@@ -28,8 +28,8 @@ use lsp_types::{
     ServerCapabilities, TextDocumentSyncCapability, TextDocumentSyncKind, Uri,
 };
 use salt_compiler::diag::{Diagnostic, Severity, Span};
-use salt_compiler::preprocess::{FsResolver, IncludeResolver};
-use salt_compiler::source::SourceError;
+use salt_compiler::model::{Decl, DeclKind};
+use salt_compiler::preprocess::SearchPath;
 use salt_compiler::CompileOptions;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -180,46 +180,6 @@ struct Server {
     phase: Phase,
 }
 
-/// Open documents before the file system, so an unsaved header is what a
-/// shader including it sees.
-struct OverlayResolver {
-    fs: FsResolver,
-    open: HashMap<PathBuf, Arc<str>>,
-    /// The document is a file (a document without one, `untitled:...`,
-    /// has no folder: its includes are found on the include path only,
-    /// not relative to the server's working directory).
-    in_folder: bool,
-}
-
-impl IncludeResolver for OverlayResolver {
-    fn resolve(
-        &self,
-        name: &str,
-        including_dir: Option<&Path>,
-    ) -> Result<(String, String), SourceError> {
-        let including_dir = including_dir.filter(|d| self.in_folder || !d.as_os_str().is_empty());
-        let dirs = including_dir
-            .map(Path::to_path_buf)
-            .into_iter()
-            .chain(self.fs.include_dirs.iter().cloned());
-        for d in dirs {
-            let p = d.join(name);
-            if let Some(text) = self.open.get(&p) {
-                return Ok((p.display().to_string(), text.to_string()));
-            }
-            if p.symlink_metadata().is_ok() {
-                break;
-            }
-        }
-        self.fs.resolve(name, including_dir)
-    }
-
-    fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
-        let including_dir = including_dir.filter(|d| self.in_folder || !d.as_os_str().is_empty());
-        self.fs.searched(including_dir)
-    }
-}
-
 /// The name a document is compiled under: its path, or for a document
 /// with no file (`untitled:...`) its URI, which names no folder.
 fn compile_path(uri: &Uri) -> String {
@@ -301,12 +261,14 @@ impl Server {
             cancel: Some(cancel),
         };
         let (text, version, generation) = (doc.text.clone(), doc.version, doc.generation);
-        let resolver = OverlayResolver {
-            fs: FsResolver {
-                include_dirs: opts.include_dirs.clone(),
-            },
-            open,
-            in_folder: uri_to_path(uri).is_some(),
+        // Open documents stand in for their files, so an unsaved header is
+        // what a shader including it sees. A document without a file
+        // (`untitled:...`) has no folder: its includes come from the
+        // include path only, not the server's working directory.
+        let resolver = SearchPath {
+            overlays: open,
+            working_dir: uri_to_path(uri).is_some(),
+            ..SearchPath::files(opts.include_dirs.clone())
         };
         let done = self.finished_tx.clone();
         let uri = uri.clone();
@@ -676,7 +638,7 @@ impl Server {
         let Some(index) = &doc.index else {
             return serde_json::Value::Null;
         };
-        match index.hover(word, off as u32) {
+        match analysis::hover(index, word, off as u32) {
             Some(markdown) => json(Hover {
                 contents: HoverContents::Markup(MarkupContent {
                     kind: MarkupKind::Markdown,
@@ -688,35 +650,28 @@ impl Server {
         }
     }
 
-    fn definition(&self, uri: &Uri, doc: &Document, off: usize) -> serde_json::Value {
-        let path = uri_to_path(uri);
-        let dir = path.as_deref().and_then(|p| Path::new(p).parent());
-        let resolver = FsResolver {
-            include_dirs: self
-                .compile_options(path.as_deref().unwrap_or(""))
-                .0
-                .include_dirs,
+    fn definition(&self, _uri: &Uri, doc: &Document, off: usize) -> serde_json::Value {
+        let Some(index) = &doc.index else {
+            return serde_json::Value::Null;
         };
-        if let Some(target) = analysis::include_target(&doc.text, off, dir, &resolver) {
+        let word = analysis::word_at(&doc.text, off).map(|(_, w)| w);
+        let Some((file, span)) = analysis::definition(index, word, off as u32) else {
+            return serde_json::Value::Null;
+        };
+        if index.model.include_at(index.file, off as u32).is_some() {
             // A file URI names an absolute path; a header found relative to
             // the server's folder (a relative -I) is made absolute.
-            let target = Path::new(&target)
+            let target = Path::new(&file)
                 .canonicalize()
                 .map(|p| p.display().to_string())
-                .unwrap_or(target);
+                .unwrap_or(file);
             return match path_to_uri(&target) {
                 Some(u) => json(Location::new(u, Range::default())),
                 None => serde_json::Value::Null,
             };
         }
-        let (Some((_, word)), Some(index)) = (analysis::word_at(&doc.text, off), &doc.index) else {
-            return serde_json::Value::Null;
-        };
-        match index.definition(word, off as u32) {
-            Some((file, span)) => match location(index, &file, span) {
-                Some(l) => json(l),
-                None => serde_json::Value::Null,
-            },
+        match location(index, &file, span) {
+            Some(l) => json(l),
             None => serde_json::Value::Null,
         }
     }
@@ -738,8 +693,7 @@ impl Server {
                 let Some(index) = &doc.index else {
                     return json(Vec::<CompletionItem>::new());
                 };
-                index
-                    .completions(off as u32)
+                analysis::completions(index, off as u32)
                     .into_iter()
                     .map(|c| CompletionItem {
                         label: c.label,
@@ -769,18 +723,17 @@ impl Server {
             return serde_json::Value::Null;
         };
         let text = index.sources.text(index.file);
-        let symbol = |s: &analysis::Symbol, children: Option<Vec<DocumentSymbol>>| {
+        let symbol = |s: &Decl, children: Option<Vec<DocumentSymbol>>| {
             let r = range(text, s.span.start as usize, s.span.end as usize);
             #[allow(deprecated)] // `deprecated` is a required field of the type.
             DocumentSymbol {
                 name: s.name.clone(),
                 detail: Some(s.detail.clone()),
                 kind: match s.kind {
-                    SymbolKind::Shader(_) => lsp_types::SymbolKind::CLASS,
-                    SymbolKind::Function => lsp_types::SymbolKind::FUNCTION,
-                    SymbolKind::Param => lsp_types::SymbolKind::FIELD,
-                    SymbolKind::Local => lsp_types::SymbolKind::VARIABLE,
-                    SymbolKind::Macro => lsp_types::SymbolKind::CONSTANT,
+                    DeclKind::Shader(_) => lsp_types::SymbolKind::CLASS,
+                    DeclKind::Function => lsp_types::SymbolKind::FUNCTION,
+                    DeclKind::Param => lsp_types::SymbolKind::FIELD,
+                    DeclKind::Local => lsp_types::SymbolKind::VARIABLE,
                 },
                 tags: None,
                 deprecated: None,
@@ -789,8 +742,7 @@ impl Server {
                 children,
             }
         };
-        let out: Vec<DocumentSymbol> = index
-            .outline()
+        let out: Vec<DocumentSymbol> = analysis::outline(index)
             .into_iter()
             .map(|(item, params)| {
                 let children = params.into_iter().map(|p| symbol(p, None)).collect();

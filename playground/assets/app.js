@@ -4,18 +4,25 @@
 // debugger. The server compiles; this page only binds and draws.
 "use strict";
 
-CodeMirror.defineMIME("text/x-rsl", {
-  name: "clike",
-  keywords: words("if else while for break continue return illuminance illuminate solar gather surface displacement light volume imager output uniform varying extern"),
-  types: words("float point vector normal color matrix string void"),
-  blockKeywords: words("if else while for illuminance illuminate solar gather"),
-  atoms: words("PI"),
-  hooks: { "#": (stream) => { stream.skipToEnd(); return "meta"; } },
-});
+// The words to highlight come from the compiler (`/api/language`), so
+// the page never holds a copy of the lexer's keywords or the built-ins.
+async function defineLanguage() {
+  const lang = await (await fetch("/api/language")).json();
+  CodeMirror.defineMIME("text/x-rsl", {
+    name: "clike",
+    keywords: words(lang.keywords),
+    types: words(lang.types),
+    builtin: words(lang.builtins),
+    atoms: words(lang.globals.concat(["PI"])),
+    blockKeywords: words(lang.blocks),
+    hooks: { "#": (stream) => { stream.skipToEnd(); return "meta"; } },
+  });
+  editor.setOption("mode", "text/x-rsl");
+}
 
-function words(s) {
+function words(list) {
   const o = {};
-  for (const w of s.split(" ")) o[w] = true;
+  for (const w of list) o[w] = true;
   return o;
 }
 
@@ -320,6 +327,7 @@ canvas.addEventListener("click", async (e) => {
 });
 
 async function start() {
+  await defineLanguage();
   const examples = await (await fetch("/api/examples")).json();
   const select = document.getElementById("examples");
   for (const ex of examples) {

@@ -6,6 +6,7 @@
 //! | request | answer |
 //! |---|---|
 //! | `GET /api/examples` | the gallery's surface shaders |
+//! | `GET /api/language` | the words the editor highlights, from the compiler |
 //! | `POST /api/compile` | diagnostics (line/column) and parameter sliders |
 //! | `POST /api/frame` | WGSL and packed inputs: the page shades on WebGPU |
 //! | `POST /api/render` | a PNG shaded by the interpreter (no WebGPU) |
@@ -179,6 +180,15 @@ pub fn app(limits: Limits) -> axum::Router {
                     .map(|(n, s)| serde_json::json!({"name": n, "source": s}))
                     .collect();
                 to_response(Reply::json(200, Value::Array(list)))
+            }),
+        )
+        .route(
+            "/api/language",
+            get(|headers: HeaderMap| async move {
+                to_response(match refused(&headers, false) {
+                    Some(r) => r,
+                    None => Reply::json(200, service::language()),
+                })
             }),
         )
         .route(

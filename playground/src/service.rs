@@ -9,12 +9,10 @@
 //! lookups read no file: the playground's shaders see black textures,
 //! with a warning.
 
-use salt_compiler::ast::{ExprKind, Item, UnOp};
 use salt_compiler::diag::{Diagnostic, Severity, SourceMap};
 use salt_compiler::ir::opt::OptLevel;
 use salt_compiler::lower::{ParamValue, SceneQueries};
-use salt_compiler::preprocess::IncludeResolver;
-use salt_compiler::source::SourceError;
+use salt_compiler::preprocess::SearchPath;
 use salt_compiler::{Compilation, CompileOptions};
 use salt_runtime::backend::LOOP_BUDGET;
 use salt_runtime::kernel::{RunError, RunOptions};
@@ -22,7 +20,6 @@ use salt_runtime::render;
 use salt_runtime::scene::{Primitive, Scene};
 use salt_runtime::texture::TextureCache;
 use serde_json::{json, Value};
-use std::path::Path;
 
 /// The largest image side the service renders.
 pub const MAX_SIDE: usize = 512;
@@ -135,22 +132,8 @@ impl Job {
         opts.lower.params = self.params.clone();
         opts.lower.queries = SceneQueries::default_scene(self.width, self.height);
         opts.lower.stop.deadline = self.deadline;
-        salt_compiler::compile_with(SOURCE_NAME, &self.source, &opts, &StdlibOnly)
-    }
-}
-
-/// `#include` finds the stdlib headers and nothing else.
-struct StdlibOnly;
-
-impl IncludeResolver for StdlibOnly {
-    fn resolve(&self, name: &str, _: Option<&Path>) -> Result<(String, String), SourceError> {
-        salt_compiler::stdlib::lookup(name)
-            .map(|t| (format!("<stdlib/{name}>"), t.to_string()))
-            .ok_or_else(|| SourceError::NotFound(name.into()))
-    }
-
-    fn searched(&self, _: Option<&Path>) -> Vec<String> {
-        vec!["<stdlib> (the playground includes only Salt's own headers)".into()]
+        let stdlib = SearchPath::stdlib_only();
+        salt_compiler::compile_with(SOURCE_NAME, &self.source, &opts, &stdlib)
     }
 }
 
@@ -191,39 +174,86 @@ fn diagnostic_json(d: &Diagnostic, sources: &SourceMap) -> Value {
     })
 }
 
-/// The float parameters with a literal default, as sliders: name, default
-/// and a range that holds it.
+/// The compiled shader's float parameters with a constant default, as
+/// sliders: name, default and a range that holds it.
 fn sliders(c: &Compilation) -> Vec<Value> {
-    let Some(program) = &c.ast else {
-        return Vec::new();
-    };
-    let Some(shader) = program.items.iter().rev().find_map(|i| match i {
-        Item::Shader(s) => Some(s),
-        Item::Function(_) => None,
-    }) else {
+    let Some(shader) = &c.shader else {
         return Vec::new();
     };
     shader
         .params
         .iter()
-        .filter(|p| !p.output && p.ty == salt_compiler::ast::BaseType::Float && p.array.is_none())
+        .filter(|p| !p.output && p.ty == "float" && p.array.is_none())
         .filter_map(|p| {
-            let value = match &p.default.as_ref()?.kind {
-                ExprKind::Number(n) => *n,
-                ExprKind::Unary {
-                    op: UnOp::Neg,
-                    operand,
-                } => match operand.kind {
-                    ExprKind::Number(n) => -n,
-                    _ => return None,
-                },
+            let value = match p.default.as_deref()? {
+                [v] if v.is_finite() => *v,
                 _ => return None,
             };
             let max = if value > 0.0 { value * 4.0 } else { 1.0 };
             let min = if value < 0.0 { value * 4.0 } else { 0.0 };
-            Some(json!({ "name": p.name.name, "value": value, "min": min, "max": max }))
+            Some(json!({ "name": p.name, "value": value, "min": min, "max": max }))
         })
         .collect()
+}
+
+/// The keywords that head a statement with a body (the editor indents
+/// after them).
+const BLOCK_WORDS: &[&str] = &[
+    "if",
+    "else",
+    "while",
+    "for",
+    "illuminance",
+    "illuminate",
+    "solar",
+    "gather",
+];
+
+/// The words the page highlights, from the compiler: the lexer's
+/// keywords and type names, the built-in functions and the shader
+/// globals.
+pub fn language() -> Value {
+    use salt_compiler::lexer::{KEYWORDS, STATEMENT_WORDS, TYPE_WORDS};
+    let keywords: Vec<&str> = KEYWORDS.iter().chain(STATEMENT_WORDS).copied().collect();
+    let mut globals: Vec<&str> = [
+        salt_compiler::ast::ShaderKind::Surface,
+        salt_compiler::ast::ShaderKind::Displacement,
+        salt_compiler::ast::ShaderKind::Light,
+        salt_compiler::ast::ShaderKind::Volume,
+        salt_compiler::ast::ShaderKind::Imager,
+    ]
+    .into_iter()
+    .flat_map(salt_compiler::lower::globals::names)
+    .collect();
+    globals.sort_unstable();
+    globals.dedup();
+    // The built-ins of the registry, and the functions the stdlib's
+    // prelude writes in RSL (`diffuse`, `specular`, ...), as the compiler
+    // declares them for an empty file.
+    let empty = salt_compiler::model::analyze(
+        SOURCE_NAME,
+        "",
+        &CompileOptions::default(),
+        &SearchPath::stdlib_only(),
+    );
+    let mut builtins: Vec<&str> = salt_compiler::lower::builtin_names().collect();
+    builtins.extend(
+        empty
+            .model
+            .decls
+            .iter()
+            .filter(|d| d.kind == salt_compiler::model::DeclKind::Function && d.scope.is_none())
+            .map(|d| d.name.as_str()),
+    );
+    builtins.sort_unstable();
+    builtins.dedup();
+    json!({
+        "keywords": keywords,
+        "types": TYPE_WORDS,
+        "builtins": builtins,
+        "globals": globals,
+        "blocks": BLOCK_WORDS,
+    })
 }
 
 /// Compiled and checked to be a surface shader, or the reply to send.
@@ -492,6 +522,45 @@ mod tests {
             .collect();
         assert_eq!(names, ["Kd", "off"]);
         assert_eq!(v["sliders"][1]["min"], -4.0);
+    }
+
+    #[test]
+    fn sliders_belong_to_the_shader_compiled_of_two() {
+        let source = "surface first(float Ka = 0.3; float turns = 2 * PI; float low = -(1 + 1)) { Ci = Ka; }\nsurface second(float Kb = 0.7) { Ci = Kb; }\n";
+        let j = job(source);
+        assert_eq!(j.compile().shader.unwrap().name, "first");
+        let v: Value = serde_json::from_slice(&compile(&j).body).unwrap();
+        let sliders = v["sliders"].as_array().unwrap();
+        let names: Vec<&str> = sliders
+            .iter()
+            .map(|s| s["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["Ka", "turns", "low"], "{v}");
+        let turns = sliders[1]["value"].as_f64().unwrap();
+        assert!((turns - std::f64::consts::TAU).abs() < 1e-12, "{turns}");
+        assert_eq!(sliders[2]["value"], -2.0);
+        // A slider moved shades the shader shown.
+        let mut moved = job(source);
+        moved.params = vec![("Ka".into(), ParamValue::Float(1.0))];
+        assert_eq!(render_png(&moved).status, 200);
+    }
+
+    #[test]
+    fn the_page_gets_its_words_from_the_compiler() {
+        let v = language();
+        let has = |key: &str, w: &str| v[key].as_array().unwrap().iter().any(|x| x == w);
+        assert!(has("keywords", "illuminance") && has("keywords", "gather"));
+        assert!(has("types", "normal") && !has("keywords", "normal"));
+        assert!(has("builtins", "smoothstep") && has("builtins", "noise"));
+        assert!(has("builtins", "diffuse"), "the prelude's functions too");
+        assert!(has("globals", "Ci") && has("globals", "L"));
+        for w in v["blocks"].as_array().unwrap() {
+            assert!(has("keywords", w.as_str().unwrap()), "{w}");
+        }
+        let page = include_str!("../assets/app.js");
+        for w in ["illuminance", "displacement", "smoothstep", "matrix"] {
+            assert!(!page.contains(w), "app.js spells out `{w}`");
+        }
     }
 
     #[test]

@@ -117,6 +117,27 @@ fn check(run: &Value, reference: &image::RgbaImage) {
         .as_str()
         .unwrap()
         .starts_with(&format!("{}:{}: error", run["errorLine"], run["errorCol"])));
+    // The editor highlights with the compiler's words (`/api/language`).
+    let styled = |style: &str, word: &str| {
+        run["highlighted"][style]
+            .as_array()
+            .is_some_and(|v| v.iter().any(|w| w == word))
+    };
+    for (style, word) in [
+        ("keyword", "surface"),
+        ("type", "normal"),
+        ("type", "float"),
+        ("builtin", "faceforward"),
+        ("builtin", "noise"),
+        ("builtin", "diffuse"),
+        ("atom", "Cs"),
+    ] {
+        assert!(
+            styled(style, word),
+            "{word} is not a {style}: {}",
+            run["highlighted"]
+        );
+    }
     let pic = &run["picture"];
     assert_eq!(
         (pic["width"].as_u64(), pic["height"].as_u64()),

@@ -8,6 +8,7 @@ use crate::ast::{self};
 use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, MathFn, Stmt, Ty, UnaryOp};
+use crate::model::Meaning;
 
 impl<'a> Lowerer<'a> {
     pub(super) fn call(
@@ -51,6 +52,7 @@ impl<'a> Lowerer<'a> {
             }
             return None;
         }
+        self.note_use(name.span, Meaning::Builtin(name.name.clone()));
         if let Op::Special(sp) = entries[0].1 {
             return self.special(sp, name, args, want, span);
         }
@@ -140,6 +142,8 @@ impl<'a> Lowerer<'a> {
                 best = Some((cost, fi));
             }
         }
+        let chosen = best.map_or(list[0], |(_, fi)| fi);
+        self.note_use(name.span, Meaning::Declared(self.funcs[chosen].name.span));
         let Some((_, fi)) = best else {
             let got: Vec<String> = vals.iter().map(|v| v.ty.to_string()).collect();
             let f = self.funcs[list[0]];

@@ -9,6 +9,7 @@ use crate::ast::{self, BinOp, ExprKind, UnOp};
 use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{Expr, Handle, Local, Ty, UnaryOp};
+use crate::model::Meaning;
 
 impl<'a> Lowerer<'a> {
     /// The value `h` as RSL type `ty`. The IR type the builder inferred
@@ -191,11 +192,13 @@ impl<'a> Lowerer<'a> {
     pub(super) fn ident(&mut self, name: &str, span: Span) -> Option<Val> {
         match self.lookup(name).cloned() {
             Some(Sym::Var {
+                decl,
                 local,
                 ty,
                 str_value,
                 ..
             }) => {
+                self.note_use(span, Meaning::Declared(decl));
                 if ty.array.is_some() {
                     let dummy = self.push_expr(Expr::Float(0.0), span);
                     return Some(Val {
@@ -232,11 +235,14 @@ impl<'a> Lowerer<'a> {
                 }
                 if let Some(lv) = self.light_vars.last() {
                     let (l, cl) = (lv.l, lv.cl);
-                    if name == "L" {
-                        return Some(self.op(Expr::Load(l), SlTy::VECTOR, span));
-                    }
-                    if name == "Cl" {
-                        return Some(self.op(Expr::Load(cl), SlTy::COLOR, span));
+                    let light_var = match name {
+                        "L" => Some((l, SlTy::VECTOR)),
+                        "Cl" => Some((cl, SlTy::COLOR)),
+                        _ => None,
+                    };
+                    if let Some((local, ty)) = light_var {
+                        self.note_use(span, Meaning::Global(name.to_string()));
+                        return Some(self.op(Expr::Load(local), ty, span));
                     }
                 }
                 if let Some((gty, _)) = super::globals::lookup(self.kind, name)
@@ -253,6 +259,7 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
                 if let Some((local, ty, _)) = self.global(name, span) {
+                    self.note_use(span, Meaning::Global(name.to_string()));
                     return Some(self.op(Expr::Load(local), ty, span));
                 }
                 self.unknown_name(name, span);
@@ -380,11 +387,13 @@ impl<'a> Lowerer<'a> {
         match &target.kind {
             ExprKind::Ident(name) => match self.lookup(name).cloned() {
                 Some(Sym::Var {
+                    decl,
                     local,
                     ty,
                     writable,
                     ..
                 }) => {
+                    self.note_use(target.span, Meaning::Declared(decl));
                     if !writable {
                         self.read_only(name, target.span);
                         return None;
@@ -417,7 +426,10 @@ impl<'a> Lowerer<'a> {
                         return None;
                     }
                     match self.global(name, target.span) {
-                        Some((l, ty, true)) => Some((l, ty, None)),
+                        Some((l, ty, true)) => {
+                            self.note_use(target.span, Meaning::Global(name.clone()));
+                            Some((l, ty, None))
+                        }
                         Some((_, _, false)) => {
                             self.read_only(name, target.span);
                             None

@@ -26,6 +26,7 @@ use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, Span};
 use crate::ir::opt::{OptLevel, Report};
 use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Local, Stmt, Ty};
+use crate::model::{Meaning, Use};
 use std::collections::HashMap;
 use types::SlTy;
 
@@ -283,9 +284,20 @@ pub fn default_lights() -> Vec<LightSpec> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamInfo {
     pub name: String,
+    /// Its type as RSL writes it (`float`, `color`), without array size.
     pub ty: String,
+    /// The element count of an array parameter.
+    pub array: Option<u32>,
     pub output: bool,
+    /// Whether the scene or the caller gave it a value.
     pub bound: bool,
+    /// The default's value where it is a constant the lowerer could fold
+    /// (`0.5`, `-1`, `color(1, 0, 0)`, `2 * PI`): one number per
+    /// component. `None` for arrays and for a bound parameter (whose
+    /// default is not evaluated).
+    pub default: Option<Vec<f64>>,
+    /// The parameter's name in the source.
+    pub span: Span,
 }
 
 /// The result of lowering one shader.
@@ -304,6 +316,9 @@ pub struct Lowered {
 #[derive(Clone, Debug)]
 enum Sym {
     Var {
+        /// Where the source declares it (a parameter, a local, an
+        /// `extern`): what a use of it means to a tool.
+        decl: Span,
         local: Handle<Local>,
         ty: SlTy,
         writable: bool,
@@ -394,6 +409,9 @@ struct Lowerer<'a> {
     param_role: String,
     /// The parameter inputs made so far, with their values.
     param_inputs: Vec<(String, Vec<f64>)>,
+    /// What each name written in the source was resolved to (once per
+    /// place, though inlining lowers a function's body once per call).
+    uses: HashMap<Span, Meaning>,
     /// The `--noise auto` bench table, parsed at its first use.
     auto_table: std::cell::OnceCell<Result<Vec<crate::noise::auto::Measured>, String>>,
 }
@@ -410,13 +428,23 @@ fn function_scope(funcs: &[&FuncDef]) -> HashMap<String, Sym> {
         .collect()
 }
 
+/// What lowering a program gives: the shader (`None` where there is none
+/// or the compilation was stopped), every diagnostic, and what each name
+/// the lowerer met was resolved to.
+pub struct Lowering {
+    pub shader: Option<Lowered>,
+    pub diagnostics: Diagnostics,
+    /// Sorted by place.
+    pub uses: Vec<Use>,
+}
+
 /// Lowers the shader of `program` (the first shader definition, or the one
 /// named `shader`).
 pub fn lower_program(
     program: &ast::Program,
     opts: &LowerOptions,
     shader: Option<&str>,
-) -> (Option<Lowered>, Diagnostics) {
+) -> Lowering {
     let mut diags = Diagnostics::default();
     let shaders: Vec<&ast::ShaderDef> = program
         .items
@@ -435,7 +463,7 @@ pub fn lower_program(
     );
     let Some(sh) = chosen else {
         lw.check_uncalled_functions();
-        diags.extend(lw.diags);
+        diags.extend(std::mem::take(&mut lw.diags));
         let span = Span::default();
         let msg = match shader {
             Some(n) => format!("no shader named `{n}` in this file"),
@@ -444,7 +472,11 @@ pub fn lower_program(
         diags.push(Diagnostic::error(Code::NoShader, span, msg).with_note(
             "help: a shader starts with `surface`, `displacement`, `light`, `volume` or `imager`, then its name",
         ));
-        return (None, diags);
+        return Lowering {
+            shader: None,
+            diagnostics: diags,
+            uses: lw.take_uses(),
+        };
     };
     for extra in shaders.iter().skip(1) {
         if shader.is_none() {
@@ -465,11 +497,12 @@ pub fn lower_program(
     lw.check_uncalled_functions();
     lw.report_stop(sh.name.span);
     let mut kernel = lw.finish();
-    diags.extend(lw.diags);
+    diags.extend(std::mem::take(&mut lw.diags));
+    let uses = lw.take_uses();
     kernel.set_name(sh.name.name.clone());
     let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts);
-    (
-        kernel.map(|(kernel, optimization)| Lowered {
+    Lowering {
+        shader: kernel.map(|(kernel, optimization)| Lowered {
             kind: sh.kind,
             name: sh.name.name.clone(),
             kernel,
@@ -477,8 +510,9 @@ pub fn lower_program(
             optimization,
             param_inputs: Vec::new(),
         }),
-        diags,
-    )
+        diagnostics: diags,
+        uses,
+    }
 }
 
 /// Differentiates and optimizes a lowered kernel, validating it before
@@ -568,6 +602,7 @@ impl<'a> Lowerer<'a> {
             bind_span: None,
             param_role: String::new(),
             param_inputs: Vec::new(),
+            uses: HashMap::new(),
             auto_table: std::cell::OnceCell::new(),
         }
     }
@@ -666,6 +701,22 @@ impl<'a> Lowerer<'a> {
         self.scopes.iter().rev().find_map(|s| s.get(name))
     }
 
+    /// Records what the name written at `span` means (the first
+    /// resolution of a place stands: every inlined copy resolves it alike).
+    fn note_use(&mut self, span: Span, meaning: Meaning) {
+        self.uses.entry(span).or_insert(meaning);
+    }
+
+    /// The uses recorded, by place.
+    fn take_uses(&mut self) -> Vec<Use> {
+        let mut uses: Vec<Use> = std::mem::take(&mut self.uses)
+            .into_iter()
+            .map(|(span, meaning)| Use { span, meaning })
+            .collect();
+        uses.sort_by_key(|u| u.span);
+        uses
+    }
+
     fn declare(&mut self, name: &str, sym: Sym) {
         self.scopes
             .last_mut()
@@ -751,13 +802,17 @@ impl<'a> Lowerer<'a> {
                 .iter()
                 .find(|(n, _)| *n == p.name.name)
                 .map(|(_, v)| v.clone());
+            let is_bound = bound.is_some();
+            let (array, default) = self.shader_param(p, bound);
             infos.push(ParamInfo {
                 name: p.name.name.clone(),
                 ty: SlTy::from_ast(p.ty).to_string(),
+                array,
                 output: p.output,
-                bound: bound.is_some(),
+                bound: is_bound,
+                default,
+                span: p.name.span,
             });
-            self.shader_param(p, bound);
         }
         for (name, _) in bound_values {
             if !sh.params.iter().any(|p| p.name.name == *name) {
@@ -777,7 +832,13 @@ impl<'a> Lowerer<'a> {
         infos
     }
 
-    fn shader_param(&mut self, p: &'a ast::Param, bound: Option<ParamValue>) {
+    /// Declares one parameter; returns its array length and its folded
+    /// default (when it is not bound).
+    fn shader_param(
+        &mut self,
+        p: &'a ast::Param,
+        bound: Option<ParamValue>,
+    ) -> (Option<u32>, Option<Vec<f64>>) {
         let base = SlTy::from_ast(p.ty);
         let len = match &p.array {
             Some(Some(e)) => self.const_len(e),
@@ -796,11 +857,12 @@ impl<'a> Lowerer<'a> {
                 p.name.span,
                 "array parameter needs a constant size or an initializer",
             );
-            return;
+            return (None, None);
         }
         let ty = SlTy { array: len, ..base };
         let local = self.new_local(&p.name.name, ty.ir(), len, p.name.span);
         let mut str_value = None;
+        let mut default = None;
         match (bound, &p.default) {
             (Some(v), _) => {
                 let at = self.bind_span.unwrap_or(p.name.span);
@@ -809,9 +871,9 @@ impl<'a> Lowerer<'a> {
                 }
             }
             (None, Some(d)) => {
-                if let Some(s) = self.init_local(local, ty, d) {
-                    str_value = Some(s);
-                }
+                let value = self.init_local(local, ty, d);
+                str_value = self.string_value(ty, value);
+                default = value.and_then(|h| self.folded(h));
             }
             (None, None) => {
                 if base.base == types::Base::String {
@@ -826,12 +888,14 @@ impl<'a> Lowerer<'a> {
         self.declare(
             &p.name.name,
             Sym::Var {
+                decl: p.name.span,
                 local,
                 ty,
                 writable: true,
                 str_value,
             },
         );
+        (len, default)
     }
 
     fn bind_param_value(
@@ -991,14 +1055,9 @@ impl<'a> Lowerer<'a> {
         self.push_expr(Expr::Compose(vec![z; 16]), span)
     }
 
-    /// Evaluates an initializer into a local. Returns the constant value
-    /// of a string initializer.
-    fn init_local(
-        &mut self,
-        local: Handle<Local>,
-        ty: SlTy,
-        init: &'a ast::Expr,
-    ) -> Option<String> {
+    /// Evaluates an initializer into a local. Returns the value stored in
+    /// a local that is not an array.
+    fn init_local(&mut self, local: Handle<Local>, ty: SlTy, init: &'a ast::Expr) -> Option<H> {
         if let (Some(n), ast::ExprKind::ArrayLit(items)) = (ty.array, &init.kind) {
             // A resizable array's initializer sets its length.
             if items.len() as u32 != n && !self.lengths.contains_key(&local) {
@@ -1033,10 +1092,56 @@ impl<'a> Lowerer<'a> {
         }
         let v = self.expr_as(init, ty)?;
         self.store(local, v.h);
-        if ty.base == types::Base::String {
-            return self.str_const(v.h);
-        }
-        None
+        Some(v.h)
+    }
+
+    /// The constant string a value of type `ty` is, if it is one.
+    fn string_value(&self, ty: SlTy, value: Option<H>) -> Option<String> {
+        value
+            .filter(|_| ty.base == types::Base::String && ty.array.is_none())
+            .and_then(|h| self.str_const(h))
+    }
+
+    /// The components of a value built from constants only, folded as the
+    /// optimizer would (what a tool shows as a parameter's default).
+    fn folded(&self, h: H) -> Option<Vec<f64>> {
+        use crate::ir::scalar::{real_binary, real_math};
+        use crate::ir::UnaryOp;
+        let scalar = |h: H| match self.folded(h)?.as_slice() {
+            [x] => Some(*x),
+            _ => None,
+        };
+        Some(match self.b.expr(h) {
+            Expr::Float(x) => vec![*x],
+            Expr::Int(i) => vec![f64::from(*i)],
+            Expr::Compose(parts) => parts.iter().map(|&p| scalar(p)).collect::<Option<_>>()?,
+            Expr::Splat(x, Ty::Vec3) => vec![scalar(*x)?; 3],
+            Expr::Splat(x, Ty::Mat4) => {
+                let x = scalar(*x)?;
+                (0..16).map(|i| if i % 5 == 0 { x } else { 0.0 }).collect()
+            }
+            Expr::Unary(UnaryOp::Neg, x) => self.folded(*x)?.iter().map(|v| -v).collect(),
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (self.folded(*a)?, self.folded(*b)?);
+                let n = a.len().max(b.len());
+                let at = |v: &[f64], i: usize| if v.len() == 1 { v[0] } else { v[i] };
+                if a.len() != b.len() && a.len().min(b.len()) != 1 {
+                    return None;
+                }
+                (0..n)
+                    .map(|i| real_binary(*op, at(&a, i), at(&b, i)))
+                    .collect::<Option<_>>()?
+            }
+            Expr::Math(f, args) if f.arity() == args.len() && args.len() <= 3 => {
+                let mut xs = [0.0; 3];
+                for (x, &a) in xs.iter_mut().zip(args) {
+                    *x = scalar(a)?;
+                }
+                vec![real_math(*f, xs)?]
+            }
+            Expr::Convert(x, Ty::Float) => vec![scalar(*x)?],
+            _ => return None,
+        })
     }
 
     fn const_len(&mut self, e: &ast::Expr) -> Option<u32> {

@@ -139,7 +139,7 @@ fn emits_light(body: &[S]) -> bool {
                 arms, otherwise, ..
             } => arms.iter().any(|(_, s)| any(s)) || otherwise.as_deref().is_some_and(any),
             S::While { body, .. } | S::For { body, .. } => any(body),
-            S::Block(v) => v.iter().any(any),
+            S::Block { body: v, .. } => v.iter().any(any),
             _ => false,
         }
     }

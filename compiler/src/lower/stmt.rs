@@ -7,6 +7,7 @@ use crate::ast::{self, LightLoopKind, ShaderKind, Stmt as S};
 use crate::diag::Code;
 use crate::diag::Span;
 use crate::ir::{BinaryOp, Expr, Handle, Local, MathFn, Stmt, Ty};
+use crate::model::Meaning;
 use std::collections::HashMap;
 
 /// Whether a body needs a run-once wrapper: it has a `return` other than
@@ -19,7 +20,7 @@ pub fn has_return(body: &[S]) -> bool {
                 arms, otherwise, ..
             } => arms.iter().any(|(_, s)| any(s)) || otherwise.as_deref().is_some_and(any),
             S::While { body, .. } | S::For { body, .. } | S::LightLoop { body, .. } => any(body),
-            S::Block(v) => v.iter().any(any),
+            S::Block { body: v, .. } => v.iter().any(any),
             _ => false,
         }
     }
@@ -154,7 +155,7 @@ impl<'a> Lowerer<'a> {
             S::Expr(e) => {
                 self.expr(e, None);
             }
-            S::Block(v) => {
+            S::Block { body: v, .. } => {
                 self.scopes.push(HashMap::new());
                 for s in v {
                     self.stmt(s);
@@ -326,7 +327,10 @@ impl<'a> Lowerer<'a> {
             self.lengths.insert(local, length);
         }
         let str_value = match &v.init {
-            Some(init) => self.init_local(local, ty, init),
+            Some(init) => {
+                let value = self.init_local(local, ty, init);
+                self.string_value(ty, value)
+            }
             // Every backend starts locals at zero, so a resizable array's
             // elements past its length read 0.
             None if self.lengths.contains_key(&local) => None,
@@ -342,6 +346,7 @@ impl<'a> Lowerer<'a> {
         self.declare(
             &v.name.name,
             Sym::Var {
+                decl: v.name.span,
                 local,
                 ty,
                 writable: true,
@@ -358,14 +363,33 @@ impl<'a> Lowerer<'a> {
             .and_then(|sc| sc.iter().rev().find_map(|s| s.get(&name.name)).cloned())
             .filter(|s| matches!(s, Sym::Var { .. }));
         let sym = match found {
-            Some(s) => s,
-            None => match self.global(&name.name, name.span) {
-                Some((local, gty, writable)) => Sym::Var {
+            Some(Sym::Var {
+                decl,
+                local,
+                ty,
+                writable,
+                str_value,
+            }) => {
+                self.note_use(name.span, Meaning::Declared(decl));
+                Sym::Var {
+                    decl: name.span,
                     local,
-                    ty: gty,
+                    ty,
                     writable,
-                    str_value: None,
-                },
+                    str_value,
+                }
+            }
+            Some(Sym::Funcs(_)) | None => match self.global(&name.name, name.span) {
+                Some((local, gty, writable)) => {
+                    self.note_use(name.span, Meaning::Global(name.name.clone()));
+                    Sym::Var {
+                        decl: name.span,
+                        local,
+                        ty: gty,
+                        writable,
+                        str_value: None,
+                    }
+                }
                 None => {
                     let d = self.error(
                         Code::ExternNeeded,
@@ -553,6 +577,7 @@ impl<'a> Lowerer<'a> {
             params.insert(
                 p.name.name.clone(),
                 Sym::Var {
+                    decl: p.name.span,
                     local: *local,
                     ty: *ty,
                     writable: true,

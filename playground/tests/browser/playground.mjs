@@ -29,6 +29,11 @@ try {
   await page.evaluate((src) => document.querySelector(".CodeMirror").CodeMirror.setValue(src), shader);
   result.step = 2;
   await page.waitForFunction(() => window.saltState.drawn >= 2, null, { timeout: 60000 });
+  // What the editor highlights, with the words the server gave it.
+  result.highlighted = await page.evaluate(() => {
+    const texts = (style) => Array.from(document.querySelectorAll(".CodeMirror .cm-" + style)).map((e) => e.textContent);
+    return { keyword: texts("keyword"), type: texts("type"), builtin: texts("builtin"), atom: texts("atom") };
+  });
   const lines = shader.split("\n");
   const line = lines.findIndex((l) => l.includes("Ci ="));
   const ch = lines[line].lastIndexOf(";");

@@ -30,7 +30,7 @@ use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Diagnostics, SourceMap, Span};
 use salt_compiler::ir::Kernel;
 use salt_compiler::lower::{lower_network, Instance, Network};
-use salt_compiler::preprocess::FsResolver;
+use salt_compiler::preprocess::SearchPath;
 use salt_compiler::source::{read_source, SourceError};
 use salt_compiler::{stdlib, CompileOptions, CompiledShader};
 use std::collections::HashMap;
@@ -163,9 +163,7 @@ impl Library {
         opts: &CompileOptions,
         diags: &mut Diagnostics,
     ) -> Library {
-        let resolver = FsResolver {
-            include_dirs: opts.include_dirs.clone(),
-        };
+        let resolver = SearchPath::files(opts.include_dirs.clone());
         let mut lib = Library {
             programs: Vec::new(),
             by_name: HashMap::new(),
@@ -180,15 +178,15 @@ impl Library {
                     None
                 }
                 Ok(found) => {
-                    let (program, d) = salt_compiler::parse_shader(
+                    let parsed = salt_compiler::parse_shader(
                         sources,
                         &found.path,
                         &found.text,
                         opts,
                         &resolver,
                     );
-                    diags.extend(d);
-                    program.map(|p| {
+                    diags.extend(parsed.diagnostics);
+                    parsed.program.map(|p| {
                         lib.programs.push(p);
                         lib.programs.len() - 1
                     })

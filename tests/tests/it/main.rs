@@ -17,6 +17,7 @@ mod gpu;
 mod hostile;
 mod images;
 mod ir;
+mod model;
 mod mutation;
 mod noise;
 mod preview;

@@ -472,9 +472,7 @@ fn services(src: &str) {
         "gen.sl",
         src,
         &CompileOptions::default(),
-        &salt_compiler::preprocess::FsResolver {
-            include_dirs: Vec::new(),
-        },
+        &salt_compiler::preprocess::SearchPath::default(),
     );
 }
 
