@@ -10,21 +10,26 @@
 //! many errors. Functions that are never called are still checked, once,
 //! against their declared parameter types.
 
+mod arrays;
 mod builtins;
 mod calls;
 mod expr;
 pub mod globals;
 mod network;
 mod operators;
+mod options;
+mod params;
+mod queries;
 mod spaces;
 mod special;
 mod stmt;
+mod textures;
 pub mod types;
 
 use crate::ast::{self, FuncDef, ShaderKind};
 use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, Span};
-use crate::ir::opt::{OptLevel, Report};
+use crate::ir::opt::Report;
 use crate::ir::{Block, Builder, Expr, Expression, Handle, InputKind, Kernel, Local, Stmt, Ty};
 use crate::model::{Meaning, Use};
 use std::collections::HashMap;
@@ -32,6 +37,10 @@ use types::SlTy;
 
 pub use builtins::{builtin_doc, builtin_names, is_builtin, BuiltinDoc};
 pub use network::{lower_network, Instance, Network};
+pub use options::{
+    default_lights, renderer_info, LightSpec, LowerOptions, Lowered, ParamInfo, ParamValue,
+    SceneQueries, TextureFacts, TextureFiles, TextureSource,
+};
 
 type H = Handle<Expression>;
 
@@ -41,277 +50,10 @@ type H = Handle<Expression>;
 /// size is checked at every call as it is inlined.
 pub const MAX_KERNEL_EXPRESSIONS: usize = 500_000;
 
-/// A light of the scene, in current (camera) space, as the compiler inlines
-/// it into `illuminance` loops and `ambient()`.
-#[derive(Clone, Debug, PartialEq)]
-pub enum LightSpec {
-    Ambient {
-        color: [f64; 3],
-    },
-    /// Light travelling along `dir` (from the light towards the scene).
-    Distant {
-        dir: [f64; 3],
-        color: [f64; 3],
-    },
-    /// A point light with inverse-square falloff.
-    Point {
-        pos: [f64; 3],
-        color: [f64; 3],
-    },
-}
-
-/// A value bound to a shader parameter at compile time (it is folded into
-/// the kernel as a constant).
-#[derive(Clone, Debug, PartialEq)]
-pub enum ParamValue {
-    Float(f64),
-    Triple([f64; 3]),
-    Matrix([f64; 16]),
-    Str(String),
-    Array(Vec<f64>),
-}
-
-impl ParamValue {
-    /// The value as a user wrote it, for messages: up to 16 numbers are
-    /// listed, longer lists only counted (a message stays short whatever
-    /// a scene holds).
-    pub fn describe(&self) -> String {
-        let nums = |v: &[f64]| {
-            let plural = if v.len() == 1 { "" } else { "s" };
-            if v.len() > 16 {
-                return format!("{} number{plural}", v.len());
-            }
-            let text: Vec<String> = v.iter().map(|x| x.to_string()).collect();
-            format!("{} number{plural} [{}]", v.len(), text.join(" "))
-        };
-        match self {
-            ParamValue::Float(f) => nums(&[*f]),
-            ParamValue::Triple(t) => nums(t),
-            ParamValue::Matrix(m) => nums(m),
-            ParamValue::Array(a) => nums(a),
-            ParamValue::Str(s) => format!("the string {s:?}"),
-        }
-    }
-
-    /// Parses `--param` text: `0.5`, `1,0,0`, 16 numbers, or a string.
-    pub fn parse(text: &str) -> ParamValue {
-        let nums: Option<Vec<f64>> = text
-            .split([',', ' '])
-            .filter(|s| !s.is_empty())
-            .map(|s| s.trim().parse::<f64>().ok())
-            .collect();
-        match nums {
-            Some(v) if v.len() == 1 => ParamValue::Float(v[0]),
-            Some(v) if v.len() == 3 => ParamValue::Triple([v[0], v[1], v[2]]),
-            Some(v) if v.len() == 16 => {
-                let mut m = [0.0; 16];
-                m.copy_from_slice(&v);
-                ParamValue::Matrix(m)
-            }
-            Some(v) if !v.is_empty() => ParamValue::Array(v),
-            _ => ParamValue::Str(text.trim_matches('"').to_string()),
-        }
-    }
-}
-
 /// The most elements a resizable array (`float a[]`, PRMan 13) holds:
 /// every backend keeps this many behind a length; growing past it stops
 /// the run with an error at the operation.
 pub const MAX_RESIZABLE_ARRAY: u32 = 256;
-
-/// Options that shape one compilation.
-#[derive(Clone, Debug)]
-pub struct LowerOptions {
-    pub params: Vec<(String, ParamValue)>,
-    pub lights: Vec<LightSpec>,
-    /// Noise method used where a call names none (`--noise`).
-    pub noise_method: String,
-    /// Max error `auto` noise methods must meet (`--tolerance`).
-    pub tolerance: f64,
-    /// A bench table for `auto` instead of the committed default (CSV text).
-    pub noise_table: Option<String>,
-    /// Explain each `auto` choice with a note (`--explain-noise`).
-    pub explain_noise: bool,
-    /// Named coordinate systems known at compile time (space to current,
-    /// row vectors): folded as constants instead of read as inputs.
-    pub spaces: Vec<(String, [f64; 16])>,
-    /// What `option()` and `attribute()` answer.
-    pub queries: SceneQueries,
-    /// Where `textureinfo()` looks at image files (none: it answers 0).
-    pub texture_files: Option<TextureFiles>,
-    /// How hard [`crate::ir::opt`] optimizes the kernel (`-O`).
-    pub opt_level: OptLevel,
-    /// Read the float and triple parameter values a network's instances
-    /// give as uniform kernel inputs (`InputKind::Param("ROLE.NAME")`) instead of
-    /// folding them as constants: the "specialization off" kernels of
-    /// `salt bench --scenes`. Strings, matrices and arrays stay folded.
-    pub params_as_inputs: bool,
-    /// When to give up (a service's deadline, an editor's cancel flag):
-    /// the lowering and the optimizer check it as they go.
-    pub stop: crate::stop::Stop,
-}
-
-/// What `textureinfo()` learns of an image file, at compile time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TextureFacts {
-    pub width: usize,
-    pub height: usize,
-    pub channels: usize,
-}
-
-/// The image files a shader's `textureinfo()` calls can see: the
-/// runtime's texture search (the same paths and confinement as its
-/// lookups).
-pub trait TextureSource: Send + Sync {
-    /// The facts of the file `name`, or `None` when it cannot be used.
-    fn facts(&self, name: &str) -> Option<TextureFacts>;
-}
-
-/// A shared [`TextureSource`].
-#[derive(Clone)]
-pub struct TextureFiles(pub std::sync::Arc<dyn TextureSource>);
-
-impl std::fmt::Debug for TextureFiles {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("TextureFiles")
-    }
-}
-
-/// What `option()` and `attribute()` answer, by the name a shader asks
-/// for (`"Format"`, `"ShadingRate"`, `"user:name"`, `"identifier:name"`):
-/// a scene's options and one object's attributes. RenderMan's are
-/// uniform, so they are folded as constants.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneQueries {
-    pub options: Vec<(String, ParamValue)>,
-    pub attributes: Vec<(String, ParamValue)>,
-}
-
-impl SceneQueries {
-    /// The default scene's: a `width` x `height` frame of square pixels,
-    /// the whole frame rendered, no motion blur, two-sided at a shading
-    /// rate of 1.
-    pub fn default_scene(width: usize, height: usize) -> SceneQueries {
-        let (w, h) = (width as f64, height as f64);
-        SceneQueries {
-            options: vec![
-                ("Format".into(), ParamValue::Array(vec![w, h, 1.0])),
-                (
-                    "DeviceResolution".into(),
-                    ParamValue::Array(vec![w, h, 1.0]),
-                ),
-                ("FrameAspectRatio".into(), ParamValue::Float(w / h)),
-                (
-                    "CropWindow".into(),
-                    ParamValue::Array(vec![0.0, 1.0, 0.0, 1.0]),
-                ),
-                ("Shutter".into(), ParamValue::Array(vec![0.0, 0.0])),
-                ("Clipping".into(), ParamValue::Array(vec![1e-3, 1e30])),
-            ],
-            attributes: vec![
-                ("ShadingRate".into(), ParamValue::Float(1.0)),
-                ("Sides".into(), ParamValue::Float(2.0)),
-            ],
-        }
-    }
-
-    fn get<'q>(list: &'q [(String, ParamValue)], name: &str) -> Option<&'q ParamValue> {
-        list.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
-    }
-
-    pub fn option(&self, name: &str) -> Option<&ParamValue> {
-        Self::get(&self.options, name)
-    }
-
-    pub fn attribute(&self, name: &str) -> Option<&ParamValue> {
-        Self::get(&self.attributes, name)
-    }
-}
-
-/// What `rendererinfo()` answers: "renderer", "version" (four numbers:
-/// major, minor, patch, 0) and "versionstring".
-pub fn renderer_info(name: &str) -> Option<ParamValue> {
-    let version = env!("CARGO_PKG_VERSION");
-    match name {
-        "renderer" => Some(ParamValue::Str("Salt".into())),
-        "versionstring" => Some(ParamValue::Str(version.into())),
-        "version" => {
-            let mut parts: Vec<f64> = version
-                .split('.')
-                .map(|p| p.parse().unwrap_or(0.0))
-                .collect();
-            parts.resize(4, 0.0);
-            Some(ParamValue::Array(parts))
-        }
-        _ => None,
-    }
-}
-
-impl Default for LowerOptions {
-    fn default() -> Self {
-        LowerOptions {
-            params: Vec::new(),
-            lights: default_lights(),
-            noise_method: "perlin02".into(),
-            tolerance: 1e-3,
-            noise_table: None,
-            explain_noise: false,
-            spaces: Vec::new(),
-            queries: SceneQueries::default_scene(256, 256),
-            texture_files: None,
-            opt_level: OptLevel::default(),
-            params_as_inputs: false,
-            stop: crate::stop::Stop::default(),
-        }
-    }
-}
-
-/// The default scene's lights: one distant light from the upper left
-/// behind the camera, and a dim ambient light.
-pub fn default_lights() -> Vec<LightSpec> {
-    vec![
-        LightSpec::Ambient {
-            color: [0.1, 0.1, 0.1],
-        },
-        LightSpec::Distant {
-            dir: [0.5, -0.6, 0.8],
-            color: [1.0, 1.0, 1.0],
-        },
-    ]
-}
-
-/// What the lowering knows about a shader parameter.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamInfo {
-    pub name: String,
-    /// Its type as RSL writes it (`float`, `color`), without array size.
-    pub ty: String,
-    /// The element count of an array parameter.
-    pub array: Option<u32>,
-    pub output: bool,
-    /// Whether the scene or the caller gave it a value.
-    pub bound: bool,
-    /// The default's value where it is a constant the lowerer could fold
-    /// (`0.5`, `-1`, `color(1, 0, 0)`, `2 * PI`): one number per
-    /// component. `None` for arrays and for a bound parameter (whose
-    /// default is not evaluated).
-    pub default: Option<Vec<f64>>,
-    /// The parameter's name in the source.
-    pub span: Span,
-}
-
-/// The result of lowering one shader.
-pub struct Lowered {
-    pub kind: ShaderKind,
-    pub name: String,
-    pub kernel: Kernel,
-    pub params: Vec<ParamInfo>,
-    /// What the optimizer did (`salt compile --explain`).
-    pub optimization: Report,
-    /// With [`LowerOptions::params_as_inputs`], the value of each
-    /// parameter input (`InputKind::Param` name, components).
-    pub param_inputs: Vec<(String, Vec<f64>)>,
-}
 
 #[derive(Clone, Debug)]
 enum Sym {
@@ -775,231 +517,6 @@ impl<'a> Lowerer<'a> {
         l
     }
 
-    // ---- the shader -----------------------------------------------------
-
-    fn shader(&mut self, sh: &'a ast::ShaderDef) -> Vec<ParamInfo> {
-        self.scopes.push(HashMap::new());
-        let infos = self.shader_params(sh, &self.opts.params);
-        let wrap = stmt::has_return(&sh.body);
-        self.body_frame(wrap, None, &sh.body, true);
-        let body = self.end_block();
-        let mut full = std::mem::take(&mut self.prologue);
-        full.extend(body);
-        self.body = full;
-        infos
-    }
-
-    /// Declares a shader's parameters in the current scope, with the
-    /// values `bound` gives (an error names a value for no parameter).
-    fn shader_params(
-        &mut self,
-        sh: &'a ast::ShaderDef,
-        bound_values: &[(String, ParamValue)],
-    ) -> Vec<ParamInfo> {
-        let mut infos = Vec::new();
-        for p in &sh.params {
-            let bound = bound_values
-                .iter()
-                .find(|(n, _)| *n == p.name.name)
-                .map(|(_, v)| v.clone());
-            let is_bound = bound.is_some();
-            let (array, default) = self.shader_param(p, bound);
-            infos.push(ParamInfo {
-                name: p.name.name.clone(),
-                ty: SlTy::from_ast(p.ty).to_string(),
-                array,
-                output: p.output,
-                bound: is_bound,
-                default,
-                span: p.name.span,
-            });
-        }
-        for (name, _) in bound_values {
-            if !sh.params.iter().any(|p| p.name.name == *name) {
-                let names: Vec<&str> = sh.params.iter().map(|p| p.name.name.as_str()).collect();
-                self.error(
-                    Code::ParameterBinding,
-                    self.bind_span.unwrap_or(sh.name.span),
-                    format!("`{name}` is not a parameter of shader `{}`", sh.name.name),
-                )
-                .add_note(if names.is_empty() {
-                    "it has no parameters".to_string()
-                } else {
-                    format!("its parameters: {}", names.join(", "))
-                });
-            }
-        }
-        infos
-    }
-
-    /// Declares one parameter; returns its array length and its folded
-    /// default (when it is not bound).
-    fn shader_param(
-        &mut self,
-        p: &'a ast::Param,
-        bound: Option<ParamValue>,
-    ) -> (Option<u32>, Option<Vec<f64>>) {
-        let base = SlTy::from_ast(p.ty);
-        let len = match &p.array {
-            Some(Some(e)) => self.const_len(e),
-            Some(None) => match &p.default {
-                Some(ast::Expr {
-                    kind: ast::ExprKind::ArrayLit(v),
-                    ..
-                }) => Some(v.len() as u32),
-                _ => None,
-            },
-            None => None,
-        };
-        if p.array.is_some() && len.is_none() {
-            self.error(
-                Code::ArrayUse,
-                p.name.span,
-                "array parameter needs a constant size or an initializer",
-            );
-            return (None, None);
-        }
-        let ty = SlTy { array: len, ..base };
-        let local = self.new_local(&p.name.name, ty.ir(), len, p.name.span);
-        let mut str_value = None;
-        let mut default = None;
-        match (bound, &p.default) {
-            (Some(v), _) => {
-                let at = self.bind_span.unwrap_or(p.name.span);
-                if let Some(s) = self.bind_param_value(local, &p.name.name, ty, &v, at) {
-                    str_value = Some(s);
-                }
-            }
-            (None, Some(d)) => {
-                let value = self.init_local(local, ty, d);
-                str_value = self.string_value(ty, value);
-                default = value.and_then(|h| self.folded(h));
-            }
-            (None, None) => {
-                if base.base == types::Base::String {
-                    str_value = Some(String::new());
-                }
-                self.zero_local(local, ty, p.name.span)
-            }
-        }
-        if p.output {
-            self.b.output(&p.name.name, ty.ir(), local);
-        }
-        self.declare(
-            &p.name.name,
-            Sym::Var {
-                decl: p.name.span,
-                local,
-                ty,
-                writable: true,
-                str_value,
-            },
-        );
-        (len, default)
-    }
-
-    fn bind_param_value(
-        &mut self,
-        local: Handle<Local>,
-        name: &str,
-        ty: SlTy,
-        v: &ParamValue,
-        span: Span,
-    ) -> Option<String> {
-        let vals: Vec<f64> = match v {
-            ParamValue::Float(f) => vec![*f],
-            ParamValue::Triple(t) => t.to_vec(),
-            ParamValue::Matrix(m) => m.to_vec(),
-            ParamValue::Array(a) => a.clone(),
-            ParamValue::Str(s) => {
-                if ty.base != types::Base::String {
-                    self.error(
-                        Code::ParameterBinding,
-                        span,
-                        format!(
-                            "parameter `{name}` is a {ty}, but the value given is the string {s:?}"
-                        ),
-                    );
-                    return None;
-                }
-                let id = self.string_id(s);
-                let h = self.push_expr(Expr::Str(id), span);
-                self.store(local, h);
-                return Some(s.clone());
-            }
-        };
-        let width = ty.ir().width();
-        let count = ty.array.unwrap_or(1) as usize;
-        // Points, vectors and normals a scene gives are in the shader's
-        // space (RenderMan's rule for parameter lists).
-        let vals = match (self.shader_space, ty.base, ty.array, vals.len()) {
-            (Some(m), types::Base::Point | types::Base::Vector | types::Base::Normal, None, 3) => {
-                let f = match ty.base {
-                    types::Base::Point => crate::linalg::Transform::Point,
-                    types::Base::Vector => crate::linalg::Transform::Vector,
-                    _ => crate::linalg::Transform::Normal,
-                };
-                crate::linalg::transform(f, &m, [vals[0], vals[1], vals[2]]).to_vec()
-            }
-            _ => vals,
-        };
-        let ok = vals.len() == width * count || (vals.len() == 1 && count == 1);
-        if !ok || ty.base == types::Base::String {
-            self.error(
-                Code::ParameterBinding,
-                span,
-                format!(
-                    "the value given for `{name}` ({}) does not fit its type {ty}",
-                    v.describe()
-                ),
-            );
-            return None;
-        }
-        let ir_ty = ty.ir();
-        if self.opts.params_as_inputs && ty.array.is_none() && matches!(ir_ty, Ty::Float | Ty::Vec3)
-        {
-            // A float given for a triple is promoted, as when folded.
-            let vals = if vals.len() == 1 {
-                vec![vals[0]; width]
-            } else {
-                vals
-            };
-            let input = format!("{}.{name}", self.param_role);
-            let idx = self.b.input(InputKind::Param(input.clone()), ir_ty);
-            if !self.param_inputs.iter().any(|(n, _)| *n == input) {
-                self.param_inputs.push((input, vals));
-            }
-            let h = self.push_expr(Expr::Input(idx), span);
-            self.store(local, h);
-            return None;
-        }
-        for i in 0..count {
-            let h = if vals.len() == 1 {
-                self.fconst_ty(vals[0], ty.elem(), span)
-            } else {
-                let comps: Vec<H> = (0..width)
-                    .map(|c| self.fconst(vals[i * width + c], span))
-                    .collect();
-                if width == 1 {
-                    comps[0]
-                } else {
-                    self.push_expr(Expr::Compose(comps), span)
-                }
-            };
-            if ty.array.is_some() {
-                let idx = self.push_expr(Expr::Int(i as i32), span);
-                self.push_stmt(Stmt::StoreElem {
-                    local,
-                    index: idx,
-                    value: h,
-                });
-            } else {
-                self.store(local, h);
-            }
-        }
-        None
-    }
-
     fn fconst(&mut self, v: f64, span: Span) -> H {
         self.push_expr(Expr::Float(v), span)
     }
@@ -1100,48 +617,6 @@ impl<'a> Lowerer<'a> {
         value
             .filter(|_| ty.base == types::Base::String && ty.array.is_none())
             .and_then(|h| self.str_const(h))
-    }
-
-    /// The components of a value built from constants only, folded as the
-    /// optimizer would (what a tool shows as a parameter's default).
-    fn folded(&self, h: H) -> Option<Vec<f64>> {
-        use crate::ir::scalar::{real_binary, real_math};
-        use crate::ir::UnaryOp;
-        let scalar = |h: H| match self.folded(h)?.as_slice() {
-            [x] => Some(*x),
-            _ => None,
-        };
-        Some(match self.b.expr(h) {
-            Expr::Float(x) => vec![*x],
-            Expr::Int(i) => vec![f64::from(*i)],
-            Expr::Compose(parts) => parts.iter().map(|&p| scalar(p)).collect::<Option<_>>()?,
-            Expr::Splat(x, Ty::Vec3) => vec![scalar(*x)?; 3],
-            Expr::Splat(x, Ty::Mat4) => {
-                let x = scalar(*x)?;
-                (0..16).map(|i| if i % 5 == 0 { x } else { 0.0 }).collect()
-            }
-            Expr::Unary(UnaryOp::Neg, x) => self.folded(*x)?.iter().map(|v| -v).collect(),
-            Expr::Binary(op, a, b) => {
-                let (a, b) = (self.folded(*a)?, self.folded(*b)?);
-                let n = a.len().max(b.len());
-                let at = |v: &[f64], i: usize| if v.len() == 1 { v[0] } else { v[i] };
-                if a.len() != b.len() && a.len().min(b.len()) != 1 {
-                    return None;
-                }
-                (0..n)
-                    .map(|i| real_binary(*op, at(&a, i), at(&b, i)))
-                    .collect::<Option<_>>()?
-            }
-            Expr::Math(f, args) if f.arity() == args.len() && args.len() <= 3 => {
-                let mut xs = [0.0; 3];
-                for (x, &a) in xs.iter_mut().zip(args) {
-                    *x = scalar(a)?;
-                }
-                vec![real_math(*f, xs)?]
-            }
-            Expr::Convert(x, Ty::Float) => vec![scalar(*x)?],
-            _ => return None,
-        })
     }
 
     fn const_len(&mut self, e: &ast::Expr) -> Option<u32> {

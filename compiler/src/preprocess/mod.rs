@@ -14,135 +14,23 @@
 //! `#define B A`), and silently leaving the name behind produces a confusing
 //! "unknown identifier" later.
 
+mod condition;
+mod search;
+
+pub use search::{IncludeResolver, Reach, SearchPath};
+
 use crate::diag::Code;
 use crate::diag::{Diagnostic, Diagnostics, FileId, SourceMap, Span};
 use crate::lexer::{lex, Token};
-use crate::source::{read_source, SourceError};
+use crate::source::SourceError;
 use std::collections::{HashMap, VecDeque};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A token after preprocessing, with the span in its original file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PToken {
     pub tok: Token,
     pub span: Span,
-}
-
-/// Finds `#include`d files. The compiler does no file I/O of its own beyond
-/// what a resolver does; [`SearchPath`] is the one Salt's tools use.
-pub trait IncludeResolver {
-    /// Returns `(name to show in diagnostics, text)` for `name`, searched
-    /// relative to `including_dir` first (the including file's folder):
-    /// [`SourceError::NotFound`] where no candidate exists, another error
-    /// where the first that exists cannot be read.
-    fn resolve(
-        &self,
-        name: &str,
-        including_dir: Option<&Path>,
-    ) -> Result<(String, String), SourceError>;
-    /// Where it looked, for the "not found" note.
-    fn searched(&self, including_dir: Option<&Path>) -> Vec<String>;
-}
-
-/// Where files may come from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Reach {
-    /// Folders on disk (and the overlays standing in for their files),
-    /// then the embedded stdlib.
-    Files,
-    /// The embedded stdlib headers only: nothing of the machine is read
-    /// (the playground).
-    StdlibOnly,
-}
-
-/// The include resolver Salt's tools use: the including file's folder,
-/// then the `-I` folders, then the embedded stdlib. An overlay (an
-/// editor's unsaved buffer) stands in for the file at its path.
-#[derive(Clone, Debug)]
-pub struct SearchPath {
-    pub reach: Reach,
-    pub include_dirs: Vec<PathBuf>,
-    /// Texts read in place of the files at these paths.
-    pub overlays: HashMap<PathBuf, std::sync::Arc<str>>,
-    /// Whether a file named without a folder (`a.sl`) has its own folder,
-    /// the working directory, searched. An editor's `untitled:` buffer
-    /// names no folder: its includes come from `-I` and the stdlib.
-    pub working_dir: bool,
-}
-
-impl Default for SearchPath {
-    fn default() -> SearchPath {
-        SearchPath {
-            reach: Reach::Files,
-            include_dirs: Vec::new(),
-            overlays: HashMap::new(),
-            working_dir: true,
-        }
-    }
-}
-
-impl SearchPath {
-    /// The including folder, then `include_dirs`, then the stdlib.
-    pub fn files(include_dirs: Vec<PathBuf>) -> SearchPath {
-        SearchPath {
-            include_dirs,
-            ..SearchPath::default()
-        }
-    }
-
-    /// The stdlib headers and nothing else.
-    pub fn stdlib_only() -> SearchPath {
-        SearchPath {
-            reach: Reach::StdlibOnly,
-            ..SearchPath::default()
-        }
-    }
-
-    /// The folders searched, in order.
-    fn folders(&self, including_dir: Option<&Path>) -> Vec<PathBuf> {
-        if self.reach == Reach::StdlibOnly {
-            return Vec::new();
-        }
-        let own = including_dir.filter(|d| self.working_dir || !d.as_os_str().is_empty());
-        own.map(Path::to_path_buf)
-            .into_iter()
-            .chain(self.include_dirs.iter().cloned())
-            .collect()
-    }
-}
-
-impl IncludeResolver for SearchPath {
-    fn resolve(
-        &self,
-        name: &str,
-        including_dir: Option<&Path>,
-    ) -> Result<(String, String), SourceError> {
-        for d in self.folders(including_dir) {
-            let p = d.join(name);
-            if let Some(text) = self.overlays.get(&p) {
-                return Ok((p.display().to_string(), text.to_string()));
-            }
-            if p.symlink_metadata().is_ok() {
-                return read_source(&p).map(|text| (p.display().to_string(), text));
-            }
-        }
-        crate::stdlib::lookup(name)
-            .map(|t| (format!("<stdlib/{name}>"), t.to_string()))
-            .ok_or_else(|| SourceError::NotFound(PathBuf::from(name)))
-    }
-
-    fn searched(&self, including_dir: Option<&Path>) -> Vec<String> {
-        let mut v: Vec<String> = self
-            .folders(including_dir)
-            .iter()
-            .map(|d| d.display().to_string())
-            .collect();
-        v.push(match self.reach {
-            Reach::Files => "<stdlib>".into(),
-            Reach::StdlibOnly => "<stdlib> (only Salt's own headers: no file is read)".into(),
-        });
-        v
-    }
 }
 
 #[derive(Clone, Debug)]
@@ -688,26 +576,12 @@ impl<'a> Preprocessor<'a> {
             self.error(Code::Directive, at, "`#if` with no expression");
             return false;
         }
-        let mut p = CondParser {
-            toks: &expanded,
-            pos: 0,
-            err: None,
-            unevaluated: 0,
-            depth: 0,
-        };
-        let v = p.ternary();
-        if p.err.is_none() && p.pos < expanded.len() {
-            p.err = Some((
-                expanded[p.pos].span,
-                format!("unexpected `{}` in `#if` expression", expanded[p.pos].tok),
-            ));
-        }
-        match p.err {
-            Some((span, msg)) => {
+        match condition::evaluate(&expanded) {
+            Ok(v) => v != 0,
+            Err((span, msg)) => {
                 self.error(Code::IfExpression, span, msg);
                 false
             }
-            None => v != 0,
         }
     }
 
@@ -958,161 +832,5 @@ fn line_text(text: &str, toks: &[PToken]) -> String {
             .unwrap_or("")
             .to_string(),
         _ => String::new(),
-    }
-}
-
-/// Integer expressions of `#if`, as cpp evaluates them (identifiers left
-/// after expansion are 0). `&&`, `||` and `?:` short-circuit: an operand
-/// that is not evaluated cannot fail (`#if 0 && 1/0` is false). Nesting
-/// is limited to [`crate::parse::MAX_DEPTH`] levels of parentheses and
-/// unary operators, so no expression overflows the stack.
-struct CondParser<'t> {
-    toks: &'t [PToken],
-    pos: usize,
-    err: Option<(Span, String)>,
-    /// How many enclosing operands are not evaluated.
-    unevaluated: u32,
-    /// Current nesting of parentheses and unary operators.
-    depth: u32,
-}
-
-impl CondParser<'_> {
-    fn peek(&self) -> Option<&Token> {
-        self.toks.get(self.pos).map(|t| &t.tok)
-    }
-
-    fn fail(&mut self, msg: &str) -> i64 {
-        if self.err.is_none() {
-            let span = self
-                .toks
-                .get(self.pos)
-                .or(self.toks.last())
-                .map(|t| t.span)
-                .unwrap_or_default();
-            self.err = Some((span, msg.to_string()));
-        }
-        0
-    }
-
-    /// `f` as an operand that is evaluated only when `evaluated`.
-    fn operand(&mut self, evaluated: bool, f: impl FnOnce(&mut Self) -> i64) -> i64 {
-        if !evaluated {
-            self.unevaluated += 1;
-        }
-        let v = f(self);
-        if !evaluated {
-            self.unevaluated -= 1;
-        }
-        v
-    }
-
-    fn ternary(&mut self) -> i64 {
-        let c = self.binary(0);
-        if self.peek() == Some(&Token::Question) {
-            self.pos += 1;
-            let a = self.operand(c != 0, Self::ternary);
-            if self.peek() != Some(&Token::Colon) {
-                return self.fail("expected `:` in `#if` expression");
-            }
-            self.pos += 1;
-            let b = self.operand(c == 0, Self::ternary);
-            return if c != 0 { a } else { b };
-        }
-        c
-    }
-
-    fn binary(&mut self, level: usize) -> i64 {
-        const LEVELS: &[&[Token]] = &[
-            &[Token::OrOr],
-            &[Token::AndAnd],
-            &[Token::Pipe],
-            &[Token::Caret],
-            &[Token::Amp],
-            &[Token::EqEq, Token::NotEq],
-            &[Token::Lt, Token::Gt, Token::Le, Token::Ge],
-            &[Token::Shl, Token::Shr],
-            &[Token::Plus, Token::Minus],
-            &[Token::Star, Token::Slash, Token::Percent],
-        ];
-        if level == LEVELS.len() {
-            return self.unary();
-        }
-        let mut l = self.binary(level + 1);
-        while let Some(op) = self.peek().filter(|t| LEVELS[level].contains(t)).cloned() {
-            self.pos += 1;
-            let evaluated = match op {
-                Token::OrOr => l == 0,
-                Token::AndAnd => l != 0,
-                _ => true,
-            };
-            let r = self.operand(evaluated, |p| p.binary(level + 1));
-            l = match op {
-                Token::OrOr => (l != 0 || r != 0) as i64,
-                Token::AndAnd => (l != 0 && r != 0) as i64,
-                Token::Pipe => l | r,
-                Token::Caret => l ^ r,
-                Token::Amp => l & r,
-                Token::EqEq => (l == r) as i64,
-                Token::NotEq => (l != r) as i64,
-                Token::Lt => (l < r) as i64,
-                Token::Gt => (l > r) as i64,
-                Token::Le => (l <= r) as i64,
-                Token::Ge => (l >= r) as i64,
-                Token::Shl => l.wrapping_shl(r as u32),
-                Token::Shr => l.wrapping_shr(r as u32),
-                Token::Plus => l.wrapping_add(r),
-                Token::Minus => l.wrapping_sub(r),
-                Token::Star => l.wrapping_mul(r),
-                Token::Slash | Token::Percent if r == 0 && self.unevaluated > 0 => 0,
-                Token::Slash | Token::Percent if r == 0 => {
-                    self.pos -= 1;
-                    return self.fail("division by zero in `#if` expression");
-                }
-                Token::Slash => l.wrapping_div(r),
-                _ => l.wrapping_rem(r),
-            };
-        }
-        l
-    }
-
-    fn unary(&mut self) -> i64 {
-        let Some(t) = self.peek().cloned() else {
-            return self.fail("expected a value in `#if` expression");
-        };
-        // MAX_DEPTH operators or parentheses around the innermost value.
-        if self.depth > crate::parse::MAX_DEPTH {
-            return self.fail(&format!(
-                "`#if` expression nested deeper than {} levels",
-                crate::parse::MAX_DEPTH
-            ));
-        }
-        self.depth += 1;
-        let v = self.unary_at(t);
-        self.depth -= 1;
-        v
-    }
-
-    fn unary_at(&mut self, t: Token) -> i64 {
-        self.pos += 1;
-        match t {
-            Token::Not => (self.unary() == 0) as i64,
-            Token::Minus => self.unary().wrapping_neg(),
-            Token::Plus => self.unary(),
-            Token::Tilde => !self.unary(),
-            Token::LParen => {
-                let v = self.ternary();
-                if self.peek() != Some(&Token::RParen) {
-                    return self.fail("expected `)` in `#if` expression");
-                }
-                self.pos += 1;
-                v
-            }
-            Token::Number(n) => n as i64,
-            t if t.word().is_some() => 0,
-            _ => {
-                self.pos -= 1;
-                self.fail("expected a value in `#if` expression")
-            }
-        }
     }
 }
