@@ -2,6 +2,8 @@
 //! compiling files, loading RIB scenes, and the one backend policy.
 
 use crate::args::{parse_params, RibOverrides, SceneKind, ShadeArgs, SourceArgs};
+use crate::report::{self, say};
+use salt_compiler::diag::{Diagnostics, SourceMap};
 use salt_compiler::{compile_source, CompileOptions, ParamValue};
 use salt_runtime::backend::{Backend, Choice};
 use salt_runtime::gpu::Gpu;
@@ -50,7 +52,7 @@ pub(crate) fn compile(
 ) -> Result<salt_compiler::Compilation, String> {
     let text = read(path)?;
     let c = compile_source(&path.display().to_string(), &text, opts);
-    eprint!("{}", c.render_diagnostics());
+    report::diagnostics(&c.diagnostics, &c.sources);
     if !c.ok() {
         let n = c.diagnostics.error_count();
         return Err(format!(
@@ -93,22 +95,43 @@ pub(crate) fn prepare(
         for w in opts.textures.warnings(&shader.kernel) {
             warnings.push(w);
         }
-        eprint!("{}", warnings.render(&c.sources));
+        report::diagnostics(&warnings, &c.sources);
     }
     Ok((c, scene, opts))
 }
 
 /// An interpreter error as the CLI shows it: the diagnostic at its place
-/// in the shader, or an `error:` line.
+/// in the shader (printed here, in the chosen form), or an `error:` line.
 pub(crate) fn runtime_error(
     c: &salt_compiler::Compilation,
     e: &salt_runtime::kernel::RunError,
 ) -> String {
-    e.render(&c.sources)
-        .unwrap_or_else(|| format!("error: {e}"))
+    run_error(e, &c.sources)
 }
 
-pub(crate) use salt_cli::scene_error;
+fn run_error(
+    e: &salt_runtime::kernel::RunError,
+    sources: &salt_compiler::diag::SourceMap,
+) -> String {
+    match e.diagnostic() {
+        Some(d) => {
+            report::diagnostic(d, sources);
+            "error: shading stopped".into()
+        }
+        None => format!("error: {e}"),
+    }
+}
+
+/// A scene's error as the CLI shows it: a shading error's diagnostic at
+/// its place in a shader (printed here), or an `error:` line.
+pub(crate) fn scene_error(
+    cs: &rib_render::CompiledScene,
+) -> impl Fn(rib_render::SceneError) -> String + '_ {
+    move |e| match &e {
+        rib_render::SceneError::Run { error, .. } => run_error(error, &cs.sources),
+        _ => format!("error: {e}"),
+    }
+}
 
 /// The GPU a `--backend` asks for ([`Choice::open_gpu`]), saying on
 /// stderr why `auto` found none and what goes on without it
@@ -116,7 +139,7 @@ pub(crate) use salt_cli::scene_error;
 pub(crate) fn open_gpu(choice: Choice, fallback: &str) -> Result<Option<Gpu>, String> {
     let (gpu, why) = choice.open_gpu().map_err(|e| format!("error: {e}"))?;
     if let Some(why) = why {
-        eprintln!("note: {why}; {fallback}");
+        say!("note: {why}; {fallback}");
     }
     Ok(gpu)
 }
@@ -128,7 +151,7 @@ pub(crate) fn shade_with<T>(
     on_gpu: impl FnOnce(&Gpu) -> Result<T, String>,
     on_cpu: impl FnOnce(Backend<'static>) -> Result<T, String>,
 ) -> Result<T, String> {
-    choice.shade("rendering", on_gpu, on_cpu, &mut |note| eprintln!("{note}"))
+    choice.shade("rendering", on_gpu, on_cpu, &mut |note| say!("{note}"))
 }
 
 pub(crate) fn is_rib(path: &Path) -> bool {
@@ -157,6 +180,21 @@ pub(crate) fn load_rib_text(
     explain_noise: bool,
     ov: RibOverrides,
     adjust: impl FnOnce(&mut salt_runtime::rib::RibScene),
+) -> Result<rib_render::CompiledScene, String> {
+    let mut print = |d: &Diagnostics, s: &SourceMap| report::diagnostics(d, s);
+    load_rib_into(path, text, src, explain_noise, ov, adjust, &mut print)
+}
+
+/// [`load_rib_text`] with the diagnostics given to `sink` instead of
+/// printed.
+pub(crate) fn load_rib_into(
+    path: &Path,
+    text: &str,
+    src: &SourceArgs,
+    explain_noise: bool,
+    ov: RibOverrides,
+    adjust: impl FnOnce(&mut salt_runtime::rib::RibScene),
+    sink: &mut dyn FnMut(&Diagnostics, &SourceMap),
 ) -> Result<rib_render::CompiledScene, String> {
     let mut sources = salt_compiler::diag::SourceMap::new();
     let read_options = salt_runtime::rib::ReadOptions {
@@ -195,7 +233,7 @@ pub(crate) fn load_rib_text(
             if n == 1 { "" } else { "s" }
         )
     };
-    eprint!("{}", diags.render(&sources));
+    sink(&diags, &sources);
     if diags.has_errors() {
         return Err(failed(diags.error_count()));
     }
@@ -211,11 +249,11 @@ pub(crate) fn load_rib_text(
     };
     match rib_render::compile_scene(scene, path, sources, &opts) {
         Ok(cs) => {
-            eprint!("{}", cs.warnings.render(&cs.sources));
+            sink(&cs.warnings, &cs.sources);
             Ok(cs)
         }
         Err((sources, diags)) => {
-            eprint!("{}", diags.render(&sources));
+            sink(&diags, &sources);
             Err(failed(diags.error_count()))
         }
     }
@@ -224,7 +262,7 @@ pub(crate) fn load_rib_text(
 /// A kernel's WGSL (its IR with the error when naga rejects the module).
 pub(crate) fn emit_wgsl(kernel: &salt_compiler::ir::Kernel) -> Result<String, String> {
     if kernel.uses_printf() {
-        eprintln!("{PRINTF_NOTE}");
+        say!("{PRINTF_NOTE}");
     }
     match salt_compiler::backend::wgsl::emit(kernel) {
         Ok(m) => Ok(m.wgsl),

@@ -4,6 +4,7 @@
 
 mod args;
 mod common;
+mod report;
 mod verbs;
 
 use args::{backend_choice, Emit, EvalKind, Precision, ShadeArgs, SourceArgs};
@@ -19,6 +20,15 @@ use std::process::ExitCode;
     about = "Salt: a RenderMan-style shading language compiler for procedural noise"
 )]
 struct Cli {
+    /// How diagnostics are written: human (source excerpts), short
+    /// (`file:line:col: severity: message [CODE]`) or json (one object
+    /// per line; docs/diagnostics.md).
+    #[arg(long, global = true, value_enum, default_value = "human")]
+    message_format: report::MessageFormat,
+    /// No progress bars and no `note:` lines (errors, warnings and
+    /// diagnostics are still written).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -40,9 +50,25 @@ enum Command {
         #[arg(long, default_value_t = 8317)]
         port: u16,
     },
-    /// Check shaders and print diagnostics (exit 1 on any error).
+    /// Check shaders, headers and RIB scenes, as files or folders
+    /// (recursively: .sl, .slh/.h as headers, .rib), in parallel, and print
+    /// diagnostics and a summary (exit 1 on any error).
     Check {
-        files: Vec<PathBuf>,
+        paths: Vec<PathBuf>,
+        /// How many files to check at once (default: one per CPU).
+        #[arg(long, short, value_name = "N")]
+        jobs: Option<usize>,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
+    /// Print what a shader is: its type and name, each parameter (type,
+    /// storage, folded default, array length, output), the globals it
+    /// reads and writes, its noise and textures, its kernel's size.
+    Info {
+        file: PathBuf,
+        /// One JSON object instead of text.
+        #[arg(long)]
+        json: bool,
         #[command(flatten)]
         src: SourceArgs,
     },
@@ -190,11 +216,12 @@ fn main() -> ExitCode {
     keep_freed_memory();
     let private_runtime = quiet_window_system();
     let cli = Cli::parse();
+    report::init(cli.message_format, cli.quiet);
     let code = match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
             if !msg.is_empty() {
-                eprintln!("{msg}");
+                report::text(&msg);
             }
             ExitCode::from(1)
         }
@@ -269,7 +296,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 let _ = std::io::stdout().flush();
             })
         }
-        Command::Check { files, src } => verbs::check::run(&files, &src),
+        Command::Check { paths, jobs, src } => verbs::check::run(&paths, &src, jobs),
+        Command::Info { file, json, src } => verbs::info::run(&file, json, &src),
         Command::Stability { out, quick } => verbs::stability::run(&out, quick),
         Command::Bench {
             out,

@@ -11,7 +11,7 @@
 
 use salt_compiler::diag::{Diagnostic, Severity, SourceMap};
 use salt_compiler::ir::opt::OptLevel;
-use salt_compiler::lower::{ParamValue, SceneQueries};
+use salt_compiler::lower::{DefaultValue, ParamValue, SceneQueries};
 use salt_compiler::preprocess::SearchPath;
 use salt_compiler::{Compilation, CompileOptions};
 use salt_runtime::backend::LOOP_BUDGET;
@@ -185,9 +185,12 @@ fn sliders(c: &Compilation) -> Vec<Value> {
         .iter()
         .filter(|p| !p.output && p.ty == "float" && p.array.is_none())
         .filter_map(|p| {
-            let value = match p.default.as_deref()? {
-                [v] if v.is_finite() => *v,
-                _ => return None,
+            let value = match p.default.as_ref()? {
+                DefaultValue::Numbers(v) => match v.as_slice() {
+                    [v] if v.is_finite() => *v,
+                    _ => return None,
+                },
+                DefaultValue::String(_) => return None,
             };
             let max = if value > 0.0 { value * 4.0 } else { 1.0 };
             let min = if value < 0.0 { value * 4.0 } else { 0.0 };
@@ -328,6 +331,12 @@ pub fn compile(job: &Job) -> Reply {
         }
     }
     let kind = c.shader.as_ref().map(|s| s.kind.name());
+    // What `salt info --json` says of the shader.
+    let info = c
+        .shader
+        .as_ref()
+        .filter(|_| c.ok())
+        .map(|s| salt_runtime::info::ShaderInfo::of(s).to_json());
     Reply::json(
         200,
         json!({
@@ -335,6 +344,7 @@ pub fn compile(job: &Job) -> Reply {
             "kind": kind,
             "diagnostics": diagnostics_json(&c),
             "sliders": sliders(&c),
+            "info": info,
         }),
     )
 }
@@ -539,6 +549,8 @@ mod tests {
         let turns = sliders[1]["value"].as_f64().unwrap();
         assert!((turns - std::f64::consts::TAU).abs() < 1e-12, "{turns}");
         assert_eq!(sliders[2]["value"], -2.0);
+        assert_eq!(v["info"]["name"], "first");
+        assert_eq!(v["info"]["parameters"][0]["default"], 0.3);
         // A slider moved shades the shader shown.
         let mut moved = job(source);
         moved.params = vec![("Ka".into(), ParamValue::Float(1.0))];

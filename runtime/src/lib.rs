@@ -13,6 +13,7 @@ pub mod cpu;
 pub mod debug;
 pub mod eval;
 pub mod gpu;
+pub mod info;
 pub mod interp;
 pub mod kernel;
 pub use salt_compiler::linalg;

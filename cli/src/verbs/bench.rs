@@ -2,6 +2,7 @@
 //! timed by phase (`--scenes`).
 
 use crate::common::open_gpu;
+use crate::report::say;
 use salt_runtime::backend::Choice;
 use std::path::{Path, PathBuf};
 
@@ -20,7 +21,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
     let file = out.join("scenes.csv");
     std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
         .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
-    eprintln!(
+    say!(
         "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>8} {:>12} {:>14} {:>12} {:>8}",
         "scene",
         "backend",
@@ -35,7 +36,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
         "speed-up"
     );
     for r in &rows {
-        eprintln!(
+        say!(
             "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>8.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
             r.scene,
             r.backend,
@@ -50,7 +51,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
             r.shade_off_ms / r.shade_ms
         );
     }
-    eprintln!("wrote {}", file.display());
+    say!("wrote {}", file.display());
     Ok(())
 }
 
@@ -86,7 +87,7 @@ pub(crate) fn run(
         write(t.to_path_buf(), bench::auto_table(&rows))?;
     }
     match bench::chart::write(out, &rows, dims) {
-        Ok(()) => eprintln!(
+        Ok(()) => say!(
             "wrote {0}/bench.csv ({1} rows), {0}/speed_vs_accuracy.svg and .png{2}",
             out.display(),
             rows.len(),
@@ -96,7 +97,7 @@ pub(crate) fn run(
                 String::new()
             }
         ),
-        Err(e) => eprintln!(
+        Err(e) => say!(
             "wrote {}/bench.csv ({} rows); no chart: {e}",
             out.display(),
             rows.len()
@@ -105,7 +106,7 @@ pub(crate) fn run(
     for &d in dims {
         let front = bench::chart::pareto(&bench::chart::points(&rows, d));
         let names: Vec<String> = front.iter().map(|p| p.0.replace(';', ",")).collect();
-        eprintln!(
+        say!(
             "Pareto front {d}D ({}): {}",
             bench::chart::speed_backend(&rows),
             names.join(" < ")

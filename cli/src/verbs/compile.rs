@@ -3,6 +3,7 @@
 
 use crate::args::{Emit, RibOverrides, SourceArgs};
 use crate::common::{compile, emit_wgsl, is_rib, load_rib, options, write_or_print};
+use crate::report;
 use salt_compiler::ParamValue;
 use salt_runtime::rib::render as rib_render;
 use std::path::{Path, PathBuf};
@@ -22,7 +23,7 @@ pub(crate) fn run(
     opts.lower.explain_noise = explain_noise || explain;
     let c = compile(file, &opts)?;
     if explain {
-        eprint!("{}", explain_shader(c.shader.as_ref().expect("ok")));
+        report::text(&explain_shader(c.shader.as_ref().expect("ok")));
     }
     let kernel = &c.shader.as_ref().expect("ok").kernel;
     let text = match emit {
@@ -49,7 +50,7 @@ pub(crate) fn compile_rib(
     for (i, (o, kernel)) in cs.scene.objects.iter().zip(&cs.kernels).enumerate() {
         let at = cs.sources.location(o.span);
         if explain {
-            eprint!("{}", explain_object(&cs, i));
+            report::text(&explain_object(&cs, i));
         }
         let body = match emit {
             Emit::Ast => return Err("error: --emit ast is for one shader, not a RIB scene".into()),

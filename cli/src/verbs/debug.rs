@@ -4,6 +4,7 @@
 
 use crate::args::{parse_pixel, parse_size, RibOverrides, ShadeArgs, SourceArgs};
 use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
+use crate::report::{self, say};
 use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::{self, Window};
 use salt_runtime::rib::render as rib_render;
@@ -75,8 +76,8 @@ pub(crate) fn run(
             },
         )?;
     if nan {
-        if let Some(d) = salt_runtime::debug::explain_nonfinite(&t, &c.sources) {
-            eprint!("{d}");
+        if let Some(d) = salt_runtime::debug::nonfinite_diagnostic(&t) {
+            report::diagnostic(d, &c.sources);
         }
     }
     let text = if json {
@@ -118,7 +119,7 @@ fn debug_rib(
         None => {
             let (sx, sy) = rib_render::samples(&cs.scene);
             let first = scan_nonfinite(w, h, sx * sy, mask, |tile| {
-                let points = rib_render::visibility(&cs, tile).map_err(scene_error)?;
+                let points = rib_render::visibility(&cs, tile).map_err(scene_error(&cs))?;
                 let mut bad = Vec::new();
                 for (object, pts) in points.iter().enumerate() {
                     bad.extend(
@@ -140,12 +141,12 @@ fn debug_rib(
         }
     };
     // Only the traced pixel is cast and shaded.
-    let points = rib_render::visibility(&cs, &Window::pixel(x, y)).map_err(scene_error)?;
+    let points = rib_render::visibility(&cs, &Window::pixel(x, y)).map_err(scene_error(&cs))?;
     let Some(object) = points.iter().position(|p| !p.hits.is_empty()) else {
         return Err(format!("error: pixel ({x}, {y}) sees no object"));
     };
     let kernel = &cs.kernels[object];
-    eprintln!(
+    say!(
         "pixel ({x}, {y}) sees object {} ({})",
         object + 1,
         cs.sources.location(cs.scene.objects[object].span)
@@ -159,8 +160,8 @@ fn debug_rib(
     )
     .map_err(|e| format!("error: {e}"))?;
     if target.is_none() {
-        if let Some(d) = salt_runtime::debug::explain_nonfinite(&t, &cs.sources) {
-            eprint!("{d}");
+        if let Some(d) = salt_runtime::debug::nonfinite_diagnostic(&t) {
+            report::diagnostic(d, &cs.sources);
         }
     }
     let text = if json {
@@ -208,7 +209,7 @@ fn scan_nonfinite(
         }
     }
     png.finish().map_err(|e| format!("error: {e}"))?;
-    eprintln!(
+    say!(
         "{count} of {} pixels are not finite; mask written to {}",
         w * h,
         mask.display()

@@ -3,6 +3,7 @@
 
 use crate::args::{parse_size, RibOverrides, ShadeArgs};
 use crate::common::{check_image_output, is_rib, load_rib, prepare, runtime_error, scene_error};
+use crate::report::say;
 use salt_runtime::backend::{Backend, LOOP_BUDGET};
 use salt_runtime::gpu::Gpu;
 use salt_runtime::render;
@@ -27,8 +28,8 @@ pub(crate) fn run(
             RibOverrides::from_flags(size, None, shade)?,
         )?;
         (
-            rib_render::render(&cs, Backend::Gpu(&gpu)).map_err(scene_error)?,
-            rib_render::render(&cs, Backend::Interpreter).map_err(scene_error)?,
+            rib_render::render(&cs, Backend::Gpu(&gpu)).map_err(scene_error(&cs))?,
+            rib_render::render(&cs, Backend::Interpreter).map_err(scene_error(&cs))?,
         )
     } else {
         let (w, h) = parse_size(size.unwrap_or("128x128"))?;
@@ -87,6 +88,6 @@ pub(crate) fn run(
         worst / w,
         per_pixel.len()
     );
-    eprintln!("wrote {}", output.display());
+    say!("wrote {}", output.display());
     Ok(())
 }

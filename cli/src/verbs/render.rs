@@ -8,6 +8,7 @@ use crate::common::{
     check_image_output, is_rib, load_rib, load_rib_text, options, prepare, read, runtime_error,
     scene_error, shade_with, PRINTF_NOTE,
 };
+use crate::report::say;
 use salt_compiler::ast::ShaderKind;
 use salt_runtime::backend::{Backend, Choice, LOOP_BUDGET};
 use salt_runtime::kernel::RunOptions;
@@ -88,7 +89,7 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
     check_image_output(&output)?;
     let kernel = &c.shader.as_ref().expect("ok").kernel;
     if backend != Choice::Interpreter && kernel.uses_printf() {
-        eprintln!("{PRINTF_NOTE}");
+        say!("{PRINTF_NOTE}");
     }
     // Tile by tile, each strip of rows written as it completes.
     let tiled = |shade_tile: &mut dyn FnMut(&Window) -> Result<render::Image, String>| {
@@ -130,7 +131,7 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
             })
         },
     )?;
-    eprintln!("wrote {} ({w}x{h})", output.display());
+    say!("wrote {} ({w}x{h})", output.display());
     Ok(())
 }
 
@@ -186,7 +187,7 @@ fn render_preview(
     } else {
         "a"
     };
-    eprintln!(
+    say!(
         "note: {} is {article} {} shader; shown on the default scene with {} (--surface, --displacement, --light pick others)",
         file.display(),
         kind.name(),
@@ -247,11 +248,11 @@ fn render_rib(
     };
     shade_with(
         backend,
-        |g| tiled(Backend::Gpu(g)).map_err(scene_error),
-        |on_cpu| tiled(on_cpu).map_err(scene_error),
+        |g| tiled(Backend::Gpu(g)).map_err(scene_error(cs)),
+        |on_cpu| tiled(on_cpu).map_err(scene_error(cs)),
     )?;
     let (sx, sy) = rib_render::samples(&cs.scene);
-    eprintln!(
+    say!(
         "wrote {} ({w}x{h}, {sx}x{sy} samples, {} object(s), {:.2} s)",
         output.display(),
         cs.scene.objects.len(),

@@ -1,5 +1,6 @@
 //! `salt stability`: where each noise method breaks down.
 
+use crate::report::say;
 use salt_runtime::gpu::Gpu;
 use std::path::Path;
 
@@ -26,7 +27,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     };
     let gpu = Gpu::new()
         .map_err(|e| {
-            eprintln!(
+            say!(
                 "note: {}; interpreter only",
                 e.to_string().lines().next().unwrap_or("")
             )
@@ -42,7 +43,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
         ));
     }
     write("magnitude.csv", csv)?;
-    eprintln!("magnitude where the f32 RMS error first exceeds 1e-3 / 1e-1 (plain; reduced by the period):");
+    say!("magnitude where the f32 RMS error first exceeds 1e-3 / 1e-1 (plain; reduced by the period):");
     let show = |m: Option<f64>| m.map_or("> 1e8".to_string(), |v| format!("{v:.0e}"));
     for m in MAGNITUDE_METHODS {
         let has_period = mag.iter().any(|r| r.method == *m && r.mitigated);
@@ -53,7 +54,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
                 show(st::breakdown(&mag, m, "interp", mit, t))
             }
         };
-        eprintln!(
+        say!(
             "  {m:<22} {} / {};  {} / {}",
             b(false, 1e-3),
             b(false, 1e-1),
@@ -74,7 +75,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     let mut csv = String::from("method,fade,max_second_derivative_jump\n");
     for (m, fade) in [("perlin85", "cubic"), ("perlin02", "quintic")] {
         let j = st::second_derivative_jump(m, lines);
-        eprintln!("second-derivative jump across cell faces, {m} ({fade} fade): {j:.3e}");
+        say!("second-derivative jump across cell faces, {m} ({fade} fade): {j:.3e}");
         csv.push_str(&format!("{m},{fade},{j:e}\n"));
     }
     write("smoothness.csv", csv)?;
@@ -95,7 +96,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
             format!("{m} ({hash})").replace("perlin02:hash=", "perlin02 "),
             measured,
         ));
-        eprintln!(
+        say!(
             "period along x, y, z of {m} ({hash}): {} (none: not up to 300)",
             p.join(", ")
         );
@@ -115,10 +116,10 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
             format!("{m} ({hash})").replace("perlin02:hash=", "perlin02 "),
             c,
         ));
-        eprintln!("corr(noise(x), noise(-x)) in 1D of {m} ({hash}): {c:+.3}");
+        say!("corr(noise(x), noise(-x)) in 1D of {m} ({hash}): {c:+.3}");
         csv.push_str(&format!("{},{hash},{c}\n", m.replace(',', ";")));
     }
-    eprintln!(
+    say!(
         "x^2 mod 61 takes {} distinct values on 0..61",
         st::mod61_range()
     );
@@ -156,7 +157,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
                 (f64::NAN, f64::NAN, f64::NAN)
             };
             if dim == 3 {
-                eprintln!(
+                say!(
                     "{m:<12} 3D: power below 0.25 cycles/unit {low:.3}, above 1 {high:.4}; anisotropy {aniso:.3}; mean {:+.4} variance {:.4} range [{:.3}, {:.3}]",
                     stats.mean, stats.variance, stats.min, stats.max
                 );
@@ -186,7 +187,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
         ));
     }
     write("special_inputs.csv", csv)?;
-    eprintln!(
+    say!(
         "special inputs: {} results, {disagree} where the backends disagree{}",
         special.len(),
         if gpu.is_none() { " (no GPU)" } else { "" }
@@ -203,11 +204,11 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
         .and_then(|_| st::chart::periods(out, &periods, &mirror))
         .and_then(|_| st::chart::histogram(out, &histograms))
     {
-        Ok(()) => eprintln!(
+        Ok(()) => say!(
             "wrote the studies' CSVs, charts and bump images under {}",
             out.display()
         ),
-        Err(e) => eprintln!(
+        Err(e) => say!(
             "wrote the studies' CSVs and bump images under {}; no charts: {e}",
             out.display()
         ),

@@ -4,6 +4,7 @@
 //! diagnostics or the render time each time.
 
 use crate::args::RenderArgs;
+use crate::report::{self, say};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -42,11 +43,11 @@ pub(crate) fn run(
         let start = Instant::now();
         let result = super::render::run(file, args);
         match result {
-            Ok(()) => eprintln!(
+            Ok(()) => say!(
                 "watch: rendered in {:.2} s; waiting for changes (Ctrl-C stops)",
                 start.elapsed().as_secs_f64()
             ),
-            Err(msg) => eprintln!("{msg}\nwatch: waiting for changes (Ctrl-C stops)"),
+            Err(msg) => report::text(&format!("{msg}\nwatch: waiting for changes (Ctrl-C stops)")),
         }
         renders += 1;
         if max_renders.is_some_and(|m| renders >= m) {

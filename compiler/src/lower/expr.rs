@@ -199,6 +199,7 @@ impl<'a> Lowerer<'a> {
                 ..
             }) => {
                 self.note_use(span, Meaning::Declared(decl));
+                self.read.insert(local);
                 if ty.array.is_some() {
                     let dummy = self.push_expr(Expr::Float(0.0), span);
                     return Some(Val {
@@ -260,6 +261,7 @@ impl<'a> Lowerer<'a> {
                 }
                 if let Some((local, ty, _)) = self.global(name, span) {
                     self.note_use(span, Meaning::Global(name.to_string()));
+                    self.read.insert(local);
                     return Some(self.op(Expr::Load(local), ty, span));
                 }
                 self.unknown_name(name, span);
@@ -398,6 +400,7 @@ impl<'a> Lowerer<'a> {
                         self.read_only(name, target.span);
                         return None;
                     }
+                    self.written.insert(local);
                     Some((local, ty, None))
                 }
                 Some(Sym::Funcs(_)) => {
@@ -428,6 +431,7 @@ impl<'a> Lowerer<'a> {
                     match self.global(name, target.span) {
                         Some((l, ty, true)) => {
                             self.note_use(target.span, Meaning::Global(name.clone()));
+                            self.written.insert(l);
                             Some((l, ty, None))
                         }
                         Some((_, _, false)) => {

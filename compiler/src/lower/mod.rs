@@ -38,8 +38,8 @@ use types::SlTy;
 pub use builtins::{builtin_doc, builtin_names, is_builtin, BuiltinDoc};
 pub use network::{lower_network, Instance, Network};
 pub use options::{
-    default_lights, renderer_info, LightSpec, LowerOptions, Lowered, ParamInfo, ParamValue,
-    SceneQueries, TextureFacts, TextureFiles, TextureSource,
+    default_lights, renderer_info, DefaultValue, LightSpec, LowerOptions, Lowered, NoiseUse,
+    ParamInfo, ParamValue, SceneQueries, TextureFacts, TextureFiles, TextureSource,
 };
 
 type H = Handle<Expression>;
@@ -154,6 +154,12 @@ struct Lowerer<'a> {
     /// What each name written in the source was resolved to (once per
     /// place, though inlining lowers a function's body once per call).
     uses: HashMap<Span, Meaning>,
+    /// The noise expansions made, once each.
+    noise_uses: Vec<NoiseUse>,
+    /// The locals the shader's code reads by name, and those it assigns
+    /// (what `salt info` says of the globals).
+    read: std::collections::HashSet<Handle<Local>>,
+    written: std::collections::HashSet<Handle<Local>>,
     /// The `--noise auto` bench table, parsed at its first use.
     auto_table: std::cell::OnceCell<Result<Vec<crate::noise::auto::Measured>, String>>,
 }
@@ -241,6 +247,8 @@ pub fn lower_program(
     let mut kernel = lw.finish();
     diags.extend(std::mem::take(&mut lw.diags));
     let uses = lw.take_uses();
+    let noise = std::mem::take(&mut lw.noise_uses);
+    let (reads, writes) = (lw.globals_in(&lw.read), lw.globals_in(&lw.written));
     kernel.set_name(sh.name.name.clone());
     let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts);
     Lowering {
@@ -251,6 +259,9 @@ pub fn lower_program(
             params,
             optimization,
             param_inputs: Vec::new(),
+            noise,
+            reads,
+            writes,
         }),
         diagnostics: diags,
         uses,
@@ -345,6 +356,9 @@ impl<'a> Lowerer<'a> {
             param_role: String::new(),
             param_inputs: Vec::new(),
             uses: HashMap::new(),
+            noise_uses: Vec::new(),
+            read: Default::default(),
+            written: Default::default(),
             auto_table: std::cell::OnceCell::new(),
         }
     }
@@ -447,6 +461,18 @@ impl<'a> Lowerer<'a> {
     /// resolution of a place stands: every inlined copy resolves it alike).
     fn note_use(&mut self, span: Span, meaning: Meaning) {
         self.uses.entry(span).or_insert(meaning);
+    }
+
+    /// The names of the shader globals among `locals`, sorted.
+    fn globals_in(&self, locals: &std::collections::HashSet<Handle<Local>>) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .globals
+            .iter()
+            .filter(|(_, l)| locals.contains(l))
+            .map(|(n, _)| n.clone())
+            .collect();
+        v.sort_unstable();
+        v
     }
 
     /// The uses recorded, by place.

@@ -242,6 +242,7 @@ pub fn lower_network<'a>(
     lw.body = full;
     lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
     let param_inputs = std::mem::take(&mut lw.param_inputs);
+    let noise = std::mem::take(&mut lw.noise_uses);
     lw.report_stop(at);
     let mut kernel = lw.finish();
     diags.extend(lw.diags);
@@ -255,6 +256,9 @@ pub fn lower_network<'a>(
             params: Vec::new(),
             optimization,
             param_inputs,
+            noise,
+            reads: Vec::new(),
+            writes: Vec::new(),
         }),
         diags,
     )

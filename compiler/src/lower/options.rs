@@ -241,24 +241,46 @@ pub fn default_lights() -> Vec<LightSpec> {
     ]
 }
 
-/// What the lowering knows about a shader parameter.
+/// What the lowering knows about a shader parameter (what `salt info`,
+/// the playground's sliders and the language server show).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamInfo {
     pub name: String,
     /// Its type as RSL writes it (`float`, `color`), without array size.
     pub ty: String,
+    /// Declared `varying` (shader parameters are uniform by default).
+    pub varying: bool,
     /// The element count of an array parameter.
     pub array: Option<u32>,
     pub output: bool,
     /// Whether the scene or the caller gave it a value.
     pub bound: bool,
-    /// The default's value where it is a constant the lowerer could fold
-    /// (`0.5`, `-1`, `color(1, 0, 0)`, `2 * PI`): one number per
-    /// component. `None` for arrays and for a bound parameter (whose
-    /// default is not evaluated).
-    pub default: Option<Vec<f64>>,
+    /// The default's value where the lowerer could fold it to a constant
+    /// (`0.5`, `-1`, `color(1, 0, 0)`, `2 * PI`, `"wood.tx"`). `None` for
+    /// arrays, for defaults that are not constant, and for a bound
+    /// parameter (whose default is not evaluated).
+    pub default: Option<DefaultValue>,
     /// The parameter's name in the source.
     pub span: Span,
+}
+
+/// A parameter's folded default.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DefaultValue {
+    /// One number per component (3 for a triple, 16 for a matrix).
+    Numbers(Vec<f64>),
+    String(String),
+}
+
+/// A noise expansion the kernel was lowered with: its helper function,
+/// the method (`perlin02`, or a combination's identifier), the kind and
+/// the dimension.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NoiseUse {
+    pub helper: String,
+    pub method: String,
+    pub kind: crate::ir::NoiseKind,
+    pub dim: usize,
 }
 
 /// The result of lowering one shader.
@@ -272,4 +294,12 @@ pub struct Lowered {
     /// With [`LowerOptions::params_as_inputs`], the value of each
     /// parameter input (`InputKind::Param` name, components).
     pub param_inputs: Vec<(String, Vec<f64>)>,
+    /// The noise expansions lowered, in order (the optimizer may have
+    /// removed a helper since: see the kernel's functions).
+    pub noise: Vec<NoiseUse>,
+    /// The shader globals its code reads by name, and those it assigns
+    /// (directly, through `extern` or as a function's `output` argument),
+    /// sorted. Empty for a connected network.
+    pub reads: Vec<String>,
+    pub writes: Vec<String>,
 }

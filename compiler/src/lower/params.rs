@@ -2,7 +2,7 @@
 //! defaults, described for tools ([`ParamInfo`], defaults folded).
 
 use super::types::{self, SlTy};
-use super::{stmt, Lowerer, ParamInfo, ParamValue, Sym, H};
+use super::{stmt, DefaultValue, Lowerer, ParamInfo, ParamValue, Sym, H};
 use crate::ast;
 use crate::diag::{Code, Span};
 use crate::ir::{Expr, Handle, InputKind, Local, Stmt, Ty};
@@ -41,6 +41,7 @@ impl<'a> Lowerer<'a> {
             infos.push(ParamInfo {
                 name: p.name.name.clone(),
                 ty: SlTy::from_ast(p.ty).to_string(),
+                varying: p.detail == Some(ast::Detail::Varying),
                 array,
                 output: p.output,
                 bound: is_bound,
@@ -72,7 +73,7 @@ impl<'a> Lowerer<'a> {
         &mut self,
         p: &'a ast::Param,
         bound: Option<ParamValue>,
-    ) -> (Option<u32>, Option<Vec<f64>>) {
+    ) -> (Option<u32>, Option<DefaultValue>) {
         let base = SlTy::from_ast(p.ty);
         let len = match &p.array {
             Some(Some(e)) => self.const_len(e),
@@ -107,7 +108,12 @@ impl<'a> Lowerer<'a> {
             (None, Some(d)) => {
                 let value = self.init_local(local, ty, d);
                 str_value = self.string_value(ty, value);
-                default = value.and_then(|h| self.folded(h));
+                default = match &str_value {
+                    Some(s) => Some(DefaultValue::String(s.clone())),
+                    None => value
+                        .and_then(|h| self.folded(h))
+                        .map(DefaultValue::Numbers),
+                };
             }
             (None, None) => {
                 if base.base == types::Base::String {

@@ -524,6 +524,15 @@ impl<'a> Lowerer<'a> {
             spec = self.auto_noise(&spec, dim as usize, scope, method_span)?;
         }
         let func = expand::function(&mut self.b, &spec, kind, dim as usize);
+        let helper = &self.b.kernel().functions()[func as usize].name;
+        if !self.noise_uses.iter().any(|n| n.helper == *helper) {
+            self.noise_uses.push(super::NoiseUse {
+                helper: helper.clone(),
+                method: spec.to_string(),
+                kind,
+                dim: dim as usize,
+            });
+        }
         let mut channels = Vec::new();
         for c in 0..ty.ir().width() {
             let mut args: Vec<H> = domain

@@ -873,6 +873,7 @@ impl<'a> Lowerer<'a> {
         let Some((l_local, _, _)) = self.global("L", span) else {
             return;
         };
+        self.written.insert(l_local);
         let l = if solar {
             if args.is_empty() {
                 None
