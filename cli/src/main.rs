@@ -61,6 +61,23 @@ enum Command {
         #[command(flatten)]
         src: SourceArgs,
     },
+    /// Render every shader found (files and folders, recursively) into
+    /// thumbnails, as `salt render` shows each type, and write
+    /// DIR/index.html: a grid with each shader's name, type, parameters,
+    /// render time and diagnostics, sortable and filterable offline.
+    Gallery {
+        paths: Vec<PathBuf>,
+        /// The folder to write the page and thumbnails into.
+        #[arg(short, long, default_value = "gallery")]
+        output: PathBuf,
+        /// Thumbnail size, WxH.
+        #[arg(long, default_value = "128x128")]
+        size: String,
+        #[arg(long, value_parser = backend_choice(), default_value = "auto")]
+        backend: Choice,
+        #[command(flatten)]
+        src: SourceArgs,
+    },
     /// Print what a shader is: its type and name, each parameter (type,
     /// storage, folded default, array length, output), the globals it
     /// reads and writes, its noise and textures, its kernel's size.
@@ -297,6 +314,13 @@ fn run(cli: Cli) -> Result<(), String> {
             })
         }
         Command::Check { paths, jobs, src } => verbs::check::run(&paths, &src, jobs),
+        Command::Gallery {
+            paths,
+            output,
+            size,
+            backend,
+            src,
+        } => verbs::gallery::run(&paths, &output, &size, backend, &src),
         Command::Info { file, json, src } => verbs::info::run(&file, json, &src),
         Command::Stability { out, quick } => verbs::stability::run(&out, quick),
         Command::Bench {

@@ -11,7 +11,7 @@ use salt_compiler::diag::{Diagnostic, Diagnostics, Severity, SourceMap, Span};
 use serde_json::{json, Value};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
 pub(crate) enum MessageFormat {
@@ -52,7 +52,6 @@ pub(crate) fn format() -> MessageFormat {
 
 /// Runs `f` with the notes of what it calls left out (errors still go
 /// to the caller, as values).
-#[allow(dead_code)] // used by `salt gallery` (next)
 pub(crate) fn muted<T>(f: impl FnOnce() -> T) -> T {
     let was = MUTED.swap(true, Ordering::SeqCst);
     let out = f();
@@ -79,7 +78,18 @@ pub(crate) fn diagnostics(list: &Diagnostics, sources: &SourceMap) {
     if MUTED.load(Ordering::SeqCst) {
         return;
     }
-    eprint!("{}", render(list, sources));
+    let text = render(list, sources);
+    if !text.is_empty() {
+        write_line(text.trim_end_matches('\n'));
+    }
+}
+
+/// Writes text already in the chosen form (diagnostics rendered with
+/// [`render`], a summary object) as it is.
+pub(crate) fn formatted(text: &str) {
+    if !text.is_empty() {
+        write_line(text.trim_end_matches('\n'));
+    }
 }
 
 /// Prints one diagnostic (see [`diagnostics`]).
@@ -99,10 +109,9 @@ pub(crate) fn line(text: &str) {
         return;
     }
     match format() {
-        MessageFormat::Human | MessageFormat::Short => eprintln!("{text}"),
-        MessageFormat::Json => eprintln!(
-            "{}",
-            json!({ "type": "message", "severity": severity, "message": message })
+        MessageFormat::Human | MessageFormat::Short => write_line(text),
+        MessageFormat::Json => write_line(
+            &json!({ "type": "message", "severity": severity, "message": message }).to_string(),
         ),
     }
 }
@@ -135,26 +144,66 @@ fn severity_of(text: &str) -> (&'static str, &str) {
     ("note", text)
 }
 
-/// A bar for `len` steps of `what` on stderr: drawn when stderr is a
-/// terminal, the form is human and `--quiet` is off; hidden otherwise
-/// (so never inside JSON or a log file).
-pub(crate) fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
+/// The bar being drawn, if any: lines of prose are written above it.
+static ACTIVE: Mutex<Option<indicatif::ProgressBar>> = Mutex::new(None);
+
+/// A progress bar on stderr (see [`progress`]); cleared when dropped.
+pub(crate) struct Progress {
+    bar: indicatif::ProgressBar,
+}
+
+impl Progress {
+    pub(crate) fn inc(&self, n: u64) {
+        self.bar.inc(n);
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+        if let Ok(mut active) = ACTIVE.lock() {
+            *active = None;
+        }
+    }
+}
+
+/// A bar for `len` `units` of `what` (`"rendering"`, 512x512 `"samples"`)
+/// on stderr: drawn when stderr is a terminal, the form is human and
+/// `--quiet` is off; hidden otherwise (so never inside JSON or a log
+/// file).
+pub(crate) fn progress(len: u64, what: &str, units: &str) -> Progress {
     let shown = format() == MessageFormat::Human
         && !settings().quiet
         && !MUTED.load(Ordering::SeqCst)
         && std::io::stderr().is_terminal();
     if !shown {
-        return indicatif::ProgressBar::hidden();
+        return Progress {
+            bar: indicatif::ProgressBar::hidden(),
+        };
     }
     let bar = indicatif::ProgressBar::new(len);
     let style = indicatif::ProgressStyle::with_template(
-        "{prefix} [{bar:30}] {pos}/{len} {msg} ({per_sec}, {eta} left)",
+        "{prefix} [{bar:30}] {human_pos}/{human_len} {msg} ({per_sec}, {eta} left)",
     )
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
     .progress_chars("=> ");
     bar.set_style(style);
     bar.set_prefix(what.to_string());
-    bar
+    bar.set_message(units.to_string());
+    bar.tick();
+    if let Ok(mut active) = ACTIVE.lock() {
+        *active = Some(bar.clone());
+    }
+    Progress { bar }
+}
+
+/// Writes a line on stderr, above the bar being drawn.
+fn write_line(text: &str) {
+    let active = ACTIVE.lock().ok().and_then(|a| a.clone());
+    match active {
+        Some(bar) => bar.suspend(|| eprintln!("{text}")),
+        None => eprintln!("{text}"),
+    }
 }
 
 /// A place in a source as the JSON form gives it: 1-based line, 1-based

@@ -2,20 +2,25 @@
 //! timed by phase (`--scenes`).
 
 use crate::common::open_gpu;
-use crate::report::say;
+use crate::report::{self, say};
 use salt_runtime::backend::Choice;
 use std::path::{Path, PathBuf};
 
 /// `salt bench --scenes`.
 pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<(), String> {
     let gpu = open_gpu(backend, "no GPU rows")?;
-    let paths: Vec<&Path> = scenes.iter().map(PathBuf::as_path).collect();
-    let rows = salt_cli::bench::scenes::run(
-        &paths,
-        gpu.as_ref(),
-        backend != Choice::Gpu,
-        &Default::default(),
-    )?;
+    let bar = report::progress(scenes.len() as u64, "timing", "scenes");
+    let mut rows = Vec::new();
+    for path in scenes {
+        rows.extend(salt_cli::bench::scenes::run(
+            &[path.as_path()],
+            gpu.as_ref(),
+            backend != Choice::Gpu,
+            &Default::default(),
+        )?);
+        bar.inc(1);
+    }
+    drop(bar);
     std::fs::create_dir_all(out)
         .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
     let file = out.join("scenes.csv");

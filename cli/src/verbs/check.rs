@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 const SUMMARY_ROWS: usize = 5;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Kind {
+pub(super) enum Kind {
     Shader,
     Header,
     Scene,
@@ -53,26 +53,50 @@ struct Checked {
     elapsed: Duration,
 }
 
+/// The files named on the command line and found in its folders.
+pub(super) struct Found {
+    pub(super) files: Vec<(PathBuf, Kind)>,
+    /// Paths that name nothing.
+    pub(super) missing: Vec<PathBuf>,
+    /// Whether a folder was given.
+    pub(super) folders: bool,
+}
+
+/// The files of `paths`: each file as named, each folder's files found
+/// recursively (sorted within the folder).
+pub(super) fn find(paths: &[PathBuf]) -> Result<Found, String> {
+    let mut found = Found {
+        files: Vec::new(),
+        missing: Vec::new(),
+        folders: false,
+    };
+    for p in paths {
+        if p.is_dir() {
+            found.folders = true;
+            let before = found.files.len();
+            collect(p, &mut found.files)
+                .map_err(|e| format!("error: cannot read `{}`: {e}", p.display()))?;
+            found.files[before..].sort_by(|a, b| a.0.cmp(&b.0));
+        } else if p.exists() {
+            found
+                .files
+                .push((p.clone(), Kind::of(p).unwrap_or(Kind::Shader)));
+        } else {
+            found.missing.push(p.clone());
+        }
+    }
+    Ok(found)
+}
+
 pub(crate) fn run(paths: &[PathBuf], src: &SourceArgs, jobs: Option<usize>) -> Result<(), String> {
     if paths.is_empty() {
         return Err("error: `salt check` needs at least one shader file or folder".into());
     }
-    let mut files = Vec::new();
-    let mut missing = Vec::new();
-    let mut folders = false;
-    for p in paths {
-        if p.is_dir() {
-            folders = true;
-            let before = files.len();
-            collect(p, &mut files)
-                .map_err(|e| format!("error: cannot read `{}`: {e}", p.display()))?;
-            files[before..].sort_by(|a, b| a.0.cmp(&b.0));
-        } else if p.exists() {
-            files.push((p.clone(), Kind::of(p).unwrap_or(Kind::Shader)));
-        } else {
-            missing.push(p.clone());
-        }
-    }
+    let Found {
+        files,
+        missing,
+        folders,
+    } = find(paths)?;
     if folders && files.is_empty() && missing.is_empty() {
         return Err(format!(
             "error: no shaders (.sl), headers (.slh, .h) or scenes (.rib) under {}",
@@ -93,7 +117,7 @@ pub(crate) fn run(paths: &[PathBuf], src: &SourceArgs, jobs: Option<usize>) -> R
         .num_threads(threads)
         .build()
         .map_err(|e| format!("error: cannot start {threads} threads: {e}"))?;
-    let bar = report::progress(files.len() as u64, "checking");
+    let bar = report::progress(files.len() as u64, "checking", "files");
     let mut results: Vec<Checked> = pool.install(|| {
         files
             .par_iter()
@@ -104,7 +128,7 @@ pub(crate) fn run(paths: &[PathBuf], src: &SourceArgs, jobs: Option<usize>) -> R
             })
             .collect()
     });
-    bar.finish_and_clear();
+    drop(bar);
     for path in missing {
         results.push(Checked {
             diagnostics: String::new(),
@@ -119,7 +143,7 @@ pub(crate) fn run(paths: &[PathBuf], src: &SourceArgs, jobs: Option<usize>) -> R
         });
     }
     for r in &results {
-        eprint!("{}", r.diagnostics);
+        report::formatted(&r.diagnostics);
         for l in &r.lines {
             report::line(l);
         }
@@ -284,7 +308,7 @@ fn summary(results: &[Checked]) {
                 "file": r.path.display().to_string(), "ms": ms(r.elapsed),
             })).collect::<Vec<_>>(),
         });
-        eprintln!("{line}");
+        report::formatted(&line.to_string());
         return;
     }
     let mut out = format!(
@@ -302,5 +326,5 @@ fn summary(results: &[Checked]) {
     for r in &slowest {
         out.push_str(&format!("  {} {:.1} ms\n", r.path.display(), ms(r.elapsed)));
     }
-    eprint!("{out}");
+    report::formatted(&out);
 }

@@ -8,7 +8,7 @@ use crate::common::{
     check_image_output, is_rib, load_rib, load_rib_text, options, prepare, read, runtime_error,
     scene_error, shade_with, PRINTF_NOTE,
 };
-use crate::report::say;
+use crate::report::{self, say};
 use salt_compiler::ast::ShaderKind;
 use salt_runtime::backend::{Backend, Choice, LOOP_BUDGET};
 use salt_runtime::kernel::RunOptions;
@@ -95,8 +95,11 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
     let tiled = |shade_tile: &mut dyn FnMut(&Window) -> Result<render::Image, String>| {
         let mut file = ImageWriter::create(&output, w, h).map_err(|e| format!("error: {e}"))?;
         let mut strips = Strips::new(w);
+        let per_pixel = (samples * samples) as u64;
+        let bar = report::progress((w * h) as u64 * per_pixel, "rendering", "samples");
         for tile in render::tiles(w, h, samples * samples) {
             let image = shade_tile(&tile)?;
+            bar.inc((image.width * image.height) as u64 * per_pixel);
             if let Some((_, strip)) = strips.add(&tile, &image) {
                 file.write(&strip).map_err(|e| format!("error: {e}"))?;
             }
@@ -238,10 +241,14 @@ fn render_rib(
     let crop = rib_render::crop_window(&cs.scene);
     let (w, h) = (crop.width(), crop.height());
     // Strip by strip into the file: the frame is never held whole.
+    let (sx, sy) = rib_render::samples(&cs.scene);
     let tiled = |backend: Backend| {
         let mut file =
             ImageWriter::create(&output, w, h).map_err(rib_render::SceneError::Output)?;
+        let per_pixel = (sx * sy) as u64;
+        let bar = report::progress((w * h) as u64 * per_pixel, "rendering", "samples");
         rib_render::render_strips(cs, backend, |_, strip| {
+            bar.inc((strip.width * strip.height) as u64 * per_pixel);
             file.write(&strip).map_err(rib_render::SceneError::Output)
         })?;
         file.finish().map_err(rib_render::SceneError::Output)
@@ -251,7 +258,6 @@ fn render_rib(
         |g| tiled(Backend::Gpu(g)).map_err(scene_error(cs)),
         |on_cpu| tiled(on_cpu).map_err(scene_error(cs)),
     )?;
-    let (sx, sy) = rib_render::samples(&cs.scene);
     say!(
         "wrote {} ({w}x{h}, {sx}x{sy} samples, {} object(s), {:.2} s)",
         output.display(),

@@ -1,6 +1,6 @@
 //! `salt stability`: where each noise method breaks down.
 
-use crate::report::say;
+use crate::report::{self, say};
 use salt_runtime::gpu::Gpu;
 use std::path::Path;
 
@@ -21,8 +21,11 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
     use salt_cli::stability as st;
     std::fs::create_dir_all(out)
         .map_err(|e| format!("error: cannot create `{}`: {e}", out.display()))?;
+    // Nine tables, then the bump images.
+    let bar = report::progress(10, "stability", "results");
     let write = |name: &str, text: String| {
         let p = out.join(name);
+        bar.inc(1);
         std::fs::write(&p, text).map_err(|e| format!("error: cannot write `{}`: {e}", p.display()))
     };
     let gpu = Gpu::new()
@@ -198,6 +201,7 @@ pub(crate) fn run(out: &Path, quick: bool) -> Result<(), String> {
             .save_png(&out.join(format!("bump_{m}.png")))
             .map_err(|e| format!("error: {e}"))?;
     }
+    bar.inc(1);
     match st::chart::magnitude(out, &mag, MAGNITUDE_METHODS)
         .and_then(|_| st::chart::texture_rate(out, &tex))
         .and_then(|_| st::chart::spectrum(out, &spectra))

@@ -2,19 +2,7 @@
 
 use std::process::Command;
 
-fn salt(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_salt"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("salt runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use super::salt;
 
 #[test]
 fn check_reports_errors_with_exit_1() {
@@ -53,8 +41,7 @@ fn missing_files_and_bad_flags_are_errors_not_panics() {
 
 #[test]
 fn eval_prints_csv() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli");
     let pts = dir.join("p.csv");
     std::fs::write(&pts, "x,y,z\n3.14,42,7\n-4.2,10,6\n").unwrap();
     let (code, out, err) = salt(&[
@@ -95,8 +82,7 @@ fn eval_prints_csv() {
 /// `salt render --backend cpu` writes the interpreter's image.
 #[test]
 fn the_cpu_backend_renders_the_interpreters_image() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-cpu-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-cpu");
     let render = |backend: &str| {
         let out = dir.join(format!("{backend}.png"));
         let (code, _, err) = salt(&[
@@ -238,8 +224,7 @@ fn check_reads_rib_scenes() {
         err.contains("320x240, 2 light(s), 5 object(s), output scene.tif"),
         "{err}"
     );
-    let dir = std::env::temp_dir().join(format!("salt-rib-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("rib");
     let bad = dir.join("bad.rib");
     std::fs::write(&bad, "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\n").unwrap();
     let (code, _, err) = salt(&["check", bad.to_str().unwrap()]);
@@ -271,8 +256,7 @@ fn new_option_errors_have_locations_and_exit_1() {
         "{err}"
     );
     // A noise table without the columns `auto` needs: a diagnostic at the call.
-    let dir = std::env::temp_dir().join(format!("salt-auto-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("auto");
     let (sl, table) = (dir.join("a.sl"), dir.join("table.csv"));
     std::fs::write(&sl, "surface a() {\n    Ci = noise(\"auto\", P);\n}\n").unwrap();
     std::fs::write(&table, "method,dim\nolano,3\n").unwrap();
@@ -310,8 +294,7 @@ fn new_option_errors_have_locations_and_exit_1() {
 
 #[test]
 fn render_debug_and_bench_rib_scenes() {
-    let dir = std::env::temp_dir().join(format!("salt-rib-render-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("rib-render");
     // A scene without an imager keeps its background transparent.
     let rib = dir.join("ball.rib");
     std::fs::write(
@@ -519,8 +502,7 @@ fn render_debug_and_bench_rib_scenes() {
 /// directory unless allowed.
 #[test]
 fn outputs_are_checked_before_rendering_and_stay_where_asked() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-out-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-out");
     let d = dir.display().to_string();
     let render = |out: &str| {
         salt(&[
@@ -591,8 +573,7 @@ fn outputs_are_checked_before_rendering_and_stay_where_asked() {
 /// numbers is an error with its line.
 #[test]
 fn eval_headers_are_names_and_bad_rows_are_errors() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-eval-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-eval");
     let pts = dir.join("p.csv");
     std::fs::write(&pts, "1;2;3\n").unwrap();
     let p = pts.display().to_string();
@@ -679,8 +660,7 @@ fn eval_into_a_full_device_is_an_error() {
 /// on either backend, as RenderMan renderers do.
 #[test]
 fn a_missing_texture_warns_and_the_render_goes_on() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-tex-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-tex");
     let shader = dir.join("lookup.sl");
     std::fs::write(
         &shader,
@@ -722,8 +702,7 @@ fn a_missing_texture_warns_and_the_render_goes_on() {
 /// with the reason.
 #[test]
 fn auto_falls_back_to_the_cpu_backend() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-auto-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-auto");
     let shader = dir.join("many.sl");
     let lookups: String = (0..33)
         .map(|i| format!("  Ci += texture(\"t{i}.png\", s, t);\n"))
@@ -786,8 +765,7 @@ fn salt_limited(kib: u64, dir: &std::path::Path, args: &[&str]) -> (i32, String)
 /// with its diagnostic, or renders, within it.
 #[test]
 fn hostile_inputs_run_under_a_one_gigabyte_limit() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-ulimit-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-ulimit");
     let mut inlining = String::from("float f0(float x) { return x * 1.5; }\n");
     for k in 1..=22 {
         inlining.push_str(&format!(
@@ -865,8 +843,7 @@ fn hostile_inputs_run_under_a_one_gigabyte_limit() {
 /// what was added; partners are for single shaders only.
 #[test]
 fn every_shader_type_renders_on_its_own() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-preview-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-preview");
     for (file, says) in [
         (
             "examples/dented.sl",
@@ -934,8 +911,7 @@ fn every_shader_type_renders_on_its_own() {
 /// those it has.
 #[test]
 fn frames_render_one_by_one_or_as_asked() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-frames-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-frames");
     let mut rib = String::from("Format 8 8 1\nProjection \"perspective\" \"fov\" [40]\n");
     for (n, c) in [(1, "1 0 0"), (2, "0 1 0"), (5, "0 0 1")] {
         rib.push_str(&format!(
@@ -993,8 +969,7 @@ fn frames_render_one_by_one_or_as_asked() {
 /// output's extension picks its format.
 #[test]
 fn stderr_is_quiet_and_outputs_take_their_format_from_the_extension() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-formats-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-formats");
     let out = dir.join("noises.png");
     let run = Command::new(env!("CARGO_BIN_EXE_salt"))
         .args(["render", "examples/noises.rib", "--size", "40x40", "-o"])
@@ -1043,8 +1018,7 @@ fn version_completions_and_compile_by_extension() {
     let (code, out, err) = salt(&["completions", "bash"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("render") && out.contains("--frame"), "{out}");
-    let dir = std::env::temp_dir().join(format!("salt-cli-compile-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-compile");
     let wgsl = dir.join("plastic.wgsl");
     let (code, _, err) = salt(&[
         "compile",
@@ -1065,8 +1039,7 @@ fn version_completions_and_compile_by_extension() {
 /// `salt watch` renders, then renders again when the shader changes.
 #[test]
 fn watch_renders_again_when_the_shader_changes() {
-    let dir = std::env::temp_dir().join(format!("salt-cli-watch-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::scratch("cli-watch");
     let shader = dir.join("flat.sl");
     std::fs::write(&shader, "surface flat() { Ci = 0.25; Oi = 1; }\n").unwrap();
     let out = dir.join("out.png");

@@ -14,12 +14,12 @@ use std::process::{Child, Command, Stdio};
 
 const SHADER: &str = "surface\ntest(float Kd = 0.8; float freq = 4)\n{\n    normal Nf = faceforward(normalize(N), I);\n    float n = noise(P * freq);\n    Ci = Cs * Kd * n * diffuse(Nf);\n}\n";
 
-fn browser_dir() -> PathBuf {
+pub(super) fn browser_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../playground/tests/browser")
 }
 
 /// Whether the browser test can run here; panics where it must.
-fn available() -> bool {
+pub(super) fn available() -> bool {
     let chromium =
         Path::new(&std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into()))
             .exists();
