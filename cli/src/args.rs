@@ -189,16 +189,54 @@ pub(crate) enum Emit {
     Ast,
     Ir,
     Wgsl,
+    /// WGSL with `fn salt_shade(g: SaltInputs) -> SaltOutputs` and no
+    /// entry point, for your own passes to call.
+    WgslModule,
+    /// The compute kernel in GLSL (see --glsl-version).
+    Glsl,
+    /// The compute kernel in HLSL (shader model 5.1).
+    Hlsl,
+    /// The compute kernel in Metal Shading Language 2.0.
+    Msl,
+    /// The compute kernel as SPIR-V 1.0 (binary: needs -o).
+    Spv,
 }
 
 impl Emit {
-    /// What an output file's name asks for: WGSL for `.wgsl`, else IR.
+    /// What an output file's name asks for: `.wgsl`, `.glsl`/`.comp`,
+    /// `.hlsl`, `.metal`, `.spv`; anything else IR.
     pub(crate) fn for_output(output: Option<&std::path::Path>) -> Emit {
-        match output.and_then(|o| o.extension()).and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("wgsl") => Emit::Wgsl,
+        let ext = output
+            .and_then(|o| o.extension())
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("wgsl") => Emit::Wgsl,
+            Some("glsl" | "comp") => Emit::Glsl,
+            Some("hlsl") => Emit::Hlsl,
+            Some("metal") => Emit::Msl,
+            Some("spv") => Emit::Spv,
             _ => Emit::Ir,
         }
     }
+}
+
+/// `--tables`: where a function module keeps the noise tables.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum Tables {
+    Storage,
+    Private,
+}
+
+/// `--glsl-version`: the GLSL dialect of `--emit glsl`.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum GlslVersion {
+    /// Desktop GLSL 4.50.
+    #[value(name = "450")]
+    Core450,
+    /// GLSL ES 3.10 (the first ES with compute shaders).
+    #[value(name = "310es")]
+    Es310,
 }
 
 /// `--backend`: the runtime's choices (`salt_runtime::backend::Choice`),

@@ -40,10 +40,14 @@ pub(crate) fn options(
 }
 
 /// A shader, scene or table file as text (regular files only, within
-/// `salt_compiler::source`'s limits; not UTF-8 is an error with the
-/// byte offset).
+/// `salt_compiler::source`'s limits; a file that is not UTF-8 is read as
+/// Latin-1 with a warning).
 pub(crate) fn read(path: &Path) -> Result<String, String> {
-    salt_compiler::source::read_source(path).map_err(|e| format!("error: {e}"))
+    let read = salt_compiler::source::read_source(path).map_err(|e| format!("error: {e}"))?;
+    if let Some(w) = read.latin1_warning(path) {
+        report::line(&format!("warning: {w}"));
+    }
+    Ok(read.text)
 }
 
 pub(crate) fn compile(
@@ -260,12 +264,16 @@ pub(crate) fn load_rib_into(
 }
 
 /// A kernel's WGSL (its IR with the error when naga rejects the module).
-pub(crate) fn emit_wgsl(kernel: &salt_compiler::ir::Kernel) -> Result<String, String> {
+/// The kernel's validated GPU module (its WGSL, and the naga module the
+/// other languages are written from).
+pub(crate) fn emit_gpu_module(
+    kernel: &salt_compiler::ir::Kernel,
+) -> Result<salt_compiler::backend::wgsl::GpuModule, String> {
     if kernel.uses_printf() {
         say!("{PRINTF_NOTE}");
     }
     match salt_compiler::backend::wgsl::emit(kernel) {
-        Ok(m) => Ok(m.wgsl),
+        Ok(m) => Ok(m),
         Err(e @ salt_compiler::backend::wgsl::GpuError::Invalid(_)) => Err(format!(
             "{}\nerror: {e}",
             salt_compiler::ir::print_kernel(kernel)

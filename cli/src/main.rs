@@ -7,7 +7,7 @@ mod common;
 mod report;
 mod verbs;
 
-use args::{backend_choice, Emit, EvalKind, Precision, ShadeArgs, SourceArgs};
+use args::{backend_choice, Emit, EvalKind, GlslVersion, Precision, ShadeArgs, SourceArgs, Tables};
 use clap::{Parser, Subcommand};
 use salt_runtime::backend::Choice;
 use std::path::PathBuf;
@@ -92,13 +92,31 @@ enum Command {
     /// Compile a shader and print or write an intermediate form.
     Compile {
         file: PathBuf,
-        /// Where to write (`.wgsl` emits WGSL, anything else IR, unless
-        /// --emit says).
+        /// Where to write (`.wgsl`, `.glsl`/`.comp`, `.hlsl`, `.metal`,
+        /// `.spv` emit those, anything else IR, unless --emit says).
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// What to emit (default: by the output's extension, else IR).
         #[arg(long, value_enum)]
         emit: Option<Emit>,
+        /// The GLSL dialect of `--emit glsl`.
+        #[arg(long, value_enum, default_value = "450")]
+        glsl_version: GlslVersion,
+        /// `--emit wgsl-module`: the bind group of the module's textures
+        /// and tables.
+        #[arg(long, default_value_t = 0)]
+        bind_group: u32,
+        /// `--emit wgsl-module`: the binding of the first of them.
+        #[arg(long, default_value_t = 0)]
+        first_binding: u32,
+        /// `--emit wgsl-module`: a `#define_import_path` (naga_oil, Bevy).
+        #[arg(long)]
+        import_path: Option<String>,
+        /// `--emit wgsl-module`: the noise tables in a storage buffer you
+        /// bind (its words are listed at the top), or in `var<private>`
+        /// arrays (nothing to bind; GPUs copy them per invocation).
+        #[arg(long, value_enum, default_value = "storage")]
+        tables: Tables,
         /// Say which method each `auto` noise call got, and why.
         #[arg(long)]
         explain_noise: bool,
@@ -343,12 +361,32 @@ fn run(cli: Cli) -> Result<(), String> {
             file,
             output,
             emit,
+            glsl_version,
+            bind_group,
+            first_binding,
+            import_path,
+            tables,
             explain_noise,
             explain,
             src,
         } => {
             let emit = emit.unwrap_or(Emit::for_output(output.as_deref()));
-            verbs::compile::run(&file, output, emit, explain_noise, explain, &src)
+            let module = salt_compiler::backend::wgsl::ModuleOptions {
+                group: bind_group,
+                first_binding,
+                tables: match tables {
+                    Tables::Storage => salt_compiler::backend::wgsl::TablePlacement::Storage,
+                    Tables::Private => salt_compiler::backend::wgsl::TablePlacement::Private,
+                },
+                budget: salt_runtime::backend::LOOP_BUDGET,
+                import_path,
+            };
+            let form = verbs::compile::Form {
+                emit,
+                glsl_version,
+                module,
+            };
+            verbs::compile::run(&file, output, form, explain_noise, explain, &src)
         }
         Command::Diff {
             file,

@@ -181,7 +181,7 @@ codes! {
     UnknownName => ("N001", "unknown-name"),
     /// A variable called as a function, a function used as a value, or assigned to.
     NotAFunction => ("N002", "not-a-function"),
-    /// A function reading a shader global without `extern`, or an `extern` that names nothing of its type.
+    /// An `extern` that names no variable of the caller and no global, or one of another type.
     ExternNeeded => ("N003", "extern"),
     /// A global variable the shader's type does not have (Ci in a light shader, L outside illuminance).
     GlobalUnavailable => ("N004", "global-unavailable"),
@@ -197,7 +197,7 @@ codes! {
     NotAssignable => ("T004", "not-assignable"),
     /// An array declared or used wrongly (its size, its initializer, an index of a non-array).
     ArrayUse => ("T005", "array"),
-    /// A value that must be known at compile time and is not (a string chosen at run time).
+    /// A value that must be known at compile time and is not (a texture named by a string chosen at run time).
     NotKnownAtCompileTime => ("T006", "compile-time-value"),
     /// A coordinate or colour system that is not known (a space the scene must define).
     UnknownSpace => ("T007", "unknown-space"),
@@ -227,6 +227,8 @@ codes! {
     TextureFile => ("W002", "texture-file"),
     /// Why `auto` chose a noise method (--explain-noise).
     NoiseChoice => ("W003", "noise-choice"),
+    /// An old or lenient spelling accepted as PRMan accepted it (a global read in a function without extern, Ps in a surface, I in a light, the "eye" space, a Latin-1 file).
+    Lenient => ("W004", "lenient"),
     /// A broken invariant of Salt's IR: a bug in Salt.
     Internal => ("I001", "internal"),
     /// A loop that ran past the iteration budget while shading.

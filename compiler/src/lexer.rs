@@ -30,8 +30,10 @@ pub enum Token {
 
     #[regex(r"[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_string())]
     Ident(String),
-    #[regex(r"[0-9]+(\.[0-9]*)?([eE][+-]?[0-9]+)?", |lex| lex.slice().parse::<f64>().ok())]
-    #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?", |lex| lex.slice().parse::<f64>().ok())]
+    // C's `f` suffix (`0.5f`), which shader writers carry over from C and
+    // PRMan accepts, is read and dropped.
+    #[regex(r"[0-9]+(\.[0-9]*)?([eE][+-]?[0-9]+)?[fF]?", number)]
+    #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?[fF]?", number)]
     Number(f64),
     #[regex(r#""([^"\\\n]|\\.)*""#, |lex| unescape(lex.slice()))]
     Str(String),
@@ -229,6 +231,11 @@ impl From<std::num::ParseFloatError> for LexError {
     fn from(_: std::num::ParseFloatError) -> LexError {
         LexError
     }
+}
+
+/// A number literal's value, without C's `f` suffix.
+fn number(lex: &mut logos::Lexer<Token>) -> Option<f64> {
+    lex.slice().trim_end_matches(['f', 'F']).parse::<f64>().ok()
 }
 
 fn unescape(quoted: &str) -> String {

@@ -1,6 +1,8 @@
 //! Reading source files (shaders, their includes, RIB scenes) with the
 //! limits a file from elsewhere needs: only regular files, at most
-//! [`MAX_SOURCE_BYTES`], valid UTF-8 (the error says where it is not).
+//! [`MAX_SOURCE_BYTES`]. Text that is not UTF-8 is read as Latin-1 (the
+//! classic shader collections carry Latin-1 bytes in their comments) and
+//! says where, for the one warning the caller gives.
 //! A FIFO, a device or `/dev/zero` is refused before it is read, so no
 //! read blocks or grows without bound.
 
@@ -22,11 +24,6 @@ pub enum SourceError {
     },
     TooLarge {
         path: PathBuf,
-    },
-    /// The first byte that is not UTF-8.
-    NotUtf8 {
-        path: PathBuf,
-        offset: usize,
     },
     Io {
         path: PathBuf,
@@ -50,11 +47,6 @@ impl fmt::Display for SourceError {
                 "cannot read `{}`: it is larger than {} MiB, the most Salt reads",
                 path.display(),
                 MAX_SOURCE_BYTES / (1024 * 1024)
-            ),
-            SourceError::NotUtf8 { path, offset } => write!(
-                f,
-                "cannot read `{}`: it is not UTF-8 text (byte {offset} is not valid UTF-8)",
-                path.display()
             ),
             SourceError::Io { path, message } => {
                 write!(f, "cannot read `{}`: {message}", path.display())
@@ -87,8 +79,69 @@ fn kind(meta: &std::fs::Metadata) -> &'static str {
     "not a regular file"
 }
 
+/// A source file's text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourceText {
+    pub text: String,
+    /// Where the file stops being UTF-8 (a byte offset into `text`), when
+    /// it was read as Latin-1.
+    pub latin1_from: Option<usize>,
+}
+
+impl SourceText {
+    /// Text that was never a file (an editor's buffer, the stdlib).
+    pub fn utf8(text: String) -> SourceText {
+        SourceText {
+            text,
+            latin1_from: None,
+        }
+    }
+
+    /// The warning for a file read as Latin-1.
+    pub fn latin1_warning(&self, path: &Path) -> Option<String> {
+        self.latin1_from.map(|at| {
+            let (line, column) = self.line_column(at);
+            format!(
+                "`{}` is not UTF-8 (line {line}, column {column}); it is read as Latin-1",
+                path.display()
+            )
+        })
+    }
+
+    /// The 1-based line and column of byte `at` of `text` (columns in
+    /// bytes, as every diagnostic's).
+    fn line_column(&self, at: usize) -> (usize, usize) {
+        let before = &self.text[..at.min(self.text.len())];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        (
+            before.matches('\n').count() + 1,
+            before.len() - line_start + 1,
+        )
+    }
+}
+
+/// UTF-8 text as it is; otherwise each byte is the Latin-1 character of
+/// its value (every byte sequence is Latin-1 text).
+pub fn decode(bytes: Vec<u8>) -> SourceText {
+    match String::from_utf8(bytes) {
+        Ok(text) => SourceText::utf8(text),
+        Err(e) => {
+            let valid = e.utf8_error().valid_up_to();
+            let bytes = e.into_bytes();
+            let at = bytes[..valid]
+                .iter()
+                .map(|&b| char::from(b).len_utf8())
+                .sum();
+            SourceText {
+                text: bytes.iter().map(|&b| char::from(b)).collect(),
+                latin1_from: Some(at),
+            }
+        }
+    }
+}
+
 /// Reads a source file as text, within the limits above.
-pub fn read_source(path: &Path) -> Result<String, SourceError> {
+pub fn read_source(path: &Path) -> Result<SourceText, SourceError> {
     let meta = match std::fs::metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -127,10 +180,7 @@ pub fn read_source(path: &Path) -> Result<String, SourceError> {
             path: path.to_path_buf(),
         });
     }
-    String::from_utf8(bytes).map_err(|e| SourceError::NotUtf8 {
-        path: path.to_path_buf(),
-        offset: e.utf8_error().valid_up_to(),
-    })
+    Ok(decode(bytes))
 }
 
 #[cfg(test)]
@@ -150,13 +200,9 @@ mod tests {
         ));
         let bad = dir.join("latin1.sl");
         std::fs::write(&bad, b"surface s() { Ci = 1; } // caf\xe9\n").unwrap();
-        assert_eq!(
-            read_source(&bad),
-            Err(SourceError::NotUtf8 {
-                path: bad.clone(),
-                offset: 30
-            })
-        );
+        let latin1 = read_source(&bad).unwrap();
+        assert_eq!(latin1.latin1_from, Some(30));
+        assert!(latin1.text.ends_with("// café\n"), "{:?}", latin1.text);
         let big = dir.join("big.sl");
         std::fs::File::create(&big)
             .unwrap()
@@ -170,7 +216,7 @@ mod tests {
             .unwrap()
             .set_len(MAX_SOURCE_BYTES)
             .unwrap();
-        assert!(matches!(read_source(&big), Ok(t) if t.len() as u64 == MAX_SOURCE_BYTES));
+        assert!(matches!(read_source(&big), Ok(t) if t.text.len() as u64 == MAX_SOURCE_BYTES));
         #[cfg(unix)]
         assert!(matches!(
             read_source(Path::new("/dev/zero")),

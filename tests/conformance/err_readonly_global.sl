@@ -1,2 +1,2 @@
-// error: 2:15: cannot assign to `P`: it is read-only in surface shaders
-surface t() { P = 0; Ci = 0; }
+// error: 2:15: cannot assign to `Ng`: it is read-only in surface shaders
+surface t() { Ng = 0; Ci = 0; }

@@ -111,10 +111,29 @@ pub fn options_at(level: OptLevel) -> CompileOptions {
     o
 }
 
+/// A shader file's text as Salt's tools read it (Latin-1 where it is not
+/// UTF-8), for suites that walk the shader folders.
+pub fn read_shader(path: &std::path::Path) -> String {
+    salt_compiler::source::read_source(path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .text
+}
+
 /// What a conformance file expects, from its header comments.
 pub enum Expect {
     Value(String, Vec<f64>),
     Error(usize, usize, String),
+    /// The shader compiles with a warning at this line and column whose
+    /// message starts so.
+    Warning(usize, usize, String),
+}
+
+/// `LINE:COL: message` of an `error:` or `warning:` header.
+fn position_and_message(rest: &str) -> (usize, usize, String) {
+    let mut parts = rest.trim().splitn(3, ':');
+    let l = parts.next().unwrap().trim().parse().unwrap();
+    let c = parts.next().unwrap().trim().parse().unwrap();
+    (l, c, parts.next().unwrap().trim().to_string())
 }
 
 pub fn expectations(text: &str) -> Vec<Expect> {
@@ -129,14 +148,11 @@ pub fn expectations(text: &str) -> Vec<Expect> {
                 .collect();
             v.push(Expect::Value(name.trim().to_string(), vals));
         } else if let Some(rest) = line.strip_prefix("// error:") {
-            let mut parts = rest.trim().splitn(3, ':');
-            let l = parts.next().unwrap().trim().parse().unwrap();
-            let c = parts.next().unwrap().trim().parse().unwrap();
-            v.push(Expect::Error(
-                l,
-                c,
-                parts.next().unwrap().trim().to_string(),
-            ));
+            let (l, c, message) = position_and_message(rest);
+            v.push(Expect::Error(l, c, message));
+        } else if let Some(rest) = line.strip_prefix("// warning:") {
+            let (l, c, message) = position_and_message(rest);
+            v.push(Expect::Warning(l, c, message));
         }
     }
     v

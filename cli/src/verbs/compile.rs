@@ -1,23 +1,76 @@
-//! `salt compile`: a shader's or a RIB scene's kernels as IR, WGSL or
-//! AST, and `--explain`: what each kernel was specialized to.
+//! `salt compile`: a shader's or a RIB scene's kernels as IR, WGSL (or
+//! GLSL, HLSL, MSL, SPIR-V through naga) or AST, and `--explain`: what
+//! each kernel was specialized to.
 
-use crate::args::{Emit, RibOverrides, SourceArgs};
-use crate::common::{compile, emit_wgsl, is_rib, load_rib, options, write_or_print};
+use crate::args::{Emit, GlslVersion, RibOverrides, SourceArgs};
+use crate::common::{compile, emit_gpu_module, is_rib, load_rib, options, write_or_print};
 use crate::report;
+use salt_compiler::backend::languages::{self, Language, Translated};
+use salt_compiler::backend::wgsl::ModuleOptions;
+use salt_compiler::ir::Kernel;
 use salt_compiler::ParamValue;
 use salt_runtime::rib::render as rib_render;
 use std::path::{Path, PathBuf};
 
+/// What `salt compile` writes.
+#[derive(Clone)]
+pub(crate) struct Form {
+    pub emit: Emit,
+    pub glsl_version: GlslVersion,
+    /// How `--emit wgsl-module` binds its resources.
+    pub module: ModuleOptions,
+}
+
+impl Form {
+    /// The language naga writes for this form, if it is one of those.
+    fn language(&self) -> Option<Language> {
+        match self.emit {
+            Emit::Ast | Emit::Ir | Emit::Wgsl | Emit::WgslModule => None,
+            Emit::Glsl => Some(Language::Glsl(match self.glsl_version {
+                GlslVersion::Core450 => languages::GlslVersion::Core450,
+                GlslVersion::Es310 => languages::GlslVersion::Es310,
+            })),
+            Emit::Hlsl => Some(Language::Hlsl),
+            Emit::Msl => Some(Language::Msl),
+            Emit::Spv => Some(Language::SpirV),
+        }
+    }
+
+    /// A kernel in this form (IR, WGSL or a translation of the WGSL
+    /// module).
+    fn kernel(&self, kernel: &Kernel) -> Result<Translated, String> {
+        match self.emit {
+            Emit::Ir => return Ok(Translated::Text(salt_compiler::ir::print_kernel(kernel))),
+            Emit::WgslModule => {
+                return salt_compiler::backend::wgsl::emit_module(kernel, &self.module)
+                    .map(|m| Translated::Text(m.wgsl))
+                    .map_err(|e| format!("error: {e}"));
+            }
+            Emit::Ast | Emit::Wgsl | Emit::Glsl | Emit::Hlsl | Emit::Msl | Emit::Spv => {}
+        }
+        let module = emit_gpu_module(kernel)?;
+        match self.language() {
+            None => Ok(Translated::Text(module.wgsl)),
+            Some(language) => {
+                languages::translate(&module, language).map_err(|e| format!("error: {e}"))
+            }
+        }
+    }
+}
+
 pub(crate) fn run(
     file: &Path,
     output: Option<PathBuf>,
-    emit: Emit,
+    form: Form,
     explain_noise: bool,
     explain: bool,
     src: &SourceArgs,
 ) -> Result<(), String> {
+    if matches!(form.emit, Emit::Spv) && output.is_none() {
+        return Err("error: --emit spv writes binary SPIR-V: name a file with -o".into());
+    }
     if is_rib(file) {
-        return compile_rib(file, output.as_deref(), emit, explain, explain_noise, src);
+        return compile_rib(file, output.as_deref(), form, explain, explain_noise, src);
     }
     let mut opts = options(src, &[])?;
     opts.lower.explain_noise = explain_noise || explain;
@@ -26,12 +79,18 @@ pub(crate) fn run(
         report::text(&explain_shader(c.shader.as_ref().expect("ok")));
     }
     let kernel = &c.shader.as_ref().expect("ok").kernel;
-    let text = match emit {
-        Emit::Ast => format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items)),
-        Emit::Ir => salt_compiler::ir::print_kernel(kernel),
-        Emit::Wgsl => emit_wgsl(kernel)?,
+    let out = match form.emit {
+        Emit::Ast => Translated::Text(format!("{:#?}\n", c.ast.as_ref().map(|a| &a.items))),
+        _ => form.kernel(kernel)?,
     };
-    write_or_print(output.as_deref(), &text)
+    match out {
+        Translated::Text(text) => write_or_print(output.as_deref(), &text),
+        Translated::Binary(bytes) => {
+            let path = output.as_deref().expect("checked above");
+            std::fs::write(path, bytes)
+                .map_err(|e| format!("error: cannot write `{}`: {e}", path.display()))
+        }
+    }
 }
 
 /// `salt compile SCENE.rib`: each object's connected kernel (IR or WGSL,
@@ -40,11 +99,20 @@ pub(crate) fn run(
 pub(crate) fn compile_rib(
     path: &Path,
     output: Option<&Path>,
-    emit: Emit,
+    form: Form,
     explain: bool,
     explain_noise: bool,
     src: &SourceArgs,
 ) -> Result<(), String> {
+    match form.emit {
+        Emit::Ast => return Err("error: --emit ast is for one shader, not a RIB scene".into()),
+        Emit::Spv => {
+            return Err(
+                "error: --emit spv writes one kernel per file; a RIB scene has one per object (emit GLSL, or compile each shader)".into(),
+            )
+        }
+        Emit::Ir | Emit::Wgsl | Emit::WgslModule | Emit::Glsl | Emit::Hlsl | Emit::Msl => {}
+    }
     let cs = load_rib(path, src, explain || explain_noise, RibOverrides::default())?;
     let mut text = String::new();
     for (i, (o, kernel)) in cs.scene.objects.iter().zip(&cs.kernels).enumerate() {
@@ -52,10 +120,8 @@ pub(crate) fn compile_rib(
         if explain {
             report::text(&explain_object(&cs, i));
         }
-        let body = match emit {
-            Emit::Ast => return Err("error: --emit ast is for one shader, not a RIB scene".into()),
-            Emit::Ir => salt_compiler::ir::print_kernel(kernel),
-            Emit::Wgsl => emit_wgsl(kernel)?,
+        let Translated::Text(body) = form.kernel(kernel)? else {
+            unreachable!("binary forms are refused above");
         };
         text.push_str(&format!("// object {} ({at})\n{body}\n", i + 1));
     }

@@ -29,7 +29,7 @@ fn a_folder_is_checked_with_a_summary() {
     let (code, err) = check_library(&[]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("checked 11 file(s): 8 passed, 3 failed"),
+        err.contains("checked 17 file(s): 14 passed, 3 failed"),
         "{err}"
     );
     // The most frequent code first, with its count and first place.
@@ -49,7 +49,7 @@ fn a_folder_is_checked_with_a_summary() {
         assert!(rows.iter().any(|r| r.contains(code)), "{code} in {rows:?}");
     }
     assert!(err.contains("slowest:\n  tests/library/"), "{err}");
-    assert!(err.ends_with("error: 3 of 11 file(s) failed\n"), "{err}");
+    assert!(err.ends_with("error: 3 of 17 file(s) failed\n"), "{err}");
     // The header is checked as a header: no "no shader" error for it.
     assert!(!err.contains("stripes.h"), "{err}");
     // One thread or four: the same report, in the same order.
@@ -69,7 +69,7 @@ fn a_folder_is_checked_with_a_summary() {
         "{err}"
     );
     assert!(
-        err.contains("checked 2 file(s): 1 passed, 1 failed"),
+        err.contains("checked 3 file(s): 2 passed, 1 failed"),
         "{err}"
     );
 }
@@ -127,7 +127,7 @@ fn json_and_short_forms_say_what_the_human_form_says() {
         .collect();
     let from_human = human_diagnostics(&human);
     assert_eq!(from_json, from_human);
-    assert_eq!(from_json.len(), 4);
+    assert_eq!(from_json.len(), 5);
     // Each object is complete: its name, labels (the primary first),
     // help and its human form.
     let typo = diagnostics[0];
@@ -144,13 +144,13 @@ fn json_and_short_forms_say_what_the_human_form_says() {
     let summary = objects.iter().find(|o| o["type"] == "summary").unwrap();
     assert_eq!(
         (summary["files"].as_u64(), summary["failed"].as_u64()),
-        (Some(11), Some(3))
+        (Some(17), Some(3))
     );
     assert_eq!(summary["codes"][0]["code"], "N001");
     assert_eq!(summary["codes"][0]["count"], 2);
     assert!(objects
         .iter()
-        .any(|o| o["type"] == "message" && o["message"] == "3 of 11 file(s) failed"));
+        .any(|o| o["type"] == "message" && o["message"] == "3 of 17 file(s) failed"));
 
     // Short: `file:line:col: severity: message [CODE]`, one per diagnostic.
     let (_, short) = check_library(&["--message-format", "short"]);
@@ -194,6 +194,26 @@ fn columns_count_utf8_bytes_and_utf16_units() {
     let before = "    string a = \"é𝔸\"; Ci = ";
     assert_eq!(start["column"], before.len() + 1);
     assert_eq!(start["column_utf16"], before.encode_utf16().count() + 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A shader file that is not UTF-8 (Latin-1 bytes in a comment, as the
+/// classic collections have) is read as Latin-1 with one warning.
+#[test]
+fn a_latin1_file_is_read_with_a_warning() {
+    let dir = super::scratch("latin1");
+    let file = dir.join("old.sl");
+    std::fs::write(&file, b"/* (c) caf\xe9 \xa9 */\nsurface s() { Ci = 1; }\n").unwrap();
+    let (code, _, err) = salt(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning")).collect();
+    assert_eq!(
+        warnings,
+        [format!(
+            "warning: `{}` is not UTF-8 (line 1, column 11); it is read as Latin-1",
+            file.display()
+        )]
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -295,7 +315,7 @@ fn the_gallery_page_shows_every_shader_offline() {
         "32x32",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("(10 shaders, 3 failed)"), "{err}");
+    assert!(err.contains("(14 shaders, 3 failed)"), "{err}");
     let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
     assert!(
         !page.contains("http://") && !page.contains("https://"),
@@ -324,7 +344,7 @@ fn the_gallery_page_shows_every_shader_offline() {
         "the page loads nothing"
     );
     let cards = run["cards"].as_array().unwrap();
-    assert_eq!(cards.len(), 10);
+    assert_eq!(cards.len(), 14);
     for c in cards {
         if c["failed"] == true {
             assert!(
@@ -349,16 +369,23 @@ fn the_gallery_page_shows_every_shader_offline() {
     for t in ["surface", "light", "displacement", "volume", "imager"] {
         assert!(types.contains(&t), "{t} in {types:?}");
     }
-    assert_eq!(run["filtered"], serde_json::json!(["flicker"]));
+    // The filter matches names, types and parameters (knotted_oak has a
+    // `light` colour).
+    assert_eq!(
+        run["filtered"],
+        serde_json::json!(["flicker", "knotted_oak", "uberish"])
+    );
     let failed_first: Vec<bool> = run["failedFirst"]
         .as_array()
         .unwrap()
         .iter()
         .map(|v| v.as_bool().unwrap())
         .collect();
-    assert_eq!(
-        failed_first,
-        [true, true, true, false, false, false, false, false, false, false]
+    let failed = failed_first.iter().filter(|f| **f).count();
+    assert_eq!(failed, 3);
+    assert!(
+        failed_first[..failed].iter().all(|f| *f),
+        "{failed_first:?}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

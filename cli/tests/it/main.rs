@@ -1,6 +1,7 @@
 //! The integration suites of `salt-cli`, one module per suite in one test
 //! binary: the `salt` binary's verbs, exit codes and messages (`cli`),
-//! a shader library checked, described and shown (`library`), the
+//! kernels in GLSL, HLSL, Metal and SPIR-V checked by their own tools
+//! (`languages`), a shader library checked, described and shown (`library`), the
 //! language server over stdio and in Neovim (`lsp`), the playground
 //! in Chromium (`playground`), and the library's stability studies
 //! (`stability`). The bench's test (`tests/bench.rs`) is a binary of its
@@ -8,6 +9,7 @@
 //! one process would disturb.
 
 mod cli;
+mod languages;
 mod library;
 mod lsp;
 mod playground;

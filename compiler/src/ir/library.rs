@@ -145,6 +145,139 @@ impl Builder {
         self.bin(BinaryOp::Div, one, s, span)
     }
 
+    /// C's `pow`, which every RenderMan renderer inherits: `|x|^y`, negated
+    /// where `x < 0` and `y` is an odd integer (`pow(-2, 3)` is -8). For
+    /// `x < 0` and a fractional `y`, where C's answer is NaN and WGSL's
+    /// `pow` is undefined, it is 0, so a pixel stays finite and the
+    /// backends agree. [`MathFn::Pow`] itself is only reached with
+    /// `x >= 0`.
+    pub fn pow(&mut self, x: H, y: H, span: Span) -> H {
+        self.per_component(&[x, y], span, |b, a| {
+            let (x, y) = (a[0], a[1]);
+            let ax = b.math(MathFn::Abs, &[x], span);
+            let p = b.math(MathFn::Pow, &[ax, y], span);
+            let (zero, half) = (b.f(0.0, span), b.f(0.5, span));
+            let fl = b.math(MathFn::Floor, &[y], span);
+            let integral = b.bin(BinaryOp::Eq, y, fl, span);
+            let hy = b.bin(BinaryOp::Mul, y, half, span);
+            let fh = b.math(MathFn::Floor, &[hy], span);
+            let odd = b.bin(BinaryOp::Ne, hy, fh, span);
+            let minus = b.push(Expr::Unary(UnaryOp::Neg, p), span);
+            let signed = b.select(odd, minus, p, span);
+            let negative = b.select(integral, signed, zero, span);
+            let below = b.bin(BinaryOp::Lt, x, zero, span);
+            b.select(below, negative, p, span)
+        })
+    }
+
+    /// RGB to HSV, hue in [0, 1) (0 for greys), as Foley and van Dam give
+    /// it and RenderMan renderers use.
+    pub fn rgb_to_hsv(&mut self, c: H, span: Span) -> H {
+        let (mx, mn, hue) = self.hue(c, span);
+        let zero = self.f(0.0, span);
+        let d = self.bin(BinaryOp::Sub, mx, mn, span);
+        let ratio = self.bin(BinaryOp::Div, d, mx, span);
+        let positive = self.bin(BinaryOp::Gt, mx, zero, span);
+        let sat = self.select(positive, ratio, zero, span);
+        self.compose(vec![hue, sat, mx], span)
+    }
+
+    /// RGB to HSL: the hue of [`Builder::rgb_to_hsv`], lightness the mean
+    /// of the largest and smallest component.
+    pub fn rgb_to_hsl(&mut self, c: H, span: Span) -> H {
+        let (mx, mn, hue) = self.hue(c, span);
+        let (zero, half, one, two) = (
+            self.f(0.0, span),
+            self.f(0.5, span),
+            self.f(1.0, span),
+            self.f(2.0, span),
+        );
+        let d = self.bin(BinaryOp::Sub, mx, mn, span);
+        let sum = self.bin(BinaryOp::Add, mx, mn, span);
+        let light = self.bin(BinaryOp::Mul, sum, half, span);
+        let two_minus = self.bin(BinaryOp::Sub, two, sum, span);
+        let dark = self.bin(BinaryOp::Le, light, half, span);
+        let under = self.select(dark, sum, two_minus, span);
+        // A grey has no saturation (and `under` may be 0 there).
+        let grey = self.bin(BinaryOp::Le, d, zero, span);
+        let safe = self.select(grey, one, under, span);
+        let ratio = self.bin(BinaryOp::Div, d, safe, span);
+        let sat = self.select(grey, zero, ratio, span);
+        self.compose(vec![hue, sat, light], span)
+    }
+
+    /// The largest and smallest component of `c` and its hue in [0, 1).
+    fn hue(&mut self, c: H, span: Span) -> (H, H, H) {
+        let (r, g, b) = (
+            self.extract(c, 0, span),
+            self.extract(c, 1, span),
+            self.extract(c, 2, span),
+        );
+        let gb = self.math(MathFn::Max, &[g, b], span);
+        let mx = self.math(MathFn::Max, &[r, gb], span);
+        let gb_min = self.math(MathFn::Min, &[g, b], span);
+        let mn = self.math(MathFn::Min, &[r, gb_min], span);
+        let (zero, one, two, four, sixth) = (
+            self.f(0.0, span),
+            self.f(1.0, span),
+            self.f(2.0, span),
+            self.f(4.0, span),
+            self.f(1.0 / 6.0, span),
+        );
+        let d = self.bin(BinaryOp::Sub, mx, mn, span);
+        let grey = self.bin(BinaryOp::Le, d, zero, span);
+        let safe = self.select(grey, one, d, span);
+        // Sectors: red largest, green largest, blue largest.
+        let g_b = self.bin(BinaryOp::Sub, g, b, span);
+        let from_red = self.bin(BinaryOp::Div, g_b, safe, span);
+        let b_r = self.bin(BinaryOp::Sub, b, r, span);
+        let q = self.bin(BinaryOp::Div, b_r, safe, span);
+        let from_green = self.bin(BinaryOp::Add, two, q, span);
+        let r_g = self.bin(BinaryOp::Sub, r, g, span);
+        let q = self.bin(BinaryOp::Div, r_g, safe, span);
+        let from_blue = self.bin(BinaryOp::Add, four, q, span);
+        let green_max = self.bin(BinaryOp::Eq, g, mx, span);
+        let h = self.select(green_max, from_green, from_blue, span);
+        let red_max = self.bin(BinaryOp::Eq, r, mx, span);
+        let h = self.select(red_max, from_red, h, span);
+        let h = self.bin(BinaryOp::Mul, h, sixth, span);
+        let wrapped = self.bin(BinaryOp::Add, h, one, span);
+        let below = self.bin(BinaryOp::Lt, h, zero, span);
+        let h = self.select(below, wrapped, h, span);
+        (mx, mn, self.select(grey, zero, h, span))
+    }
+
+    /// CIE XYZ to chromaticity and luminance (x, y, Y); black is 0.
+    pub fn xyz_to_xyy(&mut self, c: H, span: Span) -> H {
+        let (x, y) = (self.extract(c, 0, span), self.extract(c, 1, span));
+        let z = self.extract(c, 2, span);
+        let (zero, one) = (self.f(0.0, span), self.f(1.0, span));
+        let xy = self.bin(BinaryOp::Add, x, y, span);
+        let sum = self.bin(BinaryOp::Add, xy, z, span);
+        let black = self.bin(BinaryOp::Eq, sum, zero, span);
+        let safe = self.select(black, one, sum, span);
+        let cx = self.bin(BinaryOp::Div, x, safe, span);
+        let cy = self.bin(BinaryOp::Div, y, safe, span);
+        self.compose(vec![cx, cy, y], span)
+    }
+
+    /// (x, y, Y) to CIE XYZ; y = 0 is black.
+    pub fn xyy_to_xyz(&mut self, c: H, span: Span) -> H {
+        let (x, y) = (self.extract(c, 0, span), self.extract(c, 1, span));
+        let lum = self.extract(c, 2, span);
+        let (zero, one) = (self.f(0.0, span), self.f(1.0, span));
+        let none = self.bin(BinaryOp::Eq, y, zero, span);
+        let safe = self.select(none, one, y, span);
+        let scale = self.bin(BinaryOp::Div, lum, safe, span);
+        let scale = self.select(none, zero, scale, span);
+        let big_x = self.bin(BinaryOp::Mul, x, scale, span);
+        let omx = self.bin(BinaryOp::Sub, one, x, span);
+        let zc = self.bin(BinaryOp::Sub, omx, y, span);
+        let big_z = self.bin(BinaryOp::Mul, zc, scale, span);
+        let big_y = self.select(none, zero, lum, span);
+        self.compose(vec![big_x, big_y, big_z], span)
+    }
+
     /// `log(x) / log(base)`.
     pub fn log_base(&mut self, x: H, base: H, span: Span) -> H {
         let a = self.math(MathFn::Log, &[x], span);

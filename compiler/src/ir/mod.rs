@@ -227,6 +227,8 @@ pub enum MathFn {
     Atan,
     /// `atan2(y, x)`.
     Atan2,
+    /// `x^y` for `x >= 0` (backends differ below 0: RSL's `pow` is
+    /// [`Builder::pow`], which reaches this only with `|x|`).
     Pow,
     Exp,
     /// The natural logarithm.

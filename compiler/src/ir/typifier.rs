@@ -160,7 +160,7 @@ pub fn type_of(ctx: &Context, expr: &Expr) -> Result<Ty, TypeError> {
             reject,
         } => {
             let (c, a, r) = (t(*cond), t(*accept), t(*reject));
-            if c != Ty::Bool || a != r || a == Ty::Str {
+            if c != Ty::Bool || a != r {
                 return Err(operands("select", &[c, a, r]));
             }
             Ok(a)
@@ -253,7 +253,7 @@ pub fn binary(op: BinaryOp, a: Ty, b: Ty) -> Result<Ty, TypeError> {
             _ => bad(),
         },
         Eq | Ne => match (a, b) {
-            (Int, Int) | (Float, Float) | (Vec3, Vec3) | (Bool, Bool) => Ok(Bool),
+            (Int, Int) | (Float, Float) | (Vec3, Vec3) | (Bool, Bool) | (Str, Str) => Ok(Bool),
             _ => bad(),
         },
         Lt | Le | Gt | Ge => match (a, b) {

@@ -47,6 +47,14 @@ pub enum ArrayOp {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Untraced {
+    Occlusion,
+    IndirectDiffuse,
+    Bake,
+    Bake3d,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Special {
     Noise(crate::ir::NoiseKind),
     Random,
@@ -59,6 +67,10 @@ pub enum Special {
     Environment,
     Shadow,
     Trace,
+    /// Light transport Salt does not compute yet: the arguments are
+    /// lowered, the call warns once and gives 0, so the rest of the
+    /// shader runs.
+    Untraced(Untraced),
     /// The condition of a `gather` statement.
     Gather,
     /// `arraylength` of an array.
@@ -91,8 +103,8 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("acos", "T(T)", Math(M::Acos)),
     ("atan", "T(T)", Math(M::Atan)),
     ("atan", "f(f,f)", Math(M::Atan2)),
-    ("pow", "T(T,T)", Math(M::Pow)),
-    ("pow", "T(T,f)", Math(M::Pow)),
+    ("pow", "T(T,T)", Lib(|b, a, s| b.pow(a[0], a[1], s))),
+    ("pow", "T(T,f)", Lib(|b, a, s| b.pow(a[0], a[1], s))),
     ("exp", "T(T)", Math(M::Exp)),
     ("log", "T(T)", Math(M::Log)),
     ("log", "f(f,f)", Lib(|b, a, s| b.log_base(a[0], a[1], s))),
@@ -201,6 +213,29 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("environment", "*", Special(Special::Environment)),
     ("shadow", "*", Special(Special::Shadow)),
     ("trace", "*", Special(Special::Trace)),
+    (
+        "occlusion",
+        "*",
+        Special(Special::Untraced(Untraced::Occlusion)),
+    ),
+    (
+        "indirectdiffuse",
+        "*",
+        Special(Special::Untraced(Untraced::IndirectDiffuse)),
+    ),
+    ("bake", "*", Special(Special::Untraced(Untraced::Bake))),
+    ("bake3d", "*", Special(Special::Untraced(Untraced::Bake3d))),
+    // Every ray Salt shades comes from the camera.
+    (
+        "raylevel",
+        "f()",
+        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
+    ),
+    (
+        "isshadowray",
+        "f()",
+        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
+    ),
     ("gather", "*", Special(Special::Gather)),
     ("arraylength", "*", Special(Special::ArrayLength)),
     ("push", "*", Special(Special::Array(ArrayOp::Push))),
@@ -380,6 +415,12 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("environment", "T environment(\"file\"[channel], vector R [, ...])", "Environment map lookup in direction R."),
     ("shadow", "float shadow(\"file\"[channel], point P [, ...])", "Shadow map lookup: the fraction of P in shadow."),
     ("trace", "color trace(point P, vector R)", "Color seen along a ray (the scene's environment)."),
+    ("occlusion", "float occlusion(point P, normal N, float samples [, ...])", "Ambient occlusion at P (not computed yet: warns, 0)."),
+    ("indirectdiffuse", "color indirectdiffuse(point P, normal N, float samples [, ...])", "Diffuse light from other surfaces (not computed yet: warns, 0)."),
+    ("bake", "float bake(\"file\", float s, float t, value)", "Writes a value to a 2D bake file (not written yet: warns, 0)."),
+    ("bake3d", "float bake3d(\"file\", \"channels\", point P, normal N, ...)", "Writes values to a point cloud (not written yet: warns, 0)."),
+    ("raylevel", "", "How many bounces the ray being shaded has taken: 0, a camera ray."),
+    ("isshadowray", "", "1 where a shadow ray is being shaded: 0, a camera ray."),
     ("gather", "gather(\"category\", P, dir, angle, samples, ...) stmt [else stmt]", "Loops over rays sampled in a cone."),
     ("arraylength", "float arraylength(array)", "Number of elements of an array."),
     ("push", "push(array, value)", "Appends to a resizable array."),

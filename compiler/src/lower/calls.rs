@@ -184,13 +184,15 @@ impl<'a> Lowerer<'a> {
             };
             if let Some(arr) = v.arr {
                 // Arrays are passed by reference.
-                bound.push((arr, pty));
+                bound.push((arr, pty, None));
                 continue;
             }
             let cv = self.coerce(*v, pty, a.span)?;
             let local = self.new_local(&p.name.name, pty.ir(), None, p.name.span);
             self.store(local, cv.h);
-            bound.push((local, pty));
+            // A string argument known here is known in the body (a space
+            // or map name passed down, as the book's displace.h does).
+            bound.push((local, pty, self.string_value(pty, Some(cv.h))));
             if p.output {
                 match self.lvalue(a) {
                     Some((target, tty, idx)) => {
@@ -219,6 +221,9 @@ impl<'a> Lowerer<'a> {
             let v = self.op(Expr::Load(local), pty, aspan);
             let v = self.coerce(v, tty.elem(), aspan)?;
             self.store_at(target, idx, v.h);
+            if pty.base == Base::String {
+                self.forget_string_in(target);
+            }
         }
         match ret {
             Some((l, ty)) => Some(self.op(Expr::Load(l), ty, span)),
@@ -306,42 +311,15 @@ impl<'a> Lowerer<'a> {
             Op::CompIndex => {
                 let idx = self.component_index(&args[1..], v, span)?;
                 let width = v[0].ty.ir().width() as u8;
-                let mut acc = self.push_expr(Expr::Extract(h(0), 0), span);
-                for c in 1..width {
-                    let e = self.push_expr(Expr::Extract(h(0), c), span);
-                    let k = self.fconst(c as f64, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
-                    acc = self.push_expr(
-                        Expr::Select {
-                            cond: is,
-                            accept: e,
-                            reject: acc,
-                        },
-                        span,
-                    );
-                }
-                self.val(acc, SlTy::FLOAT)
+                let c = self.component(h(0), width, idx, span);
+                self.val(c, SlTy::FLOAT)
             }
             Op::SetCompIndex => {
                 let (local, _, ix) = self.lvalue(&args[0])?;
                 let idx = self.component_index(&args[1..args.len() - 1], v, span)?;
                 let x = v[v.len() - 1].h;
-                let width = v[0].ty.ir().width();
-                let mut comps = Vec::new();
-                for c in 0..width {
-                    let e = self.push_expr(Expr::Extract(h(0), c as u8), span);
-                    let k = self.fconst(c as f64, span);
-                    let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
-                    comps.push(self.push_expr(
-                        Expr::Select {
-                            cond: is,
-                            accept: x,
-                            reject: e,
-                        },
-                        span,
-                    ));
-                }
-                let nv = self.push_expr(Expr::Compose(comps), span);
+                let width = v[0].ty.ir().width() as u8;
+                let nv = self.with_component(h(0), width, idx, x, span);
                 self.store_at(local, ix, nv);
                 Val {
                     h: nv,
@@ -401,7 +379,9 @@ impl<'a> Lowerer<'a> {
             }
             Op::CalculateNormal => {
                 let (pu, pv) = self.derivs(h(0), span);
-                self.op(Expr::Math(MathFn::Cross, vec![pu, pv]), SlTy::NORMAL, span)
+                let n = self.push_expr(Expr::Math(MathFn::Cross, vec![pu, pv]), span);
+                let n = self.oriented_like_ng(n, span);
+                self.val(n, SlTy::NORMAL)
             }
             Op::FilterStep => {
                 // Box-filtered step: clamp((x1 - e) / (x1 - x0)) over the
@@ -482,6 +462,76 @@ impl<'a> Lowerer<'a> {
 
     pub(super) fn geometric_normal(&mut self, span: Span) -> Option<H> {
         self.global_load("Ng", span)
+    }
+
+    /// `n` (a `dPdu ^ dPdv`-style cross product) turned the way the
+    /// primitive turns `Ng`: where the scene's orientation or a mirroring
+    /// transform flips `Ng` against `dPdu ^ dPdv`, RenderMan flips
+    /// `calculatenormal` too, so that `N = calculatenormal(P)` of an
+    /// undisplaced P is `Ng`. Shader types without `Ng` keep `n`.
+    fn oriented_like_ng(&mut self, n: H, span: Span) -> H {
+        if super::globals::lookup(self.kind, "Ng").is_none() {
+            return n;
+        }
+        let (Some(ng), Some(pu), Some(pv)) = (
+            self.global_load("Ng", span),
+            self.global_load("dPdu", span),
+            self.global_load("dPdv", span),
+        ) else {
+            return n;
+        };
+        let own = self.push_expr(Expr::Math(MathFn::Cross, vec![pu, pv]), span);
+        let agree = self.push_expr(Expr::Math(MathFn::Dot, vec![ng, own]), span);
+        let zero = self.fconst(0.0, span);
+        let flipped = self.push_expr(Expr::Binary(BinaryOp::Lt, agree, zero), span);
+        let minus = self.push_expr(Expr::Unary(UnaryOp::Neg, n), span);
+        self.push_expr(
+            Expr::Select {
+                cond: flipped,
+                accept: minus,
+                reject: n,
+            },
+            span,
+        )
+    }
+
+    /// Component `idx` (a float, 0-based) of `v`, a value `width` wide:
+    /// `comp(v, i)`, and `v[i]` as PRMan reads a triple.
+    pub(super) fn component(&mut self, v: H, width: u8, idx: H, span: Span) -> H {
+        let mut acc = self.push_expr(Expr::Extract(v, 0), span);
+        for c in 1..width {
+            let e = self.push_expr(Expr::Extract(v, c), span);
+            let k = self.fconst(c as f64, span);
+            let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
+            acc = self.push_expr(
+                Expr::Select {
+                    cond: is,
+                    accept: e,
+                    reject: acc,
+                },
+                span,
+            );
+        }
+        acc
+    }
+
+    /// `v` with component `idx` replaced by `x`.
+    pub(super) fn with_component(&mut self, v: H, width: u8, idx: H, x: H, span: Span) -> H {
+        let mut comps = Vec::new();
+        for c in 0..width {
+            let e = self.push_expr(Expr::Extract(v, c), span);
+            let k = self.fconst(c as f64, span);
+            let is = self.push_expr(Expr::Binary(BinaryOp::Eq, idx, k), span);
+            comps.push(self.push_expr(
+                Expr::Select {
+                    cond: is,
+                    accept: x,
+                    reject: e,
+                },
+                span,
+            ));
+        }
+        self.push_expr(Expr::Compose(comps), span)
     }
 
     pub(super) fn component_index(

@@ -5,10 +5,10 @@
 use super::calls::similar_name;
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Sym, Val, H};
-use crate::ast::{self, BinOp, ExprKind, UnOp};
-use crate::diag::Code;
+use crate::ast::{self, BinOp, ExprKind, ShaderKind, UnOp};
 use crate::diag::Span;
-use crate::ir::{Expr, Handle, Local, Ty, UnaryOp};
+use crate::diag::{Code, Diagnostic};
+use crate::ir::{BinaryOp, Expr, Handle, Local, Ty, UnaryOp};
 use crate::model::Meaning;
 
 impl<'a> Lowerer<'a> {
@@ -141,20 +141,12 @@ impl<'a> Lowerer<'a> {
                 let a = self.coerce(a, ty, then.span)?;
                 let b = self.coerce(b, ty, otherwise.span)?;
                 if ty.base == Base::String {
-                    // Strings are values known at compile time: the
-                    // condition must be too.
-                    return match self.b.expr(c) {
-                        Expr::Bool(true) => Some(a),
-                        Expr::Bool(false) => Some(b),
-                        _ => {
-                            self.error(Code::NotKnownAtCompileTime,
-                                cond.span,
-                                "a `?:` between strings needs a condition known at compile time",
-                            )
-                            .add_note("note: Salt's strings are compile-time values (texture names, spaces)");
-                            None
-                        }
-                    };
+                    // Known strings under a known condition fold.
+                    match self.b.expr(c) {
+                        Expr::Bool(true) => return Some(a),
+                        Expr::Bool(false) => return Some(b),
+                        _ => {}
+                    }
                 }
                 Some(self.op(
                     Expr::Select {
@@ -171,6 +163,12 @@ impl<'a> Lowerer<'a> {
             }
             ExprKind::Index { base, index } => {
                 let b = self.expr(base, None)?;
+                if b.arr.is_none() && b.ty.is_triple() {
+                    // `c[0]`: a component, as PRMan reads a colour or point.
+                    let i = self.expr_as(index, SlTy::FLOAT)?;
+                    let c = self.component(b.h, 3, i.h, span);
+                    return Some(self.val(c, SlTy::FLOAT));
+                }
                 let Some(arr) = b.arr else {
                     self.error(
                         Code::TypeMismatch,
@@ -209,13 +207,11 @@ impl<'a> Lowerer<'a> {
                     });
                 }
                 if ty.base == Base::String {
+                    // A string known here folds to its id; one chosen at
+                    // run time (assigned under a condition, in a loop) is
+                    // read from its local like any value.
                     let Some(s) = str_value else {
-                        self.error(
-                            Code::NotKnownAtCompileTime,
-                            span,
-                            format!("the value of string `{name}` is not known at compile time"),
-                        );
-                        return None;
+                        return Some(self.op(Expr::Load(local), ty, span));
                     };
                     let id = self.string_id(&s);
                     return Some(self.op(Expr::Str(id), ty, span));
@@ -246,28 +242,70 @@ impl<'a> Lowerer<'a> {
                         return Some(self.op(Expr::Load(local), ty, span));
                     }
                 }
-                if let Some((gty, _)) = super::globals::lookup(self.kind, name)
-                    .filter(|_| !self.inline_stack.is_empty())
-                {
-                    self.error(
-                        Code::ExternNeeded,
-                        span,
-                        format!("global `{name}` is not visible in a function without `extern`"),
-                    )
-                    .add_note(format!(
-                        "help: declare it in the function: `extern {gty} {name};`"
-                    ));
-                    return None;
+                if !self.inline_stack.is_empty() {
+                    self.global_without_extern(name, span);
                 }
                 if let Some((local, ty, _)) = self.global(name, span) {
                     self.note_use(span, Meaning::Global(name.to_string()));
                     self.read.insert(local);
                     return Some(self.op(Expr::Load(local), ty, span));
                 }
+                if let Some(v) = self.old_global(name, span) {
+                    return Some(v);
+                }
                 self.unknown_name(name, span);
                 None
             }
         }
+    }
+
+    /// A function reading or writing shader global `name` with no
+    /// `extern`: RSL wants the declaration, PRMan 3.x went on without it,
+    /// and so does Salt, with a warning.
+    fn global_without_extern(&mut self, name: &str, span: Span) {
+        if let Some((gty, _)) = super::globals::lookup(self.kind, name) {
+            let d = Diagnostic::warning(
+                Code::Lenient,
+                span,
+                format!("global `{name}` used in a function without `extern`"),
+            )
+            .with_note(format!(
+                "help: RSL wants it declared in the function: `extern {gty} {name};`"
+            ));
+            self.diags.push(d);
+        }
+    }
+
+    /// Globals PRMan let shader types read that RISpec does not list for
+    /// them, read as what they meant there (with a warning): `Ps` in a
+    /// surface is the surface point `P`; `I` in a light is the view ray
+    /// to the point being lit, `Ps - E`.
+    fn old_global(&mut self, name: &str, span: Span) -> Option<Val> {
+        let (meaning, value) = match (self.kind, name) {
+            (ShaderKind::Surface, "Ps") => ("the surface point `P`", self.global_load("P", span)?),
+            (ShaderKind::Light, "I") => {
+                let ps = self.global_load("Ps", span)?;
+                let e = self.global_load("E", span)?;
+                let i = self.push_expr(Expr::Binary(BinaryOp::Sub, ps, e), span);
+                ("`Ps - E`, the view ray to the point being lit", i)
+            }
+            _ => return None,
+        };
+        self.note_use(span, Meaning::Global(name.to_string()));
+        let what = self.kind.name();
+        self.diags.push(Diagnostic::warning(
+            Code::Lenient,
+            span,
+            format!(
+                "`{name}` is not a global of {what} shaders; it is read as {meaning}, as PRMan did"
+            ),
+        ));
+        let ty = if name == "I" {
+            SlTy::VECTOR
+        } else {
+            SlTy::POINT
+        };
+        Some(self.val(value, ty))
     }
 
     pub(super) fn unknown_name(&mut self, name: &str, span: Span) {
@@ -352,6 +390,11 @@ impl<'a> Lowerer<'a> {
         value: &'a ast::Expr,
         span: Span,
     ) -> Option<Val> {
+        if let ast::ExprKind::Index { base, index } = &target.kind {
+            if self.names_a_triple(base) {
+                return self.assign_component(op, base, index, value, span);
+            }
+        }
         let (local, ty, index) = self.lvalue(target)?;
         let elem = ty.elem();
         let v = match op {
@@ -379,6 +422,48 @@ impl<'a> Lowerer<'a> {
         }
         self.store_at(local, index, v.h);
         Some(v)
+    }
+
+    /// Whether `e` is a variable holding one triple (not an array), whose
+    /// `[i]` is a component.
+    fn names_a_triple(&self, e: &ast::Expr) -> bool {
+        let ast::ExprKind::Ident(name) = &e.kind else {
+            return false;
+        };
+        let ty = match self.lookup(name) {
+            Some(Sym::Var { ty, .. }) => Some(*ty),
+            Some(Sym::Funcs(_)) => None,
+            None => super::globals::lookup(self.kind, name).map(|g| g.0),
+        };
+        ty.is_some_and(|t| t.array.is_none() && t.is_triple())
+    }
+
+    /// `c[i] = x` (and `c[i] += x`) on a triple: the whole triple is
+    /// stored with one component replaced.
+    fn assign_component(
+        &mut self,
+        op: Option<BinOp>,
+        base: &'a ast::Expr,
+        index: &'a ast::Expr,
+        value: &'a ast::Expr,
+        span: Span,
+    ) -> Option<Val> {
+        let (local, _, _) = self.lvalue(base)?;
+        let i = self.expr_as(index, SlTy::FLOAT)?;
+        let whole = self.push_expr(Expr::Load(local), base.span);
+        let x = match op {
+            None => self.expr_as(value, SlTy::FLOAT)?,
+            Some(bop) => {
+                let c = self.component(whole, 3, i.h, base.span);
+                let cur = self.val(c, SlTy::FLOAT);
+                let rhs = self.expr(value, Some(SlTy::FLOAT))?;
+                let r = self.binary_vals(bop, cur, rhs, span, base.span, value.span)?;
+                self.coerce(r, SlTy::FLOAT, span)?
+            }
+        };
+        let new = self.with_component(whole, 3, i.h, x.h, span);
+        self.store_at(local, None, new);
+        Some(x)
     }
 
     /// The local (and element index) an assignment writes.
@@ -416,17 +501,8 @@ impl<'a> Lowerer<'a> {
                         self.read_only(name, target.span);
                         return None;
                     }
-                    if !self.inline_stack.is_empty()
-                        && super::globals::lookup(self.kind, name).is_some()
-                    {
-                        self.error(
-                            Code::ExternNeeded,
-                            target.span,
-                            format!(
-                                "global `{name}` is not visible in a function without `extern`"
-                            ),
-                        );
-                        return None;
+                    if !self.inline_stack.is_empty() {
+                        self.global_without_extern(name, target.span);
                     }
                     match self.global(name, target.span) {
                         Some((l, ty, true)) => {

@@ -8,7 +8,7 @@ use crate::ast::ShaderKind;
 /// one letter per kind in the order surface, displacement, light, volume,
 /// imager; `-` absent).
 const GLOBALS: &[(&str, SlTy, &str)] = &[
-    ("P", SlTy::POINT, "rwrrr"),
+    ("P", SlTy::POINT, "wwrrr"),
     ("N", SlTy::NORMAL, "wwr--"),
     ("Ng", SlTy::NORMAL, "rrr--"),
     ("I", SlTy::VECTOR, "rr-r-"),

@@ -23,6 +23,7 @@ mod queries;
 mod spaces;
 mod special;
 mod stmt;
+mod strings;
 mod textures;
 pub mod types;
 
@@ -132,6 +133,9 @@ struct Lowerer<'a> {
     random_sites: u32,
     /// `L` and `Cl` of the innermost illuminance loop.
     light_vars: Vec<LightVars>,
+    /// The light loops of each caller of the function being inlined
+    /// (innermost last), for `extern vector L` in the callee.
+    caller_light_vars: Vec<Vec<LightVars>>,
     /// Each resizable array (`float a[]`) and the local holding its
     /// length.
     lengths: HashMap<Handle<Local>, Handle<Local>>,
@@ -347,6 +351,7 @@ impl<'a> Lowerer<'a> {
             checking_uncalled: false,
             random_sites: 0,
             light_vars: Vec::new(),
+            caller_light_vars: Vec::new(),
             warned: Vec::new(),
             lengths: HashMap::new(),
             network_lights: None,
@@ -827,7 +832,7 @@ impl<'a> Lowerer<'a> {
                     ..SlTy::from_ast(p.ty)
                 };
                 let l = self.new_local(&p.name.name, ty.ir(), ty.array, p.name.span);
-                args.push((l, ty));
+                args.push((l, ty, None));
             }
             self.checking_uncalled = true;
             self.inline_body(i, &args, f.name.span);

@@ -95,6 +95,7 @@ pub(super) struct SavedSegment<'a> {
     inline_stack: Vec<String>,
     frames: Vec<super::Frame>,
     light_vars: Vec<super::LightVars>,
+    caller_light_vars: Vec<Vec<super::LightVars>>,
     globals: HashMap<String, Handle<Local>>,
     shader_space: Option<[f64; 16]>,
     bind_span: Option<Span>,
@@ -298,6 +299,7 @@ impl<'a> Lowerer<'a> {
             inline_stack: std::mem::take(&mut self.inline_stack),
             frames: std::mem::take(&mut self.frames),
             light_vars: std::mem::take(&mut self.light_vars),
+            caller_light_vars: std::mem::take(&mut self.caller_light_vars),
             globals: std::mem::take(&mut self.globals),
             shader_space: self.shader_space,
             bind_span: self.bind_span,
@@ -316,6 +318,7 @@ impl<'a> Lowerer<'a> {
         self.inline_stack = s.inline_stack;
         self.frames = s.frames;
         self.light_vars = s.light_vars;
+        self.caller_light_vars = s.caller_light_vars;
         self.globals = s.globals;
         self.shader_space = s.shader_space;
         self.bind_span = s.bind_span;

@@ -106,14 +106,21 @@ impl<'a> Lowerer<'a> {
             BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Gt | BinOp::Le | BinOp::Ge => {
                 let ordered = !matches!(op, BinOp::Eq | BinOp::Ne);
                 if a.ty.base == Base::String || b.ty.base == Base::String {
-                    if a.ty == b.ty && !ordered {
-                        // Strings are compile-time constants.
-                        let (x, y) = (self.str_const(a.h), self.str_const(b.h));
-                        let eq = x == y;
-                        let v = if op == BinOp::Eq { eq } else { !eq };
+                    if a.ty != b.ty || ordered {
+                        return mismatch(self);
+                    }
+                    // Known strings compare here; others by id at run time
+                    // (ids are interned: equal strings, equal ids).
+                    if let (Some(x), Some(y)) = (self.str_const(a.h), self.str_const(b.h)) {
+                        let v = (x == y) == (op == BinOp::Eq);
                         return Some(self.op(Expr::Bool(v), SlTy::BOOL, span));
                     }
-                    return mismatch(self);
+                    let bop = if op == BinOp::Eq {
+                        BinaryOp::Eq
+                    } else {
+                        BinaryOp::Ne
+                    };
+                    return Some(self.op(Expr::Binary(bop, a.h, b.h), SlTy::BOOL, span));
                 }
                 let Some(ty) = self.common_type(a.ty, b.ty) else {
                     return mismatch(self);

@@ -12,12 +12,90 @@ use crate::ir::{BinaryOp, Expr, MathFn, Ty};
 pub(super) const SPACES: &[&str] = &[
     "current", "camera", "world", "object", "shader", "screen", "raster", "NDC",
 ];
-/// The colour spaces of colour casts.
-pub(super) const COLOR_SPACES: &[&str] = &["rgb", "hsv", "hsl", "XYZ", "YIQ"];
+/// The colour spaces of RISpec, for colour casts and `ctransform`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum ColorSpace {
+    Rgb,
+    Hsv,
+    Hsl,
+    /// CIE XYZ (RISpec spells it `xyz` and `XYZ`).
+    Xyz,
+    /// CIE chromaticity x, y and luminance Y.
+    XyY,
+    /// NTSC's luminance and chrominance.
+    Yiq,
+}
+
+/// The names, as the "valid color spaces" help lists them.
+const COLOR_SPACES: &[&str] = &["rgb", "hsv", "hsl", "xyz", "XYZ", "xyY", "YIQ"];
+
+impl ColorSpace {
+    pub(super) fn parse(name: &str) -> Option<ColorSpace> {
+        Some(match name {
+            "rgb" => ColorSpace::Rgb,
+            "hsv" => ColorSpace::Hsv,
+            "hsl" => ColorSpace::Hsl,
+            "xyz" | "XYZ" => ColorSpace::Xyz,
+            "xyY" => ColorSpace::XyY,
+            "YIQ" => ColorSpace::Yiq,
+            _ => return None,
+        })
+    }
+}
+
+/// CIE XYZ (D65 white) from linear RGB with Rec. 709 primaries, and its
+/// inverse (to 9 digits, so that a round trip gives the colour back).
+const XYZ_FROM_RGB: [[f64; 3]; 3] = [
+    [0.412453, 0.357580, 0.180423],
+    [0.212671, 0.715160, 0.072169],
+    [0.019334, 0.119193, 0.950227],
+];
+const RGB_FROM_XYZ: [[f64; 3]; 3] = [
+    [3.240481343, -1.537151516, -0.498536326],
+    [-0.969254950, 1.875990001, 0.041555927],
+    [0.055646639, -0.204041338, 1.057311070],
+];
+/// NTSC's YIQ from RGB, and its inverse.
+const YIQ_FROM_RGB: [[f64; 3]; 3] = [
+    [0.299, 0.587, 0.114],
+    [0.596, -0.275, -0.321],
+    [0.212, -0.523, 0.311],
+];
+const RGB_FROM_YIQ: [[f64; 3]; 3] = [
+    [1.0, 0.955688060, 0.619858094],
+    [1.0, -0.271581797, -0.646873816],
+    [1.0, -1.108177327, 1.705064560],
+];
+
+/// A coordinate system named by a string argument.
+enum Space {
+    /// "current", the one every transform starts from or ends in.
+    Current,
+    Named(String),
+    /// The id a string holds at run time.
+    RunTime(H),
+}
 
 impl<'a> Lowerer<'a> {
+    /// [`Lowerer::space_matrix`] without its warnings (for spaces Salt
+    /// lists itself).
+    fn space_matrix_quietly(&mut self, space: &str, inverse: bool, span: Span) -> Option<H> {
+        if matches!(space, "current" | "camera" | "eye") {
+            return None;
+        }
+        self.space_matrix(space, inverse, span)
+    }
+
     pub(super) fn space_matrix(&mut self, space: &str, inverse: bool, span: Span) -> Option<H> {
-        if space == "current" || space == "camera" {
+        if space == "eye" {
+            self.warn_once(
+                Code::Lenient,
+                "eye-space",
+                span,
+                "\"eye\" is RenderMan's old name for \"camera\" space, and means it here",
+            );
+        }
+        if matches!(space, "current" | "camera" | "eye") {
             return None;
         }
         let known = match (space, self.shader_space) {
@@ -67,15 +145,64 @@ impl<'a> Lowerer<'a> {
     }
 
     /// Transforms a triple between named spaces (`from` to `to`).
-    pub(super) fn transform_between(&mut self, v: Val, from: &str, to: &str, span: Span) -> Val {
-        let mut h = v.h;
-        if let Some(m) = self.space_matrix(from, false, span) {
-            h = self.transform_by(v.ty.base, m, h, span);
+    /// A space argument: its name where the string is known, else the id
+    /// it holds at run time.
+    fn space_arg(&mut self, v: &Val, a: &ast::Expr) -> Option<Space> {
+        if v.ty.base == Base::String {
+            if let Some(name) = self.str_const(v.h) {
+                return Some(Space::Named(name));
+            }
+            return Some(Space::RunTime(v.h));
         }
-        if let Some(m) = self.space_matrix(to, true, span) {
-            h = self.transform_by(v.ty.base, m, h, span);
+        self.str_arg(v, a).map(Space::Named)
+    }
+
+    /// `v` from space `from` to space `to`.
+    fn transform_named(&mut self, v: Val, from: &Space, to: &Space, span: Span) -> Val {
+        let mut h = v.h;
+        for (space, inverse) in [(from, false), (to, true)] {
+            let m = match space {
+                Space::Current => None,
+                Space::Named(name) => self.space_matrix(name, inverse, span),
+                Space::RunTime(id) => Some(self.space_matrix_at_run_time(*id, inverse, span)),
+            };
+            if let Some(m) = m {
+                h = self.transform_by(v.ty.base, m, h, span);
+            }
         }
         self.val(h, v.ty)
+    }
+
+    /// The matrix of the space whose name string `id` holds at run time:
+    /// a choice among every space the kernel can reach (RSL's, the
+    /// scene's, the shader's). A name that is none of them is "current".
+    fn space_matrix_at_run_time(&mut self, id: H, inverse: bool, span: Span) -> H {
+        let identity: Vec<H> = (0..16)
+            .map(|i| self.fconst(if i % 5 == 0 { 1.0 } else { 0.0 }, span))
+            .collect();
+        let mut m = self.push_expr(Expr::Compose(identity), span);
+        let mut names: Vec<String> = SPACES.iter().map(|s| s.to_string()).collect();
+        names.extend(self.opts.spaces.iter().map(|(n, _)| n.clone()));
+        names.push("eye".into());
+        names.dedup();
+        for name in names {
+            // "current", "camera" and "eye" are the identity.
+            let Some(matrix) = self.space_matrix_quietly(&name, inverse, span) else {
+                continue;
+            };
+            let sid = self.string_id(&name);
+            let want = self.push_expr(Expr::Str(sid), span);
+            let is = self.push_expr(Expr::Binary(BinaryOp::Eq, id, want), span);
+            m = self.push_expr(
+                Expr::Select {
+                    cond: is,
+                    accept: matrix,
+                    reject: m,
+                },
+                span,
+            );
+        }
+        m
     }
 
     pub(super) fn cast(
@@ -99,20 +226,8 @@ impl<'a> Lowerer<'a> {
             return Some(v);
         };
         if ty.base == Base::Color {
-            if !COLOR_SPACES.contains(&name.as_str()) {
-                self.error(
-                    Code::UnknownSpace,
-                    *sspan,
-                    format!("unknown color space \"{name}\""),
-                )
-                .notes
-                .push(format!(
-                    "help: valid color spaces are {}",
-                    COLOR_SPACES.join(", ")
-                ));
-                return None;
-            }
-            return Some(self.color_to_rgb(v, name, span));
+            let space = self.color_space(name, *sspan)?;
+            return Some(self.color_to_rgb(v, space, span));
         }
         if ty.is_geometric() || ty.base == Base::Matrix {
             if ty.base == Base::Matrix {
@@ -125,7 +240,8 @@ impl<'a> Lowerer<'a> {
                     None => Some(v),
                 };
             }
-            return Some(self.transform_between(v, name, "current", span));
+            let from = Space::Named(name.clone());
+            return Some(self.transform_named(v, &from, &Space::Current, span));
         }
         self.error(
             Code::TypeMismatch,
@@ -149,11 +265,30 @@ impl<'a> Lowerer<'a> {
         self.push_expr(Expr::Compose(c), span)
     }
 
+    /// The colour space `name`, or an error at `span` listing them.
+    pub(super) fn color_space(&mut self, name: &str, span: Span) -> Option<ColorSpace> {
+        let space = ColorSpace::parse(name);
+        if space.is_none() {
+            self.error(
+                Code::UnknownSpace,
+                span,
+                format!("unknown color space \"{name}\""),
+            )
+            .notes
+            .push(format!(
+                "help: valid color spaces are {}",
+                COLOR_SPACES.join(", ")
+            ));
+        }
+        space
+    }
+
     /// Converts a colour given in `space` to RGB.
-    pub(super) fn color_to_rgb(&mut self, v: Val, space: &str, span: Span) -> Val {
+    pub(super) fn color_to_rgb(&mut self, v: Val, space: ColorSpace, span: Span) -> Val {
         let h = match space {
-            "hsv" => self.hsv_to_rgb(v.h, span),
-            "hsl" => {
+            ColorSpace::Rgb => v.h,
+            ColorSpace::Hsv => self.hsv_to_rgb(v.h, span),
+            ColorSpace::Hsl => {
                 // hsl -> hsv: v = l + s*min(l, 1-l); s' = v == 0 ? 0 : 2(1 - l/v)
                 let hh = self.push_expr(Expr::Extract(v.h, 0), span);
                 let s = self.push_expr(Expr::Extract(v.h, 1), span);
@@ -180,25 +315,12 @@ impl<'a> Lowerer<'a> {
                 let hsv = self.push_expr(Expr::Compose(vec![hh, s3, vv]), span);
                 self.hsv_to_rgb(hsv, span)
             }
-            "XYZ" => self.rgb_matrix(
-                v.h,
-                [
-                    [3.240479, -1.537150, -0.498535],
-                    [-0.969256, 1.875992, 0.041556],
-                    [0.055648, -0.204043, 1.057311],
-                ],
-                span,
-            ),
-            "YIQ" => self.rgb_matrix(
-                v.h,
-                [
-                    [1.0, 0.956, 0.621],
-                    [1.0, -0.272, -0.647],
-                    [1.0, -1.105, 1.702],
-                ],
-                span,
-            ),
-            _ => v.h,
+            ColorSpace::Xyz => self.rgb_matrix(v.h, RGB_FROM_XYZ, span),
+            ColorSpace::XyY => {
+                let xyz = self.b.xyy_to_xyz(v.h, span);
+                self.rgb_matrix(xyz, RGB_FROM_XYZ, span)
+            }
+            ColorSpace::Yiq => self.rgb_matrix(v.h, RGB_FROM_YIQ, span),
         };
         self.val(h, SlTy::COLOR)
     }
@@ -231,36 +353,17 @@ impl<'a> Lowerer<'a> {
     }
 
     /// RGB to a colour space (for `ctransform`).
-    pub(super) fn rgb_to_space(&mut self, v: Val, space: &str, span: Span) -> Val {
+    pub(super) fn rgb_to_space(&mut self, v: Val, space: ColorSpace, span: Span) -> Val {
         let h = match space {
-            "XYZ" => self.rgb_matrix(
-                v.h,
-                [
-                    [0.412453, 0.357580, 0.180423],
-                    [0.212671, 0.715160, 0.072169],
-                    [0.019334, 0.119193, 0.950227],
-                ],
-                span,
-            ),
-            "YIQ" => self.rgb_matrix(
-                v.h,
-                [
-                    [0.299, 0.587, 0.114],
-                    [0.596, -0.275, -0.321],
-                    [0.212, -0.523, 0.311],
-                ],
-                span,
-            ),
-            "hsv" | "hsl" => {
-                self.warn_once(
-                    Code::Unsupported,
-                    "ctransform",
-                    span,
-                    "ctransform to hsv/hsl is not supported; the colour is returned as rgb",
-                );
-                v.h
+            ColorSpace::Rgb => v.h,
+            ColorSpace::Hsv => self.b.rgb_to_hsv(v.h, span),
+            ColorSpace::Hsl => self.b.rgb_to_hsl(v.h, span),
+            ColorSpace::Xyz => self.rgb_matrix(v.h, XYZ_FROM_RGB, span),
+            ColorSpace::XyY => {
+                let xyz = self.rgb_matrix(v.h, XYZ_FROM_RGB, span);
+                self.b.xyz_to_xyy(xyz, span)
             }
-            _ => v.h,
+            ColorSpace::Yiq => self.rgb_matrix(v.h, YIQ_FROM_RGB, span),
         };
         self.val(h, SlTy::COLOR)
     }
@@ -310,19 +413,19 @@ impl<'a> Lowerer<'a> {
                 Some(self.val(h, p.ty))
             }
             2 => {
-                let to = self.str_arg(&vals[0], &args[0])?;
-                Some(self.transform_between(p, "current", &to, span))
+                let to = self.space_arg(&vals[0], &args[0])?;
+                Some(self.transform_named(p, &Space::Current, &to, span))
             }
             3 if vals[1].ty.base == Base::Matrix => {
-                let from = self.str_arg(&vals[0], &args[0])?;
-                let q = self.transform_between(p, &from, "current", span);
+                let from = self.space_arg(&vals[0], &args[0])?;
+                let q = self.transform_named(p, &from, &Space::Current, span);
                 let h = self.transform_by(base.base, vals[1].h, q.h, span);
                 Some(self.val(h, p.ty))
             }
             3 => {
-                let from = self.str_arg(&vals[0], &args[0])?;
-                let to = self.str_arg(&vals[1], &args[1])?;
-                Some(self.transform_between(p, &from, &to, span))
+                let from = self.space_arg(&vals[0], &args[0])?;
+                let to = self.space_arg(&vals[1], &args[1])?;
+                Some(self.transform_named(p, &from, &to, span))
             }
             _ => {
                 self.error(

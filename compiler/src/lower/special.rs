@@ -3,8 +3,8 @@
 //! `match` (textures, renderer queries and resizable arrays have their
 //! own modules).
 
-use super::builtins::Special;
-use super::spaces::COLOR_SPACES;
+use super::builtins::{Special, Untraced};
+
 use super::types::{conversion_cost, Base, SlTy};
 use super::{Lowerer, Val, H};
 use crate::ast::{self, ExprKind};
@@ -71,24 +71,11 @@ impl<'a> Lowerer<'a> {
                         return None;
                     }
                 };
-                for s in [&from, &to] {
-                    if !COLOR_SPACES.contains(&s.as_str()) {
-                        self.error(
-                            Code::UnknownSpace,
-                            span,
-                            format!("unknown color space \"{s}\""),
-                        )
-                        .notes
-                        .push(format!(
-                            "help: valid color spaces are {}",
-                            COLOR_SPACES.join(", ")
-                        ));
-                        return None;
-                    }
-                }
+                let from = self.color_space(&from, span)?;
+                let to = self.color_space(&to, span)?;
                 let c = self.coerce(c, SlTy::COLOR, span)?;
-                let rgb = self.color_to_rgb(c, &from, span);
-                Some(self.rgb_to_space(rgb, &to, span))
+                let rgb = self.color_to_rgb(c, from, span);
+                Some(self.rgb_to_space(rgb, to, span))
             }
             Special::Spline => self.spline(args, want, span),
             Special::Texture | Special::Environment | Special::Shadow | Special::Bump => {
@@ -106,6 +93,38 @@ impl<'a> Lowerer<'a> {
                 );
                 let z = self.fconst(0.0, span);
                 let ty = want.filter(|w| w.is_float()).unwrap_or(SlTy::COLOR);
+                Some(if ty.is_float() {
+                    self.val(z, ty)
+                } else {
+                    self.op(Expr::Splat(z, ty.ir()), ty, span)
+                })
+            }
+            Special::Untraced(what) => {
+                for a in args {
+                    self.expr(a, None)?;
+                }
+                // The key warns once per function.
+                let (key, ty, why) = match what {
+                    Untraced::IndirectDiffuse => (
+                        "indirectdiffuse",
+                        SlTy::COLOR,
+                        "Salt does not trace rays from shaders yet",
+                    ),
+                    Untraced::Occlusion => (
+                        "occlusion",
+                        SlTy::FLOAT,
+                        "Salt does not trace rays from shaders yet",
+                    ),
+                    Untraced::Bake => ("bake", SlTy::FLOAT, "Salt writes no bake files yet"),
+                    Untraced::Bake3d => ("bake3d", SlTy::FLOAT, "Salt writes no point clouds yet"),
+                };
+                self.warn_once(
+                    Code::Unsupported,
+                    key,
+                    span,
+                    &format!("`{}` gives 0: {why}", name.name),
+                );
+                let z = self.fconst(0.0, span);
                 Some(if ty.is_float() {
                     self.val(z, ty)
                 } else {
@@ -349,8 +368,9 @@ impl<'a> Lowerer<'a> {
                 self.error(
                     Code::NotKnownAtCompileTime,
                     a.span,
-                    "this string is not known at compile time",
-                );
+                    "this string is chosen at run time, but this use needs its value as the shader compiles",
+                )
+                .add_note("note: a string chosen at run time (assigned under a condition or in a loop) can be compared, chosen with `?:`, passed to functions and name a coordinate system; texture names, format strings, `concat` and queries need strings known when the shader compiles");
                 None
             }
         }

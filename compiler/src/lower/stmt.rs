@@ -49,9 +49,12 @@ impl<'a> Lowerer<'a> {
         let Some(c) = self.condition(cond) else {
             return;
         };
+        let before = self.string_values();
         self.begin_block();
         self.scoped(then);
         let accept = self.end_block();
+        let after_accept = self.string_values();
+        self.set_string_values(&before);
         self.begin_block();
         if i + 1 < arms.len() {
             self.if_nested(arms, i + 1, otherwise);
@@ -59,6 +62,14 @@ impl<'a> Lowerer<'a> {
             self.scoped(o);
         }
         let reject = self.end_block();
+        let after_reject = self.string_values();
+        // A condition known now leaves one way through.
+        let ways = match self.b.expr(c) {
+            Expr::Bool(true) => vec![after_accept],
+            Expr::Bool(false) => vec![after_reject],
+            _ => vec![after_accept, after_reject],
+        };
+        self.join_string_values(&ways);
         self.push_stmt(Stmt::If {
             cond: c,
             accept,
@@ -77,6 +88,8 @@ impl<'a> Lowerer<'a> {
         otherwise: Option<&'a S>,
     ) {
         let span = arms[0].0.span;
+        let before = self.string_values();
+        let mut ways = Vec::new();
         let taken = self.new_local("salt_taken", Ty::Bool, None, span);
         let f = self.push_expr(Expr::Bool(false), span);
         self.store(taken, f);
@@ -92,6 +105,8 @@ impl<'a> Lowerer<'a> {
                 let t = self.push_expr(Expr::Bool(true), span);
                 self.store(taken, t);
                 self.scoped(then);
+                ways.push(self.string_values());
+                self.set_string_values(&before);
                 let accept = self.end_block();
                 self.push_stmt(Stmt::If {
                     cond: c,
@@ -110,13 +125,17 @@ impl<'a> Lowerer<'a> {
             let open = not_taken(self);
             self.begin_block();
             self.scoped(o);
+            ways.push(self.string_values());
             let body = self.end_block();
             self.push_stmt(Stmt::If {
                 cond: open,
                 accept: body,
                 reject: Vec::new(),
             });
+        } else {
+            ways.push(before);
         }
+        self.join_string_values(&ways);
     }
 
     pub(super) fn stmt(&mut self, s: &'a S) {
@@ -185,7 +204,11 @@ impl<'a> Lowerer<'a> {
             } => self.if_chain(arms, otherwise.as_deref()),
             S::While {
                 cond, body, span, ..
-            } => self.loop_stmt(None, Some(cond), None, body, *span),
+            } => {
+                let changed = self.loop_strings(body, &[cond]);
+                self.loop_stmt(Some(cond), None, body, *span);
+                self.forget_strings(&changed);
+            }
             S::For {
                 init,
                 cond,
@@ -193,7 +216,16 @@ impl<'a> Lowerer<'a> {
                 body,
                 span,
                 ..
-            } => self.loop_stmt(init.as_ref(), cond.as_ref(), step.as_ref(), body, *span),
+            } => {
+                if let Some(i) = init {
+                    // The initializer runs once, before the loop.
+                    self.expr(i, None);
+                }
+                let also: Vec<&ast::Expr> = [cond, step].into_iter().flatten().collect();
+                let changed = self.loop_strings(body, &also);
+                self.loop_stmt(cond.as_ref(), step.as_ref(), body, *span);
+                self.forget_strings(&changed);
+            }
             S::Break { levels, span } | S::Continue { levels, span } => {
                 let is_continue = matches!(s, S::Continue { .. });
                 let n = levels.unwrap_or(1.0);
@@ -250,7 +282,12 @@ impl<'a> Lowerer<'a> {
                 body,
                 span,
                 ..
-            } => self.light_loop(*kind, args, body, *span),
+            } => {
+                // Once per light, or (illuminate, solar) once or not at all.
+                let changed = self.loop_strings(body, &[]);
+                self.light_loop(*kind, args, body, *span);
+                self.forget_strings(&changed);
+            }
         }
     }
 
@@ -355,8 +392,38 @@ impl<'a> Lowerer<'a> {
         );
     }
 
-    /// `extern T name;` in a function: the caller's variable or a global.
+    /// `extern T name;` in a function: the caller's variable or a global;
+    /// `L` and `Cl` in or under a light loop name the loop's variables
+    /// (the function's own `illuminance`, or the caller's around the call).
     fn extern_decl(&mut self, name: &ast::Ident, ty: SlTy, ty_span: Span) {
+        let light_var = self
+            .light_vars
+            .last()
+            .or_else(|| self.caller_light_vars.last().and_then(|v| v.last()))
+            .and_then(|lv| match name.name.as_str() {
+                "L" => Some((lv.l, SlTy::VECTOR)),
+                "Cl" => Some((lv.cl, SlTy::COLOR)),
+                _ => None,
+            });
+        if let Some((local, lty)) = light_var {
+            self.note_use(name.span, Meaning::Global(name.name.clone()));
+            if super::types::conversion_cost(lty, ty).is_none_or(|c| c > 1) {
+                self.error(
+                    Code::ExternNeeded,
+                    ty_span,
+                    format!("`extern {ty} {}`, but it is a {lty}", name.name),
+                );
+            }
+            let sym = Sym::Var {
+                decl: name.span,
+                local,
+                ty: lty,
+                writable: false,
+                str_value: None,
+            };
+            self.declare(&name.name, sym);
+            return;
+        }
         let found = self
             .caller_scopes
             .last()
@@ -371,6 +438,11 @@ impl<'a> Lowerer<'a> {
                 str_value,
             }) => {
                 self.note_use(name.span, Meaning::Declared(decl));
+                if ty.base == Base::String {
+                    // The callee may assign it: after the call, the
+                    // caller reads it at run time.
+                    self.forget_caller_string(&name.name);
+                }
                 Sym::Var {
                     decl: name.span,
                     local,
@@ -418,15 +490,11 @@ impl<'a> Lowerer<'a> {
 
     fn loop_stmt(
         &mut self,
-        init: Option<&'a ast::Expr>,
         cond: Option<&'a ast::Expr>,
         step: Option<&'a ast::Expr>,
         body: &'a S,
         span: Span,
     ) {
-        if let Some(i) = init {
-            self.expr(i, None);
-        }
         let id = self.next_frame_id;
         self.next_frame_id += 1;
         self.frames.push(Frame {
@@ -497,12 +565,13 @@ impl<'a> Lowerer<'a> {
     }
 
     /// Inlines user function `fi` with its parameters bound to `args`
-    /// (locals holding the argument values, one per parameter). Returns the
-    /// local holding the result, if the function returns one.
+    /// (locals holding the argument values, one per parameter, and a
+    /// string argument's value where it is known). Returns the local
+    /// holding the result, if the function returns one.
     pub(super) fn inline_body(
         &mut self,
         fi: usize,
-        args: &[(Handle<Local>, SlTy)],
+        args: &[(Handle<Local>, SlTy, Option<String>)],
         span: Span,
     ) -> Option<(Handle<Local>, SlTy)> {
         let f = self.funcs[fi];
@@ -573,7 +642,7 @@ impl<'a> Lowerer<'a> {
             }
         }
         let mut params = HashMap::new();
-        for (p, (local, ty)) in f.params.iter().zip(args) {
+        for (p, (local, ty, str_value)) in f.params.iter().zip(args) {
             params.insert(
                 p.name.name.clone(),
                 Sym::Var {
@@ -581,7 +650,7 @@ impl<'a> Lowerer<'a> {
                     local: *local,
                     ty: *ty,
                     writable: true,
-                    str_value: None,
+                    str_value: str_value.clone(),
                 },
             );
         }
@@ -590,9 +659,10 @@ impl<'a> Lowerer<'a> {
         self.caller_scopes.push(caller);
         self.inline_stack.push(f.name.name.clone());
         let saved_lights = std::mem::take(&mut self.light_vars);
+        self.caller_light_vars.push(saved_lights);
         let wrap = has_return(&f.body);
         self.body_frame(wrap, ret, &f.body, false);
-        self.light_vars = saved_lights;
+        self.light_vars = self.caller_light_vars.pop().expect("pushed above");
         self.inline_stack.pop();
         let caller = self.caller_scopes.pop().expect("caller");
         self.scopes.truncate(1);

@@ -509,7 +509,22 @@ impl<'a> Preprocessor<'a> {
                 self.directives.includes[site].file = Some(shown.clone());
                 let file = match self.sources.find(&shown) {
                     Some(f) => f,
-                    None => self.sources.add(shown.clone(), body),
+                    None => {
+                        let latin1 = body.latin1_warning(Path::new(&shown));
+                        let at = body.latin1_from;
+                        let f = self.sources.add(shown.clone(), body.text);
+                        if let (Some(message), Some(at)) = (latin1, at) {
+                            let end = self.sources.text(f)[at..]
+                                .chars()
+                                .next()
+                                .map_or(at, |c| at + c.len_utf8());
+                            let d =
+                                Diagnostic::warning(Code::Lenient, Span::new(f, at, end), message)
+                                    .with_label("not UTF-8");
+                            self.diags.report(d);
+                        }
+                        f
+                    }
                 };
                 let sub_dir = Path::new(&shown).parent().map(Path::to_path_buf);
                 self.depth += 1;

@@ -1,7 +1,7 @@
 //! Where `#include` finds files: the resolver trait and [`SearchPath`],
 //! the one resolver Salt's tools use.
 
-use crate::source::{read_source, SourceError};
+use crate::source::{read_source, SourceError, SourceText};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -16,7 +16,7 @@ pub trait IncludeResolver {
         &self,
         name: &str,
         including_dir: Option<&Path>,
-    ) -> Result<(String, String), SourceError>;
+    ) -> Result<(String, SourceText), SourceError>;
     /// Where it looked, for the "not found" note.
     fn searched(&self, including_dir: Option<&Path>) -> Vec<String>;
 }
@@ -93,18 +93,18 @@ impl IncludeResolver for SearchPath {
         &self,
         name: &str,
         including_dir: Option<&Path>,
-    ) -> Result<(String, String), SourceError> {
+    ) -> Result<(String, SourceText), SourceError> {
         for d in self.folders(including_dir) {
             let p = d.join(name);
             if let Some(text) = self.overlays.get(&p) {
-                return Ok((p.display().to_string(), text.to_string()));
+                return Ok((p.display().to_string(), SourceText::utf8(text.to_string())));
             }
             if p.symlink_metadata().is_ok() {
                 return read_source(&p).map(|text| (p.display().to_string(), text));
             }
         }
         crate::stdlib::lookup(name)
-            .map(|t| (format!("<stdlib/{name}>"), t.to_string()))
+            .map(|t| (format!("<stdlib/{name}>"), SourceText::utf8(t.to_string())))
             .ok_or_else(|| SourceError::NotFound(PathBuf::from(name)))
     }
 

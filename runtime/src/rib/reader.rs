@@ -299,7 +299,13 @@ impl Reader<'_> {
             return;
         };
         let text = match salt_compiler::source::read_source(path) {
-            Ok(text) => text,
+            Ok(read) => {
+                if let Some(w) = read.latin1_warning(path) {
+                    self.diags
+                        .push(Diagnostic::warning(Code::Lenient, span, w).with_label("read here"));
+                }
+                read.text
+            }
             Err(e) => {
                 self.error(Code::RibMissing, span, e.to_string())
                     .set_label("named here");

@@ -91,6 +91,8 @@ pub struct CompiledScene {
 struct Found {
     path: String,
     text: String,
+    /// The warning for a file read as Latin-1.
+    latin1: Option<String>,
 }
 
 /// Finds shader `name` (see the module docs for the order): the first
@@ -104,9 +106,10 @@ fn find(name: &str, dirs: &[PathBuf]) -> Result<Found, SourceError> {
     for d in dirs {
         let p = d.join(&file);
         if p.symlink_metadata().is_ok() {
-            return read_source(&p).map(|text| Found {
+            return read_source(&p).map(|read| Found {
                 path: p.display().to_string(),
-                text,
+                latin1: read.latin1_warning(&p),
+                text: read.text,
             });
         }
     }
@@ -114,6 +117,7 @@ fn find(name: &str, dirs: &[PathBuf]) -> Result<Found, SourceError> {
         .map(|text| Found {
             path: format!("<stdlib/shaders/{name}.sl>"),
             text: text.to_string(),
+            latin1: None,
         })
         .ok_or_else(|| SourceError::NotFound(PathBuf::from(file)))
 }
@@ -178,6 +182,13 @@ impl Library {
                     None
                 }
                 Ok(found) => {
+                    if let Some(w) = &found.latin1 {
+                        diags.push(Diagnostic::warning(
+                            Code::Lenient,
+                            span.unwrap_or_default(),
+                            w.clone(),
+                        ));
+                    }
                     let parsed = salt_compiler::parse_shader(
                         sources,
                         &found.path,
@@ -383,7 +394,12 @@ fn compile_imager(
     diags: &mut Diagnostics,
 ) -> Option<CompiledShader> {
     let found = match find(&r.name, dirs) {
-        Ok(f) => f,
+        Ok(f) => {
+            if let Some(w) = &f.latin1 {
+                diags.push(Diagnostic::warning(Code::Lenient, r.span, w.clone()));
+            }
+            f
+        }
         Err(e) => {
             diags.push(unavailable(e, &r.name, r.span, dirs));
             return None;

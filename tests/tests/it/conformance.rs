@@ -10,7 +10,10 @@
 //!   parameter) has these values (tolerance 1e-5).
 //! - `// error: LINE:COL: message` — compilation fails with a diagnostic
 //!   at that position whose message starts with `message`.
+//! - `// warning: LINE:COL: message` — compilation succeeds with such a
+//!   warning (with `expect:` lines for the values).
 
+use salt_compiler::diag::Severity;
 use salt_compiler::{compile_source, CompileOptions};
 use salt_runtime::cpu::{CpuKernel, Isa, Lanes};
 use salt_runtime::interp::{self, Batch, Real};
@@ -95,9 +98,32 @@ fn run_native(
     Err(format!("{file}: no output `{name}`"))
 }
 
+/// Whether `c` reports a diagnostic of `severity` at `at` (line, column)
+/// whose message starts with `message`.
+fn reported(
+    c: &salt_compiler::Compilation,
+    severity: Severity,
+    at: (usize, usize),
+    message: &str,
+    file: &str,
+) -> Result<(), String> {
+    let found = c.diagnostics.list.iter().any(|d| {
+        d.severity == severity && c.sources.line_col(d.span) == at && d.message.starts_with(message)
+    });
+    if found {
+        return Ok(());
+    }
+    Err(format!(
+        "{file}: no {severity:?} `{message}` at {}:{}; got:\n{}",
+        at.0,
+        at.1,
+        c.diagnostics.render_short(&c.sources)
+    ))
+}
+
 fn check_file(path: &Path) -> Result<(), String> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let text = salt_tests::read_shader(path);
     let expects = expectations(&text);
     if expects.is_empty() {
         return Err(format!("{file}: no `// expect:` or `// error:` header"));
@@ -110,17 +136,7 @@ fn check_file(path: &Path) -> Result<(), String> {
         }
         for e in &expects {
             if let Expect::Error(l, col, msg) = e {
-                let found = c.diagnostics.list.iter().any(|d| {
-                    d.is_error()
-                        && c.sources.line_col(d.span) == (*l, *col)
-                        && d.message.starts_with(msg.as_str())
-                });
-                if !found {
-                    return Err(format!(
-                        "{file}: no error `{msg}` at {l}:{col}; got:\n{}",
-                        c.diagnostics.render_short(&c.sources)
-                    ));
-                }
+                reported(&c, Severity::Error, (*l, *col), msg, &file)?;
             }
         }
         return Ok(());
@@ -130,6 +146,11 @@ fn check_file(path: &Path) -> Result<(), String> {
             "{file}: failed to compile:\n{}",
             c.render_diagnostics()
         ));
+    }
+    for e in &expects {
+        if let Expect::Warning(l, col, msg) = e {
+            reported(&c, Severity::Warning, (*l, *col), msg, &file)?;
+        }
     }
     let mut first: Option<Vec<Vec<u64>>> = None;
     for level in LEVELS {
@@ -218,7 +239,7 @@ fn diagnostic_snapshots() {
     let mut drift = Vec::new();
     for f in &files {
         let name = f.file_name().unwrap().to_string_lossy().to_string();
-        let text = std::fs::read_to_string(f).unwrap();
+        let text = salt_tests::read_shader(f);
         let c = compile_source(&name, &text, &CompileOptions::default());
         let got = c.render_diagnostics();
         assert!(

@@ -196,11 +196,22 @@ fn calculatenormal_of_a_displaced_sphere_matches_finite_differences() {
         };
         let pu = d(displaced(u + h, v), displaced(u - h, v));
         let pv = d(displaced(u, v + h), displaced(u, v - h));
-        let want = [
-            pu[1] * pv[2] - pu[2] * pv[1],
-            pu[2] * pv[0] - pu[0] * pv[2],
-            pu[0] * pv[1] - pu[1] * pv[0],
-        ];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        // calculatenormal turns as the primitive turns Ng against
+        // dPdu ^ dPdv (the default sphere's object space is a mirror).
+        let own = cross(hit.dpdu, hit.dpdv);
+        let flip = if (0..3).map(|k| hit.ng[k] * own[k]).sum::<f64>() < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let want = cross(pu, pv).map(|x| x * flip);
         let scale = want.iter().map(|x| x.abs()).fold(0.0, f64::max);
         for k in 0..3 {
             assert!(

@@ -98,7 +98,7 @@ fn conformance_values_on_the_gpu() {
         if p.extension().is_none_or(|x| x != "sl") {
             continue;
         }
-        let text = std::fs::read_to_string(&p).unwrap();
+        let text = salt_tests::read_shader(&p);
         let expects = expectations(&text);
         if !expects.iter().any(|e| matches!(e, Expect::Value(..))) {
             continue;
@@ -195,7 +195,7 @@ fn wgsl_snapshots() {
         if p.extension().is_none_or(|x| x != "sl") {
             continue;
         }
-        let text = std::fs::read_to_string(&p).unwrap();
+        let text = salt_tests::read_shader(&p);
         let c = compile_source("snapshot.sl", &text, &CompileOptions::default());
         assert!(c.ok(), "{}", c.render_diagnostics());
         let m = salt_compiler::backend::wgsl::emit(&c.shader.unwrap().kernel).unwrap();

@@ -83,10 +83,14 @@ fn if_expressions_are_nested_at_most_256_deep() {
 }
 
 #[test]
-fn includes_are_regular_utf8_files_of_bounded_size() {
+fn includes_are_regular_text_files_of_bounded_size() {
     let d = scratch("include");
     std::fs::create_dir_all(d.join("adir")).unwrap();
-    std::fs::write(d.join("latin1.h"), b"float caf\xe9 = 1;\n").unwrap();
+    std::fs::write(
+        d.join("latin1.h"),
+        b"// caf\xe9\nfloat one() { return 1; }\n",
+    )
+    .unwrap();
     let main = d.join("main.sl");
     let at = |inc: &str| {
         let text = format!("#include \"{inc}\"\nsurface s() {{ Ci = 1; }}\n");
@@ -98,11 +102,22 @@ fn includes_are_regular_utf8_files_of_bounded_size() {
             && e.ends_with("it is a directory, not a file"),
         "{e}"
     );
-    let e = first_error(&at("latin1.h"));
+    // Not UTF-8: read as Latin-1, with one warning at the first such byte.
+    let c = at("latin1.h");
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let w = c
+        .diagnostics
+        .list
+        .iter()
+        .find(|d| d.code == salt_compiler::diag::Code::Lenient)
+        .expect("a Latin-1 warning");
     assert!(
-        e.ends_with("it is not UTF-8 text (byte 9 is not valid UTF-8)"),
-        "{e}"
+        w.message
+            .ends_with("latin1.h` is not UTF-8 (line 1, column 7); it is read as Latin-1"),
+        "{}",
+        w.message
     );
+    assert_eq!(c.sources.line_col(w.span), (1, 7));
     #[cfg(unix)]
     {
         let e = first_error(&at("/dev/zero"));
@@ -624,10 +639,17 @@ fn many_functions_cost_linear_time() {
     src.push_str("surface s() { Ci = f31999(1); }\n");
     let c = quickly(|| compile("many.sl", &src));
     assert!(c.ok(), "{}", c.render_diagnostics());
-    // Each one an error: the same, with 32,000 diagnostics counted.
-    let broken = src.replace("extern vector I; ", "");
-    let c = quickly(|| compile("many.sl", &broken));
-    assert_eq!(c.diagnostics.error_count(), 32_000);
+    // Each one warned of (a global without `extern`): the same, with
+    // 32,000 diagnostics counted.
+    let lenient = src.replace("extern vector I; ", "");
+    let c = quickly(|| compile("many.sl", &lenient));
+    let warned = c
+        .diagnostics
+        .list
+        .iter()
+        .filter(|d| d.code == salt_compiler::diag::Code::Lenient)
+        .count();
+    assert_eq!(warned, 32_000);
 }
 
 #[test]

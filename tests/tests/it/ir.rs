@@ -337,7 +337,7 @@ fn every_kernel_prints_and_parses_back() {
             if p.extension().is_none_or(|x| x != "sl") {
                 continue;
             }
-            let text = std::fs::read_to_string(&p).unwrap();
+            let text = salt_tests::read_shader(&p);
             let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
             let Some(s) = c.shader.as_ref().filter(|_| c.ok()) else {
                 continue;

@@ -29,7 +29,7 @@ fn the_scopes_resolve_as_the_lowerer_did() {
     let mut checked = 0;
     for path in shaders() {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(&path).unwrap();
+        let text = salt_tests::read_shader(&path);
         let a = analyze(
             &name,
             &text,

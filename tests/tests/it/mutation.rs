@@ -55,7 +55,7 @@ fn corpus() -> Vec<(PathBuf, String)> {
     files
         .into_iter()
         .map(|p| {
-            let text = std::fs::read_to_string(&p).unwrap();
+            let text = salt_tests::read_shader(&p);
             (p, text)
         })
         .collect()

@@ -14,6 +14,15 @@ use naga::{
 };
 
 impl FnBuilder<'_> {
+    /// A `mat4x4<f32>` of four `vec4<f32>` columns.
+    fn matrix_of_columns(&mut self, mb: &mut ModuleBuilder, columns: Vec<Handle<E>>) -> Handle<E> {
+        let mt = mb.ty(Ty::Mat4);
+        self.add(E::Compose {
+            ty: mt,
+            components: columns,
+        })
+    }
+
     pub(super) fn expr(&mut self, mb: &mut ModuleBuilder, i: usize) -> Result<Handle<E>, GpuError> {
         let h = ir::Handle::<ir::Expression>::new(i);
         let e = &self.k.exprs()[h];
@@ -52,11 +61,7 @@ impl FnBuilder<'_> {
                             })
                         })
                         .collect();
-                    let mt = mb.ty(Ty::Mat4);
-                    self.add(E::Compose {
-                        ty: mt,
-                        components: cols,
-                    })
+                    self.matrix_of_columns(mb, cols)
                 } else {
                     let t = mb.ty(ty);
                     self.add(E::Compose {
@@ -108,6 +113,13 @@ impl FnBuilder<'_> {
             }
             Expr::Input(idx) => match &self.src {
                 Source::Arguments => self.add(E::FunctionArgument(*idx)),
+                Source::Fields { .. } => {
+                    let g = self.add(E::FunctionArgument(0));
+                    self.add(E::AccessIndex {
+                        base: g,
+                        index: *idx,
+                    })
+                }
                 Source::Buffers(layout) => {
                     let (uniform, base) = layout.inputs[*idx as usize];
                     if uniform {
@@ -186,7 +198,19 @@ impl FnBuilder<'_> {
             } => {
                 let c = self.value(*cond);
                 let (a, r) = (self.value(*accept), self.value(*reject));
-                self.select(c, a, r)
+                if ty == Ty::Mat4 {
+                    // WGSL's select takes no matrices: column by column.
+                    let cols: Vec<Handle<E>> = (0..4)
+                        .map(|i| {
+                            let ca = self.add(E::AccessIndex { base: a, index: i });
+                            let cr = self.add(E::AccessIndex { base: r, index: i });
+                            self.select(c, ca, cr)
+                        })
+                        .collect();
+                    self.matrix_of_columns(mb, cols)
+                } else {
+                    self.select(c, a, r)
+                }
             }
             Expr::Math(f, args) => self.math(*f, args),
             Expr::Convert(a, _) => {
@@ -309,6 +333,17 @@ impl FnBuilder<'_> {
                     clamp_to_edge: false,
                 });
                 self.xyz(t)
+            }
+            Expr::PointId if matches!(self.src, Source::Fields { .. }) => {
+                // `SaltInputs.point_id`, after the inputs.
+                let g = self.add(E::FunctionArgument(0));
+                let index = self.k.inputs().len() as u32;
+                let id = self.add(E::AccessIndex { base: g, index });
+                self.add(E::As {
+                    expr: id,
+                    kind: ScalarKind::Sint,
+                    convert: None,
+                })
             }
             Expr::PointId => {
                 let ids = self.add(E::GlobalVariable(mb.globals.point_ids.expect("declared")));

@@ -16,6 +16,11 @@ pub(super) enum Source {
     Arguments,
     /// The entry point: IR inputs come from the buffers.
     Buffers(Layout),
+    /// `salt_shade` of a function module: IR input i is field i of its
+    /// one argument, a `SaltInputs` (then `point_id`, where the kernel
+    /// calls `random()`); the loop budget is a constant, and a point's
+    /// status goes to a local that `SaltOutputs.status` returns.
+    Fields { budget: u32 },
 }
 
 /// Translates one IR body into a naga function, keeping naga's emit rules:
@@ -39,6 +44,8 @@ pub(super) struct FnBuilder<'k> {
     pub(super) fails: u32,
     /// Nesting depth of each expression as the WGSL writer would inline it.
     pub(super) depth: HashMap<Handle<E>, u32>,
+    /// `salt_shade`'s status local ([`Source::Fields`]).
+    pub(super) status: Option<Handle<LocalVariable>>,
 }
 
 /// Expressions nested deeper than this get a `let` name, so the WGSL text
@@ -104,6 +111,7 @@ impl<'k> FnBuilder<'k> {
             iterations: None,
             fails: 0,
             depth: HashMap::new(),
+            status: None,
         }
     }
 
@@ -172,6 +180,24 @@ impl<'k> FnBuilder<'k> {
         let g = self.add(E::GlobalVariable(mb.globals.info.expect("declared")));
         let a = self.add(E::AccessIndex { base: g, index: i });
         self.add(E::Load { pointer: a })
+    }
+
+    /// The point's status becomes `code`: its slot of the status buffer,
+    /// or `salt_shade`'s status local.
+    fn set_status(&mut self, mb: &ModuleBuilder, code: u32) {
+        let slot = match self.status {
+            Some(local) => self.add(E::LocalVariable(local)),
+            None => {
+                let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
+                let p = self.load_point();
+                self.add(E::Access { base: st, index: p })
+            }
+        };
+        let value = self.lit_u(code);
+        self.push(Statement::Store {
+            pointer: slot,
+            value,
+        });
     }
 
     pub(super) fn load_point(&mut self) -> Handle<E> {
@@ -282,7 +308,10 @@ impl<'k> FnBuilder<'k> {
                         pointer: cp,
                         value: next,
                     });
-                    let budget = self.info_field(mb, 2);
+                    let budget = match self.src {
+                        Source::Fields { budget } => self.lit_u(budget),
+                        Source::Arguments | Source::Buffers(_) => self.info_field(mb, 2),
+                    };
                     let over = self.add(E::Binary {
                         op: NB::Greater,
                         left: next,
@@ -290,14 +319,7 @@ impl<'k> FnBuilder<'k> {
                     });
                     self.flush();
                     self.blocks.push(naga::Block::new());
-                    let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
-                    let p = self.load_point();
-                    let slot = self.add(E::Access { base: st, index: p });
-                    let one = self.lit_u(1);
-                    self.push(Statement::Store {
-                        pointer: slot,
-                        value: one,
-                    });
+                    self.set_status(mb, 1);
                     self.push(Statement::Break);
                     self.flush();
                     let stop = self.blocks.pop().expect("block");
@@ -324,15 +346,9 @@ impl<'k> FnBuilder<'k> {
                     // The point's status says which failure; the run goes
                     // on (the results are not used).
                     self.flush();
-                    let st = self.add(E::GlobalVariable(mb.globals.status.expect("declared")));
-                    let p = self.load_point();
-                    let slot = self.add(E::Access { base: st, index: p });
-                    let code = self.lit_u(super::FAIL_STATUS + self.fails);
+                    let code = super::FAIL_STATUS + self.fails;
                     self.fails += 1;
-                    self.push(Statement::Store {
-                        pointer: slot,
-                        value: code,
-                    });
+                    self.set_status(mb, code);
                 }
             }
         }

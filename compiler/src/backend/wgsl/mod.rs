@@ -29,6 +29,7 @@
 mod expr;
 mod function;
 mod layout;
+mod shade;
 
 /// The status of a point stopped by a `Fail` statement: this plus the
 /// failure's number in [`Kernel::failures`].
@@ -36,6 +37,7 @@ pub const FAIL_STATUS: u32 = 2;
 mod module;
 
 pub use layout::Layout;
+pub use shade::input_field;
 
 use crate::ir::Kernel;
 use module::ModuleBuilder;
@@ -95,20 +97,150 @@ pub fn emit(k: &Kernel) -> Result<GpuModule, GpuError> {
 /// [`emit`] with the tables where `placement` says.
 pub fn emit_with(k: &Kernel, placement: TablePlacement) -> Result<GpuModule, GpuError> {
     let mut b = ModuleBuilder::new();
+    let layout = layout_with(k, placement);
+    b.declare_globals(k, &layout);
+    let functions = helpers(&mut b, k)?;
+    b.entry(k, &layout, &functions)?;
+    finish(b, layout, String::new())
+}
+
+/// How a function module is bound and bounded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ModuleOptions {
+    /// The bind group of its noise textures, images and tables.
+    pub group: u32,
+    /// The binding of the first of them (the rest follow in the compute
+    /// form's order: noise texture t and its sampler, the images, the
+    /// tables).
+    pub first_binding: u32,
+    pub tables: TablePlacement,
+    /// Loop iterations (all loops together) before a point stops with
+    /// status 1.
+    pub budget: u32,
+    /// A `#define_import_path` line (naga_oil's, as Bevy imports modules).
+    pub import_path: Option<String>,
+}
+
+/// The kernel as a function module: `fn salt_shade(g: SaltInputs) ->
+/// SaltOutputs` (see [`input_field`] for the fields), no entry point, no
+/// buffers of Salt's own; its resources where `opts` puts them, listed
+/// in a comment at the top of the text.
+pub fn emit_module(k: &Kernel, opts: &ModuleOptions) -> Result<GpuModule, GpuError> {
+    let mut b = ModuleBuilder::new();
+    b.resources_at = Some((opts.group, opts.first_binding));
+    let layout = layout_with(k, opts.tables);
+    b.declare_resources(k, &layout);
+    let functions = helpers(&mut b, k)?;
+    b.shade_function(k, &functions, opts.budget)?;
+    let header = module_header(k, &layout, opts);
+    finish(b, layout, header)
+}
+
+/// The comment (and import path) a function module's text starts with:
+/// the contract its caller programs against.
+fn module_header(k: &Kernel, layout: &Layout, opts: &ModuleOptions) -> String {
+    let mut h = String::new();
+    if let Some(path) = &opts.import_path {
+        h.push_str(&format!("#define_import_path {path}\n\n"));
+    }
+    h.push_str("// Salt function module: `fn salt_shade(g: SaltInputs) -> SaltOutputs`.\n");
+    h.push_str("// SaltInputs (RenderMan's names; matrices row-major as WGSL columns):\n");
+    for i in k.inputs() {
+        h.push_str(&format!(
+            "//   {}: {}\n",
+            input_field(&i.kind),
+            wgsl_type(i.ty)
+        ));
+    }
+    if k.uses_point_ids() {
+        h.push_str("//   point_id: u32 (seeds random(); distinct per point)\n");
+    }
+    if k.inputs().is_empty() && !k.uses_point_ids() {
+        h.push_str("//   unused: u32 (the kernel reads nothing; WGSL has no empty structs)\n");
+    }
+    h.push_str("// SaltOutputs:\n");
+    for o in k.outputs() {
+        h.push_str(&format!("//   {}: {}\n", o.name, wgsl_type(o.ty)));
+    }
+    if k.can_stop() {
+        h.push_str(&format!(
+            "//   status: u32 (0; 1 past {} loop iterations; {FAIL_STATUS} + k at failure k)\n",
+            opts.budget
+        ));
+    }
+    let at = |b: u32| opts.first_binding + b - 6;
+    let mut bound = Vec::new();
+    for t in 0..layout.noise_textures {
+        bound.push(format!(
+            "//   @binding({}) noise_texture{t}: texture_2d<f32> (rgba32float), @binding({}) noise_sampler{t}: a repeating linear sampler",
+            at(6 + 2 * t),
+            at(7 + 2 * t)
+        ));
+    }
+    for (i, file) in layout.images.iter().enumerate() {
+        bound.push(format!(
+            "//   @binding({}) image{i}: texture_2d<f32> (rgba32float) of \"{}\"",
+            at(layout.image_binding + i as u32),
+            k.strings()[*file as usize]
+        ));
+    }
+    if let Some(b) = layout.table_binding {
+        bound.push(format!(
+            "//   @binding({}) salt_tables: array<u32>, a read-only storage buffer of these {} words:",
+            at(b),
+            layout.tables.len()
+        ));
+        for row in layout.tables.chunks(12) {
+            let words: Vec<String> = row.iter().map(|w| format!("{w:#010x}")).collect();
+            bound.push(format!("//     {}", words.join(" ")));
+        }
+    }
+    if bound.is_empty() {
+        h.push_str("// Resources: none.\n");
+    } else {
+        h.push_str(&format!("// Resources, @group({}):\n", opts.group));
+        for line in bound {
+            h.push_str(&line);
+            h.push('\n');
+        }
+    }
+    h.push('\n');
+    h
+}
+
+/// How WGSL spells an input's or output's type.
+fn wgsl_type(ty: crate::ir::Ty) -> &'static str {
+    use crate::ir::Ty;
+    match ty {
+        Ty::Float => "f32",
+        Ty::Vec3 => "vec3<f32>",
+        Ty::Mat4 => "mat4x4<f32>",
+        Ty::Int | Ty::Str => "i32",
+        Ty::Bool => "bool",
+    }
+}
+
+fn layout_with(k: &Kernel, placement: TablePlacement) -> Layout {
     let mut layout = Layout::of(k);
     if placement == TablePlacement::Private {
         layout.tables.clear();
         layout.table_offsets.clear();
         layout.table_binding = None;
     }
-    b.declare_globals(k, &layout);
+    layout
+}
+
+/// One naga function per IR helper.
+fn helpers(
+    b: &mut ModuleBuilder,
+    k: &Kernel,
+) -> Result<Vec<naga::Handle<naga::Function>>, GpuError> {
     b.collect_nonfinite(k);
-    let mut functions = Vec::new();
-    for f in k.functions() {
-        let h = b.helper(f)?;
-        functions.push(h);
-    }
-    b.entry(k, &layout, &functions)?;
+    k.functions().iter().map(|f| b.helper(f)).collect()
+}
+
+/// Validates the module and writes its WGSL after `header`.
+fn finish(b: ModuleBuilder, layout: Layout, header: String) -> Result<GpuModule, GpuError> {
     let mut validator = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::default(),
@@ -121,7 +253,7 @@ pub fn emit_with(k: &Kernel, placement: TablePlacement) -> Result<GpuModule, Gpu
     Ok(GpuModule {
         module: b.m,
         info,
-        wgsl,
+        wgsl: header + &wgsl,
         layout,
     })
 }

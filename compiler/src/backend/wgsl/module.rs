@@ -37,6 +37,10 @@ pub(super) struct ModuleBuilder {
     /// The bits of the kernel's constants that are not finite in f32, in
     /// the order of the `salt_nonfinite` table (see [`Self::nonfinite`]).
     pub(super) nonfinite: Vec<u32>,
+    /// Where a function module's resources go: (group, the binding of the
+    /// compute form's first resource, binding 6). `None`: the compute
+    /// form's group 0 layout.
+    pub(super) resources_at: Option<(u32, u32)>,
 }
 
 pub(super) const F32: Scalar = Scalar {
@@ -65,6 +69,23 @@ impl ModuleBuilder {
             tables: HashMap::new(),
             table_offsets: HashMap::new(),
             nonfinite: Vec::new(),
+            resources_at: None,
+        }
+    }
+
+    /// The binding of the compute form's binding `b` (the buffers 0-5
+    /// exist only there; the resources from 6 on move where a function
+    /// module's caller puts them).
+    fn binding(&self, b: u32) -> ResourceBinding {
+        match self.resources_at {
+            None => ResourceBinding {
+                group: 0,
+                binding: b,
+            },
+            Some((group, first)) => ResourceBinding {
+                group,
+                binding: first + b - 6,
+            },
         }
     }
 
@@ -146,7 +167,7 @@ impl ModuleBuilder {
             GlobalVariable {
                 name: Some(name.into()),
                 space,
-                binding: Some(ResourceBinding { group: 0, binding }),
+                binding: Some(self.binding(binding)),
                 ty,
                 init: None,
                 memory_decorations: MemoryDecorations::empty(),
@@ -209,6 +230,24 @@ impl ModuleBuilder {
         if layout.status {
             self.globals.status = Some(self.global("status", rw, 5, uarr));
         }
+        self.declare_resources(k, layout);
+    }
+
+    /// The noise textures, images and the tables buffer (bindings 6 on in
+    /// the compute form).
+    pub(super) fn declare_resources(&mut self, k: &Kernel, layout: &Layout) {
+        let u32t = self.u32();
+        let uarr = self.ty_inner(
+            "array_u32",
+            TypeInner::Array {
+                base: u32t,
+                size: naga::ArraySize::Dynamic,
+                stride: 4,
+            },
+        );
+        let read = AddressSpace::Storage {
+            access: StorageAccess::LOAD,
+        };
         let img = self.ty_inner(
             "texture2d",
             TypeInner::Image {
@@ -463,41 +502,7 @@ impl ModuleBuilder {
             accept: ret,
             reject: naga::Block::new(),
         });
-        for (h, l) in k.locals().iter() {
-            let mut ty = self.ty(l.ty);
-            if let Some(len) = l.len {
-                let stride = (l.ty.width() as u32 * 4).max(4);
-                let stride = if l.ty == Ty::Vec3 {
-                    16
-                } else if l.ty == Ty::Mat4 {
-                    64
-                } else {
-                    stride
-                };
-                ty = self.m.types.insert(
-                    Type {
-                        name: None,
-                        inner: TypeInner::Array {
-                            base: ty,
-                            size: naga::ArraySize::Constant(
-                                std::num::NonZeroU32::new(len).expect("len"),
-                            ),
-                            stride,
-                        },
-                    },
-                    Span::UNDEFINED,
-                );
-            }
-            let lv = fb.f.local_variables.append(
-                LocalVariable {
-                    name: Some(sanitize(&l.name)),
-                    ty,
-                    init: None,
-                },
-                Span::UNDEFINED,
-            );
-            fb.locals.insert(h.index(), lv);
-        }
+        self.kernel_locals(&mut fb, k);
         fb.functions = functions.to_vec();
         fb.block(self, k.body())?;
         // Outputs.
@@ -539,6 +544,45 @@ impl ModuleBuilder {
             incoming_ray_payload: None,
         });
         Ok(())
+    }
+
+    /// One naga local per kernel local (arrays with WGSL's strides).
+    pub(super) fn kernel_locals(&mut self, fb: &mut FnBuilder, k: &Kernel) {
+        for (h, l) in k.locals().iter() {
+            let mut ty = self.ty(l.ty);
+            if let Some(len) = l.len {
+                let stride = (l.ty.width() as u32 * 4).max(4);
+                let stride = if l.ty == Ty::Vec3 {
+                    16
+                } else if l.ty == Ty::Mat4 {
+                    64
+                } else {
+                    stride
+                };
+                ty = self.m.types.insert(
+                    Type {
+                        name: None,
+                        inner: TypeInner::Array {
+                            base: ty,
+                            size: naga::ArraySize::Constant(
+                                std::num::NonZeroU32::new(len).expect("len"),
+                            ),
+                            stride,
+                        },
+                    },
+                    Span::UNDEFINED,
+                );
+            }
+            let lv = fb.f.local_variables.append(
+                LocalVariable {
+                    name: Some(sanitize(&l.name)),
+                    ty,
+                    init: None,
+                },
+                Span::UNDEFINED,
+            );
+            fb.locals.insert(h.index(), lv);
+        }
     }
 }
 

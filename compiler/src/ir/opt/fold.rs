@@ -136,6 +136,15 @@ fn math_op(f: MathFn, args: &[Vec<f64>], width: usize) -> Option<Value> {
 pub(super) fn fold(k: &Kernel, e: &Expr, ty: Ty) -> Option<Value> {
     let value = |h: &H| value_of(k, *h);
     match e {
+        // Strings are interned: two ids are equal where the strings are.
+        Expr::Binary(op @ (BinaryOp::Eq | BinaryOp::Ne), a, b) if k.exprs[*a].ty == Ty::Str => {
+            match (&k.exprs[*a].expr, &k.exprs[*b].expr) {
+                (Expr::Str(x), Expr::Str(y)) => {
+                    Some(Value::Bool((x == y) == (*op == BinaryOp::Eq)))
+                }
+                _ => None,
+            }
+        }
         Expr::Unary(UnaryOp::Neg, a) => match value(a)? {
             Value::Int(v) => Some(Value::Int(v.wrapping_neg())),
             Value::Real(v) => Some(Value::Real(v.iter().map(|x| -x).collect())),

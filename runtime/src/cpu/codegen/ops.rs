@@ -469,7 +469,9 @@ impl<'a, 'f> Gen<'a, 'f> {
         constant_b: Option<i64>,
     ) -> Res<Vec<Value>> {
         use BinaryOp::*;
-        if ta == Ty::Int {
+        // A string is its interned id, an integer (only `==` and `!=`
+        // take strings).
+        if matches!(ta, Ty::Int | Ty::Str) {
             let (a, b) = (x[0], y[0]);
             let shift = |g: &mut Self, a: Value, b: Value| {
                 if op == Shr {

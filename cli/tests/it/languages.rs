@@ -1,0 +1,262 @@
+//! `salt compile --emit glsl|hlsl|msl|spv`: every gallery shader and
+//! standard shader's kernel in each language naga writes, GLSL checked by
+//! Khronos' reference compiler (`glslangValidator`, Debian's
+//! glslang-tools) and SPIR-V by `spirv-val` (spirv-tools); HLSL and Metal,
+//! which no tool here compiles, through naga's writers with their entry
+//! point and bindings.
+
+use super::salt;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The shaders: the gallery's and the standard ones.
+fn shaders() -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut out = Vec::new();
+    for dir in ["examples", "stdlib/shaders"] {
+        for e in std::fs::read_dir(root.join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "sl") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    assert!(out.len() > 20, "{out:?}");
+    out
+}
+
+/// Whether `tool` runs here; panics where CI requires it.
+fn have(tool: &str) -> bool {
+    if Command::new(tool).arg("--version").output().is_ok() {
+        return true;
+    }
+    assert!(
+        std::env::var_os("SALT_REQUIRE_CLIENTS").is_none(),
+        "SALT_REQUIRE_CLIENTS is set but `{tool}` is missing (apt-get install glslang-tools spirv-tools)"
+    );
+    eprintln!("skipped: needs {tool}");
+    false
+}
+
+fn compile_to(shader: &Path, out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "compile",
+        shader.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let (code, _, err) = salt(&args);
+    assert_eq!(code, 0, "{}: {err}", shader.display());
+}
+
+#[test]
+fn every_shader_is_valid_glsl_and_spirv() {
+    let dir = super::scratch("languages");
+    let (glslang, spirv_val) = (have("glslangValidator"), have("spirv-val"));
+    for shader in shaders() {
+        let name = shader.file_stem().unwrap().to_str().unwrap().to_string();
+        // GLSL 4.50 and ES 3.10, by extension and by flag.
+        for (file, extra) in [
+            (format!("{name}.comp"), vec![]),
+            (format!("{name}.es.comp"), vec!["--glsl-version", "310es"]),
+        ] {
+            let out = dir.join(file);
+            compile_to(&shader, &out, &extra);
+            let text = std::fs::read_to_string(&out).unwrap();
+            let version = if extra.is_empty() {
+                "#version 450 core"
+            } else {
+                "#version 310 es"
+            };
+            assert!(
+                text.starts_with(version),
+                "{name}: {}",
+                &text[..40.min(text.len())]
+            );
+            if glslang {
+                let run = Command::new("glslangValidator").arg(&out).output().unwrap();
+                assert!(
+                    run.status.success(),
+                    "{name}: glslangValidator refuses {}:\n{}",
+                    out.display(),
+                    String::from_utf8_lossy(&run.stdout)
+                );
+            }
+        }
+        let spv = dir.join(format!("{name}.spv"));
+        compile_to(&shader, &spv, &[]);
+        let bytes = std::fs::read(&spv).unwrap();
+        assert_eq!(
+            &bytes[..4],
+            &0x0723_0203u32.to_le_bytes(),
+            "{name}: the SPIR-V magic"
+        );
+        if spirv_val {
+            let run = Command::new("spirv-val").arg(&spv).output().unwrap();
+            assert!(
+                run.status.success(),
+                "{name}: spirv-val refuses {}:\n{}",
+                spv.display(),
+                String::from_utf8_lossy(&run.stderr)
+            );
+        }
+        // HLSL and Metal: the entry point and the storage bindings.
+        for (ext, entry, binding) in [
+            ("hlsl", "void main(", "register(u3)"),
+            ("metal", "kernel void main_(", "& outputs [[buffer(3)]]"),
+        ] {
+            let out = dir.join(format!("{name}.{ext}"));
+            compile_to(&shader, &out, &[]);
+            let text = std::fs::read_to_string(&out).unwrap();
+            assert!(text.contains(entry), "{name}.{ext} has no `{entry}`");
+            assert!(text.contains(binding), "{name}.{ext} has no `{binding}`");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Binary SPIR-V needs a file, and a scene of several objects cannot be
+/// one SPIR-V module: both are said, with exit 1.
+#[test]
+fn spirv_needs_a_file_and_one_kernel() {
+    let (code, out, err) = salt(&["compile", "stdlib/shaders/matte.sl", "--emit", "spv"]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert_eq!(
+        err,
+        "error: --emit spv writes binary SPIR-V: name a file with -o\n"
+    );
+    let dir = super::scratch("languages-rib");
+    let out = dir.join("scene.spv");
+    let (code, _, err) = salt(&[
+        "compile",
+        "examples/noises.rib",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("one kernel per file"), "{err}");
+    // GLSL of a scene: each object's kernel, one after the other.
+    let (code, text, err) = salt(&["compile", "examples/noises.rib", "--emit", "glsl"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.matches("#version 450 core").count() > 1, "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Parses and validates WGSL with naga, as wgpu would.
+fn naga_accepts(wgsl: &str) -> Result<(), String> {
+    let module = naga::front::wgsl::parse_str(wgsl).map_err(|e| e.emit_to_string(wgsl))?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .map(|_| ())
+    .map_err(|e| format!("{e:?}"))
+}
+
+/// Every shader as a function module validates on its own, with its
+/// resources where the flags put them and nothing of Salt's bound at
+/// group 0 besides.
+#[test]
+fn every_shader_is_a_function_module() {
+    for shader in shaders() {
+        let (code, wgsl, err) = salt(&[
+            "compile",
+            shader.to_str().unwrap(),
+            "--emit",
+            "wgsl-module",
+            "--bind-group",
+            "2",
+            "--first-binding",
+            "4",
+        ]);
+        let name = shader.display();
+        assert_eq!(code, 0, "{name}: {err}");
+        assert!(
+            wgsl.contains("fn salt_shade(g: SaltInputs) -> SaltOutputs"),
+            "{name}"
+        );
+        assert!(!wgsl.contains("@compute"), "{name}: an entry point");
+        assert!(
+            !wgsl.contains("@group(0)"),
+            "{name}: a binding of Salt's in group 0"
+        );
+        for line in wgsl.lines().filter(|l| l.starts_with("@group")) {
+            assert!(line.starts_with("@group(2) @binding("), "{name}: {line}");
+        }
+        naga_accepts(&wgsl).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+/// The contract: a fragment shader written against the documented
+/// `SaltInputs` fields calls `salt_shade` and reads `SaltOutputs.Ci`,
+/// beside a binding of its own in group 0; with `--tables private` the
+/// noise tables need no binding at all.
+#[test]
+fn a_fragment_shader_calls_salt_shade() {
+    let fragment = "
+@group(0) @binding(0) var<uniform> to_shader: mat4x4<f32>;
+
+struct Varyings {
+    @builtin(position) position: vec4<f32>,
+    @location(0) p: vec3<f32>,
+    @location(1) n: vec3<f32>,
+}
+
+@fragment
+fn fs_main(v: Varyings) -> @location(0) vec4<f32> {
+    var g: SaltInputs;
+    g.P = v.p;
+    g.N = v.n;
+    g.Ng = v.n;
+    g.I = v.p;
+    g.Os = vec3<f32>(1.0);
+    g.space_inv_shader = to_shader;
+    let o = salt_shade(g);
+    return vec4<f32>(o.Ci, 1.0);
+}
+";
+    for extra in [&["--bind-group", "1"][..], &["--tables", "private"][..]] {
+        let mut args = vec!["compile", "examples/marble.sl", "--emit", "wgsl-module"];
+        args.extend(extra);
+        let (code, module, err) = salt(&args);
+        assert_eq!(code, 0, "{err}");
+        let header: Vec<&str> = module.lines().take_while(|l| l.starts_with("//")).collect();
+        for field in [
+            "P: vec3<f32>",
+            "space_inv_shader: mat4x4<f32>",
+            "Ci: vec3<f32>",
+        ] {
+            assert!(
+                header
+                    .iter()
+                    .any(|l| l.trim_start_matches("//").trim() == field),
+                "the header lists `{field}`: {header:#?}"
+            );
+        }
+        let private = extra.contains(&"private");
+        assert_eq!(
+            module.contains("salt_tables: array<u32>"),
+            !private,
+            "{module}"
+        );
+        naga_accepts(&format!("{module}\n{fragment}")).unwrap_or_else(|e| panic!("{extra:?}: {e}"));
+    }
+    // An import path for naga_oil comes first.
+    let (code, module, _) = salt(&[
+        "compile",
+        "stdlib/shaders/matte.sl",
+        "--emit",
+        "wgsl-module",
+        "--import-path",
+        "salt::matte",
+    ]);
+    assert_eq!(code, 0);
+    assert!(
+        module.starts_with("#define_import_path salt::matte\n"),
+        "{module}"
+    );
+}

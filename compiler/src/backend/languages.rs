@@ -1,0 +1,165 @@
+//! The WGSL backend's module in the other languages naga writes: GLSL,
+//! HLSL, Metal and SPIR-V, for pipelines that are not wgpu's. The module
+//! is the one `wgsl::emit` built and validated (the same compute entry
+//! point `main`, the same bindings, all in group 0, numbered as
+//! `wgsl::Layout` documents); only the writer differs.
+
+use super::wgsl::{GpuError, GpuModule};
+use naga::back::{glsl, hlsl, msl, spv};
+use naga::{ResourceBinding, ShaderStage};
+
+/// A language naga writes besides WGSL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Language {
+    Glsl(GlslVersion),
+    /// HLSL for shader model 5.1.
+    Hlsl,
+    /// Metal Shading Language 2.0.
+    Msl,
+    /// SPIR-V 1.0, for Vulkan.
+    SpirV,
+}
+
+/// The GLSL dialects the compute form can be written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GlslVersion {
+    /// Desktop GLSL 4.50 (`#version 450 core`).
+    Core450,
+    /// GLSL ES 3.10, the first ES with compute shaders (`#version 310 es`).
+    Es310,
+}
+
+/// A translation: text, or SPIR-V's binary words as bytes (little-endian).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Translated {
+    Text(String),
+    Binary(Vec<u8>),
+}
+
+/// `module` written in `language`. A writer that cannot express
+/// something says what, in its own words.
+pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, GpuError> {
+    let (m, info) = (&module.module, &module.info);
+    let failed = |what: &str, e: &dyn std::fmt::Display| {
+        GpuError::Unsupported(format!("this kernel in {what} (naga's {what} writer: {e})"))
+    };
+    match language {
+        Language::Glsl(version) => {
+            let options = glsl::Options {
+                version: match version {
+                    GlslVersion::Core450 => glsl::Version::Desktop(450),
+                    GlslVersion::Es310 => glsl::Version::new_gles(310),
+                },
+                writer_flags: glsl::WriterFlags::empty(),
+                // `layout(binding = b)` as WGSL's `@binding(b)`.
+                binding_map: bindings(module).map(|(r, b)| (r, b as u8)).collect(),
+                zero_initialize_workgroup_memory: false,
+            };
+            let pipeline = glsl::PipelineOptions {
+                shader_stage: ShaderStage::Compute,
+                entry_point: "main".into(),
+                multiview: None,
+            };
+            let mut text = String::new();
+            let mut w = glsl::Writer::new(
+                &mut text,
+                m,
+                info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .map_err(|e| failed("GLSL", &e))?;
+            w.write().map_err(|e| failed("GLSL", &e))?;
+            Ok(Translated::Text(text))
+        }
+        Language::Hlsl => {
+            let options = hlsl::Options {
+                binding_map: bindings(module)
+                    .map(|(r, b)| {
+                        let target = hlsl::BindTarget {
+                            register: b,
+                            ..Default::default()
+                        };
+                        (r, target)
+                    })
+                    .collect(),
+                ..Default::default()
+            };
+            let pipeline = hlsl::PipelineOptions { entry_point: None };
+            let mut text = String::new();
+            hlsl::Writer::new(&mut text, &options, &pipeline)
+                .write(m, info, None)
+                .map_err(|e| failed("HLSL", &e))?;
+            Ok(Translated::Text(text))
+        }
+        Language::Msl => {
+            // Buffer, texture or sampler slot b for binding b; the sizes
+            // of runtime-sized buffers in the last slot Metal has.
+            let resources = m
+                .global_variables
+                .iter()
+                .filter_map(|(_, g)| g.binding.map(|r| (r, g)))
+                .map(|(r, g)| {
+                    let slot = r.binding as u8;
+                    let target = match m.types[g.ty].inner {
+                        naga::TypeInner::Image { .. } => msl::BindTarget {
+                            texture: Some(slot),
+                            ..Default::default()
+                        },
+                        naga::TypeInner::Sampler { .. } => msl::BindTarget {
+                            sampler: Some(msl::BindSamplerTarget::Resource(slot)),
+                            ..Default::default()
+                        },
+                        _ => msl::BindTarget {
+                            buffer: Some(slot),
+                            mutable: matches!(
+                                g.space,
+                                naga::AddressSpace::Storage { access }
+                                    if access.contains(naga::StorageAccess::STORE)
+                            ),
+                            ..Default::default()
+                        },
+                    };
+                    (r, target)
+                })
+                .collect();
+            let entry = msl::EntryPointResources {
+                resources,
+                immediates_buffer: None,
+                sizes_buffer: Some(30),
+            };
+            let options = msl::Options {
+                lang_version: (2, 0),
+                per_entry_point_map: [("main".to_string(), entry)].into_iter().collect(),
+                fake_missing_bindings: false,
+                ..Default::default()
+            };
+            let pipeline = msl::PipelineOptions::default();
+            let (text, _) =
+                msl::write_string(m, info, &options, &pipeline).map_err(|e| failed("MSL", &e))?;
+            Ok(Translated::Text(text))
+        }
+        Language::SpirV => {
+            let options = spv::Options {
+                flags: spv::WriterFlags::empty(),
+                ..Default::default()
+            };
+            let words =
+                spv::write_vec(m, info, &options, None).map_err(|e| failed("SPIR-V", &e))?;
+            Ok(Translated::Binary(
+                words.iter().flat_map(|w| w.to_le_bytes()).collect(),
+            ))
+        }
+    }
+}
+
+/// Every resource the module binds, with its binding number.
+fn bindings(module: &GpuModule) -> impl Iterator<Item = (ResourceBinding, u32)> + '_ {
+    module
+        .module
+        .global_variables
+        .iter()
+        .filter_map(|(_, g)| g.binding)
+        .map(|r| (r, r.binding))
+}
