@@ -9,8 +9,14 @@
 //!    [`salt_runtime::gpu::bind_group_layout_entries`]) and dispatch the
 //!    kernel with buffers the application creates and reads itself.
 //!
+//! 3. **The application's own render pipeline** ([`fragment`]): Salt's
+//!    function module (`salt_shade`) called from the application's
+//!    fragment shader, which computes the shading inputs itself.
+//!
 //! `cargo run -p salt-embed-example` prints what each path computed;
 //! `tests/embed.rs` checks that the paths agree.
+
+pub mod fragment;
 
 use salt_compiler::{CompileOptions, CompiledShader, ParamValue};
 use salt_runtime::api::{self, Backend, Points};
@@ -43,6 +49,11 @@ pub struct Report {
     pub own_device: Option<Vec<[f32; 3]>>,
     /// A 64x64 RGBA8 render of the default sphere.
     pub image: Vec<u8>,
+    /// Salt's render of the default plane, and the application's own
+    /// pipeline drawing the same (`None` without an adapter), RGBA8 of
+    /// [`fragment::SIZE`] square.
+    pub plane: Vec<u8>,
+    pub fragment: Option<Vec<u8>>,
     /// The adapter the GPU paths used.
     pub adapter: Option<String>,
 }
@@ -97,18 +108,23 @@ pub fn run() -> Result<Report, Box<dyn Error>> {
         }
     };
     let own_device = own_device(&shader)?;
+    let side = fragment::SIZE as usize;
+    let plane =
+        api::render(&shader, side, side, Primitive::Plane, Backend::Interpreter)?.to_rgba8();
+    let fragment = fragment::render(&shader)?;
     Ok(Report {
         interp,
         salt_gpu,
         own_device,
         image,
+        plane,
+        fragment,
         adapter,
     })
 }
 
-/// Path 2: the application opens its own device, creates the buffers the
-/// layout describes, dispatches `main` and reads `outputs` back.
-fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn Error>> {
+/// The application's own device, if the machine has an adapter.
+pub(crate) fn device() -> Result<Option<(wgpu::Device, wgpu::Queue)>, Box<dyn Error>> {
     let instance =
         wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let Ok(adapter) = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -120,14 +136,43 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
         eprintln!("no GPU for the application's own device");
         return Ok(None);
     };
-    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-        label: Some("app"),
-        required_features: wgpu::Features::empty(),
-        required_limits: wgpu::Limits::default(),
-        experimental_features: wgpu::ExperimentalFeatures::disabled(),
-        memory_hints: wgpu::MemoryHints::Performance,
-        trace: wgpu::Trace::Off,
-    }))?;
+    Ok(Some(pollster::block_on(adapter.request_device(
+        &wgpu::DeviceDescriptor {
+            label: Some("app"),
+            required_features: wgpu::Features::empty(),
+            required_limits: wgpu::Limits::default(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        },
+    ))?))
+}
+
+/// Submits `enc` and waits for `readback`'s bytes (a MAP_READ buffer the
+/// commands copy into).
+pub(crate) fn submit_and_read(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    enc: wgpu::CommandEncoder,
+    readback: &wgpu::Buffer,
+) -> Result<Vec<u8>, Box<dyn Error>> {
+    queue.submit([enc.finish()]);
+    let (tx, rx) = std::sync::mpsc::channel();
+    readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device.poll(wgpu::PollType::wait_indefinitely())?;
+    rx.recv()??;
+    let bytes = readback.slice(..).get_mapped_range()?.to_vec();
+    Ok(bytes)
+}
+
+/// Path 2: the application opens its own device, creates the buffers the
+/// layout describes, dispatches `main` and reads `outputs` back.
+fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn Error>> {
+    let Some((device, queue)) = device()? else {
+        return Ok(None);
+    };
     let module = shader.wgsl()?;
     let layout = &module.layout;
     if layout.noise_textures > 0 || !layout.images.is_empty() {
@@ -259,14 +304,8 @@ fn own_device(shader: &CompiledShader) -> Result<Option<Vec<[f32; 3]>>, Box<dyn 
         pass.dispatch_workgroups(workgroups, 1, 1);
     }
     enc.copy_buffer_to_buffer(&buffers[3], 0, &readback, 0, out_bytes);
-    queue.submit([enc.finish()]);
-    let (tx, rx) = std::sync::mpsc::channel();
-    readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device.poll(wgpu::PollType::wait_indefinitely())?;
-    rx.recv()??;
-    let out: Vec<f32> = bytemuck::pod_collect_to_vec(&readback.slice(..).get_mapped_range()?);
+    let out: Vec<f32> =
+        bytemuck::pod_collect_to_vec(&submit_and_read(&device, &queue, enc, &readback)?);
     let ci = kernel
         .outputs()
         .iter()

@@ -1,4 +1,4 @@
-//! `cargo run -p salt-embed-example`: embeds Salt both ways and prints
+//! `cargo run -p salt-embed-example`: embeds Salt every way and prints
 //! what each path computed.
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -10,6 +10,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("application's own wgpu device:  {:?}", o[0]);
         }
         _ => println!("no GPU adapter: the GPU paths did not run"),
+    }
+    if let Some(image) = &r.fragment {
+        let worst = image
+            .iter()
+            .zip(&r.plane)
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap_or(0);
+        println!("application's own render pipeline calling salt_shade: within {worst}/255 of Salt's render of the plane");
     }
     std::fs::write("embed.rgba", &r.image)?;
     println!("wrote embed.rgba (64x64 RGBA8 of the default sphere)");

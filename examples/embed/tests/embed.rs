@@ -1,6 +1,8 @@
-//! The embed example runs, and its three paths agree: Salt's interpreter,
-//! Salt's GPU runtime, and the application's own device running Salt's
-//! WGSL (the GPU paths are required with `SALT_REQUIRE_GPU=1`, as in CI).
+//! The embed example runs, and its paths agree: Salt's interpreter,
+//! Salt's GPU runtime, the application's own device running Salt's
+//! WGSL, and the application's own render pipeline calling Salt's
+//! function module, against Salt's render of the same plane (the GPU
+//! paths are required with `SALT_REQUIRE_GPU=1`, as in CI).
 
 #[test]
 fn every_path_runs_and_agrees() {
@@ -25,5 +27,25 @@ fn every_path_runs_and_agrees() {
             }
             None => assert!(!required, "SALT_REQUIRE_GPU=1 but {name} did not run"),
         }
+    }
+    match &r.fragment {
+        Some(image) => {
+            assert_eq!(image.len(), r.plane.len());
+            let worst = image
+                .chunks(4)
+                .zip(r.plane.chunks(4))
+                .flat_map(|(a, b)| (0..4).map(move |c| a[c].abs_diff(b[c])))
+                .max()
+                .unwrap();
+            println!("own pipeline: max |fragment - salt render| = {worst}/255");
+            assert!(worst <= 2, "{worst}/255");
+            // Not a flat picture: the noise bands show.
+            let reds: std::collections::HashSet<u8> = image.chunks(4).map(|p| p[0]).collect();
+            assert!(reds.len() > 20, "{} distinct reds", reds.len());
+        }
+        None => assert!(
+            !required,
+            "SALT_REQUIRE_GPU=1 but the own pipeline did not run"
+        ),
     }
 }

@@ -55,6 +55,11 @@ pub(super) const U32: Scalar = Scalar {
     kind: ScalarKind::Uint,
     width: 4,
 };
+/// Read-only storage.
+const READ: AddressSpace = AddressSpace::Storage {
+    access: StorageAccess::LOAD,
+};
+
 pub(super) const BOOL: Scalar = Scalar {
     kind: ScalarKind::Bool,
     width: 1,
@@ -128,6 +133,19 @@ impl ModuleBuilder {
             ),
         }
     }
+    /// `array<u32>`, runtime-sized.
+    fn u32_array(&mut self) -> Handle<Type> {
+        let u32t = self.u32();
+        self.ty_inner(
+            "array_u32",
+            TypeInner::Array {
+                base: u32t,
+                size: naga::ArraySize::Dynamic,
+                stride: 4,
+            },
+        )
+    }
+
     pub(super) fn vec4(&mut self) -> Handle<Type> {
         self.ty_inner(
             "vec4",
@@ -207,25 +225,15 @@ impl ModuleBuilder {
                 stride: 4,
             },
         );
-        let uarr = self.ty_inner(
-            "array_u32",
-            TypeInner::Array {
-                base: u32t,
-                size: naga::ArraySize::Dynamic,
-                stride: 4,
-            },
-        );
-        let read = AddressSpace::Storage {
-            access: StorageAccess::LOAD,
-        };
+        let uarr = self.u32_array();
         let rw = AddressSpace::Storage {
             access: StorageAccess::LOAD | StorageAccess::STORE,
         };
-        self.globals.inputs = Some(self.global("inputs", read, 1, farr));
-        self.globals.uniforms = Some(self.global("uniforms", read, 2, farr));
+        self.globals.inputs = Some(self.global("inputs", READ, 1, farr));
+        self.globals.uniforms = Some(self.global("uniforms", READ, 2, farr));
         self.globals.outputs = Some(self.global("outputs", rw, 3, farr));
         if layout.point_ids {
-            self.globals.point_ids = Some(self.global("point_ids", read, 4, uarr));
+            self.globals.point_ids = Some(self.global("point_ids", READ, 4, uarr));
         }
         if layout.status {
             self.globals.status = Some(self.global("status", rw, 5, uarr));
@@ -236,18 +244,7 @@ impl ModuleBuilder {
     /// The noise textures, images and the tables buffer (bindings 6 on in
     /// the compute form).
     pub(super) fn declare_resources(&mut self, k: &Kernel, layout: &Layout) {
-        let u32t = self.u32();
-        let uarr = self.ty_inner(
-            "array_u32",
-            TypeInner::Array {
-                base: u32t,
-                size: naga::ArraySize::Dynamic,
-                stride: 4,
-            },
-        );
-        let read = AddressSpace::Storage {
-            access: StorageAccess::LOAD,
-        };
+        let uarr = self.u32_array();
         let img = self.ty_inner(
             "texture2d",
             TypeInner::Image {
@@ -287,7 +284,7 @@ impl ModuleBuilder {
             self.globals.images.push((*file, g));
         }
         if let Some(binding) = layout.table_binding {
-            self.globals.tables = Some(self.global("salt_tables", read, binding, uarr));
+            self.globals.tables = Some(self.global("salt_tables", READ, binding, uarr));
             self.table_offsets = layout.table_offsets.iter().cloned().collect();
         }
     }

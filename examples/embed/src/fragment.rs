@@ -1,0 +1,193 @@
+//! Path 3: Salt's function module in the application's own render
+//! pipeline. The application draws one full-screen triangle; its fragment
+//! shader finds where the pixel's camera ray meets Salt's default plane
+//! (the same camera and patch as `salt render --scene plane`), fills
+//! `SaltInputs` with P, s, t and Os, calls `salt_shade` and writes `Ci`.
+//! The module's noise tables are bound where the application asked
+//! (group 0, binding 1, after its own uniform at binding 0).
+
+use salt_compiler::backend::wgsl::{emit_module, ModuleOptions, TablePlacement};
+use salt_compiler::CompiledShader;
+use std::error::Error;
+use wgpu::util::DeviceExt;
+
+/// The side of the square image.
+pub const SIZE: u32 = 64;
+
+/// The application's own WGSL: a vertex stage, and a fragment stage that
+/// calls Salt's `salt_shade` (appended after the module).
+const PIPELINE: &str = "
+// width, height, tan(fov / 2), the plane's distance
+@group(0) @binding(0) var<uniform> frame: vec4<f32>;
+
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let x = f32((i << 1u) & 2u);
+    let y = f32(i & 2u);
+    return vec4<f32>(x * 2.0 - 1.0, y * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_main(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+    // The ray through the pixel's centre (screen window [-1, 1] on a square
+    // frame, y up), to the plane z = distance in camera space.
+    let sx = -1.0 + 2.0 * pixel.x / frame.x;
+    let sy = 1.0 - 2.0 * pixel.y / frame.y;
+    let p = vec3<f32>(sx * frame.z, sy * frame.z, 1.0) * frame.w;
+    var g: SaltInputs;
+    g.P = p;
+    // The patch's corners are (-1, 1) at (s, t) = (0, 0) and (1, -1) at (1, 1).
+    g.s = (p.x + 1.0) * 0.5;
+    g.t = (1.0 - p.y) * 0.5;
+    g.Os = vec3<f32>(1.0);
+    let o = salt_shade(g);
+    return vec4<f32>(o.Ci, 1.0);
+}
+";
+
+/// The shader drawn by the application's pipeline: SIZE x SIZE RGBA8, or
+/// `None` without an adapter.
+pub fn render(shader: &CompiledShader) -> Result<Option<Vec<u8>>, Box<dyn Error>> {
+    let Some((device, queue)) = crate::device()? else {
+        return Ok(None);
+    };
+    let module = emit_module(
+        shader.ir(),
+        &ModuleOptions {
+            group: 0,
+            first_binding: 1,
+            tables: TablePlacement::Storage,
+            budget: salt_runtime::api::LOOP_BUDGET,
+            import_path: None,
+        },
+    )?;
+    if module.layout.noise_textures > 0 || !module.layout.images.is_empty() {
+        return Err("this example binds the noise tables only, no textures".into());
+    }
+    let source = format!("{}\n{PIPELINE}", module.wgsl);
+    let wgsl = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("salt_shade and the application's stages"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let frame = [
+        SIZE as f32,
+        SIZE as f32,
+        (40f32.to_radians() / 2.0).tan(),
+        2.5,
+    ];
+    let frame = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("frame"),
+        contents: bytemuck::cast_slice(&frame),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let mut words = module.layout.tables.clone();
+    words.resize(words.len().max(4), 0);
+    let tables = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("salt_tables"),
+        contents: bytemuck::cast_slice(&words),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let mut entries = vec![wgpu::BindGroupEntry {
+        binding: 0,
+        resource: frame.as_entire_binding(),
+    }];
+    if module.layout.table_binding.is_some() {
+        entries.push(wgpu::BindGroupEntry {
+            binding: 1,
+            resource: tables.as_entire_binding(),
+        });
+    }
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("salt surface"),
+        // The layout comes from the shader: the application's binding
+        // and the module's.
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &wgsl,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &wgsl,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(format.into())],
+        }),
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("salt surface"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("image"),
+        size: wgpu::Extent3d {
+            width: SIZE,
+            height: SIZE,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    // SIZE * 4 bytes is a multiple of wgpu's 256-byte row alignment.
+    let row = SIZE * 4;
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: u64::from(row * SIZE),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("salt surface"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+    enc.copy_texture_to_buffer(
+        target.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(SIZE),
+            },
+        },
+        wgpu::Extent3d {
+            width: SIZE,
+            height: SIZE,
+            depth_or_array_layers: 1,
+        },
+    );
+    Ok(Some(crate::submit_and_read(
+        &device, &queue, enc, &readback,
+    )?))
+}
