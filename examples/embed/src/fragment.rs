@@ -1,12 +1,13 @@
 //! Path 3: Salt's function module in the application's own render
 //! pipeline. The application draws one full-screen triangle; its fragment
 //! shader finds where the pixel's camera ray meets Salt's default plane
-//! (the same camera and patch as `salt render --scene plane`), fills
-//! `SaltInputs` with P, s, t and Os, calls `salt_shade` and writes `Ci`.
-//! The module's noise tables are bound where the application asked
-//! (group 0, binding 1, after its own uniform at binding 0).
+//! (the same camera and patch as `salt render --scene plane`), fills the
+//! `SaltInputs` fields the module lists (P, N, Ng, I, s, t, u, v, dPdu,
+//! dPdv, Cs, Os, E), calls `salt_shade` and writes `Ci`. The module's
+//! noise tables are bound where the application asked (group 0, binding
+//! 1, after its own uniform at binding 0).
 
-use salt_compiler::backend::wgsl::{emit_module, ModuleOptions, TablePlacement};
+use salt_compiler::backend::wgsl::{emit_module, input_field, ModuleOptions, TablePlacement};
 use salt_compiler::CompiledShader;
 use std::error::Error;
 use wgpu::util::DeviceExt;
@@ -35,15 +36,30 @@ fn fs_main(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     let sy = 1.0 - 2.0 * pixel.y / frame.y;
     let p = vec3<f32>(sx * frame.z, sy * frame.z, 1.0) * frame.w;
     var g: SaltInputs;
-    g.P = p;
-    // The patch's corners are (-1, 1) at (s, t) = (0, 0) and (1, -1) at (1, 1).
-    g.s = (p.x + 1.0) * 0.5;
-    g.t = (1.0 - p.y) * 0.5;
-    g.Os = vec3<f32>(1.0);
+FIELDS
     let o = salt_shade(g);
     return vec4<f32>(o.Ci, 1.0);
 }
 ";
+
+/// The value of `SaltInputs` field `name` on the plane, in WGSL, at the
+/// fragment's camera-space point `p` (the fields this example fills).
+fn field(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "P" | "I" => "p", // I: from the eye at the origin
+        "E" => "vec3<f32>(0.0)",
+        // The patch's corners are (-1, 1) at (u, v) = (0, 0) and (1, -1)
+        // at (1, 1); s and t are u and v.
+        "s" | "u" => "(p.x + 1.0) * 0.5",
+        "t" | "v" => "(1.0 - p.y) * 0.5",
+        "dPdu" => "vec3<f32>(2.0, 0.0, 0.0)",
+        "dPdv" => "vec3<f32>(0.0, -2.0, 0.0)",
+        // dPdu ^ dPdv, unnormalized as RenderMan gives it.
+        "N" | "Ng" => "vec3<f32>(0.0, 0.0, -4.0)",
+        "Cs" | "Os" => "vec3<f32>(1.0)",
+        _ => return None,
+    })
+}
 
 /// The shader drawn by the application's pipeline: SIZE x SIZE RGBA8, or
 /// `None` without an adapter.
@@ -64,7 +80,13 @@ pub fn render(shader: &CompiledShader) -> Result<Option<Vec<u8>>, Box<dyn Error>
     if module.layout.noise_textures > 0 || !module.layout.images.is_empty() {
         return Err("this example binds the noise tables only, no textures".into());
     }
-    let source = format!("{}\n{PIPELINE}", module.wgsl);
+    let mut fields = String::new();
+    for input in shader.ir().inputs() {
+        let name = input_field(&input.kind);
+        let value = field(&name).ok_or_else(|| format!("this example does not fill `{name}`"))?;
+        fields.push_str(&format!("    g.{name} = {value};\n"));
+    }
+    let source = format!("{}\n{}", module.wgsl, PIPELINE.replace("FIELDS\n", &fields));
     let wgsl = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("salt_shade and the application's stages"),
         source: wgpu::ShaderSource::Wgsl(source.into()),

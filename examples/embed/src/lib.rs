@@ -36,6 +36,10 @@ surface bands(float frequency = 2; color tint = color(1, 0.5, 0.25))
 }
 ";
 
+/// One shader on the default plane: its name, Salt's render, and the
+/// application's pipeline's picture (`None` without an adapter).
+pub type Plane = (String, Vec<u8>, Option<Vec<u8>>);
+
 /// Points per run.
 pub const POINTS: usize = 1000;
 
@@ -49,11 +53,11 @@ pub struct Report {
     pub own_device: Option<Vec<[f32; 3]>>,
     /// A 64x64 RGBA8 render of the default sphere.
     pub image: Vec<u8>,
-    /// Salt's render of the default plane, and the application's own
-    /// pipeline drawing the same (`None` without an adapter), RGBA8 of
-    /// [`fragment::SIZE`] square.
-    pub plane: Vec<u8>,
-    pub fragment: Option<Vec<u8>>,
+    /// Per shader (the example's, and the standard `matte` lit by the
+    /// default scene's lights): its name, Salt's render of the default
+    /// plane, and the application's own pipeline drawing the same
+    /// (`None` without an adapter), RGBA8 of [`fragment::SIZE`] square.
+    pub planes: Vec<Plane>,
     /// The adapter the GPU paths used.
     pub adapter: Option<String>,
 }
@@ -109,16 +113,22 @@ pub fn run() -> Result<Report, Box<dyn Error>> {
     };
     let own_device = own_device(&shader)?;
     let side = fragment::SIZE as usize;
-    let plane =
-        api::render(&shader, side, side, Primitive::Plane, Backend::Interpreter)?.to_rgba8();
-    let fragment = fragment::render(&shader)?;
+    let matte = CompiledShader::compile(
+        "matte.sl",
+        salt_compiler::stdlib::standard_shader("matte").ok_or("no standard matte")?,
+        &CompileOptions::default(),
+    )?;
+    let mut planes = Vec::new();
+    for s in [&shader, &matte] {
+        let plane = api::render(s, side, side, Primitive::Plane, Backend::Interpreter)?.to_rgba8();
+        planes.push((s.name().to_string(), plane, fragment::render(s)?));
+    }
     Ok(Report {
         interp,
         salt_gpu,
         own_device,
         image,
-        plane,
-        fragment,
+        planes,
         adapter,
     })
 }

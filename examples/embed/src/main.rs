@@ -11,14 +11,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         _ => println!("no GPU adapter: the GPU paths did not run"),
     }
-    if let Some(image) = &r.fragment {
-        let worst = image
-            .iter()
-            .zip(&r.plane)
-            .map(|(a, b)| a.abs_diff(*b))
-            .max()
-            .unwrap_or(0);
-        println!("application's own render pipeline calling salt_shade: within {worst}/255 of Salt's render of the plane");
+    for (name, plane, own) in &r.planes {
+        if let Some(image) = own {
+            let worst = image
+                .iter()
+                .zip(plane)
+                .map(|(a, b)| a.abs_diff(*b))
+                .max()
+                .unwrap_or(0);
+            println!(
+                "{name} in the application's own render pipeline: within {worst}/255 of Salt's render"
+            );
+        }
     }
     std::fs::write("embed.rgba", &r.image)?;
     println!("wrote embed.rgba (64x64 RGBA8 of the default sphere)");

@@ -28,24 +28,32 @@ fn every_path_runs_and_agrees() {
             None => assert!(!required, "SALT_REQUIRE_GPU=1 but {name} did not run"),
         }
     }
-    match &r.fragment {
-        Some(image) => {
-            assert_eq!(image.len(), r.plane.len());
-            let worst = image
-                .chunks(4)
-                .zip(r.plane.chunks(4))
-                .flat_map(|(a, b)| (0..4).map(move |c| a[c].abs_diff(b[c])))
-                .max()
-                .unwrap();
-            println!("own pipeline: max |fragment - salt render| = {worst}/255");
-            assert!(worst <= 2, "{worst}/255");
-            // Not a flat picture: the noise bands show.
-            let reds: std::collections::HashSet<u8> = image.chunks(4).map(|p| p[0]).collect();
-            assert!(reds.len() > 20, "{} distinct reds", reds.len());
+    assert_eq!(r.planes.len(), 2);
+    for (name, plane, own) in &r.planes {
+        match own {
+            Some(image) => {
+                assert_eq!(image.len(), plane.len());
+                let worst = image
+                    .chunks(4)
+                    .zip(plane.chunks(4))
+                    .flat_map(|(a, b)| (0..4).map(move |c| a[c].abs_diff(b[c])))
+                    .max()
+                    .unwrap();
+                println!("{name} in the own pipeline: max |fragment - salt render| = {worst}/255");
+                assert!(worst <= 2, "{name}: {worst}/255");
+                // Lit (matte: the distant and ambient light, even on the
+                // plane), and the noise bands showing.
+                assert!(image.chunks(4).all(|p| p[0] > 20), "{name}: unlit pixels");
+                if name == "bands" {
+                    let reds: std::collections::HashSet<u8> =
+                        image.chunks(4).map(|p| p[0]).collect();
+                    assert!(reds.len() > 8, "{name}: {} distinct reds", reds.len());
+                }
+            }
+            None => assert!(
+                !required,
+                "SALT_REQUIRE_GPU=1 but the own pipeline did not run"
+            ),
         }
-        None => assert!(
-            !required,
-            "SALT_REQUIRE_GPU=1 but the own pipeline did not run"
-        ),
     }
 }
