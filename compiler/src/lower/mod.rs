@@ -14,6 +14,7 @@ mod arrays;
 mod builtins;
 mod calls;
 mod expr;
+mod functions;
 pub mod globals;
 mod network;
 mod operators;

@@ -347,7 +347,7 @@ impl<'a> Lowerer<'a> {
         if def.kind != ShaderKind::Light {
             self.messages.insert(def.kind, params.clone());
         }
-        let wrap = super::stmt::has_return(&def.body);
+        let wrap = super::functions::has_return(&def.body);
         self.body_frame(wrap, None, &def.body, true);
         self.scopes.pop();
         params

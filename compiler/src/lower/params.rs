@@ -2,7 +2,7 @@
 //! defaults, described for tools ([`ParamInfo`], defaults folded).
 
 use super::types::{self, SlTy};
-use super::{stmt, DefaultValue, Lowerer, ParamInfo, ParamValue, Sym, H};
+use super::{DefaultValue, Lowerer, ParamInfo, ParamValue, Sym, H};
 use crate::ast;
 use crate::diag::{Code, Span};
 use crate::ir::{Expr, Handle, InputKind, Local, Stmt, Ty};
@@ -14,7 +14,7 @@ impl<'a> Lowerer<'a> {
     pub(super) fn shader(&mut self, sh: &'a ast::ShaderDef) -> Vec<ParamInfo> {
         self.scopes.push(HashMap::new());
         let infos = self.shader_params(sh, &self.opts.params);
-        let wrap = stmt::has_return(&sh.body);
+        let wrap = super::functions::has_return(&sh.body);
         self.body_frame(wrap, None, &sh.body, true);
         let body = self.end_block();
         let mut full = std::mem::take(&mut self.prologue);
