@@ -9,10 +9,18 @@ use super::salt;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The shaders: the gallery's and the standard ones.
-fn shaders() -> Vec<PathBuf> {
+/// The shaders: the gallery's and the standard ones, and one reading a
+/// noise texture and its sampler (`olano-texture`).
+/// (`tag` names the test's own scratch folder for it.)
+fn shaders(tag: &str) -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut out = Vec::new();
+    let textured = super::scratch(tag).join("textured.sl");
+    std::fs::write(
+        &textured,
+        "surface textured() { Ci = noise(\"olano-texture\", P * 3); }\n",
+    )
+    .unwrap();
+    let mut out = vec![textured];
     for dir in ["examples", "stdlib/shaders"] {
         for e in std::fs::read_dir(root.join(dir)).unwrap() {
             let p = e.unwrap().path();
@@ -55,7 +63,7 @@ fn compile_to(shader: &Path, out: &Path, extra: &[&str]) {
 fn every_shader_is_valid_glsl_and_spirv() {
     let dir = super::scratch("languages");
     let (glslang, spirv_val) = (have("glslangValidator"), have("spirv-val"));
-    for shader in shaders() {
+    for shader in shaders("languages-textured") {
         let name = shader.file_stem().unwrap().to_str().unwrap().to_string();
         // GLSL 4.50 and ES 3.10, by extension and by flag.
         for (file, extra) in [
@@ -162,7 +170,7 @@ fn naga_accepts(wgsl: &str) -> Result<(), String> {
 /// group 0 besides.
 #[test]
 fn every_shader_is_a_function_module() {
-    for shader in shaders() {
+    for shader in shaders("modules-textured") {
         let (code, wgsl, err) = salt(&[
             "compile",
             shader.to_str().unwrap(),
