@@ -268,3 +268,47 @@ fn fs_main(v: Varyings) -> @location(0) vec4<f32> {
         "{module}"
     );
 }
+
+/// Bindings past WebGPU's limits (and past u32) are refused with exit 1,
+/// never a panic; the last binding that fits is taken.
+#[test]
+fn module_bindings_stay_within_webgpu_limits() {
+    let module = |flag: &str, value: &str| {
+        salt(&[
+            "compile",
+            "examples/marble.sl",
+            "--emit",
+            "wgsl-module",
+            flag,
+            value,
+        ])
+    };
+    let (code, out, _) = module("--first-binding", "999");
+    assert_eq!(code, 0);
+    assert!(out.contains("@group(0) @binding(999)"), "{out}");
+    for (flag, value, says) in [
+        (
+            "--first-binding",
+            "1000",
+            "its 1 resource(s) from binding 1000 pass 999",
+        ),
+        (
+            "--first-binding",
+            "4294967295",
+            "its 1 resource(s) from binding 4294967295 pass 999",
+        ),
+        (
+            "--bind-group",
+            "8",
+            "bind group 8 (WebGPU devices have at most 8 groups",
+        ),
+    ] {
+        let (code, out, err) = module(flag, value);
+        assert_eq!(code, 1, "{flag} {value}: {err}");
+        assert!(out.is_empty());
+        assert!(
+            err.starts_with(&format!("error: cannot bind the module as asked: {says}")),
+            "{flag} {value}: {err}"
+        );
+    }
+}

@@ -53,7 +53,10 @@ impl From<wgsl::GpuError> for GpuError {
     fn from(e: wgsl::GpuError) -> GpuError {
         match e {
             wgsl::GpuError::Unsupported(_) => GpuError::Unsupported(e.to_string()),
-            wgsl::GpuError::Invalid(_) => GpuError::Internal(e.to_string()),
+            // The runtime emits the compute form, whose bindings are fixed.
+            wgsl::GpuError::Invalid(_) | wgsl::GpuError::Binding(_) => {
+                GpuError::Internal(e.to_string())
+            }
         }
     }
 }

@@ -50,6 +50,8 @@ pub enum GpuError {
     Unsupported(String),
     /// naga rejected the module: a bug in Salt; carries naga's message.
     Invalid(String),
+    /// A function module's bindings cannot go where they were asked to.
+    Binding(String),
 }
 
 impl fmt::Display for GpuError {
@@ -60,6 +62,7 @@ impl fmt::Display for GpuError {
                 f,
                 "internal error: the generated module failed naga validation: {m}"
             ),
+            GpuError::Binding(m) => write!(f, "cannot bind the module as asked: {m}"),
         }
     }
 }
@@ -104,6 +107,12 @@ pub fn emit_with(k: &Kernel, placement: TablePlacement) -> Result<GpuModule, Gpu
     finish(b, layout, String::new())
 }
 
+/// The last binding number a function module's resources may take
+/// (WebGPU's `maxBindingsPerBindGroup` is 1000).
+pub const MAX_BINDING: u32 = 999;
+/// The last bind group (the most any WebGPU adapter offers is 8).
+pub const MAX_GROUP: u32 = 7;
+
 /// How a function module is bound and bounded.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ModuleOptions {
@@ -126,9 +135,25 @@ pub struct ModuleOptions {
 /// buffers of Salt's own; its resources where `opts` puts them, listed
 /// in a comment at the top of the text.
 pub fn emit_module(k: &Kernel, opts: &ModuleOptions) -> Result<GpuModule, GpuError> {
+    let layout = layout_with(k, opts.tables);
+    let count = 2 * layout.noise_textures
+        + layout.images.len() as u32
+        + u32::from(layout.table_binding.is_some());
+    if u64::from(opts.first_binding) + u64::from(count) > u64::from(MAX_BINDING) + 1 {
+        return Err(GpuError::Binding(format!(
+            "its {count} resource(s) from binding {} pass {MAX_BINDING}, WebGPU's last binding",
+            opts.first_binding
+        )));
+    }
+    if opts.group > MAX_GROUP {
+        return Err(GpuError::Binding(format!(
+            "bind group {} (WebGPU devices have at most {} groups, 0 to {MAX_GROUP})",
+            opts.group,
+            MAX_GROUP + 1
+        )));
+    }
     let mut b = ModuleBuilder::new();
     b.resources_at = Some((opts.group, opts.first_binding));
-    let layout = layout_with(k, opts.tables);
     b.declare_resources(k, &layout);
     let functions = helpers(&mut b, k)?;
     b.shade_function(k, &functions, opts.budget)?;
