@@ -206,7 +206,52 @@ fn render_preview(
         RibOverrides::default(),
         |scene| shown.bind(scene, &params),
     )?;
-    render_rib(&cs, Some(output), backend, &OutputPlace::default())
+    render_rib(&cs, Some(output.clone()), backend, &OutputPlace::default())?;
+    if kind == ShaderKind::Volume && is_flat(&output) {
+        say!("{}", flat_volume_note(file, shade));
+    }
+    Ok(())
+}
+
+/// Whether the picture at `path` is one colour (every channel within
+/// 1/255): what a volume shows that is opaque everywhere.
+fn is_flat(path: &Path) -> bool {
+    let Ok(img) = image::open(path) else {
+        return false;
+    };
+    let rgba = img.to_rgba8();
+    let mut lo = [u8::MAX; 4];
+    let mut hi = [u8::MIN; 4];
+    for p in rgba.pixels() {
+        for c in 0..4 {
+            lo[c] = lo[c].min(p[c]);
+            hi[c] = hi[c].max(p[c]);
+        }
+    }
+    (0..4).all(|c| hi[c].saturating_sub(lo[c]) <= 1)
+}
+
+/// What to change when a volume's preview is one flat colour: shaders
+/// written for scenes a few units deep integrate to full opacity over
+/// the preview's depth at their default density.
+fn flat_volume_note(file: &Path, shade: &ShadeArgs) -> String {
+    let density = read(file).ok().and_then(|text| {
+        let opts = options(&shade.src, &[]).ok()?;
+        let c = salt_compiler::compile_source(&file.display().to_string(), &text, &opts);
+        c.shader?
+            .params
+            .iter()
+            .map(|p| p.name.clone())
+            .find(|n| n.to_ascii_lowercase().contains("dens"))
+    });
+    let hint = match density {
+        Some(name) => format!("a smaller `{name}` shows it (e.g. --param {name}=1)"),
+        None => "a smaller value of the parameter that scales its opacity shows it".into(),
+    };
+    format!(
+        "note: the picture is one flat colour: {} is opaque everywhere over the preview's depth at these parameter values; {hint}",
+        file.display()
+    )
 }
 
 /// `salt render SCENE.rib` (or a preview scene).

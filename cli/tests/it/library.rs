@@ -438,3 +438,48 @@ fn progress_bars_are_drawn_on_a_terminal_only() {
     assert!(checked.contains("checking ["), "{checked:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A volume shader written for a shallower scene is opaque everywhere on
+/// the preview at its default density: the preview says so and names the
+/// parameter to lower; at a lower density the pattern shows and nothing
+/// is said.
+#[test]
+fn an_opaque_volume_preview_says_what_to_change() {
+    let dir = super::scratch("flat-volume");
+    let shader = dir.join("thick.sl");
+    std::fs::write(
+        &shader,
+        "volume thick(float smokedensity = 80) {
+    float tau = smokedensity * length(I) * (1 + 0.5 * snoise(P));
+    float o = 1 - exp(-tau);
+    Ci = mix(Ci, color 0.5, o);
+    Oi = mix(Oi, color 1, o);
+}
+",
+    )
+    .unwrap();
+    let out = dir.join("thick.png");
+    let render = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            shader.to_str().unwrap(),
+            "--size",
+            "24x24",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let (code, _, err) = salt(&args);
+        assert_eq!(code, 0, "{err}");
+        err
+    };
+    let err = render(&[]);
+    assert!(
+        err.contains("note: the picture is one flat colour:")
+            && err.contains("a smaller `smokedensity` shows it (e.g. --param smokedensity=1)"),
+        "{err}"
+    );
+    let err = render(&["--param", "smokedensity=0.05"]);
+    assert!(!err.contains("flat colour"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
