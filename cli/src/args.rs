@@ -194,6 +194,9 @@ pub(crate) enum Emit {
     WgslModule,
     /// The compute kernel in GLSL (see --glsl-version).
     Glsl,
+    /// The function module (`salt_shade`) as GLSL to paste after your
+    /// shader's `#version` line (see --glsl-version).
+    GlslModule,
     /// The compute kernel in HLSL (shader model 5.1).
     Hlsl,
     /// The compute kernel in Metal Shading Language 2.0.
@@ -237,6 +240,9 @@ pub(crate) enum GlslVersion {
     /// GLSL ES 3.10 (the first ES with compute shaders).
     #[value(name = "310es")]
     Es310,
+    /// GLSL ES 3.00, WebGL 2's (function modules only).
+    #[value(name = "300es")]
+    Es300,
 }
 
 /// `--backend`: the runtime's choices (`salt_runtime::backend::Choice`),

@@ -23,13 +23,18 @@ pub(crate) struct Form {
 
 impl Form {
     /// The language naga writes for this form, if it is one of those.
+    fn glsl(&self) -> languages::GlslVersion {
+        match self.glsl_version {
+            GlslVersion::Core450 => languages::GlslVersion::Core450,
+            GlslVersion::Es310 => languages::GlslVersion::Es310,
+            GlslVersion::Es300 => languages::GlslVersion::Es300,
+        }
+    }
+
     fn language(&self) -> Option<Language> {
         match self.emit {
-            Emit::Ast | Emit::Ir | Emit::Wgsl | Emit::WgslModule => None,
-            Emit::Glsl => Some(Language::Glsl(match self.glsl_version {
-                GlslVersion::Core450 => languages::GlslVersion::Core450,
-                GlslVersion::Es310 => languages::GlslVersion::Es310,
-            })),
+            Emit::Ast | Emit::Ir | Emit::Wgsl | Emit::WgslModule | Emit::GlslModule => None,
+            Emit::Glsl => Some(Language::Glsl(self.glsl())),
             Emit::Hlsl => Some(Language::Hlsl),
             Emit::Msl => Some(Language::Msl),
             Emit::Spv => Some(Language::SpirV),
@@ -44,6 +49,12 @@ impl Form {
             Emit::WgslModule => {
                 return salt_compiler::backend::wgsl::emit_module(kernel, &self.module)
                     .map(|m| Translated::Text(m.wgsl))
+                    .map_err(|e| format!("error: {e}"));
+            }
+            Emit::GlslModule => {
+                return salt_compiler::backend::wgsl::emit_module(kernel, &self.module)
+                    .and_then(|m| languages::glsl_function_module(&m, self.glsl()))
+                    .map(Translated::Text)
                     .map_err(|e| format!("error: {e}"));
             }
             Emit::Ast | Emit::Wgsl | Emit::Glsl | Emit::Hlsl | Emit::Msl | Emit::Spv => {}
@@ -111,7 +122,13 @@ pub(crate) fn compile_rib(
                 "error: --emit spv writes one kernel per file; a RIB scene has one per object (emit GLSL, or compile each shader)".into(),
             )
         }
-        Emit::Ir | Emit::Wgsl | Emit::WgslModule | Emit::Glsl | Emit::Hlsl | Emit::Msl => {}
+        Emit::Ir
+        | Emit::Wgsl
+        | Emit::WgslModule
+        | Emit::Glsl
+        | Emit::GlslModule
+        | Emit::Hlsl
+        | Emit::Msl => {}
     }
     let cs = load_rib(path, src, explain || explain_noise, RibOverrides::default())?;
     let mut text = String::new();

@@ -312,3 +312,80 @@ fn module_bindings_stay_within_webgpu_limits() {
         );
     }
 }
+
+/// The function module in GLSL, pasted after a shader's own `#version`
+/// and before its own `main`, compiles with glslangValidator: GLSL 4.50
+/// for every shader, and GLSL ES 3.00 (WebGL 2) with the tables private.
+#[test]
+fn every_shader_is_a_glsl_function_module() {
+    if !have("glslangValidator") {
+        return;
+    }
+    let dir = super::scratch("glsl-modules");
+    for shader in shaders("glsl-modules-textured") {
+        let name = shader.file_stem().unwrap().to_str().unwrap().to_string();
+        for (version, extra, prelude) in [
+            ("450", vec![], "#version 450 core\n"),
+            (
+                "300es",
+                vec!["--tables", "private"],
+                "#version 300 es\nprecision highp float;\nprecision highp int;\n",
+            ),
+        ] {
+            let mut args = vec![
+                "compile",
+                shader.to_str().unwrap(),
+                "--emit",
+                "glsl-module",
+                "--glsl-version",
+                version,
+            ];
+            args.extend(extra);
+            let (code, module, err) = salt(&args);
+            assert_eq!(code, 0, "{name} {version}: {err}");
+            assert!(!module.contains("#version"), "{name}: {module}");
+            assert!(
+                module.contains("SaltOutputs salt_shade(SaltInputs g)"),
+                "{name}"
+            );
+            let text = format!(
+                "{prelude}{module}\nlayout(location = 0) out vec4 color;\nvoid main() {{\n    SaltInputs g;\n    SaltOutputs o = salt_shade(g);\n    color = vec4(1.0);\n}}\n"
+            );
+            let file = dir.join(format!("{name}.{version}.frag"));
+            std::fs::write(&file, text).unwrap();
+            let run = Command::new("glslangValidator")
+                .arg(&file)
+                .output()
+                .unwrap();
+            assert!(
+                run.status.success(),
+                "{name} {version}: glslangValidator refuses {}:\n{}",
+                file.display(),
+                String::from_utf8_lossy(&run.stdout)
+            );
+        }
+    }
+    // ES 3.00 has no storage buffers: a module whose tables need one says so.
+    let (code, _, err) = salt(&[
+        "compile",
+        "examples/marble.sl",
+        "--emit",
+        "glsl-module",
+        "--glsl-version",
+        "300es",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--tables private"), "{err}");
+    // Nor compute shaders: the kernel form is refused, naming the module.
+    let (code, _, err) = salt(&[
+        "compile",
+        "stdlib/shaders/matte.sl",
+        "--emit",
+        "glsl",
+        "--glsl-version",
+        "300es",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--emit glsl-module"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -20,13 +20,29 @@ pub enum Language {
     SpirV,
 }
 
-/// The GLSL dialects the compute form can be written in.
+/// The GLSL dialects Salt writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GlslVersion {
     /// Desktop GLSL 4.50 (`#version 450 core`).
     Core450,
     /// GLSL ES 3.10, the first ES with compute shaders (`#version 310 es`).
     Es310,
+    /// GLSL ES 3.00, WebGL 2's: function modules only (it has no compute
+    /// shaders and no storage buffers, so the tables must be private).
+    Es300,
+}
+
+impl GlslVersion {
+    fn naga(self) -> glsl::Version {
+        match self {
+            GlslVersion::Core450 => glsl::Version::Desktop(450),
+            GlslVersion::Es310 => glsl::Version::new_gles(310),
+            GlslVersion::Es300 => glsl::Version::Embedded {
+                version: 300,
+                is_webgl: true,
+            },
+        }
+    }
 }
 
 /// A translation: text, or SPIR-V's binary words as bytes (little-endian).
@@ -45,11 +61,13 @@ pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, G
     };
     match language {
         Language::Glsl(version) => {
+            if version == GlslVersion::Es300 {
+                return Err(GpuError::Unsupported(
+                    "a compute kernel in GLSL ES 3.00 (it has no compute shaders: emit a function module, --emit glsl-module)".into(),
+                ));
+            }
             let options = glsl::Options {
-                version: match version {
-                    GlslVersion::Core450 => glsl::Version::Desktop(450),
-                    GlslVersion::Es310 => glsl::Version::new_gles(310),
-                },
+                version: version.naga(),
                 writer_flags: glsl::WriterFlags::empty(),
                 // `layout(binding = b)` as WGSL's `@binding(b)`.
                 binding_map: bindings(module).map(|(r, b)| (r, b as u8)).collect(),
@@ -153,6 +171,87 @@ pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, G
         }
     }
 }
+
+/// A function module (`wgsl::emit_module`) as GLSL to paste into your
+/// own shader after its `#version` line: the structs, `salt_shade` and the
+/// module's resources, with neither `#version` nor a `main`. (naga's GLSL
+/// writer needs an entry point: an empty fragment stage is added for it
+/// and left out of the text.)
+pub fn glsl_function_module(module: &GpuModule, version: GlslVersion) -> Result<String, GpuError> {
+    let failed = |e: &dyn std::fmt::Display| {
+        GpuError::Unsupported(format!(
+            "this function module in GLSL (naga's GLSL writer: {e})"
+        ))
+    };
+    if version == GlslVersion::Es300 && module.layout.table_binding.is_some() {
+        return Err(GpuError::Unsupported(
+            "noise tables in a storage buffer in GLSL ES 3.00, which has none (--tables private keeps them in the module)".into(),
+        ));
+    }
+    let mut m = module.module.clone();
+    m.entry_points.push(naga::EntryPoint {
+        name: ENTRY.into(),
+        stage: ShaderStage::Fragment,
+        early_depth_test: None,
+        workgroup_size: [0; 3],
+        workgroup_size_overrides: None,
+        function: naga::Function::default(),
+        mesh_info: None,
+        task_payload: None,
+        incoming_ray_payload: None,
+    });
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&m)
+    .map_err(|e| GpuError::Invalid(format!("{:?}", e.into_inner())))?;
+    let options = glsl::Options {
+        version: version.naga(),
+        writer_flags: glsl::WriterFlags::INCLUDE_UNUSED_ITEMS,
+        binding_map: bindings(module).map(|(r, b)| (r, b as u8)).collect(),
+        zero_initialize_workgroup_memory: false,
+    };
+    let pipeline = glsl::PipelineOptions {
+        shader_stage: ShaderStage::Fragment,
+        entry_point: ENTRY.into(),
+        multiview: None,
+    };
+    let mut text = String::new();
+    glsl::Writer::new(
+        &mut text,
+        &m,
+        &info,
+        &options,
+        &pipeline,
+        naga::proc::BoundsCheckPolicies::default(),
+    )
+    .map_err(|e| failed(&e))?
+    .write()
+    .map_err(|e| failed(&e))?;
+    // The entry point is written last, as `void main()`.
+    let body = match text.rfind("\nvoid main()") {
+        Some(at) => &text[..at + 1],
+        None => return Err(GpuError::Invalid("naga wrote no `void main()`".into())),
+    };
+    // The contract, as the WGSL module's header says it (its types are
+    // WGSL's spelling of GLSL's float, vec3 and mat4).
+    let header: String = module
+        .wgsl
+        .lines()
+        .take_while(|l| l.starts_with("//") || l.is_empty() || l.starts_with("#define_import_path"))
+        .filter(|l| l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let kept: Vec<&str> = body
+        .lines()
+        .filter(|l| !l.starts_with("#version"))
+        .collect();
+    Ok(format!("{header}\n{}\n", kept.join("\n").trim()))
+}
+
+/// The empty entry point naga's GLSL writer is given for a function module.
+const ENTRY: &str = "salt_unused_entry";
 
 /// Every resource the module binds, with its binding number.
 fn bindings(module: &GpuModule) -> impl Iterator<Item = (ResourceBinding, u32)> + '_ {
