@@ -311,6 +311,28 @@ fn module_bindings_stay_within_webgpu_limits() {
             "{flag} {value}: {err}"
         );
     }
+    // GLSL's bindings (naga's map) end at 255: a module bound past it is
+    // refused rather than truncated.
+    for (first, ok) in [("255", true), ("256", false)] {
+        let (code, out, err) = salt(&[
+            "compile",
+            "examples/marble.sl",
+            "--emit",
+            "glsl-module",
+            "--first-binding",
+            first,
+        ]);
+        if ok {
+            assert_eq!(code, 0, "{err}");
+            assert!(out.contains("binding = 255"), "{out}");
+        } else {
+            assert_eq!(code, 1);
+            assert_eq!(
+                err,
+                "error: cannot bind the module as asked: binding 256 in GLSL (naga writes GLSL bindings up to 255)\n"
+            );
+        }
+    }
 }
 
 /// The function module in GLSL, pasted after a shader's own `#version`

@@ -66,13 +66,7 @@ pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, G
                     "a compute kernel in GLSL ES 3.00 (it has no compute shaders: emit a function module, --emit glsl-module)".into(),
                 ));
             }
-            let options = glsl::Options {
-                version: version.naga(),
-                writer_flags: glsl::WriterFlags::empty(),
-                // `layout(binding = b)` as WGSL's `@binding(b)`.
-                binding_map: bindings(module).map(|(r, b)| (r, b as u8)).collect(),
-                zero_initialize_workgroup_memory: false,
-            };
+            let options = glsl_options(module, version, glsl::WriterFlags::empty())?;
             let pipeline = glsl::PipelineOptions {
                 shader_stage: ShaderStage::Compute,
                 entry_point: "main".into(),
@@ -119,7 +113,16 @@ pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, G
                 .iter()
                 .filter_map(|(_, g)| g.binding.map(|r| (r, g)))
                 .map(|(r, g)| {
-                    let slot = r.binding as u8;
+                    // Metal has 31 buffer slots; the last holds the sizes.
+                    let slot = u8::try_from(r.binding)
+                        .ok()
+                        .filter(|s| *s < 30)
+                        .ok_or_else(|| {
+                            GpuError::Binding(format!(
+                                "binding {} in Metal (slots 0 to 29; 30 holds the buffer sizes)",
+                                r.binding
+                            ))
+                        })?;
                     let target = match m.types[g.ty].inner {
                         naga::TypeInner::Image { .. } => msl::BindTarget {
                             texture: Some(slot),
@@ -139,9 +142,9 @@ pub fn translate(module: &GpuModule, language: Language) -> Result<Translated, G
                             ..Default::default()
                         },
                     };
-                    (r, target)
+                    Ok((r, target))
                 })
-                .collect();
+                .collect::<Result<_, GpuError>>()?;
             let entry = msl::EntryPointResources {
                 resources,
                 immediates_buffer: None,
@@ -206,12 +209,7 @@ pub fn glsl_function_module(module: &GpuModule, version: GlslVersion) -> Result<
     )
     .validate(&m)
     .map_err(|e| GpuError::Invalid(format!("{:?}", e.into_inner())))?;
-    let options = glsl::Options {
-        version: version.naga(),
-        writer_flags: glsl::WriterFlags::INCLUDE_UNUSED_ITEMS,
-        binding_map: bindings(module).map(|(r, b)| (r, b as u8)).collect(),
-        zero_initialize_workgroup_memory: false,
-    };
+    let options = glsl_options(module, version, glsl::WriterFlags::INCLUDE_UNUSED_ITEMS)?;
     let pipeline = glsl::PipelineOptions {
         shader_stage: ShaderStage::Fragment,
         entry_point: ENTRY.into(),
@@ -252,6 +250,30 @@ pub fn glsl_function_module(module: &GpuModule, version: GlslVersion) -> Result<
 
 /// The empty entry point naga's GLSL writer is given for a function module.
 const ENTRY: &str = "salt_unused_entry";
+
+/// naga's GLSL options: `layout(binding = b)` as WGSL's `@binding(b)`
+/// (naga's GLSL binding map holds bindings up to 255).
+fn glsl_options(
+    module: &GpuModule,
+    version: GlslVersion,
+    writer_flags: glsl::WriterFlags,
+) -> Result<glsl::Options, GpuError> {
+    let binding_map = bindings(module)
+        .map(|(r, b)| {
+            u8::try_from(b).map(|b| (r, b)).map_err(|_| {
+                GpuError::Binding(format!(
+                    "binding {b} in GLSL (naga writes GLSL bindings up to 255)"
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(glsl::Options {
+        version: version.naga(),
+        writer_flags,
+        binding_map,
+        zero_initialize_workgroup_memory: false,
+    })
+}
 
 /// Every resource the module binds, with its binding number.
 fn bindings(module: &GpuModule) -> impl Iterator<Item = (ResourceBinding, u32)> + '_ {

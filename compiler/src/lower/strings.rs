@@ -20,7 +20,10 @@ pub(super) type StringValues = Vec<(usize, String, Option<String>)>;
 impl<'a> Lowerer<'a> {
     pub(super) fn string_values(&self) -> StringValues {
         let mut out = Vec::new();
-        for (i, scope) in self.scopes.iter().enumerate() {
+        // The first scope holds the global functions only (there are no
+        // global variables in RSL): skipped, so an `if` costs the
+        // variables in scope, not the program's size.
+        for (i, scope) in self.scopes.iter().enumerate().skip(1) {
             for (name, sym) in scope {
                 if let Sym::Var { ty, str_value, .. } = sym {
                     if ty.base == Base::String && ty.array.is_none() {

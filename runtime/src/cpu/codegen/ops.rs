@@ -263,18 +263,25 @@ impl<'a, 'f> Gen<'a, 'f> {
         self.b.ins().bxor(x, signs)
     }
 
+    /// Array `local`'s stack slot, its length and its elements' width.
+    fn array_slot(
+        &self,
+        local: Handle<salt_compiler::ir::Local>,
+    ) -> Res<(cranelift_codegen::ir::StackSlot, i64, i64)> {
+        let l = &self.k.locals()[local];
+        let Some(slot) = self.arrays[local.index()] else {
+            return err(format!("`{}` is not an array", l.name));
+        };
+        Ok((slot, i64::from(l.len.unwrap_or(1)), l.ty.width() as i64))
+    }
+
     /// The address of element `index` (clamped) of array `local`.
     pub(super) fn element(
         &mut self,
         local: Handle<salt_compiler::ir::Local>,
         index: Handle<Expression>,
     ) -> Res<Value> {
-        let l = &self.k.locals()[local];
-        let Some(slot) = self.arrays[local.index()] else {
-            return err(format!("`{}` is not an array", l.name));
-        };
-        let len = i64::from(l.len.unwrap_or(1));
-        let w = l.ty.width() as i64;
+        let (slot, len, w) = self.array_slot(local)?;
         let i = self.get1(index)?;
         let i = self.clamp_int(i, 0, len - 1);
         let i = self.b.ins().sextend(types::I64, i);
@@ -293,12 +300,7 @@ impl<'a, 'f> Gen<'a, 'f> {
         i: Value,
         lane: u8,
     ) -> Res<Value> {
-        let l = &self.k.locals()[local];
-        let Some(slot) = self.arrays[local.index()] else {
-            return err(format!("`{}` is not an array", l.name));
-        };
-        let len = i64::from(l.len.unwrap_or(1));
-        let w = l.ty.width() as i64;
+        let (slot, len, w) = self.array_slot(local)?;
         let i = self.clamp_int(i, 0, len - 1);
         let i = self.b.ins().sextend(types::I64, i);
         let off = self.b.ins().imul_imm_s(i, 16 * w);
