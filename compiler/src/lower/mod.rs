@@ -156,6 +156,9 @@ struct Lowerer<'a> {
     param_role: String,
     /// The parameter inputs made so far, with their values.
     param_inputs: Vec<(String, Vec<f64>)>,
+    /// The string parameter inputs made so far, with the strings bound:
+    /// their ids are the final kernel's ([`resolve_string_inputs`]).
+    string_inputs: Vec<(String, String)>,
     /// What each name written in the source was resolved to (once per
     /// place, though inlining lowers a function's body once per call).
     uses: HashMap<Span, Meaning>,
@@ -253,7 +256,8 @@ pub fn lower_program(
     diags.extend(std::mem::take(&mut lw.diags));
     let uses = lw.take_uses();
     let noise = std::mem::take(&mut lw.noise_uses);
-    let param_inputs = std::mem::take(&mut lw.param_inputs);
+    let mut param_inputs = std::mem::take(&mut lw.param_inputs);
+    let string_inputs = std::mem::take(&mut lw.string_inputs);
     let (reads, writes) = (lw.globals_in(&lw.read), lw.globals_in(&lw.written));
     kernel.set_name(sh.name.name.clone());
     let kernel = finish_kernel(kernel, &mut diags, sh.name.span, opts);
@@ -261,10 +265,13 @@ pub fn lower_program(
         shader: kernel.map(|(kernel, optimization)| Lowered {
             kind: sh.kind,
             name: sh.name.name.clone(),
+            param_inputs: {
+                resolve_string_inputs(&kernel, &string_inputs, &mut param_inputs);
+                param_inputs
+            },
             kernel,
             params,
             optimization,
-            param_inputs,
             noise,
             reads,
             writes,
@@ -279,6 +286,36 @@ pub fn lower_program(
 /// validation is a bug in Salt, reported as an internal error at `at`
 /// (never a panic); a kernel from erroneous source is neither validated
 /// nor optimized (it was lowered only to find more errors).
+/// The values of string parameter inputs (`(input, string bound)`), as
+/// ids into `kernel`'s strings, appended to `param_inputs`. A string the
+/// kernel does not hold (no literal of the shader is that string) gets a
+/// fresh id past the table, one per distinct string, so that it equals
+/// only itself.
+pub(crate) fn resolve_string_inputs(
+    kernel: &Kernel,
+    string_inputs: &[(String, String)],
+    param_inputs: &mut Vec<(String, Vec<f64>)>,
+) {
+    let strings = kernel.strings();
+    let mut fresh: Vec<&str> = Vec::new();
+    for (input, value) in string_inputs {
+        let id = match strings.iter().position(|s| s == value) {
+            Some(i) => i,
+            None => {
+                let k = match fresh.iter().position(|s| s == value) {
+                    Some(k) => k,
+                    None => {
+                        fresh.push(value);
+                        fresh.len() - 1
+                    }
+                };
+                strings.len() + k
+            }
+        };
+        param_inputs.push((input.clone(), vec![id as f64]));
+    }
+}
+
 pub(crate) fn finish_kernel(
     mut kernel: Kernel,
     diags: &mut Diagnostics,
@@ -362,6 +399,7 @@ impl<'a> Lowerer<'a> {
             bind_span: None,
             param_role: String::new(),
             param_inputs: Vec::new(),
+            string_inputs: Vec::new(),
             uses: HashMap::new(),
             noise_uses: Vec::new(),
             read: Default::default(),

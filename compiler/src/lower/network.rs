@@ -242,7 +242,8 @@ pub fn lower_network<'a>(
     full.extend(body);
     lw.body = full;
     lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
-    let param_inputs = std::mem::take(&mut lw.param_inputs);
+    let mut param_inputs = std::mem::take(&mut lw.param_inputs);
+    let string_inputs = std::mem::take(&mut lw.string_inputs);
     let noise = std::mem::take(&mut lw.noise_uses);
     lw.report_stop(at);
     let mut kernel = lw.finish();
@@ -253,10 +254,13 @@ pub fn lower_network<'a>(
         kernel.map(|(kernel, optimization)| Lowered {
             kind: ShaderKind::Surface,
             name,
+            param_inputs: {
+                super::resolve_string_inputs(&kernel, &string_inputs, &mut param_inputs);
+                param_inputs
+            },
             kernel,
             params: Vec::new(),
             optimization,
-            param_inputs,
             noise,
             reads: Vec::new(),
             writes: Vec::new(),

@@ -99,6 +99,15 @@ impl<'a> Lowerer<'a> {
         let mut str_value = None;
         let mut default = None;
         match (bound, &p.default) {
+            (Some(ParamValue::Str(s)), _)
+                if self.opts.params_as_inputs
+                    && base.base == types::Base::String
+                    && ty.array.is_none() =>
+            {
+                // At the declaration, not the binding: objects bound at
+                // different requests share the kernel.
+                self.string_param_as_input(local, &p.name.name, &s, p.name.span);
+            }
             (Some(v), _) => {
                 let at = self.bind_span.unwrap_or(p.name.span);
                 if let Some(s) = self.bind_param_value(local, &p.name.name, ty, &v, at) {
@@ -177,6 +186,34 @@ impl<'a> Lowerer<'a> {
         let h = self.push_expr(Expr::Input(idx), span);
         self.store(local, h);
         true
+    }
+
+    /// Reads string parameter `name`, bound to `value`, from a uniform
+    /// kernel input holding the string's id (its value is known to the
+    /// runtime, not to the lowering), so that objects that bind different
+    /// strings share one kernel. A value that names an image file the
+    /// scene's texture search finds joins the kernel's strings, so that a
+    /// lookup by this parameter can read it.
+    fn string_param_as_input(&mut self, local: Handle<Local>, name: &str, value: &str, span: Span) {
+        let input = if self.param_role.is_empty() {
+            name.to_string()
+        } else {
+            format!("{}.{name}", self.param_role)
+        };
+        let names_a_file = self
+            .opts
+            .texture_files
+            .as_ref()
+            .is_some_and(|files| files.0.facts(value).is_some());
+        if names_a_file {
+            self.string_id(value);
+        }
+        let idx = self.b.input(InputKind::Param(input.clone()), Ty::Str);
+        if !self.string_inputs.iter().any(|(n, _)| *n == input) {
+            self.string_inputs.push((input, value.to_string()));
+        }
+        let h = self.push_expr(Expr::Input(idx), span);
+        self.store(local, h);
     }
 
     fn bind_param_value(

@@ -370,7 +370,7 @@ impl<'a> Lowerer<'a> {
                     a.span,
                     "this string is chosen at run time, but this use needs its value as the shader compiles",
                 )
-                .add_note("note: a string chosen at run time (assigned under a condition or in a loop) can be compared, chosen with `?:`, passed to functions and name a coordinate system; texture names, format strings, `concat` and queries need strings known when the shader compiles");
+                .add_note("note: a string chosen at run time (assigned under a condition or in a loop) can be compared, chosen with `?:`, passed to functions and name a coordinate system or a texture; format strings, `concat` and queries need strings known when the shader compiles");
                 None
             }
         }

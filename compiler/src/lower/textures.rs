@@ -3,7 +3,7 @@
 
 use super::builtins::Special;
 use super::types::{Base, SlTy};
-use super::{Lowerer, Val};
+use super::{Lowerer, Val, H};
 use crate::ast::{self, ExprKind};
 use crate::diag::Code;
 use crate::diag::Span;
@@ -31,7 +31,11 @@ impl<'a> Lowerer<'a> {
             _ => (first, None),
         };
         let nv = self.expr(name_expr, Some(SlTy::STRING))?;
-        let file = self.str_arg(&nv, name_expr)?;
+        if nv.ty.base != Base::String {
+            // str_arg's error: a name must be a string.
+            self.str_arg(&nv, name_expr)?;
+        }
+        let files = self.texture_names(&nv, sp, name_expr.span);
         let ch = match channel {
             Some(c) => self.expr_as(c, SlTy::FLOAT)?.h,
             None => self.fconst(0.0, span),
@@ -70,7 +74,6 @@ impl<'a> Lowerer<'a> {
             }
             self.expr(&pair[1], None)?;
         }
-        let fid = self.string_id(&file);
         let ty = match want {
             Some(w) if w.is_float() => SlTy::FLOAT,
             Some(w) if w.base == Base::Color => SlTy::COLOR,
@@ -116,9 +119,10 @@ impl<'a> Lowerer<'a> {
                         return None;
                     }
                 };
-                let h = self
-                    .b
-                    .image_lookup(fid, ty.ir().width() as u8, ch, s, t, span);
+                let width = ty.ir().width() as u8;
+                let h = self.lookup_by_name(&files, ty, span, |this, fid| {
+                    this.b.image_lookup(fid, width, ch, s, t, span)
+                });
                 Some(self.val(h, ty))
             }
             Special::Environment => {
@@ -139,9 +143,10 @@ impl<'a> Lowerer<'a> {
                 } else {
                     ty
                 };
-                let h = self
-                    .b
-                    .environment(fid, ty.ir().width() as u8, ch, d.h, span);
+                let width = ty.ir().width() as u8;
+                let h = self.lookup_by_name(&files, ty, span, |this, fid| {
+                    this.b.environment(fid, width, ch, d.h, span)
+                });
                 Some(self.val(h, ty))
             }
             Special::Shadow => {
@@ -191,7 +196,90 @@ impl<'a> Lowerer<'a> {
     }
 }
 
+/// The image files a texture call may read.
+enum TextureNames {
+    /// Known as the shader compiles (the id of the name).
+    Known(u32),
+    /// Chosen at run time by the string `id` holds: one of `candidates`,
+    /// or none (the lookup gives 0).
+    RunTime { id: H, candidates: Vec<u32> },
+}
+
 impl<'a> Lowerer<'a> {
+    /// The files a lookup of name `nv` may read. A name chosen at run
+    /// time selects among the kernel's strings that name an image file
+    /// the scene's texture search finds (the kernel's set of images); a
+    /// warning says so once, and names the case where there is none.
+    fn texture_names(&mut self, nv: &Val, sp: Special, span: Span) -> TextureNames {
+        if let Some(file) = self.str_const(nv.h) {
+            return TextureNames::Known(self.string_id(&file));
+        }
+        let candidates: Vec<u32> = match &self.opts.texture_files {
+            Some(files) => {
+                let strings = self.b.kernel().strings();
+                (0..strings.len() as u32)
+                    .filter(|&i| files.0.facts(&strings[i as usize]).is_some())
+                    .collect()
+            }
+            None => Vec::new(),
+        };
+        if matches!(sp, Special::Texture | Special::Environment) {
+            let names: Vec<String> = candidates
+                .iter()
+                .map(|&i| format!("{:?}", self.b.kernel().strings()[i as usize]))
+                .collect();
+            let msg = if names.is_empty() {
+                "this texture is named by a string chosen at run time, and no string of the shader names an image file the scene's texture search finds: the lookup gives 0".to_string()
+            } else {
+                format!(
+                    "this texture is named by a string chosen at run time: the lookup reads whichever of {} it names, and 0 for any other name",
+                    names.join(", ")
+                )
+            };
+            self.warn_once(Code::Lenient, "run-time-texture", span, &msg);
+        }
+        TextureNames::RunTime {
+            id: nv.h,
+            candidates,
+        }
+    }
+
+    /// A lookup (`read` of one file) of the file `files` names: for a
+    /// name chosen at run time, the candidates' lookups chosen by the id
+    /// (0 where it names none of them).
+    fn lookup_by_name(
+        &mut self,
+        files: &TextureNames,
+        ty: SlTy,
+        span: Span,
+        mut read: impl FnMut(&mut Self, u32) -> H,
+    ) -> H {
+        let (id, candidates) = match files {
+            TextureNames::Known(fid) => return read(self, *fid),
+            TextureNames::RunTime { id, candidates } => (*id, candidates.clone()),
+        };
+        let zero = self.fconst(0.0, span);
+        let mut out = if ty.is_float() {
+            zero
+        } else {
+            self.push_expr(Expr::Splat(zero, ty.ir()), span)
+        };
+        for fid in candidates {
+            let value = read(self, fid);
+            let want = self.push_expr(Expr::Str(fid), span);
+            let is = self.push_expr(Expr::Binary(BinaryOp::Eq, id, want), span);
+            out = self.push_expr(
+                Expr::Select {
+                    cond: is,
+                    accept: value,
+                    reject: out,
+                },
+                span,
+            );
+        }
+        out
+    }
+
     /// `textureinfo(file, name, variable)`: "resolution" (two floats),
     /// "type" ("texture": Salt reads plain images) and "channels" of an
     /// image file, looked at as the shader is compiled; 1, or 0 with the

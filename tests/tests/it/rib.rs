@@ -994,6 +994,18 @@ fn render_everywhere(
     text: &str,
     shaders: &[(&str, &str)],
 ) -> Vec<(String, salt_runtime::render::Image)> {
+    render_everywhere_with(test, text, shaders, &Default::default(), |_| ())
+}
+
+/// [`render_everywhere`] with scene options `base` (the level set
+/// apart), calling `check` with each compiled scene.
+fn render_everywhere_with(
+    test: &str,
+    text: &str,
+    shaders: &[(&str, &str)],
+    base: &rib::render::SceneOptions,
+    check: impl Fn(&rib::render::CompiledScene),
+) -> Vec<(String, salt_runtime::render::Image)> {
     use salt_compiler::ir::opt::OptLevel;
     use salt_runtime::api::Backend;
     use salt_runtime::rib::render as rib_render;
@@ -1005,10 +1017,11 @@ fn render_everywhere(
     for level in salt_tests::LEVELS {
         let (scene, sources, diags) = read_in(&dir, text, false);
         assert!(!diags.has_errors(), "{}", diags.render(&sources));
-        let mut opts = rib_render::SceneOptions::default();
+        let mut opts = base.clone();
         opts.compile.lower.opt_level = level;
         let cs = rib_render::compile_scene(scene, &dir.join("scene.rib"), sources, &opts)
             .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+        check(&cs);
         let interp = rib_render::render(&cs, Backend::Interpreter).unwrap();
         let cpu = rib_render::render(&cs, Backend::Cpu).unwrap();
         let bits = |i: &salt_runtime::render::Image| -> Vec<u32> {
@@ -1266,4 +1279,117 @@ fn transparent_surfaces_show_what_lies_behind() {
         assert_eq!(p.map(f32::to_bits), w.map(f32::to_bits), "pixel ({x}, {y})");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A string parameter bound per object without recompiling: with the
+/// parameters read as inputs (specialization off), two objects that bind
+/// different strings get the same kernel (what the CPU backend's and the
+/// GPU's caches are keyed on), and each draws by its own string, as a
+/// comparison and as a coordinate system, on every backend at -O0 and
+/// -O2. A string no literal of the shader holds equals none of them.
+#[test]
+fn string_parameters_bound_per_object_share_one_kernel() {
+    let shader = "surface pick(string kind = \"plain\"; string space = \"current\") {
+        color c = 0.25;
+        if (kind == \"red\") c = color(1, 0, 0);
+        else if (kind == \"green\") c = color(0, 1, 0);
+        point q = transform(space, P);
+        Ci = c + color(0, 0, zcomp(q) / 100);
+        Oi = 1;
+    }";
+    let text =
+        "Format 3 1 1\nProjection \"orthographic\"\nScreenWindow -1.5 1.5 -0.5 0.5\nWorldBegin\n\
+        AttributeBegin\nSurface \"pick\" \"kind\" \"red\" \"space\" \"world\"\nTranslate -1 0 5\n\
+        Polygon \"P\" [-0.5 0.5 0  0.5 0.5 0  0.5 -0.5 0  -0.5 -0.5 0]\nAttributeEnd\n\
+        AttributeBegin\nSurface \"pick\" \"kind\" \"blue\" \"space\" \"object\"\nTranslate 1 0 5\n\
+        Polygon \"P\" [-0.5 0.5 0  0.5 0.5 0  0.5 -0.5 0  -0.5 -0.5 0]\nAttributeEnd\nWorldEnd\n";
+    let opts = rib::render::SceneOptions {
+        specialize: false,
+        ..Default::default()
+    };
+    let one_kernel = |cs: &rib::render::CompiledScene| {
+        assert_eq!(cs.kernels.len(), 2);
+        assert!(
+            cs.kernels[0] == cs.kernels[1],
+            "one kernel for both objects"
+        );
+        let kind = |o: usize| {
+            cs.uniforms[o]
+                .params
+                .iter()
+                .find(|(n, _)| n == "surface.kind")
+                .map(|(_, v)| v.clone())
+        };
+        assert_ne!(kind(0), kind(1), "each object binds its own id");
+    };
+    for (on, image) in
+        render_everywhere_with("strings", text, &[("pick", shader)], &opts, one_kernel)
+    {
+        let [left, middle, right] = [image.rgba[0], image.rgba[1], image.rgba[2]];
+        // Left: "red", its z in world space (the camera sits at the
+        // world's origin here: 5). Right: "blue" is no literal of the
+        // shader, so the colour stays 0.25; z in object space is 0.
+        assert_eq!(middle[3], 0.0, "{on}: the gap between the squares");
+        for (got, want) in [(left, [1.0, 0.0, 0.05]), (right, [0.25, 0.25, 0.25])] {
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-5,
+                    "{on}: {got:?} where {want:?}"
+                );
+            }
+        }
+    }
+}
+
+/// A texture named by a string chosen at run time reads the image the
+/// string names among the kernel's strings that name files (here two),
+/// with one warning that lists them, on every backend at -O0 and -O2.
+#[test]
+fn a_texture_named_at_run_time_reads_the_image_it_names() {
+    let dir = folder("runtime-texture");
+    for (name, px) in [
+        ("red.png", [255u8, 0, 0, 255]),
+        ("blue.png", [0, 0, 255, 255]),
+    ] {
+        image::save_buffer(dir.join(name), &px.repeat(4), 2, 2, image::ColorType::Rgba8).unwrap();
+    }
+    let shader = "surface either() {
+        string m = s > 0.5 ? \"red.png\" : \"blue.png\";
+        Ci = texture(m, 0.5, 0.5);
+        Oi = 1;
+    }";
+    let text = "Format 2 1 1\nProjection \"orthographic\"\nScreenWindow -1 1 -0.5 0.5\nWorldBegin\nSurface \"either\"\n\
+        Patch \"bilinear\" \"P\" [-1 0.5 5  1 0.5 5  -1 -0.5 5  1 -0.5 5]\nWorldEnd\n";
+    let warned = |cs: &rib::render::CompiledScene| {
+        let w: Vec<_> = cs
+            .warnings
+            .list
+            .iter()
+            .filter(|d| d.message.contains("chosen at run time"))
+            .collect();
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].message.contains("\"red.png\", \"blue.png\""),
+            "{}",
+            w[0].message
+        );
+    };
+    for (on, image) in render_everywhere_with(
+        "runtime-texture",
+        text,
+        &[("either", shader)],
+        &Default::default(),
+        warned,
+    ) {
+        assert_eq!(
+            &image.rgba[0][..3],
+            &[0.0, 0.0, 1.0],
+            "{on}: s < 0.5 reads blue"
+        );
+        assert_eq!(
+            &image.rgba[1][..3],
+            &[1.0, 0.0, 0.0],
+            "{on}: s > 0.5 reads red"
+        );
+    }
 }

@@ -167,14 +167,22 @@ impl FnBuilder<'_> {
                             });
                             comps.push(self.add(E::Load { pointer: slot }));
                         }
-                        if comps.len() == 1 {
-                            comps[0]
-                        } else {
-                            let t = mb.ty(ty);
-                            self.add(E::Compose {
-                                ty: t,
-                                components: comps,
-                            })
+                        match (comps.len(), ty) {
+                            // The buffer holds f32: an id (a string
+                            // parameter's) is a small integer in it.
+                            (1, Ty::Int | Ty::Str) => self.add(E::As {
+                                expr: comps[0],
+                                kind: naga::ScalarKind::Sint,
+                                convert: Some(4),
+                            }),
+                            (1, _) => comps[0],
+                            _ => {
+                                let t = mb.ty(ty);
+                                self.add(E::Compose {
+                                    ty: t,
+                                    components: comps,
+                                })
+                            }
                         }
                     }
                 }
