@@ -127,8 +127,9 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
         "T(T,f)",
         Lib(|b, a, s| b.binary(BinaryOp::Mod, a[0], a[1], s)),
     ),
-    ("min", "T(T,T)", Math(M::Min)),
-    ("max", "T(T,T)", Math(M::Max)),
+    // RISpec's min and max take two or more values.
+    ("min", "T(T,T...)", Math(M::Min)),
+    ("max", "T(T,T...)", Math(M::Max)),
     (
         "clamp",
         "T(T,T,T)",
@@ -233,6 +234,16 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
         "f()",
         Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
     ),
+    (
+        "isindirectray",
+        "f()",
+        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
+    ),
+    (
+        "isphotonray",
+        "f()",
+        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
+    ),
     ("gather", "*", Special(Special::Gather)),
     ("arraylength", "*", Special(Special::ArrayLength)),
     ("push", "*", Special(Special::Array(ArrayOp::Push))),
@@ -316,7 +327,9 @@ pub fn letter(c: char) -> P {
     }
 }
 
-/// Splits `"T(T,f)"` into the return and parameter letters.
+/// Splits `"T(T,f)"` into the return and parameter letters. A signature
+/// whose last parameter ends in `...` (`"T(T,T...)"`) repeats it: see
+/// [`is_variadic`].
 pub fn parse_sig(sig: &str) -> Option<(P, Vec<P>)> {
     let (ret, rest) = sig.split_once('(')?;
     let args = rest.trim_end_matches(')');
@@ -329,6 +342,11 @@ pub fn parse_sig(sig: &str) -> Option<(P, Vec<P>)> {
             .collect()
     };
     Some((letter(ret.chars().next()?), params))
+}
+
+/// Whether the last parameter of signature `sig` may repeat.
+pub fn is_variadic(sig: &str) -> bool {
+    sig.ends_with("...)")
 }
 
 /// Every built-in name (for "did you mean" notes and shadowing checks).
@@ -366,8 +384,8 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("ceil", "", "Smallest integer not below x."),
     ("round", "", "Nearest integer, halves away from zero."),
     ("mod", "", "a modulo b, with the sign of b (RSL's mod, not C's fmod)."),
-    ("min", "", "The smaller of a and b, per component."),
-    ("max", "", "The larger of a and b, per component."),
+    ("min", "", "The smallest of its arguments (two or more), per component."),
+    ("max", "", "The largest of its arguments (two or more), per component."),
     ("clamp", "", "x limited to [lo, hi]."),
     ("mix", "", "Linear blend: a*(1-t) + b*t."),
     ("step", "", "0 where x < edge, else 1."),
@@ -418,6 +436,8 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("bake3d", "float bake3d(\"file\", \"channels\", point P, normal N, ...)", "Writes values to a point cloud (not written yet: warns, 0)."),
     ("raylevel", "", "How many bounces the ray being shaded has taken: 0, a camera ray."),
     ("isshadowray", "", "1 where a shadow ray is being shaded: 0, a camera ray."),
+    ("isindirectray", "", "1 where an indirect-diffuse ray is being shaded: 0, a camera ray."),
+    ("isphotonray", "", "1 where a photon is being shaded: 0, a camera ray."),
     ("gather", "gather(\"category\", P, dir, angle, samples, ...) stmt [else stmt]", "Loops over rays sampled in a cone."),
     ("arraylength", "float arraylength(array)", "Number of elements of an array."),
     ("push", "push(array, value)", "Appends to a resizable array."),

@@ -65,9 +65,14 @@ impl<'a> Lowerer<'a> {
         let vals = vals?;
         let mut best: Option<(u32, usize, Vec<SlTy>, SlTy)> = None;
         for (i, (sig, _)) in entries.iter().enumerate() {
-            let Some((ret, params)) = builtins::parse_sig(sig) else {
+            let Some((ret, mut params)) = builtins::parse_sig(sig) else {
                 continue;
             };
+            if builtins::is_variadic(sig) {
+                if let Some(&last) = params.last() {
+                    params.resize(vals.len().max(params.len()), last);
+                }
+            }
             if let Some((cost, tys, rty)) = match_sig(ret, &params, &vals, want) {
                 if best.as_ref().is_none_or(|b| cost < b.0) {
                     best = Some((cost, i, tys, rty));
@@ -248,6 +253,14 @@ impl<'a> Lowerer<'a> {
     ) -> Option<Val> {
         let h = |i: usize| v[i].h;
         Some(match op {
+            Op::Math(f @ (MathFn::Min | MathFn::Max)) => {
+                // Two or more values, from the left.
+                let mut acc = h(0);
+                for x in &v[1..] {
+                    acc = self.b.math(f, &[acc, x.h], span);
+                }
+                self.val(acc, rty)
+            }
             Op::Math(f) => {
                 let args: Vec<H> = v.iter().map(|x| x.h).collect();
                 let h = self.b.math(f, &args, span);
@@ -694,11 +707,11 @@ pub(super) fn match_sig(
 
 pub(super) fn sig_text(sig: &str) -> String {
     let (_, args) = sig.split_once('(').unwrap_or(("", ")"));
-    let names: Vec<&str> = args
+    let names: Vec<String> = args
         .trim_end_matches(')')
         .split(',')
         .filter(|s| !s.is_empty())
-        .map(|a| match a {
+        .map(|a| match a.trim_end_matches("...") {
             "f" => "float",
             "p" => "point",
             "v" => "vector",
@@ -710,6 +723,14 @@ pub(super) fn sig_text(sig: &str) -> String {
             "G" => "point|vector|normal",
             "3" => "triple",
             _ => "array",
+        })
+        .zip(args.split(','))
+        .map(|(name, a)| {
+            if a.trim_end_matches(')').ends_with("...") {
+                format!("{name}...")
+            } else {
+                name.to_string()
+            }
         })
         .collect();
     format!("({})", names.join(", "))
