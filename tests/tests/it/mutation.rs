@@ -40,6 +40,12 @@ fn corpus() -> Vec<(PathBuf, String)> {
         "tests/rib",
         "tests/rib/classic",
         "tests/regressions",
+        // Written in the styles of the public collections.
+        "tests/library/surfaces",
+        "tests/library/displacement",
+        "tests/library/lights",
+        "tests/library/volumes",
+        "tests/library/imagers",
     ] {
         let Ok(entries) = std::fs::read_dir(root().join(dir)) else {
             continue;
@@ -283,11 +289,16 @@ struct Timing {
     elapsed: Duration,
 }
 
-/// Checks a shader and, if it compiles, emits its WGSL (validated by
-/// naga) and renders it 4x4 on the interpreter.
-fn run_shader(text: &str) -> Vec<Timing> {
+/// Checks a shader (its includes found beside `path` and in the
+/// library's header folder) and, if it compiles, emits its WGSL
+/// (validated by naga) and renders it 4x4 on the interpreter.
+fn run_shader(path: &Path, text: &str) -> Vec<Timing> {
     let start = Instant::now();
-    let c = compile_source("fuzz.sl", text, &CompileOptions::default());
+    let opts = CompileOptions {
+        include_dirs: vec![root().join("tests/library/include")],
+        ..CompileOptions::default()
+    };
+    let c = compile_source(&path.display().to_string(), text, &opts);
     let mut out = vec![Timing {
         verb: "check (shader)",
         elapsed: start.elapsed(),
@@ -357,7 +368,7 @@ fn run_caught(path: &Path, text: &str) -> Result<Vec<Timing>, ()> {
         if rib {
             run_scene(path, text)
         } else {
-            run_shader(text)
+            run_shader(path, text)
         }
     }))
     .map_err(|_| ())
@@ -367,6 +378,12 @@ fn run_caught(path: &Path, text: &str) -> Result<Vec<Timing>, ()> {
 fn mutated_inputs_never_panic_or_stall() {
     let corpus = corpus();
     assert!(corpus.len() > 100, "{} files", corpus.len());
+    for style in ["clay.sl", "uberish.sl", "knotted_oak.sl", "haze.sl"] {
+        assert!(
+            corpus.iter().any(|(p, _)| p.ends_with(style)),
+            "the corpus has the collection-style {style}"
+        );
+    }
     let cases = env_number("SALT_FUZZ_CASES", 20_000);
     let first = env_number("SALT_FUZZ_FIRST", 0);
     // Panics are caught per case and reported together (quietly).
