@@ -185,6 +185,19 @@ impl<'a> Lowerer<'a> {
         names.extend(self.opts.spaces.iter().map(|(n, _)| n.clone()));
         names.push("eye".into());
         names.dedup();
+        self.warn_once(
+            Code::UnknownSpace,
+            "run-time-space",
+            span,
+            &format!(
+                "this coordinate system is named by a string chosen at run time: it is whichever of {} the string names, and \"current\" for any other name",
+                names
+                    .iter()
+                    .map(|n| format!("{n:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        );
         for name in names {
             // "current", "camera" and "eye" are the identity.
             let Some(matrix) = self.space_matrix_quietly(&name, inverse, span) else {

@@ -236,7 +236,7 @@ impl<'a> Lowerer<'a> {
                     names.join(", ")
                 )
             };
-            self.warn_once(Code::Lenient, "run-time-texture", span, &msg);
+            self.warn_once(Code::TextureFile, "run-time-texture", span, &msg);
         }
         TextureNames::RunTime {
             id: nv.h,

@@ -1321,6 +1321,15 @@ fn string_parameters_bound_per_object_share_one_kernel() {
                 .map(|(_, v)| v.clone())
         };
         assert_ne!(kind(0), kind(1), "each object binds its own id");
+        let spaces: Vec<&str> = cs
+            .warnings
+            .list
+            .iter()
+            .map(|d| d.message.as_str())
+            .filter(|m| m.contains("coordinate system is named by a string chosen at run time"))
+            .collect();
+        assert_eq!(spaces.len(), 1, "said once");
+        assert!(spaces[0].contains("\"object\""), "{}", spaces[0]);
     };
     for (on, image) in
         render_everywhere_with("strings", text, &[("pick", shader)], &opts, one_kernel)
@@ -1391,5 +1400,48 @@ fn a_texture_named_at_run_time_reads_the_image_it_names() {
             &[1.0, 0.0, 0.0],
             "{on}: s > 0.5 reads red"
         );
+    }
+}
+
+/// A light in the manner of uberlight's blockers: a spotlight placed in
+/// "eye" space (RenderMan's old name for "camera") whose superellipse
+/// blocker, measured in a coordinate system named by a string parameter,
+/// darkens the middle of a wall and leaves its sides lit by `diffuse`
+/// (cos of the light's angle there), on every backend at -O0 and -O2.
+#[test]
+fn a_light_with_a_blocker_in_eye_space_renders() {
+    let light = "float superellipse(point Q; float a, b, roundness) {
+        float x = abs(xcomp(Q)) / a, y = abs(ycomp(Q)) / b;
+        float r = 2 / max(roundness, 0.01);
+        return pow(pow(x, r) + pow(y, r), 1 / r);
+    }
+    light blocked(float intensity = 1; string blockercoords = \"shader\";
+                  float blockwidth = 0.3, blockheight = 0.3;
+                  point from = point \"eye\" (0, 0, 0); point to = point \"eye\" (0, 0, 1)) {
+        illuminate(from, normalize(to - from), 0.6) {
+            point Pb = transform(blockercoords, Ps);
+            float inside = 1 - smoothstep(0.9, 1.0, superellipse(Pb, blockwidth, blockheight, 1));
+            Cl = intensity * (1 - inside);
+        }
+    }";
+    let text =
+        "Format 5 1 1\nPixelSamples 1 1\nProjection \"orthographic\"\nScreenWindow -2 2 -0.4 0.4\nWorldBegin\n\
+        LightSource \"blocked\" 1\nSurface \"matte\"\n\
+        Polygon \"P\" [-9 9 5  9 9 5  9 -9 5  -9 -9 5]\nWorldEnd\n";
+    for (on, image) in render_everywhere("blocker", text, &[("blocked", light)]) {
+        let middle = image.rgba[2][0];
+        assert!(
+            middle.abs() < 1e-6,
+            "{on}: the blocker's shadow is {middle}"
+        );
+        // x = +-0.8 on the wall 5 away: diffuse gives cos = 5 / |(0.8, 0, 5)|.
+        let lit = 5.0 / (0.8f32 * 0.8 + 25.0).sqrt();
+        for x in [1, 3] {
+            let got = image.rgba[x][0];
+            assert!(
+                (got - lit).abs() < 1e-4,
+                "{on}: pixel {x} is {got}, not {lit}"
+            );
+        }
     }
 }
