@@ -197,7 +197,7 @@ codes! {
     NotAssignable => ("T004", "not-assignable"),
     /// An array declared or used wrongly (its size, its initializer, an index of a non-array).
     ArrayUse => ("T005", "array"),
-    /// A value that must be known at compile time and is not (a string chosen at run time given to `concat`, `format` or a query).
+    /// A value that must be known at compile time and is not (a string chosen at run time used as a format string or a query's name).
     NotKnownAtCompileTime => ("T006", "compile-time-value"),
     /// A coordinate or colour system that is not known (a space the scene must define).
     UnknownSpace => ("T007", "unknown-space"),

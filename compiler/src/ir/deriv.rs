@@ -453,6 +453,7 @@ impl<'a> Rewriter<'a> {
             | Expr::PointId
             | Expr::ImageSize { .. }
             | Expr::ImageTexel { .. }
+            | Expr::Format { .. }
             | Expr::Deriv { .. } => None,
         }
     }
@@ -754,6 +755,7 @@ fn needs(
                 | Expr::PointId
                 | Expr::ImageSize { .. }
                 | Expr::ImageTexel { .. }
+                | Expr::Format { .. }
                 | Expr::Deriv { .. } => {}
             }
         }

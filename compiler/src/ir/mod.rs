@@ -442,6 +442,16 @@ pub enum Expr {
         x: Handle<Expression>,
         y: Handle<Expression>,
     },
+    /// A string built at run time (`format`, `concat` of strings chosen at
+    /// run time): `strings[format]` with `args` in its fields (RSL's
+    /// `%f %d %s %p %c %m`), interned: equal strings get equal ids, and
+    /// a string of [`Kernel::strings`] gets its index there. The
+    /// interpreter and the CPU backend build it; the GPU backend refuses
+    /// a kernel that does.
+    Format {
+        format: u32,
+        args: Vec<Handle<Expression>>,
+    },
     /// Derivative of a value with respect to the surface parameter u
     /// (`Du`), or v (`Dv`). Lowering writes it; [`deriv::differentiate`]
     /// replaces it by forward-mode tangents, so backends never see it.
@@ -528,6 +538,7 @@ impl PartialEq for Expr {
                 },
             ) => f == g && n == m && c == d && x == x2 && y == y2,
             (Deriv { value: a, wrt_v: p }, Deriv { value: b, wrt_v: q }) => a == b && p == q,
+            (Format { format: f, args: a }, Format { format: g, args: b }) => f == g && a == b,
             _ => false,
         }
     }
@@ -556,6 +567,7 @@ impl std::hash::Hash for Expr {
             Expr::ImageSize { file, axis } => (file, axis).hash(state),
             Expr::ImageTexel { file, channels, .. } => (file, channels).hash(state),
             Expr::Deriv { wrt_v, .. } => wrt_v.hash(state),
+            Expr::Format { format, .. } => format.hash(state),
             Expr::Compose(_) | Expr::Select { .. } | Expr::PointId => {}
         }
         for o in self.operands() {
@@ -999,6 +1011,7 @@ impl Expr {
             | Expr::Convert(..)
             | Expr::Call(..)
             | Expr::ImageSize { .. }
+            | Expr::Format { .. }
             | Expr::Deriv { .. } => true,
         }
     }
@@ -1021,6 +1034,10 @@ impl Expr {
             Expr::Compose(v) => Expr::Compose(all(v)),
             Expr::Math(m, v) => Expr::Math(*m, all(v)),
             Expr::Call(i, v) => Expr::Call(*i, all(v)),
+            Expr::Format { format, args } => Expr::Format {
+                format: *format,
+                args: all(args),
+            },
             Expr::Splat(a, t) => Expr::Splat(all(&[*a])[0], *t),
             Expr::Extract(a, i) => Expr::Extract(all(&[*a])[0], *i),
             Expr::LoadElem(l, i) => Expr::LoadElem(*l, all(&[*i])[0]),

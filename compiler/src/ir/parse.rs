@@ -581,6 +581,13 @@ impl Parser {
                 y: self.value()?,
             },
             "point_id" => Expr::PointId,
+            "format" => {
+                let s = self.string()?;
+                Expr::Format {
+                    format: self.string_index(k, &s)?,
+                    args: self.values_on(line)?,
+                }
+            }
             "image_size" => {
                 let s = self.string()?;
                 Expr::ImageSize {

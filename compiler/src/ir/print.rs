@@ -311,6 +311,7 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::NoiseSample { texture, x, y } => format!("noise_sample {texture} {x:?} {y:?}"),
         Expr::PointId => "point_id".to_string(),
         Expr::ImageSize { file, axis } => format!("image_size {} {axis}", s(file)),
+        Expr::Format { format, args } => format!("format {}{}", s(format), list(args)),
         Expr::ImageTexel {
             file,
             channels,

@@ -92,6 +92,13 @@ pub fn type_of(ctx: &Context, expr: &Expr) -> Result<Ty, TypeError> {
         Expr::Int(_) => Ok(Ty::Int),
         Expr::Bool(_) => Ok(Ty::Bool),
         Expr::Str(_) => Ok(Ty::Str),
+        Expr::Format { format, args } => {
+            let tys: Vec<Ty> = args.iter().map(|a| t(*a)).collect();
+            if *format as usize >= k.strings.len() || tys.contains(&Ty::Bool) {
+                return Err(operands("format", &tys));
+            }
+            Ok(Ty::Str)
+        }
         Expr::Compose(parts) => {
             let tys: Vec<Ty> = parts.iter().map(|p| t(*p)).collect();
             if tys.iter().any(|x| *x != Ty::Float) {

@@ -297,9 +297,9 @@ impl<'k> Checker<'k> {
                 Expr::NoiseTexel { texture, .. } | Expr::NoiseSample { texture, .. } => {
                     bad("noise texture", *texture, self.top.noise_textures.len())?
                 }
-                Expr::ImageSize { file, .. } | Expr::ImageTexel { file, .. } => {
-                    bad("string", *file, k.strings.len())?
-                }
+                Expr::ImageSize { file, .. }
+                | Expr::ImageTexel { file, .. }
+                | Expr::Format { format: file, .. } => bad("string", *file, k.strings.len())?,
                 Expr::Float(_)
                 | Expr::Int(_)
                 | Expr::Bool(_)

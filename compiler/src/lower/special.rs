@@ -136,13 +136,22 @@ impl<'a> Lowerer<'a> {
             Special::Array(op) => self.array_op(op, args, span),
             Special::TextureInfo => self.texture_info(args, span),
             Special::Concat => {
-                let mut out = String::new();
+                let mut vals = Vec::new();
                 for a in args {
                     let v = self.expr(a, Some(SlTy::STRING))?;
-                    out.push_str(&self.str_arg(&v, a)?);
+                    if v.ty.base != Base::String || v.arr.is_some() {
+                        self.str_arg(&v, a)?;
+                    }
+                    vals.push(v.h);
                 }
-                let id = self.string_id(&out);
-                Some(self.op(Expr::Str(id), SlTy::STRING, span))
+                let known: Option<Vec<String>> = vals.iter().map(|h| self.str_const(*h)).collect();
+                if let Some(parts) = known {
+                    let id = self.string_id(&parts.concat());
+                    return Some(self.op(Expr::Str(id), SlTy::STRING, span));
+                }
+                // Built as the shader runs: `format("%s%s...")`.
+                let format = self.string_id(&"%s".repeat(vals.len()));
+                Some(self.op(Expr::Format { format, args: vals }, SlTy::STRING, span))
             }
             Special::Format => {
                 let Some(first) = args.first() else {
@@ -155,19 +164,34 @@ impl<'a> Lowerer<'a> {
                     self.error(Code::FormatField, first.span, e);
                     return None;
                 }
-                // Constants only: (a string, or a number).
+                // Folded where every argument is a constant (a string or
+                // a float), else built as the shader runs.
                 let mut consts: Vec<(Option<String>, [f64; 1])> = Vec::new();
+                let mut vals = Vec::new();
                 for a in &args[1..] {
                     let v = self.expr(a, None)?;
+                    if v.arr.is_some() || matches!(v.ty.base, Base::Void) {
+                        self.error(
+                            Code::WrongArguments,
+                            a.span,
+                            format!(
+                                "`format` prints strings, floats, triples and matrices, not {}",
+                                v.ty
+                            ),
+                        );
+                        return None;
+                    }
+                    vals.push(v.h);
                     match self.b.expr(v.h) {
                         Expr::Float(x) => consts.push((None, [*x])),
                         Expr::Str(i) => consts
                             .push((Some(self.b.kernel().strings()[*i as usize].clone()), [0.0])),
-                        _ => {
-                            self.error(Code::NotKnownAtCompileTime, a.span, "`format` arguments must be constants in Salt (strings are compile-time values)");
-                            return None;
-                        }
+                        _ => {}
                     }
+                }
+                if consts.len() < vals.len() {
+                    let format = self.string_id(&fmt);
+                    return Some(self.op(Expr::Format { format, args: vals }, SlTy::STRING, span));
                 }
                 let fargs: Vec<crate::format::Arg> = consts
                     .iter()
@@ -370,7 +394,7 @@ impl<'a> Lowerer<'a> {
                     a.span,
                     "this string is chosen at run time, but this use needs its value as the shader compiles",
                 )
-                .add_note("note: a string chosen at run time (assigned under a condition or in a loop) can be compared, chosen with `?:`, passed to functions and name a coordinate system or a texture; format strings, `concat` and queries need strings known when the shader compiles");
+                .add_note("note: a string chosen at run time (assigned under a condition or in a loop) can be compared, chosen with `?:`, passed to functions, joined by `concat` and `format`, and name a coordinate system or a texture; format strings and the names queries take need strings known when the shader compiles");
                 None
             }
         }

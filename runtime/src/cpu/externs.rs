@@ -174,6 +174,48 @@ pub(super) unsafe extern "C" fn salt_cpu_image_texel(
     }
 }
 
+/// The id of the string `format` call `slot` builds from the argument
+/// words at `values` ([`super::codegen::FormatCall`]); past the run's
+/// limit, 0, with the overflow noted for the run to report.
+///
+/// # Safety
+/// `env` is the run's [`Env`]; `values` points at the call's words.
+pub(super) unsafe extern "C" fn salt_cpu_format(
+    env: *const Env,
+    slot: u32,
+    values: *const u32,
+) -> i32 {
+    let env = unsafe { &*env };
+    let call = &env.formats[slot as usize];
+    let mut at = 0usize;
+    let mut word = || {
+        let w = unsafe { *values.add(at) };
+        at += 1;
+        w
+    };
+    let args: Vec<Result<usize, Vec<f64>>> = call
+        .args
+        .iter()
+        .map(|a| match a {
+            None => Ok(word() as i32 as usize),
+            Some(0) => Err(vec![f64::from(word() as i32)]),
+            Some(n) => Err((0..*n).map(|_| f64::from(f32::from_bits(word()))).collect()),
+        })
+        .collect();
+    match env.strings.build(&call.format, &args) {
+        Some(id) => id as i32,
+        None => {
+            let _ = env.strings_overflow.compare_exchange(
+                0,
+                slot + 1,
+                std::sync::atomic::Ordering::Relaxed,
+                std::sync::atomic::Ordering::Relaxed,
+            );
+            0
+        }
+    }
+}
+
 /// 1 once the run's deadline has passed, else 0.
 ///
 /// # Safety
@@ -185,8 +227,9 @@ pub(super) unsafe extern "C" fn salt_cpu_past_deadline(env: *const Env) -> u32 {
 
 /// The runtime functions by symbol (math functions are listed by
 /// [`math_extern`]).
-pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 5] {
+pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 6] {
     [
+        ("salt_cpu_format", salt_cpu_format as *const u8),
         ("salt_cpu_noise_texel", salt_cpu_noise_texel as *const u8),
         ("salt_cpu_noise_sample", salt_cpu_noise_sample as *const u8),
         ("salt_cpu_image_size", salt_cpu_image_size as *const u8),

@@ -89,6 +89,11 @@ struct Env {
     images: Vec<Arc<Texture>>,
     quantize: bool,
     deadline: Option<Instant>,
+    /// The kernel's `format` calls by slot, and the strings they build.
+    formats: Arc<[codegen::FormatCall]>,
+    strings: crate::kernel::strings::RunStrings,
+    /// 1 + the slot of the first `format` past the run's string limit.
+    strings_overflow: std::sync::atomic::AtomicU32,
 }
 
 /// The values of one input for [`CpuKernel::run_views`], as
@@ -119,6 +124,9 @@ pub struct CpuKernel {
     /// Read by the code at fixed addresses.
     _tables: Vec<Box<[u32]>>,
     image_names: Vec<String>,
+    formats: Arc<[codegen::FormatCall]>,
+    /// The kernel's strings, which built strings are interned with.
+    strings: Vec<String>,
     noise_textures: Vec<u32>,
     input_widths: Vec<usize>,
     input_names: Vec<String>,
@@ -196,6 +204,8 @@ impl CpuKernel {
             sites: unit.sites,
             _tables: unit.tables,
             image_names: unit.image_names,
+            formats: unit.formats.into(),
+            strings: k.strings().to_vec(),
             noise_textures: k
                 .noise_textures()
                 .iter()
@@ -333,6 +343,13 @@ impl CpuKernel {
                 .collect(),
             quantize: opts.quantize_filter_weights,
             deadline: opts.deadline,
+            formats: self.formats.clone(),
+            strings: if self.formats.is_empty() {
+                Default::default()
+            } else {
+                crate::kernel::strings::RunStrings::new(&self.strings)
+            },
+            strings_overflow: Default::default(),
         };
         let row_ptrs: Vec<*mut f32> = rows.iter_mut().map(|r| r.as_mut_ptr()).collect();
         let mut frame = Frame {
@@ -349,6 +366,13 @@ impl CpuKernel {
         // checked by the callers: a row of at least `n` values per output
         // component), for the whole call.
         let status = unsafe { (self.entry)(&mut frame) };
+        let overflow = env
+            .strings_overflow
+            .load(std::sync::atomic::Ordering::Relaxed);
+        if overflow > 0 {
+            let span = self.formats[overflow as usize - 1].span;
+            return Err(crate::kernel::strings::too_many(span));
+        }
         match status {
             0 => Ok(()),
             STATUS_DEADLINE => Err(RunError::TimeLimit),

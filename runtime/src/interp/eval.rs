@@ -89,9 +89,11 @@ impl<R: Real> Machine<'_, R> {
         }
         let tex = self.noise_tex.clone();
         let opts = self.opts.clone();
+        let strings = self.strings.clone();
         let sub = self.subs[f].get_or_insert_with(|| {
             let mut m = super::Machine::new(&function.body, opts);
             m.noise_tex = tex;
+            m.strings = strings;
             Box::new(m)
         });
         let reg = sub.run_function(&sub_batch, function.result.index())?;
@@ -393,6 +395,18 @@ impl<R: Real> Machine<'_, R> {
                 for lane in 0..n {
                     let id = self.point_ids.get(lane).copied().unwrap_or(lane as u32);
                     out.ints[lane] = id as i32;
+                }
+            }
+            Expr::Format { format, args } => {
+                let uni = args.iter().all(|a| r(*a).uniform);
+                set_shape(&mut out, uni, false);
+                let format = &k.strings()[*format as usize];
+                for lane in 0..self.lanes_of(uni) {
+                    let Some(id) = self.strings.build(format, &self.lane_args(args, lane)) else {
+                        let span = k.exprs().span(salt_compiler::ir::Handle::new(i));
+                        return Err(crate::kernel::strings::too_many(span));
+                    };
+                    out.vals[lane] = R::of(f64::from(id));
                 }
             }
             Expr::ImageSize { file, axis } => {

@@ -22,6 +22,7 @@ mod eval;
 
 pub use salt_compiler::ir::scalar::Real;
 
+use crate::kernel::strings::RunStrings;
 use crate::kernel::{RunError, RunOptions};
 use salt_compiler::diag::Span;
 use salt_compiler::ir::{Block, Expr, Expression, Handle, Kernel, Local, Stmt, Ty, UnaryOp};
@@ -115,6 +116,9 @@ pub struct Machine<'k, R> {
     seen_nonfinite: bool,
     /// Loop iterations of this run so far (all loops together).
     iterations: u64,
+    /// The kernel's strings and those built as it runs (shared with the
+    /// helper functions' machines).
+    pub(crate) strings: Arc<RunStrings>,
 }
 
 /// The bytes of working memory a machine running `k` over `n` lanes of
@@ -173,6 +177,7 @@ impl<'k, R: Real> Machine<'k, R> {
             trace: Vec::new(),
             seen_nonfinite: false,
             iterations: 0,
+            strings: Arc::new(RunStrings::new(k.strings())),
         }
     }
 
@@ -526,32 +531,29 @@ impl<'k, R: Real> Machine<'k, R> {
         args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
         lane: usize,
     ) -> String {
-        use salt_compiler::format::Arg;
-        let values: Vec<Result<&str, Vec<f64>>> = args
-            .iter()
+        self.strings.format(format, &self.lane_args(args, lane))
+    }
+
+    /// The values of `args` in `lane`, for a format: a string's id, or
+    /// a number's components.
+    pub(super) fn lane_args(
+        &self,
+        args: &[salt_compiler::ir::Handle<salt_compiler::ir::Expression>],
+        lane: usize,
+    ) -> Vec<Result<usize, Vec<f64>>> {
+        args.iter()
             .map(|h| {
                 let reg = &self.regs[h.index()];
                 let ty = self.k.exprs()[*h].ty;
                 let (vn, li) = if reg.uniform { (1, 0) } else { (self.n, lane) };
                 match ty {
-                    Ty::Str => {
-                        let id = reg.vals[li].to_f64() as usize;
-                        Ok(self.k.strings().get(id).map(String::as_str).unwrap_or(""))
-                    }
+                    Ty::Str => Ok(reg.vals[li].to_f64() as usize),
                     Ty::Int => Err(vec![reg.ints[li] as f64]),
                     t => Err((0..t.width())
                         .map(|c| reg.vals[c * vn + li].to_f64())
                         .collect()),
                 }
             })
-            .collect();
-        let args: Vec<Arg> = values
-            .iter()
-            .map(|v| match v {
-                Ok(s) => Arg::Str(s),
-                Err(v) => Arg::Num(v),
-            })
-            .collect();
-        salt_compiler::format::format(format, &args)
+            .collect()
     }
 }

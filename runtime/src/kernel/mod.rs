@@ -8,6 +8,8 @@
 //! - [`run`]: batches over rayon on the interpreter, outputs as one
 //!   structure-of-arrays buffer, the layout the GPU writes.
 //! - [`pack`]: the inputs of all points in the GPU's buffer layout.
+//! - [`strings`]: the strings a run builds (`format`/`concat` of strings
+//!   chosen at run time), interned with the kernel's.
 //! - [`options`]: what a CPU run is given ([`RunOptions`]: its backend,
 //!   limits and side channels) and how it fails ([`RunError`]).
 
@@ -15,6 +17,7 @@ pub mod bind;
 pub mod options;
 pub mod pack;
 pub mod run;
+pub mod strings;
 
 pub use bind::{bind, bind_all, BindError, Source, Values};
 pub use options::{RunError, RunOptions, MAX_MEMORY, MAX_TRACE_EVENTS};

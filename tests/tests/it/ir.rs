@@ -7,6 +7,9 @@
 //!   CPU backend and, where there is an adapter, on the GPU, and checks
 //!   the outputs; `; run-cpu:` checks them on the interpreter and the CPU
 //!   backend only (a rounding WGSL leaves to the driver, as `fma`'s);
+//! - `; gpu-refuses: TEXT` expects the GPU backend to refuse the kernel
+//!   as it emits it, with a message containing TEXT (its `; run-cpu:`
+//!   lines run on the interpreter and the CPU backend);
 //! - `; error: TEXT` expects the validator to reject the kernel with a
 //!   message containing TEXT.
 //! - `; rewrites: REASON; REASON xN` (the optimizer's file tests, `opt_*.ir`;
@@ -170,8 +173,12 @@ fn file_tests_run_on_every_backend() {
         let lines = run_lines(&text);
         assert!(!lines.is_empty(), "{file}: no `; run:` line");
         let optimized = optimized_as_expected(&file, path, &text, &k);
+        let gpu_refuses = text
+            .lines()
+            .find_map(|l| l.strip_prefix("; gpu-refuses:"))
+            .map(str::trim);
         for k in std::iter::once(&k).chain(&optimized) {
-            run_everywhere(&file, k, &lines);
+            run_everywhere(&file, k, &lines, gpu_refuses);
         }
         if let Some(o) = &optimized {
             let src = Lines {
@@ -252,7 +259,7 @@ fn optimized_as_expected(file: &str, path: &Path, text: &str, k: &Kernel) -> Opt
 
 /// Runs `k` on the run lines on the interpreter, the CPU backend and,
 /// with an adapter, the GPU, and checks the expected outputs.
-fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
+fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine], gpu_refuses: Option<&str>) {
     {
         let src = Lines {
             lines,
@@ -300,7 +307,12 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine]) {
             bits(&run.values),
             "{file}: the portable four-lane code differs from the interpreter"
         );
-        if let Some(g) = gpu() {
+        if let Some(want) = gpu_refuses {
+            match salt_compiler::backend::wgsl::emit(k) {
+                Err(e) => assert!(e.to_string().contains(want), "{file}: `{e}` lacks `{want}`"),
+                Ok(_) => panic!("{file}: the GPU backend emitted it; `{want}` was expected"),
+            }
+        } else if let Some(g) = gpu() {
             let m = salt_compiler::backend::wgsl::emit(k).unwrap_or_else(|e| panic!("{file}: {e}"));
             let (inputs, uniforms) = kernel::pack(k, &m.layout, &src, lines.len()).unwrap();
             let ids: Vec<u32> = (0..lines.len() as u32).collect();

@@ -236,3 +236,45 @@ proptest! {
         }
     }
 }
+
+/// A shader that grows a string in a loop stops at the run's string
+/// limit with an error at the `concat` (bounded memory), on the
+/// interpreter and the CPU backend; the GPU backend refuses the kernel
+/// as it is emitted, naming what it cannot do.
+#[test]
+fn strings_built_at_run_time_are_bounded_and_refused_on_the_gpu() {
+    use salt_runtime::api::Backend;
+    use salt_runtime::kernel::strings::MAX_BUILT_STRINGS;
+    use salt_runtime::kernel::{RunError, RunOptions};
+    use salt_runtime::render::render_default;
+    use salt_runtime::scene::{Primitive, Scene};
+    let text = "surface t() {\n    string s = \"\";\n    float i;\n    for (i = 0; i < 5000; i += 1)\n        s = concat(s, \"x\");\n    Ci = s == \"\" ? 1 : 0;\n}\n";
+    let c = compile(text);
+    assert!(c.ok(), "{}", c.render_diagnostics());
+    let kernel = &c.shader.as_ref().unwrap().kernel;
+    for backend in [Backend::Interpreter, Backend::Cpu, Backend::CpuScalar] {
+        let opts = RunOptions {
+            backend,
+            ..RunOptions::default()
+        };
+        let r = render_default(kernel, &Scene::new(Primitive::Plane), 2, 2, 1, &opts);
+        match r {
+            Err(RunError::Failed { span, message }) => {
+                assert!(
+                    message.contains(&format!("more than {MAX_BUILT_STRINGS} different strings")),
+                    "{message}"
+                );
+                assert_eq!(c.sources.line_col(span), (5, 13), "at `concat`");
+            }
+            other => panic!("{backend:?}: {:?}", other.err()),
+        }
+    }
+    let Err(e) = salt_compiler::backend::wgsl::emit(kernel) else {
+        panic!("the GPU backend emitted a kernel that builds strings");
+    };
+    assert!(
+        e.to_string()
+            .contains("the GPU backend does not support building a string as the shader runs"),
+        "{e}"
+    );
+}

@@ -379,6 +379,11 @@ impl FnBuilder<'_> {
                     convert: None,
                 })
             }
+            Expr::Format { .. } => {
+                return Err(GpuError::Unsupported(
+                    "building a string as the shader runs (`format` or `concat` of a string chosen at run time; the interpreter and the CPU backend do)".into(),
+                ))
+            }
             Expr::ImageSize { file, axis } => {
                 let img = self.add(E::GlobalVariable(mb.image(*file)));
                 let level = self.lit_i(0);

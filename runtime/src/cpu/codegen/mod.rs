@@ -83,6 +83,19 @@ pub(super) enum Site {
     Fail { span: Span, message: String },
 }
 
+/// A `format` call of the kernel (`Expr::Format`): its format, what each
+/// argument is, and where it is. The code stores a lane's argument
+/// components as 32-bit words (ids and integers as `i32`, the rest as
+/// `f32`) and calls `salt_cpu_format` with the call's slot.
+#[derive(Clone, Debug)]
+pub struct FormatCall {
+    pub format: String,
+    /// Per argument: `None` for a string id, else its number of
+    /// components (an `Int` is one, read as an integer: `Some(0)`).
+    pub args: Vec<Option<usize>>,
+    pub span: Span,
+}
+
 /// Why a kernel cannot be compiled (a broken IR invariant or a
 /// Cranelift error: a bug in Salt, reported, never a panic).
 #[derive(Debug)]

@@ -223,6 +223,46 @@ impl<'a, 'f> Gen<'a, 'f> {
                         .collect())
                 })?
             }
+            Expr::Format { format, args } => {
+                let mut shapes = Vec::new();
+                let mut words = Vec::new();
+                for a in args {
+                    let ty = k.exprs()[*a].ty;
+                    shapes.push(match ty {
+                        Ty::Str => None,
+                        Ty::Int => Some(0),
+                        Ty::Bool => return err("a `format` of a boolean"),
+                        Ty::Float | Ty::Vec3 | Ty::Mat4 => Some(ty.width()),
+                    });
+                    words.extend(self.get(*a)?);
+                }
+                let slot = self.unit.format_slot(super::FormatCall {
+                    format: k.strings()[*format as usize].clone(),
+                    args: shapes,
+                    span: k.exprs().span(h),
+                });
+                self.per_lane(&words, 1, |g, a| {
+                    let buf = g.scratch(a.len().max(1) as u32);
+                    let ptr = g.ptr();
+                    let addr = g.b.ins().stack_addr(ptr, buf, 0);
+                    for (j, v) in a.iter().enumerate() {
+                        g.b.ins()
+                            .store(MemFlagsData::trusted(), *v, addr, 4 * j as i32);
+                    }
+                    let slot = g.b.ins().iconst(types::I32, i64::from(slot));
+                    let env = g.env;
+                    let i32t = types::I32;
+                    let id = g
+                        .call_import(
+                            "salt_cpu_format",
+                            &[ptr, i32t, ptr],
+                            Some(i32t),
+                            &[env, slot, addr],
+                        )?
+                        .expect("a result");
+                    Ok(vec![id])
+                })?
+            }
             Expr::Deriv { .. } => {
                 return err("a `Deriv` reached the backend (ir::deriv removes them)")
             }

@@ -12,6 +12,8 @@ pub(crate) struct Unit {
     pub tables: Vec<Box<[u32]>>,
     /// Image files by slot (the `Env`'s `images`).
     pub image_names: Vec<String>,
+    /// `format` calls by slot (the `Env`'s `formats`).
+    pub formats: Vec<FormatCall>,
     /// Imported runtime functions by symbol.
     imports: HashMap<&'static str, FuncId>,
     /// Which instructions the code may use.
@@ -27,6 +29,7 @@ impl Unit {
             sites: Vec::new(),
             tables: Vec::new(),
             image_names: Vec::new(),
+            formats: Vec::new(),
             imports: HashMap::new(),
             functions: 0,
         }
@@ -64,6 +67,11 @@ impl Unit {
                 self.image_names.len() as u32 - 1
             }
         }
+    }
+
+    pub(super) fn format_slot(&mut self, call: FormatCall) -> u32 {
+        self.formats.push(call);
+        self.formats.len() as u32 - 1
     }
 
     pub(super) fn site(&mut self, s: Site) -> u32 {
