@@ -1,7 +1,8 @@
 // Strings built as the shader runs: `concat` and `format` of a string
 // chosen at run time make a string that compares equal to a literal of
 // the same text (interned with the kernel's strings), on the interpreter
-// and the CPU backend (the GPU backend refuses such a kernel).
+// and the CPU backend; the GPU backend refuses such a kernel.
+// gpu-refuses: building a string as the shader runs
 // expect: Ci = 1 1 0
 // expect: n = 3
 surface t(output varying float n = 0) {

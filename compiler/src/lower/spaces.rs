@@ -185,7 +185,10 @@ impl<'a> Lowerer<'a> {
         names.extend(self.opts.spaces.iter().map(|(n, _)| n.clone()));
         names.push("eye".into());
         names.dedup();
-        self.warn_once(
+        // (An uncalled function is checked with its arguments unknown:
+        // nothing chooses its strings at run time.)
+        if !self.checking_uncalled {
+            self.warn_once(
             Code::UnknownSpace,
             "run-time-space",
             span,
@@ -196,8 +199,9 @@ impl<'a> Lowerer<'a> {
                     .map(|n| format!("{n:?}"))
                     .collect::<Vec<_>>()
                     .join(", ")
-            ),
-        );
+                ),
+            );
+        }
         for name in names {
             // "current", "camera" and "eye" are the identity.
             let Some(matrix) = self.space_matrix_quietly(&name, inverse, span) else {

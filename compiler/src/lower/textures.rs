@@ -223,7 +223,7 @@ impl<'a> Lowerer<'a> {
             }
             None => Vec::new(),
         };
-        if matches!(sp, Special::Texture | Special::Environment) {
+        if matches!(sp, Special::Texture | Special::Environment) && !self.checking_uncalled {
             let names: Vec<String> = candidates
                 .iter()
                 .map(|&i| format!("{:?}", self.b.kernel().strings()[i as usize]))

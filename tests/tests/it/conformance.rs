@@ -12,6 +12,9 @@
 //!   at that position whose message starts with `message`.
 //! - `// warning: LINE:COL: message` — compilation succeeds with such a
 //!   warning (with `expect:` lines for the values).
+//! - `// gpu-refuses: TEXT` — the GPU backend refuses the kernel with a
+//!   message containing TEXT (`gpu::conformance_values_on_the_gpu`
+//!   checks it; the values are checked here).
 
 use salt_compiler::diag::Severity;
 use salt_compiler::{compile_source, CompileOptions};

@@ -84,7 +84,8 @@ fn every_noise_method_matches_the_interpreter() {
     }
 }
 
-/// The value cases of the conformance suite, on the GPU.
+/// The value cases of the conformance suite, on the GPU; a case marked
+/// `// gpu-refuses:` must be refused, with that message.
 #[test]
 fn conformance_values_on_the_gpu() {
     use salt_runtime::gpu::GpuBatch;
@@ -92,7 +93,7 @@ fn conformance_values_on_the_gpu() {
     use salt_tests::{centre_points, expectations, Expect};
     let Some(g) = gpu() else { return };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("conformance");
-    let (mut ran, mut unsupported) = (0, Vec::<String>::new());
+    let (mut ran, mut refused, mut unsupported) = (0, 0, Vec::<String>::new());
     for e in std::fs::read_dir(&dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|x| x != "sl") {
@@ -105,13 +106,23 @@ fn conformance_values_on_the_gpu() {
         }
         let c = compile_source(&p.display().to_string(), &text, &CompileOptions::default());
         let k = &c.shader.as_ref().unwrap().kernel;
-        let m = match salt_compiler::backend::wgsl::emit(k) {
-            Ok(m) => m,
-            Err(salt_compiler::backend::wgsl::GpuError::Unsupported(w)) => {
+        let refuses = text
+            .lines()
+            .find_map(|l| l.strip_prefix("// gpu-refuses:"))
+            .map(str::trim);
+        let m = match (salt_compiler::backend::wgsl::emit(k), refuses) {
+            (Err(salt_compiler::backend::wgsl::GpuError::Unsupported(w)), Some(want)) => {
+                assert!(w.contains(want), "{}: `{w}` lacks `{want}`", p.display());
+                refused += 1;
+                continue;
+            }
+            (Ok(_), Some(want)) => panic!("{}: emitted; `{want}` was expected", p.display()),
+            (Ok(m), None) => m,
+            (Err(salt_compiler::backend::wgsl::GpuError::Unsupported(w)), None) => {
                 unsupported.push(format!("{}: {w}", p.display()));
                 continue;
             }
-            Err(e) => panic!("{}: {e}", p.display()),
+            (Err(e), _) => panic!("{}: {e}", p.display()),
         };
         let scene = Scene::new(Primitive::Plane);
         let pts = centre_points(&scene);
@@ -156,6 +167,7 @@ fn conformance_values_on_the_gpu() {
         unsupported.join("\n")
     );
     assert!(ran >= 60, "only {ran} cases ran on the GPU");
+    assert!(refused >= 1, "the cases the GPU refuses by design");
     assert!(
         unsupported.is_empty(),
         "interpreter-only cases: {unsupported:?}"
