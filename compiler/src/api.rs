@@ -48,6 +48,9 @@ pub struct CompiledShader {
     name: String,
     kernel: Kernel,
     params: Vec<ParamInfo>,
+    /// With `LowerOptions::params_as_inputs`, the values of the bound
+    /// parameters the kernel reads as inputs (`Lowered::param_inputs`).
+    param_inputs: Vec<(String, Vec<f64>)>,
     /// The validated module, emitted on first use.
     module: OnceLock<Result<GpuModule, wgsl::GpuError>>,
 }
@@ -113,6 +116,7 @@ impl CompiledShader {
             name: lowered.name,
             kernel: lowered.kernel,
             params: lowered.params,
+            param_inputs: lowered.param_inputs,
             module: OnceLock::new(),
         })
     }
@@ -120,6 +124,10 @@ impl CompiledShader {
     /// The same shader with parameter values bound. Salt folds parameter
     /// values into the kernel as constants, so this recompiles; a name that
     /// is not a parameter, or a value of the wrong type, is a diagnostic.
+    /// Compiled with `LowerOptions::params_as_inputs`, the bound floats,
+    /// triples and strings are inputs instead: shaders that differ only
+    /// in those values have the same kernel, which the CPU backend and
+    /// the GPU compile once (their caches compare kernels).
     pub fn with_params(
         &self,
         values: &[(&str, ParamValue)],
@@ -145,6 +153,13 @@ impl CompiledShader {
     /// The shader's parameters, in declaration order.
     pub fn params(&self) -> &[ParamInfo] {
         &self.params
+    }
+
+    /// The values of the parameter inputs (`InputKind::Param`) of a
+    /// shader compiled with `LowerOptions::params_as_inputs`: a string's
+    /// is its id in this kernel.
+    pub fn param_inputs(&self) -> &[(String, Vec<f64>)] {
+        &self.param_inputs
     }
 
     /// Warnings of the compilation (it had no errors).

@@ -273,6 +273,11 @@ pub(crate) fn run_source(
     textures: &TextureCache,
 ) -> Result<(Vec<f32>, Vec<u32>), Error> {
     let k = shader.ir();
+    let with_params = WithParams {
+        src,
+        params: shader.param_inputs(),
+    };
+    let src: &dyn kernel::Source = &with_params;
     let input_error = |e: kernel::BindError| Error::Input(e.to_string());
     // Bind every input once up front, so a bad input is an `Input` error.
     kernel::bind_all::<f32>(k, src, 0..n.min(1)).map_err(input_error)?;
@@ -310,6 +315,70 @@ pub(crate) fn run_source(
     }
 }
 
+/// A source whose parameter inputs, where it gives none, are the values
+/// the shader was compiled with ([`CompiledShader::param_inputs`]).
+struct WithParams<'a> {
+    src: &'a dyn kernel::Source,
+    params: &'a [(String, Vec<f64>)],
+}
+
+impl kernel::Source for WithParams<'_> {
+    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.global(name, width, range)
+    }
+
+    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.tangent(of, wrt_v, width, range)
+    }
+
+    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.global_f32(name, width, range)
+    }
+
+    fn tangent_f32(
+        &self,
+        of: &str,
+        wrt_v: bool,
+        width: usize,
+        range: Range<usize>,
+    ) -> Option<Values> {
+        self.src.tangent_f32(of, wrt_v, width, range)
+    }
+
+    fn space(&self, name: &str) -> Option<linalg::Mat> {
+        self.src.space(name)
+    }
+
+    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
+        self.src.param(name, range).or_else(|| {
+            self.params
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| Values::Uniform(v.clone()))
+        })
+    }
+}
+
+/// The default scene's coordinate systems and the values of the
+/// shader's parameter inputs.
+struct SceneWithParams<'a> {
+    scene: &'a Scene,
+    params: &'a [(String, Vec<f64>)],
+}
+
+impl render::Uniforms for SceneWithParams<'_> {
+    fn space(&self, name: &str) -> Option<linalg::Mat> {
+        self.scene.space(name)
+    }
+
+    fn param(&self, name: &str) -> Option<&[f64]> {
+        self.params
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+}
+
 /// Renders a surface shader on Salt's default scene (a sphere or a plane
 /// in front of the camera, one sample per pixel). `Image::to_rgba8` gives
 /// 8-bit RGBA.
@@ -328,6 +397,10 @@ pub fn render(
     }
     let scene = Scene::new(primitive);
     let pts = render::shading_points(&scene, width, height, 1);
+    let uniforms = SceneWithParams {
+        scene: &scene,
+        params: shader.param_inputs(),
+    };
     let window = pts.window.clone();
     // The far side shows through a transparent surface.
     let beyond = |rays: &[(usize, u32, f64)]| {
@@ -340,7 +413,7 @@ pub fn render(
                 ..RunOptions::default()
             };
             let shade = |_: usize, pts: &render::ShadingPoints| {
-                render::shade_points::<f32>(shader.ir(), &scene, pts, &opts)
+                render::shade_points::<f32>(shader.ir(), &uniforms, pts, &opts)
                     .map_err(|e| run_error(shader, e))
             };
             render::composite(&[pts], &window, shade, beyond)
@@ -348,7 +421,7 @@ pub fn render(
         Backend::Gpu(gpu) => {
             let m = shader.wgsl().map_err(|e| Error::Gpu(e.clone().into()))?;
             let shade = |_: usize, pts: &render::ShadingPoints| {
-                render::shade_points_gpu(gpu, shader.ir(), m, &scene, pts, LOOP_BUDGET, None)
+                render::shade_points_gpu(gpu, shader.ir(), m, &uniforms, pts, LOOP_BUDGET, None)
                     .map_err(Error::Gpu)
             };
             render::composite(&[pts], &window, shade, beyond)

@@ -138,3 +138,61 @@ fn render_shows_the_far_side_through_a_transparent_surface() {
         );
     }
 }
+
+/// Compiled with its parameters as inputs, a shader bound to different
+/// strings (and numbers) keeps one kernel: `with_params` gives the same
+/// IR, which the CPU backend and the GPU compile once, and each binding
+/// shades by its own values through `run` and `render`, on every
+/// backend. A string no literal of the shader holds equals none of them.
+#[test]
+fn parameters_bound_as_inputs_keep_one_kernel() {
+    let mut opts = CompileOptions::default();
+    opts.lower.params_as_inputs = true;
+    opts.lower.params = vec![
+        ("kind".into(), ParamValue::Str("red".into())),
+        ("gain".into(), ParamValue::Float(1.0)),
+    ];
+    let src = "surface pick(string kind = \"plain\"; float gain = 1) {
+        color c = 0.25;
+        if (kind == \"red\") c = color(1, 0, 0);
+        else if (kind == \"green\") c = color(0, 1, 0);
+        Ci = c * gain;
+        Oi = 1;
+    }";
+    let red = CompiledShader::compile("pick.sl", src, &opts).unwrap();
+    let green = red
+        .with_params(&[
+            ("kind", ParamValue::Str("green".into())),
+            ("gain", ParamValue::Float(0.5)),
+        ])
+        .unwrap();
+    let other = red
+        .with_params(&[("kind", ParamValue::Str("blue".into()))])
+        .unwrap();
+    assert!(
+        red.ir() == green.ir() && red.ir() == other.ir(),
+        "one kernel"
+    );
+    let mut backends = vec![Backend::Interpreter, Backend::Cpu, Backend::CpuScalar];
+    backends.extend(salt_tests::gpu().map(Backend::Gpu));
+    let points = Points::new(2);
+    for backend in backends {
+        for (shader, want) in [
+            (&red, [1.0, 0.0, 0.0]),
+            (&green, [0.0, 0.5, 0.0]),
+            (&other, [0.25, 0.25, 0.25]),
+        ] {
+            let out = run(shader, &points, backend).unwrap();
+            assert_eq!(out.triple("Ci", 1), Some(want), "{backend:?}");
+            let image = salt_runtime::api::render(
+                shader,
+                2,
+                2,
+                salt_runtime::scene::Primitive::Plane,
+                backend,
+            )
+            .unwrap();
+            assert_eq!(&image.rgba[0][..3], &want, "{backend:?}: render");
+        }
+    }
+}
