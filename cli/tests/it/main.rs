@@ -3,8 +3,8 @@
 //! kernels in GLSL, HLSL, Metal and SPIR-V checked by their own tools
 //! (`languages`), a shader library checked, described and shown (`library`), the
 //! language server over stdio and in Neovim (`lsp`), the playground
-//! in Chromium (`playground`), and the library's stability studies
-//! (`stability`). The bench's test (`tests/bench.rs`) is a binary of its
+//! in Chromium (`playground`), the Python package's pytest suite
+//! (`python`), and the library's stability studies (`stability`). The bench's test (`tests/bench.rs`) is a binary of its
 //! own: it compares timings, which other suites running beside it in
 //! one process would disturb.
 
@@ -13,6 +13,7 @@ mod languages;
 mod library;
 mod lsp;
 mod playground;
+mod python;
 mod stability;
 
 use std::path::PathBuf;

@@ -1,0 +1,169 @@
+"""The Python package against Salt's own tools: `salt eval`'s values bit
+for bit, `salt render`'s pictures within 1/255, tiles equal to the whole
+frame, errors as exceptions, and a Dask cluster's frame equal to one
+process's. Run by `cargo test` (cli/tests/it/python.rs) with SALT_BIN
+the CLI just built."""
+
+import os
+import struct
+import subprocess
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import salt
+
+ROOT = Path(__file__).resolve().parents[2]
+SALT_BIN = os.environ.get("SALT_BIN", str(ROOT / "target" / "debug" / "salt"))
+PRESETS = ["value", "value-cubic", "perlin85", "perlin02", "olano", "olano-texture"]
+
+
+def salt_cli(*args, cwd=ROOT):
+    out = subprocess.run([SALT_BIN, *args], cwd=cwd, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+@pytest.mark.parametrize("method", PRESETS)
+@pytest.mark.parametrize("dim", [1, 2, 3, 4])
+def test_noise_is_salt_evals_bit_for_bit(tmp_path, method, dim):
+    rng = np.random.default_rng(dim * 31 + len(method))
+    points = rng.uniform(-16, 16, size=(200, dim))
+    csv = tmp_path / "points.csv"
+    csv.write_text("\n".join(",".join(repr(float(x)) for x in row) for row in points) + "\n")
+    lines = salt_cli("eval", "--noise", method, "--dim", str(dim), "--points", str(csv),
+                     "--backend", "cpu").splitlines()[1:]
+    want = np.array([float(line.rsplit(",", 1)[1]) for line in lines])
+    got = salt.noise(method, points, backend="cpu")
+    assert got.dtype == np.float32 and got.shape == (200,)
+    assert np.array_equal(got.astype(np.float64), want)
+    # The interpreter gives the same bits (the CPU backend is its twin).
+    assert np.array_equal(salt.noise(method, points, backend="interp"), got)
+
+
+def test_periodic_noise_repeats():
+    p = np.array([[0.25, 1.75, 2.5], [4.25, 1.75, 2.5]])
+    v = salt.noise("perlin02", p, kind="pnoise", periods=[4, 4, 4])
+    assert v[0] == v[1]
+    with pytest.raises(ValueError, match="needs periods"):
+        salt.noise("perlin02", p, kind="pnoise")
+    with pytest.raises(ValueError, match="unknown"):
+        salt.noise("nosuch", p)
+
+
+def test_a_shader_runs_over_arrays():
+    sh = salt.compile("surface s(float gain = 2) { Ci = color(P) * gain + s; Oi = 1; }",
+                      params={"gain": 3})
+    assert sh.name == "s" and sh.kind == "surface"
+    assert [p["name"] for p in sh.params] == ["gain"]
+    assert "Ci" in sh.outputs and "P" in sh.inputs
+    P = np.arange(12, dtype=np.float32).reshape(4, 3)
+    for backend in ["cpu", "interp", "cpu-scalar"]:
+        out = sh(P=P, s=0.5, backend=backend)
+        assert out["Ci"].shape == (4, 3)
+        assert np.array_equal(out["Ci"], P * 3 + 0.5)
+    assert "fn " in sh.wgsl() and "kernel s" in sh.ir()
+
+
+def _png_rgba(path):
+    """The pixels of an 8-bit RGBA PNG (what `salt render` writes)."""
+    data = Path(path).read_bytes()
+    pos, chunks, width, height = 8, [], 0, 0
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos:pos + 4])
+        kind = data[pos + 4:pos + 8]
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert (depth, colour) == (8, 6), "8-bit RGBA"
+        elif kind == b"IDAT":
+            chunks.append(body)
+        pos += 12 + length
+    raw = zlib.decompress(b"".join(chunks))
+    stride, bpp = width * 4, 4
+    out = np.zeros((height, stride), dtype=np.uint8)
+    prev = np.zeros(stride, dtype=np.int32)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], np.frombuffer(raw, np.uint8, stride, y * (stride + 1) + 1).astype(np.int32)
+        cur = np.zeros(stride, dtype=np.int32)
+        for x in range(stride):
+            a = cur[x - bpp] if x >= bpp else 0
+            b = prev[x]
+            c = prev[x - bpp] if x >= bpp else 0
+            if f == 0:
+                pred = 0
+            elif f == 1:
+                pred = a
+            elif f == 2:
+                pred = b
+            elif f == 3:
+                pred = (a + b) // 2
+            else:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            cur[x] = (line[x] + pred) & 255
+        out[y] = cur
+        prev = cur
+    return out.reshape(height, width, 4)
+
+
+@pytest.mark.parametrize("name", ["wood", "marble", "spots"])
+def test_render_is_salt_renders(tmp_path, name):
+    src = ROOT / "examples" / f"{name}.sl"
+    png = tmp_path / "out.png"
+    salt_cli("render", str(src), "--size", "48x40", "-o", str(png), "--backend", "cpu")
+    want = _png_rgba(png).astype(np.int32)
+    img = salt.render(salt.compile(src), size=(48, 40), backend="cpu")
+    assert img.shape == (40, 48, 4) and img.dtype == np.float32
+    got = (np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32)
+    assert np.abs(got - want).max() <= 1
+
+
+def test_tiles_are_the_whole_frames_pixels():
+    rib = ROOT / "examples" / "spots.rib"
+    whole = salt.render(rib)
+    h, w, _ = whole.shape
+    for x0, x1, y0, y1 in [(0, w // 2, 0, h // 3), (w // 3, w, h // 2, h), (5, 6, 7, 8)]:
+        tile = salt.render_tile(rib, (x0, x1, y0, y1))
+        assert np.array_equal(tile, whole[y0:y1, x0:x1])
+    with pytest.raises(ValueError, match="not inside"):
+        salt.render_tile(rib, (0, w + 1, 0, 1))
+
+
+def test_errors_are_exceptions_with_places():
+    with pytest.raises(salt.CompileError) as e:
+        salt.compile("surface s() {\n  Ci = 1 +;\n}", path="bad.sl")
+    d = e.value.diagnostics[0]
+    assert (d["file"], d["line"], d["severity"]) == ("bad.sl", 2, "error")
+    assert "bad.sl:2:" in str(e.value)
+    with pytest.raises(salt.CompileError, match="unknown identifier"):
+        salt.compile("surface s() { Ci = nosuch; }")
+    # A hostile shader raises; the process lives on.
+    endless = salt.compile("surface s() { float i = 0; while (1) { i += 1; } Ci = i; }")
+    with pytest.raises(RuntimeError, match="loop"):
+        endless(P=np.zeros((4, 3)))
+    with pytest.raises(salt.CompileError):
+        salt.compile("surface s() { Ci = " + "(" * 5000 + "1" + ")" * 5000 + "; }")
+    with pytest.raises(ValueError, match="unknown backend"):
+        salt.noise("perlin02", np.zeros((1, 3)), backend="tpu")
+
+
+def test_a_dask_cluster_renders_the_same_frame(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    import salt.dask
+
+    rib = tmp_path / "frame.rib"
+    text = (ROOT / "examples" / "spots.rib").read_text()
+    rib.write_text(text)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        frame = salt.dask.render(rib, tiles=(4, 4), client=client,
+                                 shader_paths=[str(ROOT / "examples")])
+    whole = salt.render_tile(salt.load_rib(rib, shader_paths=[str(ROOT / "examples")]),
+                             (0, frame.shape[1], 0, frame.shape[0]))
+    assert np.array_equal(frame, whole)
+    assert len(salt.dask.windows(512, 512, (4, 4))) == 16
