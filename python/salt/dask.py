@@ -76,3 +76,58 @@ def render(
         x0, x1, y0, y1 = win
         image[y0:y1, x0:x1] = part
     return image
+
+
+def _render_shader(text: str, path: str, params, include, size, primitive: str, backend: str):
+    from . import compile as compile_shader
+    from . import render as render_shader
+
+    shader = compile_shader(text, params=params, include=include, path=path)
+    return render_shader(shader, size=size, backend=backend, primitive=primitive)
+
+
+def sweep(
+    shader,
+    params_grid,
+    size=(256, 256),
+    client=None,
+    backend: str = "cpu",
+    primitive: str = "sphere",
+    include=(),
+    retries: int = 3,
+):
+    """Renders shader `shader` (its source text, or a `.sl` path) on
+    Salt's default scene once per parameter set of `params_grid` (a
+    sequence of dicts), each a task on the cluster of `client`: the
+    images in the grid's order, each identical to `salt.render` of the
+    shader compiled with that set. What crosses the wire is the source
+    text and the parameters."""
+    from dask.distributed import get_client
+
+    client = client or get_client()
+    text, path = os.fspath(shader), "<python>.sl"
+    if text.endswith(".sl") and "\n" not in text and os.path.isfile(text):
+        path = os.path.abspath(text)
+        with open(path, "rb") as f:
+            raw = f.read()
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError:
+            text = raw.decode("latin-1")
+    include = [os.fspath(i) for i in include]
+    futures = [
+        client.submit(
+            _render_shader,
+            text,
+            path,
+            dict(params),
+            include,
+            tuple(size),
+            primitive,
+            backend,
+            retries=retries,
+            pure=False,
+        )
+        for params in params_grid
+    ]
+    return client.gather(futures)

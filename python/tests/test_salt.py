@@ -110,7 +110,8 @@ def _png_rgba(path):
     return out.reshape(height, width, 4)
 
 
-@pytest.mark.parametrize("name", ["wood", "marble", "spots"])
+@pytest.mark.parametrize("name", ["checker", "marble", "matte", "noise3d", "plastic", "screen",
+                                  "spots", "turbulence", "wood"])
 def test_render_is_salt_renders(tmp_path, name):
     src = ROOT / "examples" / f"{name}.sl"
     png = tmp_path / "out.png"
@@ -152,18 +153,69 @@ def test_errors_are_exceptions_with_places():
 
 
 def test_a_dask_cluster_renders_the_same_frame(tmp_path):
+    """Two worker processes render a 512x512 frame in 16 tiles and a
+    parameter sweep, each identical to one process's render."""
     distributed = pytest.importorskip("dask.distributed")
+    import re
+
     import salt.dask
 
     rib = tmp_path / "frame.rib"
     text = (ROOT / "examples" / "spots.rib").read_text()
-    rib.write_text(text)
+    rib.write_text(re.sub(r"^Format .*$", "Format 512 512 1", text, count=1, flags=re.M))
+    examples = [str(ROOT / "examples")]
+    grid = [{"ringscale": r} for r in (4, 12, 30)]
+    wood = ROOT / "examples" / "wood.sl"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        frame = salt.dask.render(rib, tiles=(4, 4), client=client,
-                                 shader_paths=[str(ROOT / "examples")])
-    whole = salt.render_tile(salt.load_rib(rib, shader_paths=[str(ROOT / "examples")]),
-                             (0, frame.shape[1], 0, frame.shape[0]))
+        frame = salt.dask.render(rib, tiles=(4, 4), client=client, shader_paths=examples)
+        images = salt.dask.sweep(wood, grid, size=(32, 24), client=client)
+    assert frame.shape == (512, 512, 4)
+    whole = salt.render_tile(salt.load_rib(rib, shader_paths=examples), (0, 512, 0, 512))
     assert np.array_equal(frame, whole)
     assert len(salt.dask.windows(512, 512, (4, 4))) == 16
+    assert len(images) == 3
+    for params, image in zip(grid, images):
+        local = salt.render(salt.compile(wood, params=params), size=(32, 24))
+        assert np.array_equal(image, local)
+    assert not np.array_equal(images[0], images[2]), "the parameter changes the picture"
+
+
+def test_a_frame_survives_a_worker_killed_mid_render(tmp_path):
+    """The first worker to start a tile dies (a plugin ends its process);
+    its nanny restarts it, Dask runs the lost tile again, and the frame
+    is still the one-process render."""
+    distributed = pytest.importorskip("dask.distributed")
+    import sys
+
+    import cloudpickle
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    import salt.dask
+
+    class DieOnFirstTile(WorkerPlugin):
+        def __init__(self, marker):
+            self.marker = marker
+
+        def transition(self, key, start, finish, **kwargs):
+            name = key if isinstance(key, str) else str(key)
+            if finish == "executing" and name.startswith("salt-tile"):
+                try:
+                    fd = os.open(self.marker, os.O_CREAT | os.O_EXCL)
+                except FileExistsError:
+                    return
+                os.close(fd)
+                os._exit(1)
+
+    # The workers unpickle the plugin without importing this file.
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    marker = tmp_path / "died"
+    rib = ROOT / "examples" / "spots.rib"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        client.register_plugin(DieOnFirstTile(str(marker)))
+        frame = salt.dask.render(rib, tiles=(4, 4), client=client)
+    assert marker.exists(), "a worker died"
+    assert np.array_equal(frame, salt.render(rib))
