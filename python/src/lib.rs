@@ -181,9 +181,7 @@ fn noise<'py>(
             "points have 1 to 4 coordinates, not {dim}"
         )));
     }
-    let spec = salt_compiler::noise::spec::Spec::parse(method).map_err(PyValueError::new_err)?;
-    let kernel = salt_compiler::noise::eval_kernel_at(&spec, kind, dim, opt_level(opt)?)
-        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e} (a bug in Salt)")))?;
+    let kernel = noise_kernel(method, kind, dim, opt_level(opt)?)?;
     let on_cpu = match backend(backend_name)? {
         Backend::Gpu(_) => return Err(PyValueError::new_err(
             "salt.noise runs on \"cpu\", \"cpu-scalar\" or \"interp\" (a shader runs on the GPU)",
@@ -191,16 +189,102 @@ fn noise<'py>(
         b => b.on_cpu(),
     };
     let view = rows.as_array();
-    let table: Vec<Vec<f64>> = view.rows().into_iter().map(|r| r.to_vec()).collect();
+    let src = Columns {
+        view,
+        names: kernel.inputs().iter().map(|i| i.name()).collect(),
+    };
     let opts = RunOptions {
         backend: on_cpu,
         ..RunOptions::default()
     };
-    let values = py
-        .detach(|| salt_runtime::eval::eval_rows::<f32>(&kernel, &table, &opts))
+    let run = py
+        .detach(|| {
+            salt_runtime::kernel::run_batched::<f32>(
+                &kernel,
+                view.nrows(),
+                &src,
+                &|i| i as u32,
+                &opts,
+            )
+        })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    let values: Vec<f32> = values.into_iter().map(|v| v as f32).collect();
-    Ok(values.into_pyarray(py))
+    Ok(run.output(0, 1).to_vec().into_pyarray(py))
+}
+
+/// The evaluation kernel of a noise (`salt eval`'s), compiled once per
+/// process for each method, kind, dimension and level.
+fn noise_kernel(
+    method: &str,
+    kind: NoiseKind,
+    dim: usize,
+    level: OptLevel,
+) -> PyResult<std::sync::Arc<salt_compiler::ir::Kernel>> {
+    type Cache = std::sync::Mutex<
+        std::collections::HashMap<
+            (String, NoiseKind, usize, OptLevel),
+            std::sync::Arc<salt_compiler::ir::Kernel>,
+        >,
+    >;
+    static KERNELS: OnceLock<Cache> = OnceLock::new();
+    let key = (method.to_string(), kind, dim, level);
+    let cache = KERNELS.get_or_init(Default::default);
+    if let Some(k) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        return Ok(k.clone());
+    }
+    let spec = salt_compiler::noise::spec::Spec::parse(method).map_err(PyValueError::new_err)?;
+    let kernel = salt_compiler::noise::eval_kernel_at(&spec, kind, dim, level)
+        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e} (a bug in Salt)")))?;
+    let kernel = std::sync::Arc::new(kernel);
+    cache
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(key, kernel.clone());
+    Ok(kernel)
+}
+
+/// The columns of an `(n, columns)` array as a kernel's inputs, in
+/// `Kernel::inputs` order, read in place (what `salt_runtime::eval::Rows`
+/// is for rows of numbers), rounded to f32 as they are gathered.
+struct Columns<'a> {
+    view: numpy::ndarray::ArrayView2<'a, f64>,
+    names: Vec<String>,
+}
+
+impl salt_runtime::kernel::Source for Columns<'_> {
+    fn global(
+        &self,
+        _: &str,
+        _: usize,
+        _: std::ops::Range<usize>,
+    ) -> Option<salt_runtime::kernel::Values> {
+        None
+    }
+
+    fn tangent(
+        &self,
+        _: &str,
+        _: bool,
+        _: usize,
+        _: std::ops::Range<usize>,
+    ) -> Option<salt_runtime::kernel::Values> {
+        None
+    }
+
+    fn space(&self, _: &str) -> Option<salt_runtime::linalg::Mat> {
+        None
+    }
+
+    fn param(
+        &self,
+        name: &str,
+        range: std::ops::Range<usize>,
+    ) -> Option<salt_runtime::kernel::Values> {
+        let j = self.names.iter().position(|c| c == name)?;
+        let column = self.view.column(j);
+        Some(salt_runtime::kernel::Values::VaryingF32(
+            range.map(|i| column[i] as f32).collect(),
+        ))
+    }
 }
 
 /// A compiled shader.
