@@ -16,8 +16,9 @@ release the GIL. `salt.dask` spreads renders over a Dask cluster.
 from __future__ import annotations
 
 import functools
+import json
 import os
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -29,6 +30,7 @@ __all__ = [
     "Scene",
     "Shader",
     "compile",
+    "debug_pixel",
     "load_rib",
     "noise",
     "render",
@@ -145,16 +147,27 @@ def render(
     size: Tuple[int, int] = (256, 256),
     backend: str = "cpu",
     primitive: str = "sphere",
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> np.ndarray:
     """An image as an `(height, width, 4)` float32 array (RGBA,
     premultiplied as RenderMan's): a `Shader` on Salt's default scene at
-    `size = (width, height)`, or a RIB scene (its own `Format`)."""
+    `size = (width, height)`, or a RIB scene (its own `Format`). For a
+    scene, `progress(rows_done, rows)` is called as bands of rows finish
+    (the image is the same: a band's pixels are the frame's)."""
     if isinstance(shader_or_rib, Shader):
         w, h = size
         return shader_or_rib.render(w, h, primitive, backend)
     scene = load_rib(shader_or_rib)
     w, h = scene.size
-    return scene.render(0, w, 0, h, backend)
+    if progress is None:
+        return scene.render(0, w, 0, h, backend)
+    image = np.empty((h, w, 4), dtype=np.float32)
+    band = max(1, min(h, 65536 // max(w, 1)))
+    for y0 in range(0, h, band):
+        y1 = min(h, y0 + band)
+        image[y0:y1] = scene.render(0, w, y0, y1, backend)
+        progress(y1, h)
+    return image
 
 
 def render_tile(
@@ -167,3 +180,19 @@ def render_tile(
     scene = rib if isinstance(rib, Scene) else load_rib(rib)
     x0, x1, y0, y1 = window
     return scene.render(x0, x1, y0, y1, backend)
+
+
+def debug_pixel(
+    shader: Shader,
+    pixel: Tuple[int, int],
+    size: Tuple[int, int] = (256, 256),
+    primitive: str = "sphere",
+) -> Dict[str, Any]:
+    """Every statement pixel `(x, y)` of a `size` render of `shader` on the
+    default scene executes, traced by the interpreter, as `salt debug
+    --pixel X,Y --json` gives it: `{"pixel", "events": [{"kind", "file",
+    "line", "col", ...}], "outputs"}`. Compile with `opt=0` to see every
+    statement as written."""
+    x, y = pixel
+    w, h = size
+    return json.loads(shader.debug_pixel(x, y, w, h, primitive))

@@ -1,7 +1,7 @@
 """Type stubs of the `salt` package (docs/python.md)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -34,6 +34,7 @@ class Shader:
         backend_name: Backend,
     ) -> Dict[str, np.ndarray]: ...
     def render(self, width: int, height: int, primitive: str, backend_name: Backend) -> np.ndarray: ...
+    def debug_pixel(self, x: int, y: int, width: int, height: int, primitive: str) -> str: ...
 
 class Scene:
     @staticmethod
@@ -64,9 +65,16 @@ def render(
     size: Tuple[int, int] = (256, 256),
     backend: Backend = "cpu",
     primitive: str = "sphere",
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> np.ndarray: ...
 def render_tile(
     rib: Union[PathLike, Scene],
     window: Tuple[int, int, int, int],
     backend: Backend = "cpu",
 ) -> np.ndarray: ...
+def debug_pixel(
+    shader: Shader,
+    pixel: Tuple[int, int],
+    size: Tuple[int, int] = (256, 256),
+    primitive: str = "sphere",
+) -> Dict[str, Any]: ...

@@ -412,6 +412,39 @@ impl Shader {
         Ok(dict)
     }
 
+    /// Traces pixel (x, y) of a `width` x `height` render on the default
+    /// scene with the interpreter (`salt debug --pixel X,Y --json`): the
+    /// trace as JSON text (`{pixel, events, outputs}`).
+    #[pyo3(signature = (x, y, width, height, primitive))]
+    fn debug_pixel(
+        &self,
+        py: Python<'_>,
+        x: usize,
+        y: usize,
+        width: usize,
+        height: usize,
+        primitive: &str,
+    ) -> PyResult<String> {
+        let scene = salt_runtime::scene::Scene::new(primitive_named(primitive)?);
+        if width == 0 || height == 0 || width * height > salt_runtime::render::MAX_POINTS {
+            return Err(PyValueError::new_err(format!(
+                "image size {width}x{height} is out of range"
+            )));
+        }
+        let k = self.shader.ir();
+        let trace = py.detach(|| {
+            let pts = salt_runtime::render::shading_points(&scene, width, height, 1);
+            salt_runtime::debug::trace_pixel(k, &scene, &pts, (x, y), &RunOptions::default())
+        });
+        let trace = trace.map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(salt_runtime::debug::to_json(
+            &trace,
+            k,
+            self.shader.sources(),
+            &[],
+        ))
+    }
+
     /// Renders the shader on Salt's default scene ("sphere" or "plane",
     /// one sample a pixel): an `(height, width, 4)` float32 array.
     #[pyo3(signature = (width, height, primitive, backend_name))]
@@ -423,21 +456,24 @@ impl Shader {
         primitive: &str,
         backend_name: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        use salt_runtime::scene::Primitive;
-        let primitive = match primitive {
-            "sphere" => Primitive::Sphere,
-            "plane" => Primitive::Plane,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "unknown primitive {other:?}: \"sphere\" or \"plane\""
-                )))
-            }
-        };
+        let primitive = primitive_named(primitive)?;
         let b = backend(backend_name)?;
         let image = py
             .detach(|| api::render(&self.shader, width, height, primitive, b))
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         image_array(py, image)
+    }
+}
+
+/// The default scene's primitive by name.
+fn primitive_named(name: &str) -> PyResult<salt_runtime::scene::Primitive> {
+    use salt_runtime::scene::Primitive;
+    match name {
+        "sphere" => Ok(Primitive::Sphere),
+        "plane" => Ok(Primitive::Plane),
+        other => Err(PyValueError::new_err(format!(
+            "unknown primitive {other:?}: \"sphere\" or \"plane\""
+        ))),
     }
 }
 

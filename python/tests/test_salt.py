@@ -132,6 +132,24 @@ def test_tiles_are_the_whole_frames_pixels():
         assert np.array_equal(tile, whole[y0:y1, x0:x1])
     with pytest.raises(ValueError, match="not inside"):
         salt.render_tile(rib, (0, w + 1, 0, 1))
+    seen = []
+    banded = salt.render(rib, progress=lambda done, total: seen.append((done, total)))
+    assert np.array_equal(banded, whole)
+    assert len(seen) > 1 and seen[-1] == (h, h)
+    assert all(a[0] < b[0] for a, b in zip(seen, seen[1:])), "rows done only grow"
+
+
+def test_debug_pixel_is_salt_debugs_trace():
+    src = ROOT / "examples" / "wood.sl"
+    want = __import__("json").loads(
+        salt_cli("debug", str(src), "--pixel", "100,120", "--size", "200x200", "--json"))
+    got = salt.debug_pixel(salt.compile(src, opt=0), (100, 120), size=(200, 200))
+    assert got["pixel"] == want["pixel"] and got["outputs"] == want["outputs"]
+    assert [(e["kind"], e["line"]) for e in got["events"]] == \
+        [(e["kind"], e["line"]) for e in want["events"]]
+    assert any(e["kind"] == "assign" for e in got["events"])
+    with pytest.raises(ValueError, match="sees no surface"):
+        salt.debug_pixel(salt.compile(src), (0, 0), size=(200, 200))
 
 
 def test_errors_are_exceptions_with_places():
