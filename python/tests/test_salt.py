@@ -17,7 +17,7 @@ import salt
 
 ROOT = Path(__file__).resolve().parents[2]
 SALT_BIN = os.environ.get("SALT_BIN", str(ROOT / "target" / "debug" / "salt"))
-PRESETS = ["value", "value-cubic", "perlin85", "perlin02", "olano", "olano-texture"]
+PRESETS = ["value", "value-cubic", "perlin85", "perlin02", "olano", "olano-texture", "cell"]
 
 
 def salt_cli(*args, cwd=ROOT):
@@ -168,6 +168,18 @@ def test_errors_are_exceptions_with_places():
         salt.compile("surface s() { Ci = " + "(" * 5000 + "1" + ")" * 5000 + "; }")
     with pytest.raises(ValueError, match="unknown backend"):
         salt.noise("perlin02", np.zeros((1, 3)), backend="tpu")
+    # More of the robustness families: a string grown without bound, an
+    # image past the size limit, an array past the IR limit, NaN.
+    grow = salt.compile('surface s() { string t = ""; float i; '
+                        'for (i = 0; i < 5000; i += 1) t = concat(t, "x"); Ci = t == "" ? 1 : 0; }')
+    with pytest.raises(RuntimeError, match="different strings"):
+        grow(P=np.zeros((2, 3)))
+    with pytest.raises(RuntimeError, match="out of range"):
+        salt.render(salt.compile("surface s() { Ci = 1; }"), size=(100_000, 100_000))
+    with pytest.raises(salt.CompileError):
+        salt.compile("surface s() { float a[100000000]; Ci = a[1]; }")
+    nan = salt.compile("surface s() { Ci = sqrt(-1) + 1 / 0; }")(P=np.zeros((3, 3)))
+    assert np.isnan(nan["Ci"]).all()
 
 
 def test_a_dask_cluster_renders_the_same_frame(tmp_path):
