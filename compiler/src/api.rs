@@ -51,6 +51,8 @@ pub struct CompiledShader {
     /// With `LowerOptions::params_as_inputs`, the values of the bound
     /// parameters the kernel reads as inputs (`Lowered::param_inputs`).
     param_inputs: Vec<(String, Vec<f64>)>,
+    /// What the optimizer did (for [`CompiledShader::explain`]).
+    optimization: crate::ir::opt::Report,
     /// The validated module, emitted on first use.
     module: OnceLock<Result<GpuModule, wgsl::GpuError>>,
 }
@@ -117,6 +119,7 @@ impl CompiledShader {
             kernel: lowered.kernel,
             params: lowered.params,
             param_inputs: lowered.param_inputs,
+            optimization: lowered.optimization,
             module: OnceLock::new(),
         })
     }
@@ -175,6 +178,18 @@ impl CompiledShader {
     /// The IR kernel both backends run.
     pub fn ir(&self) -> &Kernel {
         &self.kernel
+    }
+
+    /// What the kernel was specialized to and holds (`salt compile
+    /// --explain`).
+    pub fn explain(&self) -> String {
+        crate::lower::explain::parts(
+            self.kind,
+            &self.name,
+            &self.params,
+            &self.kernel,
+            &self.optimization,
+        )
     }
 
     /// The IR as text (`salt compile --emit ir`).

@@ -53,7 +53,8 @@ def noise(
     "pnoise", "cellnoise") at each row of `points`, an `(n, d)` array
     (d = 1..4; a 1-D array is n points of one coordinate). "pnoise"
     takes `periods`: `d` numbers, or an `(n, d)` array. Returns `(n,)`
-    float32 values, those of `salt eval` (bit for bit on "cpu")."""
+    float32 values, those of `salt eval` (bit for bit on "cpu" and
+    "interp"; "gpu" as `salt eval --backend gpu`)."""
     p = np.asarray(points, dtype=np.float64)
     if p.ndim == 1:
         p = p[:, None]
@@ -148,15 +149,17 @@ def render(
     backend: str = "cpu",
     primitive: str = "sphere",
     progress: Optional[Callable[[int, int], Any]] = None,
+    samples: int = 1,
 ) -> np.ndarray:
     """An image as an `(height, width, 4)` float32 array (RGBA,
     premultiplied as RenderMan's): a `Shader` on Salt's default scene at
-    `size = (width, height)`, or a RIB scene (its own `Format`). For a
-    scene, `progress(rows_done, rows)` is called as bands of rows finish
-    (the image is the same: a band's pixels are the frame's)."""
+    `size = (width, height)` with `samples` x `samples` samples a pixel,
+    or a RIB scene (its own `Format` and `PixelSamples`). For a scene,
+    `progress(rows_done, rows)` is called as bands of rows finish (the
+    image is the same: a band's pixels are the frame's)."""
     if isinstance(shader_or_rib, Shader):
         w, h = size
-        return shader_or_rib.render(w, h, primitive, backend)
+        return shader_or_rib.render(w, h, samples, primitive, backend)
     scene = load_rib(shader_or_rib)
     w, h = scene.size
     if progress is None:

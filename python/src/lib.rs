@@ -182,16 +182,19 @@ fn noise<'py>(
         )));
     }
     let kernel = noise_kernel(method, kind, dim, opt_level(opt)?)?;
-    let on_cpu = match backend(backend_name)? {
-        Backend::Gpu(_) => return Err(PyValueError::new_err(
-            "salt.noise runs on \"cpu\", \"cpu-scalar\" or \"interp\" (a shader runs on the GPU)",
-        )),
-        b => b.on_cpu(),
-    };
     let view = rows.as_array();
     let src = Columns {
         view,
         names: kernel.inputs().iter().map(|i| i.name()).collect(),
+    };
+    let on_cpu = match backend(backend_name)? {
+        Backend::Gpu(g) => {
+            let values = py
+                .detach(|| gpu_noise(g, &kernel, &src, view.nrows()))
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            return Ok(values.into_pyarray(py));
+        }
+        b => b.on_cpu(),
     };
     let opts = RunOptions {
         backend: on_cpu,
@@ -209,6 +212,34 @@ fn noise<'py>(
         })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(run.output(0, 1).to_vec().into_pyarray(py))
+}
+
+/// A one-output evaluation kernel at the `n` points of `src` on the GPU
+/// (`salt eval --backend gpu`).
+fn gpu_noise(
+    g: &Gpu,
+    kernel: &salt_compiler::ir::Kernel,
+    src: &Columns<'_>,
+    n: usize,
+) -> Result<Vec<f32>, salt_runtime::gpu::GpuError> {
+    use salt_runtime::gpu::{GpuBatch, GpuError};
+    let m = salt_compiler::backend::wgsl::emit(kernel)?;
+    let (inputs, uniforms) = salt_runtime::kernel::pack(kernel, &m.layout, src, n)
+        .map_err(|e| GpuError::Unsupported(e.to_string()))?;
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let out = g.run(
+        kernel,
+        &m,
+        &GpuBatch {
+            n,
+            inputs: &inputs,
+            uniforms: &uniforms,
+            point_ids: &ids,
+            textures: None,
+        },
+        salt_runtime::backend::LOOP_BUDGET,
+    )?;
+    Ok(out[..n].to_vec())
 }
 
 /// The evaluation kernel of a noise (`salt eval`'s), compiled once per
@@ -359,6 +390,12 @@ impl Shader {
         self.shader.ir_text()
     }
 
+    /// What the kernel was specialized to and holds (`salt compile
+    /// --explain`).
+    fn explain(&self) -> String {
+        self.shader.explain()
+    }
+
     /// Runs the shader at `n` points: `floats` and `triples` map globals
     /// to float32 arrays of shape `(n,)` and `(n, 3)`. Returns each output
     /// as an `(n,)` or `(n, 3)` float32 array.
@@ -446,20 +483,22 @@ impl Shader {
     }
 
     /// Renders the shader on Salt's default scene ("sphere" or "plane",
-    /// one sample a pixel): an `(height, width, 4)` float32 array.
-    #[pyo3(signature = (width, height, primitive, backend_name))]
+    /// `samples` x `samples` a pixel): an `(height, width, 4)` float32
+    /// array.
+    #[pyo3(signature = (width, height, samples, primitive, backend_name))]
     fn render<'py>(
         &self,
         py: Python<'py>,
         width: usize,
         height: usize,
+        samples: usize,
         primitive: &str,
         backend_name: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let primitive = primitive_named(primitive)?;
         let b = backend(backend_name)?;
         let image = py
-            .detach(|| api::render(&self.shader, width, height, primitive, b))
+            .detach(|| api::render_sampled(&self.shader, width, height, samples, primitive, b))
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         image_array(py, image)
     }

@@ -20,10 +20,18 @@ SALT_BIN = os.environ.get("SALT_BIN", str(ROOT / "target" / "debug" / "salt"))
 PRESETS = ["value", "value-cubic", "perlin85", "perlin02", "olano", "olano-texture", "cell"]
 
 
-def salt_cli(*args, cwd=ROOT):
+def salt_cli(*args, cwd=ROOT, stderr=False):
     out = subprocess.run([SALT_BIN, *args], cwd=cwd, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    return out.stdout
+    return out.stderr if stderr else out.stdout
+
+
+def _has_gpu():
+    try:
+        salt.noise("value", np.zeros((1, 1)), backend="gpu")
+        return True
+    except RuntimeError:
+        return False
 
 
 @pytest.mark.parametrize("method", PRESETS)
@@ -39,8 +47,14 @@ def test_noise_is_salt_evals_bit_for_bit(tmp_path, method, dim):
     got = salt.noise(method, points, backend="cpu")
     assert got.dtype == np.float32 and got.shape == (200,)
     assert np.array_equal(got.astype(np.float64), want)
-    # The interpreter gives the same bits (the CPU backend is its twin).
+    # The interpreter gives the same bits (the CPU backend is its twin),
+    # and the GPU `salt eval --backend gpu`'s where there is one.
     assert np.array_equal(salt.noise(method, points, backend="interp"), got)
+    if os.environ.get("SALT_REQUIRE_GPU") or _has_gpu():
+        lines = salt_cli("eval", "--noise", method, "--dim", str(dim), "--points", str(csv),
+                         "--backend", "gpu").splitlines()[1:]
+        want = np.array([float(line.rsplit(",", 1)[1]) for line in lines])
+        assert np.array_equal(salt.noise(method, points, backend="gpu").astype(np.float64), want)
 
 
 def test_periodic_noise_repeats():
@@ -65,6 +79,12 @@ def test_a_shader_runs_over_arrays():
         assert out["Ci"].shape == (4, 3)
         assert np.array_equal(out["Ci"], P * 3 + 0.5)
     assert "fn " in sh.wgsl() and "kernel s" in sh.ir()
+    wood = ROOT / "examples" / "wood.sl"
+    cli = salt_cli("compile", str(wood), "--explain", stderr=True)
+    assert salt.compile(wood).explain().strip() == cli.strip()
+    explained = sh.explain()
+    assert explained.startswith("explain: surface shader `s`")
+    assert "parameters folded into the kernel as constants: gain (bound)" in explained
 
 
 def _png_rgba(path):
@@ -121,6 +141,13 @@ def test_render_is_salt_renders(tmp_path, name):
     assert img.shape == (40, 48, 4) and img.dtype == np.float32
     got = (np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32)
     assert np.abs(got - want).max() <= 1
+    png = tmp_path / "sampled.png"
+    salt_cli("render", str(src), "--size", "24x20", "--samples", "3", "-o", str(png),
+             "--backend", "cpu")
+    want = _png_rgba(png).astype(np.int32)
+    img = salt.render(salt.compile(src), size=(24, 20), samples=3, backend="cpu")
+    got = (np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32)
+    assert np.abs(got - want).max() <= 1, "3x3 samples a pixel"
 
 
 def test_tiles_are_the_whole_frames_pixels():

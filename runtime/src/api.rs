@@ -389,14 +389,29 @@ pub fn render(
     primitive: Primitive,
     backend: Backend,
 ) -> Result<Image, Error> {
-    if width == 0 || height == 0 || width * height > render::MAX_POINTS {
+    render_sampled(shader, width, height, 1, primitive, backend)
+}
+
+/// [`render`] with `samples` x `samples` samples a pixel (their mean).
+pub fn render_sampled(
+    shader: &CompiledShader,
+    width: usize,
+    height: usize,
+    samples: usize,
+    primitive: Primitive,
+    backend: Backend,
+) -> Result<Image, Error> {
+    let points = width
+        .saturating_mul(height)
+        .saturating_mul(samples.saturating_mul(samples));
+    if width == 0 || height == 0 || samples == 0 || points > render::MAX_POINTS {
         return Err(Error::Input(format!(
-            "image size {width}x{height} is out of range (at most {} pixels)",
+            "image size {width}x{height} with {samples}x{samples} samples is out of range (at most {} shading points)",
             render::MAX_POINTS
         )));
     }
     let scene = Scene::new(primitive);
-    let pts = render::shading_points(&scene, width, height, 1);
+    let pts = render::shading_points(&scene, width, height, samples);
     let uniforms = SceneWithParams {
         scene: &scene,
         params: shader.param_inputs(),
@@ -404,7 +419,7 @@ pub fn render(
     let window = pts.window.clone();
     // The far side shows through a transparent surface.
     let beyond = |rays: &[(usize, u32, f64)]| {
-        render::scene_points_beyond(&scene, (width, height, 1), &window, rays)
+        render::scene_points_beyond(&scene, (width, height, samples), &window, rays)
     };
     match backend {
         Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {

@@ -111,7 +111,7 @@ pub(crate) fn run(
     let c = compile(file, &opts)?;
     let lowered = c.shader.as_ref().expect("ok");
     if explain {
-        report::text(&explain_shader(lowered));
+        report::text(&salt_compiler::lower::explain::shader(lowered));
     }
     form.module.param_values = lowered.param_inputs.clone();
     let kernel = &lowered.kernel;
@@ -229,101 +229,9 @@ fn explain_object(cs: &rib_render::CompiledScene, i: usize) -> String {
         "  coordinate systems folded as constants: {}\n",
         spaces.join(", ")
     ));
-    out.push_str(&explain_kernel(&cs.kernels[i]));
-    out.push_str(&indent(&cs.optimizations[i].to_string()));
-    out
-}
-
-/// The optimizer's report under an explanation's heading.
-fn indent(text: &str) -> String {
-    text.lines().map(|l| format!("  {l}\n")).collect()
-}
-
-/// `salt compile --explain`: what the kernel holds and what it left out.
-fn explain_shader(sh: &salt_compiler::lower::Lowered) -> String {
-    let mut out = format!("explain: {} shader `{}`\n", sh.kind.name(), sh.name);
-    let params: Vec<String> = sh
-        .params
-        .iter()
-        .map(|p| format!("{}{}", p.name, if p.bound { " (bound)" } else { "" }))
-        .collect();
-    out.push_str(&format!(
-        "  parameters folded into the kernel as constants: {}\n",
-        if params.is_empty() {
-            "none".into()
-        } else {
-            params.join(", ")
-        }
-    ));
-    out.push_str(&explain_kernel(&sh.kernel));
-    out.push_str(&indent(&sh.optimization.to_string()));
-    out
-}
-
-/// The noise code, textures, derivative code and size of a kernel.
-fn explain_kernel(k: &salt_compiler::ir::Kernel) -> String {
-    let mut out = String::new();
-    let (twins, helpers): (Vec<&str>, Vec<&str>) = k
-        .functions()
-        .iter()
-        .map(|f| f.name.as_str())
-        .partition(|n| n.ends_with("_d"));
-    out.push_str(&format!(
-        "  noise code emitted (only the method x kind x dimension the shader calls): {}\n",
-        if helpers.is_empty() {
-            "none".into()
-        } else {
-            helpers.join(", ")
-        }
-    ));
-    let textures: Vec<String> = k
-        .noise_textures()
-        .iter()
-        .map(|t| {
-            format!(
-                "{0}x{0} texels ({1} per lattice unit)",
-                61 * t.texels_per_unit,
-                t.texels_per_unit
-            )
-        })
-        .collect();
-    out.push_str(&format!(
-        "  noise textures created: {}\n",
-        if textures.is_empty() {
-            "none".into()
-        } else {
-            textures.join(", ")
-        }
-    ));
-    let tangents: Vec<String> = k
-        .inputs()
-        .iter()
-        .filter(|i| matches!(i.kind, salt_compiler::ir::InputKind::Tangent { .. }))
-        .map(|i| i.name())
-        .collect();
-    if tangents.is_empty() && twins.is_empty() {
-        out.push_str("  derivatives: none needed (no tangent code)\n");
-    } else {
-        out.push_str(&format!(
-            "  derivatives: tangent inputs {}; tangent twins of noise code: {}\n",
-            if tangents.is_empty() {
-                "none".into()
-            } else {
-                tangents.join(", ")
-            },
-            if twins.is_empty() {
-                "none".into()
-            } else {
-                twins.join(", ")
-            }
-        ));
-    }
-    out.push_str(&format!(
-        "  kernel: {} expressions, {} statements, {} inputs, {} outputs\n",
-        k.exprs().len(),
-        k.stmt_count(),
-        k.inputs().len(),
-        k.outputs().len()
+    out.push_str(&salt_compiler::lower::explain::kernel(&cs.kernels[i]));
+    out.push_str(&salt_compiler::lower::explain::indent(
+        &cs.optimizations[i].to_string(),
     ));
     out
 }

@@ -13,6 +13,7 @@
 mod arrays;
 mod builtins;
 mod calls;
+pub mod explain;
 mod expr;
 mod functions;
 pub mod globals;
