@@ -133,7 +133,28 @@ pub(crate) fn scene_error(
 ) -> impl Fn(rib_render::SceneError) -> String + '_ {
     move |e| match &e {
         rib_render::SceneError::Run { error, .. } => run_error(error, &cs.sources),
+        rib_render::SceneError::Gpu(error) => gpu_error(error, &cs.sources),
         _ => format!("error: {e}"),
+    }
+}
+
+/// A GPU failure: its diagnostic at the source where it has one (printed
+/// here), else the message; with the way around it.
+pub(crate) fn gpu_error(
+    e: &salt_runtime::gpu::GpuError,
+    sources: &salt_compiler::diag::SourceMap,
+) -> String {
+    use salt_runtime::gpu::GpuError;
+    match (e.diagnostic(), e) {
+        (Some(d), GpuError::UnsupportedAt { .. }) => {
+            report::diagnostic(d, sources);
+            "error: the GPU backend cannot render this shader".into()
+        }
+        (Some(d), _) => {
+            report::diagnostic(d, sources);
+            "error: shading stopped (on the GPU)".into()
+        }
+        (None, _) => format!("error: {e}\n  help: use --backend interp"),
     }
 }
 

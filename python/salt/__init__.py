@@ -71,6 +71,21 @@ def noise(
     return _salt.noise(method, np.ascontiguousarray(p), d, kind, backend, opt)
 
 
+def _source(source: Union[str, os.PathLike]) -> Tuple[str, str]:
+    """A shader's (text, path): `source` is the text, or the path of a
+    `.sl` file, read as the CLI reads it (UTF-8, else Latin-1 byte for
+    character)."""
+    text = os.fspath(source)
+    if text.endswith(".sl") and "\n" not in text and os.path.isfile(text):
+        with open(text, "rb") as f:
+            raw = f.read()
+        try:
+            return raw.decode("utf-8"), text
+        except UnicodeDecodeError:
+            return raw.decode("latin-1"), text
+    return text, "<python>.sl"
+
+
 def compile(
     source: Union[str, os.PathLike],
     params: Optional[Mapping[str, Any]] = None,
@@ -84,22 +99,14 @@ def compile(
     triples, 16 for matrices, strings); `include` adds `#include`
     folders; `defines` are `#define`s (`{"NAME": value}`, `None` for a
     bare name). Raises `CompileError` with the diagnostics."""
-    text = os.fspath(source)
-    if path is None and text.endswith(".sl") and "\n" not in text and os.path.isfile(text):
-        path = text
-        with open(text, "rb") as f:
-            raw = f.read()
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError:
-            # As the CLI reads it: Latin-1, byte for character.
-            text = raw.decode("latin-1")
+    text, found = _source(source)
+    path = path or found
     defs = []
     for name, value in (defines or {}).items():
         defs.append(name if value is None else f"{name}={value}")
     return _salt.compile(
         text,
-        path or "<python>.sl",
+        path,
         [os.fspath(i) for i in include],
         defs,
         list((params or {}).items()),
@@ -112,19 +119,26 @@ def _call(self: Shader, backend: str = "cpu", **globals_: Any) -> Dict[str, np.n
     `s=(n,)`, ...; scalars and single triples broadcast; missing globals
     take RSL's defaults). Returns each output as an `(n,)` or `(n, 3)`
     float32 array."""
+    # A global's width is the kernel's (a float, or a triple); one the
+    # kernel does not read is a float unless it is given as triples.
+    widths = dict(self.globals)
     arrays = {k: np.asarray(v, dtype=np.float32) for k, v in globals_.items()}
+    triple = {
+        k: widths.get(k, 3 if v.ndim == 2 else 1) == 3 for k, v in arrays.items()
+    }
     n = 1
-    for v in arrays.values():
-        if v.ndim == 2 or (v.ndim == 1 and v.shape[0] != 3):
+    for k, v in arrays.items():
+        if v.ndim == (2 if triple[k] else 1):
             n = max(n, v.shape[0])
     floats, triples = [], []
     for name, v in arrays.items():
-        if v.ndim == 0 or (v.ndim == 1 and v.shape[0] != 3 and v.shape[0] == n):
-            floats.append((name, np.ascontiguousarray(np.broadcast_to(v, (n,)))))
-        elif v.ndim in (1, 2) and v.shape[-1] == 3:
-            triples.append((name, np.ascontiguousarray(np.broadcast_to(v, (n, 3)))))
-        else:
-            raise ValueError(f"`{name}` has shape {v.shape}: (n,) for a float, (n, 3) for a triple")
+        shape = (n, 3) if triple[name] else (n,)
+        try:
+            v = np.ascontiguousarray(np.broadcast_to(v, shape))
+        except ValueError:
+            kind = "a triple: (n, 3) or (3,)" if triple[name] else "a float: (n,) or a number"
+            raise ValueError(f"`{name}` has shape {v.shape}; it is {kind}") from None
+        (triples if triple[name] else floats).append((name, v))
     return self.run(n, floats, triples, backend)
 
 

@@ -19,7 +19,7 @@ from typing import List, Tuple
 
 import numpy as np
 
-from . import load_rib, render_tile
+from . import _source, load_rib, render_tile
 
 
 def _tile(path: str, shader_paths, window: Tuple[int, int, int, int], backend: str) -> np.ndarray:
@@ -105,15 +105,7 @@ def sweep(
     from dask.distributed import get_client
 
     client = client or get_client()
-    text, path = os.fspath(shader), "<python>.sl"
-    if text.endswith(".sl") and "\n" not in text and os.path.isfile(text):
-        path = os.path.abspath(text)
-        with open(path, "rb") as f:
-            raw = f.read()
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError:
-            text = raw.decode("latin-1")
+    text, path = _source(shader)
     include = [os.fspath(i) for i in include]
     futures = [
         client.submit(

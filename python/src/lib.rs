@@ -190,7 +190,7 @@ fn noise<'py>(
     let on_cpu = match backend(backend_name)? {
         Backend::Gpu(g) => {
             let values = py
-                .detach(|| gpu_noise(g, &kernel, &src, view.nrows()))
+                .detach(|| salt_runtime::eval::eval_on_gpu(g, &kernel, &src, view.nrows()))
                 .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
             return Ok(values.into_pyarray(py));
         }
@@ -212,34 +212,6 @@ fn noise<'py>(
         })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(run.output(0, 1).to_vec().into_pyarray(py))
-}
-
-/// A one-output evaluation kernel at the `n` points of `src` on the GPU
-/// (`salt eval --backend gpu`).
-fn gpu_noise(
-    g: &Gpu,
-    kernel: &salt_compiler::ir::Kernel,
-    src: &Columns<'_>,
-    n: usize,
-) -> Result<Vec<f32>, salt_runtime::gpu::GpuError> {
-    use salt_runtime::gpu::{GpuBatch, GpuError};
-    let m = salt_compiler::backend::wgsl::emit(kernel)?;
-    let (inputs, uniforms) = salt_runtime::kernel::pack(kernel, &m.layout, src, n)
-        .map_err(|e| GpuError::Unsupported(e.to_string()))?;
-    let ids: Vec<u32> = (0..n as u32).collect();
-    let out = g.run(
-        kernel,
-        &m,
-        &GpuBatch {
-            n,
-            inputs: &inputs,
-            uniforms: &uniforms,
-            point_ids: &ids,
-            textures: None,
-        },
-        salt_runtime::backend::LOOP_BUDGET,
-    )?;
-    Ok(out[..n].to_vec())
 }
 
 /// The evaluation kernel of a noise (`salt eval`'s), compiled once per
@@ -364,6 +336,21 @@ impl Shader {
     #[getter]
     fn inputs(&self) -> Vec<String> {
         self.shader.ir().inputs().iter().map(|i| i.name()).collect()
+    }
+
+    /// The shader globals the kernel reads, each with its width (1 for a
+    /// float, 3 for a triple): what a call takes.
+    #[getter]
+    fn globals(&self) -> Vec<(String, usize)> {
+        self.shader
+            .ir()
+            .inputs()
+            .iter()
+            .filter_map(|i| match &i.kind {
+                salt_compiler::ir::InputKind::Global(name) => Some((name.clone(), i.ty.width())),
+                _ => None,
+            })
+            .collect()
     }
 
     /// The outputs by name (`Ci`, `Oi`, output parameters).

@@ -34,6 +34,12 @@ def _has_gpu():
         return False
 
 
+# Every test that runs one backend runs them all: the GPU where there is
+# one (required under SALT_REQUIRE_GPU, as the Rust suites require it).
+GPU = bool(os.environ.get("SALT_REQUIRE_GPU")) or _has_gpu()
+BACKENDS = ["cpu", "cpu-scalar", "interp"] + (["gpu"] if GPU else [])
+
+
 @pytest.mark.parametrize("method", PRESETS)
 @pytest.mark.parametrize("dim", [1, 2, 3, 4])
 def test_noise_is_salt_evals_bit_for_bit(tmp_path, method, dim):
@@ -50,7 +56,7 @@ def test_noise_is_salt_evals_bit_for_bit(tmp_path, method, dim):
     # The interpreter gives the same bits (the CPU backend is its twin),
     # and the GPU `salt eval --backend gpu`'s where there is one.
     assert np.array_equal(salt.noise(method, points, backend="interp"), got)
-    if os.environ.get("SALT_REQUIRE_GPU") or _has_gpu():
+    if GPU:
         lines = salt_cli("eval", "--noise", method, "--dim", str(dim), "--points", str(csv),
                          "--backend", "gpu").splitlines()[1:]
         want = np.array([float(line.rsplit(",", 1)[1]) for line in lines])
@@ -73,11 +79,17 @@ def test_a_shader_runs_over_arrays():
     assert sh.name == "s" and sh.kind == "surface"
     assert [p["name"] for p in sh.params] == ["gain"]
     assert "Ci" in sh.outputs and "P" in sh.inputs
+    assert {"P": 3, "s": 1}.items() <= dict(sh.globals).items()
     P = np.arange(12, dtype=np.float32).reshape(4, 3)
-    for backend in ["cpu", "interp", "cpu-scalar"]:
+    for backend in BACKENDS:
         out = sh(P=P, s=0.5, backend=backend)
         assert out["Ci"].shape == (4, 3)
-        assert np.array_equal(out["Ci"], P * 3 + 0.5)
+        assert np.array_equal(out["Ci"], P * 3 + 0.5), backend
+        # Three points of a float global are three floats, not a triple.
+        three = sh(P=P[:3], s=[0.0, 1.0, 2.0], backend=backend)["Ci"]
+        assert np.array_equal(three, P[:3] * 3 + np.array([[0.0], [1.0], [2.0]], np.float32))
+    with pytest.raises(ValueError, match="it is a triple"):
+        sh(P=np.zeros((4, 2)))
     assert "fn " in sh.wgsl() and "kernel s" in sh.ir()
     wood = ROOT / "examples" / "wood.sl"
     cli = salt_cli("compile", str(wood), "--explain", stderr=True)
@@ -137,10 +149,13 @@ def test_render_is_salt_renders(tmp_path, name):
     png = tmp_path / "out.png"
     salt_cli("render", str(src), "--size", "48x40", "-o", str(png), "--backend", "cpu")
     want = _png_rgba(png).astype(np.int32)
-    img = salt.render(salt.compile(src), size=(48, 40), backend="cpu")
-    assert img.shape == (40, 48, 4) and img.dtype == np.float32
-    got = (np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32)
-    assert np.abs(got - want).max() <= 1
+    shader = salt.compile(src)
+    for backend in BACKENDS:
+        img = salt.render(shader, size=(48, 40), backend=backend)
+        assert img.shape == (40, 48, 4) and img.dtype == np.float32
+        got = (np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32)
+        # The GPU within the bound the Rust suites give it (2/255).
+        assert np.abs(got - want).max() <= (2 if backend == "gpu" else 1), backend
     png = tmp_path / "sampled.png"
     salt_cli("render", str(src), "--size", "24x20", "--samples", "3", "-o", str(png),
              "--backend", "cpu")
@@ -150,17 +165,19 @@ def test_render_is_salt_renders(tmp_path, name):
     assert np.abs(got - want).max() <= 1, "3x3 samples a pixel"
 
 
-def test_tiles_are_the_whole_frames_pixels():
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_tiles_are_the_whole_frames_pixels(backend):
     rib = ROOT / "examples" / "spots.rib"
-    whole = salt.render(rib)
+    whole = salt.render(rib, backend=backend)
     h, w, _ = whole.shape
     for x0, x1, y0, y1 in [(0, w // 2, 0, h // 3), (w // 3, w, h // 2, h), (5, 6, 7, 8)]:
-        tile = salt.render_tile(rib, (x0, x1, y0, y1))
+        tile = salt.render_tile(rib, (x0, x1, y0, y1), backend=backend)
         assert np.array_equal(tile, whole[y0:y1, x0:x1])
     with pytest.raises(ValueError, match="not inside"):
         salt.render_tile(rib, (0, w + 1, 0, 1))
     seen = []
-    banded = salt.render(rib, progress=lambda done, total: seen.append((done, total)))
+    banded = salt.render(rib, backend=backend,
+                         progress=lambda done, total: seen.append((done, total)))
     assert np.array_equal(banded, whole)
     assert len(seen) > 1 and seen[-1] == (h, h)
     assert all(a[0] < b[0] for a, b in zip(seen, seen[1:])), "rows done only grow"

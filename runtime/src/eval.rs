@@ -57,6 +57,35 @@ pub fn eval_rows<R: Real>(
     Ok(run.output(0, 1).iter().map(|v| v.to_f64()).collect())
 }
 
+/// Runs a float-input, one-output `kernel` on the GPU at the `n` points
+/// of `src` (`salt eval --backend gpu`, Python's `salt.noise`): point `i`
+/// is id `i`.
+pub fn eval_on_gpu(
+    gpu: &crate::gpu::Gpu,
+    kernel: &Kernel,
+    src: &dyn kernel::Source,
+    n: usize,
+) -> Result<Vec<f32>, crate::gpu::GpuError> {
+    use crate::gpu::{GpuBatch, GpuError};
+    let m = salt_compiler::backend::wgsl::emit(kernel)?;
+    let (inputs, uniforms) = kernel::pack(kernel, &m.layout, src, n)
+        .map_err(|e| GpuError::Unsupported(e.to_string()))?;
+    let ids: Vec<u32> = (0..n as u32).collect();
+    let out = gpu.run(
+        kernel,
+        &m,
+        &GpuBatch {
+            n,
+            inputs: &inputs,
+            uniforms: &uniforms,
+            point_ids: &ids,
+            textures: None,
+        },
+        crate::backend::LOOP_BUDGET,
+    )?;
+    Ok(out[..n].to_vec())
+}
+
 /// A CSV line that is not `columns` numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvError {

@@ -2,8 +2,7 @@
 
 use crate::args::{EvalKind, Precision};
 use crate::common::{open_gpu, read};
-use salt_runtime::backend::{Choice, LOOP_BUDGET};
-use salt_runtime::gpu::{Gpu, GpuBatch, GpuError};
+use salt_runtime::backend::Choice;
 use salt_runtime::kernel::RunOptions;
 use std::path::Path;
 
@@ -69,7 +68,14 @@ pub(crate) fn run(
         (b, _) => open_gpu(b, "evaluating on the CPU backend")?,
     };
     let values = match (&gpu, precision) {
-        (Some(g), _) => gpu_eval(g, &kernel, &rows).map_err(|e| format!("error: {e}"))?,
+        (Some(g), _) => {
+            let src = salt_runtime::eval::Rows::new(&kernel, &rows);
+            salt_runtime::eval::eval_on_gpu(g, &kernel, &src, rows.len())
+                .map_err(|e| format!("error: {e}"))?
+                .into_iter()
+                .map(f64::from)
+                .collect()
+        }
         (None, Precision::F32) => salt_runtime::eval::eval_rows::<f32>(&kernel, &rows, &opts)
             .map_err(|e| format!("error: {e}"))?,
         (None, Precision::F64) => salt_runtime::eval::eval_rows::<f64>(&kernel, &rows, &opts)
@@ -92,31 +98,4 @@ pub(crate) fn run(
         out.push_str(&format!("{},{v:?}\n", cells.join(",")));
     }
     crate::common::print_stdout(&out)
-}
-
-/// Evaluates a float-input, one-output kernel on the GPU.
-fn gpu_eval(
-    g: &Gpu,
-    kernel: &salt_compiler::ir::Kernel,
-    rows: &[Vec<f64>],
-) -> Result<Vec<f64>, GpuError> {
-    let m = salt_compiler::backend::wgsl::emit(kernel)?;
-    let n = rows.len();
-    let src = salt_runtime::eval::Rows::new(kernel, rows);
-    let (inputs, uniforms) = salt_runtime::kernel::pack(kernel, &m.layout, &src, n)
-        .map_err(|e| GpuError::Unsupported(e.to_string()))?;
-    let ids: Vec<u32> = (0..n as u32).collect();
-    let out = g.run(
-        kernel,
-        &m,
-        &GpuBatch {
-            n,
-            inputs: &inputs,
-            uniforms: &uniforms,
-            point_ids: &ids,
-            textures: None,
-        },
-        LOOP_BUDGET,
-    )?;
-    Ok(out[..n].iter().map(|v| *v as f64).collect())
 }

@@ -114,9 +114,8 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
     shade_with(
         backend,
         |gpu| {
-            let gpu_error = |e: salt_runtime::gpu::GpuError| {
-                format!("error: {e}\n  help: use --backend interp")
-            };
+            let gpu_error =
+                |e: salt_runtime::gpu::GpuError| crate::common::gpu_error(&e, &c.sources);
             let module =
                 salt_compiler::backend::wgsl::emit(kernel).map_err(|e| gpu_error(e.into()))?;
             tiled(&mut |tile| {

@@ -1143,3 +1143,29 @@ fn fidelity_compares_each_shader_with_a_reference_renderer() {
     );
     std::fs::remove_dir_all(&bin).unwrap();
 }
+
+/// A shader the GPU backend cannot run (it builds strings as it runs)
+/// is refused on `--backend gpu` with a diagnostic at the call, file,
+/// line and column, and exit 1; the CPU backend renders it.
+#[test]
+fn the_gpu_refuses_a_string_built_at_run_time_at_its_place() {
+    let shader = "tests/conformance/strings_built_at_run_time.sl";
+    let out = std::env::temp_dir().join(format!("salt-refuse-{}.png", std::process::id()));
+    let out = out.to_str().unwrap();
+    let (code, _, err) = salt(&["render", shader, "--backend", "cpu", "-o", out]);
+    assert_eq!(code, 0, "{err}");
+    if std::env::var_os("SALT_REQUIRE_GPU").is_some_and(|v| v == "1") {
+        let (code, _, err) = salt(&["render", shader, "--backend", "gpu", "-o", out]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("error[W001]: the GPU backend does not support building a string as the shader runs"), "{err}");
+        assert!(
+            err.contains(&format!("{shader}:12:16")),
+            "at `concat(`: {err}"
+        );
+        assert!(
+            err.contains("help: use --backend cpu or --backend interp"),
+            "{err}"
+        );
+    }
+    std::fs::remove_file(out).ok();
+}

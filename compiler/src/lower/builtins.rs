@@ -224,26 +224,10 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("bake", "*", Special(Special::Untraced(Untraced::Bake))),
     ("bake3d", "*", Special(Special::Untraced(Untraced::Bake3d))),
     // Every ray Salt shades comes from the camera.
-    (
-        "raylevel",
-        "f()",
-        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
-    ),
-    (
-        "isshadowray",
-        "f()",
-        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
-    ),
-    (
-        "isindirectray",
-        "f()",
-        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
-    ),
-    (
-        "isphotonray",
-        "f()",
-        Lib(|b, _, s| b.push(crate::ir::Expr::Float(0.0), s)),
-    ),
+    ("raylevel", "f()", Lib(camera_ray)),
+    ("isshadowray", "f()", Lib(camera_ray)),
+    ("isindirectray", "f()", Lib(camera_ray)),
+    ("isphotonray", "f()", Lib(camera_ray)),
     ("gather", "*", Special(Special::Gather)),
     ("arraylength", "*", Special(Special::ArrayLength)),
     ("push", "*", Special(Special::Array(ArrayOp::Push))),
@@ -325,6 +309,12 @@ pub fn letter(c: char) -> P {
         '3' => P::AnyTriple,
         _ => P::Any,
     }
+}
+
+/// What the ray queries (`raylevel`, `isshadowray`, ...) answer: 0, for
+/// every ray Salt shades comes from the camera.
+fn camera_ray(b: &mut Builder, _: &[Handle<Expression>], span: Span) -> Handle<Expression> {
+    b.push(Expr::Float(0.0), span)
 }
 
 /// Splits `"T(T,f)"` into the return and parameter letters. A signature

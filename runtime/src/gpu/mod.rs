@@ -30,6 +30,35 @@ pub enum GpuError {
         message: String,
         span: salt_compiler::diag::Span,
     },
+    /// The kernel uses something the GPU backend does not implement, at
+    /// this place of the source.
+    UnsupportedAt {
+        message: String,
+        span: salt_compiler::diag::Span,
+    },
+}
+
+impl GpuError {
+    /// The error as a diagnostic at its source, where it has one (what
+    /// `salt render` prints with the file, line and column).
+    pub fn diagnostic(&self) -> Option<salt_compiler::diag::Diagnostic> {
+        use salt_compiler::diag::{Code, Diagnostic};
+        match self {
+            GpuError::UnsupportedAt { message, span } => Some(
+                Diagnostic::error(Code::Unsupported, *span, message.clone())
+                    .with_label("the GPU backend cannot run this")
+                    .with_note("help: use --backend cpu or --backend interp"),
+            ),
+            GpuError::Failed { span, .. } => Some(
+                Diagnostic::error(Code::ShaderFailed, *span, self.to_string())
+                    .with_label("here, while shading"),
+            ),
+            GpuError::NoAdapter(_)
+            | GpuError::Unsupported(_)
+            | GpuError::Internal(_)
+            | GpuError::EndlessLoop { .. } => None,
+        }
+    }
 }
 
 impl fmt::Display for GpuError {
@@ -43,6 +72,7 @@ impl fmt::Display for GpuError {
                 "a loop ran more than {limit} iterations on the GPU (an endless loop?)"
             ),
             GpuError::Failed { message, .. } => write!(f, "{message} (on the GPU)"),
+            GpuError::UnsupportedAt { message, .. } => f.write_str(message),
         }
     }
 }
@@ -53,6 +83,10 @@ impl From<wgsl::GpuError> for GpuError {
     fn from(e: wgsl::GpuError) -> GpuError {
         match e {
             wgsl::GpuError::Unsupported(_) => GpuError::Unsupported(e.to_string()),
+            wgsl::GpuError::UnsupportedAt { span, .. } => GpuError::UnsupportedAt {
+                message: e.to_string(),
+                span,
+            },
             // The runtime emits the compute form, whose bindings are fixed.
             wgsl::GpuError::Invalid(_) | wgsl::GpuError::Binding(_) => {
                 GpuError::Internal(e.to_string())

@@ -140,7 +140,13 @@ mod tests {
         }
         assert_eq!(run.build("one more", &[]), None);
         assert_eq!(run.build("7", &[]), Some(7), "one built before");
+        // At the byte limit a string is kept whole; one past it, cut.
         let run = RunStrings::new(&kernel(&[]));
+        let at = "x".repeat(MAX_STRING_BYTES);
+        let id = run.build(&at, &[]).unwrap();
+        assert_eq!(run.text(id as usize), at);
+        let id = run.build(&format!("{at}y"), &[]).unwrap();
+        assert_eq!(run.text(id as usize), at, "one byte past: cut to the limit");
         let id = run.build(&"é".repeat(MAX_STRING_BYTES), &[]).unwrap();
         let text = run.text(id as usize);
         assert_eq!(text.len(), MAX_STRING_BYTES, "cut at a character boundary");

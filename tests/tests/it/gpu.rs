@@ -111,7 +111,10 @@ fn conformance_values_on_the_gpu() {
             .find_map(|l| l.strip_prefix("// gpu-refuses:"))
             .map(str::trim);
         let m = match (salt_compiler::backend::wgsl::emit(k), refuses) {
-            (Err(salt_compiler::backend::wgsl::GpuError::Unsupported(w)), Some(want)) => {
+            (
+                Err(salt_compiler::backend::wgsl::GpuError::UnsupportedAt { what: w, .. }),
+                Some(want),
+            ) => {
                 assert!(w.contains(want), "{}: `{w}` lacks `{want}`", p.display());
                 refused += 1;
                 continue;

@@ -380,9 +380,10 @@ impl FnBuilder<'_> {
                 })
             }
             Expr::Format { .. } => {
-                return Err(GpuError::Unsupported(
-                    "building a string as the shader runs (`format` or `concat` of a string chosen at run time; the interpreter and the CPU backend do)".into(),
-                ))
+                return Err(GpuError::UnsupportedAt {
+                    what: "building a string as the shader runs (`format` or `concat` of a string chosen at run time; the interpreter and the CPU backend do)".into(),
+                    span: self.k.exprs().span(h),
+                })
             }
             Expr::ImageSize { file, axis } => {
                 let img = self.add(E::GlobalVariable(mb.image(*file)));

@@ -48,6 +48,11 @@ use std::fmt;
 pub enum GpuError {
     /// The kernel uses something the GPU backend does not implement.
     Unsupported(String),
+    /// The same, for an operation of the shader's source: where it is.
+    UnsupportedAt {
+        what: String,
+        span: crate::diag::Span,
+    },
     /// naga rejected the module: a bug in Salt; carries naga's message.
     Invalid(String),
     /// A function module's bindings cannot go where they were asked to.
@@ -57,7 +62,9 @@ pub enum GpuError {
 impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GpuError::Unsupported(w) => write!(f, "the GPU backend does not support {w} yet"),
+            GpuError::Unsupported(w) | GpuError::UnsupportedAt { what: w, .. } => {
+                write!(f, "the GPU backend does not support {w} yet")
+            }
             GpuError::Invalid(m) => write!(
                 f,
                 "internal error: the generated module failed naga validation: {m}"
