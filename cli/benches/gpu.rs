@@ -52,6 +52,7 @@ fn batch<'a>(inputs: &'a [f32], ids: &'a [u32]) -> GpuBatch<'a> {
         uniforms: &[],
         point_ids: ids,
         textures: None,
+        rays: None,
     }
 }
 

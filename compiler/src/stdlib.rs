@@ -58,6 +58,18 @@ const SHADERS: &[(&str, &str)] = &[
         "spotlight",
         include_str!("../../stdlib/shaders/spotlight.sl"),
     ),
+    (
+        "shadowspot",
+        include_str!("../../stdlib/shaders/shadowspot.sl"),
+    ),
+    (
+        "shadowpoint",
+        include_str!("../../stdlib/shaders/shadowpoint.sl"),
+    ),
+    (
+        "shadowdistant",
+        include_str!("../../stdlib/shaders/shadowdistant.sl"),
+    ),
     ("fog", include_str!("../../stdlib/shaders/fog.sl")),
     ("depthcue", include_str!("../../stdlib/shaders/depthcue.sl")),
     ("bumpy", include_str!("../../stdlib/shaders/bumpy.sl")),

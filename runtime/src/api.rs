@@ -306,6 +306,7 @@ pub(crate) fn run_source(
                         uniforms: &uniforms,
                         point_ids: &ids,
                         textures: Some(textures),
+                        rays: None,
                     },
                     LOOP_BUDGET,
                 )
@@ -436,8 +437,17 @@ pub fn render_sampled(
         Backend::Gpu(gpu) => {
             let m = shader.wgsl().map_err(|e| Error::Gpu(e.clone().into()))?;
             let shade = |_: usize, pts: &render::ShadingPoints| {
-                render::shade_points_gpu(gpu, shader.ir(), m, &uniforms, pts, LOOP_BUDGET, None)
-                    .map_err(Error::Gpu)
+                render::shade_points_gpu(
+                    gpu,
+                    shader.ir(),
+                    m,
+                    &uniforms,
+                    pts,
+                    LOOP_BUDGET,
+                    None,
+                    None,
+                )
+                .map_err(Error::Gpu)
             };
             render::composite(&[pts], &window, shade, beyond)
         }

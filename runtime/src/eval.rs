@@ -80,6 +80,7 @@ pub fn eval_on_gpu(
             uniforms: &uniforms,
             point_ids: &ids,
             textures: None,
+            rays: None,
         },
         crate::backend::LOOP_BUDGET,
     )?;

@@ -43,6 +43,7 @@ pub fn run_on_gpu(
         uniforms: &uniforms,
         point_ids: &ids,
         textures: None,
+        rays: None,
     };
     g.run(k, m, &batch, budget)
 }

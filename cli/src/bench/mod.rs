@@ -286,6 +286,7 @@ pub fn run(opts: &BenchOptions, gpu: Option<&Gpu>) -> Vec<Row> {
                         uniforms: &[],
                         point_ids: &ids,
                         textures: None,
+                        rays: None,
                     };
                     let mut ok = true;
                     let t = time(runs, n, || {

@@ -139,6 +139,7 @@ fn run_gpu(
                 uniforms: &[],
                 point_ids: &ids,
                 textures: None,
+                rays: None,
             },
             1000,
         )

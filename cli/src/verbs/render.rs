@@ -15,6 +15,7 @@ use salt_runtime::kernel::RunOptions;
 use salt_runtime::render::{self, ImageWriter, Strips, Window};
 use salt_runtime::rib::preview;
 use salt_runtime::rib::render as rib_render;
+use salt_runtime::scene::rays::RayScene;
 use salt_runtime::scene::Primitive;
 use std::path::{Path, PathBuf};
 
@@ -88,6 +89,16 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
     // After the shader's diagnostics, before any rendering.
     check_image_output(&output)?;
     let kernel = &c.shader.as_ref().expect("ok").kernel;
+    // The default scene's one object, for the rays the shader casts.
+    let rays = if kernel.uses_rays() {
+        RayScene::build(&scene.world(w, h), &[]).map_err(|e| format!("error: {e}"))?
+    } else {
+        RayScene::default()
+    };
+    let opts = RunOptions {
+        rays: rays.clone(),
+        ..opts
+    };
     if backend != Choice::Interpreter && kernel.uses_printf() {
         say!("{PRINTF_NOTE}");
     }
@@ -132,6 +143,7 @@ pub(crate) fn run(file: &Path, args: &RenderArgs) -> Result<(), String> {
                             pts,
                             LOOP_BUDGET,
                             textures,
+                            Some(&rays),
                         )
                         .map_err(gpu_error)
                     },

@@ -453,6 +453,7 @@ impl<'a> Rewriter<'a> {
             | Expr::PointId
             | Expr::ImageSize { .. }
             | Expr::ImageTexel { .. }
+            | Expr::SceneWords { .. }
             | Expr::Format { .. }
             | Expr::Deriv { .. } => None,
         }
@@ -755,6 +756,7 @@ fn needs(
                 | Expr::PointId
                 | Expr::ImageSize { .. }
                 | Expr::ImageTexel { .. }
+                | Expr::SceneWords { .. }
                 | Expr::Format { .. }
                 | Expr::Deriv { .. } => {}
             }

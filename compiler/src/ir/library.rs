@@ -93,19 +93,19 @@ pub const SPLINE_BASES: &[(&str, u32, [[f64; 4]; 4])] = &[
 const MAX_FINITE: f64 = f32::MAX as f64;
 
 impl Builder {
-    fn f(&mut self, v: f64, span: Span) -> H {
+    pub(super) fn f(&mut self, v: f64, span: Span) -> H {
         self.float(v, span)
     }
 
-    fn bin(&mut self, op: BinaryOp, a: H, b: H, span: Span) -> H {
+    pub(super) fn bin(&mut self, op: BinaryOp, a: H, b: H, span: Span) -> H {
         self.binary(op, a, b, span)
     }
 
-    fn extract(&mut self, v: H, i: u8, span: Span) -> H {
+    pub(super) fn extract(&mut self, v: H, i: u8, span: Span) -> H {
         self.push(Expr::Extract(v, i), span)
     }
 
-    fn compose(&mut self, parts: Vec<H>, span: Span) -> H {
+    pub(super) fn compose(&mut self, parts: Vec<H>, span: Span) -> H {
         self.push(Expr::Compose(parts), span)
     }
 

@@ -27,6 +27,7 @@ pub mod opt;
 mod parse;
 mod print;
 pub mod ranges;
+pub mod rays;
 pub mod scalar;
 pub mod typifier;
 pub mod validate;
@@ -452,6 +453,16 @@ pub enum Expr {
         format: u32,
         args: Vec<Handle<Expression>>,
     },
+    /// Words `at .. at + width` of the run's ray scene (`width` 1: a
+    /// `Float`, 3: a `Vec3`), each 0 past the scene's end or at a
+    /// negative index: the triangles and the threaded hierarchy that rays
+    /// cast from shaders meet, in [`rays`]' layout, which the runtime
+    /// packs and binds (an empty scene, word 0 = 0 nodes, where it has
+    /// none).
+    SceneWords {
+        at: Handle<Expression>,
+        width: u8,
+    },
     /// Derivative of a value with respect to the surface parameter u
     /// (`Du`), or v (`Dv`). Lowering writes it; [`deriv::differentiate`]
     /// replaces it by forward-mode tangents, so backends never see it.
@@ -539,6 +550,7 @@ impl PartialEq for Expr {
             ) => f == g && n == m && c == d && x == x2 && y == y2,
             (Deriv { value: a, wrt_v: p }, Deriv { value: b, wrt_v: q }) => a == b && p == q,
             (Format { format: f, args: a }, Format { format: g, args: b }) => f == g && a == b,
+            (SceneWords { at: a, width: n }, SceneWords { at: b, width: m }) => a == b && n == m,
             _ => false,
         }
     }
@@ -568,6 +580,7 @@ impl std::hash::Hash for Expr {
             Expr::ImageTexel { file, channels, .. } => (file, channels).hash(state),
             Expr::Deriv { wrt_v, .. } => wrt_v.hash(state),
             Expr::Format { format, .. } => format.hash(state),
+            Expr::SceneWords { width, .. } => width.hash(state),
             Expr::Compose(_) | Expr::Select { .. } | Expr::PointId => {}
         }
         for o in self.operands() {
@@ -933,6 +946,18 @@ impl Kernel {
             .any(|k| k.exprs.iter().any(|(_, e)| matches!(e.expr, Expr::PointId)))
     }
 
+    /// Whether the kernel or one of its helpers reads the ray scene
+    /// ([`Expr::SceneWords`]): the runtime builds and binds one only then.
+    pub fn uses_rays(&self) -> bool {
+        std::iter::once(self)
+            .chain(self.functions.iter().map(|f| &f.body))
+            .any(|k| {
+                k.exprs
+                    .iter()
+                    .any(|(_, e)| matches!(e.expr, Expr::SceneWords { .. }))
+            })
+    }
+
     /// Whether a point can stop early in the kernel or one of its helpers:
     /// a loop (bounded by the iteration budget) or a `Fail`. The GPU binds
     /// and reads back `status` only then.
@@ -999,7 +1024,8 @@ impl Expr {
             | Expr::Table(..)
             | Expr::NoiseTexel { .. }
             | Expr::NoiseSample { .. }
-            | Expr::ImageTexel { .. } => false,
+            | Expr::ImageTexel { .. }
+            | Expr::SceneWords { .. } => false,
             Expr::Compose(_)
             | Expr::Splat(..)
             | Expr::Load(_)
@@ -1044,6 +1070,10 @@ impl Expr {
             Expr::Unary(op, a) => Expr::Unary(*op, all(&[*a])[0]),
             Expr::Convert(a, t) => Expr::Convert(all(&[*a])[0], *t),
             Expr::Table(t, i) => Expr::Table(*t, all(&[*i])[0]),
+            Expr::SceneWords { at, width } => Expr::SceneWords {
+                at: all(&[*at])[0],
+                width: *width,
+            },
             Expr::Deriv { value, wrt_v } => Expr::Deriv {
                 value: all(&[*value])[0],
                 wrt_v: *wrt_v,

@@ -581,6 +581,10 @@ impl Parser {
                 y: self.value()?,
             },
             "point_id" => Expr::PointId,
+            "scene_words" => Expr::SceneWords {
+                width: self.number()?,
+                at: self.value()?,
+            },
             "format" => {
                 let s = self.string()?;
                 Expr::Format {

@@ -310,6 +310,7 @@ fn expr(k: &Kernel, e: &Expr) -> String {
         Expr::NoiseTexel { texture, x, y } => format!("noise_texel {texture} {x:?} {y:?}"),
         Expr::NoiseSample { texture, x, y } => format!("noise_sample {texture} {x:?} {y:?}"),
         Expr::PointId => "point_id".to_string(),
+        Expr::SceneWords { at, width } => format!("scene_words {width} {at:?}"),
         Expr::ImageSize { file, axis } => format!("image_size {} {axis}", s(file)),
         Expr::Format { format, args } => format!("format {}{}", s(format), list(args)),
         Expr::ImageTexel {

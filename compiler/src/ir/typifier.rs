@@ -209,6 +209,16 @@ pub fn type_of(ctx: &Context, expr: &Expr) -> Result<Ty, TypeError> {
             Ok(Ty::Vec3)
         }
         Expr::PointId => Ok(Ty::Int),
+        Expr::SceneWords { at, width } => {
+            if t(*at) != Ty::Int {
+                return Err(operands("scene words", &[t(*at)]));
+            }
+            match width {
+                1 => Ok(Ty::Float),
+                3 => Ok(Ty::Vec3),
+                _ => Err(operands(format!("{width} scene words"), &[t(*at)])),
+            }
+        }
         Expr::ImageSize { file, axis } => {
             if *axis > 1 || *file as usize >= k.strings.len() {
                 return Err(operands("image size", &[]));

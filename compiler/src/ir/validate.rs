@@ -312,6 +312,7 @@ impl<'k> Checker<'k> {
                 | Expr::Math(..)
                 | Expr::Convert(..)
                 | Expr::PointId
+                | Expr::SceneWords { .. }
                 | Expr::Deriv { .. } => {}
             }
         }

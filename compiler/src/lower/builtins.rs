@@ -50,7 +50,6 @@ pub enum ArrayOp {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Untraced {
-    Occlusion,
     IndirectDiffuse,
     Bake,
     Bake3d,
@@ -68,6 +67,10 @@ pub enum Special {
     Texture,
     Environment,
     Shadow,
+    /// `transmission(Psrc, Pdst, ...)`, a ray cast.
+    Transmission,
+    /// `occlusion(P, N, samples, ...)`, rays cast over the hemisphere.
+    Occlusion,
     Trace,
     /// Light transport Salt does not compute yet: the arguments are
     /// lowered, the call warns once and gives 0, so the rest of the
@@ -211,11 +214,8 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("environment", "*", Special(Special::Environment)),
     ("shadow", "*", Special(Special::Shadow)),
     ("trace", "*", Special(Special::Trace)),
-    (
-        "occlusion",
-        "*",
-        Special(Special::Untraced(Untraced::Occlusion)),
-    ),
+    ("occlusion", "*", Special(Special::Occlusion)),
+    ("transmission", "*", Special(Special::Transmission)),
     (
         "indirectdiffuse",
         "*",
@@ -418,9 +418,10 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("spline", "T spline([\"basis\",] float t, T v0, T v1, ... | T v[])", "Spline through the values (catmull-rom by default)."),
     ("texture", "T texture(\"file\"[channel] [, s, t] [, \"param\", value ...])", "Filtered texture lookup; a missing file warns and reads 0."),
     ("environment", "T environment(\"file\"[channel], vector R [, ...])", "Environment map lookup in direction R."),
-    ("shadow", "float shadow(\"file\"[channel], point P [, ...])", "Shadow map lookup: the fraction of P in shadow."),
+    ("shadow", "float shadow(\"file\"[channel], point P [, ...])", "The fraction of P in shadow, by a ray cast toward the light of the enclosing illuminate/solar (\"bias\", \"samples\" and \"blur\" for soft shadows; shadow maps are not read)."),
+    ("transmission", "color transmission(point Psrc, point Pdst [, ...])", "The light that gets from Pdst to Psrc through the scene's objects (1 - their Opacity per object hit; \"samples\", \"samplecone\", \"bias\")."),
     ("trace", "color trace(point P, vector R)", "Color seen along a ray (the scene's environment)."),
-    ("occlusion", "float occlusion(point P, normal N, float samples [, ...])", "Ambient occlusion at P (not computed yet: warns, 0)."),
+    ("occlusion", "float occlusion(point P, normal N, float samples [, ...])", "The fraction of the hemisphere about N that the scene hides from P (cosine-weighted rays; \"maxdist\", \"bias\")."),
     ("indirectdiffuse", "color indirectdiffuse(point P, normal N, float samples [, ...])", "Diffuse light from other surfaces (not computed yet: warns, 0)."),
     ("bake", "float bake(\"file\", float s, float t, value)", "Writes a value to a 2D bake file (not written yet: warns, 0)."),
     ("bake3d", "float bake3d(\"file\", \"channels\", point P, normal N, ...)", "Writes values to a point cloud (not written yet: warns, 0)."),

@@ -22,6 +22,7 @@ mod operators;
 mod options;
 mod params;
 mod queries;
+mod rays;
 mod spaces;
 mod special;
 mod stmt;
@@ -135,6 +136,9 @@ struct Lowerer<'a> {
     random_sites: u32,
     /// `L` and `Cl` of the innermost illuminance loop.
     light_vars: Vec<LightVars>,
+    /// The light of each `illuminate`/`solar` block being lowered
+    /// (innermost last): what a ray-traced `shadow` aims at.
+    emitters: Vec<rays::Emitter>,
     /// The light loops of each caller of the function being inlined
     /// (innermost last), for `extern vector L` in the callee.
     caller_light_vars: Vec<Vec<LightVars>>,
@@ -391,6 +395,7 @@ impl<'a> Lowerer<'a> {
             checking_uncalled: false,
             random_sites: 0,
             light_vars: Vec::new(),
+            emitters: Vec::new(),
             caller_light_vars: Vec::new(),
             warned: Vec::new(),
             lengths: HashMap::new(),

@@ -78,9 +78,12 @@ impl<'a> Lowerer<'a> {
                 Some(self.rgb_to_space(rgb, to, span))
             }
             Special::Spline => self.spline(args, want, span),
-            Special::Texture | Special::Environment | Special::Shadow | Special::Bump => {
+            Special::Texture | Special::Environment | Special::Bump => {
                 self.texture_call(sp, args, want, span)
             }
+            Special::Shadow => self.shadow_call(args, want, span),
+            Special::Transmission => self.transmission_call(args, want, span),
+            Special::Occlusion => self.occlusion_call(args, span),
             Special::Trace => {
                 for a in args {
                     self.expr(a, None)?;
@@ -108,11 +111,6 @@ impl<'a> Lowerer<'a> {
                     Untraced::IndirectDiffuse => (
                         "indirectdiffuse",
                         SlTy::COLOR,
-                        "Salt does not trace rays from shaders yet",
-                    ),
-                    Untraced::Occlusion => (
-                        "occlusion",
-                        SlTy::FLOAT,
                         "Salt does not trace rays from shaders yet",
                     ),
                     Untraced::Bake => ("bake", SlTy::FLOAT, "Salt writes no bake files yet"),

@@ -680,6 +680,7 @@ impl<'a> Lowerer<'a> {
             return;
         };
         self.written.insert(l_local);
+        let mut at = None;
         let l = if solar {
             if args.is_empty() {
                 None
@@ -693,6 +694,7 @@ impl<'a> Lowerer<'a> {
             let Some(pos) = self.expr_as(&args[0], SlTy::POINT) else {
                 return;
             };
+            at = Some(pos.h);
             let Some((ps, _, _)) = self.global("Ps", span) else {
                 return;
             };
@@ -702,6 +704,27 @@ impl<'a> Lowerer<'a> {
         if let Some(l) = l {
             self.store(l_local, l);
         }
+        self.emitters.push(match (solar, args) {
+            (true, []) => super::rays::Emitter::Everywhere,
+            (true, _) => l.map_or(
+                super::rays::Emitter::Everywhere,
+                super::rays::Emitter::Along,
+            ),
+            (false, _) => at.map_or(super::rays::Emitter::Everywhere, super::rays::Emitter::At),
+        });
+        self.emitter_body(solar, args, l, body, span);
+        self.emitters.pop();
+    }
+
+    /// The body of an `illuminate`/`solar` block, inside its cone.
+    fn emitter_body(
+        &mut self,
+        solar: bool,
+        args: &'a [ast::Expr],
+        l: Option<H>,
+        body: &'a S,
+        span: Span,
+    ) {
         if solar {
             // Light travels along the axis to every point: the angle (the
             // size of the source) is checked but gates nothing.

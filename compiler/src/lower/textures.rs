@@ -77,7 +77,6 @@ impl<'a> Lowerer<'a> {
         let ty = match want {
             Some(w) if w.is_float() => SlTy::FLOAT,
             Some(w) if w.base == Base::Color => SlTy::COLOR,
-            _ if sp == Special::Shadow => SlTy::FLOAT,
             _ if sp == Special::Bump => SlTy::NORMAL,
             _ => SlTy::FLOAT,
         };
@@ -148,23 +147,6 @@ impl<'a> Lowerer<'a> {
                     this.b.environment(fid, width, ch, d.h, span)
                 });
                 Some(self.val(h, ty))
-            }
-            Special::Shadow => {
-                for p in pos {
-                    self.expr(p, None)?;
-                }
-                self.warn_once(
-                    Code::Unsupported,
-                    "shadow",
-                    span,
-                    "`shadow` returns 0 (unshadowed): Salt has no shadow maps",
-                );
-                let z = self.fconst(0.0, span);
-                Some(if ty.is_float() {
-                    self.val(z, ty)
-                } else {
-                    self.op(Expr::Splat(z, ty.ir()), ty, span)
-                })
             }
             _ => {
                 // bump(name, N, dPds, dPdt [, s, t]): without bump maps the

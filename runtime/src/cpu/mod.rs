@@ -94,6 +94,8 @@ struct Env {
     strings: crate::kernel::strings::RunStrings,
     /// 1 + the slot of the first `format` past the run's string limit.
     strings_overflow: std::sync::atomic::AtomicU32,
+    /// What rays cast from shaders meet.
+    rays: crate::scene::rays::RayScene,
 }
 
 /// The values of one input for [`CpuKernel::run_views`], as
@@ -343,6 +345,7 @@ impl CpuKernel {
                 .collect(),
             quantize: opts.quantize_filter_weights,
             deadline: opts.deadline,
+            rays: opts.rays.clone(),
             formats: self.formats.clone(),
             strings: if self.formats.is_empty() {
                 Default::default()

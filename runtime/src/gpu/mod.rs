@@ -5,6 +5,7 @@
 //! It runs the WGSL that `salt_compiler::backend::wgsl` writes, with the binding
 //! layout documented there, so an embedding application can do the same.
 
+use crate::scene::rays::RayScene;
 use crate::texture::TextureCache;
 use salt_compiler::backend::wgsl::{self, GpuModule, Layout};
 use salt_compiler::ir::Kernel;
@@ -164,6 +165,9 @@ pub struct Gpu {
     /// storage buffer the module was emitted with otherwise.
     pub tables: wgsl::TablePlacement,
     pipelines: Mutex<HashMap<String, Arc<Pipeline>>>,
+    /// The ray scene last uploaded, and its buffer (a render's tiles
+    /// share one scene).
+    rays: Mutex<Option<(RayScene, wgpu::Buffer)>>,
 }
 
 /// Inputs of one GPU run, laid out as [`Layout`] says.
@@ -176,6 +180,8 @@ pub struct GpuBatch<'a> {
     /// Where `texture()`/`environment()` files are found (`None`: the
     /// current directory only).
     pub textures: Option<&'a TextureCache>,
+    /// What rays cast from shaders meet (`None`: nothing).
+    pub rays: Option<&'a RayScene>,
 }
 
 const HELP: &str = "help: install a Vulkan driver (on Debian/Ubuntu, `apt-get install mesa-vulkan-drivers libvulkan1` gives lavapipe, a CPU Vulkan device), or use --backend interp";
@@ -237,6 +243,7 @@ impl Gpu {
             max_binding,
             tables,
             pipelines: Mutex::default(),
+            rays: Mutex::default(),
         })
     }
 
@@ -424,6 +431,39 @@ impl Gpu {
             .collect())
     }
 
+    /// The storage buffer of a ray scene (an empty one without it),
+    /// uploaded once while the same scene is shaded.
+    fn rays_buffer(&self, scene: Option<&RayScene>) -> Result<wgpu::Buffer, GpuError> {
+        let empty = RayScene::default();
+        let scene = scene.unwrap_or(&empty);
+        let bytes = 4 * scene.words().len() as u64;
+        if bytes > self.max_binding {
+            return Err(GpuError::Unsupported(format!(
+                "a ray scene of {bytes} bytes ({} triangles), more than this device binds ({} bytes)",
+                scene.triangles(),
+                self.max_binding
+            )));
+        }
+        let mut held = self
+            .rays
+            .lock()
+            .map_err(|_| GpuError::Internal("ray scene poisoned".into()))?;
+        if let Some((s, b)) = held.as_ref() {
+            if s.same(scene) {
+                return Ok(b.clone());
+            }
+        }
+        let b = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("salt rays"),
+                contents: bytemuck::cast_slice(scene.words()),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        *held = Some((scene.clone(), b.clone()));
+        Ok(b)
+    }
+
     /// Points per dispatch: limited by the largest binding and by one
     /// dispatch row of 65,535 workgroups.
     fn tile(&self, layout: &Layout) -> usize {
@@ -447,6 +487,10 @@ impl Gpu {
         let p = self.pipeline(k, m)?;
         let layout = &m.layout;
         let images = self.images(k, layout, batch.textures)?;
+        let rays = match layout.rays_binding {
+            Some(_) => Some(self.rays_buffer(batch.rays)?),
+            None => None,
+        };
         let n = batch.n;
         let tile = self.tile(layout);
         let mut out = vec![0f32; layout.output_components as usize * n];
@@ -476,6 +520,7 @@ impl Gpu {
                 batch.uniforms,
                 &ids,
                 &images,
+                rays.as_ref(),
                 budget,
             )?;
             for c in 0..layout.output_components as usize {
@@ -498,6 +543,7 @@ impl Gpu {
         uniforms: &[f32],
         ids: &[u32],
         images: &[wgpu::TextureView],
+        rays: Option<&wgpu::Buffer>,
         budget: u32,
     ) -> Result<Vec<f32>, GpuError> {
         let d = &self.device;
@@ -644,6 +690,12 @@ impl Gpu {
                 resource: tables.as_entire_binding(),
             });
         }
+        if let (Some(binding), Some(rays)) = (layout.rays_binding, rays) {
+            entries.push(wgpu::BindGroupEntry {
+                binding,
+                resource: rays.as_entire_binding(),
+            });
+        }
         let bg = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("salt"),
             layout: &p.layout,
@@ -783,6 +835,9 @@ pub fn bind_group_layout_entries(
         entries.push(entry(layout.image_binding + i, texture(false)));
     }
     if let Some(binding) = layout.table_binding {
+        entries.push(entry(binding, storage(true)));
+    }
+    if let Some(binding) = layout.rays_binding {
         entries.push(entry(binding, storage(true)));
     }
     entries

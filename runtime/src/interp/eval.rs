@@ -445,6 +445,18 @@ impl<R: Real> Machine<'_, R> {
                     }
                 }
             }
+            Expr::SceneWords { at, width } => {
+                let ra = r(*at);
+                set_shape(&mut out, ra.uniform, false);
+                let ln = self.lanes_of(ra.uniform);
+                for lane in 0..ln {
+                    let base = i64::from(ra.ints[lane]);
+                    for c in 0..*width as usize {
+                        let word = self.opts.rays.word(base + c as i64);
+                        out.vals[c * ln + lane] = R::of(f64::from(word));
+                    }
+                }
+            }
             Expr::Deriv { .. } => {
                 return Err(RunError::Internal(
                     "a `Deriv` reached the interpreter (ir::deriv::differentiate removes them)"

@@ -3,6 +3,7 @@
 //! ([`RunError`]), for the interpreter and the CPU backend alike.
 
 use crate::backend::Backend;
+use crate::scene::rays::RayScene;
 use crate::texture::TextureCache;
 use salt_compiler::diag::Code;
 use salt_compiler::diag::Span;
@@ -21,6 +22,10 @@ pub struct RunOptions {
     /// Collect `printf` output (lane, text).
     pub printf: bool,
     pub textures: TextureCache,
+    /// What rays cast from shaders meet (`shadow`, `occlusion`, ...):
+    /// empty unless the caller builds one (a RIB render does, for the
+    /// kernels that cast rays).
+    pub rays: RayScene,
     /// Round bilinear filter weights of noise textures to 8 bits, as most
     /// GPU texture units do (lavapipe filters exactly).
     pub quantize_filter_weights: bool,
@@ -54,6 +59,7 @@ impl Default for RunOptions {
             max_loop_iterations: crate::backend::LOOP_BUDGET as u64,
             printf: false,
             textures: TextureCache::default(),
+            rays: RayScene::default(),
             quantize_filter_weights: false,
             trace: false,
             deadline: None,

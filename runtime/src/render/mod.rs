@@ -668,11 +668,12 @@ pub fn shade_gpu(
     textures: Option<&TextureCache>,
 ) -> Result<Image, crate::gpu::GpuError> {
     let m = salt_compiler::backend::wgsl::emit(kernel)?;
-    let out = run_gpu(gpu, kernel, &m, scene, pts, budget, textures)?;
+    let out = run_gpu(gpu, kernel, &m, scene, pts, budget, textures, None)?;
     Ok(resolve(kernel, &out, &m.layout.outputs, pts))
 }
 
 /// The kernel's outputs at every point, on the GPU.
+#[allow(clippy::too_many_arguments)]
 fn run_gpu(
     gpu: &crate::gpu::Gpu,
     kernel: &Kernel,
@@ -681,6 +682,7 @@ fn run_gpu(
     pts: &ShadingPoints,
     budget: u32,
     textures: Option<&TextureCache>,
+    rays: Option<&crate::scene::rays::RayScene>,
 ) -> Result<Vec<f32>, crate::gpu::GpuError> {
     let src = ScenePoints {
         pts,
@@ -695,13 +697,15 @@ fn run_gpu(
         uniforms: &uniforms,
         point_ids: &ids,
         textures,
+        rays,
     };
     gpu.run(kernel, m, &batch, budget)
 }
 
 /// Shades every point on the GPU with the kernel's module (emitted once
 /// for all the tiles of a render): each point's `Ci` and `Oi`
-/// ([`point_colors`]).
+/// ([`point_colors`]); rays cast from the shader meet `rays`.
+#[allow(clippy::too_many_arguments)]
 pub fn shade_points_gpu(
     gpu: &crate::gpu::Gpu,
     kernel: &Kernel,
@@ -710,8 +714,9 @@ pub fn shade_points_gpu(
     pts: &ShadingPoints,
     budget: u32,
     textures: Option<&TextureCache>,
+    rays: Option<&crate::scene::rays::RayScene>,
 ) -> Result<Vec<[f32; 6]>, crate::gpu::GpuError> {
-    let out = run_gpu(gpu, kernel, m, scene, pts, budget, textures)?;
+    let out = run_gpu(gpu, kernel, m, scene, pts, budget, textures, rays)?;
     Ok(point_colors(
         kernel,
         &out,

@@ -65,6 +65,12 @@ pub struct Attributes {
     pub user: Vec<(String, ParamValue)>,
     /// `Basis` (u, v) for bicubic patches and cubic curves.
     pub basis: [crate::scene::tessellate::Basis; 2],
+    /// Whether rays cast from shaders (`shadow`, `transmission`,
+    /// `occlusion`) meet the object: `Attribute "visibility"
+    /// "transmission"` (1 or 0; or "opaque"/"Os" and "transparent", the
+    /// older spelling) or BMRT's `Attribute "render" "casts_shadows"`
+    /// ("none" turns it off). On by default, as in BMRT.
+    pub casts_shadows: bool,
     /// `TextureCoordinates`: s, t at the parametric corners (0, 0),
     /// (1, 0), (0, 1), (1, 1) of quadrics and patches.
     pub texture_coordinates: [[f64; 2]; 4],
@@ -114,6 +120,7 @@ impl Default for Attributes {
             user: Vec::new(),
             basis: [crate::scene::tessellate::Basis::BEZIER; 2],
             texture_coordinates: DEFAULT_TEXTURE_COORDINATES,
+            casts_shadows: true,
         }
     }
 }

@@ -24,6 +24,7 @@ use crate::backend::{Backend, LOOP_BUDGET};
 use crate::gpu::GpuError;
 use crate::kernel::{RunError, RunOptions};
 use crate::render::{self, Image, ObjectUniforms, ShadingPoints, Window, MAX_POINTS};
+use crate::scene::rays::{Caster, RayScene};
 use crate::scene::world::World;
 use crate::texture::TextureCache;
 use salt_compiler::ast::Program;
@@ -87,6 +88,9 @@ pub struct CompiledScene {
     /// Per object, whether its kernel reads `du`/`dv` (only then does
     /// visibility compute each sample's footprint).
     pub footprints: Vec<bool>,
+    /// What rays cast from shaders meet: the objects that cast, diced
+    /// (empty unless a kernel casts rays).
+    pub rays: RayScene,
 }
 
 /// A shader found on disk or in the standard library.
@@ -344,7 +348,9 @@ pub fn compile_scene(
             diags.push(w);
         }
     }
+    let rays = ray_scene(&scene, &world, &kernels, &mut diags);
     Ok(CompiledScene {
+        rays,
         world,
         kernels,
         optimizations,
@@ -355,6 +361,34 @@ pub fn compile_scene(
         textures,
         footprints,
         scene,
+    })
+}
+
+/// The scene that rays cast from the kernels meet: the objects that cast
+/// shadows, each letting through 1 - its `Opacity`; empty when no kernel
+/// casts rays (nothing is diced), or, with a warning, when the scene
+/// dices into more triangles than a ray scene holds.
+fn ray_scene(
+    scene: &RibScene,
+    world: &World,
+    kernels: &[Kernel],
+    diags: &mut Diagnostics,
+) -> RayScene {
+    if !kernels.iter().any(Kernel::uses_rays) {
+        return RayScene::default();
+    }
+    let casters: Vec<Caster> = scene
+        .objects
+        .iter()
+        .map(|o| Caster {
+            visible: o.attributes.casts_shadows,
+            transmittance: o.attributes.opacity.map(|a| 1.0 - a),
+        })
+        .collect();
+    RayScene::build(world, &casters).unwrap_or_else(|e| {
+        let at = scene.objects.first().map(|o| o.span).unwrap_or_default();
+        diags.push(Diagnostic::warning(Code::Unsupported, at, e.to_string()));
+        RayScene::default()
     })
 }
 
@@ -646,6 +680,7 @@ fn shade_prepared(
     let opts = RunOptions {
         backend: shading.backend.on_cpu(),
         textures: textures.clone(),
+        rays: cs.rays.clone(),
         ..RunOptions::default()
     };
     let Some(window) = points.first().map(|p| p.window.clone()) else {
@@ -667,6 +702,7 @@ fn shade_prepared(
                 pts,
                 LOOP_BUDGET,
                 Some(textures),
+                Some(&cs.rays),
             )
             .map_err(SceneError::Gpu),
             Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {

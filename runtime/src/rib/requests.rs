@@ -384,6 +384,18 @@ impl Reader<'_> {
                             self.attrs.displacement_bound = r
                         }
                         ("user", _, v) => self.attrs.user.push((n, v)),
+                        ("visibility", "transmission", ParamValue::Float(v)) => {
+                            self.attrs.casts_shadows = v != 0.0
+                        }
+                        ("visibility", "transmission", ParamValue::Str(s)) => {
+                            self.attrs.casts_shadows = s != "transparent"
+                        }
+                        ("render", "casts_shadows", ParamValue::Str(s)) => {
+                            self.attrs.casts_shadows = s != "none"
+                        }
+                        // Rays meet each object's `Opacity` (PRMan's
+                        // "primitive"); shaders are not run at ray hits.
+                        ("shade", "transmissionhitmode", ParamValue::Str(_)) => {}
                         (c, n, _) => self.ignore(&format!("Attribute \"{c}\" \"{n}\""), span),
                     }
                 }

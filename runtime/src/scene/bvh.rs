@@ -122,6 +122,59 @@ impl Bvh {
     }
 }
 
+/// A node of a hierarchy in depth-first order with threaded links
+/// ([`Bvh::threaded`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Threaded {
+    /// A box: a ray that misses it goes on at node `skip`, past the
+    /// subtree; one that meets it goes on at the next node.
+    Box {
+        lo: [f64; 3],
+        hi: [f64; 3],
+        skip: usize,
+    },
+    /// Face `index` of the faces the hierarchy was built over.
+    Face(usize),
+}
+
+impl Bvh {
+    /// The hierarchy in depth-first order, each box followed by its
+    /// subtree (a leaf's faces, or its two children) and linked to the
+    /// node after it: a traversal that needs no stack and only moves
+    /// forward (`ir::rays`' layout).
+    pub fn threaded(&self) -> Vec<Threaded> {
+        let mut out = Vec::with_capacity(self.nodes.len() + self.order.len());
+        if !self.nodes.is_empty() {
+            self.thread(0, &mut out);
+        }
+        out
+    }
+
+    fn thread(&self, node: usize, out: &mut Vec<Threaded>) {
+        let at = out.len();
+        let n = &self.nodes[node];
+        out.push(Threaded::Box {
+            lo: n.lo,
+            hi: n.hi,
+            skip: 0,
+        });
+        if n.count > 0 {
+            out.extend(
+                self.order[n.first..n.first + n.count]
+                    .iter()
+                    .map(|&f| Threaded::Face(f)),
+            );
+        } else {
+            self.thread(n.first, out);
+            self.thread(n.first + 1, out);
+        }
+        let end = out.len();
+        if let Threaded::Box { skip, .. } = &mut out[at] {
+            *skip = end;
+        }
+    }
+}
+
 /// Whether the ray meets the node's box within (tmin, tmax).
 fn slab(node: &Node, o: [f64; 3], inv: [f64; 3], tmin: f64, tmax: f64) -> bool {
     let (mut t0, mut t1) = (tmin, tmax);

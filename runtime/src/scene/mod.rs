@@ -1,7 +1,8 @@
 //! Visibility, never shading: [`geometry`] (how a scene describes its
 //! primitives and view), [`camera`] (projections and the pixel
 //! footprint), [`shapes`] (RenderMan's primitives in object space),
-//! [`world`] (objects in camera space and ray casting) and [`bvh`].
+//! [`world`] (objects in camera space and ray casting), [`bvh`], and
+//! [`rays`] (the scene packed for the rays shaders cast).
 //!
 //! The default scene ([`Scene`]) is a built-in scene of one RenderMan
 //! primitive, a unit sphere with its poles up (`Sphere 1 -1 1 360`) or a
@@ -13,6 +14,7 @@
 pub mod bvh;
 pub mod camera;
 pub mod geometry;
+pub mod rays;
 pub mod shapes;
 pub mod tessellate;
 pub mod world;

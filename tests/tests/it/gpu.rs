@@ -145,6 +145,7 @@ fn conformance_values_on_the_gpu() {
                     uniforms: &uniforms,
                     point_ids: &ids,
                     textures: None,
+                    rays: None,
                 },
                 100_000,
             )

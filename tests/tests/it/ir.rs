@@ -322,6 +322,7 @@ fn run_everywhere(file: &str, k: &Kernel, lines: &[RunLine], gpu_refuses: Option
                 uniforms: &uniforms,
                 point_ids: &ids,
                 textures: None,
+                rays: None,
             };
             let out = g
                 .run(k, &m, &batch, 100_000)

@@ -21,5 +21,6 @@ mod model;
 mod mutation;
 mod noise;
 mod preview;
+mod rays;
 mod rib;
 mod robustness;

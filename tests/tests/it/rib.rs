@@ -989,7 +989,7 @@ fn points_stop_at_the_diced_vertex_limit() {
 /// backend (the GPU where there is one) at -O0 and -O2: the images, each
 /// named by its backend and level. The CPU backend's must be the
 /// interpreter's bits.
-fn render_everywhere(
+pub(crate) fn render_everywhere(
     test: &str,
     text: &str,
     shaders: &[(&str, &str)],

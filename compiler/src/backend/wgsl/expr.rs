@@ -415,6 +415,10 @@ impl FnBuilder<'_> {
                 let (c, x, y) = (self.value(*channel), self.value(*x), self.value(*y));
                 self.image_texel(mb, *file, *channels, c, x, y)
             }
+            Expr::SceneWords { at, width } => {
+                let at = self.value(*at);
+                self.scene_words(mb, at, *width)
+            }
             Expr::Deriv { .. } => {
                 return Err(GpuError::Unsupported(
                     "an undifferentiated `Deriv` (ir::deriv::differentiate removes them)".into(),
@@ -630,6 +634,47 @@ impl FnBuilder<'_> {
     }
 
     /// Texel (x, y) of image `file`, coordinates clamped to the image,
+    /// Words `at .. at + width` of `salt_rays`, 0 outside it (a float, or
+    /// a `vec3` of three).
+    fn scene_words(&mut self, mb: &mut ModuleBuilder, at: Handle<E>, width: u8) -> Handle<E> {
+        let g = mb.globals.rays.expect("Layout::of binds the ray scene");
+        let gp = self.add(E::GlobalVariable(g));
+        let len = self.add(E::ArrayLength(gp));
+        let comps: Vec<Handle<E>> = (0..i32::from(width))
+            .map(|c| {
+                let k = self.lit_i(c);
+                let i = self.bin(NB::Add, at, k);
+                let z = self.lit_i(0);
+                let from_start = self.bin(NB::GreaterEqual, i, z);
+                let iu = self.add(E::As {
+                    expr: i,
+                    kind: ScalarKind::Uint,
+                    convert: None,
+                });
+                let before_end = self.bin(NB::Less, iu, len);
+                let inside = self.bin(NB::LogicalAnd, from_start, before_end);
+                let zu = self.lit_u(0);
+                let safe = self.select(inside, iu, zu);
+                let a = self.add(E::Access {
+                    base: gp,
+                    index: safe,
+                });
+                let v = self.add(E::Load { pointer: a });
+                let zf = self.lit_f(0.0);
+                self.select(inside, v, zf)
+            })
+            .collect();
+        if comps.len() == 1 {
+            comps[0]
+        } else {
+            let t3 = mb.ty(Ty::Vec3);
+            self.add(E::Compose {
+                ty: t3,
+                components: comps,
+            })
+        }
+    }
+
     /// `channels` channels from `channel` (clamped to RGBA). An image the
     /// runtime could not load is bound as one black texel.
     pub(super) fn image_texel(

@@ -37,6 +37,10 @@ pub struct Layout {
     /// Binding of the tables buffer (after the images), when there are
     /// tables.
     pub table_binding: Option<u32>,
+    /// Binding of the ray scene (`salt_rays`, read-only f32 words in
+    /// `ir::rays`' layout, after the tables), when the kernel casts rays
+    /// ([`Kernel::uses_rays`]).
+    pub rays_binding: Option<u32>,
     /// Workgroup size of `main`.
     pub workgroup_size: u32,
     /// A function module's `SaltParams` uniform (`--params uniform`), as
@@ -94,6 +98,12 @@ impl Layout {
         }
         if !l.tables.is_empty() {
             l.table_binding = Some(l.image_binding + l.images.len() as u32);
+        }
+        if k.uses_rays() {
+            l.rays_binding = Some(
+                l.table_binding
+                    .map_or(l.image_binding + l.images.len() as u32, |t| t + 1),
+            );
         }
         l
     }

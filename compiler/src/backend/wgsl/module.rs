@@ -22,6 +22,8 @@ pub(super) struct Globals {
     pub(super) status: Option<Handle<GlobalVariable>>,
     /// The read-only buffer of every constant table.
     pub(super) tables: Option<Handle<GlobalVariable>>,
+    /// The read-only ray scene (`ir::rays`' words).
+    pub(super) rays: Option<Handle<GlobalVariable>>,
     /// (texture, its sampler, texels per side) per noise texture; a
     /// function module declares the sampler only where the kernel samples
     /// through it ([`Kernel::samples_noise_texture`]).
@@ -294,6 +296,18 @@ impl ModuleBuilder {
         if let Some(binding) = layout.table_binding {
             self.globals.tables = Some(self.global("salt_tables", READ, binding, uarr));
             self.table_offsets = layout.table_offsets.iter().cloned().collect();
+        }
+        if let Some(binding) = layout.rays_binding {
+            let f32t = self.f32();
+            let farr = self.ty_inner(
+                "array_f32",
+                TypeInner::Array {
+                    base: f32t,
+                    size: naga::ArraySize::Dynamic,
+                    stride: 4,
+                },
+            );
+            self.globals.rays = Some(self.global("salt_rays", READ, binding, farr));
         }
     }
 

@@ -43,7 +43,8 @@ pub(super) fn expr_weight(e: &Expr) -> usize {
         | Expr::NoiseTexel { .. }
         | Expr::NoiseSample { .. }
         | Expr::ImageSize { .. }
-        | Expr::ImageTexel { .. } => 4,
+        | Expr::ImageTexel { .. }
+        | Expr::SceneWords { .. } => 4,
         other => usize::from(other.is_alu()),
     }
 }

@@ -223,6 +223,27 @@ impl<'a, 'f> Gen<'a, 'f> {
                         .collect())
                 })?
             }
+            Expr::SceneWords { at, width } => {
+                let at = self.get1(*at)?;
+                let n = u32::from(*width);
+                self.per_lane(&[at], n as usize, |g, a| {
+                    let out = g.scratch(n);
+                    let ptr = g.ptr();
+                    let addr = g.b.ins().stack_addr(ptr, out, 0);
+                    let nv = g.b.ins().iconst(types::I32, i64::from(n));
+                    let env = g.env;
+                    let i32t = types::I32;
+                    g.call_import(
+                        "salt_cpu_scene_words",
+                        &[ptr, i32t, i32t, ptr],
+                        None,
+                        &[env, a[0], nv, addr],
+                    )?;
+                    Ok((0..n)
+                        .map(|c| g.load_scalar(types::F32, addr, 4 * c as i32))
+                        .collect())
+                })?
+            }
             Expr::Format { format, args } => {
                 let mut shapes = Vec::new();
                 let mut words = Vec::new();
