@@ -345,13 +345,16 @@ fn module_bindings_stay_within_webgpu_limits() {
 
 /// The function module in GLSL, pasted after a shader's own `#version`
 /// and before its own `main`, compiles with glslangValidator: GLSL 4.50
-/// for every shader, and GLSL ES 3.00 (WebGL 2) with the tables private.
+/// for every shader, and GLSL ES 3.00 (WebGL 2) with the tables private,
+/// but for shaders that cast rays: their ray scene is a storage buffer,
+/// which GLSL ES 3.00 lacks, and they are refused with that reason.
 #[test]
 fn every_shader_is_a_glsl_function_module() {
     if !have("glslangValidator") {
         return;
     }
     let dir = super::scratch("glsl-modules");
+    let mut refused_for_rays = Vec::new();
     for shader in shaders("glsl-modules-textured") {
         let name = shader.file_stem().unwrap().to_str().unwrap().to_string();
         for (version, extra, prelude) in [
@@ -372,6 +375,18 @@ fn every_shader_is_a_glsl_function_module() {
             ];
             args.extend(extra);
             let (code, module, err) = salt(&args);
+            if version == "300es" && err.contains("casts rays") {
+                let source = std::fs::read_to_string(&shader).unwrap();
+                assert!(
+                    ["shadow(", "occlusion(", "transmission("]
+                        .iter()
+                        .any(|call| source.contains(call)),
+                    "{name} casts no rays: {err}"
+                );
+                assert_eq!(code, 1, "{name}: {err}");
+                refused_for_rays.push(name.clone());
+                continue;
+            }
             assert_eq!(code, 0, "{name} {version}: {err}");
             assert!(!module.contains("#version"), "{name}: {module}");
             assert!(
@@ -395,6 +410,10 @@ fn every_shader_is_a_glsl_function_module() {
             );
         }
     }
+    assert!(
+        refused_for_rays.contains(&"shadowpoint".to_string()),
+        "{refused_for_rays:?}"
+    );
     // `-o x.frag` asks for the function module by its extension.
     let frag = dir.join("marble.frag");
     compile_to(Path::new("examples/marble.sl"), &frag, &[]);

@@ -219,6 +219,11 @@ pub fn glsl_function_module(module: &GpuModule, version: GlslVersion) -> Result<
             "noise tables in a storage buffer in GLSL ES 3.00, which has none (--tables private keeps them in the module)".into(),
         ));
     }
+    if version == GlslVersion::Es300 && module.layout.rays_binding.is_some() {
+        return Err(GpuError::Unsupported(
+            "a shader that casts rays (`shadow`, `transmission`, `occlusion`) in GLSL ES 3.00: the ray scene is a storage buffer, which GLSL ES 3.00 has none of (GLSL 4.50, HLSL, MSL and WGSL have)".into(),
+        ));
+    }
     let mut m = module.module.clone();
     m.entry_points.push(naga::EntryPoint {
         name: ENTRY.into(),

@@ -3,6 +3,7 @@
 //! `occlusion`, expanded by [`crate::ir::rays`] into a traversal of the
 //! run's ray scene.
 
+use super::textures::{name_and_channel, split_params};
 use super::types::SlTy;
 use super::{Lowerer, Val, H};
 use crate::ast::{self, ExprKind};
@@ -130,10 +131,7 @@ impl<'a> Lowerer<'a> {
             self.error(Code::WrongArguments, span, "expected a shadow map name");
             return None;
         };
-        let (name_expr, channel) = match &first.kind {
-            ExprKind::Index { base, index } => (&**base, Some(&**index)),
-            _ => (first, None),
-        };
+        let (name_expr, channel) = name_and_channel(first);
         let nv = self.expr(name_expr, Some(SlTy::STRING))?;
         self.str_arg(&nv, name_expr)?;
         if let Some(c) = channel {
@@ -182,7 +180,12 @@ impl<'a> Lowerer<'a> {
             ],
             span,
         )?;
-        if !matches!(name.as_deref(), Some("raytrace" | "")) && !self.checking_uncalled {
+        // A name chosen at run time (a parameter read as an input) is
+        // not a map the shader compiles against: no warning.
+        let names_a_map = name
+            .as_deref()
+            .is_some_and(|n| n != "raytrace" && !n.is_empty());
+        if names_a_map && !self.checking_uncalled {
             self.warn_once(
                 Code::Unsupported,
                 "shadow-map",
@@ -310,14 +313,4 @@ impl<'a> Lowerer<'a> {
         let h = self.b.occlusion(p.h, n.h, samples, maxdist, bias, span);
         Some(self.val(h, SlTy::FLOAT))
     }
-}
-
-/// Positional arguments, then the parameter list from the first string
-/// literal on.
-fn split_params(args: &[ast::Expr]) -> (&[ast::Expr], &[ast::Expr]) {
-    let n = args
-        .iter()
-        .position(|a| matches!(a.kind, ExprKind::Str(_)))
-        .unwrap_or(args.len());
-    args.split_at(n)
 }

@@ -25,11 +25,7 @@ impl<'a> Lowerer<'a> {
             self.error(Code::WrongArguments, span, "expected a texture file name");
             return None;
         };
-        // name or name[channel]
-        let (name_expr, channel) = match &first.kind {
-            ExprKind::Index { base, index } => (&**base, Some(&**index)),
-            _ => (first, None),
-        };
+        let (name_expr, channel) = name_and_channel(first);
         let nv = self.expr(name_expr, Some(SlTy::STRING))?;
         if nv.ty.base != Base::String {
             // str_arg's error: a name must be a string.
@@ -40,13 +36,7 @@ impl<'a> Lowerer<'a> {
             Some(c) => self.expr_as(c, SlTy::FLOAT)?.h,
             None => self.fconst(0.0, span),
         };
-        // Positional arguments end at the first string (parameter list).
-        let rest = &args[1..];
-        let npos = rest
-            .iter()
-            .position(|a| matches!(a.kind, ExprKind::Str(_)))
-            .unwrap_or(rest.len());
-        let (pos, params) = rest.split_at(npos);
+        let (pos, params) = split_params(&args[1..]);
         if params.len() % 2 != 0 {
             self.error(
                 Code::WrongArguments,
@@ -176,6 +166,24 @@ impl<'a> Lowerer<'a> {
             }
         }
     }
+}
+
+/// A lookup's first argument: `name`, or `name[channel]`.
+pub(super) fn name_and_channel(first: &ast::Expr) -> (&ast::Expr, Option<&ast::Expr>) {
+    match &first.kind {
+        ExprKind::Index { base, index } => (&**base, Some(&**index)),
+        _ => (first, None),
+    }
+}
+
+/// A call's positional arguments, then its parameter list (from the
+/// first string literal on).
+pub(super) fn split_params(args: &[ast::Expr]) -> (&[ast::Expr], &[ast::Expr]) {
+    let n = args
+        .iter()
+        .position(|a| matches!(a.kind, ExprKind::Str(_)))
+        .unwrap_or(args.len());
+    args.split_at(n)
 }
 
 /// The image files a texture call may read.

@@ -132,7 +132,7 @@ macro_rules! scene_tests {
     )*};
 }
 
-scene_tests!(noises, dented, clouds, spots);
+scene_tests!(noises, dented, clouds, spots, shadows);
 
 /// Scenes in the style of the classic collections (`tests/rib/classic/`:
 /// BMRT-era headers, `Declare`, `FrameBegin`, `ReadArchive`, patch

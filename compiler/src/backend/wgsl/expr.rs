@@ -634,6 +634,19 @@ impl FnBuilder<'_> {
     }
 
     /// Texel (x, y) of image `file`, coordinates clamped to the image,
+    /// One float as itself, three as a `vec3`.
+    fn float_or_vec3(&mut self, mb: &mut ModuleBuilder, comps: Vec<Handle<E>>) -> Handle<E> {
+        if comps.len() == 1 {
+            comps[0]
+        } else {
+            let t3 = mb.ty(Ty::Vec3);
+            self.add(E::Compose {
+                ty: t3,
+                components: comps,
+            })
+        }
+    }
+
     /// Words `at .. at + width` of `salt_rays`, 0 outside it (a float, or
     /// a `vec3` of three).
     fn scene_words(&mut self, mb: &mut ModuleBuilder, at: Handle<E>, width: u8) -> Handle<E> {
@@ -664,15 +677,7 @@ impl FnBuilder<'_> {
                 self.select(inside, v, zf)
             })
             .collect();
-        if comps.len() == 1 {
-            comps[0]
-        } else {
-            let t3 = mb.ty(Ty::Vec3);
-            self.add(E::Compose {
-                ty: t3,
-                components: comps,
-            })
-        }
+        self.float_or_vec3(mb, comps)
     }
 
     /// `channels` channels from `channel` (clamped to RGBA). An image the
@@ -750,14 +755,6 @@ impl FnBuilder<'_> {
                 self.add(E::Access { base: v, index: i })
             })
             .collect();
-        if comps.len() == 1 {
-            comps[0]
-        } else {
-            let t3 = mb.ty(Ty::Vec3);
-            self.add(E::Compose {
-                ty: t3,
-                components: comps,
-            })
-        }
+        self.float_or_vec3(mb, comps)
     }
 }

@@ -153,6 +153,18 @@ impl ModuleBuilder {
         )
     }
 
+    fn f32_array(&mut self) -> Handle<Type> {
+        let f32t = self.f32();
+        self.ty_inner(
+            "array_f32",
+            TypeInner::Array {
+                base: f32t,
+                size: naga::ArraySize::Dynamic,
+                stride: 4,
+            },
+        )
+    }
+
     pub(super) fn vec4(&mut self) -> Handle<Type> {
         self.ty_inner(
             "vec4",
@@ -223,15 +235,7 @@ impl ModuleBuilder {
             Span::UNDEFINED,
         );
         self.globals.info = Some(self.global("info", AddressSpace::Uniform, 0, info_ty));
-        let f32t = self.f32();
-        let farr = self.ty_inner(
-            "array_f32",
-            TypeInner::Array {
-                base: f32t,
-                size: naga::ArraySize::Dynamic,
-                stride: 4,
-            },
-        );
+        let farr = self.f32_array();
         let uarr = self.u32_array();
         let rw = AddressSpace::Storage {
             access: StorageAccess::LOAD | StorageAccess::STORE,
@@ -298,15 +302,7 @@ impl ModuleBuilder {
             self.table_offsets = layout.table_offsets.iter().cloned().collect();
         }
         if let Some(binding) = layout.rays_binding {
-            let f32t = self.f32();
-            let farr = self.ty_inner(
-                "array_f32",
-                TypeInner::Array {
-                    base: f32t,
-                    size: naga::ArraySize::Dynamic,
-                    stride: 4,
-                },
-            );
+            let farr = self.f32_array();
             self.globals.rays = Some(self.global("salt_rays", READ, binding, farr));
         }
     }
