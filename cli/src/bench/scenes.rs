@@ -12,6 +12,12 @@
 //! and triple parameter values and the coordinate systems read as
 //! uniform inputs, `-O0`, so no folding and no dead-output removal),
 //! their operation counts and shading times on the same shading points.
+//!
+//! Rays cast from shaders are measured by what they cost: a scene whose
+//! kernels cast rays is shaded again with its ray scene emptied (every
+//! ray then goes free at once), so `shade_ms - shade_without_rays_ms` is
+//! the time its shadows and occlusion take; `ray_triangles` is the size
+//! of what the rays meet.
 
 use salt_compiler::diag::SourceMap;
 use salt_runtime::backend::Backend;
@@ -51,6 +57,11 @@ pub struct SceneRow {
     /// Binding every kernel's inputs at its points alone (all threads, as
     /// the backends bind): the part of shading no backend speeds up.
     pub bind_ms: f64,
+    /// Triangles in the scene's ray scene (0: no kernel casts rays).
+    pub ray_triangles: usize,
+    /// The median shading time with the ray scene emptied (`shade_ms`
+    /// itself where no kernel casts rays).
+    pub shade_without_rays_ms: f64,
 }
 
 /// The median of 3 timed runs of `f` after one warm-up.
@@ -113,7 +124,7 @@ pub fn run(
         if d.has_errors() {
             return Err(d.render(&sources));
         }
-        let cs =
+        let mut cs =
             rib_render::compile_scene(scene, path, sources, opts).map_err(|(s, d)| d.render(&s))?;
         let compile_ms = ms(t);
         // Specialization off: parameters and coordinate systems read as
@@ -155,6 +166,14 @@ pub fn run(
             };
             let (shade_ms, shade_min_ms) = shade(&cs)?;
             let (shade_off_ms, _) = shade(&off)?;
+            let shade_without_rays_ms = if cs.rays.triangles() > 0 {
+                let rays = std::mem::take(&mut cs.rays);
+                let without = shade(&cs);
+                cs.rays = rays;
+                without?.0
+            } else {
+                shade_ms
+            };
             rows.push(SceneRow {
                 scene: path
                     .file_stem()
@@ -176,6 +195,8 @@ pub fn run(
                 shade_off_ms,
                 cpu_compile_ms,
                 bind_ms,
+                ray_triangles: cs.rays.triangles(),
+                shade_without_rays_ms,
             });
         }
     }
@@ -185,11 +206,11 @@ pub fn run(
 /// The rows as CSV (with shading points per second).
 pub fn csv(rows: &[SceneRow]) -> String {
     let mut out = String::from(
-        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup,cpu_compile_ms,bind_ms\n",
+        "scene,backend,device,pixels,samples,points,objects,kernel_exprs,compile_ms,visibility_ms,shade_ms,shade_min_ms,points_per_s,kernel_ops,kernel_ops_off,shade_off_ms,specialization_speedup,cpu_compile_ms,bind_ms,ray_triangles,shade_without_rays_ms\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3},{:.2},{:.2}\n",
+            "{},{},{},{},{},{},{},{},{:.2},{:.2},{:.2},{:.2},{:.0},{},{},{:.2},{:.3},{:.2},{:.2},{},{:.2}\n",
             r.scene,
             r.backend,
             r.device.replace(',', ";"),
@@ -209,6 +230,8 @@ pub fn csv(rows: &[SceneRow]) -> String {
             r.shade_off_ms / r.shade_ms,
             r.cpu_compile_ms,
             r.bind_ms,
+            r.ray_triangles,
+            r.shade_without_rays_ms,
         ));
     }
     out

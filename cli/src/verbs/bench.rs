@@ -27,7 +27,7 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
     std::fs::write(&file, salt_cli::bench::scenes::csv(&rows))
         .map_err(|e| format!("error: cannot write `{}`: {e}", file.display()))?;
     say!(
-        "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>8} {:>12} {:>14} {:>12} {:>8}",
+        "{:<10} {:<10} {:>9} {:>10} {:>12} {:>10} {:>8} {:>12} {:>14} {:>12} {:>8} {:>12}",
         "scene",
         "backend",
         "points",
@@ -38,11 +38,12 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
         "points/s",
         "ops -O0 -> -O2",
         "-O0 shade ms",
-        "speed-up"
+        "speed-up",
+        "rays ms"
     );
     for r in &rows {
         say!(
-            "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>8.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x",
+            "{:<10} {:<10} {:>9} {:>10.1} {:>12.1} {:>10.1} {:>8.1} {:>12.0} {:>14} {:>12.1} {:>7.2}x {:>12.1}",
             r.scene,
             r.backend,
             r.points,
@@ -53,7 +54,8 @@ pub(crate) fn scenes(out: &Path, scenes: &[PathBuf], backend: Choice) -> Result<
             r.points as f64 / (r.shade_ms / 1e3),
             format!("{} -> {}", r.kernel_ops_off, r.kernel_ops),
             r.shade_off_ms,
-            r.shade_off_ms / r.shade_ms
+            r.shade_off_ms / r.shade_ms,
+            r.shade_ms - r.shade_without_rays_ms
         );
     }
     say!("wrote {}", file.display());

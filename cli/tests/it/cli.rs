@@ -493,6 +493,10 @@ fn render_debug_and_bench_rib_scenes() {
     assert!(col("cpu_compile_ms") > 0.0, "{csv}");
     // Binding alone is part of shading, so it takes less time.
     assert!(col("bind_ms") > 0.0, "{csv}");
+    // spots casts no rays: nothing is diced for them, and shading
+    // without them is shading.
+    assert_eq!(col("ray_triangles"), 0.0, "{csv}");
+    assert_eq!(col("shade_without_rays_ms"), col("shade_ms"), "{csv}");
     assert!(col("bind_ms") < row[10].parse::<f64>().unwrap(), "{csv}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -133,7 +133,11 @@ impl<'a> Lowerer<'a> {
         };
         let (name_expr, channel) = name_and_channel(first);
         let nv = self.expr(name_expr, Some(SlTy::STRING))?;
-        self.str_arg(&nv, name_expr)?;
+        if nv.ty.base != super::types::Base::String {
+            // str_arg's error: a name must be a string. A name chosen at
+            // run time is fine: rays do not read it.
+            self.str_arg(&nv, name_expr)?;
+        }
         if let Some(c) = channel {
             self.expr_as(c, SlTy::FLOAT)?;
         }

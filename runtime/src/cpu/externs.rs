@@ -174,24 +174,6 @@ pub(super) unsafe extern "C" fn salt_cpu_image_texel(
     }
 }
 
-/// `SceneWords`: words `at .. at + width` of the run's ray scene into
-/// `out`, 0 outside it.
-///
-/// # Safety
-/// `env` is the run's [`Env`]; `out` points at `width` floats.
-pub(super) unsafe extern "C" fn salt_cpu_scene_words(
-    env: *const Env,
-    at: i32,
-    width: u32,
-    out: *mut f32,
-) {
-    let env = unsafe { &*env };
-    for c in 0..width {
-        let word = env.rays.word(i64::from(at) + i64::from(c));
-        unsafe { *out.add(c as usize) = word };
-    }
-}
-
 /// The id of the string `format` call `slot` builds from the argument
 /// words at `values` ([`super::codegen::FormatCall`]); past the run's
 /// limit, 0, with the overflow noted for the run to report.
@@ -245,9 +227,8 @@ pub(super) unsafe extern "C" fn salt_cpu_past_deadline(env: *const Env) -> u32 {
 
 /// The runtime functions by symbol (math functions are listed by
 /// [`math_extern`]).
-pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 7] {
+pub(super) fn runtime_symbols() -> [(&'static str, *const u8); 6] {
     [
-        ("salt_cpu_scene_words", salt_cpu_scene_words as *const u8),
         ("salt_cpu_format", salt_cpu_format as *const u8),
         ("salt_cpu_noise_texel", salt_cpu_noise_texel as *const u8),
         ("salt_cpu_noise_sample", salt_cpu_noise_sample as *const u8),

@@ -63,6 +63,10 @@ struct Frame {
     /// Loop iterations of the current point (all loops together).
     iterations: u64,
     budget: u64,
+    /// The ray scene's words (at least one), read in place by
+    /// `SceneWords`.
+    rays: *const f32,
+    rays_len: u64,
 }
 
 /// Byte offsets of the frame's fields, for the code generator.
@@ -76,6 +80,8 @@ mod frame {
     pub const ENV: i32 = offset_of!(Frame, env) as i32;
     pub const ITERATIONS: i32 = offset_of!(Frame, iterations) as i32;
     pub const BUDGET: i32 = offset_of!(Frame, budget) as i32;
+    pub const RAYS: i32 = offset_of!(Frame, rays) as i32;
+    pub const RAYS_LEN: i32 = offset_of!(Frame, rays_len) as i32;
     pub const INPUT_SLOT_BYTES: usize = size_of::<InputSlot>();
     pub const SLOT_PTR: i32 = offset_of!(InputSlot, ptr) as i32;
     pub const SLOT_COMPONENT_STRIDE: i32 = offset_of!(InputSlot, component_stride) as i32;
@@ -94,7 +100,7 @@ struct Env {
     strings: crate::kernel::strings::RunStrings,
     /// 1 + the slot of the first `format` past the run's string limit.
     strings_overflow: std::sync::atomic::AtomicU32,
-    /// What rays cast from shaders meet.
+    /// What rays cast from shaders meet (the frame points at its words).
     rays: crate::scene::rays::RayScene,
 }
 
@@ -363,6 +369,8 @@ impl CpuKernel {
             env: &env,
             iterations: 0,
             budget: opts.max_loop_iterations,
+            rays: env.rays.words().as_ptr(),
+            rays_len: env.rays.words().len() as u64,
         };
         // SAFETY: the frame points at live buffers of the sizes the code
         // reads and writes (checked above: every input has its values;

@@ -245,7 +245,8 @@ fn unspecialized_kernels_render_the_specialized_images() {
     };
     off.compile.lower.opt_level = salt_compiler::ir::opt::OptLevel::O0;
     let (mut params, mut spaces, mut spaces_folded) = (0, 0, 0);
-    let gallery = ["noises", "dented", "clouds", "spots"].map(|n| format!("examples/{n}.rib"));
+    let gallery =
+        ["noises", "dented", "clouds", "spots", "shadows"].map(|n| format!("examples/{n}.rib"));
     let classic =
         ["patches", "nurbs_subdiv", "points_curves"].map(|n| format!("tests/rib/classic/{n}.rib"));
     for file in gallery.iter().chain(&classic) {

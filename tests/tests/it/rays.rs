@@ -192,3 +192,120 @@ fn occlusion_in_a_corner_is_three_quarters() {
         assert_eq!(a.rgba[0][0].to_bits(), b.rgba[0][0].to_bits(), "{on}");
     }
 }
+
+/// Random scenes of semi-transparent triangles over a floor whose probe
+/// casts a segment to a point light, a distant ray and 16 occlusion
+/// rays per pixel: the CPU backend gives the interpreter's bits, and
+/// the GPU its values within 1e-4 at all but 1% of the pixels (where a
+/// ray grazes an edge, the GPU's own rounding may flip the hit).
+#[test]
+fn the_gpu_casts_the_interpreters_rays_in_random_scenes() {
+    let probe = "surface probe() {
+        normal n = faceforward(normalize(N), I);
+        color a = transmission(P, point(0.5, -0.3, 0));
+        float b = occlusion(P, n, 16, \"maxdist\", 6);
+        color c = transmission(P, P + vector(-2, 1, -9));
+        Ci = color(comp(a, 0) * comp(c, 1), b, comp(a, 2));
+    }";
+    for seed in 1..=3u64 {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 33) as f64) / (1u64 << 31) as f64
+        };
+        let mut body = String::from(
+            "AttributeBegin\n  Surface \"probe\"\n  Polygon \"P\" [-5 -5 9  5 -5 9  5 5 9  -5 5 9]\nAttributeEnd\n",
+        );
+        for _ in 0..40 {
+            let o = 0.2 + 0.8 * next();
+            body.push_str(&format!(
+                "AttributeBegin\n  Opacity [{o} {o} {o}]\n  Surface \"matte\"\n  Polygon \"P\" ["
+            ));
+            let (cx, cy, cz) = (8.0 * next() - 4.0, 8.0 * next() - 4.0, 2.0 + 6.0 * next());
+            for _ in 0..3 {
+                let p = [
+                    cx + 2.0 * next() - 1.0,
+                    cy + 2.0 * next() - 1.0,
+                    cz + 2.0 * next() - 1.0,
+                ];
+                body.push_str(&format!("{} {} {}  ", p[0], p[1], p[2]));
+            }
+            body.push_str("]\nAttributeEnd\n");
+        }
+        // Pixels see the floor past the triangles: its points are where
+        // the camera's rays end whatever lies before them (the probe is
+        // on the floor only; the triangles' own pixels are matte).
+        let text = format!(
+            "Format 24 24 1\nPixelSamples 1 1\nProjection \"orthographic\"\nScreenWindow -4 4 -4 4\nWorldBegin\n{body}WorldEnd\n"
+        );
+        let images = render_everywhere(&format!("random_rays_{seed}"), &text, &[("probe", probe)]);
+        let interp = images
+            .iter()
+            .find(|(on, _)| on == "interpreter -O2")
+            .map(|(_, i)| i.clone())
+            .unwrap();
+        // The rays meet things: shadowed, partly shadowed and free pixels.
+        let mut reds: Vec<u32> = interp.rgba.iter().map(|p| (p[0] * 1e4) as u32).collect();
+        reds.sort_unstable();
+        reds.dedup();
+        assert!(reds.len() > 10, "seed {seed}: {reds:?}");
+        for (on, image) in &images {
+            let far = image
+                .rgba
+                .iter()
+                .zip(&interp.rgba)
+                .filter(|(a, b)| (0..3).any(|c| (a[c] - b[c]).abs() > 1e-4))
+                .count();
+            assert!(
+                far * 100 <= image.rgba.len(),
+                "seed {seed}, {on}: {far} of {} pixels differ from the interpreter",
+                image.rgba.len()
+            );
+        }
+    }
+}
+
+/// A scene that dices into more triangles than a ray scene holds (230
+/// spheres of 2,208 facets: 507,840) renders, with one warning that says
+/// so, and its shadows are gone: rays meet nothing.
+#[test]
+fn a_scene_past_the_triangle_limit_warns_and_casts_no_shadows() {
+    use salt_runtime::api::Backend;
+    use salt_runtime::rib::render as rib_render;
+    let n = 16;
+    let light = "LightSource \"shadowpoint\" 1 \"intensity\" [25] \"from\" [0 0 -5]";
+    // The shadowing sphere first, then 229 small ones far off to the side.
+    let mut body = SPHERE_AND_PLANE.to_string();
+    for i in 0..229 {
+        body.push_str(&format!(
+            "\n  AttributeBegin\n    Translate {} 40 0\n    Sphere 0.1 -0.1 0.1 360\n  AttributeEnd",
+            i as f64 * 0.3
+        ));
+    }
+    let text = row_scene(n, light, &body);
+    let dir = super::rib::folder("too_many_triangles");
+    let (scene, sources, diags) = super::rib::read_in(&dir, &text, false);
+    assert!(!diags.has_errors(), "{}", diags.render(&sources));
+    let cs = rib_render::compile_scene(scene, &dir.join("scene.rib"), sources, &Default::default())
+        .unwrap_or_else(|(s, d)| panic!("{}", d.render(&s)));
+    let warned: Vec<String> = cs.warnings.list.iter().map(|d| d.message.clone()).collect();
+    assert!(
+        warned
+            .iter()
+            .any(|m| m.contains("more than 500000")
+                && m.contains("shadows and occlusion see nothing")),
+        "{warned:?}"
+    );
+    assert_eq!(cs.rays.triangles(), 0);
+    // Pixel 5 (x = -1.25) is in the sphere's shadow when rays see it.
+    let image = rib_render::render(&cs, Backend::Cpu).unwrap();
+    let want = lit(centre(5, n));
+    assert!(
+        (image.rgba[5][0] - want).abs() < 1e-4,
+        "{}",
+        image.rgba[5][0]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

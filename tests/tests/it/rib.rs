@@ -554,14 +554,14 @@ fn a_polygon_of_many_corners_is_traced_quickly() {
 }
 
 /// A scratch folder for a test's scene files.
-fn folder(test: &str) -> std::path::PathBuf {
+pub(crate) fn folder(test: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("salt-rib-{test}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
 /// Reads `text` as the file `scene.rib` in `dir`.
-fn read_in(
+pub(crate) fn read_in(
     dir: &std::path::Path,
     text: &str,
     allow_any_input: bool,

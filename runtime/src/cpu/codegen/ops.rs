@@ -225,24 +225,8 @@ impl<'a, 'f> Gen<'a, 'f> {
             }
             Expr::SceneWords { at, width } => {
                 let at = self.get1(*at)?;
-                let n = u32::from(*width);
-                self.per_lane(&[at], n as usize, |g, a| {
-                    let out = g.scratch(n);
-                    let ptr = g.ptr();
-                    let addr = g.b.ins().stack_addr(ptr, out, 0);
-                    let nv = g.b.ins().iconst(types::I32, i64::from(n));
-                    let env = g.env;
-                    let i32t = types::I32;
-                    g.call_import(
-                        "salt_cpu_scene_words",
-                        &[ptr, i32t, i32t, ptr],
-                        None,
-                        &[env, a[0], nv, addr],
-                    )?;
-                    Ok((0..n)
-                        .map(|c| g.load_scalar(types::F32, addr, 4 * c as i32))
-                        .collect())
-                })?
+                let n = usize::from(*width);
+                self.per_lane(&[at], n, |g, a| Ok(g.scene_words(a[0], n)))?
             }
             Expr::Format { format, args } => {
                 let mut shapes = Vec::new();
@@ -499,6 +483,34 @@ impl<'a, 'f> Gen<'a, 'f> {
             });
         }
         out.expect("four lanes")
+    }
+
+    /// Words `at .. at + n` of the frame's ray scene for a scalar index,
+    /// read in place; 0 outside the scene (an index out of range reads
+    /// word 0, which always exists, and is replaced by 0).
+    pub(super) fn scene_words(&mut self, at: Value, n: usize) -> Vec<Value> {
+        let ptr = self.ptr();
+        let fl = MemFlagsData::trusted();
+        let base = self.b.ins().load(ptr, fl, self.frame, frame::RAYS);
+        let len = self
+            .b
+            .ins()
+            .load(types::I64, fl, self.frame, frame::RAYS_LEN);
+        let at = self.b.ins().sextend(types::I64, at);
+        let zero_i = self.b.ins().iconst(types::I64, 0);
+        let zero_f = self.b.ins().f32const(0.0);
+        (0..n as i64)
+            .map(|c| {
+                let i = self.b.ins().iadd_imm_s(at, c);
+                // Unsigned: a negative index is past the end too.
+                let inside = self.b.ins().icmp(IntCC::UnsignedLessThan, i, len);
+                let safe = self.b.ins().select(inside, i, zero_i);
+                let off = self.b.ins().imul_imm_s(safe, 4);
+                let addr = self.b.ins().iadd(base, off);
+                let word = self.b.ins().load(types::F32, fl.with_readonly(), addr, 0);
+                self.b.ins().select(inside, word, zero_f)
+            })
+            .collect()
     }
 
     /// `table[ix]` for a scalar index, wrapped into the table.
