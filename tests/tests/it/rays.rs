@@ -241,11 +241,11 @@ fn the_gpu_casts_the_interpreters_rays_in_random_scenes() {
             "Format 24 24 1\nPixelSamples 1 1\nProjection \"orthographic\"\nScreenWindow -4 4 -4 4\nWorldBegin\n{body}WorldEnd\n"
         );
         let images = render_everywhere(&format!("random_rays_{seed}"), &text, &[("probe", probe)]);
-        let interp = images
+        let interp = &images
             .iter()
             .find(|(on, _)| on == "interpreter -O2")
-            .map(|(_, i)| i.clone())
-            .unwrap();
+            .unwrap()
+            .1;
         // The rays meet things: shadowed, partly shadowed and free pixels.
         let mut reds: Vec<u32> = interp.rgba.iter().map(|p| (p[0] * 1e4) as u32).collect();
         reds.sort_unstable();
