@@ -45,6 +45,32 @@ pub const MAX_NODES: usize = 1 << 22;
 /// The most rays one call casts (`"samples"`, `occlusion`'s samples):
 /// larger counts are clamped to it.
 pub const MAX_RAY_SAMPLES: i32 = 1024;
+/// The output where trace site `k` (the k-th `trace` call lowered)
+/// leaves the start of its ray (`Vec3`, current space), and the one with
+/// its direction (0 where the call did not run): what the runtime casts.
+/// The colour seen along it comes back as the `Param` input
+/// [`trace_color`]`(k)`, in a second run of the kernel.
+pub fn trace_from(k: u32) -> String {
+    format!("trace:{k}:from")
+}
+
+/// See [`trace_from`].
+pub fn trace_dir(k: u32) -> String {
+    format!("trace:{k}:dir")
+}
+
+/// See [`trace_from`].
+pub fn trace_color(k: u32) -> String {
+    format!("trace:{k}")
+}
+
+/// Whether an output or input `name` is a trace site's ([`trace_from`],
+/// [`trace_dir`], [`trace_color`]): a network keeps such outputs beside
+/// `Ci` and `Oi`.
+pub fn is_trace_site(name: &str) -> bool {
+    name.starts_with("trace:")
+}
+
 /// The golden angle, radians: successive samples of Vogel's spiral.
 const GOLDEN_ANGLE: f64 = 2.399_963_229_728_653;
 

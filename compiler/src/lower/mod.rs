@@ -139,6 +139,9 @@ struct Lowerer<'a> {
     /// The light of each `illuminate`/`solar` block being lowered
     /// (innermost last): what a ray-traced `shadow` aims at.
     emitters: Vec<rays::Emitter>,
+    /// `trace` calls lowered so far (each a site: an output pair and an
+    /// input, `ir::rays::trace_from`).
+    trace_sites: u32,
     /// The light loops of each caller of the function being inlined
     /// (innermost last), for `extern vector L` in the callee.
     caller_light_vars: Vec<Vec<LightVars>>,
@@ -396,6 +399,7 @@ impl<'a> Lowerer<'a> {
             random_sites: 0,
             light_vars: Vec::new(),
             emitters: Vec::new(),
+            trace_sites: 0,
             caller_light_vars: Vec::new(),
             warned: Vec::new(),
             lengths: HashMap::new(),

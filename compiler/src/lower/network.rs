@@ -241,7 +241,9 @@ pub fn lower_network<'a>(
     let mut full = std::mem::take(&mut lw.prologue);
     full.extend(body);
     lw.body = full;
-    lw.b.retain_outputs(|o| o.name == "Ci" || o.name == "Oi");
+    lw.b.retain_outputs(|o| {
+        o.name == "Ci" || o.name == "Oi" || crate::ir::rays::is_trace_site(&o.name)
+    });
     let mut param_inputs = std::mem::take(&mut lw.param_inputs);
     let string_inputs = std::mem::take(&mut lw.string_inputs);
     let noise = std::mem::take(&mut lw.noise_uses);

@@ -270,6 +270,98 @@ impl<'a> Lowerer<'a> {
         Some(self.as_result(through, ty, span))
     }
 
+    /// `trace(P, R, ...)`: the colour seen along the ray from `P` (moved
+    /// `"bias"` along `R`) in direction `R`. The kernel leaves the ray in
+    /// the site's outputs; the runtime casts it against the scene,
+    /// shades what it hits with that object's own kernel, and runs the
+    /// kernel again with the colour as the site's input
+    /// (`ir::rays::trace_from`). Black where the ray meets nothing.
+    pub(super) fn trace_call(
+        &mut self,
+        args: &'a [ast::Expr],
+        want: Option<SlTy>,
+        span: Span,
+    ) -> Option<Val> {
+        let (pos, params) = split_params(args);
+        if pos.len() != 2 {
+            self.error(
+                Code::WrongArguments,
+                span,
+                "`trace` takes (P, R [, \"name\", value ...])",
+            );
+            return None;
+        }
+        let p = self.expr_as(&pos[0], SlTy::POINT)?;
+        let r = self.expr_as(&pos[1], SlTy::VECTOR)?;
+        let params = self.ray_params(
+            "trace",
+            params,
+            &[
+                "bias",
+                "samples",
+                "samplecone",
+                "maxdist",
+                "label",
+                "subset",
+                "hitmode",
+                "hitsides",
+                "weight",
+            ],
+            span,
+        )?;
+        let bias = self.float_param(&params, "bias", DEFAULT_BIAS, span)?;
+        let ty = want.filter(|w| w.is_float()).unwrap_or(SlTy::COLOR);
+        Some(self.trace_site(p.h, r.h, bias, ty, span))
+    }
+
+    /// `environment("raytrace", R)`, BMRT's spelling of `trace(P, R)`.
+    pub(super) fn raytraced_environment(&mut self, dir: H, ty: SlTy, span: Span) -> Option<H> {
+        let p = self.global_load("P", span)?;
+        let bias = self.fconst(DEFAULT_BIAS, span);
+        Some(self.trace_site(p, dir, bias, ty, span).h)
+    }
+
+    /// A trace site: the ray from `p` (moved `bias` along `r`) along `r`
+    /// left in the site's outputs, and the colour seen read from its
+    /// input.
+    fn trace_site(&mut self, p: H, r: H, bias: H, ty: SlTy, span: Span) -> Val {
+        if self.checking_uncalled {
+            let z = self.fconst(0.0, span);
+            let black = self.push_expr(Expr::Splat(z, Ty::Vec3), span);
+            return self.as_result(black, ty, span);
+        }
+        if self.frames.iter().any(|f| f.kind == super::FrameKind::Loop) {
+            self.warn_once(
+                Code::Unsupported,
+                "trace-in-loop",
+                span,
+                "`trace` in a loop casts the ray of the loop's last pass only, and every pass sees its colour",
+            );
+        }
+        let k = self.trace_sites;
+        self.trace_sites += 1;
+        let dir = self.b.normalize(r, span);
+        let step = self.push_expr(Expr::Binary(BinaryOp::Mul, dir, bias), span);
+        let from = self.push_expr(Expr::Binary(BinaryOp::Add, p, step), span);
+        for (name, value) in [
+            (crate::ir::rays::trace_from(k), from),
+            (crate::ir::rays::trace_dir(k), dir),
+        ] {
+            let local = self.new_local(&name, Ty::Vec3, None, span);
+            let zero = self.prologue_zero(Ty::Vec3, span);
+            self.prologue
+                .push(crate::ir::Stmt::Store { local, value: zero });
+            self.store(local, value);
+            self.b.output(&name, Ty::Vec3, local);
+        }
+        let input = self.b.input(
+            crate::ir::InputKind::Param(crate::ir::rays::trace_color(k)),
+            Ty::Vec3,
+        );
+        let seen = self.push_expr(Expr::Input(input), span);
+        self.as_result(seen, ty, span)
+    }
+
     /// `occlusion(P, N, samples, ...)`: the fraction of the hemisphere
     /// about `N` the scene hides from `P` (cosine-weighted), from
     /// `samples` rays of at most `"maxdist"`.

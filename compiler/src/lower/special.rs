@@ -84,24 +84,7 @@ impl<'a> Lowerer<'a> {
             Special::Shadow => self.shadow_call(args, want, span),
             Special::Transmission => self.transmission_call(args, want, span),
             Special::Occlusion => self.occlusion_call(args, span),
-            Special::Trace => {
-                for a in args {
-                    self.expr(a, None)?;
-                }
-                self.warn_once(
-                    Code::Unsupported,
-                    "trace",
-                    span,
-                    "`trace` returns black: Salt does not ray trace from shaders",
-                );
-                let z = self.fconst(0.0, span);
-                let ty = want.filter(|w| w.is_float()).unwrap_or(SlTy::COLOR);
-                Some(if ty.is_float() {
-                    self.val(z, ty)
-                } else {
-                    self.op(Expr::Splat(z, ty.ir()), ty, span)
-                })
-            }
+            Special::Trace => self.trace_call(args, want, span),
             Special::Untraced(what) => {
                 for a in args {
                     self.expr(a, None)?;

@@ -132,6 +132,11 @@ impl<'a> Lowerer<'a> {
                 } else {
                     ty
                 };
+                if matches!(files, TextureNames::Known(f) if self.b.kernel().strings()[f as usize] == "raytrace")
+                {
+                    let h = self.raytraced_environment(d.h, ty, span)?;
+                    return Some(self.val(h, ty));
+                }
                 let width = ty.ir().width() as u8;
                 let h = self.lookup_by_name(&files, ty, span, |this, fid| {
                     this.b.environment(fid, width, ch, d.h, span)

@@ -141,9 +141,13 @@ pub fn bind<R: Real>(
             let m = if *inverse { linalg::inverse(&m) } else { m };
             Values::Uniform(m.to_vec())
         }
-        InputKind::Param(name) => src
-            .param(name, range)
-            .ok_or_else(|| BindError::MissingParam(name.clone()))?,
+        InputKind::Param(name) => match src.param(name, range) {
+            Some(v) => v,
+            // A `trace` whose ray no one cast: black
+            // (`render::traced` casts them in RIB renders).
+            None if name.starts_with("trace:") => Values::Uniform(vec![0.0; w]),
+            None => return Err(BindError::MissingParam(name.clone())),
+        },
     };
     let (len, expected) = match &values {
         Values::Uniform(v) => (v.len(), w),

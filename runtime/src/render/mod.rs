@@ -6,6 +6,7 @@ pub mod hits;
 pub mod layers;
 pub mod output;
 pub mod tiles;
+pub mod traced;
 
 use crate::interp::Real;
 use crate::kernel::{self, Values};
@@ -165,7 +166,7 @@ pub fn visibility_beyond(
 }
 
 /// A sample's hit: (object, pixel, sample, hit, du, dv, depth).
-type SampleHit = (usize, usize, u32, Hit, f64, f64, f64);
+pub(crate) type SampleHit = (usize, usize, u32, Hit, f64, f64, f64);
 
 /// The nearest hit of sample `sample` of `pixel` (beyond depth `after`,
 /// where given), with its footprint where the object's shaders read it.
@@ -195,7 +196,7 @@ fn cast_sample(
 }
 
 /// Sample hits, in order, as each object's shading points.
-fn by_object(
+pub(crate) fn by_object(
     world: &World,
     samples: usize,
     surfaces: &[Surface],
@@ -688,7 +689,23 @@ fn run_gpu(
         pts,
         uniforms: scene,
     };
-    let (inputs, uniforms) = kernel::pack(kernel, &m.layout, &src, pts.hits.len())
+    run_source_gpu(gpu, kernel, m, &src, pts, budget, textures, rays)
+}
+
+/// The kernel's outputs at every point of `pts`, its inputs from `src`,
+/// on the GPU.
+#[allow(clippy::too_many_arguments)]
+pub fn run_source_gpu(
+    gpu: &crate::gpu::Gpu,
+    kernel: &Kernel,
+    m: &GpuModule,
+    src: &dyn kernel::Source,
+    pts: &ShadingPoints,
+    budget: u32,
+    textures: Option<&TextureCache>,
+    rays: Option<&crate::scene::rays::RayScene>,
+) -> Result<Vec<f32>, crate::gpu::GpuError> {
+    let (inputs, uniforms) = kernel::pack(kernel, &m.layout, src, pts.hits.len())
         .map_err(|e| crate::gpu::GpuError::Unsupported(e.to_string()))?;
     let ids = point_ids(pts);
     let batch = crate::gpu::GpuBatch {

@@ -76,6 +76,9 @@ pub struct Attributes {
     pub texture_coordinates: [[f64; 2]; 4],
 }
 
+/// The deepest `Option "trace" "maxdepth"` a scene may ask for.
+pub const MAX_TRACE_DEPTH: u32 = 32;
+
 /// RenderMan's default texture coordinates: s = u, t = v.
 pub const DEFAULT_TEXTURE_COORDINATES: [[f64; 2]; 4] =
     [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
@@ -175,6 +178,10 @@ pub struct RibScene {
     pub shutter: [f64; 2],
     /// `Option "user" ...` values, for `option("user:NAME", v)`.
     pub user_options: Vec<(String, ParamValue)>,
+    /// `Option "trace" "maxdepth"`: how many bounces `trace` follows
+    /// (PRMan's default, 10; at most [`MAX_TRACE_DEPTH`]). A ray past it
+    /// sees black.
+    pub trace_max_depth: u32,
     /// The number of every `FrameBegin`, in order (empty: one unnamed
     /// frame).
     pub frames: Vec<i64>,
@@ -327,6 +334,7 @@ impl Default for RibScene {
             frame_aspect: None,
             shutter: [0.0, 0.0],
             user_options: Vec::new(),
+            trace_max_depth: 10,
             frames: Vec::new(),
         }
     }

@@ -670,6 +670,40 @@ impl<'g> Shading<'g> {
     }
 }
 
+/// Each point's `Ci` and `Oi` for object `i` at `pts` (a kernel that
+/// does not `trace`).
+fn shade_one(
+    cs: &CompiledScene,
+    shading: &Shading,
+    i: usize,
+    pts: &ShadingPoints,
+    opts: &RunOptions,
+) -> Result<Vec<[f32; 6]>, SceneError> {
+    match shading.backend {
+        Backend::Gpu(gpu) => render::shade_points_gpu(
+            gpu,
+            &cs.kernels[i],
+            &shading.modules[i],
+            &cs.uniforms[i],
+            pts,
+            LOOP_BUDGET,
+            Some(&cs.textures),
+            Some(&cs.rays),
+        )
+        .map_err(SceneError::Gpu),
+        Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
+            render::shade_points::<f32>(&cs.kernels[i], &cs.uniforms[i], pts, opts).map_err(
+                |error| SceneError::Run {
+                    rendered: error
+                        .render(&cs.sources)
+                        .unwrap_or_else(|| error.to_string()),
+                    error,
+                },
+            )
+        }
+    }
+}
+
 /// [`shade`] on a prepared backend.
 fn shade_prepared(
     cs: &CompiledScene,
@@ -690,40 +724,70 @@ fn shade_prepared(
             rgba: Vec::new(),
         });
     };
+    let surfaces = surfaces(cs);
+    let trace_scene = render::traced::TraceScene {
+        world: &cs.world,
+        kernels: &cs.kernels,
+        surfaces: &surfaces,
+        max_depth: cs.scene.trace_max_depth,
+    };
+    let run_error = |error: RunError| SceneError::Run {
+        rendered: error
+            .render(&cs.sources)
+            .unwrap_or_else(|| error.to_string()),
+        error,
+    };
+    // One run of object j's kernel with the colours its `trace` calls saw.
+    let run_object = |j: usize,
+                      pts: &ShadingPoints,
+                      seen: &render::traced::Seen|
+     -> Result<(Vec<f32>, Vec<u32>), SceneError> {
+        let inner = render::ScenePoints {
+            pts,
+            uniforms: &cs.uniforms[j],
+        };
+        let src = render::traced::WithSeen {
+            inner: &inner,
+            seen,
+            n: pts.hits.len(),
+        };
+        match shading.backend {
+            Backend::Gpu(gpu) => {
+                let m = &shading.modules[j];
+                let out = render::run_source_gpu(
+                    gpu,
+                    &cs.kernels[j],
+                    m,
+                    &src,
+                    pts,
+                    LOOP_BUDGET,
+                    Some(textures),
+                    Some(&cs.rays),
+                )
+                .map_err(SceneError::Gpu)?;
+                Ok((out, m.layout.outputs.clone()))
+            }
+            Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
+                let n = pts.hits.len();
+                let id = |q: usize| render::point_id(pts, q);
+                let run = crate::kernel::run_batched::<f32>(&cs.kernels[j], n, &src, &id, &opts)
+                    .map_err(run_error)?;
+                Ok((run.values, run.offsets))
+            }
+        }
+    };
     let mut image = render::composite(
         points,
         &window,
-        |i, pts| match shading.backend {
-            Backend::Gpu(gpu) => render::shade_points_gpu(
-                gpu,
-                &cs.kernels[i],
-                &shading.modules[i],
-                &cs.uniforms[i],
-                pts,
-                LOOP_BUDGET,
-                Some(textures),
-                Some(&cs.rays),
-            )
-            .map_err(SceneError::Gpu),
-            Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
-                render::shade_points::<f32>(&cs.kernels[i], &cs.uniforms[i], pts, &opts).map_err(
-                    |error| SceneError::Run {
-                        rendered: error
-                            .render(&cs.sources)
-                            .unwrap_or_else(|| error.to_string()),
-                        error,
-                    },
-                )
+        |i, pts| {
+            if render::traced::traces(&cs.kernels[i]) {
+                return render::traced::shade(&trace_scene, i, pts, 0, &run_object);
             }
+            shade_one(cs, shading, i, pts, &opts)
         },
         |rays| {
-            let mut next = render::visibility_beyond(
-                &cs.world,
-                samples(&cs.scene),
-                &surfaces(cs),
-                &window,
-                rays,
-            );
+            let mut next =
+                render::visibility_beyond(&cs.world, samples(&cs.scene), &surfaces, &window, rays);
             map_texture_coordinates(cs, &mut next);
             next
         },

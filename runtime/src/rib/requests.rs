@@ -3,7 +3,7 @@
 
 use super::reader::{Block, Reader, MAX_PRIMITIVES, MAX_SIDE, NO_EFFECT};
 use super::syntax::{is_type, points, rotate, Arg};
-use super::{Geometry, Light, Projection, ShaderRef};
+use super::{Geometry, Light, Projection, ShaderRef, MAX_TRACE_DEPTH};
 use crate::linalg::{self, Mat};
 use salt_compiler::diag::Code;
 use salt_compiler::diag::{Diagnostic, Span};
@@ -366,6 +366,17 @@ impl Reader<'_> {
                     }
                 } else if matches!(args.first(), Some(Arg::Str(s, _)) if s == "user") {
                     self.scene.user_options.extend(params);
+                } else if matches!(args.first(), Some(Arg::Str(s, _)) if s == "trace") {
+                    for (n, v) in params {
+                        match (n.as_str(), v) {
+                            ("maxdepth", ParamValue::Float(d)) if d >= 0.0 => {
+                                self.scene.trace_max_depth = (d as u32).min(MAX_TRACE_DEPTH)
+                            }
+                            (other, _) => {
+                                self.ignore(&format!("Option \"trace\" \"{other}\""), span)
+                            }
+                        }
+                    }
                 } else {
                     self.ignore("Option", span);
                 }

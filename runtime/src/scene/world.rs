@@ -99,11 +99,22 @@ impl World {
         self.cast_from(o, d, self.camera.near)
     }
 
+    /// The nearest hit of a ray cast from a shader (`trace`): `o + t d`
+    /// for any t > 0, the clipping planes aside.
+    pub fn cast_ray(&self, o: [f64; 3], d: [f64; 3]) -> Option<WorldHit> {
+        self.cast_within(o, d, 1e-9, f64::INFINITY)
+    }
+
     /// [`World::cast`] from t = `tmin` on.
     fn cast_from(&self, o: [f64; 3], d: [f64; 3], tmin: f64) -> Option<WorldHit> {
+        self.cast_within(o, d, tmin, self.camera.far)
+    }
+
+    /// The nearest hit with t in (tmin, far).
+    fn cast_within(&self, o: [f64; 3], d: [f64; 3], tmin: f64, far: f64) -> Option<WorldHit> {
         let mut best: Option<WorldHit> = None;
         for (idx, obj) in self.objects.iter().enumerate() {
-            let tmax = best.map_or(self.camera.far, |b| b.depth);
+            let tmax = best.map_or(far, |b| b.depth);
             if !hits_sphere(obj.bound, o, d, tmin, tmax) {
                 continue;
             }

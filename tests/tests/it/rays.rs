@@ -309,3 +309,133 @@ fn a_scene_past_the_triangle_limit_warns_and_casts_no_shadows() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A mirror: the colour `trace` sees along the reflected ray.
+const MIRROR: &str = "surface mirror() {
+    Ci = trace(P, reflect(normalize(I), normalize(N)));
+    Oi = 1;
+}";
+
+/// Checks of unit size on the wall x = -3, in y and z: 1 or 0 in red.
+const CHECKS: &str = "surface checks() {
+    float k = mod(floor(ycomp(P)) + floor(zcomp(P)), 2);
+    Ci = color(k, 0.25, 1 - k);
+    Oi = 1;
+}";
+
+/// A unit mirror sphere at z = 10 before an orthographic camera, a
+/// wall x = -3 (seen edge on by the camera) to its left.
+fn mirror_scene(n: usize, wall_shader: &str, right_wall: bool, depth: Option<u32>) -> String {
+    let depth = depth.map_or(String::new(), |d| {
+        format!("Option \"trace\" \"maxdepth\" [{d}]\n")
+    });
+    let right = if right_wall {
+        "AttributeBegin\n  Surface \"glow\"\n  Polygon \"P\" [3 -50 -50  3 50 -50  3 50 50  3 -50 50]\nAttributeEnd\n"
+    } else {
+        ""
+    };
+    format!(
+        "{depth}Format {n} {n} 1\nPixelSamples 1 1\nProjection \"orthographic\"\nScreenWindow -1.2 1.2 -1.2 1.2\nWorldBegin\n\
+         AttributeBegin\n  Surface \"mirror\"\n  Translate 0 0 10\n  Sphere 1 -1 1 360\nAttributeEnd\n\
+         AttributeBegin\n  Surface \"{wall_shader}\"\n  Polygon \"P\" [-3 -50 -50  -3 50 -50  -3 50 50  -3 -50 50]\nAttributeEnd\n{right}WorldEnd\n"
+    )
+}
+
+/// The pixel centre (x, y) of pixel (i, j) of an n x n frame over
+/// [-1.2, 1.2]^2 (y up).
+fn mirror_pixel(i: usize, j: usize, n: usize) -> (f64, f64) {
+    let step = 2.4 / n as f64;
+    (
+        -1.2 + (i as f64 + 0.5) * step,
+        1.2 - (j as f64 + 0.5) * step,
+    )
+}
+
+/// Where the camera ray through (x, y) meets the unit sphere at z = 10,
+/// and the direction it reflects to.
+fn reflected(x: f64, y: f64) -> Option<([f64; 3], [f64; 3])> {
+    let r2 = x * x + y * y;
+    if r2 >= 0.95 {
+        return None;
+    }
+    let p = [x, y, 10.0 - (1.0 - r2).sqrt()];
+    let n = [p[0], p[1], p[2] - 10.0];
+    let d = [0.0, 0.0, 1.0];
+    let k = 2.0 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+    Some((p, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]]))
+}
+
+/// A mirror sphere reflects a checked wall: at each pixel whose
+/// reflected ray meets the wall away from a check's edge, the pixel is
+/// that check's colour; rays that miss everything see black.
+#[test]
+fn a_mirror_sphere_reflects_the_wall_beside_it() {
+    let n = 24;
+    let text = mirror_scene(n, "checks", false, None);
+    let shaders = [("mirror", MIRROR), ("checks", CHECKS)];
+    for (on, image) in render_everywhere("mirror", &text, &shaders) {
+        let (mut checked, mut missed) = (0, 0);
+        for j in 0..n {
+            for i in 0..n {
+                let (x, y) = mirror_pixel(i, j, n);
+                let Some((p, r)) = reflected(x, y) else {
+                    continue;
+                };
+                let got = image.rgba[j * n + i];
+                if r[0] >= -1e-3 {
+                    // Away from the wall: nothing there.
+                    assert!(
+                        got[..3].iter().all(|c| c.abs() < 1e-6),
+                        "{on}: ({i}, {j}) {got:?}"
+                    );
+                    missed += 1;
+                    continue;
+                }
+                let t = (-3.0 - p[0]) / r[0];
+                let (hy, hz) = (p[1] + t * r[1], p[2] + t * r[2]);
+                let edge = |v: f64| (v - v.round()).abs() < 0.05;
+                if edge(hy) || edge(hz) {
+                    continue;
+                }
+                let k = (hy.floor() + hz.floor()).rem_euclid(2.0) as f32;
+                let want = [k, 0.25, 1.0 - k];
+                assert!(
+                    (0..3).all(|c| (got[c] - want[c]).abs() < 1e-4),
+                    "{on}: pixel ({i}, {j}) is {got:?}, the wall at ({hy:.3}, {hz:.3}) is {want:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(
+            checked > 50 && missed > 50,
+            "{on}: {checked} checked, {missed} missed"
+        );
+    }
+}
+
+/// Two bounces: the sphere sees a mirror wall, which sees a glowing wall
+/// across. `Option "trace" "maxdepth" [1]` stops at the mirror wall (its
+/// ray sees black); 2 reaches the glow.
+#[test]
+fn trace_recursion_stops_at_maxdepth() {
+    let n = 24;
+    let glow = "surface glow() { Ci = color(1, 1, 0); Oi = 1; }";
+    let shaders = [("mirror", MIRROR), ("glow", glow)];
+    // Left of the sphere's middle, facing the camera: its reflection
+    // goes left and back toward the camera, off the mirror wall and on
+    // to the glowing one, never near the sphere again.
+    let (i, j) = (7, 12);
+    let (x, y) = mirror_pixel(i, j, n);
+    let (_, r) = reflected(x, y).unwrap();
+    assert!(r[0] < 0.0 && r[2] < 0.0, "{r:?}");
+    for (depth, want) in [(1, 0.0), (2, 1.0), (10, 1.0)] {
+        let text = mirror_scene(n, "mirror", true, Some(depth));
+        for (on, image) in render_everywhere(&format!("maxdepth_{depth}"), &text, &shaders) {
+            let got = image.rgba[j * n + i];
+            assert!(
+                (got[0] - want).abs() < 1e-5 && (got[1] - want).abs() < 1e-5,
+                "maxdepth {depth}, {on}: {got:?}"
+            );
+        }
+    }
+}
