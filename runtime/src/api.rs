@@ -273,9 +273,16 @@ pub(crate) fn run_source(
     textures: &TextureCache,
 ) -> Result<(Vec<f32>, Vec<u32>), Error> {
     let k = shader.ir();
-    let with_params = WithParams {
+    let params = |name: &str, _: Range<usize>| {
+        shader
+            .param_inputs()
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| Values::Uniform(v.clone()))
+    };
+    let with_params = kernel::WithParams {
         src,
-        params: shader.param_inputs(),
+        params: &params,
     };
     let src: &dyn kernel::Source = &with_params;
     let input_error = |e: kernel::BindError| Error::Input(e.to_string());
@@ -313,50 +320,6 @@ pub(crate) fn run_source(
                 .map_err(Error::Gpu)?;
             Ok((out, m.layout.outputs.clone()))
         }
-    }
-}
-
-/// A source whose parameter inputs, where it gives none, are the values
-/// the shader was compiled with ([`CompiledShader::param_inputs`]).
-struct WithParams<'a> {
-    src: &'a dyn kernel::Source,
-    params: &'a [(String, Vec<f64>)],
-}
-
-impl kernel::Source for WithParams<'_> {
-    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
-        self.src.global(name, width, range)
-    }
-
-    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
-        self.src.tangent(of, wrt_v, width, range)
-    }
-
-    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
-        self.src.global_f32(name, width, range)
-    }
-
-    fn tangent_f32(
-        &self,
-        of: &str,
-        wrt_v: bool,
-        width: usize,
-        range: Range<usize>,
-    ) -> Option<Values> {
-        self.src.tangent_f32(of, wrt_v, width, range)
-    }
-
-    fn space(&self, name: &str) -> Option<linalg::Mat> {
-        self.src.space(name)
-    }
-
-    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
-        self.src.param(name, range).or_else(|| {
-            self.params
-                .iter()
-                .find(|(n, _)| n == name)
-                .map(|(_, v)| Values::Uniform(v.clone()))
-        })
     }
 }
 

@@ -1,7 +1,7 @@
 // rotate() about an axis through two points (x turns towards y about
 // z), raylevel() and isshadowray() of a camera ray, occlusion() where
 // the run has no ray scene (no geometry: nothing hides the point), and
-// indirectdiffuse(), which warns and gives 0.
+// indirectdiffuse() where nothing casts its rays (black).
 // expect: Ci = 1 2 0
 // expect: rays = 0 0 0
 surface t(output varying color rays = 1) {

@@ -59,6 +59,13 @@ pub fn trace_dir(k: u32) -> String {
     format!("trace:{k}:dir")
 }
 
+/// The output with the number of rays a hemisphere site casts
+/// (`indirectdiffuse`: cosine-weighted about its direction, the normal,
+/// as [`Builder::occlusion`] casts them); a plain `trace` site has none.
+pub fn trace_samples(k: u32) -> String {
+    format!("trace:{k}:samples")
+}
+
 /// See [`trace_from`].
 pub fn trace_color(k: u32) -> String {
     format!("trace:{k}")
@@ -72,7 +79,7 @@ pub fn is_trace_site(name: &str) -> bool {
 }
 
 /// The golden angle, radians: successive samples of Vogel's spiral.
-const GOLDEN_ANGLE: f64 = 2.399_963_229_728_653;
+pub const GOLDEN_ANGLE: f64 = 2.399_963_229_728_653;
 
 impl Builder {
     fn scene_word(&mut self, at: H, width: u8, span: Span) -> H {

@@ -50,7 +50,6 @@ pub enum ArrayOp {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Untraced {
-    IndirectDiffuse,
     Bake,
     Bake3d,
 }
@@ -71,6 +70,9 @@ pub enum Special {
     Transmission,
     /// `occlusion(P, N, samples, ...)`, rays cast over the hemisphere.
     Occlusion,
+    /// `indirectdiffuse(P, N, samples, ...)`, rays that shade what they
+    /// hit, over the hemisphere.
+    IndirectDiffuse,
     Trace,
     /// Light transport Salt does not compute yet: the arguments are
     /// lowered, the call warns once and gives 0, so the rest of the
@@ -216,11 +218,7 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("trace", "*", Special(Special::Trace)),
     ("occlusion", "*", Special(Special::Occlusion)),
     ("transmission", "*", Special(Special::Transmission)),
-    (
-        "indirectdiffuse",
-        "*",
-        Special(Special::Untraced(Untraced::IndirectDiffuse)),
-    ),
+    ("indirectdiffuse", "*", Special(Special::IndirectDiffuse)),
     ("bake", "*", Special(Special::Untraced(Untraced::Bake))),
     ("bake3d", "*", Special(Special::Untraced(Untraced::Bake3d))),
     // Every ray Salt shades comes from the camera.
@@ -422,7 +420,7 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("transmission", "color transmission(point Psrc, point Pdst [, ...])", "The light that gets from Pdst to Psrc through the scene's objects (1 - their Opacity per object hit; \"samples\", \"samplecone\", \"bias\")."),
     ("trace", "color trace(point P, vector R)", "Color seen along a ray (the scene's environment)."),
     ("occlusion", "float occlusion(point P, normal N, float samples [, ...])", "The fraction of the hemisphere about N that the scene hides from P (cosine-weighted rays; \"maxdist\", \"bias\")."),
-    ("indirectdiffuse", "color indirectdiffuse(point P, normal N, float samples [, ...])", "Diffuse light from other surfaces (not computed yet: warns, 0)."),
+    ("indirectdiffuse", "color indirectdiffuse(point P, normal N, float samples [, ...])", "The mean colour the scene's surfaces send to P over the hemisphere about N (cosine-weighted rays that shade what they hit, in RIB renders)."),
     ("bake", "float bake(\"file\", float s, float t, value)", "Writes a value to a 2D bake file (not written yet: warns, 0)."),
     ("bake3d", "float bake3d(\"file\", \"channels\", point P, normal N, ...)", "Writes values to a point cloud (not written yet: warns, 0)."),
     ("raylevel", "", "How many bounces the ray being shaded has taken: 0, a camera ray."),

@@ -25,6 +25,29 @@ pub(super) enum Emitter {
 /// space's units), so the surface it leaves does not shadow itself.
 const DEFAULT_BIAS: f64 = 0.01;
 
+/// The parameters `occlusion` and `indirectdiffuse` take (PRMan's;
+/// `"maxdist"` and `"bias"` are read, by `occlusion`, the rest accepted).
+const OCCLUSION_PARAMS: &[&str] = &[
+    "maxdist",
+    "bias",
+    "coneangle",
+    "adaptive",
+    "minsamples",
+    "falloff",
+    "falloffmode",
+    "maxvariation",
+    "distribution",
+    "hitmode",
+    "hitsides",
+    "label",
+    "subset",
+    "environmentmap",
+    "environmentspace",
+    "environmentcolor",
+    "pointbased",
+    "filename",
+];
+
 /// A call's `"name", value` pairs, lowered.
 struct RayParams {
     pairs: Vec<(String, Val)>,
@@ -80,6 +103,32 @@ impl<'a> Lowerer<'a> {
             out.pairs.push((name.to_string(), v));
         }
         Some(out)
+    }
+
+    /// A ray call's two positional arguments, of types `tys`, and its
+    /// parameters (`usage` opens the call's form for the error).
+    fn two_and_params(
+        &mut self,
+        call: &str,
+        usage: &str,
+        args: &'a [ast::Expr],
+        tys: [SlTy; 2],
+        known: &[&str],
+        span: Span,
+    ) -> Option<(Val, Val, RayParams)> {
+        let (pos, params) = split_params(args);
+        if pos.len() != 2 {
+            self.error(
+                Code::WrongArguments,
+                span,
+                format!("`{call}` takes {usage} [, \"name\", value ...])"),
+            );
+            return None;
+        }
+        let a = self.expr_as(&pos[0], tys[0])?;
+        let b = self.expr_as(&pos[1], tys[1])?;
+        let params = self.ray_params(call, params, known, span)?;
+        Some((a, b, params))
     }
 
     /// Parameter `name` as a float (its default where the call has none).
@@ -232,20 +281,11 @@ impl<'a> Lowerer<'a> {
         want: Option<SlTy>,
         span: Span,
     ) -> Option<Val> {
-        let (pos, params) = split_params(args);
-        if pos.len() != 2 {
-            self.error(
-                Code::WrongArguments,
-                span,
-                "`transmission` takes (Psrc, Pdst [, \"name\", value ...])",
-            );
-            return None;
-        }
-        let from = self.expr_as(&pos[0], SlTy::POINT)?;
-        let to = self.expr_as(&pos[1], SlTy::POINT)?;
-        let params = self.ray_params(
+        let (from, to, params) = self.two_and_params(
             "transmission",
-            params,
+            "(Psrc, Pdst",
+            args,
+            [SlTy::POINT, SlTy::POINT],
             &[
                 "samples",
                 "samplecone",
@@ -282,20 +322,11 @@ impl<'a> Lowerer<'a> {
         want: Option<SlTy>,
         span: Span,
     ) -> Option<Val> {
-        let (pos, params) = split_params(args);
-        if pos.len() != 2 {
-            self.error(
-                Code::WrongArguments,
-                span,
-                "`trace` takes (P, R [, \"name\", value ...])",
-            );
-            return None;
-        }
-        let p = self.expr_as(&pos[0], SlTy::POINT)?;
-        let r = self.expr_as(&pos[1], SlTy::VECTOR)?;
-        let params = self.ray_params(
+        let (p, r, params) = self.two_and_params(
             "trace",
-            params,
+            "(P, R",
+            args,
+            [SlTy::POINT, SlTy::VECTOR],
             &[
                 "bias",
                 "samples",
@@ -311,20 +342,45 @@ impl<'a> Lowerer<'a> {
         )?;
         let bias = self.float_param(&params, "bias", DEFAULT_BIAS, span)?;
         let ty = want.filter(|w| w.is_float()).unwrap_or(SlTy::COLOR);
-        Some(self.trace_site(p.h, r.h, bias, ty, span))
+        Some(self.trace_site(p.h, r.h, bias, None, ty, span))
+    }
+
+    /// `indirectdiffuse(P, N, samples, ...)`: the mean colour of what
+    /// `samples` rays from `P` see, cosine-weighted about `N` (a trace
+    /// site whose rays the runtime spreads over the hemisphere).
+    pub(super) fn indirectdiffuse_call(
+        &mut self,
+        args: &'a [ast::Expr],
+        span: Span,
+    ) -> Option<Val> {
+        let (pos, params) = split_params(args);
+        if pos.len() != 3 {
+            self.error(
+                Code::WrongArguments,
+                span,
+                "`indirectdiffuse` takes (P, N, samples [, \"name\", value ...])",
+            );
+            return None;
+        }
+        let p = self.expr_as(&pos[0], SlTy::POINT)?;
+        let n = self.expr_as(&pos[1], SlTy::NORMAL)?;
+        let samples = self.expr_as(&pos[2], SlTy::FLOAT)?;
+        let params = self.ray_params("indirectdiffuse", params, OCCLUSION_PARAMS, span)?;
+        let bias = self.float_param(&params, "bias", DEFAULT_BIAS, span)?;
+        Some(self.trace_site(p.h, n.h, bias, Some(samples.h), SlTy::COLOR, span))
     }
 
     /// `environment("raytrace", R)`, BMRT's spelling of `trace(P, R)`.
     pub(super) fn raytraced_environment(&mut self, dir: H, ty: SlTy, span: Span) -> Option<H> {
         let p = self.global_load("P", span)?;
         let bias = self.fconst(DEFAULT_BIAS, span);
-        Some(self.trace_site(p, dir, bias, ty, span).h)
+        Some(self.trace_site(p, dir, bias, None, ty, span).h)
     }
 
     /// A trace site: the ray from `p` (moved `bias` along `r`) along `r`
     /// left in the site's outputs, and the colour seen read from its
     /// input.
-    fn trace_site(&mut self, p: H, r: H, bias: H, ty: SlTy, span: Span) -> Val {
+    fn trace_site(&mut self, p: H, r: H, bias: H, samples: Option<H>, ty: SlTy, span: Span) -> Val {
         if self.checking_uncalled {
             let z = self.fconst(0.0, span);
             let black = self.push_expr(Expr::Splat(z, Ty::Vec3), span);
@@ -354,6 +410,15 @@ impl<'a> Lowerer<'a> {
             self.store(local, value);
             self.b.output(&name, Ty::Vec3, local);
         }
+        if let Some(samples) = samples {
+            let name = crate::ir::rays::trace_samples(k);
+            let local = self.new_local(&name, Ty::Float, None, span);
+            let zero = self.prologue_zero(Ty::Float, span);
+            self.prologue
+                .push(crate::ir::Stmt::Store { local, value: zero });
+            self.store(local, samples);
+            self.b.output(&name, Ty::Float, local);
+        }
         let input = self.b.input(
             crate::ir::InputKind::Param(crate::ir::rays::trace_color(k)),
             Ty::Vec3,
@@ -379,31 +444,7 @@ impl<'a> Lowerer<'a> {
         let n = self.expr_as(&pos[1], SlTy::NORMAL)?;
         let samples = self.expr_as(&pos[2], SlTy::FLOAT)?;
         let samples = self.push_expr(Expr::Convert(samples.h, Ty::Int), span);
-        let params = self.ray_params(
-            "occlusion",
-            params,
-            &[
-                "maxdist",
-                "bias",
-                "coneangle",
-                "adaptive",
-                "minsamples",
-                "falloff",
-                "falloffmode",
-                "maxvariation",
-                "distribution",
-                "hitmode",
-                "hitsides",
-                "label",
-                "subset",
-                "environmentmap",
-                "environmentspace",
-                "environmentcolor",
-                "pointbased",
-                "filename",
-            ],
-            span,
-        )?;
+        let params = self.ray_params("occlusion", params, OCCLUSION_PARAMS, span)?;
         let bias = self.float_param(&params, "bias", DEFAULT_BIAS, span)?;
         let maxdist = self.float_param(&params, "maxdist", f32::MAX as f64, span)?;
         let h = self.b.occlusion(p.h, n.h, samples, maxdist, bias, span);

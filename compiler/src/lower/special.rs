@@ -84,6 +84,7 @@ impl<'a> Lowerer<'a> {
             Special::Shadow => self.shadow_call(args, want, span),
             Special::Transmission => self.transmission_call(args, want, span),
             Special::Occlusion => self.occlusion_call(args, span),
+            Special::IndirectDiffuse => self.indirectdiffuse_call(args, span),
             Special::Trace => self.trace_call(args, want, span),
             Special::Untraced(what) => {
                 for a in args {
@@ -91,11 +92,6 @@ impl<'a> Lowerer<'a> {
                 }
                 // The key warns once per function.
                 let (key, ty, why) = match what {
-                    Untraced::IndirectDiffuse => (
-                        "indirectdiffuse",
-                        SlTy::COLOR,
-                        "Salt does not trace rays from shaders yet",
-                    ),
                     Untraced::Bake => ("bake", SlTy::FLOAT, "Salt writes no bake files yet"),
                     Untraced::Bake3d => ("bake3d", SlTy::FLOAT, "Salt writes no point clouds yet"),
                 };

@@ -51,6 +51,43 @@ pub trait Source: Sync {
     }
 }
 
+/// Parameters beside another source's values: where `src` has no value
+/// for a parameter, `params` gives it (a shader's parameter inputs in the
+/// embedding API, the colours `trace` calls saw in `render::traced`).
+pub struct WithParams<'a> {
+    pub src: &'a dyn Source,
+    pub params: &'a (dyn Fn(&str, Range<usize>) -> Option<Values> + Sync),
+}
+
+impl Source for WithParams<'_> {
+    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.global(name, width, range)
+    }
+    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.tangent(of, wrt_v, width, range)
+    }
+    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
+        self.src.global_f32(name, width, range)
+    }
+    fn tangent_f32(
+        &self,
+        of: &str,
+        wrt_v: bool,
+        width: usize,
+        range: Range<usize>,
+    ) -> Option<Values> {
+        self.src.tangent_f32(of, wrt_v, width, range)
+    }
+    fn space(&self, name: &str) -> Option<Mat> {
+        self.src.space(name)
+    }
+    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
+        self.src
+            .param(name, range.clone())
+            .or_else(|| (self.params)(name, range))
+    }
+}
+
 /// Why an input has no value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BindError {

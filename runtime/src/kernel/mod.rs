@@ -19,7 +19,7 @@ pub mod pack;
 pub mod run;
 pub mod strings;
 
-pub use bind::{bind, bind_all, BindError, Source, Values};
+pub use bind::{bind, bind_all, BindError, Source, Values, WithParams};
 pub use options::{RunError, RunOptions, MAX_MEMORY, MAX_TRACE_EVENTS};
 pub use pack::pack;
 pub use run::{run_batched, Run};

@@ -12,8 +12,9 @@
 //! once per point (in a loop) casts the last one (the compiler warns).
 
 use super::{by_object, point_colors, SampleHit, ShadingPoints, Surface};
-use crate::kernel::{Source, Values};
+use crate::kernel::Values;
 use crate::scene::world::World;
+use crate::scene::{cross, dot};
 use rayon::prelude::*;
 use salt_compiler::ir::{rays, InputKind, Kernel};
 use std::ops::Range;
@@ -23,6 +24,8 @@ use std::ops::Range;
 struct Site {
     from: usize,
     dir: usize,
+    /// A hemisphere site's ray count (`indirectdiffuse`).
+    samples: Option<usize>,
     color: String,
 }
 
@@ -39,6 +42,7 @@ fn sites(k: &Kernel, offsets: &[u32]) -> Vec<Site> {
             Some(Site {
                 from: at(&rays::trace_from(s))?,
                 dir: at(&rays::trace_dir(s))?,
+                samples: at(&rays::trace_samples(s)),
                 color: rays::trace_color(s),
             })
         })
@@ -53,47 +57,20 @@ pub fn traces(k: &Kernel) -> bool {
 /// Each site's colours at every point: (input name, 3 rows of `n`).
 pub type Seen = Vec<(String, Vec<f64>)>;
 
-/// A source with the colours each site saw beside another source's
-/// values.
-pub struct WithSeen<'a> {
-    pub inner: &'a dyn Source,
-    pub seen: &'a Seen,
-    pub n: usize,
+/// The colours each site saw at points `range` of `n`, as parameter
+/// values ([`crate::kernel::WithParams`]'s `params`).
+pub fn seen_values(seen: &Seen, n: usize, name: &str, range: Range<usize>) -> Option<Values> {
+    let (_, rows) = seen.iter().find(|(s, _)| s == name)?;
+    Some(Values::Varying(
+        (0..3)
+            .flat_map(|c| rows[c * n + range.start..c * n + range.end].to_vec())
+            .collect(),
+    ))
 }
 
-impl Source for WithSeen<'_> {
-    fn global(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
-        self.inner.global(name, width, range)
-    }
-    fn tangent(&self, of: &str, wrt_v: bool, width: usize, range: Range<usize>) -> Option<Values> {
-        self.inner.tangent(of, wrt_v, width, range)
-    }
-    fn global_f32(&self, name: &str, width: usize, range: Range<usize>) -> Option<Values> {
-        self.inner.global_f32(name, width, range)
-    }
-    fn tangent_f32(
-        &self,
-        of: &str,
-        wrt_v: bool,
-        width: usize,
-        range: Range<usize>,
-    ) -> Option<Values> {
-        self.inner.tangent_f32(of, wrt_v, width, range)
-    }
-    fn space(&self, name: &str) -> Option<crate::linalg::Mat> {
-        self.inner.space(name)
-    }
-    fn param(&self, name: &str, range: Range<usize>) -> Option<Values> {
-        match self.seen.iter().find(|(n, _)| n == name) {
-            Some((_, rows)) => Some(Values::Varying(
-                (0..3)
-                    .flat_map(|c| rows[c * self.n + range.start..c * self.n + range.end].to_vec())
-                    .collect(),
-            )),
-            None => self.inner.param(name, range),
-        }
-    }
-}
+/// A ray to cast: (site, point, origin, direction, its weight in the
+/// colour the site sees).
+type Ray = (usize, usize, [f64; 3], [f64; 3], f64);
 
 /// The scene a traced ray may hit: its geometry, its objects' kernels
 /// and surfaces, and how deep rays go.
@@ -140,15 +117,27 @@ pub fn shade<E>(
     let row = |base: usize, i: usize| -> [f64; 3] {
         std::array::from_fn(|c| f64::from(first[(base + c) * n + i]))
     };
-    let asked: Vec<(usize, usize)> = (0..sites.len())
-        .flat_map(|s| (0..n).map(move |i| (s, i)))
-        .filter(|&(s, i)| row(sites[s].dir, i) != [0.0; 3])
-        .collect();
+    // One ray per trace site, `samples` over the hemisphere for the others.
+    let mut asked: Vec<Ray> = Vec::new();
+    for (s, site) in sites.iter().enumerate() {
+        for i in 0..n {
+            let (o, d) = (row(site.from, i), row(site.dir, i));
+            if d == [0.0; 3] {
+                continue;
+            }
+            match site.samples {
+                None => asked.push((s, i, o, d, 1.0)),
+                Some(at) => {
+                    let count = (first[at * n + i] as i64).clamp(1, rays::MAX_RAY_SAMPLES as i64);
+                    let weight = 1.0 / count as f64;
+                    asked.extend(hemisphere(d, count as usize).map(|r| (s, i, o, r, weight)));
+                }
+            }
+        }
+    }
     let hits: Vec<Option<SampleHit>> = asked
         .par_iter()
-        .map(|&(s, i)| {
-            let o = row(sites[s].from, i);
-            let d = row(sites[s].dir, i);
+        .map(|&(_, i, o, d, _)| {
             scene.world.cast_ray(o, d).map(|h| {
                 (
                     h.object,
@@ -189,17 +178,41 @@ pub fn shade<E>(
         });
     }
     let mut seen = black;
-    for (&(s, i), at) in asked.iter().zip(&placed) {
+    for (&(s, i, _, _, weight), at) in asked.iter().zip(&placed) {
         // A site whose colour the optimizer found unused has no input.
         let Some(rows) = seen.iter_mut().find(|(name, _)| *name == sites[s].color) else {
             continue;
         };
         if let Some((o, m)) = at {
             for (c, v) in colors[*o][*m][..3].iter().enumerate() {
-                rows.1[c * n + i] = f64::from(*v);
+                rows.1[c * n + i] += weight * f64::from(*v);
             }
         }
     }
     let (second, offsets) = run(object, pts, &seen)?;
     Ok(point_colors(k, &second, &offsets, n))
+}
+
+/// `count` cosine-weighted directions about `normal`: Vogel's spiral on
+/// the unit disc lifted to the hemisphere, the pattern `ir::rays`'
+/// `occlusion` casts (so a point's rays depend on the point alone).
+fn hemisphere(normal: [f64; 3], count: usize) -> impl Iterator<Item = [f64; 3]> {
+    let len = dot(normal, normal).sqrt();
+    let n = normal.map(|c| c / len);
+    let pick = if n[0].abs() > 0.9 {
+        [0.0, 1.0, 0.0]
+    } else {
+        [1.0, 0.0, 0.0]
+    };
+    let t = cross(pick, n);
+    let tl = dot(t, t).sqrt();
+    let t = t.map(|c| c / tl);
+    let s = cross(n, t);
+    (0..count).map(move |i| {
+        let u = (i as f64 + 0.5) / count as f64;
+        let r = u.sqrt();
+        let phi = i as f64 * rays::GOLDEN_ANGLE;
+        let (x, y, z) = (r * phi.cos(), r * phi.sin(), (1.0 - u).max(0.0).sqrt());
+        std::array::from_fn(|c| t[c] * x + s[c] * y + n[c] * z)
+    })
 }

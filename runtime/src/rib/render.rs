@@ -746,10 +746,11 @@ fn shade_prepared(
             pts,
             uniforms: &cs.uniforms[j],
         };
-        let src = render::traced::WithSeen {
-            inner: &inner,
-            seen,
-            n: pts.hits.len(),
+        let n = pts.hits.len();
+        let params = |name: &str, range| render::traced::seen_values(seen, n, name, range);
+        let src = crate::kernel::WithParams {
+            src: &inner,
+            params: &params,
         };
         match shading.backend {
             Backend::Gpu(gpu) => {
@@ -768,7 +769,6 @@ fn shade_prepared(
                 Ok((out, m.layout.outputs.clone()))
             }
             Backend::Interpreter | Backend::Cpu | Backend::CpuScalar => {
-                let n = pts.hits.len();
                 let id = |q: usize| render::point_id(pts, q);
                 let run = crate::kernel::run_batched::<f32>(&cs.kernels[j], n, &src, &id, &opts)
                     .map_err(run_error)?;

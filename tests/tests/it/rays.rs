@@ -439,3 +439,31 @@ fn trace_recursion_stops_at_maxdepth() {
         }
     }
 }
+
+/// `indirectdiffuse` on a floor beside a glowing wall 100 high: the wall
+/// fills the half of the cosine-weighted hemisphere with x < 0, so the
+/// floor gets half the wall's colour (slightly less: the wall's finite
+/// size), from 256 rays that shade the wall where they hit it.
+#[test]
+fn indirect_light_from_a_glowing_wall_is_half_its_colour() {
+    let probe = "surface probe() {
+        Ci = indirectdiffuse(P, faceforward(normalize(N), I), 256);
+        Oi = 1;
+    }";
+    let glow = "surface glow() { Ci = color(1, 0.5, 0.25); Oi = 1; }";
+    let text = "Format 1 1 1\nPixelSamples 1 1\nProjection \"orthographic\"\nScreenWindow 0.01 0.03 29.99 30.01\nWorldBegin\n\
+                AttributeBegin\n  Surface \"probe\"\n  Polygon \"P\" [-100 -100 100  100 -100 100  100 100 100  -100 100 100]\nAttributeEnd\n\
+                AttributeBegin\n  Surface \"glow\"\n  Polygon \"P\" [0 -100 0  0 100 0  0 100 100  0 -100 100]\nAttributeEnd\nWorldEnd\n";
+    let shaders = [("probe", probe), ("glow", glow)];
+    for (on, image) in render_everywhere("indirect", text, &shaders) {
+        let got = image.rgba[0];
+        for (c, wall) in [1.0f32, 0.5, 0.25].iter().enumerate() {
+            let want = 0.5 * wall;
+            assert!(
+                got[c] <= want + 1e-3 && got[c] > want - 0.02 * wall,
+                "{on}: channel {c} is {}, not {want}",
+                got[c]
+            );
+        }
+    }
+}
