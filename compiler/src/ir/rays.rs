@@ -71,6 +71,11 @@ pub fn trace_color(k: u32) -> String {
     format!("trace:{k}")
 }
 
+/// The `Param` input `raylevel()` reads: how many bounces of `trace`
+/// the ray being shaded took (0 from the camera, and wherever no one
+/// binds it).
+pub const RAY_LEVEL: &str = "ray:level";
+
 /// Whether an output or input `name` is a trace site's ([`trace_from`],
 /// [`trace_dir`], [`trace_color`]): a network keeps such outputs beside
 /// `Ci` and `Oi`.

@@ -221,8 +221,9 @@ pub const BUILTINS: &[(&str, &str, Op)] = &[
     ("indirectdiffuse", "*", Special(Special::IndirectDiffuse)),
     ("bake", "*", Special(Special::Untraced(Untraced::Bake))),
     ("bake3d", "*", Special(Special::Untraced(Untraced::Bake3d))),
-    // Every ray Salt shades comes from the camera.
-    ("raylevel", "f()", Lib(camera_ray)),
+    // The bounces `trace` took to the point; the other rays Salt shades
+    // come from the camera.
+    ("raylevel", "f()", Lib(ray_level)),
     ("isshadowray", "f()", Lib(camera_ray)),
     ("isindirectray", "f()", Lib(camera_ray)),
     ("isphotonray", "f()", Lib(camera_ray)),
@@ -309,8 +310,19 @@ pub fn letter(c: char) -> P {
     }
 }
 
-/// What the ray queries (`raylevel`, `isshadowray`, ...) answer: 0, for
-/// every ray Salt shades comes from the camera.
+/// `raylevel()`: the input the runtime binds to the depth of the ray
+/// being shaded (`ir::rays::RAY_LEVEL`).
+fn ray_level(b: &mut Builder, _: &[Handle<Expression>], span: Span) -> Handle<Expression> {
+    let i = b.input(
+        crate::ir::InputKind::Param(crate::ir::rays::RAY_LEVEL.into()),
+        crate::ir::Ty::Float,
+    );
+    b.push(Expr::Input(i), span)
+}
+
+/// What the other ray queries (`isshadowray`, `isindirectray`, ...)
+/// answer: 0, for every ray Salt shades comes from the camera or a
+/// `trace`.
 fn camera_ray(b: &mut Builder, _: &[Handle<Expression>], span: Span) -> Handle<Expression> {
     b.push(Expr::Float(0.0), span)
 }
@@ -423,7 +435,7 @@ const BUILTIN_DOCS: &[(&str, &str, &str)] = &[
     ("indirectdiffuse", "color indirectdiffuse(point P, normal N, float samples [, ...])", "The mean colour the scene's surfaces send to P over the hemisphere about N (cosine-weighted rays that shade what they hit, in RIB renders)."),
     ("bake", "float bake(\"file\", float s, float t, value)", "Writes a value to a 2D bake file (not written yet: warns, 0)."),
     ("bake3d", "float bake3d(\"file\", \"channels\", point P, normal N, ...)", "Writes values to a point cloud (not written yet: warns, 0)."),
-    ("raylevel", "", "How many bounces the ray being shaded has taken: 0, a camera ray."),
+    ("raylevel", "", "How many bounces the ray being shaded has taken: 0 for a camera ray, 1 for what a camera-ray point's trace() hits, ..."),
     ("isshadowray", "", "1 where a shadow ray is being shaded: 0, a camera ray."),
     ("isindirectray", "", "1 where an indirect-diffuse ray is being shaded: 0, a camera ray."),
     ("isphotonray", "", "1 where a photon is being shaded: 0, a camera ray."),

@@ -180,9 +180,11 @@ pub fn bind<R: Real>(
         }
         InputKind::Param(name) => match src.param(name, range) {
             Some(v) => v,
-            // A `trace` whose ray no one cast: black
-            // (`render::traced` casts them in RIB renders).
-            None if name.starts_with("trace:") => Values::Uniform(vec![0.0; w]),
+            // A `trace` whose ray no one cast: black; a ray from the
+            // camera: level 0 (`render::traced` binds both in RIB renders).
+            None if name.starts_with("trace:") || name == salt_compiler::ir::rays::RAY_LEVEL => {
+                Values::Uniform(vec![0.0; w])
+            }
             None => return Err(BindError::MissingParam(name.clone())),
         },
     };

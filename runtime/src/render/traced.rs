@@ -57,9 +57,19 @@ pub fn traces(k: &Kernel) -> bool {
 /// Each site's colours at every point: (input name, 3 rows of `n`).
 pub type Seen = Vec<(String, Vec<f64>)>;
 
-/// The colours each site saw at points `range` of `n`, as parameter
-/// values ([`crate::kernel::WithParams`]'s `params`).
-pub fn seen_values(seen: &Seen, n: usize, name: &str, range: Range<usize>) -> Option<Values> {
+/// The colours each site saw at points `range` of `n`, and `raylevel()`
+/// (`depth`), as parameter values ([`crate::kernel::WithParams`]'s
+/// `params`).
+pub fn seen_values(
+    seen: &Seen,
+    depth: u32,
+    n: usize,
+    name: &str,
+    range: Range<usize>,
+) -> Option<Values> {
+    if name == rays::RAY_LEVEL {
+        return Some(Values::Uniform(vec![f64::from(depth)]));
+    }
     let (_, rows) = seen.iter().find(|(s, _)| s == name)?;
     Some(Values::Varying(
         (0..3)
@@ -76,16 +86,19 @@ type Ray = (usize, usize, [f64; 3], [f64; 3], f64);
 /// and surfaces, and how deep rays go.
 pub struct TraceScene<'a> {
     pub world: &'a World,
+    /// Per object: whether traced rays see it (`Attribute "visibility"
+    /// "trace"`).
+    pub visible: &'a [bool],
     pub kernels: &'a [Kernel],
     pub surfaces: &'a [Surface],
     pub max_depth: u32,
 }
 
-/// How a backend runs object `o`'s kernel at points `pts` with the
-/// colours `seen`: its outputs (structure of arrays) and each output's
-/// first row.
+/// How a backend runs object `o`'s kernel at points `pts` `depth`
+/// bounces deep with the colours `seen`: its outputs (structure of
+/// arrays) and each output's first row.
 pub type RunObject<'r, E> =
-    dyn Fn(usize, &ShadingPoints, &Seen) -> Result<(Vec<f32>, Vec<u32>), E> + 'r;
+    dyn Fn(usize, &ShadingPoints, u32, &Seen) -> Result<(Vec<f32>, Vec<u32>), E> + 'r;
 
 /// Each point's `Ci` and `Oi` for object `object` at `pts`, tracing its
 /// `trace` calls `depth` bounces deep (0: from the camera).
@@ -108,7 +121,7 @@ pub fn shade<E>(
             _ => None,
         })
         .collect();
-    let (first, offsets) = run(object, pts, &black)?;
+    let (first, offsets) = run(object, pts, depth, &black)?;
     let sites = sites(k, &offsets);
     if sites.is_empty() || depth >= scene.max_depth {
         return Ok(point_colors(k, &first, &offsets, n));
@@ -138,7 +151,7 @@ pub fn shade<E>(
     let hits: Vec<Option<SampleHit>> = asked
         .par_iter()
         .map(|&(_, i, o, d, _)| {
-            scene.world.cast_ray(o, d).map(|h| {
+            scene.world.cast_ray(o, d, scene.visible).map(|h| {
                 (
                     h.object,
                     pts.pixel[i],
@@ -189,7 +202,7 @@ pub fn shade<E>(
             }
         }
     }
-    let (second, offsets) = run(object, pts, &seen)?;
+    let (second, offsets) = run(object, pts, depth, &seen)?;
     Ok(point_colors(k, &second, &offsets, n))
 }
 

@@ -71,6 +71,9 @@ pub struct Attributes {
     /// older spelling) or BMRT's `Attribute "render" "casts_shadows"`
     /// ("none" turns it off). On by default, as in BMRT.
     pub casts_shadows: bool,
+    /// `Attribute "visibility" "trace"` (1 or 0): whether `trace` rays
+    /// see the object. On by default, as `casts_shadows` is.
+    pub trace_visible: bool,
     /// `TextureCoordinates`: s, t at the parametric corners (0, 0),
     /// (1, 0), (0, 1), (1, 1) of quadrics and patches.
     pub texture_coordinates: [[f64; 2]; 4],
@@ -124,6 +127,7 @@ impl Default for Attributes {
             basis: [crate::scene::tessellate::Basis::BEZIER; 2],
             texture_coordinates: DEFAULT_TEXTURE_COORDINATES,
             casts_shadows: true,
+            trace_visible: true,
         }
     }
 }

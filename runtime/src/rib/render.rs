@@ -725,8 +725,15 @@ fn shade_prepared(
         });
     };
     let surfaces = surfaces(cs);
+    let visible: Vec<bool> = cs
+        .scene
+        .objects
+        .iter()
+        .map(|o| o.attributes.trace_visible)
+        .collect();
     let trace_scene = render::traced::TraceScene {
         world: &cs.world,
+        visible: &visible,
         kernels: &cs.kernels,
         surfaces: &surfaces,
         max_depth: cs.scene.trace_max_depth,
@@ -740,6 +747,7 @@ fn shade_prepared(
     // One run of object j's kernel with the colours its `trace` calls saw.
     let run_object = |j: usize,
                       pts: &ShadingPoints,
+                      depth: u32,
                       seen: &render::traced::Seen|
      -> Result<(Vec<f32>, Vec<u32>), SceneError> {
         let inner = render::ScenePoints {
@@ -747,7 +755,7 @@ fn shade_prepared(
             uniforms: &cs.uniforms[j],
         };
         let n = pts.hits.len();
-        let params = |name: &str, range| render::traced::seen_values(seen, n, name, range);
+        let params = |name: &str, range| render::traced::seen_values(seen, depth, n, name, range);
         let src = crate::kernel::WithParams {
             src: &inner,
             params: &params,

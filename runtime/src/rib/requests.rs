@@ -401,6 +401,9 @@ impl Reader<'_> {
                         ("visibility", "transmission", ParamValue::Str(s)) => {
                             self.attrs.casts_shadows = s != "transparent"
                         }
+                        ("visibility", "trace", ParamValue::Float(v)) => {
+                            self.attrs.trace_visible = v != 0.0
+                        }
                         ("render", "casts_shadows", ParamValue::Str(s)) => {
                             self.attrs.casts_shadows = s != "none"
                         }

@@ -100,20 +100,32 @@ impl World {
     }
 
     /// The nearest hit of a ray cast from a shader (`trace`): `o + t d`
-    /// for any t > 0, the clipping planes aside.
-    pub fn cast_ray(&self, o: [f64; 3], d: [f64; 3]) -> Option<WorldHit> {
-        self.cast_within(o, d, 1e-9, f64::INFINITY)
+    /// for any t > 0, the clipping planes aside, on the objects
+    /// `visible` says (an object past its end is visible).
+    pub fn cast_ray(&self, o: [f64; 3], d: [f64; 3], visible: &[bool]) -> Option<WorldHit> {
+        let seen = |i: usize| visible.get(i).copied().unwrap_or(true);
+        self.cast_within(o, d, 1e-9, f64::INFINITY, &seen)
     }
 
     /// [`World::cast`] from t = `tmin` on.
     fn cast_from(&self, o: [f64; 3], d: [f64; 3], tmin: f64) -> Option<WorldHit> {
-        self.cast_within(o, d, tmin, self.camera.far)
+        self.cast_within(o, d, tmin, self.camera.far, &|_| true)
     }
 
-    /// The nearest hit with t in (tmin, far).
-    fn cast_within(&self, o: [f64; 3], d: [f64; 3], tmin: f64, far: f64) -> Option<WorldHit> {
+    /// The nearest hit with t in (tmin, far) on the objects `seen` keeps.
+    fn cast_within(
+        &self,
+        o: [f64; 3],
+        d: [f64; 3],
+        tmin: f64,
+        far: f64,
+        seen: &dyn Fn(usize) -> bool,
+    ) -> Option<WorldHit> {
         let mut best: Option<WorldHit> = None;
         for (idx, obj) in self.objects.iter().enumerate() {
+            if !seen(idx) {
+                continue;
+            }
             let tmax = best.map_or(far, |b| b.depth);
             if !hits_sphere(obj.bound, o, d, tmin, tmax) {
                 continue;

@@ -467,3 +467,26 @@ fn indirect_light_from_a_glowing_wall_is_half_its_colour() {
         }
     }
 }
+
+/// `raylevel()` is 1 on what a camera-ray point's `trace` hits (0 where
+/// the camera sees), and an object under `Attribute "visibility" "trace"
+/// [0]` is not seen by traced rays (they go on to black).
+#[test]
+fn traced_hits_know_their_level_and_hidden_objects_stay_hidden() {
+    let n = 24;
+    let level = "surface level() { Ci = color(raylevel() + 0.5, 0, 0); Oi = 1; }";
+    let shaders = [("mirror", MIRROR), ("level", level)];
+    let (i, j) = (7, 12);
+    let seen = mirror_scene(n, "level", false, None);
+    let hidden = seen.replacen(
+        "Surface \"level\"",
+        "Attribute \"visibility\" \"trace\" [0]\n  Surface \"level\"",
+        1,
+    );
+    for (name, text, want) in [("level", seen, 1.5f32), ("hidden", hidden, 0.0)] {
+        for (on, image) in render_everywhere(name, &text, &shaders) {
+            let got = image.rgba[j * n + i][0];
+            assert!((got - want).abs() < 1e-5, "{name} {on}: {got}, not {want}");
+        }
+    }
+}
